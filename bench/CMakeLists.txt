@@ -1,0 +1,10 @@
+# Google Benchmark kernels: one executable per bench/*_bench.cpp. Run them with `make bench`.
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE anim benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE ANIM_ASSETS_DIR="${CMAKE_SOURCE_DIR}/../shared/assets")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()

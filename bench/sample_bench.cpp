@@ -1,0 +1,148 @@
+// Track sampling speed in joints/s (one joint = its translation, rotation and scale tracks), sequential and at random times.
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "libanim/track/track.h"
+
+namespace {
+
+using anim::Interpolation;
+using anim::Track;
+using anim::ValueKind;
+
+constexpr int kKeysPerTrack = 60;
+constexpr float kKeyRate_hz = 30.0f;
+constexpr float kPlaybackStep_s = 1.0f / 60.0f;  // a 60 Hz game frame between sequential samples
+constexpr int kFloatsPerJoint = 10;              // T (3) + R (4) + S (3)
+
+// Like real animation: small steps from key to key (5 degrees for rotations), so slerp takes its
+// trigonometric path rather than the nearly-equal shortcut.
+Track make_track(std::mt19937& rng, Interpolation interpolation, ValueKind kind, int width) {
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  Track track;
+  track.interpolation = interpolation;
+  track.kind = kind;
+  track.width = width;
+  glm::quat q(1, 0, 0, 0);
+  glm::vec3 v(0.0f);
+  for (int k = 0; k < kKeysPerTrack; ++k) {
+    track.times.push_back(static_cast<float>(k) / kKeyRate_hz);
+    if (interpolation == Interpolation::kCubicSpline)
+      for (int i = 0; i < width; ++i) track.values.push_back(0.1f * n(rng));
+    if (kind == ValueKind::kQuaternion) {
+      q = glm::normalize(glm::angleAxis(glm::radians(5.0f), glm::normalize(glm::vec3(n(rng), n(rng), n(rng)))) * q);
+      track.values.insert(track.values.end(), {q.x, q.y, q.z, q.w});
+    } else {
+      v += 0.05f * glm::vec3(n(rng), n(rng), n(rng));
+      track.values.insert(track.values.end(), {v.x, v.y, v.z});
+    }
+    if (interpolation == Interpolation::kCubicSpline)
+      for (int i = 0; i < width; ++i) track.values.push_back(0.1f * n(rng));
+  }
+  return track;
+}
+
+// Three tracks per joint, T R S, each with its own times as glTF files often have.
+std::vector<Track> make_rig(int joints, Interpolation interpolation) {
+  std::mt19937 rng(1234);
+  std::vector<Track> tracks;
+  tracks.reserve(static_cast<std::size_t>(joints) * 3);
+  for (int j = 0; j < joints; ++j) {
+    tracks.push_back(make_track(rng, interpolation, ValueKind::kVector, 3));
+    tracks.push_back(make_track(rng, interpolation, ValueKind::kQuaternion, 4));
+    tracks.push_back(make_track(rng, interpolation, ValueKind::kVector, 3));
+  }
+  return tracks;
+}
+
+void sample_sequential(benchmark::State& state, Interpolation interpolation) {
+  const int joints = static_cast<int>(state.range(0));
+  const std::vector<Track> tracks = make_rig(joints, interpolation);
+  std::vector<anim::TrackCursor> cursors(tracks.begin(), tracks.end());
+  std::vector<float> pose(static_cast<std::size_t>(joints) * kFloatsPerJoint);
+  const float end_s = tracks.front().end_s();
+  float t = 0.0f;
+  for (auto _ : state) {
+    float* out = pose.data();
+    for (int j = 0; j < joints; ++j) {
+      cursors[3 * j].sample(t, std::span(out, 3));
+      cursors[3 * j + 1].sample(t, std::span(out + 3, 4));
+      cursors[3 * j + 2].sample(t, std::span(out + 7, 3));
+      out += kFloatsPerJoint;
+    }
+    benchmark::DoNotOptimize(pose.data());
+    benchmark::ClobberMemory();
+    t += kPlaybackStep_s;
+    if (t > end_s) t = 0.0f;  // loop: the cursors search backwards once per lap
+  }
+  state.SetItemsProcessed(state.iterations() * joints);
+}
+
+std::vector<float> random_times(float end_s, std::size_t count) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> time(0.0f, end_s);
+  std::vector<float> times(count);
+  for (float& t : times) t = time(rng);
+  return times;
+}
+
+// Seeking: every iteration samples the whole pose at one new random time.
+void BM_SampleRandomPose(benchmark::State& state) {
+  const int joints = static_cast<int>(state.range(0));
+  const std::vector<Track> tracks = make_rig(joints, Interpolation::kLinear);
+  const std::vector<float> times = random_times(tracks.front().end_s(), 4096);
+  std::vector<float> pose(static_cast<std::size_t>(joints) * kFloatsPerJoint);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    const float t = times[next++ % times.size()];
+    float* out = pose.data();
+    for (int j = 0; j < joints; ++j) {
+      anim::sample_track(tracks[3 * j], t, std::span(out, 3));
+      anim::sample_track(tracks[3 * j + 1], t, std::span(out + 3, 4));
+      anim::sample_track(tracks[3 * j + 2], t, std::span(out + 7, 3));
+      out += kFloatsPerJoint;
+    }
+    benchmark::DoNotOptimize(pose.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * joints);
+}
+
+// Harsher: every joint at its own random time (crowds with desynchronised playback).
+void BM_SampleRandomPerJoint(benchmark::State& state) {
+  const int joints = static_cast<int>(state.range(0));
+  const std::vector<Track> tracks = make_rig(joints, Interpolation::kLinear);
+  const std::vector<float> times = random_times(tracks.front().end_s(), 4096 + 1);  // odd length: no alignment with joints
+  std::vector<float> pose(static_cast<std::size_t>(joints) * kFloatsPerJoint);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    float* out = pose.data();
+    for (int j = 0; j < joints; ++j) {
+      const float t = times[next];
+      next = next + 1 == times.size() ? 0 : next + 1;
+      anim::sample_track(tracks[3 * j], t, std::span(out, 3));
+      anim::sample_track(tracks[3 * j + 1], t, std::span(out + 3, 4));
+      anim::sample_track(tracks[3 * j + 2], t, std::span(out + 7, 3));
+      out += kFloatsPerJoint;
+    }
+    benchmark::DoNotOptimize(pose.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * joints);
+}
+
+void BM_SampleSequentialLinear(benchmark::State& state) { sample_sequential(state, Interpolation::kLinear); }
+void BM_SampleSequentialCubic(benchmark::State& state) { sample_sequential(state, Interpolation::kCubicSpline); }
+void BM_SampleSequentialStep(benchmark::State& state) { sample_sequential(state, Interpolation::kStep); }
+
+}  // namespace
+
+BENCHMARK(BM_SampleSequentialLinear)->Arg(64)->Arg(1024);
+BENCHMARK(BM_SampleSequentialCubic)->Arg(64)->Arg(1024);
+BENCHMARK(BM_SampleSequentialStep)->Arg(64);
+BENCHMARK(BM_SampleRandomPose)->Arg(64)->Arg(1024);
+BENCHMARK(BM_SampleRandomPerJoint)->Arg(64)->Arg(1024);

@@ -1,0 +1,184 @@
+// Accessor reading and writing: strides, normalised integers, sparse substitution.
+#include "libanim/gltf/accessor.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace anim {
+namespace {
+
+template <typename T>
+T load(const std::uint8_t* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+float component_to_float(const std::uint8_t* p, int component_type, bool normalized) {
+  switch (component_type) {
+    case 5126: return load<float>(p);
+    case 5120: { const float v = load<std::int8_t>(p); return normalized ? std::max(v / 127.0f, -1.0f) : v; }
+    case 5121: { const float v = load<std::uint8_t>(p); return normalized ? v / 255.0f : v; }
+    case 5122: { const float v = load<std::int16_t>(p); return normalized ? std::max(v / 32767.0f, -1.0f) : v; }
+    case 5123: { const float v = load<std::uint16_t>(p); return normalized ? v / 65535.0f : v; }
+    case 5125: return static_cast<float>(load<std::uint32_t>(p));
+    default: return 0.0f;
+  }
+}
+
+std::uint32_t component_to_uint(const std::uint8_t* p, int component_type) {
+  switch (component_type) {
+    case 5121: return load<std::uint8_t>(p);
+    case 5123: return load<std::uint16_t>(p);
+    case 5125: return load<std::uint32_t>(p);
+    case 5120: return static_cast<std::uint32_t>(load<std::int8_t>(p));
+    case 5122: return static_cast<std::uint32_t>(load<std::int16_t>(p));
+    case 5126: return static_cast<std::uint32_t>(load<float>(p));
+    default: return 0;
+  }
+}
+
+// Offset of component c inside an element: matrix columns of 1- and 2-byte components start on
+// 4-byte boundaries (glTF's data alignment rule).
+std::size_t component_offset(int components, int csize, int c) {
+  const int rows = components == 4 ? 2 : components == 9 ? 3 : components == 16 ? 4 : 0;
+  if (rows == 0 || csize == 4) return static_cast<std::size_t>(c) * csize;
+  const std::size_t column_bytes = (static_cast<std::size_t>(rows) * csize + 3) / 4 * 4;
+  return (c / rows) * column_bytes + (c % rows) * csize;
+}
+
+bool is_matrix(std::string_view type) { return type.substr(0, 3) == "MAT"; }
+
+template <typename T, typename Convert>
+Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert convert) {
+  auto layout = accessor_layout(doc.json, static_cast<std::size_t>(index));
+  if (!layout) return layout.error();
+  const AccessorLayout& l = *layout;
+  const Json& acc = doc.json["accessors"][index];
+  std::vector<T> out(l.count * l.components, T{});
+  const int csize = component_size(l.component_type);
+  const bool matrix = is_matrix(acc.value("type", ""));
+  if (acc.contains("bufferView")) {
+    const auto view = buffer_view_bytes(doc, acc["bufferView"].get<int>());
+    const std::uint8_t* base = view.data() + acc.value("byteOffset", std::size_t{0});
+    if (!matrix && l.component_type == 5126 && l.stride == l.element_size &&
+        std::is_same_v<T, float>) {
+      std::memcpy(out.data(), base, out.size() * sizeof(float));
+    } else {
+      for (std::size_t e = 0; e < l.count; ++e)
+        for (int c = 0; c < l.components; ++c)
+          out[e * l.components + c] =
+              convert(base + e * l.stride + (matrix ? component_offset(l.components, csize, c) : c * csize),
+                      l.component_type, l.normalized);
+    }
+  }
+  if (acc.contains("sparse")) {
+    const std::string where = pointer_to("accessors", index) + "/sparse";
+    const Json& sparse = acc["sparse"];
+    const std::size_t n = sparse.value("count", std::size_t{0});
+    const Json& ji = sparse["indices"];
+    const Json& jv = sparse["values"];
+    const int ict = ji.value("componentType", 0);
+    if (ict != 5121 && ict != 5123 && ict != 5125)
+      return make_error(ErrorCode::kBadInput, "sparse indices must be unsigned integers", where + "/indices");
+    const auto iview = buffer_view_bytes(doc, ji["bufferView"].get<int>());
+    const auto vview = buffer_view_bytes(doc, jv["bufferView"].get<int>());
+    const std::size_t ioff = ji.value("byteOffset", std::size_t{0});
+    const std::size_t voff = jv.value("byteOffset", std::size_t{0});
+    if (ioff + n * component_size(ict) > iview.size() || voff + n * l.element_size > vview.size())
+      return make_error(ErrorCode::kBadInput, "sparse data lies outside its bufferView", where);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t target = component_to_uint(iview.data() + ioff + k * component_size(ict), ict);
+      if (target >= l.count)
+        return make_error(ErrorCode::kBadInput, "sparse index " + std::to_string(target) + " is out of range",
+                          where + "/indices");
+      for (int c = 0; c < l.components; ++c)
+        out[target * l.components + c] = convert(vview.data() + voff + k * l.element_size + c * csize,
+                                                 l.component_type, l.normalized);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+int component_size(int component_type) {
+  switch (component_type) {
+    case 5120: case 5121: return 1;
+    case 5122: case 5123: return 2;
+    case 5125: case 5126: return 4;
+    default: return 0;
+  }
+}
+
+int type_components(std::string_view type) {
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4") return 4;
+  if (type == "MAT2") return 4;
+  if (type == "MAT3") return 9;
+  if (type == "MAT4") return 16;
+  return 0;
+}
+
+Result<AccessorLayout> accessor_layout(const Json& json, std::size_t index) {
+  const std::string where = pointer_to("accessors", index);
+  const Json& acc = json["accessors"][index];
+  AccessorLayout l;
+  l.component_type = acc.value("componentType", 0);
+  const std::string type = acc.value("type", "");
+  l.components = type_components(type);
+  l.normalized = acc.value("normalized", false);
+  l.count = acc.value("count", std::size_t{0});
+  const int csize = component_size(l.component_type);
+  if (csize == 0) return make_error(ErrorCode::kBadInput, "unknown componentType", where + "/componentType");
+  if (l.components == 0) return make_error(ErrorCode::kBadInput, "unknown type '" + type + "'", where + "/type");
+  l.element_size = is_matrix(type) ? component_offset(l.components, csize, l.components - 1) + csize
+                                   : static_cast<std::size_t>(l.components) * csize;
+  if (is_matrix(type) && csize < 4) l.element_size = (l.element_size + 3) / 4 * 4;
+  l.stride = l.element_size;
+  if (acc.contains("bufferView")) {
+    const Json& view = json["bufferViews"][acc["bufferView"].get<std::size_t>()];
+    l.stride = view.value("byteStride", l.element_size);
+  }
+  return l;
+}
+
+Result<std::vector<float>> read_accessor_floats(const Document& doc, int index) {
+  return read_accessor<float>(doc, index, component_to_float);
+}
+
+Result<std::vector<std::uint32_t>> read_accessor_uints(const Document& doc, int index) {
+  return read_accessor<std::uint32_t>(doc, index, [](const std::uint8_t* p, int ct, bool) {
+    return component_to_uint(p, ct);
+  });
+}
+
+int add_float_accessor(Document& doc, std::span<const float> values, const char* type, bool with_min_max) {
+  const int components = type_components(type);
+  const int view = add_buffer_view(
+      doc, std::span(reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(float)));
+  Json acc = Json::object();
+  acc["bufferView"] = view;
+  acc["componentType"] = 5126;
+  acc["count"] = values.size() / components;
+  acc["type"] = type;
+  if (with_min_max && !values.empty()) {
+    std::vector<float> lo(values.begin(), values.begin() + components);
+    std::vector<float> hi = lo;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      lo[i % components] = std::min(lo[i % components], values[i]);
+      hi[i % components] = std::max(hi[i % components], values[i]);
+    }
+    acc["max"] = hi;
+    acc["min"] = lo;
+  }
+  Json& accessors = doc.json["accessors"];
+  if (!accessors.is_array()) accessors = Json::array();
+  accessors.push_back(std::move(acc));
+  return static_cast<int>(accessors.size() - 1);
+}
+
+}  // namespace anim

@@ -1,0 +1,271 @@
+// glTF animations <-> Clips: accessors decoded and validated on the way in, reused or appended on the
+// way out.
+#include "libanim/gltf/animation_io.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include "libanim/gltf/accessor.h"
+#include "libanim/track/validate.h"
+
+namespace anim {
+namespace {
+
+Error bad(std::string message, std::string pointer) {
+  return make_error(ErrorCode::kBadInput, std::move(message), std::move(pointer));
+}
+
+TrackPath parse_path(const std::string& path) {
+  if (path == "translation") return TrackPath::kTranslation;
+  if (path == "rotation") return TrackPath::kRotation;
+  if (path == "scale") return TrackPath::kScale;
+  if (path == "weights") return TrackPath::kWeights;
+  if (path == "pointer") return TrackPath::kPointer;
+  return TrackPath::kOther;
+}
+
+Result<Interpolation> parse_interpolation(const Json& sampler, const std::string& where) {
+  const std::string s = sampler.value("interpolation", "LINEAR");
+  if (s == "LINEAR") return Interpolation::kLinear;
+  if (s == "STEP") return Interpolation::kStep;
+  if (s == "CUBICSPLINE") return Interpolation::kCubicSpline;
+  return bad("unknown interpolation '" + s + "'", where + "/interpolation");
+}
+
+const char* interpolation_name(Interpolation i) {
+  switch (i) {
+    case Interpolation::kStep: return "STEP";
+    case Interpolation::kCubicSpline: return "CUBICSPLINE";
+    case Interpolation::kLinear: break;
+  }
+  return "LINEAR";
+}
+
+Result<int> get_accessor_ref(const Json& object, const char* key, const std::string& where, std::size_t count) {
+  auto it = object.find(key);
+  if (it == object.end() || !it->is_number_integer()) return bad(std::string("missing '") + key + "'", where);
+  const auto v = it->get<long long>();
+  if (v < 0 || static_cast<std::size_t>(v) >= count)
+    return bad(std::string("'") + key + "' " + std::to_string(v) + " is not an accessor", where + "/" + key);
+  return static_cast<int>(v);
+}
+
+bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+const char* vector_type(int components) {
+  switch (components) {
+    case 1: return "SCALAR";
+    case 2: return "VEC2";
+    case 3: return "VEC3";
+    case 4: return "VEC4";
+    case 16: return "MAT4";
+    default: return "SCALAR";
+  }
+}
+
+// An accessor for `values` in the given element type: the source accessor when its floats are the
+// same, an identical accessor written earlier in this call, or a new one.
+class AccessorWriter {
+ public:
+  explicit AccessorWriter(Document& doc) : doc_(doc) {}
+
+  int put(const std::vector<float>& values, int source, const char* type, bool with_min_max) {
+    if (source >= 0 && static_cast<std::size_t>(source) < count_of(doc_.json, "accessors")) {
+      auto original = read_accessor_floats(doc_, source);
+      if (original && same_floats(*original, values) && doc_.json["accessors"][source].value("type", "") == type)
+        return source;
+    }
+    auto key = std::make_pair(std::string(type), values);
+    auto it = written_.find(key);
+    if (it != written_.end()) return it->second;
+    const int index = add_float_accessor(doc_, values, type, with_min_max);
+    written_.emplace(std::move(key), index);
+    return index;
+  }
+
+ private:
+  Document& doc_;
+  std::map<std::pair<std::string, std::vector<float>>, int> written_;
+};
+
+Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
+  const Json old_samplers = animation.contains("samplers") ? animation["samplers"] : Json::array();
+  const Json old_channels = animation.contains("channels") ? animation["channels"] : Json::array();
+  AccessorWriter writer(doc);
+  Json samplers = Json::array();
+  for (const Track& track : clip.tracks) {
+    Json sampler = Json::object();
+    int old_input = -1, old_output = -1;
+    if (track.source >= 0 && static_cast<std::size_t>(track.source) < old_samplers.size()) {
+      sampler = old_samplers[track.source];
+      old_input = sampler.value("input", -1);
+      old_output = sampler.value("output", -1);
+    }
+    // Morph weights are stored as SCALARs, one per target; other paths as one element per value.
+    const bool scalar_elements =
+        old_output >= 0 ? doc.json["accessors"][old_output].value("type", "") == "SCALAR" : track.width == 1;
+    sampler["input"] = writer.put(track.times, old_input, "SCALAR", true);
+    sampler["output"] = writer.put(track.values, old_output, scalar_elements ? "SCALAR" : vector_type(track.width), false);
+    // LINEAR is the default: leave the property absent where the input had it absent.
+    if (track.interpolation != Interpolation::kLinear || sampler.contains("interpolation"))
+      sampler["interpolation"] = interpolation_name(track.interpolation);
+    samplers.push_back(std::move(sampler));
+  }
+  static constexpr const char* kPathNames[] = {"translation", "rotation", "scale", "weights", "pointer"};
+  Json channels = Json::array();
+  for (const Channel& channel : clip.channels) {
+    Json c = Json::object();
+    if (channel.source >= 0 && static_cast<std::size_t>(channel.source) < old_channels.size()) c = old_channels[channel.source];
+    c["sampler"] = channel.track;
+    if (!c.contains("target") || !c["target"].is_object()) c["target"] = Json::object();
+    if (channel.node >= 0) c["target"]["node"] = channel.node;
+    if (channel.path != TrackPath::kOther) c["target"]["path"] = kPathNames[static_cast<int>(channel.path)];
+    channels.push_back(std::move(c));
+  }
+  // Keep the property order of the input: replace in place.
+  animation["channels"] = std::move(channels);
+  animation["samplers"] = std::move(samplers);
+  if (!clip.name.empty()) animation["name"] = clip.name;
+  return animation;
+}
+
+}  // namespace
+
+Result<Clip> read_clip(const Document& doc, int index) {
+  const std::string where = pointer_to("animations", index);
+  const Json& animation = doc.json["animations"][index];
+  if (!animation.is_object()) return bad("an animation must be an object", where);
+  Clip clip;
+  clip.name = animation.value("name", "");
+  const std::size_t accessors = count_of(doc.json, "accessors");
+  const std::size_t nodes = count_of(doc.json, "nodes");
+  const Json empty = Json::array();
+  const Json& samplers = animation.contains("samplers") ? animation["samplers"] : empty;
+  const Json& channels = animation.contains("channels") ? animation["channels"] : empty;
+  if (!samplers.is_array() || !channels.is_array()) return bad("samplers and channels must be arrays", where);
+
+  // The path a sampler drives decides how its values are blended and how wide an element is.
+  std::vector<TrackPath> sampler_path(samplers.size(), TrackPath::kOther);
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    const std::string cw = where + "/channels/" + std::to_string(c);
+    const Json& channel = channels[c];
+    if (!channel.is_object()) return bad("a channel must be an object", cw);
+    Channel out;
+    out.source = static_cast<int>(c);
+    auto s = channel.find("sampler");
+    if (s == channel.end() || !s->is_number_integer() || s->get<long long>() < 0 ||
+        s->get<std::size_t>() >= samplers.size())
+      return bad("'sampler' does not name a sampler of this animation", cw + "/sampler");
+    out.track = s->get<int>();
+    auto target = channel.find("target");
+    if (target == channel.end() || !target->is_object()) return bad("missing 'target'", cw);
+    out.path = parse_path(target->value("path", ""));
+    if (auto node = target->find("node"); node != target->end()) {
+      if (!node->is_number_integer() || node->get<long long>() < 0 || node->get<std::size_t>() >= nodes)
+        return bad("'node' is not a node of this file", cw + "/target/node");
+      out.node = node->get<int>();
+    } else if (out.path != TrackPath::kPointer && out.path != TrackPath::kOther) {
+      return bad("channel target has no 'node'", cw + "/target");
+    }
+    if (sampler_path[out.track] == TrackPath::kOther || out.path == TrackPath::kRotation) sampler_path[out.track] = out.path;
+    clip.channels.push_back(out);
+  }
+
+  for (std::size_t i = 0; i < samplers.size(); ++i) {
+    const std::string sw = where + "/samplers/" + std::to_string(i);
+    const Json& sampler = samplers[i];
+    if (!sampler.is_object()) return bad("a sampler must be an object", sw);
+    Track track;
+    track.source = static_cast<int>(i);
+    auto interpolation = parse_interpolation(sampler, sw);
+    if (!interpolation) return interpolation.error();
+    track.interpolation = *interpolation;
+    auto input = get_accessor_ref(sampler, "input", sw, accessors);
+    if (!input) return input.error();
+    auto output = get_accessor_ref(sampler, "output", sw, accessors);
+    if (!output) return output.error();
+    const Json& in_acc = doc.json["accessors"][*input];
+    if (in_acc.value("type", "") != "SCALAR" || in_acc.value("componentType", 0) != kComponentFloat)
+      return bad("sampler input must be a SCALAR FLOAT accessor", pointer_to("accessors", *input));
+    auto times = read_accessor_floats(doc, *input);
+    if (!times) return times.error();
+    auto values = read_accessor_floats(doc, *output);
+    if (!values) return values.error();
+    track.times = std::move(*times);
+    track.values = std::move(*values);
+    const std::size_t keys = track.times.size();
+    const std::size_t per_key = track.interpolation == Interpolation::kCubicSpline ? 3 : 1;
+    const int components = type_components(doc.json["accessors"][*output].value("type", ""));
+    if (components == 1 && track.values.size() % (keys * per_key) == 0)
+      track.width = static_cast<int>(track.values.size() / (keys * per_key));
+    else
+      track.width = components;
+    track.kind = sampler_path[i] == TrackPath::kRotation ? ValueKind::kQuaternion : ValueKind::kVector;
+    if (track.values.size() != keys * per_key * track.width)
+      return bad("output accessor has " + std::to_string(track.values.size() / std::max(1, track.width)) +
+                     " elements, expected " + std::to_string(keys * per_key) + " for " + std::to_string(keys) + " keys",
+                 sw + "/output");
+    if (sampler_path[i] == TrackPath::kRotation && track.width != 4)
+      return bad("rotation output must be VEC4", sw + "/output");
+    if (auto valid = validate_track(track); !valid) {
+      const bool about_times = valid.error().message.find("time ") != std::string::npos;
+      return bad(sw + ": " + valid.error().message, pointer_to("accessors", about_times ? *input : *output));
+    }
+    clip.tracks.push_back(std::move(track));
+  }
+  return clip;
+}
+
+void write_clip(Document& doc, int index, const Clip& clip) {
+  Json& animation = doc.json["animations"][index];
+  animation = build_animation_json(doc, std::move(animation), clip);
+}
+
+int append_clip(Document& doc, const Clip& clip) {
+  Json animation = build_animation_json(doc, Json::object(), clip);
+  Json& animations = doc.json["animations"];
+  if (!animations.is_array()) animations = Json::array();
+  animations.push_back(std::move(animation));
+  return static_cast<int>(animations.size() - 1);
+}
+
+Result<int> find_animation(const Document& doc, const std::string& name_or_index) {
+  const std::size_t n = count_of(doc.json, "animations");
+  std::string names;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string name = doc.json["animations"][i].value("name", "");
+    if (name == name_or_index) return static_cast<int>(i);
+    names += (names.empty() ? "" : ", ") + (name.empty() ? "#" + std::to_string(i) : "'" + name + "'");
+  }
+  if (!name_or_index.empty() && name_or_index.find_first_not_of("0123456789") == std::string::npos &&
+      name_or_index.size() < 9) {
+    const std::size_t i = std::stoul(name_or_index);
+    if (i < n) return static_cast<int>(i);
+  }
+  return make_error(ErrorCode::kUsage,
+                    "no animation '" + name_or_index + "'" + (n == 0 ? " (the file has no animations)" : " (have " + names + ")"),
+                    "/animations");
+}
+
+Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index) {
+  std::vector<int> out;
+  if (name_or_index.empty()) {
+    for (std::size_t i = 0; i < count_of(doc.json, "animations"); ++i) out.push_back(static_cast<int>(i));
+    return out;
+  }
+  auto one = find_animation(doc, name_or_index);
+  if (!one) return one.error();
+  out.push_back(*one);
+  return out;
+}
+
+std::string node_name(const Document& doc, int index) {
+  if (index < 0 || static_cast<std::size_t>(index) >= count_of(doc.json, "nodes")) return {};
+  const Json& node = doc.json["nodes"][index];
+  return node.is_object() ? node.value("name", "") : "";
+}
+
+}  // namespace anim

@@ -1,0 +1,37 @@
+// Reading glTF animations into Clips and writing edited Clips back, keeping every JSON property of
+// samplers and channels (extras, extensions, KHR_animation_pointer targets) that the edit did not
+// change, and the original accessors of every track whose keys did not change.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+#include "libanim/track/track.h"
+
+namespace anim {
+
+// Reads animation `index`: every sampler becomes a Track (validated: times increasing and finite,
+// values finite, counts consistent), every channel a Channel.
+Result<Clip> read_clip(const Document& doc, int index);
+
+// Replaces animation `index`'s samplers and channels with the clip's. Tracks and channels with a
+// `source` keep that sampler's or channel's other JSON properties; a track whose times (or values)
+// equal its source accessor's keeps that accessor; equal new key times share one accessor.
+void write_clip(Document& doc, int index, const Clip& clip);
+
+// Appends the clip as a new animation and returns its index.
+int append_clip(Document& doc, const Clip& clip);
+
+// Resolves --anim: an animation name, or an index when the text is a number and no animation has
+// that name. Error kUsage listing the available names when nothing matches.
+Result<int> find_animation(const Document& doc, const std::string& name_or_index);
+
+// The animations a tool edits: the one named, or every one when `name_or_index` is empty.
+Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index);
+
+// Name of node `index` ("" when unnamed).
+std::string node_name(const Document& doc, int index);
+
+}  // namespace anim

@@ -1,0 +1,85 @@
+// The glTF document as libanim holds it: the JSON tree, kept whole so that everything a tool does not
+// edit passes through, plus the bytes of every buffer and external image.
+// Invariants: buffers[i] holds the bytes of json["buffers"][i] (at least byteLength of them);
+// image_bytes[i] holds the bytes of image i when it has a uri (a file or a data URI; empty for
+// bufferView images);
+// parse_document has checked every buffer, bufferView and accessor reference and range, so readers
+// may index buffers without further bounds checks.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "libanim/core/result.h"
+
+namespace anim {
+
+// Object keys keep their input order, so an edited file still reads like its input.
+using Json = nlohmann::ordered_json;
+using Bytes = std::vector<std::uint8_t>;
+
+enum class FileFormat {
+  kGlb,       // binary container: JSON chunk + one BIN chunk holding every buffer and image
+  kGltf,      // JSON with the buffer in a .bin file beside it; images as files beside it
+  kEmbedded,  // JSON only: buffer and images as base64 data URIs
+};
+
+struct Document {
+  Json json;
+  std::vector<Bytes> buffers;
+  std::vector<Bytes> image_bytes;
+  FileFormat source_format = FileFormat::kGltf;
+  // Which accessors and bufferViews something referenced when the file was read: the writer drops
+  // only what was referenced then and is not now (data an edit left unreferenced), never objects
+  // that the input itself left unused.
+  std::vector<bool> accessor_used_at_load;
+  std::vector<bool> buffer_view_used_at_load;
+  // The buffer that add_buffer_view appends new data to, created on first use (-1 before).
+  int new_data_buffer = -1;
+};
+
+// Reads the bytes of a URI relative to the input (a file beside it); given by the caller because
+// libanim does no file I/O of its own.
+using UriReader = std::function<Result<Bytes>(const std::string& relative_path)>;
+
+// Parses a .glb or .gltf (format told by the bytes: GLB magic "glTF", else JSON), loading external
+// buffers and images through read_uri. Errors name the JSON pointer of the offending object.
+Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriReader& read_uri);
+
+struct WriteOptions {
+  FileFormat format = FileFormat::kGlb;
+  std::string bin_name = "out.bin";  // file name of the buffer for kGltf, relative to the output
+};
+
+// A file to write: the main document has an empty relative_path; side files (the .bin and images of
+// kGltf) are named relative to the main file's folder.
+struct OutputFile {
+  std::string relative_path;
+  Bytes bytes;
+};
+
+// Serialises the document: drops what edits left unreferenced, packs every bufferView into one
+// buffer (4-byte aligned, in index order) and lays buffers and images out as the format asks.
+// Deterministic: the same document gives the same bytes. Consumes `doc` (it is renumbered).
+Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOptions& options);
+
+// ---- small helpers shared by the glTF readers and writers ----
+
+// "/accessors/3" style pointer building.
+std::string pointer_to(const char* collection, std::size_t index);
+
+// Number of objects in a top-level array ("nodes", "accessors", ...), 0 when absent.
+std::size_t count_of(const Json& json, const char* collection);
+
+// Appends a bufferView holding `data` (in a buffer created for new data) and returns its index.
+int add_buffer_view(Document& doc, std::span<const std::uint8_t> data);
+
+// The bytes of bufferView `index` (validated by parse_document or created by add_buffer_view).
+std::span<const std::uint8_t> buffer_view_bytes(const Document& doc, int index);
+
+}  // namespace anim

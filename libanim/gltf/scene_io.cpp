@@ -1,0 +1,179 @@
+// The glTF node hierarchy read into transforms and skeletons.
+#include "libanim/gltf/scene_io.h"
+
+#include <cmath>
+
+#include "libanim/gltf/animation_io.h"
+
+namespace anim {
+namespace {
+
+Error bad(std::string message, std::string pointer) {
+  return make_error(ErrorCode::kBadInput, std::move(message), std::move(pointer));
+}
+
+Result<std::vector<float>> number_array(const Json& node, const char* key, std::size_t size, const std::string& where) {
+  const Json& a = node[key];
+  if (!a.is_array() || a.size() != size) return bad(std::string("'") + key + "' must be an array of " + std::to_string(size) + " numbers", where + "/" + key);
+  std::vector<float> out(size);
+  for (std::size_t i = 0; i < size; ++i) {
+    if (!a[i].is_number() || !std::isfinite(a[i].get<double>()))
+      return bad(std::string("'") + key + "' holds a value that is not a finite number", where + "/" + key + "/" + std::to_string(i));
+    out[i] = a[i].get<float>();
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<NodeTree> read_node_tree(const Document& doc) {
+  const std::size_t n = count_of(doc.json, "nodes");
+  NodeTree tree;
+  tree.parents.assign(n, -1);
+  tree.local.resize(n);
+  tree.local_matrix.assign(n, glm::mat4(1.0f));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string where = pointer_to("nodes", i);
+    const Json& node = doc.json["nodes"][i];
+    if (!node.is_object()) return bad("a node must be an object", where);
+    if (node.contains("matrix")) {
+      auto m = number_array(node, "matrix", 16, where);
+      if (!m) return m.error();
+      glm::mat4 mat;
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) mat[c][r] = (*m)[c * 4 + r];
+      tree.local_matrix[i] = mat;
+      tree.local[i] = from_matrix(mat);
+    } else {
+      Transform& t = tree.local[i];
+      if (node.contains("translation")) {
+        auto v = number_array(node, "translation", 3, where);
+        if (!v) return v.error();
+        t.translation = glm::vec3((*v)[0], (*v)[1], (*v)[2]);
+      }
+      if (node.contains("rotation")) {
+        auto v = number_array(node, "rotation", 4, where);
+        if (!v) return v.error();
+        t.rotation = glm::quat((*v)[3], (*v)[0], (*v)[1], (*v)[2]);
+      }
+      if (node.contains("scale")) {
+        auto v = number_array(node, "scale", 3, where);
+        if (!v) return v.error();
+        t.scale = glm::vec3((*v)[0], (*v)[1], (*v)[2]);
+      }
+      tree.local_matrix[i] = to_matrix(t);
+    }
+    if (node.contains("children")) {
+      const Json& children = node["children"];
+      if (!children.is_array()) return bad("'children' must be an array", where + "/children");
+      for (std::size_t k = 0; k < children.size(); ++k) {
+        const Json& c = children[k];
+        const std::string cw = where + "/children/" + std::to_string(k);
+        if (!c.is_number_integer() || c.get<long long>() < 0 || c.get<std::size_t>() >= n)
+          return bad("child is not a node of this file", cw);
+        const std::size_t child = c.get<std::size_t>();
+        if (child == i) return bad("a node cannot be its own child", cw);
+        if (tree.parents[child] >= 0) return bad("node " + std::to_string(child) + " has two parents", cw);
+        tree.parents[child] = static_cast<int>(i);
+      }
+    }
+  }
+  // A cycle leaves nodes whose parent chain never ends at a root.
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t steps = 0;
+    for (int p = tree.parents[i]; p >= 0; p = tree.parents[p])
+      if (++steps > n) return bad("the node hierarchy has a cycle", pointer_to("nodes", i));
+  }
+  return tree;
+}
+
+std::vector<glm::mat4> world_matrices(const NodeTree& tree) {
+  const std::size_t n = tree.parents.size();
+  std::vector<glm::mat4> world(n);
+  std::vector<char> done(n, 0);
+  std::vector<int> stack;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = static_cast<int>(i); k >= 0 && !done[k]; k = tree.parents[k]) stack.push_back(k);
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      world[k] = tree.parents[k] >= 0 ? world[tree.parents[k]] * tree.local_matrix[k] : tree.local_matrix[k];
+      done[k] = 1;
+    }
+  }
+  return world;
+}
+
+namespace {
+
+Result<Skeleton> skeleton_of_nodes(const Document& doc, const NodeTree& tree, const std::vector<int>& nodes,
+                                   const std::string& where) {
+  std::vector<int> bone_of(tree.parents.size(), -1);
+  for (std::size_t b = 0; b < nodes.size(); ++b) {
+    if (bone_of[nodes[b]] >= 0) return bad("node " + std::to_string(nodes[b]) + " is listed twice", where);
+    bone_of[nodes[b]] = static_cast<int>(b);
+  }
+  std::vector<int> parents(nodes.size(), -1);
+  std::vector<std::string> names(nodes.size());
+  std::vector<Transform> rest(nodes.size());
+  const auto world = world_matrices(tree);
+  glm::mat4 root_parent(1.0f);
+  bool root_seen = false;
+  for (std::size_t b = 0; b < nodes.size(); ++b) {
+    const int node = nodes[b];
+    names[b] = node_name(doc, node);
+    // Nearest ancestor that is a bone; the nodes in between fold into this bone's rest transform.
+    glm::mat4 between = tree.local_matrix[node];
+    int p = tree.parents[node];
+    while (p >= 0 && bone_of[p] < 0) {
+      between = tree.local_matrix[p] * between;
+      p = tree.parents[p];
+    }
+    if (p >= 0) {
+      parents[b] = bone_of[p];
+      rest[b] = p == tree.parents[node] ? tree.local[node] : from_matrix(between);
+    } else {
+      rest[b] = tree.local[node];
+      if (!root_seen && tree.parents[node] >= 0) root_parent = world[tree.parents[node]];
+      root_seen = true;
+    }
+  }
+  auto skeleton = make_skeleton(std::move(parents), std::move(names), std::move(rest), nodes);
+  if (!skeleton) return make_error(skeleton.error().code, skeleton.error().message, where);
+  skeleton->root_parent = root_parent;
+  return skeleton;
+}
+
+}  // namespace
+
+Result<Skeleton> skeleton_from_skin(const Document& doc, const NodeTree& tree, int index) {
+  const std::string where = pointer_to("skins", index);
+  const Json& skin = doc.json["skins"][index];
+  if (!skin.is_object() || !skin.contains("joints") || !skin["joints"].is_array() || skin["joints"].empty())
+    return bad("a skin needs a non-empty 'joints' array", where);
+  std::vector<int> nodes;
+  for (std::size_t k = 0; k < skin["joints"].size(); ++k) {
+    const Json& j = skin["joints"][k];
+    if (!j.is_number_integer() || j.get<long long>() < 0 || j.get<std::size_t>() >= tree.parents.size())
+      return bad("joint is not a node of this file", where + "/joints/" + std::to_string(k));
+    nodes.push_back(j.get<int>());
+  }
+  return skeleton_of_nodes(doc, tree, nodes, where + "/joints");
+}
+
+Result<Skeleton> skeleton_from_subtree(const Document& doc, const NodeTree& tree, int root) {
+  std::vector<int> nodes;
+  std::vector<std::vector<int>> children(tree.parents.size());
+  for (std::size_t i = 0; i < tree.parents.size(); ++i)
+    if (tree.parents[i] >= 0) children[tree.parents[i]].push_back(static_cast<int>(i));
+  std::vector<int> stack{root};
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    nodes.push_back(n);
+    for (auto it = children[n].rbegin(); it != children[n].rend(); ++it) stack.push_back(*it);
+  }
+  return skeleton_of_nodes(doc, tree, nodes, pointer_to("nodes", root));
+}
+
+}  // namespace anim

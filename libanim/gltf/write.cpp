@@ -1,0 +1,216 @@
+// Serialising a Document: drop what edits orphaned, pack bufferViews into one buffer, lay out images.
+#include <algorithm>
+#include <cstring>
+
+#include "libanim/gltf/document.h"
+#include "libanim/gltf/references.h"
+#include "libanim/gltf/uri.h"
+
+namespace anim {
+namespace {
+
+// Removes the objects of `collection` flagged in `drop` and renumbers the references to the rest.
+void drop_and_renumber(Json& json, const char* collection, const std::vector<bool>& drop,
+                       void (*walk)(Json&, const std::function<void(Json&)>&)) {
+  if (std::none_of(drop.begin(), drop.end(), [](bool d) { return d; })) return;
+  std::vector<long long> new_index(drop.size(), -1);
+  long long next = 0;
+  for (std::size_t i = 0; i < drop.size(); ++i)
+    if (!drop[i]) new_index[i] = next++;
+  walk(json, [&](Json& ref) {
+    const auto i = ref.get<long long>();
+    if (i >= 0 && static_cast<std::size_t>(i) < new_index.size() && new_index[i] >= 0) ref = new_index[i];
+  });
+  Json kept = Json::array();
+  Json& items = json[collection];
+  for (std::size_t i = 0; i < items.size(); ++i)
+    if (!drop[i]) kept.push_back(std::move(items[i]));
+  if (kept.empty())
+    json.erase(collection);
+  else
+    items = std::move(kept);
+}
+
+// Flags objects referenced at load (or created since) that nothing references now.
+std::vector<bool> orphaned(Json& json, const char* collection, const std::vector<bool>& used_at_load,
+                           void (*walk)(Json&, const std::function<void(Json&)>&)) {
+  const std::size_t n = count_of(json, collection);
+  std::vector<bool> used(n, false);
+  walk(json, [&](Json& ref) {
+    const auto i = ref.get<long long>();
+    if (i >= 0 && static_cast<std::size_t>(i) < n) used[i] = true;
+  });
+  std::vector<bool> drop(n, false);
+  for (std::size_t i = 0; i < n; ++i) drop[i] = !used[i] && (i >= used_at_load.size() || used_at_load[i]);
+  return drop;
+}
+
+void prune(Document& doc) {
+  if (!references_fully_known(doc.json)) return;  // an unknown extension may reference them
+  drop_and_renumber(doc.json, "accessors",
+                    orphaned(doc.json, "accessors", doc.accessor_used_at_load, for_each_accessor_ref),
+                    for_each_accessor_ref);
+  drop_and_renumber(doc.json, "bufferViews",
+                    orphaned(doc.json, "bufferViews", doc.buffer_view_used_at_load, for_each_buffer_view_ref),
+                    for_each_buffer_view_ref);
+}
+
+void pad_to_4(Bytes& bytes, std::uint8_t fill) {
+  while (bytes.size() % 4 != 0) bytes.push_back(fill);
+}
+
+// Copies every bufferView into one new buffer, in index order, each start 4-byte aligned.
+Bytes pack_buffer_views(Document& doc) {
+  Bytes packed;
+  auto views = doc.json.find("bufferViews");
+  if (views == doc.json.end()) return packed;
+  std::size_t total = 0;
+  for (const auto& view : *views) total += view["byteLength"].get<std::size_t>() + 3;
+  packed.reserve(total);
+  for (auto& view : *views) {
+    const Bytes& source = doc.buffers[view["buffer"].get<std::size_t>()];
+    const std::size_t offset = view.value("byteOffset", std::size_t{0});
+    const std::size_t length = view["byteLength"].get<std::size_t>();
+    pad_to_4(packed, 0);
+    const std::size_t new_offset = packed.size();
+    packed.insert(packed.end(), source.begin() + offset, source.begin() + offset + length);
+    view["buffer"] = 0;
+    if (new_offset == 0)
+      view.erase("byteOffset");
+    else
+      view["byteOffset"] = new_offset;
+  }
+  return packed;
+}
+
+void append_image_views(Document& doc, Bytes& packed) {
+  for (std::size_t i = 0; i < doc.image_bytes.size(); ++i) {
+    const Bytes& image = doc.image_bytes[i];
+    if (image.empty()) continue;
+    Json& j = doc.json["images"][i];
+    pad_to_4(packed, 0);
+    Json view = {{"buffer", 0}, {"byteOffset", packed.size()}, {"byteLength", image.size()}};
+    if (packed.empty()) view.erase("byteOffset");
+    packed.insert(packed.end(), image.begin(), image.end());
+    Json& views = doc.json["bufferViews"];
+    if (!views.is_array()) views = Json::array();
+    views.push_back(std::move(view));
+    if (!j.contains("mimeType")) {
+      const std::string& uri = j["uri"].get_ref<const std::string&>();
+      const std::string declared = data_uri_mime(uri);
+      j["mimeType"] = declared.rfind("image/", 0) == 0 ? declared : image_mime(image, uri);
+    }
+    j.erase("uri");
+    j["bufferView"] = views.size() - 1;
+  }
+}
+
+std::string percent_encode_path(std::string_view path) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  for (const char c : path) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '_' || c == '.' || c == '~' || c == '/') {
+      out += c;
+    } else {
+      out += '%';
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
+  return out;
+}
+
+// A side-file path that stays inside the output folder: the decoded uri when it has no ".."
+// segment and is not absolute, else its last segment.
+std::string safe_relative_path(const std::string& uri) {
+  std::string path = percent_decode(uri);
+  const bool escapes = path.empty() || path.front() == '/' || path == ".." || path.rfind("../", 0) == 0 ||
+                       path.find("/../") != std::string::npos ||
+                       (path.size() >= 3 && path.compare(path.size() - 3, 3, "/..") == 0);
+  if (escapes) {
+    const auto slash = path.find_last_of('/');
+    path = slash == std::string::npos ? path : path.substr(slash + 1);
+    if (path.empty() || path == "..") path = "image";
+  }
+  return path;
+}
+
+Bytes glb_container(const std::string& json_text, const Bytes& bin) {
+  Bytes json_chunk(json_text.begin(), json_text.end());
+  pad_to_4(json_chunk, ' ');
+  Bytes bin_chunk = bin;
+  pad_to_4(bin_chunk, 0);
+  const std::size_t total = 12 + 8 + json_chunk.size() + (bin.empty() ? 0 : 8 + bin_chunk.size());
+  Bytes out;
+  out.reserve(total);
+  auto put_u32 = [&out](std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  put_u32(0x46546C67);
+  put_u32(2);
+  put_u32(static_cast<std::uint32_t>(total));
+  put_u32(static_cast<std::uint32_t>(json_chunk.size()));
+  put_u32(0x4E4F534A);
+  out.insert(out.end(), json_chunk.begin(), json_chunk.end());
+  if (!bin.empty()) {
+    put_u32(static_cast<std::uint32_t>(bin_chunk.size()));
+    put_u32(0x004E4942);
+    out.insert(out.end(), bin_chunk.begin(), bin_chunk.end());
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOptions& options) {
+  std::vector<OutputFile> files(1);
+  try {
+    prune(doc);
+    Bytes packed = pack_buffer_views(doc);
+    if (options.format == FileFormat::kGlb) append_image_views(doc, packed);
+
+    for (std::size_t i = 0; i < doc.image_bytes.size(); ++i) {
+      const Bytes& image = doc.image_bytes[i];
+      if (image.empty() || options.format == FileFormat::kGlb) continue;
+      Json& j = doc.json["images"][i];
+      if (is_data_uri(j["uri"].get_ref<const std::string&>())) continue;  // stays embedded
+      if (options.format == FileFormat::kEmbedded) {
+        j["uri"] = make_data_uri(j.value("mimeType", image_mime(image, j["uri"].get<std::string>())), image);
+      } else {
+        const std::string path = safe_relative_path(j["uri"].get<std::string>());
+        j["uri"] = percent_encode_path(path);
+        files.push_back({path, image});
+      }
+    }
+
+    // One buffer for all data; the first input buffer's name, extras and extensions stay on it.
+    Json buffer = Json::object();
+    if (auto it = doc.json.find("buffers"); it != doc.json.end() && !it->empty() && (*it)[0].is_object())
+      buffer = std::move((*it)[0]);
+    buffer.erase("uri");
+    buffer.erase("byteLength");
+    if (packed.empty()) {
+      doc.json.erase("buffers");
+    } else {
+      if (options.format == FileFormat::kEmbedded) buffer["uri"] = make_data_uri("application/octet-stream", packed);
+      if (options.format == FileFormat::kGltf) buffer["uri"] = percent_encode_path(options.bin_name);
+      buffer["byteLength"] = packed.size();
+      doc.json["buffers"] = Json::array({std::move(buffer)});
+    }
+
+    if (options.format == FileFormat::kGlb) {
+      files[0].bytes = glb_container(doc.json.dump(), packed);
+    } else {
+      const std::string text = doc.json.dump(2) + "\n";
+      files[0].bytes.assign(text.begin(), text.end());
+      if (options.format == FileFormat::kGltf && !packed.empty())
+        files.insert(files.begin() + 1, OutputFile{options.bin_name, std::move(packed)});
+    }
+  } catch (const Json::exception& e) {
+    return make_error(ErrorCode::kInternal, std::string("writing glTF JSON failed: ") + e.what());
+  }
+  return files;
+}
+
+}  // namespace anim

@@ -1,0 +1,98 @@
+// The document-level offset: per-animation and per-joint time shifts, splitting shared samplers.
+#include "libanim/ops/offset.h"
+
+#include <cmath>
+#include <fnmatch.h>
+#include <map>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/track/retime.h"
+
+namespace anim {
+namespace {
+
+std::string seconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", v);
+  return buf;
+}
+
+}  // namespace
+
+bool glob_match(const std::string& pattern, const std::string& text) {
+  return ::fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
+}
+
+Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
+  if (!std::isfinite(options.by_s)) return make_error(ErrorCode::kUsage, "--by must be a finite number");
+  OffsetReport report;
+  const std::size_t nodes = count_of(doc.json, "nodes");
+  // Offset of every node: --by plus the first matching --offset pattern.
+  std::vector<double> node_offset(nodes, options.by_s);
+  std::vector<bool> assigned(nodes, false);
+  for (const JointOffset& j : options.joints) {
+    if (!std::isfinite(j.offset_s)) return make_error(ErrorCode::kUsage, "--offset " + j.pattern + ": not a finite number");
+    bool matched = false;
+    for (std::size_t n = 0; n < nodes; ++n) {
+      if (!glob_match(j.pattern, node_name(doc, static_cast<int>(n)))) continue;
+      matched = true;
+      if (!assigned[n]) node_offset[n] = options.by_s + j.offset_s;
+      assigned[n] = true;
+    }
+    if (!matched) return make_error(ErrorCode::kUsage, "--offset: no joint matches '" + j.pattern + "'", "/nodes");
+  }
+
+  auto selected = select_animations(doc, options.animation);
+  if (!selected) return selected.error();
+  for (const int index : *selected) {
+    const std::string where = pointer_to("animations", index);
+    auto clip = read_clip(doc, index);
+    if (!clip) return clip.error();
+    if (!options.joints.empty()) {
+      bool any = false;
+      for (const Channel& c : clip->channels) any = any || (c.node >= 0 && assigned[c.node]);
+      if (!any)
+        report.warnings.push_back("animation " + (clip->name.empty() ? "#" + std::to_string(index) : "'" + clip->name + "'") +
+                                  " has no track on the joints --offset names");
+    }
+    // One copy of a track per distinct offset among the channels that use it.
+    std::vector<Track> tracks;
+    std::map<std::pair<int, double>, int> copy_of;
+    for (Channel& c : clip->channels) {
+      const double d = c.node >= 0 ? node_offset[c.node] : options.by_s;
+      auto [it, inserted] = copy_of.try_emplace({c.track, d}, static_cast<int>(tracks.size()));
+      if (inserted) {
+        Track t = clip->tracks[c.track];
+        if (t.start_s() + d < 0)
+          return make_error(ErrorCode::kUsage,
+                            "shifting by " + seconds(d) + " moves the key at " + seconds(t.start_s()) +
+                                " to a negative time, which glTF forbids",
+                            where + "/channels/" + std::to_string(c.source));
+        if (d != 0) shift_time(t, d);
+        // Only the first copy keeps the sampler's JSON identity; the split-off copies are new samplers.
+        for (const auto& [key, existing] : copy_of)
+          if (key.first == c.track && existing != it->second) t.source = -1;
+        tracks.push_back(std::move(t));
+      }
+      c.track = it->second;
+    }
+    // Samplers no channel uses are kept, unshifted by joint but shifted by --by.
+    for (std::size_t i = 0; i < clip->tracks.size(); ++i) {
+      bool used = false;
+      for (const auto& [key, existing] : copy_of) used = used || key.first == static_cast<int>(i);
+      if (!used) {
+        Track t = clip->tracks[i];
+        if (t.start_s() + options.by_s < 0)
+          return make_error(ErrorCode::kUsage, "shifting by " + seconds(options.by_s) + " makes a key time negative",
+                            where + "/samplers/" + std::to_string(i));
+        if (options.by_s != 0) shift_time(t, options.by_s);
+        tracks.push_back(std::move(t));
+      }
+    }
+    clip->tracks = std::move(tracks);
+    write_clip(doc, index, *clip);
+  }
+  return report;
+}
+
+}  // namespace anim

@@ -1,0 +1,208 @@
+// Keyframe sampling as glTF 2.0 Appendix C defines it, shared by sample_track and TrackCursor.
+#include "libanim/track/track.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+
+namespace anim {
+
+float Clip::start_s() const {
+  bool any = false;
+  float start = 0.0f;
+  for (const Track& track : tracks) {
+    if (track.times.empty()) continue;
+    start = any ? std::min(start, track.times.front()) : track.times.front();
+    any = true;
+  }
+  return start;
+}
+
+float Clip::end_s() const {
+  bool any = false;
+  float end = 0.0f;
+  for (const Track& track : tracks) {
+    if (track.times.empty()) continue;
+    end = any ? std::max(end, track.times.back()) : track.times.back();
+    any = true;
+  }
+  return end;
+}
+
+namespace {
+
+// Below this angle between two keys slerp and normalised lerp differ by less than float precision
+// (the difference grows like angle^3 / 60), and sin(angle) in the denominator loses accuracy.
+constexpr float kNlerpMinDot = 0.9999f;
+
+// acos on [0, 1], Abramowitz & Stegun 4.4.46 (absolute error <= 2e-8): libm's acosf and sinf
+// cost more than the rest of a joint's sampling together.
+inline float acos_unit(float x) {
+  const float p =
+      1.5707963050f +
+      x * (-0.2145988016f +
+           x * (0.0889789874f +
+                x * (-0.0501743046f +
+                     x * (0.0308918810f + x * (-0.0170881256f + x * (0.0066700901f + x * -0.0012624911f))))));
+  return std::sqrt(1.0f - x) * p;
+}
+
+// sin on [0, pi/2]: Taylor series to x^11, truncation error below 6e-8 there and relative error
+// below float precision near 0, which the slerp weights need.
+inline float sin_half_pi(float x) {
+  const float x2 = x * x;
+  return x * (1.0f +
+              x2 * (-1.0f / 6.0f +
+                    x2 * (1.0f / 120.0f +
+                          x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f + x2 * (-1.0f / 39916800.0f))))));
+}
+
+inline void normalize4(float* q) {
+  const float len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  // A zero quaternion cannot be normalised; the identity keeps the output a rotation.
+  if (!(len2 > 0.0f)) {
+    q[0] = q[1] = q[2] = 0.0f;
+    q[3] = 1.0f;
+    return;
+  }
+  const float inv = 1.0f / std::sqrt(len2);
+  q[0] *= inv;
+  q[1] *= inv;
+  q[2] *= inv;
+  q[3] *= inv;
+}
+
+// Writes key k's value; quaternions are normalised so that every output is a unit rotation.
+void copy_key(const Track& track, std::size_t k, float* out) {
+  const float* v = track.key_value(k);
+  std::memcpy(out, v, static_cast<std::size_t>(track.width) * sizeof(float));
+  if (track.kind == ValueKind::kQuaternion) normalize4(out);
+}
+
+// glTF order x, y, z, w; a and b need not be exactly unit, the result is.
+inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* out) {
+  float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  float sign = 1.0f;
+  if (d < 0.0f) {
+    d = -d;
+    sign = -1.0f;
+  }
+  float w0;
+  float w1;
+  if (d > kNlerpMinDot) {
+    w0 = 1.0f - u;
+    w1 = u;
+  } else {
+    const float theta = acos_unit(d);
+    const float inv_sin = 1.0f / sin_half_pi(theta);
+    w0 = sin_half_pi((1.0f - u) * theta) * inv_sin;
+    w1 = sin_half_pi(u * theta) * inv_sin;
+  }
+  w1 *= sign;
+  out[0] = w0 * a[0] + w1 * b[0];
+  out[1] = w0 * a[1] + w1 * b[1];
+  out[2] = w0 * a[2] + w1 * b[2];
+  out[3] = w0 * a[3] + w1 * b[3];
+  normalize4(out);
+}
+
+// Interpolates inside key interval k (times[k] <= t < times[k + 1]). Never inlined, so that
+// sample_track and TrackCursor run the very same instructions and agree to the bit whatever the
+// compiler does with floating-point contraction at each call site.
+[[gnu::noinline]] void sample_segment(const Track& track, std::size_t k, float t, float* out) {
+  const float t0 = track.times[k];
+  const float td = track.times[k + 1] - t0;
+  const float u = (t - t0) / td;
+  const std::size_t w = static_cast<std::size_t>(track.width);
+  switch (track.interpolation) {
+    case Interpolation::kStep:
+      copy_key(track, k, out);
+      return;
+    case Interpolation::kLinear: {
+      const float* a = track.values.data() + k * w;
+      const float* b = a + w;
+      if (track.kind == ValueKind::kQuaternion) {
+        slerp_shortest_xyzw(a, b, u, out);
+        return;
+      }
+      for (std::size_t i = 0; i < w; ++i) out[i] = a[i] + u * (b[i] - a[i]);
+      return;
+    }
+    case Interpolation::kCubicSpline: {
+      // Per key: [in-tangent a, value v, out-tangent b]; tangents are per second, hence * td.
+      const float* key0 = track.values.data() + k * 3 * w;
+      const float* v0 = key0 + w;
+      const float* b0 = key0 + 2 * w;
+      const float* a1 = key0 + 3 * w;
+      const float* v1 = key0 + 4 * w;
+      const float u2 = u * u;
+      const float u3 = u2 * u;
+      const float h00 = 2.0f * u3 - 3.0f * u2 + 1.0f;
+      const float h10 = td * (u3 - 2.0f * u2 + u);
+      const float h01 = -2.0f * u3 + 3.0f * u2;
+      const float h11 = td * (u3 - u2);
+      for (std::size_t i = 0; i < w; ++i) out[i] = h00 * v0[i] + h10 * b0[i] + h01 * v1[i] + h11 * a1[i];
+      if (track.kind == ValueKind::kQuaternion) normalize4(out);
+      return;
+    }
+  }
+}
+
+// Last k in [0, n - 2] with times[k] <= t, given times[0] <= t < times[n - 1]. Branch-free, so
+// random times cost no mispredictions.
+inline std::size_t find_segment(const float* times, std::size_t first, std::size_t count, float t) {
+  const float* base = times + first;
+  std::size_t len = count;
+  while (len > 1) {
+    const std::size_t half = len / 2;
+    base = base[half] <= t ? base + half : base;
+    len -= half;
+  }
+  return static_cast<std::size_t>(base - times);
+}
+
+}  // namespace
+
+void sample_track(const Track& track, float t, std::span<float> out) {
+  const std::size_t n = track.times.size();
+  assert(n > 0 && track.width > 0 && out.size() >= static_cast<std::size_t>(track.width));
+  const float* times = track.times.data();
+  // `!(t > first)` also sends NaN to the first key rather than out of bounds.
+  if (!(t > times[0])) return copy_key(track, 0, out.data());
+  if (t >= times[n - 1]) return copy_key(track, n - 1, out.data());
+  sample_segment(track, find_segment(times, 0, n - 1, t), t, out.data());
+}
+
+void TrackCursor::sample(float t, std::span<float> out) {
+  const Track& track = *track_;
+  const std::size_t n = track.times.size();
+  assert(n > 0 && track.width > 0 && out.size() >= static_cast<std::size_t>(track.width));
+  const float* times = track.times.data();
+  if (!(t > times[0])) {
+    key_ = 0;
+    return copy_key(track, 0, out.data());
+  }
+  if (t >= times[n - 1]) {
+    key_ = n - 2;  // n >= 2 here: with one key the first test caught every t <= times[0]
+    return copy_key(track, n - 1, out.data());
+  }
+  // From here times[0] < t < times[n - 1], so n >= 2 and the answer lies in [0, n - 2].
+  std::size_t k = key_ <= n - 2 ? key_ : 0;
+  if (times[k] <= t) {
+    if (t >= times[k + 1]) {
+      // t >= times[k + 1] and t < times[n - 1] imply k + 2 <= n - 1.
+      if (t < times[k + 2]) {
+        k += 1;
+      } else {
+        k = find_segment(times, k + 2, n - 1 - (k + 2), t);
+      }
+    }
+  } else {
+    k = find_segment(times, 0, k, t);
+  }
+  key_ = k;
+  sample_segment(track, k, t, out.data());
+}
+
+}  // namespace anim

@@ -1,0 +1,524 @@
+// Writes the project's sample model (samples/walker.gltf): a skinned stick-figure humanoid with a "Walk" loop and a "Wave" action.
+//
+// Usage: make-sample-rig OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on every run.
+//
+// Every length in the rig is a multiple of 1/128 m, so each number in the JSON (translations, POSITION
+// min/max, key-time min/max) is exactly a float32 and a double at once and prints short: readers that
+// parse as float and as double get the same value, and min/max match the buffer bit for bit.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+static_assert(std::endian::native == std::endian::little, "glTF buffers are little-endian; this writer copies memory as is");
+
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 2;
+constexpr int kExitIo = 3;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kWalkKeys = 25;  // 24 intervals over 1 s; the 25th key repeats the first so the loop closes
+constexpr float kWalkDuration_s = 1.0f;
+constexpr float kWaveDuration_s = 1.5f;
+
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+constexpr int kUnsignedByte = 5121;
+constexpr int kUnsignedShort = 5123;
+constexpr int kFloat = 5126;
+
+double rad(double angle_deg) { return angle_deg * kPi / 180.0; }
+
+// The double that equals the float32 the buffer stores, so JSON and buffer never disagree.
+double f32(double v) { return static_cast<double>(static_cast<float>(v)); }
+
+Json vec3_json(glm::vec3 v) { return Json::array({f32(v.x), f32(v.y), f32(v.z)}); }
+
+glm::quat axis_angle(glm::vec3 axis, double angle_deg) {
+  return glm::angleAxis(static_cast<float>(rad(angle_deg)), axis);
+}
+
+// Set by member, as the argument order of glm::quat's constructor changed between GLM versions.
+glm::quat quat_xyzw(float x, float y, float z, float w) {
+  glm::quat q;
+  q.x = x;
+  q.y = y;
+  q.z = z;
+  q.w = w;
+  return q;
+}
+
+const glm::vec3 kAxisX{1, 0, 0};
+const glm::vec3 kAxisY{0, 1, 0};
+const glm::vec3 kAxisZ{0, 0, 1};
+
+std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t chunk = std::uint32_t{bytes[i]} << 16;
+    if (n > 1) chunk |= std::uint32_t{bytes[i + 1]} << 8;
+    if (n > 2) chunk |= std::uint32_t{bytes[i + 2]};
+    out += kAlphabet[(chunk >> 18) & 63];
+    out += kAlphabet[(chunk >> 12) & 63];
+    out += n > 1 ? kAlphabet[(chunk >> 6) & 63] : '=';
+    out += n > 2 ? kAlphabet[chunk & 63] : '=';
+  }
+  return out;
+}
+
+// ---- skeleton and body -------------------------------------------------------
+
+// One joint and the box of body that follows it. Rest rotations are identity, so a joint's
+// world position is the sum of translations down from Hips and the box is axis-aligned.
+struct Part {
+  std::string name;
+  int parent = -1;
+  glm::vec3 translation{0};  // local, metres
+  glm::vec3 box_lo{0};       // box corners relative to the joint, metres
+  glm::vec3 box_hi{0};
+};
+
+enum class Side { kLeft, kRight };
+
+class Rig {
+ public:
+  int add(std::string name, int parent, glm::vec3 translation, glm::vec3 box_lo, glm::vec3 box_hi) {
+    parts_.push_back({std::move(name), parent, translation, box_lo, box_hi});
+    return static_cast<int>(parts_.size()) - 1;
+  }
+  // The character faces +Z, so its left is +X; the right side is the left mirrored in X.
+  int add_sided(const std::string& name, Side side, int parent, glm::vec3 translation, glm::vec3 box_lo,
+                glm::vec3 box_hi) {
+    if (side == Side::kLeft) return add(name + "_L", parent, translation, box_lo, box_hi);
+    translation.x = -translation.x;
+    const float lo_x = -box_hi.x;
+    box_hi.x = -box_lo.x;
+    box_lo.x = lo_x;
+    return add(name + "_R", parent, translation, box_lo, box_hi);
+  }
+  const std::vector<Part>& parts() const { return parts_; }
+  int find(const std::string& name) const {
+    for (std::size_t i = 0; i < parts_.size(); ++i)
+      if (parts_[i].name == name) return static_cast<int>(i);
+    return -1;
+  }
+  glm::vec3 world_position(int joint) const {
+    glm::vec3 p{0};
+    for (int j = joint; j >= 0; j = parts_[j].parent) p += parts_[j].translation;
+    return p;
+  }
+  std::vector<int> children(int joint) const {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < parts_.size(); ++i)
+      if (parts_[i].parent == joint) out.push_back(static_cast<int>(i));
+    return out;
+  }
+
+ private:
+  std::vector<Part> parts_;
+};
+
+// Node order is parent before child, and the skin lists joints in node order, so a joint's skin
+// index equals its node index.
+Rig build_rig() {
+  Rig rig;
+  const int hips = rig.add("Hips", -1, {0, 1, 0}, {-0.15625f, -0.125f, -0.09375f}, {0.15625f, 0.125f, 0.09375f});
+  const int spine = rig.add("Spine", hips, {0, 0.125f, 0}, {-0.125f, 0, -0.078125f}, {0.125f, 0.1875f, 0.078125f});
+  const int chest =
+      rig.add("Chest", spine, {0, 0.1875f, 0}, {-0.171875f, 0, -0.09375f}, {0.171875f, 0.1875f, 0.09375f});
+  const int neck = rig.add("Neck", chest, {0, 0.1875f, 0}, {-0.046875f, 0, -0.046875f}, {0.046875f, 0.09375f, 0.046875f});
+  rig.add("Head", neck, {0, 0.09375f, 0}, {-0.09375f, 0, -0.109375f}, {0.09375f, 0.203125f, 0.109375f});
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const int shoulder = rig.add_sided("Shoulder", side, chest, {0.0625f, 0.15625f, 0},
+                                       {0, -0.03125f, -0.046875f}, {0.15625f, 0.03125f, 0.046875f});
+    const int upper = rig.add_sided("UpperArm", side, shoulder, {0.15625f, 0, 0},
+                                    {-0.046875f, -0.28125f, -0.046875f}, {0.046875f, 0, 0.046875f});
+    const int lower = rig.add_sided("LowerArm", side, upper, {0, -0.28125f, 0},
+                                    {-0.0390625f, -0.25f, -0.0390625f}, {0.0390625f, 0, 0.0390625f});
+    rig.add_sided("Hand", side, lower, {0, -0.25f, 0}, {-0.015625f, -0.15625f, -0.046875f},
+                  {0.015625f, 0, 0.046875f});
+  }
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const int upper = rig.add_sided("UpperLeg", side, hips, {0.09375f, -0.0625f, 0},
+                                    {-0.0625f, -0.4375f, -0.0625f}, {0.0625f, 0, 0.0625f});
+    const int lower = rig.add_sided("LowerLeg", side, upper, {0, -0.4375f, 0},
+                                    {-0.046875f, -0.40625f, -0.046875f}, {0.046875f, 0, 0.046875f});
+    // The ankle sits 0.09375 m above the sole; the foot reaches forward (+Z) to the toes.
+    rig.add_sided("Foot", side, lower, {0, -0.40625f, 0}, {-0.046875f, -0.09375f, -0.0625f},
+                  {0.046875f, 0, 0.1875f});
+  }
+  return rig;
+}
+
+struct MeshData {
+  std::vector<float> positions;  // xyz
+  std::vector<float> normals;    // xyz
+  std::vector<std::uint8_t> joints;
+  std::vector<float> weights;
+  std::vector<std::uint16_t> indices;
+};
+
+// One box per joint, 4 vertices per face so each face has a flat normal. A joint with a single
+// child lends a quarter of its far face to that child, so the box bends a little at the joint.
+MeshData build_mesh(const Rig& rig) {
+  MeshData mesh;
+  const auto& parts = rig.parts();
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    const Part& part = parts[j];
+    const glm::vec3 origin = rig.world_position(static_cast<int>(j));
+    const glm::vec3 lo = origin + part.box_lo;
+    const glm::vec3 hi = origin + part.box_hi;
+    const glm::vec3 center = (lo + hi) * 0.5f;
+    const glm::vec3 half = (hi - lo) * 0.5f;
+
+    const std::vector<int> kids = rig.children(static_cast<int>(j));
+    const int blend_child = kids.size() == 1 ? kids[0] : -1;
+    int bone_axis = 0;
+    glm::vec3 to_child{0};
+    if (blend_child >= 0) {
+      to_child = parts[blend_child].translation;
+      const glm::vec3 a = glm::abs(to_child);
+      bone_axis = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
+    }
+
+    for (int axis = 0; axis < 3; ++axis) {
+      for (float sign : {1.0f, -1.0f}) {
+        glm::vec3 n{0};
+        n[axis] = sign;
+        // u x v == n keeps the corner order counter-clockwise seen from outside.
+        glm::vec3 u{0};
+        u[(axis + 1) % 3] = 1;
+        const glm::vec3 v = glm::cross(n, u);
+        const auto base = static_cast<std::uint16_t>(mesh.positions.size() / 3);
+        for (const auto& [su, sv] : {std::pair{-1.0f, -1.0f}, {1.0f, -1.0f}, {1.0f, 1.0f}, {-1.0f, 1.0f}}) {
+          const glm::vec3 corner_dir = n + su * u + sv * v;  // each component is -1 or +1
+          const glm::vec3 p = center + corner_dir * half;
+          mesh.positions.insert(mesh.positions.end(), {p.x, p.y, p.z});
+          mesh.normals.insert(mesh.normals.end(), {n.x, n.y, n.z});
+          const bool distal = blend_child >= 0 && corner_dir[bone_axis] * to_child[bone_axis] > 0;
+          const auto jj = static_cast<std::uint8_t>(j);
+          if (distal) {
+            mesh.joints.insert(mesh.joints.end(), {jj, static_cast<std::uint8_t>(blend_child), 0, 0});
+            mesh.weights.insert(mesh.weights.end(), {0.75f, 0.25f, 0, 0});
+          } else {
+            mesh.joints.insert(mesh.joints.end(), {jj, 0, 0, 0});
+            mesh.weights.insert(mesh.weights.end(), {1, 0, 0, 0});
+          }
+        }
+        for (int k : {0, 1, 2, 0, 2, 3}) mesh.indices.push_back(static_cast<std::uint16_t>(base + k));
+      }
+    }
+  }
+  return mesh;
+}
+
+// ---- buffer, views and accessors ----------------------------------------------
+
+class BufferWriter {
+ public:
+  Json accessors = Json::array();
+  Json buffer_views = Json::array();
+
+  // One bufferView per accessor keeps the file easy to read and edit by hand.
+  template <typename T>
+  int add(const std::string& name, const std::vector<T>& data, int component_type, const char* type,
+          int components, std::optional<int> target, bool with_min_max) {
+    while (bytes_.size() % 4 != 0) bytes_.push_back(0);
+    const std::size_t offset = bytes_.size();
+    const std::size_t length = data.size() * sizeof(T);
+    bytes_.resize(offset + length);
+    std::memcpy(bytes_.data() + offset, data.data(), length);
+
+    Json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
+    if (target) view["target"] = *target;
+    buffer_views.push_back(std::move(view));
+
+    Json accessor = {{"name", name},
+                     {"bufferView", buffer_views.size() - 1},
+                     {"componentType", component_type},
+                     {"count", data.size() / components},
+                     {"type", type}};
+    if (with_min_max) {
+      Json lo = Json::array(), hi = Json::array();
+      for (int c = 0; c < components; ++c) {
+        T mn = data[c], mx = data[c];
+        for (std::size_t i = c; i < data.size(); i += components) {
+          mn = std::min(mn, data[i]);
+          mx = std::max(mx, data[i]);
+        }
+        lo.push_back(f32(mn));
+        hi.push_back(f32(mx));
+      }
+      accessor["min"] = std::move(lo);
+      accessor["max"] = std::move(hi);
+    }
+    accessors.push_back(std::move(accessor));
+    return static_cast<int>(accessors.size()) - 1;
+  }
+
+  int add_times(const std::string& name, const std::vector<float>& times_s) {
+    return add(name, times_s, kFloat, "SCALAR", 1, std::nullopt, true);  // glTF requires min/max on inputs
+  }
+  int add_vec3(const std::string& name, const std::vector<glm::vec3>& values) {
+    std::vector<float> flat;
+    for (const glm::vec3& v : values) flat.insert(flat.end(), {v.x, v.y, v.z});
+    return add(name, flat, kFloat, "VEC3", 3, std::nullopt, false);
+  }
+  // glTF stores quaternions as x, y, z, w.
+  int add_quats(const std::string& name, const std::vector<glm::quat>& values) {
+    std::vector<float> flat;
+    for (const glm::quat& q : values) flat.insert(flat.end(), {q.x, q.y, q.z, q.w});
+    return add(name, flat, kFloat, "VEC4", 4, std::nullopt, false);
+  }
+
+  const std::vector<std::uint8_t>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+// ---- animations ----------------------------------------------------------------
+
+class AnimationWriter {
+ public:
+  AnimationWriter(std::string name, BufferWriter& buffer) : name_(std::move(name)), buffer_(buffer) {}
+
+  void channel(int node, const char* path, const char* interpolation, int input, int output) {
+    channels_.push_back({{"sampler", samplers_.size()}, {"target", {{"node", node}, {"path", path}}}});
+    samplers_.push_back({{"input", input}, {"interpolation", interpolation}, {"output", output}});
+  }
+  void rotation(int node, const std::string& node_name, const char* interpolation, int input,
+                const std::vector<glm::quat>& values) {
+    channel(node, "rotation", interpolation, input, buffer_.add_quats(name_ + "/" + node_name + "/rotation", values));
+  }
+  Json json() const { return {{"name", name_}, {"channels", channels_}, {"samplers", samplers_}}; }
+
+ private:
+  std::string name_;
+  BufferWriter& buffer_;
+  Json channels_ = Json::array();
+  Json samplers_ = Json::array();
+};
+
+// An in-place walk: phase 0 is the passing pose (legs together, hips highest); at a quarter
+// cycle the left leg is forward and the right arm swings with it.
+Json build_walk(const Rig& rig, BufferWriter& buffer) {
+  AnimationWriter anim("Walk", buffer);
+  std::vector<float> times_s;
+  for (int i = 0; i < kWalkKeys; ++i) times_s.push_back(kWalkDuration_s * static_cast<float>(i) / (kWalkKeys - 1));
+  const int input = buffer.add_times("Walk/time", times_s);
+
+  // Key i % 24 makes the last key bit-identical to the first, as sin(2 pi) is not exactly 0.
+  auto phase = [](int i) { return 2.0 * kPi * static_cast<double>(i % (kWalkKeys - 1)) / (kWalkKeys - 1); };
+  auto track = [&](auto angle_deg_of_phase, glm::vec3 axis) {
+    std::vector<glm::quat> keys;
+    for (int i = 0; i < kWalkKeys; ++i) keys.push_back(axis_angle(axis, angle_deg_of_phase(phase(i))));
+    return keys;
+  };
+
+  // Fitted so the lowest sole stays within a few millimetres of the ground (y = 0) through the cycle.
+  std::vector<glm::vec3> hips_position;
+  for (int i = 0; i < kWalkKeys; ++i) {
+    const double p = phase(i);
+    hips_position.push_back({0, static_cast<float>(0.981 + 0.026 * std::cos(2.0 * p) + 0.004 * std::sin(2.0 * p)), 0});
+  }
+  const int hips = rig.find("Hips");
+  anim.channel(hips, "translation", "LINEAR", input, buffer.add_vec3("Walk/Hips/translation", hips_position));
+  // The pelvis turns toward the forward leg and the chest turns back against it.
+  anim.rotation(hips, "Hips", "LINEAR", input, track([](double p) { return -5.0 * std::sin(p); }, kAxisY));
+  anim.rotation(rig.find("Chest"), "Chest", "LINEAR", input, track([](double p) { return 8.0 * std::sin(p); }, kAxisY));
+
+  // A negative turn about X swings a hanging limb forward (+Z); the right side runs half a cycle later.
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const std::string s = side == Side::kLeft ? "_L" : "_R";
+    const double offset = side == Side::kLeft ? 0.0 : kPi;
+    auto thigh = [offset](double p) { return -25.0 * std::sin(p + offset); };
+    // The knee bends most early in the swing, between the thigh furthest back and the passing pose.
+    auto knee = [offset](double p) { return 5.0 + 15.0 * (1.0 + std::cos(p + offset - 5.9)); };
+    auto foot = [&](double p) { return -0.5 * (thigh(p) + knee(p)); };
+    anim.rotation(rig.find("UpperLeg" + s), "UpperLeg" + s, "LINEAR", input, track(thigh, kAxisX));
+    anim.rotation(rig.find("LowerLeg" + s), "LowerLeg" + s, "LINEAR", input, track(knee, kAxisX));
+    anim.rotation(rig.find("Foot" + s), "Foot" + s, "LINEAR", input, track(foot, kAxisX));
+  }
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const std::string s = side == Side::kLeft ? "_L" : "_R";
+    const double offset = side == Side::kLeft ? 0.0 : kPi;
+    auto arm = [offset](double p) { return 20.0 * std::sin(p + offset); };
+    auto elbow = [offset](double p) { return -15.0 - 5.0 * (1.0 - std::sin(p + offset)); };
+    anim.rotation(rig.find("UpperArm" + s), "UpperArm" + s, "LINEAR", input, track(arm, kAxisX));
+    anim.rotation(rig.find("LowerArm" + s), "LowerArm" + s, "LINEAR", input, track(elbow, kAxisX));
+  }
+  return anim.json();
+}
+
+// The right arm rises out to the side (a negative turn about Z moves it toward -X), the hand
+// waves, and the arm comes back down. The head snaps to look at the hand: that track is STEP.
+Json build_wave(const Rig& rig, BufferWriter& buffer) {
+  AnimationWriter anim("Wave", buffer);
+  // The head's STEP track repeats its last value at 1.5 s so every Wave track spans the whole action.
+  const std::vector<float> pose_times_s = {0.0f, 0.4f, 1.1f, kWaveDuration_s};
+  const int pose_input = buffer.add_times("Wave/pose_time", pose_times_s);
+
+  // CUBICSPLINE: each key is (in-tangent, value, out-tangent), tangents in units per second.
+  // Tangents are the Catmull-Rom slope of the angle, so the raised arm drifts up toward vertical
+  // while the hand waves instead of freezing.
+  const std::vector<double> arm_deg = {0.0, -150.0, -150.0, 0.0};
+  std::vector<glm::quat> arm_keys;
+  for (std::size_t k = 0; k < arm_deg.size(); ++k) {
+    double slope_deg_per_s = 0.0;
+    if (k > 0 && k + 1 < arm_deg.size())
+      slope_deg_per_s = (arm_deg[k + 1] - arm_deg[k - 1]) / (pose_times_s[k + 1] - pose_times_s[k - 1]);
+    // d/dt of (0, 0, sin(a/2), cos(a/2)) is (a'/2) (0, 0, cos(a/2), -sin(a/2)).
+    const double half = rad(arm_deg[k]) / 2.0;
+    const double s = rad(slope_deg_per_s) / 2.0;
+    const glm::quat tangent =
+        quat_xyzw(0.0f, 0.0f, static_cast<float>(s * std::cos(half)), static_cast<float>(-s * std::sin(half)));
+    arm_keys.insert(arm_keys.end(), {tangent, axis_angle(kAxisZ, arm_deg[k]), tangent});
+  }
+  anim.rotation(rig.find("UpperArm_R"), "UpperArm_R", "CUBICSPLINE", pose_input, arm_keys);
+
+  std::vector<glm::quat> elbow_keys;
+  for (double a : {0.0, -25.0, -25.0, 0.0}) elbow_keys.push_back(axis_angle(kAxisZ, a));
+  anim.rotation(rig.find("LowerArm_R"), "LowerArm_R", "LINEAR", pose_input, elbow_keys);
+
+  const std::vector<float> hand_times_s = {0.0f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f, 1.0f, 1.1f, kWaveDuration_s};
+  const std::vector<double> hand_deg = {0.0, 0.0, 30.0, -30.0, 30.0, -30.0, 30.0, -30.0, 0.0, 0.0};
+  std::vector<glm::quat> hand_keys;
+  for (double a : hand_deg) hand_keys.push_back(axis_angle(kAxisZ, a));
+  anim.rotation(rig.find("Hand_R"), "Hand_R", "LINEAR", buffer.add_times("Wave/hand_time", hand_times_s), hand_keys);
+
+  // Turning right is negative about Y (+Z toward -X); looking up is negative about X.
+  const glm::quat look = axis_angle(kAxisY, -30.0) * axis_angle(kAxisX, -10.0);
+  const glm::quat ahead = quat_xyzw(0, 0, 0, 1);
+  anim.rotation(rig.find("Head"), "Head", "STEP", pose_input, {ahead, look, ahead, ahead});
+  return anim.json();
+}
+
+// ---- document ------------------------------------------------------------------
+
+Json build_document() {
+  const Rig rig = build_rig();
+  const auto& parts = rig.parts();
+  BufferWriter buffer;
+
+  const MeshData mesh = build_mesh(rig);
+  const int position = buffer.add("Walker/POSITION", mesh.positions, kFloat, "VEC3", 3, kArrayBuffer, true);
+  const int normal = buffer.add("Walker/NORMAL", mesh.normals, kFloat, "VEC3", 3, kArrayBuffer, false);
+  const int joints = buffer.add("Walker/JOINTS_0", mesh.joints, kUnsignedByte, "VEC4", 4, kArrayBuffer, false);
+  const int weights = buffer.add("Walker/WEIGHTS_0", mesh.weights, kFloat, "VEC4", 4, kArrayBuffer, false);
+  const int indices = buffer.add("Walker/indices", mesh.indices, kUnsignedShort, "SCALAR", 1, kElementArrayBuffer, false);
+
+  std::vector<float> inverse_binds;
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    const glm::mat4 ibm = glm::translate(glm::mat4(1.0f), -rig.world_position(static_cast<int>(j)));
+    inverse_binds.insert(inverse_binds.end(), glm::value_ptr(ibm), glm::value_ptr(ibm) + 16);  // column-major, as glTF
+  }
+  const int ibm_accessor = buffer.add("Walker/inverseBindMatrices", inverse_binds, kFloat, "MAT4", 16, std::nullopt, false);
+
+  Json animations = Json::array({build_walk(rig, buffer), build_wave(rig, buffer)});
+
+  Json nodes = Json::array();
+  Json skin_joints = Json::array();
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    Json node = {{"name", parts[j].name}};
+    const std::vector<int> kids = rig.children(static_cast<int>(j));
+    if (!kids.empty()) node["children"] = kids;
+    node["translation"] = vec3_json(parts[j].translation);
+    nodes.push_back(std::move(node));
+    skin_joints.push_back(j);
+  }
+  // The skinned mesh node sits at the scene root beside the skeleton: parent transforms would not move it anyway.
+  const std::size_t mesh_node = nodes.size();
+  nodes.push_back({{"name", "Walker"}, {"mesh", 0}, {"skin", 0}});
+
+  Json doc;
+  doc["asset"] = {{"version", "2.0"},
+                  {"generator", "anim-tools make-sample-rig"},
+                  {"copyright", "anim-tools project, CC0 1.0 Universal (public domain dedication)"}};
+  doc["scene"] = 0;
+  doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", {0, mesh_node}}}});
+  doc["nodes"] = std::move(nodes);
+  doc["meshes"] = Json::array({{{"name", "Walker"},
+                                {"primitives",
+                                 Json::array({{{"attributes",
+                                                {{"POSITION", position},
+                                                 {"NORMAL", normal},
+                                                 {"JOINTS_0", joints},
+                                                 {"WEIGHTS_0", weights}}},
+                                               {"indices", indices},
+                                               {"material", 0}}})}}});
+  doc["materials"] = Json::array({{{"name", "Walker_Clay"},
+                                   {"pbrMetallicRoughness",
+                                    {{"baseColorFactor", {0.75, 0.5, 0.375, 1.0}},
+                                     {"metallicFactor", 0.0},
+                                     {"roughnessFactor", 0.75}}},
+                                   {"extras", {{"anim_tools_sample", true}, {"note", "extras must survive every tool"}}}}});
+  doc["skins"] = Json::array({{{"name", "Walker_Skin"},
+                               {"inverseBindMatrices", ibm_accessor},
+                               {"skeleton", rig.find("Hips")},
+                               {"joints", std::move(skin_joints)}}});
+  doc["animations"] = std::move(animations);
+  doc["accessors"] = std::move(buffer.accessors);
+  doc["bufferViews"] = std::move(buffer.buffer_views);
+  doc["buffers"] = Json::array({{{"byteLength", buffer.bytes().size()},
+                                 {"uri", "data:application/octet-stream;base64," + base64_encode(buffer.bytes())}}});
+  return doc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
+    (argc == 2 ? std::cout : std::cerr) << "usage: make-sample-rig OUTPUT.gltf\n"
+                                           "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
+                                           "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
+    return argc == 2 ? kExitOk : kExitUsage;
+  }
+  const std::string text = build_document().dump(1) + "\n";
+  const std::string output = argv[1];
+  if (output == "-") {
+    std::cout << text << std::flush;
+    return std::cout ? kExitOk : kExitIo;
+  }
+  // Written beside the target and renamed, so a failed run leaves no half-written file.
+  const std::string temp = output + ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) {
+      std::cerr << "make-sample-rig: error: " << output << ": cannot write\n";
+      std::remove(temp.c_str());
+      return kExitIo;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, output, ec);
+  if (ec) {
+    std::cerr << "make-sample-rig: error: " << output << ": " << ec.message() << "\n";
+    std::remove(temp.c_str());
+    return kExitIo;
+  }
+  return kExitOk;
+}

@@ -1,0 +1,19 @@
+# Tests: one GoogleTest executable per module folder (tests/<module>/*_test.cpp), run through CTest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB TEST_MODULES LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${TEST_MODULES})
+  get_filename_component(module ${dir} NAME)
+  file(GLOB module_tests CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(IS_DIRECTORY ${dir} AND module_tests)
+    add_executable(${module}_tests ${module_tests})
+    target_include_directories(${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${module}_tests PRIVATE anim GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${module}_tests PRIVATE
+      ANIM_ASSETS_DIR="${CMAKE_SOURCE_DIR}/../shared/assets"
+      ANIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      ANIM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+  endif()
+endforeach()

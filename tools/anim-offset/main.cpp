@@ -1,0 +1,41 @@
+// anim-offset: shift glTF animations, or the tracks of some joints, in time.
+#include "libanim/ops/offset.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "anim-offset", "Shift glTF animations, or some joints' tracks, in time.",
+      "--by S shifts every track of the animation named by --anim (default: all) by S seconds.\n"
+      "--offset JOINT=S (repeatable) shifts only the tracks of the joints whose node name matches\n"
+      "JOINT, a name or a glob such as 'Arm_*' (the first matching --offset wins), on top of --by:\n"
+      "the per-track time offsets that make, for example, a wave ripple down a tail.\n"
+      "Before its first key and after its last a track holds its first and last values (the\n"
+      "glTF rule), so a joint shifted later keeps its first pose until its keys begin.\n"
+      "Key times cannot become negative: trim first (anim-retime --trim) to shift earlier.",
+      "anim-offset --offset 'Tail_*=0.1' --offset Head=0.2 fox.glb | anim-info --text"};
+  OffsetOptions options;
+  std::vector<std::string> offsets;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        app.add_option("--anim", options.animation, "animation name or index (default: all)");
+        app.add_option("--by", options.by_s, "shift of the whole animation in seconds (may be negative)")->capture_default_str();
+        app.add_option("--offset", offsets, "JOINT=S: shift the tracks of matching joints by S seconds");
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        for (const std::string& spec : offsets) {
+          const auto eq = spec.rfind('=');
+          if (eq == std::string::npos || eq == 0) return tools::usage_error("--offset takes JOINT=SECONDS, not '" + spec + "'");
+          auto seconds = tools::parse_number(spec.substr(eq + 1), "--offset " + spec.substr(0, eq));
+          if (!seconds) return seconds.error();
+          options.joints.push_back({spec.substr(0, eq), *seconds});
+        }
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = offset(*doc, options);
+        if (!report) return report.error();
+        for (const auto& w : report->warnings) ctx.warn(w);
+        return ctx.write_output(std::move(*doc));
+      });
+}

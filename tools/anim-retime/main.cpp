@@ -1,0 +1,64 @@
+// anim-retime: time-stretch, set the duration of, trim or resample glTF animations.
+#include <cstdio>
+
+#include "libanim/ops/retime.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "anim-retime", "Retime glTF animations: stretch, set the duration, trim, resample.",
+      "Edits the animation named by --anim (default: every animation). Steps run in this order:\n"
+      "  --trim FROM:TO  keep [FROM, TO] s of every track, then shift it to start at 0 s\n"
+      "                  (keys are added at FROM and TO so the kept motion is unchanged)\n"
+      "  --scale K       map every key time t to t*K (K > 1 is slower; the pivot is 0 s, so a\n"
+      "                  hold before the first key stretches too); CUBICSPLINE tangents are\n"
+      "                  rescaled so curves keep their shape\n"
+      "  --duration S    the same stretch with K chosen so that end - start = S\n"
+      "  --fps N         resample every track onto keys start + i/N (and the exact end):\n"
+      "                  LINEAR and CUBICSPLINE become LINEAR, STEP stays STEP; -v prints the\n"
+      "                  largest error (in the tracks' units, rotations in degrees)\n"
+      "Everything else in the file passes through unchanged.",
+      "cat walker.glb | anim-retime --anim Walk --scale 2 | anim-offset --by 0.5 -o slow.glb"};
+  RetimeOptions options;
+  std::string trim;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        app.add_option("--anim", options.animation, "animation name or index (default: all)");
+        app.add_option("--scale", options.scale, "time stretch factor K > 0");
+        app.add_option("--duration", options.duration_s, "new duration in seconds (> 0)");
+        app.add_option("--fps", options.fps, "resample at N keys per second (> 0)");
+        app.add_option("--trim", trim, "FROM:TO in seconds, the part to keep");
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        if (!trim.empty()) {
+          const auto colon = trim.find(':');
+          if (colon == std::string::npos) return tools::usage_error("--trim takes FROM:TO, not '" + trim + "'");
+          auto from = tools::parse_number(trim.substr(0, colon), "--trim FROM");
+          if (!from) return from.error();
+          auto to = tools::parse_number(trim.substr(colon + 1), "--trim TO");
+          if (!to) return to.error();
+          options.trim_from_s = *from;
+          options.trim_to_s = *to;
+        }
+        if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
+          ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = retime(*doc, options);
+        if (!report) return report.error();
+        for (const auto& a : report->animations) {
+          char line[256];
+          std::snprintf(line, sizeof line, "animation %s: duration %.6g s", (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "'").c_str(), a.duration_s);
+          std::string text = line;
+          if (a.resampled) {
+            std::snprintf(line, sizeof line, "; resampling error: %.3g (units), %.3g deg", a.max_vector_error,
+                          a.max_rotation_error_rad * 57.29577951308232);
+            text += line;
+          }
+          ctx.info(text);
+        }
+        return ctx.write_output(std::move(*doc));
+      });
+}

@@ -1,0 +1,74 @@
+// The command-line contract shared by every tool: input/output options, reading input, writing
+// output atomically, error lines and exit codes. A tool's main.cpp adds its own options and calls
+// one libanim operation between read_input and write_output.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+
+namespace anim::tools {
+
+struct ToolInfo {
+  const char* name;         // "anim-retime"
+  const char* summary;      // one line: what it does
+  const char* description;  // paragraphs shown in --help after the summary
+  const char* example;      // one example pipe
+};
+
+struct IoOptions {
+  std::string input = "-";
+  std::string output = "-";
+  std::string format;    // glb | gltf | embedded; empty: from the output's extension, GLB on stdout
+  std::string base_dir;  // where relative URIs of stdin input resolve
+  bool no_draco = false;
+};
+
+// What a tool writes: glTF (adds --format and --no-draco) or a text report.
+enum class Output { kGltf, kText };
+
+// What a tool's run function gets: the parsed I/O options and a way to report warnings/progress.
+class Context {
+ public:
+  Context(const ToolInfo& info, IoOptions& io) : info_(info), io_(io) {}
+  const IoOptions& io() const { return io_; }
+  // The input as error lines name it: its path, or "<stdin>".
+  std::string input_name() const;
+  // "tool: warning: INPUT: POINTER: message" on stderr unless -q.
+  void warn(const std::string& message, const std::string& pointer = {}) const;
+  // Shown with -v only.
+  void info(const std::string& message) const;
+  bool verbose() const { return verbose_ > 0; }
+
+  // Reads and parses the input (all of it, before any output is opened).
+  Result<Document> read_input() const;
+  // Writes the document to -o (atomically: temp files renamed into place) in the chosen format.
+  Result<void> write_output(Document&& doc) const;
+  // Writes text (a report) to -o or stdout, atomically for files.
+  Result<void> write_text(const std::string& text) const;
+
+ private:
+  friend int run_tool(int, char**, const ToolInfo&, const std::function<void(CLI::App&)>&,
+                      const std::function<Result<void>(Context&)>&, Output);
+  const ToolInfo& info_;
+  IoOptions& io_;
+  bool quiet_ = false;
+  int verbose_ = 0;
+};
+
+// Runs a tool: builds the CLI (common options + `configure`), parses argv, calls `run`, prints the
+// error line and returns the exit code.
+int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
+             const std::function<Result<void>(Context&)>& run, Output output = Output::kGltf);
+
+// Parses "X,Y,Z"-style lists and "FROM:TO" ranges for tool options; errors are kUsage.
+Result<double> parse_number(const std::string& text, const std::string& option);
+
+// Error helper for tools: a usage error naming the option.
+Error usage_error(const std::string& message);
+
+}  // namespace anim::tools
