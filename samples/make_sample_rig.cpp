@@ -88,7 +88,6 @@ std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
   return out;
 }
 
-// ---- skeleton and body -------------------------------------------------------
 
 // One joint and the box of body that follows it. Rest rotations are identity, so a joint's
 // world position is the sum of translations down from Hips and the box is axis-aligned.
@@ -234,7 +233,6 @@ MeshData build_mesh(const Rig& rig) {
   return mesh;
 }
 
-// ---- buffer, views and accessors ----------------------------------------------
 
 class BufferWriter {
  public:
@@ -299,7 +297,6 @@ class BufferWriter {
   std::vector<std::uint8_t> bytes_;
 };
 
-// ---- animations ----------------------------------------------------------------
 
 class AnimationWriter {
  public:
@@ -416,7 +413,6 @@ Json build_wave(const Rig& rig, BufferWriter& buffer) {
   return anim.json();
 }
 
-// ---- document ------------------------------------------------------------------
 
 Json build_document() {
   const Rig rig = build_rig();

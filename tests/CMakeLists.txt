@@ -14,6 +14,12 @@ foreach(dir ${TEST_MODULES})
       ANIM_ASSETS_DIR="${CMAKE_SOURCE_DIR}/../shared/assets"
       ANIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       ANIM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    # Tests that run the programs need them built first.
+    if(module STREQUAL "samples")
+      add_dependencies(${module}_tests make-sample-rig)
+    elseif(module STREQUAL "cli")
+      add_dependencies(${module}_tests ${ANIM_TOOLS})
+    endif()
     gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
   endif()
 endforeach()

@@ -157,6 +157,25 @@ Result<std::vector<std::uint8_t>> convert_attribute(const draco::Mesh& mesh, con
   std::uint8_t* out = bytes.data();
   const bool src_normalized = att.normalized();
   const std::size_t num_values = att.size();
+  const std::size_t element = components * sizeof(Dst);
+  // Same type, the usual case: every conversion rule above is then the identity, so whole values
+  // (or, with identity mapping, the whole buffer) are copied.
+  if constexpr (std::is_same_v<Src, Dst>) {
+    if (att.byte_stride() == static_cast<std::int64_t>(element)) {
+      if (att.is_mapping_identity() && num_values >= num_points) {
+        if (num_points > 0) std::memcpy(out, att.GetAddress(draco::AttributeValueIndex(0)), num_points * element);
+        return bytes;
+      }
+      for (std::size_t p = 0; p < num_points; ++p) {
+        const draco::AttributeValueIndex avi = att.mapped_index(draco::PointIndex(static_cast<std::uint32_t>(p)));
+        if (avi.value() >= num_values)
+          return bad_input(request.semantic + " of vertex " + std::to_string(p) + " maps to value " +
+                           std::to_string(avi.value()) + " of " + std::to_string(num_values));
+        std::memcpy(out + p * element, att.GetAddress(avi), element);
+      }
+      return bytes;
+    }
+  }
   for (std::size_t p = 0; p < num_points; ++p) {
     const draco::AttributeValueIndex avi = att.mapped_index(draco::PointIndex(static_cast<std::uint32_t>(p)));
     if (avi.value() >= num_values)

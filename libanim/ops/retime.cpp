@@ -1,6 +1,7 @@
 // The document-level retime: read each selected clip, apply the clip edits, write it back.
 #include "libanim/ops/retime.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "libanim/gltf/animation_io.h"
@@ -41,8 +42,18 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
     auto clip = read_clip(doc, index);
     if (!clip) return clip.error();
     if (options.trim_from_s) {
-      auto trimmed = trim(*clip, *options.trim_from_s, *options.trim_to_s);
+      // The range is clamped to the clip (with --anim all, clips differ in length), but time FROM
+      // still becomes time 0, so a clip starting after FROM keeps its lead-in.
+      const double from = std::max(*options.trim_from_s, static_cast<double>(clip->start_s()));
+      const double to = std::min(*options.trim_to_s, static_cast<double>(clip->end_s()));
+      if (!(from < to))
+        return make_error(ErrorCode::kUsage,
+                          "--trim range does not overlap the animation's keys (" + std::to_string(clip->start_s()) +
+                              " s to " + std::to_string(clip->end_s()) + " s)",
+                          where);
+      auto trimmed = trim(*clip, from, to);
       if (!trimmed) return make_error(trimmed.error().code, trimmed.error().message, where);
+      if (from > *options.trim_from_s) shift_time(*clip, from - *options.trim_from_s);
     }
     if (options.scale) scale_time(*clip, *options.scale);
     if (options.duration_s) {

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstring>
 
 namespace anim {
 
@@ -37,25 +36,27 @@ namespace {
 constexpr float kNlerpMinDot = 0.9999f;
 
 // acos on [0, 1], Abramowitz & Stegun 4.4.46 (absolute error <= 2e-8): libm's acosf and sinf
-// cost more than the rest of a joint's sampling together.
+// cost more than the rest of a joint's sampling together. Both polynomials use Estrin's scheme
+// rather than Horner's: slerp is latency-bound, and Estrin halves the chain of dependent steps.
 inline float acos_unit(float x) {
-  const float p =
-      1.5707963050f +
-      x * (-0.2145988016f +
-           x * (0.0889789874f +
-                x * (-0.0501743046f +
-                     x * (0.0308918810f + x * (-0.0170881256f + x * (0.0066700901f + x * -0.0012624911f))))));
-  return std::sqrt(1.0f - x) * p;
+  const float x2 = x * x;
+  const float x4 = x2 * x2;
+  const float p01 = 1.5707963050f + x * -0.2145988016f;
+  const float p23 = 0.0889789874f + x * -0.0501743046f;
+  const float p45 = 0.0308918810f + x * -0.0170881256f;
+  const float p67 = 0.0066700901f + x * -0.0012624911f;
+  return std::sqrt(1.0f - x) * ((p01 + x2 * p23) + x4 * (p45 + x2 * p67));
 }
 
 // sin on [0, pi/2]: Taylor series to x^11, truncation error below 6e-8 there and relative error
 // below float precision near 0, which the slerp weights need.
 inline float sin_half_pi(float x) {
-  const float x2 = x * x;
-  return x * (1.0f +
-              x2 * (-1.0f / 6.0f +
-                    x2 * (1.0f / 120.0f +
-                          x2 * (-1.0f / 5040.0f + x2 * (1.0f / 362880.0f + x2 * (-1.0f / 39916800.0f))))));
+  const float y = x * x;
+  const float y2 = y * y;
+  const float p01 = 1.0f + y * (-1.0f / 6.0f);
+  const float p23 = 1.0f / 120.0f + y * (-1.0f / 5040.0f);
+  const float p45 = 1.0f / 362880.0f + y * (-1.0f / 39916800.0f);
+  return x * (p01 + y2 * (p23 + y2 * p45));
 }
 
 inline void normalize4(float* q) {
@@ -76,35 +77,45 @@ inline void normalize4(float* q) {
 // Writes key k's value; quaternions are normalised so that every output is a unit rotation.
 void copy_key(const Track& track, std::size_t k, float* out) {
   const float* v = track.key_value(k);
-  std::memcpy(out, v, static_cast<std::size_t>(track.width) * sizeof(float));
+  // A loop, not memcpy: widths are 3 or 4, far below the size where a libc call pays off.
+  for (int i = 0; i < track.width; ++i) out[i] = v[i];
   if (track.kind == ValueKind::kQuaternion) normalize4(out);
 }
 
-// glTF order x, y, z, w; a and b need not be exactly unit, the result is.
+// glTF order x, y, z, w; a and b need not be exactly unit, the result is. Slerp is latency-bound,
+// so two steps are taken off its dependency chain: the weights drop the common 1/sin(angle), as
+// the normalisation removes any common factor; and the squared length of w0 a + w1 b comes from
+// the weights and the dot products (no cancellation: w0, w1 and the signed dot are >= 0), so the
+// square root runs while the result is still being combined.
 inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* out) {
-  float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-  float sign = 1.0f;
-  if (d < 0.0f) {
-    d = -d;
-    sign = -1.0f;
-  }
+  const float aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3];
+  const float bb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3];
+  const float ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  const float d = std::fabs(ab);
   float w0;
   float w1;
   if (d > kNlerpMinDot) {
     w0 = 1.0f - u;
     w1 = u;
   } else {
-    const float theta = acos_unit(d);
-    const float inv_sin = 1.0f / sin_half_pi(theta);
-    w0 = sin_half_pi((1.0f - u) * theta) * inv_sin;
-    w1 = sin_half_pi(u * theta) * inv_sin;
+    const float angle = acos_unit(d);
+    w0 = sin_half_pi((1.0f - u) * angle);
+    w1 = sin_half_pi(u * angle);
   }
-  w1 *= sign;
+  const float len2 = w0 * w0 * aa + w1 * w1 * bb + 2.0f * w0 * w1 * d;
+  w1 = std::copysign(w1, ab);
+  if (!(len2 > 0.0f)) {  // only for zero keys, which no valid rotation track has
+    out[0] = out[1] = out[2] = 0.0f;
+    out[3] = 1.0f;
+    return;
+  }
+  const float inv = 1.0f / std::sqrt(len2);
+  w0 *= inv;
+  w1 *= inv;
   out[0] = w0 * a[0] + w1 * b[0];
   out[1] = w0 * a[1] + w1 * b[1];
   out[2] = w0 * a[2] + w1 * b[2];
   out[3] = w0 * a[3] + w1 * b[3];
-  normalize4(out);
 }
 
 // Interpolates inside key interval k (times[k] <= t < times[k + 1]). Never inlined, so that
@@ -124,6 +135,12 @@ inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* 
       const float* b = a + w;
       if (track.kind == ValueKind::kQuaternion) {
         slerp_shortest_xyzw(a, b, u, out);
+        return;
+      }
+      if (w == 3) {  // translation and scale: let the compiler unroll the common case
+        out[0] = a[0] + u * (b[0] - a[0]);
+        out[1] = a[1] + u * (b[1] - a[1]);
+        out[2] = a[2] + u * (b[2] - a[2]);
         return;
       }
       for (std::size_t i = 0; i < w; ++i) out[i] = a[i] + u * (b[i] - a[i]);

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
       [&](CLI::App& app) {
         app.add_option("--anim", options.animation, "animation name or index (default: all)");
         app.add_option("--by", options.by_s, "shift of the whole animation in seconds (may be negative)")->capture_default_str();
-        app.add_option("--offset", offsets, "JOINT=S: shift the tracks of matching joints by S seconds");
+        app.add_option("--offset", offsets, "JOINT=S: shift the tracks of matching joints by S seconds (repeatable)")
+            ->allow_extra_args(false);
       },
       [&](tools::Context& ctx) -> Result<void> {
         for (const std::string& spec : offsets) {

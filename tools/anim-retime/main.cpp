@@ -42,8 +42,6 @@ int main(int argc, char** argv) {
           options.trim_from_s = *from;
           options.trim_to_s = *to;
         }
-        if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
-          ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
         auto doc = ctx.read_input();
         if (!doc) return doc.error();
         auto report = retime(*doc, options);
@@ -59,6 +57,8 @@ int main(int argc, char** argv) {
           }
           ctx.info(text);
         }
+        if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
+          ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
         return ctx.write_output(std::move(*doc));
       });
 }

@@ -1,6 +1,8 @@
 // The shared command-line contract: options, input, atomic output, error lines, exit codes.
 #include "tools/common/tool.h"
 
+#include "libanim/gltf/draco_mesh.h"
+
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -177,6 +179,7 @@ Result<void> Context::write_output(Document&& doc) const {
   if (!format) return format.error();
   if (io_.output == "-" && *format == FileFormat::kGlb && ::isatty(STDOUT_FILENO))
     return usage_error("refusing to write binary glTF to a terminal: use -o FILE or a pipe");
+  if (io_.no_draco) ANIM_TRY(decompress_draco_meshes(doc));
   WriteOptions options;
   options.format = *format;
   if (io_.output != "-") options.bin_name = fs::path(io_.output).stem().string() + ".bin";
@@ -253,6 +256,13 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s (see %s --help)\n", info.name, e.what(), info.name);
     return static_cast<int>(ErrorCode::kUsage);
+  }
+  // Usage errors come before any input is read.
+  if (output == Output::kGltf) {
+    if (auto format = choose_format(io); !format) {
+      print_error(info, context.input_name(), format.error());
+      return static_cast<int>(ErrorCode::kUsage);
+    }
   }
   Result<void> result = run(context);
   if (!result) {

@@ -1,0 +1,154 @@
+// Draco primitives of a document decoded into plain accessors.
+#include "libanim/gltf/draco_mesh.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "libanim/gltf/accessor.h"
+
+namespace anim {
+namespace {
+
+const Json* draco_extension(const Json& primitive) {
+  if (!primitive.is_object()) return nullptr;
+  auto ext = primitive.find("extensions");
+  if (ext == primitive.end() || !ext->is_object()) return nullptr;
+  auto draco = ext->find("KHR_draco_mesh_compression");
+  return draco == ext->end() ? nullptr : &*draco;
+}
+
+std::string primitive_pointer(int mesh, int primitive) {
+  return pointer_to("meshes", mesh) + "/primitives/" + std::to_string(primitive);
+}
+
+void erase_extension_name(Json& json, const char* list) {
+  auto it = json.find(list);
+  if (it == json.end() || !it->is_array()) return;
+  Json kept = Json::array();
+  for (auto& name : *it)
+    if (name != "KHR_draco_mesh_compression") kept.push_back(name);
+  if (kept.empty())
+    json.erase(list);
+  else
+    *it = std::move(kept);
+}
+
+// Min/max of float attribute data, as glTF requires for POSITION and as the input declared.
+void set_min_max(Json& accessor, const DecodedAttribute& a) {
+  if (a.component_type != kComponentFloat || a.bytes.empty()) {
+    accessor.erase("min");
+    accessor.erase("max");
+    return;
+  }
+  const std::size_t n = a.bytes.size() / sizeof(float);
+  std::vector<float> v(n);
+  std::memcpy(v.data(), a.bytes.data(), a.bytes.size());
+  std::vector<float> lo(v.begin(), v.begin() + a.components), hi = lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[i % a.components] = std::min(lo[i % a.components], v[i]);
+    hi[i % a.components] = std::max(hi[i % a.components], v[i]);
+  }
+  accessor["max"] = hi;
+  accessor["min"] = lo;
+}
+
+}  // namespace
+
+bool has_draco_meshes(const Json& json) {
+  auto meshes = json.find("meshes");
+  if (meshes == json.end() || !meshes->is_array()) return false;
+  for (const auto& mesh : *meshes)
+    if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array())
+      for (const auto& p : mesh["primitives"])
+        if (draco_extension(p)) return true;
+  return false;
+}
+
+Result<DecodedMesh> decode_draco_primitive(const Document& doc, int mesh, int primitive) {
+  const std::string where = primitive_pointer(mesh, primitive);
+  const Json& prim = doc.json["meshes"][mesh]["primitives"][primitive];
+  const Json* ext = draco_extension(prim);
+  if (!ext) return make_error(ErrorCode::kInternal, "primitive is not Draco-compressed", where);
+  const std::string ext_where = where + "/extensions/KHR_draco_mesh_compression";
+  if (!ext->contains("attributes") || !(*ext)["attributes"].is_object())
+    return make_error(ErrorCode::kBadInput, "missing 'attributes'", ext_where);
+  if (!prim.contains("attributes") || !prim["attributes"].is_object())
+    return make_error(ErrorCode::kBadInput, "missing 'attributes'", where);
+  const std::size_t accessors = count_of(doc.json, "accessors");
+  std::vector<DracoAttributeRequest> requests;
+  for (const auto& [semantic, id] : (*ext)["attributes"].items()) {
+    auto acc = prim["attributes"].find(semantic);
+    if (acc == prim["attributes"].end() || !acc->is_number_integer() || acc->get<std::size_t>() >= accessors)
+      return make_error(ErrorCode::kBadInput, "Draco attribute " + semantic + " has no accessor in the primitive",
+                        ext_where + "/attributes/" + semantic);
+    if (!id.is_number_integer())
+      return make_error(ErrorCode::kBadInput, "Draco attribute id must be an integer", ext_where + "/attributes/" + semantic);
+    const Json& a = doc.json["accessors"][acc->get<std::size_t>()];
+    DracoAttributeRequest r;
+    r.semantic = semantic;
+    r.draco_id = id.get<int>();
+    r.component_type = a.value("componentType", kComponentFloat);
+    r.components = type_components(a.value("type", "VEC3"));
+    r.normalized = a.value("normalized", false);
+    requests.push_back(std::move(r));
+  }
+  auto decoded = decode_draco_mesh(buffer_view_bytes(doc, (*ext)["bufferView"].get<int>()), requests);
+  if (!decoded) return make_error(decoded.error().code, decoded.error().message, ext_where);
+  return decoded;
+}
+
+Result<void> decompress_draco_meshes(Document& doc) {
+  const std::size_t meshes = count_of(doc.json, "meshes");
+  for (std::size_t m = 0; m < meshes; ++m) {
+    Json& mesh = doc.json["meshes"][m];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
+      if (!draco_extension(mesh["primitives"][p])) continue;
+      auto decoded = decode_draco_primitive(doc, static_cast<int>(m), static_cast<int>(p));
+      if (!decoded) return decoded.error();
+      Json& prim = doc.json["meshes"][m]["primitives"][p];
+      for (const DecodedAttribute& a : decoded->attributes) {
+        const int acc_index = prim["attributes"][a.semantic].get<int>();
+        const int view = add_buffer_view(doc, a.bytes);
+        Json& acc = doc.json["accessors"][acc_index];
+        acc["bufferView"] = view;
+        acc.erase("byteOffset");
+        acc["count"] = decoded->vertex_count;
+        if (acc.contains("min") || a.semantic == "POSITION") set_min_max(acc, a);
+      }
+      if (prim.contains("indices") && prim["indices"].is_number_integer()) {
+        Json& acc = doc.json["accessors"][prim["indices"].get<std::size_t>()];
+        const std::uint32_t max_index =
+            decoded->indices.empty() ? 0 : *std::max_element(decoded->indices.begin(), decoded->indices.end());
+        int type = acc.value("componentType", kComponentUnsignedInt);
+        if ((type == kComponentUnsignedByte && max_index > 0xFF) || (type == kComponentUnsignedShort && max_index > 0xFFFF))
+          type = kComponentUnsignedInt;
+        Bytes bytes;
+        const int size = component_size(type);
+        bytes.resize(decoded->indices.size() * size);
+        for (std::size_t i = 0; i < decoded->indices.size(); ++i) {
+          const std::uint32_t v = decoded->indices[i];
+          std::memcpy(bytes.data() + i * size, &v, size);  // little-endian: the low bytes come first
+        }
+        acc["bufferView"] = add_buffer_view(doc, bytes);
+        doc.json["bufferViews"].back()["target"] = 34963;
+        acc.erase("byteOffset");
+        acc["componentType"] = type;
+        acc["count"] = decoded->indices.size();
+        if (acc.contains("min") || acc.contains("max")) {
+          const std::uint32_t min_index =
+              decoded->indices.empty() ? 0 : *std::min_element(decoded->indices.begin(), decoded->indices.end());
+          acc["min"] = Json::array({min_index});
+          acc["max"] = Json::array({max_index});
+        }
+      }
+      prim["extensions"].erase("KHR_draco_mesh_compression");
+      if (prim["extensions"].empty()) prim.erase("extensions");
+    }
+  }
+  erase_extension_name(doc.json, "extensionsUsed");
+  erase_extension_name(doc.json, "extensionsRequired");
+  return {};
+}
+
+}  // namespace anim

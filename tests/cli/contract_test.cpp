@@ -1,0 +1,277 @@
+// The command-line contract of every tool: help, version, usage errors, bad input, atomic output, pipes.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "cli/fixtures.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::string kAssets = ANIM_ASSETS_DIR;
+const std::vector<std::string> kGltfTools = {"anim-retime", "anim-offset"};
+const std::vector<std::string> kAllTools = {"anim-retime", "anim-offset", "anim-info"};
+
+// One line, starting "TOOL: error: ", containing every `parts`.
+::testing::AssertionResult is_error_line(const std::string& err, const std::string& tool,
+                                         const std::vector<std::string>& parts) {
+  if (line_count(err) != 1) return ::testing::AssertionFailure() << "expected one line on stderr, got:\n" << err;
+  if (err.rfind(tool + ": error: ", 0) != 0) return ::testing::AssertionFailure() << "bad prefix: " << err;
+  for (const auto& p : parts)
+    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
+  TempDir dir;
+  for (const auto& tool : kAllTools) {
+    const RunResult r = run(tool + " --help", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << tool;
+    EXPECT_TRUE(r.err.empty()) << tool << ": " << r.err;
+    EXPECT_NE(r.out.find("Exit codes"), std::string::npos) << tool;
+    EXPECT_NE(r.out.find("Example:"), std::string::npos) << tool;
+    EXPECT_NE(r.out.find("-o,--output"), std::string::npos) << tool;
+  }
+}
+
+TEST(Contract, VersionNamesToolAndProject) {
+  TempDir dir;
+  for (const auto& tool : kAllTools) {
+    const RunResult r = run(tool + " --version", dir.path());
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_EQ(r.out, tool + " (anim-tools) " ANIM_VERSION "\n");
+  }
+}
+
+TEST(Contract, UnknownOptionIsUsageError) {
+  TempDir dir;
+  for (const auto& tool : kAllTools) {
+    const RunResult r = run(tool + " --no-such-option x.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << tool;
+    EXPECT_TRUE(is_error_line(r.err, tool, {"--no-such-option"}));
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+struct BadValue {
+  std::string args;
+  std::string mentions;
+};
+
+TEST(Contract, InvalidOptionValuesAreUsageErrorsWithNoOutput) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const std::vector<BadValue> retime_cases = {{"--scale -1", "--scale"},     {"--scale abc", "--scale"},
+                                              {"--scale 0", "--scale"},      {"--duration 0", "--duration"},
+                                              {"--fps 0", "--fps"},          {"--trim 2:1", "--trim"},
+                                              {"--trim x", "--trim"},        {"--trim 0:nan", "--trim"},
+                                              {"--scale 2 --duration 1", "--duration"},
+                                              {"--format obj", "--format"},  {"--anim Nope", "Nope"},
+                                              {"--anim 7", "7"}};
+  for (const auto& c : retime_cases) {
+    const RunResult r = run("anim-retime " + c.args + " in.gltf -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, "anim-retime", {c.mentions})) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
+  }
+  const std::vector<BadValue> offset_cases = {{"--by x", "--by"},
+                                              {"--offset Arm", "JOINT=SECONDS"},
+                                              {"--offset Arm=abc", "Arm"},
+                                              {"--offset Leg=0.5", "Leg"},
+                                              {"--by -1", "negative"},
+                                              {"--anim Nope", "Nope"}};
+  for (const auto& c : offset_cases) {
+    const RunResult r = run("anim-offset " + c.args + " in.gltf -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, "anim-offset", {c.mentions})) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
+  }
+}
+
+struct BadInput {
+  std::string name;
+  std::string bytes;
+  int exit_code;
+  std::string pointer;  // expected in the error line ("" for errors before the JSON)
+  std::string mentions;
+};
+
+std::vector<BadInput> bad_inputs() {
+  std::vector<BadInput> cases;
+  cases.push_back({"empty", "", 1, "", "empty input"});
+  const std::string glb = read_file_text(kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb");
+  cases.push_back({"truncated-glb", glb.substr(0, glb.size() / 2), 1, "", "truncated GLB"});
+  cases.push_back({"invalid-json", "{\"asset\": {\"version\": \"2.0\"", 1, "", "invalid JSON"});
+  cases.push_back({"not-gltf-version", R"({"asset":{"version":"1.0"}})", 4, "/asset/version", "2"});
+  {
+    auto j = fixture_json();
+    j["buffers"][0]["uri"] = "missing.bin";
+    cases.push_back({"missing-bin", j.dump(), 3, "/buffers/0/uri", "missing.bin"});
+  }
+  {
+    auto j = fixture_json();
+    j["accessors"][1]["count"] = 40;
+    cases.push_back({"accessor-outside-buffer", j.dump(), 1, "/accessors/1", "bufferView"});
+  }
+  {
+    FixtureKeys keys;
+    keys.times = {0.0f, 0.5f, 0.5f};
+    cases.push_back({"times-not-increasing", fixture_text(keys), 1, "/accessors/0", "not greater"});
+  }
+  {
+    FixtureKeys keys;
+    keys.rotations[5] = std::numeric_limits<float>::quiet_NaN();
+    cases.push_back({"nan-in-key", fixture_text(keys), 1, "/accessors/1", "key 1"});
+  }
+  {
+    auto j = fixture_json();
+    j["animations"][0]["channels"][0]["target"]["node"] = 9;
+    cases.push_back({"channel-node-out-of-range", j.dump(), 1, "/animations/0/channels/0/target/node", "node"});
+  }
+  return cases;
+}
+
+TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
+  TempDir dir;
+  for (const BadInput& c : bad_inputs()) {
+    const std::string file = c.name + ".gltf";
+    write_file_text(dir / file, c.bytes);
+    for (const auto& tool : kAllTools) {
+      const RunResult r = run(tool + " " + file + " -o out.glb", dir.path());
+      EXPECT_EQ(r.exit_code, c.exit_code) << tool << " " << c.name << ": " << r.err;
+      std::vector<std::string> parts{file + ": ", c.mentions};
+      if (!c.pointer.empty()) parts.push_back(": " + c.pointer + ": ");
+      EXPECT_TRUE(is_error_line(r.err, tool, parts)) << tool << " " << c.name;
+      EXPECT_FALSE(fs::exists(dir / "out.glb")) << tool << " " << c.name;
+      EXPECT_TRUE(r.out.empty());
+      // The same through stdin: the error names <stdin>.
+      const RunResult piped = run(tool + " -q", dir.path(), c.bytes);
+      EXPECT_EQ(piped.exit_code, c.exit_code) << tool << " " << c.name;
+      EXPECT_TRUE(is_error_line(piped.err, tool, {"<stdin>: ", c.mentions})) << tool << " " << c.name;
+      EXPECT_TRUE(piped.out.empty());
+    }
+  }
+}
+
+TEST(Contract, MissingInputFileIsIoError) {
+  TempDir dir;
+  const RunResult r = run("anim-retime --scale 2 nothing-here.glb -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_TRUE(is_error_line(r.err, "anim-retime", {"nothing-here.glb"}));
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+}
+
+TEST(Contract, FailedRunLeavesInputUntouchedEvenWhenOutputNamesIt) {
+  TempDir dir;
+  FixtureKeys keys;
+  keys.times = {0.0f, 0.5f, 0.5f};
+  const std::string broken = fixture_text(keys);
+  write_file_text(dir / "in.gltf", broken);
+  const RunResult r = run("anim-retime --scale 2 in.gltf -o in.gltf", dir.path());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(read_file_text(dir / "in.gltf"), broken);
+  // Nothing but the input is left in the folder (no temporary files).
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) files += e.path().filename().string()[0] != '.';
+  EXPECT_EQ(files, 1);
+}
+
+TEST(Contract, OutputMayReplaceItsInput) {
+  TempDir dir;
+  write_file_text(dir / "in.glb", read_file_text(kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb"));
+  ASSERT_EQ(run("anim-retime --scale 2 in.glb -o in.glb", dir.path()).exit_code, 0);
+  const RunResult info = run("anim-info in.glb", dir.path());
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto summary = nlohmann::json::parse(info.out);
+  EXPECT_NEAR(summary["animations"][0]["end_s"].get<double>(), 2 * 2.0833333, 1e-4);
+}
+
+TEST(Contract, SameInputAndArgumentsGiveIdenticalBytes) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF/CesiumMan.gltf";
+  for (const std::string args : {"anim-retime --scale 1.5", "anim-retime --fps 24", "anim-offset --by 0.25"}) {
+    ASSERT_EQ(run(args + " " + in + " -o a.glb", dir.path()).exit_code, 0);
+    ASSERT_EQ(run(args + " " + in + " -o b.gltf", dir.path()).exit_code, 0);
+    ASSERT_EQ(run("cat " + in + " | " + args + " --base-dir " + kAssets + "/CesiumMan/glTF > c.glb", dir.path()).exit_code, 0);
+    const std::string a = read_file_text(dir / "a.glb");
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, read_file_text(dir / "c.glb")) << args;
+    ASSERT_EQ(run(args + " " + in + " -o a2.glb", dir.path()).exit_code, 0);
+    ASSERT_EQ(run(args + " " + in + " -o b2.gltf", dir.path()).exit_code, 0);
+    EXPECT_EQ(a, read_file_text(dir / "a2.glb")) << args;
+    // The .gltf text names its own .bin, so b and b2 differ only in that name.
+    std::string b2 = read_file_text(dir / "b2.gltf");
+    const auto at = b2.find("b2.bin");
+    ASSERT_NE(at, std::string::npos);
+    b2.replace(at, 6, "b.bin");
+    EXPECT_EQ(read_file_text(dir / "b.gltf"), b2) << args;
+    EXPECT_EQ(read_file_text(dir / "b.bin"), read_file_text(dir / "b2.bin")) << args;
+  }
+}
+
+TEST(Contract, PipeGivesTheSameResultAsFiles) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  const RunResult piped =
+      run("cat " + in + " | anim-retime --scale 2 | anim-offset --by 0.5 | anim-info", dir.path());
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  ASSERT_EQ(run("anim-retime --scale 2 " + in + " -o a.glb", dir.path()).exit_code, 0);
+  ASSERT_EQ(run("anim-offset --by 0.5 a.glb -o b.gltf", dir.path()).exit_code, 0);
+  const RunResult files = run("anim-info b.gltf", dir.path());
+  ASSERT_EQ(files.exit_code, 0) << files.err;
+  EXPECT_EQ(piped.out, files.out);
+  const auto summary = nlohmann::json::parse(piped.out);
+  EXPECT_NEAR(summary["animations"][0]["start_s"].get<double>(), 2 * 0.041666668 + 0.5, 1e-5);
+  EXPECT_NEAR(summary["animations"][0]["end_s"].get<double>(), 2 * 2.0 + 0.5, 1e-5);
+}
+
+TEST(Contract, ClosedDownstreamPipeEndsQuietlyWithNonZeroCode) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  write_file_text(dir / "pipe.sh",
+                  "anim-retime --scale 2 " + in + " | head -c 16 > /dev/null\necho \"${PIPESTATUS[0]}\"\n");
+  const RunResult r = run("bash pipe.sh", dir.path());
+  EXPECT_EQ(r.out, "3\n");
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(Contract, WritesGlbIntoAPipe) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const RunResult r = run("anim-retime --scale 2 in.gltf | head -c 4", dir.path());
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, "glTF");
+}
+
+TEST(Contract, FormatFollowsExtensionAndOption) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  ASSERT_EQ(run("anim-retime --scale 2 in.gltf -o a.glb", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "a.glb").substr(0, 4), "glTF");
+  ASSERT_EQ(run("anim-retime --scale 2 in.gltf -o b.gltf", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "b.gltf").front(), '{');
+  EXPECT_TRUE(fs::exists(dir / "b.bin"));
+  ASSERT_EQ(run("anim-retime --scale 2 in.gltf --format embedded -o c.gltf", dir.path()).exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir / "c.bin"));
+  EXPECT_NE(read_file_text(dir / "c.gltf").find("data:application/octet-stream;base64,"), std::string::npos);
+  const RunResult stdout_gltf = run("anim-retime --format gltf in.gltf", dir.path());
+  EXPECT_EQ(stdout_gltf.exit_code, 2);
+  EXPECT_TRUE(is_error_line(stdout_gltf.err, "anim-retime", {"--format embedded"}));
+  const RunResult embedded = run("anim-retime --format embedded in.gltf", dir.path());
+  EXPECT_EQ(embedded.exit_code, 0);
+  EXPECT_EQ(embedded.out.front(), '{');
+}
+
+TEST(Contract, WarningsCanBeSilenced) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const RunResult loud = run("anim-retime in.gltf -o a.glb", dir.path());
+  EXPECT_EQ(loud.exit_code, 0);
+  EXPECT_NE(loud.err.find("anim-retime: warning: in.gltf: "), std::string::npos) << loud.err;
+  const RunResult quiet = run("anim-retime -q in.gltf -o b.glb", dir.path());
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+}
+
+}  // namespace
+}  // namespace anim::test

@@ -1,0 +1,76 @@
+// Test helpers that run the built tools as a user would: a shell command with stdin, stdout and
+// stderr in files, and small file utilities.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace anim::test {
+
+namespace fs = std::filesystem;
+
+inline std::string read_file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+inline void write_file_text(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out << bytes;
+}
+
+// A fresh folder for one test, removed when the test ends.
+class TempDir {
+ public:
+  TempDir() {
+    std::string templ = (fs::temp_directory_path() / "anim-test-XXXXXX").string();
+    path_ = ::mkdtemp(templ.data());
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `command` with /bin/sh in `dir`, the tools' folder first on PATH, stdin from `input`.
+inline RunResult run(const std::string& command, const fs::path& dir, const std::string& input = {}) {
+  const fs::path in = dir / ".stdin", out = dir / ".stdout", err = dir / ".stderr";
+  write_file_text(in, input);
+  const std::string full = "cd '" + dir.string() + "' && PATH='" ANIM_BIN_DIR "':\"$PATH\" " + "sh -c '" + command +
+                           "' < '" + in.string() + "' > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int status = std::system(full.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file_text(out);
+  r.err = read_file_text(err);
+  fs::remove(in);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+// Number of lines in a text.
+inline int line_count(const std::string& text) {
+  int n = 0;
+  for (const char c : text) n += c == '\n';
+  return n;
+}
+
+}  // namespace anim::test
