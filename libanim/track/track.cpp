@@ -31,8 +31,8 @@ float Clip::end_s() const {
 
 namespace {
 
-// Below this angle between two keys slerp and normalised lerp differ by less than float precision
-// (the difference grows like angle^3 / 60), and sin(angle) in the denominator loses accuracy.
+// Below this (half-)angle of 0.014 rad between two keys, slerp and normalised lerp differ by less
+// than float precision (the difference grows like angle^3 / 60), and acos has lost accuracy.
 constexpr float kNlerpMinDot = 0.9999f;
 
 // acos on [0, 1], Abramowitz & Stegun 4.4.46 (absolute error <= 2e-8): libm's acosf and sinf
@@ -82,16 +82,16 @@ void copy_key(const Track& track, std::size_t k, float* out) {
   if (track.kind == ValueKind::kQuaternion) normalize4(out);
 }
 
-// glTF order x, y, z, w; a and b need not be exactly unit, the result is. Slerp is latency-bound,
-// so two steps are taken off its dependency chain: the weights drop the common 1/sin(angle), as
-// the normalisation removes any common factor; and the squared length of w0 a + w1 b comes from
-// the weights and the dot products (no cancellation: w0, w1 and the signed dot are >= 0), so the
-// square root runs while the result is still being combined.
+// glTF order x, y, z, w; a and b need not be exactly unit, the result is. The weights are
+// sin((1-u)angle) and sin(u angle) without the common 1/sin(angle): normalising the result removes
+// any common factor, and the division was the longest step of slerp's latency-bound chain.
 inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* out) {
-  const float aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3];
-  const float bb = b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3];
-  const float ab = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-  const float d = std::fabs(ab);
+  float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  float sign = 1.0f;
+  if (d < 0.0f) {
+    d = -d;
+    sign = -1.0f;
+  }
   float w0;
   float w1;
   if (d > kNlerpMinDot) {
@@ -102,20 +102,12 @@ inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* 
     w0 = sin_half_pi((1.0f - u) * angle);
     w1 = sin_half_pi(u * angle);
   }
-  const float len2 = w0 * w0 * aa + w1 * w1 * bb + 2.0f * w0 * w1 * d;
-  w1 = std::copysign(w1, ab);
-  if (!(len2 > 0.0f)) {  // only for zero keys, which no valid rotation track has
-    out[0] = out[1] = out[2] = 0.0f;
-    out[3] = 1.0f;
-    return;
-  }
-  const float inv = 1.0f / std::sqrt(len2);
-  w0 *= inv;
-  w1 *= inv;
+  w1 *= sign;
   out[0] = w0 * a[0] + w1 * b[0];
   out[1] = w0 * a[1] + w1 * b[1];
   out[2] = w0 * a[2] + w1 * b[2];
   out[3] = w0 * a[3] + w1 * b[3];
+  normalize4(out);
 }
 
 // Interpolates inside key interval k (times[k] <= t < times[k + 1]). Never inlined, so that

@@ -3,7 +3,7 @@
 
 #include <limits>
 
-#include "cli/fixtures.h"
+#include "support/fixtures.h"
 #include "support/run.h"
 
 namespace anim::test {

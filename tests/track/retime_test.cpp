@@ -412,7 +412,7 @@ TEST(Trim, CubicQuaternionBoundaryKeysAreUnitAndClose) {
     std::vector<double> times;
     for (double t = 0.0; t <= track.end_s(); t += 1e-3) times.push_back(t);
     // Exact at the keys and to first order next to them; the normalisation costs a little between.
-    EXPECT_LE(max_difference(track, original, times, from_f), 2e-3) << "from " << from << " to " << to;
+    EXPECT_LE(max_difference(track, original, times, from_f), 1e-3) << "from " << from << " to " << to;
     EXPECT_LE(max_difference(track, original, {0.0, static_cast<double>(track.end_s())}, from_f), 1e-6);
   }
 }

@@ -1,0 +1,225 @@
+// Document-level retime: scale, duration, fps and trim on real assets, and their properties.
+#include <gtest/gtest.h>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/ops/retime.h"
+#include "support/assets.h"
+#include "support/fixtures.h"
+
+namespace anim::test {
+namespace {
+
+constexpr float kValueTolerance = 1e-5f;
+
+Document fixture_document(const FixtureKeys& keys = {}) {
+  const std::string text = fixture_text(keys);
+  auto doc = parse_document(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+                            [](const std::string&) -> Result<Bytes> { return make_error(ErrorCode::kIo, "none"); });
+  EXPECT_TRUE(doc.has_value());
+  return std::move(*doc);
+}
+
+std::vector<float> sample(const Track& t, float time) {
+  std::vector<float> out(t.width);
+  sample_track(t, time, out);
+  return out;
+}
+
+// For every track: edited(map(t)) == original(t) at many t inside the original's range.
+void expect_same_motion(const Clip& original, const Clip& edited, double scale, double shift) {
+  ASSERT_EQ(original.tracks.size(), edited.tracks.size());
+  for (std::size_t i = 0; i < original.tracks.size(); ++i) {
+    const Track& a = original.tracks[i];
+    const Track& b = edited.tracks[i];
+    for (int s = 0; s <= 50; ++s) {
+      const float t = a.start_s() + (a.end_s() - a.start_s()) * s / 50.0f;
+      const auto va = sample(a, t);
+      const auto vb = sample(b, static_cast<float>(t * scale + shift));
+      for (int c = 0; c < a.width; ++c) ASSERT_NEAR(va[c], vb[c], kValueTolerance) << "track " << i << " t=" << t;
+    }
+  }
+}
+
+TEST(Retime, ScaleStretchesEveryAnimationAboutTimeZero) {
+  const auto path = asset("Fox/glTF-Binary/Fox.glb");
+  const Document original = load_asset(path);
+  Document doc = load_asset(path);
+  RetimeOptions o;
+  o.scale = 2.0;
+  auto report = retime(doc, o);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_EQ(report->animations.size(), 3u);
+  for (int a = 0; a < 3; ++a) {
+    auto before = read_clip(original, a);
+    auto after = read_clip(doc, a);
+    ASSERT_TRUE(before && after);
+    EXPECT_NEAR(after->duration_s(), 2 * before->duration_s(), 1e-5);
+    expect_same_motion(*before, *after, 2.0, 0.0);
+  }
+}
+
+TEST(Retime, ScaleThenInverseIsIdentityOnEveryInterpolation) {
+  for (const char* file : {"InterpolationTest/glTF-Binary/InterpolationTest.glb", "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+                           "RiggedSimple/glTF-Binary/RiggedSimple.glb"}) {
+    const Document original = load_asset(asset(file));
+    Document doc = load_asset(asset(file));
+    for (const double k : {3.0, 1.0 / 3.0}) {
+      RetimeOptions o;
+      o.scale = k;
+      ASSERT_TRUE(retime(doc, o).has_value());
+    }
+    for (std::size_t a = 0; a < count_of(doc.json, "animations"); ++a) {
+      auto before = read_clip(original, static_cast<int>(a));
+      auto after = read_clip(doc, static_cast<int>(a));
+      ASSERT_TRUE(before && after);
+      for (std::size_t t = 0; t < before->tracks.size(); ++t)
+        for (std::size_t k = 0; k < before->tracks[t].times.size(); ++k)
+          EXPECT_NEAR(before->tracks[t].times[k], after->tracks[t].times[k], 1e-6) << file;
+      expect_same_motion(*before, *after, 1.0, 0.0);
+    }
+  }
+}
+
+TEST(Retime, DurationSetsEndMinusStart) {
+  Document doc = load_asset(asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  RetimeOptions o;
+  o.duration_s = 4.0;
+  ASSERT_TRUE(retime(doc, o).has_value());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip.has_value());
+  EXPECT_NEAR(clip->duration_s(), 4.0, 1e-5);
+}
+
+TEST(Retime, FpsPutsEveryTrackOnOneGridAndReportsTheError) {
+  const Document original = load_asset(asset("InterpolationTest/glTF-Binary/InterpolationTest.glb"));
+  Document doc = load_asset(asset("InterpolationTest/glTF-Binary/InterpolationTest.glb"));
+  RetimeOptions o;
+  o.fps = 120.0;
+  auto report = retime(doc, o);
+  ASSERT_TRUE(report.has_value());
+  for (std::size_t a = 0; a < count_of(doc.json, "animations"); ++a) {
+    auto before = read_clip(original, static_cast<int>(a));
+    auto after = read_clip(doc, static_cast<int>(a));
+    ASSERT_TRUE(before && after);
+    const Track& t = after->tracks[0];
+    const auto expected_keys = static_cast<std::size_t>(std::ceil(before->duration_s() * 120.0 - 1e-3)) + 1;
+    EXPECT_EQ(t.key_count(), expected_keys);
+    EXPECT_NEAR(t.times[1] - t.times[0], 1.0 / 120.0, 1e-6);
+    EXPECT_NE(t.interpolation, Interpolation::kCubicSpline);
+    EXPECT_EQ(t.interpolation == Interpolation::kStep, before->tracks[0].interpolation == Interpolation::kStep);
+    EXPECT_TRUE(report->animations[a].resampled);
+  }
+  // The LINEAR samplers lie on the grid already except between grid points: tiny error; the
+  // CUBICSPLINE ones are approximated by chords: a measurable but small error.
+  double worst = 0;
+  for (const auto& e : report->animations) worst = std::max({worst, e.max_vector_error, e.max_rotation_error_rad});
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(worst, 0.05);
+}
+
+TEST(Retime, TrimKeepsTheMotionAndStartsAtFrom) {
+  const Document original = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  RetimeOptions o;
+  o.animation = "Survey";
+  o.trim_from_s = 1.0;
+  o.trim_to_s = 2.0;
+  ASSERT_TRUE(retime(doc, o).has_value());
+  auto before = read_clip(original, 0);
+  auto after = read_clip(doc, 0);
+  ASSERT_TRUE(before && after);
+  EXPECT_NEAR(after->start_s(), 0.0, 1e-6);
+  EXPECT_NEAR(after->end_s(), 1.0, 1e-5);
+  for (std::size_t i = 0; i < before->tracks.size(); ++i)
+    for (int s = 0; s <= 20; ++s) {
+      const float t = 1.0f + s / 20.0f;
+      const auto va = sample(before->tracks[i], t);
+      const auto vb = sample(after->tracks[i], t - 1.0f);
+      for (int c = 0; c < before->tracks[i].width; ++c) ASSERT_NEAR(va[c], vb[c], kValueTolerance);
+    }
+  // The other animations are untouched.
+  auto walk_before = read_clip(original, 1);
+  auto walk_after = read_clip(doc, 1);
+  ASSERT_TRUE(walk_before && walk_after);
+  EXPECT_EQ(walk_before->tracks[0].times, walk_after->tracks[0].times);
+}
+
+TEST(Retime, TrimStartingBeforeTheFirstKeyKeepsTheLeadIn) {
+  // RiggedSimple's keys start at 0.0417 s: trimming from 0 keeps that lead-in.
+  Document doc = load_asset(asset("RiggedSimple/glTF-Binary/RiggedSimple.glb"));
+  RetimeOptions o;
+  o.trim_from_s = 0.0;
+  o.trim_to_s = 1.0;
+  ASSERT_TRUE(retime(doc, o).has_value());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip.has_value());
+  EXPECT_NEAR(clip->start_s(), 0.0416667, 1e-5);
+  EXPECT_NEAR(clip->end_s(), 1.0, 1e-5);
+}
+
+TEST(Retime, RejectsOptionValuesOutOfRange) {
+  struct Case {
+    RetimeOptions options;
+    const char* mentions;
+  };
+  std::vector<Case> cases(7);
+  cases[0].options.scale = -1;
+  cases[0].mentions = "--scale";
+  cases[1].options.scale = std::numeric_limits<double>::infinity();
+  cases[1].mentions = "--scale";
+  cases[2].options.duration_s = 0;
+  cases[2].mentions = "--duration";
+  cases[3].options.fps = -30;
+  cases[3].mentions = "--fps";
+  cases[4].options.scale = 2;
+  cases[4].options.duration_s = 2;
+  cases[4].mentions = "cannot be combined";
+  cases[5].options.trim_from_s = 2;
+  cases[5].options.trim_to_s = 1;
+  cases[5].mentions = "--trim";
+  cases[6].options.trim_from_s = 5;
+  cases[6].options.trim_to_s = 6;
+  cases[6].mentions = "does not overlap";
+  for (const Case& c : cases) {
+    Document doc = fixture_document();
+    auto r = retime(doc, c.options);
+    ASSERT_FALSE(r.has_value()) << c.mentions;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(Retime, RejectsUnknownAnimation) {
+  Document doc = fixture_document();
+  RetimeOptions o;
+  o.animation = "Walk";
+  o.scale = 2;
+  auto r = retime(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().pointer, "/animations");
+  EXPECT_NE(r.error().message.find("'Turn'"), std::string::npos) << "lists the animations there are";
+}
+
+TEST(Retime, ScaleThatOverflowsFloatTimesIsRejected) {
+  Document doc = fixture_document();
+  RetimeOptions o;
+  o.scale = 1e300;
+  auto r = retime(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+}
+
+TEST(Retime, SelectsAnimationByIndex) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  RetimeOptions o;
+  o.animation = "2";
+  o.scale = 2;
+  auto report = retime(doc, o);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_EQ(report->animations.size(), 1u);
+  EXPECT_EQ(report->animations[0].name, "Run");
+}
+
+}  // namespace
+}  // namespace anim::test
