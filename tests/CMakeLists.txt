@@ -23,3 +23,8 @@ foreach(dir ${TEST_MODULES})
     gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
   endif()
 endforeach()
+
+# `make install` gives a usable package: headers, static library and find_package(libanim).
+add_test(NAME install.find_package
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(install.find_package PROPERTIES LABELS install)

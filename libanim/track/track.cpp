@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <type_traits>
 
 namespace anim {
 
@@ -110,6 +111,35 @@ inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* 
   normalize4(out);
 }
 
+// Kept out of sample_segment: its register pressure would make every LINEAR call save registers.
+[[gnu::noinline]] void sample_cubic(const Track& track, std::size_t k, float td, float u, float* out) {
+  const std::size_t w = static_cast<std::size_t>(track.width);
+  // Per key: [in-tangent a, value v, out-tangent b]; tangents are per second, hence * td.
+  const float* key0 = track.values.data() + k * 3 * w;
+  const float* v0 = key0 + w;
+  const float* b0 = key0 + 2 * w;
+  const float* a1 = key0 + 3 * w;
+  const float* v1 = key0 + 4 * w;
+  const float u2 = u * u;
+  const float u3 = u2 * u;
+  const float h00 = 2.0f * u3 - 3.0f * u2 + 1.0f;
+  const float h10 = td * (u3 - 2.0f * u2 + u);
+  const float h01 = -2.0f * u3 + 3.0f * u2;
+  const float h11 = td * (u3 - u2);
+  // Fixed trip counts for T/S and R let the compiler unroll; weights take any width.
+  const auto blend = [&](auto width) {
+    for (std::size_t i = 0; i < width; ++i) out[i] = h00 * v0[i] + h10 * b0[i] + h01 * v1[i] + h11 * a1[i];
+  };
+  if (w == 3) {
+    blend(std::integral_constant<std::size_t, 3>{});
+  } else if (w == 4) {
+    blend(std::integral_constant<std::size_t, 4>{});
+  } else {
+    blend(w);
+  }
+  if (track.kind == ValueKind::kQuaternion) normalize4(out);
+}
+
 // Interpolates inside key interval k (times[k] <= t < times[k + 1]). Never inlined, so that
 // sample_track and TrackCursor run the very same instructions and agree to the bit whatever the
 // compiler does with floating-point contraction at each call site.
@@ -138,23 +168,9 @@ inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* 
       for (std::size_t i = 0; i < w; ++i) out[i] = a[i] + u * (b[i] - a[i]);
       return;
     }
-    case Interpolation::kCubicSpline: {
-      // Per key: [in-tangent a, value v, out-tangent b]; tangents are per second, hence * td.
-      const float* key0 = track.values.data() + k * 3 * w;
-      const float* v0 = key0 + w;
-      const float* b0 = key0 + 2 * w;
-      const float* a1 = key0 + 3 * w;
-      const float* v1 = key0 + 4 * w;
-      const float u2 = u * u;
-      const float u3 = u2 * u;
-      const float h00 = 2.0f * u3 - 3.0f * u2 + 1.0f;
-      const float h10 = td * (u3 - 2.0f * u2 + u);
-      const float h01 = -2.0f * u3 + 3.0f * u2;
-      const float h11 = td * (u3 - u2);
-      for (std::size_t i = 0; i < w; ++i) out[i] = h00 * v0[i] + h10 * b0[i] + h01 * v1[i] + h11 * a1[i];
-      if (track.kind == ValueKind::kQuaternion) normalize4(out);
+    case Interpolation::kCubicSpline:
+      sample_cubic(track, k, td, u, out);
       return;
-    }
   }
 }
 

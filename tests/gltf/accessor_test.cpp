@@ -288,6 +288,17 @@ TEST(Accessor, NormalizesSparseValues) {
   EXPECT_EQ(*read_accessor_floats(doc, 0), (std::vector<float>{0.0f, 1.0f, 0.0f}));
 }
 
+// Sparse values follow the base accessor's alignment rules, so byte matrices keep their column padding.
+TEST(Accessor, SkipsTheColumnPaddingOfSparseMatrixValues) {
+  GltfBuilder b;
+  b.add_accessor(b.add_view({1, 2, 99, 99, 3, 4, 99, 99, 5, 6, 99, 99, 7, 8, 99, 99}), 5121, "MAT2", 2);
+  add_sparse(b, 0, 1, 5121, b.add_view({1}), b.add_view({10, 20, 99, 99, 30, 40, 99, 99}));
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  auto read = read_accessor_floats(doc, 0);
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(*read, (std::vector<float>{1, 2, 3, 4, 10, 20, 30, 40}));
+}
+
 TEST(Accessor, RejectsASparseIndexOutOfRange) {
   GltfBuilder b;
   b.add_floats({0, 1, 2}, "SCALAR", 1);

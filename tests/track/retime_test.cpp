@@ -39,12 +39,6 @@ std::vector<float> sample(const Track& track, double t) {
   return out;
 }
 
-std::vector<float> random_unit_quat(std::mt19937& rng) {
-  std::normal_distribution<float> n(0.0f, 1.0f);
-  const glm::vec4 q = glm::normalize(glm::vec4(n(rng), n(rng), n(rng), n(rng)));
-  return {q.x, q.y, q.z, q.w};
-}
-
 // A random walk from first_s with random gaps: values change by at most 0.1 (rotations by 0.2 rad)
 // from key to key, so slopes stay below about 2 per second as in real animation; the float
 // rounding of key times then moves sampled values by well under 1e-6.
