@@ -28,7 +28,8 @@ target_include_directories(anim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include>)
 target_compile_definitions(anim PUBLIC ANIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco)
+# Static Draco and libstdc++ keep start-up to the dynamic loader's minimum: a pipe stage runs often.
+target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static)
 set_target_properties(anim PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME anim)
 
 # ---- tools -----------------------------------------------------------------
@@ -43,6 +44,7 @@ foreach(dir ${TOOL_DIRS})
   if(IS_DIRECTORY ${dir} AND NOT tool STREQUAL "common" AND EXISTS ${dir}/main.cpp)
     add_executable(${tool} ${dir}/main.cpp)
     target_link_libraries(${tool} PRIVATE anim_tools_common)
+    target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
     set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     list(APPEND ANIM_TOOLS ${tool})
   endif()

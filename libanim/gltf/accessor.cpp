@@ -86,7 +86,7 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
     const auto vview = buffer_view_bytes(doc, jv["bufferView"].get<int>());
     const std::size_t ioff = ji.value("byteOffset", std::size_t{0});
     const std::size_t voff = jv.value("byteOffset", std::size_t{0});
-    if (ioff + n * component_size(ict) > iview.size() || voff + n * l.element_size > vview.size())
+    if (ioff > iview.size() || voff > vview.size() || n > (iview.size() - ioff) / component_size(ict) || n > (vview.size() - voff) / l.element_size)
       return make_error(ErrorCode::kBadInput, "sparse data lies outside its bufferView", where);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t target = component_to_uint(iview.data() + ioff + k * component_size(ict), ict);
@@ -94,7 +94,7 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
         return make_error(ErrorCode::kBadInput, "sparse index " + std::to_string(target) + " is out of range",
                           where + "/indices");
       for (int c = 0; c < l.components; ++c)
-        out[target * l.components + c] = convert(vview.data() + voff + k * l.element_size + c * csize,
+        out[target * l.components + c] = convert(vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
                                                  l.component_type, l.normalized);
     }
   }

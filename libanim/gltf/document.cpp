@@ -111,7 +111,7 @@ Result<void> check_asset(const Json& json) {
   return {};
 }
 
-Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, const UriReader& read_uri) {
+Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, const UriReader& read_uri, Bytes* owned) {
   const std::size_t n = count_of(doc.json, "buffers");
   doc.buffers.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -123,7 +123,16 @@ Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, cons
     auto uri = buffer.find("uri");
     if (uri == buffer.end()) {
       if (!is_glb || i != 0 || !glb.has_bin) return bad("buffer has no uri and there is no GLB BIN chunk for it", where);
-      doc.buffers[i].assign(glb.bin.begin(), glb.bin.end());
+      if (owned) {
+        // The BIN chunk moves to the front of the input's own storage: no second copy of the data.
+        const auto offset = static_cast<std::size_t>(glb.bin.data() - owned->data());
+        const std::size_t size = glb.bin.size();
+        std::memmove(owned->data(), owned->data() + offset, size);
+        owned->resize(size);
+        doc.buffers[i] = std::move(*owned);
+      } else {
+        doc.buffers[i].assign(glb.bin.begin(), glb.bin.end());
+      }
     } else if (!uri->is_string()) {
       return bad("'uri' must be a string", where + "/uri");
     } else if (is_data_uri(uri->get_ref<const std::string&>())) {
@@ -194,7 +203,7 @@ Result<void> check_accessors(const Document& doc) {
       const Json& view = doc.json["bufferViews"][acc["bufferView"].get<std::size_t>()];
       auto offset = get_size(acc, "byteOffset", where, 0);
       if (!offset) return offset.error();
-      const std::size_t end = *offset + (layout->count - 1) * layout->stride + layout->element_size;
+      const std::size_t end = layout->count - 1 > (view.value("byteLength", std::size_t{0}) / layout->stride) ? SIZE_MAX : *offset + (layout->count - 1) * layout->stride + layout->element_size;
       const std::size_t view_length = view.value("byteLength", std::size_t{0});
       if (end > view_length)
         return bad("accessor needs bytes up to " + std::to_string(end) + " but its bufferView " +
@@ -288,7 +297,9 @@ std::size_t count_of(const Json& json, const char* collection) {
   return it != json.end() && it->is_array() ? it->size() : 0;
 }
 
-Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriReader& read_uri) {
+namespace {
+
+Result<Document> parse(std::span<const std::uint8_t> bytes, const UriReader& read_uri, Bytes* owned) {
   if (bytes.empty()) return bad("empty input (expected .gltf JSON or .glb bytes)");
   Document doc;
   GlbChunks glb;
@@ -313,7 +324,7 @@ Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriRe
       auto it = doc.json.find(collection);
       if (it != doc.json.end() && !it->is_array()) return bad(std::string("'") + collection + "' must be an array", std::string("/") + collection);
     }
-    ANIM_TRY(load_buffers(doc, glb, is_glb, read_uri));
+    ANIM_TRY(load_buffers(doc, glb, is_glb, read_uri, owned));
     ANIM_TRY(check_buffer_views(doc));
     ANIM_TRY(check_accessors(doc));
     ANIM_TRY(load_images(doc, read_uri));
@@ -325,6 +336,17 @@ Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriRe
     return bad("malformed glTF: " + strip_json_exception_id(e.what()));
   }
   return doc;
+}
+
+}  // namespace
+
+Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriReader& read_uri) {
+  return parse(bytes, read_uri, nullptr);
+}
+
+Result<Document> parse_document(Bytes&& bytes, const UriReader& read_uri) {
+  Bytes owned = std::move(bytes);
+  return parse(owned, read_uri, &owned);
 }
 
 int add_buffer_view(Document& doc, std::span<const std::uint8_t> data) {

@@ -50,6 +50,8 @@ using UriReader = std::function<Result<Bytes>(const std::string& relative_path)>
 // Parses a .glb or .gltf (format told by the bytes: GLB magic "glTF", else JSON), loading external
 // buffers and images through read_uri. Errors name the JSON pointer of the offending object.
 Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriReader& read_uri);
+// The same, reusing the input's storage for a GLB's BIN chunk instead of copying it.
+Result<Document> parse_document(Bytes&& bytes, const UriReader& read_uri);
 
 struct WriteOptions {
   FileFormat format = FileFormat::kGlb;

@@ -55,43 +55,62 @@ void prune(Document& doc) {
                     for_each_buffer_view_ref);
 }
 
-void pad_to_4(Bytes& bytes, std::uint8_t fill) {
-  while (bytes.size() % 4 != 0) bytes.push_back(fill);
-}
+// Where each piece of the one output buffer comes from: every bufferView in index order (then, for
+// GLB, every image that had a uri), each start 4-byte aligned.
+struct BufferLayout {
+  struct Piece {
+    std::span<const std::uint8_t> bytes;
+    std::size_t offset;
+  };
+  std::vector<Piece> pieces;
+  std::size_t size = 0;
 
-// Copies every bufferView into one new buffer, in index order, each start 4-byte aligned.
-Bytes pack_buffer_views(Document& doc) {
-  Bytes packed;
+  std::size_t add(std::span<const std::uint8_t> bytes) {
+    const std::size_t offset = (size + 3) & ~std::size_t{3};
+    pieces.push_back({bytes, offset});
+    size = offset + bytes.size();
+    return offset;
+  }
+  // Copies the pieces into dest (size bytes, zero-filled padding).
+  void copy_to(std::uint8_t* dest) const {
+    std::size_t at = 0;
+    for (const Piece& p : pieces) {
+      std::memset(dest + at, 0, p.offset - at);
+      if (!p.bytes.empty()) std::memcpy(dest + p.offset, p.bytes.data(), p.bytes.size());
+      at = p.offset + p.bytes.size();
+    }
+  }
+};
+
+// Lays out every bufferView in the output buffer and points the bufferViews at it. The spans stay
+// valid while doc.buffers is not modified.
+BufferLayout layout_buffer_views(Document& doc) {
+  BufferLayout layout;
   auto views = doc.json.find("bufferViews");
-  if (views == doc.json.end()) return packed;
-  std::size_t total = 0;
-  for (const auto& view : *views) total += view["byteLength"].get<std::size_t>() + 3;
-  packed.reserve(total);
+  if (views == doc.json.end()) return layout;
   for (auto& view : *views) {
     const Bytes& source = doc.buffers[view["buffer"].get<std::size_t>()];
     const std::size_t offset = view.value("byteOffset", std::size_t{0});
     const std::size_t length = view["byteLength"].get<std::size_t>();
-    pad_to_4(packed, 0);
-    const std::size_t new_offset = packed.size();
-    packed.insert(packed.end(), source.begin() + offset, source.begin() + offset + length);
+    const std::size_t new_offset = layout.add(std::span(source).subspan(offset, length));
     view["buffer"] = 0;
     if (new_offset == 0)
       view.erase("byteOffset");
     else
       view["byteOffset"] = new_offset;
   }
-  return packed;
+  return layout;
 }
 
-void append_image_views(Document& doc, Bytes& packed) {
+// GLB: images given by uri move into the buffer, as bufferViews with a mimeType.
+void layout_images(Document& doc, BufferLayout& layout) {
   for (std::size_t i = 0; i < doc.image_bytes.size(); ++i) {
     const Bytes& image = doc.image_bytes[i];
     if (image.empty()) continue;
     Json& j = doc.json["images"][i];
-    pad_to_4(packed, 0);
-    Json view = {{"buffer", 0}, {"byteOffset", packed.size()}, {"byteLength", image.size()}};
-    if (packed.empty()) view.erase("byteOffset");
-    packed.insert(packed.end(), image.begin(), image.end());
+    const std::size_t offset = layout.add(image);
+    Json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", image.size()}};
+    if (offset == 0) view.erase("byteOffset");
     Json& views = doc.json["bufferViews"];
     if (!views.is_array()) views = Json::array();
     views.push_back(std::move(view));
@@ -136,27 +155,30 @@ std::string safe_relative_path(const std::string& uri) {
   return path;
 }
 
-Bytes glb_container(const std::string& json_text, const Bytes& bin) {
-  Bytes json_chunk(json_text.begin(), json_text.end());
-  pad_to_4(json_chunk, ' ');
-  Bytes bin_chunk = bin;
-  pad_to_4(bin_chunk, 0);
-  const std::size_t total = 12 + 8 + json_chunk.size() + (bin.empty() ? 0 : 8 + bin_chunk.size());
-  Bytes out;
-  out.reserve(total);
-  auto put_u32 = [&out](std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+// The GLB bytes, written once into one allocation: header, JSON chunk, BIN chunk.
+Bytes glb_container(const std::string& json_text, const BufferLayout& bin) {
+  const std::size_t json_size = (json_text.size() + 3) & ~std::size_t{3};
+  const std::size_t bin_size = (bin.size + 3) & ~std::size_t{3};
+  const std::size_t total = 12 + 8 + json_size + (bin.size == 0 ? 0 : 8 + bin_size);
+  Bytes out(total);
+  std::uint8_t* p = out.data();
+  auto put_u32 = [&p](std::uint32_t v) {
+    std::memcpy(p, &v, 4);  // GLB is little-endian, as is every machine this builds for
+    p += 4;
   };
   put_u32(0x46546C67);
   put_u32(2);
   put_u32(static_cast<std::uint32_t>(total));
-  put_u32(static_cast<std::uint32_t>(json_chunk.size()));
+  put_u32(static_cast<std::uint32_t>(json_size));
   put_u32(0x4E4F534A);
-  out.insert(out.end(), json_chunk.begin(), json_chunk.end());
-  if (!bin.empty()) {
-    put_u32(static_cast<std::uint32_t>(bin_chunk.size()));
+  std::memcpy(p, json_text.data(), json_text.size());
+  std::memset(p + json_text.size(), ' ', json_size - json_text.size());
+  p += json_size;
+  if (bin.size != 0) {
+    put_u32(static_cast<std::uint32_t>(bin_size));
     put_u32(0x004E4942);
-    out.insert(out.end(), bin_chunk.begin(), bin_chunk.end());
+    bin.copy_to(p);
+    std::memset(p + bin.size, 0, bin_size - bin.size);
   }
   return out;
 }
@@ -167,8 +189,8 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
   std::vector<OutputFile> files(1);
   try {
     prune(doc);
-    Bytes packed = pack_buffer_views(doc);
-    if (options.format == FileFormat::kGlb) append_image_views(doc, packed);
+    BufferLayout layout = layout_buffer_views(doc);
+    if (options.format == FileFormat::kGlb) layout_images(doc, layout);
 
     for (std::size_t i = 0; i < doc.image_bytes.size(); ++i) {
       const Bytes& image = doc.image_bytes[i];
@@ -190,17 +212,22 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
       buffer = std::move((*it)[0]);
     buffer.erase("uri");
     buffer.erase("byteLength");
-    if (packed.empty()) {
+    Bytes packed;  // the buffer as one array, for the text formats
+    if (options.format != FileFormat::kGlb && layout.size != 0) {
+      packed.resize(layout.size);
+      layout.copy_to(packed.data());
+    }
+    if (layout.size == 0) {
       doc.json.erase("buffers");
     } else {
       if (options.format == FileFormat::kEmbedded) buffer["uri"] = make_data_uri("application/octet-stream", packed);
       if (options.format == FileFormat::kGltf) buffer["uri"] = percent_encode_path(options.bin_name);
-      buffer["byteLength"] = packed.size();
+      buffer["byteLength"] = layout.size;
       doc.json["buffers"] = Json::array({std::move(buffer)});
     }
 
     if (options.format == FileFormat::kGlb) {
-      files[0].bytes = glb_container(doc.json.dump(), packed);
+      files[0].bytes = glb_container(doc.json.dump(), layout);
     } else {
       const std::string text = doc.json.dump(2) + "\n";
       files[0].bytes.assign(text.begin(), text.end());

@@ -48,8 +48,9 @@ ResampleError resample(Clip& clip, double fps);
 
 // Keeps the part [from_s, to_s] of every track, then shifts it so that from_s becomes time 0.
 // Keys are added at from_s and to_s where they are not keys already, so the kept curve is the same
-// (for CUBICSPLINE the new keys get the curve's derivative as tangents; where a boundary falls in
-// a hold, the neighbour's facing tangent is zeroed so the hold stays flat). A quaternion
+// (for CUBICSPLINE the new keys get the curve's derivative as tangents; the kept keys keep theirs,
+// which are per second and so need no rescaling for the shorter interval; where a boundary falls
+// in a hold, the neighbour's facing tangent is zeroed so the hold stays flat). A quaternion
 // CUBICSPLINE boundary key is stored normalised, as glTF requires, with the normalised curve's
 // derivative, so there the curve matches to first order rather than exactly. A track that is
 // constant over the range (one key, all keys <= from_s, or all keys >= to_s) becomes one key at

@@ -209,7 +209,7 @@ void TrackCursor::sample(float t, std::span<float> out) {
     return copy_key(track, 0, out.data());
   }
   if (t >= times[n - 1]) {
-    key_ = n - 2;  // n >= 2 here: with one key the first test caught every t <= times[0]
+    key_ = n >= 2 ? n - 2 : 0;  // the last interval, where the next increasing time will land
     return copy_key(track, n - 1, out.data());
   }
   // From here times[0] < t < times[n - 1], so n >= 2 and the answer lies in [0, n - 2].

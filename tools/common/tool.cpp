@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -48,12 +49,30 @@ Result<Bytes> read_stream(std::FILE* f, const std::string& name) {
 }
 
 Result<Bytes> read_file(const fs::path& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) return io_error("cannot read '" + path.string() + "': it is a directory");
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return io_error("cannot read '" + path.string() + "': " + std::strerror(errno));
-  auto bytes = read_stream(f, "'" + path.string() + "'");
-  std::fclose(f);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return io_error("cannot read '" + path.string() + "': " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    return io_error("cannot read '" + path.string() + "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : std::strerror(errno)));
+  }
+  // One read of the size the file has; a file that grows meanwhile is read to its end all the same.
+  Bytes bytes(static_cast<std::size_t>(st.st_size) + 1);
+  std::size_t used = 0;
+  while (true) {
+    const ssize_t n = ::read(fd, bytes.data() + used, bytes.size() - used);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int saved = errno;
+      ::close(fd);
+      return io_error("cannot read '" + path.string() + "': " + std::strerror(saved));
+    }
+    if (n == 0) break;
+    used += static_cast<std::size_t>(n);
+    if (used == bytes.size()) bytes.resize(bytes.size() * 2);
+  }
+  ::close(fd);
+  bytes.resize(used);
   return bytes;
 }
 
@@ -171,7 +190,7 @@ Result<Document> Context::read_input() const {
                                                      (base / relative).lexically_normal().string() + "')");
     return data;
   };
-  return parse_document(*bytes, reader);
+  return parse_document(std::move(*bytes), reader);
 }
 
 Result<void> Context::write_output(Document&& doc) const {
@@ -225,6 +244,10 @@ Result<double> parse_number(const std::string& text, const std::string& option) 
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output) {
   std::setlocale(LC_ALL, "C");
+  // Large buffers come from the heap and are reused there, instead of fresh mmap'd pages that
+  // fault in one by one: a pipe stage touches each byte only a few times.
+  ::mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::signal(SIGPIPE, SIG_IGN);  // EPIPE is handled as an error value instead
   IoOptions io;
   Context context(info, io);
