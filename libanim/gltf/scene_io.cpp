@@ -104,6 +104,12 @@ std::vector<glm::mat4> world_matrices(const NodeTree& tree) {
   return world;
 }
 
+Pose rest_pose(const NodeTree& tree) {
+  Pose pose;
+  pose.local = tree.local;
+  return pose;
+}
+
 namespace {
 
 Result<Skeleton> skeleton_of_nodes(const Document& doc, const NodeTree& tree, const std::vector<int>& nodes,

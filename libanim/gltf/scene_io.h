@@ -9,6 +9,7 @@
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 #include "libanim/math/transform.h"
+#include "libanim/sample/pose.h"
 #include "libanim/skeleton/skeleton.h"
 
 namespace anim {
@@ -23,8 +24,11 @@ struct NodeTree {
 // parents, a cycle, a malformed matrix/translation/rotation/scale (each names the node).
 Result<NodeTree> read_node_tree(const Document& doc);
 
-// World matrix of every node (parents first).
+// World matrix of every node in the rest pose (the nodes' own transforms).
 std::vector<glm::mat4> world_matrices(const NodeTree& tree);
+
+// The rest pose of every node (node transforms as the file gives them), for apply_clip.
+Pose rest_pose(const NodeTree& tree);
 
 // The skeleton of skin `index`: its joints, each parented to its nearest ancestor joint (the local
 // transform then spans the nodes between), roots' parent space = world matrix of their parent node.

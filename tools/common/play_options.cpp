@@ -1,0 +1,31 @@
+// --mode/--weight parsing shared by the tools that write animations.
+#include "tools/common/play_options.h"
+
+#include <cmath>
+
+#include "tools/common/tool.h"
+
+namespace anim::tools {
+
+void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode) {
+  app.add_option("--mode", options.mode,
+                 std::string("cycle (loops) or action (plays once); default ") + play_mode_name(default_mode) +
+                     "; stored in the animation's extras.anim_tools");
+  app.add_option("--weight", options.weight, "blend weight W > 0 that anim-mix gives this animation")
+      ->capture_default_str();
+}
+
+Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mode) {
+  PlayInfo info;
+  info.mode = default_mode;
+  if (!options.mode.empty()) {
+    const auto mode = parse_play_mode(options.mode);
+    if (!mode) return usage_error("--mode must be cycle or action, not '" + options.mode + "'");
+    info.mode = *mode;
+  }
+  if (!std::isfinite(options.weight) || options.weight <= 0) return usage_error("--weight must be a positive number");
+  info.weight = options.weight;
+  return info;
+}
+
+}  // namespace anim::tools

@@ -1,0 +1,24 @@
+// The --mode and --weight options of every tool that writes an animation (see libanim/gltf/play_info.h).
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/play_info.h"
+
+namespace anim::tools {
+
+struct PlayOptions {
+  std::string mode;   // "" = the tool's default
+  double weight = 1.0;
+};
+
+// Adds --mode cycle|action and --weight W (> 0); `default_mode` is shown in --help.
+void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode);
+
+// The PlayInfo the options ask for (kUsage error for a bad mode or weight).
+Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mode);
+
+}  // namespace anim::tools
