@@ -35,8 +35,10 @@ test: build
 demo: build
 	@sh pipelines/demo.sh $(BUILD)/bin out
 
+# Google Benchmark kernels, then whole-process timings (needs hyperfine; see docs/performance.md).
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2; done
+	@sh bench/tools.sh $(BUILD)
 
 install: build
 	@cmake --install $(BUILD) --prefix $(PREFIX)

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include <fcntl.h>
-#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -244,10 +243,6 @@ Result<double> parse_number(const std::string& text, const std::string& option) 
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output) {
   std::setlocale(LC_ALL, "C");
-  // Large buffers come from the heap and are reused there, instead of fresh mmap'd pages that
-  // fault in one by one: a pipe stage touches each byte only a few times.
-  ::mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::signal(SIGPIPE, SIG_IGN);  // EPIPE is handled as an error value instead
   IoOptions io;
   Context context(info, io);
