@@ -6,7 +6,9 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 PREFIX ?= /usr/local
 
 DEB_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev \
-                libdraco-dev libgtest-dev libbenchmark-dev nodejs npm
+                libdraco-dev libgtest-dev libbenchmark-dev
+# node and npm run the validator; a machine may have them from elsewhere than Debian's packages.
+NODE_PACKAGES := $(if $(shell command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 && echo yes),,nodejs npm)
 
 .PHONY: all deps build test demo bench install clean
 
@@ -14,7 +16,7 @@ all: build
 
 # Installs the Debian packages that are not there yet (needs root and the Debian registry).
 deps:
-	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	@missing=$$(for p in $(DEB_PACKAGES) $(NODE_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing: $$missing"; \
 	  if [ "$$(id -u)" -ne 0 ]; then echo "error: missing packages ($$missing); run as root or install them" >&2; exit 1; fi; \
