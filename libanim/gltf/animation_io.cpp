@@ -95,8 +95,13 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
   const Json old_samplers = animation.contains("samplers") ? animation["samplers"] : Json::array();
   const Json old_channels = animation.contains("channels") ? animation["channels"] : Json::array();
   AccessorWriter writer(doc);
+  std::vector<bool> drives_weights(clip.tracks.size(), false);
+  for (const Channel& c : clip.channels)
+    if (c.path == TrackPath::kWeights && c.track >= 0 && static_cast<std::size_t>(c.track) < clip.tracks.size())
+      drives_weights[c.track] = true;
   Json samplers = Json::array();
-  for (const Track& track : clip.tracks) {
+  for (std::size_t t = 0; t < clip.tracks.size(); ++t) {
+    const Track& track = clip.tracks[t];
     Json sampler = Json::object();
     int old_input = -1, old_output = -1;
     if (track.source >= 0 && static_cast<std::size_t>(track.source) < old_samplers.size()) {
@@ -105,8 +110,8 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
       old_output = sampler.value("output", -1);
     }
     // Morph weights are stored as SCALARs, one per target; other paths as one element per value.
-    const bool scalar_elements =
-        old_output >= 0 ? doc.json["accessors"][old_output].value("type", "") == "SCALAR" : track.width == 1;
+    const bool scalar_elements = drives_weights[t] || track.width == 1 ||
+                                 (old_output >= 0 && doc.json["accessors"][old_output].value("type", "") == "SCALAR");
     sampler["input"] = writer.put(track.times, old_input, "SCALAR", true);
     sampler["output"] = writer.put(track.values, old_output, scalar_elements ? "SCALAR" : vector_type(track.width), false);
     // LINEAR is the default: leave the property absent where the input had it absent.
