@@ -199,6 +199,10 @@ Result<void> check_accessors(const Document& doc) {
     }
     auto layout = accessor_layout(doc.json, i);
     if (!layout) return layout.error();
+    // An accessor without a bufferView reads as zeros: bound what it may make a reader allocate.
+    constexpr std::size_t kMaxImplicitBytes = std::size_t{1} << 31;
+    if (!acc.contains("bufferView") && *count > kMaxImplicitBytes / layout->element_size)
+      return make_error(ErrorCode::kUnsupported, "accessor without a bufferView is larger than 2 GiB", where + "/count");
     if (acc.contains("bufferView")) {
       const Json& view = doc.json["bufferViews"][acc["bufferView"].get<std::size_t>()];
       auto offset = get_size(acc, "byteOffset", where, 0);

@@ -139,8 +139,16 @@ Result<Skeleton> skeleton_of_nodes(const Document& doc, const NodeTree& tree, co
       parents[b] = bone_of[p];
       rest[b] = p == tree.parents[node] ? tree.local[node] : from_matrix(between);
     } else {
-      rest[b] = tree.local[node];
-      if (!root_seen && tree.parents[node] >= 0) root_parent = world[tree.parents[node]];
+      // Model space is the frame of the first root's parent; a root under another parent gets the
+      // transform between the two folded into its rest transform, so its world matrix is kept.
+      const glm::mat4 parent_world = tree.parents[node] >= 0 ? world[tree.parents[node]] : glm::mat4(1.0f);
+      if (!root_seen) {
+        root_parent = parent_world;
+        rest[b] = tree.local[node];
+      } else {
+        rest[b] = parent_world == root_parent ? tree.local[node]
+                                              : from_matrix(glm::inverse(root_parent) * parent_world * tree.local_matrix[node]);
+      }
       root_seen = true;
     }
   }

@@ -200,9 +200,21 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
       if (options.format == FileFormat::kEmbedded) {
         j["uri"] = make_data_uri(j.value("mimeType", image_mime(image, j["uri"].get<std::string>())), image);
       } else {
-        const std::string path = safe_relative_path(j["uri"].get<std::string>());
+        std::string path = safe_relative_path(j["uri"].get<std::string>());
+        // Two images must not land on one side file (their uris can flatten to the same name).
+        auto taken = [&files, &image](const std::string& p) {
+          for (const auto& f : files)
+            if (f.relative_path == p && f.bytes != image) return true;
+          return false;
+        };
+        const auto dot = path.find_last_of('.');
+        const std::string stem = dot == std::string::npos ? path : path.substr(0, dot);
+        const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+        for (int k = 1; taken(path) || path == options.bin_name; ++k) path = stem + "-" + std::to_string(k) + ext;
         j["uri"] = percent_encode_path(path);
-        files.push_back({path, image});
+        bool written = false;
+        for (const auto& f : files) written = written || f.relative_path == path;
+        if (!written) files.push_back({path, image});
       }
     }
 
