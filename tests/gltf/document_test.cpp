@@ -400,6 +400,14 @@ TEST(ParseDocument, RejectsAnAccessorCountWhoseByteSizeOverflows) {
   EXPECT_TRUE(fails_with(result, ErrorCode::kBadInput, "/accessors/0", "bufferView 0 has 4"));
 }
 
+TEST(ParseDocument, RejectsAnImplicitAccessorTooLargeToHold) {
+  // Without a bufferView the accessor reads as zeros: a huge count must not make readers allocate it.
+  Json json = one_accessor("VEC4", 1, 16);
+  json["accessors"][0].erase("bufferView");
+  json["accessors"][0]["count"] = std::size_t{1} << 40;
+  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kUnsupported, "/accessors/0/count", "larger than 2 GiB"));
+}
+
 TEST(ParseDocument, RejectsAnAccessorOfUnknownType) {
   Json json = one_accessor("VEC3", 1, 12);
   json["accessors"][0]["type"] = "VEC5";
