@@ -24,7 +24,11 @@ deps:
 	fi
 	@if [ ! -d tests/validator/node_modules/gltf-validator ]; then \
 	  echo "installing the glTF validator (npm ci, pinned by tests/validator/package-lock.json)"; \
-	  cd tests/validator && npm ci --no-audit --no-fund --silent; \
+	  (cd tests/validator && npm ci --no-audit --no-fund --silent); \
+	fi
+	@if [ ! -d tests/reference/node_modules/three ]; then \
+	  echo "installing three.js, the reference player (npm ci, pinned by tests/reference/package-lock.json)"; \
+	  (cd tests/reference && npm ci --no-audit --no-fund --silent); \
 	fi
 
 build: deps

@@ -2,7 +2,6 @@
 #include "libanim/ops/offset.h"
 
 #include <cmath>
-#include <fnmatch.h>
 #include <map>
 
 #include "libanim/gltf/animation_io.h"
@@ -18,10 +17,6 @@ std::string seconds(double v) {
 }
 
 }  // namespace
-
-bool glob_match(const std::string& pattern, const std::string& text) {
-  return ::fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
-}
 
 Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
   if (!std::isfinite(options.by_s)) return make_error(ErrorCode::kUsage, "--by must be a finite number");

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "libanim/core/glob.h"
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 
@@ -30,8 +31,5 @@ struct OffsetReport {
 // Errors (kUsage): a pattern that matches no node; a shift that would make a key time negative;
 // an unknown animation. kBadInput for malformed animation data.
 Result<OffsetReport> offset(Document& doc, const OffsetOptions& options);
-
-// Shell-style glob match (*, ?, [...]), as --offset patterns use.
-bool glob_match(const std::string& pattern, const std::string& text);
 
 }  // namespace anim

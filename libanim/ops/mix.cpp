@@ -1,0 +1,339 @@
+// Baking layered cycles and actions into one animation: resolve the layers, sample the mixer on a
+// key grid (plus pairs of keys around every discontinuity, so sharp changes stay sharp), write.
+#include "libanim/ops/mix.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "libanim/blend/mixer.h"
+#include "libanim/core/glob.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+
+namespace anim {
+namespace {
+
+// Keys this close before a discontinuity hold the value just before it.
+constexpr double kSharpStep_s = 1e-4;
+
+Error usage(std::string message, std::string pointer = {}) {
+  return make_error(ErrorCode::kUsage, std::move(message), std::move(pointer));
+}
+
+Result<double> number(const std::string& key, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
+    return usage("--layer " + key + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+Result<void> check_layer(const LayerSpec& l, const std::string& where) {
+  if (l.weight && !(std::isfinite(*l.weight) && *l.weight >= 0))
+    return usage(where + ": weight must be a finite number >= 0");
+  if (!std::isfinite(l.start_s)) return usage(where + ": start must be a finite number");
+  if (!(l.fade_in_s >= 0) || !std::isfinite(l.fade_in_s)) return usage(where + ": fade-in cannot be negative");
+  if (!(l.fade_out_s >= 0) || !std::isfinite(l.fade_out_s)) return usage(where + ": fade-out cannot be negative");
+  if (!(l.speed > 0) || !std::isfinite(l.speed)) return usage(where + ": speed must be positive");
+  if (l.end_s && !(*l.end_s > l.start_s)) return usage(where + ": end must come after start");
+  return {};
+}
+
+struct TrackKey {
+  int node;
+  TrackPath path;
+  bool operator<(const TrackKey& o) const { return node != o.node ? node < o.node : path < o.path; }
+};
+
+}  // namespace
+
+Result<LayerSpec> parse_layer_spec(const std::string& text) {
+  LayerSpec spec;
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (true) {
+    const auto comma = text.find(',', begin);
+    parts.push_back(text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  std::string head = parts[0];
+  if (const auto colon = head.rfind(':'); colon != std::string::npos) {
+    const auto mode = parse_play_mode(head.substr(colon + 1));
+    if (!mode) return usage("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
+    spec.mode = mode;
+    head = head.substr(0, colon);
+  }
+  if (head.empty()) return usage("--layer " + text + ": no animation name");
+  spec.animation = head;
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const auto eq = p.find('=');
+    const std::string key = p.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : p.substr(eq + 1);
+    if (key == "additive" && eq == std::string::npos) {
+      spec.additive = true;
+      continue;
+    }
+    if (eq == std::string::npos) return usage("--layer " + text + ": '" + p + "' is not KEY=VALUE");
+    if (key == "joints") {
+      if (value.empty()) return usage("--layer " + text + ": joints needs a pattern");
+      spec.joints.push_back(value);
+      continue;
+    }
+    if (key == "mode") {
+      const auto mode = parse_play_mode(value);
+      if (!mode) return usage("--layer " + text + ": mode must be cycle or action, not '" + value + "'");
+      spec.mode = mode;
+      continue;
+    }
+    auto v = number(key, value);
+    if (!v) return v.error();
+    if (key == "weight") spec.weight = *v;
+    else if (key == "start") spec.start_s = *v;
+    else if (key == "end") spec.end_s = *v;
+    else if (key == "fade-in") spec.fade_in_s = *v;
+    else if (key == "fade-out") spec.fade_out_s = *v;
+    else if (key == "speed") spec.speed = *v;
+    else return usage("--layer " + text + ": unknown key '" + key + "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
+  }
+  ANIM_TRY(check_layer(spec, "--layer " + text));
+  return spec;
+}
+
+Result<MixSpec> parse_mix_spec(const Json& json) {
+  if (!json.is_object()) return usage("the spec must be a JSON object", "/");
+  MixSpec spec;
+  auto num = [&json](const char* key, double& out) -> Result<void> {
+    if (!json.contains(key)) return {};
+    if (!json[key].is_number()) return usage(std::string("'") + key + "' must be a number", std::string("/") + key);
+    out = json[key].get<double>();
+    return {};
+  };
+  ANIM_TRY(num("duration", spec.duration_s));
+  ANIM_TRY(num("fps", spec.fps));
+  if (json.contains("name")) {
+    if (!json["name"].is_string()) return usage("'name' must be a string", "/name");
+    spec.name = json["name"].get<std::string>();
+  }
+  if (!json.contains("layers") || !json["layers"].is_array()) return usage("'layers' must be an array", "/layers");
+  for (std::size_t i = 0; i < json["layers"].size(); ++i) {
+    const Json& j = json["layers"][i];
+    const std::string where = "/layers/" + std::to_string(i);
+    if (!j.is_object() || !j.contains("animation") || !(j["animation"].is_string() || j["animation"].is_number_integer()))
+      return usage("a layer needs 'animation' (a name or an index)", where);
+    LayerSpec l;
+    l.animation = j["animation"].is_string() ? j["animation"].get<std::string>() : std::to_string(j["animation"].get<int>());
+    for (const auto& [key, value] : j.items()) {
+      const std::string kw = where + "/" + key;
+      if (key == "animation") continue;
+      if (key == "mode") {
+        const auto mode = value.is_string() ? parse_play_mode(value.get<std::string>()) : std::nullopt;
+        if (!mode) return usage("mode must be \"cycle\" or \"action\"", kw);
+        l.mode = mode;
+      } else if (key == "joints") {
+        if (value.is_string()) l.joints.push_back(value.get<std::string>());
+        else if (value.is_array()) {
+          for (const auto& g : value) {
+            if (!g.is_string()) return usage("joints must be strings", kw);
+            l.joints.push_back(g.get<std::string>());
+          }
+        } else return usage("joints must be a string or an array of strings", kw);
+      } else if (key == "additive") {
+        if (!value.is_boolean()) return usage("additive must be true or false", kw);
+        l.additive = value.get<bool>();
+      } else if (key == "weight" || key == "start" || key == "end" || key == "fade_in" || key == "fade_out" || key == "speed") {
+        if (!value.is_number()) return usage(key + " must be a number", kw);
+        const double v = value.get<double>();
+        if (key == "weight") l.weight = v;
+        else if (key == "start") l.start_s = v;
+        else if (key == "end") l.end_s = v;
+        else if (key == "fade_in") l.fade_in_s = v;
+        else if (key == "fade_out") l.fade_out_s = v;
+        else l.speed = v;
+      } else {
+        return usage("unknown layer property '" + key + "'", kw);
+      }
+    }
+    ANIM_TRY(check_layer(l, "layer " + std::to_string(i)));
+    spec.layers.push_back(std::move(l));
+  }
+  return spec;
+}
+
+Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) {
+  if (spec.layers.empty()) return usage("give at least one --layer");
+  if (!(spec.duration_s > 0) || !std::isfinite(spec.duration_s)) return usage("--duration must be a positive number");
+  if (!(spec.fps > 0) || !std::isfinite(spec.fps) || spec.fps > 1000) return usage("--fps must be in (0, 1000]");
+  if (spec.name.empty()) return usage("--name cannot be empty");
+
+  auto tree = read_node_tree(doc);
+  if (!tree) return tree.error();
+  const std::size_t nodes = tree->parents.size();
+  Pose rest = rest_pose(*tree);
+  rest.weights.resize(nodes);
+  for (std::size_t n = 0; n < nodes; ++n) {
+    const Json& node = doc.json["nodes"][n];
+    if (node.contains("weights") && node["weights"].is_array()) rest.weights[n] = node["weights"].get<std::vector<float>>();
+    else if (node.contains("mesh") && node["mesh"].is_number_integer() &&
+             node["mesh"].get<std::size_t>() < count_of(doc.json, "meshes")) {
+      const Json& mesh = doc.json["meshes"][node["mesh"].get<std::size_t>()];
+      if (mesh.contains("weights") && mesh["weights"].is_array()) rest.weights[n] = mesh["weights"].get<std::vector<float>>();
+    }
+  }
+
+  std::map<int, Clip> clips;
+  std::vector<MixLayer> layers;
+  for (std::size_t i = 0; i < spec.layers.size(); ++i) {
+    const LayerSpec& l = spec.layers[i];
+    auto index = find_animation(doc, l.animation);
+    if (!index) return index.error();
+    if (!clips.count(*index)) {
+      auto clip = read_clip(doc, *index);
+      if (!clip) return clip.error();
+      clips.emplace(*index, std::move(*clip));
+    }
+    auto stored = read_play_info(doc, *index);
+    if (!stored) return stored.error();
+    MixLayer layer;
+    layer.clip = &clips.at(*index);
+    layer.mode = l.mode ? *l.mode : (*stored ? (*stored)->mode : PlayMode::kCycle);
+    layer.weight = l.weight ? *l.weight
+                            : (*stored && (*stored)->mode == layer.mode ? (*stored)->weight
+                                                                         : (layer.mode == PlayMode::kAction ? kDefaultActionWeight : 1.0));
+    layer.start_s = l.start_s;
+    layer.end_s = l.end_s;
+    layer.fade_in_s = l.fade_in_s;
+    layer.fade_out_s = l.fade_out_s;
+    layer.speed = l.speed;
+    layer.additive = l.additive;
+    if (!l.joints.empty()) {
+      layer.node_mask.assign(nodes, false);
+      for (const std::string& glob : l.joints) {
+        bool any = false;
+        for (std::size_t n = 0; n < nodes; ++n)
+          if (glob_match(glob, node_name(doc, static_cast<int>(n)))) layer.node_mask[n] = any = true;
+        if (!any) return usage("layer " + l.animation + ": no joint matches '" + glob + "'", "/nodes");
+      }
+    }
+    layers.push_back(layer);
+  }
+
+  // What the baked animation animates, and whether all of it steps.
+  std::map<TrackKey, bool> outputs;  // -> every contributing track is STEP
+  std::map<TrackKey, int> widths;
+  for (const MixLayer& layer : layers)
+    for (const Channel& c : layer.clip->channels) {
+      if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
+      if (!layer.node_mask.empty() && !layer.node_mask[c.node]) continue;
+      const Track& t = layer.clip->tracks[c.track];
+      const TrackKey key{c.node, c.path};
+      auto [it, inserted] = outputs.try_emplace(key, true);
+      it->second = it->second && t.interpolation == Interpolation::kStep && !layer.additive;
+      widths[key] = std::max(widths[key], t.width);
+    }
+  if (outputs.empty()) return usage("the layers animate no joint (check their joints= masks)");
+
+  // Key times: the fps grid, and a pair of keys at every instant where some layer jumps.
+  std::set<double> change;
+  const double end = spec.duration_s;
+  for (const MixLayer& layer : layers) {
+    const double off = layer_off_time(layer);
+    if (layer.start_s > 0 && layer.fade_in_s == 0) change.insert(layer.start_s);
+    if (std::isfinite(off) && layer.fade_out_s == 0) change.insert(off);
+    const double period = layer.clip->end_s();
+    const double stop = std::min(off, end);
+    if (period <= 0) continue;
+    const double period_s = period / layer.speed;
+    const long loops = layer.mode == PlayMode::kCycle ? static_cast<long>(std::ceil((stop - layer.start_s) / period_s)) : 1;
+    for (long k = 0; k < loops && k < 100000; ++k) {
+      const double base = layer.start_s + k * period_s;
+      if (k > 0) change.insert(base);
+      for (const Track& t : layer.clip->tracks)
+        if (t.interpolation == Interpolation::kStep)
+          for (std::size_t i = 1; i < t.times.size(); ++i) change.insert(base + t.times[i] / layer.speed);
+    }
+  }
+  std::vector<double> times;
+  const long frames = static_cast<long>(std::ceil(end * spec.fps - 1e-6));
+  for (long i = 0; i < frames; ++i) times.push_back(i / spec.fps);
+  times.push_back(end);
+  for (const double c : change) {
+    if (c <= kSharpStep_s || c >= end) continue;
+    times.push_back(c - kSharpStep_s);
+    times.push_back(c);
+  }
+  std::sort(times.begin(), times.end());
+  std::vector<double> unique;
+  for (const double t : times)
+    if (unique.empty() || static_cast<float>(t) > static_cast<float>(unique.back())) unique.push_back(t);
+
+  Clip out;
+  out.name = spec.name;
+  std::map<TrackKey, int> track_of;
+  for (const auto& [key, all_step] : outputs) {
+    Track t;
+    t.interpolation = all_step ? Interpolation::kStep : Interpolation::kLinear;
+    t.kind = key.path == TrackPath::kRotation ? ValueKind::kQuaternion : ValueKind::kVector;
+    t.width = key.path == TrackPath::kRotation ? 4 : key.path == TrackPath::kWeights ? widths[key] : 3;
+    t.times.reserve(unique.size());
+    for (const double time : unique) t.times.push_back(static_cast<float>(time));
+    t.values.reserve(unique.size() * t.width);
+    track_of[key] = static_cast<int>(out.tracks.size());
+    out.channels.push_back({static_cast<int>(out.tracks.size()), key.node, key.path, -1});
+    out.tracks.push_back(std::move(t));
+  }
+
+  MixReport report;
+  Pose pose;
+  double silent_from = -1;
+  for (const double time : unique) {
+    const double total = mix_pose(layers, time, rest, pose);
+    bool any_on = total > 0;
+    for (const MixLayer& l : layers) any_on = any_on || (l.additive && layer_weight(l, time) > 0);
+    if (!any_on && silent_from < 0) silent_from = time;
+    for (const auto& [key, index] : track_of) {
+      Track& t = out.tracks[index];
+      const Transform& local = pose.local[key.node];
+      switch (key.path) {
+        case TrackPath::kTranslation:
+          t.values.insert(t.values.end(), {local.translation.x, local.translation.y, local.translation.z});
+          break;
+        case TrackPath::kScale:
+          t.values.insert(t.values.end(), {local.scale.x, local.scale.y, local.scale.z});
+          break;
+        case TrackPath::kRotation: {
+          glm::quat q = glm::normalize(local.rotation);
+          // Keep consecutive keys on one hemisphere: same rotations, smoother to read.
+          if (t.values.size() >= 4) {
+            const float* p = &t.values[t.values.size() - 4];
+            if (p[0] * q.x + p[1] * q.y + p[2] * q.z + p[3] * q.w < 0) q = -q;
+          }
+          t.values.insert(t.values.end(), {q.x, q.y, q.z, q.w});
+          break;
+        }
+        case TrackPath::kWeights: {
+          std::vector<float> w = pose.weights[key.node];
+          w.resize(t.width, 0.0f);
+          t.values.insert(t.values.end(), w.begin(), w.end());
+          break;
+        }
+        default:
+          break;
+      }
+    }
+  }
+  if (silent_from >= 0) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "every layer has zero weight at %.4g s: the rest pose is shown there", silent_from);
+    report.warnings.emplace_back(buf);
+  }
+  report.keys = unique.size();
+  report.animation = append_clip(doc, out);
+  write_play_info(doc, report.animation, play);
+  return report;
+}
+
+}  // namespace anim

@@ -1,0 +1,59 @@
+// anim-mix's operation: play layered animations (cycles and actions with weights, fades, start times,
+// speeds and joint masks; see libanim/blend/mixer.h for the exact rules) and bake what a player
+// would show into one new animation.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+#include "libanim/gltf/play_info.h"
+
+namespace anim {
+
+// An action that names no weight (in the spec or in its extras) gets this one, so that, as the paper
+// says, an action started over cycles of weight 1 is clearly seen.
+inline constexpr double kDefaultActionWeight = 4.0;
+
+struct LayerSpec {
+  std::string animation;  // name or index
+  std::optional<PlayMode> mode;
+  std::optional<double> weight;
+  double start_s = 0;
+  std::optional<double> end_s;
+  double fade_in_s = 0;
+  double fade_out_s = 0;
+  double speed = 1;
+  std::vector<std::string> joints;  // globs; empty: every joint
+  bool additive = false;
+};
+
+// "NAME[:cycle|action][,weight=W][,start=S][,end=S][,fade-in=S][,fade-out=S][,speed=K][,joints=GLOB][,additive]"
+// Errors (kUsage) name the offending key.
+Result<LayerSpec> parse_layer_spec(const std::string& text);
+
+struct MixSpec {
+  std::vector<LayerSpec> layers;
+  double duration_s = 0;
+  double fps = 30;
+  std::string name = "mix";
+};
+
+// The --spec FILE.json form: {"name", "duration", "fps", "layers": [{"animation", "mode", "weight",
+// "start", "end", "fade_in", "fade_out", "speed", "joints" (string or array), "additive"}]}.
+Result<MixSpec> parse_mix_spec(const Json& json);
+
+struct MixReport {
+  int animation = -1;                 // index of the new animation
+  std::size_t keys = 0;               // keys per baked track
+  std::vector<std::string> warnings;  // e.g. times at which every layer has zero weight
+};
+
+// Appends the baked animation (named spec.name, marked with `play`) and returns what was done.
+// Errors: kUsage for an unknown animation, a joint glob matching nothing, a negative fade, a weight
+// that is negative or not finite, a speed that is not positive, duration or fps not positive.
+Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play);
+
+}  // namespace anim

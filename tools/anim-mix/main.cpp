@@ -1,0 +1,82 @@
+// anim-mix: play layered cycles and actions with weights and fades, and bake the result into one animation.
+#include <cstdio>
+
+#include "libanim/ops/mix.h"
+#include "tools/common/json_file.h"
+#include "tools/common/play_options.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "anim-mix", "Bake layered cycles and actions, with weights and fades, into one new animation.",
+      "Each --layer plays an animation of the file on a shared timeline from 0 to --duration:\n"
+      "  NAME[:cycle|action][,weight=W][,start=S][,end=S][,fade-in=S][,fade-out=S][,speed=K]\n"
+      "      [,joints=GLOB][,additive]\n"
+      "A cycle loops (period: its last key time) from start until end (default: forever); an\n"
+      "action plays once from start and is then switched off. fade-in ramps the layer's weight\n"
+      "linearly from 0 at start; fade-out ramps it to 0 at the moment it switches off. Mode and\n"
+      "weight default to the animation's extras.anim_tools (see track tools), else cycle with\n"
+      "weight 1; an action without a weight gets 4, so that it shows over the cycles (the paper).\n"
+      "On each joint the layers that animate it are averaged with their weights (rotations with\n"
+      "hemisphere alignment, normalised); below a total weight of 1 the result blends toward the\n"
+      "rest pose; a joint no layer moves keeps its rest pose. joints=GLOB limits a layer to some\n"
+      "joints; additive layers add their values as offsets after the average. The same layers can\n"
+      "come from --spec FILE.json: {\"name\", \"duration\", \"fps\", \"layers\": [{\"animation\",\n"
+      "\"mode\", \"weight\", \"start\", \"end\", \"fade_in\", \"fade_out\", \"speed\", \"joints\",\n"
+      "\"additive\"}]}. The result has keys every 1/fps s and a pair of keys at each instant a layer\n"
+      "jumps (switching on or off without a fade, a loop that does not close, a STEP key), so sharp\n"
+      "changes stay sharp; it is appended as animation --name and marked as --mode.",
+      "anim-mix --layer Walk:cycle --layer Wave:action,start=0.5,fade-in=0.2,fade-out=0.3 --duration 3 "
+      "walker.gltf | bake-skin --anim mix --time 1"};
+  std::vector<std::string> layer_texts;
+  std::string spec_file;
+  MixSpec spec;
+  std::optional<double> duration;
+  std::optional<double> fps;
+  std::optional<std::string> name;
+  tools::PlayOptions play;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        app.add_option("--layer", layer_texts, "a layer, as above (repeatable)")->allow_extra_args(false);
+        app.add_option("--spec", spec_file, "the layers (and duration, fps, name) as a JSON file");
+        app.add_option("--duration", duration, "length of the baked animation in seconds (> 0)");
+        app.add_option("--fps", fps, "keys per second of the result (default 30)");
+        app.add_option("--name", name, "name of the new animation (default: mix)");
+        tools::add_play_options(app, play, PlayMode::kAction);
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        if (!spec_file.empty()) {
+          auto json = tools::read_json_file(spec_file, "--spec");
+          if (!json) return json.error();
+          auto parsed = parse_mix_spec(*json);
+          if (!parsed) {
+            Error e = parsed.error();
+            e.message = "--spec " + spec_file + (e.pointer.empty() ? "" : " " + e.pointer) + ": " + e.message;
+            e.pointer.clear();
+            return e;
+          }
+          spec = std::move(*parsed);
+        }
+        for (const std::string& text : layer_texts) {
+          auto layer = parse_layer_spec(text);
+          if (!layer) return layer.error();
+          spec.layers.push_back(std::move(*layer));
+        }
+        if (duration) spec.duration_s = *duration;
+        if (fps) spec.fps = *fps;
+        if (name) spec.name = *name;
+        if (spec.duration_s == 0 && !duration) return tools::usage_error("--duration is required (or \"duration\" in --spec)");
+        auto play_info = tools::play_info_from(play, PlayMode::kAction);
+        if (!play_info) return play_info.error();
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = mix(*doc, spec, *play_info);
+        if (!report) return report.error();
+        for (const auto& w : report->warnings) ctx.warn(w);
+        ctx.info("animation '" + spec.name + "' (#" + std::to_string(report->animation) + "): " +
+                 std::to_string(report->keys) + " keys per track");
+        return ctx.write_output(std::move(*doc));
+      });
+}
