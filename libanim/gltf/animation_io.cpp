@@ -33,15 +33,6 @@ Result<Interpolation> parse_interpolation(const Json& sampler, const std::string
   return bad("unknown interpolation '" + s + "'", where + "/interpolation");
 }
 
-const char* interpolation_name(Interpolation i) {
-  switch (i) {
-    case Interpolation::kStep: return "STEP";
-    case Interpolation::kCubicSpline: return "CUBICSPLINE";
-    case Interpolation::kLinear: break;
-  }
-  return "LINEAR";
-}
-
 Result<int> get_accessor_ref(const Json& object, const char* key, const std::string& where, std::size_t count) {
   auto it = object.find(key);
   if (it == object.end() || !it->is_number_integer()) return bad(std::string("missing '") + key + "'", where);
@@ -119,7 +110,6 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
       sampler["interpolation"] = interpolation_name(track.interpolation);
     samplers.push_back(std::move(sampler));
   }
-  static constexpr const char* kPathNames[] = {"translation", "rotation", "scale", "weights", "pointer"};
   Json channels = Json::array();
   for (const Channel& channel : clip.channels) {
     Json c = Json::object();
@@ -127,7 +117,7 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
     c["sampler"] = channel.track;
     if (!c.contains("target") || !c["target"].is_object()) c["target"] = Json::object();
     if (channel.node >= 0) c["target"]["node"] = channel.node;
-    if (channel.path != TrackPath::kOther) c["target"]["path"] = kPathNames[static_cast<int>(channel.path)];
+    if (channel.path != TrackPath::kOther) c["target"]["path"] = path_name(channel.path);
     channels.push_back(std::move(c));
   }
   // Keep the property order of the input: replace in place.
@@ -138,6 +128,27 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
 }
 
 }  // namespace
+
+const char* interpolation_name(Interpolation i) {
+  switch (i) {
+    case Interpolation::kStep: return "STEP";
+    case Interpolation::kCubicSpline: return "CUBICSPLINE";
+    case Interpolation::kLinear: break;
+  }
+  return "LINEAR";
+}
+
+const char* path_name(TrackPath p) {
+  switch (p) {
+    case TrackPath::kTranslation: return "translation";
+    case TrackPath::kRotation: return "rotation";
+    case TrackPath::kScale: return "scale";
+    case TrackPath::kWeights: return "weights";
+    case TrackPath::kPointer: return "pointer";
+    case TrackPath::kOther: break;
+  }
+  return "other";
+}
 
 Result<Clip> read_clip(const Document& doc, int index) {
   const std::string where = pointer_to("animations", index);

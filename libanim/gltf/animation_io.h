@@ -31,6 +31,10 @@ Result<int> find_animation(const Document& doc, const std::string& name_or_index
 // The animations a tool edits: the one named, or every one when `name_or_index` is empty.
 Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index);
 
+// glTF's names: "LINEAR", "STEP", "CUBICSPLINE"; "translation", "rotation", ... ("other" for kOther).
+const char* interpolation_name(Interpolation interpolation);
+const char* path_name(TrackPath path);
+
 // Name of node `index` ("" when unnamed).
 std::string node_name(const Document& doc, int index);
 

@@ -19,27 +19,6 @@ double readable(float v) {
   return d;
 }
 
-const char* path_name(TrackPath p) {
-  switch (p) {
-    case TrackPath::kTranslation: return "translation";
-    case TrackPath::kRotation: return "rotation";
-    case TrackPath::kScale: return "scale";
-    case TrackPath::kWeights: return "weights";
-    case TrackPath::kPointer: return "pointer";
-    case TrackPath::kOther: break;
-  }
-  return "other";
-}
-
-const char* interpolation_name(Interpolation i) {
-  switch (i) {
-    case Interpolation::kStep: return "STEP";
-    case Interpolation::kCubicSpline: return "CUBICSPLINE";
-    case Interpolation::kLinear: break;
-  }
-  return "LINEAR";
-}
-
 }  // namespace
 
 Result<Json> summarize(const Document& doc) {
