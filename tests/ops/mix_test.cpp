@@ -153,8 +153,11 @@ TEST(Mix, KeepsStepChangesSharp) {
   }
   EXPECT_TRUE(found);
   // The CUBICSPLINE arm becomes LINEAR keys.
-  for (const Channel& c : clip->channels)
-    if (node_name(doc, c.node) == "UpperArm_R") EXPECT_EQ(clip->tracks[c.track].interpolation, Interpolation::kLinear);
+  for (const Channel& c : clip->channels) {
+    if (node_name(doc, c.node) == "UpperArm_R") {
+      EXPECT_EQ(clip->tracks[c.track].interpolation, Interpolation::kLinear);
+    }
+  }
 }
 
 // The rotation that animation `index` gives node `node` at time t.

@@ -1,0 +1,63 @@
+// bake-skin's operation: skinned meshes posed at one instant written as plain meshes, or a whole
+// animation baked into morph-target vertex animation.
+// Invariants of the result: every baked node keeps its own transform, loses its "skin" and renders
+// where the skinned mesh rendered at that instant (vertices are expressed in the node's space via
+// glTF's joint matrix inverse(node global) * joint global * inverse bind); baked primitives have no
+// JOINTS_n/WEIGHTS_n; a mesh shared by several baked nodes is baked once per node.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+#include "libanim/gltf/draco.h"
+#include "libanim/skin/skin.h"
+
+namespace anim {
+
+enum class BakeMode {
+  kInstant,  // one pose: static meshes
+  kFrames,   // every 1/fps of the animation: one morph target per frame and a weights channel
+};
+
+struct BakeSkinOptions {
+  std::string animation;        // name or index; empty: the rest pose (node transforms as given)
+  std::optional<double> time_s;  // instant to bake (default: the animation's start); needs animation
+  BakeMode mode = BakeMode::kInstant;
+  double fps = 30;              // frames per second for kFrames
+  SkinMethod method = SkinMethod::kLinear;
+  std::string mesh;             // bake only skinned nodes whose mesh has this name; empty: all
+  std::optional<DracoEncodeOptions> draco;  // compress the baked primitives (kInstant only)
+  int threads = 0;              // 0: the hardware's count
+};
+
+struct BakeSkinWarning {
+  std::string message;
+  std::string pointer;
+};
+
+struct BakeSkinReport {
+  struct Entry {
+    int node = -1;
+    int source_mesh = -1;
+    int baked_mesh = -1;  // index in the document after the bake (before the writer renumbers)
+    std::size_t vertices = 0;
+  };
+  std::vector<Entry> baked;
+  double time_s = 0;            // the instant baked (kInstant), after clamping
+  std::size_t frame_count = 0;  // kFrames
+  std::vector<BakeSkinWarning> warnings;
+};
+
+// Bakes the selected skinned nodes. Errors: kUsage for option values (fps, --time without an
+// animation, --frames without one, --draco with --frames, an unknown animation or mesh name);
+// kBadInput for a document without skinned meshes, a joint index out of range, influences or
+// targets whose counts differ from POSITION's, or a mesh node whose global transform is singular;
+// kUnsupported for Draco output of non-triangle primitives or Draco primitives with morph targets.
+// Warnings (in the report): a time outside the animation (clamped), vertices whose weights sum to 0
+// (they keep their unskinned position).
+Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options);
+
+}  // namespace anim

@@ -1,0 +1,154 @@
+// bake-skin as a user runs it: help, the outputs of every skinned asset through the Khronos validator,
+// error lines and exit codes for each rejection, warnings, pipes and deterministic output.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "libanim/gltf/accessor.h"
+#include "support/assets.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::string kAssets = ANIM_ASSETS_DIR;
+
+::testing::AssertionResult is_one_line(const std::string& err, const std::string& prefix,
+                                       const std::vector<std::string>& parts) {
+  if (line_count(err) != 1) return ::testing::AssertionFailure() << "expected one line on stderr, got:\n" << err;
+  if (err.rfind(prefix, 0) != 0) return ::testing::AssertionFailure() << "bad prefix: " << err;
+  for (const auto& p : parts)
+    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
+  return ::testing::AssertionSuccess();
+}
+
+TEST(BakeSkinCli, HelpListsEveryOptionExitCodesAndAnExample) {
+  TempDir dir;
+  const RunResult r = run("bake-skin --help", dir.path());
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(r.err.empty());
+  for (const char* s : {"--anim", "--time", "--frames", "--fps", "--method", "--mesh", "--all-meshes", "--draco",
+                        "--draco-position-bits", "--threads", "Exit codes", "Example:"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+  const RunResult v = run("bake-skin --version", dir.path());
+  EXPECT_EQ(v.out, "bake-skin (anim-tools) " ANIM_VERSION "\n");
+}
+
+TEST(BakeSkinCli, OutputsOfEverySkinnedAssetValidateWithZeroErrors) {
+  TempDir dir;
+  const std::vector<std::string> files = {
+      "CesiumMan/glTF/CesiumMan.gltf",          "CesiumMan/glTF-Binary/CesiumMan.glb",
+      "CesiumMan/glTF-Embedded/CesiumMan.gltf", "CesiumMan/glTF-Draco/CesiumMan.gltf",
+      "RiggedSimple/glTF-Embedded/RiggedSimple.gltf", "RiggedSimple/glTF-Draco/RiggedSimple.gltf",
+      "RiggedFigure/glTF-Binary/RiggedFigure.glb",   "RiggedFigure/glTF-Draco/RiggedFigure.gltf",
+      "Fox/glTF/Fox.gltf",                      "RecursiveSkeletons/glTF-Binary/RecursiveSkeletons.glb",
+      "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"};
+  const std::vector<std::pair<std::string, std::string>> modes = {
+      {"rest", ""},
+      {"t", "--anim 0 --time 0.6"},
+      {"dqs", "--anim 0 --time 0.9 --method dqs"},
+      {"frames", "--anim 0 --frames --fps 8"},
+      {"draco", "--anim 0 --time 0.3 --draco --draco-position-bits 12"}};
+  std::vector<fs::path> outputs;
+  for (const auto& file : files)
+    for (const auto& [name, args] : modes)
+      for (const std::string ext : {".glb", ".gltf"}) {
+        std::string flat = file;
+        std::replace(flat.begin(), flat.end(), '/', '_');
+        const fs::path sub = dir / (flat + "." + name + ext.substr(1));
+        fs::create_directories(sub);
+        const fs::path out = sub / ("out" + ext);
+        const RunResult r = run("bake-skin -q " + args + " \"" + kAssets + "/" + file + "\" -o \"" + out.string() + "\"", dir.path());
+        EXPECT_EQ(r.exit_code, 0) << file << " " << args << ": " << r.err;
+        if (r.exit_code == 0) outputs.push_back(out);
+      }
+  ASSERT_EQ(outputs.size(), files.size() * modes.size() * 2);
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
+  for (const auto& o : outputs) command += " \"" + o.string() + "\"";
+  const RunResult r = run(command, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+}
+
+TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
+  TempDir dir;
+  // A joint index out of range: RiggedSimple's skin without its last joint.
+  nlohmann::ordered_json broken = nlohmann::ordered_json::parse(read_file_text(kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  broken["skins"][0]["joints"].erase(broken["skins"][0]["joints"].size() - 1);
+  write_file_text(dir / "joints.gltf", broken.dump());
+  const std::string simple = kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
+  struct Case {
+    std::string args;
+    int exit_code;
+    std::vector<std::string> mentions;
+  };
+  const std::vector<Case> cases = {
+      {kAssets + "/AnimatedCube/glTF/AnimatedCube.gltf", 1, {"AnimatedCube.gltf: /nodes: ", "no skinned mesh"}},
+      {"joints.gltf", 1, {"joints.gltf: /meshes/0/primitives/0/attributes/JOINTS_0: ", "joint 1"}},
+      {simple + " --time 1", 2, {"--time needs --anim"}},
+      {simple + " --frames", 2, {"--frames needs --anim"}},
+      {simple + " --anim 0 --frames --fps 0", 2, {"--fps"}},
+      {simple + " --anim 0 --frames --draco", 2, {"--draco"}},
+      {simple + " --anim 0 --frames --time 1", 2, {"--time"}},
+      {simple + " --anim NoSuch", 2, {"/animations: ", "no animation"}},
+      {simple + " --mesh NoSuch", 2, {"/meshes: ", "no skinned mesh named"}},
+      {simple + " --mesh x --all-meshes", 2, {"--all-meshes"}},
+      {simple + " --method cubic", 2, {"--method"}},
+      {simple + " --threads -1", 2, {"--threads"}},
+      {simple + " --draco --draco-position-bits 99", 2, {"RiggedSimple.gltf"}},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run("bake-skin " + c.args + " -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << ": " << r.err;
+    EXPECT_TRUE(is_one_line(r.err, "bake-skin: error: ", c.mentions)) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+  }
+}
+
+TEST(BakeSkinCli, TimeOutsideTheAnimationWarnsAndStillBakes) {
+  TempDir dir;
+  const std::string in = kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb";
+  const RunResult r = run("bake-skin " + in + " --anim 0 --time 99 -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(is_one_line(r.err, "bake-skin: warning: ", {"RiggedSimple.glb: /animations/0: ", "clamped", "baking"}));
+  EXPECT_TRUE(fs::exists(dir / "out.glb"));
+  const RunResult quiet = run("bake-skin -q " + in + " --anim 0 --time 99 -o quiet.glb", dir.path());
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+  EXPECT_EQ(read_file_text(dir / "out.glb"), read_file_text(dir / "quiet.glb"));
+}
+
+TEST(BakeSkinCli, WeightsSummingToZeroWarnOncePerPrimitive) {
+  TempDir dir;
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  Json& attributes = doc.json["meshes"][0]["primitives"][0]["attributes"];
+  std::vector<float> w = *read_accessor_floats(doc, attributes["WEIGHTS_0"].get<int>());
+  std::fill(w.begin() + 20, w.begin() + 28, 0.0f);  // vertices 5 and 6
+  attributes["WEIGHTS_0"] = add_float_accessor(doc, w, "VEC4", false);
+  auto files = write_document(std::move(doc), WriteOptions{FileFormat::kEmbedded});
+  ASSERT_TRUE(files.has_value());
+  write_file_text(dir / "zero.gltf", std::string(files->front().bytes.begin(), files->front().bytes.end()));
+  const RunResult r = run("bake-skin zero.gltf -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(is_one_line(r.err, "bake-skin: warning: ",
+                          {"zero.gltf: /meshes/0/primitives/0/attributes/WEIGHTS_0: ", "2 vertices", "vertex 5", "sum"}));
+  EXPECT_TRUE(fs::exists(dir / "out.glb"));
+}
+
+TEST(BakeSkinCli, ChainsInAPipeAndIsDeterministicAcrossThreadCounts) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  const RunResult pipe = run("cat " + in + " | bake-skin --anim 0 --time 0.5 | anim-info", dir.path());
+  EXPECT_EQ(pipe.exit_code, 0) << pipe.err;
+  EXPECT_FALSE(pipe.out.empty());
+  ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames --threads 1 -o a.glb", dir.path()).exit_code, 0);
+  ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames --threads 3 -o b.glb", dir.path()).exit_code, 0);
+  ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames -o c.glb", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
+  EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "c.glb"));
+}
+
+}  // namespace
+}  // namespace anim::test

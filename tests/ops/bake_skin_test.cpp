@@ -1,0 +1,689 @@
+// Document-level bake-skin on the shared assets: baked vertices against an independent double-precision
+// evaluation of glTF's skinning formula, what is kept and dropped, mesh sharing, frames, Draco, errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "libanim/gltf/accessor.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/draco_mesh.h"
+#include "libanim/ops/bake_skin.h"
+#include "support/assets.h"
+#include "support/near.h"
+
+namespace anim::test {
+namespace {
+
+// ---- the independent evaluation: glTF 2.0's skinning written out in doubles, straight from the JSON ----
+
+glm::dmat4 node_matrix(const Json& node, const glm::dvec3* t_override, const glm::dquat* r_override,
+                       const glm::dvec3* s_override) {
+  if (node.contains("matrix")) {
+    glm::dmat4 m;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m[c][r] = node["matrix"][c * 4 + r].get<double>();
+    return m;
+  }
+  glm::dvec3 t(0), s(1);
+  glm::dquat q(1, 0, 0, 0);
+  if (node.contains("translation")) t = {node["translation"][0], node["translation"][1], node["translation"][2]};
+  if (node.contains("rotation"))
+    q = glm::dquat(node["rotation"][3].get<double>(), node["rotation"][0].get<double>(), node["rotation"][1].get<double>(),
+                   node["rotation"][2].get<double>());
+  if (node.contains("scale")) s = {node["scale"][0], node["scale"][1], node["scale"][2]};
+  if (t_override) t = *t_override;
+  if (r_override) q = *r_override;
+  if (s_override) s = *s_override;
+  glm::dmat4 m = glm::mat4_cast(glm::normalize(q));
+  for (int c = 0; c < 3; ++c) m[c] *= s[c];
+  m[3] = glm::dvec4(t, 1.0);
+  return m;
+}
+
+// Global matrices of every node with the animation's channels sampled at t (no clip: the rest pose).
+std::vector<glm::dmat4> globals_at(const Document& doc, const Clip* clip, float t) {
+  const std::size_t n = doc.json["nodes"].size();
+  std::vector<int> parent(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (doc.json["nodes"][i].contains("children"))
+      for (const auto& c : doc.json["nodes"][i]["children"]) parent[c.get<std::size_t>()] = static_cast<int>(i);
+  std::vector<std::optional<glm::dvec3>> tr(n), sc(n);
+  std::vector<std::optional<glm::dquat>> ro(n);
+  if (clip)
+    for (const Channel& c : clip->channels) {
+      if (c.node < 0) continue;
+      float v[4];
+      if (c.path == TrackPath::kTranslation) sample_track(clip->tracks[c.track], t, std::span<float>(v, 3)), tr[c.node] = glm::dvec3(v[0], v[1], v[2]);
+      if (c.path == TrackPath::kScale) sample_track(clip->tracks[c.track], t, std::span<float>(v, 3)), sc[c.node] = glm::dvec3(v[0], v[1], v[2]);
+      if (c.path == TrackPath::kRotation) sample_track(clip->tracks[c.track], t, std::span<float>(v, 4)), ro[c.node] = glm::dquat(v[3], v[0], v[1], v[2]);
+    }
+  std::vector<glm::dmat4> global(n);
+  std::function<glm::dmat4(int)> g = [&](int i) -> glm::dmat4 {
+    const glm::dmat4 local = node_matrix(doc.json["nodes"][i], tr[i] ? &*tr[i] : nullptr, ro[i] ? &*ro[i] : nullptr,
+                                         sc[i] ? &*sc[i] : nullptr);
+    return parent[i] < 0 ? local : g(parent[i]) * local;
+  };
+  for (std::size_t i = 0; i < n; ++i) global[i] = g(static_cast<int>(i));
+  return global;
+}
+
+struct Reference {
+  std::vector<glm::dvec3> positions, normals;
+  std::vector<glm::dvec4> tangents;
+};
+
+std::vector<double> attribute_values(const Document& doc, int mesh, const Json& prim, const std::string& semantic) {
+  if (prim.contains("extensions") && prim["extensions"].contains("KHR_draco_mesh_compression")) {
+    auto decoded = decode_draco_primitive(doc, mesh, 0);
+    EXPECT_TRUE(decoded.has_value());
+    for (const DecodedAttribute& a : decoded->attributes) {
+      if (a.semantic != semantic) continue;
+      const int size = component_size(a.component_type);
+      std::vector<double> out(a.bytes.size() / size);
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        const std::uint8_t* p = a.bytes.data() + i * size;
+        if (a.component_type == kComponentFloat) { float f; std::memcpy(&f, p, 4); out[i] = f; }
+        else if (a.component_type == kComponentUnsignedShort) { std::uint16_t u; std::memcpy(&u, p, 2); out[i] = a.normalized ? u / 65535.0 : u; }
+        else if (a.component_type == kComponentUnsignedByte) out[i] = a.normalized ? p[0] / 255.0 : p[0];
+        else ADD_FAILURE() << "component type " << a.component_type;
+      }
+      return out;
+    }
+    return {};
+  }
+  if (!prim["attributes"].contains(semantic)) return {};
+  auto v = read_accessor_floats(doc, prim["attributes"][semantic].get<int>());
+  EXPECT_TRUE(v.has_value());
+  if (semantic.rfind("JOINTS_", 0) == 0) {
+    auto u = read_accessor_uints(doc, prim["attributes"][semantic].get<int>());
+    return std::vector<double>(u->begin(), u->end());
+  }
+  return std::vector<double>(v->begin(), v->end());
+}
+
+// p' = sum_i w_i * (inverse(G_node) * G_joint_i * IBM_i) * p with weights normalised; normals by the
+// inverse transposes; tangents by the matrices; morph targets added first.
+Reference evaluate(const Document& doc, int node, const Clip* clip, float t, int primitive = 0) {
+  const std::vector<glm::dmat4> global = globals_at(doc, clip, t);
+  const Json& n = doc.json["nodes"][node];
+  const int mesh = n["mesh"].get<int>();
+  const Json& skin = doc.json["skins"][n["skin"].get<int>()];
+  const Json& prim = doc.json["meshes"][mesh]["primitives"][primitive];
+  std::vector<glm::dmat4> joint(skin["joints"].size());
+  std::vector<float> ibm;
+  if (skin.contains("inverseBindMatrices")) ibm = *read_accessor_floats(doc, skin["inverseBindMatrices"].get<int>());
+  for (std::size_t j = 0; j < joint.size(); ++j) {
+    glm::dmat4 inverse_bind(1.0);
+    if (!ibm.empty())
+      for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) inverse_bind[c][r] = ibm[j * 16 + c * 4 + r];
+    joint[j] = glm::inverse(global[node]) * global[skin["joints"][j].get<int>()] * inverse_bind;
+  }
+  std::vector<double> pos = attribute_values(doc, mesh, prim, "POSITION");
+  std::vector<double> nor = attribute_values(doc, mesh, prim, "NORMAL");
+  std::vector<double> tan = attribute_values(doc, mesh, prim, "TANGENT");
+  if (prim.contains("targets")) {
+    const Json& weights = doc.json["meshes"][mesh]["weights"];
+    for (std::size_t k = 0; k < prim["targets"].size(); ++k) {
+      const double w = weights[k].get<double>();
+      auto d = read_accessor_floats(doc, prim["targets"][k]["POSITION"].get<int>());
+      for (std::size_t i = 0; i < pos.size(); ++i) pos[i] += w * (*d)[i];
+    }
+  }
+  std::vector<std::vector<double>> joints, weights;
+  for (int set = 0; set < 2; ++set) {
+    auto j = attribute_values(doc, mesh, prim, "JOINTS_" + std::to_string(set));
+    if (j.empty()) break;
+    joints.push_back(j);
+    weights.push_back(attribute_values(doc, mesh, prim, "WEIGHTS_" + std::to_string(set)));
+  }
+  Reference ref;
+  for (std::size_t v = 0; v < pos.size() / 3; ++v) {
+    double sum = 0;
+    for (const auto& w : weights)
+      for (int k = 0; k < 4; ++k) sum += w[v * 4 + k];
+    glm::dmat4 m(0.0);
+    glm::dmat3 nm(0.0);
+    for (std::size_t s = 0; s < joints.size(); ++s)
+      for (int k = 0; k < 4; ++k) {
+        const double w = weights[s][v * 4 + k] / sum;
+        const glm::dmat4& jm = joint[static_cast<std::size_t>(joints[s][v * 4 + k])];
+        m += w * jm;
+        nm += w * glm::transpose(glm::inverse(glm::dmat3(jm)));
+      }
+    ref.positions.push_back(glm::dvec3(m * glm::dvec4(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2], 1.0)));
+    if (!nor.empty()) ref.normals.push_back(glm::normalize(nm * glm::dvec3(nor[v * 3], nor[v * 3 + 1], nor[v * 3 + 2])));
+    if (!tan.empty())
+      ref.tangents.push_back(glm::dvec4(
+          glm::normalize(glm::dmat3(m) * glm::dvec3(tan[v * 4], tan[v * 4 + 1], tan[v * 4 + 2])), tan[v * 4 + 3]));
+  }
+  return ref;
+}
+
+double extent_of(const std::vector<glm::dvec3>& p) {
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const auto& v : p) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  return glm::length(hi - lo);
+}
+
+std::vector<float> baked_attribute(const Document& doc, int node, const char* semantic, int primitive = 0) {
+  const Json& prim = doc.json["meshes"][doc.json["nodes"][node]["mesh"].get<int>()]["primitives"][primitive];
+  if (!prim["attributes"].contains(semantic)) return {};
+  auto v = read_accessor_floats(doc, prim["attributes"][semantic].get<int>());
+  EXPECT_TRUE(v.has_value());
+  return v ? *v : std::vector<float>{};
+}
+
+void expect_matches(const Reference& ref, const Document& baked, int node, const std::string& what) {
+  const double tol = 1e-5 * extent_of(ref.positions);
+  const std::vector<float> p = baked_attribute(baked, node, "POSITION");
+  ASSERT_EQ(p.size(), ref.positions.size() * 3) << what;
+  double worst = 0;
+  for (std::size_t v = 0; v < ref.positions.size(); ++v)
+    worst = std::max(worst, glm::length(glm::dvec3(p[v * 3], p[v * 3 + 1], p[v * 3 + 2]) - ref.positions[v]));
+  EXPECT_LE(worst, tol) << what << ": worst position error " << worst;
+  const std::vector<float> n = baked_attribute(baked, node, "NORMAL");
+  ASSERT_EQ(n.size(), ref.normals.size() * 3) << what;
+  for (std::size_t v = 0; v < ref.normals.size(); ++v)
+    ASSERT_LE(glm::length(glm::dvec3(n[v * 3], n[v * 3 + 1], n[v * 3 + 2]) - ref.normals[v]), 1e-5) << what << " normal " << v;
+  const std::vector<float> t = baked_attribute(baked, node, "TANGENT");
+  ASSERT_EQ(t.size(), ref.tangents.size() * 4) << what;
+  for (std::size_t v = 0; v < ref.tangents.size(); ++v)
+    ASSERT_LE(glm::length(glm::dvec4(t[v * 4], t[v * 4 + 1], t[v * 4 + 2], t[v * 4 + 3]) - ref.tangents[v]), 1e-5) << what;
+}
+
+std::vector<int> skinned_nodes(const Document& doc) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < doc.json["nodes"].size(); ++i)
+    if (doc.json["nodes"][i].contains("skin") && doc.json["nodes"][i].contains("mesh")) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+Document baked(Document doc, const BakeSkinOptions& options, BakeSkinReport* report = nullptr) {
+  auto r = bake_skin(doc, options);
+  EXPECT_TRUE(r.has_value()) << (r ? "" : r.error().pointer + ": " + r.error().message);
+  if (r && report) *report = *r;
+  return doc;
+}
+
+// ---- baked positions against the independent evaluation ----
+
+struct AssetCase {
+  const char* file;
+  int animation;
+};
+
+TEST(BakeSkin, BakedVerticesEqualTheGltfFormulaOnTheSharedAssetsAtSeveralTimes) {
+  const AssetCase cases[] = {{"CesiumMan/glTF/CesiumMan.gltf", 0},        {"CesiumMan/glTF-Draco/CesiumMan.gltf", 0},
+                             {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 0}, {"RiggedFigure/glTF-Binary/RiggedFigure.glb", 0},
+                             {"Fox/glTF/Fox.gltf", 0},                     {"Fox/glTF-Binary/Fox.glb", 1},
+                             {"Fox/glTF/Fox.gltf", 2},                     {"RecursiveSkeletons/glTF/RecursiveSkeletons.gltf", 0},
+                             {"SimpleSkin/glTF-Embedded/SimpleSkin.gltf", 0}};
+  for (const AssetCase& c : cases) {
+    const Document original = load_asset(asset(c.file));
+    const Clip clip = *read_clip(original, c.animation);
+    const std::vector<int> nodes = skinned_nodes(original);
+    ASSERT_FALSE(nodes.empty()) << c.file;
+    for (const double u : {0.0, 0.37, 1.0}) {
+      const float t = static_cast<float>(clip.start_s() + u * clip.duration_s());
+      BakeSkinOptions options;
+      options.animation = std::to_string(c.animation);
+      options.time_s = t;
+      const Document out = baked(original, options);
+      for (const int node : nodes)
+        expect_matches(evaluate(original, node, &clip, t), out, node,
+                       std::string(c.file) + " t=" + std::to_string(t) + " node " + std::to_string(node));
+    }
+    // The rest pose, without --anim.
+    const Document rest = baked(original, {});
+    for (const int node : nodes) expect_matches(evaluate(original, node, nullptr, 0), rest, node, std::string(c.file) + " rest");
+  }
+}
+
+// What a renderer draws: a skinned mesh at sum w G_j IBM_j p (its node's transform ignored), the baked
+// mesh at G_node * p'. The two must coincide at the baked instant.
+TEST(BakeSkin, BakedMeshRendersWhereTheSkinnedMeshRendered) {
+  for (const char* file : {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", "RecursiveSkeletons/glTF/RecursiveSkeletons.gltf",
+                           "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"}) {
+    const Document original = load_asset(asset(file));
+    const Clip clip = *read_clip(original, 0);
+    const float t = clip.start_s() + 0.6f * clip.duration_s();
+    BakeSkinOptions options;
+    options.animation = "0";
+    options.time_s = t;
+    const Document out = baked(original, options);
+    const std::vector<glm::dmat4> before = globals_at(original, &clip, t), after = globals_at(out, &clip, t);
+    for (const int node : skinned_nodes(original)) {
+      const Json& skin = original.json["skins"][original.json["nodes"][node]["skin"].get<int>()];
+      const Json& prim = original.json["meshes"][original.json["nodes"][node]["mesh"].get<int>()]["primitives"][0];
+      const std::vector<float> p = *read_accessor_floats(original, prim["attributes"]["POSITION"].get<int>());
+      const std::vector<std::uint32_t> j = *read_accessor_uints(original, prim["attributes"]["JOINTS_0"].get<int>());
+      const std::vector<float> w = *read_accessor_floats(original, prim["attributes"]["WEIGHTS_0"].get<int>());
+      const std::vector<float> ibm = *read_accessor_floats(original, skin["inverseBindMatrices"].get<int>());
+      const std::vector<float> q = baked_attribute(out, node, "POSITION");
+      std::vector<glm::dvec3> drawn;
+      for (std::size_t v = 0; v < p.size() / 3; ++v) {
+        glm::dvec4 world(0.0);
+        double sum = 0;
+        for (int k = 0; k < 4; ++k) sum += w[v * 4 + k];
+        for (int k = 0; k < 4; ++k) {
+          glm::dmat4 inverse_bind;
+          for (int c = 0; c < 16; ++c) inverse_bind[c / 4][c % 4] = ibm[j[v * 4 + k] * 16 + c];
+          world += (w[v * 4 + k] / sum) * (before[skin["joints"][j[v * 4 + k]].get<int>()] * inverse_bind *
+                                           glm::dvec4(p[v * 3], p[v * 3 + 1], p[v * 3 + 2], 1.0));
+        }
+        drawn.push_back(glm::dvec3(world));
+      }
+      const double tol = 1e-5 * extent_of(drawn);
+      for (std::size_t v = 0; v < drawn.size(); ++v) {
+        const glm::dvec3 baked_world(after[node] * glm::dvec4(q[v * 3], q[v * 3 + 1], q[v * 3 + 2], 1.0));
+        ASSERT_LE(glm::length(baked_world - drawn[v]), tol) << file << " node " << node << " vertex " << v;
+      }
+    }
+  }
+}
+
+TEST(BakeSkin, MorphTargetsAreAppliedBeforeSkinningAndTangentsKeepW) {
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  Json& prim = doc.json["meshes"][0]["primitives"][0];
+  const std::size_t count = doc.json["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"];
+  std::vector<float> delta(count * 3), tangents(count * 4);
+  for (std::size_t v = 0; v < count; ++v) {
+    delta[v * 3] = 0.1f * std::sin(0.3f * v);
+    delta[v * 3 + 2] = 0.05f;
+    tangents[v * 4] = 1.0f;
+    tangents[v * 4 + 3] = v % 3 ? 1.0f : -1.0f;
+  }
+  prim["targets"] = Json::array({{{"POSITION", add_float_accessor(doc, delta, "VEC3", true)}}});
+  prim["attributes"]["TANGENT"] = add_float_accessor(doc, tangents, "VEC4", false);
+  doc.json["meshes"][0]["weights"] = {0.7};
+  const Clip clip = *read_clip(doc, 0);
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 1.0;
+  const Document out = baked(doc, options);
+  expect_matches(evaluate(doc, 2, &clip, 1.0f), out, 2, "morphed RiggedSimple");
+  EXPECT_FALSE(out.json["meshes"][0]["primitives"][0].contains("targets"));
+  EXPECT_FALSE(out.json["meshes"][0].contains("weights"));
+}
+
+TEST(BakeSkin, EightInfluencesUseJointsAndWeightsOne) {
+  // Split each vertex's influences over both sets: the same skinning, so the same result.
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  Json& attributes = doc.json["meshes"][0]["primitives"][0]["attributes"];
+  std::vector<float> w0 = *read_accessor_floats(doc, attributes["WEIGHTS_0"].get<int>());
+  std::vector<float> w1(w0.size(), 0.0f);
+  for (std::size_t i = 0; i < w0.size(); i += 4) {
+    w1[i] = 0.5f * w0[i];
+    w0[i] *= 0.5f;
+  }
+  attributes["WEIGHTS_0"] = add_float_accessor(doc, w0, "VEC4", false);
+  attributes["WEIGHTS_1"] = add_float_accessor(doc, w1, "VEC4", false);
+  attributes["JOINTS_1"] = attributes["JOINTS_0"];
+  const Clip clip = *read_clip(doc, 0);
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 1.5;
+  const Document out = baked(doc, options);
+  expect_matches(evaluate(doc, 2, &clip, 1.5f), out, 2, "two sets");
+  const Document reference = baked(load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf")), options);
+  const auto a = baked_attribute(out, 2, "POSITION"), b = baked_attribute(reference, 2, "POSITION");
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-5) << i;
+  EXPECT_FALSE(out.json["meshes"][0]["primitives"][0]["attributes"].contains("JOINTS_1"));
+}
+
+// ---- what is kept and dropped ----
+
+TEST(BakeSkin, DropsSkinsAndInfluencesAndKeepsEverythingElse) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 0.5;
+  const Document out = baked(original, options);
+  EXPECT_FALSE(out.json.contains("skins"));
+  EXPECT_FALSE(out.json["nodes"][2].contains("skin"));
+  EXPECT_EQ(out.json["nodes"][2]["mesh"], 0);
+  const Json& attributes = out.json["meshes"][0]["primitives"][0]["attributes"];
+  EXPECT_FALSE(attributes.contains("JOINTS_0"));
+  EXPECT_FALSE(attributes.contains("WEIGHTS_0"));
+  EXPECT_EQ(attributes["TEXCOORD_0"], original.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"]);
+  EXPECT_EQ(out.json["meshes"][0]["primitives"][0]["material"], original.json["meshes"][0]["primitives"][0]["material"]);
+  for (const char* kept : {"materials", "textures", "images", "samplers", "animations", "scenes"})
+    EXPECT_EQ(out.json[kept], original.json[kept]) << kept;
+  EXPECT_EQ(out.image_bytes, original.image_bytes);
+  for (std::size_t i = 0; i < original.json["nodes"].size(); ++i)
+    if (i != 2) EXPECT_EQ(out.json["nodes"][i], original.json["nodes"][i]) << i;
+  Json node = out.json["nodes"][2], before = original.json["nodes"][2];
+  before.erase("skin");
+  EXPECT_EQ(node, before) << "the baked node keeps its transform and name";
+}
+
+TEST(BakeSkin, SharedMeshIsBakedOncePerNodeOnRecursiveSkeletons) {
+  const Document original = load_asset(asset("RecursiveSkeletons/glTF/RecursiveSkeletons.gltf"));
+  const std::vector<int> nodes = skinned_nodes(original);
+  ASSERT_EQ(nodes.size(), 84u);
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 1.0;
+  BakeSkinReport report;
+  const Document out = baked(original, options, &report);
+  ASSERT_EQ(report.baked.size(), 84u);
+  std::vector<int> meshes;
+  for (const int node : nodes) meshes.push_back(out.json["nodes"][node]["mesh"].get<int>());
+  std::sort(meshes.begin(), meshes.end());
+  EXPECT_EQ(std::unique(meshes.begin(), meshes.end()) - meshes.begin(), 84) << "one mesh per baked node";
+  EXPECT_EQ(out.json["meshes"].size(), 84u) << "the original mesh is reused, not left behind";
+  EXPECT_EQ(meshes.front(), 0);
+  EXPECT_FALSE(out.json.contains("skins"));
+  // Every node was posed differently: the nested skeletons move with their parents.
+  EXPECT_NE(baked_attribute(out, nodes[0], "POSITION"), baked_attribute(out, nodes[83], "POSITION"));
+}
+
+TEST(BakeSkin, MeshAlsoUsedByAnUnskinnedNodeIsLeftAsItWas) {
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  doc.json["nodes"].push_back({{"name", "static copy"}, {"mesh", 0}});
+  doc.json["scenes"][0]["nodes"].push_back(doc.json["nodes"].size() - 1);
+  const Json mesh_before = doc.json["meshes"][0];
+  const Document out = baked(doc, {});
+  EXPECT_EQ(out.json["meshes"][0], mesh_before);
+  EXPECT_EQ(out.json["meshes"].size(), 2u);
+  EXPECT_EQ(out.json["nodes"][2]["mesh"], 1);
+  EXPECT_EQ(out.json["nodes"].back()["mesh"], 0);
+}
+
+TEST(BakeSkin, MeshOptionBakesOnlyThatMesh) {
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  const std::string name = doc.json["meshes"][0].value("name", "");
+  ASSERT_FALSE(name.empty());
+  BakeSkinOptions options;
+  options.mesh = name;
+  const Document out = baked(doc, options);
+  EXPECT_FALSE(out.json["nodes"][2].contains("skin"));
+  options.mesh = "no such mesh";
+  auto r = bake_skin(doc, options);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find(name), std::string::npos) << "lists the skinned meshes: " << r.error().message;
+}
+
+// ---- methods ----
+
+TEST(BakeSkin, DualQuaternionEqualsLinearBlendOnSingleInfluenceVerticesOfCesiumMan) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 0.8;
+  const Document lbs = baked(original, options);
+  options.method = SkinMethod::kDualQuaternion;
+  const Document dqs = baked(original, options);
+  const Json& prim = original.json["meshes"][0]["primitives"][0];
+  const std::vector<float> w = *read_accessor_floats(original, prim["attributes"]["WEIGHTS_0"].get<int>());
+  const auto a = baked_attribute(lbs, 2, "POSITION"), b = baked_attribute(dqs, 2, "POSITION");
+  std::size_t single = 0, blended_differ = 0;
+  for (std::size_t v = 0; v < a.size() / 3; ++v) {
+    const double d = glm::length(glm::dvec3(a[v * 3] - b[v * 3], a[v * 3 + 1] - b[v * 3 + 1], a[v * 3 + 2] - b[v * 3 + 2]));
+    if (w[v * 4] >= 0.99999f) {
+      ++single;
+      ASSERT_LE(d, 1e-5) << "vertex " << v;
+    } else if (d > 1e-4) {
+      ++blended_differ;
+    }
+  }
+  EXPECT_GT(single, 100u);
+  EXPECT_GT(blended_differ, 0u) << "DQS must differ from LBS somewhere";
+}
+
+// ---- vertex animation ----
+
+TEST(BakeSkin, FramesBecomeMorphTargetsThatReproduceEachInstant) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.mode = BakeMode::kFrames;
+  options.fps = 10;
+  BakeSkinReport report;
+  const Document out = baked(original, options, &report);
+  const Clip clip = *read_clip(original, 0);
+  const std::size_t expected_frames = static_cast<std::size_t>(std::floor(clip.duration_s() * 10 + 1e-6)) + 1 +
+                                      (std::fmod(clip.duration_s() * 10, 1.0) > 1e-4 ? 1 : 0);
+  ASSERT_EQ(report.frame_count, expected_frames);
+  const Json& prim = out.json["meshes"][0]["primitives"][0];
+  ASSERT_EQ(prim["targets"].size(), report.frame_count);
+  EXPECT_EQ(out.json["meshes"][0]["weights"].size(), report.frame_count);
+  const std::vector<float> base = baked_attribute(out, 2, "POSITION");
+  // The weights channel: one key per frame, one-hot values.
+  const Json& anim = out.json["animations"][0];
+  const Json& channel = anim["channels"].back();
+  EXPECT_EQ(channel["target"]["node"], 2);
+  EXPECT_EQ(channel["target"]["path"], "weights");
+  const Json& sampler = anim["samplers"][channel["sampler"].get<int>()];
+  const std::vector<float> times = *read_accessor_floats(out, sampler["input"].get<int>());
+  const std::vector<float> values = *read_accessor_floats(out, sampler["output"].get<int>());
+  ASSERT_EQ(times.size(), report.frame_count);
+  ASSERT_EQ(values.size(), report.frame_count * report.frame_count);
+  EXPECT_NEAR(times.back(), clip.end_s(), 1e-6);
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    for (std::size_t k = 0; k < times.size(); ++k) ASSERT_EQ(values[f * times.size() + k], f == k ? 1.0f : 0.0f);
+    const std::vector<float> d = *read_accessor_floats(out, prim["targets"][f]["POSITION"].get<int>());
+    const Reference ref = evaluate(original, 2, &clip, times[f]);
+    const double tol = 1e-5 * extent_of(ref.positions);
+    for (std::size_t v = 0; v < ref.positions.size(); ++v)
+      ASSERT_LE(glm::length(glm::dvec3(base[v * 3] + d[v * 3], base[v * 3 + 1] + d[v * 3 + 1], base[v * 3 + 2] + d[v * 3 + 2]) -
+                            ref.positions[v]),
+                tol)
+          << "frame " << f << " vertex " << v;
+  }
+}
+
+TEST(BakeSkin, FramesOnOneThreadAndManyAreIdentical) {
+  const Document original = load_asset(asset("Fox/glTF/Fox.gltf"));
+  BakeSkinOptions options;
+  options.animation = "Walk";
+  options.mode = BakeMode::kFrames;
+  options.threads = 1;
+  const Document one = baked(original, options);
+  options.threads = 4;
+  const Document many = baked(original, options);
+  EXPECT_EQ(one.json, many.json);
+  ASSERT_EQ(one.buffers.size(), many.buffers.size());
+  for (std::size_t b = 0; b < one.buffers.size(); ++b) EXPECT_EQ(one.buffers[b], many.buffers[b]);
+}
+
+// ---- Draco ----
+
+TEST(BakeSkin, DracoOutputDecodesToTheBakedPositionsWithinTheQuantisationStep) {
+  for (const char* file : {"CesiumMan/glTF/CesiumMan.gltf", "Fox/glTF/Fox.gltf", "CesiumMan/glTF-Draco/CesiumMan.gltf"}) {
+    const Document original = load_asset(asset(file));
+    BakeSkinOptions options;
+    options.animation = "0";
+    options.time_s = 0.5;
+    const Document plain = baked(original, options);
+    options.draco = DracoEncodeOptions{};
+    options.draco->position_bits = 12;
+    const Document compressed = baked(original, options);
+    const int mesh = compressed.json["nodes"][skinned_nodes(original)[0]]["mesh"].get<int>();
+    ASSERT_TRUE(compressed.json["meshes"][mesh]["primitives"][0]["extensions"].contains("KHR_draco_mesh_compression")) << file;
+    auto decoded = decode_draco_primitive(compressed, mesh, 0);
+    ASSERT_TRUE(decoded.has_value()) << file << ": " << decoded.error().message;
+    const std::vector<float> p = baked_attribute(plain, skinned_nodes(original)[0], "POSITION");
+    std::vector<float> q(decoded->vertex_count * 3);
+    ASSERT_EQ(decoded->attributes[0].semantic, "POSITION");
+    std::memcpy(q.data(), decoded->attributes[0].bytes.data(), q.size() * 4);
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (std::size_t v = 0; v < p.size() / 3; ++v) {
+      lo = glm::min(lo, glm::vec3(p[v * 3], p[v * 3 + 1], p[v * 3 + 2]));
+      hi = glm::max(hi, glm::vec3(p[v * 3], p[v * 3 + 1], p[v * 3 + 2]));
+    }
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    const float step = extent / (std::exp2(12.0f) - 1.0f);
+    // Draco reorders and merges vertices: every decoded vertex lies within a step of a baked one.
+    for (std::size_t v = 0; v < decoded->vertex_count; ++v) {
+      float best = 1e30f;
+      for (std::size_t u = 0; u < p.size() / 3; ++u)
+        best = std::min(best, glm::length(glm::vec3(q[v * 3] - p[u * 3], q[v * 3 + 1] - p[u * 3 + 1], q[v * 3 + 2] - p[u * 3 + 2])));
+      ASSERT_LE(best, step * std::sqrt(3.0f)) << file << " vertex " << v;
+    }
+    const Json& used = compressed.json["extensionsUsed"];
+    EXPECT_NE(std::find(used.begin(), used.end(), "KHR_draco_mesh_compression"), used.end());
+  }
+}
+
+TEST(BakeSkin, DracoInputBakedPlainDropsTheExtension) {
+  const Document out = baked(load_asset(asset("RiggedSimple/glTF-Draco/RiggedSimple.gltf")), {});
+  EXPECT_FALSE(out.json.contains("extensionsUsed"));
+  EXPECT_FALSE(out.json.contains("extensionsRequired"));
+  EXPECT_FALSE(out.json["meshes"][0]["primitives"][0].contains("extensions"));
+}
+
+// ---- bad input and options ----
+
+TEST(BakeSkin, NoSkinIsBadInput) {
+  Document doc = load_asset(asset("AnimatedCube/glTF/AnimatedCube.gltf"));
+  auto r = bake_skin(doc, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kBadInput);
+  EXPECT_EQ(r.error().pointer, "/nodes");
+}
+
+TEST(BakeSkin, JointIndexOutOfRangeIsBadInputNamingTheAttribute) {
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  doc.json["skins"][0]["joints"].erase(doc.json["skins"][0]["joints"].size() - 1);
+  auto r = bake_skin(doc, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kBadInput);
+  EXPECT_EQ(r.error().pointer, "/meshes/0/primitives/0/attributes/JOINTS_0");
+  EXPECT_NE(r.error().message.find("joint 1"), std::string::npos) << r.error().message;
+}
+
+TEST(BakeSkin, WeightsSummingToZeroWarnAndKeepTheUnskinnedPosition) {
+  Document doc = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  Json& attributes = doc.json["meshes"][0]["primitives"][0]["attributes"];
+  std::vector<float> w = *read_accessor_floats(doc, attributes["WEIGHTS_0"].get<int>());
+  std::fill(w.begin() + 12, w.begin() + 16, 0.0f);  // vertex 3
+  attributes["WEIGHTS_0"] = add_float_accessor(doc, w, "VEC4", false);
+  const std::vector<float> rest = *read_accessor_floats(doc, attributes["POSITION"].get<int>());
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 1.0;
+  BakeSkinReport report;
+  const Document out = baked(doc, options, &report);
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0].pointer, "/meshes/0/primitives/0/attributes/WEIGHTS_0");
+  EXPECT_NE(report.warnings[0].message.find("vertex 3"), std::string::npos) << report.warnings[0].message;
+  const std::vector<float> p = baked_attribute(out, 2, "POSITION");
+  for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(p[9 + c], rest[9 + c]);
+}
+
+TEST(BakeSkin, TimeOutsideTheAnimationIsClampedWithAWarning) {
+  const Document original = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  const Clip clip = *read_clip(original, 0);
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.time_s = 99.0;
+  BakeSkinReport report;
+  const Document late = baked(original, options, &report);
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0].pointer, "/animations/0");
+  EXPECT_NEAR(report.time_s, clip.end_s(), 1e-6);
+  expect_matches(evaluate(original, 2, &clip, clip.end_s()), late, 2, "clamped to the end");
+  options.time_s = -5.0;
+  baked(original, options, &report);
+  EXPECT_NEAR(report.time_s, clip.start_s(), 1e-6);
+}
+
+struct Rejection {
+  const char* name;
+  const char* file;
+  std::function<void(Document&)> mutate;
+  ErrorCode code;
+  std::string pointer;
+  bool draco_output = false;
+};
+
+TEST(BakeSkin, EveryMalformedSkinOrMeshIsRejectedNamingWhere) {
+  const char* plain = "RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
+  const char* draco = "RiggedSimple/glTF-Draco/RiggedSimple.gltf";
+  const std::string prim = "/meshes/0/primitives/0";
+  auto attributes = [](Document& d) -> Json& { return d.json["meshes"][0]["primitives"][0]["attributes"]; };
+  const std::vector<Rejection> cases = {
+      {"no POSITION", plain, [&](Document& d) { attributes(d).erase("POSITION"); }, ErrorCode::kBadInput, prim + "/attributes"},
+      {"no WEIGHTS_0", plain, [&](Document& d) { attributes(d).erase("WEIGHTS_0"); }, ErrorCode::kBadInput, prim + "/attributes"},
+      {"JOINTS_1 alone", plain, [&](Document& d) { attributes(d)["JOINTS_1"] = attributes(d)["JOINTS_0"]; },
+       ErrorCode::kBadInput, prim + "/attributes"},
+      {"JOINTS_2", plain, [&](Document& d) { attributes(d)["JOINTS_2"] = attributes(d)["JOINTS_0"]; },
+       ErrorCode::kUnsupported, prim + "/attributes"},
+      {"NORMAL count", plain, [&](Document& d) { attributes(d)["NORMAL"] = d.json["skins"][0]["inverseBindMatrices"]; },
+       ErrorCode::kBadInput, prim + "/attributes/NORMAL"},
+      {"WEIGHTS_0 count", plain,
+       [&](Document& d) { attributes(d)["WEIGHTS_0"] = add_float_accessor(d, std::vector<float>(8, 0.25f), "VEC4", false); },
+       ErrorCode::kBadInput, prim + "/attributes/WEIGHTS_0"},
+      {"empty joints", plain, [](Document& d) { d.json["skins"][0]["joints"] = Json::array(); }, ErrorCode::kBadInput, "/skins/0"},
+      {"joint not a node", plain, [](Document& d) { d.json["skins"][0]["joints"][0] = 999; }, ErrorCode::kBadInput,
+       "/skins/0/joints/0"},
+      {"IBM not MAT4", plain, [&](Document& d) { d.json["skins"][0]["inverseBindMatrices"] = attributes(d)["POSITION"]; },
+       ErrorCode::kBadInput, "/skins/0/inverseBindMatrices"},
+      {"fewer IBMs than joints", plain, [](Document& d) { d.json["skins"][0]["joints"].push_back(0); }, ErrorCode::kBadInput,
+       "/skins/0/inverseBindMatrices"},
+      {"singular mesh node", plain, [](Document& d) { d.json["nodes"][2]["scale"] = {0, 1, 1}; }, ErrorCode::kBadInput, "/nodes/2"},
+      {"no primitives", plain, [](Document& d) { d.json["meshes"][0].erase("primitives"); }, ErrorCode::kBadInput, "/meshes/0"},
+      {"Draco with targets", draco,
+       [](Document& d) { d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 0}}}); },
+       ErrorCode::kUnsupported, prim},
+      {"attribute outside the Draco data", draco, [&](Document& d) { attributes(d)["TEXCOORD_5"] = attributes(d)["POSITION"]; },
+       ErrorCode::kUnsupported, prim + "/attributes/TEXCOORD_5"},
+      {"--draco on lines", plain, [](Document& d) { d.json["meshes"][0]["primitives"][0]["mode"] = 1; }, ErrorCode::kUnsupported,
+       prim + "/mode", true},
+  };
+  for (const Rejection& c : cases) {
+    Document doc = load_asset(asset(c.file));
+    c.mutate(doc);
+    BakeSkinOptions options;
+    if (c.draco_output) options.draco = DracoEncodeOptions{};
+    auto r = bake_skin(doc, options);
+    ASSERT_FALSE(r) << c.name;
+    EXPECT_EQ(r.error().code, c.code) << c.name << ": " << r.error().message;
+    EXPECT_EQ(r.error().pointer, c.pointer) << c.name << ": " << r.error().message;
+    EXPECT_FALSE(r.error().message.empty()) << c.name;
+  }
+}
+
+TEST(BakeSkin, BadOptionsAreUsageErrors) {
+  const Document original = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  auto expect_usage = [&](const BakeSkinOptions& o, const std::string& mentions) {
+    Document doc = original;
+    auto r = bake_skin(doc, o);
+    ASSERT_FALSE(r) << mentions;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage) << mentions;
+    EXPECT_NE(r.error().message.find(mentions), std::string::npos) << r.error().message;
+  };
+  BakeSkinOptions o;
+  o.time_s = 1.0;
+  expect_usage(o, "--time needs --anim");
+  o = {};
+  o.mode = BakeMode::kFrames;
+  expect_usage(o, "--frames needs --anim");
+  o.animation = "0";
+  o.fps = 0;
+  expect_usage(o, "--fps");
+  o.fps = 30;
+  o.draco = DracoEncodeOptions{};
+  expect_usage(o, "--draco");
+  o.draco.reset();
+  o.time_s = 1.0;
+  expect_usage(o, "--time");
+  o = {};
+  o.animation = "NoSuchAnimation";
+  expect_usage(o, "no animation");
+  o = {};
+  o.draco = DracoEncodeOptions{};
+  o.draco->position_bits = 99;
+  expect_usage(o, "");
+}
+
+}  // namespace
+}  // namespace anim::test
