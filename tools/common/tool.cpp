@@ -192,6 +192,25 @@ Result<Document> Context::read_input() const {
   return parse_document(std::move(*bytes), reader);
 }
 
+Result<Document> Context::read_other(const std::string& path) const {
+  auto bytes = read_file(path);  // its message names the file
+  if (!bytes) return bytes.error();
+  const fs::path base = fs::path(path).parent_path();
+  const UriReader reader = [&base](const std::string& relative) -> Result<Bytes> {
+    auto data = read_file(base / relative);
+    if (!data) return make_error(ErrorCode::kIo, "cannot read '" + relative + "' (resolved to '" +
+                                                     (base / relative).lexically_normal().string() + "')");
+    return data;
+  };
+  auto doc = parse_document(std::move(*bytes), reader);
+  if (!doc) {
+    // The error line names the main input; the pointer is into this other file, so it goes in the message.
+    const Error& e = doc.error();
+    return make_error(e.code, "'" + path + "': " + (e.pointer.empty() ? "" : e.pointer + ": ") + e.message);
+  }
+  return doc;
+}
+
 Result<void> Context::write_output(Document&& doc) const {
   auto format = choose_format(io_);
   if (!format) return format.error();
@@ -227,6 +246,32 @@ Result<void> Context::write_text(const std::string& text) const {
   const Bytes bytes(text.begin(), text.end());
   if (io_.output == "-") return write_stdout(bytes);
   return write_files_atomically({{fs::path(io_.output), &bytes}});
+}
+
+Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t count, const std::string& option) {
+  std::vector<double> out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', begin);
+    auto v = parse_number(text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin), option);
+    if (!v) return usage_error(option + ": '" + text + "' is not " + std::to_string(count) + " finite numbers separated by commas");
+    out.push_back(*v);
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  if (out.size() != count) return usage_error(option + ": '" + text + "' is not " + std::to_string(count) + " finite numbers separated by commas");
+  return out;
+}
+
+Result<Bytes> read_option_file(const std::string& path) { return read_file(path); }
+
+Result<void> write_option_file(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::fputs(text.c_str(), stderr);
+    return {};
+  }
+  const Bytes bytes(text.begin(), text.end());
+  return write_files_atomically({{fs::path(path), &bytes}});
 }
 
 Error usage_error(const std::string& message) { return make_error(ErrorCode::kUsage, message); }

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -46,6 +47,9 @@ class Context {
 
   // Reads and parses the input (all of it, before any output is opened).
   Result<Document> read_input() const;
+  // Reads and parses another glTF file named by an option (--then-file, --from-file), the way
+  // read_input reads a file: relative URIs resolve beside it. Its errors name that file.
+  Result<Document> read_other(const std::string& path) const;
   // Writes the document to -o (atomically: temp files renamed into place) in the chosen format.
   Result<void> write_output(Document&& doc) const;
   // Writes text (a report) to -o or stdout, atomically for files.
@@ -67,6 +71,14 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
 
 // Parses "X,Y,Z"-style lists and "FROM:TO" ranges for tool options; errors are kUsage.
 Result<double> parse_number(const std::string& text, const std::string& option);
+
+// Parses exactly `count` comma-separated finite numbers ("X,Y,Z"); kUsage naming the option.
+Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t count, const std::string& option);
+
+// Reads a file named by an option (--limits, --target-track): kIo naming it when it cannot be read.
+Result<Bytes> read_option_file(const std::string& path);
+// Writes a side output named by an option (--report) atomically; "-" writes stderr.
+Result<void> write_option_file(const std::string& path, const std::string& text);
 
 // Error helper for tools: a usage error naming the option.
 Error usage_error(const std::string& message);

@@ -1,0 +1,213 @@
+// fk-rotate and ik-solve as a user runs them: outputs validate, the written file reaches the target,
+// reports, --strict, and every rejection (exit code, one error line naming input and pointer, no output).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "support/assets.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::string kWalker = ANIM_SOURCE_DIR "/samples/walker.gltf";
+
+Document load(const fs::path& p) { return load_asset(p); }
+
+// Effector world position when the last animation of the file plays alone, at its end.
+glm::vec3 effector_at_end(const fs::path& file, const std::string& effector) {
+  const Document doc = load(file);
+  const int index = static_cast<int>(doc.json["animations"].size()) - 1;
+  auto tree = read_node_tree(doc);
+  Pose pose = rest_pose(*tree);
+  auto clip = read_clip(doc, index);
+  apply_clip(*clip, clip->end_s(), pose);
+  std::vector<glm::mat4> world;
+  world_matrices(tree->parents, pose.local, world);
+  for (std::size_t i = 0; i < world.size(); ++i)
+    if (node_name(doc, static_cast<int>(i)) == effector) return glm::vec3(world[i][3]);
+  ADD_FAILURE() << "no node " << effector;
+  return {};
+}
+
+TEST(Kinematics, HelpListsTheOptionsAndExitCodes) {
+  TempDir dir;
+  for (const char* tool : {"fk-rotate", "ik-solve"}) {
+    const RunResult r = run(std::string(tool) + " --help", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << tool;
+    EXPECT_NE(r.out.find("Exit codes"), std::string::npos) << tool;
+    EXPECT_NE(r.out.find("--speed"), std::string::npos) << tool;
+  }
+  const RunResult ik = run("ik-solve --help", dir.path());
+  for (const char* opt : {"--effector", "--target", "--order", "--clamp", "--chain", "--max-iter", "--tolerance", "--limits",
+                          "--target-track", "--target-node", "--fps", "--report", "--strict", "--keys", "--mode"})
+    EXPECT_NE(ik.out.find(opt), std::string::npos) << opt;
+  const RunResult fk = run("fk-rotate --help", dir.path());
+  for (const char* opt : {"--joint", "--axis", "--angle", "--space", "--anim", "--at", "--duration", "--keys", "--name"})
+    EXPECT_NE(fk.out.find(opt), std::string::npos) << opt;
+}
+
+TEST(Kinematics, CommonContract) {
+  TempDir dir;
+  for (const std::string tool : {"fk-rotate", "ik-solve"}) {
+    const RunResult v = run(tool + " --version", dir.path());
+    EXPECT_EQ(v.exit_code, 0);
+    EXPECT_EQ(v.out, tool + " (anim-tools) " ANIM_VERSION "\n");
+    const std::string needed = tool == "fk-rotate" ? " --joint Head --angle 10" : " --effector Hand_L --target 0,1,0";
+    const RunResult u = run(tool + needed + " --no-such-option x.glb", dir.path());
+    EXPECT_EQ(u.exit_code, 2) << u.err;
+    EXPECT_EQ(line_count(u.err), 1) << u.err;
+    const RunResult missing = run(tool + needed + " missing.glb -o out.glb", dir.path());
+    EXPECT_EQ(missing.exit_code, 3) << missing.err;
+    EXPECT_NE(missing.err.find(tool + ": error: "), std::string::npos) << missing.err;
+    EXPECT_FALSE(fs::exists(dir / "out.glb"));
+    // -o may name the input: all input is read before output is opened.
+    fs::copy_file(kWalker, dir / "same.gltf", fs::copy_options::overwrite_existing);
+    const RunResult same = run(tool + needed + " same.gltf -o same.gltf", dir.path());
+    EXPECT_EQ(same.exit_code, 0) << same.err;
+    EXPECT_EQ(load(dir / "same.gltf").json["animations"].size(), 3u);
+  }
+}
+
+TEST(Kinematics, WrittenFileReachesTheTargetAndTheReportSaysSo) {
+  TempDir dir;
+  const RunResult r = run("ik-solve --effector Hand_L --target 0.45,1.2,0.25 --report ik.json \"" + kWalker + "\" -o reach.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto report = nlohmann::json::parse(read_file_text(dir / "ik.json"));
+  EXPECT_EQ(report["reached"], true);
+  const float tolerance = report["tolerance"].get<float>();
+  EXPECT_LE(glm::length(effector_at_end(dir / "reach.glb", "Hand_L") - glm::vec3(0.45f, 1.2f, 0.25f)), tolerance * 1.001f);
+  // -v prints the same on stderr
+  const RunResult v = run("ik-solve -v --effector Hand_L --target 0.45,1.2,0.25 \"" + kWalker + "\" -o v.glb", dir.path());
+  EXPECT_NE(v.err.find("Hand_L: reached"), std::string::npos) << v.err;
+}
+
+TEST(Kinematics, MovingTargetFromATrackFile) {
+  TempDir dir;
+  write_file_text(dir / "track.json", R"({"times": [0, 0.5, 1], "positions": [[0.4, 1.2, 0.2], [0.3, 1.3, 0.25], [0.45, 1.15, 0.2]]})");
+  const RunResult r = run("ik-solve --effector Hand_L --chain 2 --target-track track.json --fps 10 --report - \"" + kWalker + "\" -o baked.gltf", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.err);
+  EXPECT_EQ(report["frames"].size(), 11u);
+  EXPECT_EQ(report["reached"], true);
+  EXPECT_LE(glm::length(effector_at_end(dir / "baked.gltf", "Hand_L") - glm::vec3(0.45f, 1.15f, 0.2f)), report["tolerance"].get<float>() * 1.001f);
+}
+
+TEST(Kinematics, FkThenIkInAPipe) {
+  TempDir dir;
+  const RunResult r = run("fk-rotate --joint UpperArm_R --axis 0,0,1 --angle -60 --name Raise \"" + kWalker +
+                              "\" | ik-solve --effector Hand_L --target 0.3,1.5,0.2 --name Reach -o both.glb",
+                          dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Document doc = load(dir / "both.glb");
+  ASSERT_EQ(doc.json["animations"].size(), 4u);
+  EXPECT_EQ(doc.json["animations"][2]["name"], "Raise");
+  EXPECT_EQ(doc.json["animations"][3]["name"], "Reach");
+  EXPECT_EQ(doc.json["animations"][3]["extras"]["anim_tools"]["mode"], "action");
+}
+
+TEST(Kinematics, StrictFailsOnAnUnreachableTargetButStillWritesTheReport) {
+  TempDir dir;
+  const RunResult loose = run("ik-solve --effector Hand_L --target 3,1.4,0 \"" + kWalker + "\" -o loose.glb", dir.path());
+  EXPECT_EQ(loose.exit_code, 0) << loose.err;
+  EXPECT_TRUE(fs::exists(dir / "loose.glb"));
+  const RunResult strict = run("ik-solve --strict --report r.json --effector Hand_L --target 3,1.4,0 \"" + kWalker + "\" -o strict.glb", dir.path());
+  EXPECT_EQ(strict.exit_code, 1);
+  EXPECT_EQ(line_count(strict.err), 1) << strict.err;
+  EXPECT_NE(strict.err.find("ik-solve: error: " + kWalker + ": "), std::string::npos) << strict.err;
+  EXPECT_NE(strict.err.find("not reached"), std::string::npos) << strict.err;
+  EXPECT_FALSE(fs::exists(dir / "strict.glb"));
+  EXPECT_EQ(nlohmann::json::parse(read_file_text(dir / "r.json"))["reached"], false);
+}
+
+TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
+  TempDir dir;
+  write_file_text(dir / "bad_limits.json", R"({"joints": {"LowerArm_L": {"min_deg": [10, 0, 0], "max_deg": [0, 0, 0]}}})");
+  write_file_text(dir / "not_json.json", "{");
+  write_file_text(dir / "bad_track.json", R"({"times": [0, 0], "positions": [[0,0,0],[0,0,0]]})");
+  struct Case {
+    std::string args;
+    int code;
+    std::string words;  // in the error line
+  };
+  const std::string in = " \"" + kWalker + "\"";
+  const std::vector<Case> cases = {
+      {"ik-solve --effector Tentacle --target 0,1,0" + in, 2, "/nodes: --effector: no node named 'Tentacle'"},
+      {"ik-solve --effector Hand_L --chain 7 --target 0,1,0" + in, 2, "/nodes/8: --chain 7"},
+      {"ik-solve --effector Hand_L --clamp 0 --target 0,1,0" + in, 2, "--clamp"},
+      {"ik-solve --effector Hand_L --clamp -5 --target 0,1,0" + in, 2, "--clamp"},
+      {"ik-solve --effector Hand_L --target nan,1,0" + in, 2, "--target"},
+      {"ik-solve --effector Hand_L --target 1,2" + in, 2, "--target"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --limits bad_limits.json" + in, 2, "--limits bad_limits.json: /joints/LowerArm_L/min_deg/0"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --limits not_json.json" + in, 2, "--limits not_json.json: not valid JSON"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --limits missing.json" + in, 3, "missing.json"},
+      {"ik-solve --effector Hand_L --target-track bad_track.json" + in, 2, "--target-track bad_track.json: /times/1"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --order random" + in, 2, "--order"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --max-iter 0" + in, 2, "--max-iter"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --chain two" + in, 2, "--chain"},
+      {"ik-solve --effector Hand_L" + in, 2, "exactly one"},
+      {"fk-rotate --joint Tail --angle 10" + in, 2, "/nodes: --joint: no node named 'Tail'"},
+      {"fk-rotate --joint Head --angle 10 --axis 0,0,0" + in, 2, "--axis"},
+      {"fk-rotate --joint Head --angle 10 --space scene" + in, 2, "--space"},
+      {"fk-rotate --joint Head --angle 10 --speed 0" + in, 2, "--speed"},
+      {"fk-rotate --joint Head --angle 10 --at 1" + in, 2, "--at needs --anim"},
+      {"fk-rotate --joint Head --angle 10 --anim Run" + in, 2, "/animations: no animation 'Run'"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run(c.args + " -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, c.code) << c.args << "\n" << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << c.args << "\n" << r.err;
+    const std::string tool = c.args.substr(0, c.args.find(' '));
+    EXPECT_EQ(r.err.rfind(tool + ": error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.words), std::string::npos) << c.args << "\n" << r.err;
+    if (c.words.rfind("/", 0) == 0) EXPECT_NE(r.err.find(kWalker + ": " + c.words), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
+  }
+}
+
+TEST(Kinematics, OutputsOnTheSampleRigAndTheHumanoidsValidate) {
+  if (!fs::exists(ANIM_SOURCE_DIR "/tests/validator/node_modules/gltf-validator"))
+    GTEST_FAIL() << "the validator is not installed: run make deps (npm ci in tests/validator)";
+  TempDir dir;
+  struct Input {
+    std::string file, leaf, joint, anim, target_node;
+  };
+  const std::vector<Input> inputs = {
+      {kWalker, "Hand_L", "UpperArm_L", "Walk", "Foot_R"},
+      {asset("RiggedFigure/glTF-Binary/RiggedFigure.glb").string(), "arm_joint_L_3", "arm_joint_L_2", "0", "leg_joint_R_5"},
+      {asset("CesiumMan/glTF-Draco/CesiumMan.gltf").string(), "Skeleton_arm_joint_L__2_", "Skeleton_arm_joint_L__3_", "0", "leg_joint_R_5"},
+      {asset("Fox/glTF-Binary/Fox.glb").string(), "b_LeftHand_011", "b_Head_05", "Run", "b_RightFoot02_022"},
+  };
+  std::vector<std::string> outputs;
+  int n = 0;
+  for (const Input& i : inputs) {
+    const std::vector<std::string> commands = {
+        "fk-rotate --joint " + i.joint + " --axis 1,1,0 --angle 50",
+        "fk-rotate --joint " + i.joint + " --axis 0,1,0 --angle 200 --space local --anim " + i.anim + " --at 0.5",
+        "ik-solve --effector " + i.leaf + " --target 0.1,0.2,0.3 --keys 3",
+        "ik-solve --effector " + i.leaf + " --chain 2 --target 0.1,0.2,0.3 --target-space model --anim " + i.anim + " --at 0.2 --order tip-first",
+        "ik-solve --effector " + i.leaf + " --chain 2 --target-node " + i.target_node + " --anim " + i.anim + " --fps 10",
+    };
+    for (const std::string& c : commands) {
+      for (const char* ext : {".glb", ".gltf"}) {
+        const fs::path sub = dir / ("o" + std::to_string(n++));
+        fs::create_directories(sub);
+        const std::string out = (sub / (std::string("out") + ext)).string();
+        const RunResult r = run(c + " -q \"" + i.file + "\" -o \"" + out + "\"", dir.path());
+        EXPECT_EQ(r.exit_code, 0) << c << " " << i.file << ": " << r.err;
+        if (r.exit_code == 0) outputs.push_back(out);
+      }
+    }
+  }
+  ASSERT_EQ(outputs.size(), 40u);
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
+  for (const auto& o : outputs) command += " \"" + o + "\"";
+  const RunResult r = run(command, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+}
+
+}  // namespace
+}  // namespace anim::test

@@ -1,0 +1,68 @@
+// fk-rotate: write an action in which one joint turns by a rotation and its children follow.
+#include <cstdio>
+
+#include "libanim/ops/fk_rotate.h"
+#include "tools/common/play_options.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "fk-rotate", "Write an animation in which a joint turns by a rotation and its children follow.",
+      "Appends an animation (an action unless --mode says otherwise) that turns --joint by --angle\n"
+      "degrees about --axis, from the start pose (the rest pose, or --anim A at --at T) to the\n"
+      "requested rotation times the start rotation. The joint turns about its own origin; its\n"
+      "descendants swing about it and nothing outside its subtree moves.\n"
+      "--space says where axis and angle are given: world (the scene), model (the frame the\n"
+      "skeleton's root joint is defined in: the parent of the root joint of the first skin holding the\n"
+      "joint, the scene when no skin does), parent (the joint's parent frame) or local (the joint's own\n"
+      "frame). World and model rotations are converted into the parent space first, as the paper does.\n"
+      "The duration is |angle| / --speed (the paper's 3 rad/s), or --duration; --keys keys at equal\n"
+      "steps (default: one per 90 degrees, at least 2), which glTF players slerp between.\n"
+      "With --anim, the other channels of A are held at their values at T, so the new action alone\n"
+      "shows the start pose around the turn.",
+      "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target 0.3,1.2,0.2 -o out.glb"};
+  FkRotateOptions options;
+  std::string axis = "0,0,1", space = "world";
+  double at_s = 0, duration_s = 0;
+  tools::PlayOptions play;
+  CLI::Option* at_option = nullptr;
+  CLI::Option* duration_option = nullptr;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        app.add_option("--joint", options.joint, "name of the node to turn")->required();
+        app.add_option("--axis", axis, "X,Y,Z rotation axis (any non-zero length)")->capture_default_str();
+        app.add_option("--angle", options.angle_deg, "rotation angle in degrees (any finite value)")->required();
+        app.add_option("--space", space, "world | model | parent | local: the frame of --axis")->capture_default_str();
+        app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
+        at_option = app.add_option("--at", at_s, "time in seconds of the --anim pose (default 0)");
+        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")->capture_default_str();
+        duration_option = app.add_option("--duration", duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
+        app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")->default_str("auto");
+        app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");
+        tools::add_play_options(app, play, PlayMode::kAction);
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        auto a = tools::parse_numbers(axis, 3, "--axis");
+        if (!a) return a.error();
+        options.axis = glm::vec3((*a)[0], (*a)[1], (*a)[2]);
+        const auto s = parse_rotation_space(space);
+        if (!s) return tools::usage_error("--space must be world, model, parent or local, not '" + space + "'");
+        options.space = *s;
+        if (at_option->count()) options.at_s = at_s;
+        if (duration_option->count()) options.duration_s = duration_s;
+        auto p = tools::play_info_from(play, PlayMode::kAction);
+        if (!p) return p.error();
+        options.play = *p;
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = fk_rotate(*doc, options);
+        if (!report) return report.error();
+        char line[256];
+        std::snprintf(line, sizeof line, "animation #%d: '%s' turns %.6g deg in %s space, %d keys over %.6g s", report->animation,
+                      options.joint.c_str(), options.angle_deg, rotation_space_name(options.space), report->keys, report->duration_s);
+        ctx.info(line);
+        return ctx.write_output(std::move(*doc));
+      });
+}

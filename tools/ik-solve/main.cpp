@@ -1,0 +1,119 @@
+// ik-solve: write an action that moves a joint chain until the effector reaches a target (CCD).
+#include <cstdio>
+#include <tuple>
+
+#include "libanim/ops/ik_solve.h"
+#include "tools/common/play_options.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "ik-solve", "Write an animation that moves a joint chain until the effector reaches a target (IK).",
+      "Appends an animation (an action unless --mode says otherwise) that moves the chain above\n"
+      "--effector from the start pose (the rest pose, or --anim A at --at T) to a pose where the\n"
+      "effector reaches --target (in --target-space world, the scene, or model, the frame of the\n"
+      "skeleton's root joint). The solver is the paper's CCD variant: each iteration turns the chain's\n"
+      "bones from the OLDEST to the youngest so that the direction to the effector lines up with the\n"
+      "direction to the target, each turn clamped to --clamp degrees (this stops the 180-degree flips of\n"
+      "a straight chain whose target is nearer than its length); --order tip-first is classic CCD.\n"
+      "--chain auto takes the fewest bones whose summed length exceeds the distance from their base to\n"
+      "the target (the paper's estimate). --max-iter auto is the paper's estimate (the angle the oldest\n"
+      "bone must turn / clamp, times 2), granted again while the effector keeps getting nearer (by\n"
+      "0.2% per round, up to 1000). Iterations stop within --tolerance or when one changes nothing.\n"
+      "Joint limits come from node extras.anim_tools.limits, or --limits FILE.json\n"
+      "({\"joints\": {NAME: {\"min_deg\": [x,y,z], \"max_deg\": [x,y,z]}}}, Euler XYZ degrees from the rest\n"
+      "rotation; see docs/kinematics.md); no joint leaves its range.\n"
+      "Keys: --keys K solves for targets along the straight line from the effector to the target; the\n"
+      "duration is the largest angle a joint turns / --speed, or --duration.\n"
+      "A moving target, --target-track FILE.json ({\"times\": [...], \"positions\": [[x,y,z], ...]}) or\n"
+      "--target-node NAME (moved by --anim), is solved at every frame (--fps) from the previous frame's\n"
+      "solution and baked as keys; with --anim, that animation's other channels are copied in.\n"
+      "An unreachable target is not an error: the chain stretches toward it and the report says so\n"
+      "(--report FILE.json, or -v); --strict makes that exit 1 (the report is still written).",
+      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb"};
+  IkSolveOptions options;
+  std::string target, target_track, target_space = "world", order = "oldest-first", chain = "auto", max_iter = "auto",
+                                    limits, report_file;
+  double at_s = 0, duration_s = 0, tolerance = 0;
+  bool strict = false;
+  tools::PlayOptions play;
+  CLI::Option *at_option = nullptr, *duration_option = nullptr, *tolerance_option = nullptr;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        app.add_option("--effector", options.effector, "name of the node that must reach the target")->required();
+        app.add_option("--target", target, "X,Y,Z target position");
+        app.add_option("--target-space", target_space, "world | model: the frame of --target and --target-track")->capture_default_str();
+        app.add_option("--target-track", target_track, "FILE.json: a moving target, times and positions");
+        app.add_option("--target-node", options.target_node, "a node moved by --anim: its position is the moving target");
+        app.add_option("--order", order, "oldest-first (the paper) | tip-first (classic CCD)")->capture_default_str();
+        app.add_option("--clamp", options.clamp_deg, "largest turn of a bone per iteration, degrees in (0, 180]")->capture_default_str();
+        app.add_option("--chain", chain, "N (bones above the effector that turn, >= 1) | auto")->capture_default_str();
+        app.add_option("--max-iter", max_iter, "N (iterations per solve, >= 1) | auto")->capture_default_str();
+        tolerance_option = app.add_option("--tolerance", tolerance, "reach distance in world units (> 0); default 1e-3 of the model's size")->default_str("auto");
+        app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
+        app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
+        at_option = app.add_option("--at", at_s, "time in seconds of the --anim pose (default 0; fixed target only)");
+        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")->capture_default_str();
+        duration_option = app.add_option("--duration", duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
+        app.add_option("--keys", options.keys, "keys of a fixed-target animation (>= 2)")->capture_default_str();
+        app.add_option("--fps", options.fps, "frames per second of a moving-target bake (> 0)")->capture_default_str();
+        app.add_option("--name", options.name, "name of the new animation (default: 'IK EFFECTOR')");
+        app.add_option("--report", report_file, "write the solve report as JSON to FILE (- for stderr)");
+        app.add_flag("--strict", strict, "exit 1 (and write no output) when the target is not reached");
+        tools::add_play_options(app, play, PlayMode::kAction);
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        if (!target.empty()) {
+          auto t = tools::parse_numbers(target, 3, "--target");
+          if (!t) return t.error();
+          options.target = glm::vec3((*t)[0], (*t)[1], (*t)[2]);
+        }
+        if (target_space != "world" && target_space != "model")
+          return tools::usage_error("--target-space must be world or model, not '" + target_space + "'");
+        options.target_space = target_space == "model" ? TargetSpace::kModel : TargetSpace::kWorld;
+        if (order != "oldest-first" && order != "tip-first")
+          return tools::usage_error("--order must be oldest-first or tip-first, not '" + order + "'");
+        options.order = order == "tip-first" ? CcdOrder::kTipFirst : CcdOrder::kOldestFirst;
+        for (auto [text, value, option] : {std::tuple{&chain, &options.chain, "--chain"}, std::tuple{&max_iter, &options.max_iterations, "--max-iter"}}) {
+          if (*text == "auto") continue;
+          auto n = tools::parse_number(*text, option);
+          if (!n || *n < 1 || *n != static_cast<int>(*n)) return tools::usage_error(std::string(option) + " must be a whole number >= 1 or auto, not '" + *text + "'");
+          *value = static_cast<int>(*n);
+        }
+        if (at_option->count()) options.at_s = at_s;
+        if (duration_option->count()) options.duration_s = duration_s;
+        if (tolerance_option->count()) options.tolerance = tolerance;
+        auto p = tools::play_info_from(play, PlayMode::kAction);
+        if (!p) return p.error();
+        options.play = *p;
+        if (!limits.empty()) {
+          auto bytes = tools::read_option_file(limits);
+          if (!bytes) return bytes.error();
+          options.limits_text = std::string(bytes->begin(), bytes->end());
+          options.limits_file = limits;
+        }
+        if (!target_track.empty()) {
+          auto bytes = tools::read_option_file(target_track);
+          if (!bytes) return bytes.error();
+          auto track = parse_target_track(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()), target_track);
+          if (!track) return track.error();
+          options.target_track = std::move(*track);
+        }
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = ik_solve(*doc, options);
+        if (!report) return report.error();
+        for (const auto& w : report->warnings) ctx.warn(w);
+        ctx.info(ik_report_line(*report));
+        if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, ik_report_json(*report)));
+        if (strict && !report->reached) {
+          char line[160];
+          std::snprintf(line, sizeof line, "the effector stops %.6g from the target (tolerance %.3g): not reached (--strict)",
+                        report->distance, report->tolerance);
+          return make_error(ErrorCode::kBadInput, line);
+        }
+        return ctx.write_output(std::move(*doc));
+      });
+}
