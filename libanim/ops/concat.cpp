@@ -1,0 +1,187 @@
+// The document-level concat: gather every part's tracks per joint and path, join them, write one clip.
+#include "libanim/ops/concat.h"
+
+#include <cmath>
+#include <map>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/track/validate.h"
+
+namespace anim {
+namespace {
+
+std::string seconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", v);
+  return buf;
+}
+
+// The value a node has when no animation moves it, as a track element of `width` floats.
+std::vector<float> rest_value(const Document& doc, const NodeTree& tree, int node, TrackPath path, int width) {
+  const Transform& t = tree.local[node];
+  switch (path) {
+    case TrackPath::kTranslation: return {t.translation.x, t.translation.y, t.translation.z};
+    case TrackPath::kRotation: return {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
+    case TrackPath::kScale: return {t.scale.x, t.scale.y, t.scale.z};
+    default: break;
+  }
+  // Morph weights: the node's, else its mesh's, else zero (glTF's defaults).
+  std::vector<float> w(static_cast<std::size_t>(width), 0.0f);
+  const Json& n = doc.json["nodes"][node];
+  const Json* source = nullptr;
+  if (n.contains("weights") && n["weights"].is_array()) {
+    source = &n["weights"];
+  } else if (n.contains("mesh") && n["mesh"].is_number_integer()) {
+    const auto mesh = n["mesh"].get<long long>();
+    if (mesh >= 0 && static_cast<std::size_t>(mesh) < count_of(doc.json, "meshes")) {
+      const Json& m = doc.json["meshes"][mesh];
+      if (m.contains("weights") && m["weights"].is_array()) source = &m["weights"];
+    }
+  }
+  if (source && source->size() == w.size())
+    for (std::size_t i = 0; i < w.size(); ++i)
+      if ((*source)[i].is_number()) w[i] = (*source)[i].get<float>();
+  return w;
+}
+
+struct Part {
+  Clip clip;
+  std::string label;  // for messages
+};
+
+}  // namespace
+
+Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
+  if (options.then.empty()) return make_error(ErrorCode::kUsage, "nothing to concatenate: give --then B or --then-file FILE[:ANIM]");
+  if (!std::isfinite(options.gap_s) || options.gap_s < 0)
+    return make_error(ErrorCode::kUsage, "--gap must be a finite number of seconds >= 0");
+  if (options.mode == ConcatMode::kInterleave && options.gap_s != 0)
+    return make_error(ErrorCode::kUsage, "--gap applies to appending in time, not to --interleave");
+  ConcatReport report;
+  auto first = resolve_animation(doc, options.animation, "--anim");
+  if (!first) return first.error();
+  const int a_index = *first;
+  const bool in_place = options.name.empty();
+  std::vector<Part> parts;
+  {
+    auto clip = read_clip(doc, a_index);
+    if (!clip) return clip.error();
+    parts.push_back({std::move(*clip), animation_label(doc, a_index)});
+  }
+  for (const AnimationSource& source : options.then) {
+    auto clip = read_source_clip(doc, source, source.document ? "--then-file " + source.label : "--then", report.warnings);
+    if (!clip) return clip.error();
+    Part part{std::move(clip->first), ""};
+    if (!source.document) {
+      part.label = animation_label(doc, clip->second);
+      for (Track& t : part.clip.tracks) t.source = -1;
+      for (Channel& c : part.clip.channels) c.source = -1;
+    } else {
+      part.label = source.label + " " + animation_label(*source.document, clip->second);
+    }
+    parts.push_back(std::move(part));
+  }
+  auto tree = read_node_tree(doc);
+  if (!tree) return tree.error();
+
+  // Every (node, path) in order of first appearance, with each part's channel on it (-1: none).
+  using Target = std::pair<int, TrackPath>;
+  std::vector<Target> targets;
+  std::map<Target, std::vector<int>> channel_of;
+  Clip out;
+  out.name = in_place ? parts[0].clip.name : options.name;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const Clip& clip = parts[p].clip;
+    for (std::size_t c = 0; c < clip.channels.size(); ++c) {
+      const Channel& ch = clip.channels[c];
+      if (ch.node < 0 || ch.path == TrackPath::kPointer || ch.path == TrackPath::kOther) {
+        if (p == 0 && in_place) {
+          out.tracks.push_back(clip.tracks[ch.track]);
+          out.channels.push_back({static_cast<int>(out.tracks.size() - 1), ch.node, ch.path, ch.source});
+        } else {
+          report.warnings.push_back("animation " + parts[p].label + ": a channel without a joint (KHR_animation_pointer) is not concatenated");
+        }
+        continue;
+      }
+      const Target key{ch.node, ch.path};
+      auto [it, inserted] = channel_of.try_emplace(key, std::vector<int>(parts.size(), -1));
+      if (inserted) targets.push_back(key);
+      if (it->second[p] < 0) it->second[p] = static_cast<int>(c);
+    }
+  }
+
+  // Spans of the parts on the result's timeline (kAppend).
+  std::vector<double> shift(parts.size(), 0.0), span_start(parts.size()), span_end(parts.size());
+  span_start[0] = parts[0].clip.start_s();
+  span_end[0] = parts[0].clip.end_s();
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    const Clip& clip = parts[p].clip;
+    span_start[p] = options.mode == ConcatMode::kAppend ? span_end[p - 1] + options.gap_s : clip.start_s();
+    shift[p] = options.mode == ConcatMode::kAppend ? span_start[p] - clip.start_s() : 0.0;
+    span_end[p] = span_start[p] + (static_cast<double>(clip.end_s()) - clip.start_s());
+  }
+
+  const std::string where = in_place ? pointer_to("animations", a_index) : "/animations";
+  for (const Target& target : targets) {
+    const std::vector<int>& channels = channel_of[target];
+    const Track* any = nullptr;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      if (channels[p] < 0) continue;
+      const Track& t = parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track];
+      if (any && any->width != t.width)
+        return make_error(ErrorCode::kBadInput,
+                          "node " + pointer_to("nodes", target.first) + " has weights tracks of " +
+                              std::to_string(any->width) + " and " + std::to_string(t.width) + " targets in animation " +
+                              parts[p].label,
+                          pointer_to("nodes", target.first));
+      if (!any) any = &t;
+    }
+    Track joined;
+    if (options.mode == ConcatMode::kAppend) {
+      std::vector<TrackPiece> pieces;
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        TrackPiece piece;
+        if (channels[p] >= 0) piece.track = &parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track];
+        piece.shift_s = shift[p];
+        piece.start_s = span_start[p];
+        piece.end_s = span_end[p];
+        pieces.push_back(piece);
+      }
+      joined = concat_tracks(pieces, rest_value(doc, *tree, target.first, target.second, any->width), any->kind);
+    } else {
+      std::vector<const Track*> tracks;
+      for (std::size_t p = 0; p < parts.size(); ++p)
+        if (channels[p] >= 0) tracks.push_back(&parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track]);
+      joined = interleave_tracks(tracks, options.prefer);
+    }
+    Channel channel{static_cast<int>(out.tracks.size()), target.first, target.second, -1};
+    joined.source = -1;
+    if (in_place && channels[0] >= 0) {
+      // Keep the JSON (extras, extensions) of A's sampler and channel.
+      channel.source = parts[0].clip.channels[channels[0]].source;
+      joined.source = parts[0].clip.tracks[parts[0].clip.channels[channels[0]].track].source;
+    }
+    if (auto valid = validate_track(joined); !valid)
+      return make_error(ErrorCode::kUsage,
+                        "the joined keys of node " + pointer_to("nodes", target.first) +
+                            " are not valid glTF (" + valid.error().message + "); is the gap of " +
+                            seconds(options.gap_s) + " too large?",
+                        where);
+    out.tracks.push_back(std::move(joined));
+    out.channels.push_back(channel);
+  }
+  if (out.channels.empty())
+    return make_error(ErrorCode::kBadInput, "the animations have no channels to concatenate", where);
+  if (in_place) {
+    write_clip(doc, a_index, out);
+    report.animation = a_index;
+  } else {
+    report.animation = append_clip(doc, out);
+  }
+  write_play_info(doc, report.animation, options.play.value_or(PlayInfo{}));
+  report.duration_s = out.duration_s();
+  return report;
+}
+
+}  // namespace anim

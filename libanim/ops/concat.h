@@ -1,0 +1,48 @@
+// track-concat's operation: one animation that plays A, then B, then C (or their keys interleaved).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+#include "libanim/gltf/play_info.h"
+#include "libanim/ops/copy.h"
+#include "libanim/track/concat.h"
+
+namespace anim {
+
+enum class ConcatMode { kAppend, kInterleave };
+
+struct ConcatOptions {
+  std::string animation;              // A: name or index; empty: the file's only animation
+  std::vector<AnimationSource> then;  // B, C, ... (this file or others, joints matched by name)
+  ConcatMode mode = ConcatMode::kAppend;
+  double gap_s = 0.0;                 // kAppend: seconds between one part's end and the next's start
+  Prefer prefer = Prefer::kLater;     // kInterleave: which key stays at equal times
+  std::string name;                   // empty: replace A; else append a new animation
+  std::optional<PlayInfo> play;       // nullopt: an action of weight 1
+};
+
+struct ConcatReport {
+  int animation = -1;
+  double duration_s = 0.0;
+  std::vector<std::string> warnings;
+};
+
+// kAppend: part i+1's keys are shifted by (end of part i) + gap - (start of part i+1), so each part
+// starts where the one before ended (for animations starting at 0: by A's duration, plus the gap).
+// Every joint and path animated by any part gets one track (see concat_tracks): inside a part's
+// span it plays that part's track, or holds its last value so far, or its rest pose (the node's own
+// transform; for weights the node's or mesh's weights) before any part moved it. The result lasts
+// the sum of the durations plus the gaps.
+// kInterleave: the keys of all parts on one timeline (see interleave_tracks), no shift.
+// Channels without a node (KHR_animation_pointer) are kept from A when A is replaced, and dropped
+// (with a warning) otherwise.
+// Errors (kUsage): no `then`; a negative or non-finite gap, or a gap with kInterleave; an unknown
+// animation; result key times beyond float range. kBadInput: skeleton mismatch with another file;
+// weights tracks of different widths on one node; malformed animation data.
+Result<ConcatReport> concat(Document& doc, const ConcatOptions& options);
+
+}  // namespace anim

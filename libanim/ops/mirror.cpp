@@ -1,0 +1,250 @@
+// The document-level mirror: time mirroring and closing of selected tracks, and left/right mirroring.
+#include "libanim/ops/mirror.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/ops/copy.h"
+#include "libanim/track/concat.h"
+#include "libanim/track/mirror.h"
+#include "libanim/track/validate.h"
+
+namespace anim {
+namespace {
+
+bool is_pose_path(TrackPath p) {
+  return p == TrackPath::kTranslation || p == TrackPath::kRotation || p == TrackPath::kScale || p == TrackPath::kWeights;
+}
+
+// A new animation cannot carry channels whose target lives only in the old channel's JSON.
+void drop_nodeless_channels(Clip& clip, std::vector<std::string>& warnings) {
+  std::vector<Channel> kept;
+  for (const Channel& c : clip.channels)
+    if (c.node >= 0) kept.push_back(c);
+  if (kept.size() != clip.channels.size())
+    warnings.push_back("channels without a node (KHR_animation_pointer) are left out of the new animation");
+  clip.channels = std::move(kept);
+  for (Track& t : clip.tracks) t.source = -1;
+  for (Channel& c : clip.channels) c.source = -1;
+}
+
+Result<void> validate_all(const Clip& clip, const std::string& where) {
+  for (const Track& t : clip.tracks)
+    if (auto valid = validate_track(t); !valid)
+      return make_error(ErrorCode::kUsage, "the new keys are not valid glTF: " + valid.error().message, where);
+  return {};
+}
+
+Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options, int index, Clip clip) {
+  MirrorReport report;
+  const std::string where = pointer_to("animations", index);
+  if (!options.name.empty()) drop_nodeless_channels(clip, report.warnings);
+  if (options.mode == MirrorMode::kTime && !(clip.end_s() > clip.start_s()))
+    return make_error(ErrorCode::kBadInput,
+                      "animation " + animation_label(doc, index) +
+                          " has a single key time (zero duration): there is nothing to mirror",
+                      where);
+  std::vector<bool> wanted;
+  if (!options.joints.empty()) {
+    auto m = match_joints(doc, options.joints, "--joints");
+    if (!m) return m.error();
+    wanted = std::move(*m);
+  }
+  auto selected = [&](const Channel& c) { return wanted.empty() || (c.node >= 0 && wanted[c.node]); };
+  // A sampler shared by selected and unselected channels: the selected ones get their own copy.
+  std::map<int, int> copy_of;
+  std::set<int> edit;
+  for (Channel& c : clip.channels) {
+    if (!selected(c)) continue;
+    bool shared = false;
+    for (const Channel& o : clip.channels) shared = shared || (o.track == c.track && !selected(o));
+    if (shared) {
+      auto [it, inserted] = copy_of.try_emplace(c.track, static_cast<int>(clip.tracks.size()));
+      if (inserted) {
+        Track t = clip.tracks[c.track];
+        t.source = -1;
+        clip.tracks.push_back(std::move(t));
+      }
+      c.track = it->second;
+    }
+    edit.insert(c.track);
+  }
+  if (edit.empty())
+    return make_error(ErrorCode::kUsage, "animation " + animation_label(doc, index) + " has no track on the joints --joints names",
+                      where);
+  const float end = clip.end_s();
+  for (const int t : edit) {
+    if (options.mode == MirrorMode::kTime) {
+      mirror_time(clip.tracks[t], end);
+    } else {
+      close_cycle(clip.tracks[t], end, options.close_s);
+    }
+  }
+  ANIM_TRY(validate_all(clip, where));
+  report.tracks = static_cast<int>(edit.size());
+  if (options.name.empty()) {
+    write_clip(doc, index, clip);
+    report.animation = index;
+  } else {
+    clip.name = options.name;
+    report.animation = append_clip(doc, clip);
+  }
+  write_play_info(doc, report.animation, options.play.value_or(PlayInfo{PlayMode::kCycle, 1.0}));
+  report.duration_s = clip.duration_s();
+  return report;
+}
+
+std::vector<float> value_of(const Transform& t, TrackPath path) {
+  switch (path) {
+    case TrackPath::kTranslation: return {t.translation.x, t.translation.y, t.translation.z};
+    case TrackPath::kRotation: return {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
+    default: return {t.scale.x, t.scale.y, t.scale.z};
+  }
+}
+
+Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& options, int index, Clip clip) {
+  MirrorReport report;
+  const std::string where = pointer_to("animations", index);
+  const bool in_place = options.name.empty();
+  if (!in_place) drop_nodeless_channels(clip, report.warnings);
+  auto tree = read_node_tree(doc);
+  if (!tree) return tree.error();
+  const std::size_t nodes = tree->parents.size();
+  std::vector<bool> wanted(nodes, true);
+  if (!options.joints.empty()) {
+    auto m = match_joints(doc, options.joints, "--joints");
+    if (!m) return m.error();
+    wanted = std::move(*m);
+  }
+  std::vector<std::string> names(nodes);
+  for (std::size_t n = 0; n < nodes; ++n) names[n] = node_name(doc, static_cast<int>(n));
+  const std::vector<int> pair = pair_by_name(names, options.pairs.empty() ? default_pair_rules() : options.pairs);
+  std::vector<glm::quat> world_rotation(nodes);
+  const auto world = world_matrices(*tree);
+  for (std::size_t n = 0; n < nodes; ++n) world_rotation[n] = glm::normalize(from_matrix(world[n]).rotation);
+
+  using Target = std::pair<int, TrackPath>;
+  std::map<Target, int> channel_on;
+  for (std::size_t c = 0; c < clip.channels.size(); ++c) {
+    const Channel& ch = clip.channels[c];
+    if (ch.node >= 0 && is_pose_path(ch.path)) channel_on.try_emplace({ch.node, ch.path}, static_cast<int>(c));
+  }
+  // What joint `node` plays on `path` in the mirrored animation.
+  auto mirrored = [&](int node, TrackPath path, int own_channel) -> Track {
+    const int partner = pair[node];
+    const JointMirror m = joint_mirror(tree->parents, world_rotation, pair, options.plane, node);
+    auto it = channel_on.find({partner, path});
+    Track t;
+    if (it != channel_on.end()) {
+      t = clip.tracks[clip.channels[it->second].track];
+      mirror_track_values(m, path, t);
+    } else if (path == TrackPath::kWeights) {
+      t = clip.tracks[clip.channels[own_channel].track];  // morph targets are not spatial: kept
+    } else {
+      t = constant_track(value_of(mirror_local(m, tree->local[partner]), path), clip.start_s(),
+                         path == TrackPath::kRotation ? ValueKind::kQuaternion : ValueKind::kVector);
+    }
+    t.source = own_channel >= 0 ? clip.tracks[clip.channels[own_channel].track].source : -1;
+    return t;
+  };
+
+  Clip out;
+  out.name = in_place ? clip.name : options.name;
+  std::map<int, int> kept_track;
+  std::set<int> animated;
+  for (const Channel& c : clip.channels) {
+    if (c.node >= 0 && is_pose_path(c.path) && wanted[c.node]) {
+      out.tracks.push_back(mirrored(c.node, c.path, channel_on[{c.node, c.path}]));
+      Channel n = c;
+      n.track = static_cast<int>(out.tracks.size() - 1);
+      out.channels.push_back(n);
+      ++report.tracks;
+      animated.insert(c.node);
+      continue;
+    }
+    auto [it, inserted] = kept_track.try_emplace(c.track, static_cast<int>(out.tracks.size()));
+    if (inserted) out.tracks.push_back(clip.tracks[c.track]);
+    Channel n = c;
+    n.track = it->second;
+    out.channels.push_back(n);
+  }
+  // Joints whose partner moves on a path they do not: they get that motion, mirrored.
+  for (const auto& [target, c] : channel_on) {
+    const int partner = pair[target.first];
+    if (partner == target.first || !wanted[partner] || channel_on.count({partner, target.second})) continue;
+    if (target.second == TrackPath::kWeights) continue;
+    out.tracks.push_back(mirrored(partner, target.second, -1));
+    out.channels.push_back({static_cast<int>(out.tracks.size() - 1), partner, target.second, -1});
+    ++report.tracks;
+    animated.insert(partner);
+  }
+  if (report.tracks == 0)
+    return make_error(ErrorCode::kUsage, "animation " + animation_label(doc, index) + " has no track on the joints --joints names",
+                      where);
+  bool hierarchy_warned = false;
+  for (const int n : animated) {
+    if (pair[n] == n) continue;
+    ++report.pairs;
+    const int p = tree->parents[n];
+    const int q = tree->parents[pair[n]];
+    if (!hierarchy_warned && !(p < 0 && q < 0) && (p < 0 || q < 0 || pair[p] != q)) {
+      report.warnings.push_back("joints '" + names[n] + "' and '" + names[pair[n]] +
+                                "' are partners but their parents are not: their mirrored motion is approximate");
+      hierarchy_warned = true;
+    }
+  }
+  // A wrong --plane, or a rig that is not symmetric at rest, shows as partners whose rest origins are
+  // not reflections of each other; 1/1000 of the rig's size is far above modelling noise.
+  const int axis = options.plane == MirrorPlane::kX ? 0 : options.plane == MirrorPlane::kY ? 1 : 2;
+  float size = 0.0f;
+  for (const int n : animated)
+    for (const int m : animated) size = std::max(size, glm::length(glm::vec3(world[n][3]) - glm::vec3(world[m][3])));
+  for (const int n : animated) {
+    glm::vec3 reflected = glm::vec3(world[pair[n]][3]);
+    reflected[axis] = -reflected[axis];
+    const float off = glm::length(reflected - glm::vec3(world[n][3]));
+    if (off > 1e-3f * size) {
+      report.warnings.push_back("the rest pose is not symmetric across the " + std::string(1, "xyz"[axis]) +
+                                " plane at '" + names[n] + "' (off by " + std::to_string(off) +
+                                "): the mirrored motion is approximate; check --plane and --pair");
+      break;
+    }
+  }
+  if (report.pairs == 0)
+    report.warnings.push_back("no left/right partners found among the animated joints (see --pair): poses are only reflected");
+  ANIM_TRY(validate_all(out, where));
+  std::optional<PlayInfo> play = options.play;
+  if (!play && !in_place) {
+    auto source = read_play_info(doc, index);
+    if (!source) return source.error();
+    play = source->value_or(PlayInfo{});
+  }
+  if (in_place) {
+    write_clip(doc, index, out);
+    report.animation = index;
+  } else {
+    report.animation = append_clip(doc, out);
+  }
+  if (play) write_play_info(doc, report.animation, *play);
+  report.duration_s = out.duration_s();
+  return report;
+}
+
+}  // namespace
+
+Result<MirrorReport> mirror(Document& doc, const MirrorOptions& options) {
+  if (options.mode == MirrorMode::kClose && !(std::isfinite(options.close_s) && options.close_s > 0))
+    return make_error(ErrorCode::kUsage, "--close must be a positive finite number of seconds");
+  auto index = resolve_animation(doc, options.animation, "--anim");
+  if (!index) return index.error();
+  auto clip = read_clip(doc, *index);
+  if (!clip) return clip.error();
+  if (options.mode == MirrorMode::kLeftRight) return mirror_left_right(doc, options, *index, std::move(*clip));
+  return mirror_in_time(doc, options, *index, std::move(*clip));
+}
+
+}  // namespace anim

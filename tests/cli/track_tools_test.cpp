@@ -1,0 +1,234 @@
+// The track tools (track-concat, track-mirror, track-copy) from the command line: help, every
+// rejection (exit code, one error line naming input and pointer, no output), outputs of every
+// animated shared asset through the Khronos validator, pipes, determinism, and the Fox pipeline.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/play_info.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/sample/pose.h"
+#include "support/assets.h"
+#include "support/fixtures.h"
+#include "support/near.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::vector<std::string> kTools = {"track-concat", "track-mirror", "track-copy"};
+const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
+
+::testing::AssertionResult is_error_line(const std::string& err, const std::string& tool,
+                                         const std::vector<std::string>& parts) {
+  if (line_count(err) != 1) return ::testing::AssertionFailure() << "expected one line on stderr, got:\n" << err;
+  if (err.rfind(tool + ": error: ", 0) != 0) return ::testing::AssertionFailure() << "bad prefix: " << err;
+  for (const auto& p : parts)
+    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
+  return ::testing::AssertionSuccess();
+}
+
+std::string quoted(const fs::path& p) { return "\"" + p.string() + "\""; }
+
+// Fox (three clips), the walker, a one-key animation and a file that is not glTF, in one folder.
+void stage_inputs(const TempDir& dir) {
+  fs::copy_file(asset("Fox/glTF-Binary/Fox.glb"), dir / "fox.glb");
+  fs::copy_file(ANIM_SOURCE_DIR "/samples/walker.gltf", dir / "walker.gltf");
+  FixtureKeys keys;
+  keys.times = {0.5f};
+  keys.rotations = {0, 0, 0, 1};
+  auto j = fixture_json(keys);
+  j["animations"][0]["channels"].erase(1);
+  j["animations"][0]["samplers"].erase(1);
+  write_file_text(dir / "onekey.gltf", j.dump());
+  write_file_text(dir / "broken.glb", "glTF but not really");
+}
+
+TEST(TrackTools, HelpDescribesTheToolsAndTheContract) {
+  TempDir dir;
+  const std::vector<std::pair<std::string, std::vector<std::string>>> wanted = {
+      {"track-concat", {"--then", "--then-file", "--gap", "--interleave", "--prefer", "--name", "--mode", "--weight",
+                        "interleave", "equal times", "rest pose"}},
+      {"track-mirror", {"--close", "--joints", "--left-right", "--plane", "--pair", "--name", "--mode", "reverse order",
+                        "*_L/*_R"}},
+      {"track-copy", {"--from", "--from-file", "--joints", "--to", "--name", "--mode", "--weight"}}};
+  for (const auto& [tool, parts] : wanted) {
+    const RunResult r = run(tool + " --help", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << tool;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    for (const std::string& p : std::vector<std::string>{"Exit codes", "Example:", "-o,--output"})
+      EXPECT_NE(r.out.find(p), std::string::npos) << tool << ": " << p;
+    for (const std::string& p : parts) EXPECT_NE(r.out.find(p), std::string::npos) << tool << ": " << p;
+    const RunResult v = run(tool + " --version", dir.path());
+    EXPECT_EQ(v.out, tool + " (anim-tools) " ANIM_VERSION "\n");
+  }
+}
+
+struct Rejection {
+  std::string command;
+  int exit_code;
+  std::vector<std::string> parts;
+};
+
+TEST(TrackTools, RejectionsAreOneErrorLineAndNoOutput) {
+  TempDir dir;
+  stage_inputs(dir);
+  const std::vector<Rejection> cases = {
+      {"track-concat --anim Nope --then Run fox.glb", 2, {"fox.glb: /animations: ", "Nope"}},
+      {"track-concat --anim Walk --then Sprint fox.glb", 2, {"fox.glb: /animations: ", "Sprint"}},
+      {"track-concat --anim Walk fox.glb", 2, {"--then"}},
+      {"track-concat --anim Walk --then-file walker.gltf:Walk fox.glb", 1,
+       {"fox.glb: /nodes: ", "skeleton mismatch", "walker.gltf"}},
+      {"track-concat --anim Walk --then-file walker.gltf fox.glb", 2, {"walker.gltf", "/animations", "--then-file"}},
+      {"track-concat --anim Walk --then-file missing.glb fox.glb", 3, {"missing.glb"}},
+      {"track-concat --anim Walk --then-file broken.glb fox.glb", 1, {"fox.glb: ", "broken.glb"}},
+      {"track-concat --anim Walk --then Run --gap -1 fox.glb", 2, {"--gap"}},
+      {"track-concat --anim Walk --then Run --gap 1 --interleave fox.glb", 2, {"--interleave"}},
+      {"track-concat --anim Walk --then Run --prefer first fox.glb", 2, {"--prefer"}},
+      {"track-concat --anim Walk --then Run --interleave --prefer last fox.glb", 2, {"--prefer"}},
+      {"track-concat --anim Walk --then Run --mode loop fox.glb", 2, {"--mode"}},
+      {"track-concat --anim Walk --then Run --weight 0 fox.glb", 2, {"--weight"}},
+      {"track-mirror --anim Walk --close 0 fox.glb", 2, {"--close"}},
+      {"track-mirror --anim Walk --close -0.5 fox.glb", 2, {"--close"}},
+      {"track-mirror onekey.gltf", 1, {"onekey.gltf: /animations/0: ", "single key"}},
+      {"track-mirror --anim Walk --joints \"b_Nope*\" fox.glb", 2, {"fox.glb: /nodes: ", "b_Nope*"}},
+      {"track-mirror --anim Walk --left-right --joints \"b_Nope*\" fox.glb", 2, {"fox.glb: /nodes: ", "b_Nope*"}},
+      {"track-mirror --anim Nope fox.glb", 2, {"fox.glb: /animations: ", "Nope"}},
+      {"track-mirror fox.glb", 2, {"fox.glb: /animations: ", "--anim"}},
+      {"track-mirror --anim Walk --left-right --pair LR fox.glb", 2, {"--pair"}},
+      {"track-mirror --anim Walk --left-right --pair \"L*=R\" fox.glb", 2, {"--pair"}},
+      {"track-mirror --anim Walk --left-right --plane w fox.glb", 2, {"--plane"}},
+      {"track-mirror --anim Walk --left-right --close 1 fox.glb", 2, {"--close"}},
+      {"track-mirror --anim Walk --plane y fox.glb", 2, {"--plane"}},
+      {"track-copy --from Walk fox.glb", 2, {"--to"}},
+      {"track-copy --from Walk --to Run --name X fox.glb", 2, {"--name"}},
+      {"track-copy --from Walk --joints \"zzz*\" --name X fox.glb", 2, {"fox.glb: /nodes: ", "zzz*"}},
+      {"track-copy --from Walk --joints fox --name X fox.glb", 2, {"fox.glb: /animations/1: ", "no track"}},
+      {"track-copy --from Nope --name X fox.glb", 2, {"fox.glb: /animations: ", "Nope"}},
+      {"track-copy --from-file fox.glb:Walk --name X walker.gltf", 1,
+       {"walker.gltf: /nodes: ", "skeleton mismatch", "fox.glb"}},
+      {"track-copy --from-file nowhere.gltf --name X walker.gltf", 3, {"nowhere.gltf"}},
+      {"track-copy --from Walk --from-file fox.glb:Run --name X fox.glb", 2, {"--from-file"}},
+  };
+  for (const Rejection& c : cases) {
+    const std::string tool = c.command.substr(0, c.command.find(' '));
+    const RunResult r = run(c.command + " -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.command << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, tool, c.parts)) << c.command;
+    EXPECT_TRUE(r.out.empty()) << c.command;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.command;
+  }
+}
+
+TEST(TrackTools, OutputsOfEveryAnimatedAssetValidate) {
+  if (!fs::exists(ANIM_SOURCE_DIR "/tests/validator/node_modules/gltf-validator"))
+    GTEST_FAIL() << "the validator is not installed: run make deps (npm ci in tests/validator)";
+  TempDir dir;
+  std::vector<fs::path> inputs;
+  for (const auto& path : all_shared_assets())
+    if (count_of(load_asset(path).json, "animations") > 0) inputs.push_back(path);
+  inputs.push_back(ANIM_SOURCE_DIR "/samples/walker.gltf");
+  ASSERT_GE(inputs.size(), 15u);
+  std::vector<fs::path> outputs;
+  int k = 0;
+  for (const fs::path& input : inputs) {
+    const std::size_t n = count_of(load_asset(input).json, "animations");
+    const std::string last = std::to_string(n - 1);
+    const std::vector<std::string> steps = {
+        "track-concat --anim 0 --then 0 --then " + last + " --gap 0.1",
+        "track-concat --anim 0 --then " + last + " --name Joined --mode cycle --weight 2",
+        "track-concat --anim 0 --then " + last + " --interleave --prefer first",
+        "track-mirror --anim 0",
+        "track-mirror --anim 0 --close 0.2 --name Closed",
+        "track-mirror --anim 0 --left-right",
+        "track-mirror --anim " + last + " --left-right --name Mirrored --plane z",
+        "track-copy --from 0 --name Copied",
+        "track-copy --from 0 --to " + last + " --joints \"*\" --mode cycle",
+    };
+    for (const std::string& step : steps) {
+      ++k;
+      const fs::path out = dir / ("out" + std::to_string(k) + (k % 4 == 0 ? ".gltf" : ".glb"));
+      const RunResult r = run(step + " -q " + quoted(input) + " -o " + quoted(out), dir.path());
+      EXPECT_EQ(r.exit_code, 0) << step << " " << input << ": " << r.err;
+      if (r.exit_code == 0) outputs.push_back(out);
+    }
+  }
+  // --then-file with a .gltf whose buffer sits beside it.
+  const fs::path out = dir / "then-file.glb";
+  const RunResult r = run("track-concat --anim Walk --then-file " + quoted(asset("Fox/glTF/Fox.gltf")) +
+                              ":Run " + quoted(asset("Fox/glTF-Binary/Fox.glb")) + " -o " + quoted(out),
+                          dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  outputs.push_back(out);
+  std::string command = kValidator;
+  for (const auto& o : outputs) command += " " + quoted(o);
+  const RunResult valid = run(command, dir.path());
+  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+}
+
+TEST(TrackTools, PipesAreDeterministic) {
+  TempDir dir;
+  stage_inputs(dir);
+  const std::string rest =
+      " | track-mirror --anim WalkRun --left-right | track-copy --from WalkRun --joints \"b_Tail*\" --to Survey"
+      " | track-mirror --anim Survey";
+  const RunResult a = run("cat fox.glb | track-concat --anim Walk --then Run --name WalkRun" + rest + " > a.glb", dir.path());
+  const RunResult b = run("track-concat --anim Walk --then Run --name WalkRun fox.glb" + rest + " > b.glb", dir.path());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_TRUE(a.err.empty()) << a.err;
+  EXPECT_TRUE(read_file_text(dir / "a.glb") == read_file_text(dir / "b.glb")) << "the same pipe gave different bytes";
+  EXPECT_GT(read_file_text(dir / "a.glb").size(), 1000u);
+  const RunResult valid = run(kValidator + " a.glb", dir.path());
+  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+}
+
+TEST(TrackTools, FoxWalkRunCyclePipeline) {
+  TempDir dir;
+  const RunResult r = run("sh " ANIM_SOURCE_DIR "/pipelines/fox-walk-run-cycle.sh " +
+                              quoted(asset("Fox/glTF-Binary/Fox.glb")) + " out.glb",
+                          dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const RunResult valid = run(kValidator + " out.glb", dir.path());
+  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+
+  const Document fox = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const Document doc = load_asset(dir / "out.glb");
+  ASSERT_EQ(count_of(doc.json, "animations"), 4u);
+  auto index = find_animation(doc, "WalkRun");
+  ASSERT_TRUE(index.has_value());
+  auto walk = read_clip(fox, 1), run_clip = read_clip(fox, 2), cycle = read_clip(doc, *index);
+  ASSERT_TRUE(walk && run_clip && cycle);
+  EXPECT_NEAR(cycle->duration_s(), walk->duration_s() + run_clip->duration_s() + 0.25, 1e-5);
+  auto play = read_play_info(doc, *index);
+  ASSERT_TRUE(play.has_value() && play->has_value());
+  EXPECT_EQ((*play)->mode, PlayMode::kCycle);
+  EXPECT_EQ((*play)->weight, 1.0);
+  // A cycle: the end pose is the start pose; inside, the walk and then the run play.
+  auto tree = read_node_tree(doc);
+  ASSERT_TRUE(tree.has_value());
+  auto pose = [&](const Clip& clip, double t) {
+    Pose p = rest_pose(*tree);
+    apply_clip(clip, static_cast<float>(t), p);
+    return p;
+  };
+  auto same = [](const Pose& a, const Pose& b, float tol) {
+    for (std::size_t n = 0; n < a.local.size(); ++n)
+      if (!vec_near(a.local[n].translation, b.local[n].translation, tol) ||
+          !quat_equal_up_to_sign(a.local[n].rotation, b.local[n].rotation, tol))
+        return false;
+    return true;
+  };
+  EXPECT_TRUE(same(pose(*cycle, cycle->end_s()), pose(*cycle, 0.0), 1e-6f));
+  EXPECT_TRUE(same(pose(*cycle, 0.3), pose(*walk, 0.3), 1e-4f));
+  EXPECT_TRUE(same(pose(*cycle, walk->duration_s() + 0.5), pose(*run_clip, 0.5), 1e-4f));
+  // The three clips of the input pass through.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(doc.json["animations"][i]["name"], fox.json["animations"][i]["name"]);
+}
+
+}  // namespace
+}  // namespace anim::test

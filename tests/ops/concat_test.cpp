@@ -1,0 +1,232 @@
+// Document-level concat: on every shared asset with animations, the result plays each part in its
+// span (holding earlier values and the rest pose as documented); files matched by joint names; errors.
+#include "libanim/ops/concat.h"
+
+#include <gtest/gtest.h>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/sample/pose.h"
+#include "support/assets.h"
+#include "support/near.h"
+
+namespace anim::test {
+namespace {
+
+constexpr float kPoseTolerance = 1e-4f;  // shifted key times round to float
+
+Pose pose_at(const Document& doc, const std::vector<std::pair<const Clip*, double>>& steps) {
+  auto tree = read_node_tree(doc);
+  EXPECT_TRUE(tree.has_value());
+  Pose pose = rest_pose(*tree);
+  for (const auto& [clip, t] : steps) apply_clip(*clip, static_cast<float>(t), pose);
+  return pose;
+}
+
+::testing::AssertionResult same_pose(const Pose& a, const Pose& b, float tol) {
+  for (std::size_t n = 0; n < a.local.size(); ++n) {
+    if (auto r = vec_near(a.local[n].translation, b.local[n].translation, tol); !r) return r << " (node " << n << " T)";
+    if (auto r = quat_equal_up_to_sign(a.local[n].rotation, b.local[n].rotation, tol); !r) return r << " (node " << n << " R)";
+    if (auto r = vec_near(a.local[n].scale, b.local[n].scale, tol); !r) return r << " (node " << n << " S)";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+std::vector<std::filesystem::path> animated_assets() {
+  std::vector<std::filesystem::path> out;
+  for (const auto& path : all_shared_assets()) {
+    const Document doc = load_asset(path);
+    if (count_of(doc.json, "animations") > 0) out.push_back(path);
+  }
+  return out;
+}
+
+Clip clip_of(const Document& doc, int index) {
+  auto clip = read_clip(doc, index);
+  EXPECT_TRUE(clip.has_value());
+  return clip ? *clip : Clip{};
+}
+
+TEST(Concat, EveryAnimatedAssetPlaysEachPartInItsSpan) {
+  for (const auto& path : animated_assets()) {
+    SCOPED_TRACE(path.string());
+    Document doc = load_asset(path);
+    const int n = static_cast<int>(count_of(doc.json, "animations"));
+    std::vector<int> order{0};
+    for (int i = 1; i < n; ++i) order.push_back(i);
+    if (n == 1) order.push_back(0);  // an animation after itself
+    std::vector<Clip> parts;
+    for (int i : order) parts.push_back(clip_of(doc, i));
+    ConcatOptions options;
+    options.animation = "0";
+    for (std::size_t i = 1; i < order.size(); ++i) options.then.push_back({std::to_string(order[i]), nullptr, ""});
+    options.name = "joined";
+    const double gap = path.string().find("Box") != std::string::npos ? 0.25 : 0.0;
+    options.gap_s = gap;
+    auto report = concat(doc, options);
+    ASSERT_TRUE(report.has_value()) << report.error().message;
+    EXPECT_EQ(report->animation, n);
+    const Clip joined = clip_of(doc, n);
+    double expected = 0.0;
+    for (const Clip& c : parts) expected += c.duration_s();
+    expected += gap * (parts.size() - 1);
+    EXPECT_NEAR(joined.duration_s(), expected, 1e-5);
+    // Part i at its own time t: the parts before it played to their ends, then part i at t.
+    double offset = joined.start_s();
+    std::vector<std::pair<const Clip*, double>> before;
+    for (const Clip& part : parts) {
+      for (int s = 0; s < 23; ++s) {
+        const double local = part.start_s() + (s + 0.5) / 23.0 * part.duration_s();
+        auto steps = before;
+        steps.push_back({&part, local});
+        ASSERT_TRUE(same_pose(pose_at(doc, {{&joined, offset + (local - part.start_s())}}), pose_at(doc, steps), kPoseTolerance))
+            << "part '" << part.name << "' at " << local;
+      }
+      before.push_back({&part, part.end_s()});
+      offset += part.duration_s() + gap;
+    }
+    // The inputs are untouched.
+    for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(clip_of(doc, order[i]).tracks.size(), parts[i].tracks.size());
+  }
+}
+
+TEST(Concat, FoxWalkThenRunReplacesWalkAndIsAnAction) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const Clip walk = clip_of(doc, 1), run = clip_of(doc, 2);
+  ConcatOptions options;
+  options.animation = "Walk";
+  options.then = {{"Run", nullptr, ""}};
+  auto report = concat(doc, options);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_EQ(report->animation, 1);
+  EXPECT_EQ(count_of(doc.json, "animations"), 3u);
+  EXPECT_NEAR(report->duration_s, walk.duration_s() + run.duration_s(), 1e-5);
+  const Clip joined = clip_of(doc, 1);
+  EXPECT_EQ(joined.name, "Walk");
+  for (double t = 0.01; t < walk.duration_s(); t += 0.05)
+    EXPECT_TRUE(same_pose(pose_at(doc, {{&joined, t}}), pose_at(doc, {{&walk, t}}), kPoseTolerance)) << t;
+  for (double t = 0.0; t < run.duration_s(); t += 0.05)
+    EXPECT_TRUE(same_pose(pose_at(doc, {{&joined, walk.duration_s() + t}}), pose_at(doc, {{&run, t}}), kPoseTolerance)) << t;
+  auto play = read_play_info(doc, 1);
+  ASSERT_TRUE(play.has_value() && play->has_value());
+  EXPECT_EQ((*play)->mode, PlayMode::kAction);
+  EXPECT_EQ((*play)->weight, 1.0);
+}
+
+TEST(Concat, ModeAndWeightAreStored) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  ConcatOptions options;
+  options.animation = "Walk";
+  options.then = {{"Walk", nullptr, ""}};
+  options.name = "TwoWalks";
+  options.play = PlayInfo{PlayMode::kCycle, 0.5};
+  auto report = concat(doc, options);
+  ASSERT_TRUE(report.has_value());
+  auto play = read_play_info(doc, report->animation);
+  ASSERT_TRUE(play.has_value() && play->has_value());
+  EXPECT_EQ((*play)->mode, PlayMode::kCycle);
+  EXPECT_EQ((*play)->weight, 0.5);
+}
+
+TEST(Concat, ThenFileMatchesJointsByName) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const Document other = load_asset(asset("Fox/glTF/Fox.gltf"));
+  const Clip walk = clip_of(doc, 1), run = clip_of(other, 2);
+  ConcatOptions options;
+  options.animation = "Walk";
+  options.then = {{"Run", &other, "'Fox.gltf'"}};
+  options.name = "WalkRun";
+  auto report = concat(doc, options);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  const Clip joined = clip_of(doc, report->animation);
+  for (double t = 0.0; t < run.duration_s(); t += 0.05)
+    EXPECT_TRUE(same_pose(pose_at(doc, {{&joined, walk.duration_s() + t}}), pose_at(doc, {{&run, t}}), kPoseTolerance));
+}
+
+TEST(Concat, SkeletonMismatchBetweenFilesIsBadInput) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const Document other = load_asset(asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  ConcatOptions options;
+  options.animation = "Walk";
+  options.then = {{"", &other, "'CesiumMan.glb'"}};
+  auto report = concat(doc, options);
+  ASSERT_FALSE(report.has_value());
+  EXPECT_EQ(report.error().code, ErrorCode::kBadInput);
+  EXPECT_EQ(report.error().pointer, "/nodes");
+  EXPECT_NE(report.error().message.find("'CesiumMan.glb'"), std::string::npos);
+  EXPECT_NE(report.error().message.find("skeleton mismatch"), std::string::npos);
+}
+
+TEST(Concat, InterleaveMergesKeysAndTheLaterWins) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const Clip walk = clip_of(doc, 1), run = clip_of(doc, 2);
+  for (const Prefer prefer : {Prefer::kLater, Prefer::kFirst}) {
+    Document d = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+    ConcatOptions options;
+    options.animation = "Walk";
+    options.then = {{"Run", nullptr, ""}};
+    options.mode = ConcatMode::kInterleave;
+    options.prefer = prefer;
+    options.name = "Mixed";
+    auto report = concat(d, options);
+    ASSERT_TRUE(report.has_value());
+    const Clip mixed = clip_of(d, report->animation);
+    EXPECT_NEAR(mixed.end_s(), std::max(walk.end_s(), run.end_s()), 1e-6);
+    // Both have a key at 0: whose pose it is depends on prefer.
+    const Clip& winner = prefer == Prefer::kLater ? run : walk;
+    EXPECT_TRUE(same_pose(pose_at(d, {{&mixed, 0.0}}), pose_at(d, {{&winner, 0.0}}), 1e-6f));
+    std::size_t keys = 0, walk_keys = 0;
+    for (const Track& t : mixed.tracks) keys += t.key_count();
+    for (const Track& t : walk.tracks) walk_keys += t.key_count();
+    EXPECT_GT(keys, walk_keys);
+  }
+}
+
+TEST(Concat, RejectsBadOptions) {
+  struct Case {
+    ConcatOptions options;
+    ErrorCode code;
+    const char* mentions;
+  };
+  std::vector<Case> cases;
+  ConcatOptions base;
+  base.animation = "Walk";
+  base.then = {{"Run", nullptr, ""}};
+  ConcatOptions o = base;
+  o.then.clear();
+  cases.push_back({o, ErrorCode::kUsage, "--then"});
+  o = base;
+  o.gap_s = -1;
+  cases.push_back({o, ErrorCode::kUsage, "--gap"});
+  o = base;
+  o.gap_s = std::numeric_limits<double>::infinity();
+  cases.push_back({o, ErrorCode::kUsage, "--gap"});
+  o = base;
+  o.gap_s = 1;
+  o.mode = ConcatMode::kInterleave;
+  cases.push_back({o, ErrorCode::kUsage, "--interleave"});
+  o = base;
+  o.animation = "Nope";
+  cases.push_back({o, ErrorCode::kUsage, "Nope"});
+  o = base;
+  o.then = {{"Sprint", nullptr, ""}};
+  cases.push_back({o, ErrorCode::kUsage, "Sprint"});
+  o = base;
+  o.animation = "";
+  cases.push_back({o, ErrorCode::kUsage, "--anim"});
+  o = base;
+  o.gap_s = 1e39;
+  cases.push_back({o, ErrorCode::kUsage, "gap"});
+  for (const Case& c : cases) {
+    Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+    const std::string before = doc.json.dump();
+    auto r = concat(doc, c.options);
+    ASSERT_FALSE(r.has_value()) << c.mentions;
+    EXPECT_EQ(r.error().code, c.code) << c.mentions;
+    EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
+    EXPECT_EQ(doc.json.dump(), before) << "a failed concat changed the document";
+  }
+}
+
+}  // namespace
+}  // namespace anim::test

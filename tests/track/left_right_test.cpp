@@ -1,0 +1,193 @@
+// Tests for left/right partner names and the reflection of local transforms: hand-checked cases
+// and seeded properties (mirroring twice is the identity; a mirrored chain is the reflected chain).
+#include "libanim/track/left_right.h"
+
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "support/near.h"
+
+namespace anim {
+namespace {
+
+using test::kLooseTolerance;
+using test::quat_equal_up_to_sign;
+using test::vec_near;
+
+glm::quat random_rotation(std::mt19937& rng) {
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  return glm::normalize(glm::quat(n(rng), n(rng), n(rng), n(rng)));
+}
+
+TEST(PairRule, ParsesAndRejects) {
+  auto ok = parse_pair_rule("L_*=R_*");
+  ASSERT_TRUE(ok.has_value());
+  EXPECT_EQ(ok->left, "L_*");
+  EXPECT_EQ(ok->right, "R_*");
+  for (const char* bad : {"L_*", "=R_*", "L_*=", "L_*=R_", "A=A", "a=b=c"}) {
+    auto r = parse_pair_rule(bad);
+    ASSERT_FALSE(r.has_value()) << bad;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find("--pair"), std::string::npos);
+  }
+}
+
+TEST(PairByName, DefaultConventions) {
+  const std::vector<std::string> names{"Hips",       "Arm_L",      "Arm_R",      "leg.L",      "leg.R",
+                                       "LeftHand",   "RightHand",  "L_Foot",     "R_Foot",     "Tail",
+                                       "Eye_L_01",   "Eye_R_01",   "",           "Orphan_L"};
+  const auto pair = pair_by_name(names, default_pair_rules());
+  EXPECT_EQ(pair[0], 0);
+  EXPECT_EQ(pair[1], 2);
+  EXPECT_EQ(pair[2], 1);
+  EXPECT_EQ(pair[3], 4);
+  EXPECT_EQ(pair[5], 6);
+  EXPECT_EQ(pair[7], 8);
+  EXPECT_EQ(pair[9], 9);
+  EXPECT_EQ(pair[10], 11);
+  EXPECT_EQ(pair[12], 12);  // unnamed
+  EXPECT_EQ(pair[13], 13);  // no partner
+  for (std::size_t i = 0; i < pair.size(); ++i) EXPECT_EQ(pair[pair[i]], static_cast<int>(i));
+}
+
+TEST(PairByName, TrailingIndexIsIgnoredWhenNoExactPartnerExists) {
+  // The Fox's joints are numbered in node order.
+  const std::vector<std::string> names{"b_RightUpperArm_06", "b_LeftUpperArm_09", "b_Tail01_012"};
+  const auto pair = pair_by_name(names, default_pair_rules());
+  EXPECT_EQ(pair[0], 1);
+  EXPECT_EQ(pair[1], 0);
+  EXPECT_EQ(pair[2], 2);
+}
+
+TEST(PairByName, CustomRulesReplaceTheDefaults) {
+  const std::vector<std::string> names{"port_wing", "starboard_wing", "Arm_L", "Arm_R"};
+  const auto pair = pair_by_name(names, {{"port_*", "starboard_*"}});
+  EXPECT_EQ(pair[0], 1);
+  EXPECT_EQ(pair[1], 0);
+  EXPECT_EQ(pair[2], 2);  // _L/_R is a default, not in force here
+}
+
+TEST(JointMirror, IdentityRestIsTheTextbookFormula) {
+  // Root 0, children 1 (left) and 2 (right), rest rotations identity.
+  const std::vector<int> parents{-1, 0, 0};
+  const std::vector<glm::quat> world(3, glm::quat(1, 0, 0, 0));
+  const std::vector<int> pair{0, 2, 1};
+  const JointMirror m = joint_mirror(parents, world, pair, MirrorPlane::kX, 1);
+  Transform partner;
+  partner.translation = {0.3f, 0.2f, 0.1f};
+  partner.rotation = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f));
+  const Transform t = mirror_local(m, partner);
+  EXPECT_TRUE(vec_near(t.translation, {-0.3f, 0.2f, 0.1f}, 1e-6f));
+  EXPECT_TRUE(quat_equal_up_to_sign(t.rotation, glm::quat(partner.rotation.w, partner.rotation.x, -partner.rotation.y,
+                                                          -partner.rotation.z), 1e-6f));
+  const JointMirror my = joint_mirror(parents, world, pair, MirrorPlane::kY, 1);
+  EXPECT_TRUE(vec_near(mirror_local(my, partner).translation, {0.3f, -0.2f, 0.1f}, 1e-6f));
+}
+
+// A symmetric three-joint chain on each side of a root, with random rest rotations on the left and
+// their reflections on the right; a random pose on the left. World matrices by hand.
+struct Rig {
+  std::vector<int> parents{-1, 0, 1, 2, 0, 4, 5};  // 0 root; 1-3 left chain; 4-6 right chain
+  std::vector<int> pair{0, 4, 5, 6, 1, 2, 3};
+  std::vector<Transform> rest;
+  std::vector<glm::mat4> world(const std::vector<Transform>& local) const {
+    std::vector<glm::mat4> w(local.size());
+    for (std::size_t i = 0; i < local.size(); ++i)
+      w[i] = parents[i] < 0 ? to_matrix(local[i]) : w[parents[i]] * to_matrix(local[i]);
+    return w;
+  }
+};
+
+glm::mat4 reflect_x() { return glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1)); }
+
+Rig symmetric_rig(std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  Rig rig;
+  rig.rest.resize(7);
+  rig.rest[0].rotation = glm::angleAxis(u(rng), glm::vec3(1, 0, 0));  // the root stays symmetric: a turn in the plane
+  rig.rest[0].translation = {0, 1, 0};
+  std::vector<glm::mat4> left_world(4);
+  left_world[0] = to_matrix(rig.rest[0]);
+  for (int i = 1; i <= 3; ++i) {
+    rig.rest[i].rotation = random_rotation(rng);
+    rig.rest[i].translation = {u(rng) + (i == 1 ? 0.8f : 0.0f), u(rng), u(rng)};
+  }
+  // The right side's world rest is the reflection of the left's, made proper by a reflection in
+  // the bone's own frame; its locals follow.
+  const auto lw = rig.world(rig.rest);
+  std::vector<glm::mat4> rw(7);
+  rw[0] = lw[0];
+  for (int i = 1; i <= 3; ++i) rw[i + 3] = reflect_x() * lw[i] * glm::scale(glm::mat4(1.0f), glm::vec3(1, 1, -1));
+  for (int i = 4; i <= 6; ++i) rig.rest[i] = from_matrix(glm::inverse(rw[rig.parents[i]]) * rw[i]);
+  return rig;
+}
+
+TEST(JointMirror, MirroredChainIsTheReflectedChain) {
+  std::mt19937 rng(31);
+  for (int round = 0; round < 20; ++round) {
+    const Rig rig = symmetric_rig(rng);
+    std::vector<glm::quat> world_rotation;
+    for (const auto& m : rig.world(rig.rest)) world_rotation.push_back(glm::normalize(from_matrix(m).rotation));
+    // A pose: the left chain turned at random, the right one at rest.
+    std::vector<Transform> pose = rig.rest;
+    for (int i = 1; i <= 3; ++i) pose[i].rotation = random_rotation(rng) * rig.rest[i].rotation;
+    std::vector<Transform> mirrored(7);
+    for (int i = 0; i < 7; ++i)
+      mirrored[i] = mirror_local(joint_mirror(rig.parents, world_rotation, rig.pair, MirrorPlane::kX, i), pose[rig.pair[i]]);
+    const auto w = rig.world(pose);
+    const auto wm = rig.world(mirrored);
+    for (int i = 0; i < 7; ++i) {
+      const glm::vec3 expected = glm::vec3(reflect_x() * w[rig.pair[i]][3]);
+      EXPECT_TRUE(vec_near(glm::vec3(wm[i][3]), expected, kLooseTolerance)) << "joint " << i;
+    }
+    // The rest pose mirrors onto itself.
+    for (int i = 0; i < 7; ++i) {
+      const Transform r =
+          mirror_local(joint_mirror(rig.parents, world_rotation, rig.pair, MirrorPlane::kX, i), rig.rest[rig.pair[i]]);
+      EXPECT_TRUE(vec_near(r.translation, rig.rest[i].translation, kLooseTolerance));
+      EXPECT_TRUE(quat_equal_up_to_sign(r.rotation, rig.rest[i].rotation, kLooseTolerance));
+    }
+  }
+}
+
+TEST(JointMirror, TwiceIsTheIdentityForAnyRest) {
+  std::mt19937 rng(32);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const std::vector<int> parents{-1, 0, 1, 0, 3};
+  const std::vector<int> pair{0, 3, 4, 1, 2};
+  for (const auto plane : {MirrorPlane::kX, MirrorPlane::kY, MirrorPlane::kZ}) {
+    std::vector<glm::quat> world_rotation;
+    for (int i = 0; i < 5; ++i) world_rotation.push_back(random_rotation(rng));  // not symmetric at all
+    std::vector<Transform> pose(5);
+    for (auto& t : pose) {
+      t.rotation = random_rotation(rng);
+      t.translation = {u(rng), u(rng), u(rng)};
+    }
+    for (int i = 0; i < 5; ++i) {
+      const Transform once = mirror_local(joint_mirror(parents, world_rotation, pair, plane, pair[i]), pose[i]);
+      const Transform twice = mirror_local(joint_mirror(parents, world_rotation, pair, plane, i), once);
+      EXPECT_TRUE(vec_near(twice.translation, pose[i].translation, 1e-5f));
+      EXPECT_TRUE(quat_equal_up_to_sign(twice.rotation, pose[i].rotation, 1e-5f));
+    }
+  }
+}
+
+TEST(MirrorTrackValues, MapsValuesAndTangentsAndKeepsScale) {
+  const std::vector<int> parents{-1};
+  const std::vector<glm::quat> world{glm::quat(1, 0, 0, 0)};
+  const JointMirror m = joint_mirror(parents, world, {0}, MirrorPlane::kX, 0);
+  Track t;
+  t.interpolation = Interpolation::kCubicSpline;
+  t.width = 3;
+  t.times = {0.0f};
+  t.values = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  mirror_track_values(m, TrackPath::kTranslation, t);
+  EXPECT_EQ(t.values, (std::vector<float>{-1, 2, 3, -4, 5, 6, -7, 8, 9}));
+  mirror_track_values(m, TrackPath::kScale, t);
+  EXPECT_EQ(t.values, (std::vector<float>{-1, 2, 3, -4, 5, 6, -7, 8, 9}));
+}
+
+}  // namespace
+}  // namespace anim

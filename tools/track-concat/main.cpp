@@ -1,0 +1,85 @@
+// track-concat: one glTF animation that plays A, then B, then C (or their keys interleaved).
+#include <deque>
+
+#include "libanim/ops/concat.h"
+#include "tools/common/play_options.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "track-concat", "Concatenate glTF animations in time, or interleave their keys.",
+      "Writes one animation that plays --anim A, then each --then B / --then-file FILE[:ANIM] in the\n"
+      "order given. B's keys are shifted by A's end + --gap - B's start (A's duration plus the gap for\n"
+      "animations that start at 0), so the result lasts the sum of the durations plus the gaps.\n"
+      "A joint (and path) that one part does not move holds its last value from the part before, or\n"
+      "its rest pose (the node's own transform) before any part moved it. Where B starts exactly at\n"
+      "A's end, B's first key wins at that time (A keeps its value up to one float step before it);\n"
+      "equal values there become one key, so a cycle concatenated with itself has no doubled key.\n"
+      "During a gap each track goes from A's last value to B's first by its interpolation (LINEAR\n"
+      "blends, STEP holds, CUBICSPLINE eases). Tracks of different interpolation are converted to the\n"
+      "more general one (STEP < LINEAR < CUBICSPLINE), keeping their curves (LINEAR rotations joined\n"
+      "to CUBICSPLINE ones become Hermite curves through the same keys, close to the slerp).\n"
+      "--interleave: no shift; each joint's keys from all the animations are merged on one timeline,\n"
+      "ordered by time; at equal times the later animation's key stays (--prefer first: the first's).\n"
+      "--then-file reads an animation from another glTF file; its joints are matched to this file's\n"
+      "nodes by name (an error names the first joint this file lacks). FILE alone needs a file with\n"
+      "one animation. Without --name the result replaces A; with --name it is added as a new\n"
+      "animation and A stays. The result is marked --mode (default action) with --weight (default 1).",
+      "track-concat --anim Walk --then Run fox.glb | track-mirror --anim Walk --close 0.25 -o walk-run.glb"};
+  ConcatOptions options;
+  std::vector<std::string> then;
+  std::vector<std::string> then_files;
+  bool interleave = false;
+  std::string prefer = "later";
+  tools::PlayOptions play;
+  CLI::App* cli = nullptr;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        cli = &app;
+        app.add_option("--anim", options.animation, "animation A: name or index (default: the only one)");
+        app.add_option("--then", then, "animation B of this file to play after A (repeatable)")->allow_extra_args(false);
+        app.add_option("--then-file", then_files, "FILE[:ANIM]: an animation of another glTF file (repeatable)")
+            ->allow_extra_args(false);
+        app.add_option("--gap", options.gap_s, "seconds between one animation's end and the next's start (>= 0)")
+            ->capture_default_str();
+        app.add_flag("--interleave", interleave, "merge the keys on one timeline instead of appending in time");
+        app.add_option("--prefer", prefer, "later | first: whose key stays at equal times with --interleave")
+            ->capture_default_str();
+        app.add_option("--name", options.name, "write the result as a new animation of this name (default: replace A)");
+        tools::add_play_options(app, play, PlayMode::kAction);
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        options.mode = interleave ? ConcatMode::kInterleave : ConcatMode::kAppend;
+        if (prefer != "later" && prefer != "first") return tools::usage_error("--prefer must be later or first, not '" + prefer + "'");
+        if (cli->count("--prefer") && !interleave) return tools::usage_error("--prefer applies to --interleave only");
+        options.prefer = prefer == "first" ? Prefer::kFirst : Prefer::kLater;
+        if (cli->count("--mode") || cli->count("--weight")) {
+          auto p = tools::play_info_from(play, PlayMode::kAction);
+          if (!p) return p.error();
+          options.play = *p;
+        }
+        // Parts in command-line order, whichever of the two options names them.
+        std::deque<Document> others;
+        std::size_t next_then = 0, next_file = 0;
+        for (const CLI::Option* o : cli->parse_order()) {
+          if (o->get_name() == "--then") {
+            options.then.push_back({then[next_then++], nullptr, ""});
+          } else if (o->get_name() == "--then-file") {
+            const auto [path, anim] = split_file_animation(then_files[next_file++]);
+            auto other = ctx.read_other(path);
+            if (!other) return other.error();
+            others.push_back(std::move(*other));
+            options.then.push_back({anim, &others.back(), "'" + path + "'"});
+          }
+        }
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = concat(*doc, options);
+        if (!report) return report.error();
+        for (const auto& w : report->warnings) ctx.warn(w);
+        ctx.info("animation #" + std::to_string(report->animation) + ": duration " + std::to_string(report->duration_s) + " s");
+        return ctx.write_output(std::move(*doc));
+      });
+}

@@ -1,0 +1,63 @@
+// track-copy: copy some joints' tracks from one glTF animation into another or into a new one.
+#include <optional>
+
+#include "libanim/ops/copy.h"
+#include "tools/common/play_options.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "track-copy", "Copy the tracks of some joints from one glTF animation into another or a new one.",
+      "Copies every channel of --from A (default: the file's only animation) whose joint's node name\n"
+      "matches --joints GLOB (repeatable; * ? [abc]; default *), keys unchanged: the paper's first way\n"
+      "to start a generated animation. --to B replaces B's tracks on the same joints and paths and\n"
+      "keeps the rest of B (and its --mode/--weight unless given); --name NEW writes them as a new\n"
+      "animation, marked --mode (default action) with --weight (default 1). One of the two is needed.\n"
+      "--from-file FILE[:ANIM] copies from another glTF file instead: its joints are matched to this\n"
+      "file's nodes by name, and an error names the first joint this file lacks. Channels without a\n"
+      "joint (KHR_animation_pointer) are not copied.",
+      "track-copy --from Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk walker.glb -o waving-walk.glb"};
+  CopyOptions options;
+  options.joints.clear();
+  std::string from_file;
+  tools::PlayOptions play;
+  CLI::App* cli = nullptr;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        cli = &app;
+        app.add_option("--from", options.from.animation, "animation to copy from: name or index (default: the only one)");
+        app.add_option("--from-file", from_file, "FILE[:ANIM]: copy from an animation of another glTF file");
+        app.add_option("--joints", options.joints, "GLOB: joints whose tracks are copied (repeatable; default *)")
+            ->allow_extra_args(false);
+        app.add_option("--to", options.to, "existing animation to copy into");
+        app.add_option("--name", options.name, "or: name of a new animation to copy into");
+        tools::add_play_options(app, play, PlayMode::kAction);
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        if (options.joints.empty()) options.joints.push_back("*");
+        if (cli->count("--from") && !from_file.empty())
+          return tools::usage_error("--from and --from-file cannot be combined: use --from-file FILE:ANIM");
+        if (cli->count("--mode") || cli->count("--weight")) {
+          auto p = tools::play_info_from(play, PlayMode::kAction);
+          if (!p) return p.error();
+          options.play = *p;
+        }
+        std::optional<Document> other;
+        if (!from_file.empty()) {
+          const auto [path, anim] = split_file_animation(from_file);
+          auto read = ctx.read_other(path);
+          if (!read) return read.error();
+          other = std::move(*read);
+          options.from = {anim, &*other, "'" + path + "'"};
+        }
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = copy_tracks(*doc, options);
+        if (!report) return report.error();
+        for (const auto& w : report->warnings) ctx.warn(w);
+        ctx.info(std::to_string(report->tracks) + " tracks copied into animation #" + std::to_string(report->animation));
+        return ctx.write_output(std::move(*doc));
+      });
+}

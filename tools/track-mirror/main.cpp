@@ -1,0 +1,81 @@
+// track-mirror: make a glTF animation a cycle (mirrored in time, or closed), or mirror it left/right.
+#include "libanim/ops/mirror.h"
+#include "tools/common/play_options.h"
+#include "tools/common/tool.h"
+
+int main(int argc, char** argv) {
+  using namespace anim;
+  static const tools::ToolInfo info{
+      "track-mirror", "Make a glTF animation a cycle by mirroring it in time or closing it; or mirror it left/right.",
+      "Edits the animation --anim (default: the file's only one), in place or, with --name, as a new one.\n"
+      "Default: mirror in time. The keys are copied and appended in reverse order, reflected about the\n"
+      "animation's end D: the result plays forward and back over twice the duration, its pose at D+x\n"
+      "is the pose at D-x, and the turning key at D is not doubled. (STEP keys move to the other end of\n"
+      "their step, as a step reversed in time does; CUBICSPLINE tangents are negated and swapped.)\n"
+      "--close S instead adds closing keys after D: each track holds its last value up to D, then\n"
+      "returns to its first key's value at D+S (LINEAR blends, STEP jumps back, CUBICSPLINE arrives\n"
+      "with the first key's tangent), so the pose at the end equals the pose at the start.\n"
+      "--joints GLOB (repeatable) limits either to the tracks of matching joints; the others keep\n"
+      "their keys (a sampler they share with a matching joint is split). Both mark the result a cycle\n"
+      "unless --mode says otherwise.\n"
+      "--left-right mirrors every pose across the plane --plane x|y|z (its normal; through the world\n"
+      "origin) and swaps left and right joints: each joint plays its partner's motion relative to the\n"
+      "partner's rest, reflected, on its own rest. Partners are found by name: --pair LEFT=RIGHT\n"
+      "(repeatable; '*' matches any text, the same on both sides, e.g. 'L_*=R_*') or, without --pair,\n"
+      "the usual conventions *Left*/*Right*, *left*/*right*, *LEFT*/*RIGHT*, *_L/*_R, *_l/*_r, *.L/*.R,\n"
+      "*.l/*.r, L_*/R_*, l_*/r_*, *_L_*/*_R_*; a trailing index (b_LeftArm_09 vs b_RightArm_06) is\n"
+      "ignored when no exact partner exists. Joints without a partner mirror onto themselves. Exact\n"
+      "for a rest pose symmetric across the plane; mirroring twice gives back the original. The\n"
+      "result keeps the animation's --mode/--weight unless given. Animators call this \"mirror\" too.",
+      "track-mirror --anim Walk --left-right --name WalkMirrored walker.glb | anim-info --text"};
+  MirrorOptions options;
+  bool left_right = false;
+  double close_s = 0;
+  std::string plane = "x";
+  std::vector<std::string> pairs;
+  tools::PlayOptions play;
+  CLI::App* cli = nullptr;
+  return tools::run_tool(
+      argc, argv, info,
+      [&](CLI::App& app) {
+        cli = &app;
+        app.add_option("--anim", options.animation, "animation name or index (default: the only one)");
+        app.add_option("--close", close_s, "S > 0: close the cycle with keys back to the first over S seconds");
+        app.add_option("--joints", options.joints, "GLOB: only the tracks of matching joints (repeatable; default: all)")
+            ->allow_extra_args(false);
+        app.add_flag("--left-right", left_right, "mirror poses across a plane, swapping left and right joints");
+        app.add_option("--plane", plane, "x | y | z: normal of the mirror plane for --left-right")->capture_default_str();
+        app.add_option("--pair", pairs, "LEFT=RIGHT name pattern of partner joints, e.g. 'L_*=R_*' (repeatable)")
+            ->allow_extra_args(false);
+        app.add_option("--name", options.name, "write the result as a new animation of this name (default: in place)");
+        tools::add_play_options(app, play, PlayMode::kCycle);
+      },
+      [&](tools::Context& ctx) -> Result<void> {
+        if (left_right && cli->count("--close")) return tools::usage_error("--close and --left-right cannot be combined");
+        if (!left_right && (cli->count("--plane") || cli->count("--pair")))
+          return tools::usage_error("--plane and --pair apply to --left-right only");
+        options.mode = left_right ? MirrorMode::kLeftRight : cli->count("--close") ? MirrorMode::kClose : MirrorMode::kTime;
+        options.close_s = close_s;
+        if (plane != "x" && plane != "y" && plane != "z") return tools::usage_error("--plane must be x, y or z, not '" + plane + "'");
+        options.plane = plane == "x" ? MirrorPlane::kX : plane == "y" ? MirrorPlane::kY : MirrorPlane::kZ;
+        for (const std::string& text : pairs) {
+          auto rule = parse_pair_rule(text);
+          if (!rule) return rule.error();
+          options.pairs.push_back(*rule);
+        }
+        if (cli->count("--mode") || cli->count("--weight")) {
+          auto p = tools::play_info_from(play, left_right ? PlayMode::kAction : PlayMode::kCycle);
+          if (!p) return p.error();
+          options.play = *p;
+        }
+        auto doc = ctx.read_input();
+        if (!doc) return doc.error();
+        auto report = mirror(*doc, options);
+        if (!report) return report.error();
+        for (const auto& w : report->warnings) ctx.warn(w);
+        ctx.info("animation #" + std::to_string(report->animation) + ": " + std::to_string(report->tracks) +
+                 " tracks written, duration " + std::to_string(report->duration_s) + " s" +
+                 (left_right ? ", " + std::to_string(report->pairs) + " joints with a partner" : ""));
+        return ctx.write_output(std::move(*doc));
+      });
+}
