@@ -12,6 +12,10 @@ namespace {
 const std::string kAssets = ANIM_ASSETS_DIR;
 const std::vector<std::string> kGltfTools = {"anim-retime", "anim-offset"};
 const std::vector<std::string> kAllTools = {"anim-retime", "anim-offset", "anim-info"};
+// Every program of the project: the parts of the contract that need no input hold for all of them.
+const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
+                                             "track-concat", "track-mirror", "track-copy",  "fk-rotate",
+                                             "ik-solve",     "bake-skin"};
 
 // One line, starting "TOOL: error: ", containing every `parts`.
 ::testing::AssertionResult is_error_line(const std::string& err, const std::string& tool,
@@ -25,7 +29,7 @@ const std::vector<std::string> kAllTools = {"anim-retime", "anim-offset", "anim-
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;
-  for (const auto& tool : kAllTools) {
+  for (const auto& tool : kEveryTool) {
     const RunResult r = run(tool + " --help", dir.path());
     EXPECT_EQ(r.exit_code, 0) << tool;
     EXPECT_TRUE(r.err.empty()) << tool << ": " << r.err;
@@ -37,7 +41,7 @@ TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
 
 TEST(Contract, VersionNamesToolAndProject) {
   TempDir dir;
-  for (const auto& tool : kAllTools) {
+  for (const auto& tool : kEveryTool) {
     const RunResult r = run(tool + " --version", dir.path());
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_EQ(r.out, tool + " (anim-tools) " ANIM_VERSION "\n");
@@ -46,10 +50,13 @@ TEST(Contract, VersionNamesToolAndProject) {
 
 TEST(Contract, UnknownOptionIsUsageError) {
   TempDir dir;
-  for (const auto& tool : kAllTools) {
+  for (const auto& tool : kEveryTool) {
     const RunResult r = run(tool + " --no-such-option x.glb", dir.path());
     EXPECT_EQ(r.exit_code, 2) << tool;
-    EXPECT_TRUE(is_error_line(r.err, tool, {"--no-such-option"}));
+    // Tools with required options may name the missing one first; either way one usage line.
+    const bool has_required = tool == "fk-rotate" || tool == "ik-solve";
+    EXPECT_TRUE(is_error_line(r.err, tool, has_required ? std::vector<std::string>{"required"}
+                                                        : std::vector<std::string>{"--no-such-option"}));
     EXPECT_TRUE(r.out.empty());
   }
 }

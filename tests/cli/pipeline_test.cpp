@@ -27,6 +27,27 @@ TEST(Pipeline, SlowWalkOnTheSampleRig) {
   EXPECT_EQ(valid.exit_code, 0) << valid.out;
 }
 
+TEST(Pipeline, ReachWhileWalkingMixesAnIkActionOverTheCycleAndBakesAFrame) {
+  TempDir dir;
+  const RunResult r = run("sh " ANIM_SOURCE_DIR "/pipelines/reach-while-walking.sh " ANIM_SOURCE_DIR
+                          "/samples/walker.gltf mixed.glb posed.glb",
+                          dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const RunResult info = run("anim-info mixed.glb", dir.path());
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto mixed = nlohmann::json::parse(info.out);
+  ASSERT_EQ(mixed["animations"].size(), 4u);  // Walk, Wave, Reach, walk_reach
+  EXPECT_EQ(mixed["animations"][2]["name"], "Reach");
+  EXPECT_EQ(mixed["animations"][3]["name"], "walk_reach");
+  EXPECT_NEAR(mixed["animations"][3]["duration_s"].get<double>(), 2.0, 1e-6);
+  const RunResult posed = run("anim-info posed.glb", dir.path());
+  ASSERT_EQ(posed.exit_code, 0) << posed.err;
+  EXPECT_TRUE(nlohmann::json::parse(posed.out)["skins"].empty()) << "the baked mesh has no skin left";
+  const RunResult valid =
+      run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js mixed.glb posed.glb", dir.path());
+  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+}
+
 TEST(Pipeline, DemoPrintsWhereTheOutputWent) {
   TempDir dir;
   const RunResult r = run("sh " ANIM_SOURCE_DIR "/pipelines/demo.sh " ANIM_BIN_DIR " demo-out", dir.path());
