@@ -4,18 +4,13 @@
 #include <cmath>
 #include <map>
 
+#include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/track/validate.h"
 
 namespace anim {
 namespace {
-
-std::string seconds(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g s", v);
-  return buf;
-}
 
 // The value a node has when no animation moves it, as a track element of `width` floats.
 std::vector<float> rest_value(const Document& doc, const NodeTree& tree, int node, TrackPath path, int width) {
@@ -166,7 +161,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
       return make_error(ErrorCode::kUsage,
                         "the joined keys of node " + pointer_to("nodes", target.first) +
                             " are not valid glTF (" + valid.error().message + "); is the gap of " +
-                            seconds(options.gap_s) + " too large?",
+                            format_seconds(options.gap_s) + " too large?",
                         where);
     out.tracks.push_back(std::move(joined));
     out.channels.push_back(channel);

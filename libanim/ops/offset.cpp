@@ -4,19 +4,11 @@
 #include <cmath>
 #include <map>
 
+#include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/track/retime.h"
 
 namespace anim {
-namespace {
-
-std::string seconds(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g s", v);
-  return buf;
-}
-
-}  // namespace
 
 Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
   if (!std::isfinite(options.by_s)) return make_error(ErrorCode::kUsage, "--by must be a finite number");
@@ -60,7 +52,7 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
         Track t = clip->tracks[c.track];
         if (t.start_s() + d < 0)
           return make_error(ErrorCode::kUsage,
-                            "shifting by " + seconds(d) + " moves the key at " + seconds(t.start_s()) +
+                            "shifting by " + format_seconds(d) + " moves the key at " + format_seconds(t.start_s()) +
                                 " to a negative time, which glTF forbids",
                             where + "/channels/" + std::to_string(c.source));
         if (d != 0) shift_time(t, d);
@@ -78,7 +70,7 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
       if (!used) {
         Track t = clip->tracks[i];
         if (t.start_s() + options.by_s < 0)
-          return make_error(ErrorCode::kUsage, "shifting by " + seconds(options.by_s) + " makes a key time negative",
+          return make_error(ErrorCode::kUsage, "shifting by " + format_seconds(options.by_s) + " makes a key time negative",
                             where + "/samplers/" + std::to_string(i));
         if (options.by_s != 0) shift_time(t, options.by_s);
         tracks.push_back(std::move(t));

@@ -1,19 +1,15 @@
 // JSON side files for tool options.
 #include "tools/common/json_file.h"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <iterator>
+#include "tools/common/tool.h"
 
 namespace anim::tools {
 
 Result<Json> read_json_file(const std::string& path, const std::string& option) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorCode::kIo, option + " " + path + ": cannot read: " + std::strerror(errno));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto bytes = read_option_file(path);
+  if (!bytes) return make_error(ErrorCode::kIo, option + " " + path + ": " + bytes.error().message);
   try {
-    return Json::parse(text);
+    return Json::parse(bytes->begin(), bytes->end());
   } catch (const Json::exception& e) {
     std::string what = e.what();
     if (const auto close = what.find("] "); !what.empty() && what.front() == '[' && close != std::string::npos)
