@@ -163,7 +163,9 @@ TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
     const std::string tool = c.args.substr(0, c.args.find(' '));
     EXPECT_EQ(r.err.rfind(tool + ": error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(c.words), std::string::npos) << c.args << "\n" << r.err;
-    if (c.words.rfind("/", 0) == 0) EXPECT_NE(r.err.find(kWalker + ": " + c.words), std::string::npos) << r.err;
+    if (c.words.rfind("/", 0) == 0) {
+      EXPECT_NE(r.err.find(kWalker + ": " + c.words), std::string::npos) << r.err;
+    }
     EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
   }
 }

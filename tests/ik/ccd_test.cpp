@@ -113,7 +113,9 @@ void solve_and_check(IkChain c, const glm::vec3& target, const IkOptions& o, Tal
   for (std::size_t j = 0; j < c.local.size(); ++j) {
     EXPECT_NEAR(glm::length(c.local[j].rotation), 1.0f, 1e-4f);
     EXPECT_EQ(c.local[j].translation, start.local[j].translation);
-    if (!o.limits.empty() && o.limits[j]) EXPECT_TRUE(within_limit(*o.limits[j], c.local[j].rotation)) << "joint " << j;
+    if (!o.limits.empty() && o.limits[j]) {
+      EXPECT_TRUE(within_limit(*o.limits[j], c.local[j].rotation)) << "joint " << j;
+    }
   }
 }
 
@@ -135,7 +137,9 @@ TEST(Ccd, GeneratedChainsReachNinetyNinePercentOfReachableTargets) {
                 budget == IkBudget::kFixed ? "paper's estimate" : "estimate extended while nearer", tally.cases,
                 100 * tally.rate(), tally.mean_iterations());
     EXPECT_GE(tally.cases, 1000);
-    if (budget == IkBudget::kExtendWhileNearer) EXPECT_GE(tally.rate(), 0.99f);
+    if (budget == IkBudget::kExtendWhileNearer) {
+      EXPECT_GE(tally.rate(), 0.99f);
+    }
   }
 }
 
