@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 
@@ -48,6 +49,9 @@ void* allocate_large(std::size_t size) {
 }
 
 bool free_large(void* p) {
+  // Large blocks start on a huge-page boundary; anything else came from malloc (checked first: every
+  // delete of the process passes here).
+  if ((reinterpret_cast<std::uintptr_t>(p) & (kHugePage - 1)) != 0) return false;
   for (Region& r : g_regions) {
     if (r.start.load() == p) {
       ::munmap(p, r.length);
