@@ -17,15 +17,6 @@ const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "an
                                              "track-concat", "track-mirror", "track-copy",  "fk-rotate",
                                              "ik-solve",     "bake-skin"};
 
-// One line, starting "TOOL: error: ", containing every `parts`.
-::testing::AssertionResult is_error_line(const std::string& err, const std::string& tool,
-                                         const std::vector<std::string>& parts) {
-  if (line_count(err) != 1) return ::testing::AssertionFailure() << "expected one line on stderr, got:\n" << err;
-  if (err.rfind(tool + ": error: ", 0) != 0) return ::testing::AssertionFailure() << "bad prefix: " << err;
-  for (const auto& p : parts)
-    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
-  return ::testing::AssertionSuccess();
-}
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;

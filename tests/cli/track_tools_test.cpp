@@ -22,14 +22,6 @@ namespace {
 const std::vector<std::string> kTools = {"track-concat", "track-mirror", "track-copy"};
 const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
-::testing::AssertionResult is_error_line(const std::string& err, const std::string& tool,
-                                         const std::vector<std::string>& parts) {
-  if (line_count(err) != 1) return ::testing::AssertionFailure() << "expected one line on stderr, got:\n" << err;
-  if (err.rfind(tool + ": error: ", 0) != 0) return ::testing::AssertionFailure() << "bad prefix: " << err;
-  for (const auto& p : parts)
-    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
-  return ::testing::AssertionSuccess();
-}
 
 std::string quoted(const fs::path& p) { return "\"" + p.string() + "\""; }
 

@@ -11,6 +11,7 @@
 #include "support/assets.h"
 #include "support/fixtures.h"
 #include "support/near.h"
+#include "support/pose.h"
 
 namespace anim::test {
 namespace {
@@ -38,15 +39,6 @@ Pose pose_at(const Document& doc, const Clip& clip, double t) {
   Pose pose = rest_pose(*tree);
   apply_clip(clip, static_cast<float>(t), pose);
   return pose;
-}
-
-::testing::AssertionResult same_pose(const Pose& a, const Pose& b, float tol) {
-  for (std::size_t n = 0; n < a.local.size(); ++n) {
-    if (auto r = vec_near(a.local[n].translation, b.local[n].translation, tol); !r) return r << " (node " << n << " T)";
-    if (auto r = quat_equal_up_to_sign(a.local[n].rotation, b.local[n].rotation, tol); !r) return r << " (node " << n << " R)";
-    if (auto r = vec_near(a.local[n].scale, b.local[n].scale, tol); !r) return r << " (node " << n << " S)";
-  }
-  return ::testing::AssertionSuccess();
 }
 
 // Times inside the clip that stay clear of every key time and its reflection (STEP changes there).

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -71,6 +73,16 @@ inline int line_count(const std::string& text) {
   int n = 0;
   for (const char c : text) n += c == '\n';
   return n;
+}
+
+// One line on stderr, starting "TOOL: error: " and containing every one of `parts`.
+inline ::testing::AssertionResult is_error_line(const std::string& err, const std::string& tool,
+                                                const std::vector<std::string>& parts) {
+  if (line_count(err) != 1) return ::testing::AssertionFailure() << "expected one line on stderr, got:\n" << err;
+  if (err.rfind(tool + ": error: ", 0) != 0) return ::testing::AssertionFailure() << "bad prefix: " << err;
+  for (const auto& p : parts)
+    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace anim::test

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "libanim/track/validate.h"
+#include "support/tracks.h"
 #include "support/near.h"
 
 namespace anim {
@@ -17,22 +18,6 @@ namespace {
 constexpr Interpolation kAll[] = {Interpolation::kStep, Interpolation::kLinear, Interpolation::kCubicSpline};
 // Shifted key times round to float; values of curves with slopes below ~4/s move by far less.
 constexpr float kSampleTolerance = 2e-5f;
-
-Track make(Interpolation i, ValueKind kind, int width, std::vector<float> times, std::vector<float> values) {
-  Track t;
-  t.interpolation = i;
-  t.kind = kind;
-  t.width = width;
-  t.times = std::move(times);
-  t.values = std::move(values);
-  return t;
-}
-
-std::vector<float> at(const Track& t, double time) {
-  std::vector<float> out(static_cast<std::size_t>(t.width));
-  sample_track(t, static_cast<float>(time), out);
-  return out;
-}
 
 ::testing::AssertionResult same(const Track& a, double ta, const Track& b, double tb, float tol = kSampleTolerance) {
   const auto x = at(a, ta);
@@ -45,32 +30,6 @@ std::vector<float> at(const Track& t, double time) {
   if (a.kind == ValueKind::kQuaternion) d = std::min(d, d_neg);
   if (d <= tol) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "at " << ta << " vs " << tb << ": differ by " << d;
-}
-
-// Keys from first_s with random gaps; values change by at most 0.1 from key to key.
-Track random_track(std::mt19937& rng, Interpolation i, ValueKind kind, int keys, float first_s = 0.0f) {
-  std::uniform_real_distribution<float> gap(0.05f, 0.3f), step(-0.1f, 0.1f), tangent(-0.5f, 0.5f);
-  const int w = kind == ValueKind::kQuaternion ? 4 : 3;
-  Track t = make(i, kind, w, {}, {});
-  std::vector<float> v(static_cast<std::size_t>(w), 0.0f);
-  v.back() = 1.0f;
-  float time = first_s;
-  for (int k = 0; k < keys; ++k) {
-    t.times.push_back(time);
-    time += gap(rng);
-    for (float& c : v) c += step(rng);
-    if (kind == ValueKind::kQuaternion) {
-      float len = 0.0f;
-      for (float c : v) len += c * c;
-      for (float& c : v) c /= std::sqrt(len);
-    }
-    if (i == Interpolation::kCubicSpline)
-      for (int c = 0; c < w; ++c) t.values.push_back(tangent(rng));
-    t.values.insert(t.values.end(), v.begin(), v.end());
-    if (i == Interpolation::kCubicSpline)
-      for (int c = 0; c < w; ++c) t.values.push_back(tangent(rng));
-  }
-  return t;
 }
 
 TEST(CommonInterpolation, IsTheMoreGeneral) {

@@ -10,28 +10,13 @@
 #include <gtest/gtest.h>
 
 #include "libanim/track/validate.h"
+#include "support/tracks.h"
 
 namespace anim {
 namespace {
 
 constexpr Interpolation kAll[] = {Interpolation::kStep, Interpolation::kLinear, Interpolation::kCubicSpline};
 constexpr float kTolerance = 2e-5f;  // reflected key times round to float
-
-Track make(Interpolation i, ValueKind kind, int width, std::vector<float> times, std::vector<float> values) {
-  Track t;
-  t.interpolation = i;
-  t.kind = kind;
-  t.width = width;
-  t.times = std::move(times);
-  t.values = std::move(values);
-  return t;
-}
-
-std::vector<float> at(const Track& t, double time) {
-  std::vector<float> out(static_cast<std::size_t>(t.width));
-  sample_track(t, static_cast<float>(time), out);
-  return out;
-}
 
 float distance(const std::vector<float>& x, const std::vector<float>& y, ValueKind kind) {
   float d = 0.0f, d_neg = 0.0f;
@@ -40,31 +25,6 @@ float distance(const std::vector<float>& x, const std::vector<float>& y, ValueKi
     d_neg = std::max(d_neg, std::fabs(x[i] + y[i]));
   }
   return kind == ValueKind::kQuaternion ? std::min(d, d_neg) : d;
-}
-
-Track random_track(std::mt19937& rng, Interpolation i, ValueKind kind, int keys, float first_s) {
-  std::uniform_real_distribution<float> gap(0.05f, 0.3f), step(-0.1f, 0.1f), tangent(-0.5f, 0.5f);
-  const int w = kind == ValueKind::kQuaternion ? 4 : 3;
-  Track t = make(i, kind, w, {}, {});
-  std::vector<float> v(static_cast<std::size_t>(w), 0.0f);
-  v.back() = 1.0f;
-  float time = first_s;
-  for (int k = 0; k < keys; ++k) {
-    t.times.push_back(time);
-    time += gap(rng);
-    for (float& c : v) c += step(rng);
-    if (kind == ValueKind::kQuaternion) {
-      float len = 0.0f;
-      for (float c : v) len += c * c;
-      for (float& c : v) c /= std::sqrt(len);
-    }
-    if (i == Interpolation::kCubicSpline)
-      for (int c = 0; c < w; ++c) t.values.push_back(tangent(rng));
-    t.values.insert(t.values.end(), v.begin(), v.end());
-    if (i == Interpolation::kCubicSpline)
-      for (int c = 0; c < w; ++c) t.values.push_back(tangent(rng));
-  }
-  return t;
 }
 
 bool near_any_key(const Track& t, double time, double end) {
