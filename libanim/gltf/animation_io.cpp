@@ -65,8 +65,13 @@ class AccessorWriter {
 
   int put(const std::vector<float>& values, int source, const char* type, bool with_min_max) {
     if (source >= 0 && static_cast<std::size_t>(source) < count_of(doc_.json, "accessors")) {
-      auto original = read_accessor_floats(doc_, source);
-      if (original && same_floats(*original, values) && doc_.json["accessors"][source].value("type", "") == type)
+      // Samplers often share one input accessor: decode each original once per write.
+      auto cached = originals_.find(source);
+      if (cached == originals_.end()) {
+        auto original = read_accessor_floats(doc_, source);
+        cached = originals_.emplace(source, original ? std::move(*original) : std::vector<float>{}).first;
+      }
+      if (same_floats(cached->second, values) && doc_.json["accessors"][source].value("type", "") == type)
         return source;
     }
     auto key = std::make_pair(std::string(type), values);
@@ -80,6 +85,7 @@ class AccessorWriter {
  private:
   Document& doc_;
   std::map<std::pair<std::string, std::vector<float>>, int> written_;
+  std::map<int, std::vector<float>> originals_;
 };
 
 Json build_animation_json(Document& doc, Json animation, const Clip& clip) {

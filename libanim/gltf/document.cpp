@@ -68,14 +68,10 @@ Result<GlbChunks> split_glb(std::span<const std::uint8_t> bytes) {
   return chunks;
 }
 
-Result<Json> parse_json(std::span<const std::uint8_t> text) {
-  try {
-    Json json = Json::parse(text.begin(), text.end());
-    if (!json.is_object()) return bad("the glTF JSON is not an object");
-    return json;
-  } catch (const Json::exception& e) {
-    return bad("invalid JSON: " + strip_json_exception_id(e.what()));
-  }
+Result<Json> parse_gltf_json(std::span<const std::uint8_t> text) {
+  auto json = parse_json_text(text);
+  if (json && !json->is_object()) return bad("the glTF JSON is not an object");
+  return json;
 }
 
 // A non-negative integer property, or `fallback` when absent; an error when present but wrong.
@@ -292,6 +288,14 @@ std::vector<bool> used_flags(Json& json, std::size_t count,
 
 }  // namespace
 
+Result<Json> parse_json_text(std::span<const std::uint8_t> text) {
+  try {
+    return Json::parse(text.begin(), text.end());
+  } catch (const Json::exception& e) {
+    return bad("invalid JSON: " + strip_json_exception_id(e.what()));
+  }
+}
+
 std::string pointer_to(const char* collection, std::size_t index) {
   return std::string("/") + collection + "/" + std::to_string(index);
 }
@@ -314,7 +318,7 @@ Result<Document> parse(std::span<const std::uint8_t> bytes, const UriReader& rea
     glb = *chunks;
     doc.source_format = FileFormat::kGlb;
   }
-  auto json = parse_json(is_glb ? glb.json : bytes);
+  auto json = parse_gltf_json(is_glb ? glb.json : bytes);
   if (!json) return json.error();
   doc.json = std::move(*json);
   if (!is_glb) doc.source_format = FileFormat::kGltf;

@@ -72,6 +72,9 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
 
 // ---- small helpers shared by the glTF readers and writers ----
 
+// Any JSON text (a glTF, or a side file such as a mix spec); kBadInput "invalid JSON: <where and why>".
+Result<Json> parse_json_text(std::span<const std::uint8_t> text);
+
 // "/accessors/3" style pointer building.
 std::string pointer_to(const char* collection, std::size_t index);
 

@@ -85,12 +85,12 @@ Result<std::vector<std::optional<JointLimit>>> read_joint_limits(const Document&
 Result<void> apply_limits_file(const Document& doc, const NodeTree& tree, std::string_view text, const std::string& file_name,
                                std::vector<std::optional<JointLimit>>& limits) {
   const std::string prefix = "--limits " + file_name + ": ";
-  Json j;
-  try {
-    j = Json::parse(text.begin(), text.end());
-  } catch (const std::exception& e) {
-    return make_error(ErrorCode::kUsage, prefix + "not valid JSON (" + e.what() + ")");
+  auto parsed = parse_json_text(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  if (!parsed) {
+    const std::string reason = parsed.error().message.substr(parsed.error().message.find(": ") + 2);
+    return make_error(ErrorCode::kUsage, prefix + "not valid JSON (" + reason + ")");
   }
+  const Json j = std::move(*parsed);
   if (!j.is_object() || !j.contains("joints") || !j["joints"].is_object())
     return make_error(ErrorCode::kUsage, prefix + "expected an object { \"joints\": { NAME: LIMIT, ... } }");
   for (const auto& [name, value] : j.items())

@@ -85,12 +85,12 @@ std::vector<glm::quat> chain_rotations(const IkChain& chain) {
 
 Result<TargetTrack> parse_target_track(std::string_view text, const std::string& file_name) {
   const std::string prefix = "--target-track " + file_name + ": ";
-  Json j;
-  try {
-    j = Json::parse(text.begin(), text.end());
-  } catch (const std::exception& e) {
-    return usage(prefix + "not valid JSON (" + e.what() + ")");
+  auto parsed = parse_json_text(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  if (!parsed) {
+    const std::string reason = parsed.error().message.substr(parsed.error().message.find(": ") + 2);
+    return usage(prefix + "not valid JSON (" + reason + ")");
   }
+  const Json j = std::move(*parsed);
   if (!j.is_object() || !j.contains("times") || !j.contains("positions") || !j["times"].is_array() || !j["positions"].is_array())
     return usage(prefix + "expected { \"times\": [...], \"positions\": [[x, y, z], ...] }");
   const Json& times = j["times"];

@@ -45,6 +45,7 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
     // One copy of a track per distinct offset among the channels that use it.
     std::vector<Track> tracks;
     std::map<std::pair<int, double>, int> copy_of;
+    std::vector<int> copies(clip->tracks.size(), 0);  // per original track
     for (Channel& c : clip->channels) {
       const double d = c.node >= 0 ? node_offset[c.node] : options.by_s;
       auto [it, inserted] = copy_of.try_emplace({c.track, d}, static_cast<int>(tracks.size()));
@@ -57,17 +58,14 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
                             where + "/channels/" + std::to_string(c.source));
         if (d != 0) shift_time(t, d);
         // Only the first copy keeps the sampler's JSON identity; the split-off copies are new samplers.
-        for (const auto& [key, existing] : copy_of)
-          if (key.first == c.track && existing != it->second) t.source = -1;
+        if (copies[c.track]++ > 0) t.source = -1;
         tracks.push_back(std::move(t));
       }
       c.track = it->second;
     }
     // Samplers no channel uses are kept, unshifted by joint but shifted by --by.
     for (std::size_t i = 0; i < clip->tracks.size(); ++i) {
-      bool used = false;
-      for (const auto& [key, existing] : copy_of) used = used || key.first == static_cast<int>(i);
-      if (!used) {
+      if (copies[i] == 0) {
         Track t = clip->tracks[i];
         if (t.start_s() + options.by_s < 0)
           return make_error(ErrorCode::kUsage, "shifting by " + format_seconds(options.by_s) + " makes a key time negative",
