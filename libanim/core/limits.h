@@ -1,0 +1,29 @@
+// The stated bounds on the work and memory one input may ask for; docs/reliability.md lists them.
+// Invariant: every loop and allocation that an input or option can grow is checked against one of
+// these before it starts, and a request past a bound is refused with the estimate in the message.
+#pragma once
+
+#include <cstddef>
+
+namespace anim {
+
+// Deepest nesting of JSON arrays and objects accepted in a glTF or an option file (real glTF files
+// nest fewer than 20 levels; nlohmann's serializer and copy recurse once per level).
+inline constexpr std::size_t kMaxJsonDepth = 128;
+
+// Keys one track (one sampler) may have after an edit: 2^22, over 9 hours at 120 frames per second.
+inline constexpr std::size_t kMaxKeysPerTrack = std::size_t{1} << 22;
+
+// Keys an operation may write in all, over every track: 2^26 (a float rotation key is 16 bytes of
+// output, so about 1 GiB of new data).
+inline constexpr std::size_t kMaxTotalKeys = std::size_t{1} << 26;
+
+// Bytes the reader may decode into memory beyond the input itself: accessors without a bufferView
+// (zero-filled), sparse substitutions, data URIs, Draco meshes, external buffers and images. 1 GiB.
+inline constexpr std::size_t kMaxDecodedBytes = std::size_t{1} << 30;
+
+// Largest external file (buffer or image) a uri may name: 1 GiB, and never more than the decoded
+// budget that remains.
+inline constexpr std::size_t kMaxUriFileBytes = std::size_t{1} << 30;
+
+}  // namespace anim
