@@ -1,12 +1,233 @@
-// Glob matching through POSIX fnmatch, so patterns mean what they mean in a shell.
+// Glob matching without backtracking: the pattern is compiled into runs of one-byte sets split at
+// '*', and each run is found leftmost in turn.
 #include "libanim/core/glob.h"
 
-#include <fnmatch.h>
+#include <array>
+#include <bitset>
+#include <cctype>
+#include <cstring>
+#include <vector>
 
 namespace anim {
+namespace {
+
+using ByteSet = std::bitset<256>;
+
+// The pattern as runs of one-byte elements separated by stars. Every element matches exactly one
+// byte, so each run has a fixed length and finding runs leftmost, one after the other, is exact:
+// a match that places a run later can always move it to the leftmost place that fits.
+struct Compiled {
+  std::vector<std::vector<ByteSet>> runs;  // runs.size() - 1 stars between them
+  bool matches_nothing = false;            // a trailing '\' or a malformed [...] that fnmatch refuses
+};
+
+unsigned char byte_at(const std::string& s, std::size_t i) { return static_cast<unsigned char>(s[i]); }
+
+ByteSet single(unsigned char c) {
+  ByteSet set;
+  set.set(c);
+  return set;
+}
+
+// Adds the C-locale character class `name` to `out`; false when there is no such class.
+bool class_set(const std::string& name, ByteSet& out) {
+  static const std::array<std::pair<const char*, int (*)(int)>, 12> kClasses = {{
+      {"alnum", [](int c) { return std::isalnum(c); }}, {"alpha", [](int c) { return std::isalpha(c); }},
+      {"blank", [](int c) { return std::isblank(c); }}, {"cntrl", [](int c) { return std::iscntrl(c); }},
+      {"digit", [](int c) { return std::isdigit(c); }}, {"graph", [](int c) { return std::isgraph(c); }},
+      {"lower", [](int c) { return std::islower(c); }}, {"print", [](int c) { return std::isprint(c); }},
+      {"punct", [](int c) { return std::ispunct(c); }}, {"space", [](int c) { return std::isspace(c); }},
+      {"upper", [](int c) { return std::isupper(c); }}, {"xdigit", [](int c) { return std::isxdigit(c); }},
+  }};
+  for (const auto& [n, test] : kClasses) {
+    if (name != n) continue;
+    // The tools run in the C locale, where these are ASCII-only.
+    for (int c = 0; c < 128; ++c)
+      if (test(c)) out.set(static_cast<std::size_t>(c));
+    return true;
+  }
+  return false;
+}
+
+// Reads one byte of a bracket list at p[i] ("\\c", "[.c.]" or a plain byte) and moves i past it.
+// False when fnmatch refuses it: a lone '\\' at the end, an unterminated "[.".
+bool read_list_byte(const std::string& p, std::size_t& i, unsigned char& out) {
+  const std::size_t n = p.size();
+  if (p[i] == '\\') {
+    if (i + 1 >= n) return false;
+    out = byte_at(p, i + 1);
+    i += 2;
+  } else if (p[i] == '[' && i + 1 < n && p[i + 1] == '.') {
+    if (!(i + 4 < n && p[i + 3] == '.' && p[i + 4] == ']')) return false;
+    out = byte_at(p, i + 2);
+    i += 5;
+  } else {
+    out = byte_at(p, i);
+    ++i;
+  }
+  return true;
+}
+
+enum class Bracket { kSet, kUnterminated, kMatchesNothing };
+
+// Parses the bracket expression whose '[' is at pattern[open] into the set of bytes it matches;
+// on kSet, `end` is the index after its ']'. fnmatch reads the list member by member and stops at
+// the first that matches, so a member it cannot read (an unknown class, a long collating symbol)
+// refuses only the bytes not listed before it: those members still match, negated or not.
+Bracket parse_bracket(const std::string& p, std::size_t open, ByteSet& set, std::size_t& end) {
+  std::size_t i = open + 1;
+  const std::size_t n = p.size();
+  bool negate = false;
+  if (i < n && (p[i] == '!' || p[i] == '^')) {
+    negate = true;
+    ++i;
+  }
+  ByteSet members;
+  bool poisoned = false;  // a member fnmatch cannot read came before the end
+  ByteSet before_poison;
+  auto poison = [&] {
+    if (!poisoned) before_poison = members;
+    poisoned = true;
+  };
+  bool first = true;
+  while (true) {
+    if (i >= n) {
+      // fnmatch then reads '[' as an ordinary byte.
+      set = single('[');
+      return Bracket::kUnterminated;
+    }
+    if (p[i] == ']' && !first) {
+      end = i + 1;
+      break;
+    }
+    first = false;
+    // One member: its byte `lo` (maybe a range start), or a whole class.
+    unsigned char lo = 0;
+    if (p[i] == '[' && i + 1 < n && p[i + 1] == ':') {
+      // [:name:] with a name of the letters a..y (fnmatch's test); else '[' is an ordinary member.
+      std::size_t j = i + 2;
+      while (j < n && p[j] >= 'a' && p[j] < 'z') ++j;
+      if (j + 1 < n && p[j] == ':' && p[j + 1] == ']') {
+        if (!class_set(p.substr(i + 2, j - i - 2), members)) poison();
+        i = j + 2;
+        continue;
+      }
+      lo = '[';
+      ++i;
+    } else if (p[i] == '[' && i + 4 < n && p[i + 1] == '=' && p[i + 3] == '=' && p[i + 4] == ']') {
+      members.set(byte_at(p, i + 2));
+      i += 5;
+      continue;
+    } else if (p[i] == '[' && i + 1 < n && p[i + 1] == '.' && !(i + 4 < n && p[i + 3] == '.' && p[i + 4] == ']')) {
+      // Not a one-byte collating symbol (the only kind the C locale has).
+      const std::size_t close = p.find(".]", i + 2);
+      if (close == std::string::npos) return Bracket::kMatchesNothing;
+      poison();
+      i = close + 2;
+      continue;
+    } else if (!read_list_byte(p, i, lo)) {
+      return Bracket::kMatchesNothing;
+    }
+    if (i < n && p[i] == '-' && i + 1 == n) {
+      // "[a-": a range without an end refuses every byte, except that fnmatch takes a '[' listed
+      // before it as a match and then, finding no ']', reads the '[' as an ordinary byte.
+      if (members.test('[') || lo == '[') {
+        set = single('[');
+        return Bracket::kUnterminated;
+      }
+      return Bracket::kMatchesNothing;
+    }
+    if (i + 1 < n && p[i] == '-' && p[i + 1] != ']') {
+      // A range lo-hi (a '-' just before the ']' is an ordinary member).
+      std::size_t j = i + 1;
+      unsigned char hi = 0;
+      if (!read_list_byte(p, j, hi)) return Bracket::kMatchesNothing;
+      for (unsigned c = lo; c <= hi; ++c) members.set(c);
+      i = j;
+    } else {
+      members.set(lo);
+    }
+  }
+  if (poisoned) set = negate ? ByteSet() : before_poison;
+  else set = negate ? ~members : members;
+  return Bracket::kSet;
+}
+
+Compiled compile(const std::string& p) {
+  Compiled c;
+  c.runs.emplace_back();
+  for (std::size_t i = 0; i < p.size();) {
+    const char ch = p[i];
+    if (ch == '*') {
+      if (!c.runs.back().empty() || c.runs.size() == 1) c.runs.emplace_back();
+      ++i;
+    } else if (ch == '?') {
+      c.runs.back().push_back(ByteSet().set());
+      ++i;
+    } else if (ch == '\\') {
+      if (i + 1 >= p.size()) {
+        c.matches_nothing = true;
+        return c;
+      }
+      c.runs.back().push_back(single(byte_at(p, i + 1)));
+      i += 2;
+    } else if (ch == '[') {
+      ByteSet set;
+      std::size_t end = 0;
+      switch (parse_bracket(p, i, set, end)) {
+        case Bracket::kSet:
+          c.runs.back().push_back(set);
+          i = end;
+          break;
+        case Bracket::kUnterminated:
+          c.runs.back().push_back(set);
+          ++i;
+          break;
+        case Bracket::kMatchesNothing:
+          c.matches_nothing = true;
+          return c;
+      }
+    } else {
+      c.runs.back().push_back(single(byte_at(p, i)));
+      ++i;
+    }
+  }
+  return c;
+}
+
+bool run_matches_at(const std::vector<ByteSet>& run, const std::string& text, std::size_t at) {
+  for (std::size_t k = 0; k < run.size(); ++k)
+    if (!run[k].test(byte_at(text, at + k))) return false;
+  return true;
+}
+
+}  // namespace
 
 bool glob_match(const std::string& pattern, const std::string& text) {
-  return ::fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
+  const Compiled c = compile(pattern);
+  if (c.matches_nothing) return false;
+  const std::size_t n = text.size();
+  const auto& runs = c.runs;
+  if (runs.size() == 1) return runs[0].size() == n && run_matches_at(runs[0], text, 0);
+  // Star-separated: the first run is anchored at the start, the last at the end, the ones between
+  // are found leftmost, each after the one before.
+  const std::vector<ByteSet>& head = runs.front();
+  const std::vector<ByteSet>& tail = runs.back();
+  if (head.size() + tail.size() > n || !run_matches_at(head, text, 0)) return false;
+  std::size_t pos = head.size();
+  const std::size_t limit = n - tail.size();  // middle runs must end by here
+  for (std::size_t r = 1; r + 1 < runs.size(); ++r) {
+    const std::vector<ByteSet>& run = runs[r];
+    bool found = false;
+    for (; pos + run.size() <= limit; ++pos)
+      if (run_matches_at(run, text, pos)) {
+        found = true;
+        break;
+      }
+    if (!found) return false;
+    pos += run.size();
+  }
+  return run_matches_at(tail, text, limit);
 }
 
 }  // namespace anim

@@ -1,5 +1,14 @@
-// Shell-style glob matching of joint and node names (*, ?, [abc]), shared by every tool option
-// that takes a JOINT pattern.
+// Shell-style glob matching of joint and node names, shared by every tool option that takes a JOINT
+// pattern. Same meaning as POSIX fnmatch(pattern, name, 0) in the C locale (the tools' locale):
+//   *        any run of bytes, also empty        ?       any one byte
+//   [abc]    one of the listed bytes             [a-z]   a byte in the range (byte values)
+//   [!x] or [^x]  any byte not listed            []x] [!]x]  a ']' first in the list is listed
+//   [[:alpha:]]   a C-locale class (alnum alpha blank cntrl digit graph lower print punct space
+//                 upper xdigit); [[=c=]] and [[.c.]] stand for the byte c
+//   \c       the byte c itself (also inside [...]); a pattern ending in a lone '\' matches nothing
+//   an unterminated '[' is an ordinary byte.
+// Invariant: matching costs at most O(pattern length x name length) time and O(pattern length)
+// memory (no backtracking), and usually time linear in the name; names may hold any bytes, NUL too.
 #pragma once
 
 #include <string>

@@ -1,12 +1,15 @@
 // The document-level concat: gather every part's tracks per joint and path, join them, write one clip.
 #include "libanim/ops/concat.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/track/frame_grid.h"
 #include "libanim/track/validate.h"
 
 namespace anim {
@@ -45,6 +48,24 @@ struct Part {
   std::string label;  // for messages
 };
 
+double key_count(const Clip& clip) {
+  double keys = 0;
+  for (const Track& t : clip.tracks) keys += static_cast<double>(t.key_count());
+  return keys;
+}
+
+// Keys concat_tracks or interleave_tracks may write for one target, at most: a STEP track converted
+// to LINEAR or CUBICSPLINE doubles its keys, and each appended part adds a key at each end of its span.
+double joined_key_estimate(const std::vector<Part>& parts, const std::vector<int>& channels) {
+  double keys = 0;
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    keys += 2;
+    if (channels[p] >= 0)
+      keys += 2 * static_cast<double>(parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track].key_count());
+  }
+  return keys;
+}
+
 }  // namespace
 
 Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
@@ -59,14 +80,20 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
   const int a_index = *first;
   const bool in_place = options.name.empty();
   std::vector<Part> parts;
+  double part_keys = 0;  // keys held by the parts so far: repeating --then must not copy without bound
   {
     auto clip = read_clip(doc, a_index);
     if (!clip) return clip.error();
+    part_keys += key_count(*clip);
     parts.push_back({std::move(*clip), animation_label(doc, a_index)});
   }
   for (const AnimationSource& source : options.then) {
     auto clip = read_source_clip(doc, source, source.document ? "--then-file " + source.label : "--then", report.warnings);
     if (!clip) return clip.error();
+    part_keys += key_count(clip->first);
+    ANIM_TRY(check_key_budget(0, part_keys,
+                              std::to_string(parts.size() + 1) + " parts (" + format_quantity(part_keys, 3) + " keys)",
+                              ErrorCode::kUsage));
     Part part{std::move(clip->first), ""};
     if (!source.document) {
       part.label = animation_label(doc, clip->second);
@@ -118,6 +145,42 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
   }
 
   const std::string where = in_place ? pointer_to("animations", a_index) : "/animations";
+  // glTF key times are float32: refuse spans beyond that range before anything is joined. The
+  // input is to blame when its own durations (without the gaps) already overflow.
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const bool input = !std::isfinite(span_end[p] - options.gap_s * static_cast<double>(p)) ||
+                       std::fabs(span_end[p] - options.gap_s * static_cast<double>(p)) >
+                           static_cast<double>(std::numeric_limits<float>::max());
+    ANIM_TRY(check_float_time(span_end[p],
+                              "the end of part " + std::to_string(p + 1) + " (" + parts[p].label + ") at " +
+                                  format_quantity(span_end[p], 3) + " s" +
+                                  (input ? "" : " (with --gap " + format_quantity(options.gap_s) + " s)"),
+                              input ? ErrorCode::kUnsupported : ErrorCode::kUsage, input ? where : std::string()));
+  }
+  // A shift so large that float32 cannot tell a part's keys apart would merge them silently.
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    if (shift[p] == 0.0) continue;
+    for (const Track& t : parts[p].clip.tracks)
+      for (std::size_t k = 1; k < t.key_count(); ++k)
+        if (!(static_cast<float>(t.times[k] + shift[p]) > static_cast<float>(t.times[k - 1] + shift[p])))
+          return make_error(options.gap_s > 0 ? ErrorCode::kUsage : ErrorCode::kUnsupported,
+                            "part " + std::to_string(p + 1) + " (" + parts[p].label + ") starts at " +
+                                format_quantity(span_start[p], 3) + " s, where float32 key times cannot keep its keys " +
+                                format_quantity(t.times[k - 1]) + " s and " + format_quantity(t.times[k]) + " s apart",
+                            options.gap_s > 0 ? std::string() : where);
+  }
+  // The keys every target will have, estimated before any is joined.
+  double total_keys = 0;
+  double most_keys = 0;
+  for (const Target& target : targets) {
+    const double keys = joined_key_estimate(parts, channel_of[target]);
+    total_keys += keys;
+    most_keys = std::max(most_keys, keys);
+  }
+  ANIM_TRY(check_key_budget(most_keys, total_keys,
+                            "joining " + std::to_string(parts.size()) + " parts on " + std::to_string(targets.size()) +
+                                " tracks",
+                            ErrorCode::kUsage));
   for (const Target& target : targets) {
     const std::vector<int>& channels = channel_of[target];
     const Track* any = nullptr;

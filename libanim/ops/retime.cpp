@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
 #include "libanim/track/validate.h"
 
@@ -30,6 +31,14 @@ Result<void> check_options(const RetimeOptions& o) {
   return {};
 }
 
+// Extreme factors can overflow float times or merge keys; never resample or write such a clip.
+Result<void> check_retimed(const Clip& clip, const std::string& where) {
+  for (const Track& track : clip.tracks)
+    if (auto valid = validate_track(track); !valid)
+      return make_error(ErrorCode::kUsage, "the retimed keys are not valid glTF: " + valid.error().message, where);
+  return {};
+}
+
 }  // namespace
 
 Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
@@ -37,10 +46,12 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
   auto selected = select_animations(doc, options.animation);
   if (!selected) return selected.error();
   RetimeReport report;
+  double total_keys = 0;  // resampled keys over every selected animation so far
   for (const int index : *selected) {
     const std::string where = pointer_to("animations", index);
     auto clip = read_clip(doc, index);
     if (!clip) return clip.error();
+    const double input_duration = clip->duration_s();
     if (options.trim_from_s) {
       // The range is clamped to the clip (with --anim all, clips differ in length), but time FROM
       // still becomes time 0, so a clip starting after FROM keeps its lead-in.
@@ -55,7 +66,16 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
       if (!trimmed) return make_error(trimmed.error().code, trimmed.error().message, where);
       if (from > *options.trim_from_s) shift_time(*clip, from - *options.trim_from_s);
     }
-    if (options.scale) scale_time(*clip, *options.scale);
+    if (options.scale) {
+      // Key times are float32 in glTF: refuse a factor that takes the last key beyond that range
+      // before scaling (the first key is not later than the last, and times are not negative).
+      const double last = static_cast<double>(clip->end_s()) * *options.scale;
+      ANIM_TRY(check_float_time(last,
+                                "--scale " + format_quantity(*options.scale) + " takes the last key (at " +
+                                    format_quantity(clip->end_s()) + " s) to " + format_quantity(last, 3) + " s, which",
+                                ErrorCode::kUsage, where));
+      scale_time(*clip, *options.scale);
+    }
     if (options.duration_s) {
       auto set = set_duration(*clip, *options.duration_s);
       if (!set) return make_error(set.error().code, set.error().message, where);
@@ -64,15 +84,25 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
     entry.name = clip->name;
     entry.index = index;
     if (options.fps) {
-      const ResampleError error = resample(*clip, *options.fps);
+      // Resampling starts from valid keys: extreme factors can merge them.
+      ANIM_TRY(check_retimed(*clip, where));
+      // The grid is estimated before anything is allocated, per track and over every selected
+      // animation. A clip that the input made too long for any grid of one key per second is the
+      // input's fault (unsupported), else the options' (usage).
+      const double duration = static_cast<double>(clip->end_s()) - clip->start_s();
+      const double keys = resample_key_estimate(*clip, *options.fps);
+      for (const Track& track : clip->tracks) total_keys += track.key_count() > 0 ? keys : 0.0;
+      ANIM_TRY(check_key_budget(keys, total_keys,
+                                "--fps " + format_quantity(*options.fps) + " over " + format_quantity(duration) + " s",
+                                too_long_for_any_grid(duration) && too_long_for_any_grid(input_duration)
+                                    ? ErrorCode::kUnsupported : ErrorCode::kUsage, where));
+      auto error = resample(*clip, *options.fps);
+      if (!error) return make_error(error.error().code, error.error().message, where);
       entry.resampled = true;
-      entry.max_vector_error = error.max_vector_error;
-      entry.max_rotation_error_rad = error.max_rotation_error_rad;
+      entry.max_vector_error = error->max_vector_error;
+      entry.max_rotation_error_rad = error->max_rotation_error_rad;
     }
-    // Extreme factors can overflow float times or merge keys; never write such a clip.
-    for (const Track& track : clip->tracks)
-      if (auto valid = validate_track(track); !valid)
-        return make_error(ErrorCode::kUsage, "the retimed keys are not valid glTF: " + valid.error().message, where);
+    ANIM_TRY(check_retimed(*clip, where));
     entry.duration_s = clip->duration_s();
     write_clip(doc, index, *clip);
     report.animations.push_back(entry);

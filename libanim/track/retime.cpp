@@ -5,8 +5,11 @@
 #include <cassert>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
+
+#include "libanim/core/limits.h"
 
 namespace anim {
 
@@ -57,7 +60,10 @@ void accumulate_error(const Track& track, const float* original, const float* re
 }
 
 std::vector<float> resample_grid(double fps, double start_s, double end_s) {
+  const double estimate = grid_key_estimate(end_s - start_s, fps);
+  assert(estimate <= static_cast<double>(kMaxKeysPerTrack));
   std::vector<float> times{static_cast<float>(start_s)};
+  times.reserve(static_cast<std::size_t>(std::min(estimate, static_cast<double>(kMaxKeysPerTrack))));
   const double last_grid_s = end_s - kEndSnap_frames / fps;
   for (std::size_t i = 1;; ++i) {
     const double t = start_s + static_cast<double>(i) / fps;
@@ -265,7 +271,9 @@ Result<void> set_duration(Clip& clip, double duration_s) {
     return make_error(ErrorCode::kUnsupported,
                       "the clip has zero duration, so no time scale gives it a duration of " + format_s(duration_s));
   const double k = duration_s / (end - start);
-  if (!std::isfinite(static_cast<float>(start * k)) || !std::isfinite(static_cast<float>(end * k)))
+  // Compared in double: a double beyond float range has no float value to test.
+  if (!(std::fabs(start * k) <= std::numeric_limits<float>::max()) ||
+      !(std::fabs(end * k) <= std::numeric_limits<float>::max()))
     return make_error(ErrorCode::kUsage, "a duration of " + format_s(duration_s) + " takes the key times beyond float range");
   scale_time(clip, k);
   return {};
@@ -313,9 +321,20 @@ ResampleError resample(Track& track, double fps, double start_s, double end_s) {
   return error;
 }
 
-ResampleError resample(Clip& clip, double fps) {
+double resample_key_estimate(const Clip& clip, double fps) {
+  return grid_key_estimate(static_cast<double>(clip.end_s()) - clip.start_s(), fps);
+}
+
+Result<ResampleError> resample(Clip& clip, double fps) {
   const double start = clip.start_s();
   const double end = clip.end_s();
+  const double keys = resample_key_estimate(clip, fps);
+  double tracks = 0;
+  for (const Track& track : clip.tracks) tracks += track.key_count() > 0 ? 1 : 0;
+  ANIM_TRY(check_key_budget(keys, keys * tracks,
+                            "resampling at " + format_quantity(fps) + " keys per second over " +
+                                format_quantity(end - start) + " s",
+                            too_long_for_any_grid(end - start) ? ErrorCode::kUnsupported : ErrorCode::kUsage));
   ResampleError total;
   for (Track& track : clip.tracks) {
     if (track.key_count() == 0) continue;
@@ -327,6 +346,11 @@ ResampleError resample(Clip& clip, double fps) {
 }
 
 Result<void> trim(Clip& clip, double from_s, double to_s) {
+  // Checked before the conversion: a double beyond float range has no float value.
+  const auto in_float_range = [](double x) { return std::fabs(x) <= std::numeric_limits<float>::max(); };
+  if (!in_float_range(from_s) || !in_float_range(to_s))
+    return make_error(ErrorCode::kUsage,
+                      "trim range [" + format_s(from_s) + ", " + format_s(to_s) + "] is not finite");
   const float from = static_cast<float>(from_s);
   const float to = static_cast<float>(to_s);
   if (!std::isfinite(from) || !std::isfinite(to))

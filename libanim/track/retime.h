@@ -5,6 +5,7 @@
 #pragma once
 
 #include "libanim/core/result.h"
+#include "libanim/track/frame_grid.h"
 #include "libanim/track/track.h"
 
 namespace anim {
@@ -40,11 +41,16 @@ struct ResampleError {
 // the original curve's samples there. LINEAR and CUBICSPLINE become LINEAR, STEP stays STEP (its
 // changes then move to the next grid key). The error is measured at every original key time and
 // at 8 points inside every new interval, within [start_s, end_s].
-// Preconditions: fps > 0; start_s <= end_s; all finite; the track valid.
+// Preconditions: fps > 0; start_s <= end_s; all finite; the track valid; the grid within
+// kMaxKeysPerTrack (grid_key_estimate(end_s - start_s, fps), libanim/track/frame_grid.h).
 ResampleError resample(Track& track, double fps, double start_s, double end_s);
+// Keys per track that resample(clip, fps) writes at most: the grid over the clip's span.
+double resample_key_estimate(const Clip& clip, double fps);
 // Resamples every track over [clip.start_s(), clip.end_s()], so that all tracks share one grid;
-// returns the largest error over the tracks.
-ResampleError resample(Clip& clip, double fps);
+// returns the largest error over the tracks. Errors, before any work: the grid past
+// kMaxKeysPerTrack per track or kMaxTotalKeys over the clip (kUsage; kUnsupported when the clip is
+// too long for any grid of one key per second). Precondition: fps > 0 and finite; tracks valid.
+Result<ResampleError> resample(Clip& clip, double fps);
 
 // Keeps the part [from_s, to_s] of every track, then shifts it so that from_s becomes time 0.
 // Keys are added at from_s and to_s where they are not keys already, so the kept curve is the same

@@ -265,7 +265,7 @@ TEST(Resample, ATrackAlreadyLinearOnTheGridHasNoError) {
     for (int c = 0; c < 3; ++c) track.values.push_back(value(rng));
   }
   Clip clip = one_track_clip(track);
-  const ResampleError error = resample(clip, kFps);
+  const ResampleError error = *resample(clip, kFps);
   EXPECT_EQ(clip.tracks[0].key_count(), 61u);
   EXPECT_LE(error.max_vector_error, 1e-5);
   EXPECT_EQ(error.max_rotation_error_rad, 0.0);
@@ -318,11 +318,46 @@ TEST(Resample, AllTracksOfAClipShareOneGrid) {
   clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 0.5f}, {0, 1}));
   clip.tracks.push_back(make_track(Interpolation::kStep, ValueKind::kVector, 1, {0.3f, 1.0f}, {0, 1}));
   clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.7f}, {5}));
-  const ResampleError error = resample(clip, 10.0);
+  const ResampleError error = *resample(clip, 10.0);
   for (const Track& track : clip.tracks) EXPECT_EQ(track.times, clip.tracks[0].times);
   EXPECT_EQ(clip.tracks[0].key_count(), 11u);
   EXPECT_LE(error.max_vector_error, 1e-6);
   EXPECT_EQ(sample(clip.tracks[0], 0.9)[0], 1.0f);  // held after its last key, as before
+}
+
+TEST(Resample, RefusesAGridPastTheKeyLimitBeforeAnyWork) {
+  Clip clip = one_track_clip(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 2.0f}, {0, 1}));
+  const Result<ResampleError> result = resample(clip, 1e9);
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(result.error().message,
+            "resampling at 1e9 keys per second over 2 s would write 2e9 keys per track; at most 4194304 "
+            "(kMaxKeysPerTrack)");
+  EXPECT_EQ(clip.tracks[0].times, (std::vector<float>{0.0f, 2.0f}));  // untouched
+}
+
+TEST(Resample, RefusesAClipTooLongForAnyGridAsUnsupported) {
+  // Valid float times, strictly increasing, spanning 0..3e38 s.
+  Clip clip = one_track_clip(
+      make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 1.5e38f, 3e38f}, {0, 1, 2}));
+  const Result<ResampleError> result = resample(clip, 30.0);
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().code, ErrorCode::kUnsupported);
+  EXPECT_NE(result.error().message.find("over 3e38 s would write 9e39 keys per track"), std::string::npos)
+      << result.error().message;
+}
+
+TEST(Resample, RefusesPastTheTotalKeyLimitOverTheClip) {
+  // 3 000 002 keys per track is allowed; 23 tracks of it are over 2^26 keys in all.
+  Clip clip;
+  for (int i = 0; i < 23; ++i)
+    clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 3.0f}, {0, 1}));
+  const Result<ResampleError> result = resample(clip, 1e6);
+  ASSERT_FALSE(result);
+  EXPECT_EQ(result.error().code, ErrorCode::kUsage);
+  EXPECT_NE(result.error().message.find("would write 3000002 keys per track, 6.9e7 in all; at most 67108864 (kMaxTotalKeys)"),
+            std::string::npos)
+      << result.error().message;
 }
 
 // ---- trim --------------------------------------------------------------------------------------

@@ -1,0 +1,76 @@
+// Key-count estimates and their refusals: the grid estimate, who is to blame, the message format.
+#include "libanim/track/frame_grid.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "libanim/core/limits.h"
+
+namespace anim {
+namespace {
+
+TEST(FrameGrid, EstimateBoundsTheGridIncludingTheEndKey) {
+  EXPECT_EQ(grid_key_estimate(2.0, 30.0), 62.0);  // 0, 1/30, ... 59/30 and 2 (with one to spare)
+  EXPECT_EQ(grid_key_estimate(0.0, 30.0), 2.0);
+  EXPECT_EQ(grid_key_estimate(2.0, 1e9), 2e9 + 2);
+  // Absurd inputs give a huge or infinite estimate, never an integer overflow.
+  EXPECT_EQ(grid_key_estimate(3e38, 1e300), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(grid_key_estimate(std::nan(""), 30.0), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(grid_key_estimate(-1.0, 30.0), std::numeric_limits<double>::infinity());
+}
+
+TEST(FrameGrid, FormatsCountsForMessages) {
+  EXPECT_EQ(format_quantity(4194304), "4194304");
+  EXPECT_EQ(format_quantity(2e9 + 2, 3), "2e9");
+  EXPECT_EQ(format_quantity(9e39, 3), "9e39");
+  EXPECT_EQ(format_quantity(1.5e-7), "1.5e-7");
+  EXPECT_EQ(format_quantity(0.5), "0.5");
+  EXPECT_EQ(format_quantity(std::numeric_limits<double>::infinity()), "inf");
+}
+
+TEST(FrameGrid, RefusesPastKeysPerTrackWithTheEstimateAndTheLimit) {
+  const Result<void> r = check_key_budget(2e9 + 2, 2e9 + 2, "--fps 1e9 over 2 s", ErrorCode::kUsage, "/animations/0");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "--fps 1e9 over 2 s would write 2e9 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+  EXPECT_EQ(r.error().pointer, "/animations/0");
+  EXPECT_TRUE(check_key_budget(static_cast<double>(kMaxKeysPerTrack), static_cast<double>(kMaxKeysPerTrack), "x",
+                               ErrorCode::kUsage));
+}
+
+TEST(FrameGrid, RefusesPastTotalKeys) {
+  const Result<void> r = check_key_budget(1e6, 1e8, "joining 2 parts on 100 tracks", ErrorCode::kUnsupported);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
+  EXPECT_EQ(r.error().message,
+            "joining 2 parts on 100 tracks would write 1000000 keys per track, 1e8 in all; at most 67108864 "
+            "(kMaxTotalKeys)");
+}
+
+TEST(FrameGrid, BoundedGridKeysIsTheCheckedEstimate) {
+  const Result<std::size_t> ok = bounded_grid_keys(2.0, 30.0, "--fps 30 over 2 s", ErrorCode::kUsage);
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(*ok, 62u);
+  const Result<std::size_t> refused = bounded_grid_keys(1e300, 30.0, "--fps 30 over 1e300 s", ErrorCode::kUsage);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("would write 3e301 keys per track"), std::string::npos);
+}
+
+TEST(FrameGrid, TheInputIsToBlameWhenNoRateOfOneKeyPerSecondFits) {
+  EXPECT_FALSE(too_long_for_any_grid(3600.0));
+  EXPECT_TRUE(too_long_for_any_grid(3e38));
+  EXPECT_TRUE(too_long_for_any_grid(static_cast<double>(kMaxKeysPerTrack)));
+}
+
+TEST(FrameGrid, KeyTimesMustBeFiniteFloats) {
+  EXPECT_TRUE(check_float_time(3e38, "t", ErrorCode::kUsage));
+  const Result<void> r = check_float_time(1e39, "--duration 1e39 s", ErrorCode::kUsage);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message, "--duration 1e39 s is beyond the range of glTF key times (float32, at most 3.4e38 s)");
+  EXPECT_FALSE(check_float_time(std::nan(""), "t", ErrorCode::kUsage));
+}
+
+}  // namespace
+}  // namespace anim
