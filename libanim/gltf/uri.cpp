@@ -1,6 +1,7 @@
 // Base64 and URI helpers for glTF buffers and images.
 #include "libanim/gltf/uri.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 
@@ -113,6 +114,108 @@ bool is_relative_uri(std::string_view uri) {
   const auto colon = uri.find(':');
   const auto slash = uri.find('/');
   return colon == std::string_view::npos || (slash != std::string_view::npos && slash < colon);
+}
+
+bool is_remote_uri(std::string_view uri) {
+  auto starts_ci = [&](std::string_view prefix) {
+    if (uri.size() < prefix.size()) return false;
+    for (std::size_t i = 0; i < prefix.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(uri[i])) != prefix[i]) return false;
+    return true;
+  };
+  return starts_ci("http://") || starts_ci("https://");
+}
+
+Result<std::string> uri_file_path(std::string_view uri) {
+  auto bad = [&](const std::string& why) { return make_error(ErrorCode::kBadInput, "uri " + why); };
+  if (uri.empty()) return bad("is empty");
+  if (!is_relative_uri(uri) && uri.front() != '/')
+    // The scheme is shown short: the uri is untrusted text and may be megabytes long.
+    return bad("has a scheme ('" + std::string(uri.substr(0, std::min<std::size_t>(uri.find(':'), 32))) +
+               ":'); only relative file references are read");
+  std::string decoded;
+  decoded.reserve(uri.size());
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] != '%') {
+      decoded += uri[i];
+      continue;
+    }
+    if (i + 2 >= uri.size() || !std::isxdigit(static_cast<unsigned char>(uri[i + 1])) ||
+        !std::isxdigit(static_cast<unsigned char>(uri[i + 2])))
+      return bad("has a '%' not followed by two hex digits");
+    const int hi = std::isdigit(static_cast<unsigned char>(uri[i + 1])) ? uri[i + 1] - '0' : (std::tolower(uri[i + 1]) - 'a' + 10);
+    const int lo = std::isdigit(static_cast<unsigned char>(uri[i + 2])) ? uri[i + 2] - '0' : (std::tolower(uri[i + 2]) - 'a' + 10);
+    decoded += static_cast<char>(hi * 16 + lo);
+    i += 2;
+  }
+  if (decoded.find('\0') != std::string::npos) return bad("holds a NUL byte");
+  if (decoded.empty()) return bad("names no file");
+  // Drop "." and empty segments; ".." stays for the reader's policy to judge.
+  std::string path = decoded.front() == '/' ? "/" : "";
+  std::size_t begin = 0;
+  while (begin <= decoded.size()) {
+    std::size_t end = decoded.find('/', begin);
+    if (end == std::string::npos) end = decoded.size();
+    const std::string_view segment(decoded.data() + begin, end - begin);
+    if (!segment.empty() && segment != ".") {
+      if (!path.empty() && path.back() != '/') path += '/';
+      path += segment;
+    }
+    begin = end + 1;
+  }
+  if (path.empty() || path == "/") return bad("names no file");
+  return path;
+}
+
+std::string lexically_normal_path(std::string_view path) {
+  const bool absolute = !path.empty() && path.front() == '/';
+  std::vector<std::string_view> kept;
+  std::size_t begin = 0;
+  while (begin <= path.size()) {
+    std::size_t end = path.find('/', begin);
+    if (end == std::string_view::npos) end = path.size();
+    const std::string_view segment = path.substr(begin, end - begin);
+    begin = end + 1;
+    if (segment.empty() || segment == ".") continue;
+    if (segment == "..") {
+      if (!kept.empty() && kept.back() != "..") {
+        kept.pop_back();
+        continue;
+      }
+      if (absolute) continue;  // "/.." is "/"
+    }
+    kept.push_back(segment);
+  }
+  std::string out = absolute ? "/" : "";
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    if (i > 0) out += '/';
+    out += kept[i];
+  }
+  return out;
+}
+
+std::string join_path(std::string_view base, std::string_view path) {
+  if (!path.empty() && path.front() == '/') return lexically_normal_path(path);
+  std::string joined(base);
+  joined += '/';
+  joined += path;
+  return lexically_normal_path(joined);
+}
+
+bool path_is_inside(std::string_view path, std::string_view root) {
+  const std::string p = lexically_normal_path(path), r = lexically_normal_path(root);
+  const bool p_absolute = !p.empty() && p.front() == '/', r_absolute = !r.empty() && r.front() == '/';
+  if (p_absolute != r_absolute) return false;
+  std::string_view rest = p;
+  if (r.empty() || r == "/") {
+    if (p_absolute) rest.remove_prefix(1);
+  } else {
+    if (p.size() < r.size() || p.compare(0, r.size(), r) != 0) return false;
+    if (p.size() > r.size() && p[r.size()] != '/') return false;
+    rest.remove_prefix(std::min(p.size(), r.size() + 1));
+  }
+  // Normal relative paths hold ".." only in front: what is left must not climb out of the root.
+  return rest != ".." && rest.substr(0, 3) != "../";
 }
 
 std::string image_mime(std::span<const std::uint8_t> bytes, std::string_view uri) {

@@ -140,19 +140,34 @@ std::string percent_encode_path(std::string_view path) {
   return out;
 }
 
-// A side-file path that stays inside the output folder: the decoded uri when it has no ".."
-// segment and is not absolute, else its last segment.
+// A side-file path that stays inside the output folder, whatever the uri says: the decoded uri
+// split at '/' and '\\' (a Windows separator), each segment stripped of NUL and control characters,
+// empty and "." segments dropped, "dir/.." folded and a ".." with nothing left to fold dropped, so
+// the result is relative, has no "." or ".." segment and names a file ("image" when nothing is left).
 std::string safe_relative_path(const std::string& uri) {
-  std::string path = percent_decode(uri);
-  const bool escapes = path.empty() || path.front() == '/' || path == ".." || path.rfind("../", 0) == 0 ||
-                       path.find("/../") != std::string::npos ||
-                       (path.size() >= 3 && path.compare(path.size() - 3, 3, "/..") == 0);
-  if (escapes) {
-    const auto slash = path.find_last_of('/');
-    path = slash == std::string::npos ? path : path.substr(slash + 1);
-    if (path.empty() || path == "..") path = "image";
+  const std::string decoded = percent_decode(uri);
+  std::vector<std::string> segments;
+  std::string segment;
+  const auto end_segment = [&] {
+    if (segment == "..") {
+      if (!segments.empty()) segments.pop_back();
+    } else if (!segment.empty() && segment != ".") {
+      segments.push_back(segment);
+    }
+    segment.clear();
+  };
+  for (const char c : decoded) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/' || c == '\\') {
+      end_segment();
+    } else if (u >= 0x20 && u != 0x7F) {
+      segment += c;
+    }
   }
-  return path;
+  end_segment();
+  std::string path;
+  for (const auto& s : segments) path += (path.empty() ? "" : "/") + s;
+  return path.empty() ? std::string("image") : path;
 }
 
 // The GLB bytes, written once into one allocation: header, JSON chunk, BIN chunk.

@@ -261,6 +261,74 @@ TEST(Contract, FormatFollowsExtensionAndOption) {
   EXPECT_EQ(embedded.out.front(), '{');
 }
 
+// Every byte of an error line is printable UTF-8: nlohmann's "last read: '\x82'" and the names in
+// a hostile file are escaped, so a log or terminal never receives raw bytes or control sequences.
+TEST(Contract, ErrorLinesOnRandomBytesAreEscaped) {
+  TempDir dir;
+  std::string noise = "\x82\xff\x1b[2J\x00\x01\x80\xfe";
+  noise += std::string("\x9b\x07\x0b\x7f\xc3(", 6);
+  write_file_text(dir / "noise.glb", noise);
+  for (const auto& tool : kAllTools) {
+    const RunResult r = run(tool + " noise.glb -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 1) << tool << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, tool, {"noise.glb: ", "invalid JSON", "\\x82"})) << r.err;
+    for (std::size_t i = 0; i + 1 < r.err.size(); ++i) {
+      const auto c = static_cast<unsigned char>(r.err[i]);
+      EXPECT_TRUE(c >= 0x20 && c < 0x7F) << tool << ": byte " << static_cast<int>(c) << " at " << i << " in " << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir / "out.glb"));
+    EXPECT_EQ(read_file_text(dir / "noise.glb"), noise);
+  }
+  // A name with a terminal escape in a warning or error is escaped the same way.
+  auto j = fixture_json();
+  j["animations"][0]["name"] = "Turn\x1b]0;pwned\x07";
+  write_file_text(dir / "named.gltf", j.dump());
+  const RunResult named = run("anim-retime --anim Nope named.gltf -o out.glb", dir.path());
+  EXPECT_EQ(named.exit_code, 2);
+  EXPECT_EQ(named.err.find('\x1b'), std::string::npos) << named.err;
+  EXPECT_EQ(named.err.find('\x07'), std::string::npos) << named.err;
+}
+
+// Numbers are decimal and present, for every numeric option of every tool: CLI11 alone takes '' as
+// the default, 0x10 as 16 and 010 as 8.
+TEST(Contract, NumericOptionsTakeOnlyDecimalNumbers) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  struct Case {
+    std::string tool, args, option;
+  };
+  const std::vector<Case> cases = {
+      {"fk-rotate", "--joint Arm --angle \"\"", "--angle"},
+      {"fk-rotate", "--joint Arm --angle 0x10", "--angle"},
+      {"fk-rotate", "--joint Arm --angle inf", "--angle"},
+      {"fk-rotate", "--joint Arm --angle nan", "--angle"},
+      {"fk-rotate", "--joint Arm --angle \" 5\"", "--angle"},
+      {"fk-rotate", "--joint Arm --angle 5 --keys 0x4", "--keys"},
+      {"fk-rotate", "--joint Arm --angle 5 --axis 0x1,0,0", "--axis"},
+      {"anim-retime", "--scale \"\"", "--scale"},
+      {"anim-retime", "--scale 0x2", "--scale"},
+      {"anim-retime", "--fps 1e999", "--fps"},
+      {"anim-retime", "--trim 0x0:1", "--trim"},
+      {"anim-offset", "--by \"\"", "--by"},
+      {"anim-offset", "--offset Arm=0x1", "--offset"},
+      {"anim-mix", "--layer Turn --duration 0x1", "--duration"},
+      {"ik-solve", "--effector Arm --target 1,2,3 --clamp \"\"", "--clamp"},
+      {"ik-solve", "--effector Arm --target \" 1,2,3\"", "--target"},
+      {"bake-skin", "--threads 0x2", "--threads"},
+      {"bake-skin", "--draco-speed 1.5", "--draco-speed"},
+      {"track-concat", "--then Turn --gap \"\"", "--gap"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run(c.tool + " " + c.args + " in.gltf -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.tool << " " << c.args << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, c.tool, {c.option})) << c.tool << " " << c.args;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.tool << " " << c.args;
+  }
+  // Decimal numbers still work, leading zeros included.
+  const RunResult ok = run("fk-rotate --joint Arm --angle 045.0 --keys 03 in.gltf -o out.glb", dir.path());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 TEST(Contract, WarningsCanBeSilenced) {
   TempDir dir;
   write_file_text(dir / "in.gltf", fixture_text());

@@ -1,4 +1,5 @@
-// Tests for the glTF URI helpers: base64 (RFC 4648 vectors), data URIs, percent-decoding, relative URIs, image MIME sniffing.
+// Tests for the glTF URI helpers: base64 (RFC 4648 vectors), data URIs, percent-decoding, relative URIs,
+// the file path a uri names and its lexical containment, image MIME sniffing.
 #include "libanim/gltf/uri.h"
 
 #include <cstdint>
@@ -143,6 +144,109 @@ TEST(RelativeUri, RejectsSchemesAndAbsolutePaths) {
   EXPECT_FALSE(is_relative_uri("file:///tmp/buffer.bin"));
   EXPECT_FALSE(is_relative_uri("data:application/octet-stream;base64,AAAA"));
   EXPECT_FALSE(is_relative_uri("C:/models/buffer.bin"));
+}
+
+// What uri_file_path hands the reader, and every way it refuses a uri.
+std::string file_path_ok(std::string_view uri) {
+  const auto path = uri_file_path(uri);
+  EXPECT_TRUE(path.has_value()) << uri << ": " << (path ? "" : path.error().message);
+  return path ? *path : std::string{};
+}
+
+void expect_file_path_refused(std::string_view uri, const std::string& fragment) {
+  const auto path = uri_file_path(uri);
+  ASSERT_FALSE(path.has_value()) << uri << " gave " << *path;
+  EXPECT_EQ(path.error().code, ErrorCode::kBadInput) << uri;
+  EXPECT_NE(path.error().message.find(fragment), std::string::npos) << uri << ": " << path.error().message;
+  EXPECT_TRUE(path.error().pointer.empty()) << "the caller adds the pointer";
+}
+
+TEST(UriFilePath, DecodesAndDropsDotAndEmptySegments) {
+  EXPECT_EQ(file_path_ok("scene.bin"), "scene.bin");
+  EXPECT_EQ(file_path_ok("my%20tex.png"), "my tex.png");
+  EXPECT_EQ(file_path_ok("./textures/./a.png"), "textures/a.png");
+  EXPECT_EQ(file_path_ok("textures//a.png"), "textures/a.png");
+  EXPECT_EQ(file_path_ok("a%2Fb.bin"), "a/b.bin");  // an encoded slash is a slash once decoded
+  EXPECT_EQ(file_path_ok("dir/"), "dir");
+  EXPECT_EQ(file_path_ok("a%3Ab.bin"), "a:b.bin");  // a colon after decoding is part of the name
+  EXPECT_EQ(file_path_ok("sub/x:y.bin"), "sub/x:y.bin");  // a colon after a slash is no scheme
+}
+
+TEST(UriFilePath, KeepsClimbingAndAbsolutePathsForTheReadersPolicy) {
+  EXPECT_EQ(file_path_ok("../../etc/passwd"), "../../etc/passwd");
+  EXPECT_EQ(file_path_ok("%2E%2E/%2e%2e/etc/passwd"), "../../etc/passwd");
+  EXPECT_EQ(file_path_ok("a/../../b"), "a/../../b");  // ".." is not folded: a may be a symlink
+  EXPECT_EQ(file_path_ok("%2Fetc%2Fpasswd"), "/etc/passwd");
+  EXPECT_EQ(file_path_ok("/etc/passwd"), "/etc/passwd");
+  EXPECT_EQ(file_path_ok("%2Fproc%2Fself%2Fenviron"), "/proc/self/environ");
+  EXPECT_EQ(file_path_ok("//host/share/a.bin"), "/host/share/a.bin");
+}
+
+TEST(UriFilePath, RefusesAnEmptyUri) { expect_file_path_refused("", "is empty"); }
+
+TEST(UriFilePath, RefusesEverySchemeIncludingFile) {
+  expect_file_path_refused("file:///etc/passwd", "'file:'");
+  expect_file_path_refused("FILE:/etc/passwd", "'FILE:'");
+  expect_file_path_refused("file:passwd", "only relative file references");
+  expect_file_path_refused("C:/Windows/win.ini", "'C:'");
+  expect_file_path_refused("http://example.com/a.bin", "'http:'");  // buffers are never fetched
+  // A long scheme is shown cut short: the message stays one short line.
+  const auto long_scheme = uri_file_path(std::string(10000, 'x') + ":y");
+  ASSERT_FALSE(long_scheme.has_value());
+  EXPECT_LT(long_scheme.error().message.size(), 120u);
+}
+
+TEST(UriFilePath, RefusesMalformedPercentEncoding) {
+  for (const char* uri : {"a%", "a%4", "a%zz.bin", "%G0", "a%2"})
+    expect_file_path_refused(uri, "'%' not followed by two hex digits");
+}
+
+TEST(UriFilePath, RefusesANulByte) {
+  expect_file_path_refused("a.bin%00.png", "NUL");
+  expect_file_path_refused("%00", "NUL");
+}
+
+TEST(UriFilePath, RefusesAUriThatNamesNoFile) {
+  for (const char* uri : {"/", ".", "./", "%2F", "//", "./.", "%2E"}) expect_file_path_refused(uri, "names no file");
+}
+
+TEST(LexicallyNormalPath, FoldsDotsAndEmptySegments) {
+  EXPECT_EQ(lexically_normal_path("a/./b//c/"), "a/b/c");
+  EXPECT_EQ(lexically_normal_path("a/b/../c"), "a/c");
+  EXPECT_EQ(lexically_normal_path("a/.."), "");
+  EXPECT_EQ(lexically_normal_path("../a/../../b"), "../../b");
+  EXPECT_EQ(lexically_normal_path("/../etc"), "/etc");
+  EXPECT_EQ(lexically_normal_path("/a/b/../../.."), "/");
+  EXPECT_EQ(lexically_normal_path(""), "");
+  EXPECT_EQ(lexically_normal_path("/"), "/");
+}
+
+TEST(JoinPath, AppendsRelativePathsAndKeepsAbsoluteOnes) {
+  EXPECT_EQ(join_path("/assets/fox", "textures/a.png"), "/assets/fox/textures/a.png");
+  EXPECT_EQ(join_path("/assets/fox", "../../etc/passwd"), "/etc/passwd");
+  EXPECT_EQ(join_path("/assets/fox", "/etc/passwd"), "/etc/passwd");
+  EXPECT_EQ(join_path("/assets/fox/", "./a/../b.bin"), "/assets/fox/b.bin");
+}
+
+TEST(PathIsInside, AcceptsTheRootAndWhatLiesBelowIt) {
+  EXPECT_TRUE(path_is_inside("/assets/fox/a.bin", "/assets/fox"));
+  EXPECT_TRUE(path_is_inside("/assets/fox/sub/../a.bin", "/assets/fox/"));
+  EXPECT_TRUE(path_is_inside("/assets/fox", "/assets/fox"));
+  EXPECT_TRUE(path_is_inside("/etc/passwd", "/"));
+  EXPECT_TRUE(path_is_inside("a/b", ""));
+  EXPECT_TRUE(path_is_inside("a/../b", "."));
+  EXPECT_TRUE(path_is_inside("../x/y", "../x"));
+}
+
+TEST(PathIsInside, RefusesEscapesSiblingsAndMixedKinds) {
+  EXPECT_FALSE(path_is_inside("/assets/fox/../../etc/passwd", "/assets/fox"));
+  EXPECT_FALSE(path_is_inside("/assets/foxes/a.bin", "/assets/fox"));  // a sibling sharing a prefix
+  EXPECT_FALSE(path_is_inside("/assets", "/assets/fox"));
+  EXPECT_FALSE(path_is_inside("../a.bin", ""));
+  EXPECT_FALSE(path_is_inside("a/../../b", "."));
+  EXPECT_FALSE(path_is_inside("../../y", ".."));
+  EXPECT_FALSE(path_is_inside("/etc/passwd", ""));   // absolute path, relative root
+  EXPECT_FALSE(path_is_inside("etc/passwd", "/"));   // relative path, absolute root
 }
 
 TEST(ImageMime, SniffsTheLeadingBytes) {

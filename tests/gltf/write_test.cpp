@@ -454,6 +454,48 @@ TEST(WriteDocument, GltfFormatGivesDistinctImagesDistinctSideFiles) {
   EXPECT_EQ(again.image_bytes[1], kJpeg);
 }
 
+// Side-file names come from untrusted uris: whatever the uri, the name stays inside the output
+// folder (no absolute path, no "." or ".." segment, no backslash, control character or NUL).
+TEST(WriteDocument, GltfFormatSideFileNamesCannotEscapeTheOutputFolder) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"%2Fproc%2Fself%2Fenviron", "proc/self/environ"},
+      {"/etc/passwd", "etc/passwd"},
+      {"..%2F..%2Fetc%2Fpasswd", "etc/passwd"},
+      {"textures/../../../x.png", "x.png"},
+      {"a/./b/../c.png", "a/c.png"},
+      {"..\\..\\win\\x.png", "win/x.png"},
+      {"sub%5C..%5C..%5Cy.png", "y.png"},
+      {"evil%0A%0D%1B%7F.png", "evil.png"},
+      {"..", "image"},
+      {"%2E%2E/%2E/", "image"},
+      {".%01.", "image"},  // ".\x01." is ".." once the control character is gone
+  };
+  GltfBuilder b = animated_node();
+  Json images = Json::array();
+  for (const auto& c : cases) images.push_back(Json{{"uri", c.first}});
+  b.json["images"] = images;
+  // A reader that hands every path the same bytes: the writer alone is under test here.
+  const UriReader any_file = [](const std::string&) -> Result<Bytes> { return kPng; };
+  ANIM_ASSERT_PARSES(doc, b.glb(), any_file);
+  const auto files = write_ok(std::move(doc), FileFormat::kGltf);
+  const Json j = Json::parse(bytes_text(files[0].bytes));
+  std::vector<std::string> written;
+  for (std::size_t i = 2; i < files.size(); ++i) written.push_back(files[i].relative_path);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string path = percent_decode(j["images"][i]["uri"].get<std::string>());
+    // Two cases flatten to the same name ("image"): the later one gets a numbered name instead.
+    EXPECT_TRUE(path == cases[i].second || path.rfind(cases[i].second.substr(0, cases[i].second.find('.')) + "-", 0) == 0)
+        << cases[i].first << " -> " << path;
+    EXPECT_TRUE(path_is_inside(path, "")) << path;
+    EXPECT_EQ(path.find('\\'), std::string::npos) << path;
+    for (const char c : path) EXPECT_GE(static_cast<unsigned char>(c), 0x20) << path;
+  }
+  for (const auto& p : written) {
+    EXPECT_NE(p.front(), '/') << p;
+    EXPECT_EQ(lexically_normal_path(p), p) << "no '.', '..' or empty segment in " << p;
+  }
+}
+
 TEST(WriteDocument, GltfFormatNamesTheBinOutBinByDefault) {
   ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
   const auto files = write_ok(std::move(doc), FileFormat::kGltf);

@@ -2,9 +2,14 @@
 #include "tools/common/tool.h"
 
 #include "libanim/gltf/draco_mesh.h"
+#include "tools/common/output_target.h"
+#include "tools/common/printable.h"
+#include "tools/common/uri_reader.h"
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -55,23 +60,9 @@ Result<Bytes> read_file(const fs::path& path) {
     ::close(fd);
     return io_error("cannot read '" + path.string() + "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : std::strerror(errno)));
   }
-  // One read of the size the file has; a file that grows meanwhile is read to its end all the same.
-  Bytes bytes(static_cast<std::size_t>(st.st_size) + 1);
-  std::size_t used = 0;
-  while (true) {
-    const ssize_t n = ::read(fd, bytes.data() + used, bytes.size() - used);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int saved = errno;
-      ::close(fd);
-      return io_error("cannot read '" + path.string() + "': " + std::strerror(saved));
-    }
-    if (n == 0) break;
-    used += static_cast<std::size_t>(n);
-    if (used == bytes.size()) bytes.resize(bytes.size() * 2);
-  }
+  // The user's own input is not bounded here: what is in it is (libanim/core/limits.h).
+  auto bytes = read_descriptor(fd, static_cast<std::size_t>(st.st_size), SIZE_MAX - 1, "'" + path.string() + "'");
   ::close(fd);
-  bytes.resize(used);
   return bytes;
 }
 
@@ -89,70 +80,16 @@ Result<FileFormat> choose_format(const IoOptions& io) {
   return FileFormat::kGlb;
 }
 
-bool write_all(int fd, const std::uint8_t* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    data += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-// mkstemp creates files 0600; outputs get the mode any new file would (0666 less the umask).
-mode_t regular_file_mode() {
-  static const mode_t mode = [] {
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    return static_cast<mode_t>(0666 & ~mask);
-  }();
-  return mode;
-}
-
-// Writes every file to a temporary name beside its target, then renames them all; on any failure
-// the temporaries are removed and no target is touched.
-Result<void> write_files_atomically(const std::vector<std::pair<fs::path, const Bytes*>>& files) {
-  std::vector<std::pair<std::string, fs::path>> written;
-  auto cleanup = [&written] {
-    for (const auto& [temp, target] : written) ::unlink(temp.c_str());
-  };
-  for (const auto& [target, bytes] : files) {
-    const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-    std::string temp = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-    const int fd = ::mkstemp(temp.data());
-    if (fd < 0) {
-      cleanup();
-      return io_error("cannot write '" + target.string() + "': " + std::strerror(errno));
-    }
-    written.emplace_back(temp, target);
-    const bool ok = write_all(fd, bytes->data(), bytes->size());
-    const int saved = errno;
-    ::fchmod(fd, regular_file_mode());
-    if (::close(fd) != 0 || !ok) {
-      cleanup();
-      return io_error("cannot write '" + target.string() + "': " + std::strerror(ok ? errno : saved));
-    }
-  }
-  for (const auto& [temp, target] : written) {
-    if (std::rename(temp.c_str(), target.c_str()) != 0) {
-      const int saved = errno;
-      cleanup();
-      return io_error("cannot write '" + target.string() + "': " + std::strerror(saved));
-    }
-  }
-  return {};
-}
-
 Result<void> write_stdout(const Bytes& bytes) {
-  if (!write_all(STDOUT_FILENO, bytes.data(), bytes.size())) {
+  if (!write_fully(STDOUT_FILENO, bytes.data(), bytes.size())) {
     if (errno == EPIPE) return make_error(ErrorCode::kIo, "");  // the reader went away: end quietly
     return io_error(std::string("cannot write to stdout: ") + std::strerror(errno));
   }
   return {};
 }
+
+// One line on stderr, escaped: names, pointers and parser messages come from untrusted bytes.
+void print_line(const std::string& line) { std::fprintf(stderr, "%s\n", printable(line).c_str()); }
 
 void print_error(const ToolInfo& info, const std::string& input, const Error& error) {
   if (error.code == ErrorCode::kIo && error.message.empty()) return;  // EPIPE
@@ -161,7 +98,69 @@ void print_error(const ToolInfo& info, const std::string& input, const Error& er
   if (error.code != ErrorCode::kUsage || !error.pointer.empty()) line += input + ": ";
   if (!error.pointer.empty()) line += error.pointer + ": ";
   line += error.message;
-  std::fprintf(stderr, "%s\n", line.c_str());
+  print_line(line);
+}
+
+// The folder a glTF file's relative uris resolve in: the file's own ("" when it has none).
+std::string folder_of(const std::string& path) { return fs::path(path).parent_path().string(); }
+
+// A decimal number as the grammar of parse_number has it; `integer`: digits only, with a sign.
+bool is_decimal(const std::string& text, bool integer) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < text.size() && text[i] >= '0' && text[i] <= '9') ++i;
+    return i - from;
+  };
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (integer) return mantissa > 0 && i == text.size();
+  if (i < text.size() && text[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == text.size();
+}
+
+// The value as CLI11 should convert it, or the reason it is no number: CLI11 alone takes '' as the
+// default, "0x10" as 16 and "010" as 8 (strtoll with base 0), inf and nan as numbers.
+std::string check_numeric_value(std::string& value, const std::string& type) {
+  const bool integer = type != "FLOAT";
+  const std::string shown = "'" + value + "'";
+  if (value.empty()) return "the value is empty; give a decimal number";
+  if (!is_decimal(value, integer))
+    return shown + (integer ? " is not a whole decimal number" : " is not a decimal number");
+  if (type == "UINT" && value.front() == '-') return shown + " is not a whole number >= 0";
+  if (integer) {
+    // Leading zeros are dropped, so that "010" is ten, as a reader of the command line sees it.
+    const std::size_t sign = value.front() == '+' || value.front() == '-';
+    std::size_t first = sign;
+    while (first + 1 < value.size() && value[first] == '0') ++first;
+    value.erase(sign, first - sign);
+  } else {
+    errno = 0;
+    const double v = std::strtod(value.c_str(), nullptr);
+    if (!std::isfinite(v)) return shown + " is out of the range of a double";
+  }
+  return {};
+}
+
+// Numeric options take decimal numbers only, for every tool, without each main.cpp saying so.
+void make_numbers_strict(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    if (opt->get_type_size_max() == 0) continue;  // a flag
+    const std::string type = opt->get_type_name();
+    if (type != "FLOAT" && type != "INT" && type != "UINT" && type != "NUMBER") continue;
+    const std::string kind = type == "NUMBER" ? "FLOAT" : type;
+    // A transform runs first, before other validators and the conversion, and may normalise.
+    opt->transform(CLI::Validator([kind](std::string& value) { return check_numeric_value(value, kind); }, ""));
+  }
 }
 
 }  // namespace
@@ -170,39 +169,24 @@ std::string Context::input_name() const { return io_.input == "-" ? "<stdin>" : 
 
 void Context::warn(const std::string& message, const std::string& pointer) const {
   if (quiet_) return;
-  std::fprintf(stderr, "%s: warning: %s: %s%s\n", info_.name, input_name().c_str(),
-               pointer.empty() ? "" : (pointer + ": ").c_str(), message.c_str());
+  print_line(std::string(info_.name) + ": warning: " + input_name() + ": " + (pointer.empty() ? "" : pointer + ": ") + message);
 }
 
 void Context::info(const std::string& message) const {
-  if (verbose_ > 0) std::fprintf(stderr, "%s: %s\n", info_.name, message.c_str());
+  if (verbose_ > 0) print_line(std::string(info_.name) + ": " + message);
 }
 
 Result<Document> Context::read_input() const {
   Result<Bytes> bytes = io_.input == "-" ? read_stream(stdin, "stdin") : read_file(io_.input);
   if (!bytes) return bytes.error();
-  const fs::path base = io_.input == "-" ? fs::path(io_.base_dir.empty() ? "." : io_.base_dir)
-                                         : fs::path(io_.input).parent_path();
-  const UriReader reader = [&base](const std::string& relative) -> Result<Bytes> {
-    auto data = read_file(base / relative);
-    if (!data) return make_error(ErrorCode::kIo, "cannot read '" + relative + "' (resolved to '" +
-                                                     (base / relative).lexically_normal().string() + "')");
-    return data;
-  };
-  return parse_document(std::move(*bytes), reader);
+  const std::string folder = io_.input == "-" ? io_.base_dir : folder_of(io_.input);
+  return parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
 }
 
 Result<Document> Context::read_other(const std::string& path) const {
   auto bytes = read_file(path);  // its message names the file
   if (!bytes) return bytes.error();
-  const fs::path base = fs::path(path).parent_path();
-  const UriReader reader = [&base](const std::string& relative) -> Result<Bytes> {
-    auto data = read_file(base / relative);
-    if (!data) return make_error(ErrorCode::kIo, "cannot read '" + relative + "' (resolved to '" +
-                                                     (base / relative).lexically_normal().string() + "')");
-    return data;
-  };
-  auto doc = parse_document(std::move(*bytes), reader);
+  auto doc = parse_document(std::move(*bytes), make_uri_reader({folder_of(path), io_.allowed_uri_roots}));
   if (!doc) {
     // The error line names the main input; the pointer is into this other file, so it goes in the message.
     const Error& e = doc.error();
@@ -223,29 +207,23 @@ Result<void> Context::write_output(Document&& doc) const {
   auto files = write_document(std::move(doc), options);
   if (!files) return files.error();
   if (io_.output == "-") return write_stdout((*files)[0].bytes);
-  const fs::path main_path(io_.output);
-  const fs::path dir = main_path.parent_path();
-  std::vector<std::pair<fs::path, const Bytes*>> targets;
+  if (*format != FileFormat::kGltf) return write_output_file(io_.output, (*files)[0].bytes);
+  std::vector<SideFile> side_files;
+  const Bytes* main_bytes = nullptr;
   for (const OutputFile& file : *files) {
-    if (file.relative_path.empty()) {
-      targets.emplace_back(main_path, &file.bytes);
-      continue;
-    }
-    const fs::path target = dir / file.relative_path;
-    // An image the output would overwrite with its own bytes (output beside the input) is left alone.
-    auto existing = read_file(target);
-    if (existing && *existing == file.bytes) continue;
-    std::error_code ec;
-    fs::create_directories(target.parent_path().empty() ? fs::path(".") : target.parent_path(), ec);
-    targets.emplace_back(target, &file.bytes);
+    if (file.relative_path.empty())
+      main_bytes = &file.bytes;
+    else
+      side_files.push_back({file.relative_path, &file.bytes});
   }
-  return write_files_atomically(targets);
+  if (main_bytes == nullptr) return make_error(ErrorCode::kInternal, "the writer gave no main .gltf file");
+  return write_output_with_side_files(io_.output, *main_bytes, side_files);
 }
 
 Result<void> Context::write_text(const std::string& text) const {
   const Bytes bytes(text.begin(), text.end());
   if (io_.output == "-") return write_stdout(bytes);
-  return write_files_atomically({{fs::path(io_.output), &bytes}});
+  return write_output_file(io_.output, bytes);
 }
 
 Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t count, const std::string& option) {
@@ -271,19 +249,42 @@ Result<void> write_option_file(const std::string& path, const std::string& text)
     return {};
   }
   const Bytes bytes(text.begin(), text.end());
-  return write_files_atomically({{fs::path(path), &bytes}});
+  return write_output_file(path, bytes);
 }
 
 Error usage_error(const std::string& message) { return make_error(ErrorCode::kUsage, message); }
 
 Result<double> parse_number(const std::string& text, const std::string& option) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
-    return usage_error(option + ": '" + text + "' is not a finite number");
+  if (text.empty()) return usage_error(option + ": the value is empty; give a decimal number");
+  if (!is_decimal(text, false)) return usage_error(option + ": '" + text + "' is not a decimal number");
+  const double v = std::strtod(text.c_str(), nullptr);  // C locale: run_tool sets it
+  if (!std::isfinite(v)) return usage_error(option + ": '" + text + "' is out of the range of a double");
   return v;
 }
+
+namespace {
+
+// Usage errors that need no input: they come before any input is read.
+Result<void> check_io_options(const IoOptions& io, Output output) {
+  if (output == Output::kGltf) {
+    auto format = choose_format(io);
+    if (!format) return format.error();
+    if (*format == FileFormat::kGltf) {
+      auto target = resolve_output_target(io.output);
+      if (target && target->kind == TargetKind::kStream)
+        return usage_error("--format gltf writes side files beside the output, and '" + io.output +
+                           "' is not a regular file: use --format glb or --format embedded");
+    }
+  }
+  for (const std::string& dir : io.allowed_uri_roots) {
+    struct stat st {};
+    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      return usage_error("--allow-outside-uris '" + dir + "' is not a folder");
+  }
+  return {};
+}
+
+}  // namespace
 
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output) {
@@ -291,48 +292,67 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
   std::signal(SIGPIPE, SIG_IGN);  // EPIPE is handled as an error value instead
   IoOptions io;
   Context context(info, io);
-  CLI::App app(std::string(info.summary) + "\n\n" + info.description, info.name);
-  app.option_defaults()->always_capture_default();
-  app.get_formatter()->column_width(30);
-  app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
-  app.set_version_flag("--version", std::string(info.name) + " (anim-tools) " + ANIM_VERSION);
-  app.add_option("input", io.input, "input .gltf or .glb file; - reads stdin")->capture_default_str();
-  app.add_option("-o,--output", io.output, "output file; - writes stdout")->capture_default_str();
-  if (output == Output::kGltf) {
-    app.add_option("--format", io.format,
-                   "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
-                   "default: from the output's extension (.gltf -> gltf), glb for stdout");
-    app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
-  }
-  app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");
-  app.add_flag("-q,--quiet", context.quiet_, "hide warnings");
-  app.add_flag("-v,--verbose", context.verbose_, "report what was done on stderr");
-  configure(app);
+  // Whatever escapes (bad_alloc, a third-party exception nobody caught) is a bug: one line, exit 5.
+  const auto internal_error = [&](const std::string& what) {
+    print_error(info, context.input_name(), make_error(ErrorCode::kInternal, "internal error: " + what));
+    return static_cast<int>(ErrorCode::kInternal);
+  };
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::fputs(app.help().c_str(), stdout);
-    return 0;
-  } catch (const CLI::CallForVersion&) {
-    std::printf("%s (anim-tools) %s\n", info.name, ANIM_VERSION);
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: error: %s (see %s --help)\n", info.name, e.what(), info.name);
-    return static_cast<int>(ErrorCode::kUsage);
-  }
-  // Usage errors come before any input is read.
-  if (output == Output::kGltf) {
-    if (auto format = choose_format(io); !format) {
-      print_error(info, context.input_name(), format.error());
+    CLI::App app(std::string(info.summary) + "\n\n" + info.description, info.name);
+    app.option_defaults()->always_capture_default();
+    app.get_formatter()->column_width(30);
+    app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
+    app.set_version_flag("--version", std::string(info.name) + " (anim-tools) " + ANIM_VERSION);
+    app.add_option("input", io.input, "input .gltf or .glb file; - reads stdin")->capture_default_str();
+    app.add_option("-o,--output", io.output,
+                   "output file; - writes stdout. A regular file is replaced atomically and keeps its mode "
+                   "(through a symlink, the link's target); a device or FIFO is written straight through")
+        ->capture_default_str();
+    if (output == Output::kGltf) {
+      app.add_option("--format", io.format,
+                     "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
+                     "default: from the output's extension (.gltf -> gltf), glb for stdout");
+      app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
+    }
+    app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");
+    app.add_option("--allow-outside-uris", io.allowed_uri_roots,
+                   "DIR: uris may also read files inside DIR (repeatable); by default a uri reads only "
+                   "regular files inside the input's folder (--base-dir for stdin)")
+        ->allow_extra_args(false)
+        ->type_name("DIR");
+    app.add_flag("-q,--quiet", context.quiet_, "hide warnings");
+    app.add_flag("-v,--verbose", context.verbose_, "report what was done on stderr");
+    configure(app);
+    make_numbers_strict(app);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+      std::fputs(app.help().c_str(), stdout);
+      return 0;
+    } catch (const CLI::CallForVersion&) {
+      std::printf("%s (anim-tools) %s\n", info.name, ANIM_VERSION);
+      return 0;
+    } catch (const CLI::ParseError& e) {
+      print_line(std::string(info.name) + ": error: " + e.what() + " (see " + info.name + " --help)");
       return static_cast<int>(ErrorCode::kUsage);
     }
+    if (auto checked = check_io_options(io, output); !checked) {
+      print_error(info, context.input_name(), checked.error());
+      return static_cast<int>(checked.error().code);
+    }
+    Result<void> result = run(context);
+    if (!result) {
+      print_error(info, context.input_name(), result.error());
+      return static_cast<int>(result.error().code);
+    }
+    return 0;
+  } catch (const std::bad_alloc& e) {
+    return internal_error(std::string(e.what()) + " (out of memory)");
+  } catch (const std::exception& e) {
+    return internal_error(e.what());
+  } catch (...) {
+    return internal_error("an exception of unknown type");
   }
-  Result<void> result = run(context);
-  if (!result) {
-    print_error(info, context.input_name(), result.error());
-    return static_cast<int>(result.error().code);
-  }
-  return 0;
 }
 
 }  // namespace anim::tools

@@ -26,6 +26,8 @@ struct IoOptions {
   std::string output = "-";
   std::string format;    // glb | gltf | embedded; empty: from the output's extension, GLB on stdout
   std::string base_dir;  // where relative URIs of stdin input resolve
+  // --allow-outside-uris DIR (repeatable): folders besides the asset's own that its uris may read.
+  std::vector<std::string> allowed_uri_roots;
   bool no_draco = false;
 };
 
@@ -45,14 +47,18 @@ class Context {
   void info(const std::string& message) const;
   bool verbose() const { return verbose_ > 0; }
 
-  // Reads and parses the input (all of it, before any output is opened).
+  // Reads and parses the input (all of it, before any output is opened). Its uris read files under
+  // the URI policy (tools/common/uri_reader.h): inside the input's folder (--base-dir for stdin) or
+  // an --allow-outside-uris folder, regular files only.
   Result<Document> read_input() const;
   // Reads and parses another glTF file named by an option (--then-file, --from-file), the way
-  // read_input reads a file: relative URIs resolve beside it. Its errors name that file.
+  // read_input reads a file: relative URIs resolve, and must stay, beside it. Its errors name that file.
   Result<Document> read_other(const std::string& path) const;
-  // Writes the document to -o (atomically: temp files renamed into place) in the chosen format.
+  // Writes the document to -o in the chosen format (tools/common/output_target.h): a regular file
+  // atomically (temp files renamed into place, mode kept, a symlink's target replaced), a device or
+  // FIFO straight through; a .gltf's side files stay inside its folder.
   Result<void> write_output(Document&& doc) const;
-  // Writes text (a report) to -o or stdout, atomically for files.
+  // Writes text (a report) to -o or stdout, the same way.
   Result<void> write_text(const std::string& text) const;
 
  private:
@@ -65,11 +71,15 @@ class Context {
 };
 
 // Runs a tool: builds the CLI (common options + `configure`), parses argv, calls `run`, prints the
-// error line and returns the exit code.
+// error line and returns the exit code. Every numeric option `configure` adds (CLI11 type FLOAT,
+// INT, UINT) takes decimal numbers only (see parse_number). An exception escaping `run` is exit 5
+// with one "internal error" line, never a crash.
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output = Output::kGltf);
 
-// Parses "X,Y,Z"-style lists and "FROM:TO" ranges for tool options; errors are kUsage.
+// Parses one number of an option value ("X,Y,Z" lists, "FROM:TO" ranges): a finite decimal number,
+// [+-]digits[.digits][e[+-]digits] (or .digits), nothing else. Empty text, hex (0x10), inf, nan,
+// spaces and values that overflow a double are kUsage naming the option.
 Result<double> parse_number(const std::string& text, const std::string& option);
 
 // Parses exactly `count` comma-separated finite numbers ("X,Y,Z"); kUsage naming the option.
@@ -77,7 +87,7 @@ Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t c
 
 // Reads a file named by an option (--limits, --target-track): kIo naming it when it cannot be read.
 Result<Bytes> read_option_file(const std::string& path);
-// Writes a side output named by an option (--report) atomically; "-" writes stderr.
+// Writes a side output named by an option (--report) the way -o is written; "-" writes stderr.
 Result<void> write_option_file(const std::string& path, const std::string& text);
 
 // Error helper for tools: a usage error naming the option.
