@@ -34,7 +34,11 @@ std::uint32_t component_to_uint(const std::uint8_t* p, int component_type) {
     case 5125: return load<std::uint32_t>(p);
     case 5120: return static_cast<std::uint32_t>(load<std::int8_t>(p));
     case 5122: return static_cast<std::uint32_t>(load<std::int16_t>(p));
-    case 5126: return static_cast<std::uint32_t>(load<float>(p));
+    case 5126: {
+      // Never met after validation (JOINTS and indices are unsigned integers); cast without UB anyway.
+      const float f = load<float>(p);
+      return f >= 0.0f && f < 4294967296.0f ? static_cast<std::uint32_t>(f) : 0;
+    }
     default: return 0;
   }
 }
@@ -74,27 +78,21 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
     }
   }
   if (acc.contains("sparse")) {
-    const std::string where = pointer_to("accessors", index) + "/sparse";
     const Json& sparse = acc["sparse"];
     const std::size_t n = sparse.value("count", std::size_t{0});
     const Json& ji = sparse["indices"];
     const Json& jv = sparse["values"];
-    const int ict = ji.value("componentType", 0);
-    if (ict != 5121 && ict != 5123 && ict != 5125)
-      return make_error(ErrorCode::kBadInput, "sparse indices must be unsigned integers", where + "/indices");
+    // validate_gltf_json has checked the componentType and that both parts lie inside their
+    // bufferViews; validate_buffer_data that the indices increase and stay below count.
+    const int ict = ji["componentType"].get<int>();
     const auto iview = buffer_view_bytes(doc, ji["bufferView"].get<int>());
     const auto vview = buffer_view_bytes(doc, jv["bufferView"].get<int>());
     const std::size_t ioff = ji.value("byteOffset", std::size_t{0});
     const std::size_t voff = jv.value("byteOffset", std::size_t{0});
-    if (ioff > iview.size() || voff > vview.size() || n > (iview.size() - ioff) / component_size(ict) || n > (vview.size() - voff) / l.element_size)
-      return make_error(ErrorCode::kBadInput, "sparse data lies outside its bufferView", where);
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t target = component_to_uint(iview.data() + ioff + k * component_size(ict), ict);
-      if (target >= l.count)
-        return make_error(ErrorCode::kBadInput, "sparse index " + std::to_string(target) + " is out of range",
-                          where + "/indices");
       for (int c = 0; c < l.components; ++c)
-        out[target * l.components + c] = convert(vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
+        out[std::size_t{target} * l.components + c] = convert(vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
                                                  l.component_type, l.normalized);
     }
   }

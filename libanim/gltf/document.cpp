@@ -1,11 +1,13 @@
-// Parsing .gltf/.glb bytes into a Document, with every buffer, bufferView and accessor range checked.
+// Parsing .gltf/.glb bytes into a Document: split the container, parse the JSON, validate it
+// (validate.cpp), then load the buffers and images it names.
 #include "libanim/gltf/document.h"
 
 #include <cstring>
 
-#include "libanim/gltf/accessor.h"
+#include "libanim/core/limits.h"
 #include "libanim/gltf/references.h"
 #include "libanim/gltf/uri.h"
+#include "libanim/gltf/validate.h"
 
 namespace anim {
 namespace {
@@ -74,29 +76,6 @@ Result<Json> parse_gltf_json(std::span<const std::uint8_t> text) {
   return json;
 }
 
-// A non-negative integer property, or `fallback` when absent; an error when present but wrong.
-Result<std::size_t> get_size(const Json& object, const char* key, const std::string& where, std::size_t fallback,
-                             bool required = false) {
-  auto it = object.find(key);
-  if (it == object.end()) {
-    if (required) return bad(std::string("missing required property '") + key + "'", where);
-    return fallback;
-  }
-  if (!it->is_number_integer() || it->get<long long>() < 0)
-    return bad(std::string("'") + key + "' must be a non-negative integer", where + "/" + key);
-  return it->get<std::size_t>();
-}
-
-Result<std::size_t> get_index(const Json& object, const char* key, const std::string& where, std::size_t count) {
-  auto value = get_size(object, key, where, 0, true);
-  if (!value) return value.error();
-  if (*value >= count)
-    return bad(std::string("'") + key + "' " + std::to_string(*value) + " is out of range (" + std::to_string(count) +
-                   " available)",
-               where + "/" + key);
-  return *value;
-}
-
 Result<void> check_asset(const Json& json) {
   auto asset = json.find("asset");
   if (asset == json.end() || !asset->is_object()) return bad("missing required object 'asset'", "/asset");
@@ -107,15 +86,33 @@ Result<void> check_asset(const Json& json) {
   return {};
 }
 
-Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, const UriReader& read_uri, Bytes* owned) {
+// What the reader may still decode into memory beyond the input's own bytes (kMaxDecodedBytes in all).
+struct DecodeBudget {
+  std::size_t left = kMaxDecodedBytes;
+
+  // kUnsupported rather than kBadInput: a file over the budget can be valid glTF; the bound is ours.
+  Result<void> spend(std::size_t bytes, const std::string& where) {
+    if (bytes > left)
+      return make_error(ErrorCode::kUnsupported,
+                        "the file decodes to more than " + std::to_string(kMaxDecodedBytes) +
+                            " bytes beyond its own (kMaxDecodedBytes): " + std::to_string(bytes) + " more here, " +
+                            std::to_string(left) + " left",
+                        where);
+    left -= bytes;
+    return {};
+  }
+};
+
+// Reads every buffer's bytes (validate_gltf_json has checked the JSON): the GLB BIN chunk, a data
+// URI, or a file through read_uri; files count against the decode budget.
+Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, const UriReader& read_uri, Bytes* owned,
+                          DecodeBudget& budget) {
   const std::size_t n = count_of(doc.json, "buffers");
   doc.buffers.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::string where = pointer_to("buffers", i);
     const Json& buffer = doc.json["buffers"][i];
-    if (!buffer.is_object()) return bad("a buffer must be an object", where);
-    auto length = get_size(buffer, "byteLength", where, 0, true);
-    if (!length) return length.error();
+    const std::size_t length = buffer["byteLength"].get<std::size_t>();
     auto uri = buffer.find("uri");
     if (uri == buffer.end()) {
       if (!is_glb || i != 0 || !glb.has_bin) return bad("buffer has no uri and there is no GLB BIN chunk for it", where);
@@ -129,8 +126,6 @@ Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, cons
       } else {
         doc.buffers[i].assign(glb.bin.begin(), glb.bin.end());
       }
-    } else if (!uri->is_string()) {
-      return bad("'uri' must be a string", where + "/uri");
     } else if (is_data_uri(uri->get_ref<const std::string&>())) {
       auto data = decode_data_uri(uri->get_ref<const std::string&>());
       if (!data) return bad("malformed base64 data URI", where + "/uri");
@@ -140,107 +135,27 @@ Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, cons
       if (!is_relative_uri(u)) return make_error(ErrorCode::kUnsupported, "buffer uri '" + u + "' is not a relative file reference", where + "/uri");
       auto data = read_uri(percent_decode(u));
       if (!data) return make_error(data.error().code, data.error().message, where + "/uri");
+      ANIM_TRY(budget.spend(data->size(), where + "/uri"));
       doc.buffers[i] = std::move(*data);
     }
-    if (doc.buffers[i].size() < *length)
+    if (doc.buffers[i].size() < length)
       return bad("buffer holds " + std::to_string(doc.buffers[i].size()) + " bytes but byteLength is " +
-                     std::to_string(*length),
+                     std::to_string(length),
                  where);
   }
   return {};
 }
 
-Result<void> check_buffer_views(const Document& doc) {
-  const std::size_t n = count_of(doc.json, "bufferViews");
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string where = pointer_to("bufferViews", i);
-    const Json& view = doc.json["bufferViews"][i];
-    if (!view.is_object()) return bad("a bufferView must be an object", where);
-    auto buffer = get_index(view, "buffer", where, doc.buffers.size());
-    if (!buffer) return buffer.error();
-    auto offset = get_size(view, "byteOffset", where, 0);
-    if (!offset) return offset.error();
-    auto length = get_size(view, "byteLength", where, 0, true);
-    if (!length) return length.error();
-    if (*offset + *length > doc.buffers[*buffer].size())
-      return bad("bufferView [" + std::to_string(*offset) + ", " + std::to_string(*offset + *length) +
-                     ") lies outside its buffer of " + std::to_string(doc.buffers[*buffer].size()) + " bytes",
-                 where);
-    if (view.contains("byteStride")) {
-      auto stride = get_size(view, "byteStride", where, 0);
-      if (!stride) return stride.error();
-      if (*stride < 4 || *stride > 252 || *stride % 4 != 0)
-        return bad("byteStride must be a multiple of 4 in [4, 252]", where + "/byteStride");
-    }
-  }
-  return {};
-}
-
-Result<void> check_accessors(const Document& doc) {
-  const std::size_t n = count_of(doc.json, "accessors");
-  const std::size_t views = count_of(doc.json, "bufferViews");
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string where = pointer_to("accessors", i);
-    const Json& acc = doc.json["accessors"][i];
-    if (!acc.is_object()) return bad("an accessor must be an object", where);
-    auto count = get_size(acc, "count", where, 0, true);
-    if (!count) return count.error();
-    if (*count == 0) return bad("'count' must be at least 1", where + "/count");
-    if (!acc.contains("componentType") || !acc["componentType"].is_number_integer())
-      return bad("missing required property 'componentType'", where);
-    if (!acc.contains("type") || !acc["type"].is_string()) return bad("missing required property 'type'", where);
-    if (acc.contains("bufferView")) {
-      auto view = get_index(acc, "bufferView", where, views);
-      if (!view) return view.error();
-    }
-    auto layout = accessor_layout(doc.json, i);
-    if (!layout) return layout.error();
-    // An accessor without a bufferView reads as zeros: bound what it may make a reader allocate.
-    constexpr std::size_t kMaxImplicitBytes = std::size_t{1} << 31;
-    if (!acc.contains("bufferView") && *count > kMaxImplicitBytes / layout->element_size)
-      return make_error(ErrorCode::kUnsupported, "accessor without a bufferView is larger than 2 GiB", where + "/count");
-    if (acc.contains("bufferView")) {
-      const Json& view = doc.json["bufferViews"][acc["bufferView"].get<std::size_t>()];
-      auto offset = get_size(acc, "byteOffset", where, 0);
-      if (!offset) return offset.error();
-      const std::size_t end = layout->count - 1 > (view.value("byteLength", std::size_t{0}) / layout->stride) ? SIZE_MAX : *offset + (layout->count - 1) * layout->stride + layout->element_size;
-      const std::size_t view_length = view.value("byteLength", std::size_t{0});
-      if (end > view_length)
-        return bad("accessor needs bytes up to " + std::to_string(end) + " but its bufferView " +
-                       std::to_string(acc["bufferView"].get<std::size_t>()) + " has " + std::to_string(view_length),
-                   where);
-    }
-    if (acc.contains("sparse")) {
-      const Json& sparse = acc["sparse"];
-      if (!sparse.is_object()) return bad("'sparse' must be an object", where + "/sparse");
-      for (const char* part : {"indices", "values"}) {
-        const std::string pw = where + "/sparse/" + part;
-        if (!sparse.contains(part) || !sparse[part].is_object()) return bad("missing sparse." + std::string(part), pw);
-        auto view = get_index(sparse[part], "bufferView", pw, views);
-        if (!view) return view.error();
-      }
-      auto sc = get_size(sparse, "count", where + "/sparse", 0, true);
-      if (!sc) return sc.error();
-    }
-  }
-  return {};
-}
-
-Result<void> load_images(Document& doc, const UriReader& read_uri) {
+// Reads every image that has a uri (validate_gltf_json has checked the JSON); files count against
+// the decode budget.
+Result<void> load_images(Document& doc, const UriReader& read_uri, DecodeBudget& budget) {
   const std::size_t n = count_of(doc.json, "images");
   doc.image_bytes.resize(n);
-  const std::size_t views = count_of(doc.json, "bufferViews");
   for (std::size_t i = 0; i < n; ++i) {
     const std::string where = pointer_to("images", i);
     const Json& image = doc.json["images"][i];
-    if (!image.is_object()) return bad("an image must be an object", where);
-    if (image.contains("bufferView")) {
-      auto view = get_index(image, "bufferView", where, views);
-      if (!view) return view.error();
-    }
     auto uri = image.find("uri");
     if (uri == image.end()) continue;
-    if (!uri->is_string()) return bad("'uri' must be a string", where + "/uri");
     const auto& u = uri->get_ref<const std::string&>();
     if (is_data_uri(u)) {
       auto data = decode_data_uri(u);
@@ -251,27 +166,8 @@ Result<void> load_images(Document& doc, const UriReader& read_uri) {
     if (!is_relative_uri(u)) continue;  // an absolute URL stays as it is
     auto data = read_uri(percent_decode(u));
     if (!data) return make_error(data.error().code, data.error().message, where + "/uri");
+    ANIM_TRY(budget.spend(data->size(), where + "/uri"));
     doc.image_bytes[i] = std::move(*data);
-  }
-  return {};
-}
-
-Result<void> check_draco_views(const Document& doc) {
-  const std::size_t views = count_of(doc.json, "bufferViews");
-  const std::size_t meshes = count_of(doc.json, "meshes");
-  for (std::size_t m = 0; m < meshes; ++m) {
-    const Json& mesh = doc.json["meshes"][m];
-    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
-    for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
-      const Json& prim = mesh["primitives"][p];
-      if (!prim.is_object() || !prim.contains("extensions")) continue;
-      const Json& ext = prim["extensions"];
-      if (!ext.is_object() || !ext.contains("KHR_draco_mesh_compression")) continue;
-      const std::string where =
-          pointer_to("meshes", m) + "/primitives/" + std::to_string(p) + "/extensions/KHR_draco_mesh_compression";
-      auto view = get_index(ext["KHR_draco_mesh_compression"], "bufferView", where, views);
-      if (!view) return view.error();
-    }
   }
   return {};
 }
@@ -289,6 +185,8 @@ std::vector<bool> used_flags(Json& json, std::size_t count,
 }  // namespace
 
 Result<Json> parse_json_text(std::span<const std::uint8_t> text) {
+  // nlohmann's parser, serialiser and copies recurse once per level: refuse deep nesting first.
+  ANIM_TRY(check_json_depth(text));
   try {
     return Json::parse(text.begin(), text.end());
   } catch (const Json::exception& e) {
@@ -327,20 +225,19 @@ Result<Document> parse(std::span<const std::uint8_t> bytes, const UriReader& rea
     if (auto ext = unsupported_extension(doc.json); !ext.empty())
       return make_error(ErrorCode::kUnsupported, std::string(ext) + " is not supported (decompress the file first)",
                         "/extensionsUsed");
-    for (const char* collection : {"buffers", "bufferViews", "accessors", "images", "meshes", "nodes",
-                                   "animations", "skins"}) {
-      auto it = doc.json.find(collection);
-      if (it != doc.json.end() && !it->is_array()) return bad(std::string("'") + collection + "' must be an array", std::string("/") + collection);
-    }
-    ANIM_TRY(load_buffers(doc, glb, is_glb, read_uri, owned));
-    ANIM_TRY(check_buffer_views(doc));
-    ANIM_TRY(check_accessors(doc));
-    ANIM_TRY(load_images(doc, read_uri));
-    ANIM_TRY(check_draco_views(doc));
+    // Everything that needs only the JSON, before any byte is read or allocated for the file's data.
+    ANIM_TRY(validate_gltf_json(doc.json));
+    DecodeBudget budget;
+    auto implicit = implicit_accessor_bytes(doc.json, budget.left);
+    if (!implicit) return implicit.error();
+    budget.left -= *implicit;
+    ANIM_TRY(load_buffers(doc, glb, is_glb, read_uri, owned, budget));
+    ANIM_TRY(load_images(doc, read_uri, budget));
+    ANIM_TRY(validate_buffer_data(doc));
     doc.accessor_used_at_load = used_flags(doc.json, count_of(doc.json, "accessors"), for_each_accessor_ref);
     doc.buffer_view_used_at_load = used_flags(doc.json, count_of(doc.json, "bufferViews"), for_each_buffer_view_ref);
   } catch (const Json::exception& e) {
-    // A property of the wrong JSON type somewhere the checks above do not look at.
+    // The last net: a property of the wrong JSON type that validate_gltf_json does not look at.
     return bad("malformed glTF: " + strip_json_exception_id(e.what()));
   }
   return doc;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/validate.h"
 
 namespace anim {
 namespace {
@@ -29,7 +30,10 @@ Result<std::vector<float>> number_array(const Json& node, const char* key, std::
 Result<NodeTree> read_node_tree(const Document& doc) {
   const std::size_t n = count_of(doc.json, "nodes");
   NodeTree tree;
-  tree.parents.assign(n, -1);
+  // Children in range, one parent each, no cycle: checked in linear time (validate.cpp).
+  auto parents = node_parents(doc.json);
+  if (!parents) return parents.error();
+  tree.parents = std::move(*parents);
   tree.local.resize(n);
   tree.local_matrix.assign(n, glm::mat4(1.0f));
   for (std::size_t i = 0; i < n; ++i) {
@@ -63,26 +67,6 @@ Result<NodeTree> read_node_tree(const Document& doc) {
       }
       tree.local_matrix[i] = to_matrix(t);
     }
-    if (node.contains("children")) {
-      const Json& children = node["children"];
-      if (!children.is_array()) return bad("'children' must be an array", where + "/children");
-      for (std::size_t k = 0; k < children.size(); ++k) {
-        const Json& c = children[k];
-        const std::string cw = where + "/children/" + std::to_string(k);
-        if (!c.is_number_integer() || c.get<long long>() < 0 || c.get<std::size_t>() >= n)
-          return bad("child is not a node of this file", cw);
-        const std::size_t child = c.get<std::size_t>();
-        if (child == i) return bad("a node cannot be its own child", cw);
-        if (tree.parents[child] >= 0) return bad("node " + std::to_string(child) + " has two parents", cw);
-        tree.parents[child] = static_cast<int>(i);
-      }
-    }
-  }
-  // A cycle leaves nodes whose parent chain never ends at a root.
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t steps = 0;
-    for (int p = tree.parents[i]; p >= 0; p = tree.parents[p])
-      if (++steps > n) return bad("the node hierarchy has a cycle", pointer_to("nodes", i));
   }
   return tree;
 }

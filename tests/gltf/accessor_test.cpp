@@ -299,52 +299,48 @@ TEST(Accessor, SkipsTheColumnPaddingOfSparseMatrixValues) {
   EXPECT_EQ(*read, (std::vector<float>{1, 2, 3, 4, 10, 20, 30, 40}));
 }
 
-TEST(Accessor, RejectsASparseIndexOutOfRange) {
+// Sparse parts are checked at load (validate.cpp), so read_accessor_floats never meets bad ones.
+TEST(Accessor, RejectsASparseIndexOutOfRangeAtLoad) {
   GltfBuilder b;
   b.add_floats({0, 1, 2}, "SCALAR", 1);
   add_sparse(b, 0, 2, 5121, b.add_view({1, 5}), b.add_view(to_bytes(std::vector<float>{10, 50})));
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
-  EXPECT_TRUE(fails_with(read_accessor_floats(doc, 0), ErrorCode::kBadInput, "/accessors/0/sparse/indices",
-                         "sparse index 5 is out of range"));
+  EXPECT_TRUE(fails_with(parse_document(b.glb(), no_files()), ErrorCode::kBadInput, "/accessors/0/sparse/indices",
+                         "sparse index 1 is 5, past the accessor's count 3"));
 }
 
-TEST(Accessor, RejectsSparseIndicesThatAreNotUnsigned) {
+TEST(Accessor, RejectsSparseIndicesThatAreNotUnsignedAtLoad) {
   GltfBuilder b;
   b.add_floats({0, 1, 2}, "SCALAR", 1);
   add_sparse(b, 0, 1, 5120, b.add_view({1}), b.add_view(to_bytes(std::vector<float>{10})));
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
-  EXPECT_TRUE(fails_with(read_accessor_floats(doc, 0), ErrorCode::kBadInput, "/accessors/0/sparse/indices",
-                         "sparse indices must be unsigned integers"));
+  EXPECT_TRUE(fails_with(parse_document(b.glb(), no_files()), ErrorCode::kBadInput,
+                         "/accessors/0/sparse/indices/componentType", "must be 5121, 5123 or 5125"));
 }
 
-TEST(Accessor, RejectsSparseDataOutsideItsBufferView) {
+TEST(Accessor, RejectsSparseDataOutsideItsBufferViewAtLoad) {
   GltfBuilder b;
   b.add_floats({0, 1, 2, 3}, "SCALAR", 1);
   // Three entries, but only two indices and two values are stored.
   add_sparse(b, 0, 3, 5121, b.add_view({0, 1}), b.add_view(to_bytes(std::vector<float>{10, 11, 12})));
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
-  EXPECT_TRUE(fails_with(read_accessor_floats(doc, 0), ErrorCode::kBadInput, "/accessors/0/sparse",
-                         "sparse data lies outside its bufferView"));
+  EXPECT_TRUE(fails_with(parse_document(b.glb(), no_files()), ErrorCode::kBadInput, "/accessors/0/sparse/indices",
+                         "sparse indices need 3 x 1 bytes from byteOffset 0, but bufferView"));
   GltfBuilder values_short;
   values_short.add_floats({0, 1, 2, 3}, "SCALAR", 1);
   add_sparse(values_short, 0, 2, 5121, values_short.add_view({0, 1}),
              values_short.add_view(to_bytes(std::vector<float>{10})));
-  ANIM_ASSERT_PARSES(doc2, values_short.glb(), no_files());
-  EXPECT_TRUE(fails_with(read_accessor_floats(doc2, 0), ErrorCode::kBadInput, "/accessors/0/sparse",
-                         "sparse data lies outside its bufferView"));
+  EXPECT_TRUE(fails_with(parse_document(values_short.glb(), no_files()), ErrorCode::kBadInput,
+                         "/accessors/0/sparse/values", "sparse values need 2 x 4 bytes from byteOffset 0, but bufferView"));
 }
 
 // sparse.count * 4 bytes wraps to 0 in 64 bits: the size check must not be fooled into reading
 // past the indices' bufferView.
 TEST(Accessor, RejectsASparseCountWhoseByteSizeOverflows) {
   GltfBuilder b;
-  b.add_accessor(-1, 5126, "SCALAR", 1);
+  b.add_accessor(-1, 5126, "SCALAR", std::size_t{1} << 62);
   // Two indices are stored; the second (5) would only be read by running past the declared range.
   add_sparse(b, 0, std::size_t{1} << 62, 5125, b.add_view(to_bytes(std::vector<std::uint32_t>{0, 5})),
              b.add_view(to_bytes(std::vector<float>{7})));
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
-  EXPECT_TRUE(fails_with(read_accessor_floats(doc, 0), ErrorCode::kBadInput, "/accessors/0/sparse",
-                         "sparse data lies outside its bufferView"));
+  EXPECT_TRUE(fails_with(parse_document(b.glb(), no_files()), ErrorCode::kBadInput, "/accessors/0/sparse/indices",
+                         "sparse indices need 4611686018427387904 x 4 bytes"));
 }
 
 TEST(AddFloatAccessor, AppendsAnAccessorInANewBufferWithMinMax) {

@@ -167,7 +167,9 @@ TEST(ReadClip, RejectsKeyTimesThatDoNotIncrease) {
 }
 
 TEST(ReadClip, RejectsANonFiniteKeyTime) {
-  ANIM_ASSERT_PARSES(doc, move_with({0, kInf, 2}, kMoveValues).glb(), no_files());
+  GltfBuilder b = move_with({0, kInf, 2}, kMoveValues);
+  b.json["accessors"][0]["max"] = {2};  // bounds are JSON numbers: only the data holds the infinity
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/accessors/0",
                          "/animations/0/samplers/0: key 1: time inf is not finite"));
 }
@@ -181,17 +183,16 @@ TEST(ReadClip, RejectsANaNKeyValue) {
 }
 
 TEST(ReadClip, RejectsASamplerIndexOutOfRange) {
-  GltfBuilder b = animated_node();
-  b.json["animations"][0]["channels"][0]["sampler"] = 1;
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  // Refused at load (validate_test.cpp); read_clip still checks a document edited in memory.
+  ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
+  doc.json["animations"][0]["channels"][0]["sampler"] = 1;
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/channels/0/sampler",
                          "'sampler' does not name a sampler of this animation"));
 }
 
 TEST(ReadClip, RejectsAChannelNodeOutOfRange) {
-  GltfBuilder b = animated_node();
-  b.json["animations"][0]["channels"][0]["target"]["node"] = 1;
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
+  doc.json["animations"][0]["channels"][0]["target"]["node"] = 1;
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/channels/0/target/node",
                          "'node' is not a node of this file"));
 }
@@ -207,46 +208,41 @@ TEST(ReadClip, RejectsAChannelWithoutTargetOrNode) {
 }
 
 TEST(ReadClip, RejectsAnUnknownInterpolation) {
-  GltfBuilder b = animated_node();
-  b.json["animations"][0]["samplers"][0]["interpolation"] = "SMOOTH";
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
+  doc.json["animations"][0]["samplers"][0]["interpolation"] = "SMOOTH";
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/samplers/0/interpolation",
                          "unknown interpolation 'SMOOTH'"));
 }
 
 TEST(ReadClip, RejectsAnOutputCountThatDoesNotMatchTheKeys) {
-  ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, {0, 0, 0, 1, 1, 1}).glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, kMoveValues).glb(), no_files());
+  doc.json["accessors"][1]["count"] = 2;
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/samplers/0/output",
                          "output accessor has 2 elements, expected 3 for 3 keys"));
   // CUBICSPLINE needs three elements per key.
-  GltfBuilder b = move_with(kMoveTimes, kMoveValues);
-  b.json["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
-  ANIM_ASSERT_PARSES(cubic, b.glb(), no_files());
+  ANIM_ASSERT_PARSES(cubic, move_with(kMoveTimes, kMoveValues).glb(), no_files());
+  cubic.json["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
   EXPECT_TRUE(fails_with(read_clip(cubic, 0), ErrorCode::kBadInput, "/animations/0/samplers/0/output",
                          "output accessor has 3 elements, expected 9 for 3 keys"));
 }
 
 TEST(ReadClip, RejectsAnInputThatIsNotFloatScalar) {
-  GltfBuilder vec2 = move_with({0, 1, 2, 3, 4, 5}, kMoveValues);
-  vec2.json["accessors"][0]["type"] = "VEC2";
-  vec2.json["accessors"][0]["count"] = 3;
-  vec2.json["accessors"][0].erase("min");
-  vec2.json["accessors"][0].erase("max");
-  ANIM_ASSERT_PARSES(doc, vec2.glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, move_with({0, 1, 2, 3, 4, 5}, std::vector<float>(18, 0.0f)).glb(), no_files());
+  doc.json["accessors"][0]["type"] = "VEC2";
+  doc.json["accessors"][0]["count"] = 3;
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/accessors/0",
                          "sampler input must be a SCALAR FLOAT accessor"));
   GltfBuilder b = move_with(kMoveTimes, kMoveValues);
   b.add_accessor(b.add_view(test::to_bytes(std::vector<std::uint16_t>{0, 1, 2})), 5123, "SCALAR", 3);
-  b.json["animations"][0]["samplers"][0]["input"] = 2;
   ANIM_ASSERT_PARSES(ushort, b.glb(), no_files());
+  ushort.json["animations"][0]["samplers"][0]["input"] = 2;
   EXPECT_TRUE(fails_with(read_clip(ushort, 0), ErrorCode::kBadInput, "/accessors/2",
                          "sampler input must be a SCALAR FLOAT accessor"));
 }
 
 TEST(ReadClip, RejectsASamplerAccessorOutOfRange) {
-  GltfBuilder b = animated_node();
-  b.json["animations"][0]["samplers"][0]["input"] = 9;
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
+  doc.json["animations"][0]["samplers"][0]["input"] = 9;
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/samplers/0/input",
                          "'input' 9 is not an accessor"));
   doc.json["animations"][0]["samplers"][0]["input"] = 0;
@@ -255,9 +251,8 @@ TEST(ReadClip, RejectsASamplerAccessorOutOfRange) {
 }
 
 TEST(ReadClip, RejectsARotationThatIsNotVec4) {
-  GltfBuilder b = animated_node();
-  b.json["animations"][0]["channels"][0]["target"]["path"] = "rotation";
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
+  doc.json["animations"][0]["channels"][0]["target"]["path"] = "rotation";
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/samplers/0/output",
                          "rotation output must be VEC4"));
 }

@@ -247,10 +247,11 @@ TEST(ParseDocument, RejectsACollectionThatIsNotAnArray) {
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors", "'accessors' must be an array"));
 }
 
-TEST(ParseDocument, ReportsAPropertyOfTheWrongJsonTypeAsAnError) {
+TEST(ParseDocument, ReportsAPropertyOfTheWrongJsonTypeWithItsPointer) {
   Json json = animated_node().with_buffer(make_data_uri("application/octet-stream", animated_node().bin));
   json["accessors"][1]["normalized"] = "yes";
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "", "malformed glTF: "));
+  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/1/normalized",
+                         "'normalized' must be true or false, not a string"));
 }
 
 // ---- buffers ----
@@ -340,7 +341,7 @@ TEST(ParseDocument, RejectsABufferViewOfAMissingBuffer) {
   Json json = one_view(0, 4);
   json["bufferViews"][0]["buffer"] = 1;
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/bufferViews/0/buffer",
-                         "'buffer' 1 is out of range (1 available)"));
+                         "'buffer' 1 is out of range (1 buffers)"));
   json["bufferViews"][0].erase("buffer");
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/bufferViews/0",
                          "missing required property 'buffer'"));
@@ -381,14 +382,14 @@ TEST(ParseDocument, AcceptsAnAccessorThatFillsItsBufferView) {
 
 TEST(ParseDocument, RejectsAnAccessorOutsideItsBufferView) {
   EXPECT_TRUE(fails_with(parse_json(one_accessor("VEC3", 3, 36, 4)), ErrorCode::kBadInput, "/accessors/0",
-                         "accessor needs bytes up to 40 but its bufferView 0 has 36"));
+                         "3 elements of 12 bytes (stride 12) from byteOffset 4 do not fit: bufferView 0 has 36 bytes"));
 }
 
 TEST(ParseDocument, RejectsAnAccessorOutsideItsBufferViewThroughItsStride) {
   Json json = one_accessor("VEC3", 2, 24);
   json["bufferViews"][0]["byteStride"] = 16;  // elements at 0 and 16: bytes up to 28
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0",
-                         "accessor needs bytes up to 28 but its bufferView 0 has 24"));
+                         "2 elements of 12 bytes (stride 16) from byteOffset 0 do not fit: bufferView 0 has 24 bytes"));
 }
 
 // (count - 1) * stride + element size wraps to 0 in 64 bits; the range check must still see that
@@ -400,12 +401,13 @@ TEST(ParseDocument, RejectsAnAccessorCountWhoseByteSizeOverflows) {
   EXPECT_TRUE(fails_with(result, ErrorCode::kBadInput, "/accessors/0", "bufferView 0 has 4"));
 }
 
-TEST(ParseDocument, RejectsAnImplicitAccessorTooLargeToHold) {
+TEST(ParseDocument, RejectsAnImplicitAccessorOverTheDecodedBudget) {
   // Without a bufferView the accessor reads as zeros: a huge count must not make readers allocate it.
   Json json = one_accessor("VEC4", 1, 16);
   json["accessors"][0].erase("bufferView");
   json["accessors"][0]["count"] = std::size_t{1} << 40;
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kUnsupported, "/accessors/0/count", "larger than 2 GiB"));
+  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kUnsupported, "/accessors/0/count",
+                         "would decode to 17592186044416 bytes, more than the limit of 1073741824 (kMaxDecodedBytes)"));
 }
 
 TEST(ParseDocument, RejectsAnAccessorOfUnknownType) {
@@ -443,7 +445,7 @@ TEST(ParseDocument, RejectsABufferViewIndexOutOfRange) {
   Json json = one_accessor("SCALAR", 1, 4);
   json["accessors"][0]["bufferView"] = 3;
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/bufferView",
-                         "'bufferView' 3 is out of range (1 available)"));
+                         "'bufferView' 3 is out of range (1 bufferViews)"));
   json["accessors"][0]["bufferView"] = -1;
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/bufferView",
                          "'bufferView' must be a non-negative integer"));
@@ -462,7 +464,7 @@ TEST(ParseDocument, RejectsSparseValuesInAMissingBufferView) {
                                     {"indices", {{"bufferView", 0}, {"componentType", 5121}}},
                                     {"values", {{"bufferView", 2}}}};
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse/values/bufferView",
-                         "'bufferView' 2 is out of range (1 available)"));
+                         "'bufferView' 2 is out of range (1 bufferViews)"));
   json["accessors"][0]["sparse"]["values"]["bufferView"] = 0;
   json["accessors"][0]["sparse"].erase("count");
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse",
@@ -485,7 +487,7 @@ TEST(ParseDocument, RejectsAnImageInAMissingBufferView) {
   Json json = {{"asset", {{"version", "2.0"}}},
                {"images", Json::array({Json{{"bufferView", 0}, {"mimeType", "image/png"}}})}};
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/images/0/bufferView",
-                         "'bufferView' 0 is out of range (0 available)"));
+                         "'bufferView' 0 is out of range (0 bufferViews)"));
 }
 
 TEST(ParseDocument, RejectsADracoPrimitiveInAMissingBufferView) {
@@ -496,7 +498,7 @@ TEST(ParseDocument, RejectsADracoPrimitiveInAMissingBufferView) {
                          {"extensions", {{"KHR_draco_mesh_compression", {{"bufferView", 1}, {"attributes", Json::object()}}}}}}})}}});
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput,
                          "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/bufferView",
-                         "'bufferView' 1 is out of range (1 available)"));
+                         "'bufferView' 1 is out of range (1 bufferViews)"));
 }
 
 }  // namespace

@@ -133,19 +133,19 @@ TEST(ReadNodeTree, TakesANodeMatrixExactlyAndDecomposesIt) {
 
 TEST(ReadNodeTree, RejectsAChildOutOfRange) {
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [1, 2]}, {}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/children/1", "child is not a node of this file"));
+                         ErrorCode::kBadInput, "/nodes/0/children/1", "node 2 is out of range (2 nodes)"));
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{}, {"children": [-1]}])"))),
-                         ErrorCode::kBadInput, "/nodes/1/children/0", "child is not a node of this file"));
+                         ErrorCode::kBadInput, "/nodes/1/children/0", "must be a node index, not -1"));
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": ["1"]}, {}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/children/0", "child is not a node of this file"));
+                         ErrorCode::kBadInput, "/nodes/0/children/0", "must be a node index, not a string"));
 }
 
 TEST(ReadNodeTree, RejectsANodeWithTwoParents) {
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [2]}, {"children": [2]}, {}])"))),
                          ErrorCode::kBadInput, "/nodes/1/children/0", "node 2 has two parents"));
-  // The same child twice in one list is two parents too.
+  // The same child twice in one list.
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [1, 1]}, {}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/children/1", "node 1 has two parents"));
+                         ErrorCode::kBadInput, "/nodes/0/children/1", "node 1 is listed twice"));
 }
 
 TEST(ReadNodeTree, RejectsANodeThatIsItsOwnChild) {
