@@ -11,6 +11,15 @@ endif()
 
 option(ANIM_BUILD_TESTS "Build the tests" ON)
 option(ANIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# ASan + UBSan (float-cast-overflow included, every report fatal) on everything built: `make sanitize`.
+option(ANIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets in fuzz/ (clang only; everything is built with ASan + UBSan): `make fuzz`.
+option(ANIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# The tools' operator new from tools/common/large_allocations.cpp (mmap'd huge-page blocks for large
+# buffers; docs/performance.md). OFF gives the C library's allocator. Always off under sanitizers:
+# ASan must own operator new to check the heap (a replacement would not even be linked: libasan's
+# definition wins), so the allocator is tested on its own by tests/alloc in both kinds of build.
+option(ANIM_LARGE_ALLOCATIONS "Tools use the large-block allocator for operator new" ON)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -18,6 +27,27 @@ find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+
+set(ANIM_USE_LARGE_ALLOCATIONS ${ANIM_LARGE_ALLOCATIONS})
+if(ANIM_SANITIZE OR ANIM_FUZZ)
+  if(ANIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ANIM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # float-cast-overflow is not part of GCC's -fsanitize=undefined; -O1 keeps the suite fast while the
+  # stacks stay readable.
+  set(ANIM_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+  add_compile_options(${ANIM_SANITIZER_FLAGS} -O1 -g)
+  add_link_options(${ANIM_SANITIZER_FLAGS})
+  if(ANIM_FUZZ)
+    # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
+  if(ANIM_USE_LARGE_ALLOCATIONS)
+    message(STATUS "ANIM_LARGE_ALLOCATIONS is forced OFF under sanitizers (ASan owns operator new)")
+    set(ANIM_USE_LARGE_ALLOCATIONS OFF)
+  endif()
+endif()
 
 # ---- libanim ---------------------------------------------------------------
 file(GLOB_RECURSE LIBANIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libanim/*.cpp)
@@ -31,11 +61,26 @@ target_compile_definitions(anim PUBLIC ANIM_VERSION="${PROJECT_VERSION}")
 # Static Draco and libstdc++ keep start-up to the dynamic loader's minimum: a pipe stage runs often.
 target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static)
 set_target_properties(anim PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME anim)
+if(ANIM_SANITIZE OR ANIM_FUZZ)
+  # An instrumented static library needs the sanitizer runtimes in whatever links it (the installed
+  # package's consumers too).
+  target_link_options(anim INTERFACE ${ANIM_SANITIZER_FLAGS})
+endif()
 
 # ---- tools -----------------------------------------------------------------
 file(GLOB TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/common/*.cpp)
+list(REMOVE_ITEM TOOLS_COMMON_SOURCES ${CMAKE_SOURCE_DIR}/tools/common/large_allocations.cpp
+     ${CMAKE_SOURCE_DIR}/tools/common/large_allocations_new.cpp)
 add_library(anim_tools_common STATIC ${TOOLS_COMMON_SOURCES})
 target_link_libraries(anim_tools_common PUBLIC anim CLI11::CLI11)
+# The allocator as a unit (tests/alloc calls it directly) and, as objects linked into every tool so
+# that the replacement cannot be dropped silently, the operator new built on it.
+add_library(anim_large_blocks STATIC ${CMAKE_SOURCE_DIR}/tools/common/large_allocations.cpp)
+target_include_directories(anim_large_blocks PUBLIC ${CMAKE_SOURCE_DIR})
+if(ANIM_USE_LARGE_ALLOCATIONS)
+  add_library(anim_large_allocations OBJECT ${CMAKE_SOURCE_DIR}/tools/common/large_allocations_new.cpp)
+  target_link_libraries(anim_large_allocations PUBLIC anim_large_blocks)
+endif()
 
 set(ANIM_TOOLS)
 file(GLOB TOOL_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*)
@@ -44,7 +89,13 @@ foreach(dir ${TOOL_DIRS})
   if(IS_DIRECTORY ${dir} AND NOT tool STREQUAL "common" AND EXISTS ${dir}/main.cpp)
     add_executable(${tool} ${dir}/main.cpp)
     target_link_libraries(${tool} PRIVATE anim_tools_common)
-    target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
+    if(ANIM_USE_LARGE_ALLOCATIONS)
+      target_link_libraries(${tool} PRIVATE anim_large_allocations)
+    endif()
+    if(NOT (ANIM_SANITIZE OR ANIM_FUZZ))
+      # (Sanitizer runtimes are shared libraries that interpose on the C++ runtime: keep it shared.)
+      target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
+    endif()
     set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     list(APPEND ANIM_TOOLS ${tool})
   endif()
@@ -61,9 +112,15 @@ endif()
 if(ANIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  if(TARGET alloc_tests)
+    target_link_libraries(alloc_tests PRIVATE anim_large_blocks)
+  endif()
 endif()
 if(ANIM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(ANIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install ---------------------------------------------------------------

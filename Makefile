@@ -1,16 +1,31 @@
 # The two set-up commands of anim-tools: `make demo` and `make test` (see README.md). Both install
-# what is missing first, so they work on a fresh Debian machine as root.
+# what is missing first, so they work on a fresh Debian machine as root. `make sanitize` runs the
+# whole suite under ASan + UBSan; `make fuzz` and `make fuzz-smoke` build and run the libFuzzer
+# targets of fuzz/ (docs/reliability.md); .ci/run runs test, sanitize and fuzz-smoke.
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 PREFIX ?= /usr/local
+SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?= 3000
+ASSETS ?= ../shared/assets
+# Extra cmake flags for the two checking builds (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache).
+SANITIZE_CMAKE_FLAGS ?=
+FUZZ_CMAKE_FLAGS ?=
+# A sanitizer report exits with a code no tool uses, so a test expecting exit 1 cannot pass on one.
+SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1 \
+                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86
 
 DEB_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev \
                 libdraco-dev libgtest-dev libbenchmark-dev
+# libFuzzer (the fuzz targets only; every other build uses g++): clang and its runtime libraries.
+FUZZ_DEB_PACKAGES := clang libclang-rt-14-dev
 # node and npm run the validator; a machine may have them from elsewhere than Debian's packages.
 NODE_PACKAGES := $(if $(shell command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 && echo yes),,nodejs npm)
 
-.PHONY: all deps build test demo bench install clean
+.PHONY: all deps fuzz-deps build test demo bench install sanitize fuzz-build fuzz fuzz-smoke clean
 
 all: build
 
@@ -31,6 +46,14 @@ deps:
 	  (cd tests/reference && npm ci --no-audit --no-fund --silent); \
 	fi
 
+fuzz-deps:
+	@missing=$$(for p in $(FUZZ_DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing: $$missing"; \
+	  if [ "$$(id -u)" -ne 0 ]; then echo "error: missing packages ($$missing); run as root or install them" >&2; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	fi
+
 build: deps
 	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BUILD) -j$(JOBS)
@@ -48,6 +71,29 @@ bench: build
 
 install: build
 	@cmake --install $(BUILD) --prefix $(PREFIX)
+
+# The whole CTest suite built with ASan + UBSan (float-cast-overflow too, every report fatal), -O1 -g,
+# without the large-block operator new (tests/alloc checks that allocator directly instead).
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DANIM_SANITIZE=ON -DANIM_BUILD_BENCHMARKS=OFF \
+	  $(SANITIZE_CMAKE_FLAGS) >/dev/null
+	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	@cd $(SANITIZE_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
+
+# The libFuzzer targets (clang, ASan + UBSan) and their seed corpus from $(ASSETS).
+fuzz-build: deps fuzz-deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DANIM_FUZZ=ON \
+	  -DANIM_BUILD_TESTS=OFF -DANIM_BUILD_BENCHMARKS=OFF $(FUZZ_CMAKE_FLAGS) >/dev/null
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz-targets anim-retime
+	@sh fuzz/make_corpus.sh $(FUZZ_BUILD) $(ASSETS) $(FUZZ_BUILD)/fuzz-seeds
+
+# Every target for FUZZ_SECONDS, growing the corpora in $(FUZZ_BUILD)/fuzz-corpus.
+fuzz: fuzz-build
+	@sh fuzz/run.sh $(FUZZ_BUILD) time $(FUZZ_SECONDS)
+
+# Every target for FUZZ_RUNS executions from the seed corpus; fails on any finding.
+fuzz-smoke: fuzz-build
+	@sh fuzz/run.sh $(FUZZ_BUILD) runs $(FUZZ_RUNS)
 
 clean:
 	rm -rf $(BUILD) out

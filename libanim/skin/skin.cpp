@@ -13,6 +13,14 @@
 
 #include "libanim/math/transform.h"
 
+// An AVX2 copy of the skinning loops chosen at load time (GCC); clang 14, used by the fuzz build,
+// cannot multiversion function templates, so there they are built once for the baseline.
+#if defined(__clang__)
+#define ANIM_AVX2_CLONES
+#else
+#define ANIM_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+
 namespace anim {
 namespace {
 
@@ -62,7 +70,7 @@ bool similarity_scale(const glm::mat3& m, float& scale) {
 }
 
 template <int kPerVertex, bool kSeparateNormals>
-__attribute__((target_clones("avx2", "default"))) void skin_linear(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out, std::size_t begin,
+ANIM_AVX2_CLONES void skin_linear(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out, std::size_t begin,
                  std::size_t end) {
   const std::uint16_t* joints = in.influences->joints.data();
   const float* weights = in.influences->weights.data();
@@ -101,7 +109,7 @@ __attribute__((target_clones("avx2", "default"))) void skin_linear(const SkinInp
 }
 
 template <int kPerVertex>
-__attribute__((target_clones("avx2", "default"))) void skin_dual_quaternion(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
+ANIM_AVX2_CLONES void skin_dual_quaternion(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
                           std::size_t begin, std::size_t end) {
   const std::uint16_t* joints = in.influences->joints.data();
   const float* weights = in.influences->weights.data();

@@ -3,29 +3,24 @@
 // first-touch page fault costs about 10 us, so a 5 MB GLB read and written through 4 KiB pages spent
 // more time faulting (about 30 ms) than working; with transparent huge pages it is a few faults.
 // Where THP is off, madvise fails harmlessly and the pages are ordinary ones.
+// This file is the allocator itself; large_allocations_new.cpp makes it the tools' operator new
+// (only when ANIM_LARGE_ALLOCATIONS is ON, never in sanitizer builds: see CMakeLists.txt).
+#include "tools/common/large_allocations.h"
+
 #include <sys/mman.h>
 
-#include <array>
-#include <atomic>
-#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <new>
+#include <limits>
 
-namespace {
+namespace anim::tools {
 
-constexpr std::size_t kLargeBlock = std::size_t{256} << 10;
-constexpr std::size_t kHugePage = std::size_t{2} << 20;
-
-struct Region {
-  std::atomic<void*> start{nullptr};
-  std::size_t length = 0;
-};
-// Live large blocks; a tool holds a handful at a time. When the table is full, malloc is used.
-std::array<Region, 64> g_regions;
-
-void* allocate_large(std::size_t size) {
-  const std::size_t length = (size + kHugePage - 1) / kHugePage * kHugePage + kHugePage;
+void* LargeBlocks::allocate_large(std::size_t size) noexcept {
+  // Rounding up to whole huge pages plus one page of slack must not wrap around: a wrapped length
+  // would map a block smaller than asked for.
+  if (size > std::numeric_limits<std::size_t>::max() - 2 * kHugePage) return nullptr;
+  const std::size_t keep = (size + kHugePage - 1) / kHugePage * kHugePage;
+  const std::size_t length = keep + kHugePage;
   void* raw = ::mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED) return nullptr;
   // Trim to a 2 MiB-aligned start so whole huge pages fit.
@@ -33,11 +28,10 @@ void* allocate_large(std::size_t size) {
   const std::uintptr_t aligned = (addr + kHugePage - 1) & ~(kHugePage - 1);
   if (aligned > addr) ::munmap(raw, aligned - addr);
   const std::size_t usable = length - (aligned - addr);
-  const std::size_t keep = (size + kHugePage - 1) / kHugePage * kHugePage;
   if (usable > keep) ::munmap(reinterpret_cast<void*>(aligned + keep), usable - keep);
   void* block = reinterpret_cast<void*>(aligned);
   ::madvise(block, keep, MADV_HUGEPAGE);
-  for (Region& r : g_regions) {
+  for (Region& r : regions_) {
     void* expected = nullptr;
     if (r.start.compare_exchange_strong(expected, block)) {
       r.length = keep;
@@ -48,11 +42,11 @@ void* allocate_large(std::size_t size) {
   return nullptr;
 }
 
-bool free_large(void* p) {
+bool LargeBlocks::free_large(void* p) noexcept {
   // Large blocks start on a huge-page boundary; anything else came from malloc (checked first: every
   // delete of the process passes here).
   if ((reinterpret_cast<std::uintptr_t>(p) & (kHugePage - 1)) != 0) return false;
-  for (Region& r : g_regions) {
+  for (Region& r : regions_) {
     if (r.start.load() == p) {
       ::munmap(p, r.length);
       r.start.store(nullptr);
@@ -62,22 +56,27 @@ bool free_large(void* p) {
   return false;
 }
 
-void* allocate(std::size_t size) {
+void* LargeBlocks::allocate(std::size_t size) noexcept {
   if (size >= kLargeBlock)
     if (void* p = allocate_large(size)) return p;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
+  return std::malloc(size == 0 ? 1 : size);
 }
 
-void release(void* p) noexcept {
+void LargeBlocks::release(void* p) noexcept {
   if (p != nullptr && !free_large(p)) std::free(p);
 }
 
-}  // namespace
+std::size_t LargeBlocks::live_large_blocks() const noexcept {
+  std::size_t n = 0;
+  for (const Region& r : regions_) n += r.start.load() != nullptr ? 1 : 0;
+  return n;
+}
 
-void* operator new(std::size_t size) { return allocate(size); }
-void* operator new[](std::size_t size) { return allocate(size); }
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
+std::size_t LargeBlocks::large_length(const void* p) const noexcept {
+  if (p == nullptr) return 0;
+  for (const Region& r : regions_)
+    if (r.start.load() == p) return r.length;
+  return 0;
+}
+
+}  // namespace anim::tools

@@ -1,0 +1,23 @@
+# libFuzzer targets (ANIM_FUZZ=ON, clang): the reader, the URI helpers, the writer and one target per
+# op; `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs a few thousand inputs each.
+set(ANIM_FUZZ_OPS retime offset concat mirror copy fk_rotate ik_solve mix bake_skin info)
+set(ANIM_FUZZ_TARGETS)
+
+function(anim_fuzz_target name source)
+  add_executable(${name} ${source} ${ARGN})
+  target_link_libraries(${name} PRIVATE anim)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  set(ANIM_FUZZ_TARGETS ${ANIM_FUZZ_TARGETS} ${name} PARENT_SCOPE)
+endfunction()
+
+anim_fuzz_target(fuzz-document ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_document.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
+anim_fuzz_target(fuzz-write ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_write.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
+anim_fuzz_target(fuzz-uri ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_uri.cpp)
+foreach(op ${ANIM_FUZZ_OPS})
+  string(REPLACE "_" "-" dashed ${op})
+  anim_fuzz_target(fuzz-op-${dashed} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_op.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
+  target_compile_definitions(fuzz-op-${dashed} PRIVATE ANIM_FUZZ_OP_${op})
+endforeach()
+
+add_custom_target(fuzz-targets DEPENDS ${ANIM_FUZZ_TARGETS})

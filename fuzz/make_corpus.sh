@@ -1,0 +1,57 @@
+#!/bin/sh
+# Seed corpus for the fuzz targets from ../shared/assets: every .glb and self-contained .gltf, and
+# each .gltf with external files converted to GLB by our own anim-retime --scale 1; each seed gets the
+# fuzz header (zeros, and a second fixed pattern so that other options run too). Plus uri seeds.
+# Usage: make_corpus.sh BUILD_DIR ASSETS_DIR OUT_DIR   (seeds over 1 MB are left out)
+set -eu
+build=$1
+assets=$2
+out=$3
+retime=$build/bin/anim-retime
+max_bytes=1048576
+rm -rf "$out"
+mkdir -p "$out/doc" "$out/uri"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+head -c 16 /dev/zero > "$tmp/h0"
+printf '\001\101\203\305\027\131\233\335\057\141\243\345\067\171\273\375' > "$tmp/h1"
+
+add_doc() {  # FILE NAME
+  [ "$(wc -c < "$1")" -le "$max_bytes" ] || { echo "skipped (over 1 MB): $2" >&2; return 0; }
+  cat "$tmp/h0" "$1" > "$out/doc/$2.0"
+  cat "$tmp/h1" "$1" > "$out/doc/$2.1"
+}
+
+for file in $(find "$assets" -name '*.glb' -o -name '*.gltf' | sort); do
+  name=$(echo "${file#"$assets"/}" | tr '/' '_')
+  case $file in
+    *.glb) add_doc "$file" "$name" ;;
+    *.gltf)
+      # uris that are not data URIs name files beside it: convert so the seed is self-contained.
+      external=$(grep -o '"uri"[[:space:]]*:[[:space:]]*"[^"]\{0,5\}' "$file" | grep -vc '"data:' || true)
+      if [ "$external" -eq 0 ]; then
+        add_doc "$file" "$name"
+      else
+        "$retime" -q --scale 1 -o "$tmp/converted.glb" "$file"
+        add_doc "$tmp/converted.glb" "$name.glb"
+        if "$retime" -q --scale 1 --format embedded -o "$tmp/converted.gltf" "$file"; then
+          add_doc "$tmp/converted.gltf" "$name.embedded"
+        fi
+      fi
+      # The uris themselves seed the uri target.
+      grep -o '"uri"[[:space:]]*:[[:space:]]*"[^"]\{0,200\}' "$file" | sed 's/.*"//' | head -3 |
+        while read -r uri; do printf '%s' "$uri" > "$out/uri/$(printf '%s' "$uri" | cksum | cut -d' ' -f1)"; done
+      ;;
+  esac
+done
+
+# Hostile and edge-case uris (the policy's cases; see docs/reliability.md).
+i=0
+for uri in '../../../../etc/passwd' '%2Fetc%2Fpasswd' '%2Fproc%2Fself%2Fenviron' 'file:///etc/passwd' \
+           'a%20b.png' 'textures/./a.png' 'a/../../b.bin' 'http://example.com/a.bin' 'C:%5Cwin.ini' \
+           'data:application/octet-stream;base64,AAECAwQ=' 'data:image/png;base64,iVBORw0KGgo=' \
+           'data:;base64,' 'data:text/plain,hello' '%' '%zz' 'a%00b' '//host/share' 'AAAA' 'QUJD='; do
+  printf '%s' "$uri" > "$out/uri/edge$i"
+  i=$((i + 1))
+done
+echo "corpus: $(ls "$out/doc" | wc -l) document seeds, $(ls "$out/uri" | wc -l) uri seeds in $out"
