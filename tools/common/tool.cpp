@@ -316,10 +316,11 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
     }
     app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");
     app.add_option("--allow-outside-uris", io.allowed_uri_roots,
-                   "DIR: uris may also read files inside DIR (repeatable); by default a uri reads only "
+                   "uris may also read files inside DIR (repeatable); by default a uri reads only "
                    "regular files inside the input's folder (--base-dir for stdin)")
         ->allow_extra_args(false)
-        ->type_name("DIR");
+        ->type_name("DIR")
+        ->default_str("");
     app.add_flag("-q,--quiet", context.quiet_, "hide warnings");
     app.add_flag("-v,--verbose", context.verbose_, "report what was done on stderr");
     configure(app);
