@@ -10,6 +10,8 @@ SANITIZE_BUILD ?= build-sanitize
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 3000
+# Largest seed taken from $(ASSETS), in bytes.
+FUZZ_SEED_BYTES ?= 1048576
 ASSETS ?= ../shared/assets
 # Extra cmake flags for the two checking builds (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache).
 SANITIZE_CMAKE_FLAGS ?=
@@ -85,7 +87,7 @@ fuzz-build: deps fuzz-deps
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DANIM_FUZZ=ON \
 	  -DANIM_BUILD_TESTS=OFF -DANIM_BUILD_BENCHMARKS=OFF $(FUZZ_CMAKE_FLAGS) >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz-targets anim-retime
-	@sh fuzz/make_corpus.sh $(FUZZ_BUILD) $(ASSETS) $(FUZZ_BUILD)/fuzz-seeds
+	@sh fuzz/make_corpus.sh $(FUZZ_BUILD) $(ASSETS) $(FUZZ_BUILD)/fuzz-seeds $(FUZZ_SEED_BYTES)
 
 # Every target for FUZZ_SECONDS, growing the corpora in $(FUZZ_BUILD)/fuzz-corpus.
 fuzz: fuzz-build

@@ -3,6 +3,10 @@
 set(ANIM_FUZZ_OPS retime offset concat mirror copy fk_rotate ik_solve mix bake_skin info)
 set(ANIM_FUZZ_TARGETS)
 
+# The structure-aware mutator, compiled once for the document targets.
+add_library(anim_fuzz_mutator OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
+target_link_libraries(anim_fuzz_mutator PRIVATE anim)
+
 function(anim_fuzz_target name source)
   add_executable(${name} ${source} ${ARGN})
   target_link_libraries(${name} PRIVATE anim)
@@ -11,12 +15,12 @@ function(anim_fuzz_target name source)
   set(ANIM_FUZZ_TARGETS ${ANIM_FUZZ_TARGETS} ${name} PARENT_SCOPE)
 endfunction()
 
-anim_fuzz_target(fuzz-document ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_document.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
-anim_fuzz_target(fuzz-write ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_write.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
+anim_fuzz_target(fuzz-document ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_document.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)
+anim_fuzz_target(fuzz-write ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_write.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)
 anim_fuzz_target(fuzz-uri ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_uri.cpp)
 foreach(op ${ANIM_FUZZ_OPS})
   string(REPLACE "_" "-" dashed ${op})
-  anim_fuzz_target(fuzz-op-${dashed} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_op.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mutator.cpp)
+  anim_fuzz_target(fuzz-op-${dashed} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_op.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)
   target_compile_definitions(fuzz-op-${dashed} PRIVATE ANIM_FUZZ_OP_${op})
 endforeach()
 

@@ -2,13 +2,14 @@
 # Seed corpus for the fuzz targets from ../shared/assets: every .glb and self-contained .gltf, and
 # each .gltf with external files converted to GLB by our own anim-retime --scale 1; each seed gets the
 # fuzz header (zeros, and a second fixed pattern so that other options run too). Plus uri seeds.
-# Usage: make_corpus.sh BUILD_DIR ASSETS_DIR OUT_DIR   (seeds over 1 MB are left out)
+# Usage: make_corpus.sh BUILD_DIR ASSETS_DIR OUT_DIR [MAX_BYTES]   (larger seeds are left out;
+# default 1 MB. Smaller seeds run many times faster: a 600 kB JSON costs ~100x a 15 kB one.)
 set -eu
 build=$1
 assets=$2
 out=$3
 retime=$build/bin/anim-retime
-max_bytes=1048576
+max_bytes=${4:-1048576}
 rm -rf "$out"
 mkdir -p "$out/doc" "$out/uri"
 tmp=$(mktemp -d)
@@ -17,7 +18,7 @@ head -c 16 /dev/zero > "$tmp/h0"
 printf '\001\101\203\305\027\131\233\335\057\141\243\345\067\171\273\375' > "$tmp/h1"
 
 add_doc() {  # FILE NAME
-  [ "$(wc -c < "$1")" -le "$max_bytes" ] || { echo "skipped (over 1 MB): $2" >&2; return 0; }
+  [ "$(wc -c < "$1")" -le "$max_bytes" ] || { echo "skipped (over $max_bytes bytes): $2" >&2; return 0; }
   cat "$tmp/h0" "$1" > "$out/doc/$2.0"
   cat "$tmp/h1" "$1" > "$out/doc/$2.1"
 }

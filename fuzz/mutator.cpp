@@ -305,7 +305,11 @@ bool mutate_structure(const std::uint8_t* data, std::size_t size, Rng& rng, std:
   if (!shallow_enough(text)) return false;
   json j = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) return false;
-  mutate_json(j, rng);
+  try {
+    mutate_json(j, rng);
+  } catch (const nlohmann::json::exception&) {
+    return false;  // an edit met a value of another type (e.g. push_back on a string): use bytes
+  }
   std::string dumped = j.dump();
   out.assign(data, data + kHeaderBytes);
   if (!glb) {
