@@ -5,6 +5,7 @@
 #include <array>
 #include <bitset>
 #include <cctype>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -201,6 +202,34 @@ bool run_matches_at(const std::vector<ByteSet>& run, const std::string& text, st
   return true;
 }
 
+// The leftmost place at or after `from` where `run` matches and ends by `limit`, or npos. Shift-And
+// (Baeza-Yates and Gonnet): bit k of the state says the last k + 1 bytes match the run's first
+// k + 1 elements, so each byte of the text costs one pass over ceil(run / 64) words, whatever the
+// elements are (plain bytes, '?', [...]): linear in the text for runs of up to 64 elements.
+std::size_t find_run(const std::vector<ByteSet>& run, const std::string& text, std::size_t from, std::size_t limit) {
+  const std::size_t m = run.size();
+  if (m == 0) return from <= limit ? from : std::string::npos;
+  const std::size_t words = (m + 63) / 64;
+  // accepts[c * words + w]: the elements of word w that accept byte c.
+  std::vector<std::uint64_t> accepts(256 * words, 0);
+  for (std::size_t k = 0; k < m; ++k)
+    for (std::size_t c = 0; c < 256; ++c)
+      if (run[k].test(c)) accepts[c * words + k / 64] |= std::uint64_t{1} << (k % 64);
+  std::vector<std::uint64_t> state(words, 0);
+  const std::uint64_t last_bit = std::uint64_t{1} << ((m - 1) % 64);
+  for (std::size_t i = from; i < limit; ++i) {
+    const std::uint64_t* a = accepts.data() + byte_at(text, i) * words;
+    std::uint64_t carry = 1;  // a match of the first element may start at every byte
+    for (std::size_t w = 0; w < words; ++w) {
+      const std::uint64_t next_carry = state[w] >> 63;
+      state[w] = ((state[w] << 1) | carry) & a[w];
+      carry = next_carry;
+    }
+    if (state[words - 1] & last_bit) return i + 1 - m;
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 bool glob_match(const std::string& pattern, const std::string& text) {
@@ -217,15 +246,9 @@ bool glob_match(const std::string& pattern, const std::string& text) {
   std::size_t pos = head.size();
   const std::size_t limit = n - tail.size();  // middle runs must end by here
   for (std::size_t r = 1; r + 1 < runs.size(); ++r) {
-    const std::vector<ByteSet>& run = runs[r];
-    bool found = false;
-    for (; pos + run.size() <= limit; ++pos)
-      if (run_matches_at(run, text, pos)) {
-        found = true;
-        break;
-      }
-    if (!found) return false;
-    pos += run.size();
+    const std::size_t found = find_run(runs[r], text, pos, limit);
+    if (found == std::string::npos) return false;
+    pos = found + runs[r].size();
   }
   return run_matches_at(tail, text, limit);
 }

@@ -8,7 +8,9 @@
 //   \c       the byte c itself (also inside [...]); a pattern ending in a lone '\' matches nothing
 //   an unterminated '[' is an ordinary byte.
 // Invariant: matching costs at most O(pattern length x name length) time and O(pattern length)
-// memory (no backtracking), and usually time linear in the name; names may hold any bytes, NUL too.
+// memory (no backtracking), and O(pattern length / 64 x name length) for the runs between stars:
+// linear in the name while no run between two stars is longer than 64 elements.
+// Names may hold any bytes, NUL too.
 #pragma once
 
 #include <string>

@@ -54,14 +54,22 @@ double key_count(const Clip& clip) {
   return keys;
 }
 
-// Keys concat_tracks or interleave_tracks may write for one target, at most: a STEP track converted
-// to LINEAR or CUBICSPLINE doubles its keys, and each appended part adds a key at each end of its span.
+// Keys concat_tracks or interleave_tracks may write for one target, at most: each appended part
+// adds a key at each end of its span, and a STEP track joined to a smoother one doubles its keys
+// (see convert_interpolation).
 double joined_key_estimate(const std::vector<Part>& parts, const std::vector<int>& channels) {
+  bool all_step = true;
+  for (std::size_t p = 0; p < parts.size(); ++p)
+    if (channels[p] >= 0)
+      all_step = all_step && parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track].interpolation ==
+                                 Interpolation::kStep;
   double keys = 0;
   for (std::size_t p = 0; p < parts.size(); ++p) {
     keys += 2;
-    if (channels[p] >= 0)
-      keys += 2 * static_cast<double>(parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track].key_count());
+    if (channels[p] < 0) continue;
+    const Track& t = parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track];
+    const double factor = t.interpolation == Interpolation::kStep && !all_step ? 2.0 : 1.0;
+    keys += factor * static_cast<double>(t.key_count());
   }
   return keys;
 }
@@ -179,7 +187,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
   }
   ANIM_TRY(check_key_budget(most_keys, total_keys,
                             "joining " + std::to_string(parts.size()) + " parts on " + std::to_string(targets.size()) +
-                                " tracks",
+                                (targets.size() == 1 ? " track" : " tracks"),
                             ErrorCode::kUsage));
   for (const Target& target : targets) {
     const std::vector<int>& channels = channel_of[target];

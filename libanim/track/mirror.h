@@ -15,7 +15,8 @@ namespace anim {
 // derivative of a reversed curve); STEP keys carry the value of the step before them, since a step
 // reversed in time changes at the other end of its interval (the value at exactly D stays the
 // original's and the reflected step starts one float step after D). A one-key track is unchanged.
-// Precondition: track valid, end_s >= track.end_s(), finite.
+// Precondition: track valid, end_s >= track.end_s(), finite, and 2 * end_s - track.start_s() within
+// float range (check_float_time, frame_grid.h), since reflected times are float32 key times.
 void mirror_time(Track& track, float end_s);
 
 // Adds closing keys so the track returns from its last value to its first over close_s seconds
@@ -24,7 +25,8 @@ void mirror_time(Track& track, float end_s);
 // back at D + close_s, CUBICSPLINE leaves the last key with its in-tangent continued and arrives
 // with the first key's out-tangent, so the loop is smooth across the wrap. Rotations arrive on the
 // hemisphere of the last key. A one-key track is unchanged (it is already closed).
-// Precondition: track valid, end_s >= track.end_s(), close_s > 0, all finite.
+// Precondition: track valid, end_s >= track.end_s(), close_s > 0, all finite, and end_s + close_s
+// within float range (check_float_time, frame_grid.h).
 void close_cycle(Track& track, float end_s, double close_s);
 
 }  // namespace anim

@@ -164,6 +164,10 @@ TEST(Glob, MegabyteNameAgainstManyStars) {
   ends_in_b.back() = 'b';
   EXPECT_TRUE(glob_match(many_stars + "*b", ends_in_b));
   EXPECT_TRUE(glob_match("*?a?*[b]", ends_in_b));
+  // A long run of plain bytes between stars (fnmatch compares it at every place: 2e9 steps here).
+  const std::string long_run = "*" + std::string(2000, 'a') + "b*";
+  EXPECT_FALSE(glob_match(long_run, name));
+  EXPECT_TRUE(glob_match(long_run, ends_in_b));
 }
 
 }  // namespace

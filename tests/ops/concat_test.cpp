@@ -8,6 +8,7 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/sample/pose.h"
 #include "support/assets.h"
+#include "support/hostile_clips.h"
 #include "support/near.h"
 #include "support/pose.h"
 
@@ -218,6 +219,61 @@ TEST(Concat, RejectsBadOptions) {
     EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
     EXPECT_EQ(doc.json.dump(), before) << "a failed concat changed the document";
   }
+}
+
+}  // namespace
+}  // namespace anim::test
+
+// ---- stated work limits (libanim/core/limits.h) -------------------------------------------------
+
+namespace anim::test {
+namespace {
+
+ConcatOptions turn_then_turn(std::size_t parts, double gap_s) {
+  ConcatOptions options;
+  options.animation = "Turn";
+  for (std::size_t p = 1; p < parts; ++p) options.then.push_back({"Turn", nullptr, ""});
+  options.gap_s = gap_s;
+  return options;
+}
+
+TEST(ConcatLimits, KeyTimesThatOverflowFloatBecauseOfTheInputAreUnsupported) {
+  Document doc = document_of(huge_span_clip());
+  auto r = concat(doc, turn_then_turn(2, 0));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
+  EXPECT_EQ(r.error().pointer, "/animations/0");
+  EXPECT_EQ(r.error().message,
+            "the end of part 2 ('Turn') at 6e38 s is beyond the range of glTF key times (float32, at most 3.4e38 s)");
+}
+
+TEST(ConcatLimits, AGapBeyondFloatTimesIsTheOptionsFault) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = concat(doc, turn_then_turn(2, 1e39));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("at 1e39 s (with --gap 1e39 s) is beyond the range of glTF key times"),
+            std::string::npos)
+      << r.error().message;
+}
+
+TEST(ConcatLimits, AGapThatMergesKeysInFloatIsRefused) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = concat(doc, turn_then_turn(2, 3e38));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("float32 key times cannot keep its keys 0 s and 0.5 s apart"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(ConcatLimits, RepeatedPartsAreBoundedByTheKeysPerTrack) {
+  // 600 000 keys, 8 times: 4.8 million keys on one track.
+  Document doc = document_of(many_key_clip(600000));
+  auto r = concat(doc, turn_then_turn(8, 0));
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message,
+            "joining 8 parts on 1 track would write 4800016 keys per track; at most 4194304 (kMaxKeysPerTrack)");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "libanim/ops/retime.h"
 #include "support/assets.h"
 #include "support/fixtures.h"
+#include "support/hostile_clips.h"
 
 namespace anim::test {
 namespace {
@@ -219,6 +220,80 @@ TEST(Retime, SelectsAnimationByIndex) {
   ASSERT_TRUE(report.has_value());
   ASSERT_EQ(report->animations.size(), 1u);
   EXPECT_EQ(report->animations[0].name, "Run");
+}
+
+}  // namespace
+}  // namespace anim::test
+
+// ---- stated work limits (libanim/core/limits.h) -------------------------------------------------
+
+namespace anim::test {
+namespace {
+
+Result<RetimeReport> retime_with(Document& doc, void (*set)(RetimeOptions&)) {
+  RetimeOptions o;
+  set(o);
+  return retime(doc, o);
+}
+
+TEST(RetimeLimits, AnAbsurdFpsIsRefusedWithTheEstimateBeforeAnyWork) {
+  Document doc = document_of(clip_with_times({0.0f, 1.0f, 2.0f}));
+  const Document before = doc;
+  auto r = retime_with(doc, [](RetimeOptions& o) { o.fps = 1e9; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "--fps 1e9 over 2 s would write 2e9 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+  EXPECT_EQ(r.error().pointer, "/animations/0");
+  EXPECT_EQ(doc.json, before.json);
+}
+
+TEST(RetimeLimits, KeyTimesSpanning3e38SecondsAreTheInputsFault) {
+  Document doc = document_of(huge_span_clip());
+  auto r = retime_with(doc, [](RetimeOptions& o) { o.fps = 30; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
+  EXPECT_EQ(r.error().message, "--fps 30 over 3e38 s would write 9e39 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+  EXPECT_EQ(r.error().pointer, "/animations/0");
+}
+
+TEST(RetimeLimits, AScaleThatMakesTheGridAbsurdIsTheOptionsFault) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = retime_with(doc, [](RetimeOptions& o) {
+    o.scale = 1e7;
+    o.fps = 30;
+  });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("--fps 30 over 1e7 s would write 3e8 keys per track"), std::string::npos)
+      << r.error().message;
+}
+
+TEST(RetimeLimits, AScalePastFloatRangeIsRefusedBeforeScaling) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = retime_with(doc, [](RetimeOptions& o) { o.scale = 1e39; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message,
+            "--scale 1e39 takes the last key (at 1 s) to 1e39 s, which is beyond the range of glTF key times "
+            "(float32, at most 3.4e38 s)");
+}
+
+TEST(RetimeLimits, TheTotalOverEveryTrackIsBounded) {
+  // Fox: 3 animations; at 1e6 keys per second its first (3.4 s, 21 tracks) passes the limit per
+  // track but not the limit in all.
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  auto r = retime_with(doc, [](RetimeOptions& o) { o.fps = 1e6; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("in all; at most 67108864 (kMaxTotalKeys)"), std::string::npos) << r.error().message;
+}
+
+TEST(RetimeLimits, AHugeDurationIsRefused) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = retime_with(doc, [](RetimeOptions& o) { o.duration_s = 1e300; });
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("beyond float range"), std::string::npos) << r.error().message;
 }
 
 }  // namespace

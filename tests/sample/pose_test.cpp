@@ -1,4 +1,6 @@
 // Whole-document poses: apply_clip over a rest pose, and world matrices in any node order.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "libanim/gltf/animation_io.h"
@@ -76,6 +78,24 @@ TEST(Pose, WorldMatricesHandleChildrenListedBeforeParents) {
   world_matrices(parents, local, world);
   EXPECT_TRUE(vec_near(glm::vec3(world[0][3]), glm::vec3(9, 0, 0), kPositionTolerance_m));
   EXPECT_TRUE(mat_near(world[1], to_matrix(local[1]), kUnitTolerance));
+}
+
+TEST(Pose, WorldMatricesStopOnAParentCycle) {
+  // Validation at load refuses cycles; the walk must still end if one slips through. 2 is a root,
+  // 0 and 1 are each other's parent.
+  const std::vector<int> parents{1, 0, -1};
+  std::vector<Transform> local(3);
+  local[0].translation = glm::vec3(1, 0, 0);
+  local[1].translation = glm::vec3(0, 1, 0);
+  local[2].translation = glm::vec3(0, 0, 1);
+  std::vector<glm::mat4> world;
+  world_matrices(parents, local, world);
+  ASSERT_EQ(world.size(), 3u);
+  EXPECT_TRUE(mat_near(world[2], to_matrix(local[2]), kUnitTolerance));
+  // Each node of the cycle gets a finite matrix built from the two translations.
+  for (int n = 0; n < 2; ++n)
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) EXPECT_TRUE(std::isfinite(world[n][c][r]));
 }
 
 TEST(Pose, RestPosePlusClipMatchesTheAssetsKeys) {
