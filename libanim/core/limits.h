@@ -26,4 +26,12 @@ inline constexpr std::size_t kMaxDecodedBytes = std::size_t{1} << 30;
 // budget that remains.
 inline constexpr std::size_t kMaxUriFileBytes = std::size_t{1} << 30;
 
+// Bytes of new vertex data one bake-skin --frames run may write (a morph target per frame, the
+// one-hot weights): 1 GiB, refused with the estimate before anything is allocated.
+inline constexpr std::size_t kMaxBakeBytes = std::size_t{1} << 30;
+
+// Vertex updates one bake may make: frames x vertices x (1 + morph targets read), 2^31 (seconds
+// of work on one core).
+inline constexpr std::size_t kMaxBakeVertexWork = std::size_t{1} << 31;
+
 }  // namespace anim

@@ -3,10 +3,13 @@
 #include "libanim/ops/bake_skin.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 
+#include "libanim/core/limits.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/draco_mesh.h"
@@ -38,6 +41,30 @@ bool is_skinned_semantic(const std::string& semantic) {
   return semantic == "POSITION" || semantic == "NORMAL" || semantic == "TANGENT";
 }
 
+// The accessor `value` names, of one of `types`. Checked here although the reader validates
+// references at load: the reads below trust the index and the element size, so a dangling index or
+// a wrong type must never reach them.
+Result<int> accessor_ref(const Document& doc, const Json& value, std::initializer_list<const char*> types,
+                         const std::string& what, const std::string& at) {
+  if (!value.is_number_integer()) return bad(what + " must be an accessor index", at);
+  const std::size_t count = count_of(doc.json, "accessors");
+  const bool in_range = value.is_number_unsigned() ? value.get<std::uint64_t>() < count
+                                                   : value.get<std::int64_t>() >= 0 && static_cast<std::uint64_t>(value.get<std::int64_t>()) < count;
+  if (!in_range)
+    return bad(what + " names accessor " + value.dump() + ", but the file has " + std::to_string(count) + " accessors", at);
+  const auto index = static_cast<std::size_t>(value.get<std::uint64_t>());
+  const Json& acc = doc.json["accessors"][index];
+  const std::string type = acc.is_object() && acc.contains("type") && acc["type"].is_string() ? acc["type"].get<std::string>() : "";
+  std::string allowed;
+  for (const char* t : types) {
+    if (type == t) return static_cast<int>(index);
+    allowed += (allowed.empty() ? "" : " or ") + std::string(t);
+  }
+  return bad(what + " must be a " + allowed + " accessor, not " + (type.empty() ? "an accessor without a type" : "'" + type + "'") +
+                 " (" + pointer_to("accessors", index) + ")",
+             at);
+}
+
 // Decoded Draco bytes (tightly packed, the accessor's format) as numbers.
 double component_at(const DecodedAttribute& a, std::size_t i) {
   const std::uint8_t* p = a.bytes.data() + i * component_size(a.component_type);
@@ -60,6 +87,7 @@ std::vector<float> decoded_floats(const DecodedAttribute& a) {
 
 // One primitive's vertex data as read from the file (before morphing, normalising and skinning).
 struct PrimitiveData {
+  bool skinned = true;  // false: a morph-only mesh (no influences read or removed)
   std::size_t vertex_count = 0;
   std::vector<float> positions, normals, tangents;
   std::vector<std::vector<float>> target_positions, target_normals, target_tangents;  // 3 per vertex
@@ -78,8 +106,10 @@ struct Attribute {
 Result<std::vector<float>> read_floats(const Document& doc, const Json& attributes, const std::string& semantic,
                                        std::size_t components, std::size_t vertex_count, const std::string& where) {
   const std::string at = where + "/" + semantic;
-  if (!attributes[semantic].is_number_integer()) return bad(semantic + " must be an accessor index", at);
-  auto values = read_accessor_floats(doc, attributes[semantic].get<int>());
+  static constexpr const char* kTypeOf[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
+  auto index = accessor_ref(doc, attributes[semantic], {kTypeOf[components]}, semantic, at);
+  if (!index) return index.error();
+  auto values = read_accessor_floats(doc, *index);
   if (!values) return make_error(values.error().code, values.error().message, values.error().pointer.empty() ? at : values.error().pointer);
   if (vertex_count != 0 && values->size() != vertex_count * components)
     return bad(semantic + " holds " + std::to_string(values->size() / std::max<std::size_t>(1, components)) +
@@ -88,23 +118,24 @@ Result<std::vector<float>> read_floats(const Document& doc, const Json& attribut
   return values;
 }
 
-Result<PrimitiveData> read_primitive(const Document& doc, int mesh, std::size_t index) {
+Result<PrimitiveData> read_primitive(const Document& doc, int mesh, std::size_t index, bool skinned) {
   const std::string where = primitive_pointer(mesh, index);
   const Json& prim = doc.json["meshes"][mesh]["primitives"][index];
   if (!prim.contains("attributes") || !prim["attributes"].is_object()) return bad("missing 'attributes'", where);
   const Json& attributes = prim["attributes"];
   const std::string aw = where + "/attributes";
   PrimitiveData data;
-  if (!attributes.contains("POSITION")) return bad("a skinned primitive needs POSITION", aw);
-  if (!attributes.contains("JOINTS_0") || !attributes.contains("WEIGHTS_0"))
+  data.skinned = skinned;
+  if (!attributes.contains("POSITION")) return bad(std::string("a ") + (skinned ? "skinned" : "morphed") + " primitive needs POSITION", aw);
+  if (skinned && (!attributes.contains("JOINTS_0") || !attributes.contains("WEIGHTS_0")))
     return bad("a primitive of a skinned mesh needs JOINTS_0 and WEIGHTS_0", aw);
-  const bool second_set = attributes.contains("JOINTS_1") || attributes.contains("WEIGHTS_1");
+  const bool second_set = skinned && (attributes.contains("JOINTS_1") || attributes.contains("WEIGHTS_1"));
   if (second_set && !(attributes.contains("JOINTS_1") && attributes.contains("WEIGHTS_1")))
     return bad("JOINTS_1 and WEIGHTS_1 must come together", aw);
-  if (attributes.contains("JOINTS_2") || attributes.contains("WEIGHTS_2"))
+  if (skinned && (attributes.contains("JOINTS_2") || attributes.contains("WEIGHTS_2")))
     return make_error(ErrorCode::kUnsupported, "more than 8 influences per vertex (JOINTS_2) are not supported", aw);
   data.per_vertex = second_set ? 8 : 4;
-  const int sets = second_set ? 2 : 1;
+  const int sets = !skinned ? 0 : second_set ? 2 : 1;
   std::vector<std::vector<float>> weight_sets(sets);
   std::vector<std::vector<std::uint32_t>> joint_sets(sets);
 
@@ -132,7 +163,7 @@ Result<PrimitiveData> read_primitive(const Document& doc, int mesh, std::size_t 
     // vertices, so they could not line up with the decoded ones.
     for (const auto& [semantic, acc] : attributes.items()) {
       const bool compressed = std::any_of(decoded->attributes.begin(), decoded->attributes.end(),
-                                          [&](const DecodedAttribute& a) { return a.semantic == semantic; });
+                                          [&name = semantic](const DecodedAttribute& a) { return a.semantic == name; });
       if (!compressed) return make_error(ErrorCode::kUnsupported, semantic + " is not in the Draco data", aw + "/" + semantic);
     }
     data.decoded = std::move(*decoded);
@@ -156,8 +187,9 @@ Result<PrimitiveData> read_primitive(const Document& doc, int mesh, std::size_t 
       auto w = read_floats(doc, attributes, ws, 4, data.vertex_count, aw);
       if (!w) return w.error();
       weight_sets[s] = std::move(*w);
-      if (!attributes[js].is_number_integer()) return bad(js + " must be an accessor index", aw + "/" + js);
-      auto j = read_accessor_uints(doc, attributes[js].get<int>());
+      auto joints_index = accessor_ref(doc, attributes[js], {"VEC4"}, js, aw + "/" + js);
+      if (!joints_index) return joints_index.error();
+      auto j = read_accessor_uints(doc, *joints_index);
       if (!j) return j.error();
       joint_sets[s] = std::move(*j);
     }
@@ -223,10 +255,9 @@ Result<SkinData> read_skin(const Document& doc, int index) {
   data.inverse_binds.assign(data.joints.size(), glm::mat4(1.0f));
   if (skin.contains("inverseBindMatrices")) {
     const std::string iw = where + "/inverseBindMatrices";
-    if (!skin["inverseBindMatrices"].is_number_integer()) return bad("must be an accessor index", iw);
-    const int acc = skin["inverseBindMatrices"].get<int>();
-    if (doc.json["accessors"][acc].value("type", "") != "MAT4") return bad("inverse bind matrices must be MAT4", iw);
-    auto m = read_accessor_floats(doc, acc);
+    auto acc = accessor_ref(doc, skin["inverseBindMatrices"], {"MAT4"}, "inverseBindMatrices", iw);
+    if (!acc) return acc.error();
+    auto m = read_accessor_floats(doc, *acc);
     if (!m) return m.error();
     if (m->size() < data.joints.size() * 16) return bad("fewer inverse bind matrices than joints", iw);
     for (std::size_t k = 0; k < data.joints.size(); ++k) std::memcpy(&data.inverse_binds[k][0][0], m->data() + k * 16, 64);
@@ -235,16 +266,29 @@ Result<SkinData> read_skin(const Document& doc, int index) {
 }
 
 // The morph weights in effect on `node`: an animated value, else the node's, else the mesh's.
-std::vector<float> morph_weights(const Document& doc, const Pose& pose, int node, int mesh, std::size_t targets) {
+Result<std::vector<float>> morph_weights(const Document& doc, const Pose& pose, int node, int mesh, std::size_t targets) {
   std::vector<float> w(targets, 0.0f);
   const std::vector<float>* animated =
       static_cast<std::size_t>(node) < pose.weights.size() && !pose.weights[node].empty() ? &pose.weights[node] : nullptr;
   const Json* fixed = nullptr;
-  if (doc.json["nodes"][node].contains("weights")) fixed = &doc.json["nodes"][node]["weights"];
-  else if (doc.json["meshes"][mesh].contains("weights")) fixed = &doc.json["meshes"][mesh]["weights"];
+  std::string where;
+  if (doc.json["nodes"][node].contains("weights")) {
+    fixed = &doc.json["nodes"][node]["weights"];
+    where = pointer_to("nodes", node) + "/weights";
+  } else if (doc.json["meshes"][mesh].contains("weights")) {
+    fixed = &doc.json["meshes"][mesh]["weights"];
+    where = pointer_to("meshes", mesh) + "/weights";
+  }
   for (std::size_t k = 0; k < targets; ++k) {
-    if (animated && k < animated->size()) w[k] = (*animated)[k];
-    else if (!animated && fixed && fixed->is_array() && k < fixed->size() && (*fixed)[k].is_number()) w[k] = (*fixed)[k].get<float>();
+    if (animated && k < animated->size()) {
+      w[k] = (*animated)[k];
+    } else if (!animated && fixed && fixed->is_array() && k < fixed->size()) {
+      // A double beyond float's range does not convert (undefined behaviour): checked first.
+      const Json& v = (*fixed)[k];
+      if (!v.is_number() || !(std::fabs(v.get<double>()) <= FLT_MAX))
+        return bad("a morph weight must be a finite number", where + "/" + std::to_string(k));
+      w[k] = static_cast<float>(v.get<double>());
+    }
   }
   return w;
 }
@@ -253,7 +297,7 @@ std::vector<float> morph_weights(const Document& doc, const Pose& pose, int node
 struct NodeBake {
   int node = -1;
   int mesh = -1;
-  int skin = -1;
+  int skin = -1;  // -1: a morph-only mesh (no skin): baked by its weights alone
   bool in_place = false;  // takes over the original mesh (every user of that mesh is baked)
   std::vector<Influences> influences;  // per primitive, normalised for this skin
 };
@@ -285,20 +329,36 @@ struct Skinned {
   std::vector<float> positions, normals, tangents;
 };
 
-Result<Skinned> skin_primitive(const Document& doc, const PrimitiveData& data, const Influences& influences,
-                               const SkinData& skin, const Posed& posed, const NodeBake& bake, SkinMethod method,
+// Unit normals (3 floats each) and tangents (xyz of 4) after morphing, as skinning leaves them.
+void renormalise(std::vector<float>& v, int stride) {
+  for (std::size_t i = 0; i + stride <= v.size(); i += stride) {
+    const glm::vec3 d(v[i], v[i + 1], v[i + 2]);
+    const float len = glm::length(d);
+    if (len > 0.0f)
+      for (int c = 0; c < 3; ++c) v[i + c] /= len;
+  }
+}
+
+// skin == nullptr: a morph-only mesh, morphed and left in the node's space.
+Result<Skinned> skin_primitive(const Document& doc, const PrimitiveData& data, const Influences* influences,
+                               const SkinData* skin, const Posed& posed, const NodeBake& bake, SkinMethod method,
                                int threads) {
-  const glm::mat4& global = posed.world[bake.node];
-  if (!(std::fabs(glm::determinant(global)) > 1e-30f))
-    return bad("the skinned mesh node's global transform is singular", pointer_to("nodes", bake.node));
-  std::vector<glm::mat4> joint_globals(skin.joints.size()), joints(skin.joints.size());
-  for (std::size_t k = 0; k < skin.joints.size(); ++k) joint_globals[k] = posed.world[skin.joints[k]];
-  joint_matrices(glm::inverse(global), joint_globals, skin.inverse_binds, joints);
-  const SkinPalette palette(joints, method);
+  SkinPalette palette;
+  if (skin) {
+    const glm::mat4& global = posed.world[bake.node];
+    if (!(std::fabs(glm::determinant(global)) > 1e-30f))
+      return bad("the skinned mesh node's global transform is singular", pointer_to("nodes", bake.node));
+    std::vector<glm::mat4> joint_globals(skin->joints.size()), joints(skin->joints.size());
+    for (std::size_t k = 0; k < skin->joints.size(); ++k) joint_globals[k] = posed.world[skin->joints[k]];
+    joint_matrices(glm::inverse(global), joint_globals, skin->inverse_binds, joints);
+    palette = SkinPalette(joints, method);
+  }
 
   std::vector<float> positions = data.positions, normals = data.normals, tangents = data.tangents;
   if (!data.target_positions.empty()) {
-    const std::vector<float> w = morph_weights(doc, posed.pose, bake.node, bake.mesh, data.target_positions.size());
+    auto weights = morph_weights(doc, posed.pose, bake.node, bake.mesh, data.target_positions.size());
+    if (!weights) return weights.error();
+    const std::vector<float>& w = *weights;
     auto morph = [&](std::vector<float>& base, const std::vector<std::vector<float>>& targets, int stride) {
       if (targets.empty() || base.empty()) return;
       if (stride == 3) {
@@ -320,10 +380,18 @@ Result<Skinned> skin_primitive(const Document& doc, const PrimitiveData& data, c
     morph(tangents, data.target_tangents, 4);
   }
   Skinned out;
+  if (!skin) {
+    renormalise(normals, 3);
+    renormalise(tangents, 4);
+    out.positions = std::move(positions);
+    out.normals = std::move(normals);
+    out.tangents = std::move(tangents);
+    return out;
+  }
   out.positions.resize(positions.size());
   out.normals.resize(normals.size());
   out.tangents.resize(tangents.size());
-  const SkinInput in{positions, normals, tangents, &influences};
+  const SkinInput in{positions, normals, tangents, influences};
   skin_vertices_parallel(in, palette, SkinOutput{out.positions, out.normals, out.tangents}, threads);
   return out;
 }
@@ -363,7 +431,7 @@ Json plain_primitive(Document& doc, const Json& original, const PrimitiveData& d
   Json prim = original;
   Json& attributes = prim["attributes"];
   for (auto it = attributes.begin(); it != attributes.end();)
-    it = is_influence(it.key()) ? attributes.erase(it) : std::next(it);
+    it = is_influence(it.key()) && data.skinned ? attributes.erase(it) : std::next(it);
   if (data.draco) {
     for (const DecodedAttribute& a : data.decoded.attributes)
       if (!is_influence(a.semantic) && !is_skinned_semantic(a.semantic))
@@ -399,18 +467,31 @@ Result<Json> draco_primitive(Document& doc, const Json& original, const Primitiv
   if (!s.tangents.empty()) add("TANGENT", s.tangents, 4);
   if (data.draco) {
     for (const DecodedAttribute& a : data.decoded.attributes)
-      if (!is_influence(a.semantic) && !is_skinned_semantic(a.semantic)) add(a.semantic, decoded_floats(a), a.components);
+      if (!(is_influence(a.semantic) && data.skinned) && !is_skinned_semantic(a.semantic)) add(a.semantic, decoded_floats(a), a.components);
     mesh.indices = data.decoded.indices;
   } else {
     for (const auto& [semantic, acc] : original["attributes"].items()) {
-      if (is_influence(semantic) || is_skinned_semantic(semantic)) continue;
-      auto values = read_accessor_floats(doc, acc.get<int>());
+      if ((is_influence(semantic) && data.skinned) || is_skinned_semantic(semantic)) continue;
+      auto index = accessor_ref(doc, acc, {"SCALAR", "VEC2", "VEC3", "VEC4"}, semantic, where + "/attributes/" + semantic);
+      if (!index) return index.error();
+      auto values = read_accessor_floats(doc, *index);
       if (!values) return values.error();
-      add(semantic, *values, type_components(doc.json["accessors"][acc.get<int>()].value("type", "VEC3")));
+      const std::size_t components = type_components(doc.json["accessors"][*index]["type"].get<std::string>());
+      if (values->size() != data.vertex_count * components)
+        return bad(semantic + " holds " + std::to_string(values->size() / components) + " elements, POSITION " +
+                       std::to_string(data.vertex_count),
+                   where + "/attributes/" + semantic);
+      add(semantic, *values, static_cast<int>(components));
     }
     if (original.contains("indices")) {
-      auto indices = read_accessor_uints(doc, original["indices"].get<int>());
+      auto index = accessor_ref(doc, original["indices"], {"SCALAR"}, "indices", where + "/indices");
+      if (!index) return index.error();
+      auto indices = read_accessor_uints(doc, *index);
       if (!indices) return indices.error();
+      for (const std::uint32_t i : *indices)
+        if (i >= data.vertex_count)
+          return bad("index " + std::to_string(i) + " names no vertex (POSITION has " + std::to_string(data.vertex_count) + ")",
+                     where + "/indices");
       mesh.indices = std::move(*indices);
     } else {
       mesh.indices.resize(data.vertex_count);
@@ -565,6 +646,25 @@ void remove_orphaned_skins(Json& json, const std::vector<char>& used_before) {
     json["skins"] = std::move(kept);
 }
 
+// More threads than this only cost memory on any machine the tools run on (each holds a frame).
+constexpr int kMaxBakeThreads = 256;
+
+bool has_targets(const Json& mesh) {
+  if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) return false;
+  for (const Json& p : mesh["primitives"])
+    if (p.is_object() && p.contains("targets") && p["targets"].is_array() && !p["targets"].empty()) return true;
+  return false;
+}
+
+// Morph targets a primitive has (each a vertex-sized array read per frame).
+std::size_t targets_of(const PrimitiveData& d) { return d.target_positions.size() + d.target_normals.size() + d.target_tangents.size(); }
+
+std::string bytes_text(double bytes) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.3g GiB", bytes / double(std::size_t{1} << 30));
+  return text;
+}
+
 Result<void> check_options(const BakeSkinOptions& o) {
   if (o.mode == BakeMode::kFrames) {
     if (!(std::isfinite(o.fps) && o.fps > 0 && o.fps <= 1000))
@@ -575,7 +675,9 @@ Result<void> check_options(const BakeSkinOptions& o) {
   }
   if (o.time_s && o.animation.empty()) return make_error(ErrorCode::kUsage, "--time needs --anim (without it the rest pose is baked)");
   if (o.time_s && !std::isfinite(*o.time_s)) return make_error(ErrorCode::kUsage, "--time must be a finite number");
-  if (o.threads < 0) return make_error(ErrorCode::kUsage, "--threads must be 0 (all cores) or more");
+  if (o.threads < 0 || o.threads > kMaxBakeThreads)
+    return make_error(ErrorCode::kUsage, "--threads must be 0 (all cores) to " + std::to_string(kMaxBakeThreads) + ", not " +
+                                             std::to_string(o.threads));
   return {};
 }
 
@@ -602,27 +704,45 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
       return bad("mesh is not a mesh of this file", where + "/mesh");
     const int mesh = node["mesh"].get<int>();
     ++users[mesh];
-    if (!node.contains("skin")) continue;
-    if (!node["skin"].is_number_integer() || node["skin"].get<long long>() < 0 || node["skin"].get<std::size_t>() >= skin_count)
+    // A mesh with morph targets and no skin is baked by its weights alone.
+    const bool skinned = node.contains("skin");
+    if (!skinned && !has_targets(doc.json["meshes"][mesh])) continue;
+    if (skinned && (!node["skin"].is_number_integer() || node["skin"].get<long long>() < 0 ||
+                    node["skin"].get<std::size_t>() >= skin_count))
       return bad("skin is not a skin of this file", where + "/skin");
-    const std::string name = doc.json["meshes"][mesh].value("name", "");
+    const Json& mesh_json = doc.json["meshes"][mesh];
+    const std::string name = mesh_json.is_object() && mesh_json.contains("name") && mesh_json["name"].is_string()
+                                 ? mesh_json["name"].get<std::string>()
+                                 : "";
     const std::string shown = name.empty() ? "#" + std::to_string(mesh) : "'" + name + "'";
     if (skinned_names.find(shown) == std::string::npos) skinned_names += (skinned_names.empty() ? "" : ", ") + shown;
     if (!options.mesh.empty() && name != options.mesh) continue;
+    if (!skinned && options.mode == BakeMode::kFrames) {
+      // Its weights animation is already vertex animation that every viewer plays: kept.
+      report.warnings.push_back({"mesh " + shown + " has morph targets and no skin: its weights animation is already "
+                                 "vertex animation, so --frames keeps it as it is", where});
+      continue;
+    }
     NodeBake b;
     b.node = static_cast<int>(i);
     b.mesh = mesh;
-    b.skin = node["skin"].get<int>();
+    b.skin = skinned ? node["skin"].get<int>() : -1;
     bakes.push_back(std::move(b));
   }
-  if (skinned_names.empty()) return bad("no skinned mesh to bake (no node has both 'mesh' and 'skin')", "/nodes");
+  if (skinned_names.empty())
+    return make_error(ErrorCode::kUnsupported, "nothing to bake: no node has a skin or a mesh with morph targets", "/nodes");
+  if (bakes.empty() && options.mode == BakeMode::kFrames && options.mesh.empty()) {
+    ANIM_TRY(find_animation(doc, options.animation));
+    return report;  // only morph-only meshes, kept as they are (see the warnings)
+  }
   if (bakes.empty())
-    return make_error(ErrorCode::kUsage, "no skinned mesh named '" + options.mesh + "' (have " + skinned_names + ")", "/meshes");
+    return make_error(ErrorCode::kUsage, "no skinned or morphed mesh named '" + options.mesh + "' (have " + skinned_names + ")",
+                      "/meshes");
   // Only skins the bake leaves unused are dropped, not those the input itself left unused.
   std::vector<char> skin_used_before(skin_count, 0);
   for (std::size_t i = 0; i < node_count; ++i)
     if (doc.json["nodes"][i].contains("mesh") && doc.json["nodes"][i].contains("skin"))
-      skin_used_before[doc.json["nodes"][i]["skin"].get<std::size_t>()] = 1;
+      skin_used_before[doc.json["nodes"][i]["skin"].get<std::size_t>()] = 1;  // range-checked above
   std::vector<int> baked_users(mesh_count, 0);
   for (const NodeBake& b : bakes) ++baked_users[b.mesh];
   std::vector<char> taken(mesh_count, 0);
@@ -661,36 +781,47 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
     times.push_back(static_cast<float>(t));
   } else {
     const double start = clip->start_s(), end = clip->end_s();
-    const auto steps = static_cast<std::size_t>(std::floor((end - start) * options.fps + 1e-6));
+    // The frame count is checked as a double before it becomes an integer (key times may span
+    // 3e38 s); the rest of the work is checked once the meshes are read.
+    const double steps_d = std::floor((end - start) * options.fps + 1e-6);
+    if (!(steps_d + 2 <= static_cast<double>(kMaxKeysPerTrack)))
+      return make_error(ErrorCode::kUsage,
+                        "--frames at " + std::to_string(options.fps) + " fps over " + std::to_string(end - start) +
+                            " s would bake " + std::to_string(steps_d + 2) + " frames, more than the " +
+                            std::to_string(kMaxKeysPerTrack) + " keys a track may have; lower --fps or bake --time instants",
+                        pointer_to("animations", animation));
+    const auto steps = static_cast<std::size_t>(steps_d);
     for (std::size_t k = 0; k <= steps; ++k) times.push_back(static_cast<float>(start + k / options.fps));
     if (times.back() < end - 1e-6) times.push_back(static_cast<float>(end));
     report.frame_count = times.size();
   }
 
   // Read each mesh and skin once, validate the influences against every skin that uses them.
-  std::map<int, std::vector<PrimitiveData>> meshes;
+  // Keyed by (mesh, skinned): a mesh used with and without a skin is read both ways.
+  std::map<std::pair<int, bool>, std::vector<PrimitiveData>> meshes;
   std::map<int, SkinData> skins;
   for (NodeBake& b : bakes) {
-    if (!skins.count(b.skin)) {
+    if (b.skin >= 0 && !skins.count(b.skin)) {
       auto s = read_skin(doc, b.skin);
       if (!s) return s.error();
       skins.emplace(b.skin, std::move(*s));
     }
-    const bool first_use = !meshes.count(b.mesh);
+    const bool first_use = !meshes.count({b.mesh, b.skin >= 0});
     if (first_use) {
       const Json& mesh = doc.json["meshes"][b.mesh];
       if (!mesh.contains("primitives") || !mesh["primitives"].is_array())
         return bad("a mesh needs 'primitives'", pointer_to("meshes", b.mesh));
       std::vector<PrimitiveData> prims;
       for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
-        auto data = read_primitive(doc, b.mesh, p);
+        auto data = read_primitive(doc, b.mesh, p, b.skin >= 0);
         if (!data) return data.error();
         prims.push_back(std::move(*data));
       }
-      meshes.emplace(b.mesh, std::move(prims));
+      meshes.emplace(std::make_pair(b.mesh, b.skin >= 0), std::move(prims));
     }
+    const auto& prims = meshes.at({b.mesh, b.skin >= 0});
+    if (b.skin < 0) continue;  // morph-only: no influences
     const SkinData& skin = skins.at(b.skin);
-    const auto& prims = meshes.at(b.mesh);
     for (std::size_t p = 0; p < prims.size(); ++p) {
       const PrimitiveData& d = prims[p];
       const std::string aw = primitive_pointer(b.mesh, p) + "/attributes/";
@@ -716,6 +847,35 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
     }
   }
 
+  // The work and the output the bake asks for, refused before anything is allocated for it:
+  // every frame reads each primitive's vertices and morph targets and writes one morph target per
+  // frame (positions, normals, tangents), plus the one-hot weights (frames x frames).
+  {
+    double vertex_work = 0, target_bytes = 0;
+    std::size_t vertex_total = 0;
+    for (const NodeBake& b : bakes)
+      for (const PrimitiveData& d : meshes.at({b.mesh, b.skin >= 0})) {
+        const double v = static_cast<double>(d.vertex_count);
+        vertex_total += d.vertex_count;
+        vertex_work += v * (1.0 + static_cast<double>(targets_of(d)));
+        target_bytes += v * 4.0 * (3.0 + (d.normals.empty() ? 0.0 : 3.0) + (d.tangents.empty() ? 0.0 : 3.0));
+      }
+    const double frames = static_cast<double>(times.size());
+    const double work = frames * vertex_work;
+    const double bytes = options.mode == BakeMode::kFrames ? frames * target_bytes + frames * frames * 4.0 : 0.0;
+    const std::string what = std::to_string(times.size()) + " frame" + (times.size() == 1 ? "" : "s") + " of " +
+                             std::to_string(vertex_total) + " vertices";
+    if (work > static_cast<double>(kMaxBakeVertexWork))
+      return make_error(ErrorCode::kUsage,
+                        "the bake would make " + std::to_string(work) + " vertex updates (" + what +
+                            ", morph targets included), more than the " + std::to_string(kMaxBakeVertexWork) +
+                            " a bake may do; lower --fps or bake --time instants");
+    if (bytes > static_cast<double>(kMaxBakeBytes))
+      return make_error(ErrorCode::kUsage, "--frames would write " + bytes_text(bytes) + " of morph targets and weights (" +
+                                               what + "), more than the " + bytes_text(double(kMaxBakeBytes)) +
+                                               " a bake may write; lower --fps or bake --time instants");
+  }
+
   // Pose and skin every node at every instant. Frames run in parallel; one instant splits vertices.
   const Clip* clip_ptr = clip ? &*clip : nullptr;
   std::vector<std::vector<std::vector<Skinned>>> results(times.size());  // [frame][bake][primitive]
@@ -726,10 +886,12 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
     const Posed posed = pose_at(*tree, clip_ptr, times[f]);
     results[f].resize(bakes.size());
     for (std::size_t b = 0; b < bakes.size() && !failed[f]; ++b) {
-      const auto& prims = meshes.at(bakes[b].mesh);
+      const auto& prims = meshes.at({bakes[b].mesh, bakes[b].skin >= 0});
       for (std::size_t p = 0; p < prims.size(); ++p) {
-        auto s = skin_primitive(doc, prims[p], bakes[b].influences[p], skins.at(bakes[b].skin), posed, bakes[b],
-                                options.method, vertex_threads);
+        const bool skinned = bakes[b].skin >= 0;
+        auto s = skin_primitive(doc, prims[p], skinned ? &bakes[b].influences[p] : nullptr,
+                                skinned ? &skins.at(bakes[b].skin) : nullptr, posed, bakes[b], options.method,
+                                vertex_threads);
         if (!s) {
           errors[f] = s.error();
           failed[f] = 1;
@@ -748,7 +910,7 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
   int times_accessor = -1;
   for (std::size_t b = 0; b < bakes.size(); ++b) {
     const NodeBake& bake = bakes[b];
-    const auto& prims = meshes.at(bake.mesh);
+    const auto& prims = meshes.at({bake.mesh, bake.skin >= 0});
     Json mesh = original_meshes[bake.mesh];
     std::size_t vertices = 0;
     for (std::size_t p = 0; p < prims.size(); ++p) {

@@ -51,13 +51,19 @@ struct BakeSkinReport {
   std::vector<BakeSkinWarning> warnings;
 };
 
-// Bakes the selected skinned nodes. Errors: kUsage for option values (fps, --time without an
-// animation, --frames without one, --draco with --frames, an unknown animation or mesh name);
-// kBadInput for a document without skinned meshes, a joint index out of range, influences or
-// targets whose counts differ from POSITION's, or a mesh node whose global transform is singular;
-// kUnsupported for Draco output of non-triangle primitives or Draco primitives with morph targets.
+// Bakes the selected skinned nodes, and the nodes whose mesh has morph targets and no skin (by
+// their weights alone, in the node's space; --frames keeps those as they are, with a warning: their
+// weights animation already is vertex animation). Errors: kUsage for option values (fps, threads,
+// --time without an animation, --frames without one, --draco with --frames, an unknown animation
+// or mesh name) and for --frames asking for more than kMaxKeysPerTrack frames, kMaxBakeVertexWork
+// vertex updates or kMaxBakeBytes of output (the estimate in the message, checked before anything
+// is allocated); kBadInput for a joint index out of range, an accessor reference past the end or
+// of the wrong type, influences or targets whose counts differ from POSITION's, a non-finite morph
+// weight, or a mesh node whose global transform is singular; kUnsupported for a document with
+// nothing to bake (no skin, no morph targets), Draco output of non-triangle primitives or Draco
+// primitives with morph targets.
 // Warnings (in the report): a time outside the animation (clamped), vertices whose weights sum to 0
-// (they keep their unskinned position).
+// (they keep their unskinned position), morph-only meshes kept by --frames.
 Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options);
 
 }  // namespace anim

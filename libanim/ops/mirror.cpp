@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/ops/copy.h"
 #include "libanim/track/concat.h"
@@ -122,9 +124,51 @@ Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& optio
   }
   std::vector<std::string> names(nodes);
   for (std::size_t n = 0; n < nodes; ++n) names[n] = node_name(doc, static_cast<int>(n));
-  const std::vector<int> pair = pair_by_name(names, options.pairs.empty() ? default_pair_rules() : options.pairs);
-  std::vector<glm::quat> world_rotation(nodes);
+  const std::function<std::string(int)> label = [&](int n) { return node_label(doc, n); };
+  // --pair rules with '*' are name conventions; a plain A=B pairs two nodes outright.
+  PairingInput pairing_input;
+  std::vector<PairRule> rules;
+  for (const PairRule& rule : options.pairs) {
+    if (rule.left.find('*') != std::string::npos) {
+      rules.push_back(rule);
+      continue;
+    }
+    auto a = find_node(doc, rule.left, "--pair");
+    if (!a) return a.error();
+    auto b = find_node(doc, rule.right, "--pair");
+    if (!b) return b.error();
+    pairing_input.forced.push_back({*a, *b});
+  }
+  if (rules.empty()) rules = default_pair_rules();
   const auto world = world_matrices(*tree);
+  pairing_input.parents = tree->parents;
+  pairing_input.by_name = pair_by_name(names, rules);
+  pairing_input.plane = options.plane;
+  for (std::size_t n = 0; n < nodes; ++n) pairing_input.rest_position.push_back(glm::vec3(world[n][3]));
+  auto pairing = pair_joints(pairing_input, label);
+  if (!pairing) return pairing.error();
+  const std::vector<int>& pair = pairing->pair;
+  // Name pairs the skeleton rejects: one warning per pair it gave other partners, one per reason
+  // for the pairs it gave none (a wrong --plane rejects every pair for one reason).
+  std::map<std::string, std::vector<std::string>> unpaired;
+  for (const auto& o : pairing->name_overrides) {
+    if (!o.why.empty()) {
+      unpaired[o.why].push_back(label(o.node) + " with " + label(o.by_name));
+      continue;
+    }
+    report.warnings.push_back("the names pair " + label(o.node) + " with " + label(o.by_name) + ", but the skeleton pairs " +
+                              label(o.node) + " with " + label(pair[o.node]) + " and " + label(o.by_name) + " with " +
+                              label(pair[o.by_name]) +
+                              " (parents, bone lengths and rest offsets): the skeleton's pairing is used; --pair A=B overrides it");
+  }
+  for (const auto& [why, pairs] : unpaired) {
+    std::string listed;
+    for (std::size_t k = 0; k < pairs.size() && k < 3; ++k) listed += (k ? ", " : "") + pairs[k];
+    if (pairs.size() > 3) listed += " and " + std::to_string(pairs.size() - 3) + " more";
+    report.warnings.push_back("the names pair " + listed + ", but " + why +
+                              ": the skeleton gives them no partner, so they mirror onto themselves; --pair A=B pairs them");
+  }
+  std::vector<glm::quat> world_rotation(nodes);
   for (std::size_t n = 0; n < nodes; ++n) world_rotation[n] = glm::normalize(from_matrix(world[n]).rotation);
 
   using Target = std::pair<int, TrackPath>;
@@ -185,6 +229,8 @@ Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& optio
   if (report.tracks == 0)
     return make_error(ErrorCode::kUsage, "animation " + animation_label(doc, index) + " has no track on the joints --joints names",
                       where);
+  // Parents that are not partners come only from --pair A=B: the mirror is exact only for
+  // partners whose parents are partners.
   bool hierarchy_warned = false;
   for (const int n : animated) {
     if (pair[n] == n) continue;
@@ -192,28 +238,37 @@ Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& optio
     const int p = tree->parents[n];
     const int q = tree->parents[pair[n]];
     if (!hierarchy_warned && !(p < 0 && q < 0) && (p < 0 || q < 0 || pair[p] != q)) {
-      report.warnings.push_back("joints '" + names[n] + "' and '" + names[pair[n]] +
-                                "' are partners but their parents are not: their mirrored motion is approximate");
+      report.warnings.push_back("joints " + label(n) + " and " + label(pair[n]) +
+                                " are partners but their parents are not: their mirrored motion is approximate");
       hierarchy_warned = true;
     }
   }
-  // A wrong --plane, or a rig that is not symmetric at rest, shows as partners whose rest origins are
-  // not reflections of each other; 1/1000 of the rig's size is far above modelling noise.
-  const int axis = options.plane == MirrorPlane::kX ? 0 : options.plane == MirrorPlane::kY ? 1 : 2;
-  float size = 0.0f;
-  for (const int n : animated)
-    for (const int m : animated) size = std::max(size, glm::length(glm::vec3(world[n][3]) - glm::vec3(world[m][3])));
-  for (const int n : animated) {
-    glm::vec3 reflected = glm::vec3(world[pair[n]][3]);
-    reflected[axis] = -reflected[axis];
-    const float off = glm::length(reflected - glm::vec3(world[n][3]));
-    if (off > 1e-3f * size) {
-      report.warnings.push_back("the rest pose is not symmetric across the " + std::string(1, "xyz"[axis]) +
-                                " plane at '" + names[n] + "' (off by " + std::to_string(off) +
-                                "): the mirrored motion is approximate; check --plane and --pair");
-      break;
-    }
-  }
+  for (const int n : pairing->unmatched)
+    if (animated.count(n))
+      report.warnings.push_back("joint " + label(n) + " has no look-alike under " + label(pair[tree->parents[n]]) +
+                                " (the partner of its parent): it mirrors onto itself");
+  // A rig that is not symmetric at rest, or a wrong --plane, shows as partners whose rest origins
+  // are not reflections of each other: the motion is mirrored exactly, but onto bones that are not
+  // the reflections of their partners.
+  const std::vector<int> checked(animated.begin(), animated.end());
+  const RestAsymmetry asym = rest_asymmetry(pairing_input.rest_position, pair, options.plane, checked);
+  const std::string axis(1, "xyz"[options.plane == MirrorPlane::kX ? 0 : options.plane == MirrorPlane::kY ? 1 : 2]);
+  const float noise = kSymmetricRest * pairing->size;
+  auto shown = [](float v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", v);
+    return std::string(text);
+  };
+  if (asym.largest > noise)
+    report.warnings.push_back("the rest pose is not symmetric across the " + axis + " plane: the largest asymmetry is " +
+                              shown(asym.largest) + " (the file's units; " + shown(100.0f * asym.largest / pairing->size) +
+                              "% of the rig's size " + shown(pairing->size) + ") at " + label(asym.node) +
+                              (pair[asym.node] != asym.node ? " and " + label(pair[asym.node]) : "") +
+                              ": the mirrored motion is approximate there; check --plane and --pair");
+  if (report.pairs > 0 && std::fabs(asym.plane_offset) > noise)
+    report.warnings.push_back("the rig is symmetric about " + axis + " = " + shown(asym.plane_offset) + ", not " + axis +
+                              " = 0 where --plane reflects: the mirrored rig stands " +
+                              shown(2.0f * std::fabs(asym.plane_offset)) + " (the file's units) to the side");
   if (report.pairs == 0)
     report.warnings.push_back("no left/right partners found among the animated joints (see --pair): poses are only reflected");
   ANIM_TRY(validate_all(out, where));

@@ -25,7 +25,8 @@ struct MirrorOptions {
   double close_s = 0.0;             // kClose: seconds, > 0
   std::vector<std::string> joints;  // globs on node names; empty: every track
   MirrorPlane plane = MirrorPlane::kX;
-  std::vector<PairRule> pairs;      // kLeftRight; empty: default_pair_rules()
+  std::vector<PairRule> pairs;      // kLeftRight: rules with '*' replace default_pair_rules();
+                                    // plain A=B pairs two nodes (names, or indices) outright
   std::string name;                 // empty: edit the animation in place; else write a new one
   std::optional<PlayInfo> play;     // nullopt: kTime/kClose make a cycle of weight 1; kLeftRight
                                     // keeps the source's (a new animation copies it, else action)
@@ -42,14 +43,15 @@ struct MirrorReport {
 // kTime and kClose edit every track (or the tracks of the joints --joints matches; a sampler shared
 // with other joints is split) about D = the animation's end, so that all tracks share one cycle.
 // Tracks not selected keep their keys and hold their last value while the others play back.
-// kLeftRight: joint i gets the mirror of its partner's track (see JointMirror); a joint whose
+// kLeftRight: partners by structure, then names (see pair_joints; warnings name the name pairs
+// the structure replaced, the largest rest asymmetry, a symmetry plane off the world origin);
+// joint i gets the mirror of its partner's track (see JointMirror); a joint whose
 // partner has no track on a path gets its partner's mirrored rest value as a one-key track.
-// --joints limits which joints are written. The plane is in world (scene) space. A warning says
-// when partners' rest origins are not reflections of each other (beyond 1/1000 of the rig's size).
+// --joints limits which joints are written. The plane is in world (scene) space.
 // Channels without a node (KHR_animation_pointer) are edited in time in place; a new animation
 // (--name) leaves them out, with a warning.
 // Errors (kUsage): close_s not > 0 or not finite; a glob that matches no node; an unknown animation;
-// no track on the --joints. kBadInput: kTime on an animation with a single key time (zero duration:
+// no track on the --joints; partners nothing decides, or a --pair naming no node or one twice. kBadInput: kTime on an animation with a single key time (zero duration:
 // nothing to mirror); malformed data.
 Result<MirrorReport> mirror(Document& doc, const MirrorOptions& options);
 

@@ -1,9 +1,13 @@
-// Left/right partner names and the reflection of local transforms across a plane.
+// Left/right partners by name and by structure, and the reflection of local transforms across a plane.
 #include "libanim/track/left_right.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <deque>
 #include <map>
+#include <set>
 
 namespace anim {
 namespace {
@@ -73,7 +77,272 @@ void map_vec3(const JointMirror& m, float* v) {
   v[2] = r.z;
 }
 
+int axis_of(MirrorPlane plane) { return plane == MirrorPlane::kX ? 0 : plane == MirrorPlane::kY ? 1 : 2; }
+
+glm::vec3 reflected(glm::vec3 v, int axis) {
+  v[axis] = -v[axis];
+  return v;
+}
+
+std::string fixed(float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+constexpr int kUndecided = -2;
+
+std::string node_pointer(int node) { return "/nodes/" + std::to_string(node); }
+
+// The pairing of one family: the children of a joint without a partner (a == b, or -1 for the scene
+// roots), or the children of partners a and b.
+struct Family {
+  int a = -1;
+  int b = -1;
+};
+
+class Pairer {
+ public:
+  Pairer(const PairingInput& in, const std::function<std::string(int)>& label) : in_(in), label_(label) {}
+
+  Result<Pairing> run() {
+    const std::size_t n = in_.parents.size();
+    children_.assign(n, {});
+    std::vector<int> roots;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in_.parents[i] < 0) {
+        roots.push_back(static_cast<int>(i));
+      } else {
+        children_[in_.parents[i]].push_back(static_cast<int>(i));
+      }
+    }
+    compute_shapes(roots);
+    glm::vec3 lo(0.0f), hi(0.0f);
+    for (std::size_t i = 0; i < n; ++i) {
+      lo = i ? glm::min(lo, in_.rest_position[i]) : in_.rest_position[i];
+      hi = i ? glm::max(hi, in_.rest_position[i]) : in_.rest_position[i];
+    }
+    out_.size = n ? glm::length(hi - lo) : 0.0f;
+    out_.tolerance = kPartnerTolerance * out_.size;
+    length_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      length_[i] = glm::length(in_.rest_position[i] - origin(in_.parents[i]));
+    out_.pair.assign(n, kUndecided);
+    forced_.assign(n, 0);
+    for (const auto& [x, y] : in_.forced) {
+      if (x < 0 || y < 0 || static_cast<std::size_t>(x) >= n || static_cast<std::size_t>(y) >= n)
+        return make_error(ErrorCode::kUsage, "--pair names a node that does not exist", "/nodes");
+      if (x == y || forced_[x] || forced_[y]) {
+        const int twice = forced_[x] || x == y ? x : y;
+        return make_error(ErrorCode::kUsage, "--pair names " + label_(twice) + " twice", node_pointer(twice));
+      }
+      forced_[x] = forced_[y] = 1;
+      out_.pair[x] = y;
+      out_.pair[y] = x;
+    }
+    // Families in breadth-first order, so a family's parents are decided before it is paired.
+    std::deque<Family> queue{{-1, -1}};
+    std::set<std::pair<int, int>> queued;
+    while (!queue.empty()) {
+      const Family f = queue.front();
+      queue.pop_front();
+      std::vector<int> members = f.a < 0 ? roots : children_[f.a];
+      if (f.b != f.a) members.insert(members.end(), children_[f.b].begin(), children_[f.b].end());
+      ANIM_TRY(pair_family(f, members));
+      for (const int x : members) {
+        const int y = out_.pair[x];
+        if (queued.insert({std::min(x, y), std::max(x, y)}).second) queue.push_back({std::min(x, y), std::max(x, y)});
+      }
+    }
+    ANIM_TRY(check_names());
+    return std::move(out_);
+  }
+
+ private:
+  glm::vec3 origin(int node) const { return node >= 0 ? in_.rest_position[node] : glm::vec3(0.0f); }
+
+  // Equal integers for isomorphic subtrees (children as an unordered multiset), bottom up.
+  void compute_shapes(const std::vector<int>& roots) {
+    std::vector<int> order(roots);
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (const int c : children_[order[k]]) order.push_back(c);
+    shape_.assign(in_.parents.size(), 0);
+    std::map<std::vector<int>, int> ids;
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      std::vector<int> key;
+      for (const int c : children_[*it]) key.push_back(shape_[c]);
+      std::sort(key.begin(), key.end());
+      shape_[*it] = ids.emplace(std::move(key), static_cast<int>(ids.size())).first->second;
+    }
+  }
+
+  Result<void> pair_family(const Family& f, const std::vector<int>& members) {
+    const bool central = f.a == f.b;
+    const int axis = axis_of(in_.plane);
+    std::vector<int> open;
+    for (const int x : members)
+      if (out_.pair[x] == kUndecided) open.push_back(x);
+    if (open.empty()) return {};
+    const std::size_t m = open.size();
+    comparisons_ += m * m;
+    if (comparisons_ > kMaxPairComparisons)
+      return make_error(ErrorCode::kUsage,
+                        "too many look-alike joints to pair by structure (" + std::to_string(m) + " under " +
+                            (f.a < 0 ? std::string("the scene roots") : label_(f.a)) + "): name the partners with --pair A=B",
+                        f.a < 0 ? "/nodes" : node_pointer(f.a));
+    auto side = [&](int x) { return central || in_.parents[x] == f.a ? 0 : 1; };
+    auto offset = [&](int x) { return in_.rest_position[x] - origin(side(x) == 0 ? f.a : f.b); };
+    // Candidates: nodes that may be partners (across the parents, or among siblings), bones of
+    // equal length.
+    std::vector<std::vector<int>> candidates(m);
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = 0; j < m; ++j) {
+        if (i == j) continue;
+        const int x = open[i], y = open[j];
+        if (!central && side(x) == side(y)) continue;
+        if (std::fabs(length_[x] - length_[y]) <= out_.tolerance) candidates[i].push_back(static_cast<int>(j));
+      }
+    std::vector<char> on_plane(m, 0);
+    for (std::size_t i = 0; i < m; ++i) on_plane[i] = central && std::fabs(offset(open[i])[axis]) <= out_.tolerance;
+    std::vector<int> choice(m, kUndecided);  // index into open, or i itself for no partner
+    // One step of evidence: options(i) lists what it leaves for open[i]; a node with one option that
+    // is mutual is decided, repeated until nothing changes.
+    auto settle = [&](const std::function<std::vector<int>(std::size_t)>& options) {
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (std::size_t i = 0; i < m; ++i) {
+          if (choice[i] != kUndecided) continue;
+          const std::vector<int> o = options(i);
+          if (o.size() != 1) continue;
+          const int j = o[0];
+          if (j == static_cast<int>(i)) {
+            choice[i] = j;
+            changed = true;
+            continue;
+          }
+          const std::vector<int> back = options(static_cast<std::size_t>(j));
+          if (back.size() == 1 && back[0] == static_cast<int>(i)) {
+            choice[i] = j;
+            choice[j] = static_cast<int>(i);
+            changed = true;
+          }
+        }
+      }
+    };
+    auto open_candidates = [&](std::size_t i) {
+      std::vector<int> o;
+      for (const int j : candidates[i])
+        if (choice[j] == kUndecided) o.push_back(j);
+      return o;
+    };
+    // 1. Mirror-image offsets: the nearest option within the tolerance, when it is clearly nearer
+    // (half the distance) than the next.
+    settle([&](std::size_t i) {
+      std::vector<std::pair<float, int>> near;
+      if (on_plane[i]) near.push_back({std::fabs(offset(open[i])[axis]), static_cast<int>(i)});
+      for (const int j : open_candidates(i)) {
+        const float e = glm::length(reflected(offset(open[i]), axis) - offset(open[j]));
+        if (e <= out_.tolerance) near.push_back({e, j});
+      }
+      std::sort(near.begin(), near.end());
+      if (near.size() > 1 && !(2.0f * near[0].first < near[1].first)) return std::vector<int>{};
+      return near.empty() ? std::vector<int>{} : std::vector<int>{near[0].second};
+    });
+    // 2. The only candidate of the same subtree shape.
+    settle([&](std::size_t i) {
+      std::vector<int> o;
+      for (const int j : open_candidates(i))
+        if (shape_[open[i]] == shape_[open[j]]) o.push_back(j);
+      return o;
+    });
+    // 3. The only candidate of equal length; none: no partner. A node on the plane is its own.
+    settle([&](std::size_t i) {
+      if (on_plane[i]) return std::vector<int>{static_cast<int>(i)};
+      std::vector<int> o = open_candidates(i);
+      return o.empty() ? std::vector<int>{static_cast<int>(i)} : o;
+    });
+    // 4. Names, among the candidates.
+    settle([&](std::size_t i) {
+      for (const int j : open_candidates(i))
+        if (in_.by_name[open[i]] == open[j]) return std::vector<int>{j};
+      return std::vector<int>{};
+    });
+    for (std::size_t i = 0; i < m; ++i) {
+      if (choice[i] != kUndecided) continue;
+      std::string names;
+      for (const int j : open_candidates(i)) names += (names.empty() ? "" : ", ") + label_(open[j]);
+      return make_error(ErrorCode::kUsage,
+                        "cannot tell the left/right partner of " + label_(open[i]) + " by structure or names (candidates: " +
+                            names + "; bones of equal length, rest offsets that do not decide): name the partners with --pair A=B "
+                            "(repeatable; node names or indices)",
+                        node_pointer(open[i]));
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      out_.pair[open[i]] = open[choice[i]];
+      if (!central && choice[i] == static_cast<int>(i)) out_.unmatched.push_back(open[i]);
+    }
+    return {};
+  }
+
+  // Names that propose partners the structure rejects, with the reason when the structure left
+  // both without any.
+  Result<void> check_names() {
+    const char axis = "xyz"[axis_of(in_.plane)];
+    for (std::size_t x = 0; x < out_.pair.size(); ++x) {
+      const int y = in_.by_name[x];
+      if (y == static_cast<int>(x) || out_.pair[x] == y || static_cast<int>(x) > y) continue;
+      std::string why;
+      if (out_.pair[x] == static_cast<int>(x) && out_.pair[y] == y) {
+        const int px = in_.parents[x], py = in_.parents[y];
+        const bool parents_ok = (px < 0 && py < 0) || (px >= 0 && py >= 0 && (out_.pair[px] == py || px == py));
+        why = !parents_ok ? "their parents are not partners"
+              : std::fabs(length_[x] - length_[y]) > out_.tolerance
+                  ? "their bones differ in length (" + fixed(length_[x]) + " and " + fixed(length_[y]) + ", tolerance " +
+                        fixed(out_.tolerance) + ": 1% of the rig's size " + fixed(out_.size) + ", in the file's units)"
+                  : std::string("their rest offsets are not mirror images across the ") + axis +
+                        " plane (they lie in it: check --plane)";
+      }
+      out_.name_overrides.push_back({static_cast<int>(x), y, why});
+    }
+    return {};
+  }
+
+  const PairingInput& in_;
+  const std::function<std::string(int)>& label_;
+  std::vector<std::vector<int>> children_;
+  std::vector<int> shape_;
+  std::vector<float> length_;
+  std::vector<char> forced_;
+  std::size_t comparisons_ = 0;
+  Pairing out_;
+};
+
 }  // namespace
+
+Result<Pairing> pair_joints(const PairingInput& input, const std::function<std::string(int)>& label) {
+  return Pairer(input, label).run();
+}
+
+RestAsymmetry rest_asymmetry(const std::vector<glm::vec3>& rest_position, const std::vector<int>& pair,
+                             MirrorPlane plane, const std::vector<int>& nodes) {
+  RestAsymmetry r;
+  if (nodes.empty()) return r;
+  const int axis = axis_of(plane);
+  std::vector<float> mid;
+  for (const int n : nodes) mid.push_back(0.5f * (rest_position[n][axis] + rest_position[pair[n]][axis]));
+  std::nth_element(mid.begin(), mid.begin() + mid.size() / 2, mid.end());
+  r.plane_offset = mid[mid.size() / 2];
+  for (const int n : nodes) {
+    glm::vec3 p = rest_position[pair[n]];
+    p[axis] = 2.0f * r.plane_offset - p[axis];
+    const float off = glm::length(p - rest_position[n]);
+    if (off > r.largest) {
+      r.largest = off;
+      r.node = n;
+    }
+  }
+  return r;
+}
 
 Result<PairRule> parse_pair_rule(const std::string& text) {
   const auto eq = text.find('=');

@@ -8,6 +8,7 @@
 
 #include "libanim/gltf/accessor.h"
 #include "support/assets.h"
+#include "support/morph_mesh.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -84,7 +85,7 @@ TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
     std::vector<std::string> mentions;
   };
   const std::vector<Case> cases = {
-      {kAssets + "/AnimatedCube/glTF/AnimatedCube.gltf", 1, {"AnimatedCube.gltf: /nodes: ", "no skinned mesh"}},
+      {kAssets + "/AnimatedCube/glTF/AnimatedCube.gltf", 4, {"AnimatedCube.gltf: /nodes: ", "nothing to bake"}},
       {"joints.gltf", 1, {"joints.gltf: /meshes/0/primitives/0/attributes/JOINTS_0: ", "joint 1"}},
       {simple + " --time 1", 2, {"--time needs --anim"}},
       {simple + " --frames", 2, {"--frames needs --anim"}},
@@ -92,10 +93,11 @@ TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
       {simple + " --anim 0 --frames --draco", 2, {"--draco"}},
       {simple + " --anim 0 --frames --time 1", 2, {"--time"}},
       {simple + " --anim NoSuch", 2, {"/animations: ", "no animation"}},
-      {simple + " --mesh NoSuch", 2, {"/meshes: ", "no skinned mesh named"}},
+      {simple + " --mesh NoSuch", 2, {"/meshes: ", "no skinned or morphed mesh named"}},
       {simple + " --mesh x --all-meshes", 2, {"--all-meshes"}},
       {simple + " --method cubic", 2, {"--method"}},
       {simple + " --threads -1", 2, {"--threads"}},
+      {simple + " --threads 100000", 2, {"--threads must be 0 (all cores) to 256"}},
       {simple + " --draco --draco-position-bits 99", 2, {"RiggedSimple.gltf"}},
   };
   for (const Case& c : cases) {
@@ -148,6 +150,81 @@ TEST(BakeSkinCli, ChainsInAPipeAndIsDeterministicAcrossThreadCounts) {
   ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames -o c.glb", dir.path()).exit_code, 0);
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "c.glb"));
+}
+
+
+void write_embedded(Document doc, const fs::path& path) {
+  auto files = write_document(std::move(doc), WriteOptions{FileFormat::kEmbedded});
+  ASSERT_TRUE(files.has_value());
+  write_file_text(path, std::string(files->front().bytes.begin(), files->front().bytes.end()));
+}
+
+TEST(BakeSkinCli, AMorphOnlyMeshIsBakedAtTheTimeAndKeptByFramesAndBothValidate) {
+  TempDir dir;
+  const MorphMesh morph;
+  write_embedded(morph.document(), dir / "morph.gltf");
+  const std::string input = read_file_text(dir / "morph.gltf");
+  const RunResult r = run("bake-skin morph.gltf --anim Morph --time 1.5 -o baked.gltf", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const Document out = load_asset(dir / "baked.gltf");
+  const Json& prim = out.json["meshes"][out.json["nodes"][0]["mesh"].get<int>()]["primitives"][0];
+  EXPECT_FALSE(prim.contains("targets"));
+  const std::vector<float> p = *read_accessor_floats(out, prim["attributes"]["POSITION"].get<int>());
+  const std::vector<float> expected = morph.morphed_positions(morph.weights_at(1.5f));  // weights (0.625, 0.75)
+  ASSERT_EQ(p.size(), expected.size());
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p[i], expected[i], 1e-6f) << i;
+
+  const RunResult frames = run("bake-skin morph.gltf --anim Morph --frames -o frames.glb", dir.path());
+  ASSERT_EQ(frames.exit_code, 0) << frames.err;
+  EXPECT_TRUE(is_one_line(frames.err, "bake-skin: warning: ", {"morph.gltf: /nodes/0: ", "already vertex animation"}));
+  const RunResult v = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js baked.gltf frames.glb", dir.path());
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  EXPECT_EQ(read_file_text(dir / "morph.gltf"), input);
+}
+
+TEST(BakeSkinCli, DanglingAccessorsAndAbsurdFramesAreOneErrorLineAndNoOutput) {
+  TempDir dir;
+  const std::string simple = kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(read_file_text(simple));
+  nlohmann::ordered_json position = j, ibm = j;
+  position["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 9999;
+  write_file_text(dir / "position.gltf", position.dump());
+  ibm["skins"][0]["inverseBindMatrices"] = 9999;
+  write_file_text(dir / "ibm.gltf", ibm.dump());
+  // Key times stretched to 10^6 s: --frames at 30 fps would be 3 * 10^7 frames.
+  Document doc = load_asset(simple);
+  for (Json& sampler : doc.json["animations"][0]["samplers"]) {
+    std::vector<float> times = *read_accessor_floats(doc, sampler["input"].get<int>());
+    for (float& t : times) t *= 1e6f;
+    sampler["input"] = add_float_accessor(doc, times, "SCALAR", true);
+  }
+  write_embedded(std::move(doc), dir / "long.gltf");
+  struct Case {
+    std::string args;
+    std::string input;
+    int exit_code;
+    std::vector<std::string> mentions;
+  };
+  const std::vector<Case> cases = {
+      // The reader's validation at load or bake-skin's own check, whichever sees it first.
+      {"position.gltf", "position.gltf", 1, {"position.gltf: /meshes/0/primitives/0/attributes/POSITION: ", "9999"}},
+      {"ibm.gltf", "ibm.gltf", 1, {"ibm.gltf: /skins/0/inverseBindMatrices: ", "9999"}},
+      {"long.gltf --anim 0 --frames", "long.gltf", 2, {"long.gltf: /animations/0: ", "frames", "keys a track may have", "lower --fps"}},
+  };
+  for (const Case& c : cases) {
+    const std::string before = read_file_text(dir / c.input);
+    const RunResult r = run("bake-skin " + c.args + " -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << ": " << r.err;
+    EXPECT_TRUE(is_one_line(r.err, "bake-skin: error: ", c.mentions)) << c.args;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+    EXPECT_EQ(read_file_text(dir / c.input), before) << c.args;
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(dir.path())) files += e.path().filename() != "position.gltf" &&
+                                                                     e.path().filename() != "ibm.gltf" &&
+                                                                     e.path().filename() != "long.gltf";
+    EXPECT_EQ(files, 0u) << c.args << ": no output or temp file is left";
+  }
 }
 
 }  // namespace

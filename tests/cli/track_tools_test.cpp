@@ -37,6 +37,13 @@ void stage_inputs(const TempDir& dir) {
   j["animations"][0]["samplers"].erase(1);
   write_file_text(dir / "onekey.gltf", j.dump());
   write_file_text(dir / "broken.glb", "glTF but not really");
+  // Four unnamed look-alike bones under Root, none the reflection of another: their left/right
+  // partners cannot be told without --pair.
+  auto look_alikes = fixture_json();
+  look_alikes["nodes"][0]["children"] = {1, 2, 3, 4, 5};
+  for (const auto& t : std::vector<std::vector<float>>{{0.6f, 0.8f, 0}, {0.6f, -0.8f, 0}, {0.6f, 0, 0.8f}, {0.6f, 0, -0.8f}})
+    look_alikes["nodes"].push_back({{"translation", t}});
+  write_file_text(dir / "lookalikes.gltf", look_alikes.dump());
 }
 
 TEST(TrackTools, HelpDescribesTheToolsAndTheContract) {
@@ -95,6 +102,11 @@ TEST(TrackTools, RejectionsAreOneErrorLineAndNoOutput) {
       {"track-mirror --anim Walk --left-right --plane w fox.glb", 2, {"--plane"}},
       {"track-mirror --anim Walk --left-right --close 1 fox.glb", 2, {"--close"}},
       {"track-mirror --anim Walk --plane y fox.glb", 2, {"--plane"}},
+      {"track-mirror --left-right lookalikes.gltf", 2,
+       {"lookalikes.gltf: /nodes/", "cannot tell the left/right partner of node ", "--pair A=B"}},
+      {"track-mirror --left-right --pair 2=Nope lookalikes.gltf", 2, {"lookalikes.gltf: /nodes: ", "no node named 'Nope'"}},
+      {"track-mirror --left-right --pair 2=77 lookalikes.gltf", 2, {"lookalikes.gltf: /nodes: ", "no node named '77' (and 77 is not a node index"}},
+      {"track-mirror --left-right --pair 2=3 --pair 3=4 lookalikes.gltf", 2, {"lookalikes.gltf: /nodes/3: ", "twice"}},
       {"track-copy --from Walk fox.glb", 2, {"--to"}},
       {"track-copy --from Walk --to Run --name X fox.glb", 2, {"--name"}},
       {"track-copy --from Walk --joints \"zzz*\" --name X fox.glb", 2, {"fox.glb: /nodes: ", "zzz*"}},
@@ -105,6 +117,7 @@ TEST(TrackTools, RejectionsAreOneErrorLineAndNoOutput) {
       {"track-copy --from-file nowhere.gltf --name X walker.gltf", 3, {"nowhere.gltf"}},
       {"track-copy --from Walk --from-file fox.glb:Run --name X fox.glb", 2, {"--from-file"}},
   };
+  const std::string look_alikes = read_file_text(dir / "lookalikes.gltf");
   for (const Rejection& c : cases) {
     const std::string tool = c.command.substr(0, c.command.find(' '));
     const RunResult r = run(c.command + " -o out.glb", dir.path());
@@ -112,6 +125,40 @@ TEST(TrackTools, RejectionsAreOneErrorLineAndNoOutput) {
     EXPECT_TRUE(is_error_line(r.err, tool, c.parts)) << c.command;
     EXPECT_TRUE(r.out.empty()) << c.command;
     EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.command;
+  }
+  EXPECT_EQ(read_file_text(dir / "lookalikes.gltf"), look_alikes);
+  // Naming two partners by index settles the other two (the only look-alikes left).
+  const RunResult named = run("track-mirror --left-right --pair 2=3 lookalikes.gltf -o out.glb", dir.path());
+  EXPECT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_TRUE(fs::exists(dir / "out.glb"));
+}
+
+TEST(TrackTools, MirrorPairsCesiumMansArmsByStructureAndTheHandLandsMirrored) {
+  TempDir dir;
+  const fs::path in = asset("CesiumMan/glTF-Binary/CesiumMan.glb");
+  const RunResult r = run("track-mirror --anim 0 --left-right --name M " + quoted(in) + " -o out.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("track-mirror: warning: " + in.string() +
+                       ": the names pair 'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__2_', but the skeleton pairs"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("approximate"), std::string::npos) << r.err;
+  // The result, by FK: the right hand (node 16) of the mirrored pose is the left hand (19) of the
+  // original pose reflected across x.
+  const Document original = load_asset(in);
+  const Document out = load_asset(dir / "out.glb");
+  auto tree = read_node_tree(original);
+  ASSERT_TRUE(tree.has_value());
+  const Clip before = *read_clip(original, 0), after = *read_clip(out, 1);
+  for (const float t : {0.3f, 1.1f, 1.9f}) {
+    Pose p0 = rest_pose(*tree), p1 = rest_pose(*tree);
+    apply_clip(before, t, p0);
+    apply_clip(after, t, p1);
+    std::vector<glm::mat4> w0, w1;
+    world_matrices(tree->parents, p0.local, w0);
+    world_matrices(tree->parents, p1.local, w1);
+    const glm::vec3 left = glm::vec3(w0[19][3]);
+    EXPECT_TRUE(vec_near(glm::vec3(w1[16][3]), glm::vec3(-left.x, left.y, left.z), 1e-4f)) << t;
   }
 }
 
@@ -171,7 +218,8 @@ TEST(TrackTools, PipesAreDeterministic) {
   const RunResult b = run("track-concat --anim Walk --then Run --name WalkRun fox.glb" + rest + " > b.glb", dir.path());
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  EXPECT_TRUE(a.err.empty()) << a.err;
+  // The one warning: the Fox's rest pose is symmetric only to 0.027 units (its hands).
+  EXPECT_TRUE(line_count(a.err) == 1 && a.err.find("the largest asymmetry is 0.02683") != std::string::npos) << a.err;
   EXPECT_TRUE(read_file_text(dir / "a.glb") == read_file_text(dir / "b.glb")) << "the same pipe gave different bytes";
   EXPECT_GT(read_file_text(dir / "a.glb").size(), 1000u);
   const RunResult valid = run(kValidator + " a.glb", dir.path());

@@ -13,7 +13,9 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/draco_mesh.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/core/limits.h"
 #include "support/assets.h"
+#include "support/morph_mesh.h"
 #include "support/near.h"
 
 namespace anim::test {
@@ -542,12 +544,170 @@ TEST(BakeSkin, DracoInputBakedPlainDropsTheExtension) {
 
 // ---- bad input and options ----
 
-TEST(BakeSkin, NoSkinIsBadInput) {
+TEST(BakeSkin, NothingToBakeIsUnsupported) {
+  // Valid glTF (a node animation, no skin, no morph targets) that bake-skin has no work for.
   Document doc = load_asset(asset("AnimatedCube/glTF/AnimatedCube.gltf"));
   auto r = bake_skin(doc, {});
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().code, ErrorCode::kBadInput);
+  EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
   EXPECT_EQ(r.error().pointer, "/nodes");
+  EXPECT_NE(r.error().message.find("nothing to bake"), std::string::npos) << r.error().message;
+}
+
+// ---- morph-only meshes (no skin) ----
+
+TEST(BakeSkin, AMorphOnlyMeshIsBakedByItsWeightsAtTheTime) {
+  const MorphMesh morph;
+  for (const float t : {0.0f, 0.5f, 1.0f, 1.5f, 2.0f}) {
+    BakeSkinOptions options;
+    options.animation = "Morph";
+    options.time_s = t;
+    BakeSkinReport report;
+    const Document out = baked(morph.document(), options, &report);
+    EXPECT_TRUE(report.warnings.empty());
+    ASSERT_EQ(report.baked.size(), 1u);
+    const std::vector<float> expected = morph.morphed_positions(morph.weights_at(t));
+    const std::vector<float> p = baked_attribute(out, 0, "POSITION");
+    ASSERT_EQ(p.size(), expected.size());
+    for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p[i], expected[i], 1e-6f) << "t " << t << " component " << i;
+    // Normals are morphed and renormalised, as skinning leaves them.
+    const std::vector<float> n = baked_attribute(out, 0, "NORMAL");
+    ASSERT_EQ(n.size(), morph.normals.size());
+    const float w0 = morph.weights_at(t)[0];
+    for (std::size_t v = 0; v < 6; ++v) {
+      const glm::vec3 expect = glm::normalize(glm::vec3(morph.normals[v * 3] + w0 * morph.target0_normals[v * 3],
+                                                        morph.normals[v * 3 + 1] + w0 * morph.target0_normals[v * 3 + 1],
+                                                        morph.normals[v * 3 + 2] + w0 * morph.target0_normals[v * 3 + 2]));
+      EXPECT_TRUE(vec_near(glm::vec3(n[v * 3], n[v * 3 + 1], n[v * 3 + 2]), expect, 1e-6f)) << "vertex " << v;
+    }
+    const Json& mesh = out.json["meshes"][out.json["nodes"][0]["mesh"].get<int>()];
+    EXPECT_FALSE(mesh["primitives"][0].contains("targets"));
+    EXPECT_FALSE(mesh.contains("weights"));
+    EXPECT_EQ(out.json["nodes"][0]["translation"], Json({2, 0, 0}));  // the node keeps its transform
+    EXPECT_FALSE(out.json.contains("animations"));  // its only channel animated the baked weights
+  }
+}
+
+TEST(BakeSkin, AMorphOnlyMeshAtRestUsesItsDefaultWeights) {
+  const MorphMesh morph;
+  const Document out = baked(morph.document(), {});
+  const std::vector<float> expected = morph.morphed_positions({0.1f, 0.2f});
+  const std::vector<float> p = baked_attribute(out, 0, "POSITION");
+  ASSERT_EQ(p.size(), expected.size());
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p[i], expected[i], 1e-6f) << i;
+}
+
+TEST(BakeSkin, FramesKeepAMorphOnlyMeshAsItIsWithAWarning) {
+  const MorphMesh morph;
+  Document doc = morph.document();
+  const Json before = doc.json;
+  BakeSkinOptions options;
+  options.animation = "Morph";
+  options.mode = BakeMode::kFrames;
+  auto r = bake_skin(doc, options);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_TRUE(r->baked.empty());
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_EQ(r->warnings[0].pointer, "/nodes/0");
+  EXPECT_NE(r->warnings[0].message.find("already vertex animation"), std::string::npos) << r->warnings[0].message;
+  EXPECT_EQ(doc.json, before);
+}
+
+TEST(BakeSkin, AMorphWeightBeyondFloatRangeIsBadInput) {
+  Document doc = MorphMesh().document();
+  doc.json["meshes"][0]["weights"][1] = 1e300;
+  auto r = bake_skin(doc, {});
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kBadInput);
+  EXPECT_EQ(r.error().pointer, "/meshes/0/weights/1");
+  EXPECT_NE(r.error().message.find("finite"), std::string::npos) << r.error().message;
+}
+
+// ---- bounds: the work a --frames bake asks for is refused with the estimate ----
+
+// RiggedSimple with its animation's key times multiplied by `factor`.
+Document stretched(const char* file, float factor) {
+  Document doc = load_asset(asset(file));
+  for (Json& sampler : doc.json["animations"][0]["samplers"]) {
+    std::vector<float> times = *read_accessor_floats(doc, sampler["input"].get<int>());
+    for (float& t : times) t *= factor;
+    sampler["input"] = add_float_accessor(doc, times, "SCALAR", true);
+  }
+  return doc;
+}
+
+TEST(BakeSkin, FramesThatAskForAbsurdWorkAreRefusedWithTheEstimate) {
+  struct Case {
+    const char* file;
+    float factor;
+    double fps;
+    std::string mentions;
+  };
+  const std::vector<Case> cases = {
+      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 3e30f, 1, "keys a track may have"},   // 3e30 frames
+      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 5000, 30, "GiB of morph targets"},    // frames x frames weights
+      {"CesiumMan/glTF-Binary/CesiumMan.glb", 1000, 1000, "vertex updates"},                 // frames x vertices
+  };
+  for (const Case& c : cases) {
+    Document doc = stretched(c.file, c.factor);
+    const Json before = doc.json;
+    BakeSkinOptions options;
+    options.animation = "0";
+    options.mode = BakeMode::kFrames;
+    options.fps = c.fps;
+    auto r = bake_skin(doc, options);
+    ASSERT_FALSE(r) << c.mentions;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage) << r.error().message;
+    EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("frames"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("lower --fps"), std::string::npos) << r.error().message;
+    EXPECT_EQ(doc.json, before) << "a refused bake leaves the document as it was";
+  }
+}
+
+TEST(BakeSkin, DanglingOrMistypedAccessorsAreBadInputNotReadsOffTheEnd) {
+  const char* plain = "RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
+  const std::string prim = "/meshes/0/primitives/0";
+  auto attributes = [](Document& d) -> Json& { return d.json["meshes"][0]["primitives"][0]["attributes"]; };
+  struct Case {
+    const char* name;
+    std::function<void(Document&)> mutate;
+    std::string pointer;
+    std::string mentions;
+  };
+  const std::vector<Case> cases = {
+      {"POSITION past the end", [&](Document& d) { attributes(d)["POSITION"] = 9999; }, prim + "/attributes/POSITION",
+       "accessor 9999"},
+      {"POSITION negative", [&](Document& d) { attributes(d)["POSITION"] = -1; }, prim + "/attributes/POSITION", "accessor -1"},
+      {"POSITION huge", [&](Document& d) { attributes(d)["POSITION"] = std::uint64_t{1} << 40; }, prim + "/attributes/POSITION",
+       "accessors"},
+      {"JOINTS_0 past the end", [&](Document& d) { attributes(d)["JOINTS_0"] = 9999; }, prim + "/attributes/JOINTS_0",
+       "accessor 9999"},
+      {"WEIGHTS_0 a string", [&](Document& d) { attributes(d)["WEIGHTS_0"] = "2"; }, prim + "/attributes/WEIGHTS_0",
+       "accessor index"},
+      {"JOINTS_0 of MAT4", [&](Document& d) { attributes(d)["JOINTS_0"] = d.json["skins"][0]["inverseBindMatrices"]; },
+       prim + "/attributes/JOINTS_0", "VEC4"},
+      {"inverseBindMatrices past the end", [](Document& d) { d.json["skins"][0]["inverseBindMatrices"] = 9999; },
+       "/skins/0/inverseBindMatrices", "accessor 9999"},
+      {"target POSITION past the end",
+       [](Document& d) { d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 9999}}}); },
+       prim + "/targets/0/POSITION", "accessor 9999"},
+      {"target POSITION a SCALAR",
+       [](Document& d) {
+         d.json["meshes"][0]["primitives"][0]["targets"] =
+             Json::array({{{"POSITION", d.json["animations"][0]["samplers"][0]["input"]}}});
+       },
+       prim + "/targets/0/POSITION", "VEC3"},
+  };
+  for (const Case& c : cases) {
+    Document doc = load_asset(asset(plain));
+    c.mutate(doc);
+    auto r = bake_skin(doc, {});
+    ASSERT_FALSE(r) << c.name;
+    EXPECT_EQ(r.error().code, ErrorCode::kBadInput) << c.name << ": " << r.error().message;
+    EXPECT_EQ(r.error().pointer, c.pointer) << c.name << ": " << r.error().message;
+    EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << c.name << ": " << r.error().message;
+  }
 }
 
 TEST(BakeSkin, JointIndexOutOfRangeIsBadInputNamingTheAttribute) {
@@ -679,6 +839,9 @@ TEST(BakeSkin, BadOptionsAreUsageErrors) {
   o = {};
   o.animation = "NoSuchAnimation";
   expect_usage(o, "no animation");
+  o = {};
+  o.threads = 100000;
+  expect_usage(o, "--threads must be 0 (all cores) to 256");
   o = {};
   o.draco = DracoEncodeOptions{};
   o.draco->position_bits = 99;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/sample/pose.h"
@@ -168,7 +170,15 @@ TEST(MirrorLeftRight, WorldPositionsAreReflected) {
     options.name = std::string(name) + "Mirrored";
     auto report = mirror(doc, options);
     ASSERT_TRUE(report.has_value()) << report.error().message;
-    EXPECT_TRUE(report->warnings.empty());
+    if (file.find("Fox") != std::string::npos) {
+      // Its largest asymmetry, at the hands, is stated.
+      ASSERT_EQ(report->warnings.size(), 1u);
+      EXPECT_NE(report->warnings[0].find("the largest asymmetry is 0.02"), std::string::npos) << report->warnings[0];
+      EXPECT_NE(report->warnings[0].find("Hand"), std::string::npos) << report->warnings[0];
+      EXPECT_NE(report->warnings[0].find("approximate"), std::string::npos) << report->warnings[0];
+    } else {
+      EXPECT_TRUE(report->warnings.empty());
+    }
     const int source = *find_animation(original, name);
     const Clip before = clip_of(original, source), after = clip_of(doc, report->animation);
     auto tree = read_node_tree(original);
@@ -191,16 +201,107 @@ TEST(MirrorLeftRight, WorldPositionsAreReflected) {
   }
 }
 
-TEST(MirrorLeftRight, AWrongPlaneIsWarnedAbout) {
+// Mirrors animation 0 of `file` into a new animation and checks with libanim's FK that every node of
+// the mirrored pose sits where its expected partner sat in the original pose, reflected across x.
+void expect_reflected_by_fk(const std::string& file, const std::vector<std::pair<int, int>>& expected_pairs,
+                            std::vector<std::string>* warnings) {
+  const Document original = load_asset(file);
+  Document doc = load_asset(file);
+  MirrorOptions options;
+  options.animation = "0";
+  options.mode = MirrorMode::kLeftRight;
+  options.name = "Mirrored";
+  auto report = mirror(doc, options);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  if (warnings) *warnings = report->warnings;
+  auto tree = read_node_tree(original);
+  ASSERT_TRUE(tree.has_value());
+  std::vector<int> partner(tree->parents.size());
+  for (std::size_t n = 0; n < partner.size(); ++n) partner[n] = static_cast<int>(n);
+  for (const auto& [a, b] : expected_pairs) {
+    partner[a] = b;
+    partner[b] = a;
+  }
+  const Clip before = clip_of(original, 0), after = clip_of(doc, report->animation);
+  for (double t = before.start_s() + 0.013; t < before.end_s(); t += 0.097) {
+    std::vector<glm::mat4> w0, w1;
+    world_matrices(tree->parents, pose_at(original, before, t).local, w0);
+    world_matrices(tree->parents, pose_at(doc, after, t).local, w1);
+    for (std::size_t n = 0; n < w0.size(); ++n) {
+      const glm::vec3 p = glm::vec3(w0[partner[n]][3]);
+      EXPECT_TRUE(vec_near(glm::vec3(w1[n][3]), glm::vec3(-p.x, p.y, p.z), 1e-4f)) << node_name(original, static_cast<int>(n)) << " at " << t;
+    }
+  }
+}
+
+TEST(MirrorLeftRight, CesiumMansArmsPairByStructureAndTheHandsLandMirrored) {
+  // CesiumMan's arm names do not follow its hierarchy: Skeleton_arm_joint_R__2_ (15, the right
+  // upper arm) is named like Skeleton_arm_joint_L__2_ (19, the left hand). Its scene is Z-up (a
+  // matrix on the root), so the plane x is a world plane across the figure.
+  const std::string file = asset("CesiumMan/glTF-Binary/CesiumMan.glb").string();
+  const Document original = load_asset(file);
+  std::vector<std::string> names;
+  for (std::size_t n = 0; n < count_of(original.json, "nodes"); ++n) names.push_back(node_name(original, static_cast<int>(n)));
+  ASSERT_EQ(pair_by_name(names, default_pair_rules())[15], 19) << "the names cross-pair upper arm and hand";
+  std::vector<std::string> warnings;
+  expect_reflected_by_fk(file, {{4, 8}, {5, 9}, {6, 10}, {7, 11}, {14, 17}, {15, 18}, {16, 19}}, &warnings);
+  std::string all;
+  for (const auto& w : warnings) all += w + "\n";
+  EXPECT_NE(all.find("the names pair 'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__2_', but the skeleton pairs "
+                     "'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__3_'"),
+            std::string::npos)
+      << all;
+  EXPECT_EQ(all.find("approximate"), std::string::npos) << "its rest pose is symmetric about x = 0.005: " << all;
+}
+
+TEST(MirrorLeftRight, RiggedFiguresNamesAndStructureAgree) {
+  std::vector<std::string> warnings;
+  expect_reflected_by_fk(asset("RiggedFigure/glTF-Binary/RiggedFigure.glb").string(),
+                         {{3, 7}, {4, 8}, {5, 9}, {6, 10}, {13, 16}, {14, 17}, {15, 18}}, &warnings);
+  for (const auto& w : warnings) EXPECT_EQ(w.find("the names pair"), std::string::npos) << w;
+}
+
+TEST(MirrorLeftRight, PlainPairOptionsNameNodesByNameOrIndex) {
+  // --pair A=B without '*' pairs two nodes outright, overriding the structure (a warning says the
+  // parents are not partners); an unnamed node is named by its index.
+  Document doc = load_asset(asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  MirrorOptions options;
+  options.animation = "0";
+  options.mode = MirrorMode::kLeftRight;
+  options.pairs = {{"Skeleton_arm_joint_R__2_", "19"}, {"16", "Skeleton_arm_joint_L__3_"}};
+  auto report = mirror(doc, options);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  std::string all;
+  for (const auto& w : report->warnings) all += w + "\n";
+  EXPECT_NE(all.find("are partners but their parents are not"), std::string::npos) << all;
+  for (const auto& [a, b, mentions] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"NoSuchJoint", "19", "no node named 'NoSuchJoint'"}, {"15", "999", "no node named '999' (and 999 is not a node index"},
+           {"15", "19", "twice"}}) {
+    Document d = load_asset(asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+    options.pairs = {{a, b}};
+    if (mentions == "twice") options.pairs.push_back({"19", "16"});
+    auto r = mirror(d, options);
+    ASSERT_FALSE(r.has_value()) << mentions;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find(mentions), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(MirrorLeftRight, AWrongPlaneIsWarnedAboutOnceNamingThePairs) {
+  // The walker's left/right axis is x: across z its named partners lie in the plane, so the
+  // skeleton gives them none (a front/back mirror) and one warning says why.
   Document doc = walker();
   MirrorOptions options;
   options.animation = "Walk";
   options.mode = MirrorMode::kLeftRight;
-  options.plane = MirrorPlane::kZ;  // the walker's left/right axis is x
+  options.plane = MirrorPlane::kZ;
   auto report = mirror(doc, options);
-  ASSERT_TRUE(report.has_value());
-  ASSERT_EQ(report->warnings.size(), 1u);
-  EXPECT_NE(report->warnings[0].find("not symmetric across the z plane"), std::string::npos) << report->warnings[0];
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  std::string all;
+  for (const auto& w : report->warnings) all += w + "\n";
+  EXPECT_NE(all.find("the names pair "), std::string::npos) << all;
+  EXPECT_NE(all.find("not mirror images across the z plane (they lie in it: check --plane)"), std::string::npos) << all;
+  EXPECT_NE(all.find("mirror onto themselves"), std::string::npos) << all;
 }
 
 TEST(MirrorLeftRight, TwiceIsTheIdentity) {

@@ -189,5 +189,158 @@ TEST(MirrorTrackValues, MapsValuesAndTangentsAndKeepsScale) {
   EXPECT_EQ(t.values, (std::vector<float>{-1, 2, 3, -4, 5, 6, -7, 8, 9}));
 }
 
+
+// ---- pairing by structure ----
+
+// A small rig built in code: parents and world rest origins, node names for pair_by_name.
+struct PairRig {
+  std::vector<int> parents;
+  std::vector<glm::vec3> positions;
+  std::vector<std::string> names;
+  int add(int parent, glm::vec3 position, std::string name = "") {
+    parents.push_back(parent);
+    positions.push_back(position);
+    names.push_back(std::move(name));
+    return static_cast<int>(parents.size() - 1);
+  }
+  PairingInput input(std::vector<std::pair<int, int>> forced = {}) const {
+    return {parents, positions, pair_by_name(names, default_pair_rules()), std::move(forced), MirrorPlane::kX};
+  }
+};
+
+std::string label(int n) { return "node " + std::to_string(n); }
+
+// Hips with a spine and two arms of two bones each, whose names cross-pair forearm and hand the way
+// CesiumMan's do (Fore_L's look-alike is Fore_R's... child).
+PairRig crossed_names() {
+  PairRig r;
+  const int hips = r.add(-1, {0, 1, 0}, "Hips");
+  r.add(hips, {0, 1.5f, 0}, "Spine");
+  const int upper_l = r.add(hips, {0.3f, 1, 0}, "Upper_L");
+  const int upper_r = r.add(hips, {-0.3f, 1, 0}, "Upper_R");
+  const int fore_l = r.add(upper_l, {0.6f, 1, 0}, "Fore_L");
+  const int fore_r = r.add(upper_r, {-0.6f, 1, 0}, "Hand_R");  // named as the hand
+  r.add(fore_l, {0.8f, 1, 0}, "Hand_L");
+  r.add(fore_r, {-0.8f, 1, 0}, "Fore_R");  // named as the forearm
+  return r;
+}
+
+TEST(PairJoints, StructureWinsOverNamesAndListsTheNamePairsItReplaced) {
+  const PairRig rig = crossed_names();
+  const PairingInput in = rig.input();
+  ASSERT_EQ(in.by_name[4], 7);  // the names cross-pair forearm and hand
+  auto p = pair_joints(in, label);
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  EXPECT_EQ(p->pair, (std::vector<int>{0, 1, 3, 2, 5, 4, 7, 6}));
+  ASSERT_EQ(p->name_overrides.size(), 2u);
+  EXPECT_EQ(p->name_overrides[0].node, 4);
+  EXPECT_EQ(p->name_overrides[0].by_name, 7);
+  EXPECT_EQ(p->name_overrides[1].node, 5);
+  EXPECT_EQ(p->name_overrides[1].by_name, 6);
+  EXPECT_TRUE(p->name_overrides[0].why.empty());  // the structure found other partners
+  EXPECT_NEAR(p->tolerance, kPartnerTolerance * p->size, 1e-7f);
+}
+
+TEST(PairJoints, ForcedPairsOverrideEverything) {
+  const PairRig rig = crossed_names();
+  auto p = pair_joints(rig.input({{4, 7}, {5, 6}}), label);
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  EXPECT_EQ(p->pair[4], 7);
+  EXPECT_EQ(p->pair[5], 6);
+  EXPECT_EQ(p->pair[2], 3);
+  for (const auto& bad : std::vector<std::vector<std::pair<int, int>>>{{{4, 4}}, {{4, 7}, {7, 5}}, {{4, 99}}}) {
+    auto r = pair_joints(rig.input(bad), label);
+    ASSERT_FALSE(r.has_value());
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find("--pair"), std::string::npos) << r.error().message;
+  }
+}
+
+// Four unnamed look-alike bones off the plane, none the reflection of another: nothing decides.
+PairRig ambiguous() {
+  PairRig r;
+  const int root = r.add(-1, {0, 0, 0});
+  for (const glm::vec3 d : {glm::vec3(0.6f, 0.8f, 0), glm::vec3(0.6f, -0.8f, 0), glm::vec3(0.6f, 0, 0.8f), glm::vec3(0.6f, 0, -0.8f)})
+    r.add(root, d);
+  return r;
+}
+
+TEST(PairJoints, AmbiguousStructureWithoutNamesIsRefusedAskingForPair) {
+  auto r = pair_joints(ambiguous().input(), label);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().pointer, "/nodes/1");
+  EXPECT_NE(r.error().message.find("cannot tell the left/right partner of node 1"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("node 2, node 3, node 4"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("--pair A=B"), std::string::npos) << r.error().message;
+  // Naming two of them settles the other two (the only look-alikes left).
+  auto p = pair_joints(ambiguous().input({{1, 2}}), label);
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  EXPECT_EQ(p->pair, (std::vector<int>{0, 2, 1, 4, 3}));
+}
+
+TEST(PairJoints, MirrorImageOffsetsDecideBetweenLookAlikes) {
+  // Five fingers per hand of one length: their mirrored offsets tell which is which.
+  PairRig r;
+  const int root = r.add(-1, {0, 0, 0});
+  const int hand_l = r.add(root, {1, 0, 0});
+  const int hand_r = r.add(root, {-1, 0, 0});
+  for (int f = 0; f < 5; ++f) {
+    const float z = 0.02f * static_cast<float>(f) - 0.04f;
+    r.add(hand_l, glm::vec3(1, 0, 0) + glm::normalize(glm::vec3(1, 0, z)) * 0.1f);
+  }
+  for (int f = 4; f >= 0; --f) {
+    const float z = 0.02f * static_cast<float>(f) - 0.04f;
+    r.add(hand_r, glm::vec3(-1, 0, 0) + glm::normalize(glm::vec3(-1, 0, z)) * 0.1f);
+  }
+  auto p = pair_joints(r.input(), label);
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  for (int f = 0; f < 5; ++f) EXPECT_EQ(p->pair[3 + f], 12 - f) << "finger " << f;
+}
+
+TEST(PairJoints, NamesThatStructureLeavesWithoutAnyPartnerSayWhy) {
+  // Arms of different lengths: the names pair them, the bones cannot be partners.
+  PairRig r;
+  const int root = r.add(-1, {0, 0, 0}, "Root");
+  r.add(root, {1, 0, 0}, "Arm_L");
+  r.add(root, {-1.5f, 0, 0}, "Arm_R");
+  auto p = pair_joints(r.input(), label);
+  ASSERT_TRUE(p.has_value()) << p.error().message;
+  EXPECT_EQ(p->pair, (std::vector<int>{0, 1, 2}));
+  ASSERT_EQ(p->name_overrides.size(), 1u);
+  EXPECT_NE(p->name_overrides[0].why.find("differ in length (1 and 1.5"), std::string::npos) << p->name_overrides[0].why;
+  EXPECT_NE(p->name_overrides[0].why.find("1% of the rig's size"), std::string::npos) << p->name_overrides[0].why;
+  // Mirrored across z, where both lie in the plane.
+  PairingInput z = r.input();
+  z.plane = MirrorPlane::kZ;
+  auto q = pair_joints(z, label);
+  ASSERT_TRUE(q.has_value());
+  r.positions[2] = {-1, 0, 0};
+  z = r.input();
+  z.plane = MirrorPlane::kZ;
+  q = pair_joints(z, label);
+  ASSERT_TRUE(q.has_value());
+  ASSERT_EQ(q->name_overrides.size(), 1u);
+  EXPECT_NE(q->name_overrides[0].why.find("not mirror images across the z plane"), std::string::npos) << q->name_overrides[0].why;
+}
+
+TEST(PairJoints, TooManyLookAlikesAreRefusedBeforeTheWorkIsDone) {
+  PairRig r;
+  const int root = r.add(-1, {0, 0, 0});
+  for (int i = 0; i < 5000; ++i) r.add(root, {1, 0, 0});  // 5000^2 comparisons > kMaxPairComparisons
+  auto p = pair_joints(r.input(), label);
+  ASSERT_FALSE(p.has_value());
+  EXPECT_EQ(p.error().code, ErrorCode::kUsage);
+  EXPECT_NE(p.error().message.find("too many look-alike joints"), std::string::npos) << p.error().message;
+}
+
+TEST(RestAsymmetry, FindsThePlaneAndTheLargestOffset) {
+  const std::vector<glm::vec3> positions{{0.5f, 0, 0}, {1.5f, 0, 0}, {-0.5f, 0.1f, 0}};
+  const RestAsymmetry a = rest_asymmetry(positions, {0, 2, 1}, MirrorPlane::kX, {0, 1, 2});
+  EXPECT_NEAR(a.plane_offset, 0.5f, 1e-6f);
+  EXPECT_NEAR(a.largest, 0.1f, 1e-6f);
+  EXPECT_TRUE(a.node == 1 || a.node == 2);
+}
+
 }  // namespace
 }  // namespace anim

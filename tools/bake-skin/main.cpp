@@ -14,11 +14,14 @@ int main(int argc, char** argv) {
       "writes the result as a plain mesh: POSITION, NORMAL and TANGENT transformed (normals and\n"
       "tangents renormalised, tangent w kept), JOINTS/WEIGHTS and the skin removed. The node keeps\n"
       "its transform, so the mesh renders where the skinned mesh rendered at that instant. A mesh\n"
-      "shared by several skinned nodes is baked once per node.\n"
+      "shared by several skinned nodes is baked once per node. A mesh with morph targets and no\n"
+      "skin is baked by its weights at that instant (base + sum of weight x target); --frames keeps\n"
+      "it as it is (its weights animation already is vertex animation), with a warning.\n"
       "  --time T         outside the animation's keys: clamped, with a warning\n"
       "  --frames         bake the whole animation every 1/--fps s: frame 0 becomes the mesh, frame\n"
       "                   k the morph target k, and a LINEAR weights channel added to --anim steps\n"
-      "                   from one target to the next (for viewers without skinning)\n"
+      "                   from one target to the next (for viewers without skinning); refused\n"
+      "                   with the estimate past 2^22 frames, 2^31 vertex updates or 1 GiB written\n"
       "  --method dqs     dual-quaternion skinning: keeps volume at twisting joints (joint scale is\n"
       "                   blended linearly and applied first)\n"
       "  --draco          compress the baked meshes (KHR_draco_mesh_compression); a Draco input\n"
@@ -50,7 +53,7 @@ int main(int argc, char** argv) {
         app.add_option("--draco-generic-bits", draco_options.generic_bits, "other attributes' quantisation, 0 or 1..30")
             ->capture_default_str();
         app.add_option("--draco-speed", draco_options.speed, "0 (smallest) .. 10 (fastest)")->capture_default_str();
-        app.add_option("--threads", options.threads, "worker threads, 0 = one per core")->capture_default_str();
+        app.add_option("--threads", options.threads, "worker threads, 0 = one per core, at most 256")->capture_default_str();
       },
       [&](tools::Context& ctx) -> Result<void> {
         options.mode = frames ? BakeMode::kFrames : BakeMode::kInstant;

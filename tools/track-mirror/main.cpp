@@ -20,12 +20,17 @@ int main(int argc, char** argv) {
       "unless --mode says otherwise.\n"
       "--left-right mirrors every pose across the plane --plane x|y|z (its normal; through the world\n"
       "origin) and swaps left and right joints: each joint plays its partner's motion relative to the\n"
-      "partner's rest, reflected, on its own rest. Partners are found by name: --pair LEFT=RIGHT\n"
-      "(repeatable; '*' matches any text, the same on both sides, e.g. 'L_*=R_*') or, without --pair,\n"
-      "the usual conventions *Left*/*Right*, *left*/*right*, *LEFT*/*RIGHT*, *_L/*_R, *_l/*_r, *.L/*.R,\n"
-      "*.l/*.r, L_*/R_*, l_*/r_*, *_L_*/*_R_*; a trailing index (b_LeftArm_09 vs b_RightArm_06) is\n"
-      "ignored when no exact partner exists. Joints without a partner mirror onto themselves. Exact\n"
-      "for a rest pose symmetric across the plane; mirroring twice gives back the original. The\n"
+      "partner's rest, reflected, on its own rest. Partners are found by structure: the children of\n"
+      "partners pair across them, those of a joint without a partner among themselves, with bone\n"
+      "lengths equal within 1% of the rig's size and mirror-image rest offsets where the rest pose\n"
+      "has them; names decide what the structure leaves open: the conventions *Left*/*Right*,\n"
+      "*left*/*right*, *LEFT*/*RIGHT*, *_L/*_R, *_l/*_r, *.L/*.R, *.l/*.r, L_*/R_*, l_*/r_*, *_L_*/*_R_*\n"
+      "(a trailing index, b_LeftArm_09 vs b_RightArm_06, ignored when no exact partner exists) or\n"
+      "--pair 'L_*=R_*' ('*' matches any text, the same on both sides). When names and structure\n"
+      "disagree, the structure wins with a warning; when nothing decides, the tool refuses (exit 2)\n"
+      "and asks for --pair A=B: without '*' it pairs two joints outright (names, or node indices).\n"
+      "Joints without a partner mirror onto themselves. Exact for a rest pose symmetric across the\n"
+      "plane (a warning gives the largest asymmetry); mirroring twice gives back the original. The\n"
       "result keeps the animation's --mode/--weight unless given. Animators call this \"mirror\" too.",
       "track-mirror --anim Walk --left-right --name WalkMirrored walker.glb | anim-info --text"};
   MirrorOptions options;
@@ -45,7 +50,8 @@ int main(int argc, char** argv) {
             ->allow_extra_args(false);
         app.add_flag("--left-right", left_right, "mirror poses across a plane, swapping left and right joints");
         app.add_option("--plane", plane, "x | y | z: normal of the mirror plane for --left-right")->capture_default_str();
-        app.add_option("--pair", pairs, "LEFT=RIGHT name pattern of partner joints, e.g. 'L_*=R_*' (repeatable)")
+        app.add_option("--pair", pairs,
+                       "A=B partner joints (names or node indices), or a name pattern 'L_*=R_*' (repeatable)")
             ->allow_extra_args(false);
         app.add_option("--name", options.name, "write the result as a new animation of this name (default: in place)");
         tools::add_play_options(app, play, PlayMode::kCycle);
