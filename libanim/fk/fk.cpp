@@ -21,14 +21,33 @@ std::optional<RotationSpace> parse_rotation_space(const std::string& text) {
   return std::nullopt;
 }
 
+bool is_mirrored(const glm::mat4& m) { return glm::determinant(glm::mat3(m)) < 0.0f; }
+
+glm::quat reflect_x(const glm::quat& q) { return glm::quat(q.w, q.x, -q.y, -q.z); }
+
+JointFrames frames_of(const glm::mat4& parent_world, const glm::mat4& model_world) {
+  JointFrames f;
+  f.parent_world = rotation_of(parent_world);
+  f.parent_mirrored = is_mirrored(parent_world);
+  f.model_world = rotation_of(model_world);
+  f.model_mirrored = is_mirrored(model_world);
+  return f;
+}
+
 glm::quat rotation_in_parent_space(const glm::quat& rotation, RotationSpace space, const JointFrames& frames,
                                    const glm::quat& local_rotation) {
+  // World to parent: F^-1 * Q * F with F = R * M^k (k = 1 when mirrored), see fk.h.
+  auto world_to_parent = [&frames](const glm::quat& world) {
+    const glm::quat q = glm::inverse(frames.parent_world) * world * frames.parent_world;
+    return glm::normalize(frames.parent_mirrored ? reflect_x(q) : q);
+  };
   switch (space) {
     case RotationSpace::kWorld:
-      return glm::normalize(glm::inverse(frames.parent_world) * rotation * frames.parent_world);
+      return world_to_parent(rotation);
     case RotationSpace::kModel: {
-      const glm::quat world = frames.model_world * rotation * glm::inverse(frames.model_world);
-      return glm::normalize(glm::inverse(frames.parent_world) * world * frames.parent_world);
+      // Model to world: F * Q * F^-1 = R * (M^k * Q * M^k) * R^-1.
+      const glm::quat in_frame = frames.model_mirrored ? reflect_x(rotation) : rotation;
+      return world_to_parent(frames.model_world * in_frame * glm::inverse(frames.model_world));
     }
     case RotationSpace::kParent:
       return rotation;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/play_info.h"
 
 namespace anim {
@@ -96,10 +97,11 @@ Result<void> apply_limits_file(const Document& doc, const NodeTree& tree, std::s
   for (const auto& [name, value] : j.items())
     if (name != "joints") return make_error(ErrorCode::kUsage, prefix + "/" + name + ": unknown key (the file has \"joints\")");
   for (const auto& [name, value] : j["joints"].items()) {
-    int node = -1;
-    for (std::size_t n = 0; n < limits.size() && node < 0; ++n)
-      if (!name.empty() && node_name(doc, static_cast<int>(n)) == name) node = static_cast<int>(n);
-    if (node < 0) return make_error(ErrorCode::kUsage, prefix + "/joints/" + pointer_token(name) + ": no node has this name");
+    // A joint is named by its node name, or by its index when no node has that name.
+    // No pointer: it would point into the input, and the fault is in the limits file.
+    auto found = find_node(doc, name, prefix + "/joints/" + pointer_token(name));
+    if (!found) return make_error(ErrorCode::kUsage, found.error().message);
+    const int node = *found;
     JointLimit limit;
     std::string where;
     if (auto problem = parse_limit(value, tree.local[node].rotation, limit, where))

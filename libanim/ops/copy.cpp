@@ -2,9 +2,10 @@
 #include "libanim/ops/copy.h"
 
 #include <map>
+#include <set>
 
 #include "libanim/gltf/animation_io.h"
-#include "libanim/ops/offset.h"
+#include "libanim/gltf/node_names.h"
 
 namespace anim {
 namespace {
@@ -52,11 +53,11 @@ Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<st
   for (const std::string& glob : globs) {
     bool any = false;
     for (std::size_t n = 0; n < nodes; ++n) {
-      if (!glob_match(glob, node_name(doc, static_cast<int>(n)))) continue;
+      if (!node_matches(doc, static_cast<int>(n), glob)) continue;
       selected[n] = true;
       any = true;
     }
-    if (!any) return make_error(ErrorCode::kUsage, option + ": no joint matches '" + glob + "'", "/nodes");
+    if (!any) return make_error(ErrorCode::kUsage, option + ": " + no_node_matches(doc, glob), "/nodes");
   }
   return selected;
 }
@@ -133,7 +134,12 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
     if (options.from.document) e = make_error(e.code, options.from.label + ": " + e.message, "/nodes");
     return e;
   }
-  // With another file the glob ran on its names; the clip's nodes are already renumbered here.
+  // With another file the patterns ran on its nodes, and the clip's nodes are already renumbered
+  // here, by name: a channel is wanted when its joint's name is the name of a wanted source joint.
+  std::set<std::string> wanted_names;
+  if (options.from.document)
+    for (std::size_t n = 0; n < wanted->size(); ++n)
+      if ((*wanted)[n]) wanted_names.insert(node_name(source_doc, static_cast<int>(n)));
   const auto& [clip, from_index] = *source;
   Clip copied;
   for (const Channel& c : clip.channels) {
@@ -141,9 +147,7 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
       if (!options.from.document) report.warnings.push_back("channels without a node (KHR_animation_pointer) are not copied");
       continue;
     }
-    const std::string name = node_name(doc, c.node);
-    bool match = false;
-    for (const std::string& glob : options.joints) match = match || glob_match(glob, name);
+    const bool match = options.from.document ? wanted_names.count(node_name(doc, c.node)) > 0 : (*wanted)[c.node];
     if (!match) continue;
     Track t = clip.tracks[c.track];
     t.source = -1;

@@ -25,7 +25,7 @@ struct AnimationSource {
 
 struct CopyOptions {
   AnimationSource from;
-  std::vector<std::string> joints{"*"};  // globs (* ? [abc]) on the source's node names
+  std::vector<std::string> joints{"*"};  // globs (* ? [abc]) on the source's node names, or node indices (node_names.h)
   std::string to;                        // copy into this existing animation ...
   std::string name;                      // ... or into a new animation of this name
   std::optional<PlayInfo> play;          // nullopt: --to keeps its play info, a new one is an action
@@ -61,7 +61,8 @@ Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const Animati
 // .gltf file name, so "a:b.glb" stays a path. No animation part: {text, ""}.
 std::pair<std::string, std::string> split_file_animation(const std::string& text);
 
-// Which nodes match any of the globs; kUsage (pointer /nodes) naming a glob that matches none.
+// Which nodes match any of the patterns (globs on names, or node indices: node_matches); kUsage
+// (pointer /nodes) naming a pattern that matches none.
 Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<std::string>& globs,
                                        const std::string& option);
 

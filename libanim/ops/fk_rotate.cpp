@@ -3,8 +3,11 @@
 
 #include <cmath>
 
+#include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/math/transform.h"
+#include "libanim/track/frame_grid.h"
 
 namespace anim {
 namespace {
@@ -16,16 +19,10 @@ Error usage(const std::string& message) { return make_error(ErrorCode::kUsage, m
 
 }  // namespace
 
-Result<int> find_node(const Document& doc, const std::string& name, const std::string& option) {
-  const std::size_t n = count_of(doc.json, "nodes");
-  for (std::size_t i = 0; i < n; ++i)
-    if (!name.empty() && node_name(doc, static_cast<int>(i)) == name) return static_cast<int>(i);
-  return make_error(ErrorCode::kUsage, option + ": no node named '" + name + "'", "/nodes");
-}
-
 Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s) {
   if (at_s && animation.empty()) return usage("--at needs --anim (the rest pose has no time)");
   if (at_s && (!std::isfinite(*at_s) || *at_s < 0)) return usage("--at must be a time >= 0 s");
+  if (at_s) ANIM_TRY(check_float_time(*at_s, "--at " + format_quantity(*at_s) + " s", ErrorCode::kUsage));
   StartPose start;
   auto tree = read_node_tree(doc);
   if (!tree) return tree.error();
@@ -43,9 +40,7 @@ Result<StartPose> start_pose(const Document& doc, const std::string& animation, 
   return start;
 }
 
-glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pose, int node) {
-  std::vector<glm::mat4> world;
-  world_matrices(tree.parents, pose.local, world);
+int skin_root_above(const Document& doc, const NodeTree& tree, int node) {
   const std::size_t skins = count_of(doc.json, "skins");
   for (std::size_t s = 0; s < skins; ++s) {
     const Json& joints = doc.json["skins"][s].value("joints", Json::array());
@@ -59,24 +54,27 @@ glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pos
       holds = holds || k == node;
     }
     if (!holds) continue;
-    // The root joint above the node: the topmost joint on its path to the scene root.
     int root = node;
     for (int n = tree.parents[node]; n >= 0; n = tree.parents[n])
       if (is_joint[n]) root = n;
-    const int parent = tree.parents[root];
-    return parent >= 0 ? world[parent] : glm::mat4(1.0f);
+    return root;
   }
-  return glm::mat4(1.0f);
+  return -1;
+}
+
+glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pose, int node) {
+  const int root = skin_root_above(doc, tree, node);
+  if (root < 0 || tree.parents[root] < 0) return glm::mat4(1.0f);
+  std::vector<glm::mat4> world;
+  world_matrices(tree.parents, pose.local, world);
+  return world[tree.parents[root]];
 }
 
 JointFrames joint_frames(const Document& doc, const NodeTree& tree, const Pose& pose, int node) {
   std::vector<glm::mat4> world;
   world_matrices(tree.parents, pose.local, world);
-  JointFrames f;
   const int parent = tree.parents[node];
-  if (parent >= 0) f.parent_world = rotation_of(world[parent]);
-  f.model_world = rotation_of(model_frame(doc, tree, pose, node));
-  return f;
+  return frames_of(parent >= 0 ? world[parent] : glm::mat4(1.0f), model_frame(doc, tree, pose, node));
 }
 
 Result<void> check_animatable(const Document& doc, int node) {
@@ -146,34 +144,57 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   auto node = find_node(doc, options.joint, "--joint");
   if (!node) return node.error();
   ANIM_TRY(check_animatable(doc, *node));
-  auto start = start_pose(doc, options.animation, options.at_s);
-  if (!start) return start.error();
-
-  const double angle_rad = options.angle_deg * kPi / 180.0;
-  const int keys = options.keys ? options.keys : std::max(2, 1 + static_cast<int>(std::ceil(std::fabs(options.angle_deg) / 90.0 - 1e-9)));
+  // One key per 90 degrees, estimated in double and checked before any conversion to int (1e308
+  // degrees must not reach a cast).
+  const double quarter_turns = std::ceil(std::fabs(options.angle_deg) / 90.0 - 1e-9);
+  if (options.keys == 0)
+    ANIM_TRY(check_key_budget(quarter_turns + 1, quarter_turns + 1,
+                              "--angle " + format_quantity(options.angle_deg) + " at one key per 90 degrees", ErrorCode::kUsage));
+  else
+    ANIM_TRY(check_key_budget(options.keys, options.keys, "--keys " + std::to_string(options.keys), ErrorCode::kUsage));
+  const int keys = options.keys ? options.keys : std::max(2, 1 + static_cast<int>(quarter_turns));
+  const double angle_rad = options.angle_deg * (kPi / 180.0);  // never overflows for finite degrees
   double duration_s = options.duration_s ? *options.duration_s : std::fabs(angle_rad) / options.speed_rad_per_s;
   duration_s = std::max(duration_s, kMinDurationS);
+  ANIM_TRY(check_float_time(duration_s,
+                            options.duration_s ? "--duration " + format_quantity(duration_s) + " s"
+                                               : "--angle " + format_quantity(options.angle_deg) + " at " +
+                                                     format_quantity(options.speed_rad_per_s) + " rad/s, a turn of " +
+                                                     format_quantity(duration_s) + " s,",
+                            ErrorCode::kUsage));
+  auto start = start_pose(doc, options.animation, options.at_s);
+  if (!start) return start.error();
 
   const glm::vec3 unit_axis = glm::normalize(axis);
   const JointFrames frames = joint_frames(doc, start->tree, start->pose, *node);
   const glm::quat start_rotation = start->pose.local[*node].rotation;
   std::vector<float> times;
   std::vector<glm::quat> rotations;
+  times.reserve(keys);
+  rotations.reserve(keys);
   for (int k = 0; k < keys; ++k) {
     const double f = static_cast<double>(k) / (keys - 1);
     times.push_back(static_cast<float>(k == keys - 1 ? duration_s : duration_s * f));
-    const glm::quat turn = glm::angleAxis(static_cast<float>(angle_rad * f), unit_axis);
+    // Reduced modulo 4 pi (the quaternion's period) in double, so that the float angle stays exact
+    // enough and in range for any finite --angle.
+    const double turn_rad = std::fmod(angle_rad * f, 4 * kPi);
+    const glm::quat turn = glm::angleAxis(static_cast<float>(turn_rad), unit_axis);
     rotations.push_back(turn_local(start_rotation, turn, options.space, frames));
+    if (k > 0 && !(times[k] > times[k - 1]))
+      return usage("--keys " + std::to_string(keys) + " over " + format_seconds(duration_s) +
+                   ": the key times are too close for float times to keep them increasing");
   }
 
   Clip clip;
-  clip.name = options.name.empty() ? "FK " + options.joint : options.name;
+  const std::string joint_name = node_name(doc, *node);
+  clip.name = options.name.empty() ? "FK " + (joint_name.empty() ? "node " + std::to_string(*node) : joint_name) : options.name;
   clip.tracks.push_back(rotation_track(times, rotations));
   clip.channels.push_back(Channel{0, *node, TrackPath::kRotation, -1});
   if (start->animation >= 0) add_hold_tracks(start->clip, start->pose, times.back(), {{*node, TrackPath::kRotation}}, clip);
 
   FkRotateReport report;
   report.node = *node;
+  report.label = node_label(doc, *node);
   report.duration_s = times.back();
   report.keys = keys;
   report.animation = append_action(doc, clip, options.play);

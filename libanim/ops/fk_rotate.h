@@ -1,5 +1,5 @@
 // fk-rotate's operation: an action in which one joint turns by a rotation and its children follow.
-// Also the pieces it shares with ik_solve: the start pose, node lookup, hold tracks, writing an action.
+// Also the pieces it shares with ik_solve: the start pose, hold tracks, writing an action.
 #pragma once
 
 #include <optional>
@@ -23,7 +23,7 @@ inline constexpr double kDefaultSpeedRadPerS = 3.0;  // the paper's angular spee
 inline constexpr double kMinDurationS = 1.0 / 30.0;
 
 struct FkRotateOptions {
-  std::string joint;               // node name
+  std::string joint;               // node name, or index when no node has that name (node_names.h)
   glm::vec3 axis{0.0f, 0.0f, 1.0f};  // any non-zero length, in `space`
   double angle_deg = 0;
   RotationSpace space = RotationSpace::kWorld;
@@ -31,14 +31,15 @@ struct FkRotateOptions {
   std::optional<double> at_s;
   double speed_rad_per_s = kDefaultSpeedRadPerS;  // > 0; duration = |angle| / speed
   std::optional<double> duration_s;               // > 0, instead of the speed
-  int keys = 0;                                    // >= 2; 0: one key per 90 degrees or less, at least 2
-  std::string name;                                // of the new animation; empty: "FK <joint>"
+  int keys = 0;                                    // 2..kMaxKeysPerTrack; 0: one key per 90 degrees or less, at least 2
+  std::string name;                                // of the new animation; empty: "FK <joint's name>" ("FK node 7")
   PlayInfo play;                                   // written into the new animation's extras
 };
 
 struct FkRotateReport {
   int animation = -1;  // index of the new animation
   int node = -1;       // the joint's node
+  std::string label;   // how messages name it (node_label)
   double duration_s = 0;
   int keys = 0;
 };
@@ -47,16 +48,15 @@ struct FkRotateReport {
 // times it (in `space`), at constant angular speed. With --anim the other channels of that animation
 // are held at their start values, so the new action alone shows the start pose around the turn.
 // Errors (kUsage): an unknown joint or animation, a zero/non-finite axis, a non-finite angle, a speed,
-// duration or key count out of range, --at without --anim. kUnsupported: the joint has a matrix
+// duration or key count out of range, --at without --anim; an angle whose default key count (one per
+// 90 degrees) passes kMaxKeysPerTrack, or a duration beyond float range (both with the estimate). kUnsupported: the joint has a matrix
 // (glTF forbids animating it). kBadInput: malformed nodes or animation data.
 Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options);
 
 // ---- shared with ik_solve ----
 
-// The node named `name` (the first, if names repeat); kUsage with pointer /nodes when none is.
-Result<int> find_node(const Document& doc, const std::string& name, const std::string& option);
-
-// The start pose: the rest pose, or animation `animation` sampled at at_s (default 0 s).
+// The start pose: the rest pose, or animation `animation` sampled at at_s (default 0 s; kUsage when
+// negative, non-finite or beyond float range).
 struct StartPose {
   NodeTree tree;
   Pose pose;
@@ -65,11 +65,15 @@ struct StartPose {
 };
 Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s);
 
-// The world rotation of `node`'s parent and of the model frame (the parent of the root joint of the
+// The world frames of `node`'s parent and of the model frame (the parent of the root joint of the
 // first skin that holds the node; the scene itself when no skin does), for the given pose.
 JointFrames joint_frames(const Document& doc, const NodeTree& tree, const Pose& pose, int node);
 // World matrix of the model frame as above.
 glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pose, int node);
+// The topmost joint of the first skin holding `node` on its path to the root (`node` itself when it
+// is that joint); -1 when no skin holds it.
+int skin_root_above(const Document& doc, const NodeTree& tree, int node);
+
 
 // kUnsupported when the node has a "matrix" (an animated node must use TRS).
 Result<void> check_animatable(const Document& doc, int node);

@@ -30,7 +30,7 @@ struct TargetTrack {
 Result<TargetTrack> parse_target_track(std::string_view text, const std::string& file_name);
 
 struct IkSolveOptions {
-  std::string effector;                 // node name
+  std::string effector;                 // node name, or index when no node has that name (node_names.h)
   // Exactly one of: a fixed target, a target track, a target node (animated by `animation`).
   std::optional<glm::vec3> target;
   std::optional<TargetTrack> target_track;
@@ -40,7 +40,7 @@ struct IkSolveOptions {
   CcdOrder order = CcdOrder::kOldestFirst;
   double clamp_deg = 15;                 // > 0 (the paper found 10-20 good)
   int chain = 0;                         // bones above the effector that turn; 0: the paper's estimate
-  int max_iterations = 0;                // >= 1; 0: the paper's estimate, extended while the effector gets nearer
+  int max_iterations = 0;                // 1..kMaxIterations; 0: the paper's estimate, extended while the effector gets nearer
   std::optional<double> tolerance;       // > 0, world units; default kDefaultToleranceFraction of the model's size
   std::optional<std::string> limits_text;  // a --limits file's contents, overriding node extras
   std::string limits_file;                 // its name, for error messages
@@ -49,8 +49,8 @@ struct IkSolveOptions {
   std::optional<double> at_s;            // time of the start pose (not with a moving target)
   double speed_rad_per_s = kDefaultSpeedRadPerS;
   std::optional<double> duration_s;
-  int keys = 2;                          // >= 2: keys of a fixed-target animation
-  double fps = 30;                       // > 0: frames of a moving-target bake
+  int keys = 2;                          // 2..kMaxKeysPerTrack: keys of a fixed-target animation
+  double fps = 30;                       // > 0: frames of a moving-target bake (at most kMaxKeysPerTrack)
   std::string name;                      // empty: "IK <effector>"
   PlayInfo play;
 };
@@ -58,6 +58,9 @@ struct IkSolveOptions {
 // Fraction of the model's size (the diagonal of the box around every node's origin in the start pose)
 // that the default tolerance is.
 inline constexpr double kDefaultToleranceFraction = 1e-3;
+// Largest --max-iter: a fixed budget of iterations per solve (the automatic budget stops at
+// kIterationCap).
+inline constexpr int kMaxIterations = 100000;
 
 struct IkFrame {
   double time_s = 0;
@@ -65,9 +68,13 @@ struct IkFrame {
 };
 
 struct IkSolveReport {
-  std::string effector;
-  std::vector<std::string> chain;  // node names, oldest first
+  std::string effector;            // its node name ("" when it has none)
+  int effector_node = -1;
+  std::string effector_label;      // node_label: 'Hand' or node 7
+  std::vector<std::string> chain;  // node names ("" when unnamed), oldest first
+  std::vector<int> chain_nodes;    // their node indices
   bool chain_estimated = false;
+  int chain_estimate = 0;          // the paper's estimate, before --chain auto lengthened it
   CcdOrder order = CcdOrder::kOldestFirst;
   double clamp_deg = 0;
   int max_iterations = 0;          // the budget per solve (per key or frame)
@@ -81,6 +88,7 @@ struct IkSolveReport {
   int animation = -1;
   double duration_s = 0;
   std::vector<std::string> warnings;
+  std::string miss;                // when not reached: how far, with which chain (a warning, or the --strict error)
 };
 
 // Appends the animation. For a fixed target its keys are IK solutions for the target moved along the
@@ -89,7 +97,12 @@ struct IkSolveReport {
 // at the speed (or duration_s). For a moving target, every frame (fps, plus the exact end) is solved
 // from the previous frame's solution and baked; with `animation` the frame's other joints take that
 // animation's pose, and its other channels are copied into the new one.
-// An unreachable target is not an error (reached = false). Errors (kUsage): unknown effector, target
+// The chain: --chain N bones, or (auto) the paper's estimate from the first target; when that chain
+// does not reach, it grows one bone at a time up to the root joint of the skin holding the effector
+// (the root of the hierarchy when none does, or when the effector is that root) before giving up.
+// An unreachable target is not an error (reached = false, and `miss` says how far, with which chain).
+// Bounds (kUsage, with the estimate): keys and moving-target frames at most kMaxKeysPerTrack, a
+// duration within float range. Errors (kUsage): unknown effector, target
 // node or animation; a chain longer than the path to the root; clamp, tolerance, speed, duration,
 // keys, fps or iterations out of range; a non-finite target; not exactly one target; malformed limits
 // file. kBadInput: malformed limits in node extras, malformed glTF. kUnsupported: a chain node with a

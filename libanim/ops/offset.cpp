@@ -6,9 +6,30 @@
 
 #include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/node_names.h"
+#include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
 
 namespace anim {
+namespace {
+
+// Shifts the track's times by d, or says why float key times cannot hold the result: past float
+// range (checked before any conversion), or keys merged because d swamps their spacing.
+Result<void> shift_checked(Track& t, double d, const std::string& where) {
+  if (d == 0) return {};
+  ANIM_TRY(check_float_time(static_cast<double>(t.end_s()) + d,
+                            "shifting by " + format_seconds(d) + ", the key at " + format_seconds(t.end_s()), ErrorCode::kUsage, where));
+  shift_time(t, d);
+  for (std::size_t k = 1; k < t.times.size(); ++k)
+    if (!(t.times[k] > t.times[k - 1]))
+      return make_error(ErrorCode::kUsage,
+                        "shifting by " + format_seconds(d) + " merges keys " + std::to_string(k - 1) + " and " + std::to_string(k) +
+                            ": float key times that large cannot keep them apart",
+                        where);
+  return {};
+}
+
+}  // namespace
 
 Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
   if (!std::isfinite(options.by_s)) return make_error(ErrorCode::kUsage, "--by must be a finite number");
@@ -21,12 +42,12 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
     if (!std::isfinite(j.offset_s)) return make_error(ErrorCode::kUsage, "--offset " + j.pattern + ": not a finite number");
     bool matched = false;
     for (std::size_t n = 0; n < nodes; ++n) {
-      if (!glob_match(j.pattern, node_name(doc, static_cast<int>(n)))) continue;
+      if (!node_matches(doc, static_cast<int>(n), j.pattern)) continue;
       matched = true;
       if (!assigned[n]) node_offset[n] = options.by_s + j.offset_s;
       assigned[n] = true;
     }
-    if (!matched) return make_error(ErrorCode::kUsage, "--offset: no joint matches '" + j.pattern + "'", "/nodes");
+    if (!matched) return make_error(ErrorCode::kUsage, "--offset: " + no_node_matches(doc, j.pattern), "/nodes");
   }
 
   auto selected = select_animations(doc, options.animation);
@@ -56,7 +77,7 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
                             "shifting by " + format_seconds(d) + " moves the key at " + format_seconds(t.start_s()) +
                                 " to a negative time, which glTF forbids",
                             where + "/channels/" + std::to_string(c.source));
-        if (d != 0) shift_time(t, d);
+        ANIM_TRY(shift_checked(t, d, where + "/channels/" + std::to_string(c.source)));
         // Only the first copy keeps the sampler's JSON identity; the split-off copies are new samplers.
         if (copies[c.track]++ > 0) t.source = -1;
         tracks.push_back(std::move(t));
@@ -70,7 +91,7 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
         if (t.start_s() + options.by_s < 0)
           return make_error(ErrorCode::kUsage, "shifting by " + format_seconds(options.by_s) + " makes a key time negative",
                             where + "/samplers/" + std::to_string(i));
-        if (options.by_s != 0) shift_time(t, options.by_s);
+        ANIM_TRY(shift_checked(t, options.by_s, where + "/samplers/" + std::to_string(i)));
         tracks.push_back(std::move(t));
       }
     }

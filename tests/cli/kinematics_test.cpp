@@ -82,7 +82,7 @@ TEST(Kinematics, WrittenFileReachesTheTargetAndTheReportSaysSo) {
   EXPECT_LE(glm::length(effector_at_end(dir / "reach.glb", "Hand_L") - glm::vec3(0.45f, 1.2f, 0.25f)), tolerance * 1.001f);
   // -v prints the same on stderr
   const RunResult v = run("ik-solve -v --effector Hand_L --target 0.45,1.2,0.25 \"" + kWalker + "\" -o v.glb", dir.path());
-  EXPECT_NE(v.err.find("Hand_L: reached"), std::string::npos) << v.err;
+  EXPECT_NE(v.err.find("'Hand_L': reached"), std::string::npos) << v.err;
 }
 
 TEST(Kinematics, MovingTargetFromATrackFile) {
@@ -121,6 +121,69 @@ TEST(Kinematics, StrictFailsOnAnUnreachableTargetButStillWritesTheReport) {
   EXPECT_NE(strict.err.find("not reached"), std::string::npos) << strict.err;
   EXPECT_FALSE(fs::exists(dir / "strict.glb"));
   EXPECT_EQ(nlohmann::json::parse(read_file_text(dir / "r.json"))["reached"], false);
+}
+
+// Fox's right hand: the estimated chain (one bone) misses by 1.5 units; --chain auto lengthens it
+// and the file written reaches the target when played (FK of the IK result).
+TEST(Kinematics, AutoChainReachesOnFoxAndAMissIsNeverSilent) {
+  TempDir dir;
+  const std::string fox = " \"" + asset("Fox/glTF-Binary/Fox.glb").string() + "\"";
+  const RunResult r = run("ik-solve --effector b_RightHand_08 --target=-8,25,35 --report r.json" + fox + " -o fox.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto report = nlohmann::json::parse(read_file_text(dir / "r.json"));
+  EXPECT_EQ(report["reached"], true);
+  EXPECT_EQ(report["chain_estimate"], 1);
+  EXPECT_EQ(report["chain"].size(), 2u);
+  EXPECT_LE(glm::length(effector_at_end(dir / "fox.glb", "b_RightHand_08") - glm::vec3(-8, 25, 35)),
+            report["tolerance"].get<float>() * 1.001f);
+  // --chain 1 is taken as given: a warning with the distance and the chain, exit 0.
+  const RunResult one = run("ik-solve --effector b_RightHand_08 --chain 1 --target=-8,25,35" + fox + " -o one.glb", dir.path());
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(line_count(one.err), 1) << one.err;
+  EXPECT_EQ(one.err.rfind("ik-solve: warning: ", 0), 0u) << one.err;
+  for (const char* words : {"'b_RightHand_08' stops 1.5", "with a chain of 1 bone ('b_RightForeArm_07')", "not reached"})
+    EXPECT_NE(one.err.find(words), std::string::npos) << words << "\n" << one.err;
+  EXPECT_TRUE(fs::exists(dir / "one.glb"));
+  // Out of reach of any chain: the warning says the chain grew to the skin's root; --strict fails.
+  const RunResult far = run("ik-solve --effector b_RightHand_08 --target=-8,250,35" + fox + " -o far.glb", dir.path());
+  EXPECT_EQ(far.exit_code, 0) << far.err;
+  EXPECT_EQ(line_count(far.err), 1) << far.err;
+  EXPECT_NE(far.err.find("up to the skin's root joint: not reached"), std::string::npos) << far.err;
+  const RunResult strict = run("ik-solve --strict --effector b_RightHand_08 --target=-8,250,35" + fox + " -o strict.glb", dir.path());
+  EXPECT_EQ(strict.exit_code, 1);
+  EXPECT_TRUE(is_error_line(strict.err, "ik-solve", {"Fox.glb: the effector 'b_RightHand_08' stops", "not reached (--strict)"}));
+  EXPECT_FALSE(fs::exists(dir / "strict.glb"));
+}
+
+// Absurd work is refused up front with the estimate: one error line, exit 2, no output.
+TEST(Kinematics, AbsurdRequestsAreRefusedWithTheEstimate) {
+  TempDir dir;
+  write_file_text(dir / "long.json", R"({"times": [0, 1000], "positions": [[0.4, 1.2, 0.2], [0.4, 1.2, 0.2]]})");
+  const std::string in = " \"" + kWalker + "\"";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"fk-rotate --joint Head --angle 1e10", "--angle 1e10 at one key per 90 degrees would write 1.11e8 keys per track; at most 4194304"},
+      {"fk-rotate --joint Head --angle 1e308", "keys per track; at most 4194304"},
+      {"fk-rotate --joint Head --angle 1e308 --keys 2", "beyond the range of glTF key times"},
+      {"fk-rotate --joint Head --angle 10 --keys 100000000", "--keys 100000000 would write"},
+      {"fk-rotate --joint Head --angle 10 --axis 1e300,0,0", "--axis must be within float range"},
+      {"ik-solve --effector Hand_L --target-track long.json --fps 1e9", "--fps 1e9 over 1000 s of moving target would write 1e12 keys"},
+      {"ik-solve --effector Hand_L --target-node Hand_R --anim Walk --fps 1e300", "--fps 1e300 over"},
+      {"ik-solve --effector Hand_L --target 0.4,1.2,0.2 --duration 1e39", "--duration 1e39 s is beyond"},
+      {"ik-solve --effector Hand_L --target 1e300,0,0", "--target must be within float range"},
+      {"ik-solve --effector Hand_L --target 0.4,1.2,0.2 --chain 1e300", "--chain must be a whole number"},
+      {"ik-solve --effector Hand_L --target 0.4,1.2,0.2 --max-iter 1000000", "--max-iter must be at most 100000"},
+      {"ik-solve --effector Hand_L --target 0.4,1.2,0.2 --keys 100000000", "--keys 100000000 would write"},
+  };
+  for (const auto& [args, words] : cases) {
+    const RunResult r = run(args + in + " -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_TRUE(is_error_line(r.err, args.substr(0, args.find(' ')), {words})) << args;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << args;
+  }
+  // A huge angle with explicit keys and duration is a finite turn, reduced before any cast.
+  const RunResult ok = run("fk-rotate --joint Head --angle 1e308 --keys 2 --duration 1" + in + " -o ok.glb", dir.path());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
 TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {

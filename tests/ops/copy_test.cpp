@@ -97,6 +97,34 @@ TEST(CopyTracks, FromAnotherFileMatchesJointsByName) {
   EXPECT_EQ((*play)->weight, 3.0);
 }
 
+// Models without node names: --joints N names node N. With another file, N is that file's node,
+// matched here by its name.
+TEST(CopyTracks, NodeIndicesNameJointsInThisFileAndInTheOther) {
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  for (auto& node : doc.json["nodes"]) node.erase("name");
+  CopyOptions options;
+  options.from.animation = "Walk";
+  options.joints = {"15", "16"};
+  options.name = "Tail";
+  auto report = copy_tracks(doc, options);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  const Clip copied = clip_of(doc, report->animation);
+  ASSERT_FALSE(copied.channels.empty());
+  for (const Channel& c : copied.channels) EXPECT_TRUE(c.node == 15 || c.node == 16) << c.node;
+  options.joints = {"26"};
+  auto none = copy_tracks(doc, options);
+  ASSERT_FALSE(none.has_value());
+  EXPECT_EQ(none.error().message, "--joints: no joint matches '26' (and 26 is not a node index: 26 nodes)");
+
+  Document named = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const Document other = load_asset(asset("Fox/glTF/Fox.gltf"));
+  options.from = {"Survey", &other, "'Fox.gltf'"};
+  options.joints = {"17"};  // b_Tail03_014 in the other file
+  auto across = copy_tracks(named, options);
+  ASSERT_TRUE(across.has_value()) << across.error().message;
+  for (const Channel& c : clip_of(named, across->animation).channels) EXPECT_EQ(node_name(named, c.node), "b_Tail03_014");
+}
+
 TEST(CopyTracks, Rejections) {
   const Document fox = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
   struct Case {

@@ -194,6 +194,109 @@ TEST(FkRotate, Rejections) {
   fails(o, ErrorCode::kUsage, "/animations");
 }
 
+// Khronos' NegativeScaleTest shape: a joint under a parent with scale (-1, 1, 1). A world turn by
+// angle about axis must turn the bone (joint -> child origin) by that angle about that axis in
+// world space, as the node matrices compute it; the rotation part of the mirrored parent alone
+// turns it the opposite way.
+TEST(FkRotate, WorldAndModelTurnsUnderAMirroredParentGoTheWayAsked) {
+  const glm::vec3 axis = glm::normalize(glm::vec3(0.3f, 1.0f, 0.2f));
+  const float angle = 75 * kPi / 180;
+  const glm::mat3 q = glm::mat3_cast(glm::angleAxis(angle, axis));
+  for (const RotationSpace space : {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent}) {
+    SCOPED_TRACE(rotation_space_name(space));
+    Document doc = test::walker();
+    doc.json["nodes"][5]["scale"] = {-1.0, 1.0, 1.0};  // Shoulder_L mirrors UpperArm_L and below
+    // The model frame is the skin root's parent: give Hips one, mirrored and turned.
+    doc.json["nodes"].push_back({{"name", "Mirror"}, {"children", {0}}, {"scale", {1.0, -1.0, 1.0}}, {"rotation", {0.0, 0.0, 0.38268343, 0.92387953}}});
+    doc.json["scenes"][0]["nodes"] = {20, 19};
+    auto tree = read_node_tree(doc);
+    ASSERT_TRUE(tree.has_value());
+    const std::vector<glm::mat4> before = world_matrices(*tree);
+    FkRotateOptions o;
+    o.joint = "UpperArm_L";
+    o.axis = axis;
+    o.angle_deg = 75;
+    o.space = space;
+    auto report = fk_rotate(doc, o);
+    ASSERT_TRUE(report.has_value()) << report.error().message;
+    const Document out = test::written(std::move(doc));
+    const auto after = test::played(out, report->animation, static_cast<float>(report->duration_s));
+    // The turn as a world-space linear map: Q, or Q conjugated by the frame's full matrix.
+    const glm::mat3 frame = space == RotationSpace::kWorld ? glm::mat3(1) : glm::mat3(before[space == RotationSpace::kModel ? 20 : 5]);
+    const glm::mat3 world_turn = frame * q * glm::inverse(frame);
+    const glm::vec3 pivot = test::position(before[6]);
+    for (const int child : {7, 8}) {
+      const glm::vec3 bone_before = test::position(before[child]) - pivot;
+      const glm::vec3 bone_after = test::position(after[child]) - pivot;
+      EXPECT_TRUE(test::vec_near(bone_after, world_turn * bone_before, 1e-4f)) << "node " << child;
+      if (space == RotationSpace::kWorld) {
+        // Turned by +75 degrees about the axis: the component across the axis rotates positively.
+        const glm::vec3 a = bone_before - glm::dot(bone_before, axis) * axis, b = bone_after - glm::dot(bone_after, axis) * axis;
+        EXPECT_NEAR(std::atan2(glm::dot(glm::cross(a, b), axis), glm::dot(a, b)), angle, 1e-3f) << "node " << child;
+      }
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::vec_near(glm::mat3(after[6])[c], (world_turn * glm::mat3(before[6]))[c], 1e-4f));
+  }
+}
+
+TEST(FkRotate, AnUnnamedJointIsNamedByItsIndex) {
+  Document doc = test::walker();
+  for (auto& node : doc.json["nodes"]) node.erase("name");
+  FkRotateOptions o;
+  o.joint = "6";
+  o.angle_deg = 30;
+  auto report = fk_rotate(doc, o);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  EXPECT_EQ(report->node, 6);
+  EXPECT_EQ(report->label, "node 6");
+  EXPECT_EQ(doc.json["animations"][report->animation]["name"], "FK node 6");
+  o.joint = "20";
+  auto out_of_range = fk_rotate(doc, o);
+  ASSERT_FALSE(out_of_range.has_value());
+  EXPECT_EQ(out_of_range.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(out_of_range.error().message, "--joint: no node named '20' (and 20 is not a node index: 20 nodes)");
+}
+
+TEST(FkRotate, AbsurdAnglesAreRefusedWithTheEstimateAndHugeOnesNeedNoCast) {
+  Document doc = test::walker();
+  auto refused = [&doc](const FkRotateOptions& o, const std::string& words) {
+    auto r = fk_rotate(doc, o);
+    ASSERT_FALSE(r.has_value()) << words;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().message;
+    EXPECT_EQ(doc.json["animations"].size(), 2u);
+  };
+  FkRotateOptions o;
+  o.joint = "Head";
+  o.angle_deg = 1e10;
+  refused(o, "1.11e8 keys per track; at most 4194304");
+  // 1e308 degrees: no key count or time can hold it at the default speed ...
+  o.angle_deg = 1e308;
+  o.keys = 2;
+  refused(o, "beyond the range of glTF key times");
+  o.angle_deg = 10;
+  o.keys = 5000000;
+  refused(o, "--keys 5000000 would write");
+  o.keys = 0;
+  o.duration_s = 1e39;
+  refused(o, "--duration 1e39 s is beyond");
+  o.duration_s.reset();
+  o.animation = "Walk";
+  o.at_s = 1e39;
+  refused(o, "--at 1e39 s");
+  // ... but with --keys and --duration it is a finite (if meaningless) turn, reduced before any cast.
+  o = {};
+  o.joint = "Head";
+  o.angle_deg = 1e308;
+  o.keys = 2;
+  o.duration_s = 1;
+  auto r = fk_rotate(doc, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  auto clip = read_clip(doc, r->animation);
+  ASSERT_TRUE(clip.has_value());
+  for (const float v : clip->tracks[0].values) EXPECT_TRUE(std::isfinite(v));
+}
+
 TEST(FkRotate, ANodeWithAMatrixCannotBeAnimated) {
   Document doc = test::load_asset(test::asset("CesiumMan/glTF/CesiumMan.gltf"));
   FkRotateOptions o;

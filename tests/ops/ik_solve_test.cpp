@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "libanim/gltf/joint_limits.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/play_info.h"
 #include "ops/kinematics_support.h"
 #include "support/near.h"
@@ -274,6 +275,130 @@ TEST(IkSolve, Rejections) {
   }
 }
 
+// Fox's right hand: the paper's estimate (one bone, which only reaches points on a sphere) misses
+// this target by 1.5 units; --chain auto then lengthens the chain until it reaches, and the written
+// file, played alone, brings the hand to the target (FK of the IK result).
+TEST(IkSolve, AutoChainGrowsUntilItReachesOnFox) {
+  const Document fox = test::load_asset(test::asset("Fox/glTF-Binary/Fox.glb"));
+  IkSolveOptions o;
+  o.effector = "b_RightHand_08";
+  o.target = glm::vec3(-8, 25, 35);
+  o.chain = 1;
+  Played one = solve_and_play(fox, o);
+  EXPECT_FALSE(one.report.reached);
+  EXPECT_NEAR(one.report.distance, 1.5, 0.1);
+  EXPECT_NE(one.report.miss.find("stops 1.5"), std::string::npos) << one.report.miss;
+  EXPECT_NE(one.report.miss.find("with a chain of 1 bone ('b_RightForeArm_07')"), std::string::npos) << one.report.miss;
+  o.chain = 0;
+  Played grown = solve_and_play(fox, o);
+  EXPECT_TRUE(grown.report.reached) << ik_report_line(grown.report);
+  EXPECT_TRUE(grown.report.chain_estimated);
+  EXPECT_EQ(grown.report.chain_estimate, 1);
+  EXPECT_EQ(grown.report.chain, (std::vector<std::string>{"b_RightUpperArm_06", "b_RightForeArm_07"}));
+  EXPECT_EQ(grown.report.miss, "");
+  EXPECT_LE(glm::length(grown.effector_at_end - *o.target), grown.report.tolerance * 1.001);
+  EXPECT_NE(ik_report_line(grown.report).find("(estimated 1, lengthened)"), std::string::npos) << ik_report_line(grown.report);
+}
+
+// Too far for any chain: auto grows to the skin's root joint and stops there; the miss names the
+// distance and the chain. An explicit --chain is never lengthened.
+TEST(IkSolve, AnUnreachableTargetSaysHowFarAndWithWhichChain) {
+  const Document fox = test::load_asset(test::asset("Fox/glTF-Binary/Fox.glb"));
+  IkSolveOptions o;
+  o.effector = "b_RightHand_08";
+  o.target = glm::vec3(-8, 250, 35);
+  Played p = solve_and_play(fox, o);
+  EXPECT_FALSE(p.report.reached);
+  // The skin's root joint is _rootJoint: the chain climbs to it and not above (to the scene root).
+  EXPECT_EQ(p.report.chain.front(), "_rootJoint");
+  EXPECT_NE(p.report.miss.find("up to the skin's root joint: not reached"), std::string::npos) << p.report.miss;
+  char distance[32];
+  std::snprintf(distance, sizeof distance, "stops %.6g from the target", p.report.distance);
+  EXPECT_NE(p.report.miss.find(distance), std::string::npos) << p.report.miss;
+  EXPECT_NE(p.report.miss.find("with a chain of " + std::to_string(p.report.chain.size()) + " bones"), std::string::npos);
+  const Json j = Json::parse(ik_report_json(p.report));
+  EXPECT_EQ(j["warnings"].back(), p.report.miss);
+  o.chain = 2;
+  Played fixed = solve_and_play(fox, o);
+  EXPECT_EQ(fixed.report.chain.size(), 2u);
+  EXPECT_FALSE(fixed.report.chain_estimated);
+}
+
+TEST(IkSolve, UnnamedNodesAreNamedByIndexInOptionsAndMessages) {
+  Document doc = test::walker();
+  for (auto& node : doc.json["nodes"]) node.erase("name");
+  IkSolveOptions o;
+  o.effector = "8";  // Hand_L
+  o.target = glm::vec3(3, 1.4f, 0);
+  o.chain = 2;
+  auto r = ik_solve(doc, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_EQ(r->effector_node, 8);
+  EXPECT_EQ(r->chain_nodes, (std::vector<int>{6, 7}));
+  EXPECT_NE(r->miss.find("the effector node 8 stops"), std::string::npos) << r->miss;
+  EXPECT_NE(r->miss.find("(node 6 > node 7)"), std::string::npos) << r->miss;
+  EXPECT_EQ(doc.json["animations"][r->animation]["name"], "IK node 8");
+  EXPECT_EQ(Json::parse(ik_report_json(*r))["chain_nodes"], Json({6, 7}));
+  o.effector = "99";
+  r = ik_solve(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().message, "--effector: no node named '99' (and 99 is not a node index: 20 nodes)");
+  // A limits file names joints the same way.
+  o.effector = "8";
+  o.target = glm::vec3(0.3f, 1.2f, 0.2f);
+  o.limits_text = R"({"joints": {"7": {"min_deg": [0, 0, 0], "max_deg": [0, 0, 0]}}})";
+  o.limits_file = "l.json";
+  r = ik_solve(doc, o);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  o.limits_text = R"({"joints": {"70": {"min_deg": [0, 0, 0], "max_deg": [0, 0, 0]}}})";
+  r = ik_solve(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_NE(r.error().message.find("--limits l.json: /joints/70: no node named '70'"), std::string::npos) << r.error().message;
+}
+
+TEST(IkSolve, AbsurdWorkIsRefusedWithTheEstimate) {
+  auto refused = [](IkSolveOptions o, const std::string& words) {
+    Document doc = test::walker();
+    auto r = ik_solve(doc, o);
+    ASSERT_FALSE(r.has_value()) << words;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().message;
+    EXPECT_EQ(doc.json["animations"].size(), 2u);
+  };
+  IkSolveOptions ok;
+  ok.effector = "Hand_L";
+  ok.target = glm::vec3(0.3f, 1.2f, 0.2f);
+  IkSolveOptions o = ok;
+  o.keys = 5000000;
+  refused(o, "--keys 5000000 would write");
+  o = ok;
+  o.max_iterations = kMaxIterations + 1;
+  refused(o, "--max-iter must be at most 100000");
+  o = ok;
+  o.tolerance = 1e300;
+  refused(o, "--tolerance must be within float range");
+  o = ok;
+  o.duration_s = 1e39;
+  refused(o, "--duration 1e39 s is beyond the range of glTF key times");
+  o = ok;
+  o.speed_rad_per_s = 1e-300;
+  refused(o, "rad/s, a motion of");
+  o = ok;
+  o.target.reset();
+  o.target_track = TargetTrack{{0, 1000}, {{0.3f, 1.2f, 0.2f}, {0.3f, 1.2f, 0.2f}}};
+  o.fps = 1e9;
+  refused(o, "--fps 1e9 over 1000 s of moving target would write 1e12 keys per track; at most 4194304");
+  o.target_track = TargetTrack{{0, 3e38f}, {{0.3f, 1.2f, 0.2f}, {0.3f, 1.2f, 0.2f}}};
+  o.fps = 30;
+  refused(o, "keys per track; at most 4194304");
+  o = ok;
+  o.target.reset();
+  o.target_node = "Hand_R";
+  o.animation = "Walk";
+  o.fps = 1e300;
+  refused(o, "--fps 1e300 over");
+}
+
 TEST(IkSolve, MalformedLimitsInExtrasNameTheNode) {
   Document doc = test::walker();
   doc.json["nodes"][7]["extras"] = {{"anim_tools", {{"limits", {{"min_deg", {0, 0, 0}}, {"max_deg", {1, "x", 1}}}}}}};
@@ -291,7 +416,8 @@ TEST(IkSolve, TargetTrackFilesAreChecked) {
   for (const char* bad : {"nope", R"({"times": [0, 1]})", R"({"times": [], "positions": []})",
                           R"({"times": [0, 1], "positions": [[0,0,0]]})", R"({"times": [1, 0], "positions": [[0,0,0], [1,2,3]]})",
                           R"({"times": [-1], "positions": [[0,0,0]]})", R"({"times": [0], "positions": [[0,0]]})",
-                          R"({"times": [0], "positions": [[0,"a",0]]})"}) {
+                          R"({"times": [0], "positions": [[0,"a",0]]})", R"({"times": [1e39], "positions": [[0,0,0]]})",
+                          R"({"times": [0], "positions": [[0,1e300,0]]})"}) {
     auto r = parse_target_track(bad, "t.json");
     ASSERT_FALSE(r.has_value()) << bad;
     EXPECT_EQ(r.error().code, ErrorCode::kUsage);

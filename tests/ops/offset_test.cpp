@@ -1,6 +1,7 @@
 // Document-level offset: whole-animation and per-joint shifts, shared samplers, rejections.
 #include <gtest/gtest.h>
 
+#include "libanim/core/glob.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/ops/offset.h"
 #include "support/assets.h"
@@ -117,6 +118,44 @@ TEST(Offset, RejectsNegativeKeyTimes) {
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
   EXPECT_NE(r.error().message.find("negative"), std::string::npos);
   EXPECT_EQ(r.error().pointer.rfind("/animations/0/", 0), 0u) << r.error().pointer;
+}
+
+TEST(Offset, ANodeIndexNamesAnUnnamedJoint) {
+  Document doc = parse_text(fixture_text());
+  for (auto& node : doc.json["nodes"]) node.erase("name");
+  OffsetOptions o;
+  o.joints = {{"1", 0.25}};
+  ASSERT_TRUE(offset(doc, o).has_value());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip.has_value());
+  EXPECT_FLOAT_EQ(track_of(*clip, 1, TrackPath::kRotation).start_s(), 0.25f);
+  EXPECT_FLOAT_EQ(track_of(*clip, 0, TrackPath::kTranslation).start_s(), 0.0f);
+  o.joints = {{"2", 0.25}};
+  auto r = offset(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().message, "--offset: no joint matches '2' (and 2 is not a node index: 2 nodes)");
+}
+
+// Key times are float32: a shift past float range, or one so large that neighbouring keys round to
+// the same float, is refused instead of converted (undefined) or written as invalid glTF.
+TEST(Offset, RejectsShiftsFloatTimesCannotHold) {
+  for (const auto& [by_s, words] : {std::pair{1e39, "beyond the range of glTF key times"}, std::pair{1e30, "merges keys 0 and 1"}}) {
+    Document doc = parse_text(fixture_text());
+    const std::string before = doc.json.dump();
+    OffsetOptions o;
+    o.by_s = by_s;
+    auto r = offset(doc, o);
+    ASSERT_FALSE(r.has_value()) << by_s;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().message;
+    EXPECT_EQ(r.error().pointer.rfind("/animations/0/", 0), 0u) << r.error().pointer;
+    EXPECT_EQ(doc.json.dump(), before);
+    o.by_s = 0;
+    o.joints = {{"Arm", by_s}};
+    r = offset(doc, o);
+    ASSERT_FALSE(r.has_value()) << by_s;
+    EXPECT_NE(r.error().message.find(words), std::string::npos) << r.error().message;
+  }
 }
 
 TEST(Offset, RejectsPatternMatchingNoJoint) {

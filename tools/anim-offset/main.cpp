@@ -8,11 +8,13 @@ int main(int argc, char** argv) {
       "anim-offset", "Shift glTF animations, or some joints' tracks, in time.",
       "--by S shifts every track of the animation named by --anim (default: all) by S seconds.\n"
       "--offset JOINT=S (repeatable) shifts only the tracks of the joints whose node name matches\n"
-      "JOINT, a name or a glob such as 'Arm_*' (the first matching --offset wins), on top of --by:\n"
+      "JOINT, a name or a glob such as 'Arm_*', or a node index when no node has that name (the\n"
+      "first matching --offset wins), on top of --by:\n"
       "the per-track time offsets that make, for example, a wave ripple down a tail.\n"
       "Before its first key and after its last a track holds its first and last values (the\n"
       "glTF rule), so a joint shifted later keeps its first pose until its keys begin.\n"
-      "Key times cannot become negative: trim first (anim-retime --trim) to shift earlier.",
+      "Key times cannot become negative: trim first (anim-retime --trim) to shift earlier; nor leave\n"
+      "float range, nor become so large that keys merge.",
       "anim-offset --offset 'Tail_*=0.1' --offset Head=0.2 fox.glb | anim-info --text"};
   OffsetOptions options;
   std::vector<std::string> offsets;

@@ -1,5 +1,7 @@
 // fk-rotate: write an action in which one joint turns by a rotation and its children follow.
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "libanim/ops/fk_rotate.h"
 #include "tools/common/play_options.h"
@@ -20,7 +22,9 @@ int main(int argc, char** argv) {
       "The duration is |angle| / --speed (the paper's 3 rad/s), or --duration; --keys keys at equal\n"
       "steps (default: one per 90 degrees, at least 2), which glTF players slerp between.\n"
       "With --anim, the other channels of A are held at their values at T, so the new action alone\n"
-      "shows the start pose around the turn.",
+      "shows the start pose around the turn. A turn needing more than 4194304 keys (one per 90\n"
+      "degrees) or lasting beyond float range is refused. --joint is a node name, or a node index\n"
+      "when no node has that name (for models without names).",
       "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target 0.3,1.2,0.2 -o out.glb"};
   FkRotateOptions options;
   std::string axis = "0,0,1", space = "world";
@@ -31,7 +35,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--joint", options.joint, "name of the node to turn")->required();
+        app.add_option("--joint", options.joint, "the node to turn: its name, or its index when no node has that name")->required();
         app.add_option("--axis", axis, "X,Y,Z rotation axis (any non-zero length)")->capture_default_str();
         app.add_option("--angle", options.angle_deg, "rotation angle in degrees (any finite value)")->required();
         app.add_option("--space", space, "world | model | parent | local: the frame of --axis")->capture_default_str();
@@ -46,6 +50,8 @@ int main(int argc, char** argv) {
       [&](tools::Context& ctx) -> Result<void> {
         auto a = tools::parse_numbers(axis, 3, "--axis");
         if (!a) return a.error();
+        for (const double v : *a)
+          if (std::fabs(v) > std::numeric_limits<float>::max()) return tools::usage_error("--axis must be within float range");
         options.axis = glm::vec3((*a)[0], (*a)[1], (*a)[2]);
         const auto s = parse_rotation_space(space);
         if (!s) return tools::usage_error("--space must be world, model, parent or local, not '" + space + "'");
@@ -60,8 +66,8 @@ int main(int argc, char** argv) {
         auto report = fk_rotate(*doc, options);
         if (!report) return report.error();
         char line[256];
-        std::snprintf(line, sizeof line, "animation #%d: '%s' turns %.6g deg in %s space, %d keys over %.6g s", report->animation,
-                      options.joint.c_str(), options.angle_deg, rotation_space_name(options.space), report->keys, report->duration_s);
+        std::snprintf(line, sizeof line, "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s", report->animation,
+                      report->label.c_str(), options.angle_deg, rotation_space_name(options.space), report->keys, report->duration_s);
         ctx.info(line);
         return ctx.write_output(std::move(*doc));
       });

@@ -1,5 +1,8 @@
 // ik-solve: write an action that moves a joint chain until the effector reaches a target (CCD).
+#include <climits>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <tuple>
 
 #include "libanim/ops/ik_solve.h"
@@ -18,9 +21,11 @@ int main(int argc, char** argv) {
       "direction to the target, each turn clamped to --clamp degrees (this stops the 180-degree flips of\n"
       "a straight chain whose target is nearer than its length); --order tip-first is classic CCD.\n"
       "--chain auto takes the fewest bones whose summed length exceeds the distance from their base to\n"
-      "the target (the paper's estimate). --max-iter auto is the paper's estimate (the angle the oldest\n"
-      "bone must turn / clamp, times 2), granted again while the effector keeps getting nearer (by\n"
-      "0.2% per round, up to 1000). Iterations stop within --tolerance or when one changes nothing.\n"
+      "the target (the paper's estimate); when that chain does not reach, it grows one bone at a time\n"
+      "up to the skin's root joint (or the hierarchy's root) before giving up. --max-iter auto is\n"
+      "the paper's estimate (the angle the oldest bone must turn / clamp, times 2), granted again\n"
+      "while the effector keeps getting nearer (by 0.2% per round, up to 1000). Iterations stop\n"
+      "within --tolerance or when one changes nothing.\n"
       "Joint limits come from node extras.anim_tools.limits, or --limits FILE.json\n"
       "({\"joints\": {NAME: {\"min_deg\": [x,y,z], \"max_deg\": [x,y,z]}}}, Euler XYZ degrees from the rest\n"
       "rotation; see docs/kinematics.md); no joint leaves its range.\n"
@@ -29,8 +34,11 @@ int main(int argc, char** argv) {
       "A moving target, --target-track FILE.json ({\"times\": [...], \"positions\": [[x,y,z], ...]}) or\n"
       "--target-node NAME (moved by --anim), is solved at every frame (--fps) from the previous frame's\n"
       "solution and baked as keys; with --anim, that animation's other channels are copied in.\n"
-      "An unreachable target is not an error: the chain stretches toward it and the report says so\n"
-      "(--report FILE.json, or -v); --strict makes that exit 1 (the report is still written).",
+      "An unreachable target is not an error: the chain stretches toward it, a warning gives the\n"
+      "distance left and the chain used, and so does the report (--report FILE.json, or -v); --strict\n"
+      "makes it exit 1 with no output (the report is still written). --effector and --target-node\n"
+      "are node names, or node indices when no node has that name (for models without names).\n"
+      "Bounds: --keys and the frames of a moving target at most 4194304, --max-iter at most 100000.",
       "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb"};
   IkSolveOptions options;
   std::string target, target_track, target_space = "world", order = "oldest-first", chain = "auto", max_iter = "auto",
@@ -42,15 +50,15 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--effector", options.effector, "name of the node that must reach the target")->required();
+        app.add_option("--effector", options.effector, "the node that must reach the target: name, or index when no node has that name")->required();
         app.add_option("--target", target, "X,Y,Z target position");
         app.add_option("--target-space", target_space, "world | model: the frame of --target and --target-track")->capture_default_str();
         app.add_option("--target-track", target_track, "FILE.json: a moving target, times and positions");
-        app.add_option("--target-node", options.target_node, "a node moved by --anim: its position is the moving target");
+        app.add_option("--target-node", options.target_node, "a node (name or index) moved by --anim: its position is the moving target");
         app.add_option("--order", order, "oldest-first (the paper) | tip-first (classic CCD)")->capture_default_str();
         app.add_option("--clamp", options.clamp_deg, "largest turn of a bone per iteration, degrees in (0, 180]")->capture_default_str();
         app.add_option("--chain", chain, "N (bones above the effector that turn, >= 1) | auto")->capture_default_str();
-        app.add_option("--max-iter", max_iter, "N (iterations per solve, >= 1) | auto")->capture_default_str();
+        app.add_option("--max-iter", max_iter, "N (iterations per solve, 1..100000) | auto")->capture_default_str();
         tolerance_option = app.add_option("--tolerance", tolerance, "reach distance in world units (> 0); default 1e-3 of the model's size")->default_str("auto");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
         app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
@@ -68,6 +76,8 @@ int main(int argc, char** argv) {
         if (!target.empty()) {
           auto t = tools::parse_numbers(target, 3, "--target");
           if (!t) return t.error();
+          for (const double v : *t)
+            if (std::fabs(v) > std::numeric_limits<float>::max()) return tools::usage_error("--target must be within float range");
           options.target = glm::vec3((*t)[0], (*t)[1], (*t)[2]);
         }
         if (target_space != "world" && target_space != "model")
@@ -79,7 +89,9 @@ int main(int argc, char** argv) {
         for (auto [text, value, option] : {std::tuple{&chain, &options.chain, "--chain"}, std::tuple{&max_iter, &options.max_iterations, "--max-iter"}}) {
           if (*text == "auto") continue;
           auto n = tools::parse_number(*text, option);
-          if (!n || *n < 1 || *n != static_cast<int>(*n)) return tools::usage_error(std::string(option) + " must be a whole number >= 1 or auto, not '" + *text + "'");
+          // Range first: converting a double beyond int's range is undefined.
+          if (!n || *n < 1 || *n > INT_MAX || *n != std::floor(*n))
+            return tools::usage_error(std::string(option) + " must be a whole number >= 1 or auto, not '" + *text + "'");
           *value = static_cast<int>(*n);
         }
         if (at_option->count()) options.at_s = at_s;
@@ -108,12 +120,9 @@ int main(int argc, char** argv) {
         for (const auto& w : report->warnings) ctx.warn(w);
         ctx.info(ik_report_line(*report));
         if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, ik_report_json(*report)));
-        if (strict && !report->reached) {
-          char line[160];
-          std::snprintf(line, sizeof line, "the effector stops %.6g from the target (tolerance %.3g): not reached (--strict)",
-                        report->distance, report->tolerance);
-          return make_error(ErrorCode::kBadInput, line);
-        }
+        // A miss is never silent: a warning, or with --strict the one error line.
+        if (!report->reached && strict) return make_error(ErrorCode::kBadInput, report->miss + " (--strict)");
+        if (!report->reached) ctx.warn(report->miss);
         return ctx.write_output(std::move(*doc));
       });
 }

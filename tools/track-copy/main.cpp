@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   static const tools::ToolInfo info{
       "track-copy", "Copy the tracks of some joints from one glTF animation into another or a new one.",
       "Copies every channel of --from A (default: the file's only animation) whose joint's node name\n"
-      "matches --joints GLOB (repeatable; * ? [abc]; default *), keys unchanged: the paper's first way\n"
+      "matches --joints GLOB (repeatable; * ? [abc]; default *; a plain number N is node N when no\n"
+      "node has that name), keys unchanged: the paper's first way\n"
       "to start a generated animation. --to B replaces B's tracks on the same joints and paths and\n"
       "keeps the rest of B (and its --mode/--weight unless given); --name NEW writes them as a new\n"
       "animation, marked --mode (default action) with --weight (default 1). One of the two is needed.\n"
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
         cli = &app;
         app.add_option("--from", options.from.animation, "animation to copy from: name or index (default: the only one)");
         app.add_option("--from-file", from_file, "FILE[:ANIM]: copy from an animation of another glTF file");
-        app.add_option("--joints", options.joints, "GLOB: joints whose tracks are copied (repeatable; default *)")
+        app.add_option("--joints", options.joints, "GLOB or node index: joints whose tracks are copied (repeatable; default *)")
             ->allow_extra_args(false);
         app.add_option("--to", options.to, "existing animation to copy into");
         app.add_option("--name", options.name, "or: name of a new animation to copy into");
