@@ -287,7 +287,10 @@ Result<std::vector<int>> select_animations(const Document& doc, const std::strin
 std::string node_name(const Document& doc, int index) {
   if (index < 0 || static_cast<std::size_t>(index) >= count_of(doc.json, "nodes")) return {};
   const Json& node = doc.json["nodes"][index];
-  return node.is_object() ? node.value("name", "") : "";
+  // Read defensively: a "name" that is not a string counts as none rather than throwing.
+  if (!node.is_object()) return {};
+  const auto it = node.find("name");
+  return it != node.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 }  // namespace anim
