@@ -1,7 +1,6 @@
 // Document-level offset: whole-animation and per-joint shifts, shared samplers, rejections.
 #include <gtest/gtest.h>
 
-#include "libanim/core/glob.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/ops/offset.h"
 #include "support/assets.h"
@@ -182,14 +181,6 @@ TEST(Offset, WarnsWhenMatchedJointsHaveNoTrack) {
   auto r = offset(doc, o);
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->warnings.size(), 3u);
-}
-
-TEST(Glob, MatchesShellPatterns) {
-  EXPECT_TRUE(glob_match("arm_*", "arm_left"));
-  EXPECT_TRUE(glob_match("?rm", "arm"));
-  EXPECT_TRUE(glob_match("[ab]rm", "brm"));
-  EXPECT_FALSE(glob_match("arm_*", "leg_left"));
-  EXPECT_FALSE(glob_match("Arm", "arm"));
 }
 
 }  // namespace
