@@ -154,8 +154,12 @@ Result<PrimitiveData> read_primitive(const Document& doc, int mesh, std::size_t 
         if (a.semantic == "WEIGHTS_" + std::to_string(s)) weight_sets[s] = decoded_floats(a);
         if (a.semantic == "JOINTS_" + std::to_string(s)) {
           joint_sets[s].resize(a.bytes.size() / std::max(1, component_size(a.component_type)));
-          for (std::size_t i = 0; i < joint_sets[s].size(); ++i)
-            joint_sets[s][i] = static_cast<std::uint32_t>(component_at(a, i));
+          for (std::size_t i = 0; i < joint_sets[s].size(); ++i) {
+            // A float joint index beyond uint32 would not convert (undefined behaviour): such a
+            // value names no joint, and the joint-count check below rejects 2^32 - 1.
+            const double j = component_at(a, i);
+            joint_sets[s][i] = j >= 0 && j < 4294967295.0 ? static_cast<std::uint32_t>(j) : 0xFFFFFFFFu;
+          }
         }
       }
     }
@@ -659,6 +663,12 @@ bool has_targets(const Json& mesh) {
 // Morph targets a primitive has (each a vertex-sized array read per frame).
 std::size_t targets_of(const PrimitiveData& d) { return d.target_positions.size() + d.target_normals.size() + d.target_tangents.size(); }
 
+std::string number_text(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
 std::string bytes_text(double bytes) {
   char text[64];
   std::snprintf(text, sizeof text, "%.3g GiB", bytes / double(std::size_t{1} << 30));
@@ -786,8 +796,8 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
     const double steps_d = std::floor((end - start) * options.fps + 1e-6);
     if (!(steps_d + 2 <= static_cast<double>(kMaxKeysPerTrack)))
       return make_error(ErrorCode::kUsage,
-                        "--frames at " + std::to_string(options.fps) + " fps over " + std::to_string(end - start) +
-                            " s would bake " + std::to_string(steps_d + 2) + " frames, more than the " +
+                        "--frames at " + number_text(options.fps) + " fps over " + number_text(end - start) +
+                            " s would bake " + number_text(steps_d + 1) + " frames, more than the " +
                             std::to_string(kMaxKeysPerTrack) + " keys a track may have; lower --fps or bake --time instants",
                         pointer_to("animations", animation));
     const auto steps = static_cast<std::size_t>(steps_d);
@@ -867,8 +877,8 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
                              std::to_string(vertex_total) + " vertices";
     if (work > static_cast<double>(kMaxBakeVertexWork))
       return make_error(ErrorCode::kUsage,
-                        "the bake would make " + std::to_string(work) + " vertex updates (" + what +
-                            ", morph targets included), more than the " + std::to_string(kMaxBakeVertexWork) +
+                        "the bake would make " + number_text(work) + " vertex updates (" + what +
+                            ", morph targets included), more than the " + number_text(double(kMaxBakeVertexWork)) +
                             " a bake may do; lower --fps or bake --time instants");
     if (bytes > static_cast<double>(kMaxBakeBytes))
       return make_error(ErrorCode::kUsage, "--frames would write " + bytes_text(bytes) + " of morph targets and weights (" +
