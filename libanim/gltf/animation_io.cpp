@@ -190,7 +190,9 @@ Result<Clip> read_clip(const Document& doc, int index) {
         return bad("'node' is not a node of this file", cw + "/target/node");
       out.node = node->get<int>();
     } else if (out.path != TrackPath::kPointer && out.path != TrackPath::kOther) {
-      return bad("channel target has no 'node'", cw + "/target");
+      // Valid glTF (an extension may name what it animates), but nothing libanim can edit.
+      return make_error(ErrorCode::kUnsupported, "channel target has no 'node' (and no KHR_animation_pointer)",
+                        cw + "/target");
     }
     if (sampler_path[out.track] == TrackPath::kOther || out.path == TrackPath::kRotation) sampler_path[out.track] = out.path;
     clip.channels.push_back(out);

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <utility>
 
+#include "libanim/core/format.h"
 #include "libanim/core/limits.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/constants.h"
@@ -733,7 +734,7 @@ class Validator {
         auto path = get_string(**target, "path", tw, true);
         if (!path) return path.error();
         const std::string p = (*path)->get<std::string>();
-        if (p == "pointer") ANIM_TRY(check_pointer_target(**target, tw));
+        ANIM_TRY(check_pointer_target(**target, tw, p == "pointer"));
         if (*node && !targets.insert({**node, p}).second)
           return bad("a second channel targets node " + std::to_string(**node) + " " + p, tw);
         ANIM_TRY(check_output((**samplers)[**sampler], at(at(where, "samplers"), **sampler), p, *node, tw));
@@ -742,10 +743,12 @@ class Validator {
     return {};
   }
 
-  static Result<void> check_pointer_target(const Json& target, const std::string& tw) {
+  // KHR_animation_pointer on a channel target: required for path "pointer", checked wherever present.
+  static Result<void> check_pointer_target(const Json& target, const std::string& tw, bool required) {
     const Json* ext = find(target, "extensions");
     const Json* ap = ext ? find(*ext, "KHR_animation_pointer") : nullptr;
     const std::string aw = tw + "/extensions/KHR_animation_pointer";
+    if (!ap && !required) return {};
     if (!ap || !ap->is_object()) return bad("a 'pointer' target needs the KHR_animation_pointer object", tw);
     auto pointer = get_string(*ap, "pointer", aw, true);
     if (!pointer) return pointer.error();
@@ -877,7 +880,40 @@ Result<std::size_t> implicit_accessor_bytes(const Json& json, std::size_t budget
   return total;
 }
 
+namespace {
+
+// The key times of every sampler input: finite, not negative, strictly increasing, and equal to the
+// accessor's min and max at the ends (what a glTF validator checks of animation inputs; an unchanged
+// input is passed through as it is, so a bad one would make the output invalid).
+Result<void> check_animation_inputs(const Document& doc) {
+  std::set<std::size_t> inputs;
+  for (std::size_t a = 0; a < count_of(doc.json, "animations"); ++a)
+    for (const Json& sampler : doc.json["animations"][a]["samplers"]) inputs.insert(sampler["input"].get<std::size_t>());
+  for (const std::size_t input : inputs) {
+    const std::string where = pointer_to("accessors", input);
+    auto times = read_accessor_floats(doc, static_cast<int>(input));
+    if (!times) return times.error();
+    const std::vector<float>& t = *times;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const std::string key = "animation input key " + std::to_string(k) + ": time " + format_seconds(t[k]);
+      if (!std::isfinite(t[k])) return bad(key + " is not finite", where);
+      if (t[k] < 0) return bad(key + " is negative", where);
+      if (k > 0 && !(t[k] > t[k - 1])) return bad(key + " is not greater than the previous " + format_seconds(t[k - 1]), where);
+    }
+    const Json& acc = doc.json["accessors"][input];
+    const float lo = acc["min"][0].get<float>(), hi = acc["max"][0].get<float>();
+    if (lo != t.front() || hi != t.back())
+      return bad("'min' and 'max' (" + format_seconds(lo) + ", " + format_seconds(hi) + ") are not the first and last key times (" +
+                     format_seconds(t.front()) + ", " + format_seconds(t.back()) + ")",
+                 where);
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<void> validate_buffer_data(const Document& doc) {
+  ANIM_TRY(check_animation_inputs(doc));
   for (std::size_t i = 0; i < count_of(doc.json, "accessors"); ++i) {
     const Json& acc = doc.json["accessors"][i];
     auto sparse = acc.find("sparse");

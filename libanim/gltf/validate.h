@@ -11,7 +11,7 @@
 //   right arity; scenes list root nodes; skins list distinct joints with MAT4 FLOAT bind matrices;
 // - animation channels name a sampler and a node, samplers a SCALAR FLOAT input with bounds and an
 //   output whose type and count fit the channel's path.
-// validate_buffer_data adds the checks that need buffer bytes (sparse indices strictly increasing).
+// validate_buffer_data adds the checks that need buffer bytes (key times, sparse indices).
 #pragma once
 
 #include <cstddef>
@@ -38,8 +38,9 @@ Result<void> validate_gltf_json(const Json& json);
 // sum passes the budget, when it exceeds `budget` (kMaxDecodedBytes for a whole document).
 Result<std::size_t> implicit_accessor_bytes(const Json& json, std::size_t budget);
 
-// The checks that need the buffers' bytes (run after they are loaded): sparse indices strictly
-// increasing and below the accessor's count.
+// The checks that need the buffers' bytes (run after they are loaded): animation input times
+// finite, >= 0, strictly increasing and matching their min/max; sparse indices strictly increasing
+// and below the accessor's count.
 Result<void> validate_buffer_data(const Document& doc);
 
 // The parent of every node (-1 for a root) from the nodes' `children`, checked: indices in range, no

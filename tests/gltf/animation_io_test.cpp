@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -160,16 +161,20 @@ TEST(ReadClip, ReadsAPointerChannelWithoutANode) {
   EXPECT_EQ(clip->tracks.at(0).width, 3);
 }
 
+// Bad key times are refused at load (validate_test.cpp); read_clip checks them again for documents
+// whose bytes changed in memory, tested by writing them into the parsed buffer.
+void set_time(Document& doc, std::size_t key, float t) { std::memcpy(doc.buffers[0].data() + key * 4, &t, 4); }
+
 TEST(ReadClip, RejectsKeyTimesThatDoNotIncrease) {
-  ANIM_ASSERT_PARSES(doc, move_with({0, 1, 1}, kMoveValues).glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, kMoveValues).glb(), no_files());
+  set_time(doc, 2, 1.0f);
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/accessors/0",
                          "/animations/0/samplers/0: key 2: time 1 is not greater than the previous 1"));
 }
 
 TEST(ReadClip, RejectsANonFiniteKeyTime) {
-  GltfBuilder b = move_with({0, kInf, 2}, kMoveValues);
-  b.json["accessors"][0]["max"] = {2};  // bounds are JSON numbers: only the data holds the infinity
-  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, kMoveValues).glb(), no_files());
+  set_time(doc, 1, kInf);
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/accessors/0",
                          "/animations/0/samplers/0: key 1: time inf is not finite"));
 }
@@ -197,11 +202,11 @@ TEST(ReadClip, RejectsAChannelNodeOutOfRange) {
                          "'node' is not a node of this file"));
 }
 
-TEST(ReadClip, RejectsAChannelWithoutTargetOrNode) {
+TEST(ReadClip, RefusesAChannelWithoutNodeAsUnsupportedAndWithoutTargetAsBadInput) {
   GltfBuilder b = animated_node();
   b.json["animations"][0]["channels"][0]["target"].erase("node");
   ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
-  EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/channels/0/target",
+  EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kUnsupported, "/animations/0/channels/0/target",
                          "channel target has no 'node'"));
   doc.json["animations"][0]["channels"][0].erase("target");
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/animations/0/channels/0", "missing 'target'"));

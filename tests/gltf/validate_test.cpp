@@ -2,6 +2,8 @@
 // each checking the code, the JSON pointer and a fragment of the message.
 #include "libanim/gltf/validate.h"
 
+#include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -445,6 +447,11 @@ TEST(Validate, RejectsAPointerTargetWithoutItsPointer) {
   j["animations"][0]["channels"][0]["target"]["extensions"]["KHR_animation_pointer"]["pointer"] = "/nodes/1/rotation";
   auto doc = parse_json(j);
   EXPECT_TRUE(doc) << doc.error().pointer << ": " << doc.error().message;
+  // Checked on any target that carries it, whatever the path.
+  j = full_json();
+  j["animations"][0]["channels"][0]["target"]["extensions"] = {{"KHR_animation_pointer", {{"pointer", 3}}}};
+  EXPECT_REJECTS(j, kBadInput, "/animations/0/channels/0/target/extensions/KHR_animation_pointer/pointer",
+                 "'pointer' must be a string");
 }
 
 TEST(Validate, RejectsAnInterpolationThatIsNotOneOfThree) {
@@ -498,6 +505,29 @@ TEST(Validate, RejectsAWeightsChannelOnANodeWithoutMorphTargets) {
   Json j = full_json();
   j["animations"][0]["channels"][1]["target"]["node"] = 0;
   EXPECT_REJECTS(j, kBadInput, "/animations/0/channels/1/target", "node 0, which has no morph targets");
+}
+
+// Key times 0, 1 (accessor 0) written over with `times`; min/max as given.
+Json with_times(const std::vector<float>& times, float lo, float hi) {
+  GltfBuilder b = full_document();
+  std::memcpy(b.bin.data(), times.data(), 8);
+  Json j = b.with_buffer(make_data_uri("application/octet-stream", b.bin));
+  j["accessors"][0]["min"] = {lo};
+  j["accessors"][0]["max"] = {hi};
+  return j;
+}
+
+TEST(Validate, RejectsKeyTimesThatAreNotIncreasingFiniteAndNonNegative) {
+  EXPECT_REJECTS(with_times({1, 1}, 1, 1), kBadInput, "/accessors/0",
+                 "animation input key 1: time 1 s is not greater than the previous 1 s");
+  EXPECT_REJECTS(with_times({-1, 1}, -1, 1), kBadInput, "/accessors/0", "animation input key 0: time -1 s is negative");
+  EXPECT_REJECTS(with_times({0, std::numeric_limits<float>::infinity()}, 0, 1), kBadInput, "/accessors/0",
+                 "animation input key 1: time inf s is not finite");
+}
+
+TEST(Validate, RejectsKeyTimeBoundsThatDoNotMatchTheKeys) {
+  EXPECT_REJECTS(with_times({0, 1}, 0, 2), kBadInput, "/accessors/0",
+                 "'min' and 'max' (0 s, 2 s) are not the first and last key times (0 s, 1 s)");
 }
 
 // ---- accessors ----
