@@ -8,9 +8,11 @@
 #include <set>
 
 #include "libanim/blend/mixer.h"
-#include "libanim/core/glob.h"
+#include "libanim/core/limits.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/track/frame_grid.h"
 
 namespace anim {
 namespace {
@@ -39,6 +41,39 @@ Result<void> check_layer(const LayerSpec& l, const std::string& where) {
   if (!(l.speed > 0) || !std::isfinite(l.speed)) return usage(where + ": speed must be positive");
   if (l.end_s && !(*l.end_s > l.start_s)) return usage(where + ": end must come after start");
   return {};
+}
+
+// Where a layer jumps: every loop start after the first, and every STEP key of every loop that
+// can land inside the baked range. Loops that end before time 0 add no key and are skipped.
+struct JumpPlan {
+  double first_loop = 0;  // index of the first loop that can reach time 0
+  double loops = 0;       // loops from there until the layer stops or the range ends
+  double jumps = 0;       // change instants they give (plus the layer's switch-on and -off)
+  std::vector<const std::vector<float>*> step_times;
+};
+
+JumpPlan plan_jumps(const MixLayer& layer, double end) {
+  JumpPlan plan;
+  plan.jumps = 2;
+  const double period = layer.clip->end_s();
+  if (period <= 0) return plan;
+  double step_keys = 0;
+  for (const Track& t : layer.clip->tracks)
+    if (t.interpolation == Interpolation::kStep) {
+      plan.step_times.push_back(&t.times);
+      step_keys += static_cast<double>(t.times.size()) - 1;
+    }
+  const double period_s = period / layer.speed;
+  const double stop = std::min(layer_off_time(layer), end);
+  double last = 1;
+  if (layer.mode == PlayMode::kCycle) {
+    last = std::max(0.0, std::ceil((stop - layer.start_s) / period_s));
+    // One loop of margin for rounding: loop k ends at start + (k + 1) * period_s <= 0 before it.
+    plan.first_loop = std::min(last, std::max(0.0, std::floor(-layer.start_s / period_s) - 1));
+  }
+  plan.loops = last - plan.first_loop;
+  plan.jumps += plan.loops * (1 + step_keys);
+  return plan;
 }
 
 struct TrackKey {
@@ -186,6 +221,7 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
 
   std::map<int, Clip> clips;
   std::vector<MixLayer> layers;
+  std::vector<int> layer_animations;  // index of each layer's animation
   for (std::size_t i = 0; i < spec.layers.size(); ++i) {
     const LayerSpec& l = spec.layers[i];
     auto index = find_animation(doc, l.animation);
@@ -214,11 +250,12 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
       for (const std::string& glob : l.joints) {
         bool any = false;
         for (std::size_t n = 0; n < nodes; ++n)
-          if (glob_match(glob, node_name(doc, static_cast<int>(n)))) layer.node_mask[n] = any = true;
-        if (!any) return usage("layer " + l.animation + ": no joint matches '" + glob + "'", "/nodes");
+          if (node_matches(doc, static_cast<int>(n), glob)) layer.node_mask[n] = any = true;
+        if (!any) return usage("layer " + l.animation + ": " + no_node_matches(doc, glob), "/nodes");
       }
     }
     layers.push_back(layer);
+    layer_animations.push_back(*index);
   }
 
   // What the baked animation animates, and whether all of it steps.
@@ -236,29 +273,64 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
     }
   if (outputs.empty()) return usage("the layers animate no joint (check their joints= masks)");
 
-  // Key times: the fps grid, and a pair of keys at every instant where some layer jumps.
-  std::set<double> change;
+  // Key times: the fps grid, and a pair of keys at every instant where some layer jumps. Both are
+  // counted before any is made (see plan_jumps), so absurd durations, rates, speeds or clips are
+  // refused with the estimate instead of looping or allocating without bound.
   const double end = spec.duration_s;
-  for (const MixLayer& layer : layers) {
+  ANIM_TRY(check_float_time(end, "--duration " + format_quantity(end) + " s", ErrorCode::kUsage));
+  const double grid_keys = grid_key_estimate(end, spec.fps);
+  const double tracks = static_cast<double>(outputs.size());
+  ANIM_TRY(check_key_budget(grid_keys, grid_keys * tracks,
+                            "--duration " + format_quantity(end) + " s at --fps " + format_quantity(spec.fps),
+                            ErrorCode::kUsage));
+  std::vector<JumpPlan> plans;
+  double jumps = 0;
+  std::size_t busiest = 0;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    plans.push_back(plan_jumps(layers[i], end));
+    jumps += plans[i].jumps;
+    if (plans[i].jumps > plans[busiest].jumps) busiest = i;
+  }
+  const double keys = grid_keys + 2 * jumps;
+  if (!(keys <= static_cast<double>(kMaxKeysPerTrack)) || !(keys * tracks <= static_cast<double>(kMaxTotalKeys))) {
+    // The clip is to blame when even one second of it, at speed 1, would be too many jumps.
+    MixLayer reference = layers[busiest];
+    reference.start_s = 0;
+    reference.end_s.reset();
+    reference.speed = 1;
+    const bool clip_to_blame = !(3 + 2 * plan_jumps(reference, 1.0).jumps <= static_cast<double>(kMaxKeysPerTrack));
+    const double period_s = layers[busiest].clip->end_s() / layers[busiest].speed;
+    ANIM_TRY(check_key_budget(keys, keys * tracks,
+                            "--duration " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation +
+                                "' jumping " + format_quantity(plans[busiest].jumps, 3) + " times (" +
+                                format_quantity(plans[busiest].loops, 3) + " loops of " + format_quantity(period_s, 3) +
+                                " s)",
+                            clip_to_blame ? ErrorCode::kUnsupported : ErrorCode::kUsage,
+                            clip_to_blame ? pointer_to("animations", layer_animations[busiest]) : std::string()));
+  }
+  std::set<double> change;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const MixLayer& layer = layers[i];
+    const JumpPlan& plan = plans[i];
     const double off = layer_off_time(layer);
     if (layer.start_s > 0 && layer.fade_in_s == 0) change.insert(layer.start_s);
     if (std::isfinite(off) && layer.fade_out_s == 0) change.insert(off);
-    const double period = layer.clip->end_s();
-    const double stop = std::min(off, end);
-    if (period <= 0) continue;
-    const double period_s = period / layer.speed;
-    const long loops = layer.mode == PlayMode::kCycle ? static_cast<long>(std::ceil((stop - layer.start_s) / period_s)) : 1;
-    for (long k = 0; k < loops && k < 100000; ++k) {
+    const double period_s = layer.clip->end_s() / layer.speed;
+    // In range now: the plan is within kMaxKeysPerTrack.
+    const auto loops = static_cast<std::size_t>(plan.loops);
+    for (std::size_t j = 0; j < loops; ++j) {
+      const double k = plan.first_loop + static_cast<double>(j);
       const double base = layer.start_s + k * period_s;
       if (k > 0) change.insert(base);
-      for (const Track& t : layer.clip->tracks)
-        if (t.interpolation == Interpolation::kStep)
-          for (std::size_t i = 1; i < t.times.size(); ++i) change.insert(base + t.times[i] / layer.speed);
+      for (const std::vector<float>* step_times : plan.step_times)
+        for (std::size_t i = 1; i < step_times->size(); ++i) change.insert(base + (*step_times)[i] / layer.speed);
     }
   }
   std::vector<double> times;
-  const long frames = static_cast<long>(std::ceil(end * spec.fps - 1e-6));
-  for (long i = 0; i < frames; ++i) times.push_back(i / spec.fps);
+  // At most grid_keys - 1 (checked above), so the conversion is in range.
+  const auto frames = static_cast<std::size_t>(std::max(0.0, std::ceil(end * spec.fps - 1e-6)));
+  times.reserve(frames + 1 + 2 * change.size());
+  for (std::size_t i = 0; i < frames; ++i) times.push_back(static_cast<double>(i) / spec.fps);
   times.push_back(end);
   for (const double c : change) {
     if (c <= kSharpStep_s || c >= end) continue;

@@ -6,6 +6,7 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/ops/mix.h"
 #include "support/assets.h"
+#include "support/hostile_clips.h"
 #include "support/near.h"
 
 namespace anim::test {
@@ -252,6 +253,86 @@ TEST(Mix, Rejections) {
     EXPECT_EQ(r.error().code, ErrorCode::kUsage);
     EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
   }
+}
+
+}  // namespace
+}  // namespace anim::test
+
+// ---- stated work limits (libanim/core/limits.h) -------------------------------------------------
+
+namespace anim::test {
+namespace {
+
+Result<MixReport> mix_one(Document& doc, const std::string& layer_text, double duration_s, double fps = 30) {
+  MixSpec spec;
+  spec.layers = {layer(layer_text)};
+  spec.duration_s = duration_s;
+  spec.fps = fps;
+  return mix(doc, spec, PlayInfo{});
+}
+
+TEST(MixLimits, AnAbsurdDurationIsRefusedWithTheEstimate) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  const Document before = doc;
+  auto r = mix_one(doc, "Turn", 1e9);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message,
+            "--duration 1e9 s at --fps 30 would write 3e10 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+  EXPECT_EQ(doc.json, before.json);
+}
+
+TEST(MixLimits, ADurationBeyondFloatTimesIsRefused) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = mix_one(doc, "Turn", 1e39, 1e-38);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "--duration 1e39 s is beyond the range of glTF key times (float32, at most 3.4e38 s)");
+}
+
+TEST(MixLimits, ASpeedThatLoopsTooOftenIsTheOptionsFault) {
+  Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto r = mix_one(doc, "Turn,speed=1e6", 10);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("layer 'Turn' jumping 1e7 times (1e7 loops of 1e-6 s) would write 2e7 keys per track"),
+            std::string::npos)
+      << r.error().message;
+}
+
+TEST(MixLimits, AClipThatLoopsTooOftenIsTheInputsFault) {
+  Document doc = document_of(tiny_period_clip());
+  auto r = mix_one(doc, "Turn", 2);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
+  EXPECT_EQ(r.error().pointer, "/animations/0");
+  EXPECT_NE(r.error().message.find("(1e30 loops of 2e-30 s) would write 1e31 keys per track; at most 4194304"),
+            std::string::npos)
+      << r.error().message;
+}
+
+TEST(MixLimits, KeyTimesSpanning3e38SecondsBakeOnlyTheRequestedRange) {
+  // The work is bounded by --duration and --fps, not by the clip's span: one loop, 61 grid keys.
+  Document doc = document_of(huge_span_clip());
+  auto r = mix_one(doc, "Turn", 2);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->keys, 61u);
+}
+
+TEST(MixLimits, ACycleStartedLongAgoKeepsItsLoopSeams) {
+  // Starting 1e6 whole periods early is the same cycle as starting at 0: the same keys (loops that
+  // end before time 0 are skipped, not counted against a cap that would drop the visible ones).
+  Document early = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  Document now = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
+  auto a = mix_one(early, "Turn,start=-1000000", 2.5);
+  auto b = mix_one(now, "Turn", 2.5);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->keys, b->keys);
+  auto ca = read_clip(early, a->animation);
+  auto cb = read_clip(now, b->animation);
+  ASSERT_TRUE(ca && cb);
+  ASSERT_EQ(ca->tracks.size(), cb->tracks.size());
+  for (std::size_t i = 0; i < ca->tracks.size(); ++i) EXPECT_EQ(ca->tracks[i].times, cb->tracks[i].times);
 }
 
 }  // namespace

@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
       "\"mode\", \"weight\", \"start\", \"end\", \"fade_in\", \"fade_out\", \"speed\", \"joints\",\n"
       "\"additive\"}]}. The result has keys every 1/fps s and a pair of keys at each instant a layer\n"
       "jumps (switching on or off without a fade, a loop that does not close, a STEP key), so sharp\n"
-      "changes stay sharp; it is appended as animation --name and marked as --mode.",
+      "changes stay sharp; it is appended as animation --name and marked as --mode. Keys are counted\n"
+      "first: more than 4194304 per track or 67108864 in all is refused with the estimate (exit 2, or 4\n"
+      "when a clip loops so fast that even one second of it is too many).",
       "anim-mix --layer Walk:cycle --layer Wave:action,start=0.5,fade-in=0.2,fade-out=0.3 --duration 3 "
       "walker.gltf | bake-skin --anim mix --time 1"};
   std::vector<std::string> layer_texts;

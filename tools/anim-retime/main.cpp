@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
       "  --fps N         resample every track onto keys start + i/N (and the exact end):\n"
       "                  LINEAR and CUBICSPLINE become LINEAR, STEP stays STEP; -v prints the\n"
       "                  largest error (in the tracks' units, rotations in degrees)\n"
+      "Work is bounded: a request for more than 4194304 keys per track (kMaxKeysPerTrack) or 67108864\n"
+      "in all (kMaxTotalKeys), or for key times beyond float32, is refused with the estimate (exit 2;\n"
+      "exit 4 when the animation itself is too long for any grid of one key per second).\n"
       "Everything else in the file passes through unchanged.",
       "cat walker.glb | anim-retime --anim Walk --scale 2 | anim-offset --by 0.5 -o slow.glb"};
   RetimeOptions options;

@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
       "--then-file reads an animation from another glTF file; its joints are matched to this file's\n"
       "nodes by name (an error names the first joint this file lacks). FILE alone needs a file with\n"
       "one animation. Without --name the result replaces A; with --name it is added as a new\n"
-      "animation and A stays. The result is marked --mode (default action) with --weight (default 1).",
+      "animation and A stays. The result is marked --mode (default action) with --weight (default 1).\n"
+      "Key times must stay within float32 (--gap included) and the result within 4194304 keys per\n"
+      "track and 67108864 in all; past that the run is refused with the estimate.",
       "track-concat --anim Walk --then Run fox.glb | track-mirror --anim Walk --close 0.25 -o walk-run.glb"};
   ConcatOptions options;
   std::vector<std::string> then;
