@@ -10,8 +10,9 @@ SANITIZE_BUILD ?= build-sanitize
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 3000
-# Largest seed taken from $(ASSETS), in bytes.
-FUZZ_SEED_BYTES ?= 1048576
+# Largest seed taken from $(ASSETS), in bytes: 350 kB keeps every rig but RecursiveSkeletons (560 kB;
+# CesiumMan as its Draco GLB) and leaves out the image-heavy files, which run 10-100 times slower.
+FUZZ_SEED_BYTES ?= 350000
 ASSETS ?= ../shared/assets
 # Extra cmake flags for the two checking builds (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache).
 SANITIZE_CMAKE_FLAGS ?=
