@@ -882,9 +882,9 @@ Result<std::size_t> implicit_accessor_bytes(const Json& json, std::size_t budget
 
 namespace {
 
-// The key times of every sampler input: finite, not negative, strictly increasing, and equal to the
-// accessor's min and max at the ends (what a glTF validator checks of animation inputs; an unchanged
-// input is passed through as it is, so a bad one would make the output invalid).
+// The key times of every sampler input: finite, not negative, strictly increasing (what a glTF
+// validator checks of animation inputs; an unchanged input passes through as it is). Their min/max
+// are checked with every accessor's, by check_bounds.
 Result<void> check_animation_inputs(const Document& doc) {
   std::set<std::size_t> inputs;
   for (std::size_t a = 0; a < count_of(doc.json, "animations"); ++a)
@@ -900,12 +900,34 @@ Result<void> check_animation_inputs(const Document& doc) {
       if (t[k] < 0) return bad(key + " is negative", where);
       if (k > 0 && !(t[k] > t[k - 1])) return bad(key + " is not greater than the previous " + format_seconds(t[k - 1]), where);
     }
-    const Json& acc = doc.json["accessors"][input];
-    const float lo = acc["min"][0].get<float>(), hi = acc["max"][0].get<float>();
-    if (lo != t.front() || hi != t.back())
-      return bad("'min' and 'max' (" + format_seconds(lo) + ", " + format_seconds(hi) + ") are not the first and last key times (" +
-                     format_seconds(t.front()) + ", " + format_seconds(t.back()) + ")",
-                 where);
+  }
+  return {};
+}
+
+// Declared min/max equal to the data's per-component extremes (a validator's ACCESSOR_MIN/MAX_MISMATCH),
+// compared as float32. Normalized accessors are skipped: their bounds are in the stored integers.
+// Unchanged accessors pass through as they are, so wrong bounds would make the output invalid.
+Result<void> check_bounds(const Document& doc) {
+  for (std::size_t i = 0; i < count_of(doc.json, "accessors"); ++i) {
+    const Json& acc = doc.json["accessors"][i];
+    if (!acc.contains("min") || !acc.contains("max") || acc.value("normalized", false)) continue;
+    // Without a bufferView the data is zeros or, for Draco primitives, only known after decoding.
+    if (!acc.contains("bufferView") && !acc.contains("sparse")) continue;
+    auto values = read_accessor_floats(doc, static_cast<int>(i));
+    if (!values) return values.error();
+    const std::size_t n = acc["min"].size();
+    for (std::size_t c = 0; c < n; ++c) {
+      float lo = (*values)[c], hi = lo;
+      for (std::size_t k = c; k < values->size(); k += n) {
+        lo = std::min(lo, (*values)[k]);
+        hi = std::max(hi, (*values)[k]);
+      }
+      for (const auto& [key, actual] : {std::pair{"min", lo}, std::pair{"max", hi}})
+        if (acc[key][c].get<float>() != actual)
+          return bad(std::string("declared ") + key + " " + acc[key][c].dump() + " is not the data's " + key + " " +
+                         Json(actual).dump(),
+                     pointer_to("accessors", i) + "/" + key + "/" + std::to_string(c));
+    }
   }
   return {};
 }
@@ -914,6 +936,7 @@ Result<void> check_animation_inputs(const Document& doc) {
 
 Result<void> validate_buffer_data(const Document& doc) {
   ANIM_TRY(check_animation_inputs(doc));
+  ANIM_TRY(check_bounds(doc));
   for (std::size_t i = 0; i < count_of(doc.json, "accessors"); ++i) {
     const Json& acc = doc.json["accessors"][i];
     auto sparse = acc.find("sparse");

@@ -11,7 +11,7 @@
 //   right arity; scenes list root nodes; skins list distinct joints with MAT4 FLOAT bind matrices;
 // - animation channels name a sampler and a node, samplers a SCALAR FLOAT input with bounds and an
 //   output whose type and count fit the channel's path.
-// validate_buffer_data adds the checks that need buffer bytes (key times, sparse indices).
+// validate_buffer_data adds the checks that need buffer bytes (key times, min/max, sparse indices).
 #pragma once
 
 #include <cstddef>
@@ -39,7 +39,8 @@ Result<void> validate_gltf_json(const Json& json);
 Result<std::size_t> implicit_accessor_bytes(const Json& json, std::size_t budget);
 
 // The checks that need the buffers' bytes (run after they are loaded): animation input times
-// finite, >= 0, strictly increasing and matching their min/max; sparse indices strictly increasing
+// finite, >= 0 and strictly increasing; declared min/max equal to the data (accessors with
+// a bufferView or sparse part, not normalized); sparse indices strictly increasing
 // and below the accessor's count.
 Result<void> validate_buffer_data(const Document& doc);
 

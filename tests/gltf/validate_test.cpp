@@ -287,8 +287,8 @@ TEST(Validate, AcceptsQuantizedPositionsWithKhrMeshQuantization) {
   j["accessors"][3]["count"] = 1;
   j["accessors"][4]["count"] = 1;
   j["accessors"][6]["count"] = 1;
-  j["accessors"][2]["min"] = {0, 0, 0};
-  j["accessors"][2]["max"] = {1, 1, 0};
+  j["accessors"][2]["min"] = {0, 0, 0};  // the first 6 bytes (float zeros) read as UNSIGNED_SHORTs
+  j["accessors"][2]["max"] = {0, 0, 0};
   EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/attributes/POSITION", "cannot be VEC3 UNSIGNED_SHORT");
   j["extensionsUsed"] = Json::array({"KHR_mesh_quantization"});
   auto doc = parse_json(j);
@@ -525,9 +525,14 @@ TEST(Validate, RejectsKeyTimesThatAreNotIncreasingFiniteAndNonNegative) {
                  "animation input key 1: time inf s is not finite");
 }
 
+TEST(Validate, RejectsBoundsThatDoNotMatchTheData) {
+  Json j = full_json();
+  j["accessors"][2]["max"] = {1, 1, 1};  // the positions' z is 0 throughout
+  EXPECT_REJECTS(j, kBadInput, "/accessors/2/max/2", "declared max 1 is not the data's max 0");
+}
+
 TEST(Validate, RejectsKeyTimeBoundsThatDoNotMatchTheKeys) {
-  EXPECT_REJECTS(with_times({0, 1}, 0, 2), kBadInput, "/accessors/0",
-                 "'min' and 'max' (0 s, 2 s) are not the first and last key times (0 s, 1 s)");
+  EXPECT_REJECTS(with_times({0, 1}, 0, 2), kBadInput, "/accessors/0/max/0", "declared max 2.0 is not the data's max 1.0");
 }
 
 // ---- accessors ----
