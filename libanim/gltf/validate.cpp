@@ -608,7 +608,9 @@ class Validator {
       if (*skin && !*mesh) return bad("a node with a 'skin' needs a 'mesh'", at(where, "skin"));
       ANIM_TRY(get_index(node, "camera", where, count("cameras"), "cameras"));
       ANIM_TRY(get_numbers(node, "translation", where, 3));
-      ANIM_TRY(get_numbers(node, "rotation", where, 4));
+      auto rotation = get_numbers(node, "rotation", where, 4);
+      if (!rotation) return rotation.error();
+      if (*rotation) ANIM_TRY(check_unit_quaternion(**rotation, at(where, "rotation")));
       ANIM_TRY(get_numbers(node, "scale", where, 3));
       ANIM_TRY(get_numbers(node, "matrix", where, 16));
       if (node.contains("matrix") && (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
@@ -627,6 +629,20 @@ class Validator {
     auto parents = node_parents(json_);
     if (!parents) return parents.error();
     parents_ = std::move(*parents);
+    return {};
+  }
+
+  // A node rotation: components in [-1, 1] (glTF's schema) and unit length. 1e-4 is looser than a
+  // validator's bound on purpose: a file it accepts is never refused here.
+  static Result<void> check_unit_quaternion(const Json& q, const std::string& where) {
+    double length2 = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double v = q[i].get<double>();
+      if (v < -1 || v > 1) return bad("a rotation component must be in [-1, 1], not " + q[i].dump(), at(where, i));
+      length2 += v * v;
+    }
+    if (std::fabs(std::sqrt(length2) - 1) > 1e-4)
+      return bad("rotation must be a unit quaternion (length " + Json(std::sqrt(length2)).dump() + ")", where);
     return {};
   }
 

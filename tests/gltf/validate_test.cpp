@@ -172,6 +172,14 @@ TEST(Validate, RejectsTransformsOfTheWrongShape) {
   EXPECT_REJECTS(j, kBadInput, "/nodes/0/matrix", "'matrix' must hold 16 numbers, not 0");
 }
 
+TEST(Validate, RejectsARotationThatIsNotAUnitQuaternion) {
+  Json j = full_json();
+  j["nodes"][1]["rotation"] = {0, 0, 7, 1};
+  EXPECT_REJECTS(j, kBadInput, "/nodes/1/rotation/2", "a rotation component must be in [-1, 1], not 7");
+  j["nodes"][1]["rotation"] = {0, 0, 0.5, 0.5};
+  EXPECT_REJECTS(j, kBadInput, "/nodes/1/rotation", "rotation must be a unit quaternion (length 0.7071");
+}
+
 TEST(Validate, RejectsAMatrixTogetherWithTrs) {
   Json j = full_json();
   j["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
