@@ -132,8 +132,15 @@ Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, cons
       doc.buffers[i] = std::move(*data);
     } else {
       const auto& u = uri->get_ref<const std::string&>();
-      if (!is_relative_uri(u)) return make_error(ErrorCode::kUnsupported, "buffer uri '" + u + "' is not a relative file reference", where + "/uri");
-      auto data = read_uri(percent_decode(u));
+      // Valid glTF, but anim-tools never fetch from the network: unsupported, not bad input.
+      if (is_remote_uri(u))
+        return make_error(ErrorCode::kUnsupported, "buffer uri names a resource that is not a file beside the asset ('" +
+                                                       u.substr(0, std::min<std::size_t>(u.find(':'), 32)) +
+                                                       ":'); only local files are read",
+                          where + "/uri");
+      auto path = uri_file_path(u);
+      if (!path) return make_error(path.error().code, path.error().message, where + "/uri");
+      auto data = read_uri(*path);
       if (!data) return make_error(data.error().code, data.error().message, where + "/uri");
       ANIM_TRY(budget.spend(data->size(), where + "/uri"));
       doc.buffers[i] = std::move(*data);
@@ -163,8 +170,10 @@ Result<void> load_images(Document& doc, const UriReader& read_uri, DecodeBudget&
       doc.image_bytes[i] = std::move(*data);
       continue;
     }
-    if (!is_relative_uri(u)) continue;  // an absolute URL stays as it is
-    auto data = read_uri(percent_decode(u));
+    if (is_remote_uri(u)) continue;  // an http(s) (or other non-file) URL stays as it is, unread
+    auto path = uri_file_path(u);
+    if (!path) return make_error(path.error().code, path.error().message, where + "/uri");
+    auto data = read_uri(*path);
     if (!data) return make_error(data.error().code, data.error().message, where + "/uri");
     ANIM_TRY(budget.spend(data->size(), where + "/uri"));
     doc.image_bytes[i] = std::move(*data);

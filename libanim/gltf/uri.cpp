@@ -117,13 +117,12 @@ bool is_relative_uri(std::string_view uri) {
 }
 
 bool is_remote_uri(std::string_view uri) {
-  auto starts_ci = [&](std::string_view prefix) {
-    if (uri.size() < prefix.size()) return false;
-    for (std::size_t i = 0; i < prefix.size(); ++i)
-      if (std::tolower(static_cast<unsigned char>(uri[i])) != prefix[i]) return false;
-    return true;
-  };
-  return starts_ci("http://") || starts_ci("https://");
+  if (uri.empty() || uri.front() == '/' || is_relative_uri(uri) || is_data_uri(uri)) return false;
+  const std::string_view scheme = uri.substr(0, uri.find(':'));
+  auto is_file = scheme.size() == 4;
+  for (std::size_t i = 0; is_file && i < 4; ++i)
+    is_file = std::tolower(static_cast<unsigned char>(scheme[i])) == "file"[i];
+  return !is_file;
 }
 
 Result<std::string> uri_file_path(std::string_view uri) {

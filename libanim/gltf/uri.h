@@ -28,7 +28,8 @@ std::string percent_decode(std::string_view uri);
 // True for a relative reference without a scheme ("textures/a.png"), false for "http://...".
 bool is_relative_uri(std::string_view uri);
 
-// True for a URL that names a resource on the network (http:, https:): a uri a reader leaves unread.
+// True for a uri with a scheme other than file: and data: (http:, https:, urn:, ...): not a local
+// file, so a reader leaves it unread (an image passes through as it is; a buffer cannot be loaded).
 bool is_remote_uri(std::string_view uri);
 
 // The file path a (non-data, non-remote) uri names, percent-decoded and with "." segments removed,

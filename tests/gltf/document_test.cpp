@@ -302,10 +302,20 @@ TEST(ParseDocument, RejectsAMalformedDataUri) {
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/buffers/0/uri", "malformed base64 data URI"));
 }
 
-TEST(ParseDocument, RejectsABufferUriThatIsNotARelativeFile) {
+TEST(ParseDocument, RefusesABufferOnTheNetworkAsUnsupported) {
   const GltfBuilder b = animated_node();
   EXPECT_TRUE(fails_with(parse_document(b.gltf("https://example.com/a.bin"), no_files()), ErrorCode::kUnsupported,
-                         "/buffers/0/uri", "buffer uri 'https://example.com/a.bin' is not a relative file reference"));
+                         "/buffers/0/uri", "('https:'); only local files are read"));
+  EXPECT_TRUE(fails_with(parse_document(b.gltf("urn:x-buffer:7"), no_files()), ErrorCode::kUnsupported,
+                         "/buffers/0/uri", "('urn:')"));
+}
+
+TEST(ParseDocument, RejectsAFileSchemeBufferUri) {
+  const GltfBuilder b = animated_node();
+  EXPECT_TRUE(fails_with(parse_document(b.gltf("file:///etc/passwd"), no_files()), ErrorCode::kBadInput,
+                         "/buffers/0/uri", "has a scheme ('file:'); only relative file references are read"));
+  EXPECT_TRUE(fails_with(parse_document(b.gltf("FILE:a.bin"), no_files()), ErrorCode::kBadInput, "/buffers/0/uri",
+                         "('FILE:')"));
 }
 
 TEST(ParseDocument, RejectsABufferWithoutUriOutsideAGlb) {

@@ -161,6 +161,19 @@ void expect_file_path_refused(std::string_view uri, const std::string& fragment)
   EXPECT_TRUE(path.error().pointer.empty()) << "the caller adds the pointer";
 }
 
+TEST(RemoteUri, IsAnySchemeButFileAndData) {
+  EXPECT_TRUE(is_remote_uri("http://example.com/a.png"));
+  EXPECT_TRUE(is_remote_uri("HTTPS://example.com/a.bin"));
+  EXPECT_TRUE(is_remote_uri("urn:x-image:7"));
+  EXPECT_FALSE(is_remote_uri("file:///etc/passwd"));  // a local file: the policy judges it
+  EXPECT_FALSE(is_remote_uri("File:a.bin"));
+  EXPECT_FALSE(is_remote_uri("data:application/octet-stream;base64,AAAA"));
+  EXPECT_FALSE(is_remote_uri("a.bin"));
+  EXPECT_FALSE(is_remote_uri("/abs/a.bin"));
+  EXPECT_FALSE(is_remote_uri("dir/a:b.png"));
+  EXPECT_FALSE(is_remote_uri(""));
+}
+
 TEST(UriFilePath, DecodesAndDropsDotAndEmptySegments) {
   EXPECT_EQ(file_path_ok("scene.bin"), "scene.bin");
   EXPECT_EQ(file_path_ok("my%20tex.png"), "my tex.png");
