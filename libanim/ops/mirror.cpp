@@ -7,11 +7,13 @@
 #include <map>
 #include <set>
 
+#include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/ops/copy.h"
 #include "libanim/track/concat.h"
+#include "libanim/track/frame_grid.h"
 #include "libanim/track/mirror.h"
 #include "libanim/track/validate.h"
 
@@ -60,11 +62,12 @@ Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options,
   // A sampler shared by selected and unselected channels: the selected ones get their own copy.
   std::map<int, int> copy_of;
   std::set<int> edit;
+  std::vector<bool> used_unselected(clip.tracks.size(), false);  // one pass: no scan per channel
+  for (const Channel& c : clip.channels)
+    if (!selected(c) && c.track >= 0) used_unselected[c.track] = true;
   for (Channel& c : clip.channels) {
     if (!selected(c)) continue;
-    bool shared = false;
-    for (const Channel& o : clip.channels) shared = shared || (o.track == c.track && !selected(o));
-    if (shared) {
+    if (used_unselected[c.track]) {
       auto [it, inserted] = copy_of.try_emplace(c.track, static_cast<int>(clip.tracks.size()));
       if (inserted) {
         Track t = clip.tracks[c.track];
@@ -79,6 +82,14 @@ Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options,
     return make_error(ErrorCode::kUsage, "animation " + animation_label(doc, index) + " has no track on the joints --joints names",
                       where);
   const float end = clip.end_s();
+  // The new key times must stay float32 (mirror_time's and close_cycle's preconditions): the input's
+  // own times are to blame for a time mirror, the option for a closing gap.
+  if (options.mode == MirrorMode::kTime)
+    ANIM_TRY(check_float_time(2.0 * end - clip.start_s(), "the mirrored end (twice the animation's end)",
+                              ErrorCode::kUnsupported, where));
+  else
+    ANIM_TRY(check_float_time(double{end} + options.close_s, "--close " + format_seconds(options.close_s) + " after the end",
+                              ErrorCode::kUsage, where));
   for (const int t : edit) {
     if (options.mode == MirrorMode::kTime) {
       mirror_time(clip.tracks[t], end);

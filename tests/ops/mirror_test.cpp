@@ -12,6 +12,7 @@
 #include "libanim/sample/pose.h"
 #include "support/assets.h"
 #include "support/fixtures.h"
+#include "support/hostile_clips.h"
 #include "support/near.h"
 #include "support/pose.h"
 
@@ -118,6 +119,31 @@ TEST(MirrorClose, EveryAnimationEndsInItsStartPose) {
         EXPECT_TRUE(same_pose(pose_at(doc, closed, t), pose_at(original, before, t), 1e-6f)) << t;
     }
   }
+}
+
+TEST(MirrorTime, RefusesKeyTimesThatWouldLeaveFloatRange) {
+  Document doc = document_of(huge_span_clip());  // keys up to 3e38 s: mirrored, they would reach 6e38
+  MirrorOptions options;
+  options.animation = "0";
+  auto report = mirror(doc, options);
+  ASSERT_FALSE(report.has_value());
+  EXPECT_EQ(report.error().code, ErrorCode::kUnsupported);
+  EXPECT_EQ(report.error().pointer, "/animations/0");
+  EXPECT_NE(report.error().message.find("the mirrored end"), std::string::npos) << report.error().message;
+  EXPECT_NE(report.error().message.find("beyond the range of glTF key times"), std::string::npos);
+}
+
+TEST(MirrorClose, RefusesAClosingGapPastFloatRange) {
+  Document doc = walker();
+  MirrorOptions options;
+  options.animation = "0";
+  options.mode = MirrorMode::kClose;
+  options.close_s = 1e39;
+  auto report = mirror(doc, options);
+  ASSERT_FALSE(report.has_value());
+  EXPECT_EQ(report.error().code, ErrorCode::kUsage);
+  EXPECT_NE(report.error().message.find("--close 1e+39 s after the end is beyond the range"), std::string::npos)
+      << report.error().message;
 }
 
 TEST(MirrorTime, JointsLimitTheEditedTracks) {
