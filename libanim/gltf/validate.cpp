@@ -750,6 +750,13 @@ class Validator {
         auto path = get_string(**target, "path", tw, true);
         if (!path) return path.error();
         const std::string p = (*path)->get<std::string>();
+        // Another path may belong to an extension libanim does not know: valid, but its channels
+        // could not be kept correct through an edit (track-copy would write them without a path).
+        if (p != "translation" && p != "rotation" && p != "scale" && p != "weights" && p != "pointer")
+          return make_error(ErrorCode::kUnsupported,
+                            "channel path '" + p.substr(0, 64) +
+                                "' is not translation, rotation, scale, weights or pointer (KHR_animation_pointer)",
+                            at(tw, "path"));
         ANIM_TRY(check_pointer_target(**target, tw, p == "pointer"));
         if (*node && !targets.insert({**node, p}).second)
           return bad("a second channel targets node " + std::to_string(**node) + " " + p, tw);
@@ -910,14 +917,42 @@ Result<void> check_animation_inputs(const Document& doc) {
     auto times = read_accessor_floats(doc, static_cast<int>(input));
     if (!times) return times.error();
     const std::vector<float>& t = *times;
+    // The message is built only for a failing key: formatting every key cost more than the check.
+    auto key = [&](std::size_t k) { return "animation input key " + std::to_string(k) + ": time " + format_seconds(t[k]); };
     for (std::size_t k = 0; k < t.size(); ++k) {
-      const std::string key = "animation input key " + std::to_string(k) + ": time " + format_seconds(t[k]);
-      if (!std::isfinite(t[k])) return bad(key + " is not finite", where);
-      if (t[k] < 0) return bad(key + " is negative", where);
-      if (k > 0 && !(t[k] > t[k - 1])) return bad(key + " is not greater than the previous " + format_seconds(t[k - 1]), where);
+      if (!std::isfinite(t[k])) return bad(key(k) + " is not finite", where);
+      if (t[k] < 0) return bad(key(k) + " is negative", where);
+      if (k > 0 && !(t[k] > t[k - 1])) return bad(key(k) + " is not greater than the previous " + format_seconds(t[k - 1]), where);
     }
   }
   return {};
+}
+
+// The per-component extremes of a FLOAT accessor without sparse data, read where it lies (no
+// copy, no conversion): the common case, which keeps this check near the cost of a memory scan.
+// False when the accessor needs the general reader (integers, sparse, no bufferView, a value that
+// is not finite).
+bool float_extremes_in_place(const Document& doc, std::size_t index, std::vector<float>& lo, std::vector<float>& hi) {
+  const Json& acc = doc.json["accessors"][index];
+  if (acc.contains("sparse") || !acc.contains("bufferView")) return false;
+  auto layout = accessor_layout(doc.json, index);
+  if (!layout || layout->component_type != kComponentFloat) return false;
+  const auto view = buffer_view_bytes(doc, acc["bufferView"].get<int>());
+  const std::uint8_t* base = view.data() + acc.value("byteOffset", std::size_t{0});
+  const std::size_t n = static_cast<std::size_t>(layout->components);
+  lo.assign(n, std::numeric_limits<float>::infinity());
+  hi.assign(n, -std::numeric_limits<float>::infinity());
+  for (std::size_t e = 0; e < layout->count; ++e) {
+    const std::uint8_t* element = base + e * layout->stride;
+    for (std::size_t c = 0; c < n; ++c) {
+      float v;
+      std::memcpy(&v, element + c * sizeof(float), sizeof v);
+      if (!std::isfinite(v)) return false;  // the general path words what is wrong with it
+      lo[c] = std::min(lo[c], v);
+      hi[c] = std::max(hi[c], v);
+    }
+  }
+  return true;
 }
 
 // Declared min/max equal to the data's per-component extremes (a validator's ACCESSOR_MIN/MAX_MISMATCH),
@@ -929,16 +964,20 @@ Result<void> check_bounds(const Document& doc) {
     if (!acc.contains("min") || !acc.contains("max") || acc.value("normalized", false)) continue;
     // Without a bufferView the data is zeros or, for Draco primitives, only known after decoding.
     if (!acc.contains("bufferView") && !acc.contains("sparse")) continue;
-    auto values = read_accessor_floats(doc, static_cast<int>(i));
-    if (!values) return values.error();
     const std::size_t n = acc["min"].size();
-    for (std::size_t c = 0; c < n; ++c) {
-      float lo = (*values)[c], hi = lo;
-      for (std::size_t k = c; k < values->size(); k += n) {
-        lo = std::min(lo, (*values)[k]);
-        hi = std::max(hi, (*values)[k]);
+    std::vector<float> lo, hi;
+    if (!float_extremes_in_place(doc, i, lo, hi)) {
+      auto values = read_accessor_floats(doc, static_cast<int>(i));
+      if (!values) return values.error();
+      lo.assign(values->begin(), values->begin() + static_cast<std::ptrdiff_t>(n));
+      hi = lo;
+      for (std::size_t k = 0; k < values->size(); ++k) {
+        lo[k % n] = std::min(lo[k % n], (*values)[k]);
+        hi[k % n] = std::max(hi[k % n], (*values)[k]);
       }
-      for (const auto& [key, actual] : {std::pair{"min", lo}, std::pair{"max", hi}})
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      for (const auto& [key, actual] : {std::pair{"min", lo[c]}, std::pair{"max", hi[c]}})
         if (acc[key][c].get<float>() != actual)
           return bad(std::string("declared ") + key + " " + acc[key][c].dump() + " is not the data's " + key + " " +
                          Json(actual).dump(),

@@ -436,6 +436,13 @@ TEST(Validate, RejectsAChannelWithABadSamplerOrTarget) {
   EXPECT_REJECTS(j, kBadInput, "/animations/0/channels/0", "a channel must be an object");
 }
 
+TEST(Validate, RefusesAChannelPathNoOneDefinesAsUnsupported) {
+  Json j = full_json();
+  j["animations"][0]["channels"][0]["target"]["path"] = "rotatimn";  // found by fuzz-op-copy
+  EXPECT_REJECTS(j, kUnsupported, "/animations/0/channels/0/target/path",
+                 "channel path 'rotatimn' is not translation, rotation, scale, weights or pointer");
+}
+
 TEST(Validate, RejectsTwoChannelsOnOneTarget) {
   Json j = full_json();
   j["animations"][0]["channels"].push_back(j["animations"][0]["channels"][0]);
