@@ -34,4 +34,8 @@ inline constexpr std::size_t kMaxBakeBytes = std::size_t{1} << 30;
 // of work on one core).
 inline constexpr std::size_t kMaxBakeVertexWork = std::size_t{1} << 31;
 
+// Largest main input (the file or stdin a tool reads): 4 GiB, the most a GLB's 32-bit length can
+// declare; without it `tool /dev/zero` would read until memory runs out.
+inline constexpr std::size_t kMaxInputBytes = std::size_t{4} << 30;
+
 }  // namespace anim

@@ -1,6 +1,8 @@
 // The command-line contract of every tool: help, version, usage errors, bad input, atomic output, pipes.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <fstream>
 #include <limits>
 
 #include "support/fixtures.h"
@@ -158,6 +160,20 @@ TEST(Contract, MissingInputFileIsIoError) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_TRUE(is_error_line(r.err, "anim-retime", {"nothing-here.glb"}));
   EXPECT_FALSE(fs::exists(dir / "out.glb"));
+}
+
+TEST(Contract, InputLargerThanAGlbCanDeclareIsRefusedBeforeItIsRead) {
+  TempDir dir;
+  {
+    // A sparse file: its size is what is refused, so nothing of it is read or allocated.
+    std::ofstream big(dir / "big.glb", std::ios::binary);
+    big.seekp(static_cast<std::streamoff>(std::uint64_t{4} << 30));
+    big.put('x');
+  }
+  const RunResult r = run("anim-info big.glb -o out.json", dir.path());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(is_error_line(r.err, "anim-info", {"big.glb", "holds 4294967297 bytes, more than 4294967296 (kMaxInputBytes"}));
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
 }
 
 TEST(Contract, FailedRunLeavesInputUntouchedEvenWhenOutputNamesIt) {

@@ -1,6 +1,8 @@
 // The shared command-line contract: options, input, atomic output, error lines, exit codes.
 #include "tools/common/tool.h"
 
+#include "libanim/core/limits.h"
+
 #include "libanim/gltf/draco_mesh.h"
 #include "tools/common/output_target.h"
 #include "tools/common/printable.h"
@@ -45,7 +47,10 @@ Result<Bytes> read_stream(std::FILE* f, const std::string& name) {
     const std::size_t n = std::fread(bytes.data() + used, 1, bytes.size() - used, f);
     used += n;
     if (used < bytes.size()) break;
-    bytes.resize(bytes.size() * 2);
+    if (used > kMaxInputBytes)
+      return make_error(ErrorCode::kBadInput, name + " holds more than " + std::to_string(kMaxInputBytes) +
+                                                  " bytes (kMaxInputBytes, the most a GLB can declare)");
+    bytes.resize(std::min(bytes.size() * 2, kMaxInputBytes + 1));
   }
   if (std::ferror(f)) return io_error("cannot read " + name + ": " + std::strerror(errno));
   bytes.resize(used);
@@ -60,8 +65,14 @@ Result<Bytes> read_file(const fs::path& path) {
     ::close(fd);
     return io_error("cannot read '" + path.string() + "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : std::strerror(errno)));
   }
-  // The user's own input is not bounded here: what is in it is (libanim/core/limits.h).
-  auto bytes = read_descriptor(fd, static_cast<std::size_t>(st.st_size), SIZE_MAX - 1, "'" + path.string() + "'");
+  // The user's own input, bounded only by what a GLB can declare (a device such as /dev/zero ends).
+  if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) > kMaxInputBytes) {
+    ::close(fd);
+    return make_error(ErrorCode::kBadInput, "'" + path.string() + "' holds " + std::to_string(st.st_size) +
+                                                " bytes, more than " + std::to_string(kMaxInputBytes) +
+                                                " (kMaxInputBytes, the most a GLB can declare)");
+  }
+  auto bytes = read_descriptor(fd, static_cast<std::size_t>(st.st_size), kMaxInputBytes, "'" + path.string() + "'");
   ::close(fd);
   return bytes;
 }
