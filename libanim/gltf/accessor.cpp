@@ -91,6 +91,7 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
     const std::size_t voff = jv.value("byteOffset", std::size_t{0});
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t target = component_to_uint(iview.data() + ioff + k * component_size(ict), ict);
+      if (target >= l.count) continue;  // refused at load; a guard for documents edited since
       for (int c = 0; c < l.components; ++c)
         out[std::size_t{target} * l.components + c] = convert(vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
                                                  l.component_type, l.normalized);

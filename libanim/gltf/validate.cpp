@@ -955,33 +955,44 @@ bool float_extremes_in_place(const Document& doc, std::size_t index, std::vector
   return true;
 }
 
-// Declared min/max equal to the data's per-component extremes (a validator's ACCESSOR_MIN/MAX_MISMATCH),
-// compared as float32. Normalized accessors are skipped: their bounds are in the stored integers.
-// Unchanged accessors pass through as they are, so wrong bounds would make the output invalid.
-Result<void> check_bounds(const Document& doc) {
+// Every FLOAT accessor's data is finite (a validator's ACCESSOR_INVALID_FLOAT: NaN or infinity would
+// also poison every pose, skin and bake computed from it), and declared min/max equal the data's
+// per-component extremes (ACCESSOR_MIN/MAX_MISMATCH), compared as float32. Unchanged accessors pass
+// through as they are, so wrong data or bounds would make the output invalid. Normalized accessors'
+// bounds are in the stored integers: not compared.
+Result<void> check_float_data(const Document& doc) {
   for (std::size_t i = 0; i < count_of(doc.json, "accessors"); ++i) {
     const Json& acc = doc.json["accessors"][i];
-    if (!acc.contains("min") || !acc.contains("max") || acc.value("normalized", false)) continue;
     // Without a bufferView the data is zeros or, for Draco primitives, only known after decoding.
     if (!acc.contains("bufferView") && !acc.contains("sparse")) continue;
-    const std::size_t n = acc["min"].size();
+    const bool is_float = acc["componentType"].get<int>() == kComponentFloat;
+    const bool has_bounds = acc.contains("min") && acc.contains("max") && !acc.value("normalized", false);
+    if (!is_float && !has_bounds) continue;
+    const std::string where = pointer_to("accessors", i);
     std::vector<float> lo, hi;
     if (!float_extremes_in_place(doc, i, lo, hi)) {
       auto values = read_accessor_floats(doc, static_cast<int>(i));
       if (!values) return values.error();
-      lo.assign(values->begin(), values->begin() + static_cast<std::ptrdiff_t>(n));
-      hi = lo;
+      const auto n = static_cast<std::size_t>(type_components(acc["type"].get<std::string>()));
+      lo.assign(n, std::numeric_limits<float>::infinity());
+      hi.assign(n, -std::numeric_limits<float>::infinity());
       for (std::size_t k = 0; k < values->size(); ++k) {
-        lo[k % n] = std::min(lo[k % n], (*values)[k]);
-        hi[k % n] = std::max(hi[k % n], (*values)[k]);
+        const float v = (*values)[k];
+        if (!std::isfinite(v))
+          return bad("element " + std::to_string(k / n) + " component " + std::to_string(k % n) + " is " +
+                         (std::isnan(v) ? "NaN" : "infinite") + ": accessor data must be finite",
+                     where);
+        lo[k % n] = std::min(lo[k % n], v);
+        hi[k % n] = std::max(hi[k % n], v);
       }
     }
-    for (std::size_t c = 0; c < n; ++c) {
+    if (!has_bounds) continue;
+    for (std::size_t c = 0; c < acc["min"].size(); ++c) {
       for (const auto& [key, actual] : {std::pair{"min", lo[c]}, std::pair{"max", hi[c]}})
         if (acc[key][c].get<float>() != actual)
           return bad(std::string("declared ") + key + " " + acc[key][c].dump() + " is not the data's " + key + " " +
                          Json(actual).dump(),
-                     pointer_to("accessors", i) + "/" + key + "/" + std::to_string(c));
+                     where + "/" + key + "/" + std::to_string(c));
     }
   }
   return {};
@@ -989,9 +1000,11 @@ Result<void> check_bounds(const Document& doc) {
 
 }  // namespace
 
-Result<void> validate_buffer_data(const Document& doc) {
-  ANIM_TRY(check_animation_inputs(doc));
-  ANIM_TRY(check_bounds(doc));
+namespace {
+
+// Sparse indices in range and strictly increasing. Runs before anything reads an accessor: the
+// readers apply sparse substitutions at these indices.
+Result<void> check_sparse_indices(const Document& doc) {
   for (std::size_t i = 0; i < count_of(doc.json, "accessors"); ++i) {
     const Json& acc = doc.json["accessors"][i];
     auto sparse = acc.find("sparse");
@@ -1018,6 +1031,15 @@ Result<void> validate_buffer_data(const Document& doc) {
       previous = index;
     }
   }
+  return {};
+}
+
+}  // namespace
+
+Result<void> validate_buffer_data(const Document& doc) {
+  ANIM_TRY(check_sparse_indices(doc));
+  ANIM_TRY(check_animation_inputs(doc));
+  ANIM_TRY(check_float_data(doc));
   return {};
 }
 

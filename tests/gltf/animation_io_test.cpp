@@ -182,7 +182,14 @@ TEST(ReadClip, RejectsANonFiniteKeyTime) {
 TEST(ReadClip, RejectsANaNKeyValue) {
   std::vector<float> values = kMoveValues;
   values[4] = kNaN;
-  ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, values).glb(), no_files());
+  // Refused at load (validate_test.cpp: accessor data must be finite) ...
+  auto refused = parse_document(move_with(kMoveTimes, values).glb(), no_files());
+  EXPECT_TRUE(fails_with(refused, ErrorCode::kBadInput, "/accessors/1", "element 1 component 1 is NaN"));
+  // ... and read_clip still checks a document edited in memory.
+  ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, kMoveValues).glb(), no_files());
+  const Json& view = doc.json["bufferViews"][doc.json["accessors"][1]["bufferView"].get<int>()];
+  const std::size_t at = view.value("byteOffset", std::size_t{0}) + doc.json["accessors"][1].value("byteOffset", std::size_t{0}) + 4 * sizeof(float);
+  std::memcpy(doc.buffers[view["buffer"].get<std::size_t>()].data() + at, &kNaN, sizeof(float));
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/accessors/1",
                          "/animations/0/samplers/0: key 1: component 1 of the value is nan"));
 }

@@ -2,6 +2,7 @@
 // each checking the code, the JSON pointer and a fragment of the message.
 #include "libanim/gltf/validate.h"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -641,6 +642,37 @@ TEST(Validate, RejectsSparseIndicesThatDoNotIncrease) {
 
 TEST(Validate, RejectsASparseIndexPastTheCount) {
   EXPECT_REJECTS(sparse_json({1, 4}), kBadInput, "/accessors/0/sparse/indices", "sparse index 1 is 4, past the accessor's count 4");
+}
+
+TEST(Validate, ChecksSparseIndicesBeforeAnyBoundIsRead) {
+  // With min/max declared, the bounds check reads the accessor, applying the sparse part: an index
+  // past the count must be refused before that (it would be written past the array's end).
+  Json j = sparse_json({1, 200});
+  j["accessors"][0]["min"] = {1};
+  j["accessors"][0]["max"] = {9};
+  EXPECT_REJECTS(j, kBadInput, "/accessors/0/sparse/indices", "sparse index 1 is 200, past the accessor's count 4");
+}
+
+TEST(Validate, RejectsFloatDataThatIsNotFinite) {
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::infinity()}) {
+    GltfBuilder b;
+    const int view = b.add_view(to_bytes(std::vector<float>{0.5f, 1.0f, bad, 2.0f}));
+    b.add_accessor(view, kFloat, "VEC2", 2);  // no min/max: only the finiteness check reads it
+    EXPECT_REJECTS(b.with_buffer(make_data_uri("application/octet-stream", b.bin)), kBadInput, "/accessors/0",
+                   std::string("element 1 component 0 is ") + (std::isnan(bad) ? "NaN" : "infinite") +
+                       ": accessor data must be finite");
+  }
+  // Through a sparse substitution too.
+  GltfBuilder b;
+  const int base = b.add_view(to_bytes(std::vector<float>(4, 1.0f)));
+  const int iview = b.add_view(Bytes{2, 0, 0, 0});
+  const int vview = b.add_view(to_bytes(std::vector<float>{std::numeric_limits<float>::quiet_NaN()}));
+  b.add_accessor(base, kFloat, "SCALAR", 4);
+  b.json["accessors"][0]["sparse"] = {{"count", 1},
+                                      {"indices", {{"bufferView", iview}, {"componentType", kUByte}}},
+                                      {"values", {{"bufferView", vview}}}};
+  EXPECT_REJECTS(b.with_buffer(make_data_uri("application/octet-stream", b.bin)), kBadInput, "/accessors/0",
+                 "element 2 component 0 is NaN");
 }
 
 TEST(Validate, RejectsASparseCountOutOfRange) {
