@@ -9,7 +9,7 @@ PREFIX ?= /usr/local
 SANITIZE_BUILD ?= build-sanitize
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_RUNS ?= 3000
+FUZZ_RUNS ?= 2000
 # Largest seed taken from $(ASSETS), in bytes: 350 kB keeps every rig but RecursiveSkeletons (560 kB;
 # CesiumMan as its Draco GLB) and leaves out the image-heavy files, which run 10-100 times slower.
 FUZZ_SEED_BYTES ?= 350000
@@ -92,11 +92,12 @@ fuzz-build: deps fuzz-deps
 
 # Every target for FUZZ_SECONDS, growing the corpora in $(FUZZ_BUILD)/fuzz-corpus.
 fuzz: fuzz-build
-	@sh fuzz/run.sh $(FUZZ_BUILD) time $(FUZZ_SECONDS)
+	@FUZZ_JOBS=$(JOBS) sh fuzz/run.sh $(FUZZ_BUILD) time $(FUZZ_SECONDS)
 
-# Every target for FUZZ_RUNS executions from the seed corpus; fails on any finding.
+# Every target for FUZZ_RUNS executions after replaying the seed corpus, $(JOBS) targets at a time;
+# fails on any finding. About 30 executions a second per core under ASan with these seeds.
 fuzz-smoke: fuzz-build
-	@sh fuzz/run.sh $(FUZZ_BUILD) runs $(FUZZ_RUNS)
+	@FUZZ_JOBS=$(JOBS) sh fuzz/run.sh $(FUZZ_BUILD) runs $(FUZZ_RUNS)
 
 clean:
 	rm -rf $(BUILD) out

@@ -13,8 +13,9 @@ failed=0
 # Leaks and every UBSan report are findings; a report's exit code is not one the targets use.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-for target in "$build"/fuzz/fuzz-*; do
-  [ -x "$target" ] || continue
+# One target: its summary line on stdout, exit 1 on a finding.
+run_one() {
+  target=$1
   name=$(basename "$target")
   case $name in
     fuzz-uri) seed_dir=$seeds/uri; dict= ;;
@@ -31,7 +32,6 @@ for target in "$build"/fuzz/fuzz-*; do
   findings=$build/fuzz-findings/$name
   mkdir -p "$corpus" "$findings"
   log=$build/fuzz-logs/$name.log
-  mkdir -p "$(dirname "$log")"
   start=$(date +%s)
   # -timeout: the issue's hang bound; -rss_limit_mb: an input may not need gigabytes.
   "$target" $limit -timeout=10 -rss_limit_mb=2560 -max_len=1100000 -print_final_stats=1 $dict \
@@ -42,10 +42,33 @@ for target in "$build"/fuzz/fuzz-*; do
   cov=$(grep -Eo 'cov: [0-9]+ ft: [0-9]+' "$log" | tail -1)
   if [ "$status" -eq 0 ]; then
     echo "$name: ok, ${execs:-?} executions, ${cov:-no coverage line}, ${seconds} s"
-  else
-    failed=1
-    echo "$name: FINDING (exit $status) after ${seconds} s, ${cov:-}; log $log:"
-    grep -E 'ERROR: |SUMMARY: |fuzz finding:|runtime error:|Test unit written|#[0-9]+ 0x.* in ' "$log" | head -12 | sed 's/^/  /'
+    return 0
   fi
+  echo "$name: FINDING (exit $status) after ${seconds} s, ${cov:-}; log $log:"
+  grep -E 'ERROR: |SUMMARY: |fuzz finding:|runtime error:|Test unit written|#[0-9]+ 0x.* in ' "$log" | head -12 | sed 's/^/  /'
+  return 1
+}
+
+# FUZZ_JOBS targets at a time (default 2, this project's machines' cores); each writes its summary
+# to a file so that lines of parallel targets do not interleave.
+jobs=${FUZZ_JOBS:-2}
+mkdir -p "$build/fuzz-logs"
+running=0
+for target in "$build"/fuzz/fuzz-*; do
+  [ -x "$target" ] || continue
+  name=$(basename "$target")
+  ( run_one "$target" > "$build/fuzz-logs/$name.summary" || echo FAILED >> "$build/fuzz-logs/$name.summary" ) &
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait
+    running=0
+  fi
+done
+wait
+for target in "$build"/fuzz/fuzz-*; do
+  [ -x "$target" ] || continue
+  summary=$build/fuzz-logs/$(basename "$target").summary
+  grep -v '^FAILED$' "$summary"
+  grep -q '^FAILED$' "$summary" && failed=1
 done
 exit $failed
