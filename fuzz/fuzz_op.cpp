@@ -21,9 +21,12 @@
 namespace anim::fuzz {
 namespace {
 
+// Each op target uses only some of these helpers (one driver, the op chosen at compile time):
+// hence [[maybe_unused]].
+
 // How an option names node `index`: its name when it has one, else the index (accepted by the tools
 // when no node has that name).
-std::string node_ref(const Document& doc, std::size_t index) {
+[[maybe_unused]] std::string node_ref(const Document& doc, std::size_t index) {
   const Json* nodes = doc.json.contains("nodes") ? &doc.json["nodes"] : nullptr;
   if (nodes && nodes->is_array() && index < nodes->size()) {
     const Json& node = (*nodes)[index];
@@ -36,7 +39,7 @@ std::string node_ref(const Document& doc, std::size_t index) {
 
 // A joint to act on: mostly the last joint of the first skin (a limb end, so chains are long),
 // otherwise any node.
-std::size_t pick_joint(const Document& doc, Params& p) {
+[[maybe_unused]] std::size_t pick_joint(const Document& doc, Params& p) {
   const std::uint8_t how = p.byte();
   const Json& j = doc.json;
   if (how < 160 && j.contains("skins") && j["skins"].is_array() && !j["skins"].empty()) {
@@ -51,7 +54,7 @@ std::size_t pick_joint(const Document& doc, Params& p) {
 }
 
 // An animation option: the first animation, the second, one by name, or "" (every / the only one).
-std::string pick_animation(const Document& doc, Params& p) {
+[[maybe_unused]] std::string pick_animation(const Document& doc, Params& p) {
   const std::size_t n = count_of(doc.json, "animations");
   switch (p.pick(4)) {
     case 0: return "";
@@ -66,14 +69,14 @@ std::string pick_animation(const Document& doc, Params& p) {
   }
 }
 
-PlayInfo pick_play(Params& p) {
+[[maybe_unused]] PlayInfo pick_play(Params& p) {
   PlayInfo play;
   play.mode = p.flag() ? PlayMode::kCycle : PlayMode::kAction;
   play.weight = p.number(1.0);
   return play;
 }
 
-glm::vec3 pick_vec3(Params& p, double typical) {
+[[maybe_unused]] glm::vec3 pick_vec3(Params& p, double typical) {
   return glm::vec3(static_cast<float>(p.number(typical)), static_cast<float>(p.number(typical)) - 1.0f,
                    static_cast<float>(p.number(typical)) * (p.flag() ? -1.0f : 1.0f));
 }
