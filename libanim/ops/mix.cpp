@@ -8,6 +8,7 @@
 #include <set>
 
 #include "libanim/blend/mixer.h"
+#include "libanim/core/format.h"
 #include "libanim/core/limits.h"
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/animation_io.h"
@@ -401,6 +402,15 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
     char buf[128];
     std::snprintf(buf, sizeof buf, "every layer has zero weight at %.4g s: the rest pose is shown there", silent_from);
     report.warnings.emplace_back(buf);
+  }
+  // Finite options can still overflow float arithmetic (an additive layer of weight 1e300 scales a
+  // translation past float range; found by fuzz-op-mix): never write a NaN or infinite key.
+  for (const auto& [key, index] : track_of) {
+    const Track& t = out.tracks[index];
+    for (std::size_t v = 0; v < t.values.size(); ++v)
+      if (!std::isfinite(t.values[v]))
+        return usage("the mixed pose of " + node_label(doc, key.node) + " at " + format_seconds(t.times[v / t.width]) +
+                     " is not a finite number: the layers' weights, fades or speeds are too extreme for float32");
   }
   report.keys = unique.size();
   report.animation = append_clip(doc, out);

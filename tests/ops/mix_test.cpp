@@ -105,6 +105,21 @@ TEST(Mix, OneLayerOfWeightOneReproducesTheAnimation) {
   }
 }
 
+TEST(Mix, RefusesAMixThatOverflowsFloatInsteadOfWritingNaN) {
+  // Every option is finite, but an additive layer of weight 1e300 scales translations past float.
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  MixSpec spec;
+  spec.layers = {layer("Walk:cycle"), layer("Run:action,additive,weight=1e300")};
+  spec.duration_s = 0.5;
+  auto report = mix(doc, spec, PlayInfo{});
+  ASSERT_FALSE(report.has_value());
+  EXPECT_EQ(report.error().code, ErrorCode::kUsage);
+  EXPECT_NE(report.error().message.find("is not a finite number: the layers' weights, fades or speeds are too extreme"),
+            std::string::npos)
+      << report.error().message;
+  EXPECT_EQ(count_of(doc.json, "animations"), 3u);  // nothing appended
+}
+
 TEST(Mix, ACycleShorterThanTheDurationLoops) {
   Document doc = load_asset(kWalker);
   MixSpec spec;
