@@ -27,7 +27,8 @@ run_one() {
   else
     corpus=$build/fuzz-smoke-corpus/$name
     rm -rf "$corpus"
-    limit=-runs=$amount
+    # A fixed seed: the smoke in CI runs the same inputs every time (same binaries, same corpus).
+    limit="-runs=$amount -seed=1"
   fi
   findings=$build/fuzz-findings/$name
   mkdir -p "$corpus" "$findings"
