@@ -122,7 +122,7 @@ std::vector<BadInput> bad_inputs() {
   {
     FixtureKeys keys;
     keys.rotations[5] = std::numeric_limits<float>::quiet_NaN();
-    cases.push_back({"nan-in-key", fixture_text(keys), 1, "/accessors/1", "key 1"});
+    cases.push_back({"nan-in-key", fixture_text(keys), 1, "/accessors/1", "element 1 component 1 is NaN"});
   }
   {
     auto j = fixture_json();
