@@ -11,4 +11,17 @@ inline constexpr int kComponentUnsignedShort = 5123;
 inline constexpr int kComponentUnsignedInt = 5125;
 inline constexpr int kComponentFloat = 5126;
 
+// glTF's name of a componentType ("UNSIGNED_SHORT"), nullptr for a value glTF does not define.
+inline const char* component_type_name(int component_type) {
+  switch (component_type) {
+    case kComponentByte: return "BYTE";
+    case kComponentUnsignedByte: return "UNSIGNED_BYTE";
+    case kComponentShort: return "SHORT";
+    case kComponentUnsignedShort: return "UNSIGNED_SHORT";
+    case kComponentUnsignedInt: return "UNSIGNED_INT";
+    case kComponentFloat: return "FLOAT";
+    default: return nullptr;
+  }
+}
+
 }  // namespace anim

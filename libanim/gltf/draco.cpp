@@ -30,18 +30,6 @@ constexpr int kMaxSpeed = 10;
 
 Error bad_input(std::string message) { return make_error(ErrorCode::kBadInput, "Draco: " + std::move(message)); }
 
-const char* component_type_name(int component_type) {
-  switch (component_type) {
-    case kComponentByte: return "BYTE";
-    case kComponentUnsignedByte: return "UNSIGNED_BYTE";
-    case kComponentShort: return "SHORT";
-    case kComponentUnsignedShort: return "UNSIGNED_SHORT";
-    case kComponentUnsignedInt: return "UNSIGNED_INT";
-    case kComponentFloat: return "FLOAT";
-    default: return nullptr;
-  }
-}
-
 std::size_t component_size(int component_type) {
   switch (component_type) {
     case kComponentByte:

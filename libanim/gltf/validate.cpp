@@ -154,16 +154,10 @@ bool is_unsigned_int_type(int ct) {
   return ct == kComponentUnsignedByte || ct == kComponentUnsignedShort || ct == kComponentUnsignedInt;
 }
 
+// A componentType for messages: glTF's name, or "unknown".
 const char* component_name(int ct) {
-  switch (ct) {
-    case kComponentByte: return "BYTE";
-    case kComponentUnsignedByte: return "UNSIGNED_BYTE";
-    case kComponentShort: return "SHORT";
-    case kComponentUnsignedShort: return "UNSIGNED_SHORT";
-    case kComponentUnsignedInt: return "UNSIGNED_INT";
-    case kComponentFloat: return "FLOAT";
-    default: return "unknown";
-  }
+  const char* name = component_type_name(ct);
+  return name ? name : "unknown";
 }
 
 std::string format_of(const AccessorInfo& a) {
