@@ -18,15 +18,50 @@ enum class ErrorCode {
 };
 
 // What went wrong and where. `pointer` is a JSON pointer into the glTF document ("/accessors/3"),
-// empty when the error is not about one place in the document.
+// empty when the error is not about one place in the document. `file` names the file the pointer is
+// in when that is not the operation's main input (a --then-file animation, a joint-limits file);
+// empty means the main input. Messages name option fields in backquotes (`effector`), never
+// command-line flags: a tool rewrites them to its flags (tools/common/tool.h).
 struct Error {
   ErrorCode code = ErrorCode::kInternal;
   std::string message;
   std::string pointer;
+  std::string file;
+};
+
+// Something an operation did that may not be what the user wanted (a clamped time, a missed IK
+// target): the shape of an Error without the code, reported on stderr and never fatal.
+struct Warning {
+  std::string message;
+  std::string pointer;
+  std::string file;
 };
 
 inline Error make_error(ErrorCode code, std::string message, std::string pointer = {}) {
-  return Error{code, std::move(message), std::move(pointer)};
+  return Error{code, std::move(message), std::move(pointer), {}};
+}
+
+// One constructor per exit code, so that no file needs its own `bad(...)` or `usage(...)`.
+inline Error bad_input_error(std::string message, std::string pointer = {}) {
+  return make_error(ErrorCode::kBadInput, std::move(message), std::move(pointer));
+}
+inline Error usage_error(std::string message, std::string pointer = {}) {
+  return make_error(ErrorCode::kUsage, std::move(message), std::move(pointer));
+}
+inline Error io_error(std::string message, std::string pointer = {}) {
+  return make_error(ErrorCode::kIo, std::move(message), std::move(pointer));
+}
+inline Error unsupported_error(std::string message, std::string pointer = {}) {
+  return make_error(ErrorCode::kUnsupported, std::move(message), std::move(pointer));
+}
+inline Error internal_error(std::string message, std::string pointer = {}) {
+  return make_error(ErrorCode::kInternal, std::move(message), std::move(pointer));
+}
+
+// The error with `file` set (when it is not set yet): for errors from reading another file.
+inline Error in_file(Error error, const std::string& file) {
+  if (error.file.empty()) error.file = file;
+  return error;
 }
 
 // Wraps an Error so that `return Unexpected(err);` reads like std::unexpected.
@@ -84,3 +119,14 @@ class [[nodiscard]] Result<void> {
     auto anim_try_result_ = (expr);                     \
     if (!anim_try_result_) return anim_try_result_.error(); \
   } while (0)
+
+#define ANIM_TRY_CONCAT_INNER_(a, b) a##b
+#define ANIM_TRY_CONCAT_(a, b) ANIM_TRY_CONCAT_INNER_(a, b)
+// Declares `decl` from the value of an expression returning Result<T>, or returns its error:
+//   ANIM_TRY_ASSIGN(Document doc, read(...));   ANIM_TRY_ASSIGN(const auto& clip, clips[i]);
+// instead of `auto doc = read(...); if (!doc) return doc.error();` and `*doc` afterwards.
+#define ANIM_TRY_ASSIGN(decl, expr) ANIM_TRY_ASSIGN_IMPL_(ANIM_TRY_CONCAT_(anim_try_value_, __LINE__), decl, expr)
+#define ANIM_TRY_ASSIGN_IMPL_(tmp, decl, expr) \
+  auto tmp = (expr);                           \
+  if (!tmp) return tmp.error();                \
+  decl = std::move(*tmp)

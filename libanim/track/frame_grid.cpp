@@ -16,6 +16,21 @@ double grid_key_estimate(double duration_s, double fps) {
   return std::floor(frames) + 2.0;
 }
 
+std::vector<double> frame_times(double start_s, double end_s, double fps, double end_snap_frames) {
+  std::vector<double> times{start_s};
+  if (!(end_s > start_s)) return times;
+  const double estimate = grid_key_estimate(end_s - start_s, fps);
+  if (estimate <= static_cast<double>(kMaxKeysPerTrack)) times.reserve(static_cast<std::size_t>(estimate));
+  const double last_grid_s = end_s - end_snap_frames / fps;
+  for (std::size_t i = 1;; ++i) {
+    const double t = start_s + static_cast<double>(i) / fps;
+    if (!(t < last_grid_s)) break;
+    times.push_back(t);
+  }
+  times.push_back(end_s);
+  return times;
+}
+
 bool too_long_for_any_grid(double duration_s) {
   return !(grid_key_estimate(duration_s, 1.0) <= static_cast<double>(kMaxKeysPerTrack));
 }

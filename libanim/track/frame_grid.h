@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "libanim/core/result.h"
 
@@ -34,6 +35,14 @@ Result<void> check_key_budget(double keys_per_track, double total_keys, const st
 // it for one track: the shared bound for every "frames of duration_s at fps" loop.
 Result<std::size_t> bounded_grid_keys(double duration_s, double fps, const std::string& request, ErrorCode code,
                                       const std::string& pointer = {});
+
+// The frame grid over [start_s, end_s] at `fps` (> 0): start_s + i / fps for every i whose time is
+// more than `end_snap_frames` of a frame before end_s, then end_s itself, so the last key is the
+// span's end and no key lands a sliver before it. A span of zero length gives {start_s}. The caller
+// bounds the count first (bounded_grid_keys): it is at most grid_key_estimate(end_s - start_s, fps).
+// This is the one grid every fps option uses (anim-retime --fps, ik-solve --fps, anim-mix, bake-skin
+// --frames).
+std::vector<double> frame_times(double start_s, double end_s, double fps, double end_snap_frames = 1e-3);
 
 // Refuses a time (seconds) that does not round to a finite float, since glTF key times are float32.
 // `what` names it in the message ("--duration 1e39 s", "the end of part 2").

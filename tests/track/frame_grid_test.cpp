@@ -21,6 +21,19 @@ TEST(FrameGrid, EstimateBoundsTheGridIncludingTheEndKey) {
   EXPECT_EQ(grid_key_estimate(-1.0, 30.0), std::numeric_limits<double>::infinity());
 }
 
+TEST(FrameGrid, FrameTimesEndOnTheSpanEndWithoutASliverBeforeIt) {
+  EXPECT_EQ(frame_times(0.0, 1.0, 4.0), (std::vector<double>{0.0, 0.25, 0.5, 0.75, 1.0}));
+  // 0.9 s at 4 fps: the grid stops at 0.75 and the end key follows.
+  EXPECT_EQ(frame_times(0.5, 1.4, 4.0), (std::vector<double>{0.5, 0.75, 1.0, 1.25, 1.4}));
+  // A grid time within 1e-3 of a frame of the end is dropped, not written next to it.
+  const std::vector<double> snapped = frame_times(0.0, 1.0 + 1e-5, 4.0);
+  ASSERT_EQ(snapped.size(), 5u);
+  EXPECT_EQ(snapped.back(), 1.0 + 1e-5);
+  EXPECT_EQ(frame_times(2.0, 2.0, 30.0), std::vector<double>{2.0});
+  EXPECT_EQ(frame_times(0.0, 2.0, 30.0).size(), 61u);
+  EXPECT_LE(static_cast<double>(frame_times(0.0, 2.0, 30.0).size()), grid_key_estimate(2.0, 30.0));
+}
+
 TEST(FrameGrid, FormatsCountsForMessages) {
   EXPECT_EQ(format_quantity(4194304), "4194304");
   EXPECT_EQ(format_quantity(2e9 + 2, 3), "2e9");
