@@ -19,6 +19,9 @@ option(ANIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # buffers; docs/performance.md). OFF gives the C library's allocator. Always off under sanitizers:
 # ASan must own operator new to check the heap (a replacement would not even be linked: libasan's
 # definition wins), so the allocator is tested on its own by tests/alloc in both kinds of build.
+# Warnings are errors (CI: `make test WERROR=ON`); off by default so a newer compiler's new warning
+# does not stop a user's build.
+option(ANIM_WERROR "Treat compiler warnings as errors" OFF)
 option(ANIM_LARGE_ALLOCATIONS "Tools use the large-block allocator for operator new" ON)
 
 find_package(glm REQUIRED)
@@ -27,6 +30,15 @@ find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict inside libstdc++'s std::string operator+ at -O2 (GCC bug 105329), for
+  # code that only concatenates strings; no other compiler or version does.
+  add_compile_options(-Wno-restrict)
+endif()
+if(ANIM_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 set(ANIM_USE_LARGE_ALLOCATIONS ${ANIM_LARGE_ALLOCATIONS})
 if(ANIM_SANITIZE OR ANIM_FUZZ)
@@ -106,6 +118,13 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/samples/make_sample_rig.cpp)
 add_executable(make-sample-rig ${CMAKE_SOURCE_DIR}/samples/make_sample_rig.cpp)
 target_link_libraries(make-sample-rig PRIVATE anim)
 set_target_properties(make-sample-rig PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
+
+# What `make demo` builds: libanim, the tools and the sample generator, none of the tests.
+add_custom_target(programs)
+add_dependencies(programs ${ANIM_TOOLS})
+if(TARGET make-sample-rig)
+  add_dependencies(programs make-sample-rig)
 endif()
 
 # ---- tests and benchmarks --------------------------------------------------

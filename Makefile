@@ -5,6 +5,8 @@
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+# ON makes every compiler warning an error (.ci/run does: the build stays quiet).
+WERROR ?= OFF
 PREFIX ?= /usr/local
 SANITIZE_BUILD ?= build-sanitize
 FUZZ_BUILD ?= build-fuzz
@@ -21,25 +23,37 @@ FUZZ_CMAKE_FLAGS ?=
 SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1 \
                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86
 
-DEB_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev \
-                libdraco-dev libgtest-dev libbenchmark-dev
+# What building libanim and the tools needs (`make demo`), and what the tests add (`make test`).
+DEB_BUILD_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev libdraco-dev
+DEB_TEST_PACKAGES := libgtest-dev libbenchmark-dev
 # libFuzzer (the fuzz targets only; every other build uses g++): clang and its runtime libraries.
 FUZZ_DEB_PACKAGES := clang libclang-rt-14-dev
+# The formatter and the linter of .clang-format and .clang-tidy.
+LINT_DEB_PACKAGES := clang-format clang-tidy
+# The C++ sources the formatter and the linter own (everything but node_modules).
+CXX_SOURCES = $(shell git ls-files '*.cpp' '*.h')
 # node and npm run the validator; a machine may have them from elsewhere than Debian's packages.
 NODE_PACKAGES := $(if $(shell command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 && echo yes),,nodejs npm)
 
-.PHONY: all deps fuzz-deps build test demo bench install sanitize fuzz-build fuzz fuzz-smoke clean
-
-all: build
-
-# Installs the Debian packages that are not there yet (needs root and the Debian registry).
-deps:
-	@missing=$$(for p in $(DEB_PACKAGES) $(NODE_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
+# Installs the Debian packages of $(1) that are not there yet (needs root and the Debian registry).
+define apt_install
+	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing: $$missing"; \
 	  if [ "$$(id -u)" -ne 0 ]; then echo "error: missing packages ($$missing); run as root or install them" >&2; exit 1; fi; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	fi
+endef
+
+.PHONY: all deps build-deps fuzz-deps lint-deps format format-check tidy configure build programs test demo bench install sanitize fuzz-build fuzz fuzz-smoke clean
+
+all: build
+
+build-deps:
+	$(call apt_install,$(DEB_BUILD_PACKAGES))
+
+deps: build-deps
+	$(call apt_install,$(DEB_TEST_PACKAGES) $(NODE_PACKAGES))
 	@if [ ! -d tests/validator/node_modules/gltf-validator ]; then \
 	  echo "installing the glTF validator (npm ci, pinned by tests/validator/package-lock.json)"; \
 	  (cd tests/validator && npm ci --no-audit --no-fund --silent); \
@@ -50,21 +64,40 @@ deps:
 	fi
 
 fuzz-deps:
-	@missing=$$(for p in $(FUZZ_DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q 'install ok installed' || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  echo "installing: $$missing"; \
-	  if [ "$$(id -u)" -ne 0 ]; then echo "error: missing packages ($$missing); run as root or install them" >&2; exit 1; fi; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
-	fi
+	$(call apt_install,$(FUZZ_DEB_PACKAGES))
 
-build: deps
-	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) >/dev/null
+lint-deps:
+	$(call apt_install,$(LINT_DEB_PACKAGES))
+
+# Formats the tree with .clang-format; format-check (in .ci/run) fails on any file it would change.
+format: lint-deps
+	@clang-format -i $(CXX_SOURCES)
+
+format-check: lint-deps
+	@clang-format --dry-run --Werror $(CXX_SOURCES)
+
+# The .clang-tidy checks over libanim and tools/ (slow: minutes per core; not part of .ci/run).
+tidy: lint-deps configure
+	@cmake -S . -B $(BUILD) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
+	@run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) '/(libanim|tools)/.*\.cpp$$'
+
+configure: deps
+	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DANIM_WERROR=$(WERROR) -DANIM_BUILD_TESTS=ON -DANIM_BUILD_BENCHMARKS=ON >/dev/null
+
+build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
+
+# libanim, the tools and the sample generator only (what `make demo` runs): no test or benchmark is
+# configured or compiled, so only the build packages are needed. (Switching one build folder between
+# this and `make build` recompiles nothing that both share.)
+programs: build-deps
+	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DANIM_WERROR=$(WERROR) -DANIM_BUILD_TESTS=OFF -DANIM_BUILD_BENCHMARKS=OFF >/dev/null
+	@cmake --build $(BUILD) -j$(JOBS) --target programs
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
-demo: build
+demo: programs
 	@sh pipelines/demo.sh $(BUILD)/bin out
 
 # Google Benchmark kernels, then whole-process timings (needs hyperfine; see docs/performance.md).
@@ -79,7 +112,7 @@ install: build
 # without the large-block operator new (tests/alloc checks that allocator directly instead).
 sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DANIM_SANITIZE=ON -DANIM_BUILD_BENCHMARKS=OFF \
-	  $(SANITIZE_CMAKE_FLAGS) >/dev/null
+	  -DANIM_WERROR=$(WERROR) $(SANITIZE_CMAKE_FLAGS) >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	@cd $(SANITIZE_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
 
