@@ -26,6 +26,7 @@ Result<std::optional<PlayInfo>> read_play_info(const Document& doc, int index) {
     if (!mode) return make_error(ErrorCode::kBadInput, "mode must be \"cycle\" or \"action\"", where + "/mode");
     info.mode = *mode;
   }
+  info.weight = default_weight(info.mode);
   if (j.contains("weight")) {
     if (!j["weight"].is_number() || !std::isfinite(j["weight"].get<double>()) || j["weight"].get<double>() <= 0)
       return make_error(ErrorCode::kBadInput, "weight must be a positive number", where + "/weight");

@@ -28,7 +28,7 @@ struct CopyOptions {
   std::vector<std::string> joints{"*"};  // globs (* ? [abc]) on the source's node names, or node indices (node_names.h)
   std::string to;                        // copy into this existing animation ...
   std::string name;                      // ... or into a new animation of this name
-  std::optional<PlayInfo> play;          // nullopt: --to keeps its play info, a new one is an action
+  std::optional<PlayInfo> play;          // nullopt: --to keeps its play info, a new one is an action (weight 4)
 };
 
 struct CopyReport {

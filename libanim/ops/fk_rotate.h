@@ -33,7 +33,7 @@ struct FkRotateOptions {
   std::optional<double> duration_s;               // > 0, instead of the speed
   int keys = 0;                                    // 2..kMaxKeysPerTrack; 0: one key per 90 degrees or less, at least 2
   std::string name;                                // of the new animation; empty: "FK <joint's name>" ("FK node 7")
-  PlayInfo play;                                   // written into the new animation's extras
+  PlayInfo play;                                   // written into the new animation's extras (an action of weight 4)
 };
 
 struct FkRotateReport {

@@ -238,8 +238,7 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
     layer.clip = &clips.at(*index);
     layer.mode = l.mode ? *l.mode : (*stored ? (*stored)->mode : PlayMode::kCycle);
     layer.weight = l.weight ? *l.weight
-                            : (*stored && (*stored)->mode == layer.mode ? (*stored)->weight
-                                                                         : (layer.mode == PlayMode::kAction ? kDefaultActionWeight : 1.0));
+                            : (*stored && (*stored)->mode == layer.mode ? (*stored)->weight : default_weight(layer.mode));
     layer.start_s = l.start_s;
     layer.end_s = l.end_s;
     layer.fade_in_s = l.fade_in_s;

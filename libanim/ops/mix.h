@@ -13,10 +13,6 @@
 
 namespace anim {
 
-// An action that names no weight (in the spec or in its extras) gets this one, so that, as the paper
-// says, an action started over cycles of weight 1 is clearly seen.
-inline constexpr double kDefaultActionWeight = 4.0;
-
 struct LayerSpec {
   std::string animation;  // name or index
   std::optional<PlayMode> mode;

@@ -51,7 +51,7 @@ void check(const Case& c, RotationSpace space) {
   auto play = read_play_info(out, report->animation);
   ASSERT_TRUE(play.has_value() && play->has_value());
   EXPECT_EQ((*play)->mode, PlayMode::kAction);
-  EXPECT_EQ((*play)->weight, 1.0);
+  EXPECT_EQ((*play)->weight, kDefaultActionWeight);
   const std::vector<glm::mat4> after = test::played(out, report->animation, static_cast<float>(report->duration_s));
 
   const int j = report->node;

@@ -69,7 +69,7 @@ TEST(IkSolve, PlayedFromTheWrittenFileTheEffectorReachesTheTarget) {
         }
         auto play = read_play_info(p.out, p.report.animation);
         EXPECT_EQ((*play)->mode, PlayMode::kAction);
-        EXPECT_EQ((*play)->weight, 1.0);
+        EXPECT_EQ((*play)->weight, kDefaultActionWeight);
       }
 }
 

@@ -11,8 +11,9 @@ void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode
   app.add_option("--mode", options.mode,
                  std::string("cycle (loops) or action (plays once); default ") + play_mode_name(default_mode) +
                      "; stored in the animation's extras.anim_tools");
-  app.add_option("--weight", options.weight, "blend weight W > 0 that anim-mix gives this animation")
-      ->capture_default_str();
+  app.add_option("--weight", options.weight,
+                 "blend weight W > 0 that anim-mix gives this animation; default 4 for an action, 1 for a cycle "
+                 "(actions outweigh cycles)");
 }
 
 Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mode) {
@@ -23,8 +24,8 @@ Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mod
     if (!mode) return usage_error("--mode must be cycle or action, not '" + options.mode + "'");
     info.mode = *mode;
   }
-  if (!std::isfinite(options.weight) || options.weight <= 0) return usage_error("--weight must be a positive number");
-  info.weight = options.weight;
+  info.weight = options.weight.value_or(default_weight(info.mode));
+  if (!std::isfinite(info.weight) || info.weight <= 0) return usage_error("--weight must be a positive number");
   return info;
 }
 

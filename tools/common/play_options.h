@@ -1,6 +1,7 @@
 // The --mode and --weight options of every tool that writes an animation (see libanim/gltf/play_info.h).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -11,8 +12,8 @@
 namespace anim::tools {
 
 struct PlayOptions {
-  std::string mode;   // "" = the tool's default
-  double weight = 1.0;
+  std::string mode;              // "" = the tool's default
+  std::optional<double> weight;  // nullopt: default_weight(mode), 4 for an action, 1 for a cycle
 };
 
 // Adds --mode cycle|action and --weight W (> 0); `default_mode` is shown in --help.
