@@ -15,34 +15,6 @@ T load(const std::uint8_t* p) {
   return v;
 }
 
-float component_to_float(const std::uint8_t* p, int component_type, bool normalized) {
-  switch (component_type) {
-    case 5126: return load<float>(p);
-    case 5120: { const float v = load<std::int8_t>(p); return normalized ? std::max(v / 127.0f, -1.0f) : v; }
-    case 5121: { const float v = load<std::uint8_t>(p); return normalized ? v / 255.0f : v; }
-    case 5122: { const float v = load<std::int16_t>(p); return normalized ? std::max(v / 32767.0f, -1.0f) : v; }
-    case 5123: { const float v = load<std::uint16_t>(p); return normalized ? v / 65535.0f : v; }
-    case 5125: return static_cast<float>(load<std::uint32_t>(p));
-    default: return 0.0f;
-  }
-}
-
-std::uint32_t component_to_uint(const std::uint8_t* p, int component_type) {
-  switch (component_type) {
-    case 5121: return load<std::uint8_t>(p);
-    case 5123: return load<std::uint16_t>(p);
-    case 5125: return load<std::uint32_t>(p);
-    case 5120: return static_cast<std::uint32_t>(load<std::int8_t>(p));
-    case 5122: return static_cast<std::uint32_t>(load<std::int16_t>(p));
-    case 5126: {
-      // Never met after validation (JOINTS and indices are unsigned integers); cast without UB anyway.
-      const float f = load<float>(p);
-      return f >= 0.0f && f < 4294967296.0f ? static_cast<std::uint32_t>(f) : 0;
-    }
-    default: return 0;
-  }
-}
-
 // Offset of component c inside an element: matrix columns of 1- and 2-byte components start on
 // 4-byte boundaries (glTF's data alignment rule).
 std::size_t component_offset(int components, int csize, int c) {
@@ -66,7 +38,7 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
   if (acc.contains("bufferView")) {
     const auto view = buffer_view_bytes(doc, acc["bufferView"].get<int>());
     const std::uint8_t* base = view.data() + acc.value("byteOffset", std::size_t{0});
-    if (!matrix && l.component_type == 5126 && l.stride == l.element_size &&
+    if (!matrix && l.component_type == kComponentFloat && l.stride == l.element_size &&
         std::is_same_v<T, float>) {
       std::memcpy(out.data(), base, out.size() * sizeof(float));
     } else {
@@ -90,7 +62,7 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
     const std::size_t ioff = ji.value("byteOffset", std::size_t{0});
     const std::size_t voff = jv.value("byteOffset", std::size_t{0});
     for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t target = component_to_uint(iview.data() + ioff + k * component_size(ict), ict);
+      const std::uint32_t target = read_component_uint(iview.data() + ioff + k * component_size(ict), ict);
       if (target >= l.count) continue;  // refused at load; a guard for documents edited since
       for (int c = 0; c < l.components; ++c)
         out[std::size_t{target} * l.components + c] = convert(vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
@@ -102,11 +74,54 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
 
 }  // namespace
 
+double read_component(const std::uint8_t* p, int component_type, bool normalized) {
+  switch (component_type) {
+    case kComponentFloat: return load<float>(p);
+    case kComponentByte: { const auto v = load<std::int8_t>(p); return normalized ? normalized_to_double(v) : v; }
+    case kComponentUnsignedByte: { const auto v = load<std::uint8_t>(p); return normalized ? normalized_to_double(v) : v; }
+    case kComponentShort: { const auto v = load<std::int16_t>(p); return normalized ? normalized_to_double(v) : v; }
+    case kComponentUnsignedShort: { const auto v = load<std::uint16_t>(p); return normalized ? normalized_to_double(v) : v; }
+    case kComponentUnsignedInt: return load<std::uint32_t>(p);
+    default: return 0.0;
+  }
+}
+
+std::uint32_t read_component_uint(const std::uint8_t* p, int component_type) {
+  switch (component_type) {
+    case kComponentUnsignedByte: return load<std::uint8_t>(p);
+    case kComponentUnsignedShort: return load<std::uint16_t>(p);
+    case kComponentUnsignedInt: return load<std::uint32_t>(p);
+    case kComponentByte: return static_cast<std::uint32_t>(load<std::int8_t>(p));
+    case kComponentShort: return static_cast<std::uint32_t>(load<std::int16_t>(p));
+    case kComponentFloat: {
+      // Refused at load for JOINTS and indices; converted without undefined behaviour anyway.
+      const float f = load<float>(p);
+      return f >= 0.0f && f < 4294967295.0f ? static_cast<std::uint32_t>(f) : 0xFFFFFFFFu;
+    }
+    default: return 0;
+  }
+}
+
+std::vector<float> decode_components(std::span<const std::uint8_t> bytes, int component_type, bool normalized) {
+  const int size = component_size(component_type);
+  std::vector<float> out(size == 0 ? 0 : bytes.size() / size);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = static_cast<float>(read_component(bytes.data() + i * size, component_type, normalized));
+  return out;
+}
+
+std::vector<std::uint32_t> decode_uint_components(std::span<const std::uint8_t> bytes, int component_type) {
+  const int size = component_size(component_type);
+  std::vector<std::uint32_t> out(size == 0 ? 0 : bytes.size() / size);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = read_component_uint(bytes.data() + i * size, component_type);
+  return out;
+}
+
 int component_size(int component_type) {
   switch (component_type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
+    case kComponentByte: case kComponentUnsignedByte: return 1;
+    case kComponentShort: case kComponentUnsignedShort: return 2;
+    case kComponentUnsignedInt: case kComponentFloat: return 4;
     default: return 0;
   }
 }
@@ -146,13 +161,40 @@ Result<AccessorLayout> accessor_layout(const Json& json, std::size_t index) {
 }
 
 Result<std::vector<float>> read_accessor_floats(const Document& doc, int index) {
-  return read_accessor<float>(doc, index, component_to_float);
+  return read_accessor<float>(doc, index, [](const std::uint8_t* p, int ct, bool normalized) {
+    return static_cast<float>(read_component(p, ct, normalized));
+  });
 }
 
 Result<std::vector<std::uint32_t>> read_accessor_uints(const Document& doc, int index) {
   return read_accessor<std::uint32_t>(doc, index, [](const std::uint8_t* p, int ct, bool) {
-    return component_to_uint(p, ct);
+    return read_component_uint(p, ct);
   });
+}
+
+Result<int> accessor_reference(const Document& doc, const Json& value, std::initializer_list<const char*> types,
+                               const std::string& what, const std::string& at) {
+  if (!value.is_number_integer()) return bad_input_error(what + " must be an accessor index", at);
+  const std::size_t count = count_of(doc.json, "accessors");
+  const bool in_range = value.is_number_unsigned()
+                            ? value.get<std::uint64_t>() < count
+                            : value.get<std::int64_t>() >= 0 && static_cast<std::uint64_t>(value.get<std::int64_t>()) < count;
+  if (!in_range)
+    return bad_input_error(
+        what + " names accessor " + value.dump() + ", but the file has " + std::to_string(count) + " accessors", at);
+  const auto index = static_cast<std::size_t>(value.get<std::uint64_t>());
+  const Json& acc = doc.json["accessors"][index];
+  const std::string type =
+      acc.is_object() && acc.contains("type") && acc["type"].is_string() ? acc["type"].get<std::string>() : "";
+  std::string allowed;
+  for (const char* t : types) {
+    if (type == t) return static_cast<int>(index);
+    allowed += (allowed.empty() ? "" : " or ") + std::string(t);
+  }
+  return bad_input_error(what + " must be a " + allowed + " accessor, not " +
+                             (type.empty() ? "an accessor without a type" : "'" + type + "'") + " (" +
+                             pointer_to("accessors", index) + ")",
+                         at);
 }
 
 int add_float_accessor(Document& doc, std::span<const float> values, const char* type, bool with_min_max) {
@@ -161,7 +203,7 @@ int add_float_accessor(Document& doc, std::span<const float> values, const char*
       doc, std::span(reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(float)));
   Json acc = Json::object();
   acc["bufferView"] = view;
-  acc["componentType"] = 5126;
+  acc["componentType"] = kComponentFloat;
   acc["count"] = values.size() / components;
   acc["type"] = type;
   if (with_min_max && !values.empty()) {

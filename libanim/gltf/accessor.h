@@ -4,10 +4,15 @@
 // add_accessor returned).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <initializer_list>
+#include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "libanim/core/result.h"
@@ -20,6 +25,31 @@ namespace anim {
 int component_size(int component_type);
 // Components of an accessor type ("SCALAR" 1 ... "MAT4" 16), 0 for an unknown type.
 int type_components(std::string_view type);
+
+// glTF's normalized integer -> number rule (accessor spec): unsigned c / max, signed
+// max(c / max, -1). In double, so that any integer type (Draco's 32- and 64-bit too) converts
+// without rounding first; for 8- and 16-bit components the float of this double is the float
+// quotient itself (double rounding is exact for one division at 53 >= 2 * 24 + 2 bits).
+template <typename Int>
+double normalized_to_double(Int c) {
+  const double v = static_cast<double>(c) / static_cast<double>(std::numeric_limits<Int>::max());
+  if constexpr (std::is_signed_v<Int>) return std::max(v, -1.0);
+  return v;
+}
+
+// The one component decoder of the glTF layer: the component of `component_type` at `p`
+// (little-endian) as a number, normalized integers by the rule above (UNSIGNED_INT has no
+// normalized form in glTF and reads as its value); 0 for an unknown type.
+double read_component(const std::uint8_t* p, int component_type, bool normalized);
+
+// The same component as an integer, for JOINTS and indices: signed types as their value converted
+// to uint32, a float truncated when it lies in [0, 2^32 - 1), else 0xFFFFFFFF (which names no
+// joint or vertex, so range checks refuse it); 0 for an unknown type.
+std::uint32_t read_component_uint(const std::uint8_t* p, int component_type);
+
+// Tightly packed components (Draco-decoded attribute bytes) as floats, or as integers.
+std::vector<float> decode_components(std::span<const std::uint8_t> bytes, int component_type, bool normalized);
+std::vector<std::uint32_t> decode_uint_components(std::span<const std::uint8_t> bytes, int component_type);
 
 // Where an accessor's elements sit in its bufferView.
 struct AccessorLayout {
@@ -40,6 +70,13 @@ Result<std::vector<float>> read_accessor_floats(const Document& doc, int index);
 
 // Same, but integers as they are (for JOINTS and indices).
 Result<std::vector<std::uint32_t>> read_accessor_uints(const Document& doc, int index);
+
+// The accessor index `value` holds, when it names an accessor of one of `types` ("VEC3", ...).
+// Checked again although the reader validates references at load: callers trust the index and the
+// element size, so a dangling index or a wrong type must never reach their reads. kBadInput at `at`,
+// naming the reference as `what`.
+Result<int> accessor_reference(const Document& doc, const Json& value, std::initializer_list<const char*> types,
+                               const std::string& what, const std::string& at);
 
 // Appends a FLOAT accessor of `type` ("SCALAR", "VEC3", ...) over `values` (a multiple of its
 // component count) in a new bufferView; with_min_max adds the min/max that glTF requires for

@@ -18,6 +18,8 @@
 #include <draco/core/encoder_buffer.h>
 #include <draco/mesh/mesh.h>
 
+#include "libanim/gltf/accessor.h"
+
 namespace anim {
 namespace {
 
@@ -29,16 +31,6 @@ constexpr int kMaxQuantisationBits = 30;  // Draco's quantisation transform reje
 constexpr int kMaxSpeed = 10;
 
 Error bad_input(std::string message) { return make_error(ErrorCode::kBadInput, "Draco: " + std::move(message)); }
-
-std::size_t component_size(int component_type) {
-  switch (component_type) {
-    case kComponentByte:
-    case kComponentUnsignedByte: return 1;
-    case kComponentShort:
-    case kComponentUnsignedShort: return 2;
-    default: return 4;
-  }
-}
 
 // Calls f.template operator()<T>() with the C++ type of a glTF component type; the caller has
 // already checked that component_type is one of the six.
@@ -74,14 +66,6 @@ bool with_draco_type(draco::DataType type, F&& f) {
   }
 }
 
-// glTF's normalized integer -> float rule (accessor spec, "Animations" / KHR_mesh_quantization):
-// unsigned c / max, signed max(c / max, -1).
-template <typename Int>
-double unorm_to_float(Int c) {
-  const double v = static_cast<double>(c) / static_cast<double>(std::numeric_limits<Int>::max());
-  return std::is_signed_v<Int> ? std::max(v, -1.0) : v;
-}
-
 // glTF's float -> normalized integer rule: round(f * max), after clamping to the representable
 // range so that quantisation overshoot (weights of -0.004) does not wrap.
 template <typename Int>
@@ -96,7 +80,7 @@ template <typename Dst, typename Src>
 bool convert_component(Src in, bool src_normalized, bool dst_normalized, Dst& out) {
   if constexpr (std::is_floating_point_v<Dst>) {
     if constexpr (std::is_integral_v<Src>) {
-      out = static_cast<Dst>(src_normalized ? unorm_to_float(in) : static_cast<double>(in));
+      out = static_cast<Dst>(src_normalized ? normalized_to_double(in) : static_cast<double>(in));
     } else {
       out = static_cast<Dst>(in);
     }
@@ -117,7 +101,7 @@ bool convert_component(Src in, bool src_normalized, bool dst_normalized, Dst& ou
     // Both integral. A normalized value stored with a different width keeps its meaning (the 0..1
     // fraction), not its integer.
     if (src_normalized && dst_normalized && !std::is_same_v<Src, Dst>) {
-      out = float_to_unorm<Dst>(unorm_to_float(in));
+      out = float_to_unorm<Dst>(normalized_to_double(in));
       return true;
     }
     if (!std::in_range<Dst>(in)) return false;
@@ -340,7 +324,7 @@ Result<void> check_mesh(const DecodedMesh& mesh) {
     if (a.normalized && a.component_type == kComponentFloat)
       return bad_input(name + " is FLOAT and normalized; glTF allows normalized only for integer types");
     const std::size_t expected = mesh.vertex_count * static_cast<std::size_t>(a.components) *
-                                 component_size(a.component_type);
+                                 static_cast<std::size_t>(component_size(a.component_type));
     if (a.bytes.size() != expected)
       return bad_input(name + " has " + std::to_string(a.bytes.size()) + " bytes, " +
                        std::to_string(mesh.vertex_count) + " vertices need " + std::to_string(expected));

@@ -1,7 +1,9 @@
-// Tests for glTF accessor reading and writing: layouts, byteStride, normalised integers, matrix column padding, sparse data, add_float_accessor.
+// Tests for glTF accessor reading and writing: layouts, byteStride, normalised integers, matrix column padding, sparse data, add_float_accessor, the component decoder and accessor_reference.
 #include "libanim/gltf/accessor.h"
 
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -392,6 +394,85 @@ TEST(AddFloatAccessor, AlignsEachNewBufferViewTo4Bytes) {
   EXPECT_EQ(*read_accessor_floats(doc, index), (std::vector<float>{1, 2, 3, 4}));
   EXPECT_EQ(doc.json["accessors"][index]["min"].get<std::vector<float>>(), (std::vector<float>{1, 2}));
   EXPECT_EQ(doc.json["accessors"][index]["max"].get<std::vector<float>>(), (std::vector<float>{3, 4}));
+}
+
+// The one decoder computes in double; accessor reads used float arithmetic before, and the float
+// of the double quotient must be that float quotient for every 8- and 16-bit value (output bytes
+// of every tool depend on it).
+template <typename Int>
+void expect_float_quotient_for_every_value(int component_type) {
+  const float max = static_cast<float>(std::numeric_limits<Int>::max());
+  for (long long i = std::numeric_limits<Int>::min(); i <= std::numeric_limits<Int>::max(); ++i) {
+    const Int c = static_cast<Int>(i);
+    std::uint8_t bytes[sizeof(Int)];
+    std::memcpy(bytes, &c, sizeof(Int));
+    float expected = static_cast<float>(c) / max;
+    if (expected < -1.0f) expected = -1.0f;
+    ASSERT_EQ(static_cast<float>(read_component(bytes, component_type, true)), expected) << i;
+    ASSERT_EQ(read_component(bytes, component_type, false), static_cast<double>(c)) << i;
+  }
+}
+
+TEST(ReadComponent, NormalizedValuesEqualTheFloatQuotientForEvery8And16BitValue) {
+  expect_float_quotient_for_every_value<std::int8_t>(kComponentByte);
+  expect_float_quotient_for_every_value<std::uint8_t>(kComponentUnsignedByte);
+  expect_float_quotient_for_every_value<std::int16_t>(kComponentShort);
+  expect_float_quotient_for_every_value<std::uint16_t>(kComponentUnsignedShort);
+}
+
+TEST(ReadComponent, FloatsUnsignedIntsAndUnknownTypes) {
+  const float f = 0.3f;
+  std::uint8_t bytes[4];
+  std::memcpy(bytes, &f, 4);
+  EXPECT_EQ(read_component(bytes, kComponentFloat, false), static_cast<double>(f));
+  const std::uint32_t u = 4000000000u;
+  std::memcpy(bytes, &u, 4);
+  EXPECT_EQ(read_component(bytes, kComponentUnsignedInt, true), 4000000000.0) << "UNSIGNED_INT has no normalized form";
+  EXPECT_EQ(read_component_uint(bytes, kComponentUnsignedInt), u);
+  EXPECT_EQ(read_component(bytes, 5124, false), 0.0);
+  EXPECT_EQ(read_component_uint(bytes, 5124), 0u);
+}
+
+TEST(ReadComponent, AFloatOutsideUint32NamesNoIndex) {
+  std::uint8_t bytes[4];
+  for (const float f : {-1.0f, 5e9f, std::numeric_limits<float>::quiet_NaN()}) {
+    std::memcpy(bytes, &f, 4);
+    EXPECT_EQ(read_component_uint(bytes, kComponentFloat), 0xFFFFFFFFu) << f;
+  }
+  const float seven = 7.9f;
+  std::memcpy(bytes, &seven, 4);
+  EXPECT_EQ(read_component_uint(bytes, kComponentFloat), 7u);
+}
+
+TEST(DecodeComponents, TightlyPackedBytesAsFloatsAndIntegers) {
+  const std::vector<std::uint8_t> ub = {0, 51, 255};
+  EXPECT_EQ(decode_components(ub, kComponentUnsignedByte, true), (std::vector<float>{0.0f, 0.2f, 1.0f}));
+  EXPECT_EQ(decode_components(ub, kComponentUnsignedByte, false), (std::vector<float>{0, 51, 255}));
+  EXPECT_EQ(decode_uint_components(ub, kComponentUnsignedByte), (std::vector<std::uint32_t>{0, 51, 255}));
+  const Bytes shorts = to_bytes(std::vector<std::uint16_t>{7, 65535});
+  EXPECT_EQ(decode_uint_components(shorts, kComponentUnsignedShort), (std::vector<std::uint32_t>{7, 65535}));
+  EXPECT_TRUE(decode_components(ub, 0, false).empty()) << "an unknown type decodes to nothing";
+}
+
+TEST(AccessorReference, AcceptsAnIndexOfAnAllowedTypeAndRefusesEveryOther) {
+  Document doc;
+  doc.json = Json{{"asset", {{"version", "2.0"}}}};
+  const int vec3 = add_float_accessor(doc, std::vector<float>{1, 2, 3}, "VEC3", false);
+  doc.json["accessors"].push_back(Json{{"componentType", kComponentFloat}, {"count", 1}});
+  auto ok = accessor_reference(doc, Json(vec3), {"VEC3"}, "NORMAL", "/at");
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_EQ(*ok, vec3);
+  EXPECT_TRUE(accessor_reference(doc, Json(vec3), {"VEC2", "VEC3"}, "X", "/at"));
+  EXPECT_TRUE(fails_with(accessor_reference(doc, Json("0"), {"VEC3"}, "NORMAL", "/at"), ErrorCode::kBadInput, "/at",
+                         "NORMAL must be an accessor index"));
+  EXPECT_TRUE(fails_with(accessor_reference(doc, Json(-1), {"VEC3"}, "NORMAL", "/at"), ErrorCode::kBadInput, "/at",
+                         "names accessor -1, but the file has 2 accessors"));
+  EXPECT_TRUE(fails_with(accessor_reference(doc, Json(2), {"VEC3"}, "NORMAL", "/at"), ErrorCode::kBadInput, "/at",
+                         "names accessor 2, but the file has 2 accessors"));
+  EXPECT_TRUE(fails_with(accessor_reference(doc, Json(vec3), {"SCALAR", "VEC4"}, "W", "/at"), ErrorCode::kBadInput,
+                         "/at", "W must be a SCALAR or VEC4 accessor, not 'VEC3' (/accessors/0)"));
+  EXPECT_TRUE(fails_with(accessor_reference(doc, Json(1), {"VEC3"}, "W", "/at"), ErrorCode::kBadInput, "/at",
+                         "not an accessor without a type"));
 }
 
 }  // namespace
