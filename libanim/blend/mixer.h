@@ -21,7 +21,7 @@
 #include <optional>
 #include <vector>
 
-#include "libanim/gltf/play_info.h"
+#include "libanim/blend/play_mode.h"
 #include "libanim/sample/pose.h"
 #include "libanim/track/track.h"
 

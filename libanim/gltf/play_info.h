@@ -9,23 +9,11 @@
 
 #include <optional>
 
+#include "libanim/blend/play_mode.h"
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 
 namespace anim {
-
-enum class PlayMode { kCycle, kAction };
-
-// Actions outweigh cycles (the paper, section 4.4): an action that names no weight gets this one, so
-// that an action started over cycles of weight 1 is clearly seen. Every writer of play info (the ops
-// that generate an animation, the tools' --weight default) and anim-mix's reading use it.
-inline constexpr double kDefaultActionWeight = 4.0;
-inline constexpr double kDefaultCycleWeight = 1.0;
-
-// The weight an animation of `mode` gets when none is given.
-constexpr double default_weight(PlayMode mode) {
-  return mode == PlayMode::kAction ? kDefaultActionWeight : kDefaultCycleWeight;
-}
 
 struct PlayInfo {
   PlayMode mode = PlayMode::kAction;
@@ -35,8 +23,8 @@ struct PlayInfo {
 inline constexpr const char* kPlayInfoKey = "anim_tools";
 
 // The play info of animation `index`; nullopt when the animation has none. A stored mode without a
-// weight gets default_weight(mode). kBadInput (with the JSON
-// pointer) when the schema is present but malformed (unknown mode, weight not a positive number).
+// weight gets default_weight(mode). kBadInput (with the JSON pointer) when the schema is present but
+// malformed (unknown mode, weight not a positive number).
 Result<std::optional<PlayInfo>> read_play_info(const Document& doc, int index);
 
 // Writes the play info into animation `index`'s extras.
