@@ -11,6 +11,9 @@ inline constexpr int kComponentUnsignedShort = 5123;
 inline constexpr int kComponentUnsignedInt = 5125;
 inline constexpr int kComponentFloat = 5126;
 
+// The extension name of Draco-compressed primitives.
+inline constexpr const char* kDracoExtension = "KHR_draco_mesh_compression";
+
 // glTF's name of a componentType ("UNSIGNED_SHORT"), nullptr for a value glTF does not define.
 inline const char* component_type_name(int component_type) {
   switch (component_type) {

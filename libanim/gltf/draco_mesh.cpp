@@ -5,6 +5,8 @@
 #include <cstring>
 
 #include "libanim/gltf/accessor.h"
+#include "libanim/gltf/prune.h"
+#include "libanim/gltf/skinned_primitive.h"
 
 namespace anim {
 namespace {
@@ -13,24 +15,8 @@ const Json* draco_extension(const Json& primitive) {
   if (!primitive.is_object()) return nullptr;
   auto ext = primitive.find("extensions");
   if (ext == primitive.end() || !ext->is_object()) return nullptr;
-  auto draco = ext->find("KHR_draco_mesh_compression");
+  auto draco = ext->find(kDracoExtension);
   return draco == ext->end() ? nullptr : &*draco;
-}
-
-std::string primitive_pointer(int mesh, int primitive) {
-  return pointer_to("meshes", mesh) + "/primitives/" + std::to_string(primitive);
-}
-
-void erase_extension_name(Json& json, const char* list) {
-  auto it = json.find(list);
-  if (it == json.end() || !it->is_array()) return;
-  Json kept = Json::array();
-  for (auto& name : *it)
-    if (name != "KHR_draco_mesh_compression") kept.push_back(name);
-  if (kept.empty())
-    json.erase(list);
-  else
-    *it = std::move(kept);
 }
 
 // Min/max of float attribute data, as glTF requires for POSITION and as the input declared.
@@ -54,6 +40,8 @@ void set_min_max(Json& accessor, const DecodedAttribute& a) {
 
 }  // namespace
 
+bool is_draco_primitive(const Json& primitive) { return draco_extension(primitive) != nullptr; }
+
 bool has_draco_meshes(const Json& json) {
   auto meshes = json.find("meshes");
   if (meshes == json.end() || !meshes->is_array()) return false;
@@ -69,7 +57,7 @@ Result<DecodedMesh> decode_draco_primitive(const Document& doc, int mesh, int pr
   const Json& prim = doc.json["meshes"][mesh]["primitives"][primitive];
   const Json* ext = draco_extension(prim);
   if (!ext) return make_error(ErrorCode::kInternal, "primitive is not Draco-compressed", where);
-  const std::string ext_where = where + "/extensions/KHR_draco_mesh_compression";
+  const std::string ext_where = where + "/extensions/" + kDracoExtension;
   if (!ext->contains("attributes") || !(*ext)["attributes"].is_object())
     return make_error(ErrorCode::kBadInput, "missing 'attributes'", ext_where);
   if (!prim.contains("attributes") || !prim["attributes"].is_object())
@@ -142,12 +130,12 @@ Result<void> decompress_draco_meshes(Document& doc) {
           acc["max"] = Json::array({max_index});
         }
       }
-      prim["extensions"].erase("KHR_draco_mesh_compression");
+      prim["extensions"].erase(kDracoExtension);
       if (prim["extensions"].empty()) prim.erase("extensions");
     }
   }
-  erase_extension_name(doc.json, "extensionsUsed");
-  erase_extension_name(doc.json, "extensionsRequired");
+  set_extension_listed(doc.json, "extensionsUsed", kDracoExtension, false);
+  set_extension_listed(doc.json, "extensionsRequired", kDracoExtension, false);
   return {};
 }
 

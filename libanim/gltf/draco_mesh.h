@@ -8,6 +8,9 @@
 
 namespace anim {
 
+// True when the primitive JSON carries a KHR_draco_mesh_compression object.
+bool is_draco_primitive(const Json& primitive);
+
 // True when any mesh primitive uses KHR_draco_mesh_compression.
 bool has_draco_meshes(const Json& json);
 

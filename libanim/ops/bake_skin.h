@@ -33,11 +33,6 @@ struct BakeSkinOptions {
   int threads = 0;              // 0: the hardware's count
 };
 
-struct BakeSkinWarning {
-  std::string message;
-  std::string pointer;
-};
-
 struct BakeSkinReport {
   struct Entry {
     int node = -1;
@@ -48,7 +43,7 @@ struct BakeSkinReport {
   std::vector<Entry> baked;
   double time_s = 0;            // the instant baked (kInstant), after clamping
   std::size_t frame_count = 0;  // kFrames
-  std::vector<BakeSkinWarning> warnings;
+  std::vector<Warning> warnings;
 };
 
 // Bakes the selected skinned nodes, and the nodes whose mesh has morph targets and no skin (by

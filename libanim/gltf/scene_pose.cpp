@@ -1,0 +1,55 @@
+// Posing a document's node tree at one instant and reading the morph weights in effect.
+#include "libanim/gltf/scene_pose.h"
+
+#include <cfloat>
+#include <cmath>
+#include <string>
+
+namespace anim {
+
+ScenePose pose_scene(const NodeTree& tree, const Clip* clip, float t_s) {
+  ScenePose p;
+  p.pose = rest_pose(tree);
+  if (!clip) {
+    p.world = world_matrices(tree);
+    return p;
+  }
+  apply_clip(*clip, t_s, p.pose);
+  // Nodes no channel animates keep their exact matrices; animated ones use the sampled TRS.
+  NodeTree posed = tree;
+  for (const Channel& c : clip->channels)
+    if (c.node >= 0 && (c.path == TrackPath::kTranslation || c.path == TrackPath::kRotation || c.path == TrackPath::kScale))
+      posed.local_matrix[c.node] = to_matrix(p.pose.local[c.node]);
+  p.world = world_matrices(posed);
+  return p;
+}
+
+Result<std::vector<float>> morph_weights_at(const Document& doc, const Pose& pose, int node, int mesh,
+                                            std::size_t targets) {
+  std::vector<float> w(targets, 0.0f);
+  const std::vector<float>* animated =
+      static_cast<std::size_t>(node) < pose.weights.size() && !pose.weights[node].empty() ? &pose.weights[node] : nullptr;
+  const Json* fixed = nullptr;
+  std::string where;
+  if (doc.json["nodes"][node].contains("weights")) {
+    fixed = &doc.json["nodes"][node]["weights"];
+    where = pointer_to("nodes", node) + "/weights";
+  } else if (doc.json["meshes"][mesh].contains("weights")) {
+    fixed = &doc.json["meshes"][mesh]["weights"];
+    where = pointer_to("meshes", mesh) + "/weights";
+  }
+  for (std::size_t k = 0; k < targets; ++k) {
+    if (animated && k < animated->size()) {
+      w[k] = (*animated)[k];
+    } else if (!animated && fixed && fixed->is_array() && k < fixed->size()) {
+      // A double beyond float's range does not convert (undefined behaviour): checked first.
+      const Json& v = (*fixed)[k];
+      if (!v.is_number() || !(std::fabs(v.get<double>()) <= FLT_MAX))
+        return bad_input_error("a morph weight must be a finite number", where + "/" + std::to_string(k));
+      w[k] = static_cast<float>(v.get<double>());
+    }
+  }
+  return w;
+}
+
+}  // namespace anim
