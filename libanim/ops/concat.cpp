@@ -74,6 +74,53 @@ double joined_key_estimate(const std::vector<Part>& parts, const std::vector<int
   return keys;
 }
 
+// The result with `joints`: A's channels in A's order, those on the joints replaced by the joined
+// tracks (`joined`: one channel per joint and path, in order of first appearance), the joined ones
+// A lacks appended. In a new animation A's tracks lose their sources (they index A's samplers), so
+// A's channels without a node, which need their source's JSON, are dropped with a warning.
+Clip keep_unjoined(const Clip& a, Clip joined, const std::vector<bool>& joints, bool in_place,
+                   const std::string& a_label, std::vector<std::string>& warnings) {
+  Clip out;
+  out.name = joined.name;
+  std::map<std::pair<int, TrackPath>, std::size_t> joined_of;  // target -> channel of `joined`
+  for (std::size_t c = 0; c < joined.channels.size(); ++c)
+    joined_of.emplace(std::pair{joined.channels[c].node, joined.channels[c].path}, c);
+  std::vector<bool> placed(joined.channels.size(), false);
+  std::vector<int> copy_of(a.tracks.size(), -1);  // A's track -> its index in `out`
+  auto add_joined = [&](std::size_t c) {
+    placed[c] = true;
+    Channel channel = joined.channels[c];
+    out.tracks.push_back(std::move(joined.tracks[channel.track]));
+    channel.track = static_cast<int>(out.tracks.size() - 1);
+    out.channels.push_back(channel);
+  };
+  bool warned = false;
+  for (const Channel& ch : a.channels) {
+    const bool on_joint = ch.node >= 0 && static_cast<std::size_t>(ch.node) < joints.size() && joints[ch.node];
+    if (on_joint) {
+      const auto it = joined_of.find({ch.node, ch.path});
+      if (it != joined_of.end() && !placed[it->second]) add_joined(it->second);
+      continue;
+    }
+    if (!in_place && (ch.node < 0 || ch.path == TrackPath::kPointer || ch.path == TrackPath::kOther)) {
+      if (!warned)
+        warnings.push_back("animation " + a_label + ": a channel without a joint (KHR_animation_pointer) is not copied into the new animation");
+      warned = true;
+      continue;
+    }
+    int& copy = copy_of[ch.track];
+    if (copy < 0) {
+      copy = static_cast<int>(out.tracks.size());
+      out.tracks.push_back(a.tracks[ch.track]);
+      if (!in_place) out.tracks.back().source = -1;
+    }
+    out.channels.push_back({copy, ch.node, ch.path, in_place ? ch.source : -1});
+  }
+  for (std::size_t c = 0; c < joined.channels.size(); ++c)
+    if (!placed[c]) add_joined(c);
+  return out;
+}
+
 }  // namespace
 
 Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
@@ -89,10 +136,20 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
   const bool in_place = options.name.empty();
   std::vector<Part> parts;
   double part_keys = 0;  // keys held by the parts so far: repeating --then must not copy without bound
+  std::vector<bool> joints;  // the nodes whose tracks are joined (empty: every track)
+  if (!options.joints.empty()) {
+    ANIM_TRY_ASSIGN(auto matched, match_joints(doc, options.joints, "`joints`"));
+    joints = std::move(matched);
+  }
+  Clip a_whole;  // with `joints`: A as read, for the tracks that are not joined
   {
     auto clip = read_clip(doc, a_index);
     if (!clip) return clip.error();
     part_keys += key_count(*clip);
+    if (!joints.empty()) {
+      a_whole = std::move(*clip);
+      *clip = select_channels(a_whole, joints);
+    }
     parts.push_back({std::move(*clip), animation_label(doc, a_index)});
   }
   for (const AnimationSource& source : options.then) {
@@ -102,7 +159,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
     ANIM_TRY(check_key_budget(0, part_keys,
                               std::to_string(parts.size() + 1) + " parts (" + format_quantity(part_keys, 3) + " keys)",
                               ErrorCode::kUsage));
-    Part part{std::move(clip->first), ""};
+    Part part{joints.empty() ? std::move(clip->first) : select_channels(clip->first, joints), ""};
     if (!source.document) {
       part.label = animation_label(doc, clip->second);
       for (Track& t : part.clip.tracks) t.source = -1;
@@ -236,6 +293,11 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
                         where);
     out.tracks.push_back(std::move(joined));
     out.channels.push_back(channel);
+  }
+  if (!joints.empty()) {
+    if (out.channels.empty())
+      return usage_error("no part has a track on the nodes that `joints` matches", where);
+    out = keep_unjoined(a_whole, std::move(out), joints, in_place, parts[0].label, report.warnings);
   }
   if (out.channels.empty())
     return make_error(ErrorCode::kBadInput, "the animations have no channels to concatenate", where);

@@ -8,7 +8,7 @@
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/play_info.h"
-#include "libanim/ops/copy.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/concat.h"
 
 namespace anim {
@@ -23,6 +23,9 @@ struct ConcatOptions {
   Prefer prefer = Prefer::kLater;     // kInterleave: which key stays at equal times
   std::string name;                   // empty: replace A; else append a new animation
   std::optional<PlayInfo> play;       // nullopt: an action of weight 1
+  // Globs (* ? [abc]) on node names, or node indices (node_names.h), as track-copy's: only these
+  // joints' tracks are joined; every other track of the result is A's, unchanged. Empty: all.
+  std::vector<std::string> joints;
 };
 
 struct ConcatReport {
@@ -40,8 +43,13 @@ struct ConcatReport {
 // kInterleave: the keys of all parts on one timeline (see interleave_tracks), no shift.
 // Channels without a node (KHR_animation_pointer) are kept from A when A is replaced, and dropped
 // (with a warning) otherwise.
+// With `joints`, each part is only its tracks on those joints (its span is theirs, so part i+1
+// follows the end of part i's tracks on them); A's other channels are kept as they are (in a new
+// animation too, except channels without a node: dropped with a warning), the joined tracks take
+// the place of A's channels on the joints, and joints A does not animate come last.
 // Errors (kUsage): no `then`; a negative or non-finite gap, or a gap with kInterleave; an unknown
-// animation; result key times beyond float range. kBadInput: skeleton mismatch with another file;
+// animation; result key times beyond float range; a `joints` glob that matches no node, or no part
+// with a track on those joints. kBadInput: skeleton mismatch with another file;
 // weights tracks of different widths on one node; malformed animation data.
 Result<ConcatReport> concat(Document& doc, const ConcatOptions& options);
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/ops/copy.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
 #include "libanim/track/validate.h"
@@ -45,12 +46,23 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
   ANIM_TRY(check_options(options));
   auto selected = select_animations(doc, options.animation);
   if (!selected) return selected.error();
+  std::vector<bool> joints;  // the nodes whose tracks are edited (empty: every track)
+  if (!options.joints.empty()) {
+    ANIM_TRY_ASSIGN(auto matched, match_joints(doc, options.joints, "`joints`"));
+    joints = std::move(matched);
+  }
   RetimeReport report;
   double total_keys = 0;  // resampled keys over every selected animation so far
   for (const int index : *selected) {
     const std::string where = pointer_to("animations", index);
-    auto clip = read_clip(doc, index);
-    if (!clip) return clip.error();
+    auto whole = read_clip(doc, index);
+    if (!whole) return whole.error();
+    std::optional<Clip> part;  // with `joints`: their tracks, edited as one clip
+    if (!joints.empty()) {
+      part = select_channels(*whole, joints);
+      if (part->channels.empty()) continue;
+    }
+    Clip* clip = part ? &*part : &*whole;
     const double input_duration = clip->duration_s();
     if (options.trim_from_s) {
       // The range is clamped to the clip (with --anim all, clips differ in length), but time FROM
@@ -103,10 +115,14 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
       entry.max_rotation_error_rad = error->max_rotation_error_rad;
     }
     ANIM_TRY(check_retimed(*clip, where));
-    entry.duration_s = clip->duration_s();
-    write_clip(doc, index, *clip);
+    if (part) merge_channels(*whole, *part, joints);
+    entry.duration_s = whole->duration_s();
+    write_clip(doc, index, *whole);
     report.animations.push_back(entry);
   }
+  if (!joints.empty() && report.animations.empty())
+    return usage_error("no " + std::string(options.animation.empty() ? "animation" : "selected animation") +
+                       " has a track on the nodes that `joints` matches");
   return report;
 }
 

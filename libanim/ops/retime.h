@@ -17,6 +17,10 @@ struct RetimeOptions {
   std::optional<double> fps;          // resample every track onto start + i / fps
   std::optional<double> trim_from_s;  // keep [trim_from_s, trim_to_s], then start it at 0
   std::optional<double> trim_to_s;
+  // Globs (* ? [abc]) on node names, or node indices (node_names.h), as track-copy's: only these
+  // joints' tracks are edited, every other track (and channels without a node) stays as it is.
+  // Empty: every track.
+  std::vector<std::string> joints;
 };
 
 struct RetimeReport {
@@ -32,8 +36,12 @@ struct RetimeReport {
 };
 
 // Applies, to each selected animation and in this order: trim, then scale or duration, then fps.
+// With `joints`, the edits see only those joints' tracks, as if they were the whole animation:
+// the trim range, the duration and the resampling grid are those of their keys. An animation with
+// no track on those joints is left unchanged and not reported.
 // Errors: kUsage for option values out of range (scale, duration and fps must be positive and finite;
-// scale and duration exclusive; trim needs from < to) or an unknown animation; kBadInput for
+// scale and duration exclusive; trim needs from < to), an unknown animation, a `joints` glob that
+// matches no node, or no selected animation with a track on those joints; kBadInput for
 // malformed animation data.
 Result<RetimeReport> retime(Document& doc, const RetimeOptions& options);
 

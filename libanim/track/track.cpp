@@ -32,6 +32,53 @@ float Clip::end_s() const {
 
 namespace {
 
+bool selected(const Channel& channel, const std::vector<bool>& nodes) {
+  return channel.node >= 0 && static_cast<std::size_t>(channel.node) < nodes.size() && nodes[channel.node];
+}
+
+}  // namespace
+
+Clip select_channels(const Clip& clip, const std::vector<bool>& nodes) {
+  Clip part;
+  part.name = clip.name;
+  std::vector<int> copy_of(clip.tracks.size(), -1);
+  for (const Channel& channel : clip.channels) {
+    if (!selected(channel, nodes)) continue;
+    int& copy = copy_of[channel.track];
+    if (copy < 0) {
+      copy = static_cast<int>(part.tracks.size());
+      part.tracks.push_back(clip.tracks[channel.track]);
+    }
+    part.channels.push_back({copy, channel.node, channel.path, channel.source});
+  }
+  return part;
+}
+
+void merge_channels(Clip& clip, const Clip& part, const std::vector<bool>& nodes) {
+  std::vector<bool> shared(clip.tracks.size(), false);  // used by a channel outside `nodes`
+  for (const Channel& channel : clip.channels)
+    if (!selected(channel, nodes)) shared[channel.track] = true;
+  // select_channels numbered the copies in this same channel order.
+  std::vector<int> edited(part.tracks.size(), -1);  // index in `clip` of each edited track
+  std::size_t next = 0;
+  for (Channel& channel : clip.channels) {
+    if (!selected(channel, nodes)) continue;
+    const int copy = part.channels[next++].track;
+    if (edited[copy] < 0) {
+      if (shared[channel.track]) {
+        edited[copy] = static_cast<int>(clip.tracks.size());
+        clip.tracks.push_back(part.tracks[copy]);
+      } else {
+        edited[copy] = channel.track;
+        clip.tracks[channel.track] = part.tracks[copy];
+      }
+    }
+    channel.track = edited[copy];
+  }
+}
+
+namespace {
+
 // Below this (half-)angle of 0.014 rad between two keys, slerp and normalised lerp differ by less
 // than float precision (the difference grows like angle^3 / 60), and acos has lost accuracy.
 constexpr float kNlerpMinDot = 0.9999f;

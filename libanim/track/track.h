@@ -61,6 +61,18 @@ struct Clip {
   float duration_s() const { return end_s() - start_s(); }
 };
 
+// The joints' part of a clip, for edits of some joints' tracks only (the paper's section 5.2 works
+// on tracks): the channels whose node n has nodes[n] true, with copies of their tracks (a track
+// shared by several selected channels is copied once), in the clip's channel order. Channels
+// without a node are never selected.
+Clip select_channels(const Clip& clip, const std::vector<bool>& nodes);
+
+// Puts the tracks of `part` (select_channels(clip, nodes), edited since: keys and times only, with
+// its channels unchanged) back into `clip`. A track that only selected channels use is replaced in
+// place; one that a channel outside `nodes` shares too stays for that channel, and the selected
+// channels get the edited copy, appended.
+void merge_channels(Clip& clip, const Clip& part, const std::vector<bool>& nodes);
+
 // Samples `track` at time t (seconds) into out[0 .. width). Before the first key and after the last
 // the end values are held (glTF). Quaternion results are unit length.
 // Precondition: the track is valid (see the file comment) and has at least one key.

@@ -21,7 +21,9 @@ TEST(Pipeline, SlowWalkOnTheSampleRig) {
   EXPECT_NEAR(summary["animations"][1]["duration_s"].get<double>(), 1.7, 1e-6);   // Wave, hand shifted
   for (const auto& track : summary["animations"][1]["tracks"]) {
     EXPECT_NE(track["interpolation"], "CUBICSPLINE") << "resampled at 30 fps";
-    if (track["interpolation"] == "LINEAR" && track["node_name"] != "Hand_R") EXPECT_EQ(track["keys"], 52);
+    if (track["interpolation"] == "LINEAR" && track["node_name"] != "Hand_R") {
+      EXPECT_EQ(track["keys"], 52);
+    }
   }
   const RunResult valid = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js out.glb", dir.path());
   EXPECT_EQ(valid.exit_code, 0) << valid.out;

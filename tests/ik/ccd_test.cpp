@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -16,7 +17,7 @@
 namespace anim {
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = std::numbers::pi_v<float>;
 constexpr float kDeg = kPi / 180.0f;
 
 glm::quat random_rotation(std::mt19937& rng, float max_angle_rad) {
@@ -300,6 +301,31 @@ TEST(Ccd, NonUniformScaleAboveTheChain) {
     solve_and_check(c, target, o, tally);
   }
   EXPECT_GE(tally.rate(), 0.95f);
+}
+
+// The paper's visiting order (section 5.1.4): each iteration starts at the oldest bone. A target
+// 10 degrees off the rest pose about the oldest bone is reached by that bone's first step alone;
+// classic tip-first CCD bends the younger bones first and needs many iterations.
+TEST(CcdPaper, OldestFirstReachesATargetTenDegreesAboutTheBaseInOneIteration) {
+  IkChain c;
+  for (int i = 0; i < 3; ++i) c.local.push_back(Transform{i == 0 ? glm::vec3(0) : glm::vec3(0, 1, 0)});
+  c.effector = {0, 1, 0};
+  const glm::vec3 target = glm::angleAxis(10 * kDeg, glm::vec3(0, 0, 1)) * effector_position(c);
+  IkOptions o;
+  o.max_iterations = 100;
+  o.tolerance = 1e-4f;
+  IkChain oldest = c;
+  const IkResult ro = solve_ccd(oldest, target, o);
+  EXPECT_TRUE(ro.reached) << ro.distance;
+  EXPECT_EQ(ro.iterations, 1);
+  EXPECT_NEAR(rotation_angle_between(oldest.local[0].rotation, c.local[0].rotation), 10 * kDeg, 1e-4f);
+  o.order = CcdOrder::kTipFirst;
+  IkChain tip = c;
+  const IkResult rt = solve_ccd(tip, target, o);
+  EXPECT_GE(rt.iterations, 5) << "tip-first bends the youngest bones first";
+  o.max_iterations = 1;
+  IkChain tip_once = c;
+  EXPECT_FALSE(solve_ccd(tip_once, target, o).reached);
 }
 
 TEST(CcdEstimates, ChainLengthIsTheFewestBonesLongerThanTheDistanceFromTheirBase) {

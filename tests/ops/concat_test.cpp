@@ -221,6 +221,99 @@ TEST(Concat, RejectsBadOptions) {
   }
 }
 
+// ---- some joints' tracks (ConcatOptions::joints, the paper's section 5.2) -----------------------
+
+bool is_tail(const Document& doc, int node) { return node_name(doc, node).rfind("b_Tail", 0) == 0; }
+
+TEST(ConcatJoints, OnlyTheJointsTracksAreJoinedTheOthersStayAs) {
+  for (const bool in_place : {true, false}) {
+    SCOPED_TRACE(in_place ? "replace Walk" : "new animation");
+    Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+    const Clip walk = clip_of(doc, 1), run = clip_of(doc, 2);
+    ConcatOptions options;
+    options.animation = "Walk";
+    options.then = {{"Run", nullptr, ""}};
+    options.joints = {"b_Tail*"};
+    if (!in_place) options.name = "TailRun";
+    auto report = concat(doc, options);
+    ASSERT_TRUE(report.has_value()) << report.error().message;
+    EXPECT_EQ(report->animation, in_place ? 1 : 3);
+    const Clip joined = clip_of(doc, report->animation);
+    ASSERT_EQ(joined.channels.size(), walk.channels.size()) << "A's channels, in A's order";
+    int tails = 0;
+    for (std::size_t c = 0; c < walk.channels.size(); ++c) {
+      const Channel& a = walk.channels[c];
+      const Channel& j = joined.channels[c];
+      ASSERT_EQ(a.node, j.node);
+      ASSERT_EQ(a.path, j.path);
+      const Track& ta = walk.tracks[a.track];
+      const Track& tj = joined.tracks[j.track];
+      if (!is_tail(doc, a.node)) {
+        EXPECT_EQ(ta.times, tj.times) << node_name(doc, a.node);
+        EXPECT_EQ(ta.values, tj.values) << node_name(doc, a.node);
+        continue;
+      }
+      ++tails;
+      EXPECT_NEAR(tj.end_s(), walk.duration_s() + run.duration_s(), 1e-5);
+      EXPECT_GT(tj.key_count(), ta.key_count());
+    }
+    EXPECT_EQ(tails, 3);
+    // On a tail joint: Walk's motion, then Run's; elsewhere Walk's, which has ended by then.
+    const Clip tail_of_run = select_channels(run, *match_joints(doc, {"b_Tail*"}, "joints"));
+    for (double t = 0.0; t < run.duration_s(); t += 0.1) {
+      const Pose got = pose_at(doc, {{&joined, walk.duration_s() + t}});
+      const Pose want = pose_at(doc, {{&walk, walk.duration_s()}, {&tail_of_run, t}});
+      EXPECT_TRUE(same_pose(got, want, kPoseTolerance)) << t;
+    }
+    if (!in_place) {
+      EXPECT_EQ(doc.json["animations"][1], load_asset(asset("Fox/glTF-Binary/Fox.glb")).json["animations"][1]);
+    }
+  }
+}
+
+TEST(ConcatJoints, EveryJointIsTheSameAsNoJoints) {
+  Document all = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  Document some = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  ConcatOptions options;
+  options.animation = "Walk";
+  options.then = {{"Run", nullptr, ""}};
+  options.gap_s = 0.5;
+  ASSERT_TRUE(concat(all, options).has_value());
+  options.joints = {"*"};
+  ASSERT_TRUE(concat(some, options).has_value());
+  EXPECT_EQ(all.json.dump(), some.json.dump());
+}
+
+// Fox's Walk then Run on `good` (which succeeds), then the same on `bad` (the result).
+Result<ConcatReport> walk_then_run_on(const std::vector<std::string>& good, const std::vector<std::string>& bad) {
+  ConcatOptions options;
+  options.animation = "Walk";
+  options.then = {{"Run", nullptr, ""}};
+  options.joints = good;
+  Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  EXPECT_TRUE(concat(doc, options).has_value()) << "the baseline succeeds";
+  options.joints = bad;
+  doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  const std::string before = doc.json.dump();
+  auto r = concat(doc, options);
+  EXPECT_EQ(doc.json.dump(), before) << "a failed concat changed the document";
+  return r;
+}
+
+TEST(ConcatJoints, RejectsAGlobThatMatchesNoNodeNamingIt) {
+  auto r = walk_then_run_on({"b_Tail*"}, {"b_Tail*", "b_Wing*"});
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "`joints`: no joint matches 'b_Wing*' (and b_Wing* is not a node index: 26 nodes)");
+}
+
+TEST(ConcatJoints, RejectsJointsThatNoPartMoves) {
+  auto r = walk_then_run_on({"b_Tail01_012"}, {"fox"});  // the mesh node: no animation moves it
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "no part has a track on the nodes that `joints` matches");
+}
+
 }  // namespace
 }  // namespace anim::test
 

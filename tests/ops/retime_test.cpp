@@ -222,6 +222,119 @@ TEST(Retime, SelectsAnimationByIndex) {
   EXPECT_EQ(report->animations[0].name, "Run");
 }
 
+// ---- some joints' tracks (RetimeOptions::joints, the paper's section 5.2) -----------------------
+
+bool is_tail(const Document& doc, const Channel& c) { return node_name(doc, c.node).rfind("b_Tail", 0) == 0; }
+
+TEST(RetimeJoints, ScaleStretchesOnlyTheJointsTracksAndKeepsTheOthersExactly) {
+  const auto path = asset("Fox/glTF-Binary/Fox.glb");
+  const Document original = load_asset(path);
+  Document doc = load_asset(path);
+  RetimeOptions o;
+  o.animation = "Walk";
+  o.scale = 2.0;
+  o.joints = {"b_Tail*"};
+  auto report = retime(doc, o);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  ASSERT_EQ(report->animations.size(), 1u);
+  const Clip before = *read_clip(original, 1), after = *read_clip(doc, 1);
+  ASSERT_EQ(before.channels.size(), after.channels.size());
+  int tails = 0;
+  for (std::size_t c = 0; c < before.channels.size(); ++c) {
+    const Track& a = before.tracks[before.channels[c].track];
+    const Track& b = after.tracks[after.channels[c].track];
+    EXPECT_EQ(before.channels[c].node, after.channels[c].node);
+    if (is_tail(original, before.channels[c])) {
+      ++tails;
+      EXPECT_NEAR(b.end_s(), 2 * a.end_s(), 1e-5);
+      ASSERT_EQ(a.values, b.values);
+    } else {
+      EXPECT_EQ(a.times, b.times) << node_name(original, before.channels[c].node);
+      EXPECT_EQ(a.values, b.values);
+    }
+  }
+  EXPECT_EQ(tails, 3);
+  // The untouched tracks' samplers keep their accessors: their bytes are the input's.
+  const auto& s0 = original.json["animations"][1]["samplers"];
+  const auto& s1 = doc.json["animations"][1]["samplers"];
+  for (std::size_t c = 0; c < before.channels.size(); ++c)
+    if (!is_tail(original, before.channels[c])) {
+      EXPECT_EQ(s0[before.channels[c].track]["input"], s1[after.channels[c].track]["input"]);
+    }
+  // The other animations are not touched at all.
+  EXPECT_EQ(original.json["animations"][0].dump(), doc.json["animations"][0].dump());
+}
+
+TEST(RetimeJoints, EveryJointIsTheSameAsNoJoints) {
+  for (const char* glob : {"*", "b_*"}) {
+    Document all = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+    Document some = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+    RetimeOptions o;
+    o.duration_s = 3.0;
+    ASSERT_TRUE(retime(all, o).has_value());
+    o.joints = {glob};
+    ASSERT_TRUE(retime(some, o).has_value());
+    EXPECT_EQ(all.json.dump(), some.json.dump()) << glob;
+  }
+}
+
+TEST(RetimeJoints, TrimAndFpsSeeOnlyTheJointsKeys) {
+  Document doc = fixture_document();
+  RetimeOptions o;
+  o.fps = 10;
+  o.trim_from_s = 0.25;
+  o.trim_to_s = 0.75;
+  o.joints = {"Arm"};
+  auto report = retime(doc, o);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  const Clip clip = *read_clip(doc, 0);
+  const Track& arm = clip.tracks[clip.channels[0].track];
+  const Track& root = clip.tracks[clip.channels[1].track];
+  EXPECT_EQ(arm.key_count(), 6u);  // 0, 0.1, ..., 0.5
+  EXPECT_NEAR(arm.end_s(), 0.5, 1e-6);
+  EXPECT_EQ(root.times, (std::vector<float>{0.0f, 0.5f, 1.0f}));
+  EXPECT_EQ(root.values, (std::vector<float>{0, 0, 0, 0, 1, 0, 0, 2, 0}));
+  EXPECT_NEAR(report->animations[0].duration_s, 1.0, 1e-6) << "the clip keeps Root's keys to 1 s";
+}
+
+TEST(RetimeJoints, RejectsAGlobThatMatchesNoNodeNamingIt) {
+  RetimeOptions o;
+  o.scale = 2;
+  o.joints = {"Arm"};
+  Document doc = fixture_document();
+  ASSERT_TRUE(retime(doc, o).has_value()) << "the baseline succeeds";
+  o.joints = {"Arm", "Leg*"};
+  doc = fixture_document();
+  auto r = retime(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "`joints`: no joint matches 'Leg*' (and Leg* is not a node index: 2 nodes)");
+  EXPECT_EQ(r.error().pointer, "/nodes");
+}
+
+TEST(RetimeJoints, RejectsJointsThatNoAnimationMoves) {
+  auto json = fixture_json();
+  json["nodes"].push_back({{"name", "Prop"}});
+  const std::string text = json.dump();
+  auto parse = [&] {
+    auto doc = parse_document(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+                              [](const std::string&) -> Result<Bytes> { return make_error(ErrorCode::kIo, "none"); });
+    EXPECT_TRUE(doc.has_value());
+    return std::move(*doc);
+  };
+  RetimeOptions o;
+  o.scale = 2;
+  o.joints = {"Root"};
+  Document doc = parse();
+  ASSERT_TRUE(retime(doc, o).has_value()) << "the baseline succeeds";
+  o.joints = {"Prop"};
+  doc = parse();
+  auto r = retime(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().message, "no animation has a track on the nodes that `joints` matches");
+}
+
 }  // namespace
 }  // namespace anim::test
 

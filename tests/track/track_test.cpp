@@ -272,3 +272,57 @@ TEST(TrackCursor, IsBitIdenticalToSampleTrack) {
 
 }  // namespace
 }  // namespace anim
+
+// ---- some joints' tracks: select_channels / merge_channels -------------------------------------
+
+namespace anim {
+namespace {
+
+// Node 0 and node 1 share track 0 (one sampler, two channels); node 1 also has track 1.
+Clip shared_clip() {
+  Clip clip;
+  clip.name = "Shared";
+  for (float k : {1.0f, 2.0f}) {
+    Track t;
+    t.width = 3;
+    t.times = {0.0f, k};
+    t.values = {0, 0, 0, k, k, k};
+    t.source = static_cast<int>(k) - 1;
+    clip.tracks.push_back(t);
+  }
+  clip.channels = {{0, 0, TrackPath::kTranslation, 0}, {0, 1, TrackPath::kScale, 1}, {1, 1, TrackPath::kTranslation, 2},
+                   {0, -1, TrackPath::kPointer, 3}};
+  return clip;
+}
+
+TEST(SelectChannels, TakesTheSelectedNodesChannelsWithOneCopyPerTrack) {
+  const Clip clip = shared_clip();
+  const Clip part = select_channels(clip, {false, true});
+  ASSERT_EQ(part.channels.size(), 2u);
+  ASSERT_EQ(part.tracks.size(), 2u);
+  EXPECT_EQ(part.channels[0].node, 1);
+  EXPECT_EQ(part.channels[0].path, TrackPath::kScale);
+  EXPECT_EQ(part.tracks[part.channels[0].track].times, clip.tracks[0].times);
+  EXPECT_EQ(part.tracks[part.channels[1].track].times, clip.tracks[1].times);
+  EXPECT_TRUE(select_channels(clip, {}).channels.empty()) << "a channel without a node is never selected";
+}
+
+TEST(MergeChannels, ASharedTrackStaysForTheOthersAndTheSelectedGetTheEditedCopy) {
+  Clip clip = shared_clip();
+  const std::vector<bool> nodes{false, true};
+  Clip part = select_channels(clip, nodes);
+  for (Track& t : part.tracks)
+    for (float& time : t.times) time *= 2;
+  merge_channels(clip, part, nodes);
+  ASSERT_EQ(clip.tracks.size(), 3u) << "track 0 is shared with node 0: the edit is appended";
+  EXPECT_EQ(clip.channels[0].track, 0);
+  EXPECT_EQ(clip.tracks[0].times, (std::vector<float>{0.0f, 1.0f}));
+  EXPECT_EQ(clip.channels[1].track, 2);
+  EXPECT_EQ(clip.tracks[2].times, (std::vector<float>{0.0f, 2.0f}));
+  EXPECT_EQ(clip.channels[2].track, 1) << "a track only selected channels use is replaced in place";
+  EXPECT_EQ(clip.tracks[1].times, (std::vector<float>{0.0f, 4.0f}));
+  EXPECT_EQ(clip.channels[3].track, 0);
+}
+
+}  // namespace
+}  // namespace anim
