@@ -15,12 +15,6 @@ const char* rotation_space_name(RotationSpace space) {
   return "world";
 }
 
-std::optional<RotationSpace> parse_rotation_space(const std::string& text) {
-  for (const RotationSpace s : {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent, RotationSpace::kLocal})
-    if (text == rotation_space_name(s)) return s;
-  return std::nullopt;
-}
-
 bool is_mirrored(const glm::mat4& m) { return glm::determinant(glm::mat3(m)) < 0.0f; }
 
 glm::quat reflect_x(const glm::quat& q) { return glm::quat(q.w, q.x, -q.y, -q.z); }

@@ -33,7 +33,6 @@ enum class RotationSpace {
 };
 
 const char* rotation_space_name(RotationSpace space);
-std::optional<RotationSpace> parse_rotation_space(const std::string& text);
 
 // Where the joint sits: the world rotation of its parent and of the model frame (both unit), and
 // whether each of those frames is mirrored (negative determinant; see above).

@@ -344,17 +344,6 @@ RestAsymmetry rest_asymmetry(const std::vector<glm::vec3>& rest_position, const 
   return r;
 }
 
-Result<PairRule> parse_pair_rule(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size() || text.find('=', eq + 1) != std::string::npos)
-    return make_error(ErrorCode::kUsage, "--pair takes LEFT=RIGHT (for example 'L_*=R_*'), not '" + text + "'");
-  PairRule rule{text.substr(0, eq), text.substr(eq + 1)};
-  if (std::count(rule.left.begin(), rule.left.end(), '*') != std::count(rule.right.begin(), rule.right.end(), '*'))
-    return make_error(ErrorCode::kUsage, "--pair '" + text + "': both sides need the same number of '*'");
-  if (rule.left == rule.right) return make_error(ErrorCode::kUsage, "--pair '" + text + "': the sides are equal");
-  return rule;
-}
-
 std::vector<PairRule> default_pair_rules() {
   return {{"*Left*", "*Right*"}, {"*left*", "*right*"}, {"*LEFT*", "*RIGHT*"}, {"*_L", "*_R"},
           {"*_l", "*_r"},        {"*.L", "*.R"},        {"*.l", "*.r"},        {"L_*", "R_*"},

@@ -31,10 +31,6 @@ struct PairRule {
   std::string right;
 };
 
-// Parses "LEFT=RIGHT". kUsage when there is no '=', a side is empty, the sides differ in their
-// number of '*', or the sides are equal.
-Result<PairRule> parse_pair_rule(const std::string& text);
-
 // The usual conventions, tried in this order: *Left*=*Right*, *left*=*right*, *LEFT*=*RIGHT*,
 // *_L=*_R, *_l=*_r, *.L=*.R, *.l=*.r, L_*=R_*, l_*=r_*, *_L_*=*_R_*.
 std::vector<PairRule> default_pair_rules();

@@ -87,11 +87,5 @@ TEST(Fk, RotationOfAMatrixIgnoresScaleAndTranslation) {
   EXPECT_TRUE(test::quat_equal_up_to_sign(rotation_of(to_matrix(t)), q, 1e-5f));
 }
 
-TEST(Fk, SpaceNamesRoundTrip) {
-  for (const RotationSpace s : {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent, RotationSpace::kLocal})
-    EXPECT_EQ(parse_rotation_space(rotation_space_name(s)), s);
-  EXPECT_FALSE(parse_rotation_space("scene").has_value());
-}
-
 }  // namespace
 }  // namespace anim

@@ -1,4 +1,4 @@
-// Tests for run_tool and parse_number (tools/common/tool.cpp): strict decimal numbers on every
+// Tests for run_tool (tools/common/tool.cpp): strict decimal numbers on every
 // numeric option, escaped error and warning lines, and the catch-all that turns an escaping
 // exception into exit 5 with one line.
 #include "tools/common/tool.h"
@@ -178,31 +178,109 @@ TEST(RunTool, FlagsAndTextOptionsAreLeftAlone) {
   EXPECT_EQ(text, "0x10");
 }
 
-TEST(ParseNumber, AcceptsDecimalNumbers) {
-  EXPECT_EQ(*parse_number("0", "--x"), 0.0);
-  EXPECT_EQ(*parse_number("-2.5", "--x"), -2.5);
-  EXPECT_EQ(*parse_number("+.5e-1", "--x"), 0.05);
-  EXPECT_EQ(*parse_number("3.", "--x"), 3.0);
-  EXPECT_EQ(*parse_number("1e-400", "--x"), 0.0);  // underflow is a small number, not an error
+enum class Shape { kRound, kSquare, kFlat };
+
+TEST(AddChoice, TakesTheNamedValuesAndKeepsTheDefault) {
+  Shape shape = Shape::kRound;
+  std::optional<Shape> maybe;
+  const auto configure = [&](CLI::App& app) {
+    add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}, {"flat", Shape::kFlat}}, "a shape");
+    add_choice(app, "--maybe", maybe, {{"round", Shape::kRound}, {"flat", Shape::kFlat}}, "an optional shape");
+  };
+  const auto ok = [](Context&) -> Result<void> { return {}; };
+  EXPECT_EQ(run_with({"in.glb"}, configure, ok).exit_code, 0);
+  EXPECT_EQ(shape, Shape::kRound);
+  EXPECT_FALSE(maybe.has_value()) << "not given: unset";
+  EXPECT_EQ(run_with({"--shape", "flat", "--maybe", "round", "in.glb"}, configure, ok).exit_code, 0);
+  EXPECT_EQ(shape, Shape::kFlat);
+  EXPECT_EQ(maybe, Shape::kRound);
 }
 
-TEST(ParseNumber, RefusesEverythingElseNamingTheOption) {
-  for (const char* text : {"", "0x10", "inf", "-nan", "infinity", " 1", "1 ", "1e", "e5", "1..2", "--1", "1e5.5", "١"}) {
-    const auto v = parse_number(text, "--angle");
-    ASSERT_FALSE(v.has_value()) << text;
-    EXPECT_EQ(v.error().code, ErrorCode::kUsage);
-    EXPECT_EQ(v.error().message.rfind("--angle: ", 0), 0u) << v.error().message;
-  }
-  EXPECT_NE(parse_number("", "--angle").error().message.find("empty"), std::string::npos);
-  EXPECT_NE(parse_number("1e400", "--angle").error().message.find("out of the range"), std::string::npos);
+TEST(AddChoice, RefusesOtherValuesNamingTheChoices) {
+  Shape shape = Shape::kRound;
+  std::optional<Shape> maybe;
+  bool ran = false;
+  const auto configure = [&](CLI::App& app) {
+    add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}, {"flat", Shape::kFlat}}, "a shape");
+    add_choice(app, "--maybe", maybe, {{"round", Shape::kRound}, {"flat", Shape::kFlat}}, "an optional shape");
+  };
+  const auto run = [&](Context&) -> Result<void> {
+    ran = true;
+    return {};
+  };
+  const Ran bad = run_with({"--shape", "oval", "in.glb"}, configure, run);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "test-tool: error: --shape must be round, square or flat, not 'oval'\n");
+  EXPECT_FALSE(ran) << "the value is checked before the tool runs";
+  EXPECT_EQ(run_with({"--maybe", "Round", "in.glb"}, configure, run).err,
+            "test-tool: error: --maybe must be round or flat, not 'Round'\n");
+  EXPECT_EQ(run_with({"--format", "obj", "in.glb"}, configure, run).err,
+            "test-tool: error: --format must be glb, gltf or embedded, not 'obj'\n");
+  EXPECT_EQ(run_with({"--shape", "square", "in.glb"}, configure, run).exit_code, 0);
+  EXPECT_TRUE(ran);
 }
 
-TEST(ParseNumbers, ListsUseTheSameGrammar) {
-  EXPECT_EQ(*parse_numbers("1,-2,3.5", 3, "--axis"), (std::vector<double>{1, -2, 3.5}));
-  EXPECT_FALSE(parse_numbers("0x1,0,0", 3, "--axis").has_value());
-  EXPECT_FALSE(parse_numbers("1,,0", 3, "--axis").has_value());
-  EXPECT_FALSE(parse_numbers("1, 0,0", 3, "--axis").has_value());
-  EXPECT_FALSE(parse_numbers("1,0", 3, "--axis").has_value());
+TEST(AddChoice, HelpShowsTheDefaultName) {
+  Shape shape = Shape::kSquare;
+  CLI::App app;
+  add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}}, "a shape");
+  EXPECT_NE(app.help().find("--shape TEXT=square"), std::string::npos) << app.help();
+  EXPECT_TRUE(check_choices(app).has_value());
+}
+
+TEST(FlagsForFields, BackquotedFieldsBecomeFlags) {
+  const std::vector<std::pair<std::string, std::string>> table{{"animation", "--anim"}, {"by_s", "--by"}};
+  EXPECT_EQ(flags_for_fields("`to` and `name` cannot be combined", table), "--to and --name cannot be combined");
+  EXPECT_EQ(flags_for_fields("`animation` 'Walk' not found; `by_s` is 2", table), "--anim 'Walk' not found; --by is 2");
+  EXPECT_EQ(flags_for_fields("`max_iterations` must be >= 1", table), "--max-iterations must be >= 1");
+  EXPECT_EQ(flags_for_fields("`from.animation` is unknown", {{"from.animation", "--from"}}), "--from is unknown");
+}
+
+TEST(FlagsForFields, OtherTextPassesUnchanged) {
+  for (const char* text : {"--to and --name cannot be combined", "no quotes at all", "a lone ` backquote",
+                           "`Not A Field` stays", "empty `` stays", "node 'a`b' is odd"})
+    EXPECT_EQ(flags_for_fields(text, {}), text);
+}
+
+TEST(RunTool, ErrorsAndWarningsNameFlagsForFields) {
+  const ToolInfo info{"test-tool", "A tool.", "Does nothing.", "test-tool in.glb", {{"animation", "--anim"}}};
+  std::vector<std::string> args{"test-tool", "in.glb"};
+  std::vector<char*> argv{args[0].data(), args[1].data(), nullptr};
+  ::testing::internal::CaptureStderr();
+  const int code = run_tool(2, argv.data(), info, [](CLI::App&) {}, [](Context& ctx) -> Result<void> {
+    ctx.warn(Warning{"`clamp_deg` cut the turn", "/nodes/2", {}});
+    return usage_error("`animation` 'Run' is not in the file", "/animations");
+  });
+  EXPECT_EQ(code, 2);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(),
+            "test-tool: warning: in.glb: /nodes/2: --clamp-deg cut the turn\n"
+            "test-tool: error: in.glb: /animations: --anim 'Run' is not in the file\n");
+}
+
+TEST(RunTool, AnErrorInAnotherFileNamesItAfterTheInput) {
+  const Ran bad = run_with({"in.glb"}, [](CLI::App&) {}, [](Context& ctx) -> Result<void> {
+    ctx.warn(Warning{"odd", "/nodes/0", "other.glb"});
+    return in_file(bad_input_error("broken", "/accessors/1"), "other.glb");
+  });
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err,
+            "test-tool: warning: in.glb: 'other.glb': /nodes/0: odd\n"
+            "test-tool: error: in.glb: 'other.glb': /accessors/1: broken\n");
+  // A usage error about the other file is about the command line: no main input in the line.
+  const Ran usage = run_with({"in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> {
+    return in_file(usage_error("no animation"), "other.glb");
+  });
+  EXPECT_EQ(usage.err, "test-tool: error: 'other.glb': no animation\n");
+  const Ran plain = run_with({"in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> { return bad_input_error("broken"); });
+  EXPECT_EQ(plain.err, "test-tool: error: in.glb: broken\n");
+}
+
+TEST(OptionFileError, NamesTheOptionAndTheFile) {
+  const Error e = option_file_error("--spec", "s.json", usage_error("must be > 0", "/layers/0/weight"));
+  EXPECT_EQ(e.code, ErrorCode::kUsage);
+  EXPECT_EQ(e.message, "--spec s.json /layers/0/weight: must be > 0");
+  EXPECT_TRUE(e.pointer.empty());
+  EXPECT_EQ(option_file_error("--spec", "s.json", io_error("cannot read")).message, "--spec s.json: cannot read");
 }
 
 }  // namespace

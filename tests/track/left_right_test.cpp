@@ -21,19 +21,6 @@ glm::quat random_rotation(std::mt19937& rng) {
   return glm::normalize(glm::quat(n(rng), n(rng), n(rng), n(rng)));
 }
 
-TEST(PairRule, ParsesAndRejects) {
-  auto ok = parse_pair_rule("L_*=R_*");
-  ASSERT_TRUE(ok.has_value());
-  EXPECT_EQ(ok->left, "L_*");
-  EXPECT_EQ(ok->right, "R_*");
-  for (const char* bad : {"L_*", "=R_*", "L_*=", "L_*=R_", "A=A", "a=b=c"}) {
-    auto r = parse_pair_rule(bad);
-    ASSERT_FALSE(r.has_value()) << bad;
-    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-    EXPECT_NE(r.error().message.find("--pair"), std::string::npos);
-  }
-}
-
 TEST(PairByName, DefaultConventions) {
   const std::vector<std::string> names{"Hips",       "Arm_L",      "Arm_R",      "leg.L",      "leg.R",
                                        "LeftHand",   "RightHand",  "L_Foot",     "R_Foot",     "Tail",

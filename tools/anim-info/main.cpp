@@ -14,12 +14,11 @@ int main(int argc, char** argv) {
   bool text = false;
   return tools::run_tool(
       argc, argv, info, [&](CLI::App& app) { app.add_flag("--text", text, "a short human-readable table instead of JSON"); },
-      [&](tools::Context& ctx) -> Result<void> {
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto summary = summarize(*doc);
-        if (!summary) return summary.error();
-        return ctx.write_text(text ? summary_text(*summary) : summary->dump(2) + "\n");
+      [&](tools::Context& ctx) {
+        return ctx.report([&](const Document& doc) -> Result<std::string> {
+          ANIM_TRY_ASSIGN(const Json summary, summarize(doc));
+          return text ? summary_text(summary) : summary.dump(2) + "\n";
+        });
       },
       tools::Output::kText);
 }

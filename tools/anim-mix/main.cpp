@@ -1,6 +1,4 @@
 // anim-mix: play layered cycles and actions with weights and fades, and bake the result into one animation.
-#include <cstdio>
-
 #include "libanim/ops/mix.h"
 #include "tools/common/json_file.h"
 #include "tools/common/play_options.h"
@@ -50,35 +48,23 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         if (!spec_file.empty()) {
-          auto json = tools::read_json_file(spec_file, "--spec");
-          if (!json) return json.error();
-          auto parsed = parse_mix_spec(*json);
-          if (!parsed) {
-            Error e = parsed.error();
-            e.message = "--spec " + spec_file + (e.pointer.empty() ? "" : " " + e.pointer) + ": " + e.message;
-            e.pointer.clear();
-            return e;
-          }
+          ANIM_TRY_ASSIGN(const Json json, tools::read_json_file(spec_file, "--spec"));
+          auto parsed = parse_mix_spec(json);
+          if (!parsed) return tools::option_file_error("--spec", spec_file, parsed.error());
           spec = std::move(*parsed);
         }
         for (const std::string& text : layer_texts) {
-          auto layer = parse_layer_spec(text);
-          if (!layer) return layer.error();
-          spec.layers.push_back(std::move(*layer));
+          ANIM_TRY_ASSIGN(LayerSpec layer, parse_layer_spec(text));
+          spec.layers.push_back(std::move(layer));
         }
         if (duration) spec.duration_s = *duration;
         if (fps) spec.fps = *fps;
         if (name) spec.name = *name;
-        if (spec.duration_s == 0 && !duration) return tools::usage_error("--duration is required (or \"duration\" in --spec)");
-        auto play_info = tools::play_info_from(play, PlayMode::kAction);
-        if (!play_info) return play_info.error();
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = mix(*doc, spec, *play_info);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w);
-        ctx.info("animation '" + spec.name + "' (#" + std::to_string(report->animation) + "): " +
-                 std::to_string(report->keys) + " keys per track");
-        return ctx.write_output(std::move(*doc));
+        if (spec.duration_s == 0 && !duration) return usage_error("--duration is required (or \"duration\" in --spec)");
+        ANIM_TRY_ASSIGN(const PlayInfo play_info, tools::play_info_from(play, PlayMode::kAction));
+        return ctx.transform([&](Document& doc) { return mix(doc, spec, play_info); }, [&](const MixReport& report) {
+          ctx.info("animation '" + spec.name + "' (#" + std::to_string(report.animation) + "): " +
+                   std::to_string(report.keys) + " keys per track");
+        });
       });
 }

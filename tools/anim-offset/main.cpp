@@ -27,18 +27,10 @@ int main(int argc, char** argv) {
             ->allow_extra_args(false);
       },
       [&](tools::Context& ctx) -> Result<void> {
-        for (const std::string& spec : offsets) {
-          const auto eq = spec.rfind('=');
-          if (eq == std::string::npos || eq == 0) return tools::usage_error("--offset takes JOINT=SECONDS, not '" + spec + "'");
-          auto seconds = tools::parse_number(spec.substr(eq + 1), "--offset " + spec.substr(0, eq));
-          if (!seconds) return seconds.error();
-          options.joints.push_back({spec.substr(0, eq), *seconds});
+        for (const std::string& text : offsets) {
+          ANIM_TRY_ASSIGN(const auto joint, tools::parse_joint_seconds(text, "--offset"));
+          options.joints.push_back({joint.joint, joint.seconds});
         }
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = offset(*doc, options);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w);
-        return ctx.write_output(std::move(*doc));
+        return ctx.transform([&](Document& doc) { return offset(doc, options); });
       });
 }

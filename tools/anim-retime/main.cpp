@@ -36,32 +36,24 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         if (!trim.empty()) {
-          const auto colon = trim.find(':');
-          if (colon == std::string::npos) return tools::usage_error("--trim takes FROM:TO, not '" + trim + "'");
-          auto from = tools::parse_number(trim.substr(0, colon), "--trim FROM");
-          if (!from) return from.error();
-          auto to = tools::parse_number(trim.substr(colon + 1), "--trim TO");
-          if (!to) return to.error();
-          options.trim_from_s = *from;
-          options.trim_to_s = *to;
+          ANIM_TRY_ASSIGN(const tools::TimeRange range, tools::parse_time_range(trim, "--trim"));
+          options.trim_from_s = range.from_s;
+          options.trim_to_s = range.to_s;
         }
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = retime(*doc, options);
-        if (!report) return report.error();
-        for (const auto& a : report->animations) {
-          char line[256];
-          std::snprintf(line, sizeof line, "animation %s: duration %.6g s", (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "'").c_str(), a.duration_s);
-          std::string text = line;
-          if (a.resampled) {
-            std::snprintf(line, sizeof line, "; resampling error: %.3g (units), %.3g deg", a.max_vector_error,
-                          a.max_rotation_error_rad * 57.29577951308232);
-            text += line;
+        return ctx.transform([&](Document& doc) { return retime(doc, options); }, [&](const RetimeReport& report) {
+          for (const auto& a : report.animations) {
+            char line[256];
+            std::snprintf(line, sizeof line, "animation %s: duration %.6g s", (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "'").c_str(), a.duration_s);
+            std::string text = line;
+            if (a.resampled) {
+              std::snprintf(line, sizeof line, "; resampling error: %.3g (units), %.3g deg", a.max_vector_error,
+                            a.max_rotation_error_rad * 57.29577951308232);
+              text += line;
+            }
+            ctx.info(text);
           }
-          ctx.info(text);
-        }
-        if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
-          ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
-        return ctx.write_output(std::move(*doc));
+          if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
+            ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
+        });
       });
 }

@@ -29,7 +29,6 @@ int main(int argc, char** argv) {
       "Everything else (other meshes, materials, textures, the animations) passes through.",
       "bake-skin CesiumMan.glb --anim 0 --time 0.5 | anim-info"};
   BakeSkinOptions options;
-  std::string method = "lbs";
   bool frames = false, all_meshes = false, draco = false;
   DracoEncodeOptions draco_options;
   return tools::run_tool(
@@ -39,9 +38,9 @@ int main(int argc, char** argv) {
         app.add_option("--time", options.time_s, "instant to bake in seconds (default: the animation's start)");
         app.add_flag("--frames", frames, "bake the whole --anim into morph-target vertex animation");
         app.add_option("--fps", options.fps, "frames per second for --frames, in (0, 1000]")->capture_default_str();
-        app.add_option("--method", method, "lbs (linear blend) or dqs (dual quaternion)")
-            ->check(CLI::IsMember({"lbs", "dqs"}))
-            ->capture_default_str();
+        tools::add_choice(app, "--method", options.method,
+                          {{"lbs", SkinMethod::kLinear}, {"dqs", SkinMethod::kDualQuaternion}},
+                          "lbs (linear blend) or dqs (dual quaternion)");
         auto* mesh = app.add_option("--mesh", options.mesh, "bake only the skinned mesh of this name");
         app.add_flag("--all-meshes", all_meshes, "bake every skinned mesh (the default)")->excludes(mesh);
         app.add_flag("--draco", draco, "compress the baked meshes with Draco");
@@ -57,17 +56,12 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         options.mode = frames ? BakeMode::kFrames : BakeMode::kInstant;
-        options.method = method == "dqs" ? SkinMethod::kDualQuaternion : SkinMethod::kLinear;
         if (draco) options.draco = draco_options;
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = bake_skin(*doc, options);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w.message, w.pointer);
-        for (const auto& b : report->baked)
-          ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) + " baked, " +
-                   std::to_string(b.vertices) + " vertices");
-        if (options.mode == BakeMode::kFrames) ctx.info(std::to_string(report->frame_count) + " frames");
-        return ctx.write_output(std::move(*doc));
+        return ctx.transform([&](Document& doc) { return bake_skin(doc, options); }, [&](const BakeSkinReport& report) {
+          for (const auto& b : report.baked)
+            ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) + " baked, " +
+                     std::to_string(b.vertices) + " vertices");
+          if (options.mode == BakeMode::kFrames) ctx.info(std::to_string(report.frame_count) + " frames");
+        });
       });
 }

@@ -7,9 +7,9 @@ namespace anim::tools {
 
 Result<Json> read_json_file(const std::string& path, const std::string& option) {
   auto bytes = read_option_file(path);
-  if (!bytes) return make_error(ErrorCode::kIo, option + " " + path + ": " + bytes.error().message);
+  if (!bytes) return option_file_error(option, path, io_error(bytes.error().message));
   auto json = parse_json_text(*bytes);
-  if (!json) return make_error(ErrorCode::kUsage, option + " " + path + ": " + json.error().message);
+  if (!json) return option_file_error(option, path, usage_error(json.error().message));
   return json;
 }
 

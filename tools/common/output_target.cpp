@@ -21,7 +21,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Error io_error(const std::string& message) { return make_error(ErrorCode::kIo, message); }
 Error cannot_write(const std::string& shown, int err) {
   return io_error("cannot write '" + shown + "': " + std::strerror(err));
 }
@@ -165,7 +164,7 @@ Result<std::string> side_folder(const std::string& root, const fs::path& relativ
   for (const auto& part : relative_dir) {
     const std::string segment = part.string();
     if (segment.empty() || segment == "." || segment == "..")
-      return make_error(ErrorCode::kInternal, "side file path '" + shown + "' is not a plain relative path");
+      return internal_error("side file path '" + shown + "' is not a plain relative path");
     current = (fs::path(current) / segment).string();
     struct stat st {};
     if (::lstat(current.c_str(), &st) != 0) {
@@ -257,7 +256,7 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
   auto main_target = resolve_output_target(main_path);
   if (!main_target) return main_target.error();
   if (main_target->kind == TargetKind::kStream)
-    return make_error(ErrorCode::kUsage, "-o '" + main_path + "' is not a regular file, and --format gltf writes side files "
+    return usage_error("-o '" + main_path + "' is not a regular file, and --format gltf writes side files "
                                          "beside its output: use --format glb or --format embedded");
   // Side files go beside the file actually written (a symlink's target), inside its real folder.
   const auto root = real_path(parent_of(main_target->path));
@@ -267,7 +266,7 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
   for (const SideFile& side : side_files) {
     const fs::path relative(side.relative_path);
     if (side.relative_path.empty() || !path_is_inside(side.relative_path, "") || relative.is_absolute())
-      return make_error(ErrorCode::kInternal, "side file path '" + side.relative_path + "' is not a plain relative path");
+      return internal_error("side file path '" + side.relative_path + "' is not a plain relative path");
     const std::string shown = (fs::path(parent_of(main_path)) / relative).lexically_normal().string();
     auto folder = side_folder(*root, relative.parent_path(), shown);
     if (!folder) return folder.error();
@@ -283,7 +282,7 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
     if (!target_folder || !path_is_inside(final_path, *root))
       return io_error("refusing to write '" + shown + "': it is a symlink that leads out of the output's folder");
     if (final_path == main_final)
-      return make_error(ErrorCode::kUsage, "the side file '" + side.relative_path + "' (named by an image uri) would replace the "
+      return usage_error("the side file '" + side.relative_path + "' (named by an image uri) would replace the "
                                            "output '" + main_path + "' itself: choose another output name");
     if (target->kind == TargetKind::kRegular && holds_bytes(target->path, *side.bytes)) continue;
     ANIM_TRY(pending.write(*target, *side.bytes, shown));

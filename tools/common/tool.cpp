@@ -8,6 +8,7 @@
 #include "tools/common/printable.h"
 #include "tools/common/uri_reader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -17,6 +18,8 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <vector>
 
 #include <fcntl.h>
@@ -37,8 +40,6 @@ constexpr const char* kExitCodes =
     "  4  unsupported feature (valid glTF this tool cannot handle)\n"
     "  5  internal error (a bug: please report it)\n";
 
-Error io_error(const std::string& message) { return make_error(ErrorCode::kIo, message); }
-
 Result<Bytes> read_stream(std::FILE* f, const std::string& name) {
   Bytes bytes;
   std::size_t used = 0;
@@ -48,7 +49,7 @@ Result<Bytes> read_stream(std::FILE* f, const std::string& name) {
     used += n;
     if (used < bytes.size()) break;
     if (used > kMaxInputBytes)
-      return make_error(ErrorCode::kBadInput, name + " holds more than " + std::to_string(kMaxInputBytes) +
+      return bad_input_error(name + " holds more than " + std::to_string(kMaxInputBytes) +
                                                   " bytes (kMaxInputBytes, the most a GLB can declare)");
     bytes.resize(std::min(bytes.size() * 2, kMaxInputBytes + 1));
   }
@@ -68,7 +69,7 @@ Result<Bytes> read_file(const fs::path& path) {
   // The user's own input, bounded only by what a GLB can declare (a device such as /dev/zero ends).
   if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) > kMaxInputBytes) {
     ::close(fd);
-    return make_error(ErrorCode::kBadInput, "'" + path.string() + "' holds " + std::to_string(st.st_size) +
+    return bad_input_error("'" + path.string() + "' holds " + std::to_string(st.st_size) +
                                                 " bytes, more than " + std::to_string(kMaxInputBytes) +
                                                 " (kMaxInputBytes, the most a GLB can declare)");
   }
@@ -78,13 +79,9 @@ Result<Bytes> read_file(const fs::path& path) {
 }
 
 Result<FileFormat> choose_format(const IoOptions& io) {
-  if (io.format == "glb") return FileFormat::kGlb;
-  if (io.format == "gltf") {
-    if (io.output == "-") return usage_error("--format gltf writes a .bin file beside the output; use -o FILE, or --format embedded for stdout");
-    return FileFormat::kGltf;
-  }
-  if (io.format == "embedded") return FileFormat::kEmbedded;
-  if (!io.format.empty()) return usage_error("--format must be glb, gltf or embedded, not '" + io.format + "'");
+  if (io.format == FileFormat::kGltf && io.output == "-")
+    return usage_error("--format gltf writes a .bin file beside the output; use -o FILE, or --format embedded for stdout");
+  if (io.format) return *io.format;
   if (io.output == "-") return FileFormat::kGlb;
   const std::string ext = fs::path(io.output).extension().string();
   if (ext == ".gltf") return FileFormat::kGltf;
@@ -93,7 +90,7 @@ Result<FileFormat> choose_format(const IoOptions& io) {
 
 Result<void> write_stdout(const Bytes& bytes) {
   if (!write_fully(STDOUT_FILENO, bytes.data(), bytes.size())) {
-    if (errno == EPIPE) return make_error(ErrorCode::kIo, "");  // the reader went away: end quietly
+    if (errno == EPIPE) return io_error("");  // the reader went away: end quietly
     return io_error(std::string("cannot write to stdout: ") + std::strerror(errno));
   }
   return {};
@@ -102,42 +99,25 @@ Result<void> write_stdout(const Bytes& bytes) {
 // One line on stderr, escaped: names, pointers and parser messages come from untrusted bytes.
 void print_line(const std::string& line) { std::fprintf(stderr, "%s\n", printable(line).c_str()); }
 
+// "INPUT: " (not for a usage error about the command line alone), then "'FILE': " when the error or
+// warning is about another file, then "POINTER: ".
+std::string where(const std::string& input, const std::string& file, const std::string& pointer, bool usage) {
+  std::string line;
+  // A usage error is about the command line, unless it points into the document (an unknown --anim).
+  if (!usage || (file.empty() && !pointer.empty())) line += input + ": ";
+  if (!file.empty()) line += "'" + file + "': ";
+  if (!pointer.empty()) line += pointer + ": ";
+  return line;
+}
+
 void print_error(const ToolInfo& info, const std::string& input, const Error& error) {
   if (error.code == ErrorCode::kIo && error.message.empty()) return;  // EPIPE
-  std::string line = std::string(info.name) + ": error: ";
-  // A usage error is about the command line, unless it points into the document (an unknown --anim).
-  if (error.code != ErrorCode::kUsage || !error.pointer.empty()) line += input + ": ";
-  if (!error.pointer.empty()) line += error.pointer + ": ";
-  line += error.message;
-  print_line(line);
+  print_line(std::string(info.name) + ": error: " + where(input, error.file, error.pointer, error.code == ErrorCode::kUsage) +
+             flags_for_fields(error.message, info.field_flags));
 }
 
 // The folder a glTF file's relative uris resolve in: the file's own ("" when it has none).
 std::string folder_of(const std::string& path) { return fs::path(path).parent_path().string(); }
-
-// A decimal number as the grammar of parse_number has it; `integer`: digits only, with a sign.
-bool is_decimal(const std::string& text, bool integer) {
-  std::size_t i = 0;
-  const auto digits = [&] {
-    const std::size_t from = i;
-    while (i < text.size() && text[i] >= '0' && text[i] <= '9') ++i;
-    return i - from;
-  };
-  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-  std::size_t mantissa = digits();
-  if (integer) return mantissa > 0 && i == text.size();
-  if (i < text.size() && text[i] == '.') {
-    ++i;
-    mantissa += digits();
-  }
-  if (mantissa == 0) return false;
-  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
-    ++i;
-    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == text.size();
-}
 
 // The value as CLI11 should convert it, or the reason it is no number: CLI11 alone takes '' as the
 // default, "0x10" as 16 and "010" as 8 (strtoll with base 0), inf and nan as numbers.
@@ -178,9 +158,10 @@ void make_numbers_strict(CLI::App& app) {
 
 std::string Context::input_name() const { return io_.input == "-" ? "<stdin>" : io_.input; }
 
-void Context::warn(const std::string& message, const std::string& pointer) const {
+void Context::warn(const Warning& warning) const {
   if (quiet_) return;
-  print_line(std::string(info_.name) + ": warning: " + input_name() + ": " + (pointer.empty() ? "" : pointer + ": ") + message);
+  print_line(std::string(info_.name) + ": warning: " + where(input_name(), warning.file, warning.pointer, false) +
+             flags_for_fields(warning.message, info_.field_flags));
 }
 
 void Context::info(const std::string& message) const {
@@ -195,14 +176,9 @@ Result<Document> Context::read_input() const {
 }
 
 Result<Document> Context::read_other(const std::string& path) const {
-  auto bytes = read_file(path);  // its message names the file
-  if (!bytes) return bytes.error();
-  auto doc = parse_document(std::move(*bytes), make_uri_reader({folder_of(path), io_.allowed_uri_roots}));
-  if (!doc) {
-    // The error line names the main input; the pointer is into this other file, so it goes in the message.
-    const Error& e = doc.error();
-    return make_error(e.code, "'" + path + "': " + (e.pointer.empty() ? "" : e.pointer + ": ") + e.message);
-  }
+  ANIM_TRY_ASSIGN(Bytes bytes, read_file(path));  // its message names the file
+  auto doc = parse_document(std::move(bytes), make_uri_reader({folder_of(path), io_.allowed_uri_roots}));
+  if (!doc) return in_file(doc.error(), path);
   return doc;
 }
 
@@ -227,7 +203,7 @@ Result<void> Context::write_output(Document&& doc) const {
     else
       side_files.push_back({file.relative_path, &file.bytes});
   }
-  if (main_bytes == nullptr) return make_error(ErrorCode::kInternal, "the writer gave no main .gltf file");
+  if (main_bytes == nullptr) return internal_error("the writer gave no main .gltf file");
   return write_output_with_side_files(io_.output, *main_bytes, side_files);
 }
 
@@ -235,21 +211,6 @@ Result<void> Context::write_text(const std::string& text) const {
   const Bytes bytes(text.begin(), text.end());
   if (io_.output == "-") return write_stdout(bytes);
   return write_output_file(io_.output, bytes);
-}
-
-Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t count, const std::string& option) {
-  std::vector<double> out;
-  std::size_t begin = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', begin);
-    auto v = parse_number(text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin), option);
-    if (!v) return usage_error(option + ": '" + text + "' is not " + std::to_string(count) + " finite numbers separated by commas");
-    out.push_back(*v);
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
-  }
-  if (out.size() != count) return usage_error(option + ": '" + text + "' is not " + std::to_string(count) + " finite numbers separated by commas");
-  return out;
 }
 
 Result<Bytes> read_option_file(const std::string& path) { return read_file(path); }
@@ -263,14 +224,70 @@ Result<void> write_option_file(const std::string& path, const std::string& text)
   return write_output_file(path, bytes);
 }
 
-Error usage_error(const std::string& message) { return make_error(ErrorCode::kUsage, message); }
+Error option_file_error(const std::string& option, const std::string& path, Error error) {
+  error.message = option + " " + path + (error.pointer.empty() ? "" : " " + error.pointer) + ": " + error.message;
+  error.pointer.clear();
+  error.file.clear();
+  return error;
+}
 
-Result<double> parse_number(const std::string& text, const std::string& option) {
-  if (text.empty()) return usage_error(option + ": the value is empty; give a decimal number");
-  if (!is_decimal(text, false)) return usage_error(option + ": '" + text + "' is not a decimal number");
-  const double v = std::strtod(text.c_str(), nullptr);  // C locale: run_tool sets it
-  if (!std::isfinite(v)) return usage_error(option + ": '" + text + "' is out of the range of a double");
-  return v;
+std::string flags_for_fields(const std::string& message,
+                             const std::vector<std::pair<std::string, std::string>>& field_flags) {
+  std::string out;
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t open = message.find('`', at);
+    const std::size_t close = open == std::string::npos ? open : message.find('`', open + 1);
+    if (close == std::string::npos) break;
+    const std::string field = message.substr(open + 1, close - open - 1);
+    const bool is_field = !field.empty() && field.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.") == std::string::npos;
+    out += message.substr(at, open - at);
+    if (is_field) {
+      std::string flag;
+      for (const auto& [name, mapped] : field_flags)
+        if (name == field) flag = mapped;
+      if (flag.empty()) {
+        flag = "--" + field;
+        std::replace(flag.begin(), flag.end(), '_', '-');
+      }
+      out += flag;
+    } else {
+      out += message.substr(open, close - open + 1);
+    }
+    at = close + 1;
+  }
+  return out + message.substr(at);
+}
+
+namespace detail {
+
+// The checks add_choice defers, per App; run_tool drops an App's entry when the App goes away.
+std::map<const CLI::App*, std::vector<std::function<Result<void>()>>>& deferred_checks() {
+  static std::map<const CLI::App*, std::vector<std::function<Result<void>()>>> checks;
+  return checks;
+}
+
+void defer_check(const CLI::App& app, std::function<Result<void>()> check) {
+  deferred_checks()[&app].push_back(std::move(check));
+}
+
+std::string choice_list(const std::vector<std::string>& names) {
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return list;
+}
+
+}  // namespace detail
+
+Result<void> check_choices(const CLI::App& app) {
+  auto& all = detail::deferred_checks();
+  const auto it = all.find(&app);
+  if (it == all.end()) return {};
+  const std::vector<std::function<Result<void>()>> checks = std::move(it->second);
+  all.erase(it);
+  for (const auto& check : checks) ANIM_TRY(check());
+  return {};
 }
 
 namespace {
@@ -304,12 +321,15 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
   IoOptions io;
   Context context(info, io);
   // Whatever escapes (bad_alloc, a third-party exception nobody caught) is a bug: one line, exit 5.
-  const auto internal_error = [&](const std::string& what) {
-    print_error(info, context.input_name(), make_error(ErrorCode::kInternal, "internal error: " + what));
+  const auto escaped = [&](const std::string& what) {
+    print_error(info, context.input_name(), internal_error("internal error: " + what));
     return static_cast<int>(ErrorCode::kInternal);
   };
   try {
     CLI::App app(std::string(info.summary) + "\n\n" + info.description, info.name);
+    // add_choice's checks refer to this App's variables: never let them outlive it.
+    const std::unique_ptr<const CLI::App, void (*)(const CLI::App*)> forget_checks(
+        &app, [](const CLI::App* a) { detail::deferred_checks().erase(a); });
     app.option_defaults()->always_capture_default();
     app.get_formatter()->column_width(30);
     app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
@@ -320,8 +340,9 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
                    "(through a symlink, the link's target); a device or FIFO is written straight through")
         ->capture_default_str();
     if (output == Output::kGltf) {
-      app.add_option("--format", io.format,
-                     "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
+      add_choice(app, "--format", io.format,
+                 {{"glb", FileFormat::kGlb}, {"gltf", FileFormat::kGltf}, {"embedded", FileFormat::kEmbedded}},
+                 "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
                      "default: from the output's extension (.gltf -> gltf), glb for stdout");
       app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
     }
@@ -348,6 +369,10 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       print_line(std::string(info.name) + ": error: " + e.what() + " (see " + info.name + " --help)");
       return static_cast<int>(ErrorCode::kUsage);
     }
+    if (auto checked = check_choices(app); !checked) {
+      print_error(info, context.input_name(), checked.error());
+      return static_cast<int>(checked.error().code);
+    }
     if (auto checked = check_io_options(io, output); !checked) {
       print_error(info, context.input_name(), checked.error());
       return static_cast<int>(checked.error().code);
@@ -359,11 +384,11 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
     }
     return 0;
   } catch (const std::bad_alloc& e) {
-    return internal_error(std::string(e.what()) + " (out of memory)");
+    return escaped(std::string(e.what()) + " (out of memory)");
   } catch (const std::exception& e) {
-    return internal_error(e.what());
+    return escaped(e.what());
   } catch (...) {
-    return internal_error("an exception of unknown type");
+    return escaped("an exception of unknown type");
   }
 }
 

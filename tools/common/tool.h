@@ -1,16 +1,22 @@
 // The command-line contract shared by every tool: input/output options, reading input, writing
-// output atomically, error lines and exit codes. A tool's main.cpp adds its own options and calls
-// one libanim operation between read_input and write_output.
+// output atomically, error and warning lines, exit codes. A tool's main.cpp adds its flags (filling
+// the op's options struct), then calls `ctx.transform(op)`: read the input, run the op, print its
+// warnings, write the output.
 #pragma once
 
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
+#include "tools/common/flag_values.h"
 
 namespace anim::tools {
 
@@ -19,12 +25,20 @@ struct ToolInfo {
   const char* summary;      // one line: what it does
   const char* description;  // paragraphs shown in --help after the summary
   const char* example;      // one example pipe
+  // Option fields whose flag is not "--" + the field in kebab-case: {"animation", "--anim"}.
+  std::vector<std::pair<std::string, std::string>> field_flags = {};
 };
+
+// `field` -> the tool's flag, for every backquoted option field of a libanim message (see
+// libanim/core/result.h): the table's flag, else "--" + the field with '_' -> '-'. Text in
+// backquotes that is no field name (lower case, digits, '_', '.') and all other text stay as they are.
+std::string flags_for_fields(const std::string& message,
+                             const std::vector<std::pair<std::string, std::string>>& field_flags);
 
 struct IoOptions {
   std::string input = "-";
   std::string output = "-";
-  std::string format;    // glb | gltf | embedded; empty: from the output's extension, GLB on stdout
+  std::optional<FileFormat> format;  // --format glb | gltf | embedded; unset: from the output's extension, GLB on stdout
   std::string base_dir;  // where relative URIs of stdin input resolve
   // --allow-outside-uris DIR (repeatable): folders besides the asset's own that its uris may read.
   std::vector<std::string> allowed_uri_roots;
@@ -41,8 +55,10 @@ class Context {
   const IoOptions& io() const { return io_; }
   // The input as error lines name it: its path, or "<stdin>".
   std::string input_name() const;
-  // "tool: warning: INPUT: POINTER: message" on stderr unless -q.
-  void warn(const std::string& message, const std::string& pointer = {}) const;
+  // "tool: warning: INPUT: POINTER: message" on stderr unless -q (with 'FILE': after INPUT when
+  // the warning is about another file); option fields become flags (flags_for_fields).
+  void warn(const Warning& warning) const;
+  void warn(const std::string& message, const std::string& pointer = {}) const { warn(Warning{message, pointer, {}}); }
   // Shown with -v only.
   void info(const std::string& message) const;
   bool verbose() const { return verbose_ > 0; }
@@ -61,6 +77,40 @@ class Context {
   // Writes text (a report) to -o or stdout, the same way.
   Result<void> write_text(const std::string& text) const;
 
+  // The template of a tool: reads the input, runs `op(doc)` (returning Result<Report>), prints the
+  // report's `warnings` (when it has them), then `after(report)` (info lines, side outputs, a
+  // refusal: void or Result<void>), then writes the document.
+  template <typename Op, typename After>
+  Result<void> transform(Op&& op, After&& after) const {
+    ANIM_TRY_ASSIGN(Document doc, read_input());
+    ANIM_TRY_ASSIGN(auto report, op(doc));
+    if constexpr (requires { report.warnings; })
+      for (const auto& w : report.warnings) {
+        // Until every op reports `Warning`: strings, and structs of the same shape.
+        if constexpr (requires { w.file; } || std::is_convertible_v<decltype(w), std::string>)
+          warn(w);
+        else
+          warn(w.message, w.pointer);
+      }
+    if constexpr (std::is_void_v<decltype(after(report))>)
+      after(report);
+    else
+      ANIM_TRY(after(report));
+    return write_output(std::move(doc));
+  }
+  template <typename Op>
+  Result<void> transform(Op&& op) const {
+    return transform(std::forward<Op>(op), [](const auto&) {});
+  }
+
+  // The same for a tool whose output is text: `op(doc)` returns Result<std::string>.
+  template <typename Op>
+  Result<void> report(Op&& op) const {
+    ANIM_TRY_ASSIGN(const Document doc, read_input());
+    ANIM_TRY_ASSIGN(const std::string text, op(doc));
+    return write_text(text);
+  }
+
  private:
   friend int run_tool(int, char**, const ToolInfo&, const std::function<void(CLI::App&)>&,
                       const std::function<Result<void>(Context&)>&, Output);
@@ -77,20 +127,76 @@ class Context {
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output = Output::kGltf);
 
-// Parses one number of an option value ("X,Y,Z" lists, "FROM:TO" ranges): a finite decimal number,
-// [+-]digits[.digits][e[+-]digits] (or .digits), nothing else. Empty text, hex (0x10), inf, nan,
-// spaces and values that overflow a double are kUsage naming the option.
-Result<double> parse_number(const std::string& text, const std::string& option);
+template <typename T>
+inline constexpr bool kIsOptional = false;
+template <typename T>
+inline constexpr bool kIsOptional<std::optional<T>> = true;
 
-// Parses exactly `count` comma-separated finite numbers ("X,Y,Z"); kUsage naming the option.
-Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t count, const std::string& option);
+// Adds an option that takes one of `choices` (its name on the command line -> its value). Any other
+// value is a usage error "FLAG must be A, B or C, not 'X'", reported after parsing like the errors
+// of a run function. The default shown in --help is the name of `value`'s initial value.
+template <typename T>
+  requires(!kIsOptional<T>)
+CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& value,
+                        std::vector<std::pair<std::string, T>> choices, const std::string& help);
+// The same for a value that may be left unset (nullopt: not given); no default is shown.
+template <typename T>
+CLI::Option* add_choice(CLI::App& app, const std::string& flag, std::optional<T>& value,
+                        std::vector<std::pair<std::string, T>> choices, const std::string& help);
+
+// Runs the checks `add_choice` registered on `app`, after app.parse: the first bad value's error.
+// run_tool calls it; tests of a configure function call it too.
+Result<void> check_choices(const CLI::App& app);
 
 // Reads a file named by an option (--limits, --target-track): kIo naming it when it cannot be read.
 Result<Bytes> read_option_file(const std::string& path);
 // Writes a side output named by an option (--report) the way -o is written; "-" writes stderr.
 Result<void> write_option_file(const std::string& path, const std::string& text);
 
-// Error helper for tools: a usage error naming the option.
-Error usage_error(const std::string& message);
+// An error from a side file named by an option (--spec FILE): "--spec FILE[ POINTER]: message",
+// not about the main input (kept for the tools' messages of today, which name the option).
+Error option_file_error(const std::string& option, const std::string& path, Error error);
+
+namespace detail {
+// add_choice's deferred check, kept per option of `app` until check_choices runs it.
+void defer_check(const CLI::App& app, std::function<Result<void>()> check);
+std::string choice_list(const std::vector<std::string>& names);
+}  // namespace detail
+
+template <typename T>
+CLI::Option* add_choice(CLI::App& app, const std::string& flag, std::optional<T>& value,
+                        std::vector<std::pair<std::string, T>> choices, const std::string& help) {
+  auto text = std::make_shared<std::optional<std::string>>();
+  CLI::Option* option = app.add_option(flag, *text, help)->type_name("TEXT");
+  detail::defer_check(app, [text, &value, flag, choices = std::move(choices)]() -> Result<void> {
+    if (!text->has_value()) return {};
+    std::vector<std::string> names;
+    for (const auto& [name, v] : choices) {
+      if (name == **text) {
+        value = v;
+        return {};
+      }
+      names.push_back(name);
+    }
+    return usage_error(flag + " must be " + detail::choice_list(names) + ", not '" + **text + "'");
+  });
+  return option;
+}
+
+template <typename T>
+  requires(!kIsOptional<T>)
+CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& value,
+                        std::vector<std::pair<std::string, T>> choices, const std::string& help) {
+  auto given = std::make_shared<std::optional<T>>();
+  std::string shown;
+  for (const auto& [name, v] : choices)
+    if (v == value) shown = name;
+  CLI::Option* option = add_choice(app, flag, *given, std::move(choices), help);
+  detail::defer_check(app, [given, &value]() -> Result<void> {
+    if (given->has_value()) value = **given;
+    return {};
+  });
+  return option->default_str(shown);
+}
 
 }  // namespace anim::tools

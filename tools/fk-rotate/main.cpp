@@ -1,7 +1,5 @@
 // fk-rotate: write an action in which one joint turns by a rotation and its children follow.
-#include <cmath>
 #include <cstdio>
-#include <limits>
 
 #include "libanim/ops/fk_rotate.h"
 #include "tools/common/play_options.h"
@@ -27,48 +25,34 @@ int main(int argc, char** argv) {
       "when no node has that name (for models without names).",
       "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target 0.3,1.2,0.2 -o out.glb"};
   FkRotateOptions options;
-  std::string axis = "0,0,1", space = "world";
-  double at_s = 0, duration_s = 0;
+  std::string axis = "0,0,1";
   tools::PlayOptions play;
-  CLI::Option* at_option = nullptr;
-  CLI::Option* duration_option = nullptr;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
         app.add_option("--joint", options.joint, "the node to turn: its name, or its index when no node has that name")->required();
         app.add_option("--axis", axis, "X,Y,Z rotation axis (any non-zero length)")->capture_default_str();
         app.add_option("--angle", options.angle_deg, "rotation angle in degrees (any finite value)")->required();
-        app.add_option("--space", space, "world | model | parent | local: the frame of --axis")->capture_default_str();
+        tools::add_choice(app, "--space", options.space,
+                          {{"world", RotationSpace::kWorld}, {"model", RotationSpace::kModel},
+                           {"parent", RotationSpace::kParent}, {"local", RotationSpace::kLocal}},
+                          "world | model | parent | local: the frame of --axis");
         app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
-        at_option = app.add_option("--at", at_s, "time in seconds of the --anim pose (default 0)");
+        app.add_option("--at", options.at_s, "time in seconds of the --anim pose (default 0)");
         app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")->capture_default_str();
-        duration_option = app.add_option("--duration", duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
+        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
         app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")->default_str("auto");
         app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
-        auto a = tools::parse_numbers(axis, 3, "--axis");
-        if (!a) return a.error();
-        for (const double v : *a)
-          if (std::fabs(v) > std::numeric_limits<float>::max()) return tools::usage_error("--axis must be within float range");
-        options.axis = glm::vec3((*a)[0], (*a)[1], (*a)[2]);
-        const auto s = parse_rotation_space(space);
-        if (!s) return tools::usage_error("--space must be world, model, parent or local, not '" + space + "'");
-        options.space = *s;
-        if (at_option->count()) options.at_s = at_s;
-        if (duration_option->count()) options.duration_s = duration_s;
-        auto p = tools::play_info_from(play, PlayMode::kAction);
-        if (!p) return p.error();
-        options.play = *p;
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = fk_rotate(*doc, options);
-        if (!report) return report.error();
-        char line[256];
-        std::snprintf(line, sizeof line, "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s", report->animation,
-                      report->label.c_str(), options.angle_deg, rotation_space_name(options.space), report->keys, report->duration_s);
-        ctx.info(line);
-        return ctx.write_output(std::move(*doc));
+        ANIM_TRY_ASSIGN(options.axis, tools::parse_vec3(axis, "--axis"));
+        ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
+        return ctx.transform([&](Document& doc) { return fk_rotate(doc, options); }, [&](const FkRotateReport& report) {
+          char line[256];
+          std::snprintf(line, sizeof line, "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s", report.animation,
+                        report.label.c_str(), options.angle_deg, rotation_space_name(options.space), report.keys, report.duration_s);
+          ctx.info(line);
+        });
       });
 }

@@ -1,10 +1,4 @@
 // ik-solve: write an action that moves a joint chain until the effector reaches a target (CCD).
-#include <climits>
-#include <cmath>
-#include <cstdio>
-#include <limits>
-#include <tuple>
-
 #include "libanim/ops/ik_solve.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
@@ -41,30 +35,29 @@ int main(int argc, char** argv) {
       "Bounds: --keys and the frames of a moving target at most 4194304, --max-iter at most 100000.",
       "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb"};
   IkSolveOptions options;
-  std::string target, target_track, target_space = "world", order = "oldest-first", chain = "auto", max_iter = "auto",
-                                    limits, report_file;
-  double at_s = 0, duration_s = 0, tolerance = 0;
+  std::string target, target_track, chain = "auto", max_iter = "auto", limits, report_file;
   bool strict = false;
   tools::PlayOptions play;
-  CLI::Option *at_option = nullptr, *duration_option = nullptr, *tolerance_option = nullptr;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
         app.add_option("--effector", options.effector, "the node that must reach the target: name, or index when no node has that name")->required();
         app.add_option("--target", target, "X,Y,Z target position");
-        app.add_option("--target-space", target_space, "world | model: the frame of --target and --target-track")->capture_default_str();
+        tools::add_choice(app, "--target-space", options.target_space, {{"world", TargetSpace::kWorld}, {"model", TargetSpace::kModel}},
+                          "world | model: the frame of --target and --target-track");
         app.add_option("--target-track", target_track, "FILE.json: a moving target, times and positions");
         app.add_option("--target-node", options.target_node, "a node (name or index) moved by --anim: its position is the moving target");
-        app.add_option("--order", order, "oldest-first (the paper) | tip-first (classic CCD)")->capture_default_str();
+        tools::add_choice(app, "--order", options.order, {{"oldest-first", CcdOrder::kOldestFirst}, {"tip-first", CcdOrder::kTipFirst}},
+                          "oldest-first (the paper) | tip-first (classic CCD)");
         app.add_option("--clamp", options.clamp_deg, "largest turn of a bone per iteration, degrees in (0, 180]")->capture_default_str();
         app.add_option("--chain", chain, "N (bones above the effector that turn, >= 1) | auto")->capture_default_str();
         app.add_option("--max-iter", max_iter, "N (iterations per solve, 1..100000) | auto")->capture_default_str();
-        tolerance_option = app.add_option("--tolerance", tolerance, "reach distance in world units (> 0); default 1e-3 of the model's size")->default_str("auto");
+        app.add_option("--tolerance", options.tolerance, "reach distance in world units (> 0); default 1e-3 of the model's size")->default_str("auto");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
         app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
-        at_option = app.add_option("--at", at_s, "time in seconds of the --anim pose (default 0; fixed target only)");
+        app.add_option("--at", options.at_s, "time in seconds of the --anim pose (default 0; fixed target only)");
         app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")->capture_default_str();
-        duration_option = app.add_option("--duration", duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
+        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
         app.add_option("--keys", options.keys, "keys of a fixed-target animation (>= 2)")->capture_default_str();
         app.add_option("--fps", options.fps, "frames per second of a moving-target bake (> 0)")->capture_default_str();
         app.add_option("--name", options.name, "name of the new animation (default: 'IK EFFECTOR')");
@@ -74,55 +67,28 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         if (!target.empty()) {
-          auto t = tools::parse_numbers(target, 3, "--target");
-          if (!t) return t.error();
-          for (const double v : *t)
-            if (std::fabs(v) > std::numeric_limits<float>::max()) return tools::usage_error("--target must be within float range");
-          options.target = glm::vec3((*t)[0], (*t)[1], (*t)[2]);
+          ANIM_TRY_ASSIGN(options.target, tools::parse_vec3(target, "--target"));
         }
-        if (target_space != "world" && target_space != "model")
-          return tools::usage_error("--target-space must be world or model, not '" + target_space + "'");
-        options.target_space = target_space == "model" ? TargetSpace::kModel : TargetSpace::kWorld;
-        if (order != "oldest-first" && order != "tip-first")
-          return tools::usage_error("--order must be oldest-first or tip-first, not '" + order + "'");
-        options.order = order == "tip-first" ? CcdOrder::kTipFirst : CcdOrder::kOldestFirst;
-        for (auto [text, value, option] : {std::tuple{&chain, &options.chain, "--chain"}, std::tuple{&max_iter, &options.max_iterations, "--max-iter"}}) {
-          if (*text == "auto") continue;
-          auto n = tools::parse_number(*text, option);
-          // Range first: converting a double beyond int's range is undefined.
-          if (!n || *n < 1 || *n > INT_MAX || *n != std::floor(*n))
-            return tools::usage_error(std::string(option) + " must be a whole number >= 1 or auto, not '" + *text + "'");
-          *value = static_cast<int>(*n);
-        }
-        if (at_option->count()) options.at_s = at_s;
-        if (duration_option->count()) options.duration_s = duration_s;
-        if (tolerance_option->count()) options.tolerance = tolerance;
-        auto p = tools::play_info_from(play, PlayMode::kAction);
-        if (!p) return p.error();
-        options.play = *p;
+        ANIM_TRY_ASSIGN(options.chain, tools::parse_count_or_auto(chain, "--chain"));
+        ANIM_TRY_ASSIGN(options.max_iterations, tools::parse_count_or_auto(max_iter, "--max-iter"));
+        ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         if (!limits.empty()) {
-          auto bytes = tools::read_option_file(limits);
-          if (!bytes) return bytes.error();
-          options.limits_text = std::string(bytes->begin(), bytes->end());
+          ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(limits));
+          options.limits_text = std::string(bytes.begin(), bytes.end());
           options.limits_file = limits;
         }
         if (!target_track.empty()) {
-          auto bytes = tools::read_option_file(target_track);
-          if (!bytes) return bytes.error();
-          auto track = parse_target_track(std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()), target_track);
-          if (!track) return track.error();
-          options.target_track = std::move(*track);
+          ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(target_track));
+          ANIM_TRY_ASSIGN(options.target_track,
+                          parse_target_track(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), target_track));
         }
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = ik_solve(*doc, options);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w);
-        ctx.info(ik_report_line(*report));
-        if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, ik_report_json(*report)));
-        // A miss is never silent: a warning, or with --strict the one error line.
-        if (!report->reached && strict) return make_error(ErrorCode::kBadInput, report->miss + " (--strict)");
-        if (!report->reached) ctx.warn(report->miss);
-        return ctx.write_output(std::move(*doc));
+        return ctx.transform([&](Document& doc) { return ik_solve(doc, options); }, [&](const IkSolveReport& report) -> Result<void> {
+          ctx.info(ik_report_line(report));
+          if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, ik_report_json(report)));
+          // A miss is never silent: a warning, or with --strict the one error line.
+          if (!report.reached && strict) return bad_input_error(report.miss + " (--strict)");
+          if (!report.reached) ctx.warn(report.miss);
+          return {};
+        });
       });
 }

@@ -1,5 +1,6 @@
 // track-concat: one glTF animation that plays A, then B, then C (or their keys interleaved).
 #include <deque>
+#include <optional>
 
 #include "libanim/ops/concat.h"
 #include "tools/common/play_options.h"
@@ -33,7 +34,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> then;
   std::vector<std::string> then_files;
   bool interleave = false;
-  std::string prefer = "later";
+  std::optional<Prefer> prefer;
   tools::PlayOptions play;
   CLI::App* cli = nullptr;
   return tools::run_tool(
@@ -47,20 +48,18 @@ int main(int argc, char** argv) {
         app.add_option("--gap", options.gap_s, "seconds between one animation's end and the next's start (>= 0)")
             ->capture_default_str();
         app.add_flag("--interleave", interleave, "merge the keys on one timeline instead of appending in time");
-        app.add_option("--prefer", prefer, "later | first: whose key stays at equal times with --interleave")
-            ->capture_default_str();
+        tools::add_choice(app, "--prefer", prefer, {{"later", Prefer::kLater}, {"first", Prefer::kFirst}},
+                          "later | first: whose key stays at equal times with --interleave")
+            ->default_str("later");
         app.add_option("--name", options.name, "write the result as a new animation of this name (default: replace A)");
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
         options.mode = interleave ? ConcatMode::kInterleave : ConcatMode::kAppend;
-        if (prefer != "later" && prefer != "first") return tools::usage_error("--prefer must be later or first, not '" + prefer + "'");
-        if (cli->count("--prefer") && !interleave) return tools::usage_error("--prefer applies to --interleave only");
-        options.prefer = prefer == "first" ? Prefer::kFirst : Prefer::kLater;
+        if (prefer && !interleave) return usage_error("--prefer applies to --interleave only");
+        options.prefer = prefer.value_or(Prefer::kLater);
         if (cli->count("--mode") || cli->count("--weight")) {
-          auto p = tools::play_info_from(play, PlayMode::kAction);
-          if (!p) return p.error();
-          options.play = *p;
+          ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         }
         // Parts in command-line order, whichever of the two options names them.
         std::deque<Document> others;
@@ -69,19 +68,14 @@ int main(int argc, char** argv) {
           if (o->get_name() == "--then") {
             options.then.push_back({then[next_then++], nullptr, ""});
           } else if (o->get_name() == "--then-file") {
-            const auto [path, anim] = split_file_animation(then_files[next_file++]);
-            auto other = ctx.read_other(path);
-            if (!other) return other.error();
-            others.push_back(std::move(*other));
-            options.then.push_back({anim, &others.back(), "'" + path + "'"});
+            const tools::FileAnimation part = tools::parse_file_animation(then_files[next_file++]);
+            ANIM_TRY_ASSIGN(Document other, ctx.read_other(part.path));
+            others.push_back(std::move(other));
+            options.then.push_back({part.animation, &others.back(), "'" + part.path + "'"});
           }
         }
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = concat(*doc, options);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w);
-        ctx.info("animation #" + std::to_string(report->animation) + ": duration " + std::to_string(report->duration_s) + " s");
-        return ctx.write_output(std::move(*doc));
+        return ctx.transform([&](Document& doc) { return concat(doc, options); }, [&](const ConcatReport& report) {
+          ctx.info("animation #" + std::to_string(report.animation) + ": duration " + std::to_string(report.duration_s) + " s");
+        });
       });
 }

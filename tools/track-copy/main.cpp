@@ -39,26 +39,18 @@ int main(int argc, char** argv) {
       [&](tools::Context& ctx) -> Result<void> {
         if (options.joints.empty()) options.joints.push_back("*");
         if (cli->count("--from") && !from_file.empty())
-          return tools::usage_error("--from and --from-file cannot be combined: use --from-file FILE:ANIM");
+          return usage_error("--from and --from-file cannot be combined: use --from-file FILE:ANIM");
         if (cli->count("--mode") || cli->count("--weight")) {
-          auto p = tools::play_info_from(play, PlayMode::kAction);
-          if (!p) return p.error();
-          options.play = *p;
+          ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         }
         std::optional<Document> other;
         if (!from_file.empty()) {
-          const auto [path, anim] = split_file_animation(from_file);
-          auto read = ctx.read_other(path);
-          if (!read) return read.error();
-          other = std::move(*read);
-          options.from = {anim, &*other, "'" + path + "'"};
+          const tools::FileAnimation source = tools::parse_file_animation(from_file);
+          ANIM_TRY_ASSIGN(other, ctx.read_other(source.path));
+          options.from = {source.animation, &*other, "'" + source.path + "'"};
         }
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = copy_tracks(*doc, options);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w);
-        ctx.info(std::to_string(report->tracks) + " tracks copied into animation #" + std::to_string(report->animation));
-        return ctx.write_output(std::move(*doc));
+        return ctx.transform([&](Document& doc) { return copy_tracks(doc, options); }, [&](const CopyReport& report) {
+          ctx.info(std::to_string(report.tracks) + " tracks copied into animation #" + std::to_string(report.animation));
+        });
       });
 }

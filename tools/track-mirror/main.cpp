@@ -1,4 +1,6 @@
 // track-mirror: make a glTF animation a cycle (mirrored in time, or closed), or mirror it left/right.
+#include <optional>
+
 #include "libanim/ops/mirror.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
@@ -35,8 +37,8 @@ int main(int argc, char** argv) {
       "track-mirror --anim Walk --left-right --name WalkMirrored walker.glb | anim-info --text"};
   MirrorOptions options;
   bool left_right = false;
-  double close_s = 0;
-  std::string plane = "x";
+  std::optional<double> close_s;
+  std::optional<MirrorPlane> plane;
   std::vector<std::string> pairs;
   tools::PlayOptions play;
   CLI::App* cli = nullptr;
@@ -49,7 +51,9 @@ int main(int argc, char** argv) {
         app.add_option("--joints", options.joints, "GLOB: only the tracks of matching joints (repeatable; default: all)")
             ->allow_extra_args(false);
         app.add_flag("--left-right", left_right, "mirror poses across a plane, swapping left and right joints");
-        app.add_option("--plane", plane, "x | y | z: normal of the mirror plane for --left-right")->capture_default_str();
+        tools::add_choice(app, "--plane", plane, {{"x", MirrorPlane::kX}, {"y", MirrorPlane::kY}, {"z", MirrorPlane::kZ}},
+                          "x | y | z: normal of the mirror plane for --left-right")
+            ->default_str("x");
         app.add_option("--pair", pairs,
                        "A=B partner joints (names or node indices), or a name pattern 'L_*=R_*' (repeatable)")
             ->allow_extra_args(false);
@@ -57,31 +61,22 @@ int main(int argc, char** argv) {
         tools::add_play_options(app, play, PlayMode::kCycle);
       },
       [&](tools::Context& ctx) -> Result<void> {
-        if (left_right && cli->count("--close")) return tools::usage_error("--close and --left-right cannot be combined");
-        if (!left_right && (cli->count("--plane") || cli->count("--pair")))
-          return tools::usage_error("--plane and --pair apply to --left-right only");
-        options.mode = left_right ? MirrorMode::kLeftRight : cli->count("--close") ? MirrorMode::kClose : MirrorMode::kTime;
-        options.close_s = close_s;
-        if (plane != "x" && plane != "y" && plane != "z") return tools::usage_error("--plane must be x, y or z, not '" + plane + "'");
-        options.plane = plane == "x" ? MirrorPlane::kX : plane == "y" ? MirrorPlane::kY : MirrorPlane::kZ;
+        if (left_right && close_s) return usage_error("--close and --left-right cannot be combined");
+        if (!left_right && (plane || !pairs.empty())) return usage_error("--plane and --pair apply to --left-right only");
+        options.mode = left_right ? MirrorMode::kLeftRight : close_s ? MirrorMode::kClose : MirrorMode::kTime;
+        options.close_s = close_s.value_or(0);
+        options.plane = plane.value_or(MirrorPlane::kX);
         for (const std::string& text : pairs) {
-          auto rule = parse_pair_rule(text);
-          if (!rule) return rule.error();
-          options.pairs.push_back(*rule);
+          ANIM_TRY_ASSIGN(const PairRule rule, tools::parse_pair_rule(text));
+          options.pairs.push_back(rule);
         }
         if (cli->count("--mode") || cli->count("--weight")) {
-          auto p = tools::play_info_from(play, left_right ? PlayMode::kAction : PlayMode::kCycle);
-          if (!p) return p.error();
-          options.play = *p;
+          ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, left_right ? PlayMode::kAction : PlayMode::kCycle));
         }
-        auto doc = ctx.read_input();
-        if (!doc) return doc.error();
-        auto report = mirror(*doc, options);
-        if (!report) return report.error();
-        for (const auto& w : report->warnings) ctx.warn(w);
-        ctx.info("animation #" + std::to_string(report->animation) + ": " + std::to_string(report->tracks) +
-                 " tracks written, duration " + std::to_string(report->duration_s) + " s" +
-                 (left_right ? ", " + std::to_string(report->pairs) + " joints with a partner" : ""));
-        return ctx.write_output(std::move(*doc));
+        return ctx.transform([&](Document& doc) { return mirror(doc, options); }, [&](const MirrorReport& report) {
+          ctx.info("animation #" + std::to_string(report.animation) + ": " + std::to_string(report.tracks) +
+                   " tracks written, duration " + std::to_string(report.duration_s) + " s" +
+                   (left_right ? ", " + std::to_string(report.pairs) + " joints with a partner" : ""));
+        });
       });
 }
