@@ -3,7 +3,8 @@
 // Invariants of a SkinnedPrimitive read here: every per-vertex array holds vertex_count elements
 // (normals 3, tangents 4, morph targets 3 floats each; a target without NORMAL or TANGENT reads as
 // zeros when the base has them), joints and weights hold per_vertex entries per vertex
-// (JOINTS_0/WEIGHTS_0 first, then set 1), and a Draco primitive has no morph targets.
+// (JOINTS_0/WEIGHTS_0 first, then set 1; zeros for a morph-only read), and a Draco primitive has
+// no morph targets.
 #pragma once
 
 #include <cstddef>
