@@ -124,15 +124,13 @@ Clip keep_unjoined(const Clip& a, Clip joined, const std::vector<bool>& joints, 
 }  // namespace
 
 Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
-  if (options.then.empty()) return make_error(ErrorCode::kUsage, "nothing to concatenate: give --then B or --then-file FILE[:ANIM]");
+  if (options.then.empty()) return usage_error("nothing to concatenate: give --then B or --then-file FILE[:ANIM]");
   if (!std::isfinite(options.gap_s) || options.gap_s < 0)
-    return make_error(ErrorCode::kUsage, "--gap must be a finite number of seconds >= 0");
+    return usage_error("--gap must be a finite number of seconds >= 0");
   if (options.mode == ConcatMode::kInterleave && options.gap_s != 0)
-    return make_error(ErrorCode::kUsage, "--gap applies to appending in time, not to --interleave");
+    return usage_error("--gap applies to appending in time, not to --interleave");
   ConcatReport report;
-  auto first = resolve_animation(doc, options.animation, "--anim");
-  if (!first) return first.error();
-  const int a_index = *first;
+  ANIM_TRY_ASSIGN(const int a_index, resolve_animation(doc, options.animation, "--anim"));
   const bool in_place = options.name.empty();
   std::vector<Part> parts;
   double part_keys = 0;  // keys held by the parts so far: repeating --then must not copy without bound
@@ -169,8 +167,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
     }
     parts.push_back(std::move(part));
   }
-  auto tree = read_node_tree(doc);
-  if (!tree) return tree.error();
+  ANIM_TRY_ASSIGN(const NodeTree tree, read_node_tree(doc));
 
   // Every (node, path) in order of first appearance, with each part's channel on it (-1: none).
   using Target = std::pair<int, TrackPath>;
@@ -271,7 +268,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
         piece.end_s = span_end[p];
         pieces.push_back(piece);
       }
-      joined = concat_tracks(pieces, rest_value(doc, *tree, target.first, target.second, any->width), any->kind);
+      joined = concat_tracks(pieces, rest_value(doc, tree, target.first, target.second, any->width), any->kind);
     } else {
       std::vector<const Track*> tracks;
       for (std::size_t p = 0; p < parts.size(); ++p)
@@ -300,7 +297,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
     out = keep_unjoined(a_whole, std::move(out), joints, in_place, parts[0].label, report.warnings);
   }
   if (out.channels.empty())
-    return make_error(ErrorCode::kBadInput, "the animations have no channels to concatenate", where);
+    return bad_input_error("the animations have no channels to concatenate", where);
   if (in_place) {
     write_clip(doc, a_index, out);
     report.animation = a_index;

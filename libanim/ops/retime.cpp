@@ -15,7 +15,7 @@ namespace {
 
 Result<void> check_positive(const std::optional<double>& v, const char* option) {
   if (v && !(std::isfinite(*v) && *v > 0))
-    return make_error(ErrorCode::kUsage, std::string(option) + " must be a positive finite number, not " + std::to_string(*v));
+    return usage_error(std::string(option) + " must be a positive finite number, not " + std::to_string(*v));
   return {};
 }
 
@@ -23,12 +23,12 @@ Result<void> check_options(const RetimeOptions& o) {
   ANIM_TRY(check_positive(o.scale, "--scale"));
   ANIM_TRY(check_positive(o.duration_s, "--duration"));
   ANIM_TRY(check_positive(o.fps, "--fps"));
-  if (o.scale && o.duration_s) return make_error(ErrorCode::kUsage, "--scale and --duration cannot be combined");
+  if (o.scale && o.duration_s) return usage_error("--scale and --duration cannot be combined");
   if (o.trim_from_s.has_value() != o.trim_to_s.has_value())
-    return make_error(ErrorCode::kUsage, "--trim needs both FROM and TO");
+    return usage_error("--trim needs both FROM and TO");
   if (o.trim_from_s && !(*o.trim_from_s < *o.trim_to_s))
-    return make_error(ErrorCode::kUsage, "--trim FROM must be less than TO");
-  if (o.trim_from_s && *o.trim_from_s < 0) return make_error(ErrorCode::kUsage, "--trim FROM cannot be negative");
+    return usage_error("--trim FROM must be less than TO");
+  if (o.trim_from_s && *o.trim_from_s < 0) return usage_error("--trim FROM cannot be negative");
   return {};
 }
 
@@ -36,7 +36,7 @@ Result<void> check_options(const RetimeOptions& o) {
 Result<void> check_retimed(const Clip& clip, const std::string& where) {
   for (const Track& track : clip.tracks)
     if (auto valid = validate_track(track); !valid)
-      return make_error(ErrorCode::kUsage, "the retimed keys are not valid glTF: " + valid.error().message, where);
+      return usage_error("the retimed keys are not valid glTF: " + valid.error().message, where);
   return {};
 }
 
@@ -44,8 +44,7 @@ Result<void> check_retimed(const Clip& clip, const std::string& where) {
 
 Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
   ANIM_TRY(check_options(options));
-  auto selected = select_animations(doc, options.animation);
-  if (!selected) return selected.error();
+  ANIM_TRY_ASSIGN(const std::vector<int> selected, select_animations(doc, options.animation));
   std::vector<bool> joints;  // the nodes whose tracks are edited (empty: every track)
   if (!options.joints.empty()) {
     ANIM_TRY_ASSIGN(auto matched, match_joints(doc, options.joints, "`joints`"));
@@ -53,16 +52,15 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
   }
   RetimeReport report;
   double total_keys = 0;  // resampled keys over every selected animation so far
-  for (const int index : *selected) {
+  for (const int index : selected) {
     const std::string where = pointer_to("animations", index);
-    auto whole = read_clip(doc, index);
-    if (!whole) return whole.error();
+    ANIM_TRY_ASSIGN(Clip whole, read_clip(doc, index));
     std::optional<Clip> part;  // with `joints`: their tracks, edited as one clip
     if (!joints.empty()) {
-      part = select_channels(*whole, joints);
+      part = select_channels(whole, joints);
       if (part->channels.empty()) continue;
     }
-    Clip* clip = part ? &*part : &*whole;
+    Clip* clip = part ? &*part : &whole;
     const double input_duration = clip->duration_s();
     if (options.trim_from_s) {
       // The range is clamped to the clip (with --anim all, clips differ in length), but time FROM
@@ -115,9 +113,9 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
       entry.max_rotation_error_rad = error->max_rotation_error_rad;
     }
     ANIM_TRY(check_retimed(*clip, where));
-    if (part) merge_channels(*whole, *part, joints);
-    entry.duration_s = whole->duration_s();
-    write_clip(doc, index, *whole);
+    if (part) merge_channels(whole, *part, joints);
+    entry.duration_s = whole.duration_s();
+    write_clip(doc, index, whole);
     report.animations.push_back(entry);
   }
   if (!joints.empty() && report.animations.empty())

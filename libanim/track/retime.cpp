@@ -264,7 +264,7 @@ void shift_time(Clip& clip, double d) {
 
 Result<void> set_duration(Clip& clip, double duration_s) {
   if (!std::isfinite(duration_s) || !(duration_s > 0.0))
-    return make_error(ErrorCode::kUsage, "duration " + format_s(duration_s) + " is not positive and finite");
+    return usage_error("duration " + format_s(duration_s) + " is not positive and finite");
   const double start = clip.start_s();
   const double end = clip.end_s();
   if (!(end > start))
@@ -274,7 +274,7 @@ Result<void> set_duration(Clip& clip, double duration_s) {
   // Compared in double: a double beyond float range has no float value to test.
   if (!(std::fabs(start * k) <= std::numeric_limits<float>::max()) ||
       !(std::fabs(end * k) <= std::numeric_limits<float>::max()))
-    return make_error(ErrorCode::kUsage, "a duration of " + format_s(duration_s) + " takes the key times beyond float range");
+    return usage_error("a duration of " + format_s(duration_s) + " takes the key times beyond float range");
   scale_time(clip, k);
   return {};
 }
@@ -362,7 +362,7 @@ Result<void> trim(Clip& clip, double from_s, double to_s) {
   const float start = clip.start_s();
   const float end = clip.end_s();
   if (from < start || to > end)
-    return make_error(ErrorCode::kUsage, "trim range [" + format_s(from_s) + ", " + format_s(to_s) +
+    return usage_error("trim range [" + format_s(from_s) + ", " + format_s(to_s) +
                                              "] is not inside the clip's [" + format_s(start) + ", " +
                                              format_s(end) + "]");
   for (Track& track : clip.tracks)

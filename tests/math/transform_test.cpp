@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -22,7 +23,7 @@ using test::vec_near;
 
 constexpr unsigned kSeed = 20240611u;
 constexpr int kCases = 2000;
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = std::numbers::pi_v<float>;
 
 glm::quat random_rotation(std::mt19937& rng) {
   std::normal_distribution<float> g(0.0f, 1.0f);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ using test::kLooseTolerance;
 using test::kPositionTolerance_m;
 using test::mat_near;
 
-constexpr float kPi = 3.14159265358979f;
+constexpr float kPi = std::numbers::pi_v<float>;
 
 Transform offset(float x, float y, float z) {
   Transform t;
