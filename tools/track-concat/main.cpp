@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
                           "later | first: whose key stays at equal times with --interleave")
             ->default_str("later");
         app.add_option("--name", options.name, "write the result as a new animation of this name (default: replace A)");
+        app.add_option("--joints", options.joints,
+                       "GLOB: join only these joints' tracks, the others stay A's (repeatable; * ? [abc], or a node index)");
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
