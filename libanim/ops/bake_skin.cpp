@@ -16,6 +16,7 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "libanim/gltf/skinned_primitive.h"
+#include "libanim/track/frame_grid.h"
 
 namespace anim {
 namespace {
@@ -182,10 +183,9 @@ Result<std::vector<float>> frame_grid(const BakeSkinOptions& options, const Bake
                            " s would bake " + number_text(steps_d + 1) + " frames, more than the " +
                            std::to_string(kMaxKeysPerTrack) + " keys a track may have; lower --fps or bake --time instants",
                        pointer_to("animations", b.animation));
+  // The one grid of every fps option (track/frame_grid.h): the exact end is always the last frame.
   std::vector<float> times;
-  const auto steps = static_cast<std::size_t>(steps_d);
-  for (std::size_t k = 0; k <= steps; ++k) times.push_back(static_cast<float>(start + k / options.fps));
-  if (times.back() < end - 1e-6) times.push_back(static_cast<float>(end));
+  for (const double t : frame_times(start, end, options.fps)) times.push_back(static_cast<float>(t));
   return times;
 }
 
