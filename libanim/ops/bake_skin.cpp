@@ -39,15 +39,15 @@ std::string bytes_text(double bytes) {
 Result<void> check_options(const BakeSkinOptions& o) {
   if (o.mode == BakeMode::kFrames) {
     if (!(std::isfinite(o.fps) && o.fps > 0 && o.fps <= 1000))
-      return usage_error("--fps must be a number in (0, 1000], not " + std::to_string(o.fps));
-    if (o.animation.empty()) return usage_error("--frames needs --anim (the animation to bake)");
-    if (o.time_s) return usage_error("--frames bakes the whole animation: it cannot take --time");
-    if (o.draco) return usage_error("--draco cannot compress --frames output (Draco reorders vertices, morph targets are not compressed)");
+      return usage_error("`fps` must be a number in (0, 1000], not " + std::to_string(o.fps));
+    if (o.animation.empty()) return usage_error("`frames` needs `animation` (the animation to bake)");
+    if (o.time_s) return usage_error("`frames` bakes the whole animation: it cannot take `time_s`");
+    if (o.draco) return usage_error("`draco` cannot compress `frames` output (Draco reorders vertices, morph targets are not compressed)");
   }
-  if (o.time_s && o.animation.empty()) return usage_error("--time needs --anim (without it the rest pose is baked)");
-  if (o.time_s && !std::isfinite(*o.time_s)) return usage_error("--time must be a finite number");
+  if (o.time_s && o.animation.empty()) return usage_error("`time_s` needs `animation` (without it the rest pose is baked)");
+  if (o.time_s && !std::isfinite(*o.time_s)) return usage_error("`time_s` must be a finite number");
   if (o.threads < 0 || o.threads > kMaxBakeThreads)
-    return usage_error("--threads must be 0 (all cores) to " + std::to_string(kMaxBakeThreads) + ", not " +
+    return usage_error("`threads` must be 0 (all cores) to " + std::to_string(kMaxBakeThreads) + ", not " +
                        std::to_string(o.threads));
   return {};
 }
@@ -106,7 +106,7 @@ Result<std::optional<NodeBake>> select_node(const Document& doc, const BakeSkinO
   if (!skinned && options.mode == BakeMode::kFrames) {
     // Its weights animation is already vertex animation that every viewer plays: kept.
     report.warnings.push_back({"mesh " + shown + " has morph targets and no skin: its weights animation is already "
-                               "vertex animation, so --frames keeps it as it is",
+                               "vertex animation, so `frames` keeps it as it is",
                                where, {}});
     return std::optional<NodeBake>{};
   }
@@ -163,7 +163,7 @@ float instant_time(const BakeSkinOptions& options, const BakeTimes& b, BakeSkinR
     if (t < lo || t > hi) {
       const double clamped = std::clamp(t, lo, hi);
       char text[200];
-      std::snprintf(text, sizeof text, "--time %.6g s is outside the animation (%.6g s to %.6g s): clamped, baking %.6g s",
+      std::snprintf(text, sizeof text, "`time_s` %.6g s is outside the animation (%.6g s to %.6g s): clamped, baking %.6g s",
                     t, lo, hi, clamped);
       report.warnings.push_back({text, pointer_to("animations", b.animation), {}});
       t = clamped;
@@ -179,9 +179,9 @@ Result<std::vector<float>> frame_grid(const BakeSkinOptions& options, const Bake
   // 3e38 s); the rest of the work is checked once the meshes are read.
   const double steps_d = std::floor((end - start) * options.fps + 1e-6);
   if (!(steps_d + 2 <= static_cast<double>(kMaxKeysPerTrack)))
-    return usage_error("--frames at " + number_text(options.fps) + " fps over " + number_text(end - start) +
+    return usage_error("`frames` at " + number_text(options.fps) + " fps over " + number_text(end - start) +
                            " s would bake " + number_text(steps_d + 1) + " frames, more than the " +
-                           std::to_string(kMaxKeysPerTrack) + " keys a track may have; lower --fps or bake --time instants",
+                           std::to_string(kMaxKeysPerTrack) + " keys a track may have; lower `fps` or bake `time_s` instants",
                        pointer_to("animations", b.animation));
   // The one grid of every fps option (track/frame_grid.h): the exact end is always the last frame.
   std::vector<float> times;
@@ -294,11 +294,11 @@ Result<void> check_work(const std::vector<NodeBake>& bakes, const BakeInputs& in
   if (work > static_cast<double>(kMaxBakeVertexWork))
     return usage_error("the bake would make " + number_text(work) + " vertex updates (" + what +
                        ", morph targets included), more than the " + number_text(double(kMaxBakeVertexWork)) +
-                       " a bake may do; lower --fps or bake --time instants");
+                       " a bake may do; lower `fps` or bake `time_s` instants");
   if (bytes > static_cast<double>(kMaxBakeBytes))
-    return usage_error("--frames would write " + bytes_text(bytes) + " of morph targets and weights (" + what +
+    return usage_error("`frames` would write " + bytes_text(bytes) + " of morph targets and weights (" + what +
                        "), more than the " + bytes_text(double(kMaxBakeBytes)) +
-                       " a bake may write; lower --fps or bake --time instants");
+                       " a bake may write; lower `fps` or bake `time_s` instants");
   return {};
 }
 
@@ -419,7 +419,7 @@ Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, cons
     if (options.draco) {
       const std::string where = primitive_pointer(bake.mesh, p);
       if (prim_json.value("mode", 4) != 4)
-        return unsupported_error("--draco compresses triangle lists only (mode 4)", where + "/mode");
+        return unsupported_error("`draco` compresses triangle lists only (mode 4)", where + "/mode");
       ANIM_TRY_ASSIGN(mesh["primitives"][p], write_draco_primitive(doc, prim_json, prims[p], first, *options.draco, where));
       continue;
     }

@@ -47,10 +47,10 @@ struct BakeSkinReport {
 };
 
 // Bakes the selected skinned nodes, and the nodes whose mesh has morph targets and no skin (by
-// their weights alone, in the node's space; --frames keeps those as they are, with a warning: their
+// their weights alone, in the node's space; kFrames keeps those as they are, with a warning: their
 // weights animation already is vertex animation). Errors: kUsage for option values (fps, threads,
-// --time without an animation, --frames without one, --draco with --frames, an unknown animation
-// or mesh name) and for --frames asking for more than kMaxKeysPerTrack frames, kMaxBakeVertexWork
+// time_s without an animation, kFrames without one, draco with kFrames, an unknown animation or
+// mesh name) and for kFrames asking for more than kMaxKeysPerTrack frames, kMaxBakeVertexWork
 // vertex updates or kMaxBakeBytes of output (the estimate in the message, checked before anything
 // is allocated); kBadInput for a joint index out of range, an accessor reference past the end or
 // of the wrong type, influences or targets whose counts differ from POSITION's, a non-finite morph
@@ -58,7 +58,9 @@ struct BakeSkinReport {
 // nothing to bake (no skin, no morph targets), Draco output of non-triangle primitives or Draco
 // primitives with morph targets.
 // Warnings (in the report): a time outside the animation (clamped), vertices whose weights sum to 0
-// (they keep their unskinned position), morph-only meshes kept by --frames.
+// (they keep their unskinned position), morph-only meshes kept by kFrames.
+// Messages name option fields in backquotes (`fps`, `animation`, `time_s`, `draco`, `threads`;
+// `frames` stands for mode kFrames) for the tool to map to its flags.
 Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options);
 
 }  // namespace anim

@@ -359,7 +359,9 @@ TEST(BakeSkin, DropsSkinsAndInfluencesAndKeepsEverythingElse) {
     EXPECT_EQ(out.json[kept], original.json[kept]) << kept;
   EXPECT_EQ(out.image_bytes, original.image_bytes);
   for (std::size_t i = 0; i < original.json["nodes"].size(); ++i)
-    if (i != 2) EXPECT_EQ(out.json["nodes"][i], original.json["nodes"][i]) << i;
+    if (i != 2) {
+      EXPECT_EQ(out.json["nodes"][i], original.json["nodes"][i]) << i;
+    }
   Json node = out.json["nodes"][2], before = original.json["nodes"][2];
   before.erase("skin");
   EXPECT_EQ(node, before) << "the baked node keeps its transform and name";
@@ -660,7 +662,7 @@ TEST(BakeSkin, FramesThatAskForAbsurdWorkAreRefusedWithTheEstimate) {
     EXPECT_EQ(r.error().code, ErrorCode::kUsage) << r.error().message;
     EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
     EXPECT_NE(r.error().message.find("frames"), std::string::npos) << r.error().message;
-    EXPECT_NE(r.error().message.find("lower --fps"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("lower `fps` or bake `time_s` instants"), std::string::npos) << r.error().message;
     EXPECT_EQ(doc.json, before) << "a refused bake leaves the document as it was";
   }
 }
@@ -762,42 +764,53 @@ struct Rejection {
   std::function<void(Document&)> mutate;
   ErrorCode code;
   std::string pointer;
+  std::string message;  // a fragment only this rejection produces
   bool draco_output = false;
 };
 
 TEST(BakeSkin, EveryMalformedSkinOrMeshIsRejectedNamingWhere) {
   const char* plain = "RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
   const char* draco = "RiggedSimple/glTF-Draco/RiggedSimple.gltf";
+  for (const char* file : {plain, draco}) {
+    Document doc = load_asset(asset(file));
+    auto baseline = bake_skin(doc, BakeSkinOptions{});
+    ASSERT_TRUE(baseline) << file << " unchanged bakes: " << baseline.error().message;
+  }
   const std::string prim = "/meshes/0/primitives/0";
   auto attributes = [](Document& d) -> Json& { return d.json["meshes"][0]["primitives"][0]["attributes"]; };
   const std::vector<Rejection> cases = {
-      {"no POSITION", plain, [&](Document& d) { attributes(d).erase("POSITION"); }, ErrorCode::kBadInput, prim + "/attributes"},
-      {"no WEIGHTS_0", plain, [&](Document& d) { attributes(d).erase("WEIGHTS_0"); }, ErrorCode::kBadInput, prim + "/attributes"},
+      {"no POSITION", plain, [&](Document& d) { attributes(d).erase("POSITION"); }, ErrorCode::kBadInput, prim + "/attributes",
+       "a skinned primitive needs POSITION"},
+      {"no WEIGHTS_0", plain, [&](Document& d) { attributes(d).erase("WEIGHTS_0"); }, ErrorCode::kBadInput, prim + "/attributes",
+       "needs JOINTS_0 and WEIGHTS_0"},
       {"JOINTS_1 alone", plain, [&](Document& d) { attributes(d)["JOINTS_1"] = attributes(d)["JOINTS_0"]; },
-       ErrorCode::kBadInput, prim + "/attributes"},
+       ErrorCode::kBadInput, prim + "/attributes", "JOINTS_1 and WEIGHTS_1 must come together"},
       {"JOINTS_2", plain, [&](Document& d) { attributes(d)["JOINTS_2"] = attributes(d)["JOINTS_0"]; },
-       ErrorCode::kUnsupported, prim + "/attributes"},
+       ErrorCode::kUnsupported, prim + "/attributes", "more than 8 influences"},
       {"NORMAL count", plain, [&](Document& d) { attributes(d)["NORMAL"] = d.json["skins"][0]["inverseBindMatrices"]; },
-       ErrorCode::kBadInput, prim + "/attributes/NORMAL"},
+       ErrorCode::kBadInput, prim + "/attributes/NORMAL", "NORMAL must be a VEC3 accessor, not 'MAT4'"},
       {"WEIGHTS_0 count", plain,
        [&](Document& d) { attributes(d)["WEIGHTS_0"] = add_float_accessor(d, std::vector<float>(8, 0.25f), "VEC4", false); },
-       ErrorCode::kBadInput, prim + "/attributes/WEIGHTS_0"},
-      {"empty joints", plain, [](Document& d) { d.json["skins"][0]["joints"] = Json::array(); }, ErrorCode::kBadInput, "/skins/0"},
+       ErrorCode::kBadInput, prim + "/attributes/WEIGHTS_0", "WEIGHTS_0 holds 2 elements of 4"},
+      {"empty joints", plain, [](Document& d) { d.json["skins"][0]["joints"] = Json::array(); }, ErrorCode::kBadInput, "/skins/0",
+       "a non-empty 'joints' array"},
       {"joint not a node", plain, [](Document& d) { d.json["skins"][0]["joints"][0] = 999; }, ErrorCode::kBadInput,
-       "/skins/0/joints/0"},
+       "/skins/0/joints/0", "joint is not a node of this file"},
       {"IBM not MAT4", plain, [&](Document& d) { d.json["skins"][0]["inverseBindMatrices"] = attributes(d)["POSITION"]; },
-       ErrorCode::kBadInput, "/skins/0/inverseBindMatrices"},
+       ErrorCode::kBadInput, "/skins/0/inverseBindMatrices", "inverseBindMatrices must be a MAT4 accessor"},
       {"fewer IBMs than joints", plain, [](Document& d) { d.json["skins"][0]["joints"].push_back(0); }, ErrorCode::kBadInput,
-       "/skins/0/inverseBindMatrices"},
-      {"singular mesh node", plain, [](Document& d) { d.json["nodes"][2]["scale"] = {0, 1, 1}; }, ErrorCode::kBadInput, "/nodes/2"},
-      {"no primitives", plain, [](Document& d) { d.json["meshes"][0].erase("primitives"); }, ErrorCode::kBadInput, "/meshes/0"},
+       "/skins/0/inverseBindMatrices", "fewer inverse bind matrices than joints"},
+      {"singular mesh node", plain, [](Document& d) { d.json["nodes"][2]["scale"] = {0, 1, 1}; }, ErrorCode::kBadInput, "/nodes/2",
+       "global transform is singular"},
+      {"no primitives", plain, [](Document& d) { d.json["meshes"][0].erase("primitives"); }, ErrorCode::kBadInput, "/meshes/0",
+       "a mesh needs 'primitives'"},
       {"Draco with targets", draco,
        [](Document& d) { d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 0}}}); },
-       ErrorCode::kUnsupported, prim},
+       ErrorCode::kUnsupported, prim, "Draco-compressed primitives with morph targets"},
       {"attribute outside the Draco data", draco, [&](Document& d) { attributes(d)["TEXCOORD_5"] = attributes(d)["POSITION"]; },
-       ErrorCode::kUnsupported, prim + "/attributes/TEXCOORD_5"},
+       ErrorCode::kUnsupported, prim + "/attributes/TEXCOORD_5", "TEXCOORD_5 is not in the Draco data"},
       {"--draco on lines", plain, [](Document& d) { d.json["meshes"][0]["primitives"][0]["mode"] = 1; }, ErrorCode::kUnsupported,
-       prim + "/mode", true},
+       prim + "/mode", "compresses triangle lists only (mode 4)", true},
   };
   for (const Rejection& c : cases) {
     Document doc = load_asset(asset(c.file));
@@ -808,7 +821,7 @@ TEST(BakeSkin, EveryMalformedSkinOrMeshIsRejectedNamingWhere) {
     ASSERT_FALSE(r) << c.name;
     EXPECT_EQ(r.error().code, c.code) << c.name << ": " << r.error().message;
     EXPECT_EQ(r.error().pointer, c.pointer) << c.name << ": " << r.error().message;
-    EXPECT_FALSE(r.error().message.empty()) << c.name;
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << c.name << ": " << r.error().message;
   }
 }
 
@@ -821,31 +834,39 @@ TEST(BakeSkin, BadOptionsAreUsageErrors) {
     EXPECT_EQ(r.error().code, ErrorCode::kUsage) << mentions;
     EXPECT_NE(r.error().message.find(mentions), std::string::npos) << r.error().message;
   };
+  {
+    Document doc = original;
+    BakeSkinOptions baseline;
+    baseline.animation = "0";
+    baseline.mode = BakeMode::kFrames;
+    auto r = bake_skin(doc, baseline);
+    ASSERT_TRUE(r) << "the baseline options bake: " << r.error().message;
+  }
   BakeSkinOptions o;
   o.time_s = 1.0;
-  expect_usage(o, "--time needs --anim");
+  expect_usage(o, "`time_s` needs `animation`");
   o = {};
   o.mode = BakeMode::kFrames;
-  expect_usage(o, "--frames needs --anim");
+  expect_usage(o, "`frames` needs `animation`");
   o.animation = "0";
   o.fps = 0;
-  expect_usage(o, "--fps");
+  expect_usage(o, "`fps` must be a number in (0, 1000]");
   o.fps = 30;
   o.draco = DracoEncodeOptions{};
-  expect_usage(o, "--draco");
+  expect_usage(o, "`draco` cannot compress `frames` output");
   o.draco.reset();
   o.time_s = 1.0;
-  expect_usage(o, "--time");
+  expect_usage(o, "it cannot take `time_s`");
   o = {};
   o.animation = "NoSuchAnimation";
   expect_usage(o, "no animation");
   o = {};
   o.threads = 100000;
-  expect_usage(o, "--threads must be 0 (all cores) to 256");
+  expect_usage(o, "`threads` must be 0 (all cores) to 256");
   o = {};
   o.draco = DracoEncodeOptions{};
   o.draco->position_bits = 99;
-  expect_usage(o, "");
+  expect_usage(o, "position_bits is 99");
 }
 
 }  // namespace
