@@ -8,8 +8,8 @@
 namespace anim::tools {
 
 void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode) {
-  app.add_option("--mode", options.mode,
-                 std::string("cycle (loops) or action (plays once); default ") + play_mode_name(default_mode) +
+  add_choice(app, "--mode", options.mode, {{"cycle", PlayMode::kCycle}, {"action", PlayMode::kAction}},
+             std::string("cycle (loops) or action (plays once); default ") + play_mode_name(default_mode) +
                      "; stored in the animation's extras.anim_tools");
   app.add_option("--weight", options.weight,
                  "blend weight W > 0 that anim-mix gives this animation; default 4 for an action, 1 for a cycle "
@@ -18,12 +18,7 @@ void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode
 
 Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mode) {
   PlayInfo info;
-  info.mode = default_mode;
-  if (!options.mode.empty()) {
-    const auto mode = parse_play_mode(options.mode);
-    if (!mode) return usage_error("--mode must be cycle or action, not '" + options.mode + "'");
-    info.mode = *mode;
-  }
+  info.mode = options.mode.value_or(default_mode);
   info.weight = options.weight.value_or(default_weight(info.mode));
   if (!std::isfinite(info.weight) || info.weight <= 0) return usage_error("--weight must be a positive number");
   return info;

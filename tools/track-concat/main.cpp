@@ -53,14 +53,15 @@ int main(int argc, char** argv) {
             ->default_str("later");
         app.add_option("--name", options.name, "write the result as a new animation of this name (default: replace A)");
         app.add_option("--joints", options.joints,
-                       "GLOB: join only these joints' tracks, the others stay A's (repeatable; * ? [abc], or a node index)");
+                       "GLOB: join only these joints' tracks, the others stay A's (repeatable; * ? [abc], or a node index)")
+            ->allow_extra_args(false);
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
         options.mode = interleave ? ConcatMode::kInterleave : ConcatMode::kAppend;
         if (prefer && !interleave) return usage_error("--prefer applies to --interleave only");
         options.prefer = prefer.value_or(Prefer::kLater);
-        if (cli->count("--mode") || cli->count("--weight")) {
+        if (play.given()) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         }
         // Parts in command-line order, whichever of the two options names them.

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
         if (options.joints.empty()) options.joints.push_back("*");
         if (cli->count("--from") && !from_file.empty())
           return usage_error("--from and --from-file cannot be combined: use --from-file FILE:ANIM");
-        if (cli->count("--mode") || cli->count("--weight")) {
+        if (play.given()) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         }
         std::optional<Document> other;

@@ -41,11 +41,9 @@ int main(int argc, char** argv) {
   std::optional<MirrorPlane> plane;
   std::vector<std::string> pairs;
   tools::PlayOptions play;
-  CLI::App* cli = nullptr;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        cli = &app;
         app.add_option("--anim", options.animation, "animation name or index (default: the only one)");
         app.add_option("--close", close_s, "S > 0: close the cycle with keys back to the first over S seconds");
         app.add_option("--joints", options.joints, "GLOB: only the tracks of matching joints (repeatable; default: all)")
@@ -70,7 +68,7 @@ int main(int argc, char** argv) {
           ANIM_TRY_ASSIGN(const PairRule rule, tools::parse_pair_rule(text));
           options.pairs.push_back(rule);
         }
-        if (cli->count("--mode") || cli->count("--weight")) {
+        if (play.given()) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, left_right ? PlayMode::kAction : PlayMode::kCycle));
         }
         return ctx.transform([&](Document& doc) { return mirror(doc, options); }, [&](const MirrorReport& report) {
