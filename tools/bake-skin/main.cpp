@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
       "  --draco          compress the baked meshes (KHR_draco_mesh_compression); a Draco input\n"
       "                   decodes either way\n"
       "Everything else (other meshes, materials, textures, the animations) passes through.",
-      "bake-skin CesiumMan.glb --anim 0 --time 0.5 | anim-info"};
+      "bake-skin CesiumMan.glb --anim 0 --time 0.5 | anim-info",
+      {{"animation", "--anim"}, {"time_s", "--time"}}};
   BakeSkinOptions options;
   bool frames = false, all_meshes = false, draco = false;
   DracoEncodeOptions draco_options;
