@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
         app.add_option("--fps", options.fps, "resample at N keys per second (> 0)");
         app.add_option("--trim", trim, "FROM:TO in seconds, the part to keep");
         app.add_option("--joints", options.joints,
-                       "GLOB: edit only these joints' tracks (repeatable; * ? [abc], or a node index; default: all)");
+                       "GLOB: edit only these joints' tracks (repeatable; * ? [abc], or a node index; default: all)")
+            ->allow_extra_args(false);
       },
       [&](tools::Context& ctx) -> Result<void> {
         if (!trim.empty()) {
