@@ -1,5 +1,4 @@
 // fk-rotate's operation: an action in which one joint turns by a rotation and its children follow.
-// Also the pieces it shares with ik_solve: the start pose, hold tracks, writing an action.
 #pragma once
 
 #include <optional>
@@ -15,12 +14,9 @@
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/ops/common.h"
 
 namespace anim {
-
-inline constexpr double kDefaultSpeedRadPerS = 3.0;  // the paper's angular speed
-// Shortest animation written, so that key times stay strictly increasing when nothing turns.
-inline constexpr double kMinDurationS = 1.0 / 30.0;
 
 struct FkRotateOptions {
   std::string joint;               // node name, or index when no node has that name (node_names.h)
@@ -52,42 +48,5 @@ struct FkRotateReport {
 // 90 degrees) passes kMaxKeysPerTrack, or a duration beyond float range (both with the estimate). kUnsupported: the joint has a matrix
 // (glTF forbids animating it). kBadInput: malformed nodes or animation data.
 Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options);
-
-// ---- shared with ik_solve ----
-
-// The start pose: the rest pose, or animation `animation` sampled at at_s (default 0 s; kUsage when
-// negative, non-finite or beyond float range).
-struct StartPose {
-  NodeTree tree;
-  Pose pose;
-  int animation = -1;  // -1: the rest pose
-  Clip clip;           // that animation, when there is one
-};
-Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s);
-
-// The world frames of `node`'s parent and of the model frame (the parent of the root joint of the
-// first skin that holds the node; the scene itself when no skin does), for the given pose.
-JointFrames joint_frames(const Document& doc, const NodeTree& tree, const Pose& pose, int node);
-// World matrix of the model frame as above.
-glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pose, int node);
-// The topmost joint of the first skin holding `node` on its path to the root (`node` itself when it
-// is that joint); -1 when no skin holds it.
-int skin_root_above(const Document& doc, const NodeTree& tree, int node);
-
-
-// kUnsupported when the node has a "matrix" (an animated node must use TRS).
-Result<void> check_animatable(const Document& doc, int node);
-
-// The channels of `source` (translation, rotation, scale) held constant at the pose's values over
-// [0, end_s], except the (node, path) pairs in `skip`; appended to `out`.
-void add_hold_tracks(const Clip& source, const Pose& pose, float end_s,
-                     const std::set<std::pair<int, TrackPath>>& skip, Clip& out);
-
-// A LINEAR rotation track over the given times and unit quaternions (consecutive keys made to lie in
-// one hemisphere, so glTF's shortest-path slerp follows them).
-Track rotation_track(const std::vector<float>& times, const std::vector<glm::quat>& rotations);
-
-// Appends the clip as a new animation with the play info in its extras; returns its index.
-int append_action(Document& doc, const Clip& clip, const PlayInfo& play);
 
 }  // namespace anim

@@ -12,7 +12,7 @@
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/ik/ccd.h"
-#include "libanim/ops/fk_rotate.h"
+#include "libanim/ops/common.h"
 
 namespace anim {
 

@@ -11,7 +11,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
-#include "libanim/ops/copy.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/concat.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/mirror.h"

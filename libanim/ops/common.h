@@ -1,0 +1,97 @@
+// Helpers the ops share: naming and resolving animations, matching joints, reading a source clip
+// (of this file or another), the start pose of a kinematics action, its hold tracks and writing it.
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "libanim/core/result.h"
+#include "libanim/fk/fk.h"
+#include "libanim/gltf/document.h"
+#include "libanim/gltf/play_info.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/track/track.h"
+
+namespace anim {
+
+// An animation to read: in this document (document == nullptr) or in another one, whose joints are
+// matched to this document's nodes by name. `label` names that other file in messages.
+struct AnimationSource {
+  std::string animation;  // name or index; empty: the file's only animation
+  const Document* document = nullptr;
+  std::string label;
+};
+
+// ---- animations and joints ----
+
+// Resolves an animation option: a name or index, or (empty) the only animation of the file.
+// kUsage listing the names otherwise; `option` names the option in the message.
+Result<int> resolve_animation(const Document& doc, const std::string& name_or_index, const std::string& option);
+
+// The source's clip with channel nodes in `doc`'s numbering. For another document, nodes are matched
+// by name (kBadInput naming the joint and file when `doc` has none of that name, or the name is
+// empty or repeated here), channels without a node are dropped with a warning, and every Track and
+// Channel source is reset (they index the other file's samplers). Errors from the other file carry
+// its label and pointer in the message.
+Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const AnimationSource& source,
+                                              const std::string& option, std::vector<std::string>& warnings);
+
+// "other.glb:Run" -> {"other.glb", "Run"}; the animation part is split off only after a .glb or
+// .gltf file name, so "a:b.glb" stays a path. No animation part: {text, ""}.
+std::pair<std::string, std::string> split_file_animation(const std::string& text);
+
+// Which nodes match any of the patterns (globs on names, or node indices: node_matches); kUsage
+// (pointer /nodes) naming a pattern that matches none.
+Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<std::string>& globs,
+                                       const std::string& option);
+
+// "'Walk'" or "#2" for messages.
+std::string animation_label(const Document& doc, int index);
+
+// ---- kinematics actions (fk_rotate, ik_solve) ----
+
+inline constexpr double kDefaultSpeedRadPerS = 3.0;  // the paper's angular speed
+// Shortest animation written, so that key times stay strictly increasing when nothing turns.
+inline constexpr double kMinDurationS = 1.0 / 30.0;
+
+// The start pose: the rest pose, or animation `animation` sampled at at_s (default 0 s; kUsage when
+// negative, non-finite or beyond float range).
+struct StartPose {
+  NodeTree tree;
+  Pose pose;
+  int animation = -1;  // -1: the rest pose
+  Clip clip;           // that animation, when there is one
+};
+Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s);
+
+// The world frames of `node`'s parent and of the model frame (the parent of the root joint of the
+// first skin that holds the node; the scene itself when no skin does), for the given pose.
+JointFrames joint_frames(const Document& doc, const NodeTree& tree, const Pose& pose, int node);
+// World matrix of the model frame as above.
+glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pose, int node);
+// The topmost joint of the first skin holding `node` on its path to the root (`node` itself when it
+// is that joint); -1 when no skin holds it.
+int skin_root_above(const Document& doc, const NodeTree& tree, int node);
+
+
+// kUnsupported when the node has a "matrix" (an animated node must use TRS).
+Result<void> check_animatable(const Document& doc, int node);
+
+// The channels of `source` (translation, rotation, scale) held constant at the pose's values over
+// [0, end_s], except the (node, path) pairs in `skip`; appended to `out`.
+void add_hold_tracks(const Clip& source, const Pose& pose, float end_s,
+                     const std::set<std::pair<int, TrackPath>>& skip, Clip& out);
+
+// A LINEAR rotation track over the given times and unit quaternions (consecutive keys made to lie in
+// one hemisphere, so glTF's shortest-path slerp follows them).
+Track rotation_track(const std::vector<float>& times, const std::vector<glm::quat>& rotations);
+
+// Appends the clip as a new animation with the play info in its extras; returns its index.
+int append_action(Document& doc, const Clip& clip, const PlayInfo& play);
+
+}  // namespace anim
