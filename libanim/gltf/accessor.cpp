@@ -147,8 +147,8 @@ Result<AccessorLayout> accessor_layout(const Json& json, std::size_t index) {
   l.normalized = acc.value("normalized", false);
   l.count = acc.value("count", std::size_t{0});
   const int csize = component_size(l.component_type);
-  if (csize == 0) return make_error(ErrorCode::kBadInput, "unknown componentType", where + "/componentType");
-  if (l.components == 0) return make_error(ErrorCode::kBadInput, "unknown type '" + type + "'", where + "/type");
+  if (csize == 0) return bad_input_error("unknown componentType", where + "/componentType");
+  if (l.components == 0) return bad_input_error("unknown type '" + type + "'", where + "/type");
   l.element_size = is_matrix(type) ? component_offset(l.components, csize, l.components - 1) + csize
                                    : static_cast<std::size_t>(l.components) * csize;
   if (is_matrix(type) && csize < 4) l.element_size = (l.element_size + 3) / 4 * 4;

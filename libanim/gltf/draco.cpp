@@ -30,7 +30,8 @@ static_assert(std::endian::native == std::endian::little, "Draco byte copies ass
 constexpr int kMaxQuantisationBits = 30;  // Draco's quantisation transform rejects more
 constexpr int kMaxSpeed = 10;
 
-Error bad_input(std::string message) { return make_error(ErrorCode::kBadInput, "Draco: " + std::move(message)); }
+// Every Draco byte-level error starts with "Draco: ", so the user sees which decoder refused.
+Error bad_input(std::string message) { return bad_input_error("Draco: " + std::move(message)); }
 
 // Calls f.template operator()<T>() with the C++ type of a glTF component type; the caller has
 // already checked that component_type is one of the six.
@@ -293,10 +294,10 @@ Result<void> check_options(const DracoEncodeOptions& options) {
                                               {"generic_bits", options.generic_bits}};
   for (const auto& [name, value] : bits)
     if (value < 0 || value > kMaxQuantisationBits)
-      return make_error(ErrorCode::kUsage, std::string("Draco: ") + name + " is " + std::to_string(value) +
+      return usage_error(std::string("Draco: ") + name + " is " + std::to_string(value) +
                                                "; use 0 (no quantisation) to " + std::to_string(kMaxQuantisationBits));
   if (options.speed < 0 || options.speed > kMaxSpeed)
-    return make_error(ErrorCode::kUsage, "Draco: speed is " + std::to_string(options.speed) + "; use 0 to " +
+    return usage_error("Draco: speed is " + std::to_string(options.speed) + "; use 0 to " +
                                              std::to_string(kMaxSpeed));
   return {};
 }
@@ -412,9 +413,9 @@ Result<EncodedDraco> encode_draco_mesh(const DecodedMesh& mesh, const DracoEncod
   try {
     return encode_checked(mesh, options);
   } catch (const std::bad_alloc&) {
-    return make_error(ErrorCode::kInternal, "Draco: out of memory while encoding");
+    return internal_error("Draco: out of memory while encoding");
   } catch (const std::exception& e) {
-    return make_error(ErrorCode::kInternal, std::string("Draco: cannot encode mesh: ") + e.what());
+    return internal_error(std::string("Draco: cannot encode mesh: ") + e.what());
   }
 }
 

@@ -56,21 +56,21 @@ Result<DecodedMesh> decode_draco_primitive(const Document& doc, int mesh, int pr
   const std::string where = primitive_pointer(mesh, primitive);
   const Json& prim = doc.json["meshes"][mesh]["primitives"][primitive];
   const Json* ext = draco_extension(prim);
-  if (!ext) return make_error(ErrorCode::kInternal, "primitive is not Draco-compressed", where);
+  if (!ext) return internal_error("primitive is not Draco-compressed", where);
   const std::string ext_where = where + "/extensions/" + kDracoExtension;
   if (!ext->contains("attributes") || !(*ext)["attributes"].is_object())
-    return make_error(ErrorCode::kBadInput, "missing 'attributes'", ext_where);
+    return bad_input_error("missing 'attributes'", ext_where);
   if (!prim.contains("attributes") || !prim["attributes"].is_object())
-    return make_error(ErrorCode::kBadInput, "missing 'attributes'", where);
+    return bad_input_error("missing 'attributes'", where);
   const std::size_t accessors = count_of(doc.json, "accessors");
   std::vector<DracoAttributeRequest> requests;
   for (const auto& [semantic, id] : (*ext)["attributes"].items()) {
     auto acc = prim["attributes"].find(semantic);
     if (acc == prim["attributes"].end() || !acc->is_number_integer() || acc->get<std::size_t>() >= accessors)
-      return make_error(ErrorCode::kBadInput, "Draco attribute " + semantic + " has no accessor in the primitive",
+      return bad_input_error("Draco attribute " + semantic + " has no accessor in the primitive",
                         ext_where + "/attributes/" + semantic);
     if (!id.is_number_integer())
-      return make_error(ErrorCode::kBadInput, "Draco attribute id must be an integer", ext_where + "/attributes/" + semantic);
+      return bad_input_error("Draco attribute id must be an integer", ext_where + "/attributes/" + semantic);
     const Json& a = doc.json["accessors"][acc->get<std::size_t>()];
     DracoAttributeRequest r;
     r.semantic = semantic;
