@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <set>
 
 #include "libanim/core/format.h"
@@ -16,8 +17,6 @@
 
 namespace anim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Error usage(const std::string& message) { return make_error(ErrorCode::kUsage, message); }
 
@@ -305,7 +304,7 @@ Result<IkSolveReport> ik_solve(Document& doc, const IkSolveOptions& options) {
 
     IkOptions ik;
     ik.order = options.order;
-    ik.clamp_rad = static_cast<float>(options.clamp_deg * kPi / 180.0);
+    ik.clamp_rad = static_cast<float>(options.clamp_deg * std::numbers::pi / 180.0);
     for (const int n : nc.nodes) ik.limits.push_back((*limits)[n]);
     if (std::none_of(ik.limits.begin(), ik.limits.end(), [](const auto& l) { return l.has_value(); })) ik.limits.clear();
     for (std::size_t j = 0; j < ik.limits.size(); ++j)
@@ -487,7 +486,7 @@ std::string ik_report_json(const IkSolveReport& r) {
                       {"start_distance", f.result.start_distance},
                       {"iterations", f.result.iterations},
                       {"stop", stop_name(f.result.stop)},
-                      {"max_step_deg", f.result.max_step_rad * 180.0 / kPi}});
+                      {"max_step_deg", f.result.max_step_rad * 180.0 / std::numbers::pi}});
   j["frames"] = std::move(frames);
   Json warnings = r.warnings;
   if (!r.miss.empty()) warnings.push_back(r.miss);

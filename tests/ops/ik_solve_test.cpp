@@ -65,7 +65,9 @@ TEST(IkSolve, PlayedFromTheWrittenFileTheEffectorReachesTheTarget) {
           EXPECT_TRUE(test::mat_near(at_start[i], before[i], 1e-5f)) << i;
           bool below = false;
           for (int n = static_cast<int>(i); n >= 0; n = tree->parents[n]) below = below || n == base;
-          if (!below) EXPECT_TRUE(test::mat_near(at_end[i], before[i], 1e-5f)) << i;
+          if (!below) {
+            EXPECT_TRUE(test::mat_near(at_end[i], before[i], 1e-5f)) << i;
+          }
         }
         auto play = read_play_info(p.out, p.report.animation);
         EXPECT_EQ((*play)->mode, PlayMode::kAction);
@@ -312,7 +314,7 @@ TEST(IkSolve, AnUnreachableTargetSaysHowFarAndWithWhichChain) {
   // The skin's root joint is _rootJoint: the chain climbs to it and not above (to the scene root).
   EXPECT_EQ(p.report.chain.front(), "_rootJoint");
   EXPECT_NE(p.report.miss.find("up to the skin's root joint: not reached"), std::string::npos) << p.report.miss;
-  char distance[32];
+  char distance[64];
   std::snprintf(distance, sizeof distance, "stops %.6g from the target", p.report.distance);
   EXPECT_NE(p.report.miss.find(distance), std::string::npos) << p.report.miss;
   EXPECT_NE(p.report.miss.find("with a chain of " + std::to_string(p.report.chain.size()) + " bones"), std::string::npos);
