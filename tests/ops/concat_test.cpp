@@ -103,7 +103,7 @@ TEST(Concat, FoxWalkThenRunReplacesWalkAndIsAnAction) {
   auto play = read_play_info(doc, 1);
   ASSERT_TRUE(play.has_value() && play->has_value());
   EXPECT_EQ((*play)->mode, PlayMode::kAction);
-  EXPECT_EQ((*play)->weight, 1.0);
+  EXPECT_EQ((*play)->weight, kDefaultActionWeight) << "a generated action outweighs cycles (paper 4.4)";
 }
 
 TEST(Concat, ModeAndWeightAreStored) {
@@ -187,17 +187,17 @@ TEST(Concat, RejectsBadOptions) {
   base.then = {{"Run", nullptr, ""}};
   ConcatOptions o = base;
   o.then.clear();
-  cases.push_back({o, ErrorCode::kUsage, "--then"});
+  cases.push_back({o, ErrorCode::kUsage, "nothing to concatenate: give --then B"});
   o = base;
   o.gap_s = -1;
-  cases.push_back({o, ErrorCode::kUsage, "--gap"});
+  cases.push_back({o, ErrorCode::kUsage, "--gap must be a finite number of seconds >= 0"});
   o = base;
   o.gap_s = std::numeric_limits<double>::infinity();
-  cases.push_back({o, ErrorCode::kUsage, "--gap"});
+  cases.push_back({o, ErrorCode::kUsage, "--gap must be a finite number of seconds >= 0"});
   o = base;
   o.gap_s = 1;
   o.mode = ConcatMode::kInterleave;
-  cases.push_back({o, ErrorCode::kUsage, "--interleave"});
+  cases.push_back({o, ErrorCode::kUsage, "--gap applies to appending in time, not to --interleave"});
   o = base;
   o.animation = "Nope";
   cases.push_back({o, ErrorCode::kUsage, "Nope"});
@@ -210,6 +210,10 @@ TEST(Concat, RejectsBadOptions) {
   o = base;
   o.gap_s = 1e39;
   cases.push_back({o, ErrorCode::kUsage, "gap"});
+  {
+    Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+    ASSERT_TRUE(concat(doc, base).has_value()) << "the baseline succeeds";
+  }
   for (const Case& c : cases) {
     Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
     const std::string before = doc.json.dump();

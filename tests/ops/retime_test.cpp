@@ -165,22 +165,30 @@ TEST(Retime, RejectsOptionValuesOutOfRange) {
   };
   std::vector<Case> cases(7);
   cases[0].options.scale = -1;
-  cases[0].mentions = "--scale";
+  cases[0].mentions = "--scale must be a positive finite number, not -1.0";
   cases[1].options.scale = std::numeric_limits<double>::infinity();
-  cases[1].mentions = "--scale";
+  cases[1].mentions = "--scale must be a positive finite number, not inf";
   cases[2].options.duration_s = 0;
-  cases[2].mentions = "--duration";
+  cases[2].mentions = "--duration must be a positive finite number, not 0.0";
   cases[3].options.fps = -30;
-  cases[3].mentions = "--fps";
+  cases[3].mentions = "--fps must be a positive finite number, not -30.0";
   cases[4].options.scale = 2;
   cases[4].options.duration_s = 2;
-  cases[4].mentions = "cannot be combined";
+  cases[4].mentions = "--scale and --duration cannot be combined";
   cases[5].options.trim_from_s = 2;
   cases[5].options.trim_to_s = 1;
-  cases[5].mentions = "--trim";
+  cases[5].mentions = "--trim FROM must be less than TO";
   cases[6].options.trim_from_s = 5;
   cases[6].options.trim_to_s = 6;
   cases[6].mentions = "does not overlap";
+  {
+    Document doc = fixture_document();
+    RetimeOptions baseline;
+    baseline.scale = 2;
+    baseline.trim_from_s = 0.25;
+    baseline.trim_to_s = 0.75;
+    ASSERT_TRUE(retime(doc, baseline).has_value()) << "the baseline succeeds";
+  }
   for (const Case& c : cases) {
     Document doc = fixture_document();
     auto r = retime(doc, c.options);
@@ -209,6 +217,7 @@ TEST(Retime, ScaleThatOverflowsFloatTimesIsRejected) {
   auto r = retime(doc, o);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_NE(r.error().message.find("--scale 1e300 takes the last key (at 1 s)"), std::string::npos) << r.error().message;
 }
 
 TEST(Retime, SelectsAnimationByIndex) {
