@@ -14,6 +14,27 @@ namespace {
 const std::string kAssets = ANIM_ASSETS_DIR;
 const std::vector<std::string> kGltfTools = {"anim-retime", "anim-offset"};
 const std::vector<std::string> kAllTools = {"anim-retime", "anim-offset", "anim-info"};
+
+// Every tool with options that make it edit the fixture (support/fixtures.h: nodes Root and Arm,
+// animation Turn); bake-skin needs a skin, so it runs on RiggedSimple. A bad input must be refused
+// by each of them as by the others.
+struct ToolRun {
+  std::string tool;
+  std::string args;
+  bool needs_skin = false;
+};
+const std::vector<ToolRun> kToolRuns = {
+    {"anim-info", ""},
+    {"anim-retime", "--scale 2"},
+    {"anim-offset", "--by 0.5"},
+    {"anim-mix", "--layer Turn --duration 1"},
+    {"track-concat", "--then Turn"},
+    {"track-mirror", "--close 0.25"},
+    {"track-copy", "--from Turn --name Copy"},
+    {"fk-rotate", "--joint Arm --angle 30"},
+    {"ik-solve", "--effector Arm --target 0,0.7,0.7"},
+    {"bake-skin", "--anim 0 --time 0.2", true},
+};
 // Every program of the project: the parts of the contract that need no input hold for all of them.
 const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
                                              "track-concat", "track-mirror", "track-copy",  "fk-rotate",
@@ -132,13 +153,27 @@ std::vector<BadInput> bad_inputs() {
   return cases;
 }
 
+TEST(Contract, EveryToolsBaselineOptionsSucceed) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const std::string skinned = kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb";
+  for (const ToolRun& t : kToolRuns) {
+    const std::string input = t.needs_skin ? "\"" + skinned + "\"" : "in.gltf";
+    const RunResult r = run(t.tool + " " + t.args + " " + input + " -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 0) << t.tool << ": " << r.err;
+    EXPECT_TRUE(fs::exists(dir / "out.glb")) << t.tool;
+    fs::remove(dir / "out.glb");
+  }
+}
+
 TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
   TempDir dir;
   for (const BadInput& c : bad_inputs()) {
     const std::string file = c.name + ".gltf";
     write_file_text(dir / file, c.bytes);
-    for (const auto& tool : kAllTools) {
-      const RunResult r = run(tool + " " + file + " -o out.glb", dir.path());
+    for (const ToolRun& t : kToolRuns) {
+      const std::string& tool = t.tool;
+      const RunResult r = run(tool + " " + t.args + " " + file + " -o out.glb", dir.path());
       EXPECT_EQ(r.exit_code, c.exit_code) << tool << " " << c.name << ": " << r.err;
       std::vector<std::string> parts{file + ": ", c.mentions};
       if (!c.pointer.empty()) parts.push_back(": " + c.pointer + ": ");
@@ -146,7 +181,7 @@ TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
       EXPECT_FALSE(fs::exists(dir / "out.glb")) << tool << " " << c.name;
       EXPECT_TRUE(r.out.empty());
       // The same through stdin: the error names <stdin>.
-      const RunResult piped = run(tool + " -q", dir.path(), c.bytes);
+      const RunResult piped = run(tool + " " + t.args + " -q", dir.path(), c.bytes);
       EXPECT_EQ(piped.exit_code, c.exit_code) << tool << " " << c.name;
       EXPECT_TRUE(is_error_line(piped.err, tool, {"<stdin>: ", c.mentions})) << tool << " " << c.name;
       EXPECT_TRUE(piped.out.empty());
@@ -177,18 +212,21 @@ TEST(Contract, InputLargerThanAGlbCanDeclareIsRefusedBeforeItIsRead) {
 }
 
 TEST(Contract, FailedRunLeavesInputUntouchedEvenWhenOutputNamesIt) {
-  TempDir dir;
   FixtureKeys keys;
   keys.times = {0.0f, 0.5f, 0.5f};
   const std::string broken = fixture_text(keys);
-  write_file_text(dir / "in.gltf", broken);
-  const RunResult r = run("anim-retime --scale 2 in.gltf -o in.gltf", dir.path());
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(read_file_text(dir / "in.gltf"), broken);
-  // Nothing but the input is left in the folder (no temporary files).
-  int files = 0;
-  for (const auto& e : fs::directory_iterator(dir.path())) files += e.path().filename().string()[0] != '.';
-  EXPECT_EQ(files, 1);
+  for (const ToolRun& t : kToolRuns) {
+    TempDir dir;
+    write_file_text(dir / "in.gltf", broken);
+    const RunResult r = run(t.tool + " " + t.args + " in.gltf -o in.gltf", dir.path());
+    EXPECT_EQ(r.exit_code, 1) << t.tool << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, t.tool, {"in.gltf: ", ": /accessors/0: ", "not greater"})) << t.tool;
+    EXPECT_EQ(read_file_text(dir / "in.gltf"), broken) << t.tool;
+    // Nothing but the input is left in the folder (no temporary files).
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir.path())) files += e.path().filename().string()[0] != '.';
+    EXPECT_EQ(files, 1) << t.tool;
+  }
 }
 
 TEST(Contract, OutputMayReplaceItsInput) {

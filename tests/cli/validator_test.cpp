@@ -1,8 +1,11 @@
-// Every tool output, on every shared asset and in every format, passes the Khronos glTF-Validator
-// with zero errors (tests/validator/validate.js, run once over all outputs).
+// Every tool's output, on every shared asset and in every format, passes the Khronos glTF-Validator
+// with zero errors (tests/validator/validate.js, run once over all outputs of a test).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
+#include <map>
+#include <sstream>
 
 #include "support/run.h"
 
@@ -25,22 +28,53 @@ std::string flat_name(const fs::path& asset) {
   return s;
 }
 
-// Runs each command on each asset into its own subfolder; returns the outputs.
-std::vector<fs::path> make_outputs(const TempDir& dir, const std::vector<std::pair<std::string, std::string>>& steps) {
-  std::vector<fs::path> outputs;
+using Steps = std::vector<std::pair<std::string, std::string>>;  // {label, tool and options}
+
+// Whether a tool may refuse an asset it cannot edit (no animation, no skin): exit 1, 2 or 4 and no
+// output, never a crash.
+enum class Refusals { kNone, kAllowed };
+
+struct Outputs {
+  std::vector<fs::path> files;
+  std::map<std::string, int> per_tool;  // outputs written by each tool
+};
+
+// Runs each command on each asset into its own subfolder, in both formats; returns the outputs.
+Outputs make_outputs(const TempDir& dir, const std::function<Steps(const fs::path&)>& steps_of, Refusals refusals) {
+  Outputs outputs;
   for (const fs::path& asset : shared_assets()) {
-    for (const auto& [name, args] : steps) {
+    for (const auto& [name, args] : steps_of(asset)) {
       for (const std::string ext : {".glb", ".gltf"}) {
         const fs::path sub = dir / (flat_name(asset) + "." + name + ext.substr(1));
         fs::create_directories(sub);
         const fs::path out = sub / ("out" + ext);
         const RunResult r = run(args + " -q \"" + asset.string() + "\" -o \"" + out.string() + "\"", dir.path());
-        EXPECT_EQ(r.exit_code, 0) << args << " " << asset << ": " << r.err;
-        if (r.exit_code == 0) outputs.push_back(out);
+        if (r.exit_code == 0) {
+          outputs.files.push_back(out);
+          ++outputs.per_tool[args.substr(0, args.find(' '))];
+          continue;
+        }
+        if (refusals == Refusals::kNone)
+          ADD_FAILURE() << args << " " << asset << ": " << r.err;
+        else
+          EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2 || r.exit_code == 4) << args << " " << asset << ": " << r.err;
+        EXPECT_FALSE(fs::exists(out)) << args << " " << asset;
       }
     }
   }
   return outputs;
+}
+
+Outputs make_outputs(const TempDir& dir, const Steps& steps) {
+  return make_outputs(dir, [&](const fs::path&) { return steps; }, Refusals::kNone);
+}
+
+// One run of the validator over all outputs.
+void expect_valid(const TempDir& dir, const std::vector<fs::path>& outputs) {
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
+  for (const auto& o : outputs) command += " \"" + o.string() + "\"";
+  const RunResult r = run(command, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
 TEST(Validator, PassThroughOutputsOfEveryAssetHaveZeroErrors) {
@@ -51,24 +85,47 @@ TEST(Validator, PassThroughOutputsOfEveryAssetHaveZeroErrors) {
                                           {"offset0", "anim-offset --by 0"},
                                           {"embedded", "anim-retime --format embedded"},
                                           {"nodraco", "anim-retime --no-draco"}});
-  ASSERT_GT(outputs.size(), 100u);
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const auto& o : outputs) command += " \"" + o.string() + "\"";
-  const RunResult r = run(command, dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  ASSERT_GT(outputs.files.size(), 100u);
+  expect_valid(dir, outputs.files);
 }
 
-TEST(Validator, EditedOutputsHaveZeroErrors) {
+// "ROOT TIP" of an asset, as tests/golden/outputs.sh picks them (tests/golden/pick_nodes.py).
+std::pair<std::string, std::string> root_and_tip(const TempDir& dir, const fs::path& asset) {
+  const RunResult r = run("python3 " ANIM_SOURCE_DIR "/tests/golden/pick_nodes.py \"" + asset.string() + "\"", dir.path());
+  std::istringstream words(r.out);
+  std::string root = "0", tip = "0";
+  words >> root >> tip;
+  return {root, tip};
+}
+
+// Every tool, with options that make it edit something (the runs of tests/golden/outputs.sh), on
+// every shared asset in both formats; the validator runs once over all outputs. A tool may refuse
+// an asset it cannot edit (no animation, no skin: exit 1, 2 or 4, and no output), never crash, and
+// every tool writes valid glTF for some assets.
+TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
   TempDir dir;
-  const auto outputs = make_outputs(dir, {{"scale2", "anim-retime --scale 2"},
-                                          {"fps30", "anim-retime --fps 30"},
-                                          {"trim", "anim-retime --trim 0.5:1"},
-                                          {"shift", "anim-offset --by 0.5 --offset \"*=0.25\""}});
-  ASSERT_GT(outputs.size(), 100u);
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const auto& o : outputs) command += " \"" + o.string() + "\"";
-  const RunResult r = run(command, dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto steps_of = [&](const fs::path& asset) -> Steps {
+    const auto [root, tip] = root_and_tip(dir, asset);
+    return {
+        {"fk", "fk-rotate --joint " + root + " --angle 50 --axis 0,1,0"},
+        {"fk-model", "fk-rotate --joint " + tip + " --angle 120 --space model --anim 0 --at 0.3"},
+        {"ik", "ik-solve --effector " + tip + " --target 0.1,0.2,0.3 --target-space model"},
+        {"ik-anim", "ik-solve --effector " + tip + " --target 0.1,0.5,0.3 --anim 0 --at 0.2 --order tip-first --chain 2"},
+        {"concat", "track-concat --then 0 --gap 0.2"},
+        {"interleave", "track-concat --then 0 --interleave --name both"},
+        {"copy", "track-copy --from 0 --name copy --joints \"*\""},
+        {"mirror", "track-mirror --close 0.3 --name m"},
+        {"mirror-lr", "track-mirror --left-right --name lr"},
+        {"mix", "anim-mix --layer 0 --duration 1.5"},
+        {"bake", "bake-skin"},
+        {"bake-t", "bake-skin --anim 0 --time 0.4 --method dqs"},
+        {"bake-frames", "bake-skin --anim 0 --frames --fps 10"},
+    };
+  };
+  const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
+  for (const char* tool : {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix", "bake-skin"})
+    EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
+  expect_valid(dir, outputs.files);
 }
 
 }  // namespace
