@@ -226,6 +226,53 @@ TEST(TrackTools, PipesAreDeterministic) {
   EXPECT_EQ(valid.exit_code, 0) << valid.out;
 }
 
+// --joints on anim-retime and track-concat (the paper's section 5.2 works on tracks): the tail's
+// tracks change, every other track keeps its key bytes (same accessors), the output validates, and
+// a glob that matches nothing is one error line naming it.
+TEST(TrackTools, JointsRetimeAndConcatOnlyThoseTracks) {
+  TempDir dir;
+  stage_inputs(dir);
+  const Document fox = load_asset(dir / "fox.glb");
+  const Clip walk = *read_clip(fox, 1);
+  for (const char* command : {"anim-retime --anim Walk --scale 2 --joints \"b_Tail*\" fox.glb -o out.glb",
+                              "track-concat --anim Walk --then Run --joints \"b_Tail*\" fox.glb -o out.glb"}) {
+    SCOPED_TRACE(command);
+    const RunResult r = run(command, dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const Document out = load_asset(dir / "out.glb");
+    const Clip after = *read_clip(out, 1);
+    ASSERT_EQ(after.channels.size(), walk.channels.size());
+    int changed = 0;
+    for (std::size_t c = 0; c < walk.channels.size(); ++c) {
+      const Track& a = walk.tracks[walk.channels[c].track];
+      const Track& b = after.tracks[after.channels[c].track];
+      if (node_name(fox, walk.channels[c].node).rfind("b_Tail", 0) == 0) {
+        changed += a.times != b.times;
+        continue;
+      }
+      EXPECT_EQ(a.times, b.times);
+      EXPECT_EQ(a.values, b.values);
+      const auto& s0 = fox.json["animations"][1]["samplers"][walk.channels[c].track];
+      const auto& s1 = out.json["animations"][1]["samplers"][after.channels[c].track];
+      EXPECT_EQ(s0["input"], s1["input"]);
+      EXPECT_EQ(s0["output"], s1["output"]);
+    }
+    EXPECT_EQ(changed, 3);
+    EXPECT_EQ(fox.json["animations"][0], out.json["animations"][0]) << "Survey is not touched";
+    const RunResult valid = run(kValidator + " out.glb", dir.path());
+    EXPECT_EQ(valid.exit_code, 0) << valid.out;
+  }
+  for (const char* tool : {"anim-retime --scale 2", "track-concat --anim Walk --then Run"}) {
+    fs::remove(dir / "out.glb");
+    const RunResult r = run(std::string(tool) + " --joints \"b_Tail*\" --joints \"b_Wing*\" fox.glb -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2) << tool;
+    const std::string name = std::string(tool).substr(0, std::string(tool).find(' '));
+    EXPECT_TRUE(is_error_line(r.err, name, {"fox.glb: /nodes: ", "--joints: no joint matches 'b_Wing*'"})) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.glb"));
+  }
+}
+
 TEST(TrackTools, FoxWalkRunCyclePipeline) {
   TempDir dir;
   const RunResult r = run("sh " ANIM_SOURCE_DIR "/pipelines/fox-walk-run-cycle.sh " +
