@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "libanim/gltf/animation_io.h"
-#include "libanim/ops/copy.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
 #include "libanim/track/validate.h"
