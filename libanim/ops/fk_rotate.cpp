@@ -6,11 +6,50 @@
 
 #include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/joint_limits.h"
 #include "libanim/gltf/node_names.h"
 #include "libanim/math/transform.h"
 #include "libanim/track/frame_grid.h"
 
 namespace anim {
+namespace {
+
+// Keys turned further than this past a limit count as cut (the slack within_limit allows).
+constexpr double kLimitSlack_rad = 1e-4;
+
+// The joint's limit, from its node extras or the limits file; nullopt when it has none.
+Result<std::optional<JointLimit>> joint_limit(const Document& doc, const NodeTree& tree, int node,
+                                              const FkRotateOptions& options) {
+  ANIM_TRY_ASSIGN(std::vector<std::optional<JointLimit>> limits, read_joint_limits(doc, tree));
+  if (options.limits_text) ANIM_TRY(apply_limits_file(doc, tree, *options.limits_text, options.limits_file, limits));
+  return limits[static_cast<std::size_t>(node)];
+}
+
+// Projects every key into the limit; the report gets the largest cut and, when there is one, the
+// warning (or the error, with `strict`) naming the joint, the degrees and the first time cut.
+Result<void> clamp_to_limit(const JointLimit& limit, const std::vector<float>& times, std::vector<glm::quat>& rotations,
+                            const FkRotateOptions& options, FkRotateReport& report, const std::string& pointer) {
+  double cut_rad = 0;
+  float first_cut_s = -1;
+  for (std::size_t k = 0; k < rotations.size(); ++k) {
+    const glm::quat inside = project_to_limit(limit, rotations[k]);
+    const double cut = rotation_angle_between(rotations[k], inside);
+    if (cut > kLimitSlack_rad && first_cut_s < 0) first_cut_s = times[k];
+    cut_rad = std::max(cut_rad, cut);
+    rotations[k] = inside;
+  }
+  if (!(cut_rad > kLimitSlack_rad)) return {};
+  report.limit_cut_deg = cut_rad * 180.0 / std::numbers::pi;
+  const std::string message = "joint " + report.label + " reaches its limits" +
+                              (options.limits_text ? " (" + options.limits_file + ")" : std::string()) + " at " +
+                              format_seconds(first_cut_s) + ": the turn is cut by up to " +
+                              format_quantity(report.limit_cut_deg, 4) + " deg";
+  if (options.strict) return bad_input_error(message + " (`strict`)", pointer);
+  report.warnings.push_back(Warning{message, pointer, {}});
+  return {};
+}
+
+}  // namespace
 
 Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) {
   const glm::vec3 axis = options.axis;
@@ -65,6 +104,12 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
                    ": the key times are too close for float times to keep them increasing");
   }
 
+  FkRotateReport report;
+  report.node = *node;
+  report.label = node_label(doc, *node);
+  ANIM_TRY_ASSIGN(const std::optional<JointLimit> limit, joint_limit(doc, start->tree, *node, options));
+  if (limit) ANIM_TRY(clamp_to_limit(*limit, times, rotations, options, report, pointer_to("nodes", *node)));
+
   Clip clip;
   const std::string joint_name = node_name(doc, *node);
   clip.name = options.name.empty() ? "FK " + (joint_name.empty() ? "node " + std::to_string(*node) : joint_name) : options.name;
@@ -72,9 +117,6 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   clip.channels.push_back(Channel{0, *node, TrackPath::kRotation, -1});
   if (start->animation >= 0) add_hold_tracks(start->clip, start->pose, times.back(), {{*node, TrackPath::kRotation}}, clip);
 
-  FkRotateReport report;
-  report.node = *node;
-  report.label = node_label(doc, *node);
   report.duration_s = times.back();
   report.keys = keys;
   report.animation = append_action(doc, clip, options.play);

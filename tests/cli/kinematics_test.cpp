@@ -274,5 +274,25 @@ TEST(Kinematics, OutputsOnTheSampleRigAndTheHumanoidsValidate) {
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
+// fk-rotate respects joint limits as ik-solve does: a turn past them stops there with a warning
+// naming the joint and the degrees cut; --strict makes that exit 1 with no output.
+TEST(Kinematics, FkRotateStopsAtJointLimitsAndSaysSo) {
+  TempDir dir;
+  write_file_text(dir / "limits.json", R"({"joints": {"Head": {"min_deg": [-30, 0, 0], "max_deg": [30, 0, 0]}}})");
+  const std::string turn = "fk-rotate --joint Head --axis 1,0,0 --angle 90 --space local ";
+  const RunResult free_turn = run(turn + "\"" + kWalker + "\" -o free.glb", dir.path());
+  ASSERT_EQ(free_turn.exit_code, 0) << free_turn.err;
+  EXPECT_EQ(free_turn.err, "");
+  const RunResult cut = run(turn + "--limits limits.json \"" + kWalker + "\" -o cut.glb", dir.path());
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_NE(cut.err.find("fk-rotate: warning: "), std::string::npos) << cut.err;
+  EXPECT_NE(cut.err.find("joint 'Head' reaches its limits (limits.json)"), std::string::npos) << cut.err;
+  EXPECT_NE(cut.err.find("cut by up to 60 deg"), std::string::npos) << cut.err;
+  const RunResult strict = run(turn + "--limits limits.json --strict \"" + kWalker + "\" -o strict.glb", dir.path());
+  EXPECT_EQ(strict.exit_code, 1);
+  EXPECT_NE(strict.err.find("cut by up to 60 deg (--strict)"), std::string::npos) << strict.err;
+  EXPECT_FALSE(fs::exists(dir / "strict.glb"));
+}
+
 }  // namespace
 }  // namespace anim::test

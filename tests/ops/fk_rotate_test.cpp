@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "libanim/gltf/joint_limits.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/play_info.h"
 #include "ops/kinematics_support.h"
 #include "support/fixtures.h"
@@ -129,6 +131,71 @@ TEST(FkRotate, KeysSplitTurnsLargerThanHalfATurnSoPlayersFollowThem) {
   sample_track(clip->tracks[0], static_cast<float>(report->duration_s / 2), v);
   const glm::quat mid(v[3], v[0], v[1], v[2]);
   EXPECT_TRUE(test::quat_equal_up_to_sign(mid, glm::angleAxis(135 * kPi / 180, glm::vec3(0, 1, 0)), 1e-4f));
+}
+
+// The paper's bend limits hold for FK (section 5.1.5): a turn past them stops at the limit, and the
+// cut is a warning (the error with `strict`); a turn inside them is written exactly as asked.
+TEST(FkRotate, JointLimitsStopTheTurnAndSayHowMuchWasCut) {
+  const auto last_rotation = [](const Document& out, int animation) {
+    auto clip = read_clip(out, animation);
+    EXPECT_TRUE(clip.has_value());
+    const Track& track = clip->tracks[0];
+    const float* v = &track.values[track.values.size() - 4];
+    return glm::quat(v[3], v[0], v[1], v[2]);
+  };
+  FkRotateOptions o;
+  o.joint = "Head";
+  o.axis = {1, 0, 0};
+  o.angle_deg = 90;
+  o.space = RotationSpace::kLocal;
+
+  Document free_doc = test::walker();
+  const int head = *find_node(free_doc, "Head", "test");
+  const glm::quat rest = read_node_tree(free_doc)->local[head].rotation;
+  auto free_turn = fk_rotate(free_doc, o);
+  ASSERT_TRUE(free_turn.has_value()) << free_turn.error().message;
+  EXPECT_TRUE(free_turn->warnings.empty());
+  EXPECT_EQ(free_turn->limit_cut_deg, 0);
+
+  // Limited to +-30 degrees about X in the node's extras: the head ends 30 degrees turned, 60 cut.
+  Document limited = test::walker();
+  write_joint_limit(limited, head, {-30, 0, 0}, {30, 0, 0});
+  auto cut = fk_rotate(limited, o);
+  ASSERT_TRUE(cut.has_value()) << cut.error().message;
+  EXPECT_NEAR(cut->limit_cut_deg, 60, 1e-2);
+  ASSERT_EQ(cut->warnings.size(), 1u);
+  EXPECT_NE(cut->warnings[0].message.find("joint 'Head' reaches its limits at"), std::string::npos) << cut->warnings[0].message;
+  EXPECT_NE(cut->warnings[0].message.find("cut by up to 60 deg"), std::string::npos) << cut->warnings[0].message;
+  const Document out = test::written(std::move(limited));
+  EXPECT_TRUE(test::quat_equal_up_to_sign(last_rotation(out, cut->animation),
+                                          rest * glm::angleAxis(30 * kPi / 180, glm::vec3(1, 0, 0)), 1e-4f));
+
+  // A limits file overrides the extras, and names itself in the warning.
+  Document from_file = test::walker();
+  o.limits_text = R"({"joints": {"Head": {"min_deg": [-45, 0, 0], "max_deg": [45, 0, 0]}}})";
+  o.limits_file = "limits.json";
+  auto filed = fk_rotate(from_file, o);
+  ASSERT_TRUE(filed.has_value()) << filed.error().message;
+  EXPECT_NEAR(filed->limit_cut_deg, 45, 1e-2);
+  ASSERT_EQ(filed->warnings.size(), 1u);
+  EXPECT_NE(filed->warnings[0].message.find("(limits.json)"), std::string::npos);
+
+  // `strict` refuses instead, and adds no animation.
+  Document strict_doc = test::walker();
+  const std::size_t animations = strict_doc.json["animations"].size();
+  o.strict = true;
+  auto refused = fk_rotate(strict_doc, o);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_EQ(refused.error().code, ErrorCode::kBadInput);
+  EXPECT_NE(refused.error().message.find("cut by up to 45 deg (`strict`)"), std::string::npos) << refused.error().message;
+  EXPECT_EQ(strict_doc.json["animations"].size(), animations);
+
+  // A turn inside the limits passes untouched even with `strict`.
+  Document inside = test::walker();
+  o.angle_deg = 20;
+  auto within = fk_rotate(inside, o);
+  ASSERT_TRUE(within.has_value()) << within.error().message;
+  EXPECT_TRUE(within->warnings.empty());
 }
 
 TEST(FkRotate, DurationAndNameAndMode) {

@@ -22,10 +22,14 @@ int main(int argc, char** argv) {
       "With --anim, the other channels of A are held at their values at T, so the new action alone\n"
       "shows the start pose around the turn. A turn needing more than 4194304 keys (one per 90\n"
       "degrees) or lasting beyond float range is refused. --joint is a node name, or a node index\n"
-      "when no node has that name (for models without names).",
+      "when no node has that name (for models without names).\n"
+      "Joint limits (the paper's bend limits) hold for FK as for IK: from node\n"
+      "extras.anim_tools.limits, or --limits FILE.json (the schema ik-solve reads); a turn past them\n"
+      "stops at the limit with a warning saying how many degrees were cut, or with --strict exit 1.",
       "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target 0.3,1.2,0.2 -o out.glb"};
   FkRotateOptions options;
   std::string axis = "0,0,1";
+  std::string limits;
   tools::PlayOptions play;
   return tools::run_tool(
       argc, argv, info,
@@ -43,11 +47,18 @@ int main(int argc, char** argv) {
         app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
         app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")->default_str("auto");
         app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");
+        app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
+        app.add_flag("--strict", options.strict, "exit 1 (and write no output) when the limits cut the turn");
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
         ANIM_TRY_ASSIGN(options.axis, tools::parse_vec3(axis, "--axis"));
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
+        if (!limits.empty()) {
+          ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(limits));
+          options.limits_text = std::string(bytes.begin(), bytes.end());
+          options.limits_file = limits;
+        }
         return ctx.transform([&](Document& doc) { return fk_rotate(doc, options); }, [&](const FkRotateReport& report) {
           char line[256];
           std::snprintf(line, sizeof line, "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s", report.animation,
