@@ -21,26 +21,22 @@ namespace {
 // Keys this close before a discontinuity hold the value just before it.
 constexpr double kSharpStep_s = 1e-4;
 
-Error usage(std::string message, std::string pointer = {}) {
-  return make_error(ErrorCode::kUsage, std::move(message), std::move(pointer));
-}
-
 Result<double> number(const std::string& key, const std::string& text) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
-    return usage("--layer " + key + ": '" + text + "' is not a finite number");
+    return usage_error("--layer " + key + ": '" + text + "' is not a finite number");
   return v;
 }
 
 Result<void> check_layer(const LayerSpec& l, const std::string& where) {
   if (l.weight && !(std::isfinite(*l.weight) && *l.weight >= 0))
-    return usage(where + ": weight must be a finite number >= 0");
-  if (!std::isfinite(l.start_s)) return usage(where + ": start must be a finite number");
-  if (!(l.fade_in_s >= 0) || !std::isfinite(l.fade_in_s)) return usage(where + ": fade-in cannot be negative");
-  if (!(l.fade_out_s >= 0) || !std::isfinite(l.fade_out_s)) return usage(where + ": fade-out cannot be negative");
-  if (!(l.speed > 0) || !std::isfinite(l.speed)) return usage(where + ": speed must be positive");
-  if (l.end_s && !(*l.end_s > l.start_s)) return usage(where + ": end must come after start");
+    return usage_error(where + ": weight must be a finite number >= 0");
+  if (!std::isfinite(l.start_s)) return usage_error(where + ": start must be a finite number");
+  if (!(l.fade_in_s >= 0) || !std::isfinite(l.fade_in_s)) return usage_error(where + ": fade-in cannot be negative");
+  if (!(l.fade_out_s >= 0) || !std::isfinite(l.fade_out_s)) return usage_error(where + ": fade-out cannot be negative");
+  if (!(l.speed > 0) || !std::isfinite(l.speed)) return usage_error(where + ": speed must be positive");
+  if (l.end_s && !(*l.end_s > l.start_s)) return usage_error(where + ": end must come after start");
   return {};
 }
 
@@ -98,11 +94,11 @@ Result<LayerSpec> parse_layer_spec(const std::string& text) {
   std::string head = parts[0];
   if (const auto colon = head.rfind(':'); colon != std::string::npos) {
     const auto mode = parse_play_mode(head.substr(colon + 1));
-    if (!mode) return usage("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
+    if (!mode) return usage_error("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
     spec.mode = mode;
     head = head.substr(0, colon);
   }
-  if (head.empty()) return usage("--layer " + text + ": no animation name");
+  if (head.empty()) return usage_error("--layer " + text + ": no animation name");
   spec.animation = head;
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const std::string& p = parts[i];
@@ -113,15 +109,15 @@ Result<LayerSpec> parse_layer_spec(const std::string& text) {
       spec.additive = true;
       continue;
     }
-    if (eq == std::string::npos) return usage("--layer " + text + ": '" + p + "' is not KEY=VALUE");
+    if (eq == std::string::npos) return usage_error("--layer " + text + ": '" + p + "' is not KEY=VALUE");
     if (key == "joints") {
-      if (value.empty()) return usage("--layer " + text + ": joints needs a pattern");
+      if (value.empty()) return usage_error("--layer " + text + ": joints needs a pattern");
       spec.joints.push_back(value);
       continue;
     }
     if (key == "mode") {
       const auto mode = parse_play_mode(value);
-      if (!mode) return usage("--layer " + text + ": mode must be cycle or action, not '" + value + "'");
+      if (!mode) return usage_error("--layer " + text + ": mode must be cycle or action, not '" + value + "'");
       spec.mode = mode;
       continue;
     }
@@ -133,33 +129,33 @@ Result<LayerSpec> parse_layer_spec(const std::string& text) {
     else if (key == "fade-in") spec.fade_in_s = *v;
     else if (key == "fade-out") spec.fade_out_s = *v;
     else if (key == "speed") spec.speed = *v;
-    else return usage("--layer " + text + ": unknown key '" + key + "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
+    else return usage_error("--layer " + text + ": unknown key '" + key + "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
   }
   ANIM_TRY(check_layer(spec, "--layer " + text));
   return spec;
 }
 
 Result<MixSpec> parse_mix_spec(const Json& json) {
-  if (!json.is_object()) return usage("the spec must be a JSON object", "/");
+  if (!json.is_object()) return usage_error("the spec must be a JSON object", "/");
   MixSpec spec;
   auto num = [&json](const char* key, double& out) -> Result<void> {
     if (!json.contains(key)) return {};
-    if (!json[key].is_number()) return usage(std::string("'") + key + "' must be a number", std::string("/") + key);
+    if (!json[key].is_number()) return usage_error(std::string("'") + key + "' must be a number", std::string("/") + key);
     out = json[key].get<double>();
     return {};
   };
   ANIM_TRY(num("duration", spec.duration_s));
   ANIM_TRY(num("fps", spec.fps));
   if (json.contains("name")) {
-    if (!json["name"].is_string()) return usage("'name' must be a string", "/name");
+    if (!json["name"].is_string()) return usage_error("'name' must be a string", "/name");
     spec.name = json["name"].get<std::string>();
   }
-  if (!json.contains("layers") || !json["layers"].is_array()) return usage("'layers' must be an array", "/layers");
+  if (!json.contains("layers") || !json["layers"].is_array()) return usage_error("'layers' must be an array", "/layers");
   for (std::size_t i = 0; i < json["layers"].size(); ++i) {
     const Json& j = json["layers"][i];
     const std::string where = "/layers/" + std::to_string(i);
     if (!j.is_object() || !j.contains("animation") || !(j["animation"].is_string() || j["animation"].is_number_integer()))
-      return usage("a layer needs 'animation' (a name or an index)", where);
+      return usage_error("a layer needs 'animation' (a name or an index)", where);
     LayerSpec l;
     l.animation = j["animation"].is_string() ? j["animation"].get<std::string>() : std::to_string(j["animation"].get<int>());
     for (const auto& [key, value] : j.items()) {
@@ -167,21 +163,21 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
       if (key == "animation") continue;
       if (key == "mode") {
         const auto mode = value.is_string() ? parse_play_mode(value.get<std::string>()) : std::nullopt;
-        if (!mode) return usage("mode must be \"cycle\" or \"action\"", kw);
+        if (!mode) return usage_error("mode must be \"cycle\" or \"action\"", kw);
         l.mode = mode;
       } else if (key == "joints") {
         if (value.is_string()) l.joints.push_back(value.get<std::string>());
         else if (value.is_array()) {
           for (const auto& g : value) {
-            if (!g.is_string()) return usage("joints must be strings", kw);
+            if (!g.is_string()) return usage_error("joints must be strings", kw);
             l.joints.push_back(g.get<std::string>());
           }
-        } else return usage("joints must be a string or an array of strings", kw);
+        } else return usage_error("joints must be a string or an array of strings", kw);
       } else if (key == "additive") {
-        if (!value.is_boolean()) return usage("additive must be true or false", kw);
+        if (!value.is_boolean()) return usage_error("additive must be true or false", kw);
         l.additive = value.get<bool>();
       } else if (key == "weight" || key == "start" || key == "end" || key == "fade_in" || key == "fade_out" || key == "speed") {
-        if (!value.is_number()) return usage(key + " must be a number", kw);
+        if (!value.is_number()) return usage_error(key + " must be a number", kw);
         const double v = value.get<double>();
         if (key == "weight") l.weight = v;
         else if (key == "start") l.start_s = v;
@@ -190,7 +186,7 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
         else if (key == "fade_out") l.fade_out_s = v;
         else l.speed = v;
       } else {
-        return usage("unknown layer property '" + key + "'", kw);
+        return usage_error("unknown layer property '" + key + "'", kw);
       }
     }
     ANIM_TRY(check_layer(l, "layer " + std::to_string(i)));
@@ -199,16 +195,20 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
   return spec;
 }
 
-Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) {
-  if (spec.layers.empty()) return usage("give at least one --layer");
-  if (!(spec.duration_s > 0) || !std::isfinite(spec.duration_s)) return usage("--duration must be a positive number");
-  if (!(spec.fps > 0) || !std::isfinite(spec.fps) || spec.fps > 1000) return usage("--fps must be in (0, 1000]");
-  if (spec.name.empty()) return usage("--name cannot be empty");
+namespace {
 
-  auto tree = read_node_tree(doc);
-  if (!tree) return tree.error();
-  const std::size_t nodes = tree->parents.size();
-  Pose rest = rest_pose(*tree);
+Result<void> check_spec(const MixSpec& spec) {
+  if (spec.layers.empty()) return usage_error("give at least one --layer");
+  if (!(spec.duration_s > 0) || !std::isfinite(spec.duration_s)) return usage_error("--duration must be a positive number");
+  if (!(spec.fps > 0) || !std::isfinite(spec.fps) || spec.fps > 1000) return usage_error("--fps must be in (0, 1000]");
+  if (spec.name.empty()) return usage_error("--name cannot be empty");
+  return {};
+}
+
+// The rest pose with each node's morph weights (its own, else its mesh's).
+Pose rest_pose_with_weights(const Document& doc, const NodeTree& tree) {
+  const std::size_t nodes = tree.parents.size();
+  Pose rest = rest_pose(tree);
   rest.weights.resize(nodes);
   for (std::size_t n = 0; n < nodes; ++n) {
     const Json& node = doc.json["nodes"][n];
@@ -219,67 +219,81 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
       if (mesh.contains("weights") && mesh["weights"].is_array()) rest.weights[n] = mesh["weights"].get<std::vector<float>>();
     }
   }
+  return rest;
+}
 
+// The resolved layers; each MixLayer points into `clips` (one per animation used), so a Layers is
+// filled in place and never copied.
+struct Layers {
   std::map<int, Clip> clips;
   std::vector<MixLayer> layers;
-  std::vector<int> layer_animations;  // index of each layer's animation
-  for (std::size_t i = 0; i < spec.layers.size(); ++i) {
-    const LayerSpec& l = spec.layers[i];
-    auto index = find_animation(doc, l.animation);
-    if (!index) return index.error();
-    if (!clips.count(*index)) {
-      auto clip = read_clip(doc, *index);
-      if (!clip) return clip.error();
-      clips.emplace(*index, std::move(*clip));
-    }
-    auto stored = read_play_info(doc, *index);
-    if (!stored) return stored.error();
-    MixLayer layer;
-    layer.clip = &clips.at(*index);
-    layer.mode = l.mode ? *l.mode : (*stored ? (*stored)->mode : PlayMode::kCycle);
-    layer.weight = l.weight ? *l.weight
-                            : (*stored && (*stored)->mode == layer.mode ? (*stored)->weight : default_weight(layer.mode));
-    layer.start_s = l.start_s;
-    layer.end_s = l.end_s;
-    layer.fade_in_s = l.fade_in_s;
-    layer.fade_out_s = l.fade_out_s;
-    layer.speed = l.speed;
-    layer.additive = l.additive;
-    if (!l.joints.empty()) {
-      layer.node_mask.assign(nodes, false);
-      for (const std::string& glob : l.joints) {
-        bool any = false;
-        for (std::size_t n = 0; n < nodes; ++n)
-          if (node_matches(doc, static_cast<int>(n), glob)) layer.node_mask[n] = any = true;
-        if (!any) return usage("layer " + l.animation + ": " + no_node_matches(doc, glob), "/nodes");
-      }
-    }
-    layers.push_back(layer);
-    layer_animations.push_back(*index);
-  }
+  std::vector<int> animations;  // index of each layer's animation
+};
 
-  // What the baked animation animates, and whether all of it steps.
-  std::map<TrackKey, bool> outputs;  // -> every contributing track is STEP
+// One layer: its animation's clip and stored play info, the spec's overrides, its joint mask.
+Result<void> resolve_layer(const Document& doc, const LayerSpec& l, std::size_t nodes, Layers& out) {
+  ANIM_TRY_ASSIGN(const int index, find_animation(doc, l.animation));
+  if (!out.clips.count(index)) {
+    ANIM_TRY_ASSIGN(Clip clip, read_clip(doc, index));
+    out.clips.emplace(index, std::move(clip));
+  }
+  ANIM_TRY_ASSIGN(const auto stored, read_play_info(doc, index));
+  MixLayer layer;
+  layer.clip = &out.clips.at(index);
+  layer.mode = l.mode ? *l.mode : (stored ? stored->mode : PlayMode::kCycle);
+  layer.weight = l.weight ? *l.weight : (stored && stored->mode == layer.mode ? stored->weight : default_weight(layer.mode));
+  layer.start_s = l.start_s;
+  layer.end_s = l.end_s;
+  layer.fade_in_s = l.fade_in_s;
+  layer.fade_out_s = l.fade_out_s;
+  layer.speed = l.speed;
+  layer.additive = l.additive;
+  if (!l.joints.empty()) {
+    layer.node_mask.assign(nodes, false);
+    for (const std::string& glob : l.joints) {
+      bool any = false;
+      for (std::size_t n = 0; n < nodes; ++n)
+        if (node_matches(doc, static_cast<int>(n), glob)) layer.node_mask[n] = any = true;
+      if (!any) return usage_error("layer " + l.animation + ": " + no_node_matches(doc, glob), "/nodes");
+    }
+  }
+  out.layers.push_back(layer);
+  out.animations.push_back(index);
+  return {};
+}
+
+// What the baked animation animates, whether all of it steps, and the width of weights tracks.
+struct Outputs {
+  std::map<TrackKey, bool> all_step;  // -> every contributing track is STEP
   std::map<TrackKey, int> widths;
+};
+
+Result<Outputs> plan_outputs(const std::vector<MixLayer>& layers) {
+  Outputs outputs;
   for (const MixLayer& layer : layers)
     for (const Channel& c : layer.clip->channels) {
       if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
       if (!layer.node_mask.empty() && !layer.node_mask[c.node]) continue;
       const Track& t = layer.clip->tracks[c.track];
       const TrackKey key{c.node, c.path};
-      auto [it, inserted] = outputs.try_emplace(key, true);
+      auto [it, inserted] = outputs.all_step.try_emplace(key, true);
       it->second = it->second && t.interpolation == Interpolation::kStep && !layer.additive;
-      widths[key] = std::max(widths[key], t.width);
+      outputs.widths[key] = std::max(outputs.widths[key], t.width);
     }
-  if (outputs.empty()) return usage("the layers animate no joint (check their joints= masks)");
+  if (outputs.all_step.empty()) return usage_error("the layers animate no joint (check their joints= masks)");
+  return outputs;
+}
 
-  // Key times: the fps grid, and a pair of keys at every instant where some layer jumps. Both are
-  // counted before any is made (see plan_jumps), so absurd durations, rates, speeds or clips are
-  // refused with the estimate instead of looping or allocating without bound.
+// Every layer's jumps, once the fps grid and a pair of keys at every instant where some layer
+// jumps fit the key budget. Both are counted before any is made (see plan_jumps), so absurd
+// durations, rates, speeds or clips are refused with the estimate instead of looping or allocating
+// without bound.
+Result<std::vector<JumpPlan>> plan_key_budget(const MixSpec& spec, const Layers& in, std::size_t track_count) {
+  const std::vector<MixLayer>& layers = in.layers;
   const double end = spec.duration_s;
   ANIM_TRY(check_float_time(end, "--duration " + format_quantity(end) + " s", ErrorCode::kUsage));
   const double grid_keys = grid_key_estimate(end, spec.fps);
-  const double tracks = static_cast<double>(outputs.size());
+  const double tracks = static_cast<double>(track_count);
   ANIM_TRY(check_key_budget(grid_keys, grid_keys * tracks,
                             "--duration " + format_quantity(end) + " s at --fps " + format_quantity(spec.fps),
                             ErrorCode::kUsage));
@@ -301,13 +315,18 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
     const bool clip_to_blame = !(3 + 2 * plan_jumps(reference, 1.0).jumps <= static_cast<double>(kMaxKeysPerTrack));
     const double period_s = layers[busiest].clip->end_s() / layers[busiest].speed;
     ANIM_TRY(check_key_budget(keys, keys * tracks,
-                            "--duration " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation +
-                                "' jumping " + format_quantity(plans[busiest].jumps, 3) + " times (" +
-                                format_quantity(plans[busiest].loops, 3) + " loops of " + format_quantity(period_s, 3) +
-                                " s)",
-                            clip_to_blame ? ErrorCode::kUnsupported : ErrorCode::kUsage,
-                            clip_to_blame ? pointer_to("animations", layer_animations[busiest]) : std::string()));
+                              "--duration " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation +
+                                  "' jumping " + format_quantity(plans[busiest].jumps, 3) + " times (" +
+                                  format_quantity(plans[busiest].loops, 3) + " loops of " + format_quantity(period_s, 3) +
+                                  " s)",
+                              clip_to_blame ? ErrorCode::kUnsupported : ErrorCode::kUsage,
+                              clip_to_blame ? pointer_to("animations", in.animations[busiest]) : std::string()));
   }
+  return plans;
+}
+
+// The instants where some layer jumps: a switch-on or -off without a fade, a loop start, a STEP key.
+std::set<double> change_instants(const std::vector<MixLayer>& layers, const std::vector<JumpPlan>& plans) {
   std::set<double> change;
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const MixLayer& layer = layers[i];
@@ -323,11 +342,18 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
       const double base = layer.start_s + k * period_s;
       if (k > 0) change.insert(base);
       for (const std::vector<float>* step_times : plan.step_times)
-        for (std::size_t i = 1; i < step_times->size(); ++i) change.insert(base + (*step_times)[i] / layer.speed);
+        for (std::size_t s = 1; s < step_times->size(); ++s) change.insert(base + (*step_times)[s] / layer.speed);
     }
   }
+  return change;
+}
+
+// Key times: the fps grid, the end, and a pair of keys around every change instant; sorted, and
+// without two times that are the same float. (Not frame_grid's frame_times: its end snap differs.)
+std::vector<double> key_times(const MixSpec& spec, const std::set<double>& change) {
+  const double end = spec.duration_s;
   std::vector<double> times;
-  // At most grid_keys - 1 (checked above), so the conversion is in range.
+  // At most grid_keys - 1 (checked by plan_key_budget), so the conversion is in range.
   const auto frames = static_cast<std::size_t>(std::max(0.0, std::ceil(end * spec.fps - 1e-6)));
   times.reserve(frames + 1 + 2 * change.size());
   for (std::size_t i = 0; i < frames; ++i) times.push_back(static_cast<double>(i) / spec.fps);
@@ -341,77 +367,112 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
   std::vector<double> unique;
   for (const double t : times)
     if (unique.empty() || static_cast<float>(t) > static_cast<float>(unique.back())) unique.push_back(t);
+  return unique;
+}
 
+// The baked clip's tracks, keyed at `times` with no values yet; `track_of` maps each output to its track.
+Clip empty_clip(const std::string& name, const Outputs& outputs, const std::vector<double>& times,
+                std::map<TrackKey, int>& track_of) {
   Clip out;
-  out.name = spec.name;
-  std::map<TrackKey, int> track_of;
-  for (const auto& [key, all_step] : outputs) {
+  out.name = name;
+  for (const auto& [key, all_step] : outputs.all_step) {
     Track t;
     t.interpolation = all_step ? Interpolation::kStep : Interpolation::kLinear;
     t.kind = key.path == TrackPath::kRotation ? ValueKind::kQuaternion : ValueKind::kVector;
-    t.width = key.path == TrackPath::kRotation ? 4 : key.path == TrackPath::kWeights ? widths[key] : 3;
-    t.times.reserve(unique.size());
-    for (const double time : unique) t.times.push_back(static_cast<float>(time));
-    t.values.reserve(unique.size() * t.width);
+    t.width = key.path == TrackPath::kRotation ? 4 : key.path == TrackPath::kWeights ? outputs.widths.at(key) : 3;
+    t.times.reserve(times.size());
+    for (const double time : times) t.times.push_back(static_cast<float>(time));
+    t.values.reserve(times.size() * t.width);
     track_of[key] = static_cast<int>(out.tracks.size());
     out.channels.push_back({static_cast<int>(out.tracks.size()), key.node, key.path, -1});
     out.tracks.push_back(std::move(t));
   }
+  return out;
+}
 
-  MixReport report;
+// Appends the pose's value for one output to its track.
+void append_value(const TrackKey& key, const Pose& pose, Track& t) {
+  const Transform& local = pose.local[key.node];
+  switch (key.path) {
+    case TrackPath::kTranslation:
+      t.values.insert(t.values.end(), {local.translation.x, local.translation.y, local.translation.z});
+      break;
+    case TrackPath::kScale:
+      t.values.insert(t.values.end(), {local.scale.x, local.scale.y, local.scale.z});
+      break;
+    case TrackPath::kRotation: {
+      glm::quat q = glm::normalize(local.rotation);
+      // Keep consecutive keys on one hemisphere: same rotations, smoother to read.
+      if (t.values.size() >= 4) {
+        const float* p = &t.values[t.values.size() - 4];
+        if (p[0] * q.x + p[1] * q.y + p[2] * q.z + p[3] * q.w < 0) q = -q;
+      }
+      t.values.insert(t.values.end(), {q.x, q.y, q.z, q.w});
+      break;
+    }
+    case TrackPath::kWeights: {
+      std::vector<float> w = pose.weights[key.node];
+      w.resize(t.width, 0.0f);
+      t.values.insert(t.values.end(), w.begin(), w.end());
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+// Samples the mixer at every key time into the clip's tracks; returns the first time at which no
+// layer has weight (-1 when there is none).
+double sample_keys(const std::vector<MixLayer>& layers, const Pose& rest, const std::vector<double>& times,
+                   const std::map<TrackKey, int>& track_of, Clip& out) {
   Pose pose;
   double silent_from = -1;
-  for (const double time : unique) {
+  for (const double time : times) {
     const double total = mix_pose(layers, time, rest, pose);
     bool any_on = total > 0;
     for (const MixLayer& l : layers) any_on = any_on || (l.additive && layer_weight(l, time) > 0);
     if (!any_on && silent_from < 0) silent_from = time;
-    for (const auto& [key, index] : track_of) {
-      Track& t = out.tracks[index];
-      const Transform& local = pose.local[key.node];
-      switch (key.path) {
-        case TrackPath::kTranslation:
-          t.values.insert(t.values.end(), {local.translation.x, local.translation.y, local.translation.z});
-          break;
-        case TrackPath::kScale:
-          t.values.insert(t.values.end(), {local.scale.x, local.scale.y, local.scale.z});
-          break;
-        case TrackPath::kRotation: {
-          glm::quat q = glm::normalize(local.rotation);
-          // Keep consecutive keys on one hemisphere: same rotations, smoother to read.
-          if (t.values.size() >= 4) {
-            const float* p = &t.values[t.values.size() - 4];
-            if (p[0] * q.x + p[1] * q.y + p[2] * q.z + p[3] * q.w < 0) q = -q;
-          }
-          t.values.insert(t.values.end(), {q.x, q.y, q.z, q.w});
-          break;
-        }
-        case TrackPath::kWeights: {
-          std::vector<float> w = pose.weights[key.node];
-          w.resize(t.width, 0.0f);
-          t.values.insert(t.values.end(), w.begin(), w.end());
-          break;
-        }
-        default:
-          break;
-      }
-    }
+    for (const auto& [key, index] : track_of) append_value(key, pose, out.tracks[index]);
   }
+  return silent_from;
+}
+
+// Finite options can still overflow float arithmetic (an additive layer of weight 1e300 scales a
+// translation past float range; found by fuzz-op-mix): never write a NaN or infinite key.
+Result<void> check_finite_keys(const Document& doc, const Clip& out, const std::map<TrackKey, int>& track_of) {
+  for (const auto& [key, index] : track_of) {
+    const Track& t = out.tracks[index];
+    for (std::size_t v = 0; v < t.values.size(); ++v)
+      if (!std::isfinite(t.values[v]))
+        return usage_error("the mixed pose of " + node_label(doc, key.node) + " at " + format_seconds(t.times[v / t.width]) +
+                           " is not a finite number: the layers' weights, fades or speeds are too extreme for float32");
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) {
+  ANIM_TRY(check_spec(spec));
+  ANIM_TRY_ASSIGN(const NodeTree tree, read_node_tree(doc));
+  const Pose rest = rest_pose_with_weights(doc, tree);
+  Layers layers;
+  for (const LayerSpec& l : spec.layers) ANIM_TRY(resolve_layer(doc, l, tree.parents.size(), layers));
+  ANIM_TRY_ASSIGN(const Outputs outputs, plan_outputs(layers.layers));
+  ANIM_TRY_ASSIGN(const std::vector<JumpPlan> plans, plan_key_budget(spec, layers, outputs.all_step.size()));
+  const std::vector<double> times = key_times(spec, change_instants(layers.layers, plans));
+
+  std::map<TrackKey, int> track_of;
+  Clip out = empty_clip(spec.name, outputs, times, track_of);
+  const double silent_from = sample_keys(layers.layers, rest, times, track_of, out);
+  MixReport report;
   if (silent_from >= 0) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "every layer has zero weight at %.4g s: the rest pose is shown there", silent_from);
     report.warnings.emplace_back(buf);
   }
-  // Finite options can still overflow float arithmetic (an additive layer of weight 1e300 scales a
-  // translation past float range; found by fuzz-op-mix): never write a NaN or infinite key.
-  for (const auto& [key, index] : track_of) {
-    const Track& t = out.tracks[index];
-    for (std::size_t v = 0; v < t.values.size(); ++v)
-      if (!std::isfinite(t.values[v]))
-        return usage("the mixed pose of " + node_label(doc, key.node) + " at " + format_seconds(t.times[v / t.width]) +
-                     " is not a finite number: the layers' weights, fades or speeds are too extreme for float32");
-  }
-  report.keys = unique.size();
+  ANIM_TRY(check_finite_keys(doc, out, track_of));
+  report.keys = times.size();
   report.animation = append_clip(doc, out);
   write_play_info(doc, report.animation, play);
   return report;
