@@ -215,6 +215,12 @@ Result<void> Context::write_text(const std::string& text) const {
 
 Result<Bytes> read_option_file(const std::string& path) { return read_file(path); }
 
+Result<std::optional<std::string>> read_optional_text_file(const std::string& path) {
+  if (path.empty()) return std::optional<std::string>();
+  ANIM_TRY_ASSIGN(const Bytes bytes, read_file(path));
+  return std::optional<std::string>(std::string(bytes.begin(), bytes.end()));
+}
+
 Result<void> write_option_file(const std::string& path, const std::string& text) {
   if (path == "-") {
     std::fputs(text.c_str(), stderr);

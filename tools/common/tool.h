@@ -150,6 +150,8 @@ Result<void> check_choices(const CLI::App& app);
 
 // Reads a file named by an option (--limits, --target-track): kIo naming it when it cannot be read.
 Result<Bytes> read_option_file(const std::string& path);
+// The same as text, for an optional option (--limits FILE.json): nullopt when `path` is empty.
+Result<std::optional<std::string>> read_optional_text_file(const std::string& path);
 // Writes a side output named by an option (--report) the way -o is written; "-" writes stderr.
 Result<void> write_option_file(const std::string& path, const std::string& text);
 

@@ -54,11 +54,8 @@ int main(int argc, char** argv) {
       [&](tools::Context& ctx) -> Result<void> {
         ANIM_TRY_ASSIGN(options.axis, tools::parse_vec3(axis, "--axis"));
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
-        if (!limits.empty()) {
-          ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(limits));
-          options.limits_text = std::string(bytes.begin(), bytes.end());
-          options.limits_file = limits;
-        }
+        ANIM_TRY_ASSIGN(options.limits_text, tools::read_optional_text_file(limits));
+        options.limits_file = limits;
         return ctx.transform([&](Document& doc) { return fk_rotate(doc, options); }, [&](const FkRotateReport& report) {
           char line[256];
           std::snprintf(line, sizeof line, "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s", report.animation,

@@ -72,11 +72,8 @@ int main(int argc, char** argv) {
         ANIM_TRY_ASSIGN(options.chain, tools::parse_count_or_auto(chain, "--chain"));
         ANIM_TRY_ASSIGN(options.max_iterations, tools::parse_count_or_auto(max_iter, "--max-iter"));
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
-        if (!limits.empty()) {
-          ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(limits));
-          options.limits_text = std::string(bytes.begin(), bytes.end());
-          options.limits_file = limits;
-        }
+        ANIM_TRY_ASSIGN(options.limits_text, tools::read_optional_text_file(limits));
+        options.limits_file = limits;
         if (!target_track.empty()) {
           ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(target_track));
           ANIM_TRY_ASSIGN(options.target_track,
