@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   for (int k = 1; k <= copies; ++k) {
     anim::Json mesh = doc->json["meshes"][0];
     for (auto& primitive : mesh["primitives"]) {
-      for (auto& [semantic, accessor] : primitive["attributes"].items()) accessor = copy_accessor(*doc, accessor.get<int>());
+      for (auto& [semantic, accessor] : primitive["attributes"].items())
+        accessor = copy_accessor(*doc, accessor.get<int>());
       if (primitive.contains("indices")) primitive["indices"] = copy_accessor(*doc, primitive["indices"].get<int>());
     }
     mesh["name"] = "copy " + std::to_string(k);
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   auto files = anim::write_document(std::move(*doc), anim::WriteOptions{});
   if (!files) return 1;
   std::ofstream out(argv[3], std::ios::binary);
-  out.write(reinterpret_cast<const char*>((*files)[0].bytes.data()), static_cast<std::streamsize>((*files)[0].bytes.size()));
+  out.write(reinterpret_cast<const char*>((*files)[0].bytes.data()),
+            static_cast<std::streamsize>((*files)[0].bytes.size()));
   return out ? 0 : 3;
 }

@@ -1,4 +1,5 @@
-// Track sampling speed in joints/s (one joint = its translation, rotation and scale tracks), sequential and at random times.
+// Track sampling speed in joints/s (one joint = its translation, rotation and scale tracks), sequential and at random
+// times.
 #include <random>
 #include <vector>
 
@@ -116,7 +117,8 @@ void BM_SampleRandomPose(benchmark::State& state) {
 void BM_SampleRandomPerJoint(benchmark::State& state) {
   const int joints = static_cast<int>(state.range(0));
   const std::vector<Track> tracks = make_rig(joints, Interpolation::kLinear);
-  const std::vector<float> times = random_times(tracks.front().end_s(), 4096 + 1);  // odd length: no alignment with joints
+  const std::vector<float> times =
+      random_times(tracks.front().end_s(), 4096 + 1);  // odd length: no alignment with joints
   std::vector<float> pose(static_cast<std::size_t>(joints) * kFloatsPerJoint);
   std::size_t next = 0;
   for (auto _ : state) {

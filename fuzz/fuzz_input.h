@@ -30,10 +30,22 @@ class Params {
   // quarter of the byte range for the edges (0, negatives, tiny, huge, inf, nan).
   double number(double typical) {
     static constexpr double kOrdinary[] = {1, 0.5, 2, 0.25, 1.5, 3, 0.1, 10, 0.75, 4};
-    static constexpr double kEdge[] = {0, -1, 1e-9, 1e9, 1e38, 3e38, 1e308, -1e308,
+    static constexpr double kEdge[] = {0,
+                                       -1,
+                                       1e-9,
+                                       1e9,
+                                       1e38,
+                                       3e38,
+                                       1e308,
+                                       -1e308,
                                        std::numeric_limits<double>::infinity(),
-                                       std::numeric_limits<double>::quiet_NaN(), -0.0, 5e-324,
-                                       std::numeric_limits<double>::max(), 1e10, 65536, 1e-300};
+                                       std::numeric_limits<double>::quiet_NaN(),
+                                       -0.0,
+                                       5e-324,
+                                       std::numeric_limits<double>::max(),
+                                       1e10,
+                                       65536,
+                                       1e-300};
     const std::uint8_t b = byte();
     if (b < 192) return typical * kOrdinary[b % std::size(kOrdinary)];
     return kEdge[b % std::size(kEdge)];
@@ -68,8 +80,10 @@ inline UriReader uri_reader(std::uint8_t mode) {
         for (std::size_t i = 0; i < b.size(); ++i) b[i] = static_cast<std::uint8_t>(i * 37 + 11);
         return b;
       }
-      case 1: return make_error(ErrorCode::kIo, "fuzz: no files");
-      case 2: return Bytes{};
+      case 1:
+        return make_error(ErrorCode::kIo, "fuzz: no files");
+      case 2:
+        return Bytes{};
       default: {
         Bytes b(4096);
         for (std::size_t i = 0; i < b.size(); ++i) b[i] = static_cast<std::uint8_t>(i * 13 + 5);

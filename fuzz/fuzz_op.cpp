@@ -57,15 +57,18 @@ namespace {
 [[maybe_unused]] std::string pick_animation(const Document& doc, Params& p) {
   const std::size_t n = count_of(doc.json, "animations");
   switch (p.pick(4)) {
-    case 0: return "";
-    case 1: return n > 1 ? "1" : "0";
+    case 0:
+      return "";
+    case 1:
+      return n > 1 ? "1" : "0";
     case 2: {
       const Json& a = doc.json["animations"];
       if (n > 0 && a[0].is_object() && a[0].contains("name") && a[0]["name"].is_string())
         return a[0]["name"].get<std::string>();
       return "0";
     }
-    default: return "0";
+    default:
+      return "0";
   }
 }
 
@@ -87,11 +90,23 @@ bool run_op(Document& doc, Params& p) {
   RetimeOptions o;
   o.animation = pick_animation(doc, p);
   switch (p.pick(5)) {
-    case 0: o.scale = p.number(1.0); break;
-    case 1: o.duration_s = p.number(2.0); break;
-    case 2: o.fps = p.number(30.0); break;
-    case 3: o.trim_from_s = p.number(0.25); o.trim_to_s = p.number(1.0); break;
-    default: o.scale = p.number(1.0); o.fps = p.number(24.0); break;
+    case 0:
+      o.scale = p.number(1.0);
+      break;
+    case 1:
+      o.duration_s = p.number(2.0);
+      break;
+    case 2:
+      o.fps = p.number(30.0);
+      break;
+    case 3:
+      o.trim_from_s = p.number(0.25);
+      o.trim_to_s = p.number(1.0);
+      break;
+    default:
+      o.scale = p.number(1.0);
+      o.fps = p.number(24.0);
+      break;
   }
   return retime(doc, o).has_value();
 #elif defined(ANIM_FUZZ_OP_offset)
@@ -125,8 +140,10 @@ bool run_op(Document& doc, Params& p) {
   CopyOptions o;
   o.from = {count_of(doc.json, "animations") > 1 ? "1" : "0", nullptr, ""};
   if (p.flag()) o.joints = {node_ref(doc, pick_joint(doc, p))};
-  if (p.flag()) o.to = "0";
-  else o.name = "copied";
+  if (p.flag())
+    o.to = "0";
+  else
+    o.name = "copied";
   if (p.flag()) o.play = pick_play(p);
   return copy_tracks(doc, o).has_value();
 #elif defined(ANIM_FUZZ_OP_fk_rotate)
@@ -147,7 +164,9 @@ bool run_op(Document& doc, Params& p) {
   IkSolveOptions o;
   o.effector = node_ref(doc, pick_joint(doc, p));
   switch (p.pick(3)) {
-    case 0: o.target = pick_vec3(p, 1.0); break;
+    case 0:
+      o.target = pick_vec3(p, 1.0);
+      break;
     case 1: {
       TargetTrack track;
       const int n = 1 + static_cast<int>(p.pick(4));
@@ -158,7 +177,9 @@ bool run_op(Document& doc, Params& p) {
       o.target_track = track;
       break;
     }
-    default: o.target_node = node_ref(doc, p.pick(count_of(doc.json, "nodes"))); break;
+    default:
+      o.target_node = node_ref(doc, p.pick(count_of(doc.json, "nodes")));
+      break;
   }
   o.target_space = p.flag() ? TargetSpace::kModel : TargetSpace::kWorld;
   o.order = p.flag() ? CcdOrder::kOldestFirst : CcdOrder::kTipFirst;

@@ -31,8 +31,10 @@ bool shallow_enough(std::string_view text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -47,18 +49,45 @@ bool shallow_enough(std::string_view text) {
 // An index-like value: mostly a valid index of a collection of `n`, sometimes its edges.
 json index_value(Rng& rng, std::size_t n) {
   switch (below(rng, 8)) {
-    case 0: return static_cast<std::int64_t>(n);  // one past the end
-    case 1: return -1;
-    case 2: return 4294967296LL;
-    case 3: return 2147483647;
-    default: return n == 0 ? 0 : below(rng, n);
+    case 0:
+      return static_cast<std::int64_t>(n);  // one past the end
+    case 1:
+      return -1;
+    case 2:
+      return 4294967296LL;
+    case 3:
+      return 2147483647;
+    default:
+      return n == 0 ? 0 : below(rng, n);
   }
 }
 
 json interesting_number(Rng& rng) {
-  static const json kValues[] = {0, 1, -1, 2, 3, 4, 7, 8, 16, 255, 256, 65535, 65536, 2147483647,
-                                 -2147483648LL, 4294967295LL, 4294967296LL, 9007199254740993ULL,
-                                 18446744073709551615ULL, 0.5, -0.0, 1e38, 3.5e38, 1e308, 1e-320};
+  static const json kValues[] = {0,
+                                 1,
+                                 -1,
+                                 2,
+                                 3,
+                                 4,
+                                 7,
+                                 8,
+                                 16,
+                                 255,
+                                 256,
+                                 65535,
+                                 65536,
+                                 2147483647,
+                                 -2147483648LL,
+                                 4294967295LL,
+                                 4294967296LL,
+                                 9007199254740993ULL,
+                                 18446744073709551615ULL,
+                                 0.5,
+                                 -0.0,
+                                 1e38,
+                                 3.5e38,
+                                 1e308,
+                                 1e-320};
   return kValues[below(rng, std::size(kValues))];
 }
 
@@ -87,31 +116,60 @@ void mutate_accessor(json& doc, Rng& rng) {
   static const int kComponents[] = {5120, 5121, 5122, 5123, 5125, 5126, 5124, 0, 5127};
   static const char* kTypes[] = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4", "VEC5", ""};
   switch (below(rng, 9)) {
-    case 0: (*a)["count"] = interesting_number(rng); break;
-    case 1: (*a)["componentType"] = kComponents[below(rng, std::size(kComponents))]; break;
-    case 2: (*a)["type"] = kTypes[below(rng, std::size(kTypes))]; break;
-    case 3: (*a)["byteOffset"] = interesting_number(rng); break;
-    case 4: (*a)["bufferView"] = index_value(rng, size_of(doc, "bufferViews")); break;
-    case 5: a->erase("bufferView"); break;  // zero-filled accessor
-    case 6: (*a)["normalized"] = !a->value("normalized", false); break;
+    case 0:
+      (*a)["count"] = interesting_number(rng);
+      break;
+    case 1:
+      (*a)["componentType"] = kComponents[below(rng, std::size(kComponents))];
+      break;
+    case 2:
+      (*a)["type"] = kTypes[below(rng, std::size(kTypes))];
+      break;
+    case 3:
+      (*a)["byteOffset"] = interesting_number(rng);
+      break;
+    case 4:
+      (*a)["bufferView"] = index_value(rng, size_of(doc, "bufferViews"));
+      break;
+    case 5:
+      a->erase("bufferView");
+      break;  // zero-filled accessor
+    case 6:
+      (*a)["normalized"] = !a->value("normalized", false);
+      break;
     case 7: {  // sparse: add one or edit its parts
       json& sparse = (*a)["sparse"];
       if (!sparse.is_object()) sparse = json::object();
       const std::size_t views = size_of(doc, "bufferViews");
       switch (below(rng, 6)) {
-        case 0: sparse["count"] = interesting_number(rng); break;
-        case 1: sparse["indices"]["bufferView"] = index_value(rng, views); break;
-        case 2: sparse["indices"]["componentType"] = kComponents[below(rng, std::size(kComponents))]; break;
-        case 3: sparse["indices"]["byteOffset"] = interesting_number(rng); break;
-        case 4: sparse["values"]["bufferView"] = index_value(rng, views); break;
-        default: sparse["values"]["byteOffset"] = interesting_number(rng); break;
+        case 0:
+          sparse["count"] = interesting_number(rng);
+          break;
+        case 1:
+          sparse["indices"]["bufferView"] = index_value(rng, views);
+          break;
+        case 2:
+          sparse["indices"]["componentType"] = kComponents[below(rng, std::size(kComponents))];
+          break;
+        case 3:
+          sparse["indices"]["byteOffset"] = interesting_number(rng);
+          break;
+        case 4:
+          sparse["values"]["bufferView"] = index_value(rng, views);
+          break;
+        default:
+          sparse["values"]["byteOffset"] = interesting_number(rng);
+          break;
       }
       if (!sparse.contains("count")) sparse["count"] = 1 + below(rng, 4);
-      if (!sparse.contains("indices")) sparse["indices"] = {{"bufferView", index_value(rng, views)}, {"componentType", 5123}};
+      if (!sparse.contains("indices"))
+        sparse["indices"] = {{"bufferView", index_value(rng, views)}, {"componentType", 5123}};
       if (!sparse.contains("values")) sparse["values"] = {{"bufferView", index_value(rng, views)}};
       break;
     }
-    default: (*a)[below(rng, 2) ? "min" : "max"] = json::array({interesting_number(rng)}); break;
+    default:
+      (*a)[below(rng, 2) ? "min" : "max"] = json::array({interesting_number(rng)});
+      break;
   }
 }
 
@@ -120,25 +178,48 @@ void mutate_buffer_view(json& doc, Rng& rng) {
   if (!v) return;
   static const int kStrides[] = {0, 1, 2, 3, 4, 6, 12, 16, 252, 253, 256, 65536};
   switch (below(rng, 5)) {
-    case 0: (*v)["byteStride"] = kStrides[below(rng, std::size(kStrides))]; break;
-    case 1: (*v)["byteOffset"] = interesting_number(rng); break;
-    case 2: (*v)["byteLength"] = interesting_number(rng); break;
-    case 3: (*v)["buffer"] = index_value(rng, size_of(doc, "buffers")); break;
-    default: (*v)["target"] = below(rng, 2) ? 34962 : 1; break;
+    case 0:
+      (*v)["byteStride"] = kStrides[below(rng, std::size(kStrides))];
+      break;
+    case 1:
+      (*v)["byteOffset"] = interesting_number(rng);
+      break;
+    case 2:
+      (*v)["byteLength"] = interesting_number(rng);
+      break;
+    case 3:
+      (*v)["buffer"] = index_value(rng, size_of(doc, "buffers"));
+      break;
+    default:
+      (*v)["target"] = below(rng, 2) ? 34962 : 1;
+      break;
   }
 }
 
 void mutate_buffer(json& doc, Rng& rng) {
   json* b = element(doc, "buffers", rng);
   if (!b) return;
-  static const char* kUris[] = {"../../../../etc/passwd", "%2Fetc%2Fpasswd", "/proc/self/environ",
-                                "file:///etc/passwd", "data:application/octet-stream;base64,AAAA",
-                                "data:application/octet-stream;base64,A", "a%00b.bin", "x.bin",
-                                "http://example.com/x.bin", "%", "data:,"};
+  static const char* kUris[] = {"../../../../etc/passwd",
+                                "%2Fetc%2Fpasswd",
+                                "/proc/self/environ",
+                                "file:///etc/passwd",
+                                "data:application/octet-stream;base64,AAAA",
+                                "data:application/octet-stream;base64,A",
+                                "a%00b.bin",
+                                "x.bin",
+                                "http://example.com/x.bin",
+                                "%",
+                                "data:,"};
   switch (below(rng, 3)) {
-    case 0: (*b)["byteLength"] = interesting_number(rng); break;
-    case 1: (*b)["uri"] = kUris[below(rng, std::size(kUris))]; break;
-    default: b->erase("uri"); break;
+    case 0:
+      (*b)["byteLength"] = interesting_number(rng);
+      break;
+    case 1:
+      (*b)["uri"] = kUris[below(rng, std::size(kUris))];
+      break;
+    default:
+      b->erase("uri");
+      break;
   }
 }
 
@@ -152,15 +233,25 @@ void mutate_nodes(json& doc, Rng& rng) {
   json& children = node["children"];
   if (!children.is_array()) children = json::array();
   switch (below(rng, 8)) {
-    case 0: children.push_back(index); break;  // itself
+    case 0:
+      children.push_back(index);
+      break;   // itself
     case 1: {  // an ancestor or any node: a cycle or a second parent
       children.push_back(below(rng, n));
       break;
     }
-    case 2: if (!children.empty()) children.push_back(children[below(rng, children.size())]); break;  // duplicate
-    case 3: children.push_back(index_value(rng, n)); break;
-    case 4: node["mesh"] = index_value(rng, size_of(doc, "meshes")); break;
-    case 5: node["skin"] = index_value(rng, size_of(doc, "skins")); break;
+    case 2:
+      if (!children.empty()) children.push_back(children[below(rng, children.size())]);
+      break;  // duplicate
+    case 3:
+      children.push_back(index_value(rng, n));
+      break;
+    case 4:
+      node["mesh"] = index_value(rng, size_of(doc, "meshes"));
+      break;
+    case 5:
+      node["skin"] = index_value(rng, size_of(doc, "skins"));
+      break;
     case 6: {
       static const char* kKeys[] = {"translation", "rotation", "scale", "matrix", "weights"};
       json values = json::array();
@@ -185,12 +276,24 @@ void mutate_skin(json& doc, Rng& rng) {
   json& joints = (*s)["joints"];
   if (!joints.is_array()) joints = json::array();
   switch (below(rng, 6)) {
-    case 0: if (!joints.empty()) joints.push_back(joints[below(rng, joints.size())]); break;
-    case 1: joints.push_back(index_value(rng, nodes)); break;
-    case 2: if (!joints.empty()) joints.erase(joints.begin() + static_cast<long>(below(rng, joints.size()))); break;
-    case 3: if (joints.size() > 1) std::swap(joints[0], joints[joints.size() - 1]); break;
-    case 4: (*s)["skeleton"] = index_value(rng, nodes); break;
-    default: (*s)["inverseBindMatrices"] = index_value(rng, size_of(doc, "accessors")); break;
+    case 0:
+      if (!joints.empty()) joints.push_back(joints[below(rng, joints.size())]);
+      break;
+    case 1:
+      joints.push_back(index_value(rng, nodes));
+      break;
+    case 2:
+      if (!joints.empty()) joints.erase(joints.begin() + static_cast<long>(below(rng, joints.size())));
+      break;
+    case 3:
+      if (joints.size() > 1) std::swap(joints[0], joints[joints.size() - 1]);
+      break;
+    case 4:
+      (*s)["skeleton"] = index_value(rng, nodes);
+      break;
+    default:
+      (*s)["inverseBindMatrices"] = index_value(rng, size_of(doc, "accessors"));
+      break;
   }
 }
 
@@ -204,19 +307,35 @@ void mutate_animation(json& doc, Rng& rng) {
     json& sampler = (*a)["samplers"][below(rng, (*a)["samplers"].size())];
     if (!sampler.is_object()) return;
     switch (below(rng, 4)) {
-      case 0: sampler["input"] = index_value(rng, accessors); break;
-      case 1: sampler["output"] = index_value(rng, accessors); break;
-      case 2: sampler["interpolation"] = kInterpolations[below(rng, std::size(kInterpolations))]; break;
-      default: std::swap(sampler["input"], sampler["output"]); break;
+      case 0:
+        sampler["input"] = index_value(rng, accessors);
+        break;
+      case 1:
+        sampler["output"] = index_value(rng, accessors);
+        break;
+      case 2:
+        sampler["interpolation"] = kInterpolations[below(rng, std::size(kInterpolations))];
+        break;
+      default:
+        std::swap(sampler["input"], sampler["output"]);
+        break;
     }
   } else if (size_of(*a, "channels") > 0) {
     json& channel = (*a)["channels"][below(rng, (*a)["channels"].size())];
     if (!channel.is_object()) return;
     switch (below(rng, 4)) {
-      case 0: channel["sampler"] = index_value(rng, size_of(*a, "samplers")); break;
-      case 1: channel["target"]["node"] = index_value(rng, size_of(doc, "nodes")); break;
-      case 2: channel["target"]["path"] = kPaths[below(rng, std::size(kPaths))]; break;
-      default: (*a)["channels"].push_back(channel); break;  // two channels on one target
+      case 0:
+        channel["sampler"] = index_value(rng, size_of(*a, "samplers"));
+        break;
+      case 1:
+        channel["target"]["node"] = index_value(rng, size_of(doc, "nodes"));
+        break;
+      case 2:
+        channel["target"]["path"] = kPaths[below(rng, std::size(kPaths))];
+        break;
+      default:
+        (*a)["channels"].push_back(channel);
+        break;  // two channels on one target
     }
   }
 }
@@ -229,10 +348,18 @@ void mutate_mesh(json& doc, Rng& rng) {
   const std::size_t accessors = size_of(doc, "accessors");
   static const char* kAttributes[] = {"POSITION", "NORMAL", "JOINTS_0", "WEIGHTS_0", "TANGENT", "JOINTS_1"};
   switch (below(rng, 4)) {
-    case 0: prim["attributes"][kAttributes[below(rng, std::size(kAttributes))]] = index_value(rng, accessors); break;
-    case 1: prim["indices"] = index_value(rng, accessors); break;
-    case 2: prim["mode"] = interesting_number(rng); break;
-    default: prim["targets"].push_back({{"POSITION", index_value(rng, accessors)}}); break;
+    case 0:
+      prim["attributes"][kAttributes[below(rng, std::size(kAttributes))]] = index_value(rng, accessors);
+      break;
+    case 1:
+      prim["indices"] = index_value(rng, accessors);
+      break;
+    case 2:
+      prim["mode"] = interesting_number(rng);
+      break;
+    default:
+      prim["targets"].push_back({{"POSITION", index_value(rng, accessors)}});
+      break;
   }
 }
 
@@ -242,17 +369,29 @@ void mutate_generic(json& doc, Rng& rng) {
   collect(doc, all);
   json& v = *all[below(rng, all.size())];
   switch (below(rng, 6)) {
-    case 0: v = v.is_string() ? json(7) : json("7"); break;
-    case 1: v = interesting_number(rng); break;
-    case 2: v = below(rng, 2) ? json::array() : json::object(); break;
-    case 3: v = nullptr; break;
+    case 0:
+      v = v.is_string() ? json(7) : json("7");
+      break;
+    case 1:
+      v = interesting_number(rng);
+      break;
+    case 2:
+      v = below(rng, 2) ? json::array() : json::object();
+      break;
+    case 3:
+      v = nullptr;
+      break;
     case 4:
-      if (v.is_array() && !v.empty()) v.erase(v.begin() + static_cast<long>(below(rng, v.size())));
-      else if (v.is_object() && !v.empty()) v.erase(std::next(v.begin(), static_cast<long>(below(rng, v.size()))).key());
+      if (v.is_array() && !v.empty())
+        v.erase(v.begin() + static_cast<long>(below(rng, v.size())));
+      else if (v.is_object() && !v.empty())
+        v.erase(std::next(v.begin(), static_cast<long>(below(rng, v.size()))).key());
       break;
     default:
-      if (v.is_number_integer()) v = v.get<std::int64_t>() + (below(rng, 2) ? 1 : -1);
-      else if (v.is_array() && !v.empty()) v.push_back(v[below(rng, v.size())]);
+      if (v.is_number_integer())
+        v = v.get<std::int64_t>() + (below(rng, 2) ? 1 : -1);
+      else if (v.is_array() && !v.empty())
+        v.push_back(v[below(rng, v.size())]);
       break;
   }
 }
@@ -261,15 +400,33 @@ void mutate_json(json& doc, Rng& rng) {
   const std::size_t steps = 1 + below(rng, 3);
   for (std::size_t i = 0; i < steps; ++i) {
     switch (below(rng, 9)) {
-      case 0: mutate_accessor(doc, rng); break;
-      case 1: mutate_buffer_view(doc, rng); break;
-      case 2: mutate_buffer(doc, rng); break;
-      case 3: mutate_nodes(doc, rng); break;
-      case 4: mutate_skin(doc, rng); break;
-      case 5: mutate_animation(doc, rng); break;
-      case 6: mutate_mesh(doc, rng); break;
-      case 7: mutate_accessor(doc, rng); break;
-      default: mutate_generic(doc, rng); break;
+      case 0:
+        mutate_accessor(doc, rng);
+        break;
+      case 1:
+        mutate_buffer_view(doc, rng);
+        break;
+      case 2:
+        mutate_buffer(doc, rng);
+        break;
+      case 3:
+        mutate_nodes(doc, rng);
+        break;
+      case 4:
+        mutate_skin(doc, rng);
+        break;
+      case 5:
+        mutate_animation(doc, rng);
+        break;
+      case 6:
+        mutate_mesh(doc, rng);
+        break;
+      case 7:
+        mutate_accessor(doc, rng);
+        break;
+      default:
+        mutate_generic(doc, rng);
+        break;
     }
   }
 }
@@ -329,7 +486,7 @@ bool mutate_structure(const std::uint8_t* data, std::size_t size, Rng& rng, std:
 }  // namespace
 
 extern "C" std::size_t LLVMFuzzerCustomMutator(std::uint8_t* data, std::size_t size, std::size_t max_size,
-                                                unsigned int seed) {
+                                               unsigned int seed) {
   Rng rng(seed);
   const std::size_t choice = below(rng, 16);
   if (choice < 2 && size >= anim::fuzz::kHeaderBytes) {  // the options and the UriReader mode

@@ -1,4 +1,5 @@
-// Writes the project's sample model (samples/walker.gltf): a skinned stick-figure humanoid with a "Walk" loop and a "Wave" action.
+// Writes the project's sample model (samples/walker.gltf): a skinned stick-figure humanoid with a "Walk" loop and a
+// "Wave" action.
 //
 // Usage: make-sample-rig OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on every run.
 //
@@ -29,7 +30,8 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-static_assert(std::endian::native == std::endian::little, "glTF buffers are little-endian; this writer copies memory as is");
+static_assert(std::endian::native == std::endian::little,
+              "glTF buffers are little-endian; this writer copies memory as is");
 
 constexpr int kExitOk = 0;
 constexpr int kExitUsage = 2;
@@ -87,7 +89,6 @@ std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
   }
   return out;
 }
-
 
 // One joint and the box of body that follows it. Rest rotations are identity, so a joint's
 // world position is the sum of translations down from Hips and the box is axis-aligned.
@@ -147,26 +148,25 @@ Rig build_rig() {
   const int spine = rig.add("Spine", hips, {0, 0.125f, 0}, {-0.125f, 0, -0.078125f}, {0.125f, 0.1875f, 0.078125f});
   const int chest =
       rig.add("Chest", spine, {0, 0.1875f, 0}, {-0.171875f, 0, -0.09375f}, {0.171875f, 0.1875f, 0.09375f});
-  const int neck = rig.add("Neck", chest, {0, 0.1875f, 0}, {-0.046875f, 0, -0.046875f}, {0.046875f, 0.09375f, 0.046875f});
+  const int neck =
+      rig.add("Neck", chest, {0, 0.1875f, 0}, {-0.046875f, 0, -0.046875f}, {0.046875f, 0.09375f, 0.046875f});
   rig.add("Head", neck, {0, 0.09375f, 0}, {-0.09375f, 0, -0.109375f}, {0.09375f, 0.203125f, 0.109375f});
   for (Side side : {Side::kLeft, Side::kRight}) {
-    const int shoulder = rig.add_sided("Shoulder", side, chest, {0.0625f, 0.15625f, 0},
-                                       {0, -0.03125f, -0.046875f}, {0.15625f, 0.03125f, 0.046875f});
-    const int upper = rig.add_sided("UpperArm", side, shoulder, {0.15625f, 0, 0},
-                                    {-0.046875f, -0.28125f, -0.046875f}, {0.046875f, 0, 0.046875f});
-    const int lower = rig.add_sided("LowerArm", side, upper, {0, -0.28125f, 0},
-                                    {-0.0390625f, -0.25f, -0.0390625f}, {0.0390625f, 0, 0.0390625f});
-    rig.add_sided("Hand", side, lower, {0, -0.25f, 0}, {-0.015625f, -0.15625f, -0.046875f},
-                  {0.015625f, 0, 0.046875f});
+    const int shoulder = rig.add_sided("Shoulder", side, chest, {0.0625f, 0.15625f, 0}, {0, -0.03125f, -0.046875f},
+                                       {0.15625f, 0.03125f, 0.046875f});
+    const int upper = rig.add_sided("UpperArm", side, shoulder, {0.15625f, 0, 0}, {-0.046875f, -0.28125f, -0.046875f},
+                                    {0.046875f, 0, 0.046875f});
+    const int lower = rig.add_sided("LowerArm", side, upper, {0, -0.28125f, 0}, {-0.0390625f, -0.25f, -0.0390625f},
+                                    {0.0390625f, 0, 0.0390625f});
+    rig.add_sided("Hand", side, lower, {0, -0.25f, 0}, {-0.015625f, -0.15625f, -0.046875f}, {0.015625f, 0, 0.046875f});
   }
   for (Side side : {Side::kLeft, Side::kRight}) {
-    const int upper = rig.add_sided("UpperLeg", side, hips, {0.09375f, -0.0625f, 0},
-                                    {-0.0625f, -0.4375f, -0.0625f}, {0.0625f, 0, 0.0625f});
-    const int lower = rig.add_sided("LowerLeg", side, upper, {0, -0.4375f, 0},
-                                    {-0.046875f, -0.40625f, -0.046875f}, {0.046875f, 0, 0.046875f});
+    const int upper = rig.add_sided("UpperLeg", side, hips, {0.09375f, -0.0625f, 0}, {-0.0625f, -0.4375f, -0.0625f},
+                                    {0.0625f, 0, 0.0625f});
+    const int lower = rig.add_sided("LowerLeg", side, upper, {0, -0.4375f, 0}, {-0.046875f, -0.40625f, -0.046875f},
+                                    {0.046875f, 0, 0.046875f});
     // The ankle sits 0.09375 m above the sole; the foot reaches forward (+Z) to the toes.
-    rig.add_sided("Foot", side, lower, {0, -0.40625f, 0}, {-0.046875f, -0.09375f, -0.0625f},
-                  {0.046875f, 0, 0.1875f});
+    rig.add_sided("Foot", side, lower, {0, -0.40625f, 0}, {-0.046875f, -0.09375f, -0.0625f}, {0.046875f, 0, 0.1875f});
   }
   return rig;
 }
@@ -233,7 +233,6 @@ MeshData build_mesh(const Rig& rig) {
   return mesh;
 }
 
-
 class BufferWriter {
  public:
   Json accessors = Json::array();
@@ -241,8 +240,8 @@ class BufferWriter {
 
   // One bufferView per accessor keeps the file easy to read and edit by hand.
   template <typename T>
-  int add(const std::string& name, const std::vector<T>& data, int component_type, const char* type,
-          int components, std::optional<int> target, bool with_min_max) {
+  int add(const std::string& name, const std::vector<T>& data, int component_type, const char* type, int components,
+          std::optional<int> target, bool with_min_max) {
     while (bytes_.size() % 4 != 0) bytes_.push_back(0);
     const std::size_t offset = bytes_.size();
     const std::size_t length = data.size() * sizeof(T);
@@ -296,7 +295,6 @@ class BufferWriter {
  private:
   std::vector<std::uint8_t> bytes_;
 };
-
 
 class AnimationWriter {
  public:
@@ -413,7 +411,6 @@ Json build_wave(const Rig& rig, BufferWriter& buffer) {
   return anim.json();
 }
 
-
 Json build_document() {
   const Rig rig = build_rig();
   const auto& parts = rig.parts();
@@ -424,14 +421,16 @@ Json build_document() {
   const int normal = buffer.add("Walker/NORMAL", mesh.normals, kFloat, "VEC3", 3, kArrayBuffer, false);
   const int joints = buffer.add("Walker/JOINTS_0", mesh.joints, kUnsignedByte, "VEC4", 4, kArrayBuffer, false);
   const int weights = buffer.add("Walker/WEIGHTS_0", mesh.weights, kFloat, "VEC4", 4, kArrayBuffer, false);
-  const int indices = buffer.add("Walker/indices", mesh.indices, kUnsignedShort, "SCALAR", 1, kElementArrayBuffer, false);
+  const int indices =
+      buffer.add("Walker/indices", mesh.indices, kUnsignedShort, "SCALAR", 1, kElementArrayBuffer, false);
 
   std::vector<float> inverse_binds;
   for (std::size_t j = 0; j < parts.size(); ++j) {
     const glm::mat4 ibm = glm::translate(glm::mat4(1.0f), -rig.world_position(static_cast<int>(j)));
     inverse_binds.insert(inverse_binds.end(), glm::value_ptr(ibm), glm::value_ptr(ibm) + 16);  // column-major, as glTF
   }
-  const int ibm_accessor = buffer.add("Walker/inverseBindMatrices", inverse_binds, kFloat, "MAT4", 16, std::nullopt, false);
+  const int ibm_accessor =
+      buffer.add("Walker/inverseBindMatrices", inverse_binds, kFloat, "MAT4", 16, std::nullopt, false);
 
   Json animations = Json::array({build_walk(rig, buffer), build_wave(rig, buffer)});
 
@@ -456,21 +455,18 @@ Json build_document() {
   doc["scene"] = 0;
   doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", {0, mesh_node}}}});
   doc["nodes"] = std::move(nodes);
-  doc["meshes"] = Json::array({{{"name", "Walker"},
-                                {"primitives",
-                                 Json::array({{{"attributes",
-                                                {{"POSITION", position},
-                                                 {"NORMAL", normal},
-                                                 {"JOINTS_0", joints},
-                                                 {"WEIGHTS_0", weights}}},
-                                               {"indices", indices},
-                                               {"material", 0}}})}}});
-  doc["materials"] = Json::array({{{"name", "Walker_Clay"},
-                                   {"pbrMetallicRoughness",
-                                    {{"baseColorFactor", {0.75, 0.5, 0.375, 1.0}},
-                                     {"metallicFactor", 0.0},
-                                     {"roughnessFactor", 0.75}}},
-                                   {"extras", {{"anim_tools_sample", true}, {"note", "extras must survive every tool"}}}}});
+  doc["meshes"] = Json::array(
+      {{{"name", "Walker"},
+        {"primitives",
+         Json::array({{{"attributes",
+                        {{"POSITION", position}, {"NORMAL", normal}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}}},
+                       {"indices", indices},
+                       {"material", 0}}})}}});
+  doc["materials"] = Json::array(
+      {{{"name", "Walker_Clay"},
+        {"pbrMetallicRoughness",
+         {{"baseColorFactor", {0.75, 0.5, 0.375, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.75}}},
+        {"extras", {{"anim_tools_sample", true}, {"note", "extras must survive every tool"}}}}});
   doc["skins"] = Json::array({{{"name", "Walker_Skin"},
                                {"inverseBindMatrices", ibm_accessor},
                                {"skeleton", rig.find("Hips")},
@@ -487,9 +483,10 @@ Json build_document() {
 
 int main(int argc, char** argv) {
   if (argc != 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
-    (argc == 2 ? std::cout : std::cerr) << "usage: make-sample-rig OUTPUT.gltf\n"
-                                           "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
-                                           "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
+    (argc == 2 ? std::cout : std::cerr)
+        << "usage: make-sample-rig OUTPUT.gltf\n"
+           "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
+           "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
     return argc == 2 ? kExitOk : kExitUsage;
   }
   const std::string text = build_document().dump(1) + "\n";

@@ -33,12 +33,18 @@ ByteSet single(unsigned char c) {
 // Adds the C-locale character class `name` to `out`; false when there is no such class.
 bool class_set(const std::string& name, ByteSet& out) {
   static const std::array<std::pair<const char*, int (*)(int)>, 12> kClasses = {{
-      {"alnum", [](int c) { return std::isalnum(c); }}, {"alpha", [](int c) { return std::isalpha(c); }},
-      {"blank", [](int c) { return std::isblank(c); }}, {"cntrl", [](int c) { return std::iscntrl(c); }},
-      {"digit", [](int c) { return std::isdigit(c); }}, {"graph", [](int c) { return std::isgraph(c); }},
-      {"lower", [](int c) { return std::islower(c); }}, {"print", [](int c) { return std::isprint(c); }},
-      {"punct", [](int c) { return std::ispunct(c); }}, {"space", [](int c) { return std::isspace(c); }},
-      {"upper", [](int c) { return std::isupper(c); }}, {"xdigit", [](int c) { return std::isxdigit(c); }},
+      {"alnum", [](int c) { return std::isalnum(c); }},
+      {"alpha", [](int c) { return std::isalpha(c); }},
+      {"blank", [](int c) { return std::isblank(c); }},
+      {"cntrl", [](int c) { return std::iscntrl(c); }},
+      {"digit", [](int c) { return std::isdigit(c); }},
+      {"graph", [](int c) { return std::isgraph(c); }},
+      {"lower", [](int c) { return std::islower(c); }},
+      {"print", [](int c) { return std::isprint(c); }},
+      {"punct", [](int c) { return std::ispunct(c); }},
+      {"space", [](int c) { return std::isspace(c); }},
+      {"upper", [](int c) { return std::isupper(c); }},
+      {"xdigit", [](int c) { return std::isxdigit(c); }},
   }};
   for (const auto& [n, test] : kClasses) {
     if (name != n) continue;
@@ -149,8 +155,10 @@ Bracket parse_bracket(const std::string& p, std::size_t open, ByteSet& set, std:
       members.set(lo);
     }
   }
-  if (poisoned) set = negate ? ByteSet() : before_poison;
-  else set = negate ? ~members : members;
+  if (poisoned)
+    set = negate ? ByteSet() : before_poison;
+  else
+    set = negate ? ~members : members;
   return Bracket::kSet;
 }
 

@@ -73,9 +73,9 @@ struct Unexpected {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : state_(std::move(value)) {}  // NOLINT: implicit like std::expected
+  Result(T value) : state_(std::move(value)) {}         // NOLINT: implicit like std::expected
   Result(Unexpected u) : state_(std::move(u.error)) {}  // NOLINT
-  Result(Error e) : state_(std::move(e)) {}  // NOLINT
+  Result(Error e) : state_(std::move(e)) {}             // NOLINT
 
   bool has_value() const { return state_.index() == 0; }
   explicit operator bool() const { return has_value(); }
@@ -100,7 +100,7 @@ class [[nodiscard]] Result<void> {
  public:
   Result() = default;
   Result(Unexpected u) : error_(std::move(u.error)), ok_(false) {}  // NOLINT
-  Result(Error e) : error_(std::move(e)), ok_(false) {}  // NOLINT
+  Result(Error e) : error_(std::move(e)), ok_(false) {}             // NOLINT
 
   bool has_value() const { return ok_; }
   explicit operator bool() const { return ok_; }
@@ -114,9 +114,9 @@ class [[nodiscard]] Result<void> {
 }  // namespace anim
 
 // Propagates an error from an expression returning Result<...>; the usual early-return idiom.
-#define ANIM_TRY(expr)                                  \
-  do {                                                  \
-    auto anim_try_result_ = (expr);                     \
+#define ANIM_TRY(expr)                                      \
+  do {                                                      \
+    auto anim_try_result_ = (expr);                         \
     if (!anim_try_result_) return anim_try_result_.error(); \
   } while (0)
 

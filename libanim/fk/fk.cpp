@@ -7,10 +7,14 @@ namespace anim {
 
 const char* rotation_space_name(RotationSpace space) {
   switch (space) {
-    case RotationSpace::kWorld: return "world";
-    case RotationSpace::kModel: return "model";
-    case RotationSpace::kParent: return "parent";
-    case RotationSpace::kLocal: return "local";
+    case RotationSpace::kWorld:
+      return "world";
+    case RotationSpace::kModel:
+      return "model";
+    case RotationSpace::kParent:
+      return "parent";
+    case RotationSpace::kLocal:
+      return "local";
   }
   return "world";
 }

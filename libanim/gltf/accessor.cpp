@@ -38,8 +38,7 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
   if (acc.contains("bufferView")) {
     const auto view = buffer_view_bytes(doc, acc["bufferView"].get<int>());
     const std::uint8_t* base = view.data() + acc.value("byteOffset", std::size_t{0});
-    if (!matrix && l.component_type == kComponentFloat && l.stride == l.element_size &&
-        std::is_same_v<T, float>) {
+    if (!matrix && l.component_type == kComponentFloat && l.stride == l.element_size && std::is_same_v<T, float>) {
       std::memcpy(out.data(), base, out.size() * sizeof(float));
     } else {
       for (std::size_t e = 0; e < l.count; ++e)
@@ -65,8 +64,9 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
       const std::uint32_t target = read_component_uint(iview.data() + ioff + k * component_size(ict), ict);
       if (target >= l.count) continue;  // refused at load; a guard for documents edited since
       for (int c = 0; c < l.components; ++c)
-        out[std::size_t{target} * l.components + c] = convert(vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
-                                                 l.component_type, l.normalized);
+        out[std::size_t{target} * l.components + c] = convert(
+            vview.data() + voff + k * l.element_size + (matrix ? component_offset(l.components, csize, c) : c * csize),
+            l.component_type, l.normalized);
     }
   }
   return out;
@@ -76,29 +76,50 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
 
 double read_component(const std::uint8_t* p, int component_type, bool normalized) {
   switch (component_type) {
-    case kComponentFloat: return load<float>(p);
-    case kComponentByte: { const auto v = load<std::int8_t>(p); return normalized ? normalized_to_double(v) : v; }
-    case kComponentUnsignedByte: { const auto v = load<std::uint8_t>(p); return normalized ? normalized_to_double(v) : v; }
-    case kComponentShort: { const auto v = load<std::int16_t>(p); return normalized ? normalized_to_double(v) : v; }
-    case kComponentUnsignedShort: { const auto v = load<std::uint16_t>(p); return normalized ? normalized_to_double(v) : v; }
-    case kComponentUnsignedInt: return load<std::uint32_t>(p);
-    default: return 0.0;
+    case kComponentFloat:
+      return load<float>(p);
+    case kComponentByte: {
+      const auto v = load<std::int8_t>(p);
+      return normalized ? normalized_to_double(v) : v;
+    }
+    case kComponentUnsignedByte: {
+      const auto v = load<std::uint8_t>(p);
+      return normalized ? normalized_to_double(v) : v;
+    }
+    case kComponentShort: {
+      const auto v = load<std::int16_t>(p);
+      return normalized ? normalized_to_double(v) : v;
+    }
+    case kComponentUnsignedShort: {
+      const auto v = load<std::uint16_t>(p);
+      return normalized ? normalized_to_double(v) : v;
+    }
+    case kComponentUnsignedInt:
+      return load<std::uint32_t>(p);
+    default:
+      return 0.0;
   }
 }
 
 std::uint32_t read_component_uint(const std::uint8_t* p, int component_type) {
   switch (component_type) {
-    case kComponentUnsignedByte: return load<std::uint8_t>(p);
-    case kComponentUnsignedShort: return load<std::uint16_t>(p);
-    case kComponentUnsignedInt: return load<std::uint32_t>(p);
-    case kComponentByte: return static_cast<std::uint32_t>(load<std::int8_t>(p));
-    case kComponentShort: return static_cast<std::uint32_t>(load<std::int16_t>(p));
+    case kComponentUnsignedByte:
+      return load<std::uint8_t>(p);
+    case kComponentUnsignedShort:
+      return load<std::uint16_t>(p);
+    case kComponentUnsignedInt:
+      return load<std::uint32_t>(p);
+    case kComponentByte:
+      return static_cast<std::uint32_t>(load<std::int8_t>(p));
+    case kComponentShort:
+      return static_cast<std::uint32_t>(load<std::int16_t>(p));
     case kComponentFloat: {
       // Refused at load for JOINTS and indices; converted without undefined behaviour anyway.
       const float f = load<float>(p);
       return f >= 0.0f && f < 4294967295.0f ? static_cast<std::uint32_t>(f) : 0xFFFFFFFFu;
     }
-    default: return 0;
+    default:
+      return 0;
   }
 }
 
@@ -119,10 +140,17 @@ std::vector<std::uint32_t> decode_uint_components(std::span<const std::uint8_t> 
 
 int component_size(int component_type) {
   switch (component_type) {
-    case kComponentByte: case kComponentUnsignedByte: return 1;
-    case kComponentShort: case kComponentUnsignedShort: return 2;
-    case kComponentUnsignedInt: case kComponentFloat: return 4;
-    default: return 0;
+    case kComponentByte:
+    case kComponentUnsignedByte:
+      return 1;
+    case kComponentShort:
+    case kComponentUnsignedShort:
+      return 2;
+    case kComponentUnsignedInt:
+    case kComponentFloat:
+      return 4;
+    default:
+      return 0;
   }
 }
 
@@ -167,18 +195,17 @@ Result<std::vector<float>> read_accessor_floats(const Document& doc, int index) 
 }
 
 Result<std::vector<std::uint32_t>> read_accessor_uints(const Document& doc, int index) {
-  return read_accessor<std::uint32_t>(doc, index, [](const std::uint8_t* p, int ct, bool) {
-    return read_component_uint(p, ct);
-  });
+  return read_accessor<std::uint32_t>(doc, index,
+                                      [](const std::uint8_t* p, int ct, bool) { return read_component_uint(p, ct); });
 }
 
 Result<int> accessor_reference(const Document& doc, const Json& value, std::initializer_list<const char*> types,
                                const std::string& what, const std::string& at) {
   if (!value.is_number_integer()) return bad_input_error(what + " must be an accessor index", at);
   const std::size_t count = count_of(doc.json, "accessors");
-  const bool in_range = value.is_number_unsigned()
-                            ? value.get<std::uint64_t>() < count
-                            : value.get<std::int64_t>() >= 0 && static_cast<std::uint64_t>(value.get<std::int64_t>()) < count;
+  const bool in_range = value.is_number_unsigned() ? value.get<std::uint64_t>() < count
+                                                   : value.get<std::int64_t>() >= 0 &&
+                                                         static_cast<std::uint64_t>(value.get<std::int64_t>()) < count;
   if (!in_range)
     return bad_input_error(
         what + " names accessor " + value.dump() + ", but the file has " + std::to_string(count) + " accessors", at);

@@ -48,12 +48,18 @@ bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
 
 const char* vector_type(int components) {
   switch (components) {
-    case 1: return "SCALAR";
-    case 2: return "VEC2";
-    case 3: return "VEC3";
-    case 4: return "VEC4";
-    case 16: return "MAT4";
-    default: return "SCALAR";
+    case 1:
+      return "SCALAR";
+    case 2:
+      return "VEC2";
+    case 3:
+      return "VEC3";
+    case 4:
+      return "VEC4";
+    case 16:
+      return "MAT4";
+    default:
+      return "SCALAR";
   }
 }
 
@@ -110,7 +116,8 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
     const bool scalar_elements = drives_weights[t] || track.width == 1 ||
                                  (old_output >= 0 && doc.json["accessors"][old_output].value("type", "") == "SCALAR");
     sampler["input"] = writer.put(track.times, old_input, "SCALAR", true);
-    sampler["output"] = writer.put(track.values, old_output, scalar_elements ? "SCALAR" : vector_type(track.width), false);
+    sampler["output"] =
+        writer.put(track.values, old_output, scalar_elements ? "SCALAR" : vector_type(track.width), false);
     // LINEAR is the default: leave the property absent where the input had it absent.
     if (track.interpolation != Interpolation::kLinear || sampler.contains("interpolation"))
       sampler["interpolation"] = interpolation_name(track.interpolation);
@@ -119,7 +126,8 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
   Json channels = Json::array();
   for (const Channel& channel : clip.channels) {
     Json c = Json::object();
-    if (channel.source >= 0 && static_cast<std::size_t>(channel.source) < old_channels.size()) c = old_channels[channel.source];
+    if (channel.source >= 0 && static_cast<std::size_t>(channel.source) < old_channels.size())
+      c = old_channels[channel.source];
     c["sampler"] = channel.track;
     if (!c.contains("target") || !c["target"].is_object()) c["target"] = Json::object();
     if (channel.node >= 0) c["target"]["node"] = channel.node;
@@ -137,21 +145,30 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
 
 const char* interpolation_name(Interpolation i) {
   switch (i) {
-    case Interpolation::kStep: return "STEP";
-    case Interpolation::kCubicSpline: return "CUBICSPLINE";
-    case Interpolation::kLinear: break;
+    case Interpolation::kStep:
+      return "STEP";
+    case Interpolation::kCubicSpline:
+      return "CUBICSPLINE";
+    case Interpolation::kLinear:
+      break;
   }
   return "LINEAR";
 }
 
 const char* path_name(TrackPath p) {
   switch (p) {
-    case TrackPath::kTranslation: return "translation";
-    case TrackPath::kRotation: return "rotation";
-    case TrackPath::kScale: return "scale";
-    case TrackPath::kWeights: return "weights";
-    case TrackPath::kPointer: return "pointer";
-    case TrackPath::kOther: break;
+    case TrackPath::kTranslation:
+      return "translation";
+    case TrackPath::kRotation:
+      return "rotation";
+    case TrackPath::kScale:
+      return "scale";
+    case TrackPath::kWeights:
+      return "weights";
+    case TrackPath::kPointer:
+      return "pointer";
+    case TrackPath::kOther:
+      break;
   }
   return "other";
 }
@@ -194,7 +211,8 @@ Result<Clip> read_clip(const Document& doc, int index) {
       return make_error(ErrorCode::kUnsupported, "channel target has no 'node' (and no KHR_animation_pointer)",
                         cw + "/target");
     }
-    if (sampler_path[out.track] == TrackPath::kOther || out.path == TrackPath::kRotation) sampler_path[out.track] = out.path;
+    if (sampler_path[out.track] == TrackPath::kOther || out.path == TrackPath::kRotation)
+      sampler_path[out.track] = out.path;
     clip.channels.push_back(out);
   }
 
@@ -269,9 +287,10 @@ Result<int> find_animation(const Document& doc, const std::string& name_or_index
     const std::size_t i = std::stoul(name_or_index);
     if (i < n) return static_cast<int>(i);
   }
-  return make_error(ErrorCode::kUsage,
-                    "no animation '" + name_or_index + "'" + (n == 0 ? " (the file has no animations)" : " (have " + names + ")"),
-                    "/animations");
+  return make_error(
+      ErrorCode::kUsage,
+      "no animation '" + name_or_index + "'" + (n == 0 ? " (the file has no animations)" : " (have " + names + ")"),
+      "/animations");
 }
 
 Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index) {

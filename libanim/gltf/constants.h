@@ -17,13 +17,20 @@ inline constexpr const char* kDracoExtension = "KHR_draco_mesh_compression";
 // glTF's name of a componentType ("UNSIGNED_SHORT"), nullptr for a value glTF does not define.
 inline const char* component_type_name(int component_type) {
   switch (component_type) {
-    case kComponentByte: return "BYTE";
-    case kComponentUnsignedByte: return "UNSIGNED_BYTE";
-    case kComponentShort: return "SHORT";
-    case kComponentUnsignedShort: return "UNSIGNED_SHORT";
-    case kComponentUnsignedInt: return "UNSIGNED_INT";
-    case kComponentFloat: return "FLOAT";
-    default: return nullptr;
+    case kComponentByte:
+      return "BYTE";
+    case kComponentUnsignedByte:
+      return "UNSIGNED_BYTE";
+    case kComponentShort:
+      return "SHORT";
+    case kComponentUnsignedShort:
+      return "UNSIGNED_SHORT";
+    case kComponentUnsignedInt:
+      return "UNSIGNED_INT";
+    case kComponentFloat:
+      return "FLOAT";
+    default:
+      return nullptr;
   }
 }
 

@@ -39,10 +39,12 @@ struct GlbChunks {
 };
 
 Result<GlbChunks> split_glb(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() < 20) return bad("truncated GLB: " + std::to_string(bytes.size()) + " bytes, too short for a header");
+  if (bytes.size() < 20)
+    return bad("truncated GLB: " + std::to_string(bytes.size()) + " bytes, too short for a header");
   const std::uint32_t version = read_u32(bytes.data() + 4);
   const std::uint32_t length = read_u32(bytes.data() + 8);
-  if (version != 2) return make_error(ErrorCode::kUnsupported, "GLB version " + std::to_string(version) + " (only 2 is glTF 2.0)");
+  if (version != 2)
+    return make_error(ErrorCode::kUnsupported, "GLB version " + std::to_string(version) + " (only 2 is glTF 2.0)");
   if (length > bytes.size())
     return bad("truncated GLB: header says " + std::to_string(length) + " bytes, got " + std::to_string(bytes.size()));
   bytes = bytes.first(length);
@@ -82,7 +84,8 @@ Result<void> check_asset(const Json& json) {
   auto version = asset->find("version");
   if (version == asset->end() || !version->is_string()) return bad("missing asset.version", "/asset/version");
   const auto& v = version->get_ref<const std::string&>();
-  if (v.empty() || v[0] != '2') return make_error(ErrorCode::kUnsupported, "glTF version " + v + " (need 2.x)", "/asset/version");
+  if (v.empty() || v[0] != '2')
+    return make_error(ErrorCode::kUnsupported, "glTF version " + v + " (need 2.x)", "/asset/version");
   return {};
 }
 
@@ -115,7 +118,8 @@ Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, cons
     const std::size_t length = buffer["byteLength"].get<std::size_t>();
     auto uri = buffer.find("uri");
     if (uri == buffer.end()) {
-      if (!is_glb || i != 0 || !glb.has_bin) return bad("buffer has no uri and there is no GLB BIN chunk for it", where);
+      if (!is_glb || i != 0 || !glb.has_bin)
+        return bad("buffer has no uri and there is no GLB BIN chunk for it", where);
       if (owned) {
         // The BIN chunk moves to the front of the input's own storage: no second copy of the data.
         const auto offset = static_cast<std::size_t>(glb.bin.data() - owned->data());
@@ -134,9 +138,9 @@ Result<void> load_buffers(Document& doc, const GlbChunks& glb, bool is_glb, cons
       const auto& u = uri->get_ref<const std::string&>();
       // Valid glTF, but anim-tools never fetch from the network: unsupported, not bad input.
       if (is_remote_uri(u))
-        return make_error(ErrorCode::kUnsupported, "buffer uri names a resource that is not a file beside the asset ('" +
-                                                       u.substr(0, std::min<std::size_t>(u.find(':'), 32)) +
-                                                       ":'); only local files are read",
+        return make_error(ErrorCode::kUnsupported,
+                          "buffer uri names a resource that is not a file beside the asset ('" +
+                              u.substr(0, std::min<std::size_t>(u.find(':'), 32)) + ":'); only local files are read",
                           where + "/uri");
       auto path = uri_file_path(u);
       if (!path) return make_error(path.error().code, path.error().message, where + "/uri");
@@ -181,8 +185,7 @@ Result<void> load_images(Document& doc, const UriReader& read_uri, DecodeBudget&
   return {};
 }
 
-std::vector<bool> used_flags(Json& json, std::size_t count,
-                             void (*walk)(Json&, const std::function<void(Json&)>&)) {
+std::vector<bool> used_flags(Json& json, std::size_t count, void (*walk)(Json&, const std::function<void(Json&)>&)) {
   std::vector<bool> used(count, false);
   walk(json, [&](Json& ref) {
     const auto i = ref.get<long long>();

@@ -38,12 +38,18 @@ Error bad_input(std::string message) { return bad_input_error("Draco: " + std::m
 template <typename F>
 decltype(auto) with_gltf_type(int component_type, F&& f) {
   switch (component_type) {
-    case kComponentByte: return f.template operator()<std::int8_t>();
-    case kComponentUnsignedByte: return f.template operator()<std::uint8_t>();
-    case kComponentShort: return f.template operator()<std::int16_t>();
-    case kComponentUnsignedShort: return f.template operator()<std::uint16_t>();
-    case kComponentUnsignedInt: return f.template operator()<std::uint32_t>();
-    default: return f.template operator()<float>();
+    case kComponentByte:
+      return f.template operator()<std::int8_t>();
+    case kComponentUnsignedByte:
+      return f.template operator()<std::uint8_t>();
+    case kComponentShort:
+      return f.template operator()<std::int16_t>();
+    case kComponentUnsignedShort:
+      return f.template operator()<std::uint16_t>();
+    case kComponentUnsignedInt:
+      return f.template operator()<std::uint32_t>();
+    default:
+      return f.template operator()<float>();
   }
 }
 
@@ -51,19 +57,40 @@ decltype(auto) with_gltf_type(int component_type, F&& f) {
 template <typename F>
 bool with_draco_type(draco::DataType type, F&& f) {
   switch (type) {
-    case draco::DT_INT8: f.template operator()<std::int8_t>(); return true;
+    case draco::DT_INT8:
+      f.template operator()<std::int8_t>();
+      return true;
     // Draco stores bools as one byte each; read them as such.
     case draco::DT_BOOL:
-    case draco::DT_UINT8: f.template operator()<std::uint8_t>(); return true;
-    case draco::DT_INT16: f.template operator()<std::int16_t>(); return true;
-    case draco::DT_UINT16: f.template operator()<std::uint16_t>(); return true;
-    case draco::DT_INT32: f.template operator()<std::int32_t>(); return true;
-    case draco::DT_UINT32: f.template operator()<std::uint32_t>(); return true;
-    case draco::DT_INT64: f.template operator()<std::int64_t>(); return true;
-    case draco::DT_UINT64: f.template operator()<std::uint64_t>(); return true;
-    case draco::DT_FLOAT32: f.template operator()<float>(); return true;
-    case draco::DT_FLOAT64: f.template operator()<double>(); return true;
-    default: return false;
+    case draco::DT_UINT8:
+      f.template operator()<std::uint8_t>();
+      return true;
+    case draco::DT_INT16:
+      f.template operator()<std::int16_t>();
+      return true;
+    case draco::DT_UINT16:
+      f.template operator()<std::uint16_t>();
+      return true;
+    case draco::DT_INT32:
+      f.template operator()<std::int32_t>();
+      return true;
+    case draco::DT_UINT32:
+      f.template operator()<std::uint32_t>();
+      return true;
+    case draco::DT_INT64:
+      f.template operator()<std::int64_t>();
+      return true;
+    case draco::DT_UINT64:
+      f.template operator()<std::uint64_t>();
+      return true;
+    case draco::DT_FLOAT32:
+      f.template operator()<float>();
+      return true;
+    case draco::DT_FLOAT64:
+      f.template operator()<double>();
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -269,21 +296,31 @@ draco::GeometryAttribute::Type draco_type_for(const std::string& semantic) {
 
 draco::DataType draco_data_type(int component_type) {
   switch (component_type) {
-    case kComponentByte: return draco::DT_INT8;
-    case kComponentUnsignedByte: return draco::DT_UINT8;
-    case kComponentShort: return draco::DT_INT16;
-    case kComponentUnsignedShort: return draco::DT_UINT16;
-    case kComponentUnsignedInt: return draco::DT_UINT32;
-    default: return draco::DT_FLOAT32;
+    case kComponentByte:
+      return draco::DT_INT8;
+    case kComponentUnsignedByte:
+      return draco::DT_UINT8;
+    case kComponentShort:
+      return draco::DT_INT16;
+    case kComponentUnsignedShort:
+      return draco::DT_UINT16;
+    case kComponentUnsignedInt:
+      return draco::DT_UINT32;
+    default:
+      return draco::DT_FLOAT32;
   }
 }
 
 int quantisation_bits_for(draco::GeometryAttribute::Type type, const DracoEncodeOptions& options) {
   switch (type) {
-    case draco::GeometryAttribute::POSITION: return options.position_bits;
-    case draco::GeometryAttribute::NORMAL: return options.normal_bits;
-    case draco::GeometryAttribute::TEX_COORD: return options.texcoord_bits;
-    default: return options.generic_bits;
+    case draco::GeometryAttribute::POSITION:
+      return options.position_bits;
+    case draco::GeometryAttribute::NORMAL:
+      return options.normal_bits;
+    case draco::GeometryAttribute::TEX_COORD:
+      return options.texcoord_bits;
+    default:
+      return options.generic_bits;
   }
 }
 
@@ -295,10 +332,9 @@ Result<void> check_options(const DracoEncodeOptions& options) {
   for (const auto& [name, value] : bits)
     if (value < 0 || value > kMaxQuantisationBits)
       return usage_error(std::string("Draco: ") + name + " is " + std::to_string(value) +
-                                               "; use 0 (no quantisation) to " + std::to_string(kMaxQuantisationBits));
+                         "; use 0 (no quantisation) to " + std::to_string(kMaxQuantisationBits));
   if (options.speed < 0 || options.speed > kMaxSpeed)
-    return usage_error("Draco: speed is " + std::to_string(options.speed) + "; use 0 to " +
-                                             std::to_string(kMaxSpeed));
+    return usage_error("Draco: speed is " + std::to_string(options.speed) + "; use 0 to " + std::to_string(kMaxSpeed));
   return {};
 }
 

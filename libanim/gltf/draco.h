@@ -18,10 +18,10 @@ namespace anim {
 // One attribute to pull out of a Draco buffer: the glTF semantic, the Draco unique id that the
 // extension's "attributes" map gives for it, and the accessor format the glTF JSON declares.
 struct DracoAttributeRequest {
-  std::string semantic;   // "POSITION", "JOINTS_0", ...
+  std::string semantic;  // "POSITION", "JOINTS_0", ...
   int draco_id = -1;
   int component_type = kComponentFloat;
-  int components = 3;     // 1 (SCALAR) .. 4 (VEC4); MAT types are not used by Draco
+  int components = 3;  // 1 (SCALAR) .. 4 (VEC4); MAT types are not used by Draco
   bool normalized = false;
 };
 
@@ -35,7 +35,7 @@ struct DecodedAttribute {
 
 struct DecodedMesh {
   std::size_t vertex_count = 0;
-  std::vector<std::uint32_t> indices;  // triangle list, 3 per face
+  std::vector<std::uint32_t> indices;        // triangle list, 3 per face
   std::vector<DecodedAttribute> attributes;  // in the order requested
 };
 
@@ -48,8 +48,8 @@ struct DracoEncodeOptions {
   int position_bits = 14;  // quantisation of POSITION; 0 keeps floats lossless
   int normal_bits = 10;
   int texcoord_bits = 12;
-  int generic_bits = 12;   // other float attributes (tangents, weights, colours)
-  int speed = 5;           // Draco's 0 (best compression) .. 10 (fastest)
+  int generic_bits = 12;  // other float attributes (tangents, weights, colours)
+  int speed = 5;          // Draco's 0 (best compression) .. 10 (fastest)
 };
 
 struct EncodedDraco {

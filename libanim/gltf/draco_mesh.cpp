@@ -68,7 +68,7 @@ Result<DecodedMesh> decode_draco_primitive(const Document& doc, int mesh, int pr
     auto acc = prim["attributes"].find(semantic);
     if (acc == prim["attributes"].end() || !acc->is_number_integer() || acc->get<std::size_t>() >= accessors)
       return bad_input_error("Draco attribute " + semantic + " has no accessor in the primitive",
-                        ext_where + "/attributes/" + semantic);
+                             ext_where + "/attributes/" + semantic);
     if (!id.is_number_integer())
       return bad_input_error("Draco attribute id must be an integer", ext_where + "/attributes/" + semantic);
     const Json& a = doc.json["accessors"][acc->get<std::size_t>()];
@@ -109,7 +109,8 @@ Result<void> decompress_draco_meshes(Document& doc) {
         const std::uint32_t max_index =
             decoded->indices.empty() ? 0 : *std::max_element(decoded->indices.begin(), decoded->indices.end());
         int type = acc.value("componentType", kComponentUnsignedInt);
-        if ((type == kComponentUnsignedByte && max_index > 0xFF) || (type == kComponentUnsignedShort && max_index > 0xFFFF))
+        if ((type == kComponentUnsignedByte && max_index > 0xFF) ||
+            (type == kComponentUnsignedShort && max_index > 0xFFFF))
           type = kComponentUnsignedInt;
         Bytes bytes;
         const int size = component_size(type);

@@ -83,8 +83,8 @@ Result<std::vector<std::optional<JointLimit>>> read_joint_limits(const Document&
   return limits;
 }
 
-Result<void> apply_limits_file(const Document& doc, const NodeTree& tree, std::string_view text, const std::string& file_name,
-                               std::vector<std::optional<JointLimit>>& limits) {
+Result<void> apply_limits_file(const Document& doc, const NodeTree& tree, std::string_view text,
+                               const std::string& file_name, std::vector<std::optional<JointLimit>>& limits) {
   const std::string prefix = "--limits " + file_name + ": ";
   auto parsed = parse_json_text(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
   if (!parsed) {
@@ -95,7 +95,8 @@ Result<void> apply_limits_file(const Document& doc, const NodeTree& tree, std::s
   if (!j.is_object() || !j.contains("joints") || !j["joints"].is_object())
     return make_error(ErrorCode::kUsage, prefix + "expected an object { \"joints\": { NAME: LIMIT, ... } }");
   for (const auto& [name, value] : j.items())
-    if (name != "joints") return make_error(ErrorCode::kUsage, prefix + "/" + name + ": unknown key (the file has \"joints\")");
+    if (name != "joints")
+      return make_error(ErrorCode::kUsage, prefix + "/" + name + ": unknown key (the file has \"joints\")");
   for (const auto& [name, value] : j["joints"].items()) {
     // A joint is named by its node name, or by its index when no node has that name.
     // No pointer: it would point into the input, and the fault is in the limits file.

@@ -33,7 +33,8 @@ int add_index_accessor(Document& doc, const std::vector<std::uint32_t>& indices)
   const int type = smallest_index_type(indices);
   const int size = component_size(type);
   Bytes bytes(indices.size() * size);
-  for (std::size_t i = 0; i < indices.size(); ++i) std::memcpy(bytes.data() + i * size, &indices[i], size);  // little-endian
+  for (std::size_t i = 0; i < indices.size(); ++i)
+    std::memcpy(bytes.data() + i * size, &indices[i], size);  // little-endian
   Json acc = Json::object();
   acc["bufferView"] = add_buffer_view(doc, bytes);
   doc.json["bufferViews"].back()["target"] = kElementArrayBuffer;
@@ -48,7 +49,8 @@ bool kept_as_is(const std::string& semantic, const SkinnedPrimitive& data) {
   return !(is_influence(semantic) && data.skinned) && !is_skinned_semantic(semantic);
 }
 
-void add_float_attribute(DecodedMesh& mesh, const std::string& semantic, const std::vector<float>& values, int components) {
+void add_float_attribute(DecodedMesh& mesh, const std::string& semantic, const std::vector<float>& values,
+                         int components) {
   DecodedAttribute a;
   a.semantic = semantic;
   a.components = components;
@@ -67,8 +69,8 @@ Result<void> add_plain_input(const Document& doc, const Json& original, const Sk
     ANIM_TRY_ASSIGN(const std::vector<float> values, read_accessor_floats(doc, index));
     const std::size_t components = type_components(doc.json["accessors"][index]["type"].get<std::string>());
     if (values.size() != data.vertex_count * components)
-      return bad_input_error(semantic + " holds " + std::to_string(values.size() / components) + " elements, POSITION " +
-                                 std::to_string(data.vertex_count),
+      return bad_input_error(semantic + " holds " + std::to_string(values.size() / components) +
+                                 " elements, POSITION " + std::to_string(data.vertex_count),
                              at);
     add_float_attribute(mesh, semantic, values, static_cast<int>(components));
   }
@@ -77,13 +79,14 @@ Result<void> add_plain_input(const Document& doc, const Json& original, const Sk
     for (std::size_t i = 0; i < data.vertex_count; ++i) mesh.indices[i] = static_cast<std::uint32_t>(i);
     return {};
   }
-  ANIM_TRY_ASSIGN(const int index, accessor_reference(doc, original["indices"], {"SCALAR"}, "indices", where + "/indices"));
+  ANIM_TRY_ASSIGN(const int index,
+                  accessor_reference(doc, original["indices"], {"SCALAR"}, "indices", where + "/indices"));
   ANIM_TRY_ASSIGN(mesh.indices, read_accessor_uints(doc, index));
   for (const std::uint32_t i : mesh.indices)
     if (i >= data.vertex_count)
-      return bad_input_error("index " + std::to_string(i) + " names no vertex (POSITION has " +
-                                 std::to_string(data.vertex_count) + ")",
-                             where + "/indices");
+      return bad_input_error(
+          "index " + std::to_string(i) + " names no vertex (POSITION has " + std::to_string(data.vertex_count) + ")",
+          where + "/indices");
   return {};
 }
 
@@ -167,8 +170,9 @@ Result<Json> write_draco_primitive(Document& doc, const Json& original, const Sk
     prim["attributes"][a.semantic] = doc.json["accessors"].size() - 1;
     ids[a.semantic] = encoded->attribute_ids[i].second;
   }
-  doc.json["accessors"].push_back(
-      {{"componentType", smallest_index_type(decoded->indices)}, {"count", decoded->indices.size()}, {"type", "SCALAR"}});
+  doc.json["accessors"].push_back({{"componentType", smallest_index_type(decoded->indices)},
+                                   {"count", decoded->indices.size()},
+                                   {"type", "SCALAR"}});
   prim["indices"] = doc.json["accessors"].size() - 1;
   if (!prim.contains("extensions") || !prim["extensions"].is_object()) prim["extensions"] = Json::object();
   prim["extensions"][kDracoExtension] = {{"bufferView", add_buffer_view(doc, encoded->bytes)}, {"attributes", ids}};
@@ -185,7 +189,8 @@ Json write_morph_target(Document& doc, const VertexAttributes& now, const Vertex
   };
   Json target = Json::object();
   target["POSITION"] = add_float_accessor(doc, delta(now.positions, base.positions, 3), "VEC3", true);
-  if (!now.normals.empty()) target["NORMAL"] = add_float_accessor(doc, delta(now.normals, base.normals, 3), "VEC3", false);
+  if (!now.normals.empty())
+    target["NORMAL"] = add_float_accessor(doc, delta(now.normals, base.normals, 3), "VEC3", false);
   if (!now.tangents.empty())
     target["TANGENT"] = add_float_accessor(doc, delta(now.tangents, base.tangents, 4), "VEC3", false);
   return target;

@@ -9,17 +9,40 @@ namespace {
 
 // Extensions with no accessor or bufferView references of their own, or whose references
 // for_each_*_ref visits.
-constexpr std::array<std::string_view, 34> kKnownExtensions = {
-    "KHR_draco_mesh_compression", "KHR_mesh_quantization", "KHR_animation_pointer",
-    "KHR_lights_punctual", "KHR_materials_clearcoat", "KHR_materials_emissive_strength",
-    "KHR_materials_ior", "KHR_materials_iridescence", "KHR_materials_sheen",
-    "KHR_materials_specular", "KHR_materials_transmission", "KHR_materials_unlit",
-    "KHR_materials_variants", "KHR_materials_volume", "KHR_materials_anisotropy",
-    "KHR_materials_dispersion", "KHR_materials_diffuse_transmission", "KHR_materials_pbrSpecularGlossiness",
-    "KHR_texture_transform", "KHR_texture_basisu", "KHR_xmp_json_ld", "KHR_xmp",
-    "EXT_texture_webp", "EXT_texture_avif", "EXT_mesh_gpu_instancing", "EXT_lights_image_based",
-    "KHR_node_visibility", "KHR_materials_emissive", "MSFT_texture_dds", "MSFT_lod",
-    "EXT_mesh_manifold", "KHR_implicit_shapes", "KHR_physics_rigid_bodies", "KHR_interactivity"};
+constexpr std::array<std::string_view, 34> kKnownExtensions = {"KHR_draco_mesh_compression",
+                                                               "KHR_mesh_quantization",
+                                                               "KHR_animation_pointer",
+                                                               "KHR_lights_punctual",
+                                                               "KHR_materials_clearcoat",
+                                                               "KHR_materials_emissive_strength",
+                                                               "KHR_materials_ior",
+                                                               "KHR_materials_iridescence",
+                                                               "KHR_materials_sheen",
+                                                               "KHR_materials_specular",
+                                                               "KHR_materials_transmission",
+                                                               "KHR_materials_unlit",
+                                                               "KHR_materials_variants",
+                                                               "KHR_materials_volume",
+                                                               "KHR_materials_anisotropy",
+                                                               "KHR_materials_dispersion",
+                                                               "KHR_materials_diffuse_transmission",
+                                                               "KHR_materials_pbrSpecularGlossiness",
+                                                               "KHR_texture_transform",
+                                                               "KHR_texture_basisu",
+                                                               "KHR_xmp_json_ld",
+                                                               "KHR_xmp",
+                                                               "EXT_texture_webp",
+                                                               "EXT_texture_avif",
+                                                               "EXT_mesh_gpu_instancing",
+                                                               "EXT_lights_image_based",
+                                                               "KHR_node_visibility",
+                                                               "KHR_materials_emissive",
+                                                               "MSFT_texture_dds",
+                                                               "MSFT_lod",
+                                                               "EXT_mesh_manifold",
+                                                               "KHR_implicit_shapes",
+                                                               "KHR_physics_rigid_bodies",
+                                                               "KHR_interactivity"};
 
 void visit_int(Json& parent, const char* key, const std::function<void(Json&)>& visit) {
   if (parent.is_object()) {

@@ -15,11 +15,14 @@ Error bad(std::string message, std::string pointer) {
 
 Result<std::vector<float>> number_array(const Json& node, const char* key, std::size_t size, const std::string& where) {
   const Json& a = node[key];
-  if (!a.is_array() || a.size() != size) return bad(std::string("'") + key + "' must be an array of " + std::to_string(size) + " numbers", where + "/" + key);
+  if (!a.is_array() || a.size() != size)
+    return bad(std::string("'") + key + "' must be an array of " + std::to_string(size) + " numbers",
+               where + "/" + key);
   std::vector<float> out(size);
   for (std::size_t i = 0; i < size; ++i) {
     if (!a[i].is_number() || !std::isfinite(a[i].get<double>()))
-      return bad(std::string("'") + key + "' holds a value that is not a finite number", where + "/" + key + "/" + std::to_string(i));
+      return bad(std::string("'") + key + "' holds a value that is not a finite number",
+                 where + "/" + key + "/" + std::to_string(i));
     out[i] = a[i].get<float>();
   }
   return out;
@@ -130,8 +133,9 @@ Result<Skeleton> skeleton_of_nodes(const Document& doc, const NodeTree& tree, co
         root_parent = parent_world;
         rest[b] = tree.local[node];
       } else {
-        rest[b] = parent_world == root_parent ? tree.local[node]
-                                              : from_matrix(glm::inverse(root_parent) * parent_world * tree.local_matrix[node]);
+        rest[b] = parent_world == root_parent
+                      ? tree.local[node]
+                      : from_matrix(glm::inverse(root_parent) * parent_world * tree.local_matrix[node]);
       }
       root_seen = true;
     }

@@ -15,8 +15,8 @@
 namespace anim {
 
 struct NodeTree {
-  std::vector<int> parents;          // -1 for scene roots
-  std::vector<Transform> local;      // TRS of each node (a matrix decomposed)
+  std::vector<int> parents;             // -1 for scene roots
+  std::vector<Transform> local;         // TRS of each node (a matrix decomposed)
   std::vector<glm::mat4> local_matrix;  // the node's own matrix (exact, as glTF defines it)
 };
 

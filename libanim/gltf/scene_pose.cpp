@@ -18,7 +18,8 @@ ScenePose pose_scene(const NodeTree& tree, const Clip* clip, float t_s) {
   // Nodes no channel animates keep their exact matrices; animated ones use the sampled TRS.
   NodeTree posed = tree;
   for (const Channel& c : clip->channels)
-    if (c.node >= 0 && (c.path == TrackPath::kTranslation || c.path == TrackPath::kRotation || c.path == TrackPath::kScale))
+    if (c.node >= 0 &&
+        (c.path == TrackPath::kTranslation || c.path == TrackPath::kRotation || c.path == TrackPath::kScale))
       posed.local_matrix[c.node] = to_matrix(p.pose.local[c.node]);
   p.world = world_matrices(posed);
   return p;
@@ -28,7 +29,8 @@ Result<std::vector<float>> morph_weights_at(const Document& doc, const Pose& pos
                                             std::size_t targets) {
   std::vector<float> w(targets, 0.0f);
   const std::vector<float>* animated =
-      static_cast<std::size_t>(node) < pose.weights.size() && !pose.weights[node].empty() ? &pose.weights[node] : nullptr;
+      static_cast<std::size_t>(node) < pose.weights.size() && !pose.weights[node].empty() ? &pose.weights[node]
+                                                                                          : nullptr;
   const Json* fixed = nullptr;
   std::string where;
   if (doc.json["nodes"][node].contains("weights")) {

@@ -43,10 +43,13 @@ Result<std::vector<float>> read_floats(const Document& doc, const Json& attribut
   static constexpr const char* kTypeOf[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
   ANIM_TRY_ASSIGN(const int index, accessor_reference(doc, attributes[semantic], {kTypeOf[components]}, semantic, at));
   auto values = read_accessor_floats(doc, index);
-  if (!values) return make_error(values.error().code, values.error().message, values.error().pointer.empty() ? at : values.error().pointer);
+  if (!values)
+    return make_error(values.error().code, values.error().message,
+                      values.error().pointer.empty() ? at : values.error().pointer);
   if (vertex_count != 0 && values->size() != vertex_count * components)
-    return bad_input_error(semantic + " holds " + std::to_string(values->size() / std::max<std::size_t>(1, components)) +
-                               " elements of " + std::to_string(components) + ", POSITION " + std::to_string(vertex_count),
+    return bad_input_error(semantic + " holds " +
+                               std::to_string(values->size() / std::max<std::size_t>(1, components)) + " elements of " +
+                               std::to_string(components) + ", POSITION " + std::to_string(vertex_count),
                            at);
   return values;
 }
@@ -65,7 +68,8 @@ Result<void> read_draco_attributes(const Document& doc, int mesh, std::size_t in
     if (a.semantic == "NORMAL") data.normals = decode_components(a.bytes, a.component_type, a.normalized);
     if (a.semantic == "TANGENT") data.tangents = decode_components(a.bytes, a.component_type, a.normalized);
     for (int s = 0; s < sets.count(); ++s) {
-      if (a.semantic == set_name("WEIGHTS_", s)) sets.weights[s] = decode_components(a.bytes, a.component_type, a.normalized);
+      if (a.semantic == set_name("WEIGHTS_", s))
+        sets.weights[s] = decode_components(a.bytes, a.component_type, a.normalized);
       if (a.semantic == set_name("JOINTS_", s)) sets.joints[s] = decode_uint_components(a.bytes, a.component_type);
     }
   }
@@ -74,7 +78,8 @@ Result<void> read_draco_attributes(const Document& doc, int mesh, std::size_t in
   for (const auto& [semantic, acc] : prim["attributes"].items()) {
     const bool compressed = std::any_of(decoded.attributes.begin(), decoded.attributes.end(),
                                         [&name = semantic](const DecodedAttribute& a) { return a.semantic == name; });
-    if (!compressed) return unsupported_error(semantic + " is not in the Draco data", where + "/attributes/" + semantic);
+    if (!compressed)
+      return unsupported_error(semantic + " is not in the Draco data", where + "/attributes/" + semantic);
   }
   data.decoded = std::move(decoded);
   return {};
@@ -165,10 +170,12 @@ bool is_skinned_semantic(const std::string& semantic) {
   return semantic == "POSITION" || semantic == "NORMAL" || semantic == "TANGENT";
 }
 
-Result<SkinnedPrimitive> read_skinned_primitive(const Document& doc, int mesh, std::size_t primitive, PrimitiveUse use) {
+Result<SkinnedPrimitive> read_skinned_primitive(const Document& doc, int mesh, std::size_t primitive,
+                                                PrimitiveUse use) {
   const std::string where = primitive_pointer(mesh, primitive);
   const Json& prim = doc.json["meshes"][mesh]["primitives"][primitive];
-  if (!prim.contains("attributes") || !prim["attributes"].is_object()) return bad_input_error("missing 'attributes'", where);
+  if (!prim.contains("attributes") || !prim["attributes"].is_object())
+    return bad_input_error("missing 'attributes'", where);
   const std::string aw = where + "/attributes";
   SkinnedPrimitive data;
   data.skinned = use == PrimitiveUse::kSkinned;
@@ -200,10 +207,12 @@ Result<SkinBinding> read_skin_binding(const Document& doc, int index) {
   data.inverse_binds.assign(data.joints.size(), glm::mat4(1.0f));
   if (skin.contains("inverseBindMatrices")) {
     const std::string iw = where + "/inverseBindMatrices";
-    ANIM_TRY_ASSIGN(const int acc, accessor_reference(doc, skin["inverseBindMatrices"], {"MAT4"}, "inverseBindMatrices", iw));
+    ANIM_TRY_ASSIGN(const int acc,
+                    accessor_reference(doc, skin["inverseBindMatrices"], {"MAT4"}, "inverseBindMatrices", iw));
     ANIM_TRY_ASSIGN(const std::vector<float> m, read_accessor_floats(doc, acc));
     if (m.size() < data.joints.size() * 16) return bad_input_error("fewer inverse bind matrices than joints", iw);
-    for (std::size_t k = 0; k < data.joints.size(); ++k) std::memcpy(&data.inverse_binds[k][0][0], m.data() + k * 16, 64);
+    for (std::size_t k = 0; k < data.joints.size(); ++k)
+      std::memcpy(&data.inverse_binds[k][0][0], m.data() + k * 16, 64);
   }
   return data;
 }

@@ -142,8 +142,10 @@ Result<std::string> uri_file_path(std::string_view uri) {
     if (i + 2 >= uri.size() || !std::isxdigit(static_cast<unsigned char>(uri[i + 1])) ||
         !std::isxdigit(static_cast<unsigned char>(uri[i + 2])))
       return bad("has a '%' not followed by two hex digits");
-    const int hi = std::isdigit(static_cast<unsigned char>(uri[i + 1])) ? uri[i + 1] - '0' : (std::tolower(uri[i + 1]) - 'a' + 10);
-    const int lo = std::isdigit(static_cast<unsigned char>(uri[i + 2])) ? uri[i + 2] - '0' : (std::tolower(uri[i + 2]) - 'a' + 10);
+    const int hi =
+        std::isdigit(static_cast<unsigned char>(uri[i + 1])) ? uri[i + 1] - '0' : (std::tolower(uri[i + 1]) - 'a' + 10);
+    const int lo =
+        std::isdigit(static_cast<unsigned char>(uri[i + 2])) ? uri[i + 2] - '0' : (std::tolower(uri[i + 2]) - 'a' + 10);
     decoded += static_cast<char>(hi * 16 + lo);
     i += 2;
   }
@@ -227,8 +229,8 @@ std::string image_mime(std::span<const std::uint8_t> bytes, std::string_view uri
   };
   if (starts({0x89, 'P', 'N', 'G'})) return "image/png";
   if (starts({0xFF, 0xD8, 0xFF})) return "image/jpeg";
-  if (bytes.size() >= 12 && starts({'R', 'I', 'F', 'F'}) && bytes[8] == 'W' && bytes[9] == 'E' &&
-      bytes[10] == 'B' && bytes[11] == 'P')
+  if (bytes.size() >= 12 && starts({'R', 'I', 'F', 'F'}) && bytes[8] == 'W' && bytes[9] == 'E' && bytes[10] == 'B' &&
+      bytes[11] == 'P')
     return "image/webp";
   if (starts({0xAB, 'K', 'T', 'X', ' ', '2', '0'})) return "image/ktx2";
   if (ends_with_ci(uri, ".png")) return "image/png";

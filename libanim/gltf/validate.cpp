@@ -65,8 +65,8 @@ Result<std::optional<std::size_t>> get_index(const Json& object, const char* key
   auto v = get_size(object, key, where, required);
   if (!v) return v.error();
   if (*v && **v >= count)
-    return bad(std::string("'") + key + "' " + std::to_string(**v) + " is out of range (" + std::to_string(count) + " " +
-                   noun + ")",
+    return bad(std::string("'") + key + "' " + std::to_string(**v) + " is out of range (" + std::to_string(count) +
+                   " " + noun + ")",
                at(where, key));
   return v;
 }
@@ -76,12 +76,13 @@ Result<std::size_t> element_index(const Json& array, std::size_t k, const std::s
                                   const char* what) {
   const Json& v = array[k];
   if (!is_index_value(v))
-    return bad(std::string("must be a ") + what + " index, not " + (v.is_number() ? v.dump() : a_type(v)), at(where, k));
+    return bad(std::string("must be a ") + what + " index, not " + (v.is_number() ? v.dump() : a_type(v)),
+               at(where, k));
   const auto i = v.get<std::size_t>();
   if (i >= count)
-    return bad(std::string(what) + " " + std::to_string(i) + " is out of range (" + std::to_string(count) + " " + what +
-                   "s)",
-               at(where, k));
+    return bad(
+        std::string(what) + " " + std::to_string(i) + " is out of range (" + std::to_string(count) + " " + what + "s)",
+        at(where, k));
   return i;
 }
 
@@ -328,8 +329,8 @@ class Validator {
                          " in the buffer) is not a multiple of the component size " + std::to_string(csize),
                      at(where, "byteOffset"));
         if (layout->stride < layout->element_size)
-          return bad("its bufferView's byteStride " + std::to_string(layout->stride) + " is less than the element size " +
-                         std::to_string(layout->element_size),
+          return bad("its bufferView's byteStride " + std::to_string(layout->stride) +
+                         " is less than the element size " + std::to_string(layout->element_size),
                      where);
         // Overflow-safe: the last element starts at o + (count - 1) * stride.
         const bool fits = o <= view_length && (a.count - 1) <= (view_length - o) / layout->stride &&
@@ -498,9 +499,9 @@ class Validator {
       const std::string w = pointer_append(where, semantic);
       const AccessorInfo& a = accessors_[value.get<std::size_t>()];
       if (!format_allowed(a, attribute_types(semantic, target), attribute_components(semantic, target)))
-        return bad(semantic + " cannot be " + format_of(a) + " (accessor " + std::to_string(value.get<std::size_t>()) +
-                       ")",
-                   w);
+        return bad(
+            semantic + " cannot be " + format_of(a) + " (accessor " + std::to_string(value.get<std::size_t>()) + ")",
+            w);
       if (a.has_view && a.total_offset % 4 != 0)
         return bad(semantic + ": vertex data must start on a 4-byte boundary (accessor " +
                        std::to_string(value.get<std::size_t>()) + " starts at byte " + std::to_string(a.total_offset) +
@@ -557,8 +558,8 @@ class Validator {
           ANIM_TRY(check_vertex_accessors(target, tw, true, vertex_count));
         }
         if (targets && *targets != n)
-          return bad("every primitive of a mesh must have the same number of morph targets (" + std::to_string(*targets) +
-                         ", here " + std::to_string(n) + ")",
+          return bad("every primitive of a mesh must have the same number of morph targets (" +
+                         std::to_string(*targets) + ", here " + std::to_string(n) + ")",
                      pw);
         targets = n;
         ANIM_TRY(check_draco(prim, pw));
@@ -607,7 +608,8 @@ class Validator {
       if (*rotation) ANIM_TRY(check_unit_quaternion(**rotation, at(where, "rotation")));
       ANIM_TRY(get_numbers(node, "scale", where, 3));
       ANIM_TRY(get_numbers(node, "matrix", where, 16));
-      if (node.contains("matrix") && (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
+      if (node.contains("matrix") &&
+          (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
         return bad("a node has a 'matrix' or translation/rotation/scale, not both", at(where, "matrix"));
       auto weights = get_numbers(node, "weights", where, 0);
       if (!weights) return weights.error();
@@ -662,11 +664,12 @@ class Validator {
       for (std::size_t k = 0; k < (*nodes)->size(); ++k) {
         auto n = element_index(**nodes, k, at(where, "nodes"), count("nodes"), "node");
         if (!n) return n.error();
-        if (!seen.insert(*n).second) return bad("node " + std::to_string(*n) + " is listed twice", at(at(where, "nodes"), k));
+        if (!seen.insert(*n).second)
+          return bad("node " + std::to_string(*n) + " is listed twice", at(at(where, "nodes"), k));
         if (parents_[*n] >= 0)
-          return bad("node " + std::to_string(*n) + " is a child of node " + std::to_string(parents_[*n]) +
-                         ", not a root",
-                     at(at(where, "nodes"), k));
+          return bad(
+              "node " + std::to_string(*n) + " is a child of node " + std::to_string(parents_[*n]) + ", not a root",
+              at(at(where, "nodes"), k));
       }
     }
     ANIM_TRY(get_index(json_, "scene", "", count("scenes"), "scenes"));
@@ -683,7 +686,8 @@ class Validator {
       for (std::size_t k = 0; k < (*joints)->size(); ++k) {
         auto n = element_index(**joints, k, at(where, "joints"), count("nodes"), "node");
         if (!n) return n.error();
-        if (!seen.insert(*n).second) return bad("node " + std::to_string(*n) + " is listed twice", at(at(where, "joints"), k));
+        if (!seen.insert(*n).second)
+          return bad("node " + std::to_string(*n) + " is listed twice", at(at(where, "joints"), k));
       }
       ANIM_TRY(get_index(skin, "skeleton", where, count("nodes"), "nodes"));
       auto ibm = accessor_ref(skin, "inverseBindMatrices", where);
@@ -726,7 +730,8 @@ class Validator {
       if (!samplers) return samplers.error();
       auto channels = get_array(animation, "channels", where, true, true);
       if (!channels) return channels.error();
-      for (std::size_t s = 0; s < (*samplers)->size(); ++s) ANIM_TRY(check_sampler((**samplers)[s], at(at(where, "samplers"), s)));
+      for (std::size_t s = 0; s < (*samplers)->size(); ++s)
+        ANIM_TRY(check_sampler((**samplers)[s], at(at(where, "samplers"), s)));
       std::set<std::pair<std::size_t, std::string>> targets;
       for (std::size_t c = 0; c < (*channels)->size(); ++c) {
         const std::string cw = at(at(where, "channels"), c);
@@ -790,11 +795,10 @@ class Validator {
     if (!output) return output.error();
     const AccessorInfo& in = accessors_[**input];
     if (in.type != "SCALAR" || in.component_type != kComponentFloat || in.normalized)
-      return bad("a sampler input must be SCALAR FLOAT, not " + format_of(in) + " (accessor " +
-                     std::to_string(**input) + ")",
-                 at(sw, "input"));
-    if (!in.has_bounds)
-      return bad("a sampler input accessor needs 'min' and 'max'", pointer_to("accessors", **input));
+      return bad(
+          "a sampler input must be SCALAR FLOAT, not " + format_of(in) + " (accessor " + std::to_string(**input) + ")",
+          at(sw, "input"));
+    if (!in.has_bounds) return bad("a sampler input accessor needs 'min' and 'max'", pointer_to("accessors", **input));
     return {};
   }
 
@@ -813,7 +817,8 @@ class Validator {
     if (path == "weights" && node) {
       const Json& n = item("nodes", *node);
       const std::size_t targets = n.contains("mesh") ? mesh_targets_[n["mesh"].get<std::size_t>()] : 0;
-      if (targets == 0) return bad("a weights channel targets node " + std::to_string(*node) + ", which has no morph targets", tw);
+      if (targets == 0)
+        return bad("a weights channel targets node " + std::to_string(*node) + ", which has no morph targets", tw);
       per_key *= targets;
     }
     const std::size_t keys = accessors_[input].count;
@@ -844,9 +849,12 @@ class Validator {
 std::string pointer_append(const std::string& where, const std::string& key) {
   std::string out = where + "/";
   for (const char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -857,8 +865,10 @@ Result<void> check_json_depth(std::span<const std::uint8_t> text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const std::uint8_t c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;  // the escaped character cannot end the string
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;  // the escaped character cannot end the string
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -881,12 +891,13 @@ Result<std::size_t> implicit_accessor_bytes(const Json& json, std::size_t budget
     const Json& acc = json["accessors"][i];
     if (acc.contains("bufferView")) continue;
     // Read as floats (4 bytes per component) whatever the componentType: what a reader allocates.
-    const std::size_t element = static_cast<std::size_t>(type_components(acc["type"].get<std::string>())) * sizeof(float);
+    const std::size_t element =
+        static_cast<std::size_t>(type_components(acc["type"].get<std::string>())) * sizeof(float);
     const std::size_t n = acc["count"].get<std::size_t>();
     if (n > (budget - total) / element) {
       // kUnsupported, not kBadInput: such a file is valid glTF; the bound is libanim's.
-      const std::string estimate = n > (SIZE_MAX - total) / element ? "more than 2^64"
-                                                                    : std::to_string(total + n * element);
+      const std::string estimate =
+          n > (SIZE_MAX - total) / element ? "more than 2^64" : std::to_string(total + n * element);
       return make_error(ErrorCode::kUnsupported,
                         "accessors without a bufferView would decode to " + estimate +
                             " bytes, more than the limit of " + std::to_string(budget) + " (kMaxDecodedBytes)",
@@ -905,18 +916,22 @@ namespace {
 Result<void> check_animation_inputs(const Document& doc) {
   std::set<std::size_t> inputs;
   for (std::size_t a = 0; a < count_of(doc.json, "animations"); ++a)
-    for (const Json& sampler : doc.json["animations"][a]["samplers"]) inputs.insert(sampler["input"].get<std::size_t>());
+    for (const Json& sampler : doc.json["animations"][a]["samplers"])
+      inputs.insert(sampler["input"].get<std::size_t>());
   for (const std::size_t input : inputs) {
     const std::string where = pointer_to("accessors", input);
     auto times = read_accessor_floats(doc, static_cast<int>(input));
     if (!times) return times.error();
     const std::vector<float>& t = *times;
     // The message is built only for a failing key: formatting every key cost more than the check.
-    auto key = [&](std::size_t k) { return "animation input key " + std::to_string(k) + ": time " + format_seconds(t[k]); };
+    auto key = [&](std::size_t k) {
+      return "animation input key " + std::to_string(k) + ": time " + format_seconds(t[k]);
+    };
     for (std::size_t k = 0; k < t.size(); ++k) {
       if (!std::isfinite(t[k])) return bad(key(k) + " is not finite", where);
       if (t[k] < 0) return bad(key(k) + " is negative", where);
-      if (k > 0 && !(t[k] > t[k - 1])) return bad(key(k) + " is not greater than the previous " + format_seconds(t[k - 1]), where);
+      if (k > 0 && !(t[k] > t[k - 1]))
+        return bad(key(k) + " is not greater than the previous " + format_seconds(t[k - 1]), where);
     }
   }
   return {};
@@ -1015,8 +1030,8 @@ Result<void> check_sparse_indices(const Document& doc) {
       std::uint64_t index = 0;
       std::memcpy(&index, p + k * size, size);  // little-endian, as glTF stores it
       if (index >= count)
-        return bad("sparse index " + std::to_string(k) + " is " + std::to_string(index) + ", past the accessor's count " +
-                       std::to_string(count),
+        return bad("sparse index " + std::to_string(k) + " is " + std::to_string(index) +
+                       ", past the accessor's count " + std::to_string(count),
                    where);
       if (k > 0 && index <= previous)
         return bad("sparse indices must be strictly increasing: index " + std::to_string(k) + " is " +

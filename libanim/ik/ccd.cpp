@@ -36,7 +36,8 @@ struct Clamp {
 
 // One CCD step on joint `t`: u is the direction to the effector and w to the target, both in the
 // joint's parent frame from its origin. Returns the angle_key of the turn made.
-float step(Transform& t, const glm::vec3& u, const glm::vec3& w, const Clamp& clamp, const std::optional<JointLimit>* limit) {
+float step(Transform& t, const glm::vec3& u, const glm::vec3& w, const Clamp& clamp,
+           const std::optional<JointLimit>* limit) {
   const float luw = std::sqrt(glm::dot(u, u) * glm::dot(w, w));
   if (!(luw > 0)) return 0;
   const float c = glm::dot(u, w) / luw;
@@ -46,7 +47,7 @@ float step(Transform& t, const glm::vec3& u, const glm::vec3& w, const Clamp& cl
   if (key <= 0) return 0;
   glm::quat turn;
   if (s <= 1e-7f) {
-    if (c > 0) return 0;  // already aligned
+    if (c > 0) return 0;                          // already aligned
     axis = glm::normalize(any_perpendicular(u));  // opposite: any axis turns toward it
     turn = glm::quat(clamp.cos_half, axis * clamp.sin_half);
     key = clamp.key;
@@ -145,7 +146,8 @@ IkResult solve_ccd(IkChain& chain, const glm::vec3& target, const IkOptions& opt
   }
   glm::vec3* s = n > kInline ? s_heap.data() : s_inline.data();
   glm::vec3* tp = n > kInline ? tp_heap.data() : tp_inline.data();
-  const Clamp clamp{options.clamp_rad, angle_to_key(options.clamp_rad), std::cos(0.5f * options.clamp_rad), std::sin(0.5f * options.clamp_rad)};
+  const Clamp clamp{options.clamp_rad, angle_to_key(options.clamp_rad), std::cos(0.5f * options.clamp_rad),
+                    std::sin(0.5f * options.clamp_rad)};
   IkResult result;
   result.start_distance = result.distance = glm::length(effector_position(chain) - target);
   int budget = options.max_iterations;
@@ -174,7 +176,8 @@ IkResult solve_ccd(IkChain& chain, const glm::vec3& target, const IkOptions& opt
       glm::vec3 t = target_base;
       for (std::size_t j = 0; j < n; ++j) {
         Transform& joint = chain.local[j];
-        largest = std::max(largest, step(joint, apply(joint, s[j]) - joint.translation, t - joint.translation, clamp, limit_of(j)));
+        largest = std::max(
+            largest, step(joint, apply(joint, s[j]) - joint.translation, t - joint.translation, clamp, limit_of(j)));
         t = apply_inverse(joint, t);
       }
     } else {
@@ -184,7 +187,8 @@ IkResult solve_ccd(IkChain& chain, const glm::vec3& target, const IkOptions& opt
       glm::vec3 e = chain.effector;
       for (std::size_t j = n; j-- > 0;) {
         Transform& joint = chain.local[j];
-        largest = std::max(largest, step(joint, apply(joint, e) - joint.translation, tp[j] - joint.translation, clamp, limit_of(j)));
+        largest = std::max(
+            largest, step(joint, apply(joint, e) - joint.translation, tp[j] - joint.translation, clamp, limit_of(j)));
         e = apply(joint, e);
       }
     }

@@ -37,9 +37,9 @@ inline constexpr float kDefaultClampRad = 15.0f * 3.14159265358979f / 180.0f;
 
 // What happens when max_iterations run out before the target is reached.
 enum class IkBudget {
-  kFixed,             // stop
-  kExtendWhileNearer, // grant another max_iterations while the last ones shrank the distance by
-                      // kMinProgress at least, up to kIterationCap in all
+  kFixed,              // stop
+  kExtendWhileNearer,  // grant another max_iterations while the last ones shrank the distance by
+                       // kMinProgress at least, up to kIterationCap in all
 };
 inline constexpr float kMinProgress = 0.002f;
 inline constexpr int kIterationCap = 1000;
@@ -49,15 +49,15 @@ struct IkOptions {
   float clamp_rad = kDefaultClampRad;  // > 0: the largest turn of one joint in one iteration
   int max_iterations = 1;              // >= 1
   IkBudget budget = IkBudget::kFixed;
-  float tolerance = 1e-3f;             // world units: reached when the effector is this near
+  float tolerance = 1e-3f;  // world units: reached when the effector is this near
   // Empty, or one entry per joint of the chain (nullopt: unlimited).
   std::vector<std::optional<JointLimit>> limits;
 };
 
 enum class IkStop {
-  kReached,        // within tolerance
-  kNoChange,       // an iteration changed no rotation (stuck at a limit, or as near as it gets)
-  kIterations,     // max_iterations ran out
+  kReached,     // within tolerance
+  kNoChange,    // an iteration changed no rotation (stuck at a limit, or as near as it gets)
+  kIterations,  // max_iterations ran out
 };
 
 struct IkResult {
@@ -102,7 +102,6 @@ int estimate_chain_length(std::span<const glm::vec3> path, const glm::vec3& targ
 // The paper's iteration estimate: the angle the oldest joint must turn to point the effector at the
 // target (the angle at `base` between effector and target), divided by the clamp, rounded up, times
 // 2; at least 2 so that a target straight ahead but nearer still gets iterations to bend toward.
-int estimate_iterations(const glm::vec3& base, const glm::vec3& effector, const glm::vec3& target,
-                        float clamp_rad);
+int estimate_iterations(const glm::vec3& base, const glm::vec3& effector, const glm::vec3& target, float clamp_rad);
 
 }  // namespace anim

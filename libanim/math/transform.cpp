@@ -19,7 +19,8 @@ Transform inverse(const Transform& t) {
   Transform out;
   out.rotation = glm::conjugate(t.rotation);
   out.scale = 1.0f / t.scale;
-  // Chosen so that compose(out, t).translation cancels: out.rotation * (out.scale * t.translation) + out.translation == 0.
+  // Chosen so that compose(out, t).translation cancels: out.rotation * (out.scale * t.translation) + out.translation ==
+  // 0.
   out.translation = -(out.rotation * (out.scale * t.translation));
   return out;
 }
@@ -54,9 +55,7 @@ Transform from_matrix(const glm::mat4& m) {
   return out;
 }
 
-glm::vec3 transform_point(const Transform& t, const glm::vec3& p) {
-  return t.rotation * (t.scale * p) + t.translation;
-}
+glm::vec3 transform_point(const Transform& t, const glm::vec3& p) { return t.rotation * (t.scale * p) + t.translation; }
 
 glm::quat slerp_shortest(const glm::quat& a, const glm::quat& b, float u) {
   glm::quat end = b;

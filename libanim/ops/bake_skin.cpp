@@ -42,9 +42,12 @@ Result<void> check_options(const BakeSkinOptions& o) {
       return usage_error("`fps` must be a number in (0, 1000], not " + std::to_string(o.fps));
     if (o.animation.empty()) return usage_error("`frames` needs `animation` (the animation to bake)");
     if (o.time_s) return usage_error("`frames` bakes the whole animation: it cannot take `time_s`");
-    if (o.draco) return usage_error("`draco` cannot compress `frames` output (Draco reorders vertices, morph targets are not compressed)");
+    if (o.draco)
+      return usage_error(
+          "`draco` cannot compress `frames` output (Draco reorders vertices, morph targets are not compressed)");
   }
-  if (o.time_s && o.animation.empty()) return usage_error("`time_s` needs `animation` (without it the rest pose is baked)");
+  if (o.time_s && o.animation.empty())
+    return usage_error("`time_s` needs `animation` (without it the rest pose is baked)");
   if (o.time_s && !std::isfinite(*o.time_s)) return usage_error("`time_s` must be a finite number");
   if (o.threads < 0 || o.threads > kMaxBakeThreads)
     return usage_error("`threads` must be 0 (all cores) to " + std::to_string(kMaxBakeThreads) + ", not " +
@@ -56,8 +59,8 @@ Result<void> check_options(const BakeSkinOptions& o) {
 struct NodeBake {
   int node = -1;
   int mesh = -1;
-  int skin = -1;  // -1: a morph-only mesh (no skin): baked by its weights alone
-  bool in_place = false;  // takes over the original mesh (every user of that mesh is baked)
+  int skin = -1;                       // -1: a morph-only mesh (no skin): baked by its weights alone
+  bool in_place = false;               // takes over the original mesh (every user of that mesh is baked)
   std::vector<Influences> influences;  // per primitive, normalised for this skin
   PrimitiveUse use() const { return skin >= 0 ? PrimitiveUse::kSkinned : PrimitiveUse::kMorphOnly; }
   std::pair<int, bool> mesh_key() const { return {mesh, skin >= 0}; }
@@ -66,8 +69,8 @@ struct NodeBake {
 // The nodes a bake chose, and what choosing them learnt about the document.
 struct Selection {
   std::vector<NodeBake> bakes;
-  std::vector<int> users;        // per mesh: nodes that use it
-  std::string names;             // every skinned or morphed mesh, for messages
+  std::vector<int> users;              // per mesh: nodes that use it
+  std::string names;                   // every skinned or morphed mesh, for messages
   std::vector<char> skin_used_before;  // per skin: some mesh node used it before the bake
 };
 
@@ -89,7 +92,8 @@ Result<std::optional<NodeBake>> select_node(const Document& doc, const BakeSkinO
   if (!node.contains("mesh")) return std::optional<NodeBake>{};
   const std::string where = pointer_to("nodes", i);
   const std::size_t mesh_count = s.users.size();
-  if (!node["mesh"].is_number_integer() || node["mesh"].get<long long>() < 0 || node["mesh"].get<std::size_t>() >= mesh_count)
+  if (!node["mesh"].is_number_integer() || node["mesh"].get<long long>() < 0 ||
+      node["mesh"].get<std::size_t>() >= mesh_count)
     return bad_input_error("mesh is not a mesh of this file", where + "/mesh");
   const int mesh = node["mesh"].get<int>();
   ++s.users[mesh];
@@ -105,9 +109,11 @@ Result<std::optional<NodeBake>> select_node(const Document& doc, const BakeSkinO
   if (!options.mesh.empty() && name != options.mesh) return std::optional<NodeBake>{};
   if (!skinned && options.mode == BakeMode::kFrames) {
     // Its weights animation is already vertex animation that every viewer plays: kept.
-    report.warnings.push_back({"mesh " + shown + " has morph targets and no skin: its weights animation is already "
-                               "vertex animation, so `frames` keeps it as it is",
-                               where, {}});
+    report.warnings.push_back({"mesh " + shown +
+                                   " has morph targets and no skin: its weights animation is already "
+                                   "vertex animation, so `frames` keeps it as it is",
+                               where,
+                               {}});
     return std::optional<NodeBake>{};
   }
   NodeBake b;
@@ -138,7 +144,8 @@ Result<Selection> select_nodes(const Document& doc, const BakeSkinOptions& optio
     ANIM_TRY_ASSIGN(std::optional<NodeBake> b, select_node(doc, options, i, s, report));
     if (b) s.bakes.push_back(std::move(*b));
   }
-  if (s.names.empty()) return unsupported_error("nothing to bake: no node has a skin or a mesh with morph targets", "/nodes");
+  if (s.names.empty())
+    return unsupported_error("nothing to bake: no node has a skin or a mesh with morph targets", "/nodes");
   // Only skins the bake leaves unused are dropped, not those the input itself left unused.
   for (std::size_t i = 0; i < node_count; ++i)
     if (doc.json["nodes"][i].contains("mesh") && doc.json["nodes"][i].contains("skin"))
@@ -163,8 +170,9 @@ float instant_time(const BakeSkinOptions& options, const BakeTimes& b, BakeSkinR
     if (t < lo || t > hi) {
       const double clamped = std::clamp(t, lo, hi);
       char text[200];
-      std::snprintf(text, sizeof text, "`time_s` %.6g s is outside the animation (%.6g s to %.6g s): clamped, baking %.6g s",
-                    t, lo, hi, clamped);
+      std::snprintf(text, sizeof text,
+                    "`time_s` %.6g s is outside the animation (%.6g s to %.6g s): clamped, baking %.6g s", t, lo, hi,
+                    clamped);
       report.warnings.push_back({text, pointer_to("animations", b.animation), {}});
       t = clamped;
     }
@@ -181,7 +189,8 @@ Result<std::vector<float>> frame_grid(const BakeSkinOptions& options, const Bake
   if (!(steps_d + 2 <= static_cast<double>(kMaxKeysPerTrack)))
     return usage_error("`frames` at " + number_text(options.fps) + " fps over " + number_text(end - start) +
                            " s would bake " + number_text(steps_d + 1) + " frames, more than the " +
-                           std::to_string(kMaxKeysPerTrack) + " keys a track may have; lower `fps` or bake `time_s` instants",
+                           std::to_string(kMaxKeysPerTrack) +
+                           " keys a track may have; lower `fps` or bake `time_s` instants",
                        pointer_to("animations", b.animation));
   // The one grid of every fps option (track/frame_grid.h): the exact end is always the last frame.
   std::vector<float> times;
@@ -234,9 +243,10 @@ Result<Influences> influences_for(const SkinnedPrimitive& d, const SkinBinding& 
   inf.joints.resize(d.joints.size());
   for (std::size_t i = 0; i < d.joints.size(); ++i) {
     if (d.joints[i] >= skin.joints.size())
-      return bad_input_error("vertex " + std::to_string(i / d.per_vertex) + " names joint " + std::to_string(d.joints[i]) +
-                                 " but " + pointer_to("skins", b.skin) + " (of " + pointer_to("nodes", b.node) + ") has " +
-                                 std::to_string(skin.joints.size()) + " joints",
+      return bad_input_error("vertex " + std::to_string(i / d.per_vertex) + " names joint " +
+                                 std::to_string(d.joints[i]) + " but " + pointer_to("skins", b.skin) + " (of " +
+                                 pointer_to("nodes", b.node) + ") has " + std::to_string(skin.joints.size()) +
+                                 " joints",
                              aw + "JOINTS_" + std::to_string((i % d.per_vertex) / 4));
     inf.joints[i] = static_cast<std::uint16_t>(d.joints[i]);
   }
@@ -246,7 +256,8 @@ Result<Influences> influences_for(const SkinnedPrimitive& d, const SkinBinding& 
     report.warnings.push_back({std::to_string(norm.zero_sum_vertices) + " vertices (the first is vertex " +
                                    std::to_string(norm.first_zero_sum_vertex) +
                                    ") have weights summing to 0; they keep their unskinned position",
-                               aw + "WEIGHTS_0", {}});
+                               aw + "WEIGHTS_0",
+                               {}});
   return inf;
 }
 
@@ -276,7 +287,8 @@ Result<BakeInputs> read_inputs(const Document& doc, std::vector<NodeBake>& bakes
 // The work and the output the bake asks for, refused before anything is allocated for it:
 // every frame reads each primitive's vertices and morph targets and writes one morph target per
 // frame (positions, normals, tangents), plus the one-hot weights (frames x frames).
-Result<void> check_work(const std::vector<NodeBake>& bakes, const BakeInputs& in, std::size_t frame_count, BakeMode mode) {
+Result<void> check_work(const std::vector<NodeBake>& bakes, const BakeInputs& in, std::size_t frame_count,
+                        BakeMode mode) {
   double vertex_work = 0, target_bytes = 0;
   std::size_t vertex_total = 0;
   for (const NodeBake& b : bakes)
@@ -376,8 +388,8 @@ Result<VertexAttributes> skin_primitive(const Document& doc, const SkinnedPrimit
 using Results = std::vector<std::vector<std::vector<VertexAttributes>>>;  // [frame][bake][primitive]
 
 // Poses and skins every node at every instant. Frames run in parallel; one instant splits vertices.
-Result<Results> skin_all(const Document& doc, const NodeTree& tree, const BakeTimes& t, const std::vector<NodeBake>& bakes,
-                         const BakeInputs& in, const BakeSkinOptions& options) {
+Result<Results> skin_all(const Document& doc, const NodeTree& tree, const BakeTimes& t,
+                         const std::vector<NodeBake>& bakes, const BakeInputs& in, const BakeSkinOptions& options) {
   const std::size_t frames = t.times.size();
   const Clip* clip = t.clip ? &*t.clip : nullptr;
   Results results(frames);
@@ -420,7 +432,8 @@ Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, cons
       const std::string where = primitive_pointer(bake.mesh, p);
       if (prim_json.value("mode", 4) != 4)
         return unsupported_error("`draco` compresses triangle lists only (mode 4)", where + "/mode");
-      ANIM_TRY_ASSIGN(mesh["primitives"][p], write_draco_primitive(doc, prim_json, prims[p], first, *options.draco, where));
+      ANIM_TRY_ASSIGN(mesh["primitives"][p],
+                      write_draco_primitive(doc, prim_json, prims[p], first, *options.draco, where));
       continue;
     }
     Json prim = write_plain_primitive(doc, prim_json, prims[p], first);
@@ -439,8 +452,8 @@ Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, cons
 }
 
 // Writes every baked mesh (in place or appended) and points its node at it, without the skin.
-Result<void> write_bakes(Document& doc, const std::vector<NodeBake>& bakes, const BakeInputs& in, const Results& results,
-                         const BakeSkinOptions& options, BakeSkinReport& report) {
+Result<void> write_bakes(Document& doc, const std::vector<NodeBake>& bakes, const BakeInputs& in,
+                         const Results& results, const BakeSkinOptions& options, BakeSkinReport& report) {
   // The original meshes' JSON is read before any is replaced.
   const Json original_meshes = doc.json["meshes"];
   for (std::size_t b = 0; b < bakes.size(); ++b) {
@@ -471,7 +484,8 @@ void add_weights_channels(Document& doc, const std::vector<NodeBake>& bakes, con
                           const BakeSkinOptions& options) {
   auto target = find_animation(doc, options.animation);  // the index may have moved
   if (!target) {
-    doc.json["animations"].push_back({{"name", t.clip->name}, {"channels", Json::array()}, {"samplers", Json::array()}});
+    doc.json["animations"].push_back(
+        {{"name", t.clip->name}, {"channels", Json::array()}, {"samplers", Json::array()}});
     target = static_cast<int>(doc.json["animations"].size() - 1);
   }
   Json& anim = doc.json["animations"][*target];
@@ -510,7 +524,8 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
     return report;  // only morph-only meshes, kept as they are (see the warnings)
   }
   if (bakes.empty())
-    return usage_error("no skinned or morphed mesh named '" + options.mesh + "' (have " + selection.names + ")", "/meshes");
+    return usage_error("no skinned or morphed mesh named '" + options.mesh + "' (have " + selection.names + ")",
+                       "/meshes");
   ANIM_TRY_ASSIGN(const BakeTimes times, bake_times(doc, options, report));
   ANIM_TRY_ASSIGN(const BakeInputs inputs, read_inputs(doc, bakes, report));
   ANIM_TRY(check_work(bakes, inputs, times.times.size(), options.mode));

@@ -23,14 +23,14 @@ enum class BakeMode {
 };
 
 struct BakeSkinOptions {
-  std::string animation;        // name or index; empty: the rest pose (node transforms as given)
+  std::string animation;         // name or index; empty: the rest pose (node transforms as given)
   std::optional<double> time_s;  // instant to bake (default: the animation's start); needs animation
   BakeMode mode = BakeMode::kInstant;
-  double fps = 30;              // frames per second for kFrames
+  double fps = 30;  // frames per second for kFrames
   SkinMethod method = SkinMethod::kLinear;
-  std::string mesh;             // bake only skinned nodes whose mesh has this name; empty: all
+  std::string mesh;                         // bake only skinned nodes whose mesh has this name; empty: all
   std::optional<DracoEncodeOptions> draco;  // compress the baked primitives (kInstant only)
-  int threads = 0;              // 0: the hardware's count
+  int threads = 0;                          // 0: the hardware's count
 };
 
 struct BakeSkinReport {

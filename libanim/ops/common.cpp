@@ -32,8 +32,8 @@ Result<int> resolve_animation(const Document& doc, const std::string& name_or_in
   std::string names;
   for (std::size_t i = 0; i < n; ++i) names += (i ? ", " : "") + animation_label(doc, static_cast<int>(i));
   return make_error(ErrorCode::kUsage,
-                    n == 0 ? "the file has no animations" : option + " is needed: the file has " + std::to_string(n) +
-                                                               " animations (" + names + ")",
+                    n == 0 ? "the file has no animations"
+                           : option + " is needed: the file has " + std::to_string(n) + " animations (" + names + ")",
                     "/animations");
 }
 
@@ -98,8 +98,8 @@ Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const Animati
     const std::string name = node_name(other, c.node);
     const std::string joint = "joint " + pointer_to("nodes", c.node) + " of " + source.label;
     if (name.empty())
-      return make_error(ErrorCode::kBadInput, "skeleton mismatch: " + joint + " has no name, so it cannot be matched by name",
-                        "/nodes");
+      return make_error(ErrorCode::kBadInput,
+                        "skeleton mismatch: " + joint + " has no name, so it cannot be matched by name", "/nodes");
     auto it = by_name.find(name);
     if (it == by_name.end())
       return make_error(ErrorCode::kBadInput,
@@ -107,10 +107,10 @@ Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const Animati
                             animation_label(other, *index) + "), and this file has no node of that name",
                         "/nodes");
     if (repeats[name] > 1)
-      return make_error(ErrorCode::kBadInput,
-                        "skeleton mismatch: several nodes here are named '" + name + "', which " + source.label +
-                            " animates",
-                        "/nodes");
+      return make_error(
+          ErrorCode::kBadInput,
+          "skeleton mismatch: several nodes here are named '" + name + "', which " + source.label + " animates",
+          "/nodes");
     c.node = it->second;
     channels.push_back(c);
   }
@@ -181,7 +181,8 @@ JointFrames joint_frames(const Document& doc, const NodeTree& tree, const Pose& 
 
 Result<void> check_animatable(const Document& doc, int node) {
   if (doc.json["nodes"][node].contains("matrix"))
-    return make_error(ErrorCode::kUnsupported, "the node has a matrix, and glTF forbids animating such a node; give it TRS instead",
+    return make_error(ErrorCode::kUnsupported,
+                      "the node has a matrix, and glTF forbids animating such a node; give it TRS instead",
                       pointer_to("nodes", node));
   return {};
 }

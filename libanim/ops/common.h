@@ -78,14 +78,13 @@ glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pos
 // is that joint); -1 when no skin holds it.
 int skin_root_above(const Document& doc, const NodeTree& tree, int node);
 
-
 // kUnsupported when the node has a "matrix" (an animated node must use TRS).
 Result<void> check_animatable(const Document& doc, int node);
 
 // The channels of `source` (translation, rotation, scale) held constant at the pose's values over
 // [0, end_s], except the (node, path) pairs in `skip`; appended to `out`.
-void add_hold_tracks(const Clip& source, const Pose& pose, float end_s,
-                     const std::set<std::pair<int, TrackPath>>& skip, Clip& out);
+void add_hold_tracks(const Clip& source, const Pose& pose, float end_s, const std::set<std::pair<int, TrackPath>>& skip,
+                     Clip& out);
 
 // A LINEAR rotation track over the given times and unit quaternions (consecutive keys made to lie in
 // one hemisphere, so glTF's shortest-path slerp follows them).

@@ -19,10 +19,14 @@ namespace {
 std::vector<float> rest_value(const Document& doc, const NodeTree& tree, int node, TrackPath path, int width) {
   const Transform& t = tree.local[node];
   switch (path) {
-    case TrackPath::kTranslation: return {t.translation.x, t.translation.y, t.translation.z};
-    case TrackPath::kRotation: return {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
-    case TrackPath::kScale: return {t.scale.x, t.scale.y, t.scale.z};
-    default: break;
+    case TrackPath::kTranslation:
+      return {t.translation.x, t.translation.y, t.translation.z};
+    case TrackPath::kRotation:
+      return {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
+    case TrackPath::kScale:
+      return {t.scale.x, t.scale.y, t.scale.z};
+    default:
+      break;
   }
   // Morph weights: the node's, else its mesh's, else zero (glTF's defaults).
   std::vector<float> w(static_cast<std::size_t>(width), 0.0f);
@@ -61,8 +65,8 @@ double joined_key_estimate(const std::vector<Part>& parts, const std::vector<int
   bool all_step = true;
   for (std::size_t p = 0; p < parts.size(); ++p)
     if (channels[p] >= 0)
-      all_step = all_step && parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track].interpolation ==
-                                 Interpolation::kStep;
+      all_step = all_step &&
+                 parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track].interpolation == Interpolation::kStep;
   double keys = 0;
   for (std::size_t p = 0; p < parts.size(); ++p) {
     keys += 2;
@@ -104,7 +108,8 @@ Clip keep_unjoined(const Clip& a, Clip joined, const std::vector<bool>& joints, 
     }
     if (!in_place && (ch.node < 0 || ch.path == TrackPath::kPointer || ch.path == TrackPath::kOther)) {
       if (!warned)
-        warnings.push_back("animation " + a_label + ": a channel without a joint (KHR_animation_pointer) is not copied into the new animation");
+        warnings.push_back("animation " + a_label +
+                           ": a channel without a joint (KHR_animation_pointer) is not copied into the new animation");
       warned = true;
       continue;
     }
@@ -133,7 +138,7 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
   ANIM_TRY_ASSIGN(const int a_index, resolve_animation(doc, options.animation, "--anim"));
   const bool in_place = options.name.empty();
   std::vector<Part> parts;
-  double part_keys = 0;  // keys held by the parts so far: repeating --then must not copy without bound
+  double part_keys = 0;      // keys held by the parts so far: repeating --then must not copy without bound
   std::vector<bool> joints;  // the nodes whose tracks are joined (empty: every track)
   if (!options.joints.empty()) {
     ANIM_TRY_ASSIGN(auto matched, match_joints(doc, options.joints, "`joints`"));
@@ -151,7 +156,8 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
     parts.push_back({std::move(*clip), animation_label(doc, a_index)});
   }
   for (const AnimationSource& source : options.then) {
-    auto clip = read_source_clip(doc, source, source.document ? "--then-file " + source.label : "--then", report.warnings);
+    auto clip =
+        read_source_clip(doc, source, source.document ? "--then-file " + source.label : "--then", report.warnings);
     if (!clip) return clip.error();
     part_keys += key_count(clip->first);
     ANIM_TRY(check_key_budget(0, part_keys,
@@ -184,7 +190,8 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
           out.tracks.push_back(clip.tracks[ch.track]);
           out.channels.push_back({static_cast<int>(out.tracks.size() - 1), ch.node, ch.path, ch.source});
         } else {
-          report.warnings.push_back("animation " + parts[p].label + ": a channel without a joint (KHR_animation_pointer) is not concatenated");
+          report.warnings.push_back("animation " + parts[p].label +
+                                    ": a channel without a joint (KHR_animation_pointer) is not concatenated");
         }
         continue;
       }
@@ -227,8 +234,9 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
         if (!(static_cast<float>(t.times[k] + shift[p]) > static_cast<float>(t.times[k - 1] + shift[p])))
           return make_error(options.gap_s > 0 ? ErrorCode::kUsage : ErrorCode::kUnsupported,
                             "part " + std::to_string(p + 1) + " (" + parts[p].label + ") starts at " +
-                                format_quantity(span_start[p], 3) + " s, where float32 key times cannot keep its keys " +
-                                format_quantity(t.times[k - 1]) + " s and " + format_quantity(t.times[k]) + " s apart",
+                                format_quantity(span_start[p], 3) +
+                                " s, where float32 key times cannot keep its keys " + format_quantity(t.times[k - 1]) +
+                                " s and " + format_quantity(t.times[k]) + " s apart",
                             options.gap_s > 0 ? std::string() : where);
   }
   // The keys every target will have, estimated before any is joined.
@@ -252,8 +260,8 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
       if (any && any->width != t.width)
         return make_error(ErrorCode::kBadInput,
                           "node " + pointer_to("nodes", target.first) + " has weights tracks of " +
-                              std::to_string(any->width) + " and " + std::to_string(t.width) + " targets in animation " +
-                              parts[p].label,
+                              std::to_string(any->width) + " and " + std::to_string(t.width) +
+                              " targets in animation " + parts[p].label,
                           pointer_to("nodes", target.first));
       if (!any) any = &t;
     }
@@ -284,20 +292,17 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
     }
     if (auto valid = validate_track(joined); !valid)
       return make_error(ErrorCode::kUsage,
-                        "the joined keys of node " + pointer_to("nodes", target.first) +
-                            " are not valid glTF (" + valid.error().message + "); is the gap of " +
-                            format_seconds(options.gap_s) + " too large?",
+                        "the joined keys of node " + pointer_to("nodes", target.first) + " are not valid glTF (" +
+                            valid.error().message + "); is the gap of " + format_seconds(options.gap_s) + " too large?",
                         where);
     out.tracks.push_back(std::move(joined));
     out.channels.push_back(channel);
   }
   if (!joints.empty()) {
-    if (out.channels.empty())
-      return usage_error("no part has a track on the nodes that `joints` matches", where);
+    if (out.channels.empty()) return usage_error("no part has a track on the nodes that `joints` matches", where);
     out = keep_unjoined(a_whole, std::move(out), joints, in_place, parts[0].label, report.warnings);
   }
-  if (out.channels.empty())
-    return bad_input_error("the animations have no channels to concatenate", where);
+  if (out.channels.empty()) return bad_input_error("the animations have no channels to concatenate", where);
   if (in_place) {
     write_clip(doc, a_index, out);
     report.animation = a_index;

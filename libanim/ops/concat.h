@@ -19,10 +19,10 @@ struct ConcatOptions {
   std::string animation;              // A: name or index; empty: the file's only animation
   std::vector<AnimationSource> then;  // B, C, ... (this file or others, joints matched by name)
   ConcatMode mode = ConcatMode::kAppend;
-  double gap_s = 0.0;                 // kAppend: seconds between one part's end and the next's start
-  Prefer prefer = Prefer::kLater;     // kInterleave: which key stays at equal times
-  std::string name;                   // empty: replace A; else append a new animation
-  std::optional<PlayInfo> play;       // nullopt: an action of weight 1
+  double gap_s = 0.0;              // kAppend: seconds between one part's end and the next's start
+  Prefer prefer = Prefer::kLater;  // kInterleave: which key stays at equal times
+  std::string name;                // empty: replace A; else append a new animation
+  std::optional<PlayInfo> play;    // nullopt: an action of weight 1
   // Globs (* ? [abc]) on node names, or node indices (node_names.h), as track-copy's: only these
   // joints' tracks are joined; every other track of the result is A's, unchanged. Empty: all.
   std::vector<std::string> joints;

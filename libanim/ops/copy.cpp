@@ -11,8 +11,9 @@ namespace anim {
 
 Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
   if (options.to.empty() == options.name.empty())
-    return make_error(ErrorCode::kUsage, options.to.empty() ? "give --to ANIM (copy into it) or --name NEW (a new animation)"
-                                                            : "--to and --name cannot be combined");
+    return make_error(ErrorCode::kUsage, options.to.empty()
+                                             ? "give --to ANIM (copy into it) or --name NEW (a new animation)"
+                                             : "--to and --name cannot be combined");
   if (options.joints.empty()) return make_error(ErrorCode::kUsage, "--joints needs at least one pattern");
   CopyReport report;
   auto source = read_source_clip(doc, options.from, "--from", report.warnings);
@@ -34,7 +35,8 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
   Clip copied;
   for (const Channel& c : clip.channels) {
     if (c.node < 0) {
-      if (!options.from.document) report.warnings.push_back("channels without a node (KHR_animation_pointer) are not copied");
+      if (!options.from.document)
+        report.warnings.push_back("channels without a node (KHR_animation_pointer) are not copied");
       continue;
     }
     const bool match = options.from.document ? wanted_names.count(node_name(doc, c.node)) > 0 : (*wanted)[c.node];
@@ -45,9 +47,10 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
     copied.channels.push_back({static_cast<int>(copied.tracks.size() - 1), c.node, c.path, -1});
   }
   if (copied.channels.empty())
-    return make_error(ErrorCode::kUsage,
-                      "animation " + animation_label(source_doc, from_index) + " has no track on the joints --joints names",
-                      pointer_to("animations", from_index));
+    return make_error(
+        ErrorCode::kUsage,
+        "animation " + animation_label(source_doc, from_index) + " has no track on the joints --joints names",
+        pointer_to("animations", from_index));
   report.tracks = static_cast<int>(copied.channels.size());
   if (!options.name.empty()) {
     copied.name = options.name;
@@ -65,7 +68,8 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
   std::map<int, int> kept_track;
   for (const Channel& c : target->channels) {
     bool replaced = false;
-    for (const Channel& n : copied.channels) replaced = replaced || (n.node == c.node && n.path == c.path && c.node >= 0);
+    for (const Channel& n : copied.channels)
+      replaced = replaced || (n.node == c.node && n.path == c.path && c.node >= 0);
     if (replaced) continue;
     auto [it, inserted] = kept_track.try_emplace(c.track, static_cast<int>(out.tracks.size()));
     if (inserted) out.tracks.push_back(target->tracks[c.track]);

@@ -56,7 +56,8 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   if (!std::isfinite(axis.x) || !std::isfinite(axis.y) || !std::isfinite(axis.z) || glm::length(axis) <= 0)
     return usage_error("--axis must be a non-zero, finite X,Y,Z");
   if (!std::isfinite(options.angle_deg)) return usage_error("--angle must be a finite number of degrees");
-  if (!std::isfinite(options.speed_rad_per_s) || options.speed_rad_per_s <= 0) return usage_error("--speed must be > 0 rad/s");
+  if (!std::isfinite(options.speed_rad_per_s) || options.speed_rad_per_s <= 0)
+    return usage_error("--speed must be > 0 rad/s");
   if (options.duration_s && (!std::isfinite(*options.duration_s) || *options.duration_s <= 0))
     return usage_error("--duration must be > 0 s");
   if (options.keys != 0 && options.keys < 2) return usage_error("--keys must be at least 2");
@@ -68,7 +69,8 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   const double quarter_turns = std::ceil(std::fabs(options.angle_deg) / 90.0 - 1e-9);
   if (options.keys == 0)
     ANIM_TRY(check_key_budget(quarter_turns + 1, quarter_turns + 1,
-                              "--angle " + format_quantity(options.angle_deg) + " at one key per 90 degrees", ErrorCode::kUsage));
+                              "--angle " + format_quantity(options.angle_deg) + " at one key per 90 degrees",
+                              ErrorCode::kUsage));
   else
     ANIM_TRY(check_key_budget(options.keys, options.keys, "--keys " + std::to_string(options.keys), ErrorCode::kUsage));
   const int keys = options.keys ? options.keys : std::max(2, 1 + static_cast<int>(quarter_turns));
@@ -101,7 +103,7 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
     rotations.push_back(turn_local(start_rotation, turn, options.space, frames));
     if (k > 0 && !(times[k] > times[k - 1]))
       return usage_error("--keys " + std::to_string(keys) + " over " + format_seconds(duration_s) +
-                   ": the key times are too close for float times to keep them increasing");
+                         ": the key times are too close for float times to keep them increasing");
   }
 
   FkRotateReport report;
@@ -112,10 +114,12 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
 
   Clip clip;
   const std::string joint_name = node_name(doc, *node);
-  clip.name = options.name.empty() ? "FK " + (joint_name.empty() ? "node " + std::to_string(*node) : joint_name) : options.name;
+  clip.name =
+      options.name.empty() ? "FK " + (joint_name.empty() ? "node " + std::to_string(*node) : joint_name) : options.name;
   clip.tracks.push_back(rotation_track(times, rotations));
   clip.channels.push_back(Channel{0, *node, TrackPath::kRotation, -1});
-  if (start->animation >= 0) add_hold_tracks(start->clip, start->pose, times.back(), {{*node, TrackPath::kRotation}}, clip);
+  if (start->animation >= 0)
+    add_hold_tracks(start->clip, start->pose, times.back(), {{*node, TrackPath::kRotation}}, clip);
 
   report.duration_s = times.back();
   report.keys = keys;

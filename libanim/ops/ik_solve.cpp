@@ -18,7 +18,9 @@
 namespace anim {
 namespace {
 
-bool fits_float(double v) { return std::isfinite(v) && std::fabs(v) <= static_cast<double>(std::numeric_limits<float>::max()); }
+bool fits_float(double v) {
+  return std::isfinite(v) && std::fabs(v) <= static_cast<double>(std::numeric_limits<float>::max());
+}
 
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -47,9 +49,12 @@ float model_size(const std::vector<glm::mat4>& world) {
 const char* order_name(CcdOrder order) { return order == CcdOrder::kOldestFirst ? "oldest-first" : "tip-first"; }
 const char* stop_name(IkStop stop) {
   switch (stop) {
-    case IkStop::kReached: return "reached";
-    case IkStop::kNoChange: return "no-change";
-    case IkStop::kIterations: return "iterations";
+    case IkStop::kReached:
+      return "reached";
+    case IkStop::kNoChange:
+      return "no-change";
+    case IkStop::kIterations:
+      return "iterations";
   }
   return "iterations";
 }
@@ -58,21 +63,26 @@ Result<void> check_options(const IkSolveOptions& o) {
   const int targets = (o.target ? 1 : 0) + (o.target_track ? 1 : 0) + (o.target_node.empty() ? 0 : 1);
   if (targets != 1) return usage_error("give exactly one of --target, --target-track and --target-node");
   if (o.target && !finite(*o.target)) return usage_error("--target must be three finite numbers X,Y,Z");
-  if (!std::isfinite(o.clamp_deg) || o.clamp_deg <= 0 || o.clamp_deg > 180) return usage_error("--clamp must be in (0, 180] degrees");
+  if (!std::isfinite(o.clamp_deg) || o.clamp_deg <= 0 || o.clamp_deg > 180)
+    return usage_error("--clamp must be in (0, 180] degrees");
   if (o.chain < 0) return usage_error("--chain must be a number of bones >= 1, or auto");
   if (o.max_iterations < 0) return usage_error("--max-iter must be >= 1, or auto");
   if (o.tolerance && (!std::isfinite(*o.tolerance) || *o.tolerance <= 0)) return usage_error("--tolerance must be > 0");
   if (!std::isfinite(o.speed_rad_per_s) || o.speed_rad_per_s <= 0) return usage_error("--speed must be > 0 rad/s");
-  if (o.duration_s && (!std::isfinite(*o.duration_s) || *o.duration_s <= 0)) return usage_error("--duration must be > 0 s");
-  if (o.tolerance && *o.tolerance > std::numeric_limits<float>::max()) return usage_error("--tolerance must be within float range");
+  if (o.duration_s && (!std::isfinite(*o.duration_s) || *o.duration_s <= 0))
+    return usage_error("--duration must be > 0 s");
+  if (o.tolerance && *o.tolerance > std::numeric_limits<float>::max())
+    return usage_error("--tolerance must be within float range");
   if (o.max_iterations > kMaxIterations)
     return usage_error("--max-iter must be at most " + std::to_string(kMaxIterations) + " iterations per solve");
   if (o.keys < 2) return usage_error("--keys must be at least 2");
   ANIM_TRY(check_key_budget(o.keys, o.keys, "--keys " + std::to_string(o.keys), ErrorCode::kUsage));
   if (!std::isfinite(o.fps) || o.fps <= 0) return usage_error("--fps must be > 0");
   const bool moving = o.target_track || !o.target_node.empty();
-  if (moving && o.at_s) return usage_error("--at does not apply to a moving target: each frame takes the pose of --anim at its own time");
-  if (!o.target_node.empty() && o.animation.empty()) return usage_error("--target-node needs --anim, the animation that moves the node");
+  if (moving && o.at_s)
+    return usage_error("--at does not apply to a moving target: each frame takes the pose of --anim at its own time");
+  if (!o.target_node.empty() && o.animation.empty())
+    return usage_error("--target-node needs --anim, the animation that moves the node");
   return {};
 }
 
@@ -88,20 +98,23 @@ std::string miss_message(const IkSolveReport& r, int auto_limit, bool in_skin) {
   const std::size_t bones = r.chain.size();
   char head[200];
   if (r.frames.size() == 1 || r.frames.empty()) {
-    std::snprintf(head, sizeof head, "the effector %s stops %.6g from the target (tolerance %.3g)", r.effector_label.c_str(),
-                  r.distance, r.tolerance);
+    std::snprintf(head, sizeof head, "the effector %s stops %.6g from the target (tolerance %.3g)",
+                  r.effector_label.c_str(), r.distance, r.tolerance);
   } else {
     std::size_t missed = 0;
     for (const IkFrame& f : r.frames) missed += f.result.reached ? 0 : 1;
-    std::snprintf(head, sizeof head, "the effector %s misses the moving target at %zu of %zu frames, by up to %.6g (tolerance %.3g)",
+    std::snprintf(head, sizeof head,
+                  "the effector %s misses the moving target at %zu of %zu frames, by up to %.6g (tolerance %.3g)",
                   r.effector_label.c_str(), missed, r.frames.size(), r.distance, r.tolerance);
   }
-  std::string out = std::string(head) + " with a chain of " + std::to_string(bones) + " bone" + (bones == 1 ? "" : "s") + " (" +
-                    chain_text(r) + ")";
+  std::string out = std::string(head) + " with a chain of " + std::to_string(bones) + " bone" +
+                    (bones == 1 ? "" : "s") + " (" + chain_text(r) + ")";
   if (r.chain_estimated) {
-    out += bones > static_cast<std::size_t>(r.chain_estimate) ? ", lengthened from the estimated " + std::to_string(r.chain_estimate)
-                                                              : ", as estimated";
-    if (bones >= static_cast<std::size_t>(auto_limit)) out += in_skin ? ", up to the skin's root joint" : ", up to the root";
+    out += bones > static_cast<std::size_t>(r.chain_estimate)
+               ? ", lengthened from the estimated " + std::to_string(r.chain_estimate)
+               : ", as estimated";
+    if (bones >= static_cast<std::size_t>(auto_limit))
+      out += in_skin ? ", up to the skin's root joint" : ", up to the root";
   }
   return out + ": not reached";
 }
@@ -122,13 +135,15 @@ Result<TargetTrack> parse_target_track(std::string_view text, const std::string&
     return usage_error(prefix + "not valid JSON (" + reason + ")");
   }
   const Json j = std::move(*parsed);
-  if (!j.is_object() || !j.contains("times") || !j.contains("positions") || !j["times"].is_array() || !j["positions"].is_array())
+  if (!j.is_object() || !j.contains("times") || !j.contains("positions") || !j["times"].is_array() ||
+      !j["positions"].is_array())
     return usage_error(prefix + "expected { \"times\": [...], \"positions\": [[x, y, z], ...] }");
   const Json& times = j["times"];
   const Json& positions = j["positions"];
   if (times.empty()) return usage_error(prefix + "/times: needs at least one time");
   if (times.size() != positions.size())
-    return usage_error(prefix + "/positions: " + std::to_string(positions.size()) + " positions for " + std::to_string(times.size()) + " times");
+    return usage_error(prefix + "/positions: " + std::to_string(positions.size()) + " positions for " +
+                       std::to_string(times.size()) + " times");
   TargetTrack track;
   for (std::size_t k = 0; k < times.size(); ++k) {
     const std::string tk = "/times/" + std::to_string(k);
@@ -164,11 +179,11 @@ struct Run {
   std::string effector_label;
   int target_node = -1;
   bool moving = false;
-  glm::mat4 model{1.0f};          // the effector's model frame in the start pose (TargetSpace::kModel)
+  glm::mat4 model{1.0f};           // the effector's model frame in the start pose (TargetSpace::kModel)
   std::vector<float> frame_times;  // of a moving target; empty for a fixed target
   Pose first;                      // the pose the first solve starts from
   glm::vec3 first_target{0.0f};
-  std::vector<glm::mat4> world;    // world matrices of `first`
+  std::vector<glm::mat4> world;  // world matrices of `first`
 };
 
 // How long the chain is and how far --chain auto may lengthen it.
@@ -229,10 +244,13 @@ Pose frame_pose(const Run& run, float t) {
 // World target of a frame: the fixed target, from the track (in its space) or the target node.
 glm::vec3 world_target(const Run& run, float t, const Pose& pose) {
   const IkSolveOptions& options = *run.options;
-  if (options.target) return options.target_space == TargetSpace::kModel ? point(run.model, *options.target) : *options.target;
+  if (options.target)
+    return options.target_space == TargetSpace::kModel ? point(run.model, *options.target) : *options.target;
   if (options.target_track) {
     const glm::vec3 p = sample_target(*options.target_track, t);
-    return options.target_space == TargetSpace::kModel ? point(model_frame(*run.doc, run.start.tree, pose, run.effector), p) : p;
+    return options.target_space == TargetSpace::kModel
+               ? point(model_frame(*run.doc, run.start.tree, pose, run.effector), p)
+               : p;
   }
   std::vector<glm::mat4> world;
   world_matrices(run.start.tree.parents, pose.local, world);
@@ -253,10 +271,10 @@ Result<std::vector<float>> moving_frame_times(const Run& run) {
     t1 = run.start.clip.end_s();
   }
   const double span_s = double(t1) - double(t0);
-  ANIM_TRY_ASSIGN(const std::size_t frames,
-                  bounded_grid_keys(span_s, options.fps,
-                                    "--fps " + format_quantity(options.fps) + " over " + format_quantity(span_s) + " s of moving target",
-                                    ErrorCode::kUsage));
+  ANIM_TRY_ASSIGN(const std::size_t frames, bounded_grid_keys(span_s, options.fps,
+                                                              "--fps " + format_quantity(options.fps) + " over " +
+                                                                  format_quantity(span_s) + " s of moving target",
+                                                              ErrorCode::kUsage));
   std::vector<float> times;
   times.reserve(frames);
   const double step = 1.0 / options.fps;
@@ -291,7 +309,8 @@ Result<ChainPlan> plan_chain(const Run& run) {
   for (int n = tree.parents[effector]; n >= 0 && !doc.json["nodes"][n].contains("matrix"); n = tree.parents[n]) ++above;
   const int all_above = ancestor_count(tree.parents, effector);
   if (all_above == 0)
-    return usage_error("--effector " + run.effector_label + " has no parent joint to turn", pointer_to("nodes", effector));
+    return usage_error("--effector " + run.effector_label + " has no parent joint to turn",
+                       pointer_to("nodes", effector));
   if (above == 0) ANIM_TRY(check_animatable(doc, tree.parents[effector]));
   // --chain auto stays within the skeleton: up to the root joint of the skin holding the effector
   // (when the effector is not that root itself), else up to the root of the hierarchy.
@@ -350,7 +369,8 @@ IkOptions solver_options(const Run& run, NodeChain& nc, Attempt& a) {
   if (std::none_of(ik.limits.begin(), ik.limits.end(), [](const auto& l) { return l.has_value(); })) ik.limits.clear();
   for (std::size_t j = 0; j < ik.limits.size(); ++j)
     if (ik.limits[j] && !within_limit(*ik.limits[j], nc.chain.local[j].rotation))
-      a.warnings.push_back("joint " + node_label(*run.doc, nc.nodes[j]) + " starts outside its limits; it is moved into them first");
+      a.warnings.push_back("joint " + node_label(*run.doc, nc.nodes[j]) +
+                           " starts outside its limits; it is moved into them first");
   for (std::size_t j = 0; j < ik.limits.size(); ++j)
     if (ik.limits[j]) nc.chain.local[j].rotation = project_to_limit(*ik.limits[j], nc.chain.local[j].rotation);
   const auto positions = joint_positions(nc.chain);
@@ -386,8 +406,8 @@ Result<double> motion_duration(const IkSolveOptions& options, const IkChain& fro
   duration = std::max(duration, kMinDurationS);
   ANIM_TRY(check_float_time(duration,
                             options.duration_s ? "--duration " + format_quantity(duration) + " s"
-                                               : "at --speed " + format_quantity(options.speed_rad_per_s) + " rad/s, a motion of " +
-                                                     format_quantity(duration) + " s,",
+                                               : "at --speed " + format_quantity(options.speed_rad_per_s) +
+                                                     " rad/s, a motion of " + format_quantity(duration) + " s,",
                             ErrorCode::kUsage));
   return duration;
 }
@@ -404,7 +424,8 @@ Result<void> solve_keys(const Run& run, NodeChain& nc, const IkOptions& ik, Atte
     const glm::vec3 target = k == options.keys - 1 ? run.first_target : glm::mix(from, run.first_target, f);
     IkOptions key_options = ik;
     if (k < options.keys - 1 && options.max_iterations == 0)
-      key_options.max_iterations = estimate_iterations(joint_positions(nc.chain).front(), effector_position(nc.chain), target, ik.clamp_rad);
+      key_options.max_iterations =
+          estimate_iterations(joint_positions(nc.chain).front(), effector_position(nc.chain), target, ik.clamp_rad);
     const IkResult r = solve_ccd(nc.chain, target, key_options);
     a.frames.push_back(IkFrame{0, r});
     solved.push_back(nc.chain);
@@ -412,7 +433,8 @@ Result<void> solve_keys(const Run& run, NodeChain& nc, const IkOptions& ik, Atte
   ANIM_TRY_ASSIGN(const double duration, motion_duration(options, start_chain, nc.chain));
   a.record(0.0f, start_chain);
   for (std::size_t k = 0; k < solved.size(); ++k) {
-    const float t = k + 1 == solved.size() ? static_cast<float>(duration) : static_cast<float>(duration * (k + 1) / (options.keys - 1));
+    const float t = k + 1 == solved.size() ? static_cast<float>(duration)
+                                           : static_cast<float>(duration * (k + 1) / (options.keys - 1));
     if (!(t > a.times.back()))
       return usage_error("--keys " + std::to_string(options.keys) + " over " + format_seconds(duration) +
                          ": the key times are too close for float times to keep them increasing");
@@ -526,7 +548,9 @@ Clip solved_clip(const Run& run, const IkSolveReport& report, const Attempt& a) 
     return clip;
   }
   for (const Channel& c : run.start.clip.channels) {
-    if (c.node < 0 || (c.path != TrackPath::kTranslation && c.path != TrackPath::kRotation && c.path != TrackPath::kScale)) continue;
+    if (c.node < 0 ||
+        (c.path != TrackPath::kTranslation && c.path != TrackPath::kRotation && c.path != TrackPath::kScale))
+      continue;
     if (!skip.insert({c.node, c.path}).second) continue;
     Track track = run.start.clip.tracks[c.track];
     track.source = -1;
@@ -587,15 +611,16 @@ std::string ik_report_json(const IkSolveReport& r) {
 }
 
 std::string ik_report_line(const IkSolveReport& r) {
-  const std::string estimated =
-      !r.chain_estimated ? ""
-      : r.chain.size() > static_cast<std::size_t>(r.chain_estimate) ? " (estimated " + std::to_string(r.chain_estimate) + ", lengthened)"
-                                                                    : " (estimated)";
+  const std::string estimated = !r.chain_estimated ? ""
+                                : r.chain.size() > static_cast<std::size_t>(r.chain_estimate)
+                                    ? " (estimated " + std::to_string(r.chain_estimate) + ", lengthened)"
+                                    : " (estimated)";
   // The numbers through a fixed buffer; the names, which may be long, appended as strings.
   char numbers[200];
-  std::snprintf(numbers, sizeof numbers, ": %s, distance %.6g (tolerance %.3g), %d iterations (budget %d%s), %zu %s, chain ",
-                r.reached ? "reached" : "NOT reached", r.distance, r.tolerance, r.iterations, r.max_iterations,
-                r.iterations_estimated ? ", estimated" : "", r.frames.size(), r.frames.size() == 1 ? "key solve" : "solves");
+  std::snprintf(
+      numbers, sizeof numbers, ": %s, distance %.6g (tolerance %.3g), %d iterations (budget %d%s), %zu %s, chain ",
+      r.reached ? "reached" : "NOT reached", r.distance, r.tolerance, r.iterations, r.max_iterations,
+      r.iterations_estimated ? ", estimated" : "", r.frames.size(), r.frames.size() == 1 ? "key solve" : "solves");
   char duration[32];
   std::snprintf(duration, sizeof duration, ", %.4g s", r.duration_s);
   return r.effector_label + numbers + chain_text(r) + estimated + duration;

@@ -30,7 +30,7 @@ struct TargetTrack {
 Result<TargetTrack> parse_target_track(std::string_view text, const std::string& file_name);
 
 struct IkSolveOptions {
-  std::string effector;                 // node name, or index when no node has that name (node_names.h)
+  std::string effector;  // node name, or index when no node has that name (node_names.h)
   // Exactly one of: a fixed target, a target track, a target node (animated by `animation`).
   std::optional<glm::vec3> target;
   std::optional<TargetTrack> target_track;
@@ -38,20 +38,20 @@ struct IkSolveOptions {
   TargetSpace target_space = TargetSpace::kWorld;  // of target and target_track
 
   CcdOrder order = CcdOrder::kOldestFirst;
-  double clamp_deg = 15;                 // > 0 (the paper found 10-20 good)
-  int chain = 0;                         // bones above the effector that turn; 0: the paper's estimate
-  int max_iterations = 0;                // 1..kMaxIterations; 0: the paper's estimate, extended while the effector gets nearer
-  std::optional<double> tolerance;       // > 0, world units; default kDefaultToleranceFraction of the model's size
+  double clamp_deg = 15;   // > 0 (the paper found 10-20 good)
+  int chain = 0;           // bones above the effector that turn; 0: the paper's estimate
+  int max_iterations = 0;  // 1..kMaxIterations; 0: the paper's estimate, extended while the effector gets nearer
+  std::optional<double> tolerance;         // > 0, world units; default kDefaultToleranceFraction of the model's size
   std::optional<std::string> limits_text;  // a --limits file's contents, overriding node extras
   std::string limits_file;                 // its name, for error messages
 
-  std::string animation;                 // start pose (and, for a moving target, the pose of every frame)
-  std::optional<double> at_s;            // time of the start pose (not with a moving target)
+  std::string animation;       // start pose (and, for a moving target, the pose of every frame)
+  std::optional<double> at_s;  // time of the start pose (not with a moving target)
   double speed_rad_per_s = kDefaultSpeedRadPerS;
   std::optional<double> duration_s;
-  int keys = 2;                          // 2..kMaxKeysPerTrack: keys of a fixed-target animation
-  double fps = 30;                       // > 0: frames of a moving-target bake (at most kMaxKeysPerTrack)
-  std::string name;                      // empty: "IK <effector>"
+  int keys = 2;      // 2..kMaxKeysPerTrack: keys of a fixed-target animation
+  double fps = 30;   // > 0: frames of a moving-target bake (at most kMaxKeysPerTrack)
+  std::string name;  // empty: "IK <effector>"
   PlayInfo play;
 };
 
@@ -68,27 +68,27 @@ struct IkFrame {
 };
 
 struct IkSolveReport {
-  std::string effector;            // its node name ("" when it has none)
+  std::string effector;  // its node name ("" when it has none)
   int effector_node = -1;
   std::string effector_label;      // node_label: 'Hand' or node 7
   std::vector<std::string> chain;  // node names ("" when unnamed), oldest first
   std::vector<int> chain_nodes;    // their node indices
   bool chain_estimated = false;
-  int chain_estimate = 0;          // the paper's estimate, before --chain auto lengthened it
+  int chain_estimate = 0;  // the paper's estimate, before --chain auto lengthened it
   CcdOrder order = CcdOrder::kOldestFirst;
   double clamp_deg = 0;
-  int max_iterations = 0;          // the budget per solve (per key or frame)
+  int max_iterations = 0;  // the budget per solve (per key or frame)
   bool iterations_estimated = false;
   double tolerance = 0;
-  glm::vec3 target{0.0f};          // world; for a moving target, the last frame's
-  bool reached = false;            // every frame (or the final key) within tolerance
-  double distance = 0;             // the final key's, or the largest over the frames
-  int iterations = 0;              // of the final solve, or the largest over the frames
-  std::vector<IkFrame> frames;     // one per key (fixed target) or per frame (moving target)
+  glm::vec3 target{0.0f};       // world; for a moving target, the last frame's
+  bool reached = false;         // every frame (or the final key) within tolerance
+  double distance = 0;          // the final key's, or the largest over the frames
+  int iterations = 0;           // of the final solve, or the largest over the frames
+  std::vector<IkFrame> frames;  // one per key (fixed target) or per frame (moving target)
   int animation = -1;
   double duration_s = 0;
   std::vector<std::string> warnings;
-  std::string miss;                // when not reached: how far, with which chain (a warning, or the --strict error)
+  std::string miss;  // when not reached: how far, with which chain (a warning, or the --strict error)
 };
 
 // Appends the animation. For a fixed target its keys are IK solutions for the target moved along the

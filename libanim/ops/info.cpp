@@ -83,8 +83,10 @@ Result<Json> summarize(const Document& doc) {
                           p["extensions"].contains("KHR_draco_mesh_compression"));
     }
     any_draco = any_draco || draco;
-    meshes.push_back({{"index", m}, {"name", mesh.is_object() ? mesh.value("name", "") : ""},
-                      {"primitives", primitives}, {"draco", draco}});
+    meshes.push_back({{"index", m},
+                      {"name", mesh.is_object() ? mesh.value("name", "") : ""},
+                      {"primitives", primitives},
+                      {"draco", draco}});
   }
   out["meshes"] = std::move(meshes);
   out["draco"] = any_draco;
@@ -103,8 +105,9 @@ std::string summary_text(const Json& summary) {
                   skin["joints"].size());
     out += line;
     for (const auto& j : skin["joints"]) {
-      std::snprintf(line, sizeof line, "  %-24s node %-4d parent %-4d length %.4g\n", j["name"].get<std::string>().c_str(),
-                    j["node"].get<int>(), j["parent"].get<int>(), j["length"].get<double>());
+      std::snprintf(line, sizeof line, "  %-24s node %-4d parent %-4d length %.4g\n",
+                    j["name"].get<std::string>().c_str(), j["node"].get<int>(), j["parent"].get<int>(),
+                    j["length"].get<double>());
       out += line;
     }
   }
@@ -114,8 +117,9 @@ std::string summary_text(const Json& summary) {
                   a["duration_s"].get<double>(), a["tracks"].size());
     out += line;
     for (const auto& t : a["tracks"]) {
-      const std::string node = t["node_name"].get<std::string>().empty() ? "node " + std::to_string(t["node"].get<int>())
-                                                                         : t["node_name"].get<std::string>();
+      const std::string node = t["node_name"].get<std::string>().empty()
+                                   ? "node " + std::to_string(t["node"].get<int>())
+                                   : t["node_name"].get<std::string>();
       std::snprintf(line, sizeof line, "  %-24s %-11s %-11s %4zu keys  %.4g-%.4g s\n", node.c_str(),
                     t["path"].get<std::string>().c_str(), t["interpolation"].get<std::string>().c_str(),
                     t["keys"].get<std::size_t>(), t["start_s"].get<double>(), t["end_s"].get<double>());

@@ -21,7 +21,8 @@ namespace anim {
 namespace {
 
 bool is_pose_path(TrackPath p) {
-  return p == TrackPath::kTranslation || p == TrackPath::kRotation || p == TrackPath::kScale || p == TrackPath::kWeights;
+  return p == TrackPath::kTranslation || p == TrackPath::kRotation || p == TrackPath::kScale ||
+         p == TrackPath::kWeights;
 }
 
 // A new animation cannot carry channels whose target lives only in the old channel's JSON.
@@ -79,8 +80,8 @@ Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options,
     edit.insert(c.track);
   }
   if (edit.empty())
-    return make_error(ErrorCode::kUsage, "animation " + animation_label(doc, index) + " has no track on the joints --joints names",
-                      where);
+    return make_error(ErrorCode::kUsage,
+                      "animation " + animation_label(doc, index) + " has no track on the joints --joints names", where);
   const float end = clip.end_s();
   // The new key times must stay float32 (mirror_time's and close_cycle's preconditions): the input's
   // own times are to blame for a time mirror, the option for a closing gap.
@@ -88,8 +89,9 @@ Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options,
     ANIM_TRY(check_float_time(2.0 * end - clip.start_s(), "the mirrored end (twice the animation's end)",
                               ErrorCode::kUnsupported, where));
   else
-    ANIM_TRY(check_float_time(double{end} + options.close_s, "--close " + format_seconds(options.close_s) + " after the end",
-                              ErrorCode::kUsage, where));
+    ANIM_TRY(check_float_time(double{end} + options.close_s,
+                              "--close " + format_seconds(options.close_s) + " after the end", ErrorCode::kUsage,
+                              where));
   for (const int t : edit) {
     if (options.mode == MirrorMode::kTime) {
       mirror_time(clip.tracks[t], end);
@@ -113,9 +115,12 @@ Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options,
 
 std::vector<float> value_of(const Transform& t, TrackPath path) {
   switch (path) {
-    case TrackPath::kTranslation: return {t.translation.x, t.translation.y, t.translation.z};
-    case TrackPath::kRotation: return {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
-    default: return {t.scale.x, t.scale.y, t.scale.z};
+    case TrackPath::kTranslation:
+      return {t.translation.x, t.translation.y, t.translation.z};
+    case TrackPath::kRotation:
+      return {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
+    default:
+      return {t.scale.x, t.scale.y, t.scale.z};
   }
 }
 
@@ -167,17 +172,18 @@ Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& optio
       unpaired[o.why].push_back(label(o.node) + " with " + label(o.by_name));
       continue;
     }
-    report.warnings.push_back("the names pair " + label(o.node) + " with " + label(o.by_name) + ", but the skeleton pairs " +
-                              label(o.node) + " with " + label(pair[o.node]) + " and " + label(o.by_name) + " with " +
-                              label(pair[o.by_name]) +
-                              " (parents, bone lengths and rest offsets): the skeleton's pairing is used; --pair A=B overrides it");
+    report.warnings.push_back(
+        "the names pair " + label(o.node) + " with " + label(o.by_name) + ", but the skeleton pairs " + label(o.node) +
+        " with " + label(pair[o.node]) + " and " + label(o.by_name) + " with " + label(pair[o.by_name]) +
+        " (parents, bone lengths and rest offsets): the skeleton's pairing is used; --pair A=B overrides it");
   }
   for (const auto& [why, pairs] : unpaired) {
     std::string listed;
     for (std::size_t k = 0; k < pairs.size() && k < 3; ++k) listed += (k ? ", " : "") + pairs[k];
     if (pairs.size() > 3) listed += " and " + std::to_string(pairs.size() - 3) + " more";
-    report.warnings.push_back("the names pair " + listed + ", but " + why +
-                              ": the skeleton gives them no partner, so they mirror onto themselves; --pair A=B pairs them");
+    report.warnings.push_back(
+        "the names pair " + listed + ", but " + why +
+        ": the skeleton gives them no partner, so they mirror onto themselves; --pair A=B pairs them");
   }
   std::vector<glm::quat> world_rotation(nodes);
   for (std::size_t n = 0; n < nodes; ++n) world_rotation[n] = glm::normalize(from_matrix(world[n]).rotation);
@@ -238,8 +244,8 @@ Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& optio
     animated.insert(partner);
   }
   if (report.tracks == 0)
-    return make_error(ErrorCode::kUsage, "animation " + animation_label(doc, index) + " has no track on the joints --joints names",
-                      where);
+    return make_error(ErrorCode::kUsage,
+                      "animation " + animation_label(doc, index) + " has no track on the joints --joints names", where);
   // Parents that are not partners come only from --pair A=B: the mirror is exact only for
   // partners whose parents are partners.
   bool hierarchy_warned = false;
@@ -271,17 +277,19 @@ Result<MirrorReport> mirror_left_right(Document& doc, const MirrorOptions& optio
     return std::string(text);
   };
   if (asym.largest > noise)
-    report.warnings.push_back("the rest pose is not symmetric across the " + axis + " plane: the largest asymmetry is " +
-                              shown(asym.largest) + " (the file's units; " + shown(100.0f * asym.largest / pairing->size) +
-                              "% of the rig's size " + shown(pairing->size) + ") at " + label(asym.node) +
+    report.warnings.push_back("the rest pose is not symmetric across the " + axis +
+                              " plane: the largest asymmetry is " + shown(asym.largest) + " (the file's units; " +
+                              shown(100.0f * asym.largest / pairing->size) + "% of the rig's size " +
+                              shown(pairing->size) + ") at " + label(asym.node) +
                               (pair[asym.node] != asym.node ? " and " + label(pair[asym.node]) : "") +
                               ": the mirrored motion is approximate there; check --plane and --pair");
   if (report.pairs > 0 && std::fabs(asym.plane_offset) > noise)
-    report.warnings.push_back("the rig is symmetric about " + axis + " = " + shown(asym.plane_offset) + ", not " + axis +
-                              " = 0 where --plane reflects: the mirrored rig stands " +
+    report.warnings.push_back("the rig is symmetric about " + axis + " = " + shown(asym.plane_offset) + ", not " +
+                              axis + " = 0 where --plane reflects: the mirrored rig stands " +
                               shown(2.0f * std::fabs(asym.plane_offset)) + " (the file's units) to the side");
   if (report.pairs == 0)
-    report.warnings.push_back("no left/right partners found among the animated joints (see --pair): poses are only reflected");
+    report.warnings.push_back(
+        "no left/right partners found among the animated joints (see --pair): poses are only reflected");
   ANIM_TRY(validate_all(out, where));
   std::optional<PlayInfo> play = options.play;
   if (!play && !in_place) {

@@ -20,16 +20,16 @@ enum class MirrorMode {
 };
 
 struct MirrorOptions {
-  std::string animation;            // name or index; empty: the file's only animation
+  std::string animation;  // name or index; empty: the file's only animation
   MirrorMode mode = MirrorMode::kTime;
   double close_s = 0.0;             // kClose: seconds, > 0
   std::vector<std::string> joints;  // globs on node names; empty: every track
   MirrorPlane plane = MirrorPlane::kX;
-  std::vector<PairRule> pairs;      // kLeftRight: rules with '*' replace default_pair_rules();
-                                    // plain A=B pairs two nodes (names, or indices) outright
-  std::string name;                 // empty: edit the animation in place; else write a new one
-  std::optional<PlayInfo> play;     // nullopt: kTime/kClose make a cycle of weight 1; kLeftRight
-                                    // keeps the source's (a new animation copies it, else action)
+  std::vector<PairRule> pairs;   // kLeftRight: rules with '*' replace default_pair_rules();
+                                 // plain A=B pairs two nodes (names, or indices) outright
+  std::string name;              // empty: edit the animation in place; else write a new one
+  std::optional<PlayInfo> play;  // nullopt: kTime/kClose make a cycle of weight 1; kLeftRight
+                                 // keeps the source's (a new animation copies it, else action)
 };
 
 struct MirrorReport {
@@ -51,8 +51,8 @@ struct MirrorReport {
 // Channels without a node (KHR_animation_pointer) are edited in time in place; a new animation
 // (--name) leaves them out, with a warning.
 // Errors (kUsage): close_s not > 0 or not finite; a glob that matches no node; an unknown animation;
-// no track on the --joints; partners nothing decides, or a --pair naming no node or one twice. kBadInput: kTime on an animation with a single key time (zero duration:
-// nothing to mirror); malformed data.
+// no track on the --joints; partners nothing decides, or a --pair naming no node or one twice. kBadInput: kTime on an
+// animation with a single key time (zero duration: nothing to mirror); malformed data.
 Result<MirrorReport> mirror(Document& doc, const MirrorOptions& options);
 
 }  // namespace anim

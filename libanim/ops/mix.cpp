@@ -10,8 +10,8 @@
 #include "libanim/blend/mixer.h"
 #include "libanim/core/format.h"
 #include "libanim/core/limits.h"
-#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/track/frame_grid.h"
 
@@ -94,7 +94,8 @@ Result<LayerSpec> parse_layer_spec(const std::string& text) {
   std::string head = parts[0];
   if (const auto colon = head.rfind(':'); colon != std::string::npos) {
     const auto mode = parse_play_mode(head.substr(colon + 1));
-    if (!mode) return usage_error("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
+    if (!mode)
+      return usage_error("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
     spec.mode = mode;
     head = head.substr(0, colon);
   }
@@ -123,13 +124,21 @@ Result<LayerSpec> parse_layer_spec(const std::string& text) {
     }
     auto v = number(key, value);
     if (!v) return v.error();
-    if (key == "weight") spec.weight = *v;
-    else if (key == "start") spec.start_s = *v;
-    else if (key == "end") spec.end_s = *v;
-    else if (key == "fade-in") spec.fade_in_s = *v;
-    else if (key == "fade-out") spec.fade_out_s = *v;
-    else if (key == "speed") spec.speed = *v;
-    else return usage_error("--layer " + text + ": unknown key '" + key + "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
+    if (key == "weight")
+      spec.weight = *v;
+    else if (key == "start")
+      spec.start_s = *v;
+    else if (key == "end")
+      spec.end_s = *v;
+    else if (key == "fade-in")
+      spec.fade_in_s = *v;
+    else if (key == "fade-out")
+      spec.fade_out_s = *v;
+    else if (key == "speed")
+      spec.speed = *v;
+    else
+      return usage_error("--layer " + text + ": unknown key '" + key +
+                         "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
   }
   ANIM_TRY(check_layer(spec, "--layer " + text));
   return spec;
@@ -140,7 +149,8 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
   MixSpec spec;
   auto num = [&json](const char* key, double& out) -> Result<void> {
     if (!json.contains(key)) return {};
-    if (!json[key].is_number()) return usage_error(std::string("'") + key + "' must be a number", std::string("/") + key);
+    if (!json[key].is_number())
+      return usage_error(std::string("'") + key + "' must be a number", std::string("/") + key);
     out = json[key].get<double>();
     return {};
   };
@@ -150,14 +160,17 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
     if (!json["name"].is_string()) return usage_error("'name' must be a string", "/name");
     spec.name = json["name"].get<std::string>();
   }
-  if (!json.contains("layers") || !json["layers"].is_array()) return usage_error("'layers' must be an array", "/layers");
+  if (!json.contains("layers") || !json["layers"].is_array())
+    return usage_error("'layers' must be an array", "/layers");
   for (std::size_t i = 0; i < json["layers"].size(); ++i) {
     const Json& j = json["layers"][i];
     const std::string where = "/layers/" + std::to_string(i);
-    if (!j.is_object() || !j.contains("animation") || !(j["animation"].is_string() || j["animation"].is_number_integer()))
+    if (!j.is_object() || !j.contains("animation") ||
+        !(j["animation"].is_string() || j["animation"].is_number_integer()))
       return usage_error("a layer needs 'animation' (a name or an index)", where);
     LayerSpec l;
-    l.animation = j["animation"].is_string() ? j["animation"].get<std::string>() : std::to_string(j["animation"].get<int>());
+    l.animation =
+        j["animation"].is_string() ? j["animation"].get<std::string>() : std::to_string(j["animation"].get<int>());
     for (const auto& [key, value] : j.items()) {
       const std::string kw = where + "/" + key;
       if (key == "animation") continue;
@@ -166,25 +179,34 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
         if (!mode) return usage_error("mode must be \"cycle\" or \"action\"", kw);
         l.mode = mode;
       } else if (key == "joints") {
-        if (value.is_string()) l.joints.push_back(value.get<std::string>());
+        if (value.is_string())
+          l.joints.push_back(value.get<std::string>());
         else if (value.is_array()) {
           for (const auto& g : value) {
             if (!g.is_string()) return usage_error("joints must be strings", kw);
             l.joints.push_back(g.get<std::string>());
           }
-        } else return usage_error("joints must be a string or an array of strings", kw);
+        } else
+          return usage_error("joints must be a string or an array of strings", kw);
       } else if (key == "additive") {
         if (!value.is_boolean()) return usage_error("additive must be true or false", kw);
         l.additive = value.get<bool>();
-      } else if (key == "weight" || key == "start" || key == "end" || key == "fade_in" || key == "fade_out" || key == "speed") {
+      } else if (key == "weight" || key == "start" || key == "end" || key == "fade_in" || key == "fade_out" ||
+                 key == "speed") {
         if (!value.is_number()) return usage_error(key + " must be a number", kw);
         const double v = value.get<double>();
-        if (key == "weight") l.weight = v;
-        else if (key == "start") l.start_s = v;
-        else if (key == "end") l.end_s = v;
-        else if (key == "fade_in") l.fade_in_s = v;
-        else if (key == "fade_out") l.fade_out_s = v;
-        else l.speed = v;
+        if (key == "weight")
+          l.weight = v;
+        else if (key == "start")
+          l.start_s = v;
+        else if (key == "end")
+          l.end_s = v;
+        else if (key == "fade_in")
+          l.fade_in_s = v;
+        else if (key == "fade_out")
+          l.fade_out_s = v;
+        else
+          l.speed = v;
       } else {
         return usage_error("unknown layer property '" + key + "'", kw);
       }
@@ -199,7 +221,8 @@ namespace {
 
 Result<void> check_spec(const MixSpec& spec) {
   if (spec.layers.empty()) return usage_error("give at least one --layer");
-  if (!(spec.duration_s > 0) || !std::isfinite(spec.duration_s)) return usage_error("--duration must be a positive number");
+  if (!(spec.duration_s > 0) || !std::isfinite(spec.duration_s))
+    return usage_error("--duration must be a positive number");
   if (!(spec.fps > 0) || !std::isfinite(spec.fps) || spec.fps > 1000) return usage_error("--fps must be in (0, 1000]");
   if (spec.name.empty()) return usage_error("--name cannot be empty");
   return {};
@@ -212,11 +235,13 @@ Pose rest_pose_with_weights(const Document& doc, const NodeTree& tree) {
   rest.weights.resize(nodes);
   for (std::size_t n = 0; n < nodes; ++n) {
     const Json& node = doc.json["nodes"][n];
-    if (node.contains("weights") && node["weights"].is_array()) rest.weights[n] = node["weights"].get<std::vector<float>>();
+    if (node.contains("weights") && node["weights"].is_array())
+      rest.weights[n] = node["weights"].get<std::vector<float>>();
     else if (node.contains("mesh") && node["mesh"].is_number_integer() &&
              node["mesh"].get<std::size_t>() < count_of(doc.json, "meshes")) {
       const Json& mesh = doc.json["meshes"][node["mesh"].get<std::size_t>()];
-      if (mesh.contains("weights") && mesh["weights"].is_array()) rest.weights[n] = mesh["weights"].get<std::vector<float>>();
+      if (mesh.contains("weights") && mesh["weights"].is_array())
+        rest.weights[n] = mesh["weights"].get<std::vector<float>>();
     }
   }
   return rest;
@@ -241,7 +266,8 @@ Result<void> resolve_layer(const Document& doc, const LayerSpec& l, std::size_t 
   MixLayer layer;
   layer.clip = &out.clips.at(index);
   layer.mode = l.mode ? *l.mode : (stored ? stored->mode : PlayMode::kCycle);
-  layer.weight = l.weight ? *l.weight : (stored && stored->mode == layer.mode ? stored->weight : default_weight(layer.mode));
+  layer.weight =
+      l.weight ? *l.weight : (stored && stored->mode == layer.mode ? stored->weight : default_weight(layer.mode));
   layer.start_s = l.start_s;
   layer.end_s = l.end_s;
   layer.fade_in_s = l.fade_in_s;
@@ -314,13 +340,13 @@ Result<std::vector<JumpPlan>> plan_key_budget(const MixSpec& spec, const Layers&
     reference.speed = 1;
     const bool clip_to_blame = !(3 + 2 * plan_jumps(reference, 1.0).jumps <= static_cast<double>(kMaxKeysPerTrack));
     const double period_s = layers[busiest].clip->end_s() / layers[busiest].speed;
-    ANIM_TRY(check_key_budget(keys, keys * tracks,
-                              "--duration " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation +
-                                  "' jumping " + format_quantity(plans[busiest].jumps, 3) + " times (" +
-                                  format_quantity(plans[busiest].loops, 3) + " loops of " + format_quantity(period_s, 3) +
-                                  " s)",
-                              clip_to_blame ? ErrorCode::kUnsupported : ErrorCode::kUsage,
-                              clip_to_blame ? pointer_to("animations", in.animations[busiest]) : std::string()));
+    ANIM_TRY(check_key_budget(
+        keys, keys * tracks,
+        "--duration " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation + "' jumping " +
+            format_quantity(plans[busiest].jumps, 3) + " times (" + format_quantity(plans[busiest].loops, 3) +
+            " loops of " + format_quantity(period_s, 3) + " s)",
+        clip_to_blame ? ErrorCode::kUnsupported : ErrorCode::kUsage,
+        clip_to_blame ? pointer_to("animations", in.animations[busiest]) : std::string()));
   }
   return plans;
 }
@@ -444,7 +470,8 @@ Result<void> check_finite_keys(const Document& doc, const Clip& out, const std::
     const Track& t = out.tracks[index];
     for (std::size_t v = 0; v < t.values.size(); ++v)
       if (!std::isfinite(t.values[v]))
-        return usage_error("the mixed pose of " + node_label(doc, key.node) + " at " + format_seconds(t.times[v / t.width]) +
+        return usage_error("the mixed pose of " + node_label(doc, key.node) + " at " +
+                           format_seconds(t.times[v / t.width]) +
                            " is not a finite number: the layers' weights, fades or speeds are too extreme for float32");
   }
   return {};

@@ -18,13 +18,14 @@ namespace {
 Result<void> shift_checked(Track& t, double d, const std::string& where) {
   if (d == 0) return {};
   ANIM_TRY(check_float_time(static_cast<double>(t.end_s()) + d,
-                            "shifting by " + format_seconds(d) + ", the key at " + format_seconds(t.end_s()), ErrorCode::kUsage, where));
+                            "shifting by " + format_seconds(d) + ", the key at " + format_seconds(t.end_s()),
+                            ErrorCode::kUsage, where));
   shift_time(t, d);
   for (std::size_t k = 1; k < t.times.size(); ++k)
     if (!(t.times[k] > t.times[k - 1]))
       return make_error(ErrorCode::kUsage,
-                        "shifting by " + format_seconds(d) + " merges keys " + std::to_string(k - 1) + " and " + std::to_string(k) +
-                            ": float key times that large cannot keep them apart",
+                        "shifting by " + format_seconds(d) + " merges keys " + std::to_string(k - 1) + " and " +
+                            std::to_string(k) + ": float key times that large cannot keep them apart",
                         where);
   return {};
 }
@@ -39,7 +40,8 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
   std::vector<double> node_offset(nodes, options.by_s);
   std::vector<bool> assigned(nodes, false);
   for (const JointOffset& j : options.joints) {
-    if (!std::isfinite(j.offset_s)) return make_error(ErrorCode::kUsage, "--offset " + j.pattern + ": not a finite number");
+    if (!std::isfinite(j.offset_s))
+      return make_error(ErrorCode::kUsage, "--offset " + j.pattern + ": not a finite number");
     bool matched = false;
     for (std::size_t n = 0; n < nodes; ++n) {
       if (!node_matches(doc, static_cast<int>(n), j.pattern)) continue;
@@ -60,7 +62,8 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
       bool any = false;
       for (const Channel& c : clip->channels) any = any || (c.node >= 0 && assigned[c.node]);
       if (!any)
-        report.warnings.push_back("animation " + (clip->name.empty() ? "#" + std::to_string(index) : "'" + clip->name + "'") +
+        report.warnings.push_back("animation " +
+                                  (clip->name.empty() ? "#" + std::to_string(index) : "'" + clip->name + "'") +
                                   " has no track on the joints --offset names");
     }
     // One copy of a track per distinct offset among the channels that use it.
@@ -89,7 +92,8 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
       if (copies[i] == 0) {
         Track t = clip->tracks[i];
         if (t.start_s() + options.by_s < 0)
-          return make_error(ErrorCode::kUsage, "shifting by " + format_seconds(options.by_s) + " makes a key time negative",
+          return make_error(ErrorCode::kUsage,
+                            "shifting by " + format_seconds(options.by_s) + " makes a key time negative",
                             where + "/samplers/" + std::to_string(i));
         ANIM_TRY(shift_checked(t, options.by_s, where + "/samplers/" + std::to_string(i)));
         tracks.push_back(std::move(t));

@@ -15,8 +15,8 @@ struct JointOffset {
 };
 
 struct OffsetOptions {
-  std::string animation;  // name or index; empty: every animation
-  double by_s = 0;        // shift of every track
+  std::string animation;            // name or index; empty: every animation
+  double by_s = 0;                  // shift of every track
   std::vector<JointOffset> joints;  // extra shift of the tracks of matching joints; the first match wins
 };
 
@@ -28,7 +28,8 @@ struct OffsetReport {
 // last a track holds its end values (glTF's rule), so a joint shifted later holds its first pose
 // meanwhile. A sampler shared by joints with different offsets is split.
 // Errors (kUsage): a pattern that matches no node; a shift that would make a key time negative, take
-// it beyond float range, or merge keys that float times can no longer keep apart; an unknown animation. kBadInput for malformed animation data.
+// it beyond float range, or merge keys that float times can no longer keep apart; an unknown animation. kBadInput for
+// malformed animation data.
 Result<OffsetReport> offset(Document& doc, const OffsetOptions& options);
 
 }  // namespace anim

@@ -24,10 +24,8 @@ Result<void> check_options(const RetimeOptions& o) {
   ANIM_TRY(check_positive(o.duration_s, "--duration"));
   ANIM_TRY(check_positive(o.fps, "--fps"));
   if (o.scale && o.duration_s) return usage_error("--scale and --duration cannot be combined");
-  if (o.trim_from_s.has_value() != o.trim_to_s.has_value())
-    return usage_error("--trim needs both FROM and TO");
-  if (o.trim_from_s && !(*o.trim_from_s < *o.trim_to_s))
-    return usage_error("--trim FROM must be less than TO");
+  if (o.trim_from_s.has_value() != o.trim_to_s.has_value()) return usage_error("--trim needs both FROM and TO");
+  if (o.trim_from_s && !(*o.trim_from_s < *o.trim_to_s)) return usage_error("--trim FROM must be less than TO");
   if (o.trim_from_s && *o.trim_from_s < 0) return usage_error("--trim FROM cannot be negative");
   return {};
 }
@@ -102,10 +100,11 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
       const double duration = static_cast<double>(clip->end_s()) - clip->start_s();
       const double keys = resample_key_estimate(*clip, *options.fps);
       for (const Track& track : clip->tracks) total_keys += track.key_count() > 0 ? keys : 0.0;
-      ANIM_TRY(check_key_budget(keys, total_keys,
-                                "--fps " + format_quantity(*options.fps) + " over " + format_quantity(duration) + " s",
-                                too_long_for_any_grid(duration) && too_long_for_any_grid(input_duration)
-                                    ? ErrorCode::kUnsupported : ErrorCode::kUsage, where));
+      ANIM_TRY(check_key_budget(
+          keys, total_keys, "--fps " + format_quantity(*options.fps) + " over " + format_quantity(duration) + " s",
+          too_long_for_any_grid(duration) && too_long_for_any_grid(input_duration) ? ErrorCode::kUnsupported
+                                                                                   : ErrorCode::kUsage,
+          where));
       auto error = resample(*clip, *options.fps);
       if (!error) return make_error(error.error().code, error.error().message, where);
       entry.resampled = true;

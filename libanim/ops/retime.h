@@ -29,7 +29,7 @@ struct RetimeReport {
     int index = -1;
     double duration_s = 0;
     bool resampled = false;
-    double max_vector_error = 0;        // in the tracks' units (metres for translations)
+    double max_vector_error = 0;  // in the tracks' units (metres for translations)
     double max_rotation_error_rad = 0;
   };
   std::vector<Entry> animations;

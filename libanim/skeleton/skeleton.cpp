@@ -60,9 +60,8 @@ Result<Skeleton> make_skeleton(std::vector<int> parents, std::vector<std::string
     if (p == static_cast<int>(i))
       return make_error(ErrorCode::kBadInput, "skeleton: " + bone_label(p, names) + " is its own parent");
     if (p < -1 || p >= static_cast<int>(n))
-      return make_error(ErrorCode::kBadInput, "skeleton: " + bone_label(static_cast<int>(i), names) +
-                                                  " has parent " + std::to_string(p) + ", outside [-1, " +
-                                                  std::to_string(n) + ")");
+      return make_error(ErrorCode::kBadInput, "skeleton: " + bone_label(static_cast<int>(i), names) + " has parent " +
+                                                  std::to_string(p) + ", outside [-1, " + std::to_string(n) + ")");
   }
 
   // Children lists in compressed form: children of b are child_list[child_begin[b] .. child_begin[b+1]).
@@ -113,8 +112,7 @@ Result<Skeleton> make_skeleton(std::vector<int> parents, std::vector<std::string
   return s;
 }
 
-void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local,
-                    std::vector<glm::mat4>& model) {
+void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local, std::vector<glm::mat4>& model) {
   const std::size_t n = skeleton.size();
   assert(local.size() == n && "one local transform per bone");
   model.resize(n);  // no allocation when the caller reuses a buffer of the right size

@@ -70,8 +70,8 @@ bool similarity_scale(const glm::mat3& m, float& scale) {
 }
 
 template <int kPerVertex, bool kSeparateNormals>
-ANIM_AVX2_CLONES void skin_linear(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out, std::size_t begin,
-                 std::size_t end) {
+ANIM_AVX2_CLONES void skin_linear(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
+                                  std::size_t begin, std::size_t end) {
   const std::uint16_t* joints = in.influences->joints.data();
   const float* weights = in.influences->weights.data();
   const bool normals = !in.normals.empty(), tangents = !in.tangents.empty();
@@ -110,7 +110,7 @@ ANIM_AVX2_CLONES void skin_linear(const SkinInput& in, const SkinPalette& palett
 
 template <int kPerVertex>
 ANIM_AVX2_CLONES void skin_dual_quaternion(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
-                          std::size_t begin, std::size_t end) {
+                                           std::size_t begin, std::size_t end) {
   const std::uint16_t* joints = in.influences->joints.data();
   const float* weights = in.influences->weights.data();
   const bool normals = !in.normals.empty(), tangents = !in.tangents.empty();
@@ -156,7 +156,8 @@ ANIM_AVX2_CLONES void skin_dual_quaternion(const SkinInput& in, const SkinPalett
     if (normals) {
       // The inverse transpose of a diagonal scale divides by it.
       const float* n = in.normals.data() + v * 3;
-      store3(out.normals.data() + v * 3, normalised3(r0 * (n[0] * inv_s[0]) + r1 * (n[1] * inv_s[1]) + r2 * (n[2] * inv_s[2])));
+      store3(out.normals.data() + v * 3,
+             normalised3(r0 * (n[0] * inv_s[0]) + r1 * (n[1] * inv_s[1]) + r2 * (n[2] * inv_s[2])));
     }
     if (tangents) {
       const float* t = in.tangents.data() + v * 4;
@@ -195,7 +196,8 @@ WeightNormalisation normalise_weights(Influences& influences, std::size_t joint_
 void joint_matrices(const glm::mat4& inverse_mesh_global, std::span<const glm::mat4> joint_globals,
                     std::span<const glm::mat4> inverse_binds, std::span<glm::mat4> out) {
   assert(joint_globals.size() == inverse_binds.size() && out.size() == joint_globals.size());
-  for (std::size_t j = 0; j < joint_globals.size(); ++j) out[j] = inverse_mesh_global * joint_globals[j] * inverse_binds[j];
+  for (std::size_t j = 0; j < joint_globals.size(); ++j)
+    out[j] = inverse_mesh_global * joint_globals[j] * inverse_binds[j];
 }
 
 void apply_morph_targets(std::span<float> base, std::span<const std::span<const float>> targets,
@@ -215,7 +217,8 @@ SkinPalette::SkinPalette(std::span<const glm::mat4> joint_matrices, SkinMethod m
   auto matrix = [&](std::size_t j) { return j < count_ ? joint_matrices[j] : glm::mat4(1.0f); };
   if (method == SkinMethod::kLinear) {
     matrices_.resize(slots * 16);
-    for (std::size_t j = 0; j < slots; ++j) std::memcpy(matrices_.data() + j * 16, &matrix(j)[0][0], 16 * sizeof(float));
+    for (std::size_t j = 0; j < slots; ++j)
+      std::memcpy(matrices_.data() + j * 16, &matrix(j)[0][0], 16 * sizeof(float));
     bool common = true;
     float first = 0;
     for (std::size_t j = 0; j < count_ && common; ++j) {

@@ -21,9 +21,12 @@ bool is_cubic(Interpolation i) { return i == Interpolation::kCubicSpline; }
 
 int rank(Interpolation i) {
   switch (i) {
-    case Interpolation::kStep: return 0;
-    case Interpolation::kLinear: return 1;
-    case Interpolation::kCubicSpline: return 2;
+    case Interpolation::kStep:
+      return 0;
+    case Interpolation::kLinear:
+      return 1;
+    case Interpolation::kCubicSpline:
+      return 2;
   }
   return 1;
 }
@@ -72,8 +75,8 @@ bool same_value(const Layout& layout, const std::vector<float>& a, const std::ve
 }
 
 bool zero_range(const std::vector<float>& e, std::size_t from, std::size_t count) {
-  return std::all_of(e.begin() + static_cast<std::ptrdiff_t>(from), e.begin() + static_cast<std::ptrdiff_t>(from + count),
-                     [](float x) { return x == 0.0f; });
+  return std::all_of(e.begin() + static_cast<std::ptrdiff_t>(from),
+                     e.begin() + static_cast<std::ptrdiff_t>(from + count), [](float x) { return x == 0.0f; });
 }
 
 void zero_in(const Layout& layout, std::vector<float>& e) {
@@ -216,7 +219,8 @@ Track concat_tracks(const std::vector<TrackPiece>& pieces, const std::vector<flo
     // Before its first key and after its last the source held flat; those tangents were unused there.
     zero_in(layout, keys.front().element);
     zero_out(layout, keys.back().element);
-    if (keys.front().time > start) writer.push(start, flat_element(layout, keys.front().element.data() + layout.value()));
+    if (keys.front().time > start)
+      writer.push(start, flat_element(layout, keys.front().element.data() + layout.value()));
     for (Key& k : keys) writer.push(k.time, k.element);
     held = flat_element(layout, keys.back().element.data() + layout.value());
     if (keys.back().time < end) writer.push(end, held);

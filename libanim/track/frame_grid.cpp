@@ -66,8 +66,8 @@ Result<void> check_key_budget(double keys_per_track, double total_keys, const st
   if (!(total_keys <= static_cast<double>(kMaxTotalKeys)))
     return make_error(code,
                       request + " would write " + format_quantity(keys_per_track, 3) + " keys per track, " +
-                          format_quantity(total_keys, 3) + " in all; at most " +
-                          std::to_string(kMaxTotalKeys) + " (kMaxTotalKeys)",
+                          format_quantity(total_keys, 3) + " in all; at most " + std::to_string(kMaxTotalKeys) +
+                          " (kMaxTotalKeys)",
                       pointer);
   return {};
 }

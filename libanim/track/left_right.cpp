@@ -50,9 +50,12 @@ std::string without_index(const std::string& name) {
 glm::quat plane_turn(MirrorPlane plane) {
   // -Reflect is the half turn about the plane's normal: det(-R) = +1 in 3D.
   switch (plane) {
-    case MirrorPlane::kX: return glm::quat(0.0f, 1.0f, 0.0f, 0.0f);
-    case MirrorPlane::kY: return glm::quat(0.0f, 0.0f, 1.0f, 0.0f);
-    case MirrorPlane::kZ: return glm::quat(0.0f, 0.0f, 0.0f, 1.0f);
+    case MirrorPlane::kX:
+      return glm::quat(0.0f, 1.0f, 0.0f, 0.0f);
+    case MirrorPlane::kY:
+      return glm::quat(0.0f, 0.0f, 1.0f, 0.0f);
+    case MirrorPlane::kZ:
+      return glm::quat(0.0f, 0.0f, 0.0f, 1.0f);
   }
   return glm::quat(0.0f, 1.0f, 0.0f, 0.0f);
 }
@@ -125,8 +128,7 @@ class Pairer {
     out_.size = n ? glm::length(hi - lo) : 0.0f;
     out_.tolerance = kPartnerTolerance * out_.size;
     length_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      length_[i] = glm::length(in_.rest_position[i] - origin(in_.parents[i]));
+    for (std::size_t i = 0; i < n; ++i) length_[i] = glm::length(in_.rest_position[i] - origin(in_.parents[i]));
     out_.pair.assign(n, kUndecided);
     forced_.assign(n, 0);
     for (const auto& [x, y] : in_.forced) {
@@ -188,7 +190,8 @@ class Pairer {
     if (comparisons_ > kMaxPairComparisons)
       return make_error(ErrorCode::kUsage,
                         "too many look-alike joints to pair by structure (" + std::to_string(m) + " under " +
-                            (f.a < 0 ? std::string("the scene roots") : label_(f.a)) + "): name the partners with --pair A=B",
+                            (f.a < 0 ? std::string("the scene roots") : label_(f.a)) +
+                            "): name the partners with --pair A=B",
                         f.a < 0 ? "/nodes" : node_pointer(f.a));
     auto side = [&](int x) { return central || in_.parents[x] == f.a ? 0 : 1; };
     auto offset = [&](int x) { return in_.rest_position[x] - origin(side(x) == 0 ? f.a : f.b); };
@@ -271,11 +274,12 @@ class Pairer {
       if (choice[i] != kUndecided) continue;
       std::string names;
       for (const int j : open_candidates(i)) names += (names.empty() ? "" : ", ") + label_(open[j]);
-      return make_error(ErrorCode::kUsage,
-                        "cannot tell the left/right partner of " + label_(open[i]) + " by structure or names (candidates: " +
-                            names + "; bones of equal length, rest offsets that do not decide): name the partners with --pair A=B "
-                            "(repeatable; node names or indices)",
-                        node_pointer(open[i]));
+      return make_error(
+          ErrorCode::kUsage,
+          "cannot tell the left/right partner of " + label_(open[i]) + " by structure or names (candidates: " + names +
+              "; bones of equal length, rest offsets that do not decide): name the partners with --pair A=B "
+              "(repeatable; node names or indices)",
+          node_pointer(open[i]));
     }
     for (std::size_t i = 0; i < m; ++i) {
       out_.pair[open[i]] = open[choice[i]];
@@ -297,8 +301,9 @@ class Pairer {
         const bool parents_ok = (px < 0 && py < 0) || (px >= 0 && py >= 0 && (out_.pair[px] == py || px == py));
         why = !parents_ok ? "their parents are not partners"
               : std::fabs(length_[x] - length_[y]) > out_.tolerance
-                  ? "their bones differ in length (" + fixed(length_[x]) + " and " + fixed(length_[y]) + ", tolerance " +
-                        fixed(out_.tolerance) + ": 1% of the rig's size " + fixed(out_.size) + ", in the file's units)"
+                  ? "their bones differ in length (" + fixed(length_[x]) + " and " + fixed(length_[y]) +
+                        ", tolerance " + fixed(out_.tolerance) + ": 1% of the rig's size " + fixed(out_.size) +
+                        ", in the file's units)"
                   : std::string("their rest offsets are not mirror images across the ") + axis +
                         " plane (they lie in it: check --plane)";
       }
@@ -345,9 +350,8 @@ RestAsymmetry rest_asymmetry(const std::vector<glm::vec3>& rest_position, const 
 }
 
 std::vector<PairRule> default_pair_rules() {
-  return {{"*Left*", "*Right*"}, {"*left*", "*right*"}, {"*LEFT*", "*RIGHT*"}, {"*_L", "*_R"},
-          {"*_l", "*_r"},        {"*.L", "*.R"},        {"*.l", "*.r"},        {"L_*", "R_*"},
-          {"l_*", "r_*"},        {"*_L_*", "*_R_*"}};
+  return {{"*Left*", "*Right*"}, {"*left*", "*right*"}, {"*LEFT*", "*RIGHT*"}, {"*_L", "*_R"}, {"*_l", "*_r"},
+          {"*.L", "*.R"},        {"*.l", "*.r"},        {"L_*", "R_*"},        {"l_*", "r_*"}, {"*_L_*", "*_R_*"}};
 }
 
 std::vector<int> pair_by_name(const std::vector<std::string>& names, const std::vector<PairRule>& rules) {
@@ -361,7 +365,8 @@ std::vector<int> pair_by_name(const std::vector<std::string>& names, const std::
   }
   auto find = [&](const std::string& name) -> int {
     if (auto it = exact.find(name); it != exact.end()) return it->second;
-    if (auto it = by_base.find(without_index(name)); it != by_base.end() && it->second.size() == 1) return it->second[0];
+    if (auto it = by_base.find(without_index(name)); it != by_base.end() && it->second.size() == 1)
+      return it->second[0];
     return -1;
   };
   std::vector<int> pair(static_cast<std::size_t>(n));

@@ -55,15 +55,15 @@ inline constexpr float kSymmetricRest = 1e-4f;
 inline constexpr std::size_t kMaxPairComparisons = std::size_t{1} << 24;
 
 struct PairingInput {
-  std::vector<int> parents;                  // -1 for scene roots; a forest (no cycles)
-  std::vector<glm::vec3> rest_position;      // world rest origin of every node
-  std::vector<int> by_name;                  // pair_by_name's answer (or every node its own)
-  std::vector<std::pair<int, int>> forced;   // --pair A=B: partners no evidence overrides
+  std::vector<int> parents;                 // -1 for scene roots; a forest (no cycles)
+  std::vector<glm::vec3> rest_position;     // world rest origin of every node
+  std::vector<int> by_name;                 // pair_by_name's answer (or every node its own)
+  std::vector<std::pair<int, int>> forced;  // --pair A=B: partners no evidence overrides
   MirrorPlane plane = MirrorPlane::kX;
 };
 
 struct Pairing {
-  std::vector<int> pair;  // symmetric, pair[i] == i for a joint without a partner
+  std::vector<int> pair;   // symmetric, pair[i] == i for a joint without a partner
   float size = 0.0f;       // the rig's size (see kPartnerTolerance)
   float tolerance = 0.0f;  // kPartnerTolerance * size
   // Pairs the names proposed and the structure replaced: the joint, its partner by name, and why
@@ -98,7 +98,7 @@ Result<Pairing> pair_joints(const PairingInput& input, const std::function<std::
 struct RestAsymmetry {
   float plane_offset = 0.0f;  // along the normal, from the world origin
   float largest = 0.0f;
-  int node = -1;              // where the largest is (-1: no node)
+  int node = -1;  // where the largest is (-1: no node)
 };
 RestAsymmetry rest_asymmetry(const std::vector<glm::vec3>& rest_position, const std::vector<int>& pair,
                              MirrorPlane plane, const std::vector<int>& nodes);

@@ -331,10 +331,10 @@ Result<ResampleError> resample(Clip& clip, double fps) {
   const double keys = resample_key_estimate(clip, fps);
   double tracks = 0;
   for (const Track& track : clip.tracks) tracks += track.key_count() > 0 ? 1 : 0;
-  ANIM_TRY(check_key_budget(keys, keys * tracks,
-                            "resampling at " + format_quantity(fps) + " keys per second over " +
-                                format_quantity(end - start) + " s",
-                            too_long_for_any_grid(end - start) ? ErrorCode::kUnsupported : ErrorCode::kUsage));
+  ANIM_TRY(check_key_budget(
+      keys, keys * tracks,
+      "resampling at " + format_quantity(fps) + " keys per second over " + format_quantity(end - start) + " s",
+      too_long_for_any_grid(end - start) ? ErrorCode::kUnsupported : ErrorCode::kUsage));
   ResampleError total;
   for (Track& track : clip.tracks) {
     if (track.key_count() == 0) continue;
@@ -349,22 +349,19 @@ Result<void> trim(Clip& clip, double from_s, double to_s) {
   // Checked before the conversion: a double beyond float range has no float value.
   const auto in_float_range = [](double x) { return std::fabs(x) <= std::numeric_limits<float>::max(); };
   if (!in_float_range(from_s) || !in_float_range(to_s))
-    return make_error(ErrorCode::kUsage,
-                      "trim range [" + format_s(from_s) + ", " + format_s(to_s) + "] is not finite");
+    return make_error(ErrorCode::kUsage, "trim range [" + format_s(from_s) + ", " + format_s(to_s) + "] is not finite");
   const float from = static_cast<float>(from_s);
   const float to = static_cast<float>(to_s);
   if (!std::isfinite(from) || !std::isfinite(to))
-    return make_error(ErrorCode::kUsage,
-                      "trim range [" + format_s(from_s) + ", " + format_s(to_s) + "] is not finite");
+    return make_error(ErrorCode::kUsage, "trim range [" + format_s(from_s) + ", " + format_s(to_s) + "] is not finite");
   if (!(from < to))
     return make_error(ErrorCode::kUsage,
                       "trim range start " + format_s(from_s) + " is not before its end " + format_s(to_s));
   const float start = clip.start_s();
   const float end = clip.end_s();
   if (from < start || to > end)
-    return usage_error("trim range [" + format_s(from_s) + ", " + format_s(to_s) +
-                                             "] is not inside the clip's [" + format_s(start) + ", " +
-                                             format_s(end) + "]");
+    return usage_error("trim range [" + format_s(from_s) + ", " + format_s(to_s) + "] is not inside the clip's [" +
+                       format_s(start) + ", " + format_s(end) + "]");
   for (Track& track : clip.tracks)
     if (track.key_count() > 0) trim_track(track, from, to);
   return {};

@@ -31,7 +31,7 @@ Result<void> validate_track(const Track& track) {
     if (!std::isfinite(t)) return bad_input_error(key_prefix(k) + "time " + format_float(t) + " is not finite");
     if (k > 0 && !(t > track.times[k - 1]))
       return bad_input_error(key_prefix(k) + "time " + format_float(t) + " is not greater than the previous " +
-                 format_float(track.times[k - 1]));
+                             format_float(track.times[k - 1]));
   }
   if (track.kind == ValueKind::kQuaternion && track.width != 4)
     return bad_input_error("a rotation track has width " + std::to_string(track.width) + ", not 4");
@@ -40,8 +40,8 @@ Result<void> validate_track(const Track& track) {
   const std::size_t stride = (cubic ? 3 : 1) * width;
   if (track.values.size() != n * stride)
     return bad_input_error("expected " + std::to_string(n * stride) + " values (" + std::to_string(n) + " keys x " +
-               (cubic ? "3 elements x " : "") + std::to_string(width) + " floats), got " +
-               std::to_string(track.values.size()));
+                           (cubic ? "3 elements x " : "") + std::to_string(width) + " floats), got " +
+                           std::to_string(track.values.size()));
   for (std::size_t i = 0; i < track.values.size(); ++i) {
     const float v = track.values[i];
     if (std::isfinite(v)) continue;
@@ -49,7 +49,7 @@ Result<void> validate_track(const Track& track) {
     const std::size_t element = (i % stride) / width;
     const char* what = !cubic ? "value" : element == 0 ? "in-tangent" : element == 1 ? "value" : "out-tangent";
     return bad_input_error(key_prefix(k) + "component " + std::to_string(i % width) + " of the " + what + " is " +
-               format_float(v));
+                           format_float(v));
   }
   return {};
 }

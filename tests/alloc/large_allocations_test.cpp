@@ -60,8 +60,7 @@ TEST(LargeBlocks, ZeroBytesGiveDistinctPointers) {
 
 TEST(LargeBlocks, LargeBlocksAreHugePageAlignedWholePages) {
   auto blocks = std::make_unique<Blocks>();
-  const std::size_t sizes[] = {Blocks::kLargeBlock, Blocks::kHugePage, Blocks::kHugePage + 1,
-                               5 * 1000 * 1000 + 17};
+  const std::size_t sizes[] = {Blocks::kLargeBlock, Blocks::kHugePage, Blocks::kHugePage + 1, 5 * 1000 * 1000 + 17};
   for (std::size_t size : sizes) {
     void* p = blocks->allocate(size);
     ASSERT_NE(p, nullptr) << size;
@@ -89,7 +88,7 @@ TEST(LargeBlocks, FreeLargeRefusesWhatItDidNotMap) {
   ASSERT_NE(other->large_length(foreign), 0u);
   EXPECT_FALSE(blocks->free_large(small));
   EXPECT_FALSE(blocks->free_large(static_cast<char*>(large) + 4096));  // inside, not the start
-  EXPECT_FALSE(blocks->free_large(foreign));  // huge-page aligned but another table's block
+  EXPECT_FALSE(blocks->free_large(foreign));                           // huge-page aligned but another table's block
   EXPECT_EQ(blocks->live_large_blocks(), 1u);
   EXPECT_EQ(other->live_large_blocks(), 1u);
   blocks->release(small);

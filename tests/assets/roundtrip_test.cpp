@@ -104,7 +104,8 @@ void expect_same_document(const Document& a, const Document& b, const std::strin
         sample_track(ta, time, va);
         sample_track(tb, time, vb);
         for (int c = 0; c < ta.width; ++c)
-          ASSERT_NEAR(va[c], vb[c], kSampleTolerance) << label << ": animation " << i << " track " << t << " t=" << time;
+          ASSERT_NEAR(va[c], vb[c], kSampleTolerance)
+              << label << ": animation " << i << " track " << t << " t=" << time;
       }
     }
   }

@@ -39,13 +39,17 @@ TEST(BakeSkinCli, HelpListsEveryOptionExitCodesAndAnExample) {
 
 TEST(BakeSkinCli, OutputsOfEverySkinnedAssetValidateWithZeroErrors) {
   TempDir dir;
-  const std::vector<std::string> files = {
-      "CesiumMan/glTF/CesiumMan.gltf",          "CesiumMan/glTF-Binary/CesiumMan.glb",
-      "CesiumMan/glTF-Embedded/CesiumMan.gltf", "CesiumMan/glTF-Draco/CesiumMan.gltf",
-      "RiggedSimple/glTF-Embedded/RiggedSimple.gltf", "RiggedSimple/glTF-Draco/RiggedSimple.gltf",
-      "RiggedFigure/glTF-Binary/RiggedFigure.glb",   "RiggedFigure/glTF-Draco/RiggedFigure.gltf",
-      "Fox/glTF/Fox.gltf",                      "RecursiveSkeletons/glTF-Binary/RecursiveSkeletons.glb",
-      "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"};
+  const std::vector<std::string> files = {"CesiumMan/glTF/CesiumMan.gltf",
+                                          "CesiumMan/glTF-Binary/CesiumMan.glb",
+                                          "CesiumMan/glTF-Embedded/CesiumMan.gltf",
+                                          "CesiumMan/glTF-Draco/CesiumMan.gltf",
+                                          "RiggedSimple/glTF-Embedded/RiggedSimple.gltf",
+                                          "RiggedSimple/glTF-Draco/RiggedSimple.gltf",
+                                          "RiggedFigure/glTF-Binary/RiggedFigure.glb",
+                                          "RiggedFigure/glTF-Draco/RiggedFigure.gltf",
+                                          "Fox/glTF/Fox.gltf",
+                                          "RecursiveSkeletons/glTF-Binary/RecursiveSkeletons.glb",
+                                          "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"};
   const std::vector<std::pair<std::string, std::string>> modes = {
       {"rest", ""},
       {"t", "--anim 0 --time 0.6"},
@@ -61,7 +65,8 @@ TEST(BakeSkinCli, OutputsOfEverySkinnedAssetValidateWithZeroErrors) {
         const fs::path sub = dir / (flat + "." + name + ext.substr(1));
         fs::create_directories(sub);
         const fs::path out = sub / ("out" + ext);
-        const RunResult r = run("bake-skin -q " + args + " \"" + kAssets + "/" + file + "\" -o \"" + out.string() + "\"", dir.path());
+        const RunResult r =
+            run("bake-skin -q " + args + " \"" + kAssets + "/" + file + "\" -o \"" + out.string() + "\"", dir.path());
         EXPECT_EQ(r.exit_code, 0) << file << " " << args << ": " << r.err;
         if (r.exit_code == 0) outputs.push_back(out);
       }
@@ -75,7 +80,8 @@ TEST(BakeSkinCli, OutputsOfEverySkinnedAssetValidateWithZeroErrors) {
 TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
   TempDir dir;
   // A joint index out of range: RiggedSimple's skin without its last joint.
-  nlohmann::ordered_json broken = nlohmann::ordered_json::parse(read_file_text(kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  nlohmann::ordered_json broken =
+      nlohmann::ordered_json::parse(read_file_text(kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
   broken["skins"][0]["joints"].erase(broken["skins"][0]["joints"].size() - 1);
   write_file_text(dir / "joints.gltf", broken.dump());
   const std::string simple = kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
@@ -134,8 +140,9 @@ TEST(BakeSkinCli, WeightsSummingToZeroWarnOncePerPrimitive) {
   write_file_text(dir / "zero.gltf", std::string(files->front().bytes.begin(), files->front().bytes.end()));
   const RunResult r = run("bake-skin zero.gltf -o out.glb", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(is_one_line(r.err, "bake-skin: warning: ",
-                          {"zero.gltf: /meshes/0/primitives/0/attributes/WEIGHTS_0: ", "2 vertices", "vertex 5", "sum"}));
+  EXPECT_TRUE(
+      is_one_line(r.err, "bake-skin: warning: ",
+                  {"zero.gltf: /meshes/0/primitives/0/attributes/WEIGHTS_0: ", "2 vertices", "vertex 5", "sum"}));
   EXPECT_TRUE(fs::exists(dir / "out.glb"));
 }
 
@@ -151,7 +158,6 @@ TEST(BakeSkinCli, ChainsInAPipeAndIsDeterministicAcrossThreadCounts) {
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "c.glb"));
 }
-
 
 void write_embedded(Document doc, const fs::path& path) {
   auto files = write_document(std::move(doc), WriteOptions{FileFormat::kEmbedded});
@@ -210,7 +216,10 @@ TEST(BakeSkinCli, DanglingAccessorsAndAbsurdFramesAreOneErrorLineAndNoOutput) {
       // The reader's validation at load or bake-skin's own check, whichever sees it first.
       {"position.gltf", "position.gltf", 1, {"position.gltf: /meshes/0/primitives/0/attributes/POSITION: ", "9999"}},
       {"ibm.gltf", "ibm.gltf", 1, {"ibm.gltf: /skins/0/inverseBindMatrices: ", "9999"}},
-      {"long.gltf --anim 0 --frames", "long.gltf", 2, {"long.gltf: /animations/0: ", "frames", "keys a track may have", "lower --fps"}},
+      {"long.gltf --anim 0 --frames",
+       "long.gltf",
+       2,
+       {"long.gltf: /animations/0: ", "frames", "keys a track may have", "lower --fps"}},
   };
   for (const Case& c : cases) {
     const std::string before = read_file_text(dir / c.input);
@@ -220,9 +229,9 @@ TEST(BakeSkinCli, DanglingAccessorsAndAbsurdFramesAreOneErrorLineAndNoOutput) {
     EXPECT_TRUE(r.out.empty()) << c.args;
     EXPECT_EQ(read_file_text(dir / c.input), before) << c.args;
     std::size_t files = 0;
-    for (const auto& e : fs::directory_iterator(dir.path())) files += e.path().filename() != "position.gltf" &&
-                                                                     e.path().filename() != "ibm.gltf" &&
-                                                                     e.path().filename() != "long.gltf";
+    for (const auto& e : fs::directory_iterator(dir.path()))
+      files += e.path().filename() != "position.gltf" && e.path().filename() != "ibm.gltf" &&
+               e.path().filename() != "long.gltf";
     EXPECT_EQ(files, 0u) << c.args << ": no output or temp file is left";
   }
 }

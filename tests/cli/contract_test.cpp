@@ -36,10 +36,8 @@ const std::vector<ToolRun> kToolRuns = {
     {"bake-skin", "--anim 0 --time 0.2", true},
 };
 // Every program of the project: the parts of the contract that need no input hold for all of them.
-const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
-                                             "track-concat", "track-mirror", "track-copy",  "fk-rotate",
-                                             "ik-solve",     "bake-skin"};
-
+const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime", "anim-offset", "anim-mix", "track-concat",
+                                             "track-mirror", "track-copy",  "fk-rotate",   "ik-solve", "bake-skin"};
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;
@@ -69,8 +67,9 @@ TEST(Contract, UnknownOptionIsUsageError) {
     EXPECT_EQ(r.exit_code, 2) << tool;
     // Tools with required options may name the missing one first; either way one usage line.
     const bool has_required = tool == "fk-rotate" || tool == "ik-solve";
-    EXPECT_TRUE(is_error_line(r.err, tool, has_required ? std::vector<std::string>{"required"}
-                                                        : std::vector<std::string>{"--no-such-option"}));
+    EXPECT_TRUE(is_error_line(
+        r.err, tool,
+        has_required ? std::vector<std::string>{"required"} : std::vector<std::string>{"--no-such-option"}));
     EXPECT_TRUE(r.out.empty());
   }
 }
@@ -83,25 +82,20 @@ struct BadValue {
 TEST(Contract, InvalidOptionValuesAreUsageErrorsWithNoOutput) {
   TempDir dir;
   write_file_text(dir / "in.gltf", fixture_text());
-  const std::vector<BadValue> retime_cases = {{"--scale -1", "--scale"},     {"--scale abc", "--scale"},
-                                              {"--scale 0", "--scale"},      {"--duration 0", "--duration"},
-                                              {"--fps 0", "--fps"},          {"--trim 2:1", "--trim"},
-                                              {"--trim x", "--trim"},        {"--trim 0:nan", "--trim"},
-                                              {"--scale 2 --duration 1", "--duration"},
-                                              {"--format obj", "--format"},  {"--anim Nope", "Nope"},
-                                              {"--anim 7", "7"}};
+  const std::vector<BadValue> retime_cases = {
+      {"--scale -1", "--scale"},      {"--scale abc", "--scale"}, {"--scale 0", "--scale"},
+      {"--duration 0", "--duration"}, {"--fps 0", "--fps"},       {"--trim 2:1", "--trim"},
+      {"--trim x", "--trim"},         {"--trim 0:nan", "--trim"}, {"--scale 2 --duration 1", "--duration"},
+      {"--format obj", "--format"},   {"--anim Nope", "Nope"},    {"--anim 7", "7"}};
   for (const auto& c : retime_cases) {
     const RunResult r = run("anim-retime " + c.args + " in.gltf -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
     EXPECT_TRUE(is_error_line(r.err, "anim-retime", {c.mentions})) << c.args;
     EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
   }
-  const std::vector<BadValue> offset_cases = {{"--by x", "--by"},
-                                              {"--offset Arm", "JOINT=SECONDS"},
-                                              {"--offset Arm=abc", "Arm"},
-                                              {"--offset Leg=0.5", "Leg"},
-                                              {"--by -1", "negative"},
-                                              {"--anim Nope", "Nope"}};
+  const std::vector<BadValue> offset_cases = {{"--by x", "--by"},          {"--offset Arm", "JOINT=SECONDS"},
+                                              {"--offset Arm=abc", "Arm"}, {"--offset Leg=0.5", "Leg"},
+                                              {"--by -1", "negative"},     {"--anim Nope", "Nope"}};
   for (const auto& c : offset_cases) {
     const RunResult r = run("anim-offset " + c.args + " in.gltf -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
@@ -207,7 +201,8 @@ TEST(Contract, InputLargerThanAGlbCanDeclareIsRefusedBeforeItIsRead) {
   }
   const RunResult r = run("anim-info big.glb -o out.json", dir.path());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_TRUE(is_error_line(r.err, "anim-info", {"big.glb", "holds 4294967297 bytes, more than 4294967296 (kMaxInputBytes"}));
+  EXPECT_TRUE(
+      is_error_line(r.err, "anim-info", {"big.glb", "holds 4294967297 bytes, more than 4294967296 (kMaxInputBytes"}));
   EXPECT_FALSE(fs::exists(dir / "out.json"));
 }
 
@@ -245,7 +240,9 @@ TEST(Contract, SameInputAndArgumentsGiveIdenticalBytes) {
   for (const std::string args : {"anim-retime --scale 1.5", "anim-retime --fps 24", "anim-offset --by 0.25"}) {
     ASSERT_EQ(run(args + " " + in + " -o a.glb", dir.path()).exit_code, 0);
     ASSERT_EQ(run(args + " " + in + " -o b.gltf", dir.path()).exit_code, 0);
-    ASSERT_EQ(run("cat " + in + " | " + args + " --base-dir " + kAssets + "/CesiumMan/glTF > c.glb", dir.path()).exit_code, 0);
+    ASSERT_EQ(
+        run("cat " + in + " | " + args + " --base-dir " + kAssets + "/CesiumMan/glTF > c.glb", dir.path()).exit_code,
+        0);
     const std::string a = read_file_text(dir / "a.glb");
     EXPECT_FALSE(a.empty());
     EXPECT_EQ(a, read_file_text(dir / "c.glb")) << args;
@@ -265,8 +262,7 @@ TEST(Contract, SameInputAndArgumentsGiveIdenticalBytes) {
 TEST(Contract, PipeGivesTheSameResultAsFiles) {
   TempDir dir;
   const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
-  const RunResult piped =
-      run("cat " + in + " | anim-retime --scale 2 | anim-offset --by 0.5 | anim-info", dir.path());
+  const RunResult piped = run("cat " + in + " | anim-retime --scale 2 | anim-offset --by 0.5 | anim-info", dir.path());
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   ASSERT_EQ(run("anim-retime --scale 2 " + in + " -o a.glb", dir.path()).exit_code, 0);
   ASSERT_EQ(run("anim-offset --by 0.5 a.glb -o b.gltf", dir.path()).exit_code, 0);

@@ -47,8 +47,9 @@ void expect_refused(const std::string& text, const std::vector<Case>& cases) {
 // The same refusal from every tool that reads an animated file (they all load through parse_document).
 std::vector<Case> every_tool(int exit_code, const std::vector<std::string>& parts) {
   std::vector<Case> cases;
-  for (const char* tool : {"anim-retime --scale 2", "anim-info", "anim-offset --by 1", "track-copy --from Turn --name T2",
-                           "anim-mix --duration 1 --layer Turn:cycle", "track-mirror --anim Turn", "bake-skin"})
+  for (const char* tool :
+       {"anim-retime --scale 2", "anim-info", "anim-offset --by 1", "track-copy --from Turn --name T2",
+        "anim-mix --duration 1 --layer Turn:cycle", "track-mirror --anim Turn", "bake-skin"})
     cases.push_back({tool, exit_code, parts});
   return cases;
 }
@@ -67,7 +68,8 @@ TEST(HostileInput, AnimationNameThatIsANumber) {
 TEST(HostileInput, SamplerInterpolationThatIsANumber) {
   Json j = fixture_json();
   j["animations"][0]["samplers"][0]["interpolation"] = 7;
-  expect_refused(j.dump(), every_tool(1, {"/animations/0/samplers/0/interpolation: ", "must be a string, not a number"}));
+  expect_refused(j.dump(),
+                 every_tool(1, {"/animations/0/samplers/0/interpolation: ", "must be a string, not a number"}));
 }
 
 TEST(HostileInput, NodeWeightsHoldingAString) {
@@ -80,20 +82,23 @@ TEST(HostileInput, BakeSkinWithAMeshAttributeAccessorPastTheEnd) {
   Json j = rigged();
   const std::size_t accessors = j["accessors"].size();
   j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = accessors + 7;
-  expect_refused(j.dump(), {{"bake-skin", 1,
-                             {"/meshes/0/primitives/0/attributes/JOINTS_0: ",
-                              "JOINTS_0 names accessor " + std::to_string(accessors + 7) + ", but the file has " +
-                                  std::to_string(accessors)}},
-                            {"anim-retime --scale 2", 1, {"/meshes/0/primitives/0/attributes/JOINTS_0: "}}});
+  expect_refused(
+      j.dump(),
+      {{"bake-skin",
+        1,
+        {"/meshes/0/primitives/0/attributes/JOINTS_0: ", "JOINTS_0 names accessor " + std::to_string(accessors + 7) +
+                                                             ", but the file has " + std::to_string(accessors)}},
+       {"anim-retime --scale 2", 1, {"/meshes/0/primitives/0/attributes/JOINTS_0: "}}});
 }
 
 TEST(HostileInput, BakeSkinWithInverseBindMatricesPastTheEnd) {
   Json j = rigged();
   const std::size_t accessors = j["accessors"].size();
   j["skins"][0]["inverseBindMatrices"] = accessors;
-  expect_refused(j.dump(), {{"bake-skin", 1,
-                             {"/skins/0/inverseBindMatrices: ", "'inverseBindMatrices' " + std::to_string(accessors) +
-                                                                    " is out of range"}}});
+  expect_refused(j.dump(), {{"bake-skin",
+                             1,
+                             {"/skins/0/inverseBindMatrices: ",
+                              "'inverseBindMatrices' " + std::to_string(accessors) + " is out of range"}}});
 }
 
 TEST(HostileInput, HundredThousandNestedArrays) {
@@ -119,15 +124,16 @@ TEST(HostileInput, UnsortedSparseIndices) {
   const float values[6] = {5, 5, 5, 6, 6, 6};
   bin.append(reinterpret_cast<const char*>(indices), 4);
   bin.append(reinterpret_cast<const char*>(values), sizeof values);
-  j["buffers"].push_back(Json{{"byteLength", bin.size()},
-                              {"uri", make_data_uri("application/octet-stream",
-                                                    std::span(reinterpret_cast<const std::uint8_t*>(bin.data()), bin.size()))}});
+  j["buffers"].push_back(
+      Json{{"byteLength", bin.size()},
+           {"uri", make_data_uri("application/octet-stream",
+                                 std::span(reinterpret_cast<const std::uint8_t*>(bin.data()), bin.size()))}});
   j["bufferViews"].push_back(Json{{"buffer", 1}, {"byteLength", 2}});
   j["bufferViews"].push_back(Json{{"buffer", 1}, {"byteOffset", 4}, {"byteLength", 24}});
-  j["accessors"][2]["sparse"] = {{"count", 2},
-                                 {"indices", {{"bufferView", 3}, {"componentType", 5121}}},
-                                 {"values", {{"bufferView", 4}}}};
-  expect_refused(j.dump(), every_tool(1, {"/accessors/2/sparse/indices: ", "strictly increasing: index 1 is 0 after 2"}));
+  j["accessors"][2]["sparse"] = {
+      {"count", 2}, {"indices", {{"bufferView", 3}, {"componentType", 5121}}}, {"values", {{"bufferView", 4}}}};
+  expect_refused(j.dump(),
+                 every_tool(1, {"/accessors/2/sparse/indices: ", "strictly increasing: index 1 is 0 after 2"}));
 }
 
 TEST(HostileInput, CycleInNodeChildren) {

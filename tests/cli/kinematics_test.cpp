@@ -41,11 +41,13 @@ TEST(Kinematics, HelpListsTheOptionsAndExitCodes) {
     EXPECT_NE(r.out.find("--speed"), std::string::npos) << tool;
   }
   const RunResult ik = run("ik-solve --help", dir.path());
-  for (const char* opt : {"--effector", "--target", "--order", "--clamp", "--chain", "--max-iter", "--tolerance", "--limits",
-                          "--target-track", "--target-node", "--fps", "--report", "--strict", "--keys", "--mode"})
+  for (const char* opt :
+       {"--effector", "--target", "--order", "--clamp", "--chain", "--max-iter", "--tolerance", "--limits",
+        "--target-track", "--target-node", "--fps", "--report", "--strict", "--keys", "--mode"})
     EXPECT_NE(ik.out.find(opt), std::string::npos) << opt;
   const RunResult fk = run("fk-rotate --help", dir.path());
-  for (const char* opt : {"--joint", "--axis", "--angle", "--space", "--anim", "--at", "--duration", "--keys", "--name"})
+  for (const char* opt :
+       {"--joint", "--axis", "--angle", "--space", "--anim", "--at", "--duration", "--keys", "--name"})
     EXPECT_NE(fk.out.find(opt), std::string::npos) << opt;
 }
 
@@ -73,27 +75,35 @@ TEST(Kinematics, CommonContract) {
 
 TEST(Kinematics, WrittenFileReachesTheTargetAndTheReportSaysSo) {
   TempDir dir;
-  const RunResult r = run("ik-solve --effector Hand_L --target 0.45,1.2,0.25 --report ik.json \"" + kWalker + "\" -o reach.glb", dir.path());
+  const RunResult r =
+      run("ik-solve --effector Hand_L --target 0.45,1.2,0.25 --report ik.json \"" + kWalker + "\" -o reach.glb",
+          dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const auto report = nlohmann::json::parse(read_file_text(dir / "ik.json"));
   EXPECT_EQ(report["reached"], true);
   const float tolerance = report["tolerance"].get<float>();
-  EXPECT_LE(glm::length(effector_at_end(dir / "reach.glb", "Hand_L") - glm::vec3(0.45f, 1.2f, 0.25f)), tolerance * 1.001f);
+  EXPECT_LE(glm::length(effector_at_end(dir / "reach.glb", "Hand_L") - glm::vec3(0.45f, 1.2f, 0.25f)),
+            tolerance * 1.001f);
   // -v prints the same on stderr
-  const RunResult v = run("ik-solve -v --effector Hand_L --target 0.45,1.2,0.25 \"" + kWalker + "\" -o v.glb", dir.path());
+  const RunResult v =
+      run("ik-solve -v --effector Hand_L --target 0.45,1.2,0.25 \"" + kWalker + "\" -o v.glb", dir.path());
   EXPECT_NE(v.err.find("'Hand_L': reached"), std::string::npos) << v.err;
 }
 
 TEST(Kinematics, MovingTargetFromATrackFile) {
   TempDir dir;
-  write_file_text(dir / "track.json", R"({"times": [0, 0.5, 1], "positions": [[0.4, 1.2, 0.2], [0.3, 1.3, 0.25], [0.45, 1.15, 0.2]]})");
-  const RunResult r = run("ik-solve --effector Hand_L --chain 2 --target-track track.json --fps 10 --report - \"" + kWalker + "\" -o baked.gltf", dir.path());
+  write_file_text(dir / "track.json",
+                  R"({"times": [0, 0.5, 1], "positions": [[0.4, 1.2, 0.2], [0.3, 1.3, 0.25], [0.45, 1.15, 0.2]]})");
+  const RunResult r = run("ik-solve --effector Hand_L --chain 2 --target-track track.json --fps 10 --report - \"" +
+                              kWalker + "\" -o baked.gltf",
+                          dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto report = nlohmann::json::parse(r.err);
   EXPECT_EQ(report["frames"].size(), 11u);
   EXPECT_EQ(report["reached"], true);
-  EXPECT_LE(glm::length(effector_at_end(dir / "baked.gltf", "Hand_L") - glm::vec3(0.45f, 1.15f, 0.2f)), report["tolerance"].get<float>() * 1.001f);
+  EXPECT_LE(glm::length(effector_at_end(dir / "baked.gltf", "Hand_L") - glm::vec3(0.45f, 1.15f, 0.2f)),
+            report["tolerance"].get<float>() * 1.001f);
 }
 
 TEST(Kinematics, FkThenIkInAPipe) {
@@ -111,10 +121,13 @@ TEST(Kinematics, FkThenIkInAPipe) {
 
 TEST(Kinematics, StrictFailsOnAnUnreachableTargetButStillWritesTheReport) {
   TempDir dir;
-  const RunResult loose = run("ik-solve --effector Hand_L --target 3,1.4,0 \"" + kWalker + "\" -o loose.glb", dir.path());
+  const RunResult loose =
+      run("ik-solve --effector Hand_L --target 3,1.4,0 \"" + kWalker + "\" -o loose.glb", dir.path());
   EXPECT_EQ(loose.exit_code, 0) << loose.err;
   EXPECT_TRUE(fs::exists(dir / "loose.glb"));
-  const RunResult strict = run("ik-solve --strict --report r.json --effector Hand_L --target 3,1.4,0 \"" + kWalker + "\" -o strict.glb", dir.path());
+  const RunResult strict =
+      run("ik-solve --strict --report r.json --effector Hand_L --target 3,1.4,0 \"" + kWalker + "\" -o strict.glb",
+          dir.path());
   EXPECT_EQ(strict.exit_code, 1);
   EXPECT_EQ(line_count(strict.err), 1) << strict.err;
   EXPECT_NE(strict.err.find("ik-solve: error: " + kWalker + ": "), std::string::npos) << strict.err;
@@ -128,7 +141,8 @@ TEST(Kinematics, StrictFailsOnAnUnreachableTargetButStillWritesTheReport) {
 TEST(Kinematics, AutoChainReachesOnFoxAndAMissIsNeverSilent) {
   TempDir dir;
   const std::string fox = " \"" + asset("Fox/glTF-Binary/Fox.glb").string() + "\"";
-  const RunResult r = run("ik-solve --effector b_RightHand_08 --target=-8,25,35 --report r.json" + fox + " -o fox.glb", dir.path());
+  const RunResult r =
+      run("ik-solve --effector b_RightHand_08 --target=-8,25,35 --report r.json" + fox + " -o fox.glb", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const auto report = nlohmann::json::parse(read_file_text(dir / "r.json"));
@@ -138,11 +152,13 @@ TEST(Kinematics, AutoChainReachesOnFoxAndAMissIsNeverSilent) {
   EXPECT_LE(glm::length(effector_at_end(dir / "fox.glb", "b_RightHand_08") - glm::vec3(-8, 25, 35)),
             report["tolerance"].get<float>() * 1.001f);
   // --chain 1 is taken as given: a warning with the distance and the chain, exit 0.
-  const RunResult one = run("ik-solve --effector b_RightHand_08 --chain 1 --target=-8,25,35" + fox + " -o one.glb", dir.path());
+  const RunResult one =
+      run("ik-solve --effector b_RightHand_08 --chain 1 --target=-8,25,35" + fox + " -o one.glb", dir.path());
   EXPECT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(line_count(one.err), 1) << one.err;
   EXPECT_EQ(one.err.rfind("ik-solve: warning: ", 0), 0u) << one.err;
-  for (const char* words : {"'b_RightHand_08' stops 1.5", "with a chain of 1 bone ('b_RightForeArm_07')", "not reached"})
+  for (const char* words :
+       {"'b_RightHand_08' stops 1.5", "with a chain of 1 bone ('b_RightForeArm_07')", "not reached"})
     EXPECT_NE(one.err.find(words), std::string::npos) << words << "\n" << one.err;
   EXPECT_TRUE(fs::exists(dir / "one.glb"));
   // Out of reach of any chain: the warning says the chain grew to the skin's root; --strict fails.
@@ -150,9 +166,11 @@ TEST(Kinematics, AutoChainReachesOnFoxAndAMissIsNeverSilent) {
   EXPECT_EQ(far.exit_code, 0) << far.err;
   EXPECT_EQ(line_count(far.err), 1) << far.err;
   EXPECT_NE(far.err.find("up to the skin's root joint: not reached"), std::string::npos) << far.err;
-  const RunResult strict = run("ik-solve --strict --effector b_RightHand_08 --target=-8,250,35" + fox + " -o strict.glb", dir.path());
+  const RunResult strict =
+      run("ik-solve --strict --effector b_RightHand_08 --target=-8,250,35" + fox + " -o strict.glb", dir.path());
   EXPECT_EQ(strict.exit_code, 1);
-  EXPECT_TRUE(is_error_line(strict.err, "ik-solve", {"Fox.glb: the effector 'b_RightHand_08' stops", "not reached (--strict)"}));
+  EXPECT_TRUE(is_error_line(strict.err, "ik-solve",
+                            {"Fox.glb: the effector 'b_RightHand_08' stops", "not reached (--strict)"}));
   EXPECT_FALSE(fs::exists(dir / "strict.glb"));
 }
 
@@ -162,12 +180,14 @@ TEST(Kinematics, AbsurdRequestsAreRefusedWithTheEstimate) {
   write_file_text(dir / "long.json", R"({"times": [0, 1000], "positions": [[0.4, 1.2, 0.2], [0.4, 1.2, 0.2]]})");
   const std::string in = " \"" + kWalker + "\"";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"fk-rotate --joint Head --angle 1e10", "--angle 1e10 at one key per 90 degrees would write 1.11e8 keys per track; at most 4194304"},
+      {"fk-rotate --joint Head --angle 1e10",
+       "--angle 1e10 at one key per 90 degrees would write 1.11e8 keys per track; at most 4194304"},
       {"fk-rotate --joint Head --angle 1e308", "keys per track; at most 4194304"},
       {"fk-rotate --joint Head --angle 1e308 --keys 2", "beyond the range of glTF key times"},
       {"fk-rotate --joint Head --angle 10 --keys 100000000", "--keys 100000000 would write"},
       {"fk-rotate --joint Head --angle 10 --axis 1e300,0,0", "--axis must be within float range"},
-      {"ik-solve --effector Hand_L --target-track long.json --fps 1e9", "--fps 1e9 over 1000 s of moving target would write 1e12 keys"},
+      {"ik-solve --effector Hand_L --target-track long.json --fps 1e9",
+       "--fps 1e9 over 1000 s of moving target would write 1e12 keys"},
       {"ik-solve --effector Hand_L --target-node Hand_R --anim Walk --fps 1e300", "--fps 1e300 over"},
       {"ik-solve --effector Hand_L --target 0.4,1.2,0.2 --duration 1e39", "--duration 1e39 s is beyond"},
       {"ik-solve --effector Hand_L --target 1e300,0,0", "--target must be within float range"},
@@ -182,13 +202,15 @@ TEST(Kinematics, AbsurdRequestsAreRefusedWithTheEstimate) {
     EXPECT_FALSE(fs::exists(dir / "out.glb")) << args;
   }
   // A huge angle with explicit keys and duration is a finite turn, reduced before any cast.
-  const RunResult ok = run("fk-rotate --joint Head --angle 1e308 --keys 2 --duration 1" + in + " -o ok.glb", dir.path());
+  const RunResult ok =
+      run("fk-rotate --joint Head --angle 1e308 --keys 2 --duration 1" + in + " -o ok.glb", dir.path());
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 
 TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
   TempDir dir;
-  write_file_text(dir / "bad_limits.json", R"({"joints": {"LowerArm_L": {"min_deg": [10, 0, 0], "max_deg": [0, 0, 0]}}})");
+  write_file_text(dir / "bad_limits.json",
+                  R"({"joints": {"LowerArm_L": {"min_deg": [10, 0, 0], "max_deg": [0, 0, 0]}}})");
   write_file_text(dir / "not_json.json", "{");
   write_file_text(dir / "bad_track.json", R"({"times": [0, 0], "positions": [[0,0,0],[0,0,0]]})");
   struct Case {
@@ -204,8 +226,10 @@ TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
       {"ik-solve --effector Hand_L --clamp -5 --target 0,1,0" + in, 2, "--clamp"},
       {"ik-solve --effector Hand_L --target nan,1,0" + in, 2, "--target"},
       {"ik-solve --effector Hand_L --target 1,2" + in, 2, "--target"},
-      {"ik-solve --effector Hand_L --target 0,1,0 --limits bad_limits.json" + in, 2, "--limits bad_limits.json: /joints/LowerArm_L/min_deg/0"},
-      {"ik-solve --effector Hand_L --target 0,1,0 --limits not_json.json" + in, 2, "--limits not_json.json: not valid JSON"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --limits bad_limits.json" + in, 2,
+       "--limits bad_limits.json: /joints/LowerArm_L/min_deg/0"},
+      {"ik-solve --effector Hand_L --target 0,1,0 --limits not_json.json" + in, 2,
+       "--limits not_json.json: not valid JSON"},
       {"ik-solve --effector Hand_L --target 0,1,0 --limits missing.json" + in, 3, "missing.json"},
       {"ik-solve --effector Hand_L --target-track bad_track.json" + in, 2, "--target-track bad_track.json: /times/1"},
       {"ik-solve --effector Hand_L --target 0,1,0 --order random" + in, 2, "--order"},
@@ -242,8 +266,10 @@ TEST(Kinematics, OutputsOnTheSampleRigAndTheHumanoidsValidate) {
   };
   const std::vector<Input> inputs = {
       {kWalker, "Hand_L", "UpperArm_L", "Walk", "Foot_R"},
-      {asset("RiggedFigure/glTF-Binary/RiggedFigure.glb").string(), "arm_joint_L_3", "arm_joint_L_2", "0", "leg_joint_R_5"},
-      {asset("CesiumMan/glTF-Draco/CesiumMan.gltf").string(), "Skeleton_arm_joint_L__2_", "Skeleton_arm_joint_L__3_", "0", "leg_joint_R_5"},
+      {asset("RiggedFigure/glTF-Binary/RiggedFigure.glb").string(), "arm_joint_L_3", "arm_joint_L_2", "0",
+       "leg_joint_R_5"},
+      {asset("CesiumMan/glTF-Draco/CesiumMan.gltf").string(), "Skeleton_arm_joint_L__2_", "Skeleton_arm_joint_L__3_",
+       "0", "leg_joint_R_5"},
       {asset("Fox/glTF-Binary/Fox.glb").string(), "b_LeftHand_011", "b_Head_05", "Run", "b_RightFoot02_022"},
   };
   std::vector<std::string> outputs;
@@ -253,8 +279,10 @@ TEST(Kinematics, OutputsOnTheSampleRigAndTheHumanoidsValidate) {
         "fk-rotate --joint " + i.joint + " --axis 1,1,0 --angle 50",
         "fk-rotate --joint " + i.joint + " --axis 0,1,0 --angle 200 --space local --anim " + i.anim + " --at 0.5",
         "ik-solve --effector " + i.leaf + " --target 0.1,0.2,0.3 --keys 3",
-        "ik-solve --effector " + i.leaf + " --chain 2 --target 0.1,0.2,0.3 --target-space model --anim " + i.anim + " --at 0.2 --order tip-first",
-        "ik-solve --effector " + i.leaf + " --chain 2 --target-node " + i.target_node + " --anim " + i.anim + " --fps 10",
+        "ik-solve --effector " + i.leaf + " --chain 2 --target 0.1,0.2,0.3 --target-space model --anim " + i.anim +
+            " --at 0.2 --order tip-first",
+        "ik-solve --effector " + i.leaf + " --chain 2 --target-node " + i.target_node + " --anim " + i.anim +
+            " --fps 10",
     };
     for (const std::string& c : commands) {
       for (const char* ext : {".glb", ".gltf"}) {

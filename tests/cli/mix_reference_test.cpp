@@ -25,7 +25,8 @@ Comparison compare(const std::string& file, const std::string& spec_json) {
   write_file_text(dir / "spec.json", spec_json);
   const RunResult mixed = run("anim-mix --name mixed --spec spec.json " + file + " -o out.glb", dir.path());
   EXPECT_EQ(mixed.exit_code, 0) << mixed.err;
-  const RunResult ref = run("node " ANIM_SOURCE_DIR "/tests/reference/threejs_mix.mjs " + file + " spec.json", dir.path());
+  const RunResult ref =
+      run("node " ANIM_SOURCE_DIR "/tests/reference/threejs_mix.mjs " + file + " spec.json", dir.path());
   EXPECT_EQ(ref.exit_code, 0) << ref.err;
   Comparison result;
   if (mixed.exit_code != 0 || ref.exit_code != 0) return result;

@@ -20,9 +20,11 @@ const std::string kWalker = ANIM_SOURCE_DIR "/samples/walker.gltf";
 
 TEST(MixCli, BakesLayersIntoANewValidAnimation) {
   TempDir dir;
-  const RunResult r = run("anim-mix --layer Walk:cycle --layer Wave:action,start=0.5,fade-in=0.2,fade-out=0.3 "
-                          "--duration 3 --name walk_wave " + kWalker + " -o out.glb",
-                          dir.path());
+  const RunResult r =
+      run("anim-mix --layer Walk:cycle --layer Wave:action,start=0.5,fade-in=0.2,fade-out=0.3 "
+          "--duration 3 --name walk_wave " +
+              kWalker + " -o out.glb",
+          dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const RunResult info = run("anim-info out.glb", dir.path());
@@ -39,11 +41,12 @@ TEST(MixCli, SpecFileGivesTheSameResultAsFlags) {
   write_file_text(dir / "spec.json", R"({"name": "m", "duration": 2, "fps": 24, "layers": [
       {"animation": "Walk", "mode": "cycle"}, {"animation": "Wave", "mode": "action", "start": 0.25, "fade_in": 0.2}]})");
   ASSERT_EQ(run("anim-mix --spec spec.json " + kWalker + " -o a.glb", dir.path()).exit_code, 0);
-  ASSERT_EQ(run("anim-mix --name m --duration 2 --fps 24 --layer Walk:cycle --layer Wave:action,start=0.25,fade-in=0.2 " +
-                    kWalker + " -o b.glb",
-                dir.path())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run("anim-mix --name m --duration 2 --fps 24 --layer Walk:cycle --layer Wave:action,start=0.25,fade-in=0.2 " +
+              kWalker + " -o b.glb",
+          dir.path())
+          .exit_code,
+      0);
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
 }
 
@@ -53,7 +56,8 @@ TEST(MixCli, WarnsWhenEveryLayerIsSilent) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("anim-mix: warning: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("zero weight"), std::string::npos) << r.err;
-  const RunResult quiet = run("anim-mix -q --layer Wave:action,start=1 --duration 2 " + kWalker + " -o out2.glb", dir.path());
+  const RunResult quiet =
+      run("anim-mix -q --layer Wave:action,start=1 --duration 2 " + kWalker + " -o out2.glb", dir.path());
   EXPECT_TRUE(quiet.err.empty());
 }
 
@@ -79,11 +83,13 @@ float degrees_between(const glm::quat& a, const glm::quat& b) {
 // walk cycle with no weight given anywhere, counts 4:1 against it.
 TEST(MixCli, AGeneratedActionOutweighsACycle) {
   TempDir dir;
-  ASSERT_EQ(run("fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 80 --duration 1 --name Raise " + kWalker + " -o fk.glb",
-                dir.path())
-                .exit_code,
-            0);
-  ASSERT_EQ(run("anim-mix --layer Walk --layer Raise --duration 1 --name mixed fk.glb -o mix.glb", dir.path()).exit_code, 0);
+  ASSERT_EQ(
+      run("fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 80 --duration 1 --name Raise " + kWalker + " -o fk.glb",
+          dir.path())
+          .exit_code,
+      0);
+  ASSERT_EQ(
+      run("anim-mix --layer Walk --layer Raise --duration 1 --name mixed fk.glb -o mix.glb", dir.path()).exit_code, 0);
   const Document fk = load_asset(dir / "fk.glb");
   const Document mixed = load_asset(dir / "mix.glb");
   auto raise = read_play_info(fk, *find_animation(fk, "Raise"));
@@ -102,7 +108,8 @@ TEST(MixCli, AGeneratedActionOutweighsACycle) {
   const glm::quat want = glm::normalize(walk + 4.0f * action);
   const glm::quat even = glm::normalize(walk + action);
   ASSERT_GT(degrees_between(want, even), 5.0f);  // 4:1 and 1:1 are told apart
-  EXPECT_LT(degrees_between(got, want), 0.05f) << "not the 4:1 average; 1:1 is " << degrees_between(got, even) << " deg off";
+  EXPECT_LT(degrees_between(got, want), 0.05f)
+      << "not the 4:1 average; 1:1 is " << degrees_between(got, even) << " deg off";
   EXPECT_LT(degrees_between(got, action), degrees_between(got, walk));
 }
 

@@ -33,7 +33,8 @@ std::vector<int> last_animation_nodes(const fs::path& file) {
 TEST(NodeIndex, EveryJointOptionTakesAnIndexOnAModelWithoutNames) {
   TempDir dir;
   unnamed_walker(dir);
-  const RunResult ik = run("ik-solve --effector 8 --target 0.45,1.2,0.25 --report r.json unnamed.gltf -o ik.glb", dir.path());
+  const RunResult ik =
+      run("ik-solve --effector 8 --target 0.45,1.2,0.25 --report r.json unnamed.gltf -o ik.glb", dir.path());
   ASSERT_EQ(ik.exit_code, 0) << ik.err;
   EXPECT_EQ(ik.err, "");
   const auto report = nlohmann::json::parse(read_file_text(dir / "r.json"));
@@ -42,7 +43,8 @@ TEST(NodeIndex, EveryJointOptionTakesAnIndexOnAModelWithoutNames) {
   EXPECT_EQ(report["chain_nodes"], nlohmann::json({6, 7}));
   EXPECT_EQ(load_asset(dir / "ik.glb").json["animations"].back()["name"], "IK node 8");
 
-  const RunResult moving = run("ik-solve --effector 8 --target-node 12 --anim 0 unnamed.gltf -o moving.glb", dir.path());
+  const RunResult moving =
+      run("ik-solve --effector 8 --target-node 12 --anim 0 unnamed.gltf -o moving.glb", dir.path());
   EXPECT_EQ(moving.exit_code, 0) << moving.err;
 
   const RunResult fk = run("fk-rotate -v --joint 7 --angle 30 unnamed.gltf -o fk.glb", dir.path());
@@ -50,7 +52,8 @@ TEST(NodeIndex, EveryJointOptionTakesAnIndexOnAModelWithoutNames) {
   EXPECT_NE(fk.err.find("fk-rotate: animation #2: node 7 turns 30 deg"), std::string::npos) << fk.err;
   EXPECT_EQ(last_animation_nodes(dir / "fk.glb"), std::vector<int>{7});
 
-  const RunResult copy = run("track-copy --from 0 --joints 7 --joints 6 --name Arm unnamed.gltf -o copy.glb", dir.path());
+  const RunResult copy =
+      run("track-copy --from 0 --joints 7 --joints 6 --name Arm unnamed.gltf -o copy.glb", dir.path());
   ASSERT_EQ(copy.exit_code, 0) << copy.err;
   EXPECT_EQ(last_animation_nodes(dir / "copy.glb"), (std::vector<int>{6, 7}));
 
@@ -62,7 +65,8 @@ TEST(NodeIndex, EveryJointOptionTakesAnIndexOnAModelWithoutNames) {
   for (const Channel& c : clip->channels)
     EXPECT_FLOAT_EQ(clip->tracks[c.track].start_s(), c.node == 7 ? 0.2f : 0.0f) << "node " << c.node;
 
-  const RunResult mix = run("anim-mix --duration 1 --layer 0:cycle --layer 1:action,joints=10 unnamed.gltf -o mix.glb", dir.path());
+  const RunResult mix =
+      run("anim-mix --duration 1 --layer 0:cycle --layer 1:action,joints=10 unnamed.gltf -o mix.glb", dir.path());
   EXPECT_EQ(mix.exit_code, 0) << mix.err;
 }
 
@@ -72,7 +76,8 @@ TEST(NodeIndex, WarningsNameAnUnnamedNodeByIndex) {
   const RunResult r = run("ik-solve --effector 8 --chain 2 --target 3,1.4,0 unnamed.gltf -o out.glb", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(line_count(r.err), 1) << r.err;
-  for (const char* words : {"ik-solve: warning: unnamed.gltf: the effector node 8 stops", "with a chain of 2 bones (node 6 > node 7)"})
+  for (const char* words :
+       {"ik-solve: warning: unnamed.gltf: the effector node 8 stops", "with a chain of 2 bones (node 6 > node 7)"})
     EXPECT_NE(r.err.find(words), std::string::npos) << words << "\n" << r.err;
   EXPECT_EQ(r.err.find("''"), std::string::npos) << r.err;
 }
@@ -82,12 +87,16 @@ TEST(NodeIndex, AnIndexPastTheLastNodeIsAUsageError) {
   const fs::path in = unnamed_walker(dir);
   const std::string before = read_file_text(in);
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"ik-solve --effector 20 --target 0,1,0", "/nodes: --effector: no node named '20' (and 20 is not a node index: 20 nodes)"},
-      {"ik-solve --effector 8 --target-node 99 --anim 0", "--target-node: no node named '99' (and 99 is not a node index: 20 nodes)"},
+      {"ik-solve --effector 20 --target 0,1,0",
+       "/nodes: --effector: no node named '20' (and 20 is not a node index: 20 nodes)"},
+      {"ik-solve --effector 8 --target-node 99 --anim 0",
+       "--target-node: no node named '99' (and 99 is not a node index: 20 nodes)"},
       {"fk-rotate --joint 20 --angle 10", "/nodes: --joint: no node named '20' (and 20 is not a node index: 20 nodes)"},
-      {"track-copy --from 0 --joints 20 --name X", "/nodes: --joints: no joint matches '20' (and 20 is not a node index: 20 nodes)"},
+      {"track-copy --from 0 --joints 20 --name X",
+       "/nodes: --joints: no joint matches '20' (and 20 is not a node index: 20 nodes)"},
       {"anim-offset --offset 20=0.1", "/nodes: --offset: no joint matches '20' (and 20 is not a node index: 20 nodes)"},
-      {"anim-mix --duration 1 --layer 0:cycle,joints=20", "no joint matches '20' (and 20 is not a node index: 20 nodes)"},
+      {"anim-mix --duration 1 --layer 0:cycle,joints=20",
+       "no joint matches '20' (and 20 is not a node index: 20 nodes)"},
   };
   for (const auto& [args, words] : cases) {
     const RunResult r = run(args + " unnamed.gltf -o out.glb", dir.path());

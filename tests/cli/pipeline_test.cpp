@@ -10,8 +10,8 @@ namespace {
 
 TEST(Pipeline, SlowWalkOnTheSampleRig) {
   TempDir dir;
-  const RunResult r = run("sh " ANIM_SOURCE_DIR "/pipelines/slow-walk.sh " ANIM_SOURCE_DIR "/samples/walker.gltf out.glb",
-                          dir.path());
+  const RunResult r =
+      run("sh " ANIM_SOURCE_DIR "/pipelines/slow-walk.sh " ANIM_SOURCE_DIR "/samples/walker.gltf out.glb", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const RunResult info = run("anim-info out.glb", dir.path());
@@ -45,8 +45,7 @@ TEST(Pipeline, ReachWhileWalkingMixesAnIkActionOverTheCycleAndBakesAFrame) {
   const RunResult posed = run("anim-info posed.glb", dir.path());
   ASSERT_EQ(posed.exit_code, 0) << posed.err;
   EXPECT_TRUE(nlohmann::json::parse(posed.out)["skins"].empty()) << "the baked mesh has no skin left";
-  const RunResult valid =
-      run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js mixed.glb posed.glb", dir.path());
+  const RunResult valid = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js mixed.glb posed.glb", dir.path());
   EXPECT_EQ(valid.exit_code, 0) << valid.out;
 }
 

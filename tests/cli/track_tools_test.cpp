@@ -22,7 +22,6 @@ namespace {
 const std::vector<std::string> kTools = {"track-concat", "track-mirror", "track-copy"};
 const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
-
 std::string quoted(const fs::path& p) { return "\"" + p.string() + "\""; }
 
 // Fox (three clips), the walker, a one-key animation and a file that is not glTF, in one folder.
@@ -41,7 +40,8 @@ void stage_inputs(const TempDir& dir) {
   // partners cannot be told without --pair.
   auto look_alikes = fixture_json();
   look_alikes["nodes"][0]["children"] = {1, 2, 3, 4, 5};
-  for (const auto& t : std::vector<std::vector<float>>{{0.6f, 0.8f, 0}, {0.6f, -0.8f, 0}, {0.6f, 0, 0.8f}, {0.6f, 0, -0.8f}})
+  for (const auto& t :
+       std::vector<std::vector<float>>{{0.6f, 0.8f, 0}, {0.6f, -0.8f, 0}, {0.6f, 0, 0.8f}, {0.6f, 0, -0.8f}})
     look_alikes["nodes"].push_back({{"translation", t}});
   write_file_text(dir / "lookalikes.gltf", look_alikes.dump());
 }
@@ -49,10 +49,11 @@ void stage_inputs(const TempDir& dir) {
 TEST(TrackTools, HelpDescribesTheToolsAndTheContract) {
   TempDir dir;
   const std::vector<std::pair<std::string, std::vector<std::string>>> wanted = {
-      {"track-concat", {"--then", "--then-file", "--gap", "--interleave", "--prefer", "--name", "--mode", "--weight",
-                        "interleave", "equal times", "rest pose"}},
-      {"track-mirror", {"--close", "--joints", "--left-right", "--plane", "--pair", "--name", "--mode", "reverse order",
-                        "*_L/*_R"}},
+      {"track-concat",
+       {"--then", "--then-file", "--gap", "--interleave", "--prefer", "--name", "--mode", "--weight", "interleave",
+        "equal times", "rest pose"}},
+      {"track-mirror",
+       {"--close", "--joints", "--left-right", "--plane", "--pair", "--name", "--mode", "reverse order", "*_L/*_R"}},
       {"track-copy", {"--from", "--from-file", "--joints", "--to", "--name", "--mode", "--weight"}}};
   for (const auto& [tool, parts] : wanted) {
     const RunResult r = run(tool + " --help", dir.path());
@@ -79,7 +80,8 @@ TEST(TrackTools, RejectionsAreOneErrorLineAndNoOutput) {
       {"track-concat --anim Nope --then Run fox.glb", 2, {"fox.glb: /animations: ", "Nope"}},
       {"track-concat --anim Walk --then Sprint fox.glb", 2, {"fox.glb: /animations: ", "Sprint"}},
       {"track-concat --anim Walk fox.glb", 2, {"--then"}},
-      {"track-concat --anim Walk --then-file walker.gltf:Walk fox.glb", 1,
+      {"track-concat --anim Walk --then-file walker.gltf:Walk fox.glb",
+       1,
        {"fox.glb: /nodes: ", "skeleton mismatch", "walker.gltf"}},
       {"track-concat --anim Walk --then-file walker.gltf fox.glb", 2, {"walker.gltf", "/animations", "--then-file"}},
       {"track-concat --anim Walk --then-file missing.glb fox.glb", 3, {"missing.glb"}},
@@ -102,17 +104,23 @@ TEST(TrackTools, RejectionsAreOneErrorLineAndNoOutput) {
       {"track-mirror --anim Walk --left-right --plane w fox.glb", 2, {"--plane"}},
       {"track-mirror --anim Walk --left-right --close 1 fox.glb", 2, {"--close"}},
       {"track-mirror --anim Walk --plane y fox.glb", 2, {"--plane"}},
-      {"track-mirror --left-right lookalikes.gltf", 2,
+      {"track-mirror --left-right lookalikes.gltf",
+       2,
        {"lookalikes.gltf: /nodes/", "cannot tell the left/right partner of node ", "--pair A=B"}},
-      {"track-mirror --left-right --pair 2=Nope lookalikes.gltf", 2, {"lookalikes.gltf: /nodes: ", "no node named 'Nope'"}},
-      {"track-mirror --left-right --pair 2=77 lookalikes.gltf", 2, {"lookalikes.gltf: /nodes: ", "no node named '77' (and 77 is not a node index"}},
+      {"track-mirror --left-right --pair 2=Nope lookalikes.gltf",
+       2,
+       {"lookalikes.gltf: /nodes: ", "no node named 'Nope'"}},
+      {"track-mirror --left-right --pair 2=77 lookalikes.gltf",
+       2,
+       {"lookalikes.gltf: /nodes: ", "no node named '77' (and 77 is not a node index"}},
       {"track-mirror --left-right --pair 2=3 --pair 3=4 lookalikes.gltf", 2, {"lookalikes.gltf: /nodes/3: ", "twice"}},
       {"track-copy --from Walk fox.glb", 2, {"--to"}},
       {"track-copy --from Walk --to Run --name X fox.glb", 2, {"--name"}},
       {"track-copy --from Walk --joints \"zzz*\" --name X fox.glb", 2, {"fox.glb: /nodes: ", "zzz*"}},
       {"track-copy --from Walk --joints fox --name X fox.glb", 2, {"fox.glb: /animations/1: ", "no track"}},
       {"track-copy --from Nope --name X fox.glb", 2, {"fox.glb: /animations: ", "Nope"}},
-      {"track-copy --from-file fox.glb:Walk --name X walker.gltf", 1,
+      {"track-copy --from-file fox.glb:Walk --name X walker.gltf",
+       1,
        {"walker.gltf: /nodes: ", "skeleton mismatch", "fox.glb"}},
       {"track-copy --from-file nowhere.gltf --name X walker.gltf", 3, {"nowhere.gltf"}},
       {"track-copy --from Walk --from-file fox.glb:Run --name X fox.glb", 2, {"--from-file"}},
@@ -138,9 +146,10 @@ TEST(TrackTools, MirrorPairsCesiumMansArmsByStructureAndTheHandLandsMirrored) {
   const fs::path in = asset("CesiumMan/glTF-Binary/CesiumMan.glb");
   const RunResult r = run("track-mirror --anim 0 --left-right --name M " + quoted(in) + " -o out.glb", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("track-mirror: warning: " + in.string() +
-                       ": the names pair 'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__2_', but the skeleton pairs"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find("track-mirror: warning: " + in.string() +
+                 ": the names pair 'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__2_', but the skeleton pairs"),
+      std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("approximate"), std::string::npos) << r.err;
   // The result, by FK: the right hand (node 16) of the mirrored pose is the left hand (19) of the
@@ -197,8 +206,8 @@ TEST(TrackTools, OutputsOfEveryAnimatedAssetValidate) {
   }
   // --then-file with a .gltf whose buffer sits beside it.
   const fs::path out = dir / "then-file.glb";
-  const RunResult r = run("track-concat --anim Walk --then-file " + quoted(asset("Fox/glTF/Fox.gltf")) +
-                              ":Run " + quoted(asset("Fox/glTF-Binary/Fox.glb")) + " -o " + quoted(out),
+  const RunResult r = run("track-concat --anim Walk --then-file " + quoted(asset("Fox/glTF/Fox.gltf")) + ":Run " +
+                              quoted(asset("Fox/glTF-Binary/Fox.glb")) + " -o " + quoted(out),
                           dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   outputs.push_back(out);
@@ -214,7 +223,8 @@ TEST(TrackTools, PipesAreDeterministic) {
   const std::string rest =
       " | track-mirror --anim WalkRun --left-right | track-copy --from WalkRun --joints \"b_Tail*\" --to Survey"
       " | track-mirror --anim Survey";
-  const RunResult a = run("cat fox.glb | track-concat --anim Walk --then Run --name WalkRun" + rest + " > a.glb", dir.path());
+  const RunResult a =
+      run("cat fox.glb | track-concat --anim Walk --then Run --name WalkRun" + rest + " > a.glb", dir.path());
   const RunResult b = run("track-concat --anim Walk --then Run --name WalkRun fox.glb" + rest + " > b.glb", dir.path());
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
@@ -265,7 +275,8 @@ TEST(TrackTools, JointsRetimeAndConcatOnlyThoseTracks) {
   }
   for (const char* tool : {"anim-retime --scale 2", "track-concat --anim Walk --then Run"}) {
     fs::remove(dir / "out.glb");
-    const RunResult r = run(std::string(tool) + " --joints \"b_Tail*\" --joints \"b_Wing*\" fox.glb -o out.glb", dir.path());
+    const RunResult r =
+        run(std::string(tool) + " --joints \"b_Tail*\" --joints \"b_Wing*\" fox.glb -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 2) << tool;
     const std::string name = std::string(tool).substr(0, std::string(tool).find(' '));
     EXPECT_TRUE(is_error_line(r.err, name, {"fox.glb: /nodes: ", "--joints: no joint matches 'b_Wing*'"})) << r.err;
@@ -275,9 +286,9 @@ TEST(TrackTools, JointsRetimeAndConcatOnlyThoseTracks) {
 
 TEST(TrackTools, FoxWalkRunCyclePipeline) {
   TempDir dir;
-  const RunResult r = run("sh " ANIM_SOURCE_DIR "/pipelines/fox-walk-run-cycle.sh " +
-                              quoted(asset("Fox/glTF-Binary/Fox.glb")) + " out.glb",
-                          dir.path());
+  const RunResult r = run(
+      "sh " ANIM_SOURCE_DIR "/pipelines/fox-walk-run-cycle.sh " + quoted(asset("Fox/glTF-Binary/Fox.glb")) + " out.glb",
+      dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const RunResult valid = run(kValidator + " out.glb", dir.path());

@@ -100,8 +100,9 @@ TEST(UriPolicy, ImageUriNamingProcEnvironIsRefusedAndNoEnvironFileIsWritten) {
   for (const std::string format : {"gltf", "glb", "embedded"}) {
     const RunResult r = run("anim-retime --format " + format + " in.gltf -o out.gltf", dir.path());
     EXPECT_EQ(r.exit_code, 1) << format << ": " << r.err;
-    EXPECT_TRUE(is_error_line(r.err, "anim-retime", {"in.gltf: /images/0/uri: ", "absolute path '/proc/self/environ'",
-                                                     "--allow-outside-uris"}));
+    EXPECT_TRUE(
+        is_error_line(r.err, "anim-retime",
+                      {"in.gltf: /images/0/uri: ", "absolute path '/proc/self/environ'", "--allow-outside-uris"}));
     EXPECT_EQ(visible_files(dir.path()), (std::vector<std::string>{"in.gltf"})) << format;
   }
   EXPECT_EQ(read_file_text(dir / "in.gltf"), text);
@@ -116,8 +117,9 @@ TEST(UriPolicy, SymlinkLeadingOutOfTheFolderIsRefusedAndOneInsideIsRead) {
   fs::create_symlink(outside / "secret.bin", dir / "scene.bin");
   const RunResult out = run("anim-retime in.gltf -o out.glb", dir.path());
   EXPECT_EQ(out.exit_code, 1) << out.err;
-  EXPECT_TRUE(is_error_line(out.err, "anim-retime", {"in.gltf: /buffers/0/uri: ", "symlink out of the asset's folder",
-                                                     "--allow-outside-uris"}));
+  EXPECT_TRUE(
+      is_error_line(out.err, "anim-retime",
+                    {"in.gltf: /buffers/0/uri: ", "symlink out of the asset's folder", "--allow-outside-uris"}));
   EXPECT_FALSE(fs::exists(dir / "out.glb"));
 
   // A symlinked folder that leads out is caught the same way, as is ".." behind a symlink.
@@ -191,19 +193,22 @@ TEST(UriPolicy, AllowOutsideUrisAcceptsUrisInsideTheNamedFolderOnly) {
 
   // Repeatable; a folder that is not one of them is still refused.
   write_file_text(dir / "models/private.gltf", fixture_with_buffer_uri("../private/scene.bin"));
-  const RunResult other = run("anim-retime --allow-outside-uris shared --allow-outside-uris "
-                              "models models/private.gltf -o out2.glb",
-                              dir.path());
+  const RunResult other =
+      run("anim-retime --allow-outside-uris shared --allow-outside-uris "
+          "models models/private.gltf -o out2.glb",
+          dir.path());
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_TRUE(is_error_line(other.err, "anim-retime", {"leaves the asset's folder"}));
-  const RunResult both = run("anim-retime --allow-outside-uris shared --allow-outside-uris private "
-                             "models/private.gltf -o out2.glb",
-                             dir.path());
+  const RunResult both =
+      run("anim-retime --allow-outside-uris shared --allow-outside-uris private "
+          "models/private.gltf -o out2.glb",
+          dir.path());
   EXPECT_EQ(both.exit_code, 0) << both.err;
 
   // An absolute uri inside a trusted folder is read too.
   write_file_text(dir / "models/abs.gltf", fixture_with_buffer_uri((dir / "shared/scene.bin").string()));
-  const RunResult absolute = run("anim-info --allow-outside-uris " + (dir / "shared").string() + " models/abs.gltf", dir.path());
+  const RunResult absolute =
+      run("anim-info --allow-outside-uris " + (dir / "shared").string() + " models/abs.gltf", dir.path());
   EXPECT_EQ(absolute.exit_code, 0) << absolute.err;
 
   const RunResult missing = run("anim-retime --allow-outside-uris nowhere models/in.gltf -o out3.glb", dir.path());

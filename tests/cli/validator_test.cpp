@@ -57,7 +57,8 @@ Outputs make_outputs(const TempDir& dir, const std::function<Steps(const fs::pat
         if (refusals == Refusals::kNone)
           ADD_FAILURE() << args << " " << asset << ": " << r.err;
         else
-          EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2 || r.exit_code == 4) << args << " " << asset << ": " << r.err;
+          EXPECT_TRUE(r.exit_code == 1 || r.exit_code == 2 || r.exit_code == 4)
+              << args << " " << asset << ": " << r.err;
         EXPECT_FALSE(fs::exists(out)) << args << " " << asset;
       }
     }
@@ -66,7 +67,8 @@ Outputs make_outputs(const TempDir& dir, const std::function<Steps(const fs::pat
 }
 
 Outputs make_outputs(const TempDir& dir, const Steps& steps) {
-  return make_outputs(dir, [&](const fs::path&) { return steps; }, Refusals::kNone);
+  return make_outputs(
+      dir, [&](const fs::path&) { return steps; }, Refusals::kNone);
 }
 
 // One run of the validator over all outputs.
@@ -91,7 +93,8 @@ TEST(Validator, PassThroughOutputsOfEveryAssetHaveZeroErrors) {
 
 // "ROOT TIP" of an asset, as tests/golden/outputs.sh picks them (tests/golden/pick_nodes.py).
 std::pair<std::string, std::string> root_and_tip(const TempDir& dir, const fs::path& asset) {
-  const RunResult r = run("python3 " ANIM_SOURCE_DIR "/tests/golden/pick_nodes.py \"" + asset.string() + "\"", dir.path());
+  const RunResult r =
+      run("python3 " ANIM_SOURCE_DIR "/tests/golden/pick_nodes.py \"" + asset.string() + "\"", dir.path());
   std::istringstream words(r.out);
   std::string root = "0", tip = "0";
   words >> root >> tip;
@@ -110,7 +113,8 @@ TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
         {"fk", "fk-rotate --joint " + root + " --angle 50 --axis 0,1,0"},
         {"fk-model", "fk-rotate --joint " + tip + " --angle 120 --space model --anim 0 --at 0.3"},
         {"ik", "ik-solve --effector " + tip + " --target 0.1,0.2,0.3 --target-space model"},
-        {"ik-anim", "ik-solve --effector " + tip + " --target 0.1,0.5,0.3 --anim 0 --at 0.2 --order tip-first --chain 2"},
+        {"ik-anim",
+         "ik-solve --effector " + tip + " --target 0.1,0.5,0.3 --anim 0 --at 0.2 --order tip-first --chain 2"},
         {"concat", "track-concat --then 0 --gap 0.2"},
         {"interleave", "track-concat --then 0 --interleave --name both"},
         {"copy", "track-copy --from 0 --name copy --joints \"*\""},
@@ -123,7 +127,8 @@ TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
     };
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
-  for (const char* tool : {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix", "bake-skin"})
+  for (const char* tool :
+       {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix", "bake-skin"})
     EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
   expect_valid(dir, outputs.files);
 }

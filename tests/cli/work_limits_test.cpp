@@ -105,8 +105,8 @@ TEST(WorkLimits, GlobOnAMegabyteNameEnds) {
                  "anim-mix", {"no ", many_stars("*b")});
   TempDir dir;
   write_file_text(dir / "input.gltf", megabyte_name_clip().dump());
-  const RunResult r = run("anim-mix --layer \"Turn,joints=" + many_stars("*") + "\" --duration 1 input.gltf -o out.glb",
-                          dir.path());
+  const RunResult r =
+      run("anim-mix --layer \"Turn,joints=" + many_stars("*") + "\" --duration 1 input.gltf -o out.glb", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err.substr(0, 400);
 }
 

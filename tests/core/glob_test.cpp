@@ -29,7 +29,7 @@ TEST(Glob, StarsAndQuestionMarks) {
   EXPECT_FALSE(glob_match("*?", ""));
   EXPECT_FALSE(glob_match("b_Leg*", "a_Leg"));
   EXPECT_FALSE(glob_match("Neck", "neck"));  // case matters
-  EXPECT_FALSE(glob_match("a*a", "a"));  // the two runs may not overlap
+  EXPECT_FALSE(glob_match("a*a", "a"));      // the two runs may not overlap
   EXPECT_FALSE(glob_match("", "a"));
   EXPECT_TRUE(glob_match("", ""));
 }
@@ -88,9 +88,9 @@ struct Lcg {
 // A bracket expression as the documented syntax writes it. (A collating symbol is never directly
 // before a '-]': glibc then skips its byte, a quirk glob_match does not copy.)
 std::string random_bracket(Lcg& rng) {
-  static const std::vector<std::string> kMembers = {"a", "b", "c", "A", "1", "a-c", "b-a", "0-9", "\\]", "\\\\",
-                                                    "\\-", "[:alpha:]", "[:digit:]", "[:upper:]", "[=a=]",
-                                                    "[.b.]c", "!", "^", ":", "[", "*", "?"};
+  static const std::vector<std::string> kMembers = {
+      "a",         "b",         "c",         "A",     "1",      "a-c", "b-a", "0-9", "\\]", "\\\\", "\\-",
+      "[:alpha:]", "[:digit:]", "[:upper:]", "[=a=]", "[.b.]c", "!",   "^",   ":",   "[",   "*",    "?"};
   std::string b = "[";
   if (rng.below(3) == 0) b += rng.below(2) ? "!" : "^";
   if (rng.below(6) == 0) b += "]";
@@ -102,8 +102,8 @@ std::string random_bracket(Lcg& rng) {
 // Patterns of the documented syntax; malformed ones only in the forms glob.h documents (a trailing
 // unterminated '[', a trailing lone backslash).
 std::string random_pattern(Lcg& rng) {
-  static const std::vector<std::string> kPieces = {"a", "b", "c", "A", "1", "*", "*", "?", "]", "!", "^", "-", ":",
-                                                   "\\*", "\\?", "\\[", "\\a", "\\\\"};
+  static const std::vector<std::string> kPieces = {"a", "b", "c", "A", "1",   "*",   "*",   "?",   "]",
+                                                   "!", "^", "-", ":", "\\*", "\\?", "\\[", "\\a", "\\\\"};
   std::string p;
   for (unsigned i = rng.below(8); i > 0; --i)
     p += rng.below(4) == 0 ? random_bracket(rng) : kPieces[rng.below(static_cast<unsigned>(kPieces.size()))];

@@ -122,10 +122,13 @@ const DecodedAttribute* find_attribute(const DecodedMesh& mesh, const std::strin
 std::size_t component_bytes(int component_type) {
   switch (component_type) {
     case kComponentByte:
-    case kComponentUnsignedByte: return 1;
+    case kComponentUnsignedByte:
+      return 1;
     case kComponentShort:
-    case kComponentUnsignedShort: return 2;
-    default: return 4;
+    case kComponentUnsignedShort:
+      return 2;
+    default:
+      return 4;
   }
 }
 
@@ -133,12 +136,18 @@ std::size_t component_bytes(int component_type) {
 double component_value(const DecodedAttribute& a, std::size_t v, int c) {
   const std::size_t e = v * a.components + c;
   switch (a.component_type) {
-    case kComponentByte: return load<std::int8_t>(a.bytes, e);
-    case kComponentUnsignedByte: return load<std::uint8_t>(a.bytes, e);
-    case kComponentShort: return load<std::int16_t>(a.bytes, e);
-    case kComponentUnsignedShort: return load<std::uint16_t>(a.bytes, e);
-    case kComponentUnsignedInt: return load<std::uint32_t>(a.bytes, e);
-    default: return load<float>(a.bytes, e);
+    case kComponentByte:
+      return load<std::int8_t>(a.bytes, e);
+    case kComponentUnsignedByte:
+      return load<std::uint8_t>(a.bytes, e);
+    case kComponentShort:
+      return load<std::int16_t>(a.bytes, e);
+    case kComponentUnsignedShort:
+      return load<std::uint16_t>(a.bytes, e);
+    case kComponentUnsignedInt:
+      return load<std::uint32_t>(a.bytes, e);
+    default:
+      return load<float>(a.bytes, e);
   }
 }
 
@@ -247,8 +256,8 @@ INSTANTIATE_TEST_SUITE_P(Assets, DracoAssetTest,
 
 // ---- round trips of a mesh built in code -------------------------------------------------------
 
-constexpr int kGridSide = 24;           // vertices per side
-constexpr float kGridWidth_m = 2.0f;    // x extent; y is half of it, z a gentle wave
+constexpr int kGridSide = 24;                // vertices per side
+constexpr float kGridWidth_m = 2.0f;         // x extent; y is half of it, z a gentle wave
 const char* const kVertexId = "_VERTEX_ID";  // application attribute that survives reordering
 
 template <typename T>
@@ -470,11 +479,15 @@ TEST_P(DracoRoundTripTest, AssetReencodesToTheSameSurface) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Speeds, DracoRoundTripTest, ::testing::Values(0, 5, 10),
-                         [](const ::testing::TestParamInfo<int>& info) { return "speed" + std::to_string(info.param); });
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "speed" + std::to_string(info.param);
+                         });
 
 // ---- rejection -------------------------------------------------------------------------------
 
-std::vector<std::uint8_t> cesium_man_draco() { return load_asset("CesiumMan/glTF-Draco/CesiumMan.gltf").primitives.at(0).compressed; }
+std::vector<std::uint8_t> cesium_man_draco() {
+  return load_asset("CesiumMan/glTF-Draco/CesiumMan.gltf").primitives.at(0).compressed;
+}
 
 std::vector<DracoAttributeRequest> cesium_man_requests() {
   return load_asset("CesiumMan/glTF-Draco/CesiumMan.gltf").primitives.at(0).requests;

@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "libanim/math/transform.h"
 #include "support/near.h"
@@ -24,11 +24,13 @@ TEST(Fk, EachSpaceComposesTheRotationWithTheStartRotationInThatSpace) {
     const glm::quat local = random_unit(rng), q = random_unit(rng);
     const glm::quat world_before = f.parent_world * local;
     // world: the joint's world rotation becomes q * before
-    EXPECT_TRUE(test::quat_equal_up_to_sign(f.parent_world * turn_local(local, q, RotationSpace::kWorld, f), q * world_before, 1e-5f));
+    EXPECT_TRUE(test::quat_equal_up_to_sign(f.parent_world * turn_local(local, q, RotationSpace::kWorld, f),
+                                            q * world_before, 1e-5f));
     // model: the rotation relative to the model frame becomes q * before
     const glm::quat model_before = glm::inverse(f.model_world) * world_before;
-    EXPECT_TRUE(test::quat_equal_up_to_sign(glm::inverse(f.model_world) * f.parent_world * turn_local(local, q, RotationSpace::kModel, f),
-                                            q * model_before, 1e-5f));
+    EXPECT_TRUE(test::quat_equal_up_to_sign(
+        glm::inverse(f.model_world) * f.parent_world * turn_local(local, q, RotationSpace::kModel, f), q * model_before,
+        1e-5f));
     EXPECT_TRUE(test::quat_equal_up_to_sign(turn_local(local, q, RotationSpace::kParent, f), q * local, 1e-5f));
     EXPECT_TRUE(test::quat_equal_up_to_sign(turn_local(local, q, RotationSpace::kLocal, f), local * q, 1e-5f));
   }

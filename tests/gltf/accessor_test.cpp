@@ -1,4 +1,5 @@
-// Tests for glTF accessor reading and writing: layouts, byteStride, normalised integers, matrix column padding, sparse data, add_float_accessor, the component decoder and accessor_reference.
+// Tests for glTF accessor reading and writing: layouts, byteStride, normalised integers, matrix column padding, sparse
+// data, add_float_accessor, the component decoder and accessor_reference.
 #include "libanim/gltf/accessor.h"
 
 #include <cstdint>
@@ -215,8 +216,8 @@ TEST(Accessor, ReadsUnsignedIntegersAsTheyAre) {
   b.add_accessor(b.add_view({0, 1, 2, 255}), 5121, "SCALAR", 4);
   b.add_accessor(b.add_view(to_bytes(std::vector<std::uint16_t>{0, 65535})), 5123, "SCALAR", 2);
   b.add_accessor(b.add_view(to_bytes(std::vector<std::uint32_t>{4000000000u, 7})), 5125, "SCALAR", 2);
-  b.add_accessor(b.add_view({0, 1, 2, 3, 4, 5, 6, 7}), 5121, "VEC4", 2);              // JOINTS_0
-  b.add_accessor(b.add_view({255, 128}), 5121, "SCALAR", 2, 0, true);                  // normalisation ignored
+  b.add_accessor(b.add_view({0, 1, 2, 3, 4, 5, 6, 7}), 5121, "VEC4", 2);  // JOINTS_0
+  b.add_accessor(b.add_view({255, 128}), 5121, "SCALAR", 2, 0, true);     // normalisation ignored
   ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
   EXPECT_EQ(*read_accessor_uints(doc, 0), (std::vector<std::uint32_t>{0, 1, 2, 255}));
   EXPECT_EQ(*read_accessor_uints(doc, 1), (std::vector<std::uint32_t>{0, 65535}));
@@ -330,7 +331,8 @@ TEST(Accessor, RejectsSparseDataOutsideItsBufferViewAtLoad) {
   add_sparse(values_short, 0, 2, 5121, values_short.add_view({0, 1}),
              values_short.add_view(to_bytes(std::vector<float>{10})));
   EXPECT_TRUE(fails_with(parse_document(values_short.glb(), no_files()), ErrorCode::kBadInput,
-                         "/accessors/0/sparse/values", "sparse values need 2 x 4 bytes from byteOffset 0, but bufferView"));
+                         "/accessors/0/sparse/values",
+                         "sparse values need 2 x 4 bytes from byteOffset 0, but bufferView"));
 }
 
 // sparse.count * 4 bytes wraps to 0 in 64 bits: the size check must not be fooled into reading

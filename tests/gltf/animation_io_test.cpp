@@ -1,10 +1,11 @@
-// Tests for glTF animations <-> Clips: read_clip of every interpolation and path, its rejections, write_clip/append_clip accessor reuse, find/select.
+// Tests for glTF animations <-> Clips: read_clip of every interpolation and path, its rejections,
+// write_clip/append_clip accessor reuse, find/select.
 #include "libanim/gltf/animation_io.h"
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <string>
 #include <vector>
@@ -72,15 +73,14 @@ TEST(ReadClip, ReadsALinearTranslation) {
 }
 
 TEST(ReadClip, ReadsStepScaleAndCubicSplineRotation) {
-  GltfBuilder b = with_animation(
-      Json::parse(R"([{"input": 0, "output": 1, "interpolation": "STEP"},
+  GltfBuilder b = with_animation(Json::parse(R"([{"input": 0, "output": 1, "interpolation": "STEP"},
                       {"input": 0, "output": 2, "interpolation": "CUBICSPLINE"}])"),
-      Json::parse(R"([{"sampler": 1, "target": {"node": 0, "path": "rotation"}},
+                                 Json::parse(R"([{"sampler": 1, "target": {"node": 0, "path": "rotation"}},
                       {"sampler": 0, "target": {"node": 0, "path": "scale"}}])"));
   b.add_floats({0.5f, 1.5f}, "SCALAR", 1, true);
   b.add_floats({1, 1, 1, 2, 2, 2}, "VEC3", 3);
-  const std::vector<float> cubic = {0, 0, 0, 0,  0, 0, 0, 1,  0.1f, 0, 0, 0,   // key 0: in, value, out
-                                    0, 0.2f, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0};    // key 1
+  const std::vector<float> cubic = {0, 0,    0, 0, 0, 0, 0, 1, 0.1f, 0, 0, 0,   // key 0: in, value, out
+                                    0, 0.2f, 0, 0, 0, 1, 0, 0, 0,    0, 0, 0};  // key 1
   b.add_floats(cubic, "VEC4", 4);
   ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
   auto clip = read_clip(doc, 0);
@@ -111,10 +111,11 @@ GltfBuilder morph_weights(const char* interpolation, const std::vector<float>& v
   GltfBuilder b;
   const int position = b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
   const int target = b.add_floats({0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);
-  b.json["meshes"] = Json::array({Json{
-      {"primitives", Json::array({Json{{"attributes", {{"POSITION", position}}},
-                                       {"targets", Json::array({Json{{"POSITION", target}}, Json{{"POSITION", target}}})}}})},
-      {"weights", {0.0, 0.0}}}});
+  b.json["meshes"] = Json::array(
+      {Json{{"primitives",
+             Json::array({Json{{"attributes", {{"POSITION", position}}},
+                               {"targets", Json::array({Json{{"POSITION", target}}, Json{{"POSITION", target}}})}}})},
+            {"weights", {0.0, 0.0}}}});
   b.json["nodes"] = Json::array({Json{{"mesh", 0}}});
   const int input = b.add_floats({0, 1}, "SCALAR", 1, true);
   const int output = b.add_floats(values, "SCALAR", 1);
@@ -188,7 +189,8 @@ TEST(ReadClip, RejectsANaNKeyValue) {
   // ... and read_clip still checks a document edited in memory.
   ANIM_ASSERT_PARSES(doc, move_with(kMoveTimes, kMoveValues).glb(), no_files());
   const Json& view = doc.json["bufferViews"][doc.json["accessors"][1]["bufferView"].get<int>()];
-  const std::size_t at = view.value("byteOffset", std::size_t{0}) + doc.json["accessors"][1].value("byteOffset", std::size_t{0}) + 4 * sizeof(float);
+  const std::size_t at = view.value("byteOffset", std::size_t{0}) +
+                         doc.json["accessors"][1].value("byteOffset", std::size_t{0}) + 4 * sizeof(float);
   std::memcpy(doc.buffers[view["buffer"].get<std::size_t>()].data() + at, &kNaN, sizeof(float));
   EXPECT_TRUE(fails_with(read_clip(doc, 0), ErrorCode::kBadInput, "/accessors/1",
                          "/animations/0/samplers/0: key 1: component 1 of the value is nan"));

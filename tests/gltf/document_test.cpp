@@ -1,4 +1,5 @@
-// Tests for parse_document: .gltf and .glb input, external and embedded data, and one test per rejection (code, JSON pointer, message).
+// Tests for parse_document: .gltf and .glb input, external and embedded data, and one test per rejection (code, JSON
+// pointer, message).
 #include "libanim/gltf/document.h"
 
 #include <string>
@@ -15,9 +16,9 @@ namespace {
 
 using test::animated_node;
 using test::fails_with;
-using test::GltfBuilder;
 using test::glb_of_chunks;
 using test::GlbChunk;
+using test::GltfBuilder;
 using test::kChunkBin;
 using test::kChunkJson;
 using test::memory_files;
@@ -106,7 +107,7 @@ TEST(ParseDocument, LoadsImagesFromFilesAndDataUrisButNotFromUrls) {
 TEST(ParseDocument, RecordsWhatWasUnusedAtLoad) {
   GltfBuilder b = animated_node();
   b.add_floats({7, 8}, "SCALAR", 1);  // accessor 2 and its view 2: referenced by nothing but each other
-  b.add_view({1, 2, 3, 4});            // view 3: referenced by nothing
+  b.add_view({1, 2, 3, 4});           // view 3: referenced by nothing
   ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
   EXPECT_EQ(doc.accessor_used_at_load, (std::vector<bool>{true, true, false}));
   EXPECT_EQ(doc.buffer_view_used_at_load, (std::vector<bool>{true, true, true, false}));
@@ -151,9 +152,9 @@ TEST(ParseDocument, RejectsAGlbTooShortForItsHeader) {
 TEST(ParseDocument, RejectsAGlbWhoseHeaderSaysMoreBytesThanGiven) {
   const Bytes whole = animated_node().glb();
   const Bytes cut(whole.begin(), whole.end() - 8);
-  EXPECT_TRUE(fails_with(parse_document(cut, no_files()), ErrorCode::kBadInput, "",
-                         "truncated GLB: header says " + std::to_string(whole.size()) + " bytes, got " +
-                             std::to_string(cut.size())));
+  EXPECT_TRUE(fails_with(
+      parse_document(cut, no_files()), ErrorCode::kBadInput, "",
+      "truncated GLB: header says " + std::to_string(whole.size()) + " bytes, got " + std::to_string(cut.size())));
 }
 
 TEST(ParseDocument, RejectsAGlbWhoseJsonChunkIsCutOff) {
@@ -182,16 +183,16 @@ TEST(ParseDocument, RejectsAGlbWhoseChunkHeaderIsCutOff) {
 
 TEST(ParseDocument, RejectsGlbVersion1) {
   const Bytes glb = glb_of_chunks({{kChunkJson, text_bytes(R"({"asset":{"version":"2.0"}})"), std::nullopt}}, 1);
-  EXPECT_TRUE(fails_with(parse_document(glb, no_files()), ErrorCode::kUnsupported, "",
-                         "GLB version 1 (only 2 is glTF 2.0)"));
+  EXPECT_TRUE(
+      fails_with(parse_document(glb, no_files()), ErrorCode::kUnsupported, "", "GLB version 1 (only 2 is glTF 2.0)"));
 }
 
 TEST(ParseDocument, RejectsAGlbWhoseFirstChunkIsNotJson) {
   const GltfBuilder b = animated_node();
-  const Bytes glb = glb_of_chunks({{kChunkBin, b.bin, std::nullopt},
-                                   {kChunkJson, text_bytes(b.with_buffer(std::nullopt).dump()), std::nullopt}});
-  EXPECT_TRUE(fails_with(parse_document(glb, no_files()), ErrorCode::kBadInput, "",
-                         "GLB: the first chunk is not JSON"));
+  const Bytes glb = glb_of_chunks(
+      {{kChunkBin, b.bin, std::nullopt}, {kChunkJson, text_bytes(b.with_buffer(std::nullopt).dump()), std::nullopt}});
+  EXPECT_TRUE(
+      fails_with(parse_document(glb, no_files()), ErrorCode::kBadInput, "", "GLB: the first chunk is not JSON"));
 }
 
 TEST(ParseDocument, RejectsInvalidJson) {
@@ -214,10 +215,10 @@ TEST(ParseDocument, RejectsJsonThatIsNotAnObject) {
 }
 
 TEST(ParseDocument, RejectsAMissingAsset) {
-  EXPECT_TRUE(fails_with(parse_text(R"({"nodes": []})"), ErrorCode::kBadInput, "/asset",
-                         "missing required object 'asset'"));
-  EXPECT_TRUE(fails_with(parse_text(R"({"asset": "2.0"})"), ErrorCode::kBadInput, "/asset",
-                         "missing required object 'asset'"));
+  EXPECT_TRUE(
+      fails_with(parse_text(R"({"nodes": []})"), ErrorCode::kBadInput, "/asset", "missing required object 'asset'"));
+  EXPECT_TRUE(
+      fails_with(parse_text(R"({"asset": "2.0"})"), ErrorCode::kBadInput, "/asset", "missing required object 'asset'"));
 }
 
 TEST(ParseDocument, RejectsAMissingAssetVersion) {
@@ -259,8 +260,8 @@ TEST(ParseDocument, ReportsAPropertyOfTheWrongJsonTypeWithItsPointer) {
 TEST(ParseDocument, RejectsABufferWithoutByteLength) {
   Json json = animated_node().with_buffer(make_data_uri("application/octet-stream", animated_node().bin));
   json["buffers"][0].erase("byteLength");
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/buffers/0",
-                         "missing required property 'byteLength'"));
+  EXPECT_TRUE(
+      fails_with(parse_json(json), ErrorCode::kBadInput, "/buffers/0", "missing required property 'byteLength'"));
 }
 
 TEST(ParseDocument, RejectsANegativeByteLength) {
@@ -274,18 +275,18 @@ TEST(ParseDocument, RejectsABufferShorterThanItsByteLength) {
   const GltfBuilder b = animated_node();
   Json json = b.with_buffer(make_data_uri("application/octet-stream", b.bin));
   json["buffers"][0]["byteLength"] = b.bin.size() + 1;
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/buffers/0",
-                         "buffer holds " + std::to_string(b.bin.size()) + " bytes but byteLength is " +
-                             std::to_string(b.bin.size() + 1)));
+  EXPECT_TRUE(fails_with(
+      parse_json(json), ErrorCode::kBadInput, "/buffers/0",
+      "buffer holds " + std::to_string(b.bin.size()) + " bytes but byteLength is " + std::to_string(b.bin.size() + 1)));
 }
 
 TEST(ParseDocument, RejectsAGlbBinChunkShorterThanTheBuffer) {
   const GltfBuilder b = animated_node();
   Json json = b.with_buffer(std::nullopt);
   json["buffers"][0]["byteLength"] = b.bin.size() + 8;
-  EXPECT_TRUE(fails_with(parse_document(test::make_glb(json, b.bin), no_files()), ErrorCode::kBadInput, "/buffers/0",
-                         "buffer holds " + std::to_string(b.bin.size()) + " bytes but byteLength is " +
-                             std::to_string(b.bin.size() + 8)));
+  EXPECT_TRUE(fails_with(
+      parse_document(test::make_glb(json, b.bin), no_files()), ErrorCode::kBadInput, "/buffers/0",
+      "buffer holds " + std::to_string(b.bin.size()) + " bytes but byteLength is " + std::to_string(b.bin.size() + 8)));
 }
 
 TEST(ParseDocument, RejectsAMissingBinFileWithTheReadersError) {
@@ -331,8 +332,8 @@ TEST(ParseDocument, RejectsABufferWithoutUriOutsideAGlb) {
 
 Json one_view(std::size_t offset, std::size_t length, std::size_t buffer_bytes = 16) {
   Json json = {{"asset", {{"version", "2.0"}}}};
-  json["buffers"] = Json::array({Json{{"uri", make_data_uri("application/octet-stream", Bytes(buffer_bytes, 1))},
-                                      {"byteLength", buffer_bytes}}});
+  json["buffers"] = Json::array(
+      {Json{{"uri", make_data_uri("application/octet-stream", Bytes(buffer_bytes, 1))}, {"byteLength", buffer_bytes}}});
   json["bufferViews"] = Json::array({Json{{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}}});
   return json;
 }
@@ -353,8 +354,8 @@ TEST(ParseDocument, RejectsABufferViewOfAMissingBuffer) {
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/bufferViews/0/buffer",
                          "'buffer' 1 is out of range (1 buffers)"));
   json["bufferViews"][0].erase("buffer");
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/bufferViews/0",
-                         "missing required property 'buffer'"));
+  EXPECT_TRUE(
+      fails_with(parse_json(json), ErrorCode::kBadInput, "/bufferViews/0", "missing required property 'buffer'"));
 }
 
 TEST(ParseDocument, RejectsABadByteStride) {
@@ -429,15 +430,15 @@ TEST(ParseDocument, RejectsAnAccessorOfUnknownType) {
 TEST(ParseDocument, RejectsAnAccessorOfUnknownComponentType) {
   Json json = one_accessor("SCALAR", 1, 4);
   json["accessors"][0]["componentType"] = 5124;
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/componentType",
-                         "unknown componentType"));
+  EXPECT_TRUE(
+      fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/componentType", "unknown componentType"));
 }
 
 TEST(ParseDocument, RejectsAnAccessorWithoutTypeOrComponentType) {
   Json json = one_accessor("SCALAR", 1, 4);
   json["accessors"][0].erase("componentType");
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0",
-                         "missing required property 'componentType'"));
+  EXPECT_TRUE(
+      fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0", "missing required property 'componentType'"));
   json = one_accessor("SCALAR", 1, 4);
   json["accessors"][0]["type"] = 1;
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0", "missing required property 'type'"));
@@ -464,21 +465,20 @@ TEST(ParseDocument, RejectsABufferViewIndexOutOfRange) {
 TEST(ParseDocument, RejectsSparseWithoutIndices) {
   Json json = one_accessor("SCALAR", 1, 4);
   json["accessors"][0]["sparse"] = {{"count", 1}, {"values", {{"bufferView", 0}}}};
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse/indices",
-                         "missing sparse.indices"));
+  EXPECT_TRUE(
+      fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse/indices", "missing sparse.indices"));
 }
 
 TEST(ParseDocument, RejectsSparseValuesInAMissingBufferView) {
   Json json = one_accessor("SCALAR", 1, 4);
-  json["accessors"][0]["sparse"] = {{"count", 1},
-                                    {"indices", {{"bufferView", 0}, {"componentType", 5121}}},
-                                    {"values", {{"bufferView", 2}}}};
+  json["accessors"][0]["sparse"] = {
+      {"count", 1}, {"indices", {{"bufferView", 0}, {"componentType", 5121}}}, {"values", {{"bufferView", 2}}}};
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse/values/bufferView",
                          "'bufferView' 2 is out of range (1 bufferViews)"));
   json["accessors"][0]["sparse"]["values"]["bufferView"] = 0;
   json["accessors"][0]["sparse"].erase("count");
-  EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse",
-                         "missing required property 'count'"));
+  EXPECT_TRUE(
+      fails_with(parse_json(json), ErrorCode::kBadInput, "/accessors/0/sparse", "missing required property 'count'"));
 }
 
 // ---- images and Draco ----
@@ -504,8 +504,9 @@ TEST(ParseDocument, RejectsADracoPrimitiveInAMissingBufferView) {
   Json json = one_view(0, 4);
   json["meshes"] = Json::array({Json{
       {"primitives",
-       Json::array({Json{{"attributes", Json::object()},
-                         {"extensions", {{"KHR_draco_mesh_compression", {{"bufferView", 1}, {"attributes", Json::object()}}}}}}})}}});
+       Json::array({Json{
+           {"attributes", Json::object()},
+           {"extensions", {{"KHR_draco_mesh_compression", {{"bufferView", 1}, {"attributes", Json::object()}}}}}}})}}});
   EXPECT_TRUE(fails_with(parse_json(json), ErrorCode::kBadInput,
                          "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/bufferView",
                          "'bufferView' 1 is out of range (1 bufferViews)"));

@@ -1,6 +1,6 @@
-// Test helpers for the glTF tests: glTF documents and GLB containers built in code, in-memory URI readers, error checks.
-// Invariant: GltfBuilder keeps every bufferView of its one buffer 4-byte aligned and omits byteOffset 0,
-// the layout write_document produces, so a parsed-then-written builder document keeps its JSON unchanged.
+// Test helpers for the glTF tests: glTF documents and GLB containers built in code, in-memory URI readers, error
+// checks. Invariant: GltfBuilder keeps every bufferView of its one buffer 4-byte aligned and omits byteOffset 0, the
+// layout write_document produces, so a parsed-then-written builder document keeps its JSON unchanged.
 #pragma once
 
 #include <algorithm>
@@ -153,9 +153,7 @@ struct GltfBuilder {
     return out;
   }
   Bytes glb() const { return make_glb(with_buffer(std::nullopt), bin); }
-  Bytes embedded() const {
-    return text_bytes(with_buffer(make_data_uri("application/octet-stream", bin)).dump());
-  }
+  Bytes embedded() const { return text_bytes(with_buffer(make_data_uri("application/octet-stream", bin)).dump()); }
   Bytes gltf(const std::string& bin_uri) const { return text_bytes(with_buffer(bin_uri).dump()); }
 };
 
@@ -170,10 +168,10 @@ inline GltfBuilder animated_node() {
   b.json["nodes"] = Json::array({Json{{"name", "Cube"}}});
   const int input = b.add_floats(kMoveTimes, "SCALAR", 1, true);
   const int output = b.add_floats(kMoveValues, "VEC3", 3);
-  b.json["animations"] = Json::array({Json{
-      {"name", "Move"},
-      {"channels", Json::array({Json{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}})},
-      {"samplers", Json::array({Json{{"input", input}, {"output", output}}})}}});
+  b.json["animations"] = Json::array(
+      {Json{{"name", "Move"},
+            {"channels", Json::array({Json{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}})},
+            {"samplers", Json::array({Json{{"input", input}, {"output", output}}})}}});
   return b;
 }
 
@@ -209,16 +207,16 @@ template <typename T>
   if (result) return ::testing::AssertionFailure() << "succeeded, expected an error at '" << pointer << "'";
   const Error& e = result.error();
   if (e.code != code || e.pointer != pointer || e.message.find(message_part) == std::string::npos)
-    return ::testing::AssertionFailure() << "got code " << static_cast<int>(e.code) << " at '" << e.pointer << "': "
-                                         << e.message << "\nexpected code " << static_cast<int>(code) << " at '"
-                                         << pointer << "' with a message holding '" << message_part << "'";
+    return ::testing::AssertionFailure() << "got code " << static_cast<int>(e.code) << " at '" << e.pointer
+                                         << "': " << e.message << "\nexpected code " << static_cast<int>(code)
+                                         << " at '" << pointer << "' with a message holding '" << message_part << "'";
   return ::testing::AssertionSuccess();
 }
 
 }  // namespace anim::test
 
 // Parses `bytes` into a Document named `var`, failing the test (with the error) when parsing fails.
-#define ANIM_ASSERT_PARSES(var, bytes, reader)                                                   \
-  auto var##_parsed = ::anim::parse_document((bytes), (reader));                                 \
+#define ANIM_ASSERT_PARSES(var, bytes, reader)                                                       \
+  auto var##_parsed = ::anim::parse_document((bytes), (reader));                                     \
   ASSERT_TRUE(var##_parsed) << var##_parsed.error().pointer << ": " << var##_parsed.error().message; \
   ::anim::Document& var = *var##_parsed

@@ -14,7 +14,8 @@ Document with_nodes(Json nodes) {
 }
 
 TEST(NodeNames, FindNodeTakesANameOrAnIndexWhenNoNodeHasThatName) {
-  const Document doc = with_nodes(Json::array({{{"name", "Hip"}}, Json::object(), {{"name", "1"}}, {{"name", 7}}, {{"name", "Hip"}}}));
+  const Document doc =
+      with_nodes(Json::array({{{"name", "Hip"}}, Json::object(), {{"name", "1"}}, {{"name", 7}}, {{"name", "Hip"}}}));
   EXPECT_EQ(*find_node(doc, "Hip", "--joint"), 0);  // the first of repeated names
   EXPECT_EQ(*find_node(doc, "1", "--joint"), 2);    // a node named "1" wins over node 1
   EXPECT_EQ(*find_node(doc, "3", "--joint"), 3);    // a non-string name counts as none
@@ -25,12 +26,14 @@ TEST(NodeNames, FindNodeTakesANameOrAnIndexWhenNoNodeHasThatName) {
     ASSERT_FALSE(r.has_value()) << bad;
     EXPECT_EQ(r.error().code, ErrorCode::kUsage);
     EXPECT_EQ(r.error().pointer, "/nodes");
-    EXPECT_EQ(r.error().message, "--joint: no node named '" + std::string(bad) + "' (and " + bad + " is not a node index: 5 nodes)");
+    EXPECT_EQ(r.error().message,
+              "--joint: no node named '" + std::string(bad) + "' (and " + bad + " is not a node index: 5 nodes)");
   }
 }
 
 TEST(NodeNames, PatternsAreGlobsOnNamesOrAnIndex) {
-  const Document doc = with_nodes(Json::array({{{"name", "Arm_L"}}, {{"name", "Arm_R"}}, Json::object(), {{"name", "0"}}}));
+  const Document doc =
+      with_nodes(Json::array({{{"name", "Arm_L"}}, {{"name", "Arm_R"}}, Json::object(), {{"name", "0"}}}));
   EXPECT_EQ(match_nodes(doc, "Arm_*"), (std::vector<int>{0, 1}));
   EXPECT_EQ(match_nodes(doc, "2"), (std::vector<int>{2}));
   EXPECT_EQ(match_nodes(doc, "0"), (std::vector<int>{3}));  // the name "0", not node 0
@@ -42,7 +45,8 @@ TEST(NodeNames, PatternsAreGlobsOnNamesOrAnIndex) {
 }
 
 TEST(NodeNames, LabelsQuoteNamesAndNumberUnnamedNodes) {
-  const Document doc = with_nodes(Json::array({{{"name", "Hip"}}, Json::object(), {{"name", ""}}, {{"name", false}}, 5}));
+  const Document doc =
+      with_nodes(Json::array({{{"name", "Hip"}}, Json::object(), {{"name", ""}}, {{"name", false}}, 5}));
   EXPECT_EQ(node_label(doc, 0), "'Hip'");
   EXPECT_EQ(node_label(doc, 1), "node 1");
   EXPECT_EQ(node_label(doc, 2), "node 2");
@@ -55,7 +59,8 @@ TEST(NodeNames, LabelsQuoteNamesAndNumberUnnamedNodes) {
 TEST(NodeNames, OnlyPlainDecimalNumbersAreIndices) {
   EXPECT_EQ(parse_node_index("0"), 0);
   EXPECT_EQ(parse_node_index("123456789"), 123456789);
-  for (const char* bad : {"", "-0", "1.0", "0x10", "1e3", "1 ", "1234567890"}) EXPECT_FALSE(parse_node_index(bad).has_value()) << bad;
+  for (const char* bad : {"", "-0", "1.0", "0x10", "1e3", "1 ", "1234567890"})
+    EXPECT_FALSE(parse_node_index(bad).has_value()) << bad;
 }
 
 }  // namespace

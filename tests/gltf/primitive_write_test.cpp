@@ -33,10 +33,11 @@ Triangle triangle() {
   t.doc.json["accessors"].push_back(
       Json{{"bufferView", view}, {"componentType", kComponentUnsignedByte}, {"count", 3}, {"type", "SCALAR"}});
   const int indices = static_cast<int>(t.doc.json["accessors"].size() - 1);
-  t.original = Json{{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv}, {"WEIGHTS_0", weights}, {"JOINTS_0", weights}}},
-                    {"indices", indices},
-                    {"material", 3},
-                    {"targets", Json::array({Json{{"POSITION", position}}})}};
+  t.original =
+      Json{{"attributes", {{"POSITION", position}, {"TEXCOORD_0", uv}, {"WEIGHTS_0", weights}, {"JOINTS_0", weights}}},
+           {"indices", indices},
+           {"material", 3},
+           {"targets", Json::array({Json{{"POSITION", position}}})}};
   t.data.vertex_count = 3;
   t.data.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   t.moved.positions = {0, 0, 1, 1, 0, 1, 0, 1, 1};

@@ -14,12 +14,13 @@ Json channel(int sampler, int node, const char* path) {
 }
 
 TEST(RemoveWeightChannels, DropsTheChannelsOfTheGivenNodesAndRenumbersSamplers) {
-  Json json = {{"animations",
-                Json::array({Json{{"channels", Json::array({channel(0, 0, "weights"), channel(1, 1, "translation"),
-                                                            channel(2, 1, "weights")})},
-                                  {"samplers", Json::array({Json{{"input", 0}}, Json{{"input", 1}}, Json{{"input", 2}}})}},
-                             Json{{"channels", Json::array({channel(0, 0, "weights")})},
-                                  {"samplers", Json::array({Json{{"input", 3}}})}}})}};
+  Json json = {
+      {"animations",
+       Json::array({Json{{"channels", Json::array({channel(0, 0, "weights"), channel(1, 1, "translation"),
+                                                   channel(2, 1, "weights")})},
+                         {"samplers", Json::array({Json{{"input", 0}}, Json{{"input", 1}}, Json{{"input", 2}}})}},
+                    Json{{"channels", Json::array({channel(0, 0, "weights")})},
+                         {"samplers", Json::array({Json{{"input", 3}}})}}})}};
   remove_weight_channels(json, {1, 0});
   ASSERT_EQ(json["animations"].size(), 1u) << "an animation left without channels is dropped";
   const Json& a = json["animations"][0];
@@ -41,8 +42,9 @@ TEST(RemoveWeightChannels, LeavesAnimationsWithoutSuchChannelsAsTheyAre) {
 }
 
 TEST(RemoveOrphanedSkins, DropsOnlySkinsThatLostTheirUsers) {
-  Json json = {{"nodes", Json::array({Json{{"mesh", 0}}, Json{{"mesh", 0}, {"skin", 2}}})},
-               {"skins", Json::array({Json{{"name", "baked"}}, Json{{"name", "unused before"}}, Json{{"name", "kept"}}})}};
+  Json json = {
+      {"nodes", Json::array({Json{{"mesh", 0}}, Json{{"mesh", 0}, {"skin", 2}}})},
+      {"skins", Json::array({Json{{"name", "baked"}}, Json{{"name", "unused before"}}, Json{{"name", "kept"}}})}};
   remove_orphaned_skins(json, {1, 0, 1});
   EXPECT_EQ(json["skins"], Json::array({Json{{"name", "unused before"}}, Json{{"name", "kept"}}}));
   EXPECT_EQ(json["nodes"][1]["skin"], 1) << "renumbered";

@@ -1,4 +1,5 @@
-// Tests for the glTF node hierarchy: parents, local and world matrices against hand-computed products, skeletons from skins and subtrees, rejections.
+// Tests for the glTF node hierarchy: parents, local and world matrices against hand-computed products, skeletons from
+// skins and subtrees, rejections.
 #include "libanim/gltf/scene_io.h"
 
 #include <algorithm>
@@ -72,10 +73,10 @@ TEST(WorldMatrices, AreTheProductsOfTheLocalMatricesAlongTheChain) {
   ASSERT_EQ(world.size(), 4u);
   // world0 = T(1,2,3); world1 = T(1,2,3) R S; world2 = world1 T(1,0,0): origin (1,2,3) + R (2,0,0) = (1,4,3).
   EXPECT_TRUE(mat_near(world[0], columns({1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {1, 2, 3, 1}), 0.0f));
-  EXPECT_TRUE(mat_near(world[1], columns({0, 2, 0, 0}, {-2, 0, 0, 0}, {0, 0, 2, 0}, {1, 2, 3, 1}),
-                       kPositionTolerance_m));
-  EXPECT_TRUE(mat_near(world[2], columns({0, 2, 0, 0}, {-2, 0, 0, 0}, {0, 0, 2, 0}, {1, 4, 3, 1}),
-                       kPositionTolerance_m));
+  EXPECT_TRUE(
+      mat_near(world[1], columns({0, 2, 0, 0}, {-2, 0, 0, 0}, {0, 0, 2, 0}, {1, 2, 3, 1}), kPositionTolerance_m));
+  EXPECT_TRUE(
+      mat_near(world[2], columns({0, 2, 0, 0}, {-2, 0, 0, 0}, {0, 0, 2, 0}, {1, 4, 3, 1}), kPositionTolerance_m));
   EXPECT_TRUE(mat_near(world[3], glm::mat4(1.0f), 0.0f));
 }
 
@@ -90,8 +91,8 @@ TEST(WorldMatrices, MultiplyMatricesUnderNonUniformScale) {
   const auto world = world_matrices(*tree);
   // A = R S: columns (0,2,0), (-1,0,0), (0,0,1). B = T R: columns (0,1,0), (-1,0,0), (0,0,1), (1,0,0).
   // A B: columns A(0,1,0) = (-1,0,0), A(-1,0,0) = (0,-2,0), (0,0,1), origin A(1,0,0) = (0,2,0).
-  EXPECT_TRUE(mat_near(world[1], columns({-1, 0, 0, 0}, {0, -2, 0, 0}, {0, 0, 1, 0}, {0, 2, 0, 1}),
-                       kPositionTolerance_m));
+  EXPECT_TRUE(
+      mat_near(world[1], columns({-1, 0, 0, 0}, {0, -2, 0, 0}, {0, 0, 1, 0}, {0, 2, 0, 1}), kPositionTolerance_m));
 }
 
 TEST(WorldMatrices, DoNotDependOnTheOrderOfNodes) {
@@ -132,20 +133,20 @@ TEST(ReadNodeTree, TakesANodeMatrixExactlyAndDecomposesIt) {
 // ---- read_node_tree rejections ----
 
 TEST(ReadNodeTree, RejectsAChildOutOfRange) {
-  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [1, 2]}, {}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/children/1", "node 2 is out of range (2 nodes)"));
-  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{}, {"children": [-1]}])"))),
-                         ErrorCode::kBadInput, "/nodes/1/children/0", "must be a node index, not -1"));
-  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": ["1"]}, {}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/children/0", "must be a node index, not a string"));
+  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [1, 2]}, {}])"))), ErrorCode::kBadInput,
+                         "/nodes/0/children/1", "node 2 is out of range (2 nodes)"));
+  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{}, {"children": [-1]}])"))), ErrorCode::kBadInput,
+                         "/nodes/1/children/0", "must be a node index, not -1"));
+  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": ["1"]}, {}])"))), ErrorCode::kBadInput,
+                         "/nodes/0/children/0", "must be a node index, not a string"));
 }
 
 TEST(ReadNodeTree, RejectsANodeWithTwoParents) {
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [2]}, {"children": [2]}, {}])"))),
                          ErrorCode::kBadInput, "/nodes/1/children/0", "node 2 has two parents"));
   // The same child twice in one list.
-  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [1, 1]}, {}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/children/1", "node 1 is listed twice"));
+  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"children": [1, 1]}, {}])"))), ErrorCode::kBadInput,
+                         "/nodes/0/children/1", "node 1 is listed twice"));
 }
 
 TEST(ReadNodeTree, RejectsANodeThatIsItsOwnChild) {
@@ -173,8 +174,8 @@ TEST(ReadNodeTree, RejectsANonFiniteTranslation) {
 }
 
 TEST(ReadNodeTree, RejectsOtherMalformedTransforms) {
-  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"translation": [1, 2]}])"))),
-                         ErrorCode::kBadInput, "/nodes/0/translation", "'translation' must be an array of 3 numbers"));
+  EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"translation": [1, 2]}])"))), ErrorCode::kBadInput,
+                         "/nodes/0/translation", "'translation' must be an array of 3 numbers"));
   EXPECT_TRUE(fails_with(read_node_tree(with_nodes(Json::parse(R"([{"rotation": [0, 0, 0, "1"]}])"))),
                          ErrorCode::kBadInput, "/nodes/0/rotation/3",
                          "'rotation' holds a value that is not a finite number"));
@@ -249,8 +250,8 @@ TEST(SkeletonFromSkin, FoldsNodesBetweenJointsIntoTheRestTransform) {
   EXPECT_TRUE(mat_near(skeleton->root_parent, glm::mat4(1.0f), 0.0f));
   // Knee relative to Hip: R(90 about z) * T(0, 2, 0) = translation (-2, 0, 0) with that rotation.
   EXPECT_TRUE(vec_near(skeleton->rest_local[1].translation, {-2, 0, 0}, kPositionTolerance_m));
-  EXPECT_TRUE(quat_equal_up_to_sign(skeleton->rest_local[1].rotation, glm::quat(kHalfSqrt2, 0, 0, kHalfSqrt2),
-                                    kUnitTolerance));
+  EXPECT_TRUE(
+      quat_equal_up_to_sign(skeleton->rest_local[1].rotation, glm::quat(kHalfSqrt2, 0, 0, kHalfSqrt2), kUnitTolerance));
 }
 
 // skeleton.h: world = root_parent * model. With two roots under different parents one root_parent
@@ -284,8 +285,8 @@ TEST(SkeletonFromSkin, RejectsBadJointLists) {
                          "joint is not a node of this file"));
   EXPECT_TRUE(fails_with(skeleton_from_skin(doc, *tree, 1), ErrorCode::kBadInput, "/skins/1",
                          "a skin needs a non-empty 'joints' array"));
-  EXPECT_TRUE(fails_with(skeleton_from_skin(doc, *tree, 2), ErrorCode::kBadInput, "/skins/2/joints",
-                         "node 1 is listed twice"));
+  EXPECT_TRUE(
+      fails_with(skeleton_from_skin(doc, *tree, 2), ErrorCode::kBadInput, "/skins/2/joints", "node 1 is listed twice"));
   EXPECT_TRUE(fails_with(skeleton_from_skin(doc, *tree, 3), ErrorCode::kBadInput, "/skins/3",
                          "a skin needs a non-empty 'joints' array"));
 }

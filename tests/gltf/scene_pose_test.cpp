@@ -42,8 +42,9 @@ TEST(MorphWeightsAt, AStoredWeightBeyondFloatIsBadInput) {
 
 TEST(PoseScene, WithoutAClipIsTheRestPose) {
   Document doc;
-  doc.json = Json{{"asset", {{"version", "2.0"}}},
-                  {"nodes", Json::array({Json{{"translation", {1, 2, 3}}, {"children", {1}}}, Json{{"translation", {0, 1, 0}}}})}};
+  doc.json = Json{
+      {"asset", {{"version", "2.0"}}},
+      {"nodes", Json::array({Json{{"translation", {1, 2, 3}}, {"children", {1}}}, Json{{"translation", {0, 1, 0}}}})}};
   auto tree = read_node_tree(doc);
   ASSERT_TRUE(tree) << tree.error().message;
   const ScenePose p = pose_scene(*tree, nullptr, 0.0f);

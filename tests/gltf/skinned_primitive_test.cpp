@@ -17,8 +17,8 @@ using test::fails_with;
 
 int add_joints(Document& doc, const std::vector<std::uint8_t>& joints) {
   const int view = add_buffer_view(doc, joints);
-  doc.json["accessors"].push_back(
-      Json{{"bufferView", view}, {"componentType", kComponentUnsignedByte}, {"count", joints.size() / 4}, {"type", "VEC4"}});
+  doc.json["accessors"].push_back(Json{
+      {"bufferView", view}, {"componentType", kComponentUnsignedByte}, {"count", joints.size() / 4}, {"type", "VEC4"}});
   return static_cast<int>(doc.json["accessors"].size() - 1);
 }
 
@@ -34,9 +34,10 @@ Document skinned_doc() {
   const int target = add_float_accessor(doc, std::vector<float>{0, 1, 0, 0, 2, 0}, "VEC3", true);
   const int ibm = add_float_accessor(doc, std::vector<float>(32, 1.0f), "MAT4", false);
   doc.json["meshes"] = Json::array({Json{
-      {"primitives", Json::array({Json{{"attributes", {{"POSITION", position}, {"NORMAL", normal},
-                                                       {"JOINTS_0", joints}, {"WEIGHTS_0", weights}}},
-                                       {"targets", Json::array({Json{{"POSITION", target}}})}}})}}});
+      {"primitives",
+       Json::array({Json{
+           {"attributes", {{"POSITION", position}, {"NORMAL", normal}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}}},
+           {"targets", Json::array({Json{{"POSITION", target}}})}}})}}});
   doc.json["skins"] = Json::array({Json{{"joints", {0, 1}}, {"inverseBindMatrices", ibm}}});
   return doc;
 }
@@ -112,7 +113,8 @@ TEST(ReadSkinnedPrimitive, RejectsEachMalformedPrimitiveNamingWhere) {
        at + "/attributes/JOINTS_0", "JOINTS_0 names accessor 99"},
       {[](Document& d) { d.json["accessors"][3]["count"] = 1; }, ErrorCode::kBadInput, at + "/attributes/JOINTS_0",
        "JOINTS_0 must hold 4 joints per vertex"},
-      {[](Document& d) { primitive(d)["targets"] = 1; }, ErrorCode::kBadInput, at + "/targets", "'targets' must be an array"},
+      {[](Document& d) { primitive(d)["targets"] = 1; }, ErrorCode::kBadInput, at + "/targets",
+       "'targets' must be an array"},
       {[](Document& d) { primitive(d)["targets"][0] = 1; }, ErrorCode::kBadInput, at + "/targets/0",
        "a morph target must be an object"},
       {[](Document& d) { primitive(d)["targets"][0]["POSITION"] = 2; }, ErrorCode::kBadInput,

@@ -61,7 +61,7 @@ TEST(Base64, DecodesUnpaddedText) {
 TEST(Base64, RejectsCharactersOutsideTheAlphabet) {
   EXPECT_FALSE(base64_decode("Zm9v!A==").has_value());
   EXPECT_FALSE(base64_decode("Zm 9v").has_value());
-  EXPECT_FALSE(base64_decode("-_-_").has_value());  // the URL-safe alphabet is not glTF's
+  EXPECT_FALSE(base64_decode("-_-_").has_value());      // the URL-safe alphabet is not glTF's
   EXPECT_FALSE(base64_decode("Zg==Zg==").has_value());  // padding in the middle
 }
 
@@ -90,9 +90,9 @@ TEST(DataUri, DecodesABase64Payload) {
 }
 
 TEST(DataUri, RejectsMalformedUris) {
-  EXPECT_FALSE(decode_data_uri("buffer.bin").has_value());                          // not a data URI
+  EXPECT_FALSE(decode_data_uri("buffer.bin").has_value());                            // not a data URI
   EXPECT_FALSE(decode_data_uri("data:application/octet-stream;base64").has_value());  // no comma
-  EXPECT_FALSE(decode_data_uri("data:text/plain,hello").has_value());               // not base64
+  EXPECT_FALSE(decode_data_uri("data:text/plain,hello").has_value());                 // not base64
   EXPECT_FALSE(decode_data_uri("data:text/plain;charset=utf-8,hello").has_value());
   EXPECT_FALSE(decode_data_uri("data:application/octet-stream;base64,@@@@").has_value());
 }
@@ -181,7 +181,7 @@ TEST(UriFilePath, DecodesAndDropsDotAndEmptySegments) {
   EXPECT_EQ(file_path_ok("textures//a.png"), "textures/a.png");
   EXPECT_EQ(file_path_ok("a%2Fb.bin"), "a/b.bin");  // an encoded slash is a slash once decoded
   EXPECT_EQ(file_path_ok("dir/"), "dir");
-  EXPECT_EQ(file_path_ok("a%3Ab.bin"), "a:b.bin");  // a colon after decoding is part of the name
+  EXPECT_EQ(file_path_ok("a%3Ab.bin"), "a:b.bin");        // a colon after decoding is part of the name
   EXPECT_EQ(file_path_ok("sub/x:y.bin"), "sub/x:y.bin");  // a colon after a slash is no scheme
 }
 
@@ -258,8 +258,8 @@ TEST(PathIsInside, RefusesEscapesSiblingsAndMixedKinds) {
   EXPECT_FALSE(path_is_inside("../a.bin", ""));
   EXPECT_FALSE(path_is_inside("a/../../b", "."));
   EXPECT_FALSE(path_is_inside("../../y", ".."));
-  EXPECT_FALSE(path_is_inside("/etc/passwd", ""));   // absolute path, relative root
-  EXPECT_FALSE(path_is_inside("etc/passwd", "/"));   // relative path, absolute root
+  EXPECT_FALSE(path_is_inside("/etc/passwd", ""));  // absolute path, relative root
+  EXPECT_FALSE(path_is_inside("etc/passwd", "/"));  // relative path, absolute root
 }
 
 TEST(ImageMime, SniffsTheLeadingBytes) {

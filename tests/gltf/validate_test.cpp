@@ -37,34 +37,34 @@ GltfBuilder full_document() {
   GltfBuilder b;
   b.json["scene"] = 0;
   b.json["scenes"] = Json::array({Json{{"nodes", {0, 2}}}});
-  b.json["nodes"] = Json::array({Json{{"name", "Root"}, {"children", {1}}},
-                                 Json{{"name", "Arm"}, {"rotation", {0, 0, 0, 1}}},
-                                 Json{{"name", "Body"}, {"mesh", 0}, {"skin", 0}, {"weights", {0.5}}}});
-  b.add_floats({0.0f, 1.0f}, "SCALAR", 1, true);                    // 0
-  b.add_floats({0, 0, 0, 1, 0, 0.7071f, 0, 0.7071f}, "VEC4", 4);    // 1
-  b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);       // 2
+  b.json["nodes"] =
+      Json::array({Json{{"name", "Root"}, {"children", {1}}}, Json{{"name", "Arm"}, {"rotation", {0, 0, 0, 1}}},
+                   Json{{"name", "Body"}, {"mesh", 0}, {"skin", 0}, {"weights", {0.5}}}});
+  b.add_floats({0.0f, 1.0f}, "SCALAR", 1, true);                  // 0
+  b.add_floats({0, 0, 0, 1, 0, 0.7071f, 0, 0.7071f}, "VEC4", 4);  // 1
+  b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);     // 2
   const std::vector<std::uint8_t> joints{0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0};
-  b.add_accessor(b.add_view(joints), kUByte, "VEC4", 3);          // 3
+  b.add_accessor(b.add_view(joints), kUByte, "VEC4", 3);                // 3
   b.add_floats({1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 1, 0, 0, 0}, "VEC4", 4);  // 4
   const std::vector<std::uint16_t> indices{0, 1, 2};
   b.add_accessor(b.add_view(to_bytes(indices)), kUShort, "SCALAR", 3);  // 5
-  b.add_floats({0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);             // 6
+  b.add_floats({0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);                 // 6
   std::vector<float> ibm(32, 0.0f);
   for (int m = 0; m < 2; ++m)
     for (int d = 0; d < 4; ++d) ibm[m * 16 + d * 5] = 1.0f;
-  b.add_floats(ibm, "MAT4", 16);                                     // 7
-  b.add_floats({0.0f, 1.0f}, "SCALAR", 1);                           // 8
-  b.json["meshes"] = Json::array({Json{
-      {"primitives", Json::array({Json{{"attributes", {{"POSITION", 2}, {"JOINTS_0", 3}, {"WEIGHTS_0", 4}}},
-                                       {"indices", 5},
-                                       {"targets", Json::array({Json{{"POSITION", 6}}})}}})},
-      {"weights", {0.0}}}});
+  b.add_floats(ibm, "MAT4", 16);            // 7
+  b.add_floats({0.0f, 1.0f}, "SCALAR", 1);  // 8
+  b.json["meshes"] = Json::array(
+      {Json{{"primitives", Json::array({Json{{"attributes", {{"POSITION", 2}, {"JOINTS_0", 3}, {"WEIGHTS_0", 4}}},
+                                             {"indices", 5},
+                                             {"targets", Json::array({Json{{"POSITION", 6}}})}}})},
+            {"weights", {0.0}}}});
   b.json["skins"] = Json::array({Json{{"joints", {0, 1}}, {"inverseBindMatrices", 7}}});
-  b.json["animations"] = Json::array({Json{
-      {"name", "Turn"},
-      {"channels", Json::array({Json{{"sampler", 0}, {"target", {{"node", 1}, {"path", "rotation"}}}},
-                                Json{{"sampler", 1}, {"target", {{"node", 2}, {"path", "weights"}}}}})},
-      {"samplers", Json::array({Json{{"input", 0}, {"output", 1}}, Json{{"input", 0}, {"output", 8}}})}}});
+  b.json["animations"] = Json::array(
+      {Json{{"name", "Turn"},
+            {"channels", Json::array({Json{{"sampler", 0}, {"target", {{"node", 1}, {"path", "rotation"}}}},
+                                      Json{{"sampler", 1}, {"target", {{"node", 2}, {"path", "weights"}}}}})},
+            {"samplers", Json::array({Json{{"input", 0}, {"output", 1}}, Json{{"input", 0}, {"output", 8}}})}}});
   return b;
 }
 
@@ -269,7 +269,8 @@ TEST(Validate, RejectsAnAttributeNamingAMissingAccessor) {
   // Today's dangling index would name whatever accessor an edit appends next.
   Json j = full_json();
   j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 99;
-  EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/attributes/POSITION", "POSITION names accessor 99, but the file has 9");
+  EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/attributes/POSITION",
+                 "POSITION names accessor 99, but the file has 9");
   j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = "2";
   EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/attributes/POSITION", "must be an accessor index, not a string");
 }
@@ -307,7 +308,8 @@ TEST(Validate, AcceptsQuantizedPositionsWithKhrMeshQuantization) {
 TEST(Validate, RejectsAttributesOfUnequalCounts) {
   Json j = full_json();
   j["accessors"][4]["count"] = 2;
-  EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/attributes/WEIGHTS_0", "WEIGHTS_0 has 2 elements, the other attributes 3");
+  EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/attributes/WEIGHTS_0",
+                 "WEIGHTS_0 has 2 elements, the other attributes 3");
 }
 
 TEST(Validate, RejectsPositionsWithoutBounds) {
@@ -319,7 +321,8 @@ TEST(Validate, RejectsPositionsWithoutBounds) {
 TEST(Validate, RejectsIndicesOfTheWrongFormatOrRange) {
   Json j = full_json();
   j["meshes"][0]["primitives"][0]["indices"] = 0;
-  EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/indices", "indices must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, not SCALAR FLOAT");
+  EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/indices",
+                 "indices must be SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, not SCALAR FLOAT");
   j["meshes"][0]["primitives"][0]["indices"] = 9;
   EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/indices", "'indices' 9 is out of range (9 accessors)");
 }
@@ -372,7 +375,8 @@ TEST(Validate, RejectsADracoExtensionWithoutItsParts) {
   j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"] = {{"POSITION", "0"}};
   EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/attributes/POSITION",
                  "a Draco attribute id must be a non-negative integer");
-  j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", 50}, {"attributes", Json::object()}};
+  j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", 50},
+                                                                                 {"attributes", Json::object()}};
   EXPECT_REJECTS(j, kBadInput, "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/bufferView",
                  "'bufferView' 50 is out of range");
 }
@@ -402,7 +406,8 @@ TEST(Validate, RejectsInverseBindMatricesMissingWrongOrTooFew) {
   j["skins"][0]["inverseBindMatrices"] = 9;
   EXPECT_REJECTS(j, kBadInput, "/skins/0/inverseBindMatrices", "'inverseBindMatrices' 9 is out of range (9 accessors)");
   j["skins"][0]["inverseBindMatrices"] = 1;
-  EXPECT_REJECTS(j, kBadInput, "/skins/0/inverseBindMatrices", "inverse bind matrices must be MAT4 FLOAT, not VEC4 FLOAT");
+  EXPECT_REJECTS(j, kBadInput, "/skins/0/inverseBindMatrices",
+                 "inverse bind matrices must be MAT4 FLOAT, not VEC4 FLOAT");
   j["skins"][0]["inverseBindMatrices"] = 7;
   j["accessors"][7]["count"] = 1;
   EXPECT_REJECTS(j, kBadInput, "/skins/0/inverseBindMatrices", "holds 1 inverse bind matrices for 2 joints");
@@ -422,7 +427,8 @@ TEST(Validate, RejectsAnimationsWithoutChannelsOrSamplers) {
 TEST(Validate, RejectsAChannelWithABadSamplerOrTarget) {
   Json j = full_json();
   j["animations"][0]["channels"][0]["sampler"] = 2;
-  EXPECT_REJECTS(j, kBadInput, "/animations/0/channels/0/sampler", "'sampler' 2 is out of range (2 samplers in this animation)");
+  EXPECT_REJECTS(j, kBadInput, "/animations/0/channels/0/sampler",
+                 "'sampler' 2 is out of range (2 samplers in this animation)");
   j = full_json();
   j["animations"][0]["channels"][0]["target"]["node"] = 3;
   EXPECT_REJECTS(j, kBadInput, "/animations/0/channels/0/target/node", "'node' 3 is out of range (3 nodes)");
@@ -473,7 +479,8 @@ TEST(Validate, RejectsAPointerTargetWithoutItsPointer) {
 TEST(Validate, RejectsAnInterpolationThatIsNotOneOfThree) {
   Json j = full_json();
   j["animations"][0]["samplers"][0]["interpolation"] = 7;
-  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/interpolation", "'interpolation' must be a string, not a number");
+  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/interpolation",
+                 "'interpolation' must be a string, not a number");
   j["animations"][0]["samplers"][0]["interpolation"] = "SMOOTH";
   EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/interpolation", "LINEAR, STEP or CUBICSPLINE, not 'SMOOTH'");
 }
@@ -493,7 +500,8 @@ TEST(Validate, RejectsSamplerAccessorsMissingOrOutOfRange) {
 TEST(Validate, RejectsASamplerInputThatIsNotScalarFloatWithBounds) {
   Json j = full_json();
   j["animations"][0]["samplers"][0]["input"] = 2;
-  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/input", "a sampler input must be SCALAR FLOAT, not VEC3 FLOAT");
+  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/input",
+                 "a sampler input must be SCALAR FLOAT, not VEC3 FLOAT");
   j = full_json();
   j["accessors"][0].erase("max");
   EXPECT_REJECTS(j, kBadInput, "/accessors/0", "a sampler input accessor needs 'min' and 'max'");
@@ -502,7 +510,8 @@ TEST(Validate, RejectsASamplerInputThatIsNotScalarFloatWithBounds) {
 TEST(Validate, RejectsAnOutputWhoseTypeDoesNotFitThePath) {
   Json j = full_json();
   j["animations"][0]["channels"][0]["target"]["path"] = "translation";
-  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/output", "the output of a translation sampler cannot be VEC4 FLOAT");
+  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/output",
+                 "the output of a translation sampler cannot be VEC4 FLOAT");
   j = full_json();
   j["animations"][0]["samplers"][0]["output"] = 2;
   EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/output", "rotation sampler cannot be VEC3 FLOAT");
@@ -511,7 +520,8 @@ TEST(Validate, RejectsAnOutputWhoseTypeDoesNotFitThePath) {
 TEST(Validate, RejectsAnOutputWhoseCountDoesNotFitTheKeys) {
   Json j = full_json();
   j["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
-  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/output", "has 2 elements, 2 keys of rotation (CUBICSPLINE) need 6");
+  EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/0/output",
+                 "has 2 elements, 2 keys of rotation (CUBICSPLINE) need 6");
   j = full_json();
   j["accessors"][8]["count"] = 1;
   EXPECT_REJECTS(j, kBadInput, "/animations/0/samplers/1/output", "has 1 elements, 2 keys of weights need 2");
@@ -548,7 +558,8 @@ TEST(Validate, RejectsBoundsThatDoNotMatchTheData) {
 }
 
 TEST(Validate, RejectsKeyTimeBoundsThatDoNotMatchTheKeys) {
-  EXPECT_REJECTS(with_times({0, 1}, 0, 2), kBadInput, "/accessors/0/max/0", "declared max 2.0 is not the data's max 1.0");
+  EXPECT_REJECTS(with_times({0, 1}, 0, 2), kBadInput, "/accessors/0/max/0",
+                 "declared max 2.0 is not the data's max 1.0");
 }
 
 // ---- accessors ----
@@ -641,7 +652,8 @@ TEST(Validate, RejectsSparseIndicesThatDoNotIncrease) {
 }
 
 TEST(Validate, RejectsASparseIndexPastTheCount) {
-  EXPECT_REJECTS(sparse_json({1, 4}), kBadInput, "/accessors/0/sparse/indices", "sparse index 1 is 4, past the accessor's count 4");
+  EXPECT_REJECTS(sparse_json({1, 4}), kBadInput, "/accessors/0/sparse/indices",
+                 "sparse index 1 is 4, past the accessor's count 4");
 }
 
 TEST(Validate, ChecksSparseIndicesBeforeAnyBoundIsRead) {
@@ -694,7 +706,8 @@ TEST(Validate, RejectsSparseIndicesOfASignedOrFloatType) {
 TEST(Validate, RejectsSparseDataOutsideItsBufferView) {
   Json j = sparse_json({1, 3});
   j["accessors"][0]["sparse"]["values"]["byteOffset"] = 4;
-  EXPECT_REJECTS(j, kBadInput, "/accessors/0/sparse/values", "sparse values need 2 x 4 bytes from byteOffset 4, but bufferView 2 has 8");
+  EXPECT_REJECTS(j, kBadInput, "/accessors/0/sparse/values",
+                 "sparse values need 2 x 4 bytes from byteOffset 4, but bufferView 2 has 8");
   j = sparse_json({1, 3});
   j["accessors"][0]["sparse"]["indices"]["byteOffset"] = 1;
   EXPECT_REJECTS(j, kBadInput, "/accessors/0/sparse/indices", "sparse indices need 2 x 1 bytes from byteOffset 1");

@@ -1,4 +1,5 @@
-// Tests for write_document: GLB/gltf/embedded layout, round trips that keep every JSON property, determinism, pruning and renumbering.
+// Tests for write_document: GLB/gltf/embedded layout, round trips that keep every JSON property, determinism, pruning
+// and renumbering.
 #include "libanim/gltf/document.h"
 
 #include <string>
@@ -71,10 +72,10 @@ GltfBuilder rich_document() {
   const int translation = b.add_floats({0, 0, 0, 0, 1, 0, 0, 2, 0}, "VEC3", 3);
   const int strength = b.add_floats({1, 4.5f, 1}, "SCALAR", 1);
   const int position = b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);
-  b.json["meshes"] = Json::array({Json{{"name", "Tri"},
-                                       {"primitives", Json::array({Json{{"attributes", {{"POSITION", position}}},
-                                                                        {"material", 0},
-                                                                        {"extras", {{"p", 1}}}}})}}});
+  b.json["meshes"] = Json::array(
+      {Json{{"name", "Tri"},
+            {"primitives",
+             Json::array({Json{{"attributes", {{"POSITION", position}}}, {"material", 0}, {"extras", {{"p", 1}}}}})}}});
   b.json["animations"] = Json::parse(R"([{
     "name": "Pulse",
     "channels": [
@@ -167,7 +168,7 @@ TEST(WriteDocument, RewritingItsOwnOutputGivesTheSameBytes) {
 TEST(WriteDocument, GlbContainerIsAlignedAndPadded) {
   GltfBuilder b;
   b.add_accessor(b.add_view({1, 2, 3}), 5121, "SCALAR", 3);  // a 3-byte buffer: BIN needs 1 byte of padding
-  b.json["nodes"] = Json::array({Json{{"name", "x"}}});  // JSON text whose length is not a multiple of 4 either
+  b.json["nodes"] = Json::array({Json{{"name", "x"}}});      // JSON text whose length is not a multiple of 4 either
   ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
   const auto files = write_ok(std::move(doc), FileFormat::kGlb);
   ASSERT_EQ(files.size(), 1u);
@@ -255,38 +256,41 @@ TEST(WriteDocument, KeepsAccessorsAndBufferViewsUnusedAtLoad) {
 TEST(WriteDocument, DropsWhatAnEditOrphanedAndRenumbersEveryReference) {
   GltfBuilder b;
   b.json["extensionsUsed"] = Json::array({"EXT_mesh_gpu_instancing"});
-  const int times = b.add_floats({0, 1, 2}, "SCALAR", 1, true);                         // accessor 0, view 0
-  const int image_view = b.add_view(kPng);                                              // view 1
-  const int position = b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);      // accessor 1, view 2
+  const int times = b.add_floats({0, 1, 2}, "SCALAR", 1, true);                     // accessor 0, view 0
+  const int image_view = b.add_view(kPng);                                          // view 1
+  const int position = b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true);  // accessor 1, view 2
   const int indices = b.add_accessor(b.add_view(to_bytes(std::vector<std::uint16_t>{0, 1, 2})), 5123, "SCALAR", 3);
-  const int target = b.add_accessor(-1, 5126, "VEC3", 3);                               // accessor 3, sparse
-  const int sparse_indices = b.add_view({1});                                           // view 4
-  const int sparse_values = b.add_view(to_bytes(std::vector<float>{0, 0.5f, 0}));       // view 5
+  const int target = b.add_accessor(-1, 5126, "VEC3", 3);                          // accessor 3, sparse
+  const int sparse_indices = b.add_view({1});                                      // view 4
+  const int sparse_values = b.add_view(to_bytes(std::vector<float>{0, 0.5f, 0}));  // view 5
   b.json["accessors"][target]["sparse"] = {{"count", 1},
                                            {"indices", {{"bufferView", sparse_indices}, {"componentType", 5121}}},
                                            {"values", {{"bufferView", sparse_values}}}};
   std::vector<float> identity(16, 0.0f);
   identity[0] = identity[5] = identity[10] = identity[15] = 1.0f;
-  const int ibm = b.add_floats(identity, "MAT4", 16);                                    // accessor 4, view 6
-  const int output = b.add_floats({0, 0, 0, 1, 1, 1, 2, 2, 2}, "VEC3", 3);               // accessor 5, view 7
-  const int instances = b.add_floats({0, 0, 0, 5, 0, 0}, "VEC3", 3);                     // accessor 6, view 8
-  const int unused = b.add_floats({42}, "SCALAR", 1);                                    // accessor 7, view 9
+  const int ibm = b.add_floats(identity, "MAT4", 16);                       // accessor 4, view 6
+  const int output = b.add_floats({0, 0, 0, 1, 1, 1, 2, 2, 2}, "VEC3", 3);  // accessor 5, view 7
+  const int instances = b.add_floats({0, 0, 0, 5, 0, 0}, "VEC3", 3);        // accessor 6, view 8
+  const int unused = b.add_floats({42}, "SCALAR", 1);                       // accessor 7, view 9
   ASSERT_EQ(std::vector<int>({times, image_view, position, indices, target, sparse_indices, sparse_values, ibm, output,
                               instances, unused}),
             std::vector<int>({0, 1, 1, 2, 3, 4, 5, 4, 5, 6, 7}));
   b.json["images"] = Json::array({Json{{"bufferView", image_view}, {"mimeType", "image/png"}}});
-  b.json["meshes"] = Json::array({Json{
-      {"primitives", Json::array({Json{{"attributes", {{"POSITION", position}}},
-                                       {"indices", indices},
-                                       {"targets", Json::array({Json{{"POSITION", target}}})}}})}}});
-  b.json["nodes"] = Json::array(
-      {Json{{"name", "Body"}, {"mesh", 0}, {"skin", 0}, {"children", {1}},
-            {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", instances}}}}}}}},
-       Json{{"name", "Joint"}}});
+  b.json["meshes"] =
+      Json::array({Json{{"primitives", Json::array({Json{{"attributes", {{"POSITION", position}}},
+                                                         {"indices", indices},
+                                                         {"targets", Json::array({Json{{"POSITION", target}}})}}})}}});
+  b.json["nodes"] =
+      Json::array({Json{{"name", "Body"},
+                        {"mesh", 0},
+                        {"skin", 0},
+                        {"children", {1}},
+                        {"extensions", {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", instances}}}}}}}},
+                   Json{{"name", "Joint"}}});
   b.json["skins"] = Json::array({Json{{"inverseBindMatrices", ibm}, {"joints", {1}}}});
-  b.json["animations"] = Json::array({Json{
-      {"channels", Json::array({Json{{"sampler", 0}, {"target", {{"node", 1}, {"path", "translation"}}}}})},
-      {"samplers", Json::array({Json{{"input", times}, {"output", output}}})}}});
+  b.json["animations"] = Json::array(
+      {Json{{"channels", Json::array({Json{{"sampler", 0}, {"target", {{"node", 1}, {"path", "translation"}}}}})},
+            {"samplers", Json::array({Json{{"input", times}, {"output", output}}})}}});
   ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
 
   auto clip = read_clip(doc, 0);
@@ -363,7 +367,9 @@ TEST(WriteDocument, PacksBufferViewsFromSeveralBuffersInto4ByteAlignedSlots) {
     ]
   })");
   json["buffers"] = Json::array(
-      {Json{{"name", "main"}, {"uri", make_data_uri("application/octet-stream", first)}, {"byteLength", 16},
+      {Json{{"name", "main"},
+            {"uri", make_data_uri("application/octet-stream", first)},
+            {"byteLength", 16},
             {"extras", {{"k", "v"}}}},
        Json{{"name", "second"}, {"uri", make_data_uri("application/octet-stream", second)}, {"byteLength", 5}}});
   ANIM_ASSERT_PARSES(doc, text_bytes(json.dump()), no_files());
@@ -388,12 +394,10 @@ TEST(WriteDocument, PacksBufferViewsFromSeveralBuffersInto4ByteAlignedSlots) {
 GltfBuilder document_with_images() {
   GltfBuilder b = animated_node();
   const int view = b.add_view(kJpeg);
-  b.json["images"] = Json::array({Json{{"uri", "textures/skin.png"}},
-                                  Json{{"uri", "../outside.jpg"}, {"name", "outside"}},
-                                  Json{{"uri", "my%20tex.png"}, {"mimeType", "image/png"}},
-                                  Json{{"uri", make_data_uri("image/png", kPng)}},
-                                  Json{{"uri", "https://example.com/far.png"}},
-                                  Json{{"bufferView", view}, {"mimeType", "image/jpeg"}}});
+  b.json["images"] = Json::array(
+      {Json{{"uri", "textures/skin.png"}}, Json{{"uri", "../outside.jpg"}, {"name", "outside"}},
+       Json{{"uri", "my%20tex.png"}, {"mimeType", "image/png"}}, Json{{"uri", make_data_uri("image/png", kPng)}},
+       Json{{"uri", "https://example.com/far.png"}}, Json{{"bufferView", view}, {"mimeType", "image/jpeg"}}});
   return b;
 }
 
@@ -484,7 +488,8 @@ TEST(WriteDocument, GltfFormatSideFileNamesCannotEscapeTheOutputFolder) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string path = percent_decode(j["images"][i]["uri"].get<std::string>());
     // Two cases flatten to the same name ("image"): the later one gets a numbered name instead.
-    EXPECT_TRUE(path == cases[i].second || path.rfind(cases[i].second.substr(0, cases[i].second.find('.')) + "-", 0) == 0)
+    EXPECT_TRUE(path == cases[i].second ||
+                path.rfind(cases[i].second.substr(0, cases[i].second.find('.')) + "-", 0) == 0)
         << cases[i].first << " -> " << path;
     EXPECT_TRUE(path_is_inside(path, "")) << path;
     EXPECT_EQ(path.find('\\'), std::string::npos) << path;
@@ -542,7 +547,7 @@ TEST(WriteDocument, GlbFormatMovesImagesIntoBufferViewsWithMimeTypes) {
   EXPECT_EQ(images[1], (Json{{"name", "outside"}, {"mimeType", "image/jpeg"}, {"bufferView", 4}}));
   EXPECT_EQ(images[2], (Json{{"mimeType", "image/png"}, {"bufferView", 5}}));
   EXPECT_EQ(images[3], (Json{{"mimeType", "image/png"}, {"bufferView", 6}}));  // from the data URI
-  EXPECT_EQ(images[4], b.json["images"][4]);                                  // a URL stays a URL
+  EXPECT_EQ(images[4], b.json["images"][4]);                                   // a URL stays a URL
   EXPECT_EQ(images[5], b.json["images"][5]);
   EXPECT_EQ(images[6], (Json{{"mimeType", "image/jpeg"}, {"bufferView", 7}}));  // sniffed past octet-stream
   const std::vector<Bytes> expected = {kPng, kJpeg, kPng, kPng, kJpeg};

@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "libanim/gltf/scene_io.h"
 #include "support/assets.h"
@@ -57,7 +57,8 @@ glm::vec3 reachable_target(std::mt19937& rng, const IkChain& c, const std::vecto
     if (!limits.empty() && limits[j]) {
       std::uniform_real_distribution<float> u(0, 1);
       glm::vec3 e;
-      for (int a = 0; a < 3; ++a) e[a] = limits[j]->min_rad[a] + u(rng) * (limits[j]->max_rad[a] - limits[j]->min_rad[a]);
+      for (int a = 0; a < 3; ++a)
+        e[a] = limits[j]->min_rad[a] + u(rng) * (limits[j]->max_rad[a] - limits[j]->min_rad[a]);
       r = limits[j]->rest * from_euler_xyz(e);
     }
     moved.local[j].rotation = r;
@@ -96,7 +97,8 @@ void solve_and_check(IkChain c, const glm::vec3& target, const IkOptions& o, Tal
       const IkChain before = stepped;
       solve_ccd(stepped, target, one);
       for (std::size_t j = 0; j < c.local.size(); ++j)
-        EXPECT_LE(rotation_angle_between(before.local[j].rotation, stepped.local[j].rotation), o.clamp_rad + 1e-4f) << "joint " << j;
+        EXPECT_LE(rotation_angle_between(before.local[j].rotation, stepped.local[j].rotation), o.clamp_rad + 1e-4f)
+            << "joint " << j;
     }
   }
   const IkResult r = solve_ccd(c, target, o);
@@ -122,26 +124,26 @@ void solve_and_check(IkChain c, const glm::vec3& target, const IkOptions& o, Tal
 
 TEST(Ccd, GeneratedChainsReachNinetyNinePercentOfReachableTargets) {
   for (const IkBudget budget : {IkBudget::kFixed, IkBudget::kExtendWhileNearer})
-  for (const CcdOrder order : {CcdOrder::kOldestFirst, CcdOrder::kTipFirst}) {
-    std::mt19937 rng(20261212);
-    Tally tally;
-    for (int bones = 2; bones <= 16; ++bones) {
-      for (int k = 0; k < 80; ++k) {
-        const IkChain c = random_chain(rng, bones);
-        const glm::vec3 target = reachable_target(rng, c, {});
-        IkOptions o = auto_options(c, target, order, budget);
-        solve_and_check(c, target, o, tally);
+    for (const CcdOrder order : {CcdOrder::kOldestFirst, CcdOrder::kTipFirst}) {
+      std::mt19937 rng(20261212);
+      Tally tally;
+      for (int bones = 2; bones <= 16; ++bones) {
+        for (int k = 0; k < 80; ++k) {
+          const IkChain c = random_chain(rng, bones);
+          const glm::vec3 target = reachable_target(rng, c, {});
+          IkOptions o = auto_options(c, target, order, budget);
+          solve_and_check(c, target, o, tally);
+        }
+      }
+      std::printf("generated chains, %s, %s: %d cases, reach rate %.2f%%, mean iterations %.2f\n",
+                  order == CcdOrder::kOldestFirst ? "oldest-first" : "tip-first",
+                  budget == IkBudget::kFixed ? "paper's estimate" : "estimate extended while nearer", tally.cases,
+                  100 * tally.rate(), tally.mean_iterations());
+      EXPECT_GE(tally.cases, 1000);
+      if (budget == IkBudget::kExtendWhileNearer) {
+        EXPECT_GE(tally.rate(), 0.99f);
       }
     }
-    std::printf("generated chains, %s, %s: %d cases, reach rate %.2f%%, mean iterations %.2f\n",
-                order == CcdOrder::kOldestFirst ? "oldest-first" : "tip-first",
-                budget == IkBudget::kFixed ? "paper's estimate" : "estimate extended while nearer", tally.cases,
-                100 * tally.rate(), tally.mean_iterations());
-    EXPECT_GE(tally.cases, 1000);
-    if (budget == IkBudget::kExtendWhileNearer) {
-      EXPECT_GE(tally.rate(), 0.99f);
-    }
-  }
 }
 
 // Random boxes around the rest rotation; the chain starts inside them and the target comes from a pose
@@ -188,7 +190,8 @@ TEST(Ccd, LimitsAreNeverLeft) {
 TEST(Ccd, HumanoidsReachNinetyNinePercentOfReachableTargets) {
   for (const CcdOrder order : {CcdOrder::kOldestFirst, CcdOrder::kTipFirst}) {
     Tally tally;
-    for (const char* file : {"RiggedFigure/glTF-Binary/RiggedFigure.glb", "CesiumMan/glTF/CesiumMan.gltf", "Fox/glTF/Fox.gltf"}) {
+    for (const char* file :
+         {"RiggedFigure/glTF-Binary/RiggedFigure.glb", "CesiumMan/glTF/CesiumMan.gltf", "Fox/glTF/Fox.gltf"}) {
       const Document doc = test::load_asset(test::asset(file));
       auto tree = read_node_tree(doc);
       ASSERT_TRUE(tree.has_value()) << file;
@@ -230,7 +233,8 @@ TEST(Ccd, ClampStopsTheFlipsOfAStraightChain) {
   IkChain c;
   for (int i = 0; i < 4; ++i) c.local.push_back(Transform{i == 0 ? glm::vec3(0) : glm::vec3(0, 1, 0)});
   c.effector = {0, 1, 0};
-  c.local[1].rotation = glm::angleAxis(1 * kDeg, glm::vec3(0, 0, 1));  // not exactly straight: CCD needs a bend to start
+  c.local[1].rotation =
+      glm::angleAxis(1 * kDeg, glm::vec3(0, 0, 1));  // not exactly straight: CCD needs a bend to start
   const glm::vec3 target(1.0f, 1.5f, 0.0f);
   IkOptions unclamped;
   unclamped.clamp_rad = kPi;
@@ -248,7 +252,8 @@ TEST(Ccd, ClampStopsTheFlipsOfAStraightChain) {
 
 TEST(Ccd, UnreachableTargetStretchesTheChainAndSaysSo) {
   IkChain c;
-  for (int i = 0; i < 3; ++i) c.local.push_back(Transform{i == 0 ? glm::vec3(0) : glm::vec3(0, 1, 0), glm::angleAxis(0.3f, glm::vec3(1, 0, 0))});
+  for (int i = 0; i < 3; ++i)
+    c.local.push_back(Transform{i == 0 ? glm::vec3(0) : glm::vec3(0, 1, 0), glm::angleAxis(0.3f, glm::vec3(1, 0, 0))});
   c.effector = {0, 1, 0};
   const glm::vec3 target(10, 0, 0);
   IkOptions o;
@@ -331,18 +336,21 @@ TEST(CcdPaper, OldestFirstReachesATargetTenDegreesAboutTheBaseInOneIteration) {
 TEST(CcdEstimates, ChainLengthIsTheFewestBonesLongerThanTheDistanceFromTheirBase) {
   // Effector at y=3, ancestors at y=2, 1, 0 (bones of length 1).
   const std::vector<glm::vec3> path{{0, 3, 0}, {0, 2, 0}, {0, 1, 0}, {0, 0, 0}};
-  EXPECT_EQ(estimate_chain_length(path, glm::vec3(0.5f, 2, 0)), 1);   // 1 > |target - (0,2,0)| = 0.5
-  EXPECT_EQ(estimate_chain_length(path, glm::vec3(1.5f, 1, 0)), 2);   // 1 < 1.5 from y=2 ... 2 > 1.5 from y=1
-  EXPECT_EQ(estimate_chain_length(path, glm::vec3(2.5f, 0, 0)), 3);   // 3 > 2.5
-  EXPECT_EQ(estimate_chain_length(path, glm::vec3(9, 0, 0)), 3);      // none: the whole path
+  EXPECT_EQ(estimate_chain_length(path, glm::vec3(0.5f, 2, 0)), 1);  // 1 > |target - (0,2,0)| = 0.5
+  EXPECT_EQ(estimate_chain_length(path, glm::vec3(1.5f, 1, 0)), 2);  // 1 < 1.5 from y=2 ... 2 > 1.5 from y=1
+  EXPECT_EQ(estimate_chain_length(path, glm::vec3(2.5f, 0, 0)), 3);  // 3 > 2.5
+  EXPECT_EQ(estimate_chain_length(path, glm::vec3(9, 0, 0)), 3);     // none: the whole path
 }
 
 TEST(CcdEstimates, IterationsAreTheBaseAngleOverTheClampTimesTwo) {
   const float clamp = 15 * kDeg;
-  EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0), glm::vec3(1, 0, 0), clamp), 12);  // 90/15 * 2
+  EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0), glm::vec3(1, 0, 0), clamp), 12);   // 90/15 * 2
   EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), clamp), 24);  // 180/15 * 2
-  EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0), glm::vec3(0, 0.5f, 0), clamp), 2);  // no angle: at least 2
-  EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0), glm::vec3(std::sin(20 * kDeg), std::cos(20 * kDeg), 0), clamp), 4);
+  EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0), glm::vec3(0, 0.5f, 0), clamp),
+            2);  // no angle: at least 2
+  EXPECT_EQ(estimate_iterations(glm::vec3(0), glm::vec3(0, 1, 0),
+                                glm::vec3(std::sin(20 * kDeg), std::cos(20 * kDeg), 0), clamp),
+            4);
 }
 
 TEST(CcdChains, ChainAboveTakesTheAncestorsOldestFirst) {

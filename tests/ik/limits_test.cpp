@@ -19,7 +19,8 @@ TEST(Limits, EulerRoundTrip) {
     const glm::vec3 e(xz(rng), y(rng), xz(rng));
     EXPECT_TRUE(test::vec_near(euler_xyz(from_euler_xyz(e)), e, 1e-3f));
   }
-  EXPECT_TRUE(test::quat_equal_up_to_sign(from_euler_xyz({0.3f, 0, 0}), glm::angleAxis(0.3f, glm::vec3(1, 0, 0)), 1e-6f));
+  EXPECT_TRUE(
+      test::quat_equal_up_to_sign(from_euler_xyz({0.3f, 0, 0}), glm::angleAxis(0.3f, glm::vec3(1, 0, 0)), 1e-6f));
 }
 
 TEST(Limits, ProjectionLandsInsideAndKeepsInsideRotations) {

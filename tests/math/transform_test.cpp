@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "support/near.h"
 
@@ -237,10 +237,10 @@ TEST(SlerpShortest, EndpointsAreTheInputs) {
 TEST(SlerpShortest, HalfwayIsHalfTheAngle) {
   const glm::quat a(1.0f, 0.0f, 0.0f, 0.0f);
   const glm::quat b = axis_angle(kPi / 2.0f, {0.0f, 0.0f, 1.0f});
-  EXPECT_TRUE(quat_equal_up_to_sign(slerp_shortest(a, b, 0.5f), axis_angle(kPi / 4.0f, {0.0f, 0.0f, 1.0f}),
-                                    kUnitTolerance));
-  EXPECT_TRUE(quat_equal_up_to_sign(slerp_shortest(a, b, 0.25f), axis_angle(kPi / 8.0f, {0.0f, 0.0f, 1.0f}),
-                                    kUnitTolerance));
+  EXPECT_TRUE(
+      quat_equal_up_to_sign(slerp_shortest(a, b, 0.5f), axis_angle(kPi / 4.0f, {0.0f, 0.0f, 1.0f}), kUnitTolerance));
+  EXPECT_TRUE(
+      quat_equal_up_to_sign(slerp_shortest(a, b, 0.25f), axis_angle(kPi / 8.0f, {0.0f, 0.0f, 1.0f}), kUnitTolerance));
 }
 
 TEST(SlerpShortest, NegatedEndGoesTheShortWay) {

@@ -9,11 +9,11 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "libanim/core/limits.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/draco_mesh.h"
 #include "libanim/ops/bake_skin.h"
-#include "libanim/core/limits.h"
 #include "support/assets.h"
 #include "support/morph_mesh.h"
 #include "support/near.h"
@@ -35,8 +35,8 @@ glm::dmat4 node_matrix(const Json& node, const glm::dvec3* t_override, const glm
   glm::dquat q(1, 0, 0, 0);
   if (node.contains("translation")) t = {node["translation"][0], node["translation"][1], node["translation"][2]};
   if (node.contains("rotation"))
-    q = glm::dquat(node["rotation"][3].get<double>(), node["rotation"][0].get<double>(), node["rotation"][1].get<double>(),
-                   node["rotation"][2].get<double>());
+    q = glm::dquat(node["rotation"][3].get<double>(), node["rotation"][0].get<double>(),
+                   node["rotation"][1].get<double>(), node["rotation"][2].get<double>());
   if (node.contains("scale")) s = {node["scale"][0], node["scale"][1], node["scale"][2]};
   if (t_override) t = *t_override;
   if (r_override) q = *r_override;
@@ -60,9 +60,12 @@ std::vector<glm::dmat4> globals_at(const Document& doc, const Clip* clip, float 
     for (const Channel& c : clip->channels) {
       if (c.node < 0) continue;
       float v[4];
-      if (c.path == TrackPath::kTranslation) sample_track(clip->tracks[c.track], t, std::span<float>(v, 3)), tr[c.node] = glm::dvec3(v[0], v[1], v[2]);
-      if (c.path == TrackPath::kScale) sample_track(clip->tracks[c.track], t, std::span<float>(v, 3)), sc[c.node] = glm::dvec3(v[0], v[1], v[2]);
-      if (c.path == TrackPath::kRotation) sample_track(clip->tracks[c.track], t, std::span<float>(v, 4)), ro[c.node] = glm::dquat(v[3], v[0], v[1], v[2]);
+      if (c.path == TrackPath::kTranslation)
+        sample_track(clip->tracks[c.track], t, std::span<float>(v, 3)), tr[c.node] = glm::dvec3(v[0], v[1], v[2]);
+      if (c.path == TrackPath::kScale)
+        sample_track(clip->tracks[c.track], t, std::span<float>(v, 3)), sc[c.node] = glm::dvec3(v[0], v[1], v[2]);
+      if (c.path == TrackPath::kRotation)
+        sample_track(clip->tracks[c.track], t, std::span<float>(v, 4)), ro[c.node] = glm::dquat(v[3], v[0], v[1], v[2]);
     }
   std::vector<glm::dmat4> global(n);
   std::function<glm::dmat4(int)> g = [&](int i) -> glm::dmat4 {
@@ -89,10 +92,18 @@ std::vector<double> attribute_values(const Document& doc, int mesh, const Json& 
       std::vector<double> out(a.bytes.size() / size);
       for (std::size_t i = 0; i < out.size(); ++i) {
         const std::uint8_t* p = a.bytes.data() + i * size;
-        if (a.component_type == kComponentFloat) { float f; std::memcpy(&f, p, 4); out[i] = f; }
-        else if (a.component_type == kComponentUnsignedShort) { std::uint16_t u; std::memcpy(&u, p, 2); out[i] = a.normalized ? u / 65535.0 : u; }
-        else if (a.component_type == kComponentUnsignedByte) out[i] = a.normalized ? p[0] / 255.0 : p[0];
-        else ADD_FAILURE() << "component type " << a.component_type;
+        if (a.component_type == kComponentFloat) {
+          float f;
+          std::memcpy(&f, p, 4);
+          out[i] = f;
+        } else if (a.component_type == kComponentUnsignedShort) {
+          std::uint16_t u;
+          std::memcpy(&u, p, 2);
+          out[i] = a.normalized ? u / 65535.0 : u;
+        } else if (a.component_type == kComponentUnsignedByte)
+          out[i] = a.normalized ? p[0] / 255.0 : p[0];
+        else
+          ADD_FAILURE() << "component type " << a.component_type;
       }
       return out;
     }
@@ -159,7 +170,8 @@ Reference evaluate(const Document& doc, int node, const Clip* clip, float t, int
         nm += w * glm::transpose(glm::inverse(glm::dmat3(jm)));
       }
     ref.positions.push_back(glm::dvec3(m * glm::dvec4(pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2], 1.0)));
-    if (!nor.empty()) ref.normals.push_back(glm::normalize(nm * glm::dvec3(nor[v * 3], nor[v * 3 + 1], nor[v * 3 + 2])));
+    if (!nor.empty())
+      ref.normals.push_back(glm::normalize(nm * glm::dvec3(nor[v * 3], nor[v * 3 + 1], nor[v * 3 + 2])));
     if (!tan.empty())
       ref.tangents.push_back(glm::dvec4(
           glm::normalize(glm::dmat3(m) * glm::dvec3(tan[v * 4], tan[v * 4 + 1], tan[v * 4 + 2])), tan[v * 4 + 3]));
@@ -192,17 +204,20 @@ void expect_matches(const Reference& ref, const Document& baked, int node, const
   const std::vector<float> n = baked_attribute(baked, node, "NORMAL");
   ASSERT_EQ(n.size(), ref.normals.size() * 3) << what;
   for (std::size_t v = 0; v < ref.normals.size(); ++v)
-    ASSERT_LE(glm::length(glm::dvec3(n[v * 3], n[v * 3 + 1], n[v * 3 + 2]) - ref.normals[v]), 1e-5) << what << " normal " << v;
+    ASSERT_LE(glm::length(glm::dvec3(n[v * 3], n[v * 3 + 1], n[v * 3 + 2]) - ref.normals[v]), 1e-5)
+        << what << " normal " << v;
   const std::vector<float> t = baked_attribute(baked, node, "TANGENT");
   ASSERT_EQ(t.size(), ref.tangents.size() * 4) << what;
   for (std::size_t v = 0; v < ref.tangents.size(); ++v)
-    ASSERT_LE(glm::length(glm::dvec4(t[v * 4], t[v * 4 + 1], t[v * 4 + 2], t[v * 4 + 3]) - ref.tangents[v]), 1e-5) << what;
+    ASSERT_LE(glm::length(glm::dvec4(t[v * 4], t[v * 4 + 1], t[v * 4 + 2], t[v * 4 + 3]) - ref.tangents[v]), 1e-5)
+        << what;
 }
 
 std::vector<int> skinned_nodes(const Document& doc) {
   std::vector<int> out;
   for (std::size_t i = 0; i < doc.json["nodes"].size(); ++i)
-    if (doc.json["nodes"][i].contains("skin") && doc.json["nodes"][i].contains("mesh")) out.push_back(static_cast<int>(i));
+    if (doc.json["nodes"][i].contains("skin") && doc.json["nodes"][i].contains("mesh"))
+      out.push_back(static_cast<int>(i));
   return out;
 }
 
@@ -221,10 +236,14 @@ struct AssetCase {
 };
 
 TEST(BakeSkin, BakedVerticesEqualTheGltfFormulaOnTheSharedAssetsAtSeveralTimes) {
-  const AssetCase cases[] = {{"CesiumMan/glTF/CesiumMan.gltf", 0},        {"CesiumMan/glTF-Draco/CesiumMan.gltf", 0},
-                             {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 0}, {"RiggedFigure/glTF-Binary/RiggedFigure.glb", 0},
-                             {"Fox/glTF/Fox.gltf", 0},                     {"Fox/glTF-Binary/Fox.glb", 1},
-                             {"Fox/glTF/Fox.gltf", 2},                     {"RecursiveSkeletons/glTF/RecursiveSkeletons.gltf", 0},
+  const AssetCase cases[] = {{"CesiumMan/glTF/CesiumMan.gltf", 0},
+                             {"CesiumMan/glTF-Draco/CesiumMan.gltf", 0},
+                             {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 0},
+                             {"RiggedFigure/glTF-Binary/RiggedFigure.glb", 0},
+                             {"Fox/glTF/Fox.gltf", 0},
+                             {"Fox/glTF-Binary/Fox.glb", 1},
+                             {"Fox/glTF/Fox.gltf", 2},
+                             {"RecursiveSkeletons/glTF/RecursiveSkeletons.gltf", 0},
                              {"SimpleSkin/glTF-Embedded/SimpleSkin.gltf", 0}};
   for (const AssetCase& c : cases) {
     const Document original = load_asset(asset(c.file));
@@ -243,15 +262,17 @@ TEST(BakeSkin, BakedVerticesEqualTheGltfFormulaOnTheSharedAssetsAtSeveralTimes) 
     }
     // The rest pose, without --anim.
     const Document rest = baked(original, {});
-    for (const int node : nodes) expect_matches(evaluate(original, node, nullptr, 0), rest, node, std::string(c.file) + " rest");
+    for (const int node : nodes)
+      expect_matches(evaluate(original, node, nullptr, 0), rest, node, std::string(c.file) + " rest");
   }
 }
 
 // What a renderer draws: a skinned mesh at sum w G_j IBM_j p (its node's transform ignored), the baked
 // mesh at G_node * p'. The two must coincide at the baked instant.
 TEST(BakeSkin, BakedMeshRendersWhereTheSkinnedMeshRendered) {
-  for (const char* file : {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", "RecursiveSkeletons/glTF/RecursiveSkeletons.gltf",
-                           "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"}) {
+  for (const char* file :
+       {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", "RecursiveSkeletons/glTF/RecursiveSkeletons.gltf",
+        "SimpleSkin/glTF-Embedded/SimpleSkin.gltf"}) {
     const Document original = load_asset(asset(file));
     const Clip clip = *read_clip(original, 0);
     const float t = clip.start_s() + 0.6f * clip.duration_s();
@@ -354,7 +375,8 @@ TEST(BakeSkin, DropsSkinsAndInfluencesAndKeepsEverythingElse) {
   EXPECT_FALSE(attributes.contains("JOINTS_0"));
   EXPECT_FALSE(attributes.contains("WEIGHTS_0"));
   EXPECT_EQ(attributes["TEXCOORD_0"], original.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"]);
-  EXPECT_EQ(out.json["meshes"][0]["primitives"][0]["material"], original.json["meshes"][0]["primitives"][0]["material"]);
+  EXPECT_EQ(out.json["meshes"][0]["primitives"][0]["material"],
+            original.json["meshes"][0]["primitives"][0]["material"]);
   for (const char* kept : {"materials", "textures", "images", "samplers", "animations", "scenes"})
     EXPECT_EQ(out.json[kept], original.json[kept]) << kept;
   EXPECT_EQ(out.image_bytes, original.image_bytes);
@@ -430,7 +452,8 @@ TEST(BakeSkin, DualQuaternionEqualsLinearBlendOnSingleInfluenceVerticesOfCesiumM
   const auto a = baked_attribute(lbs, 2, "POSITION"), b = baked_attribute(dqs, 2, "POSITION");
   std::size_t single = 0, blended_differ = 0;
   for (std::size_t v = 0; v < a.size() / 3; ++v) {
-    const double d = glm::length(glm::dvec3(a[v * 3] - b[v * 3], a[v * 3 + 1] - b[v * 3 + 1], a[v * 3 + 2] - b[v * 3 + 2]));
+    const double d =
+        glm::length(glm::dvec3(a[v * 3] - b[v * 3], a[v * 3 + 1] - b[v * 3 + 1], a[v * 3 + 2] - b[v * 3 + 2]));
     if (w[v * 4] >= 0.99999f) {
       ++single;
       ASSERT_LE(d, 1e-5) << "vertex " << v;
@@ -477,8 +500,9 @@ TEST(BakeSkin, FramesBecomeMorphTargetsThatReproduceEachInstant) {
     const Reference ref = evaluate(original, 2, &clip, times[f]);
     const double tol = 1e-5 * extent_of(ref.positions);
     for (std::size_t v = 0; v < ref.positions.size(); ++v)
-      ASSERT_LE(glm::length(glm::dvec3(base[v * 3] + d[v * 3], base[v * 3 + 1] + d[v * 3 + 1], base[v * 3 + 2] + d[v * 3 + 2]) -
-                            ref.positions[v]),
+      ASSERT_LE(glm::length(
+                    glm::dvec3(base[v * 3] + d[v * 3], base[v * 3 + 1] + d[v * 3 + 1], base[v * 3 + 2] + d[v * 3 + 2]) -
+                    ref.positions[v]),
                 tol)
           << "frame " << f << " vertex " << v;
   }
@@ -501,7 +525,8 @@ TEST(BakeSkin, FramesOnOneThreadAndManyAreIdentical) {
 // ---- Draco ----
 
 TEST(BakeSkin, DracoOutputDecodesToTheBakedPositionsWithinTheQuantisationStep) {
-  for (const char* file : {"CesiumMan/glTF/CesiumMan.gltf", "Fox/glTF/Fox.gltf", "CesiumMan/glTF-Draco/CesiumMan.gltf"}) {
+  for (const char* file :
+       {"CesiumMan/glTF/CesiumMan.gltf", "Fox/glTF/Fox.gltf", "CesiumMan/glTF-Draco/CesiumMan.gltf"}) {
     const Document original = load_asset(asset(file));
     BakeSkinOptions options;
     options.animation = "0";
@@ -511,7 +536,8 @@ TEST(BakeSkin, DracoOutputDecodesToTheBakedPositionsWithinTheQuantisationStep) {
     options.draco->position_bits = 12;
     const Document compressed = baked(original, options);
     const int mesh = compressed.json["nodes"][skinned_nodes(original)[0]]["mesh"].get<int>();
-    ASSERT_TRUE(compressed.json["meshes"][mesh]["primitives"][0]["extensions"].contains("KHR_draco_mesh_compression")) << file;
+    ASSERT_TRUE(compressed.json["meshes"][mesh]["primitives"][0]["extensions"].contains("KHR_draco_mesh_compression"))
+        << file;
     auto decoded = decode_draco_primitive(compressed, mesh, 0);
     ASSERT_TRUE(decoded.has_value()) << file << ": " << decoded.error().message;
     const std::vector<float> p = baked_attribute(plain, skinned_nodes(original)[0], "POSITION");
@@ -529,7 +555,8 @@ TEST(BakeSkin, DracoOutputDecodesToTheBakedPositionsWithinTheQuantisationStep) {
     for (std::size_t v = 0; v < decoded->vertex_count; ++v) {
       float best = 1e30f;
       for (std::size_t u = 0; u < p.size() / 3; ++u)
-        best = std::min(best, glm::length(glm::vec3(q[v * 3] - p[u * 3], q[v * 3 + 1] - p[u * 3 + 1], q[v * 3 + 2] - p[u * 3 + 2])));
+        best = std::min(best, glm::length(glm::vec3(q[v * 3] - p[u * 3], q[v * 3 + 1] - p[u * 3 + 1],
+                                                    q[v * 3 + 2] - p[u * 3 + 2])));
       ASSERT_LE(best, step * std::sqrt(3.0f)) << file << " vertex " << v;
     }
     const Json& used = compressed.json["extensionsUsed"];
@@ -577,16 +604,17 @@ TEST(BakeSkin, AMorphOnlyMeshIsBakedByItsWeightsAtTheTime) {
     ASSERT_EQ(n.size(), morph.normals.size());
     const float w0 = morph.weights_at(t)[0];
     for (std::size_t v = 0; v < 6; ++v) {
-      const glm::vec3 expect = glm::normalize(glm::vec3(morph.normals[v * 3] + w0 * morph.target0_normals[v * 3],
-                                                        morph.normals[v * 3 + 1] + w0 * morph.target0_normals[v * 3 + 1],
-                                                        morph.normals[v * 3 + 2] + w0 * morph.target0_normals[v * 3 + 2]));
+      const glm::vec3 expect =
+          glm::normalize(glm::vec3(morph.normals[v * 3] + w0 * morph.target0_normals[v * 3],
+                                   morph.normals[v * 3 + 1] + w0 * morph.target0_normals[v * 3 + 1],
+                                   morph.normals[v * 3 + 2] + w0 * morph.target0_normals[v * 3 + 2]));
       EXPECT_TRUE(vec_near(glm::vec3(n[v * 3], n[v * 3 + 1], n[v * 3 + 2]), expect, 1e-6f)) << "vertex " << v;
     }
     const Json& mesh = out.json["meshes"][out.json["nodes"][0]["mesh"].get<int>()];
     EXPECT_FALSE(mesh["primitives"][0].contains("targets"));
     EXPECT_FALSE(mesh.contains("weights"));
     EXPECT_EQ(out.json["nodes"][0]["translation"], Json({2, 0, 0}));  // the node keeps its transform
-    EXPECT_FALSE(out.json.contains("animations"));  // its only channel animated the baked weights
+    EXPECT_FALSE(out.json.contains("animations"));                    // its only channel animated the baked weights
   }
 }
 
@@ -646,9 +674,9 @@ TEST(BakeSkin, FramesThatAskForAbsurdWorkAreRefusedWithTheEstimate) {
     std::string mentions;
   };
   const std::vector<Case> cases = {
-      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 3e30f, 1, "keys a track may have"},   // 3e30 frames
-      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 5000, 30, "GiB of morph targets"},    // frames x frames weights
-      {"CesiumMan/glTF-Binary/CesiumMan.glb", 1000, 1000, "vertex updates"},                 // frames x vertices
+      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 3e30f, 1, "keys a track may have"},  // 3e30 frames
+      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 5000, 30, "GiB of morph targets"},   // frames x frames weights
+      {"CesiumMan/glTF-Binary/CesiumMan.glb", 1000, 1000, "vertex updates"},                // frames x vertices
   };
   for (const Case& c : cases) {
     Document doc = stretched(c.file, c.factor);
@@ -680,9 +708,10 @@ TEST(BakeSkin, DanglingOrMistypedAccessorsAreBadInputNotReadsOffTheEnd) {
   const std::vector<Case> cases = {
       {"POSITION past the end", [&](Document& d) { attributes(d)["POSITION"] = 9999; }, prim + "/attributes/POSITION",
        "accessor 9999"},
-      {"POSITION negative", [&](Document& d) { attributes(d)["POSITION"] = -1; }, prim + "/attributes/POSITION", "accessor -1"},
-      {"POSITION huge", [&](Document& d) { attributes(d)["POSITION"] = std::uint64_t{1} << 40; }, prim + "/attributes/POSITION",
-       "accessors"},
+      {"POSITION negative", [&](Document& d) { attributes(d)["POSITION"] = -1; }, prim + "/attributes/POSITION",
+       "accessor -1"},
+      {"POSITION huge", [&](Document& d) { attributes(d)["POSITION"] = std::uint64_t{1} << 40; },
+       prim + "/attributes/POSITION", "accessors"},
       {"JOINTS_0 past the end", [&](Document& d) { attributes(d)["JOINTS_0"] = 9999; }, prim + "/attributes/JOINTS_0",
        "accessor 9999"},
       {"WEIGHTS_0 a string", [&](Document& d) { attributes(d)["WEIGHTS_0"] = "2"; }, prim + "/attributes/WEIGHTS_0",
@@ -692,7 +721,9 @@ TEST(BakeSkin, DanglingOrMistypedAccessorsAreBadInputNotReadsOffTheEnd) {
       {"inverseBindMatrices past the end", [](Document& d) { d.json["skins"][0]["inverseBindMatrices"] = 9999; },
        "/skins/0/inverseBindMatrices", "accessor 9999"},
       {"target POSITION past the end",
-       [](Document& d) { d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 9999}}}); },
+       [](Document& d) {
+         d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 9999}}});
+       },
        prim + "/targets/0/POSITION", "accessor 9999"},
       {"target POSITION a SCALAR",
        [](Document& d) {
@@ -779,10 +810,10 @@ TEST(BakeSkin, EveryMalformedSkinOrMeshIsRejectedNamingWhere) {
   const std::string prim = "/meshes/0/primitives/0";
   auto attributes = [](Document& d) -> Json& { return d.json["meshes"][0]["primitives"][0]["attributes"]; };
   const std::vector<Rejection> cases = {
-      {"no POSITION", plain, [&](Document& d) { attributes(d).erase("POSITION"); }, ErrorCode::kBadInput, prim + "/attributes",
-       "a skinned primitive needs POSITION"},
-      {"no WEIGHTS_0", plain, [&](Document& d) { attributes(d).erase("WEIGHTS_0"); }, ErrorCode::kBadInput, prim + "/attributes",
-       "needs JOINTS_0 and WEIGHTS_0"},
+      {"no POSITION", plain, [&](Document& d) { attributes(d).erase("POSITION"); }, ErrorCode::kBadInput,
+       prim + "/attributes", "a skinned primitive needs POSITION"},
+      {"no WEIGHTS_0", plain, [&](Document& d) { attributes(d).erase("WEIGHTS_0"); }, ErrorCode::kBadInput,
+       prim + "/attributes", "needs JOINTS_0 and WEIGHTS_0"},
       {"JOINTS_1 alone", plain, [&](Document& d) { attributes(d)["JOINTS_1"] = attributes(d)["JOINTS_0"]; },
        ErrorCode::kBadInput, prim + "/attributes", "JOINTS_1 and WEIGHTS_1 must come together"},
       {"JOINTS_2", plain, [&](Document& d) { attributes(d)["JOINTS_2"] = attributes(d)["JOINTS_0"]; },
@@ -790,27 +821,36 @@ TEST(BakeSkin, EveryMalformedSkinOrMeshIsRejectedNamingWhere) {
       {"NORMAL count", plain, [&](Document& d) { attributes(d)["NORMAL"] = d.json["skins"][0]["inverseBindMatrices"]; },
        ErrorCode::kBadInput, prim + "/attributes/NORMAL", "NORMAL must be a VEC3 accessor, not 'MAT4'"},
       {"WEIGHTS_0 count", plain,
-       [&](Document& d) { attributes(d)["WEIGHTS_0"] = add_float_accessor(d, std::vector<float>(8, 0.25f), "VEC4", false); },
+       [&](Document& d) {
+         attributes(d)["WEIGHTS_0"] = add_float_accessor(d, std::vector<float>(8, 0.25f), "VEC4", false);
+       },
        ErrorCode::kBadInput, prim + "/attributes/WEIGHTS_0", "WEIGHTS_0 holds 2 elements of 4"},
-      {"empty joints", plain, [](Document& d) { d.json["skins"][0]["joints"] = Json::array(); }, ErrorCode::kBadInput, "/skins/0",
-       "a non-empty 'joints' array"},
+      {"empty joints", plain, [](Document& d) { d.json["skins"][0]["joints"] = Json::array(); }, ErrorCode::kBadInput,
+       "/skins/0", "a non-empty 'joints' array"},
       {"joint not a node", plain, [](Document& d) { d.json["skins"][0]["joints"][0] = 999; }, ErrorCode::kBadInput,
        "/skins/0/joints/0", "joint is not a node of this file"},
-      {"IBM not MAT4", plain, [&](Document& d) { d.json["skins"][0]["inverseBindMatrices"] = attributes(d)["POSITION"]; },
+      {"IBM not MAT4", plain,
+       [&](Document& d) { d.json["skins"][0]["inverseBindMatrices"] = attributes(d)["POSITION"]; },
        ErrorCode::kBadInput, "/skins/0/inverseBindMatrices", "inverseBindMatrices must be a MAT4 accessor"},
-      {"fewer IBMs than joints", plain, [](Document& d) { d.json["skins"][0]["joints"].push_back(0); }, ErrorCode::kBadInput,
-       "/skins/0/inverseBindMatrices", "fewer inverse bind matrices than joints"},
-      {"singular mesh node", plain, [](Document& d) { d.json["nodes"][2]["scale"] = {0, 1, 1}; }, ErrorCode::kBadInput, "/nodes/2",
-       "global transform is singular"},
-      {"no primitives", plain, [](Document& d) { d.json["meshes"][0].erase("primitives"); }, ErrorCode::kBadInput, "/meshes/0",
-       "a mesh needs 'primitives'"},
+      {"fewer IBMs than joints", plain, [](Document& d) { d.json["skins"][0]["joints"].push_back(0); },
+       ErrorCode::kBadInput, "/skins/0/inverseBindMatrices", "fewer inverse bind matrices than joints"},
+      {"singular mesh node", plain,
+       [](Document& d) {
+         d.json["nodes"][2]["scale"] = {0, 1, 1};
+       },
+       ErrorCode::kBadInput, "/nodes/2", "global transform is singular"},
+      {"no primitives", plain, [](Document& d) { d.json["meshes"][0].erase("primitives"); }, ErrorCode::kBadInput,
+       "/meshes/0", "a mesh needs 'primitives'"},
       {"Draco with targets", draco,
-       [](Document& d) { d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 0}}}); },
+       [](Document& d) {
+         d.json["meshes"][0]["primitives"][0]["targets"] = Json::array({{{"POSITION", 0}}});
+       },
        ErrorCode::kUnsupported, prim, "Draco-compressed primitives with morph targets"},
-      {"attribute outside the Draco data", draco, [&](Document& d) { attributes(d)["TEXCOORD_5"] = attributes(d)["POSITION"]; },
-       ErrorCode::kUnsupported, prim + "/attributes/TEXCOORD_5", "TEXCOORD_5 is not in the Draco data"},
-      {"--draco on lines", plain, [](Document& d) { d.json["meshes"][0]["primitives"][0]["mode"] = 1; }, ErrorCode::kUnsupported,
-       prim + "/mode", "compresses triangle lists only (mode 4)", true},
+      {"attribute outside the Draco data", draco,
+       [&](Document& d) { attributes(d)["TEXCOORD_5"] = attributes(d)["POSITION"]; }, ErrorCode::kUnsupported,
+       prim + "/attributes/TEXCOORD_5", "TEXCOORD_5 is not in the Draco data"},
+      {"--draco on lines", plain, [](Document& d) { d.json["meshes"][0]["primitives"][0]["mode"] = 1; },
+       ErrorCode::kUnsupported, prim + "/mode", "compresses triangle lists only (mode 4)", true},
   };
   for (const Rejection& c : cases) {
     Document doc = load_asset(asset(c.file));

@@ -72,14 +72,16 @@ TEST(Concat, EveryAnimatedAssetPlaysEachPartInItsSpan) {
         const double local = part.start_s() + (s + 0.5) / 23.0 * part.duration_s();
         auto steps = before;
         steps.push_back({&part, local});
-        ASSERT_TRUE(same_pose(pose_at(doc, {{&joined, offset + (local - part.start_s())}}), pose_at(doc, steps), kPoseTolerance))
+        ASSERT_TRUE(same_pose(pose_at(doc, {{&joined, offset + (local - part.start_s())}}), pose_at(doc, steps),
+                              kPoseTolerance))
             << "part '" << part.name << "' at " << local;
       }
       before.push_back({&part, part.end_s()});
       offset += part.duration_s() + gap;
     }
     // The inputs are untouched.
-    for (std::size_t i = 0; i < order.size(); ++i) EXPECT_EQ(clip_of(doc, order[i]).tracks.size(), parts[i].tracks.size());
+    for (std::size_t i = 0; i < order.size(); ++i)
+      EXPECT_EQ(clip_of(doc, order[i]).tracks.size(), parts[i].tracks.size());
   }
 }
 
@@ -99,7 +101,8 @@ TEST(Concat, FoxWalkThenRunReplacesWalkAndIsAnAction) {
   for (double t = 0.01; t < walk.duration_s(); t += 0.05)
     EXPECT_TRUE(same_pose(pose_at(doc, {{&joined, t}}), pose_at(doc, {{&walk, t}}), kPoseTolerance)) << t;
   for (double t = 0.0; t < run.duration_s(); t += 0.05)
-    EXPECT_TRUE(same_pose(pose_at(doc, {{&joined, walk.duration_s() + t}}), pose_at(doc, {{&run, t}}), kPoseTolerance)) << t;
+    EXPECT_TRUE(same_pose(pose_at(doc, {{&joined, walk.duration_s() + t}}), pose_at(doc, {{&run, t}}), kPoseTolerance))
+        << t;
   auto play = read_play_info(doc, 1);
   ASSERT_TRUE(play.has_value() && play->has_value());
   EXPECT_EQ((*play)->mode, PlayMode::kAction);

@@ -122,7 +122,8 @@ TEST(CopyTracks, NodeIndicesNameJointsInThisFileAndInTheOther) {
   options.joints = {"17"};  // b_Tail03_014 in the other file
   auto across = copy_tracks(named, options);
   ASSERT_TRUE(across.has_value()) << across.error().message;
-  for (const Channel& c : clip_of(named, across->animation).channels) EXPECT_EQ(node_name(named, c.node), "b_Tail03_014");
+  for (const Channel& c : clip_of(named, across->animation).channels)
+    EXPECT_EQ(node_name(named, c.node), "b_Tail03_014");
 }
 
 TEST(CopyTracks, Rejections) {

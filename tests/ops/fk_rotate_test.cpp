@@ -25,15 +25,16 @@ bool in_subtree(const std::vector<int>& parents, int root, int node) {
 }
 
 struct Case {
-  const char* file;       // empty: the sample rig
+  const char* file;  // empty: the sample rig
   const char* joint;
   const char* animation;  // "" for the rest pose
   float at_s;
-  int model_node;         // node whose world frame is the model space (-1: the scene)
+  int model_node;  // node whose world frame is the model space (-1: the scene)
 };
 
 void check(const Case& c, RotationSpace space) {
-  SCOPED_TRACE(std::string(c.joint) + " in " + rotation_space_name(space) + " space, from " + (*c.animation ? c.animation : "rest"));
+  SCOPED_TRACE(std::string(c.joint) + " in " + rotation_space_name(space) + " space, from " +
+               (*c.animation ? c.animation : "rest"));
   Document doc = *c.file ? test::load_asset(test::asset(c.file)) : test::walker();
   const int start_anim = *c.animation ? *find_animation(doc, c.animation) : -1;
   const std::vector<glm::mat4> before = test::start_world(doc, start_anim, c.at_s);
@@ -89,7 +90,9 @@ void check(const Case& c, RotationSpace space) {
   for (std::size_t i = 0; i < before.size(); ++i) {
     if (in_subtree(tree->parents, j, static_cast<int>(i))) {
       descendants += static_cast<int>(i) != j;
-      EXPECT_TRUE(test::vec_near(test::position(after[i]), pivot + q_world * (test::position(before[i]) - pivot), tol * 10)) << "node " << i;
+      EXPECT_TRUE(
+          test::vec_near(test::position(after[i]), pivot + q_world * (test::position(before[i]) - pivot), tol * 10))
+          << "node " << i;
     } else {
       EXPECT_TRUE(test::mat_near(after[i], before[i], tol)) << "node " << i << " is outside the subtree and moved";
     }
@@ -98,7 +101,8 @@ void check(const Case& c, RotationSpace space) {
 }
 
 TEST(FkRotate, SampleRigInEverySpaceFromRestAndFromAnAnimation) {
-  for (const RotationSpace s : {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent, RotationSpace::kLocal}) {
+  for (const RotationSpace s :
+       {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent, RotationSpace::kLocal}) {
     check({"", "UpperArm_L", "", 0, -1}, s);
     check({"", "Chest", "Walk", 0.3f, -1}, s);
     check({"", "LowerLeg_R", "Walk", 0.55f, -1}, s);
@@ -107,7 +111,8 @@ TEST(FkRotate, SampleRigInEverySpaceFromRestAndFromAnAnimation) {
 
 // CesiumMan's skeleton hangs under Z_UP and Armature (matrices), so model space differs from world.
 TEST(FkRotate, CesiumManModelSpaceIsTheRootJointsParentFrame) {
-  for (const RotationSpace s : {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent, RotationSpace::kLocal}) {
+  for (const RotationSpace s :
+       {RotationSpace::kWorld, RotationSpace::kModel, RotationSpace::kParent, RotationSpace::kLocal}) {
     check({"CesiumMan/glTF/CesiumMan.gltf", "Skeleton_arm_joint_L__4_", "", 0, 1}, s);
     check({"CesiumMan/glTF/CesiumMan.gltf", "leg_joint_R_2", "0", 0.4f, 1}, s);
   }
@@ -164,7 +169,8 @@ TEST(FkRotate, JointLimitsStopTheTurnAndSayHowMuchWasCut) {
   ASSERT_TRUE(cut.has_value()) << cut.error().message;
   EXPECT_NEAR(cut->limit_cut_deg, 60, 1e-2);
   ASSERT_EQ(cut->warnings.size(), 1u);
-  EXPECT_NE(cut->warnings[0].message.find("joint 'Head' reaches its limits at"), std::string::npos) << cut->warnings[0].message;
+  EXPECT_NE(cut->warnings[0].message.find("joint 'Head' reaches its limits at"), std::string::npos)
+      << cut->warnings[0].message;
   EXPECT_NE(cut->warnings[0].message.find("cut by up to 60 deg"), std::string::npos) << cut->warnings[0].message;
   const Document out = test::written(std::move(limited));
   EXPECT_TRUE(test::quat_equal_up_to_sign(last_rotation(out, cut->animation),
@@ -187,7 +193,8 @@ TEST(FkRotate, JointLimitsStopTheTurnAndSayHowMuchWasCut) {
   auto refused = fk_rotate(strict_doc, o);
   ASSERT_FALSE(refused.has_value());
   EXPECT_EQ(refused.error().code, ErrorCode::kBadInput);
-  EXPECT_NE(refused.error().message.find("cut by up to 45 deg (`strict`)"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("cut by up to 45 deg (`strict`)"), std::string::npos)
+      << refused.error().message;
   EXPECT_EQ(strict_doc.json["animations"].size(), animations);
 
   // A turn inside the limits passes untouched even with `strict`.
@@ -274,7 +281,10 @@ TEST(FkRotate, WorldAndModelTurnsUnderAMirroredParentGoTheWayAsked) {
     Document doc = test::walker();
     doc.json["nodes"][5]["scale"] = {-1.0, 1.0, 1.0};  // Shoulder_L mirrors UpperArm_L and below
     // The model frame is the skin root's parent: give Hips one, mirrored and turned.
-    doc.json["nodes"].push_back({{"name", "Mirror"}, {"children", {0}}, {"scale", {1.0, -1.0, 1.0}}, {"rotation", {0.0, 0.0, 0.38268343, 0.92387953}}});
+    doc.json["nodes"].push_back({{"name", "Mirror"},
+                                 {"children", {0}},
+                                 {"scale", {1.0, -1.0, 1.0}},
+                                 {"rotation", {0.0, 0.0, 0.38268343, 0.92387953}}});
     doc.json["scenes"][0]["nodes"] = {20, 19};
     auto tree = read_node_tree(doc);
     ASSERT_TRUE(tree.has_value());
@@ -289,7 +299,8 @@ TEST(FkRotate, WorldAndModelTurnsUnderAMirroredParentGoTheWayAsked) {
     const Document out = test::written(std::move(doc));
     const auto after = test::played(out, report->animation, static_cast<float>(report->duration_s));
     // The turn as a world-space linear map: Q, or Q conjugated by the frame's full matrix.
-    const glm::mat3 frame = space == RotationSpace::kWorld ? glm::mat3(1) : glm::mat3(before[space == RotationSpace::kModel ? 20 : 5]);
+    const glm::mat3 frame =
+        space == RotationSpace::kWorld ? glm::mat3(1) : glm::mat3(before[space == RotationSpace::kModel ? 20 : 5]);
     const glm::mat3 world_turn = frame * q * glm::inverse(frame);
     const glm::vec3 pivot = test::position(before[6]);
     for (const int child : {7, 8}) {
@@ -298,11 +309,13 @@ TEST(FkRotate, WorldAndModelTurnsUnderAMirroredParentGoTheWayAsked) {
       EXPECT_TRUE(test::vec_near(bone_after, world_turn * bone_before, 1e-4f)) << "node " << child;
       if (space == RotationSpace::kWorld) {
         // Turned by +75 degrees about the axis: the component across the axis rotates positively.
-        const glm::vec3 a = bone_before - glm::dot(bone_before, axis) * axis, b = bone_after - glm::dot(bone_after, axis) * axis;
+        const glm::vec3 a = bone_before - glm::dot(bone_before, axis) * axis,
+                        b = bone_after - glm::dot(bone_after, axis) * axis;
         EXPECT_NEAR(std::atan2(glm::dot(glm::cross(a, b), axis), glm::dot(a, b)), angle, 1e-3f) << "node " << child;
       }
     }
-    for (int c = 0; c < 3; ++c) EXPECT_TRUE(test::vec_near(glm::mat3(after[6])[c], (world_turn * glm::mat3(before[6]))[c], 1e-4f));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_TRUE(test::vec_near(glm::mat3(after[6])[c], (world_turn * glm::mat3(before[6]))[c], 1e-4f));
   }
 }
 

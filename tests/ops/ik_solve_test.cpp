@@ -54,7 +54,8 @@ TEST(IkSolve, PlayedFromTheWrittenFileTheEffectorReachesTheTarget) {
         const auto before = test::start_world(in, start_anim, 0.4f);
         Played p = solve_and_play(in, o);
         EXPECT_TRUE(p.report.reached) << ik_report_line(p.report);
-        EXPECT_LE(glm::length(p.effector_at_end - target), p.report.tolerance * 1.001 + 1e-6) << ik_report_line(p.report);
+        EXPECT_LE(glm::length(p.effector_at_end - target), p.report.tolerance * 1.001 + 1e-6)
+            << ik_report_line(p.report);
         EXPECT_NEAR(glm::length(p.effector_at_end - target), p.report.distance, 1e-5);
         // The animation starts at the start pose, and nodes outside the chain's subtree never move.
         const auto at_start = test::played(p.out, p.report.animation, 0.0f);
@@ -299,7 +300,8 @@ TEST(IkSolve, AutoChainGrowsUntilItReachesOnFox) {
   EXPECT_EQ(grown.report.chain, (std::vector<std::string>{"b_RightUpperArm_06", "b_RightForeArm_07"}));
   EXPECT_EQ(grown.report.miss, "");
   EXPECT_LE(glm::length(grown.effector_at_end - *o.target), grown.report.tolerance * 1.001);
-  EXPECT_NE(ik_report_line(grown.report).find("(estimated 1, lengthened)"), std::string::npos) << ik_report_line(grown.report);
+  EXPECT_NE(ik_report_line(grown.report).find("(estimated 1, lengthened)"), std::string::npos)
+      << ik_report_line(grown.report);
 }
 
 // Too far for any chain: auto grows to the skin's root joint and stops there; the miss names the
@@ -317,7 +319,8 @@ TEST(IkSolve, AnUnreachableTargetSaysHowFarAndWithWhichChain) {
   char distance[64];
   std::snprintf(distance, sizeof distance, "stops %.6g from the target", p.report.distance);
   EXPECT_NE(p.report.miss.find(distance), std::string::npos) << p.report.miss;
-  EXPECT_NE(p.report.miss.find("with a chain of " + std::to_string(p.report.chain.size()) + " bones"), std::string::npos);
+  EXPECT_NE(p.report.miss.find("with a chain of " + std::to_string(p.report.chain.size()) + " bones"),
+            std::string::npos);
   const Json j = Json::parse(ik_report_json(p.report));
   EXPECT_EQ(j["warnings"].back(), p.report.miss);
   o.chain = 2;
@@ -355,7 +358,8 @@ TEST(IkSolve, UnnamedNodesAreNamedByIndexInOptionsAndMessages) {
   o.limits_text = R"({"joints": {"70": {"min_deg": [0, 0, 0], "max_deg": [0, 0, 0]}}})";
   r = ik_solve(doc, o);
   ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().message.find("--limits l.json: /joints/70: no node named '70'"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("--limits l.json: /joints/70: no node named '70'"), std::string::npos)
+      << r.error().message;
 }
 
 TEST(IkSolve, AbsurdWorkIsRefusedWithTheEstimate) {
@@ -415,11 +419,12 @@ TEST(IkSolve, MalformedLimitsInExtrasNameTheNode) {
 
 TEST(IkSolve, TargetTrackFilesAreChecked) {
   EXPECT_TRUE(parse_target_track(R"({"times": [0, 1], "positions": [[0,0,0], [1,2,3]]})", "t.json").has_value());
-  for (const char* bad : {"nope", R"({"times": [0, 1]})", R"({"times": [], "positions": []})",
-                          R"({"times": [0, 1], "positions": [[0,0,0]]})", R"({"times": [1, 0], "positions": [[0,0,0], [1,2,3]]})",
-                          R"({"times": [-1], "positions": [[0,0,0]]})", R"({"times": [0], "positions": [[0,0]]})",
-                          R"({"times": [0], "positions": [[0,"a",0]]})", R"({"times": [1e39], "positions": [[0,0,0]]})",
-                          R"({"times": [0], "positions": [[0,1e300,0]]})"}) {
+  for (const char* bad :
+       {"nope", R"({"times": [0, 1]})", R"({"times": [], "positions": []})",
+        R"({"times": [0, 1], "positions": [[0,0,0]]})", R"({"times": [1, 0], "positions": [[0,0,0], [1,2,3]]})",
+        R"({"times": [-1], "positions": [[0,0,0]]})", R"({"times": [0], "positions": [[0,0]]})",
+        R"({"times": [0], "positions": [[0,"a",0]]})", R"({"times": [1e39], "positions": [[0,0,0]]})",
+        R"({"times": [0], "positions": [[0,1e300,0]]})"}) {
     auto r = parse_target_track(bad, "t.json");
     ASSERT_FALSE(r.has_value()) << bad;
     EXPECT_EQ(r.error().code, ErrorCode::kUsage);

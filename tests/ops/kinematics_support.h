@@ -18,7 +18,8 @@ inline Document walker() { return load_asset(ANIM_SOURCE_DIR "/samples/walker.gl
 inline Document written(Document doc) {
   auto files = write_document(std::move(doc), WriteOptions{FileFormat::kEmbedded});
   EXPECT_TRUE(files.has_value());
-  auto back = parse_document((*files)[0].bytes, [](const std::string&) -> Result<Bytes> { return make_error(ErrorCode::kIo, "none"); });
+  auto back = parse_document((*files)[0].bytes,
+                             [](const std::string&) -> Result<Bytes> { return make_error(ErrorCode::kIo, "none"); });
   EXPECT_TRUE(back.has_value()) << (back ? "" : back.error().message);
   return std::move(*back);
 }

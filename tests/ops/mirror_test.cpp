@@ -181,8 +181,10 @@ TEST(MirrorTime, ASharedSamplerIsSplit) {
 TEST(MirrorLeftRight, WorldPositionsAreReflected) {
   // The walker (identity rest rotations) and the Fox (Blender bone rolls: rest rotations everywhere).
   const std::vector<std::pair<std::string, const char*>> cases = {
-      {ANIM_SOURCE_DIR "/samples/walker.gltf", "Walk"}, {ANIM_SOURCE_DIR "/samples/walker.gltf", "Wave"},
-      {asset("Fox/glTF-Binary/Fox.glb").string(), "Walk"}, {asset("Fox/glTF-Binary/Fox.glb").string(), "Survey"}};
+      {ANIM_SOURCE_DIR "/samples/walker.gltf", "Walk"},
+      {ANIM_SOURCE_DIR "/samples/walker.gltf", "Wave"},
+      {asset("Fox/glTF-Binary/Fox.glb").string(), "Walk"},
+      {asset("Fox/glTF-Binary/Fox.glb").string(), "Survey"}};
   for (const auto& [file, name] : cases) {
     SCOPED_TRACE(file + " " + name);
     // The Fox (about 130 units long) is modelled symmetric only to within about 0.03 units (its left
@@ -255,7 +257,8 @@ void expect_reflected_by_fk(const std::string& file, const std::vector<std::pair
     world_matrices(tree->parents, pose_at(doc, after, t).local, w1);
     for (std::size_t n = 0; n < w0.size(); ++n) {
       const glm::vec3 p = glm::vec3(w0[partner[n]][3]);
-      EXPECT_TRUE(vec_near(glm::vec3(w1[n][3]), glm::vec3(-p.x, p.y, p.z), 1e-4f)) << node_name(original, static_cast<int>(n)) << " at " << t;
+      EXPECT_TRUE(vec_near(glm::vec3(w1[n][3]), glm::vec3(-p.x, p.y, p.z), 1e-4f))
+          << node_name(original, static_cast<int>(n)) << " at " << t;
     }
   }
 }
@@ -267,15 +270,17 @@ TEST(MirrorLeftRight, CesiumMansArmsPairByStructureAndTheHandsLandMirrored) {
   const std::string file = asset("CesiumMan/glTF-Binary/CesiumMan.glb").string();
   const Document original = load_asset(file);
   std::vector<std::string> names;
-  for (std::size_t n = 0; n < count_of(original.json, "nodes"); ++n) names.push_back(node_name(original, static_cast<int>(n)));
+  for (std::size_t n = 0; n < count_of(original.json, "nodes"); ++n)
+    names.push_back(node_name(original, static_cast<int>(n)));
   ASSERT_EQ(pair_by_name(names, default_pair_rules())[15], 19) << "the names cross-pair upper arm and hand";
   std::vector<std::string> warnings;
   expect_reflected_by_fk(file, {{4, 8}, {5, 9}, {6, 10}, {7, 11}, {14, 17}, {15, 18}, {16, 19}}, &warnings);
   std::string all;
   for (const auto& w : warnings) all += w + "\n";
-  EXPECT_NE(all.find("the names pair 'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__2_', but the skeleton pairs "
-                     "'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__3_'"),
-            std::string::npos)
+  EXPECT_NE(
+      all.find("the names pair 'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__2_', but the skeleton pairs "
+               "'Skeleton_arm_joint_R__2_' with 'Skeleton_arm_joint_L__3_'"),
+      std::string::npos)
       << all;
   EXPECT_EQ(all.find("approximate"), std::string::npos) << "its rest pose is symmetric about x = 0.005: " << all;
 }
@@ -301,7 +306,8 @@ TEST(MirrorLeftRight, PlainPairOptionsNameNodesByNameOrIndex) {
   for (const auto& w : report->warnings) all += w + "\n";
   EXPECT_NE(all.find("are partners but their parents are not"), std::string::npos) << all;
   for (const auto& [a, b, mentions] : std::vector<std::tuple<std::string, std::string, std::string>>{
-           {"NoSuchJoint", "19", "no node named 'NoSuchJoint'"}, {"15", "999", "no node named '999' (and 999 is not a node index"},
+           {"NoSuchJoint", "19", "no node named 'NoSuchJoint'"},
+           {"15", "999", "no node named '999' (and 999 is not a node index"},
            {"15", "19", "twice"}}) {
     Document d = load_asset(asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
     options.pairs = {{a, b}};

@@ -34,13 +34,15 @@ std::vector<glm::vec3> positions(const Document& doc, int index, float t) {
   return out;
 }
 
-void expect_same_positions(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b, float tol, const std::string& what) {
+void expect_same_positions(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b, float tol,
+                           const std::string& what) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(vec_near(a[i], b[i], tol)) << what << ", node " << i;
 }
 
 TEST(LayerSpec, ParsesEveryKey) {
-  const LayerSpec l = layer("Wave:action,weight=4,start=0.5,end=2,fade-in=0.2,fade-out=0.3,speed=1.5,joints=Arm_R*,additive");
+  const LayerSpec l =
+      layer("Wave:action,weight=4,start=0.5,end=2,fade-in=0.2,fade-out=0.3,speed=1.5,joints=Arm_R*,additive");
   EXPECT_EQ(l.animation, "Wave");
   EXPECT_EQ(l.mode, PlayMode::kAction);
   EXPECT_EQ(l.weight, 4.0);
@@ -55,9 +57,9 @@ TEST(LayerSpec, ParsesEveryKey) {
 }
 
 TEST(LayerSpec, RejectsBadText) {
-  for (const char* bad : {"Walk:loop", ":cycle", "Walk,weight=abc", "Walk,weight=-1", "Walk,fade-in=-0.1",
-                          "Walk,fade-out=-1", "Walk,speed=0", "Walk,start=1,end=0.5", "Walk,colour=red", "Walk,weight",
-                          "Walk,joints=", "Walk,weight=nan"}) {
+  for (const char* bad :
+       {"Walk:loop", ":cycle", "Walk,weight=abc", "Walk,weight=-1", "Walk,fade-in=-0.1", "Walk,fade-out=-1",
+        "Walk,speed=0", "Walk,start=1,end=0.5", "Walk,colour=red", "Walk,weight", "Walk,joints=", "Walk,weight=nan"}) {
     auto l = parse_layer_spec(bad);
     ASSERT_FALSE(l.has_value()) << bad;
     EXPECT_EQ(l.error().code, ErrorCode::kUsage) << bad;
@@ -74,7 +76,10 @@ TEST(MixSpecJson, ParsesAndRejectsWithPointers) {
   ASSERT_EQ(spec->layers.size(), 2u);
   EXPECT_EQ(spec->layers[1].animation, "1");
   EXPECT_EQ(spec->layers[1].joints.size(), 2u);
-  struct Case { const char* json; const char* pointer; };
+  struct Case {
+    const char* json;
+    const char* pointer;
+  };
   for (const Case& c : {Case{R"({"duration": 1})", "/layers"}, Case{R"({"layers": [{"mode": "cycle"}]})", "/layers/0"},
                         Case{R"({"layers": [{"animation": "W", "mode": "loop"}]})", "/layers/0/mode"},
                         Case{R"({"layers": [{"animation": "W", "weight": "x"}]})", "/layers/0/weight"},
@@ -142,7 +147,8 @@ TEST(Mix, AfterAnActionEndsThePoseIsTheCyclesAgain) {
   ASSERT_TRUE(mix(doc, spec, PlayInfo{}).has_value());
   // The wave lasts 1.5 s from 0.25 s; from 1.75 s on only the walk plays.
   for (const float t : {1.8f, 2.25f, 2.5f})
-    expect_same_positions(positions(original, 0, std::fmod(t, 1.0f)), positions(doc, 2, t), 1e-4f, "t=" + std::to_string(t));
+    expect_same_positions(positions(original, 0, std::fmod(t, 1.0f)), positions(doc, 2, t), 1e-4f,
+                          "t=" + std::to_string(t));
   // During the wave the hand is clearly elsewhere than in the walk.
   const auto walk = positions(original, 0, 0.0f), mixed = positions(doc, 2, 1.0f);
   float moved = 0;
@@ -310,8 +316,9 @@ TEST(MixLimits, ASpeedThatLoopsTooOftenIsTheOptionsFault) {
   auto r = mix_one(doc, "Turn,speed=1e6", 10);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_NE(r.error().message.find("layer 'Turn' jumping 1e7 times (1e7 loops of 1e-6 s) would write 2e7 keys per track"),
-            std::string::npos)
+  EXPECT_NE(
+      r.error().message.find("layer 'Turn' jumping 1e7 times (1e7 loops of 1e-6 s) would write 2e7 keys per track"),
+      std::string::npos)
       << r.error().message;
 }
 

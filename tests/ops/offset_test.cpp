@@ -138,7 +138,8 @@ TEST(Offset, ANodeIndexNamesAnUnnamedJoint) {
 // Key times are float32: a shift past float range, or one so large that neighbouring keys round to
 // the same float, is refused instead of converted (undefined) or written as invalid glTF.
 TEST(Offset, RejectsShiftsFloatTimesCannotHold) {
-  for (const auto& [by_s, words] : {std::pair{1e39, "beyond the range of glTF key times"}, std::pair{1e30, "merges keys 0 and 1"}}) {
+  for (const auto& [by_s, words] :
+       {std::pair{1e39, "beyond the range of glTF key times"}, std::pair{1e30, "merges keys 0 and 1"}}) {
     Document doc = parse_text(fixture_text());
     const std::string before = doc.json.dump();
     OffsetOptions o;

@@ -60,8 +60,8 @@ TEST(Retime, ScaleStretchesEveryAnimationAboutTimeZero) {
 }
 
 TEST(Retime, ScaleThenInverseIsIdentityOnEveryInterpolation) {
-  for (const char* file : {"InterpolationTest/glTF-Binary/InterpolationTest.glb", "BoxAnimated/glTF-Binary/BoxAnimated.glb",
-                           "RiggedSimple/glTF-Binary/RiggedSimple.glb"}) {
+  for (const char* file : {"InterpolationTest/glTF-Binary/InterpolationTest.glb",
+                           "BoxAnimated/glTF-Binary/BoxAnimated.glb", "RiggedSimple/glTF-Binary/RiggedSimple.glb"}) {
     const Document original = load_asset(asset(file));
     Document doc = load_asset(asset(file));
     for (const double k : {3.0, 1.0 / 3.0}) {
@@ -217,7 +217,8 @@ TEST(Retime, ScaleThatOverflowsFloatTimesIsRejected) {
   auto r = retime(doc, o);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_NE(r.error().message.find("--scale 1e300 takes the last key (at 1 s)"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("--scale 1e300 takes the last key (at 1 s)"), std::string::npos)
+      << r.error().message;
 }
 
 TEST(Retime, SelectsAnimationByIndex) {
@@ -374,7 +375,8 @@ TEST(RetimeLimits, KeyTimesSpanning3e38SecondsAreTheInputsFault) {
   auto r = retime_with(doc, [](RetimeOptions& o) { o.fps = 30; });
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
-  EXPECT_EQ(r.error().message, "--fps 30 over 3e38 s would write 9e39 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+  EXPECT_EQ(r.error().message,
+            "--fps 30 over 3e38 s would write 9e39 keys per track; at most 4194304 (kMaxKeysPerTrack)");
   EXPECT_EQ(r.error().pointer, "/animations/0");
 }
 

@@ -1,4 +1,5 @@
-// Checks that make-sample-rig reproduces samples/walker.gltf byte for byte, and the facts about the sample that tools and demos rely on.
+// Checks that make-sample-rig reproduces samples/walker.gltf byte for byte, and the facts about the sample that tools
+// and demos rely on.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -11,8 +12,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "libanim/gltf/uri.h"
 
@@ -48,9 +49,8 @@ TEST(SampleRig, GeneratorReproducesCommittedFileByteForByte) {
   if (produced == committed) return;
   std::size_t at = 0;
   while (at < produced.size() && at < committed.size() && produced[at] == committed[at]) ++at;
-  FAIL() << "generated file (" << produced.size() << " bytes) differs from " << kSample << " ("
-         << committed.size() << " bytes) at byte " << at
-         << "; if the change is intended, run: make-sample-rig samples/walker.gltf";
+  FAIL() << "generated file (" << produced.size() << " bytes) differs from " << kSample << " (" << committed.size()
+         << " bytes) at byte " << at << "; if the change is intended, run: make-sample-rig samples/walker.gltf";
 }
 
 TEST(SampleRig, HasNineteenNamedJointsRootedAtHips) {
@@ -62,10 +62,10 @@ TEST(SampleRig, HasNineteenNamedJointsRootedAtHips) {
 
   std::set<std::string> names;
   for (const json& joint : skin["joints"]) names.insert(doc["nodes"][joint.get<int>()]["name"].get<std::string>());
-  const std::set<std::string> expected = {
-      "Hips",       "Spine",      "Chest",      "Neck",       "Head",       "Shoulder_L", "UpperArm_L",
-      "LowerArm_L", "Hand_L",     "Shoulder_R", "UpperArm_R", "LowerArm_R", "Hand_R",     "UpperLeg_L",
-      "LowerLeg_L", "Foot_L",     "UpperLeg_R", "LowerLeg_R", "Foot_R"};
+  const std::set<std::string> expected = {"Hips",       "Spine",      "Chest",      "Neck",       "Head",
+                                          "Shoulder_L", "UpperArm_L", "LowerArm_L", "Hand_L",     "Shoulder_R",
+                                          "UpperArm_R", "LowerArm_R", "Hand_R",     "UpperLeg_L", "LowerLeg_L",
+                                          "Foot_L",     "UpperLeg_R", "LowerLeg_R", "Foot_R"};
   EXPECT_EQ(names, expected);
   EXPECT_EQ(doc["nodes"][skin["skeleton"].get<int>()]["name"].get<std::string>(), "Hips");
 

@@ -88,7 +88,8 @@ void expect_linear_blend(const Mesh& m, std::span<const glm::mat4> joints, const
     t = glm::normalize(t);
     ASSERT_TRUE(vec_near(glm::vec3(at3(o.positions, v)), glm::vec3(p), 1e-5f)) << "vertex " << v;
     ASSERT_TRUE(vec_near(glm::vec3(at3(o.normals, v)), glm::vec3(n), 1e-5f)) << "normal " << v;
-    ASSERT_TRUE(vec_near(glm::vec3(o.tangents[v * 4], o.tangents[v * 4 + 1], o.tangents[v * 4 + 2]), glm::vec3(t), 1e-5f))
+    ASSERT_TRUE(
+        vec_near(glm::vec3(o.tangents[v * 4], o.tangents[v * 4 + 1], o.tangents[v * 4 + 2]), glm::vec3(t), 1e-5f))
         << "tangent " << v;
     ASSERT_EQ(o.tangents[v * 4 + 3], m.tangents[v * 4 + 3]) << "tangent w is kept";
   }
@@ -170,7 +171,8 @@ TEST(LinearBlend, NonUniformScaleUsesInverseTransposeForNormals) {
   expect_linear_blend(m, joints, o);
   // The kernel must not use the position matrix for normals here: the two differ.
   const glm::vec3 wrong = glm::normalize(glm::mat3(joints[0]) * glm::vec3(at3(m.normals, 0)));
-  const glm::vec3 right = glm::normalize(glm::transpose(glm::inverse(glm::mat3(joints[0]))) * glm::vec3(at3(m.normals, 0)));
+  const glm::vec3 right =
+      glm::normalize(glm::transpose(glm::inverse(glm::mat3(joints[0]))) * glm::vec3(at3(m.normals, 0)));
   EXPECT_GT(glm::length(wrong - right), 1e-3f);
 }
 
@@ -186,7 +188,8 @@ TEST(LinearBlend, PositionsOnlyWhenTheMeshHasNoNormals) {
 TEST(DualQuaternion, EqualsLinearBlendWhereEveryVertexHasOneInfluence) {
   std::mt19937 rng(11);
   std::vector<glm::mat4> joints;
-  for (int j = 0; j < 6; ++j) joints.push_back(j % 2 ? random_rigid(rng) : glm::scale(random_rigid(rng), glm::vec3(0.5f, 2.0f, 1.5f)));
+  for (int j = 0; j < 6; ++j)
+    joints.push_back(j % 2 ? random_rigid(rng) : glm::scale(random_rigid(rng), glm::vec3(0.5f, 2.0f, 1.5f)));
   Mesh m = random_mesh(rng, 400, 4, 6);
   for (std::size_t v = 0; v < 400; ++v) {
     m.influences.weights[v * 4] = 1.0f;
@@ -224,7 +227,8 @@ double twisted_ring_area_ratio(SkinMethod method, double twist_rad) {
     const float w1 = std::clamp(x - 0.5f, 0.0f, 1.0f);
     for (int k = 0; k < kRing; ++k) {
       const double a = 2 * kPi * k / kRing;
-      m.positions.insert(m.positions.end(), {x, 0.5f * static_cast<float>(std::cos(a)), 0.5f * static_cast<float>(std::sin(a))});
+      m.positions.insert(m.positions.end(),
+                         {x, 0.5f * static_cast<float>(std::cos(a)), 0.5f * static_cast<float>(std::sin(a))});
       m.influences.joints.insert(m.influences.joints.end(), {0, 1, 0, 0});
       m.influences.weights.insert(m.influences.weights.end(), {1 - w1, w1, 0, 0});
     }
@@ -268,7 +272,8 @@ TEST(Parallel, ThreadsGiveTheSameBytesAsOneThread) {
     many.positions.resize(m.positions.size());
     many.normals.resize(m.normals.size());
     many.tangents.resize(m.tangents.size());
-    skin_vertices_parallel({m.positions, m.normals, m.tangents, &m.influences}, SkinPalette(joints, method), many.view(), 4);
+    skin_vertices_parallel({m.positions, m.normals, m.tangents, &m.influences}, SkinPalette(joints, method),
+                           many.view(), 4);
     EXPECT_EQ(one.positions, many.positions);
     EXPECT_EQ(one.normals, many.normals);
     EXPECT_EQ(one.tangents, many.tangents);
@@ -279,7 +284,8 @@ TEST(Parallel, ForRunsEveryIndexOnce) {
   for (const int threads : {0, 1, 3, 64}) {
     std::vector<std::atomic<int>> hits(101);
     parallel_for(hits.size(), threads, [&](std::size_t i) { ++hits[i]; });
-    for (std::size_t i = 0; i < hits.size(); ++i) ASSERT_EQ(hits[i].load(), 1) << i << " with " << threads << " threads";
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      ASSERT_EQ(hits[i].load(), 1) << i << " with " << threads << " threads";
   }
 }
 

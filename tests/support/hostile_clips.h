@@ -17,7 +17,8 @@ namespace anim::test {
 
 // The fixture (nodes Root and Arm, animation "Turn") with three keys at `times` on both samplers,
 // interpolated by `interpolation` ("LINEAR", "STEP").
-inline nlohmann::ordered_json clip_with_times(const std::vector<float>& times, const std::string& interpolation = "LINEAR") {
+inline nlohmann::ordered_json clip_with_times(const std::vector<float>& times,
+                                              const std::string& interpolation = "LINEAR") {
   FixtureKeys keys;
   keys.times = times;
   nlohmann::ordered_json j = fixture_json(keys);

@@ -28,7 +28,8 @@ TEST(ParseNumber, AcceptsDecimalNumbers) {
 }
 
 TEST(ParseNumber, RefusesEverythingElseNamingTheOption) {
-  for (const char* text : {"", "0x10", "inf", "-nan", "infinity", " 1", "1 ", "1e", "e5", "1..2", "--1", "1e5.5", "١"}) {
+  for (const char* text :
+       {"", "0x10", "inf", "-nan", "infinity", " 1", "1 ", "1e", "e5", "1..2", "--1", "1e5.5", "١"}) {
     const auto v = parse_number(text, "--angle");
     ASSERT_FALSE(v.has_value()) << text;
     EXPECT_EQ(v.error().code, ErrorCode::kUsage);

@@ -22,20 +22,22 @@ TEST(Printable, EscapesControlCharactersAndDel) {
 TEST(Printable, EscapesInvalidUtf8ByteByByte) {
   EXPECT_EQ(printable("last read: '\x82'"), "last read: '\\x82'");
   EXPECT_EQ(printable("\xff\xfe"), "\\xFF\\xFE");
-  EXPECT_EQ(printable("\xc3"), "\\xC3");                  // truncated sequence
-  EXPECT_EQ(printable("\xc3(x"), "\\xC3(x");              // bad continuation: the next byte is kept
-  EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");         // overlong '/'
-  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xE0\\x80\\xAF"); // overlong, three bytes
-  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80"); // a UTF-16 surrogate
+  EXPECT_EQ(printable("\xc3"), "\\xC3");                             // truncated sequence
+  EXPECT_EQ(printable("\xc3(x"), "\\xC3(x");                         // bad continuation: the next byte is kept
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");                    // overlong '/'
+  EXPECT_EQ(printable("\xe0\x80\xaf"), "\\xE0\\x80\\xAF");           // overlong, three bytes
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");           // a UTF-16 surrogate
   EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");  // past U+10FFFF
   EXPECT_EQ(printable("\xe2\x82"), "\\xE2\\x82");
 }
 
 TEST(Printable, EscapesC1ControlsAndBidiOverrides) {
-  EXPECT_EQ(printable("\xc2\x85"), "\\xC2\\x85");                 // NEL
-  EXPECT_EQ(printable("ab\xe2\x80\xae" "c"), "ab\\xE2\\x80\\xAEc");  // RIGHT-TO-LEFT OVERRIDE
-  EXPECT_EQ(printable("\xe2\x81\xa6x"), "\\xE2\\x81\\xA6x");      // LEFT-TO-RIGHT ISOLATE
-  EXPECT_EQ(printable("\xc2\xa0"), "\xc2\xa0");                    // NO-BREAK SPACE is printable
+  EXPECT_EQ(printable("\xc2\x85"), "\\xC2\\x85");  // NEL
+  EXPECT_EQ(printable("ab\xe2\x80\xae"
+                      "c"),
+            "ab\\xE2\\x80\\xAEc");                            // RIGHT-TO-LEFT OVERRIDE
+  EXPECT_EQ(printable("\xe2\x81\xa6x"), "\\xE2\\x81\\xA6x");  // LEFT-TO-RIGHT ISOLATE
+  EXPECT_EQ(printable("\xc2\xa0"), "\xc2\xa0");               // NO-BREAK SPACE is printable
 }
 
 TEST(Printable, EscapedTextIsPrintableAsciiForAnyBytes) {

@@ -37,10 +37,12 @@ Ran run_with(std::vector<std::string> args, const std::function<void(CLI::App&)>
 }
 
 Ran run_throwing(const std::function<void()>& thrower) {
-  return run_with({"in.glb"}, [](CLI::App&) {}, [&](Context&) -> Result<void> {
-    thrower();
-    return {};
-  });
+  return run_with(
+      {"in.glb"}, [](CLI::App&) {},
+      [&](Context&) -> Result<void> {
+        thrower();
+        return {};
+      });
 }
 
 int line_count(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
@@ -77,10 +79,12 @@ TEST(RunTool, ExceptionTextIsEscapedAndAnyTypeIsCaught) {
 }
 
 TEST(RunTool, ErrorAndWarningLinesAreEscaped) {
-  const Ran r = run_with({"in.glb"}, [](CLI::App&) {}, [](Context& ctx) -> Result<void> {
-    ctx.warn("node '\x1b[31mred\x1b[0m' is odd", "/nodes/0");
-    return make_error(ErrorCode::kBadInput, "name 'caf\xc3\xa9 \xff' holds a raw byte", "/nodes/1/name");
-  });
+  const Ran r = run_with(
+      {"in.glb"}, [](CLI::App&) {},
+      [](Context& ctx) -> Result<void> {
+        ctx.warn("node '\x1b[31mred\x1b[0m' is odd", "/nodes/0");
+        return make_error(ErrorCode::kBadInput, "name 'caf\xc3\xa9 \xff' holds a raw byte", "/nodes/1/name");
+      });
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err,
             "test-tool: warning: in.glb: /nodes/0: node '\\x1B[31mred\\x1B[0m' is odd\n"
@@ -88,7 +92,8 @@ TEST(RunTool, ErrorAndWarningLinesAreEscaped) {
 }
 
 TEST(RunTool, UsageErrorLinesFromCli11AreEscaped) {
-  const Ran r = run_with({"--no-such-\x82", "in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> { return {}; });
+  const Ran r = run_with(
+      {"--no-such-\x82", "in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> { return {}; });
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_TRUE(all_printable_ascii(r.err)) << r.err;
@@ -121,8 +126,8 @@ Ran run_numbers(const std::vector<std::string>& args, Numbers& n) {
 
 TEST(RunTool, NumericOptionsTakeDecimalNumbers) {
   Numbers n;
-  const Ran r = run_numbers({"--real", "-1.5e3", "--single", ".25", "--whole", "+7", "--count", "010", "--maybe",
-                             "2.", "--size", "0", "in.glb"},
+  const Ran r = run_numbers({"--real", "-1.5e3", "--single", ".25", "--whole", "+7", "--count", "010", "--maybe", "2.",
+                             "--size", "0", "in.glb"},
                             n);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(n.real, -1500.0);
@@ -142,16 +147,26 @@ TEST(RunTool, EveryNumericOptionRefusesWhatIsNotADecimalNumber) {
     std::string option, value, mentions;
   };
   const std::vector<Case> cases = {
-      {"--real", "", "the value is empty"},        {"--real", "0x10", "'0x10' is not a decimal number"},
-      {"--real", "inf", "not a decimal number"},   {"--real", "nan", "not a decimal number"},
-      {"--real", " 2", "not a decimal number"},    {"--real", "2 ", "not a decimal number"},
-      {"--real", "1e", "not a decimal number"},    {"--real", ".", "not a decimal number"},
-      {"--real", "1,5", "not a decimal number"},   {"--real", "1e999", "out of the range"},
-      {"--single", "0x1p3", "not a decimal number"}, {"--maybe", "", "the value is empty"},
-      {"--maybe", "-inf", "not a decimal number"}, {"--whole", "0x10", "not a whole decimal number"},
-      {"--whole", "", "the value is empty"},       {"--whole", "1.5", "not a whole decimal number"},
-      {"--whole", "1e3", "not a whole decimal number"}, {"--count", "-1", "not a whole number >= 0"},
-      {"--count", " 1", "not a whole decimal number"},  {"--size", "0x2", "not a whole decimal number"},
+      {"--real", "", "the value is empty"},
+      {"--real", "0x10", "'0x10' is not a decimal number"},
+      {"--real", "inf", "not a decimal number"},
+      {"--real", "nan", "not a decimal number"},
+      {"--real", " 2", "not a decimal number"},
+      {"--real", "2 ", "not a decimal number"},
+      {"--real", "1e", "not a decimal number"},
+      {"--real", ".", "not a decimal number"},
+      {"--real", "1,5", "not a decimal number"},
+      {"--real", "1e999", "out of the range"},
+      {"--single", "0x1p3", "not a decimal number"},
+      {"--maybe", "", "the value is empty"},
+      {"--maybe", "-inf", "not a decimal number"},
+      {"--whole", "0x10", "not a whole decimal number"},
+      {"--whole", "", "the value is empty"},
+      {"--whole", "1.5", "not a whole decimal number"},
+      {"--whole", "1e3", "not a whole decimal number"},
+      {"--count", "-1", "not a whole number >= 0"},
+      {"--count", " 1", "not a whole decimal number"},
+      {"--size", "0x2", "not a whole decimal number"},
   };
   for (const Case& c : cases) {
     Numbers n;
@@ -167,12 +182,13 @@ TEST(RunTool, EveryNumericOptionRefusesWhatIsNotADecimalNumber) {
 TEST(RunTool, FlagsAndTextOptionsAreLeftAlone) {
   std::string text;
   bool flag = false;
-  const Ran r = run_with({"-vv", "--flag", "--text", "0x10", "in.glb"},
-                         [&](CLI::App& app) {
-                           app.add_flag("--flag", flag, "a flag");
-                           app.add_option("--text", text, "a string");
-                         },
-                         [](Context&) -> Result<void> { return {}; });
+  const Ran r = run_with(
+      {"-vv", "--flag", "--text", "0x10", "in.glb"},
+      [&](CLI::App& app) {
+        app.add_flag("--flag", flag, "a flag");
+        app.add_option("--text", text, "a string");
+      },
+      [](Context&) -> Result<void> { return {}; });
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(flag);
   EXPECT_EQ(text, "0x10");
@@ -184,7 +200,8 @@ TEST(AddChoice, TakesTheNamedValuesAndKeepsTheDefault) {
   Shape shape = Shape::kRound;
   std::optional<Shape> maybe;
   const auto configure = [&](CLI::App& app) {
-    add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}, {"flat", Shape::kFlat}}, "a shape");
+    add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}, {"flat", Shape::kFlat}},
+               "a shape");
     add_choice(app, "--maybe", maybe, {{"round", Shape::kRound}, {"flat", Shape::kFlat}}, "an optional shape");
   };
   const auto ok = [](Context&) -> Result<void> { return {}; };
@@ -201,7 +218,8 @@ TEST(AddChoice, RefusesOtherValuesNamingTheChoices) {
   std::optional<Shape> maybe;
   bool ran = false;
   const auto configure = [&](CLI::App& app) {
-    add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}, {"flat", Shape::kFlat}}, "a shape");
+    add_choice(app, "--shape", shape, {{"round", Shape::kRound}, {"square", Shape::kSquare}, {"flat", Shape::kFlat}},
+               "a shape");
     add_choice(app, "--maybe", maybe, {{"round", Shape::kRound}, {"flat", Shape::kFlat}}, "an optional shape");
   };
   const auto run = [&](Context&) -> Result<void> {
@@ -247,10 +265,12 @@ TEST(RunTool, ErrorsAndWarningsNameFlagsForFields) {
   std::vector<std::string> args{"test-tool", "in.glb"};
   std::vector<char*> argv{args[0].data(), args[1].data(), nullptr};
   ::testing::internal::CaptureStderr();
-  const int code = run_tool(2, argv.data(), info, [](CLI::App&) {}, [](Context& ctx) -> Result<void> {
-    ctx.warn(Warning{"`clamp_deg` cut the turn", "/nodes/2", {}});
-    return usage_error("`animation` 'Run' is not in the file", "/animations");
-  });
+  const int code = run_tool(
+      2, argv.data(), info, [](CLI::App&) {},
+      [](Context& ctx) -> Result<void> {
+        ctx.warn(Warning{"`clamp_deg` cut the turn", "/nodes/2", {}});
+        return usage_error("`animation` 'Run' is not in the file", "/animations");
+      });
   EXPECT_EQ(code, 2);
   EXPECT_EQ(::testing::internal::GetCapturedStderr(),
             "test-tool: warning: in.glb: /nodes/2: --clamp-deg cut the turn\n"
@@ -258,20 +278,23 @@ TEST(RunTool, ErrorsAndWarningsNameFlagsForFields) {
 }
 
 TEST(RunTool, AnErrorInAnotherFileNamesItAfterTheInput) {
-  const Ran bad = run_with({"in.glb"}, [](CLI::App&) {}, [](Context& ctx) -> Result<void> {
-    ctx.warn(Warning{"odd", "/nodes/0", "other.glb"});
-    return in_file(bad_input_error("broken", "/accessors/1"), "other.glb");
-  });
+  const Ran bad = run_with(
+      {"in.glb"}, [](CLI::App&) {},
+      [](Context& ctx) -> Result<void> {
+        ctx.warn(Warning{"odd", "/nodes/0", "other.glb"});
+        return in_file(bad_input_error("broken", "/accessors/1"), "other.glb");
+      });
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(bad.err,
             "test-tool: warning: in.glb: 'other.glb': /nodes/0: odd\n"
             "test-tool: error: in.glb: 'other.glb': /accessors/1: broken\n");
   // A usage error about the other file is about the command line: no main input in the line.
-  const Ran usage = run_with({"in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> {
-    return in_file(usage_error("no animation"), "other.glb");
-  });
+  const Ran usage = run_with(
+      {"in.glb"}, [](CLI::App&) {},
+      [](Context&) -> Result<void> { return in_file(usage_error("no animation"), "other.glb"); });
   EXPECT_EQ(usage.err, "test-tool: error: 'other.glb': no animation\n");
-  const Ran plain = run_with({"in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> { return bad_input_error("broken"); });
+  const Ran plain = run_with(
+      {"in.glb"}, [](CLI::App&) {}, [](Context&) -> Result<void> { return bad_input_error("broken"); });
   EXPECT_EQ(plain.err, "test-tool: error: in.glb: broken\n");
 }
 

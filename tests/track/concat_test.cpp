@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "libanim/track/validate.h"
-#include "support/tracks.h"
 #include "support/near.h"
+#include "support/tracks.h"
 
 namespace anim {
 namespace {
@@ -79,7 +79,7 @@ TEST(ConcatTracks, PlaysEachPartInItsSpan) {
       for (const auto kind : {ValueKind::kVector, ValueKind::kQuaternion}) {
         const Track a = random_track(rng, ia, kind, 6);
         const Track b = random_track(rng, ib, kind, 5, 0.1f);  // B starts 0.1 s after its clip start 0
-        const double a_end = a.end_s() + 0.2;                   // A's clip is longer than this track
+        const double a_end = a.end_s() + 0.2;                  // A's clip is longer than this track
         const double b_dur = b.end_s() + 0.3;
         const std::vector<float> rest(static_cast<std::size_t>(a.width), 0.5f);
         const Track joined = concat_tracks({{&a, 0.0, 0.0, a_end}, {&b, a_end, a_end, a_end + b_dur}}, rest, kind);
@@ -158,8 +158,8 @@ TEST(ConcatTracks, GapBlendsLinearHoldsStepEasesCubic) {
 }
 
 TEST(ConcatTracks, RotationsOfTheNextPartAreSignAligned) {
-  const Track a = make(Interpolation::kCubicSpline, ValueKind::kQuaternion, 4, {0.0f},
-                       {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0});
+  const Track a =
+      make(Interpolation::kCubicSpline, ValueKind::kQuaternion, 4, {0.0f}, {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0});
   const Track b = make(Interpolation::kCubicSpline, ValueKind::kQuaternion, 4, {0.0f},
                        {0, 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0});  // the same rotation, other sign
   const Track joined = concat_tracks({{&a, 0, 0, 0}, {&b, 1, 1, 1}}, {0, 0, 0, 1}, ValueKind::kQuaternion);
@@ -169,7 +169,8 @@ TEST(ConcatTracks, RotationsOfTheNextPartAreSignAligned) {
 
 TEST(ConcatTracks, DropsKeysInsideConstantRuns) {
   const Track a = make(Interpolation::kLinear, ValueKind::kVector, 3, {0.0f, 1.0f}, {1, 1, 1, 1, 1, 1});
-  const Track joined = concat_tracks({{&a, 0, 0, 1}, {nullptr, 0, 1, 2}, {nullptr, 0, 2, 3}}, {0, 0, 0}, ValueKind::kVector);
+  const Track joined =
+      concat_tracks({{&a, 0, 0, 1}, {nullptr, 0, 1, 2}, {nullptr, 0, 2, 3}}, {0, 0, 0}, ValueKind::kVector);
   EXPECT_EQ(joined.times, (std::vector<float>{0.0f, 3.0f}));
 }
 

@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "support/near.h"
 
@@ -22,9 +22,8 @@ glm::quat random_rotation(std::mt19937& rng) {
 }
 
 TEST(PairByName, DefaultConventions) {
-  const std::vector<std::string> names{"Hips",       "Arm_L",      "Arm_R",      "leg.L",      "leg.R",
-                                       "LeftHand",   "RightHand",  "L_Foot",     "R_Foot",     "Tail",
-                                       "Eye_L_01",   "Eye_R_01",   "",           "Orphan_L"};
+  const std::vector<std::string> names{"Hips",   "Arm_L",  "Arm_R", "leg.L",    "leg.R",    "LeftHand", "RightHand",
+                                       "L_Foot", "R_Foot", "Tail",  "Eye_L_01", "Eye_R_01", "",         "Orphan_L"};
   const auto pair = pair_by_name(names, default_pair_rules());
   EXPECT_EQ(pair[0], 0);
   EXPECT_EQ(pair[1], 2);
@@ -67,8 +66,8 @@ TEST(JointMirror, IdentityRestIsTheTextbookFormula) {
   partner.rotation = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f));
   const Transform t = mirror_local(m, partner);
   EXPECT_TRUE(vec_near(t.translation, {-0.3f, 0.2f, 0.1f}, 1e-6f));
-  EXPECT_TRUE(quat_equal_up_to_sign(t.rotation, glm::quat(partner.rotation.w, partner.rotation.x, -partner.rotation.y,
-                                                          -partner.rotation.z), 1e-6f));
+  EXPECT_TRUE(quat_equal_up_to_sign(
+      t.rotation, glm::quat(partner.rotation.w, partner.rotation.x, -partner.rotation.y, -partner.rotation.z), 1e-6f));
   const JointMirror my = joint_mirror(parents, world, pair, MirrorPlane::kY, 1);
   EXPECT_TRUE(vec_near(mirror_local(my, partner).translation, {0.3f, -0.2f, 0.1f}, 1e-6f));
 }
@@ -122,7 +121,8 @@ TEST(JointMirror, MirroredChainIsTheReflectedChain) {
     for (int i = 1; i <= 3; ++i) pose[i].rotation = random_rotation(rng) * rig.rest[i].rotation;
     std::vector<Transform> mirrored(7);
     for (int i = 0; i < 7; ++i)
-      mirrored[i] = mirror_local(joint_mirror(rig.parents, world_rotation, rig.pair, MirrorPlane::kX, i), pose[rig.pair[i]]);
+      mirrored[i] =
+          mirror_local(joint_mirror(rig.parents, world_rotation, rig.pair, MirrorPlane::kX, i), pose[rig.pair[i]]);
     const auto w = rig.world(pose);
     const auto wm = rig.world(mirrored);
     for (int i = 0; i < 7; ++i) {
@@ -175,7 +175,6 @@ TEST(MirrorTrackValues, MapsValuesAndTangentsAndKeepsScale) {
   mirror_track_values(m, TrackPath::kScale, t);
   EXPECT_EQ(t.values, (std::vector<float>{-1, 2, 3, -4, 5, 6, -7, 8, 9}));
 }
-
 
 // ---- pairing by structure ----
 
@@ -247,7 +246,8 @@ TEST(PairJoints, ForcedPairsOverrideEverything) {
 PairRig ambiguous() {
   PairRig r;
   const int root = r.add(-1, {0, 0, 0});
-  for (const glm::vec3 d : {glm::vec3(0.6f, 0.8f, 0), glm::vec3(0.6f, -0.8f, 0), glm::vec3(0.6f, 0, 0.8f), glm::vec3(0.6f, 0, -0.8f)})
+  for (const glm::vec3 d :
+       {glm::vec3(0.6f, 0.8f, 0), glm::vec3(0.6f, -0.8f, 0), glm::vec3(0.6f, 0, 0.8f), glm::vec3(0.6f, 0, -0.8f)})
     r.add(root, d);
   return r;
 }
@@ -257,7 +257,8 @@ TEST(PairJoints, AmbiguousStructureWithoutNamesIsRefusedAskingForPair) {
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
   EXPECT_EQ(r.error().pointer, "/nodes/1");
-  EXPECT_NE(r.error().message.find("cannot tell the left/right partner of node 1"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("cannot tell the left/right partner of node 1"), std::string::npos)
+      << r.error().message;
   EXPECT_NE(r.error().message.find("node 2, node 3, node 4"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("--pair A=B"), std::string::npos) << r.error().message;
   // Naming two of them settles the other two (the only look-alikes left).
@@ -295,7 +296,8 @@ TEST(PairJoints, NamesThatStructureLeavesWithoutAnyPartnerSayWhy) {
   ASSERT_TRUE(p.has_value()) << p.error().message;
   EXPECT_EQ(p->pair, (std::vector<int>{0, 1, 2}));
   ASSERT_EQ(p->name_overrides.size(), 1u);
-  EXPECT_NE(p->name_overrides[0].why.find("differ in length (1 and 1.5"), std::string::npos) << p->name_overrides[0].why;
+  EXPECT_NE(p->name_overrides[0].why.find("differ in length (1 and 1.5"), std::string::npos)
+      << p->name_overrides[0].why;
   EXPECT_NE(p->name_overrides[0].why.find("1% of the rig's size"), std::string::npos) << p->name_overrides[0].why;
   // Mirrored across z, where both lie in the plane.
   PairingInput z = r.input();
@@ -308,7 +310,8 @@ TEST(PairJoints, NamesThatStructureLeavesWithoutAnyPartnerSayWhy) {
   q = pair_joints(z, label);
   ASSERT_TRUE(q.has_value());
   ASSERT_EQ(q->name_overrides.size(), 1u);
-  EXPECT_NE(q->name_overrides[0].why.find("not mirror images across the z plane"), std::string::npos) << q->name_overrides[0].why;
+  EXPECT_NE(q->name_overrides[0].why.find("not mirror images across the z plane"), std::string::npos)
+      << q->name_overrides[0].why;
 }
 
 TEST(PairJoints, TooManyLookAlikesAreRefusedBeforeTheWorkIsDone) {

@@ -141,7 +141,8 @@ TEST(CloseCycle, CubicArrivesWithTheFirstKeysTangent) {
 
 TEST(CloseCycle, RotationsCloseOnTheShortPath) {
   // The first key is the identity stored as -1: the closing key is stored as +1 to follow the last.
-  Track t = make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0.0f, 1.0f}, {0, 0, 0, -1, 0, 0.2f, 0, 0.9797959f});
+  Track t =
+      make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0.0f, 1.0f}, {0, 0, 0, -1, 0, 0.2f, 0, 0.9797959f});
   close_cycle(t, 1.0f, 1.0);
   EXPECT_FLOAT_EQ(t.values.back(), 1.0f);
 }

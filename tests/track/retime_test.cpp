@@ -128,14 +128,14 @@ double corresponding_difference(const Track& a, const Track& b) {
 }
 
 // Times in [from, to] that stay `margin_s` away from every key of `track` (STEP jumps there).
-std::vector<double> times_away_from_keys(std::mt19937& rng, const Track& track, double from, double to,
-                                         double margin_s, int count) {
+std::vector<double> times_away_from_keys(std::mt19937& rng, const Track& track, double from, double to, double margin_s,
+                                         int count) {
   std::uniform_real_distribution<double> time(from, to);
   std::vector<double> times;
   while (static_cast<int>(times.size()) < count) {
     const double t = time(rng);
-    const bool near_key = std::any_of(track.times.begin(), track.times.end(),
-                                      [&](float key) { return std::fabs(key - t) < margin_s; });
+    const bool near_key =
+        std::any_of(track.times.begin(), track.times.end(), [&](float key) { return std::fabs(key - t) < margin_s; });
     if (!near_key) times.push_back(t);
   }
   return times;
@@ -338,8 +338,8 @@ TEST(Resample, RefusesAGridPastTheKeyLimitBeforeAnyWork) {
 
 TEST(Resample, RefusesAClipTooLongForAnyGridAsUnsupported) {
   // Valid float times, strictly increasing, spanning 0..3e38 s.
-  Clip clip = one_track_clip(
-      make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 1.5e38f, 3e38f}, {0, 1, 2}));
+  Clip clip =
+      one_track_clip(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 1.5e38f, 3e38f}, {0, 1, 2}));
   const Result<ResampleError> result = resample(clip, 30.0);
   ASSERT_FALSE(result);
   EXPECT_EQ(result.error().code, ErrorCode::kUnsupported);
@@ -355,15 +355,17 @@ TEST(Resample, RefusesPastTheTotalKeyLimitOverTheClip) {
   const Result<ResampleError> result = resample(clip, 1e6);
   ASSERT_FALSE(result);
   EXPECT_EQ(result.error().code, ErrorCode::kUsage);
-  EXPECT_NE(result.error().message.find("would write 3000002 keys per track, 6.9e7 in all; at most 67108864 (kMaxTotalKeys)"),
-            std::string::npos)
+  EXPECT_NE(
+      result.error().message.find("would write 3000002 keys per track, 6.9e7 in all; at most 67108864 (kMaxTotalKeys)"),
+      std::string::npos)
       << result.error().message;
 }
 
 // ---- trim --------------------------------------------------------------------------------------
 
 TEST(Trim, InsertsBoundaryKeysAndStartsAtZero) {
-  Clip clip = one_track_clip(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 1.0f, 2.0f}, {0, 10, 20}));
+  Clip clip =
+      one_track_clip(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 1.0f, 2.0f}, {0, 10, 20}));
   ASSERT_TRUE(trim(clip, 0.5, 1.5));
   EXPECT_EQ(clip.tracks[0].times, (std::vector<float>{0.0f, 0.5f, 1.0f}));
   EXPECT_EQ(clip.tracks[0].values, (std::vector<float>{5, 10, 15}));
@@ -371,9 +373,8 @@ TEST(Trim, InsertsBoundaryKeysAndStartsAtZero) {
 }
 
 TEST(Trim, KeepsExistingKeysAtTheBounds) {
-  Clip clip = one_track_clip(
-      make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {0.0f, 1.0f, 2.0f, 3.0f},
-                 {1, 0, 2, 3, 10, 4, 5, 20, 6, 7, 30, 8}));
+  Clip clip = one_track_clip(make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {0.0f, 1.0f, 2.0f, 3.0f},
+                                        {1, 0, 2, 3, 10, 4, 5, 20, 6, 7, 30, 8}));
   ASSERT_TRUE(trim(clip, 1.0, 2.0));
   EXPECT_EQ(clip.tracks[0].times, (std::vector<float>{0.0f, 1.0f}));
   EXPECT_EQ(clip.tracks[0].values, (std::vector<float>{3, 10, 4, 5, 20, 6}));
@@ -450,9 +451,9 @@ TEST(Trim, TracksConstantOverTheRangeBecomeOneKeyAtZero) {
   Clip clip;
   clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 4.0f}, {0, 4}));
   clip.tracks.push_back(make_track(Interpolation::kStep, ValueKind::kVector, 1, {0.0f, 0.5f}, {1, 2}));  // before
-  clip.tracks.push_back(make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {3.5f, 3.8f},
-                                   {9, 3, 9, 9, 4, 9}));                                            // after
-  clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {1.5f}, {7}));  // one key
+  clip.tracks.push_back(
+      make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {3.5f, 3.8f}, {9, 3, 9, 9, 4, 9}));  // after
+  clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {1.5f}, {7}));          // one key
   ASSERT_TRUE(trim(clip, 1.0, 2.0));
   EXPECT_EQ(clip.tracks[0].times, (std::vector<float>{0.0f, 1.0f}));
   EXPECT_EQ(clip.tracks[1].times, (std::vector<float>{0.0f}));
@@ -469,8 +470,8 @@ TEST(Trim, ABoundInAHoldKeepsTheHoldFlat) {
   // The cubic track starts at 1 s with a steep in-tangent that the original never uses.
   Clip clip;
   clip.tracks.push_back(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 3.0f}, {0, 3}));
-  clip.tracks.push_back(make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {1.0f, 2.0f},
-                                   {50, 1, 0, 0, 2, -50}));
+  clip.tracks.push_back(
+      make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {1.0f, 2.0f}, {50, 1, 0, 0, 2, -50}));
   ASSERT_TRUE(trim(clip, 0.5, 2.5));
   const Track& cubic = clip.tracks[1];
   EXPECT_EQ(cubic.times, (std::vector<float>{0.0f, 0.5f, 1.5f, 2.0f}));
@@ -501,8 +502,8 @@ TEST(Trim, RejectsAnEmptyOrReversedRange) {
 
 TEST(Trim, RejectsANonFiniteRange) {
   Clip clip = one_track_clip(make_track(Interpolation::kLinear, ValueKind::kVector, 1, {0.0f, 2.0f}, {0, 1}));
-  for (const auto& [from, to] : {std::pair{std::nan(""), 1.0}, std::pair{0.0, std::numeric_limits<double>::infinity()},
-                                std::pair{0.0, 1e300}}) {
+  for (const auto& [from, to] :
+       {std::pair{std::nan(""), 1.0}, std::pair{0.0, std::numeric_limits<double>::infinity()}, std::pair{0.0, 1e300}}) {
     const Result<void> result = trim(clip, from, to);
     ASSERT_FALSE(result);
     EXPECT_EQ(result.error().code, ErrorCode::kUsage);

@@ -57,7 +57,8 @@ glm::dquat reference_slerp(const float* a, const float* b, double u) {
   }
   if (d > 1.0 - 1e-12) return glm::normalize(qa * (1.0 - u) + qb * u);
   const double angle = std::acos(d);
-  return glm::normalize(qa * (std::sin((1.0 - u) * angle) / std::sin(angle)) + qb * (std::sin(u * angle) / std::sin(angle)));
+  return glm::normalize(qa * (std::sin((1.0 - u) * angle) / std::sin(angle)) +
+                        qb * (std::sin(u * angle) / std::sin(angle)));
 }
 
 std::vector<float> random_unit_quat(std::mt19937& rng) {
@@ -111,8 +112,7 @@ TEST(SampleTrack, StepHoldsThePreviousKey) {
 }
 
 TEST(SampleTrack, LinearVectorIsComponentWiseLerp) {
-  const Track track =
-      make_track(Interpolation::kLinear, ValueKind::kVector, 3, {1.0f, 3.0f}, {0, 0, 0, 2, 4, -6});
+  const Track track = make_track(Interpolation::kLinear, ValueKind::kVector, 3, {1.0f, 3.0f}, {0, 0, 0, 2, 4, -6});
   const auto v = sample(track, 1.5f);  // u = 0.25
   EXPECT_FLOAT_EQ(v[0], 0.5f);
   EXPECT_FLOAT_EQ(v[1], 1.0f);
@@ -179,9 +179,9 @@ TEST(SampleTrack, CubicSplineUsesTangentsScaledByTheInterval) {
 TEST(SampleTrack, CubicSplineQuaternionIsNormalised) {
   // Zero tangents, s = 0.5: the raw result is the average of the keys, which normalises to 45 degrees.
   const std::vector<float> zero{0, 0, 0, 0};
-  const Track track = make_track(Interpolation::kCubicSpline, ValueKind::kQuaternion, 4, {0.0f, 1.0f},
-                                 concat(concat(concat(zero, {0, 0, 0, 1}), zero),
-                                        concat(concat(zero, z_rotation(std::numbers::pi / 2)), zero)));
+  const Track track = make_track(
+      Interpolation::kCubicSpline, ValueKind::kQuaternion, 4, {0.0f, 1.0f},
+      concat(concat(concat(zero, {0, 0, 0, 1}), zero), concat(concat(zero, z_rotation(std::numbers::pi / 2)), zero)));
   const auto q = sample(track, 0.5f);
   EXPECT_NEAR(glm::length(glm::vec4(q[0], q[1], q[2], q[3])), 1.0f, kUnitTolerance);
   EXPECT_TRUE(test::quat_equal_up_to_sign(as_quat(q), as_quat(z_rotation(std::numbers::pi / 4)), kUnitTolerance));
@@ -195,8 +195,7 @@ TEST(SampleTrack, HoldsTheEndValuesOutsideTheKeys) {
   EXPECT_EQ(sample(linear, 100.0f), (std::vector<float>{3, 4}));
   EXPECT_EQ(sample(linear, std::nanf("")), (std::vector<float>{1, 2}));
   // CUBICSPLINE holds the value, not a tangent.
-  const Track cubic =
-      make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {1.0f, 2.0f}, {9, 1, 9, 9, 3, 9});
+  const Track cubic = make_track(Interpolation::kCubicSpline, ValueKind::kVector, 1, {1.0f, 2.0f}, {9, 1, 9, 9, 3, 9});
   EXPECT_EQ(sample(cubic, 0.0f)[0], 1.0f);
   EXPECT_EQ(sample(cubic, 5.0f)[0], 3.0f);
 }
@@ -290,7 +289,9 @@ Clip shared_clip() {
     t.source = static_cast<int>(k) - 1;
     clip.tracks.push_back(t);
   }
-  clip.channels = {{0, 0, TrackPath::kTranslation, 0}, {0, 1, TrackPath::kScale, 1}, {1, 1, TrackPath::kTranslation, 2},
+  clip.channels = {{0, 0, TrackPath::kTranslation, 0},
+                   {0, 1, TrackPath::kScale, 1},
+                   {1, 1, TrackPath::kTranslation, 2},
                    {0, -1, TrackPath::kPointer, 3}};
   return clip;
 }

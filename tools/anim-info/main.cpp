@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
       "anim-retime --scale 2 in.glb | anim-info --text"};
   bool text = false;
   return tools::run_tool(
-      argc, argv, info, [&](CLI::App& app) { app.add_flag("--text", text, "a short human-readable table instead of JSON"); },
+      argc, argv, info,
+      [&](CLI::App& app) { app.add_flag("--text", text, "a short human-readable table instead of JSON"); },
       [&](tools::Context& ctx) {
         return ctx.report([&](const Document& doc) -> Result<std::string> {
           ANIM_TRY_ASSIGN(const Json summary, summarize(doc));

@@ -62,9 +62,10 @@ int main(int argc, char** argv) {
         if (name) spec.name = *name;
         if (spec.duration_s == 0 && !duration) return usage_error("--duration is required (or \"duration\" in --spec)");
         ANIM_TRY_ASSIGN(const PlayInfo play_info, tools::play_info_from(play, PlayMode::kAction));
-        return ctx.transform([&](Document& doc) { return mix(doc, spec, play_info); }, [&](const MixReport& report) {
-          ctx.info("animation '" + spec.name + "' (#" + std::to_string(report.animation) + "): " +
-                   std::to_string(report.keys) + " keys per track");
-        });
+        return ctx.transform([&](Document& doc) { return mix(doc, spec, play_info); },
+                             [&](const MixReport& report) {
+                               ctx.info("animation '" + spec.name + "' (#" + std::to_string(report.animation) +
+                                        "): " + std::to_string(report.keys) + " keys per track");
+                             });
       });
 }

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
       argc, argv, info,
       [&](CLI::App& app) {
         app.add_option("--anim", options.animation, "animation name or index (default: all)");
-        app.add_option("--by", options.by_s, "shift of the whole animation in seconds (may be negative)")->capture_default_str();
+        app.add_option("--by", options.by_s, "shift of the whole animation in seconds (may be negative)")
+            ->capture_default_str();
         app.add_option("--offset", offsets, "JOINT=S: shift the tracks of matching joints by S seconds (repeatable)")
             ->allow_extra_args(false);
       },

@@ -43,20 +43,24 @@ int main(int argc, char** argv) {
           options.trim_from_s = range.from_s;
           options.trim_to_s = range.to_s;
         }
-        return ctx.transform([&](Document& doc) { return retime(doc, options); }, [&](const RetimeReport& report) {
-          for (const auto& a : report.animations) {
-            char line[256];
-            std::snprintf(line, sizeof line, "animation %s: duration %.6g s", (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "'").c_str(), a.duration_s);
-            std::string text = line;
-            if (a.resampled) {
-              std::snprintf(line, sizeof line, "; resampling error: %.3g (units), %.3g deg", a.max_vector_error,
-                            a.max_rotation_error_rad * 57.29577951308232);
-              text += line;
-            }
-            ctx.info(text);
-          }
-          if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
-            ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
-        });
+        return ctx.transform(
+            [&](Document& doc) { return retime(doc, options); },
+            [&](const RetimeReport& report) {
+              for (const auto& a : report.animations) {
+                char line[256];
+                std::snprintf(line, sizeof line, "animation %s: duration %.6g s",
+                              (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "'").c_str(),
+                              a.duration_s);
+                std::string text = line;
+                if (a.resampled) {
+                  std::snprintf(line, sizeof line, "; resampling error: %.3g (units), %.3g deg", a.max_vector_error,
+                                a.max_rotation_error_rad * 57.29577951308232);
+                  text += line;
+                }
+                ctx.info(text);
+              }
+              if (!options.scale && !options.duration_s && !options.fps && !options.trim_from_s)
+                ctx.warn("no --scale, --duration, --fps or --trim given: the animations pass through unchanged");
+            });
       });
 }

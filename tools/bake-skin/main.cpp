@@ -7,7 +7,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "bake-skin", "Bake skinned meshes into static meshes (one pose) or into morph-target vertex animation.",
+      "bake-skin",
+      "Bake skinned meshes into static meshes (one pose) or into morph-target vertex animation.",
       "Poses the joints (the rest pose, or --anim A at --time T), skins every selected mesh with\n"
       "glTF's rule (joint matrix = inverse(mesh node global) * joint global * inverse bind matrix,\n"
       "all of JOINTS_0/1 and WEIGHTS_0/1, weights normalised, morph targets applied first) and\n"
@@ -45,24 +46,29 @@ int main(int argc, char** argv) {
         auto* mesh = app.add_option("--mesh", options.mesh, "bake only the skinned mesh of this name");
         app.add_flag("--all-meshes", all_meshes, "bake every skinned mesh (the default)")->excludes(mesh);
         app.add_flag("--draco", draco, "compress the baked meshes with Draco");
-        app.add_option("--draco-position-bits", draco_options.position_bits, "POSITION quantisation, 0 (lossless) or 1..30")
+        app.add_option("--draco-position-bits", draco_options.position_bits,
+                       "POSITION quantisation, 0 (lossless) or 1..30")
             ->capture_default_str();
-        app.add_option("--draco-normal-bits", draco_options.normal_bits, "NORMAL quantisation, 0 or 1..30")->capture_default_str();
+        app.add_option("--draco-normal-bits", draco_options.normal_bits, "NORMAL quantisation, 0 or 1..30")
+            ->capture_default_str();
         app.add_option("--draco-texcoord-bits", draco_options.texcoord_bits, "TEXCOORD quantisation, 0 or 1..30")
             ->capture_default_str();
         app.add_option("--draco-generic-bits", draco_options.generic_bits, "other attributes' quantisation, 0 or 1..30")
             ->capture_default_str();
         app.add_option("--draco-speed", draco_options.speed, "0 (smallest) .. 10 (fastest)")->capture_default_str();
-        app.add_option("--threads", options.threads, "worker threads, 0 = one per core, at most 256")->capture_default_str();
+        app.add_option("--threads", options.threads, "worker threads, 0 = one per core, at most 256")
+            ->capture_default_str();
       },
       [&](tools::Context& ctx) -> Result<void> {
         options.mode = frames ? BakeMode::kFrames : BakeMode::kInstant;
         if (draco) options.draco = draco_options;
-        return ctx.transform([&](Document& doc) { return bake_skin(doc, options); }, [&](const BakeSkinReport& report) {
-          for (const auto& b : report.baked)
-            ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) + " baked, " +
-                     std::to_string(b.vertices) + " vertices");
-          if (options.mode == BakeMode::kFrames) ctx.info(std::to_string(report.frame_count) + " frames");
-        });
+        return ctx.transform([&](Document& doc) { return bake_skin(doc, options); },
+                             [&](const BakeSkinReport& report) {
+                               for (const auto& b : report.baked)
+                                 ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) +
+                                          " baked, " + std::to_string(b.vertices) + " vertices");
+                               if (options.mode == BakeMode::kFrames)
+                                 ctx.info(std::to_string(report.frame_count) + " frames");
+                             });
       });
 }

@@ -41,7 +41,8 @@ Result<double> parse_number(const std::string& text, const std::string& option) 
 
 Result<std::vector<double>> parse_numbers(const std::string& text, std::size_t count, const std::string& option) {
   const auto refuse = [&] {
-    return usage_error(option + ": '" + text + "' is not " + std::to_string(count) + " finite numbers separated by commas");
+    return usage_error(option + ": '" + text + "' is not " + std::to_string(count) +
+                       " finite numbers separated by commas");
   };
   std::vector<double> out;
   std::size_t begin = 0;

@@ -73,7 +73,8 @@ Result<std::string> follow_links(const std::string& path) {
 Result<void> write_stream(const std::string& path, const Bytes& bytes) {
   // /dev/stdout while stdout is redirected: write the descriptor itself, so that the shell's
   // redirection (its offset, >> appending) holds.
-  struct stat st {}, std_st {};
+  struct stat st {
+  }, std_st{};
   int fd = -1;
   bool own = true;
   if (::stat(path.c_str(), &st) == 0) {
@@ -150,8 +151,10 @@ bool holds_bytes(const std::string& path, const Bytes& bytes) {
   while (same && used < existing.size()) {
     const ssize_t n = ::read(fd, existing.data() + used, existing.size() - used);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) same = false;
-    else used += static_cast<std::size_t>(n);
+    if (n <= 0)
+      same = false;
+    else
+      used += static_cast<std::size_t>(n);
   }
   ::close(fd);
   return same && existing == bytes;
@@ -232,7 +235,8 @@ Result<OutputTarget> resolve_output_target(const std::string& path) {
   struct stat folder_st {};
   if (::stat(folder.c_str(), &folder_st) != 0) {
     if (errno == ENOENT)
-      return io_error("cannot write '" + path + "': the folder '" + folder + "' does not exist (outputs never create it)");
+      return io_error("cannot write '" + path + "': the folder '" + folder +
+                      "' does not exist (outputs never create it)");
     return cannot_write(path, errno);
   }
   if (!S_ISDIR(folder_st.st_mode)) return io_error("cannot write '" + path + "': '" + folder + "' is not a folder");
@@ -256,8 +260,9 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
   auto main_target = resolve_output_target(main_path);
   if (!main_target) return main_target.error();
   if (main_target->kind == TargetKind::kStream)
-    return usage_error("-o '" + main_path + "' is not a regular file, and --format gltf writes side files "
-                                         "beside its output: use --format glb or --format embedded");
+    return usage_error("-o '" + main_path +
+                       "' is not a regular file, and --format gltf writes side files "
+                       "beside its output: use --format glb or --format embedded");
   // Side files go beside the file actually written (a symlink's target), inside its real folder.
   const auto root = real_path(parent_of(main_target->path));
   if (!root) return cannot_write(main_path, errno);
@@ -273,8 +278,7 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
     const std::string path = (fs::path(*folder) / relative.filename()).string();
     auto target = resolve_output_target(path);
     if (!target) return target.error();
-    if (target->kind == TargetKind::kStream)
-      return io_error("cannot write '" + shown + "': it is not a regular file");
+    if (target->kind == TargetKind::kStream) return io_error("cannot write '" + shown + "': it is not a regular file");
     // A symlink in the folder may lead to a file elsewhere: only a target inside the folder is written.
     const auto target_folder = real_path(parent_of(target->path));
     const std::string final_path =
@@ -282,8 +286,10 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
     if (!target_folder || !path_is_inside(final_path, *root))
       return io_error("refusing to write '" + shown + "': it is a symlink that leads out of the output's folder");
     if (final_path == main_final)
-      return usage_error("the side file '" + side.relative_path + "' (named by an image uri) would replace the "
-                                           "output '" + main_path + "' itself: choose another output name");
+      return usage_error("the side file '" + side.relative_path +
+                         "' (named by an image uri) would replace the "
+                         "output '" +
+                         main_path + "' itself: choose another output name");
     if (target->kind == TargetKind::kRegular && holds_bytes(target->path, *side.bytes)) continue;
     ANIM_TRY(pending.write(*target, *side.bytes, shown));
   }

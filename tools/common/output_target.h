@@ -3,8 +3,8 @@
 // through, and side files (a .gltf's .bin and images) never land outside the output's folder.
 #pragma once
 
-#include <string>
 #include <sys/types.h>
+#include <string>
 #include <vector>
 
 #include "libanim/core/result.h"
@@ -20,9 +20,9 @@ enum class TargetKind {
 
 struct OutputTarget {
   TargetKind kind = TargetKind::kNew;
-  std::string path;   // the file written: a symlink's final target; for kStream the path as given
-  mode_t mode = 0;    // kRegular: the permission bits to keep
-  uid_t uid = 0;      // kRegular: the owner to keep where we may (as root)
+  std::string path;  // the file written: a symlink's final target; for kStream the path as given
+  mode_t mode = 0;   // kRegular: the permission bits to keep
+  uid_t uid = 0;     // kRegular: the owner to keep where we may (as root)
   gid_t gid = 0;
 };
 

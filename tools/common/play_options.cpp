@@ -10,7 +10,7 @@ namespace anim::tools {
 void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode) {
   add_choice(app, "--mode", options.mode, {{"cycle", PlayMode::kCycle}, {"action", PlayMode::kAction}},
              std::string("cycle (loops) or action (plays once); default ") + play_mode_name(default_mode) +
-                     "; stored in the animation's extras.anim_tools");
+                 "; stored in the animation's extras.anim_tools");
   app.add_option("--weight", options.weight,
                  "blend weight W > 0 that anim-mix gives this animation; default 4 for an action, 1 for a cycle "
                  "(actions outweigh cycles)");

@@ -50,7 +50,7 @@ Result<Bytes> read_stream(std::FILE* f, const std::string& name) {
     if (used < bytes.size()) break;
     if (used > kMaxInputBytes)
       return bad_input_error(name + " holds more than " + std::to_string(kMaxInputBytes) +
-                                                  " bytes (kMaxInputBytes, the most a GLB can declare)");
+                             " bytes (kMaxInputBytes, the most a GLB can declare)");
     bytes.resize(std::min(bytes.size() * 2, kMaxInputBytes + 1));
   }
   if (std::ferror(f)) return io_error("cannot read " + name + ": " + std::strerror(errno));
@@ -64,14 +64,14 @@ Result<Bytes> read_file(const fs::path& path) {
   struct stat st {};
   if (::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {
     ::close(fd);
-    return io_error("cannot read '" + path.string() + "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : std::strerror(errno)));
+    return io_error("cannot read '" + path.string() +
+                    "': " + (S_ISDIR(st.st_mode) ? "it is a directory" : std::strerror(errno)));
   }
   // The user's own input, bounded only by what a GLB can declare (a device such as /dev/zero ends).
   if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) > kMaxInputBytes) {
     ::close(fd);
-    return bad_input_error("'" + path.string() + "' holds " + std::to_string(st.st_size) +
-                                                " bytes, more than " + std::to_string(kMaxInputBytes) +
-                                                " (kMaxInputBytes, the most a GLB can declare)");
+    return bad_input_error("'" + path.string() + "' holds " + std::to_string(st.st_size) + " bytes, more than " +
+                           std::to_string(kMaxInputBytes) + " (kMaxInputBytes, the most a GLB can declare)");
   }
   auto bytes = read_descriptor(fd, static_cast<std::size_t>(st.st_size), kMaxInputBytes, "'" + path.string() + "'");
   ::close(fd);
@@ -80,7 +80,8 @@ Result<Bytes> read_file(const fs::path& path) {
 
 Result<FileFormat> choose_format(const IoOptions& io) {
   if (io.format == FileFormat::kGltf && io.output == "-")
-    return usage_error("--format gltf writes a .bin file beside the output; use -o FILE, or --format embedded for stdout");
+    return usage_error(
+        "--format gltf writes a .bin file beside the output; use -o FILE, or --format embedded for stdout");
   if (io.format) return *io.format;
   if (io.output == "-") return FileFormat::kGlb;
   const std::string ext = fs::path(io.output).extension().string();
@@ -112,7 +113,8 @@ std::string where(const std::string& input, const std::string& file, const std::
 
 void print_error(const ToolInfo& info, const std::string& input, const Error& error) {
   if (error.code == ErrorCode::kIo && error.message.empty()) return;  // EPIPE
-  print_line(std::string(info.name) + ": error: " + where(input, error.file, error.pointer, error.code == ErrorCode::kUsage) +
+  print_line(std::string(info.name) +
+             ": error: " + where(input, error.file, error.pointer, error.code == ErrorCode::kUsage) +
              flags_for_fields(error.message, info.field_flags));
 }
 
@@ -246,7 +248,8 @@ std::string flags_for_fields(const std::string& message,
     const std::size_t close = open == std::string::npos ? open : message.find('`', open + 1);
     if (close == std::string::npos) break;
     const std::string field = message.substr(open + 1, close - open - 1);
-    const bool is_field = !field.empty() && field.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.") == std::string::npos;
+    const bool is_field =
+        !field.empty() && field.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.") == std::string::npos;
     out += message.substr(at, open - at);
     if (is_field) {
       std::string flag;
@@ -349,7 +352,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       add_choice(app, "--format", io.format,
                  {{"glb", FileFormat::kGlb}, {"gltf", FileFormat::kGltf}, {"embedded", FileFormat::kEmbedded}},
                  "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
-                     "default: from the output's extension (.gltf -> gltf), glb for stdout");
+                 "default: from the output's extension (.gltf -> gltf), glb for stdout");
       app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
     }
     app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");

@@ -38,7 +38,8 @@ std::string flags_for_fields(const std::string& message,
 struct IoOptions {
   std::string input = "-";
   std::string output = "-";
-  std::optional<FileFormat> format;  // --format glb | gltf | embedded; unset: from the output's extension, GLB on stdout
+  std::optional<FileFormat>
+      format;            // --format glb | gltf | embedded; unset: from the output's extension, GLB on stdout
   std::string base_dir;  // where relative URIs of stdin input resolve
   // --allow-outside-uris DIR (repeatable): folders besides the asset's own that its uris may read.
   std::vector<std::string> allowed_uri_roots;
@@ -136,9 +137,9 @@ inline constexpr bool kIsOptional<std::optional<T>> = true;
 // value is a usage error "FLAG must be A, B or C, not 'X'", reported after parsing like the errors
 // of a run function. The default shown in --help is the name of `value`'s initial value.
 template <typename T>
-  requires(!kIsOptional<T>)
-CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& value,
-                        std::vector<std::pair<std::string, T>> choices, const std::string& help);
+requires(!kIsOptional<T>) CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& value,
+                                                  std::vector<std::pair<std::string, T>> choices,
+                                                  const std::string& help);
 // The same for a value that may be left unset (nullopt: not given); no default is shown.
 template <typename T>
 CLI::Option* add_choice(CLI::App& app, const std::string& flag, std::optional<T>& value,
@@ -186,9 +187,9 @@ CLI::Option* add_choice(CLI::App& app, const std::string& flag, std::optional<T>
 }
 
 template <typename T>
-  requires(!kIsOptional<T>)
-CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& value,
-                        std::vector<std::pair<std::string, T>> choices, const std::string& help) {
+requires(!kIsOptional<T>) CLI::Option* add_choice(CLI::App& app, const std::string& flag, T& value,
+                                                  std::vector<std::pair<std::string, T>> choices,
+                                                  const std::string& help) {
   auto given = std::make_shared<std::optional<T>>();
   std::string shown;
   for (const auto& [name, v] : choices)

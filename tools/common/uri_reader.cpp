@@ -25,7 +25,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kWiden = "--allow-outside-uris DIR lets uris read files inside DIR";
 
-
 // realpath(3) as a string; nullopt with errno set when some part of the path does not resolve.
 std::optional<std::string> real_path(const std::string& path) {
   std::unique_ptr<char, decltype(&std::free)> resolved(::realpath(path.c_str(), nullptr), &std::free);
@@ -75,11 +74,12 @@ Result<Bytes> read_regular(const std::string& real, const std::string& shown) {
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return bad_input_error("uri '" + shown + "' names " + kind_of(st.st_mode) + ", not a regular file; only regular files are read");
+    return bad_input_error("uri '" + shown + "' names " + kind_of(st.st_mode) +
+                           ", not a regular file; only regular files are read");
   }
   const auto too_big = [&](unsigned long long size) {
     return bad_input_error("uri '" + shown + "' names a file of " + std::to_string(size) + " bytes, more than the " +
-                   std::to_string(kMaxUriFileBytes) + " a uri may name");
+                           std::to_string(kMaxUriFileBytes) + " a uri may name");
   };
   if (static_cast<unsigned long long>(st.st_size) > kMaxUriFileBytes) {
     ::close(fd);
@@ -119,22 +119,24 @@ UriReader make_uri_reader(UriPolicy policy) {
     bool inside = false;
     for (const Root* r : roots) inside = inside || path_is_inside(lexical, r->lexical);
     if (!inside) {
-      if (absolute) return bad_input_error("uri names the absolute path '" + path + "', outside the asset's folder; " + kWiden);
+      if (absolute)
+        return bad_input_error("uri names the absolute path '" + path + "', outside the asset's folder; " + kWiden);
       return bad_input_error("uri '" + path + "' leaves the asset's folder; " + kWiden);
     }
     if (!absolute && !state->asset.canonical)
       return io_error("cannot read '" + path + "': the asset's folder '" + state->asset.lexical +
-                                            "' cannot be resolved: " + std::strerror(state->asset.resolve_errno));
+                      "' cannot be resolved: " + std::strerror(state->asset.resolve_errno));
     // The kernel resolves ".." after symlinks, so the canonical path comes from the path as given.
     const std::string given =
-        absolute ? path : (fs::path(state->policy.asset_folder.empty() ? "." : state->policy.asset_folder) / path).string();
+        absolute ? path
+                 : (fs::path(state->policy.asset_folder.empty() ? "." : state->policy.asset_folder) / path).string();
     const auto real = real_path(given);
-    if (!real)
-      return io_error("cannot read '" + path + "' (resolved to '" + lexical + "'): " + std::strerror(errno));
+    if (!real) return io_error("cannot read '" + path + "' (resolved to '" + lexical + "'): " + std::strerror(errno));
     inside = false;
     for (const Root* r : roots) inside = inside || (r->canonical && path_is_inside(*real, *r->canonical));
     if (!inside)
-      return bad_input_error("uri '" + path + "' leads through a symlink out of the asset's folder (to '" + *real + "'); " + kWiden);
+      return bad_input_error("uri '" + path + "' leads through a symlink out of the asset's folder (to '" + *real +
+                             "'); " + kWiden);
     return read_regular(*real, path);
   };
 }
@@ -149,8 +151,7 @@ Result<Bytes> read_descriptor(int fd, std::size_t size_hint, std::size_t max_byt
     if (n < 0) return io_error("cannot read " + shown + ": " + std::strerror(errno));
     if (n == 0) break;
     used += static_cast<std::size_t>(n);
-    if (used > max_bytes)
-      return bad_input_error(shown + " holds more than " + std::to_string(max_bytes) + " bytes");
+    if (used > max_bytes) return bad_input_error(shown + " holds more than " + std::to_string(max_bytes) + " bytes");
     if (used == bytes.size()) bytes.resize(bytes.size() > max_bytes / 2 ? max_bytes + 1 : bytes.size() * 2);
   }
   bytes.resize(used);

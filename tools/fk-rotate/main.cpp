@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
       "Joint limits (the paper's bend limits) hold for FK as for IK: from node\n"
       "extras.anim_tools.limits, or --limits FILE.json (the schema ik-solve reads); a turn past them\n"
       "stops at the limit with a warning saying how many degrees were cut, or with --strict exit 1.",
-      "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target 0.3,1.2,0.2 -o out.glb"};
+      "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target "
+      "0.3,1.2,0.2 -o out.glb"};
   FkRotateOptions options;
   std::string axis = "0,0,1";
   std::string limits;
@@ -34,18 +35,25 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--joint", options.joint, "the node to turn: its name, or its index when no node has that name")->required();
+        app.add_option("--joint", options.joint, "the node to turn: its name, or its index when no node has that name")
+            ->required();
         app.add_option("--axis", axis, "X,Y,Z rotation axis (any non-zero length)")->capture_default_str();
         app.add_option("--angle", options.angle_deg, "rotation angle in degrees (any finite value)")->required();
         tools::add_choice(app, "--space", options.space,
-                          {{"world", RotationSpace::kWorld}, {"model", RotationSpace::kModel},
-                           {"parent", RotationSpace::kParent}, {"local", RotationSpace::kLocal}},
+                          {{"world", RotationSpace::kWorld},
+                           {"model", RotationSpace::kModel},
+                           {"parent", RotationSpace::kParent},
+                           {"local", RotationSpace::kLocal}},
                           "world | model | parent | local: the frame of --axis");
-        app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
+        app.add_option("--anim", options.animation,
+                       "start from this animation's pose (name or index); default: the rest pose");
         app.add_option("--at", options.at_s, "time in seconds of the --anim pose (default 0)");
-        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")->capture_default_str();
-        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
-        app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")->default_str("auto");
+        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")
+            ->capture_default_str();
+        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")
+            ->default_str("from --speed");
+        app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")
+            ->default_str("auto");
         app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
         app.add_flag("--strict", options.strict, "exit 1 (and write no output) when the limits cut the turn");
@@ -56,11 +64,14 @@ int main(int argc, char** argv) {
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         ANIM_TRY_ASSIGN(options.limits_text, tools::read_optional_text_file(limits));
         options.limits_file = limits;
-        return ctx.transform([&](Document& doc) { return fk_rotate(doc, options); }, [&](const FkRotateReport& report) {
-          char line[256];
-          std::snprintf(line, sizeof line, "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s", report.animation,
-                        report.label.c_str(), options.angle_deg, rotation_space_name(options.space), report.keys, report.duration_s);
-          ctx.info(line);
-        });
+        return ctx.transform([&](Document& doc) { return fk_rotate(doc, options); },
+                             [&](const FkRotateReport& report) {
+                               char line[256];
+                               std::snprintf(line, sizeof line,
+                                             "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s",
+                                             report.animation, report.label.c_str(), options.angle_deg,
+                                             rotation_space_name(options.space), report.keys, report.duration_s);
+                               ctx.info(line);
+                             });
       });
 }

@@ -41,23 +41,34 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--effector", options.effector, "the node that must reach the target: name, or index when no node has that name")->required();
+        app.add_option("--effector", options.effector,
+                       "the node that must reach the target: name, or index when no node has that name")
+            ->required();
         app.add_option("--target", target, "X,Y,Z target position");
-        tools::add_choice(app, "--target-space", options.target_space, {{"world", TargetSpace::kWorld}, {"model", TargetSpace::kModel}},
+        tools::add_choice(app, "--target-space", options.target_space,
+                          {{"world", TargetSpace::kWorld}, {"model", TargetSpace::kModel}},
                           "world | model: the frame of --target and --target-track");
         app.add_option("--target-track", target_track, "FILE.json: a moving target, times and positions");
-        app.add_option("--target-node", options.target_node, "a node (name or index) moved by --anim: its position is the moving target");
-        tools::add_choice(app, "--order", options.order, {{"oldest-first", CcdOrder::kOldestFirst}, {"tip-first", CcdOrder::kTipFirst}},
+        app.add_option("--target-node", options.target_node,
+                       "a node (name or index) moved by --anim: its position is the moving target");
+        tools::add_choice(app, "--order", options.order,
+                          {{"oldest-first", CcdOrder::kOldestFirst}, {"tip-first", CcdOrder::kTipFirst}},
                           "oldest-first (the paper) | tip-first (classic CCD)");
-        app.add_option("--clamp", options.clamp_deg, "largest turn of a bone per iteration, degrees in (0, 180]")->capture_default_str();
+        app.add_option("--clamp", options.clamp_deg, "largest turn of a bone per iteration, degrees in (0, 180]")
+            ->capture_default_str();
         app.add_option("--chain", chain, "N (bones above the effector that turn, >= 1) | auto")->capture_default_str();
         app.add_option("--max-iter", max_iter, "N (iterations per solve, 1..100000) | auto")->capture_default_str();
-        app.add_option("--tolerance", options.tolerance, "reach distance in world units (> 0); default 1e-3 of the model's size")->default_str("auto");
+        app.add_option("--tolerance", options.tolerance,
+                       "reach distance in world units (> 0); default 1e-3 of the model's size")
+            ->default_str("auto");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
-        app.add_option("--anim", options.animation, "start from this animation's pose (name or index); default: the rest pose");
+        app.add_option("--anim", options.animation,
+                       "start from this animation's pose (name or index); default: the rest pose");
         app.add_option("--at", options.at_s, "time in seconds of the --anim pose (default 0; fixed target only)");
-        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")->capture_default_str();
-        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")->default_str("from --speed");
+        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")
+            ->capture_default_str();
+        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")
+            ->default_str("from --speed");
         app.add_option("--keys", options.keys, "keys of a fixed-target animation (>= 2)")->capture_default_str();
         app.add_option("--fps", options.fps, "frames per second of a moving-target bake (> 0)")->capture_default_str();
         app.add_option("--name", options.name, "name of the new animation (default: 'IK EFFECTOR')");
@@ -76,16 +87,20 @@ int main(int argc, char** argv) {
         options.limits_file = limits;
         if (!target_track.empty()) {
           ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(target_track));
-          ANIM_TRY_ASSIGN(options.target_track,
-                          parse_target_track(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), target_track));
+          ANIM_TRY_ASSIGN(
+              options.target_track,
+              parse_target_track(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                                 target_track));
         }
-        return ctx.transform([&](Document& doc) { return ik_solve(doc, options); }, [&](const IkSolveReport& report) -> Result<void> {
-          ctx.info(ik_report_line(report));
-          if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, ik_report_json(report)));
-          // A miss is never silent: a warning, or with --strict the one error line.
-          if (!report.reached && strict) return bad_input_error(report.miss + " (--strict)");
-          if (!report.reached) ctx.warn(report.miss);
-          return {};
-        });
+        return ctx.transform([&](Document& doc) { return ik_solve(doc, options); },
+                             [&](const IkSolveReport& report) -> Result<void> {
+                               ctx.info(ik_report_line(report));
+                               if (!report_file.empty())
+                                 ANIM_TRY(tools::write_option_file(report_file, ik_report_json(report)));
+                               // A miss is never silent: a warning, or with --strict the one error line.
+                               if (!report.reached && strict) return bad_input_error(report.miss + " (--strict)");
+                               if (!report.reached) ctx.warn(report.miss);
+                               return {};
+                             });
       });
 }

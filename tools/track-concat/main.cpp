@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
       [&](CLI::App& app) {
         cli = &app;
         app.add_option("--anim", options.animation, "animation A: name or index (default: the only one)");
-        app.add_option("--then", then, "animation B of this file to play after A (repeatable)")->allow_extra_args(false);
+        app.add_option("--then", then, "animation B of this file to play after A (repeatable)")
+            ->allow_extra_args(false);
         app.add_option("--then-file", then_files, "FILE[:ANIM]: an animation of another glTF file (repeatable)")
             ->allow_extra_args(false);
         app.add_option("--gap", options.gap_s, "seconds between one animation's end and the next's start (>= 0)")
@@ -52,8 +53,9 @@ int main(int argc, char** argv) {
                           "later | first: whose key stays at equal times with --interleave")
             ->default_str("later");
         app.add_option("--name", options.name, "write the result as a new animation of this name (default: replace A)");
-        app.add_option("--joints", options.joints,
-                       "GLOB: join only these joints' tracks, the others stay A's (repeatable; * ? [abc], or a node index)")
+        app.add_option(
+               "--joints", options.joints,
+               "GLOB: join only these joints' tracks, the others stay A's (repeatable; * ? [abc], or a node index)")
             ->allow_extra_args(false);
         tools::add_play_options(app, play, PlayMode::kAction);
       },
@@ -77,8 +79,10 @@ int main(int argc, char** argv) {
             options.then.push_back({part.animation, &others.back(), "'" + part.path + "'"});
           }
         }
-        return ctx.transform([&](Document& doc) { return concat(doc, options); }, [&](const ConcatReport& report) {
-          ctx.info("animation #" + std::to_string(report.animation) + ": duration " + std::to_string(report.duration_s) + " s");
-        });
+        return ctx.transform([&](Document& doc) { return concat(doc, options); },
+                             [&](const ConcatReport& report) {
+                               ctx.info("animation #" + std::to_string(report.animation) + ": duration " +
+                                        std::to_string(report.duration_s) + " s");
+                             });
       });
 }

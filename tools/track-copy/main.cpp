@@ -28,9 +28,11 @@ int main(int argc, char** argv) {
       argc, argv, info,
       [&](CLI::App& app) {
         cli = &app;
-        app.add_option("--from", options.from.animation, "animation to copy from: name or index (default: the only one)");
+        app.add_option("--from", options.from.animation,
+                       "animation to copy from: name or index (default: the only one)");
         app.add_option("--from-file", from_file, "FILE[:ANIM]: copy from an animation of another glTF file");
-        app.add_option("--joints", options.joints, "GLOB or node index: joints whose tracks are copied (repeatable; default *)")
+        app.add_option("--joints", options.joints,
+                       "GLOB or node index: joints whose tracks are copied (repeatable; default *)")
             ->allow_extra_args(false);
         app.add_option("--to", options.to, "existing animation to copy into");
         app.add_option("--name", options.name, "or: name of a new animation to copy into");
@@ -49,8 +51,10 @@ int main(int argc, char** argv) {
           ANIM_TRY_ASSIGN(other, ctx.read_other(source.path));
           options.from = {source.animation, &*other, "'" + source.path + "'"};
         }
-        return ctx.transform([&](Document& doc) { return copy_tracks(doc, options); }, [&](const CopyReport& report) {
-          ctx.info(std::to_string(report.tracks) + " tracks copied into animation #" + std::to_string(report.animation));
-        });
+        return ctx.transform([&](Document& doc) { return copy_tracks(doc, options); },
+                             [&](const CopyReport& report) {
+                               ctx.info(std::to_string(report.tracks) + " tracks copied into animation #" +
+                                        std::to_string(report.animation));
+                             });
       });
 }

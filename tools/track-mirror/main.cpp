@@ -46,10 +46,12 @@ int main(int argc, char** argv) {
       [&](CLI::App& app) {
         app.add_option("--anim", options.animation, "animation name or index (default: the only one)");
         app.add_option("--close", close_s, "S > 0: close the cycle with keys back to the first over S seconds");
-        app.add_option("--joints", options.joints, "GLOB: only the tracks of matching joints (repeatable; default: all)")
+        app.add_option("--joints", options.joints,
+                       "GLOB: only the tracks of matching joints (repeatable; default: all)")
             ->allow_extra_args(false);
         app.add_flag("--left-right", left_right, "mirror poses across a plane, swapping left and right joints");
-        tools::add_choice(app, "--plane", plane, {{"x", MirrorPlane::kX}, {"y", MirrorPlane::kY}, {"z", MirrorPlane::kZ}},
+        tools::add_choice(app, "--plane", plane,
+                          {{"x", MirrorPlane::kX}, {"y", MirrorPlane::kY}, {"z", MirrorPlane::kZ}},
                           "x | y | z: normal of the mirror plane for --left-right")
             ->default_str("x");
         app.add_option("--pair", pairs,
@@ -60,7 +62,8 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         if (left_right && close_s) return usage_error("--close and --left-right cannot be combined");
-        if (!left_right && (plane || !pairs.empty())) return usage_error("--plane and --pair apply to --left-right only");
+        if (!left_right && (plane || !pairs.empty()))
+          return usage_error("--plane and --pair apply to --left-right only");
         options.mode = left_right ? MirrorMode::kLeftRight : close_s ? MirrorMode::kClose : MirrorMode::kTime;
         options.close_s = close_s.value_or(0);
         options.plane = plane.value_or(MirrorPlane::kX);
@@ -71,10 +74,12 @@ int main(int argc, char** argv) {
         if (play.given()) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, left_right ? PlayMode::kAction : PlayMode::kCycle));
         }
-        return ctx.transform([&](Document& doc) { return mirror(doc, options); }, [&](const MirrorReport& report) {
-          ctx.info("animation #" + std::to_string(report.animation) + ": " + std::to_string(report.tracks) +
-                   " tracks written, duration " + std::to_string(report.duration_s) + " s" +
-                   (left_right ? ", " + std::to_string(report.pairs) + " joints with a partner" : ""));
-        });
+        return ctx.transform(
+            [&](Document& doc) { return mirror(doc, options); },
+            [&](const MirrorReport& report) {
+              ctx.info("animation #" + std::to_string(report.animation) + ": " + std::to_string(report.tracks) +
+                       " tracks written, duration " + std::to_string(report.duration_s) + " s" +
+                       (left_right ? ", " + std::to_string(report.pairs) + " joints with a partner" : ""));
+            });
       });
 }
