@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -263,10 +264,15 @@ TEST(TrackTools, JointsRetimeAndConcatOnlyThoseTracks) {
       }
       EXPECT_EQ(a.times, b.times);
       EXPECT_EQ(a.values, b.values);
-      const auto& s0 = fox.json["animations"][1]["samplers"][walk.channels[c].track];
-      const auto& s1 = out.json["animations"][1]["samplers"][after.channels[c].track];
-      EXPECT_EQ(s0["input"], s1["input"]);
-      EXPECT_EQ(s0["output"], s1["output"]);
+      // anim-retime edits in place, so an untouched track keeps its very accessors; track-concat
+      // replaces the tail's accessors, and the writer drops the old ones and renumbers the rest, so
+      // there the equal keys above are what stays.
+      if (std::string_view(command).starts_with("anim-retime")) {
+        const auto& s0 = fox.json["animations"][1]["samplers"][walk.channels[c].track];
+        const auto& s1 = out.json["animations"][1]["samplers"][after.channels[c].track];
+        EXPECT_EQ(s0["input"], s1["input"]);
+        EXPECT_EQ(s0["output"], s1["output"]);
+      }
     }
     EXPECT_EQ(changed, 3);
     EXPECT_EQ(fox.json["animations"][0], out.json["animations"][0]) << "Survey is not touched";
