@@ -1,5 +1,6 @@
 // Tests for libanim/gltf/draco: decoding the Draco assets, encode/decode round trips, and rejection of bad input.
 #include "libanim/gltf/draco.h"
+#include "libanim/gltf/accessor.h"
 
 #include <algorithm>
 #include <array>
@@ -119,19 +120,6 @@ const DecodedAttribute* find_attribute(const DecodedMesh& mesh, const std::strin
   return nullptr;
 }
 
-std::size_t component_bytes(int component_type) {
-  switch (component_type) {
-    case kComponentByte:
-    case kComponentUnsignedByte:
-      return 1;
-    case kComponentShort:
-    case kComponentUnsignedShort:
-      return 2;
-    default:
-      return 4;
-  }
-}
-
 // Reads component c of vertex v as a double, whatever its glTF type (not normalized).
 double component_value(const DecodedAttribute& a, std::size_t v, int c) {
   const std::size_t e = v * a.components + c;
@@ -172,7 +160,9 @@ TEST_P(DracoAssetTest, DecodesAsTheJsonDeclares) {
       const DecodedAttribute& a = mesh.attributes[i];
       EXPECT_EQ(a.semantic, prim.requests[i].semantic);
       EXPECT_EQ(mesh.vertex_count, prim.accessors.at(a.semantic)["count"].get<std::size_t>()) << a.semantic;
-      EXPECT_EQ(a.bytes.size(), mesh.vertex_count * a.components * component_bytes(a.component_type)) << a.semantic;
+      EXPECT_EQ(a.bytes.size(),
+                mesh.vertex_count * a.components * static_cast<std::size_t>(component_size(a.component_type)))
+          << a.semantic;
     }
 
     const DecodedAttribute* position = find_attribute(mesh, "POSITION");
@@ -411,7 +401,7 @@ TEST_P(DracoRoundTripTest, ZeroBitsIsLossless) {
   for (std::size_t i = 0; i < original.attributes.size(); ++i) {
     const DecodedAttribute& a = decoded->attributes[i];
     const DecodedAttribute& source = original.attributes[i];
-    const std::size_t element = a.components * component_bytes(a.component_type);
+    const std::size_t element = a.components * static_cast<std::size_t>(component_size(a.component_type));
     for (std::size_t v = 0; v < decoded->vertex_count; ++v)
       ASSERT_EQ(std::memcmp(a.bytes.data() + v * element, source.bytes.data() + to_original[v] * element, element), 0)
           << a.semantic << " of vertex " << to_original[v];
