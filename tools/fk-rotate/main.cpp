@@ -45,13 +45,7 @@ int main(int argc, char** argv) {
                            {"parent", RotationSpace::kParent},
                            {"local", RotationSpace::kLocal}},
                           "world | model | parent | local: the frame of --axis");
-        app.add_option("--anim", options.animation,
-                       "start from this animation's pose (name or index); default: the rest pose");
-        app.add_option("--at", options.at_s, "time in seconds of the --anim pose (default 0)");
-        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")
-            ->capture_default_str();
-        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")
-            ->default_str("from --speed");
+        tools::add_motion_options(app, options, "time in seconds of the --anim pose (default 0)");
         app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")
             ->default_str("auto");
         app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");

@@ -62,13 +62,7 @@ int main(int argc, char** argv) {
                        "reach distance in world units (> 0); default 1e-3 of the model's size")
             ->default_str("auto");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
-        app.add_option("--anim", options.animation,
-                       "start from this animation's pose (name or index); default: the rest pose");
-        app.add_option("--at", options.at_s, "time in seconds of the --anim pose (default 0; fixed target only)");
-        app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")
-            ->capture_default_str();
-        app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")
-            ->default_str("from --speed");
+        tools::add_motion_options(app, options, "time in seconds of the --anim pose (default 0; fixed target only)");
         app.add_option("--keys", options.keys, "keys of a fixed-target animation (>= 2)")->capture_default_str();
         app.add_option("--fps", options.fps, "frames per second of a moving-target bake (> 0)")->capture_default_str();
         app.add_option("--name", options.name, "name of the new animation (default: 'IK EFFECTOR')");
