@@ -6,6 +6,7 @@
 #include "libanim/gltf/draco_mesh.h"
 #include "tools/common/output_target.h"
 #include "tools/common/printable.h"
+#include "tools/common/progress.h"
 #include "tools/common/uri_reader.h"
 
 #include <algorithm>
@@ -168,6 +169,15 @@ void Context::warn(const Warning& warning) const {
 
 void Context::info(const std::string& message) const {
   if (verbose_ > 0) print_line(std::string(info_.name) + ": " + message);
+}
+
+ProgressFn Context::progress(const std::string& label) const {
+  if (quiet_ || !stderr_is_terminal()) return {};
+  auto line = std::make_shared<ProgressLine>(std::string(info_.name) + ": " + label, true);
+  return [line](std::size_t done, std::size_t total) {
+    line->update(done, total);
+    if (done >= total) line->finish();
+  };
 }
 
 Result<Document> Context::read_input() const {

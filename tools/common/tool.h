@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "libanim/core/progress.h"
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 #include "tools/common/flag_values.h"
@@ -63,6 +64,9 @@ class Context {
   // Shown with -v only.
   void info(const std::string& message) const;
   bool verbose() const { return verbose_ > 0; }
+  // For an op's `progress` option: draws "tool: LABEL done/total" in place on stderr while stderr is
+  // a terminal and -q is not given (cleared when done reaches total); an empty function otherwise.
+  ProgressFn progress(const std::string& label) const;
 
   // Reads and parses the input (all of it, before any output is opened). Its uris read files under
   // the URI policy (tools/common/uri_reader.h): inside the input's folder (--base-dir for stdin) or
