@@ -170,6 +170,52 @@ std::string safe_relative_path(const std::string& uri) {
   return path.empty() ? std::string("image") : path;
 }
 
+// The file name a side file of an image stored in a bufferView gets: its name (unsafe characters
+// replaced) or "image<i>", with the extension of its mimeType unless the name already ends with it.
+std::string image_file_name(const Json& image, std::size_t index) {
+  std::string name;
+  if (auto it = image.find("name"); it != image.end() && it->is_string())
+    for (const char c : it->get_ref<const std::string&>()) {
+      const auto u = static_cast<unsigned char>(c);
+      name += (u < 0x20 || u == 0x7F || c == '/' || c == '\\' || c == ':') ? '_' : c;
+    }
+  if (name.empty() || name == "." || name == "..") name = "image" + std::to_string(index);
+  std::string mime;
+  if (auto it = image.find("mimeType"); it != image.end() && it->is_string()) mime = it->get<std::string>();
+  const std::string ext = mime == "image/png"    ? ".png"
+                          : mime == "image/jpeg" ? ".jpg"
+                          : mime == "image/webp" ? ".webp"
+                          : mime == "image/ktx2" ? ".ktx2"
+                                                 : ".bin";
+  const bool has_ext = name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0;
+  return has_ext ? name : name + ext;
+}
+
+// .gltf output: images stored in bufferViews (a GLB's) become files beside the .bin, as a glTF with
+// external files is expected to look; the bufferViews left unreferenced are dropped by prune.
+void unpack_buffer_view_images(Document& doc) {
+  const std::size_t n = count_of(doc.json, "images");
+  if (doc.image_bytes.size() < n) doc.image_bytes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Json& image = doc.json["images"][i];
+    auto view_ref = image.find("bufferView");
+    if (view_ref == image.end() || !view_ref->is_number_unsigned() || image.contains("uri")) continue;
+    const auto v = view_ref->get<std::size_t>();
+    if (v >= count_of(doc.json, "bufferViews")) continue;
+    const Json& view = doc.json["bufferViews"][v];
+    const auto buffer = view.value("buffer", std::size_t{0});
+    const auto offset = view.value("byteOffset", std::size_t{0});
+    const auto length = view.value("byteLength", std::size_t{0});
+    if (buffer >= doc.buffers.size() || offset > doc.buffers[buffer].size() ||
+        length > doc.buffers[buffer].size() - offset)
+      continue;  // validate refused this at load; never read past the buffer
+    const auto begin = doc.buffers[buffer].begin() + static_cast<std::ptrdiff_t>(offset);
+    doc.image_bytes[i].assign(begin, begin + static_cast<std::ptrdiff_t>(length));
+    image["uri"] = percent_encode_path(image_file_name(image, i));
+    image.erase("bufferView");
+  }
+}
+
 // The GLB bytes, written once into one allocation: header, JSON chunk, BIN chunk.
 Bytes glb_container(const std::string& json_text, const BufferLayout& bin) {
   const std::size_t json_size = (json_text.size() + 3) & ~std::size_t{3};
@@ -203,6 +249,7 @@ Bytes glb_container(const std::string& json_text, const BufferLayout& bin) {
 Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOptions& options) {
   std::vector<OutputFile> files(1);
   try {
+    if (options.format == FileFormat::kGltf) unpack_buffer_view_images(doc);
     prune(doc);
     BufferLayout layout = layout_buffer_views(doc);
     if (options.format == FileFormat::kGlb) layout_images(doc, layout);

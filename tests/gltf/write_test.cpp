@@ -409,7 +409,7 @@ TEST(WriteDocument, GltfFormatWritesTheBinAndImagesAsSideFiles) {
   const GltfBuilder b = document_with_images();
   ANIM_ASSERT_PARSES(doc, b.glb(), image_files());
   const auto files = write_ok(std::move(doc), FileFormat::kGltf, "scene data.bin");
-  ASSERT_EQ(files.size(), 5u);
+  ASSERT_EQ(files.size(), 6u);
   EXPECT_EQ(files[0].relative_path, "");
   EXPECT_EQ(files[1].relative_path, "scene data.bin");
   EXPECT_EQ(files[2].relative_path, "textures/skin.png");
@@ -418,6 +418,8 @@ TEST(WriteDocument, GltfFormatWritesTheBinAndImagesAsSideFiles) {
   EXPECT_EQ(files[2].bytes, kPng);
   EXPECT_EQ(files[3].bytes, kJpeg);
   EXPECT_EQ(files[4].bytes, kPng);
+  EXPECT_EQ(files[5].relative_path, "image5.jpg");  // the GLB's bufferView image, named from its index
+  EXPECT_EQ(files[5].bytes, kJpeg);
 
   const std::string text = bytes_text(files[0].bytes);
   EXPECT_EQ(text.substr(0, 14), "{\n  \"asset\": {");
@@ -429,7 +431,8 @@ TEST(WriteDocument, GltfFormatWritesTheBinAndImagesAsSideFiles) {
   EXPECT_EQ(j["images"][2], (Json{{"uri", "my%20tex.png"}, {"mimeType", "image/png"}}));
   EXPECT_EQ(j["images"][3], b.json["images"][3]);  // a data URI stays embedded
   EXPECT_EQ(j["images"][4], b.json["images"][4]);
-  EXPECT_EQ(j["images"][5], b.json["images"][5]);
+  EXPECT_EQ(j["images"][5], (Json{{"mimeType", "image/jpeg"}, {"uri", "image5.jpg"}}));
+  EXPECT_EQ(j["bufferViews"].size(), 2u);  // the image's view went with it
 
   std::map<std::string, Bytes> side;
   for (std::size_t i = 1; i < files.size(); ++i) side[files[i].relative_path] = files[i].bytes;
@@ -438,8 +441,38 @@ TEST(WriteDocument, GltfFormatWritesTheBinAndImagesAsSideFiles) {
   EXPECT_EQ(again.image_bytes[0], kPng);
   EXPECT_EQ(again.image_bytes[1], kJpeg);
   EXPECT_EQ(again.image_bytes[3], kPng);
-  const auto view = buffer_view_bytes(again, 2);
-  EXPECT_EQ(Bytes(view.begin(), view.end()), kJpeg);
+  EXPECT_EQ(again.image_bytes[5], kJpeg);
+}
+
+// A GLB's images live in its BIN chunk; a .gltf written from it puts each in a file named from
+// the image's name (with its mimeType's extension), never on the .bin's name.
+TEST(WriteDocument, GltfFormatNamesBufferViewImagesFromTheirNames) {
+  GltfBuilder b = animated_node();
+  const int png = b.add_view(kPng);
+  const int jpeg = b.add_view(kJpeg);
+  const int named_like_bin = b.add_view(kPng);
+  b.json["images"] = Json::array({Json{{"name", "Fox skin"}, {"bufferView", png}, {"mimeType", "image/png"}},
+                                  Json{{"name", "../up/photo.jpg"}, {"bufferView", jpeg}, {"mimeType", "image/jpeg"}},
+                                  Json{{"name", "out"}, {"bufferView", named_like_bin}, {"mimeType", "image/png"}}});
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  const auto files = write_ok(std::move(doc), FileFormat::kGltf, "out.png");
+  ASSERT_EQ(files.size(), 5u);
+  EXPECT_EQ(files[2].relative_path, "Fox skin.png");
+  EXPECT_EQ(files[3].relative_path, ".._up_photo.jpg");  // separators replaced: stays in the folder
+  EXPECT_EQ(files[4].relative_path, "out-1.png");        // the .bin's name is taken
+  const Json j = Json::parse(bytes_text(files[0].bytes));
+  EXPECT_EQ(j["images"][0]["uri"], "Fox%20skin.png");
+  EXPECT_FALSE(j["images"][0].contains("bufferView"));
+  EXPECT_EQ(j["images"][0]["name"], "Fox skin");
+  EXPECT_EQ(j["bufferViews"].size(), 2u);  // only the animation's data is left in the .bin
+  std::map<std::string, Bytes> side;
+  for (std::size_t i = 1; i < files.size(); ++i) side[files[i].relative_path] = files[i].bytes;
+  ANIM_ASSERT_PARSES(again, files[0].bytes, memory_files(side));
+  EXPECT_EQ(again.image_bytes[0], kPng);
+  EXPECT_EQ(again.image_bytes[1], kJpeg);
+  // The embedded format keeps them in the buffer: one file, nothing beside it.
+  ANIM_ASSERT_PARSES(doc2, b.glb(), no_files());
+  EXPECT_EQ(write_ok(std::move(doc2), FileFormat::kEmbedded).size(), 1u);
 }
 
 // "../a/skin.png" and "../b/skin.png" both have to stay inside the output folder; they must not
