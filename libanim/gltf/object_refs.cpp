@@ -1,0 +1,272 @@
+// The node, mesh, skin, material, texture, sampler, image and animation references of a glTF
+// document, visited in one place, and removal with renumbering.
+#include "libanim/gltf/object_refs.h"
+
+#include <algorithm>
+#include <array>
+#include <string>
+
+#include "libanim/gltf/references.h"
+
+namespace anim {
+namespace {
+
+using Visit = std::function<void(Json&)>;
+
+// Extensions that reference no object of any ObjectKind, or only where for_each_object_ref looks.
+constexpr std::array<std::string_view, 28> kVisitedExtensions = {"KHR_draco_mesh_compression",
+                                                                 "KHR_mesh_quantization",
+                                                                 "KHR_animation_pointer",
+                                                                 "KHR_lights_punctual",
+                                                                 "KHR_materials_clearcoat",
+                                                                 "KHR_materials_emissive_strength",
+                                                                 "KHR_materials_ior",
+                                                                 "KHR_materials_iridescence",
+                                                                 "KHR_materials_sheen",
+                                                                 "KHR_materials_specular",
+                                                                 "KHR_materials_transmission",
+                                                                 "KHR_materials_unlit",
+                                                                 "KHR_materials_variants",
+                                                                 "KHR_materials_volume",
+                                                                 "KHR_materials_anisotropy",
+                                                                 "KHR_materials_dispersion",
+                                                                 "KHR_materials_diffuse_transmission",
+                                                                 "KHR_materials_pbrSpecularGlossiness",
+                                                                 "KHR_texture_transform",
+                                                                 "KHR_texture_basisu",
+                                                                 "KHR_xmp_json_ld",
+                                                                 "KHR_xmp",
+                                                                 "EXT_texture_webp",
+                                                                 "EXT_texture_avif",
+                                                                 "MSFT_texture_dds",
+                                                                 "EXT_mesh_gpu_instancing",
+                                                                 "KHR_node_visibility",
+                                                                 "KHR_implicit_shapes"};
+
+// Known extensions whose references to some kinds are not visited: they block only those kinds.
+struct PartlyVisited {
+  std::string_view extension;
+  std::array<ObjectKind, 2> kinds;
+};
+constexpr std::array<PartlyVisited, 3> kPartlyVisited = {{
+    {"MSFT_lod", {ObjectKind::kNode, ObjectKind::kMaterial}},
+    {"EXT_lights_image_based", {ObjectKind::kImage, ObjectKind::kImage}},
+    {"KHR_physics_rigid_bodies", {ObjectKind::kNode, ObjectKind::kNode}},
+}};
+
+constexpr std::array<std::string_view, 4> kImageSourceExtensions = {"KHR_texture_basisu", "EXT_texture_webp",
+                                                                    "EXT_texture_avif", "MSFT_texture_dds"};
+
+Json* member(Json& object, const char* key) {
+  if (!object.is_object()) return nullptr;
+  auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
+}
+
+void visit_int(Json& parent, const char* key, const Visit& visit) {
+  Json* value = member(parent, key);
+  if (value && value->is_number_integer()) visit(*value);
+}
+
+void visit_ints(Json& parent, const char* key, const Visit& visit) {
+  Json* values = member(parent, key);
+  if (!values || !values->is_array()) return;
+  for (Json& v : *values)
+    if (v.is_number_integer()) visit(v);
+}
+
+template <typename Fn>
+void for_each_in(Json& json, const char* collection, Fn fn) {
+  Json* items = member(json, collection);
+  if (!items || !items->is_array()) return;
+  for (Json& item : *items)
+    if (item.is_object()) fn(item);
+}
+
+Json* extension(Json& object, const char* name) {
+  Json* extensions = member(object, "extensions");
+  return extensions ? member(*extensions, name) : nullptr;
+}
+
+// Texture infos anywhere under a material: {"index": N, ...} under a key ending in "Texture".
+void visit_texture_infos(Json& value, const Visit& visit) {
+  if (value.is_array()) {
+    for (Json& v : value) visit_texture_infos(v, visit);
+    return;
+  }
+  if (!value.is_object()) return;
+  for (auto& [key, child] : value.items()) {
+    const bool texture_key = key.size() >= 7 && key.compare(key.size() - 7, 7, "Texture") == 0;
+    if (texture_key && child.is_object()) visit_int(child, "index", visit);
+    visit_texture_infos(child, visit);
+  }
+}
+
+// KHR_animation_pointer: "/<collection>/<index>..." with the index visited as an integer.
+void visit_pointers(Json& json, const char* collection, const Visit& visit) {
+  const std::string prefix = std::string("/") + collection + "/";
+  for_each_in(json, "animations", [&](Json& animation) {
+    for_each_in(animation, "channels", [&](Json& channel) {
+      Json* target = member(channel, "target");
+      Json* ap = target ? extension(*target, "KHR_animation_pointer") : nullptr;
+      Json* pointer = ap ? member(*ap, "pointer") : nullptr;
+      if (!pointer || !pointer->is_string()) return;
+      const std::string text = pointer->get<std::string>();
+      if (text.compare(0, prefix.size(), prefix) != 0) return;
+      const std::size_t end = text.find('/', prefix.size());
+      const std::string digits = text.substr(prefix.size(), end == std::string::npos ? end : end - prefix.size());
+      if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return;
+      Json index = std::stoll(digits);
+      const Json before = index;
+      visit(index);
+      if (index != before && index.is_number_integer())
+        *pointer = prefix + std::to_string(index.get<long long>()) + (end == std::string::npos ? "" : text.substr(end));
+    });
+  });
+}
+
+// Renumbers the references visited by `walk` after removing the flagged objects of `collection`.
+Result<std::size_t> remove_flagged(Json& json, const char* collection, const std::vector<bool>& drop,
+                                   const std::function<void(Json&, const Visit&)>& walk) {
+  const std::size_t n = count_of(json, collection);
+  if (drop.size() != n)
+    return internal_error(std::string("removing ") + collection + ": " + std::to_string(drop.size()) + " flags for " +
+                          std::to_string(n) + " objects");
+  const auto removed = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), true));
+  if (removed == 0) return removed;
+  std::vector<long long> new_index(n, -1);
+  long long next = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!drop[i]) new_index[i] = next++;
+  bool dangling = false;
+  walk(json, [&](Json& ref) {
+    const auto i = ref.get<long long>();
+    if (i >= 0 && static_cast<std::size_t>(i) < n) dangling = dangling || new_index[i] < 0;
+  });
+  if (dangling) return internal_error(std::string("removing ") + collection + " would leave a reference to one");
+  walk(json, [&](Json& ref) {
+    const auto i = ref.get<long long>();
+    if (i >= 0 && static_cast<std::size_t>(i) < n) ref = new_index[i];
+  });
+  Json kept = Json::array();
+  Json& items = json[collection];
+  for (std::size_t i = 0; i < n; ++i)
+    if (!drop[i]) kept.push_back(std::move(items[i]));
+  if (kept.empty())
+    json.erase(collection);
+  else
+    items = std::move(kept);
+  return removed;
+}
+
+}  // namespace
+
+const char* collection_of(ObjectKind kind) {
+  switch (kind) {
+    case ObjectKind::kNode:
+      return "nodes";
+    case ObjectKind::kMesh:
+      return "meshes";
+    case ObjectKind::kSkin:
+      return "skins";
+    case ObjectKind::kMaterial:
+      return "materials";
+    case ObjectKind::kTexture:
+      return "textures";
+    case ObjectKind::kSampler:
+      return "samplers";
+    case ObjectKind::kImage:
+      return "images";
+    case ObjectKind::kAnimation:
+      return "animations";
+  }
+  return "";
+}
+
+void for_each_object_ref(Json& json, ObjectKind kind, const Visit& visit) {
+  switch (kind) {
+    case ObjectKind::kNode:
+      for_each_in(json, "scenes", [&](Json& scene) { visit_ints(scene, "nodes", visit); });
+      for_each_in(json, "nodes", [&](Json& node) { visit_ints(node, "children", visit); });
+      for_each_in(json, "skins", [&](Json& skin) {
+        visit_ints(skin, "joints", visit);
+        visit_int(skin, "skeleton", visit);
+      });
+      for_each_in(json, "animations", [&](Json& animation) {
+        for_each_in(animation, "channels", [&](Json& channel) {
+          if (Json* target = member(channel, "target")) visit_int(*target, "node", visit);
+        });
+      });
+      break;
+    case ObjectKind::kMesh:
+      for_each_in(json, "nodes", [&](Json& node) { visit_int(node, "mesh", visit); });
+      break;
+    case ObjectKind::kSkin:
+      for_each_in(json, "nodes", [&](Json& node) { visit_int(node, "skin", visit); });
+      break;
+    case ObjectKind::kMaterial:
+      for_each_in(json, "meshes", [&](Json& mesh) {
+        for_each_in(mesh, "primitives", [&](Json& primitive) {
+          visit_int(primitive, "material", visit);
+          if (Json* variants = extension(primitive, "KHR_materials_variants"))
+            for_each_in(*variants, "mappings", [&](Json& mapping) { visit_int(mapping, "material", visit); });
+        });
+      });
+      break;
+    case ObjectKind::kTexture:
+      for_each_in(json, "materials", [&](Json& material) { visit_texture_infos(material, visit); });
+      break;
+    case ObjectKind::kSampler:
+      for_each_in(json, "textures", [&](Json& texture) { visit_int(texture, "sampler", visit); });
+      break;
+    case ObjectKind::kImage:
+      for_each_in(json, "textures", [&](Json& texture) {
+        visit_int(texture, "source", visit);
+        for (const std::string_view name : kImageSourceExtensions)
+          if (Json* ext = extension(texture, std::string(name).c_str())) visit_int(*ext, "source", visit);
+      });
+      break;
+    case ObjectKind::kAnimation:
+      break;
+  }
+  visit_pointers(json, collection_of(kind), visit);
+}
+
+std::string_view unvisited_reference_extension(const Json& json, ObjectKind kind) {
+  auto used = json.find("extensionsUsed");
+  if (used == json.end() || !used->is_array()) return {};
+  for (const Json& name : *used) {
+    if (!name.is_string()) continue;
+    const auto& s = name.get_ref<const std::string&>();
+    if (std::find(kVisitedExtensions.begin(), kVisitedExtensions.end(), s) != kVisitedExtensions.end()) continue;
+    const auto partly = std::find_if(kPartlyVisited.begin(), kPartlyVisited.end(),
+                                     [&](const PartlyVisited& p) { return p.extension == s; });
+    if (partly != kPartlyVisited.end() &&
+        std::find(partly->kinds.begin(), partly->kinds.end(), kind) == partly->kinds.end())
+      continue;
+    return s;
+  }
+  return {};
+}
+
+std::vector<bool> referenced_objects(Json& json, ObjectKind kind) {
+  const std::size_t n = count_of(json, collection_of(kind));
+  std::vector<bool> used(n, false);
+  for_each_object_ref(json, kind, [&](Json& ref) {
+    const auto i = ref.get<long long>();
+    if (i >= 0 && static_cast<std::size_t>(i) < n) used[i] = true;
+  });
+  return used;
+}
+
+Result<std::size_t> remove_objects(Json& json, ObjectKind kind, const std::vector<bool>& drop) {
+  return remove_flagged(json, collection_of(kind), drop,
+                        [kind](Json& j, const Visit& visit) { for_each_object_ref(j, kind, visit); });
+}
+
+Result<std::size_t> remove_data_objects(Json& json, DataKind kind, const std::vector<bool>& drop) {
+  if (kind == DataKind::kAccessor) return remove_flagged(json, "accessors", drop, for_each_accessor_ref);
+  return remove_flagged(json, "bufferViews", drop, for_each_buffer_view_ref);
+}
+
+}  // namespace anim
