@@ -1,7 +1,10 @@
 // Writes the project's sample model (samples/walker.gltf): a skinned stick-figure humanoid with a "Walk" loop and a
 // "Wave" action.
 //
-// Usage: make-sample-rig OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on every run.
+// Usage: make-sample-rig [--variant N] OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on
+// every run. --variant N (1 to 1000000) writes a variation of the same rig for batch tests and benchmarks
+// (pipelines/batch.mk): other proportions, walk length and swing, chosen from N; 0 (the default) is the
+// shipped samples/walker.gltf.
 //
 // Every length in the rig is a multiple of 1/128 m, so each number in the JSON (translations, POSITION
 // min/max, key-time min/max) is exactly a float32 and a double at once and prints short: readers that
@@ -40,6 +43,26 @@ constexpr int kExitIo = 3;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kWalkKeys = 25;  // 24 intervals over 1 s; the 25th key repeats the first so the loop closes
 constexpr float kWalkDuration_s = 1.0f;
+constexpr long kMaxVariant = 1000000;
+
+// What --variant changes. Every factor is a small dyadic fraction (k/128, k/24, k/16), so lengths stay
+// exact float32 values as the shipped rig's are; variant 0 is all ones, which reproduces walker.gltf.
+struct Variant {
+  long number = 0;
+  float size = 1.0f;  // every length (bones, boxes, hip height)
+  float walk_duration_s = kWalkDuration_s;
+  double swing = 1.0;  // every Walk angle
+};
+
+Variant make_variant(long n) {
+  Variant v;
+  v.number = n;
+  if (n == 0) return v;
+  v.size = static_cast<float>(112 + n % 33) / 128.0f;           // 0.875 to 1.125
+  v.walk_duration_s = static_cast<float>(18 + n % 13) / 24.0f;  // 0.75 s to 1.25 s
+  v.swing = static_cast<double>(12 + (n / 33) % 9) / 16.0;      // 0.75 to 1.25
+  return v;
+}
 constexpr float kWaveDuration_s = 1.5f;
 
 constexpr int kArrayBuffer = 34962;
@@ -104,8 +127,10 @@ enum class Side { kLeft, kRight };
 
 class Rig {
  public:
+  explicit Rig(float size) : size_(size) {}
+  // Lengths are given for the shipped rig and scaled by the variant's size here, once.
   int add(std::string name, int parent, glm::vec3 translation, glm::vec3 box_lo, glm::vec3 box_hi) {
-    parts_.push_back({std::move(name), parent, translation, box_lo, box_hi});
+    parts_.push_back({std::move(name), parent, translation * size_, box_lo * size_, box_hi * size_});
     return static_cast<int>(parts_.size()) - 1;
   }
   // The character faces +Z, so its left is +X; the right side is the left mirrored in X.
@@ -137,13 +162,14 @@ class Rig {
   }
 
  private:
+  float size_ = 1.0f;
   std::vector<Part> parts_;
 };
 
 // Node order is parent before child, and the skin lists joints in node order, so a joint's skin
 // index equals its node index.
-Rig build_rig() {
-  Rig rig;
+Rig build_rig(const Variant& variant) {
+  Rig rig(variant.size);
   const int hips = rig.add("Hips", -1, {0, 1, 0}, {-0.15625f, -0.125f, -0.09375f}, {0.15625f, 0.125f, 0.09375f});
   const int spine = rig.add("Spine", hips, {0, 0.125f, 0}, {-0.125f, 0, -0.078125f}, {0.125f, 0.1875f, 0.078125f});
   const int chest =
@@ -319,17 +345,18 @@ class AnimationWriter {
 
 // An in-place walk: phase 0 is the passing pose (legs together, hips highest); at a quarter
 // cycle the left leg is forward and the right arm swings with it.
-Json build_walk(const Rig& rig, BufferWriter& buffer) {
+Json build_walk(const Rig& rig, const Variant& variant, BufferWriter& buffer) {
   AnimationWriter anim("Walk", buffer);
   std::vector<float> times_s;
-  for (int i = 0; i < kWalkKeys; ++i) times_s.push_back(kWalkDuration_s * static_cast<float>(i) / (kWalkKeys - 1));
+  for (int i = 0; i < kWalkKeys; ++i)
+    times_s.push_back(variant.walk_duration_s * static_cast<float>(i) / (kWalkKeys - 1));
   const int input = buffer.add_times("Walk/time", times_s);
 
   // Key i % 24 makes the last key bit-identical to the first, as sin(2 pi) is not exactly 0.
   auto phase = [](int i) { return 2.0 * kPi * static_cast<double>(i % (kWalkKeys - 1)) / (kWalkKeys - 1); };
   auto track = [&](auto angle_deg_of_phase, glm::vec3 axis) {
     std::vector<glm::quat> keys;
-    for (int i = 0; i < kWalkKeys; ++i) keys.push_back(axis_angle(axis, angle_deg_of_phase(phase(i))));
+    for (int i = 0; i < kWalkKeys; ++i) keys.push_back(axis_angle(axis, variant.swing * angle_deg_of_phase(phase(i))));
     return keys;
   };
 
@@ -337,7 +364,8 @@ Json build_walk(const Rig& rig, BufferWriter& buffer) {
   std::vector<glm::vec3> hips_position;
   for (int i = 0; i < kWalkKeys; ++i) {
     const double p = phase(i);
-    hips_position.push_back({0, static_cast<float>(0.981 + 0.026 * std::cos(2.0 * p) + 0.004 * std::sin(2.0 * p)), 0});
+    const double height = 0.981 + 0.026 * std::cos(2.0 * p) + 0.004 * std::sin(2.0 * p);
+    hips_position.push_back({0, static_cast<float>(variant.size * height), 0});
   }
   const int hips = rig.find("Hips");
   anim.channel(hips, "translation", "LINEAR", input, buffer.add_vec3("Walk/Hips/translation", hips_position));
@@ -411,8 +439,8 @@ Json build_wave(const Rig& rig, BufferWriter& buffer) {
   return anim.json();
 }
 
-Json build_document() {
-  const Rig rig = build_rig();
+Json build_document(const Variant& variant) {
+  const Rig rig = build_rig(variant);
   const auto& parts = rig.parts();
   BufferWriter buffer;
 
@@ -432,7 +460,7 @@ Json build_document() {
   const int ibm_accessor =
       buffer.add("Walker/inverseBindMatrices", inverse_binds, kFloat, "MAT4", 16, std::nullopt, false);
 
-  Json animations = Json::array({build_walk(rig, buffer), build_wave(rig, buffer)});
+  Json animations = Json::array({build_walk(rig, variant, buffer), build_wave(rig, buffer)});
 
   Json nodes = Json::array();
   Json skin_joints = Json::array();
@@ -452,6 +480,7 @@ Json build_document() {
   doc["asset"] = {{"version", "2.0"},
                   {"generator", "anim-tools make-sample-rig"},
                   {"copyright", "anim-tools project, CC0 1.0 Universal (public domain dedication)"}};
+  if (variant.number != 0) doc["asset"]["extras"] = {{"variant", variant.number}};
   doc["scene"] = 0;
   doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", {0, mesh_node}}}});
   doc["nodes"] = std::move(nodes);
@@ -479,18 +508,34 @@ Json build_document() {
   return doc;
 }
 
+// A --variant value: decimal digits only, 0 to kMaxVariant.
+std::optional<long> parse_variant(const std::string& text) {
+  if (text.empty() || text.size() > 7 || text.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  const long n = std::stol(text);
+  return n <= kMaxVariant ? std::optional<long>(n) : std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
-    (argc == 2 ? std::cout : std::cerr)
-        << "usage: make-sample-rig OUTPUT.gltf\n"
-           "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
-           "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
-    return argc == 2 ? kExitOk : kExitUsage;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  const bool help = args.size() == 1 && (args[0] == "-h" || args[0] == "--help");
+  std::optional<long> variant = 0;
+  if (args.size() == 3 && args[0] == "--variant") {
+    variant = parse_variant(args[1]);
+    args.erase(args.begin(), args.begin() + 2);
   }
-  const std::string text = build_document().dump(1) + "\n";
-  const std::string output = argv[1];
+  if (help || args.size() != 1 || !variant) {
+    (help ? std::cout : std::cerr)
+        << "usage: make-sample-rig [--variant N] OUTPUT.gltf\n"
+           "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
+           "--variant N (1 to 1000000): the same rig with other proportions, walk length and swing\n"
+           "(for batch tests and benchmarks); 0, the default, is samples/walker.gltf.\n"
+           "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
+    return help ? kExitOk : kExitUsage;
+  }
+  const std::string text = build_document(make_variant(*variant)).dump(1) + "\n";
+  const std::string output = args[0];
   if (output == "-") {
     std::cout << text << std::flush;
     return std::cout ? kExitOk : kExitIo;

@@ -1,10 +1,14 @@
 // The summary behind anim-info.
 #include "libanim/ops/info.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
+#include <iterator>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
 
 namespace anim {
@@ -19,7 +23,187 @@ double readable(float v) {
   return d;
 }
 
+// ---- the additions: typed reads that never throw, whatever the JSON holds ----
+
+// object[key] as a string, "" when absent or not a string.
+std::string string_or_empty(const Json& object, const char* key) {
+  if (!object.is_object()) return "";
+  const auto it = object.find(key);
+  return it != object.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
+// object[key] as an index, nullopt when absent, negative or not an integer.
+std::optional<std::size_t> index_at(const Json& object, const char* key) {
+  if (!object.is_object()) return std::nullopt;
+  const auto it = object.find(key);
+  if (it == object.end() || !(it->is_number_unsigned() || (it->is_number_integer() && it->get<long long>() >= 0)))
+    return std::nullopt;
+  return it->get<std::size_t>();
+}
+
+// The `count` of accessor `index`, 0 when it has none (or the index is out of range).
+std::size_t accessor_count(const Json& json, std::optional<std::size_t> index) {
+  if (!index || *index >= count_of(json, "accessors")) return 0;
+  return index_at(json["accessors"][*index], "count").value_or(0);
+}
+
+Json string_list(const Json& json, const char* key) {
+  Json out = Json::array();
+  if (const auto it = json.find(key); it != json.end() && it->is_array())
+    for (const Json& e : *it)
+      if (e.is_string()) out.push_back(e);
+  return out;
+}
+
+// Nodes on the longest root-to-leaf path. read_node_tree has refused cycles, so every walk up ends;
+// each node's depth is computed once (memoised), so a long chain costs its length, not its square.
+std::size_t hierarchy_depth(const std::vector<int>& parents) {
+  std::vector<std::size_t> depth(parents.size(), 0);
+  std::vector<std::size_t> path;
+  std::size_t deepest = 0;
+  for (std::size_t i = 0; i < parents.size(); ++i) {
+    std::size_t n = i;
+    while (depth[n] == 0) {
+      path.push_back(n);
+      const int p = parents[n];
+      if (p < 0 || static_cast<std::size_t>(p) >= parents.size() || path.size() > parents.size()) break;
+      n = static_cast<std::size_t>(p);
+    }
+    std::size_t d = depth[n];  // 0 when the walk stopped at a root
+    for (auto it = path.rbegin(); it != path.rend(); ++it) depth[*it] = ++d;
+    path.clear();
+    deepest = std::max(deepest, depth[i]);
+  }
+  return deepest;
+}
+
+Json mesh_summary(const Json& json, std::size_t m) {
+  const Json& mesh = json["meshes"][m];
+  std::size_t primitives = 0, vertices = 0, indices = 0, targets = 0;
+  bool draco = false;
+  if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array()) {
+    primitives = mesh["primitives"].size();
+    for (const auto& p : mesh["primitives"]) {
+      if (!p.is_object()) continue;
+      draco = draco || (p.contains("extensions") && p["extensions"].is_object() &&
+                        p["extensions"].contains("KHR_draco_mesh_compression"));
+      if (p.contains("attributes")) vertices += accessor_count(json, index_at(p["attributes"], "POSITION"));
+      indices += accessor_count(json, index_at(p, "indices"));
+      if (p.contains("targets") && p["targets"].is_array()) targets = std::max(targets, p["targets"].size());
+    }
+  }
+  return {{"index", m},
+          {"name", string_or_empty(mesh, "name")},
+          {"primitives", primitives},
+          {"draco", draco},
+          {"vertices", vertices},
+          {"indices", indices},
+          {"morph_targets", targets}};
+}
+
+// The bytes of image `i`: its file or data URI, else its bufferView.
+std::span<const std::uint8_t> image_bytes(const Document& doc, std::size_t i) {
+  if (i < doc.image_bytes.size() && !doc.image_bytes[i].empty()) return doc.image_bytes[i];
+  const auto view = index_at(doc.json["images"][i], "bufferView");
+  if (view && *view < count_of(doc.json, "bufferViews")) return buffer_view_bytes(doc, static_cast<int>(*view));
+  return {};
+}
+
+Json image_summary(const Document& doc, std::size_t i) {
+  const Json& image = doc.json["images"][i];
+  const auto bytes = image_bytes(doc, i);
+  std::string mime = string_or_empty(image, "mimeType");
+  if (mime.empty()) mime = sniff_image_mime(bytes);
+  Json j = {{"index", i}, {"name", string_or_empty(image, "name")}, {"mimeType", mime}, {"bytes", bytes.size()}};
+  const auto size = image_size(bytes);
+  j["width"] = size ? Json(size->width) : Json(nullptr);
+  j["height"] = size ? Json(size->height) : Json(nullptr);
+  return j;
+}
+
+Json sizes_summary(const Document& doc, const Json& images) {
+  Json buffers = Json::array();
+  std::size_t buffers_total = 0, images_total = 0;
+  for (std::size_t b = 0; b < count_of(doc.json, "buffers"); ++b) {
+    const Json& buffer = doc.json["buffers"][b];
+    const std::size_t bytes = index_at(buffer, "byteLength").value_or(0);
+    buffers_total += bytes;
+    buffers.push_back({{"index", b}, {"name", string_or_empty(buffer, "name")}, {"bytes", bytes}});
+  }
+  for (const Json& image : images) images_total += image["bytes"].get<std::size_t>();
+  return {{"json", doc.json.dump().size()},
+          {"buffers", std::move(buffers)},
+          {"buffers_total", buffers_total},
+          {"images_total", images_total}};
+}
+
+std::uint32_t big_endian32(std::span<const std::uint8_t> b, std::size_t at) {
+  return std::uint32_t{b[at]} << 24 | std::uint32_t{b[at + 1]} << 16 | std::uint32_t{b[at + 2]} << 8 |
+         std::uint32_t{b[at + 3]};
+}
+
+std::uint32_t big_endian16(std::span<const std::uint8_t> b, std::size_t at) {
+  return std::uint32_t{b[at]} << 8 | std::uint32_t{b[at + 1]};
+}
+
+constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+
+bool is_png(std::span<const std::uint8_t> b) {
+  return b.size() >= 8 && std::equal(std::begin(kPngSignature), std::end(kPngSignature), b.begin());
+}
+
+bool is_jpeg(std::span<const std::uint8_t> b) { return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF; }
+
+// PNG: the signature, then IHDR first (the PNG spec requires it), width and height big-endian in
+// [1, 2^31 - 1].
+std::optional<ImageSize> png_size(std::span<const std::uint8_t> b) {
+  if (b.size() < 24 || std::memcmp(b.data() + 12, "IHDR", 4) != 0) return std::nullopt;
+  const std::uint32_t w = big_endian32(b, 16), h = big_endian32(b, 20);
+  if (w == 0 || h == 0 || w > 0x7FFFFFFFu || h > 0x7FFFFFFFu) return std::nullopt;
+  return ImageSize{w, h};
+}
+
+// JPEG: marker segments from SOI until the first start-of-frame (SOF0-15 but DHT C4, JPG C8, DAC CC),
+// whose payload is precision(1) height(2) width(2). Each segment's length moves forward by >= 2 bytes,
+// so the walk ends within the input.
+std::optional<ImageSize> jpeg_size(std::span<const std::uint8_t> b) {
+  std::size_t pos = 2;
+  while (pos < b.size()) {
+    if (b[pos] != 0xFF) return std::nullopt;
+    while (pos < b.size() && b[pos] == 0xFF) ++pos;  // fill bytes
+    if (pos >= b.size()) return std::nullopt;
+    const std::uint8_t marker = b[pos++];
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;  // no length: TEM, RSTn, SOI
+    if (marker == 0xD9 || marker == 0xDA) return std::nullopt;           // EOI or scan data before any frame
+    if (b.size() - pos < 2) return std::nullopt;
+    const std::size_t length = big_endian16(b, pos);
+    if (length < 2 || length > b.size() - pos) return std::nullopt;
+    const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (sof) {
+      if (length < 7) return std::nullopt;
+      const std::uint32_t h = big_endian16(b, pos + 3), w = big_endian16(b, pos + 5);
+      // A height of 0 means "given later by a DNL marker": not cheaply known.
+      if (w == 0 || h == 0) return std::nullopt;
+      return ImageSize{w, h};
+    }
+    pos += length;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+std::optional<ImageSize> image_size(std::span<const std::uint8_t> bytes) {
+  if (is_png(bytes)) return png_size(bytes);
+  if (is_jpeg(bytes)) return jpeg_size(bytes);
+  return std::nullopt;
+}
+
+std::string sniff_image_mime(std::span<const std::uint8_t> bytes) {
+  if (is_png(bytes)) return "image/png";
+  if (is_jpeg(bytes)) return "image/jpeg";
+  return "";
+}
 
 Result<Json> summarize(const Document& doc) {
   Json out = Json::object();
@@ -61,35 +245,57 @@ Result<Json> summarize(const Document& doc) {
       j["end_s"] = readable(t.end_s());
       tracks.push_back(std::move(j));
     }
+    ANIM_TRY_ASSIGN(const auto play, read_play_info(doc, static_cast<int>(a)));
     animations.push_back({{"index", a},
                           {"name", clip->name},
                           {"start_s", readable(clip->start_s())},
                           {"end_s", readable(clip->end_s())},
                           {"duration_s", readable(clip->duration_s())},
-                          {"tracks", std::move(tracks)}});
+                          {"tracks", std::move(tracks)},
+                          {"mode", play ? Json(play_mode_name(play->mode)) : Json(nullptr)},
+                          {"weight", play ? Json(play->weight) : Json(nullptr)}});
   }
   out["animations"] = std::move(animations);
 
   Json meshes = Json::array();
   bool any_draco = false;
   for (std::size_t m = 0; m < count_of(doc.json, "meshes"); ++m) {
-    const Json& mesh = doc.json["meshes"][m];
-    std::size_t primitives = 0;
-    bool draco = false;
-    if (mesh.is_object() && mesh.contains("primitives") && mesh["primitives"].is_array()) {
-      primitives = mesh["primitives"].size();
-      for (const auto& p : mesh["primitives"])
-        draco = draco || (p.is_object() && p.contains("extensions") && p["extensions"].is_object() &&
-                          p["extensions"].contains("KHR_draco_mesh_compression"));
-    }
-    any_draco = any_draco || draco;
-    meshes.push_back({{"index", m},
-                      {"name", mesh.is_object() ? mesh.value("name", "") : ""},
-                      {"primitives", primitives},
-                      {"draco", draco}});
+    meshes.push_back(mesh_summary(doc.json, m));
+    any_draco = any_draco || meshes.back()["draco"].get<bool>();
   }
   out["meshes"] = std::move(meshes);
   out["draco"] = any_draco;
+
+  const Json& asset = doc.json.contains("asset") ? doc.json["asset"] : Json::object();
+  out["asset"] = {{"version", string_or_empty(asset, "version")}, {"generator", string_or_empty(asset, "generator")}};
+  out["extensionsUsed"] = string_list(doc.json, "extensionsUsed");
+  out["extensionsRequired"] = string_list(doc.json, "extensionsRequired");
+
+  const auto default_scene = index_at(doc.json, "scene");
+  out["scene"] = default_scene ? static_cast<long long>(*default_scene) : -1LL;
+  Json scenes = Json::array();
+  for (std::size_t s = 0; s < count_of(doc.json, "scenes"); ++s) {
+    const Json& scene = doc.json["scenes"][s];
+    Json roots = Json::array();
+    if (scene.is_object() && scene.contains("nodes") && scene["nodes"].is_array())
+      for (const Json& n : scene["nodes"])
+        if (n.is_number_unsigned() || (n.is_number_integer() && n.get<long long>() >= 0)) roots.push_back(n);
+    scenes.push_back({{"index", s}, {"name", string_or_empty(scene, "name")}, {"nodes", std::move(roots)}});
+  }
+  out["scenes"] = std::move(scenes);
+  out["node_count"] = tree->parents.size();
+  out["hierarchy_depth"] = hierarchy_depth(tree->parents);
+
+  Json materials = Json::array();
+  for (std::size_t m = 0; m < count_of(doc.json, "materials"); ++m)
+    materials.push_back({{"index", m}, {"name", string_or_empty(doc.json["materials"][m], "name")}});
+  out["materials"] = std::move(materials);
+  out["texture_count"] = count_of(doc.json, "textures");
+  Json images = Json::array();
+  for (std::size_t i = 0; i < count_of(doc.json, "images"); ++i) images.push_back(image_summary(doc, i));
+  Json sizes = sizes_summary(doc, images);
+  out["images"] = std::move(images);
+  out["sizes"] = std::move(sizes);
   return out;
 }
 
@@ -100,6 +306,28 @@ std::string summary_text(const Json& summary) {
     const std::string name = j.value(key, "");
     return name.empty() ? "#" + std::to_string(index) : name;
   };
+  auto joined = [](const Json& names) {
+    std::string text;
+    for (const auto& n : names) text += (text.empty() ? "" : ", ") + n.get<std::string>();
+    return text.empty() ? std::string("none") : text;
+  };
+  const Json& asset = summary["asset"];
+  std::snprintf(
+      line, sizeof line, "glTF %s, generator %s\n", asset["version"].get<std::string>().c_str(),
+      asset["generator"].get<std::string>().empty() ? "unknown" : asset["generator"].get<std::string>().c_str());
+  out += line;
+  out += "extensions used: " + joined(summary["extensionsUsed"]) +
+         "; required: " + joined(summary["extensionsRequired"]) + "\n";
+  for (const auto& scene : summary["scenes"]) {
+    std::string roots;
+    for (const auto& n : scene["nodes"]) roots += (roots.empty() ? "" : " ") + std::to_string(n.get<std::size_t>());
+    std::snprintf(line, sizeof line, "scene %s%s: root nodes %s\n", label(scene, "name", scene["index"]).c_str(),
+                  summary["scene"] == scene["index"] ? " (default)" : "", roots.empty() ? "none" : roots.c_str());
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "nodes: %zu, hierarchy depth %zu\n", summary["node_count"].get<std::size_t>(),
+                summary["hierarchy_depth"].get<std::size_t>());
+  out += line;
   for (const auto& skin : summary["skins"]) {
     std::snprintf(line, sizeof line, "skin %s: %zu joints\n", label(skin, "name", skin["index"]).c_str(),
                   skin["joints"].size());
@@ -112,9 +340,12 @@ std::string summary_text(const Json& summary) {
     }
   }
   for (const auto& a : summary["animations"]) {
-    std::snprintf(line, sizeof line, "animation %s: %.4g s to %.4g s (%.4g s), %zu tracks\n",
+    std::string play;
+    if (a["mode"].is_string())
+      play = ", " + a["mode"].get<std::string>() + " weight " + Json(a["weight"].get<double>()).dump();
+    std::snprintf(line, sizeof line, "animation %s: %.4g s to %.4g s (%.4g s), %zu tracks%s\n",
                   label(a, "name", a["index"]).c_str(), a["start_s"].get<double>(), a["end_s"].get<double>(),
-                  a["duration_s"].get<double>(), a["tracks"].size());
+                  a["duration_s"].get<double>(), a["tracks"].size(), play.c_str());
     out += line;
     for (const auto& t : a["tracks"]) {
       const std::string node = t["node_name"].get<std::string>().empty()
@@ -127,8 +358,32 @@ std::string summary_text(const Json& summary) {
     }
   }
   for (const auto& m : summary["meshes"]) {
-    std::snprintf(line, sizeof line, "mesh %s: %zu primitives%s\n", label(m, "name", m["index"]).c_str(),
-                  m["primitives"].get<std::size_t>(), m["draco"].get<bool>() ? ", Draco-compressed" : "");
+    std::snprintf(line, sizeof line, "mesh %s: %zu primitives%s, %zu vertices, %zu indices, %zu morph targets\n",
+                  label(m, "name", m["index"]).c_str(), m["primitives"].get<std::size_t>(),
+                  m["draco"].get<bool>() ? ", Draco-compressed" : "", m["vertices"].get<std::size_t>(),
+                  m["indices"].get<std::size_t>(), m["morph_targets"].get<std::size_t>());
+    out += line;
+  }
+  for (const auto& m : summary["materials"]) out += "material " + label(m, "name", m["index"]) + "\n";
+  std::snprintf(line, sizeof line, "textures: %zu\n", summary["texture_count"].get<std::size_t>());
+  out += line;
+  for (const auto& i : summary["images"]) {
+    const std::string size = i["width"].is_number() ? std::to_string(i["width"].get<std::uint32_t>()) + "x" +
+                                                          std::to_string(i["height"].get<std::uint32_t>())
+                                                    : "size unknown";
+    const std::string mime = i["mimeType"].get<std::string>();
+    std::snprintf(line, sizeof line, "image %s: %s, %s, %zu bytes\n", label(i, "name", i["index"]).c_str(),
+                  mime.empty() ? "unknown type" : mime.c_str(), size.c_str(), i["bytes"].get<std::size_t>());
+    out += line;
+  }
+  const Json& sizes = summary["sizes"];
+  std::snprintf(line, sizeof line, "bytes: JSON %zu (re-serialised), buffers %zu, images %zu\n",
+                sizes["json"].get<std::size_t>(), sizes["buffers_total"].get<std::size_t>(),
+                sizes["images_total"].get<std::size_t>());
+  out += line;
+  for (const auto& b : sizes["buffers"]) {
+    std::snprintf(line, sizeof line, "  buffer %s: %zu bytes\n", label(b, "name", b["index"]).c_str(),
+                  b["bytes"].get<std::size_t>());
     out += line;
   }
   return out;
