@@ -3,6 +3,7 @@
 #include "tools/common/json_file.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
@@ -62,10 +63,17 @@ int main(int argc, char** argv) {
         if (name) spec.name = *name;
         if (spec.duration_s == 0 && !duration) return usage_error("--duration is required (or \"duration\" in --spec)");
         ANIM_TRY_ASSIGN(const PlayInfo play_info, tools::play_info_from(play, PlayMode::kAction));
-        return ctx.transform([&](Document& doc) { return mix(doc, spec, play_info); },
-                             [&](const MixReport& report) {
-                               ctx.info("animation '" + spec.name + "' (#" + std::to_string(report.animation) +
-                                        "): " + std::to_string(report.keys) + " keys per track");
-                             });
+        std::string written;  // -v: the new animation
+        return ctx.transform(
+            [&](Document& doc) -> Result<MixReport> {
+              ANIM_TRY_ASSIGN(MixReport report, mix(doc, spec, play_info));
+              written = tools::animation_named(doc, report.animation);
+              return report;
+            },
+            [&](const MixReport& report) {
+              ctx.info("baked " + written + " from " + std::to_string(spec.layers.size()) +
+                       (spec.layers.size() == 1 ? " layer: " : " layers: ") + format_seconds(spec.duration_s) + ", " +
+                       std::to_string(report.keys) + " keys per track");
+            });
       });
 }

@@ -3,12 +3,14 @@
 
 #include "libanim/ops/retime.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
       "anim-retime", "Retime glTF animations: stretch, set the duration, trim, resample.",
-      "Edits the animation named by --anim (default: every animation). Steps run in this order:\n"
+      "Edits the animation named by --anim (with --anim left out: every animation). Steps run in this\n"
+      "order:\n"
       "  --trim FROM:TO  keep [FROM, TO] s of every track, then shift it to start at 0 s\n"
       "                  (keys are added at FROM and TO so the kept motion is unchanged)\n"
       "  --scale K       map every key time t to t*K (K > 1 is slower; the pivot is 0 s, so a\n"
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--anim", options.animation, "animation name or index (default: all)");
+        app.add_option("--anim", options.animation, std::string("animation name or index; ") + tools::kAnimDefaultAll);
         app.add_option("--scale", options.scale, "time stretch factor K > 0");
         app.add_option("--duration", options.duration_s, "new duration in seconds (> 0)");
         app.add_option("--fps", options.fps, "resample at N keys per second (> 0)");
@@ -43,18 +45,26 @@ int main(int argc, char** argv) {
           options.trim_from_s = range.from_s;
           options.trim_to_s = range.to_s;
         }
+        std::vector<std::optional<tools::KeySpan>> before;  // -v: each animation's span before the edit
         return ctx.transform(
-            [&](Document& doc) { return retime(doc, options); },
+            [&](Document& doc) {
+              if (ctx.verbose()) before = tools::key_spans(doc);
+              return retime(doc, options);
+            },
             [&](const RetimeReport& report) {
               for (const auto& a : report.animations) {
-                char line[256];
-                std::snprintf(line, sizeof line, "animation %s: duration %.6g s",
-                              (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "'").c_str(),
-                              a.duration_s);
-                std::string text = line;
+                std::string text =
+                    "retimed " + (a.name.empty() ? "#" + std::to_string(a.index)
+                                                 : "'" + a.name + "' (#" + std::to_string(a.index) + ")");
+                text += ": ";
+                const std::size_t i = static_cast<std::size_t>(a.index);
+                if (i < before.size() && before[i])
+                  text += format_seconds(before[i]->end_s - before[i]->start_s) + " -> ";
+                text += format_seconds(a.duration_s);
                 if (a.resampled) {
-                  std::snprintf(line, sizeof line, "; resampling error: %.3g (units), %.3g deg", a.max_vector_error,
-                                a.max_rotation_error_rad * 57.29577951308232);
+                  char line[160];
+                  std::snprintf(line, sizeof line, "; resampled, largest error %.3g (units), %.3g deg",
+                                a.max_vector_error, a.max_rotation_error_rad * 57.29577951308232);
                   text += line;
                 }
                 ctx.info(text);

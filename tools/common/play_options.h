@@ -8,6 +8,7 @@
 
 #include "libanim/core/result.h"
 #include "libanim/gltf/play_info.h"
+#include "tools/common/vocabulary.h"
 
 namespace anim::tools {
 
@@ -24,13 +25,14 @@ void add_play_options(CLI::App& app, PlayOptions& options, PlayMode default_mode
 // The PlayInfo the options ask for (kUsage error for a bad weight; a bad mode is refused by add_choice).
 Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mode);
 
-// Adds --anim, --at, --speed and --duration: the start pose and pace of a generated motion, bound to
-// the options struct's `animation`, `at_s`, `speed_rad_per_s` and `duration_s` (fk-rotate, ik-solve).
+// Adds --anim, --time (alias --at, its old name), --speed and --duration: the start pose and pace of a
+// generated motion, bound to the options struct's `animation`, `at_s`, `speed_rad_per_s` and
+// `duration_s` (fk-rotate, ik-solve). Their ToolInfo::field_flags map `at_s` to --time.
 template <typename MotionOptions>
-void add_motion_options(CLI::App& app, MotionOptions& options, const char* at_help) {
+void add_motion_options(CLI::App& app, MotionOptions& options, const char* time_help) {
   app.add_option("--anim", options.animation,
-                 "start from this animation's pose (name or index); default: the rest pose");
-  app.add_option("--at", options.at_s, at_help);
+                 std::string("start from this animation's pose at --time (name or index); ") + kAnimDefaultRest);
+  app.add_option("--time,--at", options.at_s, time_help);
   app.add_option("--speed", options.speed_rad_per_s, "angular speed in rad/s (> 0) that sets the duration")
       ->capture_default_str();
   app.add_option("--duration", options.duration_s, "duration in seconds (> 0), instead of --speed")

@@ -4,14 +4,16 @@
 #include "libanim/ops/fk_rotate.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "fk-rotate", "Write an animation in which a joint turns by a rotation and its children follow.",
+      "fk-rotate",
+      "Write an animation in which a joint turns by a rotation and its children follow.",
       "Appends an animation (an action unless --mode says otherwise) that turns --joint by --angle\n"
-      "degrees about --axis, from the start pose (the rest pose, or --anim A at --at T) to the\n"
-      "requested rotation times the start rotation. The joint turns about its own origin; its\n"
+      "degrees about --axis, from the start pose (--anim A at --time T; with --anim left out: the rest\n"
+      "pose) to the requested rotation times the start rotation. The joint turns about its own origin; its\n"
       "descendants swing about it and nothing outside its subtree moves.\n"
       "--space says where axis and angle are given: world (the scene), model (the frame the\n"
       "skeleton's root joint is defined in: the parent of the root joint of the first skin holding the\n"
@@ -27,7 +29,9 @@ int main(int argc, char** argv) {
       "extras.anim_tools.limits, or --limits FILE.json (the schema ik-solve reads); a turn past them\n"
       "stops at the limit with a warning saying how many degrees were cut, or with --strict exit 1.",
       "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target "
-      "0.3,1.2,0.2 -o out.glb"};
+      "0.3,1.2,0.2 -o out.glb",
+      // --time is the option's name; the op's messages name its field.
+      {{"at_s", "--time"}}};
   FkRotateOptions options;
   std::string axis = "0,0,1";
   std::string limits;
@@ -45,7 +49,7 @@ int main(int argc, char** argv) {
                            {"parent", RotationSpace::kParent},
                            {"local", RotationSpace::kLocal}},
                           "world | model | parent | local: the frame of --axis");
-        tools::add_motion_options(app, options, "time in seconds of the --anim pose (default 0)");
+        tools::add_motion_options(app, options, "time in seconds of the --anim pose (default 0; --at, its old name)");
         app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")
             ->default_str("auto");
         app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");
@@ -58,14 +62,21 @@ int main(int argc, char** argv) {
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         ANIM_TRY_ASSIGN(options.limits_text, tools::read_optional_text_file(limits));
         options.limits_file = limits;
-        return ctx.transform([&](Document& doc) { return fk_rotate(doc, options); },
-                             [&](const FkRotateReport& report) {
-                               char line[256];
-                               std::snprintf(line, sizeof line,
-                                             "animation #%d: %s turns %.6g deg in %s space, %d keys over %.6g s",
-                                             report.animation, report.label.c_str(), options.angle_deg,
-                                             rotation_space_name(options.space), report.keys, report.duration_s);
-                               ctx.info(line);
-                             });
+        std::string written, start = "the rest pose";  // -v: the new animation and where it starts
+        return ctx.transform(
+            [&](Document& doc) -> Result<FkRotateReport> {
+              if (!options.animation.empty())
+                start = tools::animation_named(doc, options.animation) + " at " +
+                        format_seconds(options.at_s.value_or(0.0));
+              ANIM_TRY_ASSIGN(FkRotateReport report, fk_rotate(doc, options));
+              written = tools::animation_named(doc, report.animation);
+              return report;
+            },
+            [&](const FkRotateReport& report) {
+              char line[160];
+              std::snprintf(line, sizeof line, " turns %.6g deg in %s space, %d keys over %.6g s", options.angle_deg,
+                            rotation_space_name(options.space), report.keys, report.duration_s);
+              ctx.info("added " + written + " from " + start + ": " + report.label + line);
+            });
       });
 }

@@ -2,13 +2,16 @@
 #include "libanim/ops/ik_solve.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "ik-solve", "Write an animation that moves a joint chain until the effector reaches a target (IK).",
+      "ik-solve",
+      "Write an animation that moves a joint chain until the effector reaches a target (IK).",
       "Appends an animation (an action unless --mode says otherwise) that moves the chain above\n"
-      "--effector from the start pose (the rest pose, or --anim A at --at T) to a pose where the\n"
+      "--effector (--joint also names it) from the start pose (--anim A at --time T; with --anim left\n"
+      "out: the rest pose) to a pose where the\n"
       "effector reaches --target (in --target-space world, the scene, or model, the frame of the\n"
       "skeleton's root joint). The solver is the paper's CCD variant: each iteration turns the chain's\n"
       "bones from the OLDEST to the youngest so that the direction to the effector lines up with the\n"
@@ -33,7 +36,9 @@ int main(int argc, char** argv) {
       "makes it exit 1 with no output (the report is still written). --effector and --target-node\n"
       "are node names, or node indices when no node has that name (for models without names).\n"
       "Bounds: --keys and the frames of a moving target at most 4194304, --max-iter at most 100000.",
-      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb"};
+      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb",
+      // --time is the option's name; the op's messages name its field.
+      {{"at_s", "--time"}}};
   IkSolveOptions options;
   std::string target, target_track, chain = "auto", max_iter = "auto", limits, report_file;
   bool strict = false;
@@ -41,8 +46,9 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--effector", options.effector,
-                       "the node that must reach the target: name, or index when no node has that name")
+        // --effector says which joint: the one that reaches; --joint is every tool's word for one joint.
+        app.add_option("--effector,--joint", options.effector,
+                       "the joint that must reach the target: name, or index when no node has that name")
             ->required();
         app.add_option("--target", target, "X,Y,Z target position");
         tools::add_choice(app, "--target-space", options.target_space,
@@ -62,7 +68,8 @@ int main(int argc, char** argv) {
                        "reach distance in world units (> 0); default 1e-3 of the model's size")
             ->default_str("auto");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
-        tools::add_motion_options(app, options, "time in seconds of the --anim pose (default 0; fixed target only)");
+        tools::add_motion_options(
+            app, options, "time in seconds of the --anim pose (default 0; fixed target only; --at, its old name)");
         app.add_option("--keys", options.keys, "keys of a fixed-target animation (>= 2)")->capture_default_str();
         app.add_option("--fps", options.fps, "frames per second of a moving-target bake (> 0)")->capture_default_str();
         app.add_option("--name", options.name, "name of the new animation (default: 'IK EFFECTOR')");
@@ -86,15 +93,23 @@ int main(int argc, char** argv) {
               parse_target_track(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
                                  target_track));
         }
-        return ctx.transform([&](Document& doc) { return ik_solve(doc, options); },
-                             [&](const IkSolveReport& report) -> Result<void> {
-                               ctx.info(ik_report_line(report));
-                               if (!report_file.empty())
-                                 ANIM_TRY(tools::write_option_file(report_file, ik_report_json(report)));
-                               // A miss is never silent: a warning, or with --strict the one error line.
-                               if (!report.reached && strict) return bad_input_error(report.miss + " (--strict)");
-                               if (!report.reached) ctx.warn(report.miss);
-                               return {};
-                             });
+        std::string written, start = "the rest pose";  // -v: the new animation and where it starts
+        return ctx.transform(
+            [&](Document& doc) -> Result<IkSolveReport> {
+              if (!options.animation.empty())
+                start = tools::animation_named(doc, options.animation) +
+                        (options.at_s ? " at " + format_seconds(*options.at_s) : "");
+              ANIM_TRY_ASSIGN(IkSolveReport report, ik_solve(doc, options));
+              written = tools::animation_named(doc, report.animation);
+              return report;
+            },
+            [&](const IkSolveReport& report) -> Result<void> {
+              ctx.info("added " + written + " from " + start + ": " + ik_report_line(report));
+              if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, ik_report_json(report)));
+              // A miss is never silent: a warning, or with --strict the one error line.
+              if (!report.reached && strict) return bad_input_error(report.miss + " (--strict)");
+              if (!report.reached) ctx.warn(report.miss);
+              return {};
+            });
       });
 }

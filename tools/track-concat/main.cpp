@@ -5,12 +5,14 @@
 #include "libanim/ops/concat.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
       "track-concat", "Concatenate glTF animations in time, or interleave their keys.",
-      "Writes one animation that plays --anim A, then each --then B / --then-file FILE[:ANIM] in the\n"
+      "Writes one animation that plays --anim A (with --anim left out: the file's only animation; with\n"
+      "several, a usage error lists their names), then each --then B / --then-file FILE[:ANIM] in the\n"
       "order given. B's keys are shifted by A's end + --gap - B's start (A's duration plus the gap for\n"
       "animations that start at 0), so the result lasts the sum of the durations plus the gaps.\n"
       "A joint (and path) that one part does not move holds its last value from the part before, or\n"
@@ -29,7 +31,7 @@ int main(int argc, char** argv) {
       "animation and A stays. The result is marked --mode (default action) with --weight (default 1).\n"
       "Key times must stay within float32 (--gap included) and the result within 4194304 keys per\n"
       "track and 67108864 in all; past that the run is refused with the estimate.",
-      "track-concat --anim Walk --then Run fox.glb | track-mirror --anim Walk --close 0.25 -o walk-run.glb"};
+      "track-concat --anim Walk --then Wave walker.glb | track-mirror --anim Walk --close 0.25 -o walk-wave.glb"};
   ConcatOptions options;
   std::vector<std::string> then;
   std::vector<std::string> then_files;
@@ -41,7 +43,8 @@ int main(int argc, char** argv) {
       argc, argv, info,
       [&](CLI::App& app) {
         cli = &app;
-        app.add_option("--anim", options.animation, "animation A: name or index (default: the only one)");
+        app.add_option("--anim", options.animation,
+                       std::string("animation A: name or index; ") + tools::kAnimDefaultOnly);
         app.add_option("--then", then, "animation B of this file to play after A (repeatable)")
             ->allow_extra_args(false);
         app.add_option("--then-file", then_files, "FILE[:ANIM]: an animation of another glTF file (repeatable)")
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
         // Parts in command-line order, whichever of the two options names them.
         std::deque<Document> others;
         std::size_t next_then = 0, next_file = 0;
+        std::string parts_named;  // -v: "'Walk' (#0), then 'Run' (#1)", named before the edit
         for (const CLI::Option* o : cli->parse_order()) {
           if (o->get_name() == "--then") {
             options.then.push_back({then[next_then++], nullptr, ""});
@@ -79,10 +83,21 @@ int main(int argc, char** argv) {
             options.then.push_back({part.animation, &others.back(), "'" + part.path + "'"});
           }
         }
-        return ctx.transform([&](Document& doc) { return concat(doc, options); },
-                             [&](const ConcatReport& report) {
-                               ctx.info("animation #" + std::to_string(report.animation) + ": duration " +
-                                        std::to_string(report.duration_s) + " s");
-                             });
+        std::string written;
+        return ctx.transform(
+            [&](Document& doc) -> Result<ConcatReport> {
+              parts_named = tools::animation_named(doc, options.animation);
+              for (const AnimationSource& part : options.then)
+                parts_named += ", then " + (part.document ? tools::animation_named(*part.document, part.animation) +
+                                                                " of " + part.label
+                                                          : tools::animation_named(doc, part.animation));
+              ANIM_TRY_ASSIGN(ConcatReport report, concat(doc, options));
+              written = tools::animation_named(doc, report.animation);
+              return report;
+            },
+            [&](const ConcatReport& report) {
+              ctx.info((interleave ? "interleaved " : "concatenated ") + parts_named + " into " + written + ": " +
+                       format_seconds(report.duration_s));
+            });
       });
 }

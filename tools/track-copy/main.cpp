@@ -4,21 +4,23 @@
 #include "libanim/ops/copy.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
       "track-copy", "Copy the tracks of some joints from one glTF animation into another or a new one.",
-      "Copies every channel of --from A (default: the file's only animation) whose joint's node name\n"
+      "Copies every channel of --anim A (--from, its old name, still works; with --anim left out: the\n"
+      "file's only animation; with several, a usage error lists their names) whose joint's node name\n"
       "matches --joints GLOB (repeatable; * ? [abc]; default *; a plain number N is node N when no\n"
-      "node has that name), keys unchanged: the paper's first way\n"
-      "to start a generated animation. --to B replaces B's tracks on the same joints and paths and\n"
-      "keeps the rest of B (and its --mode/--weight unless given); --name NEW writes them as a new\n"
+      "node has that name), keys unchanged: the paper's first way to start a generated animation.\n"
+      "--to B replaces B's tracks on the same joints and paths and keeps the rest of B (and its\n"
+      "--mode/--weight unless given); --name NEW writes them as a new\n"
       "animation, marked --mode (default action) with --weight (default 1). One of the two is needed.\n"
       "--from-file FILE[:ANIM] copies from another glTF file instead: its joints are matched to this\n"
       "file's nodes by name, and an error names the first joint this file lacks. Channels without a\n"
       "joint (KHR_animation_pointer) are not copied.",
-      "track-copy --from Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk walker.glb -o waving-walk.glb"};
+      "track-copy --anim Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk walker.glb -o waving-walk.glb"};
   CopyOptions options;
   options.joints.clear();
   std::string from_file;
@@ -28,8 +30,8 @@ int main(int argc, char** argv) {
       argc, argv, info,
       [&](CLI::App& app) {
         cli = &app;
-        app.add_option("--from", options.from.animation,
-                       "animation to copy from: name or index (default: the only one)");
+        app.add_option("--anim,--from", options.from.animation,
+                       std::string("animation to copy from: name or index; ") + tools::kAnimDefaultOnly);
         app.add_option("--from-file", from_file, "FILE[:ANIM]: copy from an animation of another glTF file");
         app.add_option("--joints", options.joints,
                        "GLOB or node index: joints whose tracks are copied (repeatable; default *)")
@@ -40,21 +42,30 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         if (options.joints.empty()) options.joints.push_back("*");
-        if (cli->count("--from") && !from_file.empty())
-          return usage_error("--from and --from-file cannot be combined: use --from-file FILE:ANIM");
+        if (cli->count("--anim") && !from_file.empty())
+          return usage_error("--anim and --from-file cannot be combined: use --from-file FILE:ANIM");
         if (play.given()) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         }
         std::optional<Document> other;
+        std::string source_named;  // -v: the source animation, named before the copy
         if (!from_file.empty()) {
           const tools::FileAnimation source = tools::parse_file_animation(from_file);
           ANIM_TRY_ASSIGN(other, ctx.read_other(source.path));
           options.from = {source.animation, &*other, "'" + source.path + "'"};
+          source_named = tools::animation_named(*other, source.animation) + " of '" + source.path + "'";
         }
-        return ctx.transform([&](Document& doc) { return copy_tracks(doc, options); },
-                             [&](const CopyReport& report) {
-                               ctx.info(std::to_string(report.tracks) + " tracks copied into animation #" +
-                                        std::to_string(report.animation));
-                             });
+        std::string written;
+        return ctx.transform(
+            [&](Document& doc) -> Result<CopyReport> {
+              if (!other) source_named = tools::animation_named(doc, options.from.animation);
+              ANIM_TRY_ASSIGN(CopyReport report, copy_tracks(doc, options));
+              written = tools::animation_named(doc, report.animation);
+              return report;
+            },
+            [&](const CopyReport& report) {
+              ctx.info("copied " + std::to_string(report.tracks) + (report.tracks == 1 ? " track" : " tracks") +
+                       " from " + source_named + " into " + written);
+            });
       });
 }

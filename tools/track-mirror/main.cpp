@@ -4,12 +4,14 @@
 #include "libanim/ops/mirror.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
       "track-mirror", "Make a glTF animation a cycle by mirroring it in time or closing it; or mirror it left/right.",
-      "Edits the animation --anim (default: the file's only one), in place or, with --name, as a new one.\n"
+      "Edits the animation --anim (with --anim left out: the file's only animation; with several, a\n"
+      "usage error lists their names), in place or, with --name, as a new one.\n"
       "Default: mirror in time. The keys are copied and appended in reverse order, reflected about the\n"
       "animation's end D: the result plays forward and back over twice the duration, its pose at D+x\n"
       "is the pose at D-x, and the turning key at D is not doubled. (STEP keys move to the other end of\n"
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--anim", options.animation, "animation name or index (default: the only one)");
+        app.add_option("--anim", options.animation, std::string("animation name or index; ") + tools::kAnimDefaultOnly);
         app.add_option("--close", close_s, "S > 0: close the cycle with keys back to the first over S seconds");
         app.add_option("--joints", options.joints,
                        "GLOB: only the tracks of matching joints (repeatable; default: all)")
@@ -74,11 +76,18 @@ int main(int argc, char** argv) {
         if (play.given()) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, left_right ? PlayMode::kAction : PlayMode::kCycle));
         }
+        std::string source_named, written;  // -v: the animation edited and the one written
         return ctx.transform(
-            [&](Document& doc) { return mirror(doc, options); },
+            [&](Document& doc) -> Result<MirrorReport> {
+              source_named = tools::animation_named(doc, options.animation);
+              ANIM_TRY_ASSIGN(MirrorReport report, mirror(doc, options));
+              written = tools::animation_named(doc, report.animation);
+              return report;
+            },
             [&](const MirrorReport& report) {
-              ctx.info("animation #" + std::to_string(report.animation) + ": " + std::to_string(report.tracks) +
-                       " tracks written, duration " + std::to_string(report.duration_s) + " s" +
+              const char* done = left_right ? "mirrored left/right " : close_s ? "closed " : "mirrored in time ";
+              ctx.info(done + source_named + (written == source_named ? "" : " into " + written) + ": " +
+                       std::to_string(report.tracks) + " tracks written, " + format_seconds(report.duration_s) +
                        (left_right ? ", " + std::to_string(report.pairs) + " joints with a partner" : ""));
             });
       });

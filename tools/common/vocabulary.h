@@ -1,0 +1,62 @@
+// The words every tool uses for the same things: what a left-out --anim means, and how -v lines name animations.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libanim/core/format.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/document.h"
+#include "libanim/ops/common.h"
+
+namespace anim::tools {
+
+// With --anim left out, a tool does one of three things, by what it needs. Each tool's --help says
+// its case in these words, so that the same behaviour reads the same everywhere (README "One
+// vocabulary across tools").
+
+// Tools that edit animations in place, each on its own (anim-retime, anim-offset).
+inline constexpr const char* kAnimDefaultAll = "default: every animation";
+// Tools that read one source animation (track-concat, track-copy, track-mirror): with several,
+// resolve_animation's usage error lists their names.
+inline constexpr const char* kAnimDefaultOnly =
+    "default: the file's only animation; with several, a usage error lists their names";
+// Tools that start from a pose (fk-rotate, ik-solve, bake-skin).
+inline constexpr const char* kAnimDefaultRest = "default: the rest pose";
+
+// How -v lines name an animation: "'Walk' (#0)", or "#2" when it has no name.
+inline std::string animation_named(const Document& doc, int index) {
+  const std::string label = animation_label(doc, index);
+  return label.front() == '#' ? label : label + " (#" + std::to_string(index) + ")";
+}
+
+// The same for an option naming an animation (empty: the file's only one), before an op resolves it;
+// empty when it does not resolve (the op then reports the error).
+inline std::string animation_named(const Document& doc, const std::string& name_or_index) {
+  const Result<int> index = resolve_animation(doc, name_or_index, "--anim");
+  return index ? animation_named(doc, *index) : std::string();
+}
+
+// Key span of every animation of `doc` (nullopt for one that does not read), for -v lines that show
+// what an edit did to the times.
+struct KeySpan {
+  double start_s = 0;
+  double end_s = 0;
+};
+inline std::vector<std::optional<KeySpan>> key_spans(const Document& doc) {
+  std::vector<std::optional<KeySpan>> spans;
+  const std::size_t n = count_of(doc.json, "animations");
+  for (std::size_t i = 0; i < n; ++i) {
+    const Result<Clip> clip = read_clip(doc, static_cast<int>(i));
+    spans.push_back(clip ? std::optional<KeySpan>(KeySpan{clip->start_s(), clip->end_s()}) : std::nullopt);
+  }
+  return spans;
+}
+
+// "0 s .. 1.2 s".
+inline std::string span_text(const KeySpan& span) {
+  return format_seconds(span.start_s) + " .. " + format_seconds(span.end_s);
+}
+
+}  // namespace anim::tools
