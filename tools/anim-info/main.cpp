@@ -1,15 +1,20 @@
-// anim-info: prints a JSON (or, with --text, a table) summary of a glTF file's skins, animations and meshes.
+// anim-info: prints a JSON (or, with --text, a table) summary of a glTF file: skins, animations, scenes, meshes,
+// materials, images, extensions and byte sizes.
 #include "libanim/ops/info.h"
 #include "tools/common/tool.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "anim-info", "Summarise the skins, animations and meshes of a glTF file.",
+      "anim-info", "Summarise the skins, animations, scenes, meshes, materials and images of a glTF file.",
       "Prints JSON on stdout (or -o FILE): skins with joint names, parents and bone lengths;\n"
-      "animations with name, start, end and duration, and per track the node, path,\n"
-      "interpolation and key count; meshes and whether they are Draco-compressed.\n"
-      "Times are in seconds.",
+      "animations with name, start, end and duration, cycle/action mode and weight (extras),\n"
+      "and per track the node, path, interpolation and key count; scenes and their root nodes,\n"
+      "node count and hierarchy depth; meshes with primitives, vertices, indices, morph targets\n"
+      "and whether they are Draco-compressed; materials; images with type, bytes and (PNG,\n"
+      "JPEG) width and height; texture count; extensionsUsed/Required; byte sizes of the JSON\n"
+      "(re-serialised without whitespace), each buffer and all images.\n"
+      "Times are in seconds. The schema is in libanim/ops/info.h; keys are only ever added.",
       "anim-retime --scale 2 in.glb | anim-info --text"};
   bool text = false;
   return tools::run_tool(
