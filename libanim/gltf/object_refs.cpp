@@ -13,45 +13,19 @@ namespace {
 
 using Visit = std::function<void(Json&)>;
 
-// Extensions that reference no object of any ObjectKind, or only where for_each_object_ref looks.
-constexpr std::array<std::string_view, 28> kVisitedExtensions = {"KHR_draco_mesh_compression",
-                                                                 "KHR_mesh_quantization",
-                                                                 "KHR_animation_pointer",
-                                                                 "KHR_lights_punctual",
-                                                                 "KHR_materials_clearcoat",
-                                                                 "KHR_materials_emissive_strength",
-                                                                 "KHR_materials_ior",
-                                                                 "KHR_materials_iridescence",
-                                                                 "KHR_materials_sheen",
-                                                                 "KHR_materials_specular",
-                                                                 "KHR_materials_transmission",
-                                                                 "KHR_materials_unlit",
-                                                                 "KHR_materials_variants",
-                                                                 "KHR_materials_volume",
-                                                                 "KHR_materials_anisotropy",
-                                                                 "KHR_materials_dispersion",
-                                                                 "KHR_materials_diffuse_transmission",
-                                                                 "KHR_materials_pbrSpecularGlossiness",
-                                                                 "KHR_texture_transform",
-                                                                 "KHR_texture_basisu",
-                                                                 "KHR_xmp_json_ld",
-                                                                 "KHR_xmp",
-                                                                 "EXT_texture_webp",
-                                                                 "EXT_texture_avif",
-                                                                 "MSFT_texture_dds",
-                                                                 "EXT_mesh_gpu_instancing",
-                                                                 "KHR_node_visibility",
-                                                                 "KHR_implicit_shapes"};
-
-// Known extensions whose references to some kinds are not visited: they block only those kinds.
-struct PartlyVisited {
+// Extensions whose accessor and bufferView references gltf/references.h knows (references_fully_known)
+// reference objects of an ObjectKind only where for_each_object_ref looks, except these, which block
+// the kinds they name (a bit per ObjectKind).
+struct Unvisited {
   std::string_view extension;
-  std::array<ObjectKind, 2> kinds;
+  unsigned kinds;
 };
-constexpr std::array<PartlyVisited, 3> kPartlyVisited = {{
-    {"MSFT_lod", {ObjectKind::kNode, ObjectKind::kMaterial}},
-    {"EXT_lights_image_based", {ObjectKind::kImage, ObjectKind::kImage}},
-    {"KHR_physics_rigid_bodies", {ObjectKind::kNode, ObjectKind::kNode}},
+constexpr unsigned bit(ObjectKind kind) { return 1u << static_cast<unsigned>(kind); }
+constexpr std::array<Unvisited, 4> kUnvisited = {{
+    {"MSFT_lod", bit(ObjectKind::kNode) | bit(ObjectKind::kMaterial)},
+    {"EXT_lights_image_based", bit(ObjectKind::kImage)},
+    {"KHR_physics_rigid_bodies", bit(ObjectKind::kNode)},
+    {"KHR_interactivity", ~0u},  // its graphs name nodes, animations, materials... by index
 }};
 
 constexpr std::array<std::string_view, 4> kImageSourceExtensions = {"KHR_texture_basisu", "EXT_texture_webp",
@@ -238,13 +212,12 @@ std::string_view unvisited_reference_extension(const Json& json, ObjectKind kind
   for (const Json& name : *used) {
     if (!name.is_string()) continue;
     const auto& s = name.get_ref<const std::string&>();
-    if (std::find(kVisitedExtensions.begin(), kVisitedExtensions.end(), s) != kVisitedExtensions.end()) continue;
-    const auto partly = std::find_if(kPartlyVisited.begin(), kPartlyVisited.end(),
-                                     [&](const PartlyVisited& p) { return p.extension == s; });
-    if (partly != kPartlyVisited.end() &&
-        std::find(partly->kinds.begin(), partly->kinds.end(), kind) == partly->kinds.end())
-      continue;
-    return s;
+    const auto exception =
+        std::find_if(kUnvisited.begin(), kUnvisited.end(), [&](const Unvisited& u) { return u.extension == s; });
+    const bool blocks = exception != kUnvisited.end()
+                            ? (exception->kinds & bit(kind)) != 0
+                            : !references_fully_known(Json{{"extensionsUsed", Json::array({s})}});
+    if (blocks) return s;
   }
   return {};
 }

@@ -32,8 +32,9 @@ const char* collection_of(ObjectKind kind);
 void for_each_object_ref(Json& json, ObjectKind kind, const std::function<void(Json& ref)>& visit);
 
 // The first extension of extensionsUsed that may reference objects of `kind` in places
-// for_each_object_ref does not visit (an unknown extension, or MSFT_lod for nodes and materials,
-// EXT_lights_image_based for images, ...); "" when there is none, so removing such objects is safe.
+// for_each_object_ref does not visit: one that gltf/references.h does not know, MSFT_lod (nodes,
+// materials), EXT_lights_image_based (images), KHR_physics_rigid_bodies (nodes) or
+// KHR_interactivity (every kind); "" when there is none, so removing such objects is safe.
 std::string_view unvisited_reference_extension(const Json& json, ObjectKind kind);
 
 // Which objects of `kind` something references (for_each_object_ref).

@@ -220,19 +220,20 @@ Result<void> remove_channels(const Document& doc, const std::vector<bool>& drop,
       else
         channels.push_back(std::move(c));
     }
-    if (channels.size() == animation["channels"].size()) continue;
+    const bool unchanged = channels.size() == animation["channels"].size();
+    animation["channels"] = std::move(channels);
+    if (unchanged) continue;
     // Samplers no channel uses go, the rest renumbered in order.
     const std::size_t sampler_count = animation["samplers"].size();
     std::vector<long long> new_sampler(sampler_count, -1);
-    for (const Json& c : channels) new_sampler[c["sampler"].get<std::size_t>()] = 0;
+    for (const Json& c : animation["channels"]) new_sampler[c["sampler"].get<std::size_t>()] = 0;
     Json samplers = Json::array();
     for (std::size_t s = 0; s < sampler_count; ++s)
       if (new_sampler[s] == 0) {
         new_sampler[s] = static_cast<long long>(samplers.size());
         samplers.push_back(std::move(animation["samplers"][s]));
       }
-    for (Json& c : channels) c["sampler"] = new_sampler[c["sampler"].get<std::size_t>()];
-    animation["channels"] = std::move(channels);
+    for (Json& c : animation["channels"]) c["sampler"] = new_sampler[c["sampler"].get<std::size_t>()];
     animation["samplers"] = std::move(samplers);
     empty[a] = animation["channels"].empty();
   }
