@@ -180,7 +180,7 @@ Result<Json> write_draco_primitive(Document& doc, const Json& original, const Sk
 }
 
 Json write_morph_target(Document& doc, const VertexAttributes& now, const VertexAttributes& base,
-                        std::size_t vertex_count) {
+                        std::size_t vertex_count, TargetAttributes what) {
   auto delta = [&](const std::vector<float>& to, const std::vector<float>& from, int stride) {
     std::vector<float> d(vertex_count * 3);
     for (std::size_t v = 0; v < vertex_count; ++v)
@@ -189,6 +189,7 @@ Json write_morph_target(Document& doc, const VertexAttributes& now, const Vertex
   };
   Json target = Json::object();
   target["POSITION"] = add_float_accessor(doc, delta(now.positions, base.positions, 3), "VEC3", true);
+  if (what == TargetAttributes::kPositions) return target;
   if (!now.normals.empty())
     target["NORMAL"] = add_float_accessor(doc, delta(now.normals, base.normals, 3), "VEC3", false);
   if (!now.tangents.empty())

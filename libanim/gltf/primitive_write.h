@@ -36,9 +36,15 @@ Result<Json> write_draco_primitive(Document& doc, const Json& original, const Sk
                                    const VertexAttributes& moved, const DracoEncodeOptions& options,
                                    const std::string& where);
 
-// A morph target (POSITION, NORMAL, TANGENT xyz as present in `now`) holding `now - base` per vertex,
-// in new accessors.
+// What a morph target written by write_morph_target holds.
+enum class TargetAttributes {
+  kAll,        // POSITION, and NORMAL and TANGENT when the pose has them
+  kPositions,  // POSITION only (the base's normals are used at every weight)
+};
+
+// A morph target (POSITION, NORMAL, TANGENT xyz as present in `now`, or POSITION only) holding
+// `now - base` per vertex, in new accessors.
 Json write_morph_target(Document& doc, const VertexAttributes& now, const VertexAttributes& base,
-                        std::size_t vertex_count);
+                        std::size_t vertex_count, TargetAttributes what = TargetAttributes::kAll);
 
 }  // namespace anim

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <thread>
 
 #include "libanim/core/limits.h"
 #include "libanim/gltf/accessor.h"
@@ -30,11 +31,22 @@ std::string number_text(double v) {
   return text;
 }
 
-std::string bytes_text(double bytes) {
+// A byte count in decimal units, as --max-size reads them: "892 MB", "3.5 kB", "12 bytes".
+std::string size_text(double bytes) {
   char text[64];
-  std::snprintf(text, sizeof text, "%.3g GiB", bytes / double(std::size_t{1} << 30));
+  if (bytes >= 1e9)
+    std::snprintf(text, sizeof text, "%.3g GB", bytes / 1e9);
+  else if (bytes >= 1e6)
+    std::snprintf(text, sizeof text, "%.3g MB", bytes / 1e6);
+  else if (bytes >= 1e3)
+    std::snprintf(text, sizeof text, "%.3g kB", bytes / 1e3);
+  else
+    std::snprintf(text, sizeof text, "%.0f bytes", bytes);
   return text;
 }
+
+// What a refusal of too much --frames work suggests.
+constexpr const char* kLessWork = "lower `fps`, bake a shorter `from_s`/`to_s` span or bake `time_s` instants";
 
 Result<void> check_options(const BakeSkinOptions& o) {
   if (o.mode == BakeMode::kFrames) {
@@ -45,7 +57,17 @@ Result<void> check_options(const BakeSkinOptions& o) {
     if (o.draco)
       return usage_error(
           "`draco` cannot compress `frames` output (Draco reorders vertices, morph targets are not compressed)");
+    if (o.max_size_bytes < 1 || o.max_size_bytes > kMaxBakeBytes)
+      return usage_error("`max_size_bytes` must be 1 to " + std::to_string(kMaxBakeBytes) + " bytes (" +
+                         size_text(double(kMaxBakeBytes)) + ", the most a bake may write), not " +
+                         std::to_string(o.max_size_bytes));
+  } else {
+    // The options that shape a vertex animation mean nothing for one pose.
+    if (o.from_s || o.to_s) return usage_error(std::string(o.from_s ? "`from_s`" : "`to_s`") + " needs `frames`");
+    if (o.no_normals) return usage_error("`no_normals` needs `frames`");
   }
+  for (const auto& [field, value] : {std::pair{"from_s", o.from_s}, std::pair{"to_s", o.to_s}})
+    if (value && !std::isfinite(*value)) return usage_error(std::string("`") + field + "` must be a finite number");
   if (o.time_s && o.animation.empty())
     return usage_error("`time_s` needs `animation` (without it the rest pose is baked)");
   if (o.time_s && !std::isfinite(*o.time_s)) return usage_error("`time_s` must be a finite number");
@@ -181,16 +203,43 @@ float instant_time(const BakeSkinOptions& options, const BakeTimes& b, BakeSkinR
   return static_cast<float>(t);
 }
 
+// The span --frames bakes: `from_s`/`to_s` (default the animation's start and end), each inside the
+// animation and from before to. Compared as float32, the precision of key times, so a bound typed
+// as printed (9 digits) is the bound.
+Result<std::pair<double, double>> frame_span(const BakeSkinOptions& options, const BakeTimes& b) {
+  const float start = b.clip->start_s(), end = b.clip->end_s();
+  const std::string where = pointer_to("animations", b.animation);
+  auto bound = [&](const char* field, const std::optional<double>& value, float fallback) -> Result<float> {
+    if (!value) return fallback;
+    const float t = static_cast<float>(*value);
+    if (!(t >= start && t <= end)) {
+      char text[200];
+      std::snprintf(text, sizeof text, "`%s` %.9g s is outside the animation (%.9g s to %.9g s)", field, *value,
+                    double(start), double(end));
+      return usage_error(text, where);
+    }
+    return t;
+  };
+  ANIM_TRY_ASSIGN(const float from, bound("from_s", options.from_s, start));
+  ANIM_TRY_ASSIGN(const float to, bound("to_s", options.to_s, end));
+  if ((options.from_s || options.to_s) && !(from < to)) {
+    char text[200];
+    std::snprintf(text, sizeof text, "`from_s` (%.9g s) must be before `to_s` (%.9g s)", double(from), double(to));
+    return usage_error(text, where);
+  }
+  return std::pair<double, double>{from, to};
+}
+
 Result<std::vector<float>> frame_grid(const BakeSkinOptions& options, const BakeTimes& b) {
-  const double start = b.clip->start_s(), end = b.clip->end_s();
+  ANIM_TRY_ASSIGN(const auto span, frame_span(options, b));
+  const auto [start, end] = span;
   // The frame count is checked as a double before it becomes an integer (key times may span
   // 3e38 s); the rest of the work is checked once the meshes are read.
   const double steps_d = std::floor((end - start) * options.fps + 1e-6);
   if (!(steps_d + 2 <= static_cast<double>(kMaxKeysPerTrack)))
     return usage_error("`frames` at " + number_text(options.fps) + " fps over " + number_text(end - start) +
                            " s would bake " + number_text(steps_d + 1) + " frames, more than the " +
-                           std::to_string(kMaxKeysPerTrack) +
-                           " keys a track may have; lower `fps` or bake `time_s` instants",
+                           std::to_string(kMaxKeysPerTrack) + " keys a track may have; " + kLessWork,
                        pointer_to("animations", b.animation));
   // The one grid of every fps option (track/frame_grid.h): the exact end is always the last frame.
   std::vector<float> times;
@@ -285,10 +334,14 @@ Result<BakeInputs> read_inputs(const Document& doc, std::vector<NodeBake>& bakes
 }
 
 // The work and the output the bake asks for, refused before anything is allocated for it:
-// every frame reads each primitive's vertices and morph targets and writes one morph target per
-// frame (positions, normals, tangents), plus the one-hot weights (frames x frames).
-Result<void> check_work(const std::vector<NodeBake>& bakes, const BakeInputs& in, std::size_t frame_count,
-                        BakeMode mode) {
+// every frame reads each primitive's vertices and morph targets; every frame but the first (the
+// base) may become one morph target (positions, and normals and tangents unless `no_normals`),
+// and the one-hot weights hold frames x targets floats and the key times. The output is checked
+// against `max_size_bytes` (at most kMaxBakeBytes, see check_options).
+Result<void> check_work(const std::vector<NodeBake>& bakes, const BakeInputs& in, const BakeTimes& t,
+                        const BakeSkinOptions& options) {
+  const std::size_t frame_count = t.times.size();
+  const std::string where = t.animation >= 0 ? pointer_to("animations", t.animation) : std::string();
   double vertex_work = 0, target_bytes = 0;
   std::size_t vertex_total = 0;
   for (const NodeBake& b : bakes)
@@ -296,21 +349,34 @@ Result<void> check_work(const std::vector<NodeBake>& bakes, const BakeInputs& in
       const double v = static_cast<double>(d.vertex_count);
       vertex_total += d.vertex_count;
       vertex_work += v * (1.0 + static_cast<double>(target_array_count(d)));
-      target_bytes += v * 4.0 * (3.0 + (d.normals.empty() ? 0.0 : 3.0) + (d.tangents.empty() ? 0.0 : 3.0));
+      const bool shading = !options.no_normals;
+      target_bytes +=
+          v * 4.0 * (3.0 + (shading && !d.normals.empty() ? 3.0 : 0.0) + (shading && !d.tangents.empty() ? 3.0 : 0.0));
     }
   const double frames = static_cast<double>(frame_count);
+  const double targets = frame_count > 0 ? frames - 1 : 0;
   const double work = frames * vertex_work;
-  const double bytes = mode == BakeMode::kFrames ? frames * target_bytes + frames * frames * 4.0 : 0.0;
   const std::string what = std::to_string(frame_count) + " frame" + (frame_count == 1 ? "" : "s") + " of " +
                            std::to_string(vertex_total) + " vertices";
   if (work > static_cast<double>(kMaxBakeVertexWork))
     return usage_error("the bake would make " + number_text(work) + " vertex updates (" + what +
-                       ", morph targets included), more than the " + number_text(double(kMaxBakeVertexWork)) +
-                       " a bake may do; lower `fps` or bake `time_s` instants");
-  if (bytes > static_cast<double>(kMaxBakeBytes))
-    return usage_error("`frames` would write " + bytes_text(bytes) + " of morph targets and weights (" + what +
-                       "), more than the " + bytes_text(double(kMaxBakeBytes)) +
-                       " a bake may write; lower `fps` or bake `time_s` instants");
+                           ", morph targets included), more than the " + number_text(double(kMaxBakeVertexWork)) +
+                           " a bake may do; " + kLessWork,
+                       where);
+  if (options.mode != BakeMode::kFrames) return {};
+  const double weight_bytes = frames * targets * 4.0 + frames * 4.0;
+  const double bytes = targets * target_bytes + weight_bytes;
+  if (bytes > static_cast<double>(options.max_size_bytes)) {
+    const double per_vertex = vertex_total > 0 ? target_bytes / static_cast<double>(vertex_total) : 0.0;
+    return usage_error("`frames` would write about " + size_text(bytes) + " (" + number_text(targets) +
+                           " morph targets x " + std::to_string(vertex_total) + " vertices x " +
+                           number_text(per_vertex) + " bytes, and " + size_text(weight_bytes) + " of weights for " +
+                           std::to_string(frame_count) + " frames), more than `max_size_bytes` " +
+                           size_text(double(options.max_size_bytes)) +
+                           ": use a lower `fps`, a shorter `from_s`/`to_s` span, `no_normals` or a larger "
+                           "`max_size_bytes`",
+                       where);
+  }
   return {};
 }
 
@@ -387,7 +453,18 @@ Result<VertexAttributes> skin_primitive(const Document& doc, const SkinnedPrimit
 
 using Results = std::vector<std::vector<std::vector<VertexAttributes>>>;  // [frame][bake][primitive]
 
-// Poses and skins every node at every instant. Frames run in parallel; one instant splits vertices.
+// Frames skinned between two progress reports: every thread gets work in each chunk, and a bake
+// reports at most about kProgressReports times.
+constexpr std::size_t kProgressReports = 100;
+
+std::size_t frames_per_chunk(std::size_t frames, int threads) {
+  const std::size_t workers =
+      threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
+  return std::max(workers, (frames + kProgressReports - 1) / kProgressReports);
+}
+
+// Poses and skins every node at every instant. Frames run in parallel, a chunk of them at a time
+// so that progress is reported from this thread between chunks; one instant splits vertices.
 Result<Results> skin_all(const Document& doc, const NodeTree& tree, const BakeTimes& t,
                          const std::vector<NodeBake>& bakes, const BakeInputs& in, const BakeSkinOptions& options) {
   const std::size_t frames = t.times.size();
@@ -395,8 +472,9 @@ Result<Results> skin_all(const Document& doc, const NodeTree& tree, const BakeTi
   Results results(frames);
   std::vector<Error> errors(frames);
   std::vector<char> failed(frames, 0);
+  const int frame_threads = frames > 1 ? options.threads : 1;
   const int vertex_threads = frames > 1 ? 1 : options.threads;
-  parallel_for(frames, frames > 1 ? options.threads : 1, [&](std::size_t f) {
+  auto skin_frame = [&](std::size_t f) {
     const ScenePose posed = pose_scene(tree, clip, t.times[f]);
     results[f].resize(bakes.size());
     for (std::size_t b = 0; b < bakes.size() && !failed[f]; ++b) {
@@ -414,16 +492,91 @@ Result<Results> skin_all(const Document& doc, const NodeTree& tree, const BakeTi
         results[f][b].push_back(std::move(*s));
       }
     }
-  });
-  for (std::size_t f = 0; f < frames; ++f)
-    if (failed[f]) return errors[f];
+  };
+  const bool report = options.mode == BakeMode::kFrames && options.progress;
+  const std::size_t chunk = frames_per_chunk(frames, options.threads);
+  for (std::size_t begin = 0; begin < frames; begin += chunk) {
+    const std::size_t end = std::min(frames, begin + chunk);
+    parallel_for(end - begin, frame_threads, [&](std::size_t i) { skin_frame(begin + i); });
+    for (std::size_t f = begin; f < end; ++f)
+      if (failed[f]) return errors[f];
+    if (report) options.progress(end, frames);
+  }
   return results;
 }
 
-// The baked mesh JSON of bake `b`: frame 0 as the primitives, frame k as morph target k (kFrames).
+// What the --frames morph targets hold.
+TargetAttributes target_attributes(const BakeSkinOptions& options) {
+  return options.no_normals ? TargetAttributes::kPositions : TargetAttributes::kAll;
+}
+
+// Whether pose `a` of a primitive moves nothing that a morph target from pose `b` would hold
+// (positions, and normals and tangent xyz unless positions only): its target would be all zeros.
+bool same_target_content(const VertexAttributes& a, const VertexAttributes& b, TargetAttributes what) {
+  if (a.positions != b.positions) return false;
+  if (what == TargetAttributes::kPositions) return true;
+  if (a.normals != b.normals || a.tangents.size() != b.tangents.size()) return false;
+  for (std::size_t i = 0; i < a.tangents.size(); ++i)
+    if (i % 4 != 3 && a.tangents[i] != b.tangents[i]) return false;
+  return true;
+}
+
+// Per bake, the frames that become its morph targets (kFrames; none for kInstant): every frame whose
+// pose differs from the base, frame 0, in some primitive. The base itself, and any frame equal to
+// it, would be an all-zero target; such a frame's key in the weights channel is all zeros instead,
+// which gives the same vertices. Targets are per mesh (its weights), so the test spans primitives.
+std::vector<std::vector<std::size_t>> choose_target_frames(const Results& results, std::size_t bake_count,
+                                                           const BakeSkinOptions& options) {
+  std::vector<std::vector<std::size_t>> frames(bake_count);
+  if (options.mode != BakeMode::kFrames) return frames;
+  for (std::size_t b = 0; b < bake_count; ++b)
+    for (std::size_t f = 1; f < results.size(); ++f)
+      for (std::size_t p = 0; p < results[f][b].size(); ++p)
+        if (!same_target_content(results[f][b][p], results[0][b][p], target_attributes(options))) {
+          frames[b].push_back(f);
+          break;
+        }
+  return frames;
+}
+
+// A morph target's name: the frame's index in the bake and its time, "frame_0012_0.400s".
+std::string target_name(std::size_t frame, float time_s) {
+  char text[64];
+  std::snprintf(text, sizeof text, "frame_%04zu_%.3fs", frame, double(time_s));
+  return text;
+}
+
+// extras.targetNames, the convention Blender's importer and three.js read to name shape keys and
+// morph targets: one per target, the mesh's other extras kept. A mesh left without targets loses
+// the names of the targets it had (they are baked in). Extras that are no object are kept as they
+// are, with a warning when names were due.
+void set_target_names(Json& mesh, const std::vector<std::size_t>& frames, const BakeTimes& t, int source_mesh,
+                      BakeSkinReport& report) {
+  if (mesh.contains("extras") && !mesh["extras"].is_object()) {
+    if (!frames.empty())
+      report.warnings.push_back(
+          {"the mesh's extras are not an object: the morph targets' names (targetNames) "
+           "are not written",
+           pointer_to("meshes", source_mesh) + "/extras",
+           {}});
+    return;
+  }
+  if (frames.empty()) {
+    if (!mesh.contains("extras") || !mesh["extras"].contains("targetNames")) return;
+    mesh["extras"].erase("targetNames");
+    if (mesh["extras"].empty()) mesh.erase("extras");
+    return;
+  }
+  Json names = Json::array();
+  for (const std::size_t f : frames) names.push_back(target_name(f, t.times[f]));
+  mesh["extras"]["targetNames"] = std::move(names);
+}
+
+// The baked mesh JSON of bake `b`: frame 0 as the primitives, each of `frames` as a morph target
+// (kFrames).
 Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, const NodeBake& bake,
                         const std::vector<SkinnedPrimitive>& prims, const Results& results,
-                        const BakeSkinOptions& options) {
+                        const std::vector<std::size_t>& frames, const BakeSkinOptions& options) {
   Json mesh = original;
   for (std::size_t p = 0; p < prims.size(); ++p) {
     const Json& prim_json = original["primitives"][p];
@@ -437,29 +590,33 @@ Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, cons
       continue;
     }
     Json prim = write_plain_primitive(doc, prim_json, prims[p], first);
-    if (options.mode == BakeMode::kFrames) {
+    if (!frames.empty()) {
       // Frame k's target moves the frame-0 mesh to frame k.
       Json targets = Json::array();
-      for (std::size_t f = 0; f < results.size(); ++f)
-        targets.push_back(write_morph_target(doc, results[f][b][p], first, prims[p].vertex_count));
+      for (const std::size_t f : frames)
+        targets.push_back(
+            write_morph_target(doc, results[f][b][p], first, prims[p].vertex_count, target_attributes(options)));
       prim["targets"] = std::move(targets);
     }
     mesh["primitives"][p] = std::move(prim);
   }
   mesh.erase("weights");
-  if (options.mode == BakeMode::kFrames) mesh["weights"] = std::vector<float>(results.size(), 0.0f);
+  if (!frames.empty()) mesh["weights"] = std::vector<float>(frames.size(), 0.0f);
   return mesh;
 }
 
 // Writes every baked mesh (in place or appended) and points its node at it, without the skin.
 Result<void> write_bakes(Document& doc, const std::vector<NodeBake>& bakes, const BakeInputs& in,
-                         const Results& results, const BakeSkinOptions& options, BakeSkinReport& report) {
+                         const Results& results, const std::vector<std::vector<std::size_t>>& target_frames,
+                         const BakeTimes& t, const BakeSkinOptions& options, BakeSkinReport& report) {
   // The original meshes' JSON is read before any is replaced.
   const Json original_meshes = doc.json["meshes"];
   for (std::size_t b = 0; b < bakes.size(); ++b) {
     const NodeBake& bake = bakes[b];
     const auto& prims = in.primitives(bake);
-    ANIM_TRY_ASSIGN(Json mesh, baked_mesh(doc, original_meshes[bake.mesh], b, bake, prims, results, options));
+    ANIM_TRY_ASSIGN(Json mesh,
+                    baked_mesh(doc, original_meshes[bake.mesh], b, bake, prims, results, target_frames[b], options));
+    set_target_names(mesh, target_frames[b], t, bake.mesh, report);
     std::size_t vertices = 0;
     for (const SkinnedPrimitive& p : prims) vertices += p.vertex_count;
     Json& node = doc.json["nodes"][bake.node];
@@ -473,15 +630,19 @@ Result<void> write_bakes(Document& doc, const std::vector<NodeBake>& bakes, cons
     }
     node.erase("skin");
     node["mesh"] = index;
-    report.baked.push_back({bake.node, bake.mesh, index, vertices});
+    report.baked.push_back({bake.node, bake.mesh, index, vertices, target_frames[b].size()});
   }
   return {};
 }
 
-// One LINEAR weights channel per node: between keys k and k+1 the weights blend frames k and k+1,
-// which is the linear interpolation of the baked vertices.
-void add_weights_channels(Document& doc, const std::vector<NodeBake>& bakes, const BakeTimes& t,
+// One LINEAR weights channel per node with targets: key k is one-hot on frame k's target (all
+// zeros for a frame without one: the base), so between keys k and k+1 the weights blend frames k
+// and k+1, which is the linear interpolation of the baked vertices. Nodes whose meshes have the
+// same target frames share a sampler; all share the key times.
+void add_weights_channels(Document& doc, const std::vector<NodeBake>& bakes,
+                          const std::vector<std::vector<std::size_t>>& target_frames, const BakeTimes& t,
                           const BakeSkinOptions& options) {
+  if (std::all_of(target_frames.begin(), target_frames.end(), [](const auto& f) { return f.empty(); })) return;
   auto target = find_animation(doc, options.animation);  // the index may have moved
   if (!target) {
     doc.json["animations"].push_back(
@@ -490,14 +651,21 @@ void add_weights_channels(Document& doc, const std::vector<NodeBake>& bakes, con
   }
   Json& anim = doc.json["animations"][*target];
   const std::size_t n = t.times.size();
-  std::vector<float> one_hot(n * n, 0.0f);
-  for (std::size_t k = 0; k < n; ++k) one_hot[k * n + k] = 1.0f;
   const int times_accessor = add_float_accessor(doc, t.times, "SCALAR", true);
-  const int values = add_float_accessor(doc, one_hot, "SCALAR", false);
-  anim["samplers"].push_back({{"input", times_accessor}, {"output", values}});
-  const int sampler = static_cast<int>(anim["samplers"].size() - 1);
-  for (const NodeBake& bake : bakes)
-    anim["channels"].push_back({{"sampler", sampler}, {"target", {{"node", bake.node}, {"path", "weights"}}}});
+  std::map<std::vector<std::size_t>, int> sampler_of;
+  for (std::size_t b = 0; b < bakes.size(); ++b) {
+    const std::vector<std::size_t>& frames = target_frames[b];
+    if (frames.empty()) continue;  // a mesh that never moves: static, no channel
+    auto [it, added] = sampler_of.emplace(frames, 0);
+    if (added) {
+      std::vector<float> one_hot(n * frames.size(), 0.0f);
+      for (std::size_t j = 0; j < frames.size(); ++j) one_hot[frames[j] * frames.size() + j] = 1.0f;
+      const int values = add_float_accessor(doc, one_hot, "SCALAR", false);
+      anim["samplers"].push_back({{"input", times_accessor}, {"output", values}});
+      it->second = static_cast<int>(anim["samplers"].size() - 1);
+    }
+    anim["channels"].push_back({{"sampler", it->second}, {"target", {{"node", bakes[b].node}, {"path", "weights"}}}});
+  }
 }
 
 // Drops what the bake left unused and lists Draco exactly when a primitive still uses it.
@@ -528,13 +696,14 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
                        "/meshes");
   ANIM_TRY_ASSIGN(const BakeTimes times, bake_times(doc, options, report));
   ANIM_TRY_ASSIGN(const BakeInputs inputs, read_inputs(doc, bakes, report));
-  ANIM_TRY(check_work(bakes, inputs, times.times.size(), options.mode));
+  ANIM_TRY(check_work(bakes, inputs, times, options));
   ANIM_TRY_ASSIGN(const Results results, skin_all(doc, tree, times, bakes, inputs, options));
-  ANIM_TRY(write_bakes(doc, bakes, inputs, results, options, report));
+  const std::vector<std::vector<std::size_t>> target_frames = choose_target_frames(results, bakes.size(), options);
+  ANIM_TRY(write_bakes(doc, bakes, inputs, results, target_frames, times, options, report));
   std::vector<char> baked_node(count_of(doc.json, "nodes"), 0);
   for (const NodeBake& b : bakes) baked_node[b.node] = 1;
   remove_weight_channels(doc.json, baked_node);
-  if (options.mode == BakeMode::kFrames) add_weights_channels(doc, bakes, times, options);
+  if (options.mode == BakeMode::kFrames) add_weights_channels(doc, bakes, target_frames, times, options);
   prune_after_bake(doc.json, selection, options);
   return report;
 }

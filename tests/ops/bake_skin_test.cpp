@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <optional>
+#include <thread>
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -14,6 +16,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/draco_mesh.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/track/frame_grid.h"
 #include "support/assets.h"
 #include "support/morph_mesh.h"
 #include "support/near.h"
@@ -467,23 +470,76 @@ TEST(BakeSkin, DualQuaternionEqualsLinearBlendOnSingleInfluenceVerticesOfCesiumM
 
 // ---- vertex animation ----
 
+// Options of a --frames bake of `animation` at `fps`.
+BakeSkinOptions frames_options(const std::string& animation, double fps = 30) {
+  BakeSkinOptions options;
+  options.animation = animation;
+  options.mode = BakeMode::kFrames;
+  options.fps = fps;
+  return options;
+}
+
+// A --frames bake read back as a viewer plays it: the base POSITION, the targets' POSITION deltas and
+// the node's weights channel (sampled with libanim's own sampler, LINEAR as written).
+struct PlayedBake {
+  std::vector<float> base;
+  std::vector<std::vector<float>> targets;
+  std::vector<float> key_times;
+  Track weights;
+
+  PlayedBake(const Document& out, int node, int animation = 0) {
+    const Json& mesh = out.json["meshes"][out.json["nodes"][node]["mesh"].get<int>()];
+    base = baked_attribute(out, node, "POSITION");
+    const Json& prim = mesh["primitives"][0];
+    if (prim.contains("targets"))
+      for (const Json& t : prim["targets"]) targets.push_back(*read_accessor_floats(out, t["POSITION"].get<int>()));
+    const Clip clip = *read_clip(out, animation);
+    for (const Channel& c : clip.channels)
+      if (c.node == node && c.path == TrackPath::kWeights) weights = clip.tracks[c.track];
+    key_times = weights.times;
+  }
+  // The weights in effect at t (the mesh's zeros when the node has no channel).
+  std::vector<float> weights_at(float t) const {
+    std::vector<float> w(targets.size(), 0.0f);
+    if (!targets.empty()) sample_track(weights, t, w);
+    return w;
+  }
+  // base + sum of w_k x target_k.
+  std::vector<double> positions_at(float t) const {
+    const std::vector<float> w = weights_at(t);
+    std::vector<double> p(base.begin(), base.end());
+    for (std::size_t k = 0; k < targets.size(); ++k)
+      for (std::size_t i = 0; i < p.size(); ++i) p[i] += double(w[k]) * targets[k][i];
+    return p;
+  }
+};
+
+double worst_error(const std::vector<double>& p, const std::vector<glm::dvec3>& ref) {
+  double worst = 0;
+  for (std::size_t v = 0; v < ref.size(); ++v)
+    worst = std::max(worst, glm::length(glm::dvec3(p[v * 3], p[v * 3 + 1], p[v * 3 + 2]) - ref[v]));
+  return worst;
+}
+
 TEST(BakeSkin, FramesBecomeMorphTargetsThatReproduceEachInstant) {
   const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
-  BakeSkinOptions options;
-  options.animation = "0";
-  options.mode = BakeMode::kFrames;
-  options.fps = 10;
+  BakeSkinOptions options = frames_options("0", 10);
   BakeSkinReport report;
   const Document out = baked(original, options, &report);
   const Clip clip = *read_clip(original, 0);
   const std::size_t expected_frames = static_cast<std::size_t>(std::floor(clip.duration_s() * 10 + 1e-6)) + 1 +
                                       (std::fmod(clip.duration_s() * 10, 1.0) > 1e-4 ? 1 : 0);
   ASSERT_EQ(report.frame_count, expected_frames);
-  const Json& prim = out.json["meshes"][0]["primitives"][0];
-  ASSERT_EQ(prim["targets"].size(), report.frame_count);
-  EXPECT_EQ(out.json["meshes"][0]["weights"].size(), report.frame_count);
-  const std::vector<float> base = baked_attribute(out, 2, "POSITION");
-  // The weights channel: one key per frame, one-hot values.
+  ASSERT_EQ(report.baked.size(), 1u);
+  const Json& mesh = out.json["meshes"][0];
+  const Json& prim = mesh["primitives"][0];
+  // Every frame but the first (the base) differs from the base on this walk: one target each.
+  ASSERT_EQ(prim["targets"].size(), report.frame_count - 1);
+  EXPECT_EQ(report.baked[0].targets, report.frame_count - 1);
+  EXPECT_EQ(mesh["weights"].size(), prim["targets"].size());
+  ASSERT_EQ(mesh["extras"]["targetNames"].size(), prim["targets"].size());
+  EXPECT_EQ(mesh["extras"]["targetNames"][0], "frame_0001_0.142s");  // CesiumMan starts at 1/24 s
+  // The weights channel: one key per frame, all zeros at the base, then one-hot on frame k's target.
   const Json& anim = out.json["animations"][0];
   const Json& channel = anim["channels"].back();
   EXPECT_EQ(channel["target"]["node"], 2);
@@ -491,20 +547,256 @@ TEST(BakeSkin, FramesBecomeMorphTargetsThatReproduceEachInstant) {
   const Json& sampler = anim["samplers"][channel["sampler"].get<int>()];
   const std::vector<float> times = *read_accessor_floats(out, sampler["input"].get<int>());
   const std::vector<float> values = *read_accessor_floats(out, sampler["output"].get<int>());
+  const std::size_t targets = prim["targets"].size();
   ASSERT_EQ(times.size(), report.frame_count);
-  ASSERT_EQ(values.size(), report.frame_count * report.frame_count);
+  ASSERT_EQ(values.size(), report.frame_count * targets);
   EXPECT_NEAR(times.back(), clip.end_s(), 1e-6);
+  for (std::size_t f = 0; f < times.size(); ++f)
+    for (std::size_t k = 0; k < targets; ++k) ASSERT_EQ(values[f * targets + k], f == k + 1 ? 1.0f : 0.0f);
+  // As played: at every key the frame's pose, halfway between keys the mean of the two frames.
+  const PlayedBake played(out, 2);
+  ASSERT_EQ(played.key_times, times);
   for (std::size_t f = 0; f < times.size(); ++f) {
-    for (std::size_t k = 0; k < times.size(); ++k) ASSERT_EQ(values[f * times.size() + k], f == k ? 1.0f : 0.0f);
-    const std::vector<float> d = *read_accessor_floats(out, prim["targets"][f]["POSITION"].get<int>());
     const Reference ref = evaluate(original, 2, &clip, times[f]);
     const double tol = 1e-5 * extent_of(ref.positions);
-    for (std::size_t v = 0; v < ref.positions.size(); ++v)
-      ASSERT_LE(glm::length(
-                    glm::dvec3(base[v * 3] + d[v * 3], base[v * 3 + 1] + d[v * 3 + 1], base[v * 3 + 2] + d[v * 3 + 2]) -
-                    ref.positions[v]),
-                tol)
-          << "frame " << f << " vertex " << v;
+    EXPECT_LE(worst_error(played.positions_at(times[f]), ref.positions), tol) << "frame " << f;
+    if (f + 1 == times.size()) continue;
+    const Reference next = evaluate(original, 2, &clip, times[f + 1]);
+    std::vector<glm::dvec3> mean(ref.positions.size());
+    for (std::size_t v = 0; v < mean.size(); ++v) mean[v] = 0.5 * (ref.positions[v] + next.positions[v]);
+    EXPECT_LE(worst_error(played.positions_at(0.5f * (times[f] + times[f + 1])), mean), tol) << "after frame " << f;
+  }
+}
+
+// RiggedSimple with every sampler's last key set to its first: a loop whose end pose is the start pose.
+Document looped(const char* file) {
+  Document doc = load_asset(asset(file));
+  for (Json& sampler : doc.json["animations"][0]["samplers"]) {
+    std::vector<float> v = *read_accessor_floats(doc, sampler["output"].get<int>());
+    const std::size_t keys = read_accessor_floats(doc, sampler["input"].get<int>())->size();
+    const std::size_t width = v.size() / keys;
+    std::copy(v.begin(), v.begin() + width, v.end() - width);
+    sampler["output"] = add_float_accessor(doc, v, width == 4 ? "VEC4" : "VEC3", false);
+  }
+  return doc;
+}
+
+TEST(BakeSkin, AFrameEqualToTheBaseGetsNoTargetAndAllZeroWeightsAndStillPlaysTheSame) {
+  const Document original = looped("RiggedSimple/glTF-Embedded/RiggedSimple.gltf");
+  const Clip clip = *read_clip(original, 0);
+  BakeSkinOptions options = frames_options("0", 4);
+  BakeSkinReport report;
+  const Document out = baked(original, options, &report);
+  const int node = skinned_nodes(original)[0];
+  const PlayedBake played(out, node);
+  // The first frame is the base and the last equals it: neither has a target.
+  ASSERT_EQ(played.key_times.size(), report.frame_count);
+  ASSERT_EQ(played.targets.size(), report.frame_count - 2);
+  for (const auto& t : played.targets)
+    EXPECT_TRUE(std::any_of(t.begin(), t.end(), [](float d) { return d != 0.0f; })) << "an all-zero target";
+  const Json& mesh = out.json["meshes"][out.json["nodes"][node]["mesh"].get<int>()];
+  ASSERT_EQ(mesh["extras"]["targetNames"].size(), played.targets.size());
+  char last_name[64];  // the last target is the frame before the end
+  std::snprintf(last_name, sizeof last_name, "frame_%04zu_%.3fs", report.frame_count - 2,
+                double(played.key_times[report.frame_count - 2]));
+  EXPECT_EQ(mesh["extras"]["targetNames"].back(), last_name);
+  const std::vector<float> last = played.weights_at(played.key_times.back());
+  EXPECT_TRUE(std::all_of(last.begin(), last.end(), [](float w) { return w == 0.0f; }));
+  for (const float t : played.key_times) {
+    const Reference ref = evaluate(original, node, &clip, t);
+    EXPECT_LE(worst_error(played.positions_at(t), ref.positions), 1e-5 * extent_of(ref.positions)) << "t " << t;
+  }
+}
+
+TEST(BakeSkin, FramesFromToBakeOnlyThatSpanOnTheOneGrid) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  const Clip clip = *read_clip(original, 0);
+  BakeSkinOptions options = frames_options("0", 10);
+  options.from_s = 0.5;
+  options.to_s = 1.25;
+  BakeSkinReport report;
+  const Document out = baked(original, options, &report);
+  const std::vector<double> grid = frame_times(0.5, 1.25, 10);
+  ASSERT_EQ(report.frame_count, grid.size());
+  const PlayedBake played(out, 2);
+  ASSERT_EQ(played.key_times.size(), grid.size());
+  for (std::size_t f = 0; f < grid.size(); ++f) EXPECT_FLOAT_EQ(played.key_times[f], float(grid[f]));
+  EXPECT_EQ(played.key_times.front(), 0.5f);
+  EXPECT_EQ(played.key_times.back(), 1.25f);
+  // The base is the pose at --from; every key plays its instant.
+  expect_matches(evaluate(original, 2, &clip, 0.5f), out, 2, "base at from");
+  for (const float t : played.key_times) {
+    const Reference ref = evaluate(original, 2, &clip, t);
+    EXPECT_LE(worst_error(played.positions_at(t), ref.positions), 1e-5 * extent_of(ref.positions)) << "t " << t;
+  }
+  // Only one end given: the other is the animation's.
+  options.to_s.reset();
+  const Document tail = baked(original, options, &report);
+  EXPECT_EQ(report.frame_count, frame_times(0.5, clip.end_s(), 10).size());
+  options.from_s.reset();
+  options.to_s = 0.5;
+  const Document head = baked(original, options, &report);
+  EXPECT_EQ(report.frame_count, frame_times(clip.start_s(), 0.5, 10).size());
+}
+
+TEST(BakeSkin, FramesFromToOutsideTheAnimationOrReversedAreUsageErrorsNamingTheFields) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  struct Case {
+    std::optional<double> from_s, to_s;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {3.0, {}, "`from_s` 3 s is outside the animation (0.0416666"},
+      {{}, 2.5, "`to_s` 2.5 s is outside the animation"},
+      {0.0, {}, "`from_s` 0 s is outside the animation"},  // before the first key (1/24 s)
+      {1.0, 0.5, "`from_s` (1 s) must be before `to_s` (0.5 s)"},
+      {1.0, 1.0, "`from_s` (1 s) must be before `to_s` (1 s)"},
+      {2.0, {}, "must be before `to_s` (2 s)"},  // from at the end: nothing left to bake
+  };
+  for (const Case& c : cases) {
+    Document doc = original;
+    const Json before = doc.json;
+    BakeSkinOptions options = frames_options("0");
+    options.from_s = c.from_s;
+    options.to_s = c.to_s;
+    auto r = bake_skin(doc, options);
+    ASSERT_FALSE(r) << c.message;
+    EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+    EXPECT_EQ(r.error().pointer, "/animations/0") << c.message;
+    EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
+    EXPECT_EQ(doc.json, before);
+  }
+  // The bounds as printed (9 digits) are inside: a user can copy them from the message.
+  Document doc = original;
+  BakeSkinOptions options = frames_options("0");
+  options.from_s = 0.0416666195;
+  options.to_s = 2.0;
+  auto r = bake_skin(doc, options);
+  ASSERT_TRUE(r) << r.error().message;
+}
+
+TEST(BakeSkin, NoNormalsWritesPositionOnlyTargetsAndKeepsTheBaseNormals) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  BakeSkinOptions options = frames_options("0", 5);
+  const Document full = baked(original, options);
+  options.no_normals = true;
+  const Document lean = baked(original, options);
+  const Json& prim = lean.json["meshes"][0]["primitives"][0];
+  ASSERT_FALSE(prim["targets"].empty());
+  EXPECT_EQ(prim["targets"].size(), full.json["meshes"][0]["primitives"][0]["targets"].size());
+  for (const Json& t : prim["targets"]) EXPECT_EQ(t, Json({{"POSITION", t["POSITION"]}}));
+  EXPECT_TRUE(full.json["meshes"][0]["primitives"][0]["targets"][0].contains("NORMAL"));
+  // The base keeps the first frame's normals; the positions are those of the full bake.
+  EXPECT_EQ(baked_attribute(lean, 2, "NORMAL"), baked_attribute(full, 2, "NORMAL"));
+  const PlayedBake a(full, 2), b(lean, 2);
+  for (const float t : a.key_times) EXPECT_EQ(a.positions_at(t), b.positions_at(t)) << t;
+}
+
+TEST(BakeSkin, TargetNamesJoinTheMeshsOtherExtrasAndOldNamesGoWithTheirTargets) {
+  Document doc = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  doc.json["meshes"][0]["extras"] = {{"author", "someone"}, {"targetNames", {"old"}}, {"lod", 2}};
+  BakeSkinOptions options = frames_options("0", 5);
+  const Document out = baked(doc, options);
+  const Json& mesh = out.json["meshes"][0];
+  EXPECT_EQ(mesh["extras"]["author"], "someone");
+  EXPECT_EQ(mesh["extras"]["lod"], 2);
+  EXPECT_EQ(mesh["extras"]["targetNames"].size(), mesh["primitives"][0]["targets"].size());
+  EXPECT_EQ(mesh["extras"].size(), 3u);
+  // One pose: the mesh has no targets any more, so neither names; the other extras stay.
+  options.mode = BakeMode::kInstant;
+  options.time_s = 1.0;
+  const Document still = baked(doc, options);
+  EXPECT_EQ(still.json["meshes"][0]["extras"], Json({{"author", "someone"}, {"lod", 2}}));
+  // A morph-only mesh frozen at a time loses the names of its targets, and empty extras go too.
+  Document morph = MorphMesh().document();
+  morph.json["meshes"][0]["extras"] = {{"targetNames", {"smile", "frown"}}};
+  BakeSkinOptions at;
+  at.animation = "Morph";
+  at.time_s = 0.5;
+  const Document frozen = baked(morph, at);
+  EXPECT_FALSE(frozen.json["meshes"][0].contains("extras"));
+  // Extras that are no object are kept, and the names left out with a warning.
+  doc.json["meshes"][0]["extras"] = "a note";
+  options.mode = BakeMode::kFrames;
+  options.time_s.reset();
+  BakeSkinReport report;
+  const Document noted = baked(doc, options, &report);
+  EXPECT_EQ(noted.json["meshes"][0]["extras"], "a note");
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0].pointer, "/meshes/0/extras");
+  EXPECT_NE(report.warnings[0].message.find("targetNames"), std::string::npos);
+}
+
+TEST(BakeSkin, FramesReportProgressFromTheCallingThreadUpToTheTotal) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  for (const int threads : {1, 2, 3}) {
+    BakeSkinOptions options = frames_options("0", 30);
+    options.threads = threads;
+    std::vector<std::pair<std::size_t, std::size_t>> calls;
+    const std::thread::id caller = std::this_thread::get_id();
+    bool other_thread = false;
+    options.progress = [&](std::size_t done, std::size_t total) {
+      calls.emplace_back(done, total);
+      other_thread |= std::this_thread::get_id() != caller;
+    };
+    BakeSkinReport report;
+    baked(original, options, &report);
+    ASSERT_FALSE(calls.empty());
+    EXPECT_FALSE(other_thread);
+    EXPECT_EQ(calls.back(), std::make_pair(report.frame_count, report.frame_count));
+    for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_GT(calls[i].first, calls[i - 1].first);
+    EXPECT_GE(calls.size(), 2u) << "a bake of " << report.frame_count << " frames reports more than once";
+  }
+  // One pose reports nothing.
+  BakeSkinOptions once;
+  once.animation = "0";
+  once.time_s = 0.5;
+  std::size_t calls = 0;
+  once.progress = [&](std::size_t, std::size_t) { ++calls; };
+  baked(original, once);
+  EXPECT_EQ(calls, 0u);
+}
+
+TEST(BakeSkin, MaxSizeRefusesWithTheEstimateBeforeWritingAndTheDefaultBakes) {
+  const Document original = load_asset(asset("CesiumMan/glTF/CesiumMan.gltf"));
+  BakeSkinOptions options = frames_options("0", 30);
+  BakeSkinReport report;
+  baked(original, options, &report);  // the default 256 MB: about 4.6 MB here
+  ASSERT_EQ(report.frame_count, 60u);
+  options.max_size_bytes = 1000000;
+  Document doc = original;
+  const Json before = doc.json;
+  auto r = bake_skin(doc, options);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(r.error().pointer, "/animations/0");
+  // 59 targets x 3273 vertices x 24 bytes (POSITION, NORMAL) = 4634568, and 60 x 59 x 4 + 60 x 4 = 14400
+  // bytes of weights: 4648968 bytes.
+  for (const char* part :
+       {"`frames` would write about 4.65 MB", "59 morph targets x 3273 vertices x 24 bytes",
+        "14.4 kB of weights for 60 frames", "more than `max_size_bytes` 1 MB",
+        "use a lower `fps`, a shorter `from_s`/`to_s` span, `no_normals` or a larger `max_size_bytes`"})
+    EXPECT_NE(r.error().message.find(part), std::string::npos) << part << " in " << r.error().message;
+  EXPECT_EQ(doc.json, before);
+  // Positions only halve the targets: 59 x 3273 x 12 + 14400 = 2331684 bytes.
+  options.no_normals = true;
+  r = bake_skin(doc, options);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("about 2.33 MB (59 morph targets x 3273 vertices x 12 bytes"), std::string::npos)
+      << r.error().message;
+  options.max_size_bytes = 2331683;  // one byte short of the estimate: refused
+  EXPECT_FALSE(bake_skin(doc, options).has_value());
+  EXPECT_EQ(doc.json, before);
+  options.max_size_bytes = 2331684;  // exactly the estimate: accepted
+  EXPECT_TRUE(bake_skin(doc, options).has_value());
+  // The option is a lower bound under the stated ceiling, never above it.
+  for (const std::size_t bad : {std::size_t{0}, kMaxBakeBytes + 1}) {
+    Document d = original;
+    options.max_size_bytes = bad;
+    auto refused = bake_skin(d, options);
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.error().message.find("`max_size_bytes` must be 1 to 1073741824 bytes"), std::string::npos)
+        << refused.error().message;
   }
 }
 
@@ -672,11 +964,14 @@ TEST(BakeSkin, FramesThatAskForAbsurdWorkAreRefusedWithTheEstimate) {
     float factor;
     double fps;
     std::string mentions;
+    std::string advice;
   };
+  const std::string less_work = "lower `fps`, bake a shorter `from_s`/`to_s` span or bake `time_s` instants";
   const std::vector<Case> cases = {
-      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 3e30f, 1, "keys a track may have"},  // 3e30 frames
-      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 5000, 30, "GiB of morph targets"},   // frames x frames weights
-      {"CesiumMan/glTF-Binary/CesiumMan.glb", 1000, 1000, "vertex updates"},                // frames x vertices
+      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 3e30f, 1, "keys a track may have", less_work},  // 3e30 frames
+      {"RiggedSimple/glTF-Embedded/RiggedSimple.gltf", 5000, 30, "`frames` would write about",
+       "more than `max_size_bytes` 256 MB"},                                             // frames x targets
+      {"CesiumMan/glTF-Binary/CesiumMan.glb", 1000, 1000, "vertex updates", less_work},  // frames x vertices
   };
   for (const Case& c : cases) {
     Document doc = stretched(c.file, c.factor);
@@ -690,7 +985,7 @@ TEST(BakeSkin, FramesThatAskForAbsurdWorkAreRefusedWithTheEstimate) {
     EXPECT_EQ(r.error().code, ErrorCode::kUsage) << r.error().message;
     EXPECT_NE(r.error().message.find(c.mentions), std::string::npos) << r.error().message;
     EXPECT_NE(r.error().message.find("frames"), std::string::npos) << r.error().message;
-    EXPECT_NE(r.error().message.find("lower `fps` or bake `time_s` instants"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find(c.advice), std::string::npos) << r.error().message;
     EXPECT_EQ(doc.json, before) << "a refused bake leaves the document as it was";
   }
 }
@@ -903,6 +1198,25 @@ TEST(BakeSkin, BadOptionsAreUsageErrors) {
   o = {};
   o.threads = 100000;
   expect_usage(o, "`threads` must be 0 (all cores) to 256");
+  // The options that shape a vertex animation, on one pose.
+  o = {};
+  o.animation = "0";
+  o.from_s = 0.5;
+  expect_usage(o, "`from_s` needs `frames`");
+  o.from_s.reset();
+  o.to_s = 0.5;
+  expect_usage(o, "`to_s` needs `frames`");
+  o.to_s.reset();
+  o.no_normals = true;
+  expect_usage(o, "`no_normals` needs `frames`");
+  o = {};
+  o.animation = "0";
+  o.mode = BakeMode::kFrames;
+  o.from_s = std::nan("");
+  expect_usage(o, "`from_s` must be a finite number");
+  o.from_s.reset();
+  o.to_s = HUGE_VAL;
+  expect_usage(o, "`to_s` must be a finite number");
   o = {};
   o.draco = DracoEncodeOptions{};
   o.draco->position_bits = 99;

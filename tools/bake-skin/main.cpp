@@ -1,8 +1,42 @@
 // bake-skin: skinned meshes posed at one instant written as plain meshes, or baked to vertex animation.
+#include <cctype>
+#include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
+
+#include "libanim/core/limits.h"
 
 #include "libanim/ops/bake_skin.h"
 #include "tools/common/tool.h"
+
+namespace {
+
+// --max-size: a number of bytes, or with a kB, MB or GB suffix (10^3, 10^6, 10^9; case ignored):
+// "256MB", "1.5GB", "800000". Whole bytes, 1 to kMaxBakeBytes (the op checks the range too, but a
+// value past it must not reach the size_t conversion).
+anim::Result<std::size_t> parse_byte_size(const std::string& text) {
+  std::string number = text, suffix;
+  while (!number.empty() && std::isalpha(static_cast<unsigned char>(number.back()))) {
+    suffix.insert(suffix.begin(), static_cast<char>(std::tolower(static_cast<unsigned char>(number.back()))));
+    number.pop_back();
+  }
+  double scale = 0;
+  for (const auto& [name, value] :
+       {std::pair{"", 1.0}, std::pair{"b", 1.0}, std::pair{"kb", 1e3}, std::pair{"k", 1e3}, std::pair{"mb", 1e6},
+        std::pair{"m", 1e6}, std::pair{"gb", 1e9}, std::pair{"g", 1e9}})
+    if (suffix == name) scale = value;
+  if (scale == 0)
+    return anim::usage_error("--max-size takes bytes with an optional kB, MB or GB suffix, not '" + text + "'");
+  ANIM_TRY_ASSIGN(const double value, anim::tools::parse_number(number, "--max-size"));
+  const double bytes = std::floor(value * scale);
+  if (!(bytes >= 1 && bytes <= static_cast<double>(anim::kMaxBakeBytes)))
+    return anim::usage_error("--max-size must be 1 byte to " + std::to_string(anim::kMaxBakeBytes) +
+                             " bytes (1 GiB, the most a bake may write), not '" + text + "'");
+  return static_cast<std::size_t>(bytes);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace anim;
@@ -19,19 +53,28 @@ int main(int argc, char** argv) {
       "skin is baked by its weights at that instant (base + sum of weight x target); --frames keeps\n"
       "it as it is (its weights animation already is vertex animation), with a warning.\n"
       "  --time T         outside the animation's keys: clamped, with a warning\n"
-      "  --frames         bake the whole animation every 1/--fps s: frame 0 becomes the mesh, frame\n"
-      "                   k the morph target k, and a LINEAR weights channel added to --anim steps\n"
-      "                   from one target to the next (for viewers without skinning); refused\n"
-      "                   with the estimate past 2^22 frames, 2^31 vertex updates or 1 GiB written\n"
+      "  --frames         bake the animation every 1/--fps s (from --from to --to, default all of it):\n"
+      "                   the first frame becomes the mesh, every later frame that differs from it a\n"
+      "                   morph target named in extras.targetNames (\"frame_0012_0.400s\", the names\n"
+      "                   Blender and three.js show), and a LINEAR weights channel added to --anim\n"
+      "                   steps from one target to the next (all zeros at a frame equal to the\n"
+      "                   first), for viewers without skinning; --no-normals writes positions only.\n"
+      "                   Refused with the estimate past --max-size (default 256MB), 2^22 frames or\n"
+      "                   2^31 vertex updates. Progress is shown when stderr is a terminal\n"
       "  --method dqs     dual-quaternion skinning: keeps volume at twisting joints (joint scale is\n"
       "                   blended linearly and applied first)\n"
       "  --draco          compress the baked meshes (KHR_draco_mesh_compression); a Draco input\n"
       "                   decodes either way\n"
       "Everything else (other meshes, materials, textures, the animations) passes through.",
       "bake-skin CesiumMan.glb --anim 0 --time 0.5 | anim-info",
-      {{"animation", "--anim"}, {"time_s", "--time"}}};
+      {{"animation", "--anim"},
+       {"time_s", "--time"},
+       {"from_s", "--from"},
+       {"to_s", "--to"},
+       {"max_size_bytes", "--max-size"}}};
   BakeSkinOptions options;
   bool frames = false, all_meshes = false, draco = false;
+  std::string max_size = "256MB";
   DracoEncodeOptions draco_options;
   return tools::run_tool(
       argc, argv, info,
@@ -40,6 +83,12 @@ int main(int argc, char** argv) {
         app.add_option("--time", options.time_s, "instant to bake in seconds (default: the animation's start)");
         app.add_flag("--frames", frames, "bake the whole --anim into morph-target vertex animation");
         app.add_option("--fps", options.fps, "frames per second for --frames, in (0, 1000]")->capture_default_str();
+        app.add_option("--from", options.from_s, "--frames: first instant in seconds (default: the animation's start)");
+        app.add_option("--to", options.to_s, "--frames: last instant in seconds, after --from (default: its end)");
+        app.add_flag("--no-normals", options.no_normals, "--frames: morph targets of positions only");
+        app.add_option("--max-size", max_size,
+                       "--frames: most bytes to write, with an optional kB, MB or GB suffix, at most 1 GiB")
+            ->capture_default_str();
         tools::add_choice(app, "--method", options.method,
                           {{"lbs", SkinMethod::kLinear}, {"dqs", SkinMethod::kDualQuaternion}},
                           "lbs (linear blend) or dqs (dual quaternion)");
@@ -62,13 +111,17 @@ int main(int argc, char** argv) {
       [&](tools::Context& ctx) -> Result<void> {
         options.mode = frames ? BakeMode::kFrames : BakeMode::kInstant;
         if (draco) options.draco = draco_options;
-        return ctx.transform([&](Document& doc) { return bake_skin(doc, options); },
-                             [&](const BakeSkinReport& report) {
-                               for (const auto& b : report.baked)
-                                 ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) +
-                                          " baked, " + std::to_string(b.vertices) + " vertices");
-                               if (options.mode == BakeMode::kFrames)
-                                 ctx.info(std::to_string(report.frame_count) + " frames");
-                             });
+        ANIM_TRY_ASSIGN(options.max_size_bytes, parse_byte_size(max_size));
+        options.progress = ctx.progress("baking frames");
+        return ctx.transform(
+            [&](Document& doc) { return bake_skin(doc, options); },
+            [&](const BakeSkinReport& report) {
+              for (const auto& b : report.baked)
+                ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) + " baked, " +
+                         std::to_string(b.vertices) + " vertices" +
+                         (options.mode == BakeMode::kFrames ? ", " + std::to_string(b.targets) + " morph targets"
+                                                            : std::string()));
+              if (options.mode == BakeMode::kFrames) ctx.info(std::to_string(report.frame_count) + " frames");
+            });
       });
 }
