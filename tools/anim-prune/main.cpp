@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
       "textures, samplers, images, accessors and bufferViews nothing uses. Indices are renumbered\n"
       "everywhere, known extensions included; a file whose extensions might hold an index of a removed\n"
       "kind is refused (exit 4). -v names what was removed and renamed.",
-      "bake-skin --frames --anim Walk walker.gltf | anim-prune --drop-skins --drop-unused -o walker-baked.glb"};
+      "bake-skin --frames --anim Walk walker.glb | anim-prune --drop-skins --drop-unused -o walker-baked.glb"};
   PruneOptions options;
   std::vector<std::string> anim_renames, node_renames;
   return tools::run_tool(
