@@ -30,7 +30,8 @@ TEST(BakeSkinCli, HelpListsEveryOptionExitCodesAndAnExample) {
   const RunResult r = run("bake-skin --help", dir.path());
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_TRUE(r.err.empty());
-  for (const char* s : {"--anim", "--time", "--frames", "--fps", "--method", "--mesh", "--all-meshes", "--draco",
+  for (const char* s : {"--anim", "--time", "--frames", "--fps", "--from", "--to", "--no-normals", "--max-size",
+                        "256MB", "targetNames", "--method", "--mesh", "--all-meshes", "--draco",
                         "--draco-position-bits", "--threads", "Exit codes", "Example:"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   const RunResult v = run("bake-skin --version", dir.path());
@@ -105,6 +106,17 @@ TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
       {simple + " --threads -1", 2, {"--threads"}},
       {simple + " --threads 100000", 2, {"--threads must be 0 (all cores) to 256"}},
       {simple + " --draco --draco-position-bits 99", 2, {"RiggedSimple.gltf"}},
+      // RiggedSimple's animation runs from 0.0416666 s to 2.08333 s.
+      {simple + " --anim 0 --frames --from 99", 2, {"/animations/0: ", "--from 99 s is outside the animation (0.0416"}},
+      {simple + " --anim 0 --frames --to 0.01", 2, {"/animations/0: ", "--to 0.01 s is outside the animation"}},
+      {simple + " --anim 0 --frames --from 1 --to 0.5", 2, {"/animations/0: ", "--from (1 s) must be before --to"}},
+      {simple + " --anim 0 --from 1", 2, {"--from needs --frames"}},
+      {simple + " --anim 0 --to 1", 2, {"--to needs --frames"}},
+      {simple + " --anim 0 --no-normals", 2, {"--no-normals needs --frames"}},
+      {simple + " --anim 0 --frames --max-size 12XB", 2, {"--max-size takes bytes with an optional kB, MB or GB"}},
+      {simple + " --anim 0 --frames --max-size 2GB", 2, {"--max-size must be 1 byte to 1073741824 bytes", "'2GB'"}},
+      {simple + " --anim 0 --frames --max-size 0", 2, {"--max-size must be 1 byte to", "'0'"}},
+      {simple + " --anim 0 --frames --max-size 1e3x", 2, {"--max-size takes bytes"}},
   };
   for (const Case& c : cases) {
     const RunResult r = run("bake-skin " + c.args + " -o out.glb", dir.path());
@@ -234,6 +246,90 @@ TEST(BakeSkinCli, DanglingAccessorsAndAbsurdFramesAreOneErrorLineAndNoOutput) {
                e.path().filename() != "long.gltf";
     EXPECT_EQ(files, 0u) << c.args << ": no output or temp file is left";
   }
+}
+
+// The one morph target list of a primitive, with the POSITION deltas of each target.
+std::vector<std::vector<float>> target_positions(const Document& doc, const Json& prim) {
+  std::vector<std::vector<float>> out;
+  for (const Json& t : prim["targets"]) out.push_back(*read_accessor_floats(doc, t["POSITION"].get<int>()));
+  return out;
+}
+
+TEST(BakeSkinCli, FramesSpanPositionsOnlyAndTargetNamesValidate) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  const RunResult r = run(
+      "bake-skin " + in + " --anim 0 --frames --fps 10 --from 0.5 --to 1.5 --no-normals -v -o span.gltf", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 11 frames from 0.5 s to 1.5 s: the first is the mesh, each of the 10 others a target.
+  EXPECT_NE(r.err.find("bake-skin: node 2: mesh 0 baked, 3273 vertices, 10 morph targets\n"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("bake-skin: 11 frames\n"), std::string::npos) << r.err;
+  const Document out = load_asset(dir / "span.gltf");
+  const Json& mesh = out.json["meshes"][0];
+  const Json& prim = mesh["primitives"][0];
+  ASSERT_EQ(prim["targets"].size(), 10u);
+  EXPECT_TRUE(prim["attributes"].contains("NORMAL"));  // the base keeps its normals
+  for (const Json& t : prim["targets"]) EXPECT_EQ(t.size(), 1u) << t.dump() << ": POSITION only";
+  for (const auto& d : target_positions(out, prim))
+    EXPECT_TRUE(std::any_of(d.begin(), d.end(), [](float x) { return x != 0.0f; })) << "an all-zero target";
+  ASSERT_EQ(mesh["extras"]["targetNames"].size(), 10u);
+  EXPECT_EQ(mesh["extras"]["targetNames"][0], "frame_0001_0.600s");
+  EXPECT_EQ(mesh["extras"]["targetNames"][9], "frame_0010_1.500s");
+  const RunResult v = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js span.gltf", dir.path());
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+}
+
+TEST(BakeSkinCli, MaxSizeRefusesWithTheEstimateExitTwoAndNoOutputAndLargerBudgetsBake) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  // 60 frames at 30 fps: 59 targets x 3273 vertices x 24 bytes and 14.4 kB of weights, 4.65 MB.
+  const RunResult r = run("bake-skin " + in + " --anim 0 --frames --max-size 1MB -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(is_one_line(r.err, "bake-skin: error: ",
+                          {"CesiumMan.glb: /animations/0: ", "--frames would write about 4.65 MB",
+                           "(59 morph targets x 3273 vertices x 24 bytes, and 14.4 kB of weights for 60 frames)",
+                           "more than --max-size 1 MB: use a lower --fps, a shorter --from/--to span, --no-normals or "
+                           "a larger --max-size"}));
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+  // The same bake within the default (256MB), a budget in bytes, and positions only in less.
+  for (const std::string& args : {std::string(), std::string(" --max-size 4648968"),
+                                  std::string(" --no-normals --max-size 2.4MB"), std::string(" --max-size 0.005gb")}) {
+    const RunResult ok = run("bake-skin " + in + " --anim 0 --frames" + args + " -o ok.glb", dir.path());
+    EXPECT_EQ(ok.exit_code, 0) << args << ": " << ok.err;
+    EXPECT_TRUE(ok.err.empty()) << args << ": " << ok.err;
+    EXPECT_TRUE(fs::exists(dir / "ok.glb")) << args;
+    fs::remove(dir / "ok.glb");
+  }
+  const RunResult short_by_one =
+      run("bake-skin " + in + " --anim 0 --frames --max-size 4648967 -o out.glb", dir.path());
+  EXPECT_EQ(short_by_one.exit_code, 2) << short_by_one.err;
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+}
+
+TEST(BakeSkinCli, ProgressIsDrawnOnATerminalOnlyAndNeverInAFile) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  // stderr to a file (run's capture): no progress line, not even a carriage return.
+  const RunResult file = run("bake-skin " + in + " --anim 0 --frames --fps 60 -v -o a.glb", dir.path());
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_EQ(file.err.find('\r'), std::string::npos) << file.err;
+  EXPECT_EQ(file.err.find("baking frames"), std::string::npos) << file.err;
+  EXPECT_EQ(line_count(file.err), 2) << file.err;  // the two -v lines
+  // On a terminal (util-linux script gives the tool a pseudo-terminal): "baking frames N/M" in place,
+  // cleared at the end; with -q nothing. The output bytes are the same either way.
+  if (run("command -v script", dir.path()).exit_code != 0) GTEST_SKIP() << "no script(1) to provide a terminal";
+  const std::string bake = "bake-skin " + in + " --anim 0 --frames --fps 60";
+  const RunResult tty = run("script -qec \"" + bake + " -o b.glb\" /dev/null", dir.path());
+  ASSERT_EQ(tty.exit_code, 0) << tty.out << tty.err;
+  EXPECT_NE(tty.out.find("\rbake-skin: baking frames "), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("/119"), std::string::npos) << tty.out;  // 119 frames at 60 fps
+  const RunResult quiet = run("script -qec \"" + bake + " -q -o c.glb\" /dev/null", dir.path());
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.out << quiet.err;
+  EXPECT_EQ(quiet.out.find("baking frames"), std::string::npos) << quiet.out;
+  EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
+  EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "c.glb"));
 }
 
 }  // namespace
