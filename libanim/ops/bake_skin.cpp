@@ -688,8 +688,12 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
   ANIM_TRY_ASSIGN(Selection selection, select_nodes(doc, options, report));
   std::vector<NodeBake>& bakes = selection.bakes;
   if (bakes.empty() && options.mode == BakeMode::kFrames && options.mesh.empty()) {
-    ANIM_TRY(find_animation(doc, options.animation));
-    return report;  // only morph-only meshes, kept as they are (see the warnings)
+    // Only morph-only meshes, kept as they are (see the warnings); the options are still checked.
+    BakeTimes b;
+    ANIM_TRY_ASSIGN(b.animation, find_animation(doc, options.animation));
+    ANIM_TRY_ASSIGN(b.clip, read_clip(doc, b.animation));
+    ANIM_TRY(frame_span(options, b));
+    return report;
   }
   if (bakes.empty())
     return usage_error("no skinned or morphed mesh named '" + options.mesh + "' (have " + selection.names + ")",

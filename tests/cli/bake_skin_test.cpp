@@ -180,14 +180,20 @@ void write_embedded(Document doc, const fs::path& path) {
 TEST(BakeSkinCli, AMorphOnlyMeshIsBakedAtTheTimeAndKeptByFramesAndBothValidate) {
   TempDir dir;
   const MorphMesh morph;
-  write_embedded(morph.document(), dir / "morph.gltf");
+  Document doc = morph.document();
+  doc.json["meshes"][0]["extras"] = {{"targetNames", {"open", "close"}}, {"kept", true}};
+  write_embedded(std::move(doc), dir / "morph.gltf");
   const std::string input = read_file_text(dir / "morph.gltf");
   const RunResult r = run("bake-skin morph.gltf --anim Morph --time 1.5 -o baked.gltf", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   const Document out = load_asset(dir / "baked.gltf");
-  const Json& prim = out.json["meshes"][out.json["nodes"][0]["mesh"].get<int>()]["primitives"][0];
+  const Json& mesh = out.json["meshes"][out.json["nodes"][0]["mesh"].get<int>()];
+  const Json& prim = mesh["primitives"][0];
   EXPECT_FALSE(prim.contains("targets"));
+  EXPECT_FALSE(mesh.contains("weights"));
+  EXPECT_EQ(mesh["extras"], Json({{"kept", true}}));  // the names went with the targets
+  EXPECT_FALSE(out.json.contains("animations"));      // its only channel animated the frozen weights
   const std::vector<float> p = *read_accessor_floats(out, prim["attributes"]["POSITION"].get<int>());
   const std::vector<float> expected = morph.morphed_positions(morph.weights_at(1.5f));  // weights (0.625, 0.75)
   ASSERT_EQ(p.size(), expected.size());

@@ -933,6 +933,13 @@ TEST(BakeSkin, FramesKeepAMorphOnlyMeshAsItIsWithAWarning) {
   EXPECT_EQ(r->warnings[0].pointer, "/nodes/0");
   EXPECT_NE(r->warnings[0].message.find("already vertex animation"), std::string::npos) << r->warnings[0].message;
   EXPECT_EQ(doc.json, before);
+  // Nothing is baked, but a span outside the animation is still refused.
+  options.from_s = 5.0;
+  auto refused = bake_skin(doc, options);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().pointer, "/animations/0");
+  EXPECT_NE(refused.error().message.find("`from_s` 5 s is outside the animation (0 s to 2 s)"), std::string::npos)
+      << refused.error().message;
 }
 
 TEST(BakeSkin, AMorphWeightBeyondFloatRangeIsBadInput) {
