@@ -13,8 +13,8 @@ int main(int argc, char** argv) {
       "Write an animation in which a joint turns by a rotation and its children follow.",
       "Appends an animation (an action unless --mode says otherwise) that turns --joint by --angle\n"
       "degrees about --axis, from the start pose (--anim A at --time T; with --anim left out: the rest\n"
-      "pose) to the requested rotation times the start rotation. The joint turns about its own origin; its\n"
-      "descendants swing about it and nothing outside its subtree moves.\n"
+      "pose) to the requested rotation times the start rotation. The joint turns about its own\n"
+      "origin; its descendants swing about it and nothing outside its subtree moves.\n"
       "--space says where axis and angle are given: world (the scene), model (the frame the\n"
       "skeleton's root joint is defined in: the parent of the root joint of the first skin holding the\n"
       "joint, the scene when no skin does), parent (the joint's parent frame) or local (the joint's own\n"
