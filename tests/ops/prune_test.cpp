@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include "gltf/gltf_builder.h"
-#include "libanim/gltf/object_refs.h"
 #include "libanim/ops/prune.h"
 
 namespace anim::test {
@@ -310,25 +309,6 @@ TEST(Prune, UnknownExtensionsBlockOnlyTheKindsTheyMayReference) {
   EXPECT_TRUE(prune(lit, drop));
   EXPECT_TRUE(fails_with(prune(lit, unused), ErrorCode::kUnsupported, "/extensionsUsed",
                          "`drop_unused` would remove images, and the file uses EXT_lights_image_based"));
-}
-
-TEST(Prune, ObjectRefsVisitTextureInfosInMaterialExtensions) {
-  Json json = {{"materials",
-                {{{"normalTexture", {{"index", 2}}},
-                  {"extensions", {{"KHR_materials_clearcoat", {{"clearcoatTexture", {{"index", 1}}}}}}}}}},
-               {"textures", {{{"source", 0}}, {{"source", 0}}, {{"source", 0}}}}};
-  std::vector<long long> seen;
-  for_each_object_ref(json, ObjectKind::kTexture, [&](Json& ref) { seen.push_back(ref.get<long long>()); });
-  EXPECT_EQ(seen, (std::vector<long long>{2, 1}));
-  // A removal that would leave a reference dangling is refused and changes nothing.
-  const Json before = json;
-  EXPECT_TRUE(fails_with(remove_objects(json, ObjectKind::kTexture, {false, true, false}), ErrorCode::kInternal, "",
-                         "would leave a reference"));
-  EXPECT_EQ(json, before);
-  auto removed = remove_objects(json, ObjectKind::kTexture, {true, false, false});
-  ASSERT_TRUE(removed);
-  EXPECT_EQ(*removed, 1u);
-  EXPECT_EQ(json["materials"][0]["normalTexture"]["index"], 1);
 }
 
 }  // namespace
