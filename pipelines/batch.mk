@@ -4,7 +4,8 @@
 #   make -f pipelines/batch.mk -j8 IN=assets/ OUT=build/anims/
 #
 # Every IN/DIR/NAME.gltf or IN/DIR/NAME.glb becomes OUT/DIR/NAME.glb: the PIPELINE's stages read the
-# asset on stdin and the last one writes GLB on stdout (one self-contained file per asset). A stage runs
+# asset on stdin, and the rule adds `-o OUT/DIR/NAME.glb` to the last one (GLB: one self-contained file
+# per asset). A stage runs
 # in the asset's folder, so a .gltf's relative buffer and image URIs resolve as they would for the file.
 #
 # An output is rebuilt when any of these is newer than it: the asset; for a .gltf, the other files of
@@ -19,7 +20,8 @@
 #   BIN       folder holding the anim-tools programs (default: the repository's build/bin when it
 #             holds them, else the programs on PATH)
 #   FPS       keys per second of the default pipeline (default: 30)
-#   PIPELINE  the stages, a shell pipe of anim-tools commands without input or -o (default:
+#   PIPELINE  the stages, a shell pipe of anim-tools commands without input or -o; the last stage must
+#             be a tool that writes glTF (not anim-info) (default:
 #             anim-retime --fps $(FPS): every animation resampled at FPS keys per second, the
 #             key density an engine expects). For example, on rigs named like samples/walker.gltf:
 #               PIPELINE='anim-retime --anim Walk --scale 1.25 | anim-offset --anim Wave --offset "Hand_*=0.2"
@@ -85,14 +87,13 @@ DEPENDS := $(TOOL_FILES) $(BATCH_MK) $(PIPELINE_STAMP)
 .PHONY: all clean
 all: $(OUTPUTS)
 
-# The rule of one asset: the pipeline in the asset's folder, into a temporary file renamed into place,
-# so an interrupted run leaves no partial output; a failed one also removes the old output, which would
-# otherwise look like the result of the new PIPELINE (make runs the rule again next time).
+# The rule of one asset, one shell: the pipeline in the asset's folder, its last stage writing the
+# output with -o (which the tools write to a temporary file and rename into place, so an interrupted
+# run leaves no partial output). A failed rule also removes the old output, which would otherwise look
+# like the result of the new PIPELINE (make runs the rule again next time).
 define run_pipeline
-@mkdir -p '$(@D)'
-@printf '%s\n' '$@'
-@cd '$(dir $<)' && < '$(notdir $<)' $(PIPELINE) > '$(abspath $@).tmp' || { rm -f '$(abspath $@).tmp' '$(abspath $@)'; exit 1; }
-@mv -f '$(abspath $@).tmp' '$@'
+@printf '%s\n' '$@'; [ -d '$(@D)' ] || mkdir -p '$(@D)'; \
+cd '$(dir $<)' && < '$(notdir $<)' $(PIPELINE) -o '$(abspath $@)' || { rm -f '$(abspath $@)'; exit 1; }
 endef
 
 # A .gltf may read files beside it: every non-glTF file of its folder is a prerequisite too.
