@@ -185,6 +185,22 @@ Result<void> load_images(Document& doc, const UriReader& read_uri, DecodeBudget&
   return {};
 }
 
+// A .gltf whose buffers and images all come as data URIs (at least one), none from a file.
+bool is_embedded(const Json& json) {
+  bool any_data = false;
+  for (const char* collection : {"buffers", "images"}) {
+    const auto items = json.find(collection);
+    if (items == json.end() || !items->is_array()) continue;
+    for (const Json& item : *items) {
+      const auto uri = item.find("uri");
+      if (uri == item.end() || !uri->is_string()) continue;
+      if (!is_data_uri(uri->get_ref<const std::string&>())) return false;
+      any_data = true;
+    }
+  }
+  return any_data;
+}
+
 std::vector<bool> used_flags(Json& json, std::size_t count, void (*walk)(Json&, const std::function<void(Json&)>&)) {
   std::vector<bool> used(count, false);
   walk(json, [&](Json& ref) {
@@ -248,6 +264,7 @@ Result<Document> parse(std::span<const std::uint8_t> bytes, const UriReader& rea
     ANIM_TRY(validate_buffer_data(doc));
     doc.accessor_used_at_load = used_flags(doc.json, count_of(doc.json, "accessors"), for_each_accessor_ref);
     doc.buffer_view_used_at_load = used_flags(doc.json, count_of(doc.json, "bufferViews"), for_each_buffer_view_ref);
+    if (!is_glb && is_embedded(doc.json)) doc.source_format = FileFormat::kEmbedded;
   } catch (const Json::exception& e) {
     // The last net: a property of the wrong JSON type that validate_gltf_json does not look at.
     return bad("malformed glTF: " + strip_json_exception_id(e.what()));

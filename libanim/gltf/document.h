@@ -33,6 +33,8 @@ struct Document {
   Json json;
   std::vector<Bytes> buffers;
   std::vector<Bytes> image_bytes;
+  // How the input came: GLB; a .gltf whose buffers and images are all data URIs (kEmbedded); or
+  // any other .gltf (kGltf).
   FileFormat source_format = FileFormat::kGltf;
   // Which accessors and bufferViews something referenced when the file was read: the writer drops
   // only what was referenced then and is not now (data an edit left unreferenced), never objects

@@ -171,15 +171,16 @@ std::string safe_relative_path(const std::string& uri) {
 }
 
 // The file name a side file of an image stored in a bufferView gets: its name (unsafe characters
-// replaced) or "image<i>", with the extension of its mimeType unless the name already ends with it.
-std::string image_file_name(const Json& image, std::size_t index) {
+// replaced) or "<output stem>-image<i>" (unique to this output in a folder shared with others), with
+// the extension of its mimeType unless the name already ends with it.
+std::string image_file_name(const Json& image, std::size_t index, const std::string& stem) {
   std::string name;
   if (auto it = image.find("name"); it != image.end() && it->is_string())
     for (const char c : it->get_ref<const std::string&>()) {
       const auto u = static_cast<unsigned char>(c);
       name += (u < 0x20 || u == 0x7F || c == '/' || c == '\\' || c == ':') ? '_' : c;
     }
-  if (name.empty() || name == "." || name == "..") name = "image" + std::to_string(index);
+  if (name.empty() || name == "." || name == "..") name = stem + "-image" + std::to_string(index);
   std::string mime;
   if (auto it = image.find("mimeType"); it != image.end() && it->is_string()) mime = it->get<std::string>();
   const std::string ext = mime == "image/png"    ? ".png"
@@ -193,7 +194,8 @@ std::string image_file_name(const Json& image, std::size_t index) {
 
 // .gltf output: images stored in bufferViews (a GLB's) become files beside the .bin, as a glTF with
 // external files is expected to look; the bufferViews left unreferenced are dropped by prune.
-void unpack_buffer_view_images(Document& doc) {
+void unpack_buffer_view_images(Document& doc, const std::string& bin_name) {
+  const std::string stem = bin_name.substr(0, bin_name.rfind('.'));
   const std::size_t n = count_of(doc.json, "images");
   if (doc.image_bytes.size() < n) doc.image_bytes.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -211,7 +213,7 @@ void unpack_buffer_view_images(Document& doc) {
       continue;  // validate refused this at load; never read past the buffer
     const auto begin = doc.buffers[buffer].begin() + static_cast<std::ptrdiff_t>(offset);
     doc.image_bytes[i].assign(begin, begin + static_cast<std::ptrdiff_t>(length));
-    image["uri"] = percent_encode_path(image_file_name(image, i));
+    image["uri"] = percent_encode_path(image_file_name(image, i, stem));
     image.erase("bufferView");
   }
 }
@@ -249,7 +251,7 @@ Bytes glb_container(const std::string& json_text, const BufferLayout& bin) {
 Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOptions& options) {
   std::vector<OutputFile> files(1);
   try {
-    if (options.format == FileFormat::kGltf) unpack_buffer_view_images(doc);
+    if (options.format == FileFormat::kGltf) unpack_buffer_view_images(doc, options.bin_name);
     prune(doc);
     BufferLayout layout = layout_buffer_views(doc);
     if (options.format == FileFormat::kGlb) layout_images(doc, layout);

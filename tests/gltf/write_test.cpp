@@ -418,7 +418,7 @@ TEST(WriteDocument, GltfFormatWritesTheBinAndImagesAsSideFiles) {
   EXPECT_EQ(files[2].bytes, kPng);
   EXPECT_EQ(files[3].bytes, kJpeg);
   EXPECT_EQ(files[4].bytes, kPng);
-  EXPECT_EQ(files[5].relative_path, "image5.jpg");  // the GLB's bufferView image, named from its index
+  EXPECT_EQ(files[5].relative_path, "scene data-image5.jpg");  // the GLB's bufferView image: output and index
   EXPECT_EQ(files[5].bytes, kJpeg);
 
   const std::string text = bytes_text(files[0].bytes);
@@ -431,7 +431,7 @@ TEST(WriteDocument, GltfFormatWritesTheBinAndImagesAsSideFiles) {
   EXPECT_EQ(j["images"][2], (Json{{"uri", "my%20tex.png"}, {"mimeType", "image/png"}}));
   EXPECT_EQ(j["images"][3], b.json["images"][3]);  // a data URI stays embedded
   EXPECT_EQ(j["images"][4], b.json["images"][4]);
-  EXPECT_EQ(j["images"][5], (Json{{"mimeType", "image/jpeg"}, {"uri", "image5.jpg"}}));
+  EXPECT_EQ(j["images"][5], (Json{{"mimeType", "image/jpeg"}, {"uri", "scene%20data-image5.jpg"}}));
   EXPECT_EQ(j["bufferViews"].size(), 2u);  // the image's view went with it
 
   std::map<std::string, Bytes> side;

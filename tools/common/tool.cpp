@@ -4,6 +4,7 @@
 #include "libanim/core/limits.h"
 
 #include "libanim/gltf/draco_mesh.h"
+#include "tools/common/batch.h"
 #include "tools/common/output_target.h"
 #include "tools/common/printable.h"
 #include "tools/common/progress.h"
@@ -79,15 +80,45 @@ Result<Bytes> read_file(const fs::path& path) {
   return bytes;
 }
 
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// The output format the options ask for, before any input is read: --format, else the output's
+// extension (any case), else GLB for stdout, a device or a FIFO. A batch that keeps each input's
+// format decides when the input is read (write_output).
 Result<FileFormat> choose_format(const IoOptions& io) {
   if (io.format == FileFormat::kGltf && io.output == "-")
     return usage_error(
         "--format gltf writes a .bin file beside the output; use -o FILE, or --format embedded for stdout");
   if (io.format) return *io.format;
   if (io.output == "-") return FileFormat::kGlb;
-  const std::string ext = fs::path(io.output).extension().string();
+  const std::string ext = lower_extension(io.output);
   if (ext == ".gltf") return FileFormat::kGltf;
-  return FileFormat::kGlb;
+  if (ext == ".glb") return FileFormat::kGlb;
+  if (io.keep_input_format) return FileFormat::kGlb;  // replaced by the input's own format
+  if (auto target = resolve_output_target(io.output); target && target->kind == TargetKind::kStream)
+    return FileFormat::kGlb;
+  return usage_error("cannot tell the output format from the name '" + io.output +
+                     "': name it .glb or .gltf, or give --format glb|gltf|embedded");
+}
+
+// Whether two paths name one existing file (an input edited in place).
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return a != "-" && b != "-" && fs::equivalent(a, b, ec) && !ec;
+}
+
+// The format written: the options' choice, except that a .gltf output keeps an embedded input
+// embedded when it is that input edited in place, and a batch without --format keeps each input's.
+FileFormat output_format(const IoOptions& io, FileFormat chosen, const Document& doc) {
+  if (io.format) return chosen;
+  if (io.keep_input_format) return doc.source_format;
+  if (chosen == FileFormat::kGltf && doc.source_format == FileFormat::kEmbedded && same_file(io.input, io.output))
+    return FileFormat::kEmbedded;
+  return chosen;
 }
 
 Result<void> write_stdout(const Bytes& bytes) {
@@ -181,10 +212,28 @@ ProgressFn Context::progress(const std::string& label) const {
 }
 
 Result<Document> Context::read_input() const {
-  Result<Bytes> bytes = io_.input == "-" ? read_stream(stdin, "stdin") : read_file(io_.input);
+  const bool from_stdin = io_.input == "-";
+  if (from_stdin && ::isatty(STDIN_FILENO))
+    return usage_error("no input file given, and stdin is a terminal: name a .gltf or .glb file, or pipe one in");
+  Result<Bytes> bytes = from_stdin ? read_stream(stdin, "stdin") : read_file(io_.input);
   if (!bytes) return bytes.error();
-  const std::string folder = io_.input == "-" ? io_.base_dir : folder_of(io_.input);
-  return parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
+  if (from_stdin && bytes->empty()) return bad_input_error("no input on stdin (did the previous stage fail?)");
+  const std::string folder = from_stdin ? io_.base_dir : folder_of(io_.input);
+  auto doc = parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
+  const auto about_a_file_uri = [](const Error& e) {
+    const std::string tail = "/uri";
+    return e.pointer.size() > tail.size() &&
+           e.pointer.compare(e.pointer.size() - tail.size(), tail.size(), tail) == 0 &&
+           (e.message.rfind("cannot read", 0) == 0 || e.message.rfind("uri ", 0) == 0);
+  };
+  if (!doc && from_stdin && io_.base_dir.empty() && about_a_file_uri(doc.error())) {
+    Error error = doc.error();
+    error.message +=
+        " (a .gltf on stdin reads its relative uris from the working folder: give --base-dir DIR, the "
+        "folder it came from)";
+    return error;
+  }
+  return doc;
 }
 
 Result<Document> Context::read_other(const std::string& path) const {
@@ -201,12 +250,12 @@ Result<void> Context::write_output(Document&& doc) const {
     return usage_error("refusing to write binary glTF to a terminal: use -o FILE or a pipe");
   if (io_.no_draco) ANIM_TRY(decompress_draco_meshes(doc));
   WriteOptions options;
-  options.format = *format;
+  options.format = output_format(io_, *format, doc);
   if (io_.output != "-") options.bin_name = fs::path(io_.output).stem().string() + ".bin";
   auto files = write_document(std::move(doc), options);
   if (!files) return files.error();
   if (io_.output == "-") return write_stdout((*files)[0].bytes);
-  if (*format != FileFormat::kGltf) return write_output_file(io_.output, (*files)[0].bytes);
+  if (options.format != FileFormat::kGltf) return write_output_file(io_.output, (*files)[0].bytes);
   std::vector<SideFile> side_files;
   const Bytes* main_bytes = nullptr;
   for (const OutputFile& file : *files) {
@@ -333,18 +382,97 @@ Result<void> check_io_options(const IoOptions& io, Output output) {
 
 }  // namespace
 
+namespace {
+
+// Runs `body` (returning an exit code); whatever escapes it (bad_alloc, a third-party exception
+// nobody caught) is a bug: one "internal error" line, exit 5, never a crash.
+template <typename Body>
+int without_escapes(const ToolInfo& info, const Context& context, Body&& body) {
+  const auto escaped = [&](const std::string& what) {
+    print_error(info, context.input_name(), internal_error("internal error: " + what));
+    return static_cast<int>(ErrorCode::kInternal);
+  };
+  try {
+    return body();
+  } catch (const std::bad_alloc& e) {
+    return escaped(std::string(e.what()) + " (out of memory)");
+  } catch (const std::exception& e) {
+    return escaped(e.what());
+  } catch (...) {
+    return escaped("an exception of unknown type");
+  }
+}
+
+// One input's run, with `io` naming its input and output: every error printed as one line, the exit
+// code returned.
+int run_once(const ToolInfo& info, Context& context, const IoOptions& io, Output output,
+             const std::function<Result<void>(Context&)>& run) {
+  return without_escapes(info, context, [&] {
+    Result<void> result = check_io_options(io, output);
+    if (result) result = run(context);
+    if (!result) print_error(info, context.input_name(), result.error());
+    return result ? 0 : static_cast<int>(result.error().code);
+  });
+}
+
+bool is_folder(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec);
+}
+
+// The runs the command line asks for: none listed (one run, io.input and io.output set) or a batch,
+// one item per input with its output DIR/<input's name> (the extension of --format when given; a
+// text report's .json, or .txt with --text).
+Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Output output) {
+  if (io.inputs.empty()) io.inputs.push_back("-");
+  const bool to_folder = io.output != "-" && (io.output.back() == '/' || is_folder(io.output));
+  if (!to_folder) {
+    if (io.inputs.size() == 1) {
+      io.input = io.inputs[0];
+      return std::vector<BatchItem>{};
+    }
+    if (output == Output::kText && io.output == "-") {  // several reports, one after the other
+      std::vector<BatchItem> items;
+      for (const std::string& input : io.inputs) items.push_back({input, "-"});
+      return items;
+    }
+    return usage_error(std::to_string(io.inputs.size()) +
+                       " inputs need -o DIR/ (a folder for their outputs), not -o '" + io.output + "'");
+  }
+  if (!is_folder(io.output))
+    return usage_error("the output folder '" + io.output + "' does not exist (outputs never create folders)");
+  const CLI::Option* text = app.get_option_no_throw("--text");
+  const bool text_report = text != nullptr && text->count() > 0;
+  std::vector<BatchItem> items;
+  std::map<std::string, std::string> written_by;
+  for (const std::string& input : io.inputs) {
+    if (input == "-") return usage_error("stdin (-) cannot be an input of -o DIR/: name the files");
+    const fs::path path(input);
+    std::string name = path.filename().string();
+    if (output == Output::kText) name += text_report ? ".txt" : ".json";
+    if (output == Output::kGltf && io.format)
+      name = path.stem().string() + (*io.format == FileFormat::kGlb ? ".glb" : ".gltf");
+    const std::string out = (fs::path(io.output) / name).string();
+    if (auto [it, added] = written_by.emplace(out, input); !added)
+      return usage_error("the inputs '" + it->second + "' and '" + input + "' would both write '" + out + "'");
+    items.push_back({input, out});
+  }
+  io.keep_input_format = output == Output::kGltf && !io.format;
+  if (items.size() > 1) return items;
+  io.input = items[0].input;
+  io.output = items[0].output;
+  return std::vector<BatchItem>{};
+}
+
+}  // namespace
+
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output) {
   std::setlocale(LC_ALL, "C");
   std::signal(SIGPIPE, SIG_IGN);  // EPIPE is handled as an error value instead
   IoOptions io;
   Context context(info, io);
-  // Whatever escapes (bad_alloc, a third-party exception nobody caught) is a bug: one line, exit 5.
-  const auto escaped = [&](const std::string& what) {
-    print_error(info, context.input_name(), internal_error("internal error: " + what));
-    return static_cast<int>(ErrorCode::kInternal);
-  };
-  try {
+  return without_escapes(info, context, [&]() -> int {
     CLI::App app(std::string(info.summary) + "\n\n" + info.description, info.name);
     // add_choice's checks refer to this App's variables: never let them outlive it.
     const std::unique_ptr<const CLI::App, void (*)(const CLI::App*)> forget_checks(
@@ -353,7 +481,13 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
     app.get_formatter()->column_width(30);
     app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
     app.set_version_flag("--version", std::string(info.name) + " (anim-tools) " + ANIM_VERSION);
-    app.add_option("input", io.input, "input .gltf or .glb file; - reads stdin")->capture_default_str();
+    app.add_option("input", io.inputs,
+                   "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, each "
+                   "written to DIR/<its name>")
+        ->type_name("IN...");
+    app.add_option("-j,--jobs", io.jobs, "a batch runs this many inputs at once (default: every core)")
+        ->default_str("all");
+    app.add_flag("--fail-fast", io.fail_fast, "a batch starts no further input once one has failed");
     app.add_option("-o,--output", io.output,
                    "output file; - writes stdout. A regular file is replaced atomically and keeps its mode "
                    "(through a symlink, the link's target); a device or FIFO is written straight through")
@@ -362,7 +496,8 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       add_choice(app, "--format", io.format,
                  {{"glb", FileFormat::kGlb}, {"gltf", FileFormat::kGltf}, {"embedded", FileFormat::kEmbedded}},
                  "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
-                 "default: from the output's extension (.gltf -> gltf), glb for stdout");
+                 "default: from the output's extension (.glb or .gltf, any case; an embedded input edited in place "
+                 "stays embedded), glb for stdout, a batch keeps each input's own");
       app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
     }
     app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");
@@ -392,23 +527,22 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       print_error(info, context.input_name(), checked.error());
       return static_cast<int>(checked.error().code);
     }
-    if (auto checked = check_io_options(io, output); !checked) {
-      print_error(info, context.input_name(), checked.error());
-      return static_cast<int>(checked.error().code);
+    auto batch = plan_batch(io, app, output);
+    if (!batch) {
+      print_error(info, context.input_name(), batch.error());
+      return static_cast<int>(batch.error().code);
     }
-    Result<void> result = run(context);
-    if (!result) {
-      print_error(info, context.input_name(), result.error());
-      return static_cast<int>(result.error().code);
-    }
-    return 0;
-  } catch (const std::bad_alloc& e) {
-    return escaped(std::string(e.what()) + " (out of memory)");
-  } catch (const std::exception& e) {
-    return escaped(e.what());
-  } catch (...) {
-    return escaped("an exception of unknown type");
-  }
+    if (batch->empty()) return run_once(info, context, io, output, run);
+    BatchOptions options;
+    options.jobs = std::min<unsigned>(io.jobs == 0 ? available_cores() : io.jobs, batch->size());
+    options.fail_fast = io.fail_fast;
+    if (!context.quiet_ && stderr_is_terminal()) options.progress_prefix = std::string(info.name) + ": inputs";
+    return run_batch(*batch, options, info.name, [&](const BatchItem& item) {
+      io.input = item.input;
+      io.output = item.output;
+      return run_once(info, context, io, output, run);
+    });
+  });
 }
 
 }  // namespace anim::tools

@@ -37,8 +37,14 @@ std::string flags_for_fields(const std::string& message,
                              const std::vector<std::pair<std::string, std::string>>& field_flags);
 
 struct IoOptions {
-  std::string input = "-";
-  std::string output = "-";
+  std::string input = "-";   // the input this run reads (one of `inputs`)
+  std::string output = "-";  // where this run writes (for a batch: DIR/<input's name>)
+  // The inputs as given: several with -o DIR/ make a batch (tools/common/batch.h).
+  std::vector<std::string> inputs;
+  unsigned jobs = 0;       // --jobs N: processes for a batch; 0: every core this process may use
+  bool fail_fast = false;  // --fail-fast: a batch starts no input after one failed
+  // A batch run without --format writes each input's own format (GLB, .gltf + .bin, embedded).
+  bool keep_input_format = false;
   std::optional<FileFormat>
       format;            // --format glb | gltf | embedded; unset: from the output's extension, GLB on stdout
   std::string base_dir;  // where relative URIs of stdin input resolve
