@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       "                   steps from one target to the next (all zeros at a frame equal to the\n"
       "                   first), for viewers without skinning; --no-normals writes positions only.\n"
       "                   Refused with the estimate past --max-size (default 256MB), 2^22 frames or\n"
-      "                   2^31 vertex updates. Progress is shown when stderr is a terminal\n"
+      "                   2^31 vertex updates. Progress is shown when stderr is a terminal.\n"
       "  --method dqs     dual-quaternion skinning: keeps volume at twisting joints (joint scale is\n"
       "                   blended linearly and applied first)\n"
       "  --draco          compress the baked meshes (KHR_draco_mesh_compression); a Draco input\n"
@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
         app.add_flag("--no-normals", options.no_normals, "--frames: morph targets of positions only");
         app.add_option("--max-size", max_size,
                        "--frames: most bytes to write, with an optional kB, MB or GB suffix, at most 1 GiB")
+            ->type_name("SIZE")
             ->capture_default_str();
         tools::add_choice(app, "--method", options.method,
                           {{"lbs", SkinMethod::kLinear}, {"dqs", SkinMethod::kDualQuaternion}},
