@@ -16,6 +16,7 @@
 #include "libanim/ops/mirror.h"
 #include "libanim/ops/mix.h"
 #include "libanim/ops/offset.h"
+#include "libanim/ops/prune.h"
 #include "libanim/ops/retime.h"
 
 namespace anim::fuzz {
@@ -223,6 +224,15 @@ bool run_op(Document& doc, Params& p) {
   if (o.mode == BakeMode::kInstant && p.byte() > 224) o.draco = DracoEncodeOptions{};
   o.threads = 1;  // deterministic and cheap: the fuzzer runs one input at a time
   return bake_skin(doc, o).has_value();
+#elif defined(ANIM_FUZZ_OP_prune)
+  PruneOptions o;
+  if (p.flag()) o.keep_anim.push_back(p.flag() ? "*" : pick_animation(doc, p));
+  if (p.flag()) o.drop_anim.push_back(p.flag() ? "1" : "*[LR]*");
+  if (p.flag()) o.rename_anim.push_back({p.flag() ? "0" : pick_animation(doc, p), "renamed"});
+  if (p.flag()) o.rename_node.push_back({node_ref(doc, pick_joint(doc, p)), "renamed_node"});
+  o.drop_skins = p.flag();
+  o.drop_unused = p.flag();
+  return prune(doc, o).has_value();
 #elif defined(ANIM_FUZZ_OP_info)
   (void)p;
   auto summary = summarize(doc);

@@ -18,7 +18,7 @@ foreach(dir ${TEST_MODULES})
     if(module STREQUAL "samples")
       add_dependencies(${module}_tests make-sample-rig)
     elseif(module STREQUAL "cli")
-      add_dependencies(${module}_tests ${ANIM_TOOLS})
+      add_dependencies(${module}_tests ${ANIM_TOOLS} make-sample-rig)
     elseif(module STREQUAL "tools_common")
       # Units of tools/common (the command-line contract) are tested against that library itself.
       target_link_libraries(${module}_tests PRIVATE anim_tools_common)

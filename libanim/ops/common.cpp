@@ -122,9 +122,9 @@ Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const Animati
 }
 
 Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s) {
-  if (at_s && animation.empty()) return usage_error("--at needs --anim (the rest pose has no time)");
-  if (at_s && (!std::isfinite(*at_s) || *at_s < 0)) return usage_error("--at must be a time >= 0 s");
-  if (at_s) ANIM_TRY(check_float_time(*at_s, "--at " + format_quantity(*at_s) + " s", ErrorCode::kUsage));
+  if (at_s && animation.empty()) return usage_error("`at_s` needs --anim (the rest pose has no time)");
+  if (at_s && (!std::isfinite(*at_s) || *at_s < 0)) return usage_error("`at_s` must be a time >= 0 s");
+  if (at_s) ANIM_TRY(check_float_time(*at_s, "`at_s` " + format_quantity(*at_s) + " s", ErrorCode::kUsage));
   StartPose start;
   auto tree = read_node_tree(doc);
   if (!tree) return tree.error();

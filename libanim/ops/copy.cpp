@@ -16,7 +16,7 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
                                              : "--to and --name cannot be combined");
   if (options.joints.empty()) return make_error(ErrorCode::kUsage, "--joints needs at least one pattern");
   CopyReport report;
-  auto source = read_source_clip(doc, options.from, "--from", report.warnings);
+  auto source = read_source_clip(doc, options.from, "--anim", report.warnings);
   if (!source) return source.error();
   const Document& source_doc = options.from.document ? *options.from.document : doc;
   auto wanted = match_joints(source_doc, options.joints, "--joints");

@@ -80,7 +80,7 @@ Result<void> check_options(const IkSolveOptions& o) {
   if (!std::isfinite(o.fps) || o.fps <= 0) return usage_error("--fps must be > 0");
   const bool moving = o.target_track || !o.target_node.empty();
   if (moving && o.at_s)
-    return usage_error("--at does not apply to a moving target: each frame takes the pose of --anim at its own time");
+    return usage_error("`at_s` does not apply to a moving target: each frame takes the pose of --anim at its own time");
   if (!o.target_node.empty() && o.animation.empty())
     return usage_error("--target-node needs --anim, the animation that moves the node");
   return {};

@@ -34,10 +34,12 @@ const std::vector<ToolRun> kToolRuns = {
     {"fk-rotate", "--joint Arm --angle 30"},
     {"ik-solve", "--effector Arm --target 0,0.7,0.7"},
     {"bake-skin", "--anim 0 --time 0.2", true},
+    {"anim-prune", "--drop-unused"},
 };
 // Every program of the project: the parts of the contract that need no input hold for all of them.
-const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime", "anim-offset", "anim-mix", "track-concat",
-                                             "track-mirror", "track-copy",  "fk-rotate",   "ik-solve", "bake-skin"};
+const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
+                                             "track-concat", "track-mirror", "track-copy",  "fk-rotate",
+                                             "ik-solve",     "bake-skin",    "anim-prune"};
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;
@@ -65,13 +67,23 @@ TEST(Contract, UnknownOptionIsUsageError) {
   for (const auto& tool : kEveryTool) {
     const RunResult r = run(tool + " --no-such-option x.glb", dir.path());
     EXPECT_EQ(r.exit_code, 2) << tool;
-    // Tools with required options may name the missing one first; either way one usage line.
-    const bool has_required = tool == "fk-rotate" || tool == "ik-solve";
-    EXPECT_TRUE(is_error_line(
-        r.err, tool,
-        has_required ? std::vector<std::string>{"required"} : std::vector<std::string>{"--no-such-option"}));
+    // Tools with required options name the unknown one all the same.
+    EXPECT_TRUE(is_error_line(r.err, tool, {"unknown option --no-such-option", "(see " + tool + " --help)"}));
     EXPECT_TRUE(r.out.empty());
   }
+}
+
+TEST(Contract, AMistypedOptionSuggestsTheNearestOne) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const RunResult r = run("anim-retime --scael 2 in.gltf -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "anim-retime: error: unknown option --scael (did you mean --scale?)\n");
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+  const RunResult required = run("fk-rotate --joit Arm --angle 30 in.gltf -o out.glb", dir.path());
+  EXPECT_EQ(required.exit_code, 2);
+  EXPECT_EQ(required.err, "fk-rotate: error: unknown option --joit (did you mean --joint?)\n");
+  EXPECT_EQ(run("anim-retime --scale 2 in.gltf -o out.glb", dir.path()).exit_code, 0);
 }
 
 struct BadValue {
@@ -177,7 +189,10 @@ TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
       // The same through stdin: the error names <stdin>.
       const RunResult piped = run(tool + " " + t.args + " -q", dir.path(), c.bytes);
       EXPECT_EQ(piped.exit_code, c.exit_code) << tool << " " << c.name;
-      EXPECT_TRUE(is_error_line(piped.err, tool, {"<stdin>: ", c.mentions})) << tool << " " << c.name;
+      // An empty stdin is what a failed earlier stage leaves: it says so.
+      const std::string piped_mentions =
+          c.name == std::string("empty") ? "no input on stdin (did the previous stage fail?)" : c.mentions;
+      EXPECT_TRUE(is_error_line(piped.err, tool, {"<stdin>: ", piped_mentions})) << tool << " " << c.name;
       EXPECT_TRUE(piped.out.empty());
     }
   }
@@ -265,8 +280,8 @@ TEST(Contract, PipeGivesTheSameResultAsFiles) {
   const RunResult piped = run("cat " + in + " | anim-retime --scale 2 | anim-offset --by 0.5 | anim-info", dir.path());
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   ASSERT_EQ(run("anim-retime --scale 2 " + in + " -o a.glb", dir.path()).exit_code, 0);
-  ASSERT_EQ(run("anim-offset --by 0.5 a.glb -o b.gltf", dir.path()).exit_code, 0);
-  const RunResult files = run("anim-info b.gltf", dir.path());
+  ASSERT_EQ(run("anim-offset --by 0.5 a.glb -o b.glb", dir.path()).exit_code, 0);
+  const RunResult files = run("anim-info b.glb", dir.path());
   ASSERT_EQ(files.exit_code, 0) << files.err;
   EXPECT_EQ(piped.out, files.out);
   const auto summary = nlohmann::json::parse(piped.out);

@@ -240,7 +240,7 @@ TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
       {"fk-rotate --joint Head --angle 10 --axis 0,0,0" + in, 2, "--axis"},
       {"fk-rotate --joint Head --angle 10 --space scene" + in, 2, "--space"},
       {"fk-rotate --joint Head --angle 10 --speed 0" + in, 2, "--speed"},
-      {"fk-rotate --joint Head --angle 10 --at 1" + in, 2, "--at needs --anim"},
+      {"fk-rotate --joint Head --angle 10 --at 1" + in, 2, "--time needs --anim"},
       {"fk-rotate --joint Head --angle 10 --anim Run" + in, 2, "/animations: no animation 'Run'"},
   };
   for (const Case& c : cases) {

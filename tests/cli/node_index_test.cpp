@@ -49,7 +49,8 @@ TEST(NodeIndex, EveryJointOptionTakesAnIndexOnAModelWithoutNames) {
 
   const RunResult fk = run("fk-rotate -v --joint 7 --angle 30 unnamed.gltf -o fk.glb", dir.path());
   ASSERT_EQ(fk.exit_code, 0) << fk.err;
-  EXPECT_NE(fk.err.find("fk-rotate: animation #2: node 7 turns 30 deg"), std::string::npos) << fk.err;
+  EXPECT_NE(fk.err.find("fk-rotate: added 'FK node 7' (#2) from the rest pose: node 7 turns 30 deg"), std::string::npos)
+      << fk.err;
   EXPECT_EQ(last_animation_nodes(dir / "fk.glb"), std::vector<int>{7});
 
   const RunResult copy =

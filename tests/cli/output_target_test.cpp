@@ -212,11 +212,12 @@ TEST(OutputTarget, MissingOutputFolderIsAnIoErrorForEveryFormat) {
   EXPECT_TRUE(is_error_line(text.err, "anim-info", {"does not exist"}));
   EXPECT_FALSE(fs::exists(dir / "missing"));
 
+  // An existing folder is where the output goes, under the input's name (as with cp).
   fs::create_directory(dir / "folder");
   const RunResult folder = run("anim-retime -q in.gltf -o folder", dir.path());
-  EXPECT_EQ(folder.exit_code, 3);
-  EXPECT_TRUE(is_error_line(folder.err, "anim-retime", {"cannot write 'folder': it is a folder"}));
+  EXPECT_EQ(folder.exit_code, 0) << folder.err;
   EXPECT_TRUE(fs::is_directory(dir / "folder"));
+  EXPECT_TRUE(fs::exists(dir / "folder/in.gltf"));
 }
 
 // An input with an image in a subfolder, for the side-file cases.

@@ -124,11 +124,13 @@ TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
         {"bake", "bake-skin"},
         {"bake-t", "bake-skin --anim 0 --time 0.4 --method dqs"},
         {"bake-frames", "bake-skin --anim 0 --frames --fps 10"},
+        {"prune", "anim-prune --drop-skins --drop-unused"},
+        {"prune-rename", "anim-prune --keep-anim 0 --rename-anim 0=first"},
     };
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
   for (const char* tool :
-       {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix", "bake-skin"})
+       {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix", "bake-skin", "anim-prune"})
     EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
   expect_valid(dir, outputs.files);
 }

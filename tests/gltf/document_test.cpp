@@ -53,7 +53,7 @@ TEST(ParseDocument, ReadsAGlbWithItsBinChunk) {
 TEST(ParseDocument, ReadsAGltfWithAnEmbeddedBuffer) {
   const GltfBuilder b = animated_node();
   ANIM_ASSERT_PARSES(doc, b.embedded(), no_files());
-  EXPECT_EQ(doc.source_format, FileFormat::kGltf);
+  EXPECT_EQ(doc.source_format, FileFormat::kEmbedded);
   ASSERT_EQ(doc.buffers.size(), 1u);
   EXPECT_EQ(doc.buffers[0], b.bin);
   EXPECT_EQ(*read_accessor_floats(doc, 1), test::kMoveValues);

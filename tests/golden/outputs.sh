@@ -55,6 +55,8 @@ find "$assets" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r in; 
     run bake bake-skin
     run bake-t bake-skin --anim 0 --time 0.4 --method dqs
     run bake-frames bake-skin --anim 0 --frames --fps 10
+    run prune anim-prune --drop-skins --drop-unused
+    run prune-rename anim-prune --keep-anim 0 --rename-anim 0=first
   done
 done
 echo "$(wc -l <"$manifest") runs: $manifest"

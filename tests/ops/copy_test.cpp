@@ -150,7 +150,7 @@ TEST(CopyTracks, Rejections) {
   o.from.animation = "Nope";
   cases.push_back({o, ErrorCode::kUsage, "Nope", "/animations"});
   o.from.animation = "";
-  cases.push_back({o, ErrorCode::kUsage, "--from", "/animations"});
+  cases.push_back({o, ErrorCode::kUsage, "--anim", "/animations"});
   o.from = {"", &fox, "'Fox.glb'"};
   cases.push_back({o, ErrorCode::kUsage, "'Fox.glb'", ""});
   o.from = {"Walk", &fox, "'Fox.glb'"};

@@ -363,7 +363,7 @@ TEST(FkRotate, AbsurdAnglesAreRefusedWithTheEstimateAndHugeOnesNeedNoCast) {
   o.duration_s.reset();
   o.animation = "Walk";
   o.at_s = 1e39;
-  refused(o, "--at 1e39 s");
+  refused(o, "`at_s` 1e39 s");
   // ... but with --keys and --duration it is a finite (if meaningless) turn, reduced before any cast.
   o = {};
   o.joint = "Head";

@@ -253,7 +253,7 @@ TEST(IkSolve, Rejections) {
   o.target_track = TargetTrack{{0}, {{0, 1, 0}}};
   o.at_s = 1;
   o.animation = "Walk";
-  fails(o, ErrorCode::kUsage, "", "--at");
+  fails(o, ErrorCode::kUsage, "", "`at_s`");
   o = ok;
   o.target.reset();
   o.target_node = "Hand_R";

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
       "JPEG) width and height; texture count; extensionsUsed/Required; byte sizes of the JSON\n"
       "(re-serialised without whitespace), each buffer and all images.\n"
       "Times are in seconds. The schema is in libanim/ops/info.h; keys are only ever added.",
-      "anim-retime --scale 2 in.glb | anim-info --text"};
+      "anim-retime --scale 2 walker.glb | anim-info --text"};
   bool text = false;
   return tools::run_tool(
       argc, argv, info,

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
       "  --draco          compress the baked meshes (KHR_draco_mesh_compression); a Draco input\n"
       "                   decodes either way\n"
       "Everything else (other meshes, materials, textures, the animations) passes through.",
-      "bake-skin CesiumMan.glb --anim 0 --time 0.5 | anim-info",
+      "bake-skin walker.glb --anim Walk --time 0.5 | anim-info",
       {{"animation", "--anim"},
        {"time_s", "--time"},
        {"from_s", "--from"},

@@ -8,6 +8,7 @@
 #include "tools/common/output_target.h"
 #include "tools/common/printable.h"
 #include "tools/common/progress.h"
+#include "tools/common/suggest.h"
 #include "tools/common/uri_reader.h"
 
 #include <algorithm>
@@ -520,7 +521,15 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       std::printf("%s (anim-tools) %s\n", info.name, ANIM_VERSION);
       return 0;
     } catch (const CLI::ParseError& e) {
-      print_line(std::string(info.name) + ": error: " + e.what() + " (see " + info.name + " --help)");
+      // A mistyped option is named with the nearest real one. CLI11 checks required options before
+      // extras, so `--joit X` would otherwise read "--joint is required".
+      std::optional<std::string> unknown;
+      if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ||
+          dynamic_cast<const CLI::RequiredError*>(&e) != nullptr)
+        unknown = unknown_option_message(app, app.remaining());
+      const bool suggested = unknown && unknown->find("(did you mean") != std::string::npos;
+      print_line(std::string(info.name) + ": error: " + (unknown ? *unknown : std::string(e.what())) +
+                 (suggested ? "" : std::string(" (see ") + info.name + " --help)"));
       return static_cast<int>(ErrorCode::kUsage);
     }
     if (auto checked = check_choices(app); !checked) {
