@@ -470,6 +470,7 @@ Result<void> solve_frames(const Run& run, int bones, const NodeChain& nc, const 
     a.target = target;
     previous = chain_rotations(frame.chain);
     a.record(t, frame.chain);
+    if (run.options->progress) run.options->progress(f + 1, run.frame_times.size());
   }
   a.duration_s = a.times.back() - a.times.front();
   return {};

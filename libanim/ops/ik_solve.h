@@ -8,6 +8,7 @@
 
 #include <glm/glm.hpp>
 
+#include "libanim/core/progress.h"
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/play_info.h"
@@ -53,6 +54,7 @@ struct IkSolveOptions {
   double fps = 30;   // > 0: frames of a moving-target bake (at most kMaxKeysPerTrack)
   std::string name;  // empty: "IK <effector>"
   PlayInfo play;
+  ProgressFn progress;  // frames solved of a moving target (once per chain length tried)
 };
 
 // Fraction of the model's size (the diagonal of the box around every node's origin in the start pose)

@@ -101,5 +101,21 @@ TEST(Terminal, ABatchShowsProgressOnlyOnATerminal) {
   EXPECT_NE(tty.out.find('\r'), std::string::npos);
 }
 
+TEST(Terminal, AMovingTargetSolveShowsProgressOnlyOnATerminal) {
+  TempDir dir;
+  const std::string solve =
+      "ik-solve --effector Hand_R --target-node Hand_L --anim Walk " ANIM_SOURCE_DIR "/samples/walker.gltf -o ik.glb";
+  const RunResult piped = run(solve, dir.path());
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.err.find('\r'), std::string::npos);
+  const std::string bytes = read_file_text(dir / "ik.glb");
+  const RunResult tty = run("script -qec \"" + solve + "\" /dev/null", dir.path());
+  ASSERT_EQ(tty.exit_code, 0) << tty.out;
+  EXPECT_NE(tty.out.find("ik-solve: solving frames 31/31 (100%)"), std::string::npos) << tty.out;
+  EXPECT_EQ(read_file_text(dir / "ik.glb"), bytes);  // the same output either way
+  const RunResult quiet = run("script -qec \"" + solve + " -q\" /dev/null", dir.path());
+  EXPECT_EQ(quiet.out.find("solving frames"), std::string::npos) << quiet.out;
+}
+
 }  // namespace
 }  // namespace anim::test

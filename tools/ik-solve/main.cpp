@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
         ANIM_TRY_ASSIGN(options.max_iterations, tools::parse_count_or_auto(max_iter, "--max-iter"));
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         ANIM_TRY_ASSIGN(options.limits_text, tools::read_optional_text_file(limits));
+        options.progress = ctx.progress("solving frames");
         options.limits_file = limits;
         if (!target_track.empty()) {
           ANIM_TRY_ASSIGN(const Bytes bytes, tools::read_option_file(target_track));
