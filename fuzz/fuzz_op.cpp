@@ -220,6 +220,9 @@ bool run_op(Document& doc, Params& p) {
   if (!o.animation.empty() && p.flag()) o.time_s = p.number(0.5);
   o.mode = !o.animation.empty() && p.flag() ? BakeMode::kFrames : BakeMode::kInstant;
   o.fps = p.number(10.0);
+  if (o.mode == BakeMode::kFrames && p.flag()) o.from_s = p.number(0.25);
+  if (o.mode == BakeMode::kFrames && p.flag()) o.to_s = p.number(1.0);
+  if (o.mode == BakeMode::kFrames) o.no_normals = p.flag();
   o.method = p.flag() ? SkinMethod::kDualQuaternion : SkinMethod::kLinear;
   if (o.mode == BakeMode::kInstant && p.byte() > 224) o.draco = DracoEncodeOptions{};
   o.threads = 1;  // deterministic and cheap: the fuzzer runs one input at a time
