@@ -270,7 +270,7 @@ TEST(BakeSkinCli, FramesSpanPositionsOnlyAndTargetNamesValidate) {
   // 11 frames from 0.5 s to 1.5 s: the first is the mesh, each of the 10 others a target.
   EXPECT_NE(r.err.find("bake-skin: node 2: mesh 0 baked, 3273 vertices, 10 morph targets\n"), std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("bake-skin: 11 frames\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bake-skin: baked #0 into morph targets: 11 frames at 10 fps\n"), std::string::npos) << r.err;
   const Document out = load_asset(dir / "span.gltf");
   const Json& mesh = out.json["meshes"][0];
   const Json& prim = mesh["primitives"][0];

@@ -7,8 +7,11 @@
 
 #include "libanim/core/limits.h"
 
+#include "libanim/core/format.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/track/frame_grid.h"
 #include "tools/common/tool.h"
+#include "tools/common/vocabulary.h"
 
 namespace {
 
@@ -114,15 +117,24 @@ int main(int argc, char** argv) {
         if (draco) options.draco = draco_options;
         ANIM_TRY_ASSIGN(options.max_size_bytes, parse_byte_size(max_size));
         options.progress = ctx.progress("baking frames");
+        std::string source = "the rest pose";  // for -v, named before the bake edits the document
         return ctx.transform(
-            [&](Document& doc) { return bake_skin(doc, options); },
+            [&](Document& doc) {
+              if (!options.animation.empty()) source = tools::animation_named(doc, options.animation);
+              return bake_skin(doc, options);
+            },
             [&](const BakeSkinReport& report) {
+              if (options.mode == BakeMode::kFrames)
+                ctx.info("baked " + source + " into morph targets: " + std::to_string(report.frame_count) +
+                         " frames at " + format_quantity(options.fps) + " fps");
+              else
+                ctx.info("baked " + source +
+                         (options.animation.empty() ? std::string() : " at " + format_seconds(report.time_s)));
               for (const auto& b : report.baked)
                 ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) + " baked, " +
                          std::to_string(b.vertices) + " vertices" +
                          (options.mode == BakeMode::kFrames ? ", " + std::to_string(b.targets) + " morph targets"
                                                             : std::string()));
-              if (options.mode == BakeMode::kFrames) ctx.info(std::to_string(report.frame_count) + " frames");
             });
       });
 }
