@@ -10,6 +10,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/gltf/uri.h"
 
 namespace anim {
 namespace {
@@ -200,9 +201,8 @@ std::optional<ImageSize> image_size(std::span<const std::uint8_t> bytes) {
 }
 
 std::string sniff_image_mime(std::span<const std::uint8_t> bytes) {
-  if (is_png(bytes)) return "image/png";
-  if (is_jpeg(bytes)) return "image/jpeg";
-  return "";
+  const std::string mime = image_mime(bytes, "");  // the writer's sniffer: PNG, JPEG, WebP, KTX2
+  return mime == "application/octet-stream" ? "" : mime;
 }
 
 Result<Json> summarize(const Document& doc) {

@@ -49,7 +49,7 @@ struct ImageSize {
 // are untrusted: every read is bounds-checked, and nullopt means "not a PNG/JPEG, or too short").
 std::optional<ImageSize> image_size(std::span<const std::uint8_t> bytes);
 
-// "image/png" or "image/jpeg" from the magic bytes; "" otherwise.
+// The image type told by the magic bytes (PNG, JPEG, WebP, KTX2: gltf/uri.h image_mime); "" otherwise.
 std::string sniff_image_mime(std::span<const std::uint8_t> bytes);
 
 }  // namespace anim

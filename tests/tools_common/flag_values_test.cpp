@@ -117,5 +117,15 @@ TEST(ParseCountOrAuto, WholeNumbersFromOne) {
               std::string("--chain must be a whole number >= 1 or auto, not '") + bad + "'");
 }
 
+TEST(FlagValues, RenameSplitsAtTheFirstEquals) {
+  const auto r = parse_rename("Walk=Walk=Fast", "--rename-anim");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->first, "Walk");
+  EXPECT_EQ(r->second, "Walk=Fast");
+  for (const char* bad : {"Walk", "=Fast", "Walk="})
+    EXPECT_EQ(usage_message(parse_rename(bad, "--rename-node")),
+              std::string("--rename-node takes OLD=NEW, not '") + bad + "'");
+}
+
 }  // namespace
 }  // namespace anim::tools

@@ -40,10 +40,8 @@ int main(int argc, char** argv) {
         const auto split = [](const std::vector<std::string>& texts, const char* flag,
                               std::vector<NameChange>& out) -> Result<void> {
           for (const std::string& text : texts) {
-            const auto eq = text.find('=');
-            if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-              return usage_error(std::string(flag) + " takes OLD=NEW, not '" + text + "'");
-            out.push_back({text.substr(0, eq), text.substr(eq + 1)});
+            ANIM_TRY_ASSIGN(const auto rename, tools::parse_rename(text, flag));
+            out.push_back({rename.first, rename.second});
           }
           return {};
         };

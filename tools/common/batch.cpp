@@ -151,7 +151,7 @@ int run_batch(const std::vector<BatchItem>& items, const BatchOptions& options, 
     replay();
     progress.update(done, items.size());
   }
-  // Items never started (fail_fast): nothing to replay past the first gap.
+  // Only when waitpid failed with children still listed: what did finish, after the gap they leave.
   for (auto& [index, f] : finished) {
     copy_out(STDOUT_FILENO, f.out);
     copy_out(STDERR_FILENO, f.err);

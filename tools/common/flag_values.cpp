@@ -102,6 +102,13 @@ Result<PairRule> parse_pair_rule(const std::string& text) {
   return rule;
 }
 
+Result<std::pair<std::string, std::string>> parse_rename(const std::string& text, const std::string& option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    return usage_error(option + " takes OLD=NEW, not '" + text + "'");
+  return std::make_pair(text.substr(0, eq), text.substr(eq + 1));
+}
+
 Result<int> parse_count_or_auto(const std::string& text, const std::string& option) {
   if (text == "auto") return 0;
   auto n = parse_number(text, option);

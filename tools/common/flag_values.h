@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -51,6 +52,10 @@ FileAnimation parse_file_animation(const std::string& text);
 // "LEFT=RIGHT" (for example 'L_*=R_*'): refused when there is no '=', a side is empty, the sides
 // differ in their number of '*', or the sides are equal. Errors name --pair.
 Result<PairRule> parse_pair_rule(const std::string& text);
+
+// "OLD=NEW" (--rename-anim, --rename-node): split at the first '='; refused when there is none or a
+// side is empty. Errors name `option`.
+Result<std::pair<std::string, std::string>> parse_rename(const std::string& text, const std::string& option);
 
 // "N" (a whole number >= 1) or "auto" (0).
 Result<int> parse_count_or_auto(const std::string& text, const std::string& option);
