@@ -19,3 +19,9 @@ endif()
 add_executable(make-large-skinned ${CMAKE_CURRENT_SOURCE_DIR}/make_large_skinned.cpp)
 target_link_libraries(make-large-skinned PRIVATE anim)
 set_target_properties(make-large-skinned PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# anim-error: world-space error of one file's animations against another's (bench/compress_peers.sh).
+add_executable(anim-error ${CMAKE_CURRENT_SOURCE_DIR}/anim_error.cpp)
+target_link_libraries(anim-error PRIVATE anim_tools_common)
+target_include_directories(anim-error PRIVATE ${CMAKE_SOURCE_DIR})
+set_target_properties(anim-error PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
