@@ -1,8 +1,8 @@
 // anim-error: how far another file's animations move the nodes from an original's, in world space.
 // The measure behind bench/compress_peers.sh: both files are read by the tools' own loader
 // (tools/common: URI policy, Draco, validation at load), every animation of ORIGINAL is matched in
-// OTHER by name (else index), every node by name (else index, for unnamed or repeated names when both
-// files have the same node count), and both are sampled at --hz with libanim's sampler and FK
+// OTHER by name (else index), every node by name (else by its place in the hierarchy and its local
+// transform, see match_nodes), and both are sampled at --hz with libanim's sampler and FK
 // (gltf/scene_pose). Printed as JSON on stdout:
 //   {"model_size", "hz", "distance", "nodes", "nodes_matched", "nodes_unmatched": [names],
 //    "nodes_added", "bytes_original", "bytes_other", "animations": [{"index", "other_index", "name",
@@ -105,23 +105,57 @@ int match_animation(const Document& original, const Document& other, int index) 
   return index < count ? index : -1;
 }
 
-// OTHER's node for each of ORIGINAL's nodes (-1: none): the node with the same name where that name
-// is unique in both files, else the same index when both files have as many nodes and the names agree
-// (both unnamed, or the same repeated name).
-std::vector<int> match_nodes(const Document& original, const Document& other) {
-  const int n = static_cast<int>(count_of(original.json, "nodes"));
-  const int m = static_cast<int>(count_of(other.json, "nodes"));
+bool same_matrix(const glm::mat4& a, const glm::mat4& b) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (std::abs(a[c][r] - b[c][r]) > 1e-5f * (1.0f + std::abs(a[c][r]))) return false;
+  return true;
+}
+
+// OTHER's node for each of ORIGINAL's nodes (-1: none). First the node with the same name where that
+// name is unique in both files. Then, parents before children, an unmatched node takes the first free
+// node of OTHER under its parent's match (or among OTHER's roots) with the same name and the same local
+// matrix: gltfpack renumbers nodes and adds unnamed ones (mesh nodes with a dequantization transform),
+// so unnamed nodes cannot be matched by index.
+std::vector<int> match_nodes(const Document& original, const NodeTree& a_tree, const Document& other,
+                             const NodeTree& b_tree) {
+  const std::size_t n = a_tree.parents.size(), m = b_tree.parents.size();
   std::map<std::string, std::vector<int>> in_original, in_other;
-  for (int i = 0; i < n; ++i) in_original[node_name(original, i)].push_back(i);
-  for (int i = 0; i < m; ++i) in_other[node_name(other, i)].push_back(i);
-  std::vector<int> match(static_cast<std::size_t>(n), -1);
-  for (int i = 0; i < n; ++i) {
-    const std::string name = node_name(original, i);
+  for (std::size_t i = 0; i < n; ++i)
+    in_original[node_name(original, static_cast<int>(i))].push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < m; ++i) in_other[node_name(other, static_cast<int>(i))].push_back(static_cast<int>(i));
+  std::vector<int> match(n, -1);
+  std::vector<bool> taken(m, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string name = node_name(original, static_cast<int>(i));
     const auto it = in_other.find(name);
-    if (!name.empty() && in_original[name].size() == 1 && it != in_other.end() && it->second.size() == 1)
-      match[static_cast<std::size_t>(i)] = it->second.front();
-    else if (n == m && node_name(other, i) == name)
-      match[static_cast<std::size_t>(i)] = i;
+    if (!name.empty() && in_original[name].size() == 1 && it != in_other.end() && it->second.size() == 1) {
+      match[i] = it->second.front();
+      taken[static_cast<std::size_t>(match[i])] = true;
+    }
+  }
+  // Parents before children: a node's depth orders it (the tree has no cycles: read_node_tree checked).
+  std::vector<std::pair<int, std::size_t>> by_depth;
+  for (std::size_t i = 0; i < n; ++i) {
+    int depth = 0;
+    for (int p = a_tree.parents[i]; p >= 0; p = a_tree.parents[static_cast<std::size_t>(p)]) ++depth;
+    by_depth.emplace_back(depth, i);
+  }
+  std::sort(by_depth.begin(), by_depth.end());
+  for (const auto& [depth, i] : by_depth) {
+    if (match[i] >= 0) continue;
+    const int parent = a_tree.parents[i];
+    if (parent >= 0 && match[static_cast<std::size_t>(parent)] < 0) continue;
+    const int other_parent = parent >= 0 ? match[static_cast<std::size_t>(parent)] : -1;
+    const std::string name = node_name(original, static_cast<int>(i));
+    for (std::size_t j = 0; j < m; ++j) {
+      if (taken[j] || b_tree.parents[j] != other_parent || node_name(other, static_cast<int>(j)) != name ||
+          !same_matrix(a_tree.local_matrix[i], b_tree.local_matrix[j]))
+        continue;
+      match[i] = static_cast<int>(j);
+      taken[j] = true;
+      break;
+    }
   }
   return match;
 }
@@ -195,7 +229,7 @@ Result<Json> compare(const tools::Context& ctx, const std::string& other_path, d
   ANIM_TRY_ASSIGN(const NodeTree a_tree, read_node_tree(original));
   auto b_tree = read_node_tree(other);
   if (!b_tree) return in_file(b_tree.error(), other_path);
-  const std::vector<int> match = match_nodes(original, other);
+  const std::vector<int> match = match_nodes(original, a_tree, other, *b_tree);
   const double size = model_size(a_tree);
   const auto distance = static_cast<float>(distance_option.value_or(0.1 * size));
   const double relative = size > 0 ? 1.0 / size : 0.0;
