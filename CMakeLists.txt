@@ -28,6 +28,8 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
+# libanim/render/png.cpp: preview images (anim-preview).
+find_package(PNG REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
@@ -71,7 +73,7 @@ target_include_directories(anim PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_definitions(anim PUBLIC ANIM_VERSION="${PROJECT_VERSION}")
 # Static Draco and libstdc++ keep start-up to the dynamic loader's minimum: a pipe stage runs often.
-target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static)
+target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static PNG::PNG)
 set_target_properties(anim PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME anim)
 if(ANIM_SANITIZE OR ANIM_FUZZ)
   # An instrumented static library needs the sanitizer runtimes in whatever links it (the installed

@@ -275,6 +275,13 @@ Result<void> Context::write_text(const std::string& text) const {
   return write_output_file(io_.output, bytes);
 }
 
+Result<void> Context::write_image(const Bytes& bytes) const {
+  if (io_.output == "-" && ::isatty(STDOUT_FILENO))
+    return usage_error("refusing to write an image to a terminal: use -o FILE.png or a pipe");
+  if (io_.output == "-") return write_stdout(bytes);
+  return write_output_file(io_.output, bytes);
+}
+
 Result<Bytes> read_option_file(const std::string& path) { return read_file(path); }
 
 Result<std::optional<std::string>> read_optional_text_file(const std::string& path) {
@@ -451,6 +458,7 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
     const fs::path path(input);
     std::string name = path.filename().string();
     if (output == Output::kText) name += text_report ? ".txt" : ".json";
+    if (output == Output::kPng) name += ".png";
     if (output == Output::kGltf && io.format)
       name = path.stem().string() + (*io.format == FileFormat::kGlb ? ".glb" : ".gltf");
     const std::string out = (fs::path(io.output) / name).string();

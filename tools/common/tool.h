@@ -53,8 +53,9 @@ struct IoOptions {
   bool no_draco = false;
 };
 
-// What a tool writes: glTF (adds --format and --no-draco) or a text report.
-enum class Output { kGltf, kText };
+// What a tool writes: glTF (adds --format and --no-draco), a text report, or a PNG image (written as a
+// report is, but never to a terminal; a batch names each output <input's name>.png).
+enum class Output { kGltf, kText, kPng };
 
 // What a tool's run function gets: the parsed I/O options and a way to report warnings/progress.
 class Context {
@@ -87,6 +88,8 @@ class Context {
   Result<void> write_output(Document&& doc) const;
   // Writes text (a report) to -o or stdout, the same way.
   Result<void> write_text(const std::string& text) const;
+  // Writes an image's bytes the same way; a usage error when they would go to a terminal.
+  Result<void> write_image(const Bytes& bytes) const;
 
   // The template of a tool: reads the input, runs `op(doc)` (returning Result<Report>), prints the
   // report's `warnings` (when it has them), then `after(report)` (info lines, side outputs, a
@@ -120,6 +123,14 @@ class Context {
     ANIM_TRY_ASSIGN(const Document doc, read_input());
     ANIM_TRY_ASSIGN(const std::string text, op(doc));
     return write_text(text);
+  }
+
+  // The same for a tool whose output is an image (Output::kPng): `op(doc)` returns Result<Bytes>.
+  template <typename Op>
+  Result<void> image(Op&& op) const {
+    ANIM_TRY_ASSIGN(const Document doc, read_input());
+    ANIM_TRY_ASSIGN(const Bytes bytes, op(doc));
+    return write_image(bytes);
   }
 
  private:

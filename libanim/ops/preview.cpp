@@ -1,0 +1,544 @@
+// The preview op: choose the instants, read every mesh and skin once, pose and skin each instant with
+// libanim's own sampling, FK and skinning, frame one camera on all of them, rasterise and encode.
+#include "libanim/ops/preview.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "libanim/gltf/accessor.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/gltf/scene_pose.h"
+#include "libanim/gltf/skinned_primitive.h"
+#include "libanim/ops/common.h"
+#include "libanim/render/font.h"
+#include "libanim/render/png.h"
+#include "libanim/render/raster.h"
+#include "libanim/skin/skin.h"
+
+namespace anim {
+namespace {
+
+using render::Image;
+using render::OrthoCamera;
+using render::Rect;
+using render::Rgba;
+using render::ScreenBounds;
+
+constexpr Rgba kBackground{244, 244, 240, 255};
+constexpr Rgba kCellBorder{200, 200, 196, 255};
+constexpr Rgba kGrid{212, 212, 206, 255};
+constexpr Rgba kMeshColour{150, 172, 204, 255};
+constexpr Rgba kBoneColour{235, 120, 30, 255};
+constexpr Rgba kJointColour{180, 40, 40, 255};
+constexpr Rgba kRootColour{30, 140, 50, 255};
+constexpr Rgba kEndColour{40, 80, 220, 255};
+constexpr Rgba kLabelColour{40, 40, 40, 255};
+constexpr Rgba kTransparent{0, 0, 0, 0};
+constexpr float kMarginFraction = 0.06f;  // of the cell's smaller side, kept free on every edge
+constexpr int kGridLines = 8;             // about this many lines across the ground's larger side
+constexpr float kStripSpacing = 0.5f;     // strip poses at least this fraction of a pose's width apart
+
+std::string number_text(double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+// One mesh primitive to draw: its bind-space positions, triangles and, when skinned, influences.
+struct DrawPrimitive {
+  std::vector<float> positions;
+  std::vector<std::vector<float>> targets;
+  std::vector<std::uint32_t> triangles;  // 3 vertex indices each
+  Influences influences;
+};
+
+struct DrawMesh {
+  int node = -1, mesh = -1, skin = -1;
+  std::vector<DrawPrimitive> primitives;
+};
+
+Result<void> check_options(const PreviewOptions& o) {
+  auto in_range = [](int v) { return v >= kMinPreviewCellPixels && v <= kMaxPreviewCellPixels; };
+  if (!in_range(o.width) || !in_range(o.height))
+    return usage_error("`size` must be WxH with each side in " + std::to_string(kMinPreviewCellPixels) + ".." +
+                       std::to_string(kMaxPreviewCellPixels) + " pixels, not " + std::to_string(o.width) + "x" +
+                       std::to_string(o.height));
+  if (o.frames && !o.times_s.empty()) return usage_error("`frames` and `times_s` cannot be combined");
+  if (o.frames && (*o.frames < 1 || *o.frames > kMaxPreviewFrames))
+    return usage_error("`frames` must be in 1.." + std::to_string(kMaxPreviewFrames) + ", not " +
+                       std::to_string(*o.frames));
+  if (o.times_s.size() > static_cast<std::size_t>(kMaxPreviewFrames))
+    return usage_error("`times_s` lists " + std::to_string(o.times_s.size()) + " instants, more than " +
+                       std::to_string(kMaxPreviewFrames));
+  for (const double t : o.times_s)
+    if (!std::isfinite(t) || std::fabs(t) > 1e9)
+      return usage_error("`times_s` must be finite numbers of seconds, not " + number_text(t));
+  if (o.columns < 1 || o.columns > kMaxPreviewFrames)
+    return usage_error("`columns` must be in 1.." + std::to_string(kMaxPreviewFrames) + ", not " +
+                       std::to_string(o.columns));
+  if (o.view_direction) {
+    const glm::vec3 d = *o.view_direction;
+    if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z) || !(glm::length(d) > 1e-6f))
+      return usage_error("`view_direction` must be a non-zero direction X,Y,Z");
+  }
+  return {};
+}
+
+// The instants to draw, and the clip they sample (none: the rest pose).
+struct Instants {
+  int animation = -1;
+  std::optional<Clip> clip;
+  std::vector<double> times_s;  // empty: the rest pose, drawn once
+};
+
+Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, std::vector<Warning>& warnings) {
+  Instants in;
+  if (o.animation.empty() && count_of(doc.json, "animations") == 0) {
+    if (!o.times_s.empty()) return usage_error("`times_s` needs an animation, and the file has none");
+    return in;
+  }
+  ANIM_TRY_ASSIGN(in.animation, resolve_animation(doc, o.animation, "`animation`"));
+  ANIM_TRY_ASSIGN(Clip clip, read_clip(doc, in.animation));
+  const double start = clip.start_s(), end = clip.end_s();
+  in.clip = std::move(clip);
+  if (!o.times_s.empty()) {
+    for (const double t : o.times_s) {
+      if (t < start || t > end)
+        warnings.push_back({"the instant " + number_text(t) + " s is outside the animation (" + number_text(start) +
+                                " to " + number_text(end) + " s): drawn at its nearest end",
+                            pointer_to("animations", in.animation),
+                            {}});
+      in.times_s.push_back(std::clamp(t, start, end));
+    }
+    return in;
+  }
+  const int n = o.frames.value_or(kDefaultPreviewFrames);
+  for (int i = 0; i < n; ++i)
+    in.times_s.push_back(n == 1 ? start : start + (end - start) * static_cast<double>(i) / (n - 1));
+  return in;
+}
+
+// The joints drawn: every skin's joints (the whole node tree when there is no skin), each with the
+// nearest drawn ancestor as its parent (-1: a root).
+struct JointSet {
+  std::vector<int> nodes;
+  std::vector<int> parent;  // index into nodes
+  std::vector<bool> is_end;
+};
+
+Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
+  std::set<int> chosen;
+  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
+    ANIM_TRY_ASSIGN(const SkinBinding binding, read_skin_binding(doc, static_cast<int>(s)));
+    chosen.insert(binding.joints.begin(), binding.joints.end());
+  }
+  if (chosen.empty())
+    for (std::size_t n = 0; n < tree.parents.size(); ++n) chosen.insert(static_cast<int>(n));
+  JointSet set;
+  set.nodes.assign(chosen.begin(), chosen.end());
+  std::map<int, int> index_of;
+  for (std::size_t i = 0; i < set.nodes.size(); ++i) index_of[set.nodes[i]] = static_cast<int>(i);
+  set.parent.assign(set.nodes.size(), -1);
+  set.is_end.assign(set.nodes.size(), true);
+  for (std::size_t i = 0; i < set.nodes.size(); ++i) {
+    // read_node_tree refused cycles, so this walk ends.
+    for (int p = tree.parents[set.nodes[i]]; p >= 0; p = tree.parents[p])
+      if (auto it = index_of.find(p); it != index_of.end()) {
+        set.parent[i] = it->second;
+        set.is_end[it->second] = false;
+        break;
+      }
+  }
+  return set;
+}
+
+Result<std::vector<std::uint32_t>> triangles_of(const Document& doc, const Json& prim, const SkinnedPrimitive& data,
+                                                const std::string& where) {
+  std::vector<std::uint32_t> indices;
+  if (data.draco) {
+    indices = data.decoded.indices;
+  } else if (prim.contains("indices")) {
+    ANIM_TRY_ASSIGN(const int accessor, accessor_reference(doc, prim["indices"], {"SCALAR"}, "indices", where));
+    ANIM_TRY_ASSIGN(indices, read_accessor_uints(doc, accessor));
+  } else {
+    indices.resize(data.vertex_count);
+    for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<std::uint32_t>(i);
+  }
+  indices.resize(indices.size() / 3 * 3);
+  for (const std::uint32_t i : indices)
+    if (i >= data.vertex_count)
+      return bad_input_error("an index names vertex " + std::to_string(i) + " of " + std::to_string(data.vertex_count),
+                             where + "/indices");
+  return indices;
+}
+
+Result<Influences> influences_of(const SkinnedPrimitive& data, std::size_t joint_count, const std::string& where) {
+  Influences inf;
+  inf.per_vertex = data.per_vertex;
+  inf.joints.resize(data.joints.size());
+  for (std::size_t i = 0; i < data.joints.size(); ++i) {
+    if (data.joints[i] >= joint_count)
+      return bad_input_error("vertex " + std::to_string(i / data.per_vertex) + " names joint " +
+                                 std::to_string(data.joints[i]) + " of a skin with " + std::to_string(joint_count),
+                             where + "/attributes/JOINTS_" + std::to_string((i % data.per_vertex) / 4));
+    inf.joints[i] = static_cast<std::uint16_t>(data.joints[i]);
+  }
+  inf.weights = data.weights;
+  normalise_weights(inf, joint_count);
+  return inf;
+}
+
+// Every mesh node's primitives, read once per node (triangles only).
+Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<int, SkinBinding>& skins,
+                                          std::vector<Warning>& warnings) {
+  std::vector<DrawMesh> meshes;
+  const Json& nodes = doc.json.contains("nodes") ? doc.json["nodes"] : Json::array();
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    if (!nodes[n].contains("mesh")) continue;
+    DrawMesh m;
+    m.node = static_cast<int>(n);
+    m.mesh = nodes[n]["mesh"].get<int>();
+    m.skin = nodes[n].contains("skin") ? nodes[n]["skin"].get<int>() : -1;
+    const Json& prims = doc.json["meshes"][m.mesh]["primitives"];
+    for (std::size_t p = 0; p < prims.size(); ++p) {
+      const std::string where = primitive_pointer(m.mesh, p);
+      if (prims[p].value("mode", 4) != 4) {
+        warnings.push_back({"only triangle primitives are drawn: this one is skipped", where, {}});
+        continue;
+      }
+      ANIM_TRY_ASSIGN(
+          SkinnedPrimitive data,
+          read_skinned_primitive(doc, m.mesh, p, m.skin >= 0 ? PrimitiveUse::kSkinned : PrimitiveUse::kMorphOnly));
+      DrawPrimitive d;
+      ANIM_TRY_ASSIGN(d.triangles, triangles_of(doc, prims[p], data, where));
+      if (m.skin >= 0) {
+        ANIM_TRY_ASSIGN(d.influences, influences_of(data, skins.at(m.skin).joints.size(), where));
+      }
+      d.positions = std::move(data.positions);
+      d.targets = std::move(data.target_positions);
+      m.primitives.push_back(std::move(d));
+    }
+    meshes.push_back(std::move(m));
+  }
+  return meshes;
+}
+
+// One pose, in world space.
+struct PosedFrame {
+  std::vector<glm::vec3> joints;                        // per JointSet entry
+  std::vector<std::vector<std::vector<float>>> meshes;  // [mesh][primitive] positions, 3 floats a vertex
+};
+
+Result<PosedFrame> pose_frame(const Document& doc, const NodeTree& tree, const Clip* clip, double t_s,
+                              const JointSet& joints, const std::vector<DrawMesh>& meshes,
+                              const std::map<int, SkinBinding>& skins, bool with_meshes) {
+  const ScenePose posed = pose_scene(tree, clip, static_cast<float>(t_s));
+  PosedFrame f;
+  for (const int node : joints.nodes) f.joints.emplace_back(posed.world[node][3]);
+  if (!with_meshes) return f;
+  for (const DrawMesh& m : meshes) {
+    SkinPalette palette;
+    if (m.skin >= 0) {
+      // Joint matrices without the mesh node's inverse: the skinned vertices come out in world space.
+      const SkinBinding& skin = skins.at(m.skin);
+      std::vector<glm::mat4> globals(skin.joints.size()), matrices(skin.joints.size());
+      for (std::size_t k = 0; k < skin.joints.size(); ++k) globals[k] = posed.world[skin.joints[k]];
+      joint_matrices(glm::mat4(1.0f), globals, skin.inverse_binds, matrices);
+      palette = SkinPalette(matrices, SkinMethod::kLinear);
+    }
+    auto& out = f.meshes.emplace_back();
+    for (const DrawPrimitive& p : m.primitives) {
+      std::vector<float> base = p.positions;
+      if (!p.targets.empty()) {
+        ANIM_TRY_ASSIGN(const std::vector<float> w,
+                        morph_weights_at(doc, posed.pose, m.node, m.mesh, p.targets.size()));
+        const std::vector<std::span<const float>> spans(p.targets.begin(), p.targets.end());
+        apply_morph_targets(base, spans, w);
+      }
+      std::vector<float>& world = out.emplace_back(base.size());
+      if (m.skin >= 0) {
+        skin_vertices(SkinInput{base, {}, {}, &p.influences}, palette, SkinOutput{world, {}, {}}, 0, base.size() / 3);
+      } else {
+        const glm::mat4& g = posed.world[m.node];
+        for (std::size_t v = 0; v + 2 < base.size(); v += 3) {
+          const glm::vec3 w = glm::vec3(g * glm::vec4(base[v], base[v + 1], base[v + 2], 1.0f));
+          world[v] = w.x;
+          world[v + 1] = w.y;
+          world[v + 2] = w.z;
+        }
+      }
+    }
+  }
+  return f;
+}
+
+// The ground: a grid at the lowest point's height under everything drawn (clipped to the cell: it
+// takes no part in the framing, so the subject fills the cell).
+struct Ground {
+  float y = 0, x0 = 0, x1 = 0, z0 = 0, z1 = 0, step = 1;
+  bool present = false;
+};
+
+float nice_step(float extent) {
+  const float raw = extent / kGridLines;
+  if (!(raw > 0)) return 1;
+  const float decade = std::pow(10.0f, std::floor(std::log10(raw)));
+  for (const float m : {1.0f, 2.0f, 5.0f})
+    if (raw <= m * decade) return m * decade;
+  return 10 * decade;
+}
+
+template <typename Fn>
+void for_each_point(const PosedFrame& f, Fn&& fn) {
+  for (const glm::vec3& j : f.joints) fn(j);
+  for (const auto& mesh : f.meshes)
+    for (const auto& prim : mesh)
+      for (std::size_t v = 0; v + 2 < prim.size(); v += 3) fn(glm::vec3(prim[v], prim[v + 1], prim[v + 2]));
+}
+
+Ground ground_under(const std::vector<PosedFrame>& frames) {
+  Ground g;
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (const PosedFrame& f : frames)
+    for_each_point(f, [&](const glm::vec3& p) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    });
+  if (!(lo.x <= hi.x)) return g;
+  const float extent = std::max({hi.x - lo.x, hi.z - lo.z, hi.y - lo.y, 1e-3f});
+  g.step = nice_step(extent * 1.2f);
+  g.y = lo.y;
+  g.x0 = std::floor(lo.x / g.step) * g.step;
+  g.x1 = std::ceil(hi.x / g.step) * g.step;
+  g.z0 = std::floor(lo.z / g.step) * g.step;
+  g.z1 = std::ceil(hi.z / g.step) * g.step;
+  g.present = true;
+  return g;
+}
+
+ScreenBounds bounds_of(const render::ViewBasis& basis, const PosedFrame& f) {
+  ScreenBounds b;
+  for_each_point(f, [&](const glm::vec3& p) {
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) b.add(basis, p);
+  });
+  return b;
+}
+
+// Projection into the image: the cell's camera, then the cell's corner and the strip offset.
+struct Placement {
+  const OrthoCamera* camera = nullptr;
+  glm::vec2 offset{0, 0};  // pixels
+  glm::vec3 operator()(const glm::vec3& p) const { return camera->project(p) + glm::vec3(offset, 0); }
+};
+
+void draw_ground(Image& image, const Rect& cell, const Ground& g, const Placement& place, float width_px) {
+  if (!g.present) return;
+  const int nx = static_cast<int>(std::lround((g.x1 - g.x0) / g.step));
+  const int nz = static_cast<int>(std::lround((g.z1 - g.z0) / g.step));
+  for (int i = 0; i <= nx && i <= 4 * kGridLines; ++i) {
+    const float x = g.x0 + static_cast<float>(i) * g.step;
+    render::draw_line(image, cell, glm::vec2(place({x, g.y, g.z0})), glm::vec2(place({x, g.y, g.z1})), width_px, kGrid);
+  }
+  for (int i = 0; i <= nz && i <= 4 * kGridLines; ++i) {
+    const float z = g.z0 + static_cast<float>(i) * g.step;
+    render::draw_line(image, cell, glm::vec2(place({g.x0, g.y, z})), glm::vec2(place({g.x1, g.y, z})), width_px, kGrid);
+  }
+}
+
+void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, const PosedFrame& f,
+                 const std::vector<DrawMesh>& meshes, const Placement& place) {
+  const render::ViewBasis& basis = place.camera->basis;
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+    for (std::size_t p = 0; p < meshes[m].primitives.size(); ++p) {
+      const std::vector<float>& v = f.meshes[m][p];
+      const std::vector<std::uint32_t>& tri = meshes[m].primitives[p].triangles;
+      std::vector<glm::vec3> projected(v.size() / 3);
+      for (std::size_t i = 0; i < projected.size(); ++i) projected[i] = place({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
+      for (std::size_t t = 0; t + 2 < tri.size(); t += 3) {
+        const glm::vec3 a(v[3 * tri[t]], v[3 * tri[t] + 1], v[3 * tri[t] + 2]);
+        const glm::vec3 b(v[3 * tri[t + 1]], v[3 * tri[t + 1] + 1], v[3 * tri[t + 1] + 2]);
+        const glm::vec3 c(v[3 * tri[t + 2]], v[3 * tri[t + 2] + 1], v[3 * tri[t + 2] + 2]);
+        const glm::vec3 n = glm::cross(b - a, c - a);
+        const float len = glm::length(n);
+        if (!(len > 0)) continue;
+        const glm::vec3 world_n = n / len;
+        const glm::vec3 camera_n(glm::dot(world_n, basis.right), glm::dot(world_n, basis.up),
+                                 glm::dot(world_n, basis.back));
+        render::fill_triangle(image, depth, cell, projected[tri[t]], projected[tri[t + 1]], projected[tri[t + 2]],
+                              render::flat_shade(kMeshColour, camera_n));
+      }
+    }
+}
+
+std::vector<glm::vec2> draw_skeleton(Image& image, const Rect& cell, const PosedFrame& f, const JointSet& joints,
+                                     const Placement& place, float scale_px, bool draw) {
+  std::vector<glm::vec2> at(joints.nodes.size());
+  for (std::size_t i = 0; i < at.size(); ++i) at[i] = glm::vec2(place(f.joints[i]));
+  if (!draw) return at;
+  for (std::size_t i = 0; i < at.size(); ++i)
+    if (joints.parent[i] >= 0)
+      render::draw_line(image, cell, at[joints.parent[i]], at[i], 1.5f * scale_px, kBoneColour);
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (joints.parent[i] < 0)
+      render::draw_square(image, cell, at[i], 2.5f * scale_px, kRootColour);
+    else if (joints.is_end[i])
+      render::draw_disc(image, cell, at[i], 2.2f * scale_px, kEndColour);
+    else
+      render::draw_disc(image, cell, at[i], 1.5f * scale_px, kJointColour);
+  }
+  return at;
+}
+
+std::string time_label(double t_s) {
+  char text[64];
+  std::snprintf(text, sizeof text, "t=%.3fs", t_s);
+  return text;
+}
+
+void draw_border(Image& image, const Rect& cell) {
+  for (int x = cell.x; x < cell.x + cell.width; ++x) image.set(x, cell.y + cell.height - 1, kCellBorder);
+  for (int y = cell.y; y < cell.y + cell.height; ++y) image.set(cell.x + cell.width - 1, y, kCellBorder);
+}
+
+}  // namespace
+
+render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_t index) {
+  const int col = static_cast<int>(index % static_cast<std::size_t>(columns));
+  const int row = static_cast<int>(index / static_cast<std::size_t>(columns));
+  return {col * options.width, row * options.height, options.width, options.height};
+}
+
+Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options) {
+  ANIM_TRY(check_options(options));
+  PreviewReport report;
+  ANIM_TRY_ASSIGN(const NodeTree tree, read_node_tree(doc));
+  if (tree.parents.empty()) return unsupported_error("the file has no nodes: there is nothing to draw", "/nodes");
+  ANIM_TRY_ASSIGN(Instants instants, choose_instants(doc, options, report.warnings));
+  report.animation = instants.animation;
+  report.times_s = instants.times_s;
+  const std::size_t poses = std::max<std::size_t>(1, instants.times_s.size());
+  const bool strip = options.layout == PreviewLayout::kStrip;
+  report.columns = strip ? 1 : static_cast<int>(std::min<std::size_t>(options.columns, poses));
+  report.rows = strip ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
+  const double pixels = static_cast<double>(options.width) * options.height * report.columns * report.rows;
+  if (pixels > static_cast<double>(kMaxPreviewPixels))
+    return usage_error("a sheet of " + std::to_string(report.columns) + " x " + std::to_string(report.rows) +
+                       " cells of `size` " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                       " would have " + number_text(pixels) + " pixels, more than " +
+                       std::to_string(kMaxPreviewPixels) + ": ask for fewer `frames` or a smaller `size`");
+
+  const bool with_meshes = options.draw != PreviewDraw::kSkeleton;
+  const bool with_skeleton = options.draw != PreviewDraw::kMesh;
+  std::map<int, SkinBinding> skins;
+  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
+    ANIM_TRY_ASSIGN(SkinBinding b, read_skin_binding(doc, static_cast<int>(s)));
+    skins.emplace(static_cast<int>(s), std::move(b));
+  }
+  ANIM_TRY_ASSIGN(const JointSet joints, joint_set(doc, tree));
+  std::vector<DrawMesh> meshes;
+  if (with_meshes) {
+    ANIM_TRY_ASSIGN(meshes, read_meshes(doc, skins, report.warnings));
+  }
+  double vertices = 0;
+  for (const DrawMesh& m : meshes)
+    for (const DrawPrimitive& p : m.primitives) {
+      vertices += static_cast<double>(p.positions.size() / 3) * (1.0 + static_cast<double>(p.targets.size()));
+      report.triangles += p.triangles.size() / 3;
+    }
+  if (vertices * static_cast<double>(poses) > kMaxPreviewVertexWork)
+    return usage_error("the preview would skin " + number_text(vertices * static_cast<double>(poses)) + " vertices (" +
+                       std::to_string(poses) + " poses), more than " + number_text(kMaxPreviewVertexWork) +
+                       ": ask for fewer `frames`");
+  report.joints = joints.nodes;
+
+  // Every pose first: one camera frames them all.
+  const Clip* clip = instants.clip ? &*instants.clip : nullptr;
+  std::vector<PosedFrame> frames;
+  for (std::size_t i = 0; i < poses; ++i) {
+    const double t = instants.times_s.empty() ? 0.0 : instants.times_s[i];
+    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, tree, clip, t, joints, meshes, skins, with_meshes));
+    frames.push_back(std::move(f));
+    report.joint_world.push_back(frames.back().joints);
+  }
+  const render::ViewBasis basis =
+      render::view_basis(options.view_direction ? *options.view_direction : render::view_direction(options.view));
+  const Ground ground = with_skeleton ? ground_under(frames) : Ground{};
+  ScreenBounds all;
+  std::vector<ScreenBounds> each;
+  for (const PosedFrame& f : frames) {
+    each.push_back(bounds_of(basis, f));
+    all.add(each.back());
+  }
+  // A strip spreads the poses along the view's x axis when their own motion does not: each next
+  // pose at least kStripSpacing of the widest pose's width further (in the direction of travel).
+  std::vector<float> shift_u(poses, 0.0f);
+  if (strip && poses > 1 && !all.empty) {
+    float widest = 0;
+    for (const ScreenBounds& b : each)
+      if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
+    const float travel = ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u)) * 0.5f /
+                         static_cast<float>(poses - 1);
+    const float extra = std::max(0.0f, kStripSpacing * widest - std::fabs(travel)) * (travel < 0 ? -1.0f : 1.0f);
+    all = ScreenBounds{};
+    for (std::size_t i = 0; i < poses; ++i) {
+      shift_u[i] = extra * static_cast<float>(i);
+      ScreenBounds b = each[i];
+      if (!b.empty) b.min_u += shift_u[i], b.max_u += shift_u[i];
+      all.add(b);
+    }
+  }
+  const float margin = kMarginFraction * static_cast<float>(std::min(options.width, options.height));
+  report.camera = render::frame_bounds(basis, all, options.width, options.height, margin);
+  const float scale_px = std::max(1.0f, static_cast<float>(std::min(options.width, options.height)) / 160.0f);
+  const int label_scale = std::max(1, std::min(options.width, options.height) / 160);
+
+  const int image_w = options.width * report.columns, image_h = options.height * report.rows;
+  report.image = Image(image_w, image_h, kBackground);
+  render::DepthBuffer depth(image_w, image_h);
+  const Rect whole{0, 0, image_w, image_h};
+  if (strip) {
+    Placement ground_place{&report.camera, {0, 0}};
+    // The grid under the middle of the strip's travel.
+    ground_place.offset.x = 0.5f * (shift_u.front() + shift_u.back()) * report.camera.pixels_per_unit;
+    draw_ground(report.image, whole, ground, ground_place, 1.0f);
+    Image layer(image_w, image_h, kTransparent);
+    for (std::size_t i = 0; i < poses; ++i) {
+      std::fill(layer.rgba.begin(), layer.rgba.end(), 0);
+      std::fill(depth.depth.begin(), depth.depth.end(), -INFINITY);
+      const Placement place{&report.camera, {shift_u[i] * report.camera.pixels_per_unit, 0}};
+      if (with_meshes) draw_meshes(layer, depth, whole, frames[i], meshes, place);
+      report.joint_pixels.push_back(draw_skeleton(layer, whole, frames[i], joints, place, scale_px, with_skeleton));
+      // Oldest lightest: opacity from 0.25 (first) to 1 (last).
+      const float opacity = poses == 1 ? 1.0f : 0.25f + 0.75f * static_cast<float>(i) / static_cast<float>(poses - 1);
+      render::blend_over(report.image, layer, opacity);
+      if (options.progress) options.progress(i + 1, poses);
+    }
+    if (!instants.times_s.empty())
+      render::draw_text(report.image, whole, 4, 4,
+                        time_label(instants.times_s.front()) + " to " + time_label(instants.times_s.back()).substr(2),
+                        label_scale, kLabelColour);
+  } else {
+    for (std::size_t i = 0; i < poses; ++i) {
+      const Rect cell = preview_cell(options, report.columns, i);
+      const Placement place{&report.camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
+      draw_ground(report.image, cell, ground, place, 1.0f);
+      if (with_meshes) draw_meshes(report.image, depth, cell, frames[i], meshes, place);
+      report.joint_pixels.push_back(
+          draw_skeleton(report.image, cell, frames[i], joints, place, scale_px, with_skeleton));
+      render::draw_text(report.image, cell, cell.x + 4, cell.y + 4,
+                        instants.times_s.empty() ? std::string("rest pose") : time_label(instants.times_s[i]),
+                        label_scale, kLabelColour);
+      draw_border(report.image, cell);
+      if (options.progress) options.progress(i + 1, poses);
+    }
+  }
+  ANIM_TRY_ASSIGN(report.png, render::encode_png(report.image));
+  return report;
+}
+
+}  // namespace anim

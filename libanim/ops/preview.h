@@ -1,0 +1,92 @@
+// anim-preview's operation: pictures of an animation. Poses of one animation sampled at some instants,
+// drawn as a contact sheet (one labelled cell per pose, in a grid) or as one onion-skin strip (poses
+// side by side along the motion, fading from light to dark), encoded as PNG.
+// Invariants of the result: one camera for every pose (an orthographic view framed on the union of
+// every pose's screen bounds, glTF's +Y up), so cells are comparable; the same document and options
+// always give the same bytes; the document is not changed.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "libanim/core/progress.h"
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+#include "libanim/render/camera.h"
+#include "libanim/render/image.h"
+
+namespace anim {
+
+// What each pose shows.
+enum class PreviewDraw {
+  kSkeleton,  // joints as dots (roots as squares, end joints as larger dots), bones as lines, on a ground grid
+  kMesh,      // the meshes, skinned and morphed at the pose, flat-shaded and depth-tested
+  kBoth,      // the skeleton drawn over the meshes
+};
+
+enum class PreviewLayout {
+  kSheet,  // one cell per pose, `columns` to a row, each labelled with its time
+  kStrip,  // every pose in one image of `width` x `height`, offset along the view's x axis
+};
+
+// Bounds of what a preview may ask for (refused with a usage error naming the option).
+inline constexpr int kMinPreviewCellPixels = 16;
+inline constexpr int kMaxPreviewCellPixels = 4096;                      // a cell's width or height
+inline constexpr std::size_t kMaxPreviewPixels = std::size_t{1} << 25;  // a whole sheet: 32 Mi pixels
+inline constexpr int kMaxPreviewFrames = 1024;
+inline constexpr int kDefaultPreviewFrames = 8;
+// Vertices skinned over all poses (poses x vertices of every mesh): 2^31, as bake-skin's bound.
+inline constexpr double kMaxPreviewVertexWork = 2147483648.0;
+
+struct PreviewOptions {
+  std::string animation;  // name or index; empty: the file's only animation (a file with none: the rest pose)
+  // `frames` poses evenly spaced over the animation, its first and last instants included (default
+  // kDefaultPreviewFrames; one pose of a file without animations); or the instants `times_s`.
+  std::optional<int> frames;
+  std::vector<double> times_s;
+  render::ViewKind view = render::ViewKind::kThreeQuarter;
+  std::optional<glm::vec3> view_direction;  // from the subject towards the camera; replaces `view`
+  // A cell of the sheet (kSheet) or the whole image (kStrip), in pixels (`size`: each
+  // kMinPreviewCellPixels..kMaxPreviewCellPixels).
+  int width = 256, height = 256;
+  int columns = 4;  // cells per row (kSheet); fewer when there are fewer poses
+  PreviewDraw draw = PreviewDraw::kBoth;
+  PreviewLayout layout = PreviewLayout::kSheet;
+  ProgressFn progress;  // poses drawn so far
+};
+
+struct PreviewReport {
+  render::Image image;            // the picture (opaque RGBA)
+  std::vector<std::uint8_t> png;  // its PNG bytes
+  std::vector<double> times_s;    // the instant of each pose (empty for the rest pose)
+  int animation = -1;             // -1: the rest pose
+  int columns = 1, rows = 1;      // the sheet's grid (1 x 1 for a strip)
+  render::OrthoCamera camera;     // the camera of every cell (pixels within a cell)
+  std::vector<int> joints;        // nodes drawn as joints: the skins' joints, or every node without skins
+  // Per pose: each joint's world position, and where it is drawn in the image (pixels, cell and
+  // strip offsets included).
+  std::vector<std::vector<glm::vec3>> joint_world;
+  std::vector<std::vector<glm::vec2>> joint_pixels;
+  std::size_t triangles = 0;  // triangles of every mesh, per pose
+  std::vector<Warning> warnings;
+};
+
+// The pixel rectangle of cell `index` of a sheet (row-major, `columns` to a row).
+render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_t index);
+
+// The preview of `doc`. Errors: kUsage for an unknown `animation` (or a missing one of several), a
+// `size` outside its bounds or a sheet over kMaxPreviewPixels, `frames` outside 1..kMaxPreviewFrames,
+// `frames` with `times_s`, a non-finite instant, more than kMaxPreviewFrames instants, `columns`
+// outside 1..kMaxPreviewFrames, a zero or non-finite `view_direction`, more than kMaxPreviewVertexWork
+// vertex updates (the estimate in the message); kBadInput for a mesh the skinning reads cannot take
+// (see read_skinned_primitive), a joint or vertex index out of range; kUnsupported for a document
+// with nothing to draw (no nodes). Warnings: instants outside the animation (drawn clamped),
+// primitives that are not triangles (skipped).
+Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options);
+
+}  // namespace anim

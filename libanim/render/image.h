@@ -1,0 +1,56 @@
+// Pictures as plain data: an RGBA8 image, a depth buffer and a rectangle (a cell of a sheet).
+// Invariants: rgba holds width * height * 4 bytes, rows top to bottom, pixels left to right; a depth
+// buffer holds width * height floats, larger is nearer the camera, -infinity where nothing was drawn.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace anim::render {
+
+struct Rgba {
+  std::uint8_t r = 0, g = 0, b = 0, a = 255;
+  bool operator==(const Rgba&) const = default;
+};
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;
+
+  Image() = default;
+  Image(int w, int h, Rgba fill);
+  Rgba at(int x, int y) const {
+    const std::uint8_t* p = &rgba[(static_cast<std::size_t>(y) * width + x) * 4];
+    return {p[0], p[1], p[2], p[3]};
+  }
+  void set(int x, int y, Rgba c) {
+    std::uint8_t* p = &rgba[(static_cast<std::size_t>(y) * width + x) * 4];
+    p[0] = c.r;
+    p[1] = c.g;
+    p[2] = c.b;
+    p[3] = c.a;
+  }
+};
+
+struct DepthBuffer {
+  int width = 0;
+  int height = 0;
+  std::vector<float> depth;
+
+  DepthBuffer() = default;
+  DepthBuffer(int w, int h)
+      : width(w), height(h), depth(static_cast<std::size_t>(w) * h, -std::numeric_limits<float>::infinity()) {}
+};
+
+// A rectangle of an image that drawing is clipped to: pixels [x, x + width) x [y, y + height).
+struct Rect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
+// Copies `src` (all of it) into `dst` with its top-left corner at (x, y), clipped to `dst`.
+void blit(const Image& src, Image& dst, int x, int y);
+
+}  // namespace anim::render
