@@ -13,4 +13,11 @@ inline std::string format_seconds(double v) {
   return buf;
 }
 
+// Any other number for a message: six significant digits.
+inline std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 }  // namespace anim

@@ -2,6 +2,8 @@
 #include "libanim/gltf/accessor.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -243,6 +245,31 @@ int add_float_accessor(Document& doc, std::span<const float> values, const char*
     acc["max"] = hi;
     acc["min"] = lo;
   }
+  Json& accessors = doc.json["accessors"];
+  if (!accessors.is_array()) accessors = Json::array();
+  accessors.push_back(std::move(acc));
+  return static_cast<int>(accessors.size() - 1);
+}
+
+int add_normalized_short_accessor(Document& doc, std::span<const float> values, const char* type, bool is_signed) {
+  const int components = type_components(type);
+  std::vector<std::uint8_t> bytes(values.size() * 2);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    const std::uint16_t c =
+        is_signed
+            ? static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(std::clamp(v, -1.0, 1.0) * 32767.0)))
+            : static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * 65535.0));
+    // glTF buffers are little-endian.
+    bytes[2 * i] = static_cast<std::uint8_t>(c & 0xff);
+    bytes[2 * i + 1] = static_cast<std::uint8_t>(c >> 8);
+  }
+  Json acc = Json::object();
+  acc["bufferView"] = add_buffer_view(doc, bytes);
+  acc["componentType"] = is_signed ? kComponentShort : kComponentUnsignedShort;
+  acc["normalized"] = true;
+  acc["count"] = values.size() / components;
+  acc["type"] = type;
   Json& accessors = doc.json["accessors"];
   if (!accessors.is_array()) accessors = Json::array();
   accessors.push_back(std::move(acc));

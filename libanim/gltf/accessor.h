@@ -83,4 +83,9 @@ Result<int> accessor_reference(const Document& doc, const Json& value, std::init
 // animation inputs and POSITION. Returns the new accessor's index.
 int add_float_accessor(Document& doc, std::span<const float> values, const char* type, bool with_min_max);
 
+// Appends a normalised 16-bit accessor (SHORT when is_signed, else UNSIGNED_SHORT) of `type` over
+// the integers nearest to values * 32767 (or 65535), values clamped to [-1, 1] (or [0, 1]): what
+// glTF allows for rotation and morph-weight outputs. Returns the new accessor's index.
+int add_normalized_short_accessor(Document& doc, std::span<const float> values, const char* type, bool is_signed);
+
 }  // namespace anim

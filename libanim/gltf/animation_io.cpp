@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "libanim/gltf/accessor.h"
 #include "libanim/track/validate.h"
@@ -69,7 +71,8 @@ class AccessorWriter {
  public:
   explicit AccessorWriter(Document& doc) : doc_(doc) {}
 
-  int put(const std::vector<float>& values, int source, const char* type, bool with_min_max) {
+  int put(const std::vector<float>& values, int source, const char* type, bool with_min_max,
+          OutputStorage storage = OutputStorage::kFloat) {
     if (source >= 0 && static_cast<std::size_t>(source) < count_of(doc_.json, "accessors")) {
       // Samplers often share one input accessor: decode each original once per write.
       auto cached = originals_.find(source);
@@ -80,21 +83,23 @@ class AccessorWriter {
       if (same_floats(cached->second, values) && doc_.json["accessors"][source].value("type", "") == type)
         return source;
     }
-    auto key = std::make_pair(std::string(type), values);
+    auto key = std::make_tuple(std::string(type), storage, values);
     auto it = written_.find(key);
     if (it != written_.end()) return it->second;
-    const int index = add_float_accessor(doc_, values, type, with_min_max);
+    const int index = storage == OutputStorage::kFloat
+                          ? add_float_accessor(doc_, values, type, with_min_max)
+                          : add_normalized_short_accessor(doc_, values, type, storage == OutputStorage::kSigned16);
     written_.emplace(std::move(key), index);
     return index;
   }
 
  private:
   Document& doc_;
-  std::map<std::pair<std::string, std::vector<float>>, int> written_;
+  std::map<std::tuple<std::string, OutputStorage, std::vector<float>>, int> written_;
   std::map<int, std::vector<float>> originals_;
 };
 
-Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
+Json build_animation_json(Document& doc, Json animation, const Clip& clip, const std::vector<OutputStorage>& storage) {
   const Json old_samplers = animation.contains("samplers") ? animation["samplers"] : Json::array();
   const Json old_channels = animation.contains("channels") ? animation["channels"] : Json::array();
   AccessorWriter writer(doc);
@@ -116,8 +121,8 @@ Json build_animation_json(Document& doc, Json animation, const Clip& clip) {
     const bool scalar_elements = drives_weights[t] || track.width == 1 ||
                                  (old_output >= 0 && doc.json["accessors"][old_output].value("type", "") == "SCALAR");
     sampler["input"] = writer.put(track.times, old_input, "SCALAR", true);
-    sampler["output"] =
-        writer.put(track.values, old_output, scalar_elements ? "SCALAR" : vector_type(track.width), false);
+    sampler["output"] = writer.put(track.values, old_output, scalar_elements ? "SCALAR" : vector_type(track.width),
+                                   false, t < storage.size() ? storage[t] : OutputStorage::kFloat);
     // LINEAR is the default: leave the property absent where the input had it absent.
     if (track.interpolation != Interpolation::kLinear || sampler.contains("interpolation"))
       sampler["interpolation"] = interpolation_name(track.interpolation);
@@ -261,13 +266,34 @@ Result<Clip> read_clip(const Document& doc, int index) {
   return clip;
 }
 
-void write_clip(Document& doc, int index, const Clip& clip) {
+void write_clip(Document& doc, int index, const Clip& clip) { write_clip(doc, index, clip, {}); }
+
+void write_clip(Document& doc, int index, const Clip& clip, const std::vector<OutputStorage>& storage) {
   Json& animation = doc.json["animations"][index];
-  animation = build_animation_json(doc, std::move(animation), clip);
+  animation = build_animation_json(doc, std::move(animation), clip, storage);
+}
+
+std::size_t animation_data_bytes(const Document& doc, int index) {
+  std::set<int> accessors;
+  if (index < 0 || static_cast<std::size_t>(index) >= count_of(doc.json, "animations")) return 0;
+  const Json& animation = doc.json["animations"][index];
+  const auto found = animation.is_object() ? animation.find("samplers") : animation.end();
+  if (!animation.is_object() || found == animation.end() || !found->is_array()) return 0;
+  for (const Json& sampler : *found)
+    for (const char* key : {"input", "output"})
+      if (sampler.is_object() && sampler.contains(key) && sampler[key].is_number_integer())
+        accessors.insert(sampler[key].get<int>());
+  std::size_t bytes = 0;
+  for (const int a : accessors) {
+    if (a < 0) continue;
+    auto layout = accessor_layout(doc.json, static_cast<std::size_t>(a));
+    if (layout) bytes += layout->count * layout->element_size;
+  }
+  return bytes;
 }
 
 int append_clip(Document& doc, const Clip& clip) {
-  Json animation = build_animation_json(doc, Json::object(), clip);
+  Json animation = build_animation_json(doc, Json::object(), clip, {});
   Json& animations = doc.json["animations"];
   if (!animations.is_array()) animations = Json::array();
   animations.push_back(std::move(animation));

@@ -21,6 +21,18 @@ Result<Clip> read_clip(const Document& doc, int index);
 // equal its source accessor's keeps that accessor; equal new key times share one accessor.
 void write_clip(Document& doc, int index, const Clip& clip);
 
+// How write_clip stores a track's output values: floats, or normalised 16-bit integers (glTF allows
+// them for rotations and morph weights; the values must lie in [-1, 1] or [0, 1]).
+enum class OutputStorage { kFloat, kSigned16, kUnsigned16 };
+
+// write_clip with a storage per track (storage.size() == clip.tracks.size()). A track whose values
+// equal its source accessor's still keeps that accessor, whatever its storage.
+void write_clip(Document& doc, int index, const Clip& clip, const std::vector<OutputStorage>& storage);
+
+// Bytes of animation `index`'s keyframe data: the distinct accessors its samplers use as input or
+// output, count * element size each (what compression tools compare; bufferView padding excluded).
+std::size_t animation_data_bytes(const Document& doc, int index);
+
 // Appends the clip as a new animation and returns its index.
 int append_clip(Document& doc, const Clip& clip);
 

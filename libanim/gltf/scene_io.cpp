@@ -74,6 +74,63 @@ Result<NodeTree> read_node_tree(const Document& doc) {
   return tree;
 }
 
+namespace {
+
+// Grows [lo, hi] by the POSITION bounds of mesh `mesh`'s primitives placed by `to_world`.
+void add_mesh_bounds(const Document& doc, std::size_t mesh, const glm::mat4& to_world, glm::vec3& lo, glm::vec3& hi) {
+  const Json& meshes = doc.json["meshes"];
+  if (!meshes.is_array() || mesh >= meshes.size() || !meshes[mesh].is_object()) return;
+  const auto primitives = meshes[mesh].find("primitives");
+  if (primitives == meshes[mesh].end() || !primitives->is_array()) return;
+  const std::size_t accessors = count_of(doc.json, "accessors");
+  for (const Json& primitive : *primitives) {
+    if (!primitive.is_object() || !primitive.contains("attributes")) continue;
+    const Json& attributes = primitive["attributes"];
+    if (!attributes.is_object() || !attributes.contains("POSITION") || !attributes["POSITION"].is_number_unsigned())
+      continue;
+    const std::size_t index = attributes["POSITION"].get<std::size_t>();
+    if (index >= accessors) continue;
+    const Json& accessor = doc.json["accessors"][index];
+    const auto read3 = [&](const char* key, glm::vec3& out) {
+      if (!accessor.is_object() || !accessor.contains(key) || !accessor[key].is_array() || accessor[key].size() != 3)
+        return false;
+      for (int c = 0; c < 3; ++c) {
+        const Json& v = accessor[key][c];
+        if (!v.is_number() || !std::isfinite(v.get<double>())) return false;
+        out[c] = v.get<float>();
+      }
+      return true;
+    };
+    glm::vec3 a, b;
+    if (!read3("min", a) || !read3("max", b)) continue;
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 p((corner & 1) ? b.x : a.x, (corner & 2) ? b.y : a.y, (corner & 4) ? b.z : a.z);
+      const glm::vec3 w(to_world * glm::vec4(p, 1.0f));
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
+    }
+  }
+}
+
+}  // namespace
+
+double model_size(const Document& doc, const NodeTree& tree) {
+  const std::vector<glm::mat4> world = world_matrices(tree);
+  if (world.empty()) return 1.0;
+  glm::vec3 lo(world[0][3]), hi(world[0][3]);
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    lo = glm::min(lo, glm::vec3(world[i][3]));
+    hi = glm::max(hi, glm::vec3(world[i][3]));
+    const Json& node = doc.json["nodes"][i];
+    if (!node.is_object() || !node.contains("mesh") || !node["mesh"].is_number_unsigned()) continue;
+    // glTF ignores a skinned mesh node's transform: the joints place the vertices.
+    const glm::mat4 to_world = node.contains("skin") ? glm::mat4(1.0f) : world[i];
+    add_mesh_bounds(doc, node["mesh"].get<std::size_t>(), to_world, lo, hi);
+  }
+  const double size = glm::length(glm::dvec3(hi) - glm::dvec3(lo));
+  return std::isfinite(size) && size > 0 ? size : 1.0;
+}
+
 std::vector<glm::mat4> world_matrices(const NodeTree& tree) {
   const std::size_t n = tree.parents.size();
   std::vector<glm::mat4> world(n);

@@ -27,6 +27,12 @@ Result<NodeTree> read_node_tree(const Document& doc);
 // World matrix of every node in the rest pose (the nodes' own transforms).
 std::vector<glm::mat4> world_matrices(const NodeTree& tree);
 
+// The model's size: the diagonal of the box around every node's origin and every mesh's POSITION
+// bounds (accessor min/max, placed by the node's world matrix; skinned meshes as bound, in the
+// scene's space) in the rest pose, in the file's units; 1 when that box is a point (no extent to
+// take a fraction of).
+double model_size(const Document& doc, const NodeTree& tree);
+
 // The rest pose of every node (node transforms as the file gives them), for apply_clip.
 Pose rest_pose(const NodeTree& tree);
 

@@ -1,0 +1,75 @@
+// Keyframe reduction of one track within a stated error, and the 16-bit normalised quantisation of
+// its values: the per-track half of anim-compress. libanim/compress/world_error.h measures the result
+// in world space; libanim/ops/compress.cpp shares the error budget along the hierarchy.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "libanim/track/track.h"
+
+namespace anim {
+
+// How the error between two values of a track is measured, in the units of its effect on the model.
+enum class ValueMetric {
+  kEuclidean,  // |a - b| * scale (translations, scales)
+  kAngle,      // the angle between two rotations, radians, * scale
+  kWeighted,   // sum_i |a_i - b_i| * weights[i] (morph weights: a bound on the vertex displacement)
+};
+
+struct ErrorMeasure {
+  ValueMetric metric = ValueMetric::kEuclidean;
+  double scale = 1;             // kEuclidean, kAngle: effect per unit of difference
+  std::vector<double> weights;  // kWeighted: effect per unit of each component
+};
+
+// The error between two values of `width` floats (quaternions in glTF order x, y, z, w, any length).
+double value_error(const ErrorMeasure& measure, const float* a, const float* b, int width);
+
+// How output values are stored: float, or normalised 16-bit integers (core glTF allows them for
+// rotations and morph weights).
+enum class Quantization { kNone, kSigned16, kUnsigned16 };
+
+// The finest quantisation that holds every key value of the track: kSigned16 for rotations and weights
+// in [-1, 1], kUnsigned16 for weights in [0, 1], else (and for translations and scales) kNone.
+Quantization quantization_for(const Track& track, TrackPath path);
+
+// The value a reader decodes from the normalised integer nearest to v (v clamped to the range).
+float quantize_value(float v, Quantization quantization);
+
+// Gap between two keys below which both are kept as they are: a jump written as a pair of keys
+// (anim-mix writes them 0.1 ms apart).
+inline constexpr double kSeamGapS = 1e-3;
+
+struct ReductionOptions {
+  ErrorMeasure measure;
+  double tolerance = 0;  // largest error allowed against the original at any instant of the track
+  Quantization quantization = Quantization::kNone;
+};
+
+struct ReducedTrack {
+  Track track;           // LINEAR or STEP with a subset of the original keys (CUBICSPLINE: see below)
+  double max_error = 0;  // the largest error measured against the original (keys and mid-intervals)
+  // How the values are to be stored (track.values already hold the decoded quantised values): the
+  // quantisation asked for, or kNone when it alone would take over half the tolerance.
+  Quantization quantization = Quantization::kNone;
+};
+
+// The fewest keys (greedily, from the first) that rebuild the track within options.tolerance at
+// every original key and in the middle of every original interval (where slerp leaves the chord
+// most), with values quantised as asked. Kept exactly: the first and last keys, both keys of a
+// seam (closer than kSeamGapS), every STEP key whose value changes by more than the tolerance. A
+// track that never leaves the tolerance around its first value becomes one key. CUBICSPLINE is
+// sampled into a LINEAR track first (within a quarter of the tolerance) and reduced; when that is
+// not smaller in bytes than the cubic original, the original comes back unchanged (error 0).
+// Precondition: a valid track with at least one key.
+ReducedTrack reduce_track(const Track& track, const ReductionOptions& options);
+
+// Every key of the track, quantised as asked where that alone stays within half the tolerance (else
+// as floats): what a track costs when it keeps a key time accessor shared with other tracks.
+ReducedTrack quantize_track(const Track& track, const ReductionOptions& options);
+
+// Bytes a track's sampler stores: float times plus its values (4 bytes each, 2 when quantised).
+std::size_t track_bytes(const Track& track, Quantization quantization);
+
+}  // namespace anim

@@ -1,0 +1,548 @@
+// The document-level compression: the world-space tolerance split along the hierarchy into a
+// tolerance per track, greedy key reduction per track, a world-space check of the whole result
+// against the original, and a bisection of the split between the check's pass and fail.
+#include "libanim/ops/compress.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "libanim/compress/key_reduction.h"
+#include "libanim/compress/world_error.h"
+#include "libanim/core/format.h"
+#include "libanim/core/limits.h"
+#include "libanim/gltf/accessor.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/gltf/scene_pose.h"
+#include "libanim/ops/common.h"
+
+namespace anim {
+namespace {
+
+// Instants at which the hierarchy's reach is measured (evenly chosen among the checked ones): the
+// reach only scales the per-track split, the check itself uses every instant.
+constexpr std::size_t kExtentInstants = 256;
+// Bisection steps of the split between a passing and a failing factor, and the halvings tried
+// when even the first-order split fails the check.
+constexpr int kBisectionSteps = 6;
+constexpr int kNarrowingSteps = 3;
+
+Result<void> check_options(const CompressOptions& o) {
+  if (o.tolerance && !(std::isfinite(*o.tolerance) && *o.tolerance > 0))
+    return usage_error("`tolerance` must be a positive distance, not " + format_number(*o.tolerance));
+  if (o.distance && !(std::isfinite(*o.distance) && *o.distance >= 0))
+    return usage_error("`distance` must be a distance >= 0, not " + format_number(*o.distance));
+  if (o.angle_tolerance_deg &&
+      !(std::isfinite(*o.angle_tolerance_deg) && *o.angle_tolerance_deg > 0 && *o.angle_tolerance_deg <= 180))
+    return usage_error("`angle_tolerance_deg` must be an angle in (0, 180] degrees, not " +
+                       format_number(*o.angle_tolerance_deg));
+  return {};
+}
+
+bool is_transform(TrackPath path) {
+  return path == TrackPath::kTranslation || path == TrackPath::kRotation || path == TrackPath::kScale;
+}
+
+// Every key time, kCompressCheckRateHz over the clip's span, and the middle between neighbours.
+std::vector<float> check_instants(const Clip& clip) {
+  std::set<float> times;
+  for (const Track& track : clip.tracks) times.insert(track.times.begin(), track.times.end());
+  const double start = clip.start_s(), end = clip.end_s();
+  const auto steps = static_cast<std::size_t>(std::ceil((end - start) * kCompressCheckRateHz));
+  for (std::size_t i = 0; i <= steps && steps > 0; ++i)
+    times.insert(static_cast<float>(start + (end - start) * static_cast<double>(i) / static_cast<double>(steps)));
+  std::vector<float> out(times.begin(), times.end());
+  const std::size_t n = out.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) out.push_back(out[i] + 0.5f * (out[i + 1] - out[i]));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// The largest vertex displacement each morph target of `node`'s mesh can make (per unit weight),
+// placed by the node's world stretch.
+Result<std::vector<double>> target_reach(const Document& doc, int node, double stretch, std::size_t width) {
+  std::vector<double> reach(width, 0.0);
+  const Json& n = doc.json["nodes"][node];
+  if (!n.is_object() || !n.contains("mesh") || !n["mesh"].is_number_unsigned()) return reach;
+  const Json& mesh = doc.json["meshes"][n["mesh"].get<std::size_t>()];
+  if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) return reach;
+  for (const Json& primitive : mesh["primitives"]) {
+    if (!primitive.is_object() || !primitive.contains("targets") || !primitive["targets"].is_array()) continue;
+    const Json& targets = primitive["targets"];
+    for (std::size_t t = 0; t < targets.size() && t < width; ++t) {
+      if (!targets[t].is_object() || !targets[t].contains("POSITION")) continue;
+      ANIM_TRY_ASSIGN(const int accessor, accessor_reference(doc, targets[t]["POSITION"], {"VEC3"}, "POSITION",
+                                                             pointer_to("meshes", n["mesh"].get<std::size_t>())));
+      ANIM_TRY_ASSIGN(const std::vector<float> offsets, read_accessor_floats(doc, accessor));
+      for (std::size_t v = 0; v + 2 < offsets.size(); v += 3)
+        reach[t] = std::max(reach[t], std::hypot(static_cast<double>(offsets[v]), offsets[v + 1], offsets[v + 2]));
+    }
+  }
+  for (double& r : reach) r *= stretch;
+  return reach;
+}
+
+// What a candidate measured against the original.
+struct Check {
+  double max_error = 0;
+  int node = -1;
+  double time_s = 0;
+  double angle_rad = 0;
+  double morph = 0;
+};
+
+struct Candidate {
+  Clip clip;
+  std::vector<OutputStorage> storage;  // per track of clip
+  Check check;
+  std::size_t bytes = 0;  // estimated from the tracks (track_bytes)
+  bool original = false;  // the input's own clip: nothing passed the check
+};
+
+// One animation's compression: the original, the hierarchy figures, and candidates built from a
+// factor on the first-order split of the tolerance.
+class ClipCompressor {
+ public:
+  ClipCompressor(const Document& doc, const NodeTree& tree, const Clip& original, double tolerance, double distance,
+                 std::optional<double> angle_rad, bool quantize)
+      : doc_(doc),
+        tree_(tree),
+        original_(original),
+        tolerance_(tolerance),
+        distance_(distance),
+        angle_rad_(angle_rad),
+        quantize_(quantize),
+        rest_(rest_pose(tree)) {}
+
+  Result<void> prepare() {
+    const std::size_t nodes = tree_.parents.size();
+    instants_ = check_instants(original_);
+    std::vector<bool> animated(nodes, false);
+    affected_.assign(nodes, false);
+    node_tracks_.assign(nodes, 0);
+    for (const Channel& c : original_.channels) {
+      if (c.node < 0 || !is_transform(c.path)) continue;
+      animated[c.node] = true;
+      ++node_tracks_[c.node];
+    }
+    // A node moves when it or an ancestor is animated; only those are checked.
+    for (std::size_t i = 0; i < nodes; ++i) {
+      std::size_t steps = 0;
+      for (int a = static_cast<int>(i); a >= 0 && steps <= nodes && !affected_[i]; a = tree_.parents[a], ++steps)
+        affected_[i] = animated[a];
+    }
+    std::size_t checked = 0;
+    for (const bool a : affected_) checked += a ? 1 : 0;
+    if (static_cast<double>(instants_.size()) * static_cast<double>(std::max<std::size_t>(checked, 1)) >
+        static_cast<double>(kMaxCompressCheckWork))
+      return usage_error("checking " + clip_label() + " takes " + std::to_string(instants_.size()) + " instants x " +
+                         std::to_string(checked) + " nodes, over the limit of " +
+                         std::to_string(kMaxCompressCheckWork) + " node checks (compress a shorter animation)");
+    chains_ = chain_counts(tree_.parents, animated);
+    std::vector<std::vector<glm::mat4>> worlds;
+    const std::size_t step = std::max<std::size_t>(1, instants_.size() / kExtentInstants);
+    for (std::size_t i = 0; i < instants_.size(); i += step)
+      worlds.push_back(pose_scene(tree_, &original_, instants_[i]).world);
+    extent_ = measure_extent(tree_.parents, worlds, distance_);
+    // Morph weights: the vertex reach of each target of the channels' meshes.
+    const std::vector<glm::mat4> rest_world = world_matrices(tree_);
+    for (const Channel& c : original_.channels) {
+      if (c.path != TrackPath::kWeights || c.node < 0 || weight_reach_.count(c.node)) continue;
+      ANIM_TRY_ASSIGN(auto reach, target_reach(doc_, c.node, spectral_norm(glm::dmat3(rest_world[c.node])),
+                                               static_cast<std::size_t>(original_.tracks[c.track].width)));
+      weight_reach_.emplace(c.node, std::move(reach));
+      ANIM_TRY_ASSIGN(auto weights, rest_weights(c.node, original_.tracks[c.track].width));
+      rest_weights_.emplace(c.node, std::move(weights));
+    }
+    std::map<std::vector<float>, int> users;
+    for (const Track& t : original_.tracks) ++users[t.times];
+    for (const auto& [times, count] : users)
+      if (count > 1) shared_times_.insert(times);
+    int widest = 1;
+    for (std::size_t i = 0; i < nodes; ++i) widest = std::max(widest, chains_[i] * std::max(node_tracks_[i], 1));
+    widest_factor_ = widest;
+    return {};
+  }
+
+  // The widest factor worth trying: every track given the whole tolerance.
+  double widest_factor() const { return widest_factor_; }
+
+  Candidate build(double factor) const {
+    Candidate out;
+    const std::size_t n = original_.tracks.size();
+    std::vector<ReducedTrack> reduced(n);
+    std::vector<double> tolerance(n, std::numeric_limits<double>::infinity());
+    std::vector<ErrorMeasure> measure(n);
+    std::vector<bool> reducible(n, true), used(n, false);
+    std::vector<TrackPath> path(n, TrackPath::kOther);
+    for (const Channel& c : original_.channels) {
+      used[c.track] = true;
+      const bool kept_path = c.node >= 0 && (is_transform(c.path) || c.path == TrackPath::kWeights);
+      if (!kept_path || (path[c.track] != TrackPath::kOther && path[c.track] != c.path)) {
+        reducible[c.track] = false;  // pointer and unknown paths, or one sampler driving two paths
+        continue;
+      }
+      path[c.track] = c.path;
+      const auto [m, tol] = channel_budget(c, factor);
+      if (tol < tolerance[c.track]) {
+        tolerance[c.track] = tol;
+        measure[c.track] = m;
+      }
+    }
+    for (std::size_t t = 0; t < n; ++t) {
+      if (!used[t] || !reducible[t] || !(tolerance[t] < std::numeric_limits<double>::infinity())) {
+        reduced[t].track = original_.tracks[t];
+        continue;
+      }
+      ReductionOptions ro;
+      ro.measure = measure[t];
+      ro.tolerance = tolerance[t];
+      ro.quantization = quantize_ ? quantization_for(original_.tracks[t], path[t]) : Quantization::kNone;
+      reduced[t] = reduce_track(original_.tracks[t], ro);
+      // A track sharing its key times with others stores only its values when it keeps every key:
+      // that wins unless the reduction saved more than the times it now needs of its own.
+      const Track& o = original_.tracks[t];
+      const std::size_t value_bytes = static_cast<std::size_t>(o.stride()) * 4;
+      if (shared_times_.count(o.times) && reduced[t].track.key_count() > 1 &&
+          track_bytes(reduced[t].track, reduced[t].quantization) >=
+              o.key_count() * value_bytes / (reduced[t].quantization == Quantization::kNone ? 1 : 2))
+        reduced[t] = quantize_track(o, ro);
+    }
+    // Channels whose one remaining key is the node's rest value go; the others keep their track.
+    std::vector<int> renumber(n, -1);
+    for (const Channel& c : original_.channels) {
+      if (reducible[c.track] && drops_to_rest(c, reduced[c.track].track, tolerance[c.track], measure[c.track]))
+        continue;
+      if (renumber[c.track] < 0) {
+        renumber[c.track] = static_cast<int>(out.clip.tracks.size());
+        out.clip.tracks.push_back(reduced[c.track].track);
+        out.storage.push_back(storage_of(reduced[c.track].quantization));
+      }
+      Channel kept = c;
+      kept.track = renumber[c.track];
+      out.clip.channels.push_back(kept);
+    }
+    out.clip.name = original_.name;
+    keep_span(out, reduced);
+    for (std::size_t t = 0; t < out.clip.tracks.size(); ++t)
+      out.bytes += track_bytes(out.clip.tracks[t],
+                               out.storage[t] == OutputStorage::kFloat ? Quantization::kNone : Quantization::kSigned16);
+    out.check = check(out.clip);
+    return out;
+  }
+
+  bool passes(const Check& c) const {
+    return c.max_error <= tolerance_ && c.morph <= tolerance_ && (!angle_rad_ || c.angle_rad <= *angle_rad_);
+  }
+
+  Candidate unchanged() const {
+    Candidate out;
+    out.clip = original_;
+    out.storage.assign(original_.tracks.size(), OutputStorage::kFloat);
+    out.original = true;
+    return out;
+  }
+
+ private:
+  std::string clip_label() const { return original_.name.empty() ? "the animation" : "'" + original_.name + "'"; }
+
+  Result<std::vector<float>> rest_weights(int node, int width) const {
+    const Json& n = doc_.json["nodes"][node];
+    const int mesh = n.is_object() && n.contains("mesh") && n["mesh"].is_number_unsigned() ? n["mesh"].get<int>() : -1;
+    if (mesh < 0) return std::vector<float>(static_cast<std::size_t>(width), 0.0f);
+    return morph_weights_at(doc_, rest_, node, mesh, static_cast<std::size_t>(width));
+  }
+
+  static OutputStorage storage_of(Quantization q) {
+    switch (q) {
+      case Quantization::kSigned16:
+        return OutputStorage::kSigned16;
+      case Quantization::kUnsigned16:
+        return OutputStorage::kUnsigned16;
+      case Quantization::kNone:
+        break;
+    }
+    return OutputStorage::kFloat;
+  }
+
+  // The measure and tolerance of one channel's track: factor * tolerance shared by the animated
+  // nodes on the node's longest chain and by the node's own transform tracks.
+  std::pair<ErrorMeasure, double> channel_budget(const Channel& c, double factor) const {
+    const std::size_t j = static_cast<std::size_t>(c.node);
+    ErrorMeasure m;
+    if (c.path == TrackPath::kWeights) {
+      m.metric = ValueMetric::kWeighted;
+      const auto it = weight_reach_.find(c.node);
+      if (it != weight_reach_.end()) m.weights = it->second;
+      return {m, tolerance_ * std::min(factor, 1.0)};
+    }
+    const double share = factor * tolerance_ / (std::max(chains_[j], 1) * std::max(node_tracks_[j], 1));
+    double tol = share;
+    if (c.path == TrackPath::kTranslation) {
+      m.scale = extent_.parent_scale[j];
+    } else if (c.path == TrackPath::kRotation) {
+      m.metric = ValueMetric::kAngle;
+      m.scale = extent_.reach[j];
+      if (angle_rad_) tol = std::min(tol, m.scale * factor * *angle_rad_ / std::max(chains_[j], 1));
+    } else {
+      m.scale = extent_.own_scale[j] > 0 ? extent_.reach[j] / extent_.own_scale[j] : 0.0;
+    }
+    return {m, tol};
+  }
+
+  bool drops_to_rest(const Channel& c, const Track& track, double tolerance, const ErrorMeasure& measure) const {
+    if (track.key_count() != 1) return false;
+    const Transform& rest = rest_.local[c.node];
+    float value[4];
+    switch (c.path) {
+      case TrackPath::kTranslation:
+        value[0] = rest.translation.x, value[1] = rest.translation.y, value[2] = rest.translation.z;
+        break;
+      case TrackPath::kRotation:
+        value[0] = rest.rotation.x, value[1] = rest.rotation.y, value[2] = rest.rotation.z, value[3] = rest.rotation.w;
+        break;
+      case TrackPath::kScale:
+        value[0] = rest.scale.x, value[1] = rest.scale.y, value[2] = rest.scale.z;
+        break;
+      case TrackPath::kWeights: {
+        const auto it = rest_weights_.find(c.node);
+        if (it == rest_weights_.end() || it->second.size() != static_cast<std::size_t>(track.width)) return false;
+        return holds(original_.tracks[c.track], it->second.data(), tolerance, measure);
+      }
+      default:
+        return false;
+    }
+    return holds(original_.tracks[c.track], value, tolerance, measure);
+  }
+
+  // Whether `value` stays within tolerance of every key of `original`.
+  static bool holds(const Track& original, const float* value, double tolerance, const ErrorMeasure& measure) {
+    for (std::size_t k = 0; k < original.key_count(); ++k)
+      if (value_error(measure, value, original.key_value(k), original.width) > tolerance) return false;
+    return true;
+  }
+
+  // The animation's first and last instants stay where they were: players take its duration from
+  // them. When reduction left no track there, the first channel whose track reached it gets its one
+  // key repeated at the original end (or its original track back when it was dropped).
+  void keep_span(Candidate& out, const std::vector<ReducedTrack>& reduced) const {
+    const float start = original_.start_s(), end = original_.end_s();
+    const auto covered = [&] {
+      return !out.clip.tracks.empty() && out.clip.start_s() == start && out.clip.end_s() == end;
+    };
+    if (covered()) return;
+    for (const Channel& c : original_.channels) {
+      const Track& original = original_.tracks[c.track];
+      if (original.start_s() != start && original.end_s() != end) continue;
+      Track span = reduced[c.track].track;
+      if (span.key_count() == 1) {
+        // A constant track held within tolerance: the same value at the original first and last key.
+        span.times = {original.times.front(), original.times.back()};
+        span.values.insert(span.values.end(), span.values.begin(), span.values.begin() + span.stride());
+        if (original.times.size() == 1) span = reduced[c.track].track;
+      }
+      out.clip.channels.erase(std::remove_if(out.clip.channels.begin(), out.clip.channels.end(),
+                                             [&](const Channel& k) { return k.node == c.node && k.path == c.path; }),
+                              out.clip.channels.end());
+      Channel kept = c;
+      kept.track = static_cast<int>(out.clip.tracks.size());
+      out.clip.tracks.push_back(std::move(span));
+      out.storage.push_back(storage_of(reduced[c.track].quantization));
+      out.clip.channels.push_back(kept);
+      if (covered()) break;
+    }
+    // Tracks no channel uses any more (replaced above) are removed.
+    std::vector<int> renumber(out.clip.tracks.size(), -1);
+    Clip clip;
+    clip.name = out.clip.name;
+    std::vector<OutputStorage> storage;
+    for (Channel c : out.clip.channels) {
+      if (renumber[c.track] < 0) {
+        renumber[c.track] = static_cast<int>(clip.tracks.size());
+        clip.tracks.push_back(out.clip.tracks[c.track]);
+        storage.push_back(out.storage[c.track]);
+      }
+      c.track = renumber[c.track];
+      clip.channels.push_back(c);
+    }
+    // Channel order as in the original (a restored channel was appended).
+    std::stable_sort(clip.channels.begin(), clip.channels.end(),
+                     [](const Channel& a, const Channel& b) { return a.source < b.source; });
+    out.clip = std::move(clip);
+    out.storage = std::move(storage);
+  }
+
+  Check check(const Clip& candidate) const {
+    Check out;
+    for (const float t : instants_) {
+      const ScenePose a = pose_scene(tree_, &original_, t);
+      const ScenePose b = pose_scene(tree_, &candidate, t);
+      for (std::size_t i = 0; i < affected_.size(); ++i) {
+        if (!affected_[i]) continue;
+        const double e = transform_error(a.world[i], b.world[i], distance_);
+        if (e > out.max_error) {
+          out.max_error = e;
+          out.node = static_cast<int>(i);
+          out.time_s = t;
+        }
+        if (angle_rad_) {
+          const glm::quat qa = from_matrix(a.world[i]).rotation, qb = from_matrix(b.world[i]).rotation;
+          const float va[4] = {qa.x, qa.y, qa.z, qa.w}, vb[4] = {qb.x, qb.y, qb.z, qb.w};
+          out.angle_rad = std::max(out.angle_rad, value_error({ValueMetric::kAngle, 1.0, {}}, va, vb, 4));
+        }
+      }
+      for (const auto& [node, reach] : weight_reach_) {
+        const auto& wa = a.pose.weights[node];
+        const auto& wb = b.pose.weights[node];
+        const auto& rest = rest_weights_.at(node);
+        double e = 0;
+        for (std::size_t k = 0; k < reach.size(); ++k) {
+          const double x = k < wa.size() ? wa[k] : (k < rest.size() ? rest[k] : 0.0);
+          const double y = k < wb.size() ? wb[k] : (k < rest.size() ? rest[k] : 0.0);
+          e += std::abs(x - y) * reach[k];
+        }
+        out.morph = std::max(out.morph, e);
+      }
+    }
+    return out;
+  }
+
+  const Document& doc_;
+  const NodeTree& tree_;
+  const Clip& original_;
+  double tolerance_, distance_;
+  std::optional<double> angle_rad_;
+  bool quantize_;
+  Pose rest_;
+  std::vector<float> instants_;
+  std::vector<bool> affected_;
+  std::vector<int> node_tracks_;  // transform channels per node
+  std::vector<int> chains_;
+  HierarchyExtent extent_;
+  std::map<int, std::vector<double>> weight_reach_;
+  std::map<int, std::vector<float>> rest_weights_;
+  double widest_factor_ = 1;
+  std::set<std::vector<float>> shared_times_;  // key times more than one track of the original has
+};
+
+// The smallest passing candidate: the first-order split (factor 1), widened by bisection on a log
+// scale towards the widest factor, or narrowed by halvings when factor 1 fails; the original when
+// nothing passes.
+Candidate best_candidate(const ClipCompressor& compressor) {
+  Candidate first = compressor.build(1.0);
+  if (!compressor.passes(first.check)) {
+    double factor = 1.0;
+    for (int i = 0; i < kNarrowingSteps; ++i) {
+      factor *= 0.5;
+      Candidate c = compressor.build(factor);
+      if (compressor.passes(c.check)) return c;
+    }
+    return compressor.unchanged();
+  }
+  Candidate best = std::move(first);
+  double pass = 1.0, fail = compressor.widest_factor();
+  if (fail <= pass) return best;
+  Candidate widest = compressor.build(fail);
+  if (compressor.passes(widest.check)) return widest.bytes <= best.bytes ? std::move(widest) : std::move(best);
+  for (int i = 0; i < kBisectionSteps; ++i) {
+    const double factor = std::sqrt(pass * fail);
+    Candidate c = compressor.build(factor);
+    if (compressor.passes(c.check)) {
+      pass = factor;
+      if (c.bytes <= best.bytes) best = std::move(c);
+    } else {
+      fail = factor;
+    }
+  }
+  return best;
+}
+
+std::size_t key_count(const Clip& clip) {
+  std::size_t keys = 0;
+  for (const Track& t : clip.tracks) keys += t.key_count();
+  return keys;
+}
+
+}  // namespace
+
+Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
+  ANIM_TRY(check_options(options));
+  ANIM_TRY_ASSIGN(const std::vector<int> selected, select_animations(doc, options.animation));
+  ANIM_TRY_ASSIGN(const NodeTree tree, read_node_tree(doc));
+  CompressReport report;
+  report.model_size = model_size(doc, tree);
+  report.tolerance = options.tolerance.value_or(kDefaultCompressToleranceFraction * report.model_size);
+  report.distance = options.distance.value_or(kDefaultCompressDistanceFraction * report.model_size);
+  report.angle_tolerance_deg = options.angle_tolerance_deg;
+  report.quantize = options.quantize;
+  std::optional<double> angle_rad;
+  if (options.angle_tolerance_deg) angle_rad = *options.angle_tolerance_deg * std::numbers::pi / 180.0;
+  for (const int index : selected) {
+    ANIM_TRY_ASSIGN(const Clip original, read_clip(doc, index));
+    CompressedAnimation entry;
+    entry.index = index;
+    entry.name = original.name;
+    entry.tracks_before = original.channels.size();
+    entry.keys_before = key_count(original);
+    entry.bytes_before = animation_data_bytes(doc, index);
+    ClipCompressor compressor(doc, tree, original, report.tolerance, report.distance, angle_rad, options.quantize);
+    ANIM_TRY(compressor.prepare());
+    const Candidate best = best_candidate(compressor);
+    entry.unchanged = best.original;
+    if (!entry.unchanged) write_clip(doc, index, best.clip, best.storage);
+    entry.tracks_after = best.clip.channels.size();
+    entry.keys_after = key_count(best.clip);
+    entry.bytes_after = animation_data_bytes(doc, index);
+    entry.max_error = best.check.max_error;
+    entry.max_error_node = best.check.node;
+    entry.max_error_time_s = best.check.time_s;
+    entry.max_angle_error_deg = best.check.angle_rad * 180.0 / std::numbers::pi;
+    entry.max_morph_error = best.check.morph;
+    if (entry.unchanged)
+      report.warnings.push_back("animation " + animation_label(doc, index) +
+                                " left as it was: no reduction stayed within the tolerance");
+    report.max_error = std::max(report.max_error, entry.max_error);
+    report.animations.push_back(std::move(entry));
+  }
+  return report;
+}
+
+std::string compress_report_json(const Document& doc, const CompressReport& r) {
+  Json j;
+  j["model_size"] = r.model_size;
+  j["tolerance"] = r.tolerance;
+  j["distance"] = r.distance;
+  j["angle_tolerance_deg"] = r.angle_tolerance_deg ? Json(*r.angle_tolerance_deg) : Json(nullptr);
+  j["quantize"] = r.quantize;
+  Json animations = Json::array();
+  for (const CompressedAnimation& a : r.animations) {
+    Json e;
+    e["index"] = a.index;
+    e["name"] = a.name;
+    e["channels_before"] = a.tracks_before;
+    e["channels_after"] = a.tracks_after;
+    e["keys_before"] = a.keys_before;
+    e["keys_after"] = a.keys_after;
+    e["bytes_before"] = a.bytes_before;
+    e["bytes_after"] = a.bytes_after;
+    e["max_error"] = a.max_error;
+    e["max_error_relative"] = r.model_size > 0 ? a.max_error / r.model_size : 0.0;
+    e["max_error_node"] = a.max_error_node;
+    e["max_error_node_name"] = node_name(doc, a.max_error_node);
+    e["max_error_time_s"] = a.max_error_time_s;
+    if (r.angle_tolerance_deg) e["max_angle_error_deg"] = a.max_angle_error_deg;
+    e["max_morph_error"] = a.max_morph_error;
+    e["unchanged"] = a.unchanged;
+    animations.push_back(std::move(e));
+  }
+  j["animations"] = std::move(animations);
+  j["max_error"] = r.max_error;
+  j["warnings"] = r.warnings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace anim

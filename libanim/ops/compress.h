@@ -1,0 +1,75 @@
+// anim-compress's operation: remove keyframes (and optionally quantise rotations and morph weights to
+// 16 bits) so that what a viewer sees, every node's world position and a point `distance` away from
+// it, stays within a world-space tolerance of the original at every instant.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "libanim/core/result.h"
+#include "libanim/gltf/document.h"
+
+namespace anim {
+
+// Defaults, as fractions of the model's size (model_size in libanim/gltf/scene_io.h): the tolerance
+// and the distance of the far point at which rotation error is measured (ozz-animation's and ACL's
+// "virtual vertex").
+inline constexpr double kDefaultCompressToleranceFraction = 1e-4;
+inline constexpr double kDefaultCompressDistanceFraction = 0.1;
+
+// Instants per second at which the result is checked against the original, besides every key time
+// and the middle between neighbouring instants (the rate the error is measured at in docs/compress.md).
+inline constexpr double kCompressCheckRateHz = 240;
+
+struct CompressOptions {
+  std::string animation;                      // name or index; empty: every animation
+  std::optional<double> tolerance;            // world units (> 0); default: a fraction of the model's size
+  std::optional<double> distance;             // world units (>= 0); default: a fraction of the model's size
+  std::optional<double> angle_tolerance_deg;  // also bound every node's world rotation error (> 0)
+  bool quantize = false;                      // store rotations and morph weights as normalised shorts
+};
+
+struct CompressedAnimation {
+  int index = -1;
+  std::string name;
+  std::size_t tracks_before = 0, tracks_after = 0;  // channels
+  std::size_t keys_before = 0, keys_after = 0;      // over every sampler
+  std::size_t bytes_before = 0, bytes_after = 0;    // animation_data_bytes (gltf/animation_io.h)
+  double max_error = 0;     // world units: the largest transform_error over nodes and instants checked
+  int max_error_node = -1;  // where and when it is
+  double max_error_time_s = 0;
+  double max_angle_error_deg = 0;  // the largest world rotation error of a node
+  double max_morph_error = 0;      // bound on the vertex displacement from changed morph weights
+  bool unchanged = false;          // no reduction held the bound: the animation is as it was
+};
+
+struct CompressReport {
+  double model_size = 0;
+  double tolerance = 0;
+  double distance = 0;
+  std::optional<double> angle_tolerance_deg;
+  bool quantize = false;
+  std::vector<CompressedAnimation> animations;
+  double max_error = 0;               // over every animation
+  std::vector<std::string> warnings;  // e.g. an animation left unchanged
+};
+
+// Compresses each selected animation. Per track, keys are removed greedily within a tolerance that
+// the world-space tolerance is split into along the hierarchy (libanim/compress/world_error.h);
+// the whole result is then sampled against the original (every key time, kCompressCheckRateHz, and
+// the middles between) and the split is widened by bisection while the measured error stays
+// within the tolerance, narrowed when it does not. Kept exactly: the first and last key time of
+// the animation, STEP jumps, seams (keys closer than kSeamGapS). Constant tracks equal to the
+// node's rest value within their tolerance are dropped; other constant tracks keep one key.
+// Tracks of KHR_animation_pointer channels and unknown paths pass through unchanged.
+// Errors: kUsage for a tolerance, distance or angle tolerance out of range, an unknown animation;
+// kBadInput for malformed animation or node data.
+Result<CompressReport> compress(Document& doc, const CompressOptions& options);
+
+// The report as JSON (anim-compress --report): the settings, then per animation keys, channels and
+// bytes before and after, and the largest errors measured with where and when.
+std::string compress_report_json(const Document& doc, const CompressReport& report);
+
+}  // namespace anim
