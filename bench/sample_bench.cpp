@@ -1,5 +1,5 @@
 // Track sampling speed in joints/s (one joint = its translation, rotation and scale tracks), sequential and at random
-// times.
+// times: per-track calls of libanim/track (TrackCursor, sample_track) and whole clips through ClipSampler.
 #include <random>
 #include <vector>
 
@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "libanim/sample/clip_sampler.h"
 #include "libanim/track/track.h"
 
 namespace {
@@ -137,6 +138,56 @@ void BM_SampleRandomPerJoint(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * joints);
 }
 
+// The rig as a clip: joint j is node j, its channels T, R, S in that order.
+anim::Clip make_clip(int joints, Interpolation interpolation) {
+  anim::Clip clip;
+  clip.tracks = make_rig(joints, interpolation);
+  const anim::TrackPath paths[3] = {anim::TrackPath::kTranslation, anim::TrackPath::kRotation, anim::TrackPath::kScale};
+  for (int j = 0; j < joints; ++j)
+    for (int p = 0; p < 3; ++p) clip.channels.push_back({3 * j + p, j, paths[p], -1});
+  return clip;
+}
+
+// A player's frame loop: the whole clip into a pose, 60 Hz, looping (as sample_sequential).
+void clip_sequential(benchmark::State& state, Interpolation interpolation) {
+  const int joints = static_cast<int>(state.range(0));
+  const anim::Clip clip = make_clip(joints, interpolation);
+  anim::ClipSampler sampler(clip);
+  anim::Pose pose;
+  pose.local.resize(static_cast<std::size_t>(joints));
+  const float end_s = clip.end_s();
+  float t = 0.0f;
+  for (auto _ : state) {
+    sampler.sample(t, pose);
+    benchmark::DoNotOptimize(pose.local.data());
+    benchmark::ClobberMemory();
+    t += kPlaybackStep_s;
+    if (t > end_s) t = 0.0f;
+  }
+  state.SetItemsProcessed(state.iterations() * joints);
+}
+
+// Seeking with the sampler: the whole pose at a new random time per iteration (as BM_SampleRandomPose).
+void BM_ClipSamplerRandomPose(benchmark::State& state) {
+  const int joints = static_cast<int>(state.range(0));
+  const anim::Clip clip = make_clip(joints, Interpolation::kLinear);
+  anim::ClipSampler sampler(clip);
+  const std::vector<float> times = random_times(clip.end_s(), 4096);
+  anim::Pose pose;
+  pose.local.resize(static_cast<std::size_t>(joints));
+  std::size_t next = 0;
+  for (auto _ : state) {
+    sampler.sample(times[next++ % times.size()], pose);
+    benchmark::DoNotOptimize(pose.local.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * joints);
+}
+
+void BM_ClipSamplerSequentialLinear(benchmark::State& state) { clip_sequential(state, Interpolation::kLinear); }
+void BM_ClipSamplerSequentialStep(benchmark::State& state) { clip_sequential(state, Interpolation::kStep); }
+void BM_ClipSamplerSequentialCubic(benchmark::State& state) { clip_sequential(state, Interpolation::kCubicSpline); }
+
 void BM_SampleSequentialLinear(benchmark::State& state) { sample_sequential(state, Interpolation::kLinear); }
 void BM_SampleSequentialCubic(benchmark::State& state) { sample_sequential(state, Interpolation::kCubicSpline); }
 void BM_SampleSequentialStep(benchmark::State& state) { sample_sequential(state, Interpolation::kStep); }
@@ -148,3 +199,7 @@ BENCHMARK(BM_SampleSequentialCubic)->Arg(64)->Arg(1024);
 BENCHMARK(BM_SampleSequentialStep)->Arg(64);
 BENCHMARK(BM_SampleRandomPose)->Arg(64)->Arg(1024);
 BENCHMARK(BM_SampleRandomPerJoint)->Arg(64)->Arg(1024);
+BENCHMARK(BM_ClipSamplerSequentialLinear)->Arg(64)->Arg(1024);
+BENCHMARK(BM_ClipSamplerSequentialStep)->Arg(64);
+BENCHMARK(BM_ClipSamplerSequentialCubic)->Arg(64);
+BENCHMARK(BM_ClipSamplerRandomPose)->Arg(64)->Arg(1024);
