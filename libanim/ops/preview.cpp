@@ -276,12 +276,7 @@ Result<PosedFrame> pose_frame(const Document& doc, const NodeTree& tree, const C
   return f;
 }
 
-// The ground: a grid at the lowest point's height under everything drawn (clipped to the cell: it
-// takes no part in the framing, so the subject fills the cell).
-struct Ground {
-  float y = 0, x0 = 0, x1 = 0, z0 = 0, z1 = 0, step = 1;
-  bool present = false;
-};
+using Ground = PreviewGround;
 
 float nice_step(float extent) {
   const float raw = extent / kGridLines;
@@ -300,6 +295,8 @@ void for_each_point(const PosedFrame& f, Fn&& fn) {
       for (std::size_t v = 0; v + 2 < prim.size(); v += 3) fn(glm::vec3(prim[v], prim[v + 1], prim[v + 2]));
 }
 
+// The ground: a grid at the lowest point's height under everything drawn (clipped to the cell: it
+// takes no part in the framing, so the subject fills the cell).
 Ground ground_under(const std::vector<PosedFrame>& frames) {
   Ground g;
   glm::vec3 lo(INFINITY), hi(-INFINITY);
@@ -415,6 +412,11 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
 
 Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options) {
   ANIM_TRY(check_options(options));
+  if (options.framing &&
+      (options.framing->camera.width != options.width || options.framing->camera.height != options.height))
+    return usage_error("`framing` was made for cells of " + std::to_string(options.framing->camera.width) + "x" +
+                       std::to_string(options.framing->camera.height) + ", not the `size` " +
+                       std::to_string(options.width) + "x" + std::to_string(options.height));
   PreviewReport report;
   ANIM_TRY_ASSIGN(const NodeTree tree, read_node_tree(doc));
   if (tree.parents.empty()) return unsupported_error("the file has no nodes: there is nothing to draw", "/nodes");
@@ -493,7 +495,13 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
     }
   }
   const float margin = kMarginFraction * static_cast<float>(std::min(options.width, options.height));
-  report.camera = render::frame_bounds(basis, all, options.width, options.height, margin);
+  if (options.framing) {
+    report.framing = *options.framing;
+  } else {
+    report.framing.camera = render::frame_bounds(basis, all, options.width, options.height, margin);
+    report.framing.ground = ground;
+  }
+  const OrthoCamera& camera = report.framing.camera;
   const float scale_px = std::max(1.0f, static_cast<float>(std::min(options.width, options.height)) / 160.0f);
   const int label_scale = std::max(1, std::min(options.width, options.height) / 160);
 
@@ -502,15 +510,15 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
   render::DepthBuffer depth(image_w, image_h);
   const Rect whole{0, 0, image_w, image_h};
   if (strip) {
-    Placement ground_place{&report.camera, {0, 0}};
+    Placement ground_place{&camera, {0, 0}};
     // The grid under the middle of the strip's travel.
-    ground_place.offset.x = 0.5f * (shift_u.front() + shift_u.back()) * report.camera.pixels_per_unit;
-    draw_ground(report.image, whole, ground, ground_place, 1.0f);
+    ground_place.offset.x = 0.5f * (shift_u.front() + shift_u.back()) * camera.pixels_per_unit;
+    draw_ground(report.image, whole, report.framing.ground, ground_place, 1.0f);
     Image layer(image_w, image_h, kTransparent);
     for (std::size_t i = 0; i < poses; ++i) {
       std::fill(layer.rgba.begin(), layer.rgba.end(), 0);
       std::fill(depth.depth.begin(), depth.depth.end(), -INFINITY);
-      const Placement place{&report.camera, {shift_u[i] * report.camera.pixels_per_unit, 0}};
+      const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
       if (with_meshes) draw_meshes(layer, depth, whole, frames[i], meshes, place);
       report.joint_pixels.push_back(draw_skeleton(layer, whole, frames[i], joints, place, scale_px, with_skeleton));
       // Oldest lightest: opacity from 0.25 (first) to 1 (last).
@@ -520,13 +528,13 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
     }
     if (!instants.times_s.empty())
       render::draw_text(report.image, whole, 4, 4,
-                        time_label(instants.times_s.front()) + " to " + time_label(instants.times_s.back()).substr(2),
+                        time_label(instants.times_s.front()) + " .. " + time_label(instants.times_s.back()).substr(2),
                         label_scale, kLabelColour);
   } else {
     for (std::size_t i = 0; i < poses; ++i) {
       const Rect cell = preview_cell(options, report.columns, i);
-      const Placement place{&report.camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
-      draw_ground(report.image, cell, ground, place, 1.0f);
+      const Placement place{&camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
+      draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
       if (with_meshes) draw_meshes(report.image, depth, cell, frames[i], meshes, place);
       report.joint_pixels.push_back(
           draw_skeleton(report.image, cell, frames[i], joints, place, scale_px, with_skeleton));

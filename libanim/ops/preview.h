@@ -43,6 +43,18 @@ inline constexpr int kDefaultPreviewFrames = 8;
 // Vertices skinned over all poses (poses x vertices of every mesh): 2^31, as bake-skin's bound.
 inline constexpr double kMaxPreviewVertexWork = 2147483648.0;
 
+// The ground grid under the poses: lines every `step` over [x0, x1] x [z0, z1] at height y.
+struct PreviewGround {
+  float y = 0, x0 = 0, x1 = 0, z0 = 0, z1 = 0, step = 1;
+  bool present = false;
+};
+
+// Where the poses are seen from: the camera of a cell and the ground drawn in it.
+struct PreviewFraming {
+  render::OrthoCamera camera;
+  PreviewGround ground;
+};
+
 struct PreviewOptions {
   std::string animation;  // name or index; empty: the file's only animation (a file with none: the rest pose)
   // `frames` poses evenly spaced over the animation, its first and last instants included (default
@@ -57,6 +69,9 @@ struct PreviewOptions {
   int columns = 4;  // cells per row (kSheet); fewer when there are fewer poses
   PreviewDraw draw = PreviewDraw::kBoth;
   PreviewLayout layout = PreviewLayout::kSheet;
+  // Draw with this framing instead of framing the poses (a report's `framing`: one pose redrawn
+  // matches its cell; two files drawn alike compare). Its camera's cell size must equal `size`.
+  std::optional<PreviewFraming> framing;
   ProgressFn progress;  // poses drawn so far
 };
 
@@ -66,7 +81,7 @@ struct PreviewReport {
   std::vector<double> times_s;    // the instant of each pose (empty for the rest pose)
   int animation = -1;             // -1: the rest pose
   int columns = 1, rows = 1;      // the sheet's grid (1 x 1 for a strip)
-  render::OrthoCamera camera;     // the camera of every cell (pixels within a cell)
+  PreviewFraming framing;         // the camera of every cell (pixels within a cell) and its ground
   std::vector<int> joints;        // nodes drawn as joints: the skins' joints, or every node without skins
   // Per pose: each joint's world position, and where it is drawn in the image (pixels, cell and
   // strip offsets included).

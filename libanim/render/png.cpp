@@ -32,8 +32,11 @@ void read_bytes(png_structp png, png_bytep data, png_size_t length) {
   cursor->at += length;
 }
 
-// libpng's warnings (none for what encode_png writes) are not the caller's business.
+// libpng's messages are not the caller's business: an error becomes the Result (through the
+// longjmp to the setjmp of write_png_rows / read_png_rows), a warning (none for what encode_png
+// writes) is dropped.
 void quiet_warning(png_structp, png_const_charp) {}
+[[noreturn]] void quiet_error(png_structp png, png_const_charp) { png_longjmp(png, 1); }
 
 // The libpng calls, alone in a function of pointers and values set before setjmp, so that a longjmp
 // back here clobbers nothing (-Wclobbered) and skips no destructor. False when libpng failed.
@@ -69,7 +72,7 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, PngAlpha alpha)
   std::vector<png_bytep> row_pointers(image.height);
   for (int y = 0; y < image.height; ++y) row_pointers[y] = &rows[static_cast<std::size_t>(y) * image.width * channels];
   std::vector<std::uint8_t> out;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, quiet_warning);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
   if (!png) return internal_error("libpng could not start a PNG");
   png_infop info = png_create_info_struct(png);
   const bool ok = info && write_png_rows(png, info, row_pointers.data(), &out, static_cast<png_uint_32>(image.width),
@@ -82,7 +85,7 @@ Result<std::vector<std::uint8_t>> encode_png(const Image& image, PngAlpha alpha)
 
 Result<Image> decode_png(const std::vector<std::uint8_t>& bytes) {
   if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) return bad_input_error("not a PNG file");
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, quiet_warning);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
   if (!png) return internal_error("libpng could not start reading a PNG");
   png_infop info = png_create_info_struct(png);
   ReadCursor cursor{&bytes, 0};

@@ -1,0 +1,349 @@
+// Tests of the preview op: what it draws is where libanim's own FK, skinning (through a skin bake)
+// and the camera maths put it; a sheet's cell is the single-instant preview; every rejection.
+#include "libanim/ops/preview.h"
+
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "libanim/gltf/accessor.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/gltf/uri.h"
+#include "libanim/ops/bake_skin.h"
+#include "libanim/sample/pose.h"
+#include "tests/support/assets.h"
+
+namespace anim {
+namespace {
+
+using render::Image;
+using render::Rgba;
+
+constexpr Rgba kBackground{244, 244, 240, 255};  // the op's background
+constexpr Rgba kBone{235, 120, 30, 255};         // the op's bone colour
+
+Document parse_json_doc(const nlohmann::ordered_json& j) {
+  const std::string text = j.dump();
+  auto doc = parse_document(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()),
+                            [](const std::string&) -> Result<Bytes> { return io_error("no files"); });
+  EXPECT_TRUE(doc) << (doc ? "" : doc.error().message);
+  return doc ? std::move(*doc) : Document{};
+}
+
+std::string data_uri_of(const std::vector<float>& floats) {
+  std::vector<std::uint8_t> bytes(floats.size() * 4);
+  std::memcpy(bytes.data(), floats.data(), bytes.size());
+  return make_data_uri("application/octet-stream", bytes);
+}
+
+// Root (at the origin) with one child Tip one unit up; "Swing" turns Root 90 degrees about +Z over
+// one second, so the bone points up at 0 s and along -X at 1 s.
+Document one_bone_rig() {
+  const float s = 0.70710678f;
+  const std::vector<float> data{0, 1, 0, 0, 0, 1, 0, 0, s, s};  // times 0, 1; rotations (x, y, z, w)
+  return parse_json_doc(
+      {{"asset", {{"version", "2.0"}}},
+       {"scene", 0},
+       {"scenes", {{{"nodes", {0}}}}},
+       {"nodes", {{{"name", "Root"}, {"children", {1}}}, {{"name", "Tip"}, {"translation", {0, 1, 0}}}}},
+       {"buffers", {{{"byteLength", 40}, {"uri", data_uri_of(data)}}}},
+       {"bufferViews",
+        {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 8}},
+         {{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 32}}}},
+       {"accessors",
+        {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}, {"min", {0}}, {"max", {1}}},
+         {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "VEC4"}}}},
+       {"animations",
+        {{{"name", "Swing"},
+          {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}},
+          {"samplers", {{{"input", 0}, {"output", 1}}}}}}}});
+}
+
+// One triangle mesh, no skin, no animation.
+Document static_triangle() {
+  const std::vector<float> positions{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  return parse_json_doc({{"asset", {{"version", "2.0"}}},
+                         {"scene", 0},
+                         {"scenes", {{{"nodes", {0}}}}},
+                         {"nodes", {{{"mesh", 0}, {"translation", {5, 0, 0}}}}},
+                         {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+                         {"buffers", {{{"byteLength", 36}, {"uri", data_uri_of(positions)}}}},
+                         {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}}},
+                         {"accessors",
+                          {{{"bufferView", 0},
+                            {"componentType", 5126},
+                            {"count", 3},
+                            {"type", "VEC3"},
+                            {"min", {0, 0, 0}},
+                            {"max", {1, 1, 0}}}}}});
+}
+
+Image crop(const Image& image, const render::Rect& r) {
+  Image out(r.width, r.height, Rgba{});
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) out.set(x, y, image.at(r.x + x, r.y + y));
+  return out;
+}
+
+PreviewReport must_preview(const Document& doc, const PreviewOptions& o) {
+  auto r = preview(doc, o);
+  EXPECT_TRUE(r) << (r ? "" : r.error().message);
+  return r ? std::move(*r) : PreviewReport{};
+}
+
+TEST(Preview, AOneBoneRigTurnedNinetyDegreesDrawsItsBoneAlongTheImageXAxis) {
+  const Document doc = one_bone_rig();
+  PreviewOptions o;
+  o.frames = 2;
+  o.view = render::ViewKind::kFront;
+  o.draw = PreviewDraw::kSkeleton;
+  const PreviewReport r = must_preview(doc, o);
+  ASSERT_EQ(r.times_s, (std::vector<double>{0, 1}));
+  ASSERT_EQ(r.joints, (std::vector<int>{0, 1}));
+  ASSERT_EQ(r.columns, 2);
+  EXPECT_EQ(r.image.width, 512);
+  EXPECT_EQ(r.image.height, 256);
+  // 0 s, cell 0: the tip straight above the root.
+  const glm::vec2 root0 = r.joint_pixels[0][0], tip0 = r.joint_pixels[0][1];
+  EXPECT_NEAR(tip0.x, root0.x, 1e-3f);
+  EXPECT_LT(tip0.y, root0.y - 50);
+  // 1 s, cell 1 (x from 256): the tip to the left of the root at its height (+Z turns +Y to -X).
+  const glm::vec2 root1 = r.joint_pixels[1][0], tip1 = r.joint_pixels[1][1];
+  EXPECT_GE(tip1.x, 256);
+  EXPECT_NEAR(tip1.y, root1.y, 1e-3f);
+  EXPECT_LT(tip1.x, root1.x - 50);
+  EXPECT_NEAR(root1.x - tip1.x, root0.y - tip0.y, 1e-3f);  // one scale for every pose
+  // The bone's pixels: halfway along it, the bone colour; where the upright bone was, not.
+  const glm::vec2 mid1 = 0.5f * (root1 + tip1), mid0 = 0.5f * (root0 + tip0);
+  EXPECT_EQ(r.image.at(static_cast<int>(mid1.x), static_cast<int>(mid1.y)), kBone);
+  EXPECT_EQ(r.image.at(static_cast<int>(mid0.x), static_cast<int>(mid0.y)), kBone);
+  EXPECT_NE(r.image.at(static_cast<int>(mid0.x) + 256, static_cast<int>(mid0.y)), kBone);
+  EXPECT_NE(r.image.at(static_cast<int>(mid1.x) - 256, static_cast<int>(mid1.y)), kBone);
+}
+
+TEST(Preview, JointsAreWhereLibanimsFkPutsThemAndInsideTheirCells) {
+  const Document doc = test::load_asset(test::asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  PreviewOptions o;
+  o.frames = 6;
+  o.columns = 3;
+  const PreviewReport r = must_preview(doc, o);
+  ASSERT_EQ(r.joint_world.size(), 6u);
+  auto tree = read_node_tree(doc);
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(tree && clip);
+  const float margin = 0.06f * 256;
+  for (std::size_t f = 0; f < 6; ++f) {
+    Pose pose = rest_pose(*tree);
+    apply_clip(*clip, static_cast<float>(r.times_s[f]), pose);
+    std::vector<glm::mat4> world;
+    world_matrices(tree->parents, pose.local, world);
+    const render::Rect cell = preview_cell(o, r.columns, f);
+    for (std::size_t j = 0; j < r.joints.size(); ++j) {
+      const glm::vec3 expected(world[r.joints[j]][3]);
+      EXPECT_LT(glm::length(r.joint_world[f][j] - expected), 1e-4f) << f << " " << j;
+      const glm::vec3 q = r.framing.camera.project(expected);
+      const glm::vec2 px(q.x + static_cast<float>(cell.x), q.y + static_cast<float>(cell.y));
+      EXPECT_LT(glm::length(r.joint_pixels[f][j] - px), 1e-2f);
+      EXPECT_GE(px.x, static_cast<float>(cell.x) + margin - 0.01f);
+      EXPECT_LE(px.x, static_cast<float>(cell.x + cell.width) - margin + 0.01f);
+      EXPECT_GE(px.y, static_cast<float>(cell.y) + margin - 0.01f);
+      EXPECT_LE(px.y, static_cast<float>(cell.y + cell.height) - margin + 0.01f);
+    }
+  }
+}
+
+TEST(Preview, ACellOfASheetIsTheSingleInstantPreviewAtItsTime) {
+  const Document doc = test::load_asset(test::asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  PreviewOptions o;
+  o.frames = 5;
+  o.columns = 3;
+  o.width = 96;
+  o.height = 128;
+  const PreviewReport sheet = must_preview(doc, o);
+  for (const std::size_t k : {std::size_t{0}, std::size_t{3}}) {
+    PreviewOptions one = o;
+    one.frames.reset();
+    one.times_s = {sheet.times_s[k]};
+    one.framing = sheet.framing;
+    const PreviewReport single = must_preview(doc, one);
+    ASSERT_EQ(single.image.width, 96);
+    EXPECT_EQ(single.image.rgba, crop(sheet.image, preview_cell(o, sheet.columns, k)).rgba) << k;
+  }
+  // Framed on its own pose alone, the single instant is drawn larger: the framing is the union.
+  PreviewOptions alone = o;
+  alone.frames.reset();
+  alone.times_s = {sheet.times_s[3]};
+  EXPECT_GE(must_preview(doc, alone).framing.camera.pixels_per_unit, sheet.framing.camera.pixels_per_unit);
+}
+
+TEST(Preview, AMeshCellCoversTheProjectedSilhouetteOfTheSkinnedVertices) {
+  const Document doc = test::load_asset(test::asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  const double t = 0.7;
+  PreviewOptions o;
+  o.times_s = {t};
+  o.draw = PreviewDraw::kMesh;
+  const PreviewReport r = must_preview(doc, o);
+  // The skinned vertices by another path: bake-skin at the instant, then its meshes in world space.
+  Document baked = doc;
+  BakeSkinOptions bake;
+  bake.animation = "0";
+  bake.time_s = t;
+  ASSERT_TRUE(bake_skin(baked, bake));
+  auto tree = read_node_tree(baked);
+  ASSERT_TRUE(tree);
+  const std::vector<glm::mat4> world = world_matrices(*tree);
+  std::size_t checked = 0;
+  float lo_x = 1e9f, hi_x = -1e9f, lo_y = 1e9f, hi_y = -1e9f;
+  for (std::size_t n = 0; n < baked.json["nodes"].size(); ++n) {
+    if (!baked.json["nodes"][n].contains("mesh")) continue;
+    const int mesh = baked.json["nodes"][n]["mesh"].get<int>();
+    for (const auto& prim : baked.json["meshes"][mesh]["primitives"]) {
+      auto positions = read_accessor_floats(baked, prim["attributes"]["POSITION"].get<int>());
+      ASSERT_TRUE(positions);
+      for (std::size_t v = 0; v + 2 < positions->size(); v += 3) {
+        const glm::vec3 p(world[n] * glm::vec4((*positions)[v], (*positions)[v + 1], (*positions)[v + 2], 1));
+        const glm::vec3 q = r.framing.camera.project(p);
+        lo_x = std::min(lo_x, q.x), hi_x = std::max(hi_x, q.x), lo_y = std::min(lo_y, q.y), hi_y = std::max(hi_y, q.y);
+        // A vertex on the silhouette may fall just outside every triangle's pixel centres: one
+        // pixel of tolerance.
+        bool covered = false;
+        for (int dy = -1; dy <= 1 && !covered; ++dy)
+          for (int dx = -1; dx <= 1 && !covered; ++dx) {
+            const int x = static_cast<int>(std::floor(q.x)) + dx, y = static_cast<int>(std::floor(q.y)) + dy;
+            covered = x >= 0 && y >= 0 && x < 256 && y < 256 && !(r.image.at(x, y) == kBackground);
+          }
+        EXPECT_TRUE(covered) << "vertex " << v / 3 << " at " << q.x << "," << q.y;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 3000u);
+  // And nothing drawn outside the vertices' projected box (but the time label and the cell border).
+  for (int y = 20; y < 255; ++y)
+    for (int x = 0; x < 255; ++x)
+      if (!(r.image.at(x, y) == kBackground)) {
+        EXPECT_TRUE(x >= lo_x - 1 && x <= hi_x + 1 && y >= lo_y - 1 && y <= hi_y + 1) << x << "," << y;
+      }
+}
+
+TEST(Preview, AFileWithNoSkinAndNoAnimationPreviewsItsStaticMesh) {
+  const Document doc = static_triangle();
+  PreviewOptions o;
+  const PreviewReport r = must_preview(doc, o);
+  EXPECT_TRUE(r.times_s.empty());
+  EXPECT_EQ(r.animation, -1);
+  EXPECT_EQ(r.image.width, 256);
+  EXPECT_EQ(r.triangles, 1u);
+  std::size_t mesh_pixels = 0;
+  for (int y = 20; y < 255; ++y)
+    for (int x = 0; x < 255; ++x) mesh_pixels += !(r.image.at(x, y) == kBackground);
+  EXPECT_GT(mesh_pixels, 5000u);  // the triangle fills about half the framed square
+  // The static file cannot take instants.
+  o.times_s = {0.5};
+  const auto refused = preview(doc, o);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("needs an animation"), std::string::npos);
+}
+
+TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
+  const Document doc = one_bone_rig();
+  PreviewOptions o;
+  o.frames = 3;
+  o.layout = PreviewLayout::kStrip;
+  o.view = render::ViewKind::kFront;
+  o.draw = PreviewDraw::kSkeleton;
+  o.width = 600;
+  o.height = 200;
+  const PreviewReport r = must_preview(doc, o);
+  EXPECT_EQ(r.image.width, 600);
+  EXPECT_EQ(r.image.height, 200);
+  // Poses side by side, in the direction the motion goes (the swinging tip moves the pose's middle
+  // towards -X): each root further left.
+  EXPECT_GT(r.joint_pixels[0][0].x - 10, r.joint_pixels[1][0].x);
+  EXPECT_GT(r.joint_pixels[1][0].x - 10, r.joint_pixels[2][0].x);
+  // The last pose in full colour, the first faded towards the background.
+  const glm::vec2 mid_last = 0.5f * (r.joint_pixels[2][0] + r.joint_pixels[2][1]);
+  const glm::vec2 mid_first = 0.5f * (r.joint_pixels[0][0] + r.joint_pixels[0][1]);
+  EXPECT_EQ(r.image.at(static_cast<int>(mid_last.x), static_cast<int>(mid_last.y)), kBone);
+  const Rgba faded = r.image.at(static_cast<int>(mid_first.x), static_cast<int>(mid_first.y));
+  EXPECT_GT(faded.b, kBone.b + 100);  // a quarter of the bone over the light background
+  EXPECT_LT(faded.b, kBackground.b);
+}
+
+TEST(Preview, SameInputSameBytes) {
+  const Document doc = test::load_asset(test::asset("Fox/glTF-Binary/Fox.glb"));
+  PreviewOptions o;
+  o.animation = "Walk";
+  o.frames = 3;
+  const PreviewReport a = must_preview(doc, o), b = must_preview(doc, o);
+  EXPECT_EQ(a.png, b.png);
+  EXPECT_FALSE(a.png.empty());
+}
+
+struct Refusal {
+  const char* name;
+  void (*set)(PreviewOptions&);
+  ErrorCode code;
+  const char* fragment;
+};
+
+TEST(Preview, RefusesBadOptionsNamingTheField) {
+  const Document doc = test::load_asset(test::asset("Fox/glTF-Binary/Fox.glb"));
+  PreviewOptions base;
+  base.animation = "Walk";
+  base.frames = 2;
+  ASSERT_TRUE(preview(doc, base));  // the baseline succeeds
+  const Refusal refusals[] = {
+      {"unknown animation", [](PreviewOptions& o) { o.animation = "Fly"; }, ErrorCode::kUsage, "no animation 'Fly'"},
+      {"several, none named", [](PreviewOptions& o) { o.animation.clear(); }, ErrorCode::kUsage,
+       "`animation` is needed"},
+      {"cell too wide", [](PreviewOptions& o) { o.width = 4097; }, ErrorCode::kUsage, "`size` must be WxH"},
+      {"cell too small", [](PreviewOptions& o) { o.height = 15; }, ErrorCode::kUsage, "`size` must be WxH"},
+      {"sheet too large",
+       [](PreviewOptions& o) {
+         o.frames = 9;
+         o.width = o.height = 4096;
+       },
+       ErrorCode::kUsage, "more than 33554432"},
+      {"no frames", [](PreviewOptions& o) { o.frames = 0; }, ErrorCode::kUsage, "`frames` must be in 1..1024"},
+      {"frames and times", [](PreviewOptions& o) { o.times_s = {0.1}; }, ErrorCode::kUsage,
+       "`frames` and `times_s` cannot be combined"},
+      {"non-finite time",
+       [](PreviewOptions& o) {
+         o.frames.reset();
+         o.times_s = {NAN};
+       },
+       ErrorCode::kUsage, "`times_s` must be finite"},
+      {"no columns", [](PreviewOptions& o) { o.columns = 0; }, ErrorCode::kUsage, "`columns` must be in"},
+      {"zero view", [](PreviewOptions& o) { o.view_direction = glm::vec3(0); }, ErrorCode::kUsage,
+       "`view_direction` must be a non-zero"},
+      {"framing of another size",
+       [](PreviewOptions& o) {
+         o.framing = PreviewFraming{};
+         o.framing->camera.width = 10;
+       },
+       ErrorCode::kUsage, "`framing` was made for cells of 10x1"},
+  };
+  for (const Refusal& c : refusals) {
+    PreviewOptions o = base;
+    c.set(o);
+    const auto r = preview(doc, o);
+    ASSERT_FALSE(r) << c.name;
+    EXPECT_EQ(r.error().code, c.code) << c.name;
+    EXPECT_NE(r.error().message.find(c.fragment), std::string::npos) << c.name << ": " << r.error().message;
+  }
+}
+
+TEST(Preview, InstantsOutsideTheAnimationAreClampedWithAWarning) {
+  const Document doc = one_bone_rig();
+  PreviewOptions o;
+  o.times_s = {-1, 0.5, 7};
+  const PreviewReport r = must_preview(doc, o);
+  EXPECT_EQ(r.times_s, (std::vector<double>{0, 0.5, 1}));
+  ASSERT_EQ(r.warnings.size(), 2u);
+  EXPECT_NE(r.warnings[0].message.find("outside the animation"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace anim
