@@ -10,6 +10,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/track/frame_grid.h"
+#include "libanim/track/rotation_spacing.h"
 #include "libanim/track/validate.h"
 
 namespace anim {
@@ -277,11 +278,19 @@ Result<ConcatReport> concat(Document& doc, const ConcatOptions& options) {
         pieces.push_back(piece);
       }
       joined = concat_tracks(pieces, rest_value(doc, tree, target.first, target.second, any->width), any->kind);
+      // The seams (one part's end to the next one's start, across the gap) are the intervals this
+      // mode makes: slerp samples where one turns more than kMaxKeyAngle_deg, for players that lerp
+      // quaternion components (docs/players.md). The parts' own intervals stay as they were.
+      std::vector<TimeSpan> seams;
+      for (std::size_t p = 0; p + 1 < parts.size(); ++p) seams.push_back({span_end[p], span_start[p + 1]});
+      ANIM_TRY(space_rotation_keys(joined, seams, "the seams of node " + pointer_to("nodes", target.first)));
     } else {
       std::vector<const Track*> tracks;
       for (std::size_t p = 0; p < parts.size(); ++p)
         if (channels[p] >= 0) tracks.push_back(&parts[p].clip.tracks[parts[p].clip.channels[channels[p]].track]);
       joined = interleave_tracks(tracks, options.prefer);
+      // Interleaved keys neighbour keys of other parts: every interval is one this mode makes.
+      ANIM_TRY(space_rotation_keys(joined, "the interleaved keys of node " + pointer_to("nodes", target.first)));
     }
     Channel channel{static_cast<int>(out.tracks.size()), target.first, target.second, -1};
     joined.source = -1;

@@ -41,6 +41,9 @@ struct ConcatReport {
 // transform; for weights the node's or mesh's weights) before any part moved it. The result lasts
 // the sum of the durations plus the gaps.
 // kInterleave: the keys of all parts on one timeline (see interleave_tracks), no shift.
+// LINEAR rotations get slerp samples wherever an interval this makes (kAppend: a seam from one
+// part's end to the next one's start; kInterleave: any) turns more than kMaxKeyAngle_deg, for
+// players that lerp quaternion components (track/rotation_spacing.h, docs/players.md).
 // Channels without a node (KHR_animation_pointer) are kept from A when A is replaced, and dropped
 // (with a warning) otherwise.
 // With `joints`, each part is only its tracks on those joints (its span is theirs, so part i+1

@@ -10,6 +10,7 @@
 #include "libanim/gltf/node_names.h"
 #include "libanim/math/transform.h"
 #include "libanim/track/frame_grid.h"
+#include "libanim/track/rotation_spacing.h"
 
 namespace anim {
 namespace {
@@ -64,12 +65,15 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   auto node = find_node(doc, options.joint, "--joint");
   if (!node) return node.error();
   ANIM_TRY(check_animatable(doc, *node));
-  // One key per 90 degrees, estimated in double and checked before any conversion to int (1e308
-  // degrees must not reach a cast).
+  // One key per 90 degrees (slerp's shortest path follows them), then each quarter spaced for players
+  // that lerp components (at most ceil(90 / kMaxKeyAngle_deg) parts); estimated in double and checked
+  // before any conversion to int (1e308 degrees must not reach a cast).
   const double quarter_turns = std::ceil(std::fabs(options.angle_deg) / 90.0 - 1e-9);
+  const double spaced_keys = quarter_turns * std::ceil(90.0 / kMaxKeyAngle_deg) + 1;
   if (options.keys == 0)
-    ANIM_TRY(check_key_budget(quarter_turns + 1, quarter_turns + 1,
-                              "--angle " + format_quantity(options.angle_deg) + " at one key per 90 degrees",
+    ANIM_TRY(check_key_budget(spaced_keys, spaced_keys,
+                              "--angle " + format_quantity(options.angle_deg) + " at one key per " +
+                                  format_quantity(kMaxKeyAngle_deg) + " degrees or less",
                               ErrorCode::kUsage));
   else
     ANIM_TRY(check_key_budget(options.keys, options.keys, "--keys " + std::to_string(options.keys), ErrorCode::kUsage));
@@ -117,12 +121,16 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   clip.name =
       options.name.empty() ? "FK " + (joint_name.empty() ? "node " + std::to_string(*node) : joint_name) : options.name;
   clip.tracks.push_back(rotation_track(times, rotations));
+  // Without --keys, slerp samples in every interval wider than kMaxKeyAngle_deg, so that players that
+  // lerp quaternion components play the turn within kPlayerAgreement_deg of slerp.
+  if (options.keys == 0)
+    ANIM_TRY(space_rotation_keys(clip.tracks.back(), "--angle " + format_quantity(options.angle_deg)));
   clip.channels.push_back(Channel{0, *node, TrackPath::kRotation, -1});
   if (start->animation >= 0)
     add_hold_tracks(start->clip, start->pose, times.back(), {{*node, TrackPath::kRotation}}, clip);
 
   report.duration_s = times.back();
-  report.keys = keys;
+  report.keys = static_cast<int>(clip.tracks.front().key_count());
   report.animation = append_action(doc, clip, options.play);
   return report;
 }

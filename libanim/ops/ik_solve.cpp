@@ -14,6 +14,7 @@
 #include "libanim/gltf/node_names.h"
 #include "libanim/math/transform.h"
 #include "libanim/track/frame_grid.h"
+#include "libanim/track/rotation_spacing.h"
 
 namespace anim {
 namespace {
@@ -75,8 +76,8 @@ Result<void> check_options(const IkSolveOptions& o) {
     return usage_error("--tolerance must be within float range");
   if (o.max_iterations > kMaxIterations)
     return usage_error("--max-iter must be at most " + std::to_string(kMaxIterations) + " iterations per solve");
-  if (o.keys < 2) return usage_error("--keys must be at least 2");
-  ANIM_TRY(check_key_budget(o.keys, o.keys, "--keys " + std::to_string(o.keys), ErrorCode::kUsage));
+  if (o.keys != 0 && o.keys < 2) return usage_error("--keys must be at least 2");
+  if (o.keys != 0) ANIM_TRY(check_key_budget(o.keys, o.keys, "--keys " + std::to_string(o.keys), ErrorCode::kUsage));
   if (!std::isfinite(o.fps) || o.fps <= 0) return usage_error("--fps must be > 0");
   const bool moving = o.target_track || !o.target_node.empty();
   if (moving && o.at_s)
@@ -416,14 +417,15 @@ Result<double> motion_duration(const IkSolveOptions& options, const IkChain& fro
 // from the previous one, keyed over the motion's duration after the start key.
 Result<void> solve_keys(const Run& run, NodeChain& nc, const IkOptions& ik, Attempt& a) {
   const IkSolveOptions& options = *run.options;
+  const int keys = options.keys != 0 ? options.keys : 2;  // 0: two, spaced afterwards (see ik_solve)
   const glm::vec3 from = effector_position(nc.chain);
   const IkChain start_chain = nc.chain;
   std::vector<IkChain> solved;
-  for (int k = 1; k < options.keys; ++k) {
-    const float f = static_cast<float>(k) / static_cast<float>(options.keys - 1);
-    const glm::vec3 target = k == options.keys - 1 ? run.first_target : glm::mix(from, run.first_target, f);
+  for (int k = 1; k < keys; ++k) {
+    const float f = static_cast<float>(k) / static_cast<float>(keys - 1);
+    const glm::vec3 target = k == keys - 1 ? run.first_target : glm::mix(from, run.first_target, f);
     IkOptions key_options = ik;
-    if (k < options.keys - 1 && options.max_iterations == 0)
+    if (k < keys - 1 && options.max_iterations == 0)
       key_options.max_iterations =
           estimate_iterations(joint_positions(nc.chain).front(), effector_position(nc.chain), target, ik.clamp_rad);
     const IkResult r = solve_ccd(nc.chain, target, key_options);
@@ -433,10 +435,10 @@ Result<void> solve_keys(const Run& run, NodeChain& nc, const IkOptions& ik, Atte
   ANIM_TRY_ASSIGN(const double duration, motion_duration(options, start_chain, nc.chain));
   a.record(0.0f, start_chain);
   for (std::size_t k = 0; k < solved.size(); ++k) {
-    const float t = k + 1 == solved.size() ? static_cast<float>(duration)
-                                           : static_cast<float>(duration * (k + 1) / (options.keys - 1));
+    const float t =
+        k + 1 == solved.size() ? static_cast<float>(duration) : static_cast<float>(duration * (k + 1) / (keys - 1));
     if (!(t > a.times.back()))
-      return usage_error("--keys " + std::to_string(options.keys) + " over " + format_seconds(duration) +
+      return usage_error("--keys " + std::to_string(keys) + " over " + format_seconds(duration) +
                          ": the key times are too close for float times to keep them increasing");
     a.frames[k].time_s = t;
     a.record(t, solved[k]);
@@ -572,7 +574,14 @@ Result<IkSolveReport> ik_solve(Document& doc, const IkSolveOptions& options) {
   ANIM_TRY_ASSIGN(Attempt attempt, solve_chain(run, plan));
   IkSolveReport report;
   fill_report(doc, run, plan, attempt, report);
-  report.animation = append_action(doc, solved_clip(run, report, attempt), options.play);
+  Clip clip = solved_clip(run, report, attempt);
+  // The chain's tracks (the first ones) get slerp samples wherever neighbouring keys are more than
+  // kMaxKeyAngle_deg apart, so that players that lerp quaternion components (Blender's importer)
+  // show the solution within kPlayerAgreement_deg of glTF's slerp; not when --keys asks for a count.
+  if (options.keys == 0 || run.moving)
+    for (std::size_t j = 0; j < attempt.nodes.size(); ++j)
+      ANIM_TRY(space_rotation_keys(clip.tracks[j], run.moving ? "the moving target's frames" : "the solved keys"));
+  report.animation = append_action(doc, clip, options.play);
   return report;
 }
 

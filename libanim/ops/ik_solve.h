@@ -50,7 +50,9 @@ struct IkSolveOptions {
   std::optional<double> at_s;  // time of the start pose (not with a moving target)
   double speed_rad_per_s = kDefaultSpeedRadPerS;
   std::optional<double> duration_s;
-  int keys = 2;      // 2..kMaxKeysPerTrack: keys of a fixed-target animation
+  // 2..kMaxKeysPerTrack: keys of a fixed-target animation, exactly; 0: two, then slerp samples so
+  // that neighbours are at most kMaxKeyAngle_deg apart (track/rotation_spacing.h)
+  int keys = 0;
   double fps = 30;   // > 0: frames of a moving-target bake (at most kMaxKeysPerTrack)
   std::string name;  // empty: "IK <effector>"
   PlayInfo play;
@@ -98,7 +100,9 @@ struct IkSolveReport {
 // the previous one, so the last key is the solution; the duration is the largest angle a joint turns
 // at the speed (or duration_s). For a moving target, every frame (fps, plus the exact end) is solved
 // from the previous frame's solution and baked; with `animation` the frame's other joints take that
-// animation's pose, and its other channels are copied into the new one.
+// animation's pose, and its other channels are copied into the new one. Without `keys` (and always
+// for a moving target) the chain's tracks get slerp samples wherever neighbouring keys are more than
+// kMaxKeyAngle_deg apart, for players that lerp quaternion components (docs/players.md).
 // The chain: --chain N bones, or (auto) the paper's estimate from the first target; when that chain
 // does not reach, it grows one bone at a time up to the root joint of the skin holding the effector
 // (the root of the hierarchy when none does, or when the effector is that root) before giving up.

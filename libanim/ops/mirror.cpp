@@ -15,6 +15,7 @@
 #include "libanim/track/concat.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/mirror.h"
+#include "libanim/track/rotation_spacing.h"
 #include "libanim/track/validate.h"
 
 namespace anim {
@@ -97,6 +98,11 @@ Result<MirrorReport> mirror_in_time(Document& doc, const MirrorOptions& options,
       mirror_time(clip.tracks[t], end);
     } else {
       close_cycle(clip.tracks[t], end, options.close_s);
+      // The closing interval is the one this mode makes: slerp samples where it turns more than
+      // kMaxKeyAngle_deg, for players that lerp quaternion components (docs/players.md). The
+      // intervals before D are the input's, kept as they were.
+      const TimeSpan closing[] = {{end, double{end} + options.close_s}};
+      ANIM_TRY(space_rotation_keys(clip.tracks[t], closing, "--close " + format_seconds(options.close_s)));
     }
   }
   ANIM_TRY(validate_all(clip, where));

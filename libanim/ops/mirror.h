@@ -43,6 +43,9 @@ struct MirrorReport {
 // kTime and kClose edit every track (or the tracks of the joints --joints matches; a sampler shared
 // with other joints is split) about D = the animation's end, so that all tracks share one cycle.
 // Tracks not selected keep their keys and hold their last value while the others play back.
+// kClose: a LINEAR rotation whose closing interval turns more than kMaxKeyAngle_deg gets slerp
+// samples in it (track/rotation_spacing.h), for players that lerp quaternion components; kTime and
+// kLeftRight make no interval the input did not have (reflected in time, or mirrored: same angles).
 // kLeftRight: partners by structure, then names (see pair_joints; warnings name the name pairs
 // the structure replaced, the largest rest asymmetry, a symmetry plane off the world origin);
 // joint i gets the mirror of its partner's track (see JointMirror); a joint whose

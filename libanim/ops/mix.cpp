@@ -14,6 +14,7 @@
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/track/frame_grid.h"
+#include "libanim/track/rotation_spacing.h"
 
 namespace anim {
 namespace {
@@ -500,6 +501,11 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
   }
   ANIM_TRY(check_finite_keys(doc, out, track_of));
   report.keys = times.size();
+  // Slerp samples where neighbouring baked rotations turn more than kMaxKeyAngle_deg (a low --fps,
+  // a fast layer), for players that lerp quaternion components (docs/players.md).
+  ANIM_TRY_ASSIGN(report.added_rotation_keys,
+                  space_rotation_keys(out, "--duration " + format_quantity(spec.duration_s) + " s at --fps " +
+                                               format_quantity(spec.fps)));
   report.animation = append_clip(doc, out);
   write_play_info(doc, report.animation, play);
   return report;

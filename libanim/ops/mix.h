@@ -42,12 +42,15 @@ struct MixSpec {
 Result<MixSpec> parse_mix_spec(const Json& json);
 
 struct MixReport {
-  int animation = -1;                 // index of the new animation
-  std::size_t keys = 0;               // keys per baked track
-  std::vector<std::string> warnings;  // e.g. times at which every layer has zero weight
+  int animation = -1;                   // index of the new animation
+  std::size_t keys = 0;                 // keys per baked track, before the rotation spacing below
+  std::size_t added_rotation_keys = 0;  // slerp samples added over all rotation tracks (kMaxKeyAngle_deg)
+  std::vector<std::string> warnings;    // e.g. times at which every layer has zero weight
 };
 
 // Appends the baked animation (named spec.name, marked with `play`) and returns what was done.
+// Baked LINEAR rotations get slerp samples wherever neighbouring keys turn more than
+// kMaxKeyAngle_deg, for players that lerp quaternion components (track/rotation_spacing.h).
 // Errors: kUsage for an unknown animation, a joint glob matching nothing, a negative fade, a weight
 // that is negative or not finite, a speed that is not positive, duration or fps not positive.
 Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play);

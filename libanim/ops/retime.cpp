@@ -8,6 +8,7 @@
 #include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
+#include "libanim/track/rotation_spacing.h"
 #include "libanim/track/validate.h"
 
 namespace anim {
@@ -107,6 +108,12 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
           where));
       auto error = resample(*clip, *options.fps);
       if (!error) return make_error(error.error().code, error.error().message, where);
+      // The grid's rotation keys get slerp samples where neighbours turn more than kMaxKeyAngle_deg
+      // (a low --fps), for players that lerp quaternion components (docs/players.md); the curve, and
+      // so the error above, stays the same.
+      ANIM_TRY_ASSIGN(entry.added_rotation_keys,
+                      space_rotation_keys(*clip, "--fps " + format_quantity(*options.fps) + " over " +
+                                                     format_quantity(duration) + " s"));
       entry.resampled = true;
       entry.max_vector_error = error->max_vector_error;
       entry.max_rotation_error_rad = error->max_rotation_error_rad;

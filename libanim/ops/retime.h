@@ -31,11 +31,14 @@ struct RetimeReport {
     bool resampled = false;
     double max_vector_error = 0;  // in the tracks' units (metres for translations)
     double max_rotation_error_rad = 0;
+    std::size_t added_rotation_keys = 0;  // slerp samples the resampled rotations got (rotation_spacing.h)
   };
   std::vector<Entry> animations;
 };
 
-// Applies, to each selected animation and in this order: trim, then scale or duration, then fps.
+// Applies, to each selected animation and in this order: trim, then scale or duration, then fps
+// (whose LINEAR rotations then get slerp samples wherever neighbouring keys turn more than
+// kMaxKeyAngle_deg, for players that lerp quaternion components: track/rotation_spacing.h).
 // With `joints`, the edits see only those joints' tracks, as if they were the whole animation:
 // the trim range, the duration and the resampling grid are those of their keys. An animation with
 // no track on those joints is left unchanged and not reported.

@@ -73,7 +73,10 @@ int main(int argc, char** argv) {
             [&](const MixReport& report) {
               ctx.info("baked " + written + " from " + std::to_string(spec.layers.size()) +
                        (spec.layers.size() == 1 ? " layer: " : " layers: ") + format_seconds(spec.duration_s) + ", " +
-                       std::to_string(report.keys) + " keys per track");
+                       std::to_string(report.keys) + " keys per track" +
+                       (report.added_rotation_keys ? " (" + std::to_string(report.added_rotation_keys) +
+                                                         " rotation keys added, at most 34 degrees apart)"
+                                                   : std::string()));
             });
       });
 }

@@ -19,7 +19,10 @@ int main(int argc, char** argv) {
       "  --duration S    the same stretch with K chosen so that end - start = S\n"
       "  --fps N         resample every track onto keys start + i/N (and the exact end):\n"
       "                  LINEAR and CUBICSPLINE become LINEAR, STEP stays STEP; -v prints the\n"
-      "                  largest error (in the tracks' units, rotations in degrees)\n"
+      "                  largest error (in the tracks' units, rotations in degrees); rotation\n"
+      "                  keys more than 34 degrees apart get slerp samples between them, so that\n"
+      "                  players that lerp quaternion components (Blender's importer) stay within\n"
+      "                  0.05 degrees of the slerp (docs/players.md)\n"
       "Work is bounded: a request for more than 4194304 keys per track (kMaxKeysPerTrack) or 67108864\n"
       "in all (kMaxTotalKeys), or for key times beyond float32, is refused with the estimate (exit 2;\n"
       "exit 4 when the animation itself is too long for any grid of one key per second).\n"
@@ -66,6 +69,9 @@ int main(int argc, char** argv) {
                   std::snprintf(line, sizeof line, "; resampled, largest error %.3g (units), %.3g deg",
                                 a.max_vector_error, a.max_rotation_error_rad * 57.29577951308232);
                   text += line;
+                  if (a.added_rotation_keys)
+                    text +=
+                        ", " + std::to_string(a.added_rotation_keys) + " rotation keys added (at most 34 deg apart)";
                 }
                 ctx.info(text);
               }

@@ -20,10 +20,12 @@ int main(int argc, char** argv) {
       "joint, the scene when no skin does), parent (the joint's parent frame) or local (the joint's own\n"
       "frame). World and model rotations are converted into the parent space first, as the paper does.\n"
       "The duration is |angle| / --speed (the paper's 3 rad/s), or --duration; --keys keys at equal\n"
-      "steps (default: one per 90 degrees, at least 2), which glTF players slerp between.\n"
+      "steps, which glTF players slerp between (default: neighbouring keys at most 34 degrees apart,\n"
+      "at least 2, so that players that lerp quaternion components, Blender's importer among them,\n"
+      "stay within 0.05 degrees of the slerp; see docs/players.md).\n"
       "With --anim, the other channels of A are held at their values at T, so the new action alone\n"
-      "shows the start pose around the turn. A turn needing more than 4194304 keys (one per 90\n"
-      "degrees) or lasting beyond float range is refused. --joint is a node name, or a node index\n"
+      "shows the start pose around the turn. A turn needing more than 4194304 keys (one per 34\n"
+      "degrees or less) or lasting beyond float range is refused. --joint is a node name, or a node index\n"
       "when no node has that name (for models without names).\n"
       "Joint limits (the paper's bend limits) hold for FK as for IK: from node\n"
       "extras.anim_tools.limits, or --limits FILE.json (the schema ik-solve reads); a turn past them\n"
@@ -50,7 +52,8 @@ int main(int argc, char** argv) {
                            {"local", RotationSpace::kLocal}},
                           "world | model | parent | local: the frame of --axis");
         tools::add_motion_options(app, options, "time in seconds of the --anim pose (default 0; --at, its old name)");
-        app.add_option("--keys", options.keys, "number of keys (>= 2); default: one per 90 degrees, at least 2")
+        app.add_option("--keys", options.keys,
+                       "number of keys (>= 2), exactly; default: at most 34 degrees apart, at least 2")
             ->default_str("auto");
         app.add_option("--name", options.name, "name of the new animation (default: 'FK JOINT')");
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");

@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
       "({\"joints\": {NAME: {\"min_deg\": [x,y,z], \"max_deg\": [x,y,z]}}}, Euler XYZ degrees from the rest\n"
       "rotation; see docs/kinematics.md); no joint leaves its range.\n"
       "Keys: --keys K solves for targets along the straight line from the effector to the target; the\n"
-      "duration is the largest angle a joint turns / --speed, or --duration.\n"
+      "duration is the largest angle a joint turns / --speed, or --duration. Without --keys (and for a\n"
+      "moving target) keys more than 34 degrees apart get slerp samples between them, so that players\n"
+      "that lerp quaternion components (Blender's importer) stay within 0.05 degrees of the slerp.\n"
       "A moving target, --target-track FILE.json ({\"times\": [...], \"positions\": [[x,y,z], ...]}) or\n"
       "--target-node NAME (moved by --anim), is solved at every frame (--fps) from the previous frame's\n"
       "solution and baked as keys; with --anim, that animation's other channels are copied in.\n"
@@ -70,7 +72,10 @@ int main(int argc, char** argv) {
         app.add_option("--limits", limits, "FILE.json with joint limits (overrides node extras)");
         tools::add_motion_options(
             app, options, "time in seconds of the --anim pose (default 0; fixed target only; --at, its old name)");
-        app.add_option("--keys", options.keys, "keys of a fixed-target animation (>= 2)")->capture_default_str();
+        app.add_option("--keys", options.keys,
+                       "keys of a fixed-target animation (>= 2), exactly; default: 2, plus keys where the "
+                       "chain turns more than 34 degrees between them")
+            ->default_str("auto");
         app.add_option("--fps", options.fps, "frames per second of a moving-target bake (> 0)")->capture_default_str();
         app.add_option("--name", options.name, "name of the new animation (default: 'IK EFFECTOR')");
         app.add_option("--report", report_file, "write the solve report as JSON to FILE (- for stderr)");
