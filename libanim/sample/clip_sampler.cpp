@@ -22,16 +22,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // track.cpp's kNlerpMinDot: above it slerp is replaced by normalised lerp.
 constexpr float kNlerpMinDot = 0.9999f;
 
-// Where time t falls in a track: a key interval to interpolate, or one key to hold. The lane stays
-// current while lo <= t < hi; the bounds encode sample_track's tests exactly ("t > times[0]" is
-// "t >= the next float after times[0]"), and NaN, which no bound admits, is located again each time.
-struct Place {
-  bool interpolates;
-  std::uint32_t key;
-  float lo, hi;
-};
-
-// The next float above a finite x (std::nextafter(x, inf), without the library call: this runs per key).
+// The next float above a finite x (std::nextafter(x, inf), without the library call).
 inline float next_up(float x) {
   if (x == 0.0f) return std::numeric_limits<float>::denorm_min();
   const std::uint32_t bits = std::bit_cast<std::uint32_t>(x);
@@ -47,25 +38,50 @@ std::size_t find_segment(const float* times, std::size_t first, std::size_t coun
   return k;
 }
 
-Place locate(const Track& track, std::size_t previous, float t) {
-  const std::size_t n = track.times.size();
+// The entry sample_track's branches pick at t: 0 before the first key (or at it, or NaN), n after
+// the last, k + 1 for the interval [times[k], times[k + 1]). `previous` is a hint.
+std::size_t locate(const float* times, std::size_t n, std::size_t previous, float t) {
   assert(n > 0);
-  const float* times = track.times.data();
-  const float after_first = next_up(times[0]);
-  if (!(t > times[0])) return {false, 0, -kInf, n == 1 ? kInf : after_first};
-  if (t >= times[n - 1]) return {false, static_cast<std::uint32_t>(n - 1), n == 1 ? -kInf : times[n - 1], kInf};
-  // times[0] < t < times[n - 1]: n >= 2 and the interval is in [0, n - 2]; try the next one first.
-  std::size_t k = previous <= n - 2 ? previous : 0;
+  if (!(t > times[0])) return 0;
+  if (t >= times[n - 1]) return n;
+  // times[0] < t < times[n - 1]: n >= 2 and the interval is in [0, n - 2].
+  std::size_t k = previous >= 1 && previous <= n - 1 ? previous - 1 : 0;
   if (times[k] <= t) {
-    if (t >= times[k + 1]) k = t < times[k + 2] ? k + 1 : find_segment(times, k + 2, n - 1 - (k + 2), t);
+    if (t >= times[k + 1]) k = find_segment(times, k + 1, n - 1 - (k + 1), t);
   } else {
     k = find_segment(times, 0, k, t);
   }
-  return {track.interpolation != Interpolation::kStep, static_cast<std::uint32_t>(k), k == 0 ? after_first : times[k],
-          times[k + 1]};
+  return k + 1;
 }
 
-// The lanes of a vector fully current at t.
+// Bounds of entry e of a track with n keys (see the header).
+void entry_bounds(const Track& track, std::size_t e, float& lo, float& hi) {
+  const std::size_t n = track.times.size();
+  const float* times = track.times.data();
+  const float after_first = next_up(times[0]);
+  if (n == 1) {
+    lo = -kInf;
+    hi = kInf;
+  } else if (e == 0) {
+    lo = -kInf;
+    hi = after_first;
+  } else if (e == n) {
+    lo = times[n - 1];
+    hi = kInf;
+  } else {
+    lo = e == 1 ? after_first : times[e - 1];
+    hi = times[e];
+  }
+}
+
+// The key an entry holds, or -1 when it interpolates keys e - 1 and e.
+std::ptrdiff_t held_key(const Track& track, std::size_t e) {
+  const std::size_t n = track.times.size();
+  if (e == 0) return 0;
+  if (e == n) return static_cast<std::ptrdiff_t>(n - 1);
+  return track.interpolation == Interpolation::kStep ? static_cast<std::ptrdiff_t>(e - 1) : -1;
+}
+
 inline int current_bits(const float* lo, const float* hi, V4 t) {
   return lanes::bits((lanes::load(lo) <= t) & (t < lanes::load(hi)));
 }
@@ -86,6 +102,46 @@ bool grouped_vec3(const Track& track, TrackPath path) {
 bool grouped_quat(const Track& track, TrackPath path) {
   return path == TrackPath::kRotation && track.kind == ValueKind::kQuaternion && track.width == 4 &&
          track.interpolation != Interpolation::kCubicSpline;
+}
+
+// Moves lane i of a group to entry e: one float per field into the structures of arrays.
+template <class Group, class Entry>
+inline void load(Group& g, int i, const Entry& entry) {
+  g.lo[i] = entry.lo;
+  g.hi[i] = entry.hi;
+  g.t0[i] = entry.t0;
+  g.td[i] = entry.td;
+  g.live[i] = entry.live;
+  if constexpr (requires { entry.b_near; }) {  // a rotation
+    g.linear[i] = entry.linear;
+    g.angle[i] = entry.angle;
+    for (int c = 0; c < 4; ++c) {
+      g.a[c][i] = entry.a[c];
+      g.b_near[c][i] = entry.b_near[c];
+    }
+  } else {
+    for (int c = 0; c < 3; ++c) {
+      g.a[c][i] = entry.a[c];
+      g.diff[c][i] = entry.diff[c];
+    }
+  }
+}
+
+// Brings every lane of a group that t left onto its entry: the next one first (playback), else a search.
+template <class Group, class Entry>
+inline void update(Group& g, const std::vector<Entry>& entries, float t, V4 tt) {
+  const int current = current_bits(g.lo, g.hi, tt);
+  if (current == 0xF) return;
+  for (int i = 0; i < 4; ++i) {
+    if (current & (1 << i)) continue;
+    auto& lane = g.lane[i];
+    if (!lane.times) continue;
+    const Entry* table = entries.data() + lane.first;
+    std::size_t e = lane.entry + 1;
+    if (!(e <= lane.count && table[e].lo <= t && t < table[e].hi)) e = locate(lane.times, lane.count, lane.entry, t);
+    lane.entry = static_cast<std::uint32_t>(e);
+    load(g, i, table[e]);
+  }
 }
 
 }  // namespace
@@ -114,98 +170,80 @@ ClipSampler::ClipSampler(const Clip& clip) {
     if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
     if (last[{c.node, c.path}] != i) continue;
     const Track& track = clip.tracks[c.track];
-    const Lane lane{&track, c.node, c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation, 0};
+    const std::size_t n = track.times.size();
+    Lane lane{track.times.data(),
+              static_cast<std::uint32_t>(n),
+              0,
+              0,
+              c.node,
+              c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation};
     if (grouped_vec3(track, c.path)) {
+      lane.first = vec3_entries_.size();
+      for (std::size_t e = 0; e <= n; ++e) {
+        Vec3Entry& entry = vec3_entries_.emplace_back();
+        entry_bounds(track, e, entry.lo, entry.hi);
+        const std::ptrdiff_t held = held_key(track, e);
+        const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
+        entry.t0 = held >= 0 ? 0.0f : track.times[e - 1];
+        entry.td = held >= 0 ? 1.0f : track.times[e] - track.times[e - 1];
+        entry.live = held >= 0 ? 0 : -1;
+        for (int k = 0; k < 3; ++k) {
+          entry.a[k] = a[k];
+          entry.diff[k] = held >= 0 ? -0.0f : a[k + 3] - a[k];
+        }
+      }
       add_lane(vec3_, vec3_used, lane);
     } else if (grouped_quat(track, c.path)) {
+      lane.first = quat_entries_.size();
+      for (std::size_t e = 0; e <= n; ++e) {
+        QuatEntry& entry = quat_entries_.emplace_back();
+        entry_bounds(track, e, entry.lo, entry.hi);
+        const std::ptrdiff_t held = held_key(track, e);
+        const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
+        const float* b = a + 4;
+        entry.t0 = held >= 0 ? 0.0f : track.times[e - 1];
+        entry.td = held >= 0 ? 1.0f : track.times[e] - track.times[e - 1];
+        entry.live = held >= 0 ? 0 : -1;
+        for (int k = 0; k < 4; ++k) entry.a[k] = a[k];
+        if (held >= 0) {
+          entry.linear = -1;
+          entry.angle = 0.0f;
+          for (int k = 0; k < 4; ++k) entry.b_near[k] = -0.0f;
+          continue;
+        }
+        // track.cpp's slerp_shortest_xyzw up to its weights. sign * w1 * b equals w1 * (sign * b)
+        // exactly (negation is exact), so the sign goes on b here.
+        float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+        const bool negative = d < 0.0f;
+        if (negative) d = -d;
+        entry.linear = d > kNlerpMinDot ? -1 : 0;
+        entry.angle = lanes::acos_unit(d);
+        for (int k = 0; k < 4; ++k) entry.b_near[k] = negative ? -b[k] : b[k];
+      }
       add_lane(quat_, quat_used, lane);
     } else {
       other_.push_back({TrackCursor(track), c.node, c.path, track.width});
       if (c.path == TrackPath::kWeights) has_weights_ = true;
     }
   }
-  for (QuatGroup& g : quat_) refresh(g);
-}
-
-// Moves lane i of a group to time t's interval: its bounds, its u = (t - t0) / td (t0 0 and td 1
-// where it holds a key, u then masked to 0) and, returned, its first key value.
-template <class Group>
-const float* ClipSampler::place(Group& g, int i, float t, bool& interpolates) {
-  Lane& lane = g.lane[i];
-  const Track& track = *lane.track;
-  const Place p = locate(track, lane.key, t);
-  lane.key = p.key;
-  interpolates = p.interpolates;
-  g.lo[i] = p.lo;
-  g.hi[i] = p.hi;
-  g.t0[i] = p.interpolates ? track.times[p.key] : 0.0f;
-  g.td[i] = p.interpolates ? track.times[p.key + 1] - g.t0[i] : 1.0f;
-  g.live[i] = p.interpolates ? -1 : 0;
-  return track.key_value(p.key);
-}
-
-void ClipSampler::load_vec3(Vec3Group& g, int i, float t) {
-  bool interpolates;
-  const float* a = place(g, i, t, interpolates);
-  for (int c = 0; c < 3; ++c) {
-    g.a[c][i] = a[c];
-    g.diff[c][i] = interpolates ? a[c + 3] - a[c] : -0.0f;
-  }
-}
-
-void ClipSampler::load_quat(QuatGroup& g, int i, float t) {
-  bool interpolates;
-  const float* a = place(g, i, t, interpolates);
-  const float* b = interpolates ? a + 4 : a;
-  for (int c = 0; c < 4; ++c) {
-    g.a[c][i] = a[c];
-    g.b[c][i] = b[c];
-  }
-}
-
-// track.cpp's slerp_shortest_xyzw up to the weights, for all four lanes.
-void ClipSampler::refresh(QuatGroup& g) {
-  V4 a[4], b[4];
-  for (int c = 0; c < 4; ++c) {
-    a[c] = lanes::load(g.a[c]);
-    b[c] = lanes::load(g.b[c]);
-  }
-  const M4 live = lanes::load(g.live);
-  V4 d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-  const M4 negative = d < lanes::splat(0.0f);
-  d = lanes::select(negative, -d, d);
-  lanes::store(g.linear, (d > lanes::splat(kNlerpMinDot)) | ~live);
-  lanes::store(g.angle, lanes::acos_unit(d));
-  // sign * w1 * b equals w1 * (sign * b) exactly (negation is exact), so the sign goes on b here. A
-  // lane holding a key gets -0: its w1 is +0 and a + (+0 * -0) is a, to the bit.
-  for (int c = 0; c < 4; ++c)
-    lanes::store(g.b_near[c], lanes::select(live, lanes::select(negative, -b[c], b[c]), lanes::splat(-0.0f)));
 }
 
 void ClipSampler::sample(float t, Pose& pose) {
   const V4 tt = lanes::splat(t);
   for (Vec3Group& g : vec3_) {
-    const int current = current_bits(g.lo, g.hi, tt);
-    if (current != 0xF)
-      for (int i = 0; i < 4; ++i)
-        if (!(current & (1 << i)) && g.lane[i].track) load_vec3(g, i, t);
+    update(g, vec3_entries_, t, tt);
     const V4 u = lanes::keep(lanes::load(g.live), (tt - lanes::load(g.t0)) / lanes::load(g.td));
     alignas(16) float out[3][4];
     for (int c = 0; c < 3; ++c) lanes::store(out[c], lanes::load(g.a[c]) + u * lanes::load(g.diff[c]));
     for (int i = 0; i < 4; ++i) {
       const Lane& lane = g.lane[i];
-      if (!lane.track) break;
+      if (!lane.times) break;
       assert(static_cast<std::size_t>(lane.node) < pose.local.size());
       pose.local[lane.node].*lane.member = glm::vec3(out[0][i], out[1][i], out[2][i]);
     }
   }
   for (QuatGroup& g : quat_) {
-    const int current = current_bits(g.lo, g.hi, tt);
-    if (current != 0xF) {
-      for (int i = 0; i < 4; ++i)
-        if (!(current & (1 << i)) && g.lane[i].track) load_quat(g, i, t);
-      refresh(g);
-    }
+    update(g, quat_entries_, t, tt);
     const V4 u = lanes::keep(lanes::load(g.live), (tt - lanes::load(g.t0)) / lanes::load(g.td));
     const V4 one_minus_u = 1.0f - u;
     const V4 angle = lanes::load(g.angle);
@@ -219,7 +257,7 @@ void ClipSampler::sample(float t, Pose& pose) {
     for (int c = 0; c < 4; ++c) lanes::store(out[c], q[c]);
     for (int i = 0; i < 4; ++i) {
       const Lane& lane = g.lane[i];
-      if (!lane.track) break;
+      if (!lane.times) break;
       assert(static_cast<std::size_t>(lane.node) < pose.local.size());
       pose.local[lane.node].rotation = glm::quat(out[3][i], out[0][i], out[1][i], out[2][i]);
     }

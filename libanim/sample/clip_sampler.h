@@ -28,35 +28,61 @@ class ClipSampler {
   void sample(float t, Pose& pose);
 
  private:
-  // One track in a group: where its keys are, what it animates and which interval the group holds.
+  // What a lane holds over one stretch of time, precomputed per key interval at construction (plus
+  // one entry before the first key and one after the last), so that moving on costs one copy. The
+  // lane stays current while lo <= t < hi: the bounds encode sample_track's tests exactly ("t >
+  // times[0]" is "t >= the next float after times[0]"), and NaN, which no bound admits, is located
+  // again on every call.
+  struct Vec3Entry {
+    float lo, hi, t0, td;  // u = (t - t0) / td; t0 0 and td 1 where the entry holds one key
+    int live;              // -1 where it interpolates; 0 where it holds a key (u is then masked to +0)
+    float a[3];            // the first value
+    float diff[3];         // b - a, as track.cpp computes it; -0 where it holds a key (a + +0 * -0 is a)
+  };
+  struct QuatEntry {
+    float lo, hi, t0, td;
+    int live;
+    int linear;       // -1 where slerp becomes lerp (keys within kNlerpMinDot, or a held key)
+    float angle;      // between a and b_near
+    float a[4];       // x, y, z, w as stored
+    float b_near[4];  // b on a's hemisphere; -0 where the entry holds a key
+  };
+  // One track in a group: its entries and which one the group holds.
   struct Lane {
-    const Track* track = nullptr;  // null for the padding lanes of a group's last slots
+    const float* times = nullptr;  // the track's key times; null for the padding lanes of a last group
+    std::uint32_t count = 0;       // keys (entries: count + 1)
+    std::uint32_t entry = 0;
+    std::size_t first = 0;  // index of its entry 0 in the sampler's table
     int node = -1;
     glm::vec3 Transform::*member = &Transform::translation;  // T or S (vector groups)
-    std::uint32_t key = 0;                                   // the cached interval (or held key)
   };
-  // Four T or S tracks (3 floats each), one float per lane in each array (loaded as lanes::V4).
-  // Lane i is current while lo[i] <= t < hi[i].
+  // Four T or S tracks (or four rotations), one float per lane in each array: entries of four lanes
+  // as structures of arrays, loaded as lanes::V4. The initial values are those of a padding lane:
+  // always current, holding 0 (or the identity rotation).
   struct Vec3Group {
-    alignas(16) float lo[4], hi[4], t0[4], td[4];
-    alignas(16) int live[4];       // -1 where the lane interpolates; 0 where it holds one key
-    alignas(16) float a[3][4];     // the interval's first value, per component
-    alignas(16) float diff[3][4];  // b - a (-0 where the lane holds a key: a + u * -0 is a, to the bit)
+    alignas(16) float lo[4] = {-kInf, -kInf, -kInf, -kInf};
+    alignas(16) float hi[4] = {kInf, kInf, kInf, kInf};
+    alignas(16) float t0[4] = {};
+    alignas(16) float td[4] = {1, 1, 1, 1};
+    alignas(16) int live[4] = {};
+    alignas(16) float a[3][4] = {};
+    alignas(16) float diff[3][4] = {
+        {-0.0f, -0.0f, -0.0f, -0.0f}, {-0.0f, -0.0f, -0.0f, -0.0f}, {-0.0f, -0.0f, -0.0f, -0.0f}};
     Lane lane[4];
   };
-  // Four rotation tracks (x, y, z, w).
   struct QuatGroup {
     alignas(16) float lo[4] = {-kInf, -kInf, -kInf, -kInf};
     alignas(16) float hi[4] = {kInf, kInf, kInf, kInf};
     alignas(16) float t0[4] = {};
     alignas(16) float td[4] = {1, 1, 1, 1};
     alignas(16) int live[4] = {};
+    alignas(16) int linear[4] = {-1, -1, -1, -1};
+    alignas(16) float angle[4] = {};
     alignas(16) float a[4][4] = {{}, {}, {}, {1, 1, 1, 1}};
-    alignas(16) float b[4][4] = {{}, {}, {}, {1, 1, 1, 1}};
-    // From a and b, refreshed after a lane changed: b on a's hemisphere (-0 where the lane holds a
-    // key), the angle between them, and where slerp degenerates to lerp.
-    alignas(16) float b_near[4][4], angle[4];
-    alignas(16) int linear[4];
+    alignas(16) float b_near[4][4] = {{-0.0f, -0.0f, -0.0f, -0.0f},
+                                      {-0.0f, -0.0f, -0.0f, -0.0f},
+                                      {-0.0f, -0.0f, -0.0f, -0.0f},
+                                      {-0.0f, -0.0f, -0.0f, -0.0f}};
     Lane lane[4];
   };
   // Anything else (CUBICSPLINE, weights, unusual widths): apply_clip's own per-channel step.
@@ -67,12 +93,8 @@ class ClipSampler {
     int width;
   };
 
-  template <class Group>
-  static const float* place(Group& g, int i, float t, bool& interpolates);
-  void load_vec3(Vec3Group& g, int i, float t);
-  void load_quat(QuatGroup& g, int i, float t);
-  static void refresh(QuatGroup& g);
-
+  std::vector<Vec3Entry> vec3_entries_;
+  std::vector<QuatEntry> quat_entries_;
   std::vector<Vec3Group> vec3_;
   std::vector<QuatGroup> quat_;
   std::vector<Other> other_;
