@@ -12,9 +12,9 @@
 // max_error: the largest distance between a node's world origin in ORIGINAL and in OTHER at any
 // sample; far_error: the same for the points `distance` away from the origin along the node's six
 // world axis directions (scale removed), which shows rotation errors on leaf joints that no origin
-// moves with. model_size: the diagonal of the box around every node's rest world origin in ORIGINAL
-// (the project's usual "model size"). Animation bytes: count x element size of the distinct
-// accessors used as a sampler input or output (an accessor shared by samplers counted once).
+// moves with. model_size: ORIGINAL's, as anim-compress takes it (gltf/scene_io.h model_size: the
+// diagonal of the box around every node's rest origin and every mesh's bounds). Animation bytes: count x element size
+// of the distinct accessors used as a sampler input or output (an accessor shared by samplers counted once).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -160,17 +160,6 @@ std::vector<int> match_nodes(const Document& original, const NodeTree& a_tree, c
   return match;
 }
 
-float model_size(const NodeTree& tree) {
-  const std::vector<glm::mat4> world = world_matrices(tree);
-  if (world.empty()) return 0.0f;
-  glm::vec3 lo(world.front()[3]), hi = lo;
-  for (const glm::mat4& m : world) {
-    lo = glm::min(lo, glm::vec3(m[3]));
-    hi = glm::max(hi, glm::vec3(m[3]));
-  }
-  return glm::length(hi - lo);
-}
-
 // The six points `distance` away from the node's origin along its world axes (scale removed).
 void far_points(const glm::mat4& m, float distance, glm::vec3 (&out)[6]) {
   const glm::vec3 origin(m[3]);
@@ -230,7 +219,7 @@ Result<Json> compare(const tools::Context& ctx, const std::string& other_path, d
   auto b_tree = read_node_tree(other);
   if (!b_tree) return in_file(b_tree.error(), other_path);
   const std::vector<int> match = match_nodes(original, a_tree, other, *b_tree);
-  const double size = model_size(a_tree);
+  const double size = model_size(original, a_tree);
   const auto distance = static_cast<float>(distance_option.value_or(0.1 * size));
   const double relative = size > 0 ? 1.0 / size : 0.0;
 

@@ -2,7 +2,7 @@
 # anim-compress beside its peers (gltf-transform resample, gltfpack -kn -km): animation bytes, world-space
 # error measured by bench/anim-error (libanim's sampler and FK at 240 Hz), and time per file, as two
 # markdown tables for docs/compress.md and docs/performance.md.
-# Usage: bench/compress_peers.sh BUILD_DIR [ASSETS_DIR]
+# Usage: bench/compress_peers.sh BUILD_DIR [ASSETS_DIR]   (ONLY='Fox*' limits the rows to matching names)
 #   needs BUILD_DIR/bin/anim-{retime,mix,prune,compress} and BUILD_DIR/bench/anim-error, jq, node;
 #   installs the pinned peers (bench/gltf-transform/package.json) with npm ci when missing. Without
 #   anim-compress the peers' columns are still measured.
@@ -74,6 +74,7 @@ echo "| asset | original | gltf-transform resample | gltfpack -kn -km | anim-com
 echo "|---|---|---|---|---|---|"
 : >"$work/goal"
 while read -r name path; do
+  case "$name" in ${ONLY:-*}) ;; *) continue ;; esac
   out="$work/$name"
   mkdir -p "$out"
   "$measure" "$path" "$path" >"$out/original.json"
@@ -109,9 +110,9 @@ echo "| asset | peer | peer's bytes · error | tolerance | anim-compress | --qua
 echo "|---|---|---|---|---|---|---|---|"
 while read -r name peer tolerance out; do
   size=$(jq .model_size "$out/original.json")
-  label=gltf-transform
-  [ "$peer" = gp ] && label=gltfpack
-  jq -r --arg name "$name" --arg label "$label" --argjson tolerance "$tolerance" --argjson size "$size" \
+  peer_name=gltf-transform
+  [ "$peer" = gp ] && peer_name=gltfpack
+  jq -r --arg name "$name" --arg peer_name "$peer_name" --argjson tolerance "$tolerance" --argjson size "$size" \
     --slurpfile peer "$out/$peer.glb.json" --slurpfile plain "$out/at-$peer.glb.json" \
     --slurpfile quant "$out/atq-$peer.glb.json" -n '
     def rel(e): (e / $size * 1e6 | round / 1e6);
@@ -120,7 +121,7 @@ while read -r name peer tolerance out; do
     def ok(x): x.max_error <= $tolerance + 1e-6 * $size;
     ([$plain[0], $quant[0]] | map(select(ok(.))) | map(.bytes_other) | min) as $best
     | ($best // null) as $b
-    | "| \($name) | \($label) | \(fmt($peer[0])) | \(rel($tolerance)) | \(fmt($plain[0])) | \(fmt($quant[0])) | " +
+    | "| \($name) | \($peer_name) | \(fmt($peer[0])) | \(rel($tolerance)) | \(fmt($plain[0])) | \(fmt($quant[0])) | " +
       (if $b == null then "– | missed (error above tolerance) |"
        else "\(($b / $peer[0].bytes_other * 1000 | round) / 1000) | " +
             (if $b * 2 <= $peer[0].bytes_other then "met" else "missed" end) + " |" end)'

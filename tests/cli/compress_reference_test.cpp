@@ -45,8 +45,11 @@ Measured compress_and_measure(const TempDir& dir, const std::string& input, cons
   return m;
 }
 
-// The error bound holds as three.js plays the output, and the output is smaller.
-void expect_bound_and_smaller(const Measured& m, const std::string& what) {
+enum class Gain { kSmaller, kNoLarger };
+
+// The error bound holds as three.js plays the output, and the output is smaller (or, for `kNoLarger`,
+// not larger).
+void expect_bound_and_smaller(const Measured& m, const std::string& what, Gain gain = Gain::kSmaller) {
   if (m.report.is_discarded() || m.report.is_null() || m.three.is_null()) return;  // already failed
   const double tolerance = m.report.at("tolerance").get<double>();
   const double size = m.three.at("model_size").get<double>();
@@ -55,7 +58,10 @@ void expect_bound_and_smaller(const Measured& m, const std::string& what) {
   const double bytes_after = m.three.at("bytes_other").get<double>();
   EXPECT_LE(error, tolerance + kFloatSlack * size)
       << what << ": three.js measures " << error << ", --tolerance " << tolerance << " (model size " << size << ")";
-  EXPECT_LT(bytes_after, bytes_before) << what;
+  if (gain == Gain::kSmaller)
+    EXPECT_LT(bytes_after, bytes_before) << what;
+  else
+    EXPECT_LE(bytes_after, bytes_before) << what;
   // The tool's own measure must not claim more accuracy than three.js finds beyond the float slack.
   EXPECT_LE(m.report.at("max_error").get<double>(), tolerance + kFloatSlack * size) << what;
   std::printf(
@@ -68,6 +74,10 @@ void expect_bound_and_smaller(const Measured& m, const std::string& what) {
 struct Input {
   const char* name;
   std::string path;
+  // Without --quantize: InterpolationTest's 5-key tracks are STEP (kept exactly), CUBICSPLINE (that
+  // LINEAR keys would rebuild only in more bytes) and LINEAR with a corner at every key, so keys may
+  // all stay (measured: 1100 B before and after).
+  Gain without_quantize = Gain::kSmaller;
 };
 
 const std::vector<Input>& shared_inputs() {
@@ -75,7 +85,7 @@ const std::vector<Input>& shared_inputs() {
       {"Fox", asset("Fox/glTF-Binary/Fox.glb").string()},
       {"CesiumMan", asset("CesiumMan/glTF-Binary/CesiumMan.glb").string()},
       {"RiggedFigure", asset("RiggedFigure/glTF-Binary/RiggedFigure.glb").string()},
-      {"InterpolationTest", asset("InterpolationTest/glTF-Binary/InterpolationTest.glb").string()},
+      {"InterpolationTest", asset("InterpolationTest/glTF-Binary/InterpolationTest.glb").string(), Gain::kNoLarger},
   };
   return inputs;
 }
@@ -85,7 +95,8 @@ TEST(CompressReference, DefaultToleranceHoldsInThreeJsOnSharedAssets) {
     for (const std::string flags : {"", "--quantize"}) {
       TempDir dir;
       const Measured m = compress_and_measure(dir, input.path, flags, "out.glb");
-      expect_bound_and_smaller(m, std::string(input.name) + " " + flags);
+      expect_bound_and_smaller(m, std::string(input.name) + " " + flags,
+                               flags.empty() ? input.without_quantize : Gain::kSmaller);
       const RunResult valid = run(kValidator + " out.glb", dir.path());
       EXPECT_EQ(valid.exit_code, 0) << input.name << " " << flags << ": " << valid.out << valid.err;
     }
