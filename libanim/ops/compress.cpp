@@ -327,15 +327,25 @@ class ClipCompressor {
   }
 
   // The animation's first and last instants stay where they were: players take its duration from
-  // them. When reduction left no track there, the first channel whose track reached it gets its one
-  // key repeated at the original end (or its original track back when it was dropped).
+  // them. When reduction left no track there, the first kept channel whose track reached them gets
+  // its one key repeated at its original first and last key times (a dropped channel comes back so
+  // only when no kept one reached them).
   void keep_span(Candidate& out, const std::vector<ReducedTrack>& reduced) const {
     const float start = original_.start_s(), end = original_.end_s();
     const auto covered = [&] {
       return !out.clip.tracks.empty() && out.clip.start_s() == start && out.clip.end_s() == end;
     };
     if (covered()) return;
-    for (const Channel& c : original_.channels) {
+    const auto present = [&](const Channel& c) {
+      return std::any_of(out.clip.channels.begin(), out.clip.channels.end(),
+                         [&](const Channel& k) { return k.node == c.node && k.path == c.path; });
+    };
+    // Channels still there first: a dropped one comes back only when no kept one reaches the ends.
+    std::vector<Channel> order;
+    for (const bool kept : {true, false})
+      for (const Channel& c : original_.channels)
+        if (present(c) == kept) order.push_back(c);
+    for (const Channel& c : order) {
       const Track& original = original_.tracks[c.track];
       if (original.start_s() != start && original.end_s() != end) continue;
       Track span = reduced[c.track].track;

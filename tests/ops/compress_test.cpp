@@ -1,0 +1,290 @@
+// Document-level compression: the world-space bound checked independently over generated rigs
+// (fixed seeds) and the shared assets, what is kept exactly, constant tracks, pass-through and
+// rejections.
+#include "libanim/ops/compress.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <glm/gtc/quaternion.hpp>
+
+#include "gltf/gltf_builder.h"
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/gltf/scene_pose.h"
+#include "support/assets.h"
+#include "support/hostile_clips.h"
+
+namespace anim::test {
+namespace {
+
+// A generated rig: a chain of `bones` nodes with a side branch, every bone turning smoothly (a sum
+// of sines per axis, sampled at 60 keys per second over 2 s), the root moving, one bone scaling.
+Json generated_rig(unsigned seed, int bones) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f), length(0.2f, 1.0f), rate(0.5f, 4.0f);
+  GltfBuilder b;
+  b.json["scene"] = 0;
+  b.json["scenes"] = Json::array({Json{{"nodes", {0}}}});
+  Json nodes = Json::array();
+  for (int i = 0; i < bones; ++i) {
+    Json node = {{"name", "bone" + std::to_string(i)}};
+    if (i > 0) node["translation"] = {unit(rng) * 0.3f, length(rng), unit(rng) * 0.3f};
+    if (i + 1 < bones) node["children"] = {i + 1};
+    nodes.push_back(node);
+  }
+  // The side branch hangs off the middle bone.
+  nodes[bones / 2]["children"].push_back(bones);
+  nodes.push_back({{"name", "branch"}, {"translation", {length(rng), 0.0f, 0.0f}}});
+  b.json["nodes"] = nodes;
+  const int keys = 121;
+  std::vector<float> times;
+  for (int k = 0; k < keys; ++k) times.push_back(2.0f * k / (keys - 1));
+  const int input = b.add_floats(times, "SCALAR", 1, true);
+  Json samplers = Json::array(), channels = Json::array();
+  const auto add = [&](const std::vector<float>& values, const char* type, int components, int node, const char* path) {
+    samplers.push_back({{"input", input}, {"output", b.add_floats(values, type, components)}});
+    channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", node}, {"path", path}}}});
+  };
+  for (int node = 0; node <= bones; ++node) {
+    const glm::vec3 amp(unit(rng), unit(rng), unit(rng)), freq(rate(rng), rate(rng), rate(rng));
+    std::vector<float> rotations;
+    for (const float t : times) {
+      const glm::quat q = glm::quat(amp * glm::sin(freq * t));
+      rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
+    }
+    add(rotations, "VEC4", 4, node, "rotation");
+  }
+  std::vector<float> root, scale;
+  for (const float t : times) {
+    root.insert(root.end(), {0.3f * std::sin(2 * t), 0.1f * t, 0.0f});
+    const float s = 1.0f + 0.2f * std::sin(3 * t);
+    scale.insert(scale.end(), {s, s, s});
+  }
+  add(root, "VEC3", 3, 0, "translation");
+  add(scale, "VEC3", 3, 1, "scale");
+  b.json["animations"] = Json::array({Json{{"name", "Wave"}, {"samplers", samplers}, {"channels", channels}}});
+  return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
+}
+
+// The rotation of a world matrix with a uniform scale (the generated rigs' only kind).
+glm::quat rotation_of(const glm::mat4& m) {
+  const glm::mat3 r(glm::normalize(glm::vec3(m[0])), glm::normalize(glm::vec3(m[1])), glm::normalize(glm::vec3(m[2])));
+  return glm::normalize(glm::quat_cast(r));
+}
+
+// The largest world-space error of animation `index` of `after` against `before`, measured here
+// without the op's code: every node's origin, and points `distance` away along 14 directions (the
+// axes and the cube's diagonals, in the node's frame), at 240 Hz and at 2000 random instants.
+double measured_error(const Document& before, const Document& after, int index, double distance) {
+  auto tree = read_node_tree(before);
+  auto a = read_clip(before, index);
+  auto b = read_clip(after, index);
+  EXPECT_TRUE(tree && a && b);
+  if (!tree || !a || !b) return 1e30;
+  std::vector<float> instants;
+  const float start = a->start_s(), end = a->end_s();
+  for (int i = 0; i <= static_cast<int>((end - start) * 240); ++i) instants.push_back(start + i / 240.0f);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> when(start, end);
+  for (int i = 0; i < 2000; ++i) instants.push_back(when(rng));
+  std::vector<glm::vec3> directions;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if ((x != 0) + (y != 0) + (z != 0) == 1 || (x != 0 && y != 0 && z != 0))
+          directions.push_back(glm::normalize(glm::vec3(x, y, z)));
+  double worst = 0;
+  for (const float t : instants) {
+    const ScenePose pa = pose_scene(*tree, &*a, t), pb = pose_scene(*tree, &*b, t);
+    for (std::size_t n = 0; n < pa.world.size(); ++n) {
+      worst = std::max(worst, static_cast<double>(glm::length(glm::vec3(pa.world[n][3] - pb.world[n][3]))));
+      // The far points: a direction in the node's rotated frame, `distance` long in world units.
+      const glm::quat ra = rotation_of(pa.world[n]), rb = rotation_of(pb.world[n]);
+      for (const glm::vec3& d : directions) {
+        const glm::vec3 fa = glm::vec3(pa.world[n][3]) + ra * d * static_cast<float>(distance);
+        const glm::vec3 fb = glm::vec3(pb.world[n][3]) + rb * d * static_cast<float>(distance);
+        worst = std::max(worst, static_cast<double>(glm::length(fa - fb)));
+      }
+    }
+  }
+  return worst;
+}
+
+std::size_t keys_of(const Document& doc, int index) {
+  auto clip = read_clip(doc, index);
+  std::size_t keys = 0;
+  for (const Track& t : clip->tracks) keys += t.key_count();
+  return keys;
+}
+
+TEST(Compress, GeneratedRigsStayWithinTheToleranceAtEveryInstant) {
+  for (const unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    for (const bool quantize : {false, true}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (quantize ? " quantised" : ""));
+      const Document original = document_of(generated_rig(seed, 3 + static_cast<int>(seed)));
+      Document doc = document_of(generated_rig(seed, 3 + static_cast<int>(seed)));
+      CompressOptions o;
+      o.tolerance = 2e-3 * (1 + 4 * (seed % 3));
+      o.distance = 0.25;
+      o.quantize = quantize;
+      auto report = compress(doc, o);
+      ASSERT_TRUE(report.has_value()) << report.error().message;
+      ASSERT_EQ(report->animations.size(), 1u);
+      const CompressedAnimation& a = report->animations[0];
+      EXPECT_LT(a.keys_after, a.keys_before);
+      EXPECT_LT(a.bytes_after, a.bytes_before);
+      EXPECT_EQ(a.bytes_before, animation_data_bytes(original, 0));
+      EXPECT_EQ(a.keys_after, keys_of(doc, 0));
+      EXPECT_LE(a.max_error, *o.tolerance);
+      // Measured here: a float's rounding of the positions above the bound at most.
+      EXPECT_LE(measured_error(original, doc, 0, *o.distance), *o.tolerance * (1 + 1e-3) + 1e-6);
+      auto clip = read_clip(doc, 0);
+      EXPECT_EQ(clip->start_s(), 0.0f);
+      EXPECT_EQ(clip->end_s(), 2.0f);
+    }
+  }
+}
+
+TEST(Compress, QuantisedOutputsAreNormalisedShorts) {
+  Document doc = document_of(generated_rig(11, 4));
+  CompressOptions o;
+  o.tolerance = 1e-2;
+  o.quantize = true;
+  ASSERT_TRUE(compress(doc, o).has_value());
+  int shorts = 0;
+  for (const Json& sampler : doc.json["animations"][0]["samplers"]) {
+    const Json& output = doc.json["accessors"][sampler["output"].get<int>()];
+    if (output["componentType"] == 5122) {
+      EXPECT_TRUE(output["normalized"].get<bool>());
+      ++shorts;
+    }
+    EXPECT_EQ(doc.json["accessors"][sampler["input"].get<int>()]["componentType"], 5126);
+  }
+  EXPECT_GT(shorts, 0);
+}
+
+TEST(Compress, SameInputGivesTheSameResult) {
+  Document a = document_of(generated_rig(3, 5)), b = document_of(generated_rig(3, 5));
+  CompressOptions o;
+  o.quantize = true;
+  ASSERT_TRUE(compress(a, o).has_value());
+  ASSERT_TRUE(compress(b, o).has_value());
+  EXPECT_EQ(a.json.dump(), b.json.dump());
+  EXPECT_EQ(a.buffers, b.buffers);
+}
+
+// Two nodes: "Still" with a rotation track that never leaves its rest value, "Held" with a
+// translation that never changes but is not its rest value, "Moving" with a real move, and a
+// pointer channel that must pass through.
+Json constant_tracks() {
+  GltfBuilder b;
+  b.json["scene"] = 0;
+  b.json["scenes"] = Json::array({Json{{"nodes", {0, 1, 2}}}});
+  b.json["nodes"] = Json::array({Json{{"name", "Still"}, {"rotation", {0, 0, 0, 1}}},
+                                 Json{{"name", "Held"}, {"translation", {1, 0, 0}}}, Json{{"name", "Moving"}}});
+  const int input = b.add_floats({0, 1, 2, 3}, "SCALAR", 1, true);
+  const int still = b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC4", 4);
+  const int held = b.add_floats({2, 0, 0, 2, 0, 0, 2, 0, 0, 2, 0, 0}, "VEC3", 3);
+  const int short_input = b.add_floats({0, 1}, "SCALAR", 1, true);
+  const int moving = b.add_floats({0, 0, 0, 0, 1, 0}, "VEC3", 3);
+  b.json["animations"] = Json::array({Json{{"name", "Mixed"},
+                                           {"samplers",
+                                            {{{"input", input}, {"output", still}},
+                                             {{"input", input}, {"output", held}},
+                                             {{"input", short_input}, {"output", moving}}}},
+                                           {"channels",
+                                            {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}},
+                                             {{"sampler", 1}, {"target", {{"node", 1}, {"path", "translation"}}}},
+                                             {{"sampler", 2}, {"target", {{"node", 2}, {"path", "translation"}}}}}}}});
+  return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
+}
+
+TEST(Compress, ConstantTracksAtRestGoOthersKeepOneKeyAndTheSpanStays) {
+  Document doc = document_of(constant_tracks());
+  auto report = compress(doc, {});
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip.has_value());
+  bool still = false;
+  for (const Channel& c : clip->channels) {
+    const Track& t = clip->tracks[c.track];
+    if (c.node == 0) still = true;
+    // "Held" spans the animation (0-3 s): its constant value stays at both ends.
+    if (c.node == 1) {
+      EXPECT_EQ(t.times, (std::vector<float>{0, 3}));
+      EXPECT_EQ(t.values, (std::vector<float>{2, 0, 0, 2, 0, 0}));
+    }
+    if (c.node == 2) {
+      EXPECT_EQ(t.key_count(), 2u);
+    }
+  }
+  EXPECT_FALSE(still) << "a rotation track equal to the rest pose stays";
+  EXPECT_EQ(clip->start_s(), 0.0f);
+  EXPECT_EQ(clip->end_s(), 3.0f);
+  EXPECT_EQ(report->animations[0].tracks_before, 3u);
+  EXPECT_EQ(report->animations[0].tracks_after, 2u);
+}
+
+TEST(Compress, SharedAssetsStayWithinTheirDefaultBound) {
+  for (const char* name : {"CesiumMan/glTF-Binary/CesiumMan.glb", "RiggedFigure/glTF-Binary/RiggedFigure.glb",
+                           "InterpolationTest/glTF-Binary/InterpolationTest.glb"}) {
+    SCOPED_TRACE(name);
+    const Document original = load_asset(asset(name));
+    Document doc = load_asset(asset(name));
+    CompressOptions o;
+    o.quantize = true;
+    auto report = compress(doc, o);
+    ASSERT_TRUE(report.has_value()) << report.error().message;
+    std::size_t before = 0, after = 0;
+    for (const CompressedAnimation& a : report->animations) {
+      before += a.bytes_before;
+      after += a.bytes_after;
+      EXPECT_LE(measured_error(original, doc, a.index, report->distance), report->tolerance * (1 + 1e-3) + 1e-7)
+          << a.name;
+    }
+    EXPECT_LT(after, before);
+    EXPECT_NEAR(report->tolerance, kDefaultCompressToleranceFraction * report->model_size, 1e-12);
+    EXPECT_NEAR(report->distance, kDefaultCompressDistanceFraction * report->model_size, 1e-12);
+  }
+}
+
+TEST(Compress, RejectsOptionsOutOfRangeAndUnknownAnimations) {
+  Document doc = document_of(generated_rig(1, 3));
+  const auto message = [&](CompressOptions o) {
+    auto r = compress(doc, o);
+    EXPECT_FALSE(r.has_value());
+    return r ? std::string() : r.error().message;
+  };
+  CompressOptions o;
+  o.tolerance = 0;
+  EXPECT_NE(message(o).find("`tolerance` must be a positive distance"), std::string::npos);
+  o.tolerance = std::nan("");
+  EXPECT_NE(message(o).find("`tolerance`"), std::string::npos);
+  o = {};
+  o.distance = -1;
+  EXPECT_NE(message(o).find("`distance` must be a distance >= 0"), std::string::npos);
+  o = {};
+  o.angle_tolerance_deg = 200;
+  EXPECT_NE(message(o).find("`angle_tolerance_deg` must be an angle in (0, 180]"), std::string::npos);
+  o = {};
+  o.animation = "Nope";
+  EXPECT_NE(message(o).find("no animation 'Nope'"), std::string::npos);
+  // The baseline of each: the same document compresses with valid options.
+  EXPECT_TRUE(compress(doc, {}).has_value());
+}
+
+TEST(Compress, AngleToleranceBoundsWorldRotations) {
+  Document doc = document_of(generated_rig(5, 4));
+  CompressOptions o;
+  o.tolerance = 0.05;
+  o.angle_tolerance_deg = 0.2;
+  auto report = compress(doc, o);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_LE(report->animations[0].max_angle_error_deg, 0.2);
+  EXPECT_GT(report->animations[0].max_angle_error_deg, 0.0);
+}
+
+}  // namespace
+}  // namespace anim::test
