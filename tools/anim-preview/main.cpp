@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
       [&](CLI::App& app) {
         app.add_option("--anim", options.animation, "animation name or index");
         app.add_option("--frames", options.frames, "N poses evenly spaced over the animation (1..1024; default 8)");
-        app.add_option("--times", times, "T1,T2,...: the poses at these instants, in seconds")->delimiter(',');
+        app.add_option("--times", times, "T1,T2,...: the poses at these instants, in seconds")
+            ->delimiter(',')
+            ->allow_extra_args(false);
         app.add_option("--view", view, "front, side, top, three-quarter or X,Y,Z (towards the camera)")
             ->capture_default_str();
         app.add_option("--size", size,

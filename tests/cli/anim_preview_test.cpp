@@ -1,0 +1,123 @@
+// anim-preview through the built tool: PNG sheets and strips of the sizes asked for, the same bytes
+// every run and through a pipe, a static file previewed, batches, and every refusal with no output.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "libanim/render/png.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::string kFox = ANIM_ASSETS_DIR "/Fox/glTF-Binary/Fox.glb";
+const std::string kCesiumMan = ANIM_ASSETS_DIR "/CesiumMan/glTF-Binary/CesiumMan.glb";
+
+render::Image decoded(const fs::path& path) {
+  const std::string bytes = read_file_text(path);
+  auto image = render::decode_png(std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
+  EXPECT_TRUE(image) << path << (image ? "" : ": " + image.error().message);
+  return image ? std::move(*image) : render::Image{};
+}
+
+TEST(AnimPreviewTool, WritesASheetOfTheAskedSizeWithTheSameBytesEveryRunAndThroughAPipe) {
+  TempDir dir;
+  const RunResult r = run("anim-preview --anim Walk " + kFox + " -o walk.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const render::Image sheet = decoded(dir / "walk.png");
+  EXPECT_EQ(sheet.width, 4 * 256);  // 8 poses, 4 to a row
+  EXPECT_EQ(sheet.height, 2 * 256);
+  ASSERT_EQ(run("anim-preview --anim Walk " + kFox + " -o again.png", dir.path()).exit_code, 0);
+  ASSERT_EQ(run("cat " + kFox + " | anim-preview --anim Walk > piped.png", dir.path()).exit_code, 0);
+  const std::string bytes = read_file_text(dir / "walk.png");
+  EXPECT_EQ(read_file_text(dir / "again.png"), bytes);
+  EXPECT_EQ(read_file_text(dir / "piped.png"), bytes);
+}
+
+TEST(AnimPreviewTool, FramesTimesColumnsSizeViewsAndStrip) {
+  TempDir dir;
+  ASSERT_EQ(run("anim-preview --frames 16 " + kCesiumMan + " -o sheet.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(decoded(dir / "sheet.png").width, 1024);
+  EXPECT_EQ(decoded(dir / "sheet.png").height, 1024);
+  const RunResult r = run("anim-preview --times 0.1,0.5,1.5 --columns 2 --size 64x48 --view side --skeleton " +
+                              kCesiumMan + " -o small.png",
+                          dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(decoded(dir / "small.png").width, 128);
+  EXPECT_EQ(decoded(dir / "small.png").height, 96);
+  ASSERT_EQ(run("anim-preview --strip --mesh " + kCesiumMan + " -o strip.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(decoded(dir / "strip.png").width, 1024);
+  EXPECT_EQ(decoded(dir / "strip.png").height, 256);
+  ASSERT_EQ(run("anim-preview --view 1,2,3 --frames 2 " + kCesiumMan + " -o custom.png", dir.path()).exit_code, 0);
+  // Another view draws other pixels.
+  ASSERT_EQ(run("anim-preview --view front --frames 2 " + kCesiumMan + " -o front.png", dir.path()).exit_code, 0);
+  EXPECT_NE(read_file_text(dir / "custom.png"), read_file_text(dir / "front.png"));
+}
+
+TEST(AnimPreviewTool, AFileWithNoSkinAndNoAnimationPreviewsItsStaticMeshes) {
+  TempDir dir;
+  ASSERT_EQ(run("anim-prune --drop-skins --drop-anim \"*\" " + kCesiumMan + " -o static.glb", dir.path()).exit_code, 0);
+  const RunResult r = run("anim-preview --mesh static.glb -o static.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const render::Image image = decoded(dir / "static.png");
+  EXPECT_EQ(image.width, 256);  // one pose: the rest pose
+  std::size_t drawn = 0;
+  for (int y = 20; y < image.height - 1; ++y)
+    for (int x = 0; x < image.width - 1; ++x) drawn += !(image.at(x, y) == render::Rgba{244, 244, 240, 255});
+  EXPECT_GT(drawn, 3000u);
+}
+
+TEST(AnimPreviewTool, ABatchWritesOnePngPerInput) {
+  TempDir dir;
+  fs::create_directory(dir / "out");
+  const RunResult r = run("anim-preview --frames 2 " + kCesiumMan +
+                              " " ANIM_ASSETS_DIR "/RiggedSimple/glTF-Binary/RiggedSimple.glb -o out/",
+                          dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(decoded(dir / "out" / "CesiumMan.glb.png").width, 512);
+  EXPECT_EQ(decoded(dir / "out" / "RiggedSimple.glb.png").width, 512);
+}
+
+TEST(AnimPreviewTool, RefusalsAreOneLineWithTheirExitCodeAndNoOutput) {
+  TempDir dir;
+  struct Case {
+    std::string args;
+    int code;
+    std::vector<std::string> parts;
+  };
+  const std::vector<Case> cases = {
+      {"--anim Fly " + kFox, 2, {"no animation 'Fly'", "Walk"}},
+      {kFox, 2, {"--anim is needed", "3 animations"}},
+      {"--size 5000x256 " + kCesiumMan, 2, {"--size must be WxH", "16..4096"}},
+      {"--size 4096x4096 --frames 16 " + kCesiumMan, 2, {"more than 33554432", "--frames", "--size"}},
+      {"--size 256 " + kCesiumMan, 2, {"--size takes WxH"}},
+      {"--frames 0 " + kCesiumMan, 2, {"--frames must be in 1..1024"}},
+      {"--frames 2 --times 1 " + kCesiumMan, 2, {"--frames and --times cannot be combined"}},
+      {"--times 1,x " + kCesiumMan, 2, {"--times"}},
+      {"--view up " + kCesiumMan, 2, {"--view must be front, side, top, three-quarter or X,Y,Z, not 'up'"}},
+      {"--view 0,0,0 " + kCesiumMan, 2, {"--view must be a non-zero direction"}},
+      {"--columns 0 " + kCesiumMan, 2, {"--columns must be in"}},
+      {"--skeleton --mesh " + kCesiumMan, 2, {"--skeleton excludes --mesh"}},
+  };
+  ASSERT_EQ(run("anim-preview --anim Walk " + kFox + " -o ok.png", dir.path()).exit_code, 0);  // the baseline
+  for (const Case& c : cases) {
+    const RunResult r = run("anim-preview " + c.args + " -o out.png", dir.path());
+    EXPECT_EQ(r.exit_code, c.code) << c.args << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, "anim-preview", c.parts)) << c.args;
+    EXPECT_FALSE(fs::exists(dir / "out.png")) << c.args;
+  }
+}
+
+TEST(AnimPreviewTool, HelpStatesTheBoundsAndTheDefaults) {
+  TempDir dir;
+  const RunResult r = run("anim-preview --help", dir.path());
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* part : {"16..4096", "33554432", "--strip", "--frames", "(default 8)", "three-quarter", "exit"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << part;
+}
+
+}  // namespace
+}  // namespace anim::test
