@@ -1,5 +1,6 @@
 #!/bin/sh
-# `make demo`: runs the pipelines on the project's sample rig and says where the outputs went.
+# `make demo`: runs the pipelines on the project's sample rig, draws a preview of each output and says
+# where they all went.
 # Usage: pipelines/demo.sh BIN_DIR OUT_DIR
 set -eu
 bin=$(cd "$1" && pwd)
@@ -18,3 +19,11 @@ sh "$here/reach-while-walking.sh" "$sample" "$out/walker-reach.glb" "$out/walker
 echo "output: $out/walker-reach.glb  (pipelines/reach-while-walking.sh: IK reach mixed over the walk)"
 anim-info --text "$out/walker-reach.glb" | grep '^animation'
 echo "output: $out/walker-reach-posed.glb  (the mesh posed at 1.1 s of walk_reach, skin baked)"
+# A picture beside each output (anim-preview): a sheet of the slow walk, the reach as an onion-skin
+# strip seen from the side, the posed mesh.
+anim-preview --anim Walk --frames 8 "$out/walker-slow.glb" -o "$out/walker-slow.png"
+echo "preview: $out/walker-slow.png  (anim-preview: 8 poses of Walk)"
+anim-preview --anim walk_reach --strip --frames 9 --view side "$out/walker-reach.glb" -o "$out/walker-reach.png"
+echo "preview: $out/walker-reach.png  (anim-preview --strip: walk_reach, light to dark over 2 s)"
+anim-preview --anim walk_reach --frames 1 --mesh "$out/walker-reach-posed.glb" -o "$out/walker-reach-posed.png"
+echo "preview: $out/walker-reach-posed.png  (anim-preview --mesh: the baked mesh)"

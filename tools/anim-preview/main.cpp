@@ -27,10 +27,9 @@ int main(int argc, char** argv) {
           "fading from light (first) to dark (last), onion-skin style.\n"
           "Poses: --frames N evenly spaced over the animation, first and last instants included\n"
           "(default 8), or --times T1,T2,... in seconds (outside the animation: its nearest end, with\n"
-          "a warning). --anim: ") +
+          "a warning).\n--anim: ") +
       tools::kAnimDefaultOnly +
-      "; a file without animations\n"
-      "draws its rest pose (static meshes too).\n"
+      ";\na file without animations draws its rest pose (its static meshes too).\n"
       "--skeleton: joints as dots (roots green squares, end joints blue), bones as orange lines, on\n"
       "a ground grid; --mesh: the skinned and morphed meshes, flat-shaded, depth-tested; --both\n"
       "(default): the skeleton over the meshes.\n"
