@@ -5,7 +5,9 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <thread>
+#include <type_traits>
 
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -167,6 +169,176 @@ ANIM_AVX2_CLONES void skin_dual_quaternion(const SkinInput& in, const SkinPalett
   }
 }
 
+// Eight vertices at a time, one per lane: skin_dual_quaternion's operations, in its order, on
+// vectors whose lanes are vertices (every step is one IEEE operation per lane, so each vertex gets
+// the bits the per-vertex loop gives it). The palette rows a vertex reads are transposed in
+// registers; what costs the per-vertex loop most (horizontal sums, building vectors from lanes) is
+// gone.
+typedef float V8 __attribute__((vector_size(32)));
+typedef int I8 __attribute__((vector_size(32)));
+// GCC warns that passing V8 by value has another ABI without AVX; these helpers are internal and
+// inlined, so no call crosses an ABI boundary (the warning comes at the end of the file, where the
+// templates are instantiated, so it stays off to the end).
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+inline V8 select8(I8 mask, V8 a, V8 b) {
+  return reinterpret_cast<V8>((reinterpret_cast<I8>(a) & mask) | (reinterpret_cast<I8>(b) & ~mask));
+}
+
+// Rows r[0..7] of 4 floats into 4 columns of 8 lanes (lane v = row v).
+inline void transpose8x4(const float* const r[8], V8 out[4]) {
+  const V8 p0 = __builtin_shufflevector(load4(r[0]), load4(r[4]), 0, 1, 2, 3, 4, 5, 6, 7);
+  const V8 p1 = __builtin_shufflevector(load4(r[1]), load4(r[5]), 0, 1, 2, 3, 4, 5, 6, 7);
+  const V8 p2 = __builtin_shufflevector(load4(r[2]), load4(r[6]), 0, 1, 2, 3, 4, 5, 6, 7);
+  const V8 p3 = __builtin_shufflevector(load4(r[3]), load4(r[7]), 0, 1, 2, 3, 4, 5, 6, 7);
+  const V8 t0 = __builtin_shufflevector(p0, p1, 0, 8, 1, 9, 4, 12, 5, 13);
+  const V8 t1 = __builtin_shufflevector(p0, p1, 2, 10, 3, 11, 6, 14, 7, 15);
+  const V8 t2 = __builtin_shufflevector(p2, p3, 0, 8, 1, 9, 4, 12, 5, 13);
+  const V8 t3 = __builtin_shufflevector(p2, p3, 2, 10, 3, 11, 6, 14, 7, 15);
+  out[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+  out[1] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+  out[2] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+  out[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+}
+
+// Component c of 8 consecutive 3-float (stride 3) or 4-float (stride 4) elements, and back.
+template <int kStride>
+inline V8 load_component8(const float* p, int c) {
+  return V8{p[c],
+            p[kStride + c],
+            p[2 * kStride + c],
+            p[3 * kStride + c],
+            p[4 * kStride + c],
+            p[5 * kStride + c],
+            p[6 * kStride + c],
+            p[7 * kStride + c]};
+}
+template <int kStride>
+inline void store_xyz8(float* p, const V8 v[3]) {
+  for (int i = 0; i < 8; ++i)
+    for (int c = 0; c < 3; ++c) p[i * kStride + c] = v[c][i];
+}
+
+// Correctly rounded square roots of 8 lanes (two SSE square roots: available in every clone).
+inline V8 sqrt8(V8 x) {
+#if defined(__SSE__)
+  const __m128 lo = _mm_sqrt_ps(reinterpret_cast<__m128>(V4(__builtin_shufflevector(x, x, 0, 1, 2, 3))));
+  const __m128 hi = _mm_sqrt_ps(reinterpret_cast<__m128>(V4(__builtin_shufflevector(x, x, 4, 5, 6, 7))));
+  return __builtin_shufflevector(reinterpret_cast<V4>(lo), reinterpret_cast<V4>(hi), 0, 1, 2, 3, 4, 5, 6, 7);
+#else
+  return V8{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3]),
+            std::sqrt(x[4]), std::sqrt(x[5]), std::sqrt(x[6]), std::sqrt(x[7])};
+#endif
+}
+
+// normalised3 lane by lane.
+inline void normalised3_8(V8 v[3]) {
+  const V8 len2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const I8 positive = len2 > V8{};
+  const V8 inv = 1.0f / sqrt8(len2);
+  for (int c = 0; c < 3; ++c) v[c] = select8(positive, v[c] * inv, v[c]);
+}
+
+template <int kPerVertex, bool kScaled>
+ANIM_AVX2_CLONES void skin_dual_quaternion8(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
+                                            std::size_t begin, std::size_t end) {
+  static_assert(kPerVertex % 4 == 0);
+  const std::uint16_t* joints = in.influences->joints.data();
+  const float* weights = in.influences->weights.data();
+  const bool normals = !in.normals.empty(), tangents = !in.tangents.empty();
+  const I8 sign_bit = I8{} + std::numeric_limits<int>::min();
+  for (std::size_t v0 = begin; v0 + 8 <= end; v0 += 8) {
+    // Weights, influence by influence: rows of 4 per vertex transposed.
+    V8 w[kPerVertex];
+    for (int k = 0; k < kPerVertex; k += 4) {
+      const float* rows[8];
+      for (int i = 0; i < 8; ++i) rows[i] = weights + (v0 + i) * kPerVertex + k;
+      transpose8x4(rows, w + k);
+    }
+    // The palette rows of every influence: rotation (x y z w) and dual part, lanes = vertices.
+    V8 r[kPerVertex][4], d[kPerVertex][4], sc[kPerVertex][4];
+    for (int k = 0; k < kPerVertex; ++k) {
+      const float* rows[8];
+      for (int i = 0; i < 8; ++i) rows[i] = palette.dual_quaternion(joints[(v0 + i) * kPerVertex + k]);
+      transpose8x4(rows, r[k]);
+      for (int i = 0; i < 8; ++i) rows[i] += 4;
+      transpose8x4(rows, d[k]);
+      if constexpr (kScaled) {
+        for (int i = 0; i < 8; ++i) rows[i] += 4;
+        transpose8x4(rows, sc[k]);
+      }
+    }
+    // The heaviest influence's rotation picks the hemisphere (first of equal weights, as the loop).
+    V8 heaviest_w = w[0];
+    V8 pivot[4] = {r[0][0], r[0][1], r[0][2], r[0][3]};
+    for (int k = 1; k < kPerVertex; ++k) {
+      const I8 more = w[k] > heaviest_w;
+      heaviest_w = select8(more, w[k], heaviest_w);
+      for (int c = 0; c < 4; ++c) pivot[c] = select8(more, r[k][c], pivot[c]);
+    }
+    V8 real[4] = {}, dual[4] = {}, scale[3] = {};
+    for (int k = 0; k < kPerVertex; ++k) {
+      const V8 dot = r[k][0] * pivot[0] + r[k][1] * pivot[1] + r[k][2] * pivot[2] + r[k][3] * pivot[3];
+      // std::copysign(w, dot)
+      const V8 wk =
+          reinterpret_cast<V8>((reinterpret_cast<I8>(w[k]) & ~sign_bit) | (reinterpret_cast<I8>(dot) & sign_bit));
+      for (int c = 0; c < 4; ++c) real[c] += wk * r[k][c];
+      for (int c = 0; c < 4; ++c) dual[c] += wk * d[k][c];
+      if constexpr (kScaled) {
+        const V8 abs_w = reinterpret_cast<V8>(reinterpret_cast<I8>(wk) & ~sign_bit);
+        for (int c = 0; c < 3; ++c) scale[c] += abs_w * sc[k][c];
+      }
+    }
+    const V8 rr_sum = real[0] * real[0] + real[1] * real[1] + real[2] * real[2] + real[3] * real[3];
+    const V8 inv = 1.0f / sqrt8(rr_sum);
+    for (int c = 0; c < 4; ++c) {
+      real[c] *= inv;
+      dual[c] *= inv;
+    }
+    const V8 x = real[0], y = real[1], z = real[2], rw = real[3];
+    const V8 cross[3] = {y * dual[2] - z * dual[1], z * dual[0] - x * dual[2], x * dual[1] - y * dual[0]};
+    V8 translation[3];
+    for (int c = 0; c < 3; ++c) translation[c] = 2.0f * (rw * dual[c] - dual[3] * real[c] + cross[c]);
+    const V8 m[3][3] = {{1.0f - 2.0f * (y * y + z * z), 2.0f * (x * y + rw * z), 2.0f * (x * z - rw * y)},
+                        {2.0f * (x * y - rw * z), 1.0f - 2.0f * (x * x + z * z), 2.0f * (y * z + rw * x)},
+                        {2.0f * (x * z + rw * y), 2.0f * (y * z - rw * x), 1.0f - 2.0f * (x * x + y * y)}};
+    // m[j] is the j-th column (skin_dual_quaternion's r0, r1, r2); the scale multiplies the input first.
+    const auto rotate = [&](const V8 a[3], V8 result[3]) {
+      for (int c = 0; c < 3; ++c) result[c] = m[0][c] * a[0] + m[1][c] * a[1] + m[2][c] * a[2];
+    };
+    const auto load_xyz8 = [](const float* src, V8 dst[3], auto stride) {
+      for (int c = 0; c < 3; ++c) dst[c] = load_component8<decltype(stride)::value>(src, c);
+    };
+    using Three = std::integral_constant<int, 3>;
+    using Four = std::integral_constant<int, 4>;
+    V8 p[3], q[3];
+    load_xyz8(in.positions.data() + v0 * 3, p, Three{});
+    if constexpr (kScaled)
+      for (int c = 0; c < 3; ++c) p[c] = scale[c] * p[c];
+    rotate(p, q);
+    for (int c = 0; c < 3; ++c) q[c] += translation[c];
+    store_xyz8<3>(out.positions.data() + v0 * 3, q);
+    if (normals) {
+      // The inverse transpose of a diagonal scale divides by it.
+      load_xyz8(in.normals.data() + v0 * 3, p, Three{});
+      if constexpr (kScaled)
+        for (int c = 0; c < 3; ++c) p[c] = p[c] * (1.0f / scale[c]);
+      rotate(p, q);
+      normalised3_8(q);
+      store_xyz8<3>(out.normals.data() + v0 * 3, q);
+    }
+    if (tangents) {
+      load_xyz8(in.tangents.data() + v0 * 4, p, Four{});
+      if constexpr (kScaled)
+        for (int c = 0; c < 3; ++c) p[c] = scale[c] * p[c];
+      rotate(p, q);
+      normalised3_8(q);
+      store_xyz8<4>(out.tangents.data() + v0 * 4, q);
+      for (int i = 0; i < 8; ++i) out.tangents[(v0 + i) * 4 + 3] = in.tangents[(v0 + i) * 4 + 3];
+    }
+  }
+}
+
 }  // namespace
 
 WeightNormalisation normalise_weights(Influences& influences, std::size_t joint_count) {
@@ -257,10 +429,18 @@ void skin_vertices(const SkinInput& in, const SkinPalette& palette, const SkinOu
   assert(out.positions.size() == in.positions.size());
   const int per = in.influences->per_vertex;
   if (palette.method() == SkinMethod::kDualQuaternion) {
-    if (per == 8)
-      skin_dual_quaternion<8>(in, palette, out, begin, end);
-    else
-      skin_dual_quaternion<4>(in, palette, out, begin, end);
+    // Whole blocks of eight vertices in lanes, the rest one by one: both give the same bits.
+    const std::size_t blocks_end = begin + (end - begin) / 8 * 8;
+    const bool scaled = palette.has_scale();
+    if (per == 8) {
+      scaled ? skin_dual_quaternion8<8, true>(in, palette, out, begin, blocks_end)
+             : skin_dual_quaternion8<8, false>(in, palette, out, begin, blocks_end);
+      skin_dual_quaternion<8>(in, palette, out, blocks_end, end);
+    } else {
+      scaled ? skin_dual_quaternion8<4, true>(in, palette, out, begin, blocks_end)
+             : skin_dual_quaternion8<4, false>(in, palette, out, begin, blocks_end);
+      skin_dual_quaternion<4>(in, palette, out, blocks_end, end);
+    }
     return;
   }
   const bool separate = palette.separate_normal_matrices() && !in.normals.empty();

@@ -1,9 +1,12 @@
 // Skinning kernels on data built in code: LBS against hand-written double-precision formulas, weight
-// normalisation, morph targets, DQS against LBS and on a twisted joint, threads against one thread.
+// normalisation, morph targets, DQS against LBS, on a twisted joint and its SIMD blocks against its
+// one-by-one loop, threads against one thread.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -201,6 +204,42 @@ TEST(DualQuaternion, EqualsLinearBlendWhereEveryVertexHasOneInfluence) {
     ASSERT_TRUE(vec_near(glm::vec3(at3(dqs.positions, v)), glm::vec3(at3(lbs.positions, v)), 1e-5f)) << v;
     ASSERT_TRUE(vec_near(glm::vec3(at3(dqs.normals, v)), glm::vec3(at3(lbs.normals, v)), 1e-5f)) << v;
     ASSERT_EQ(dqs.tangents[v * 4 + 3], m.tangents[v * 4 + 3]);
+  }
+}
+
+// The kernel skins whole blocks of eight vertices in SIMD lanes and the rest one by one; a range of
+// one vertex takes the one-by-one loop, so skinning vertex by vertex must give the very same bits.
+TEST(DualQuaternion, EightVertexBlocksEqualTheOneByOneLoopBitForBit) {
+  std::mt19937 rng(11);
+  for (const float scale : {1.0f, 1.5f}) {
+    std::vector<glm::mat4> joints;
+    for (int j = 0; j < 12; ++j) joints.push_back(random_rigid(rng, scale));
+    if (scale != 1.0f) joints[3] = glm::scale(joints[3], glm::vec3(1.0f, 0.5f, 2.0f));
+    for (const int per : {4, 8}) {
+      Mesh m = random_mesh(rng, 203, per, 12);
+      // Equal weights (the first heaviest picks the hemisphere) and a vertex without influence.
+      for (int k = 0; k < per; ++k) m.influences.weights[5 * per + k] = 1.0f / static_cast<float>(per);
+      for (int k = 0; k < per; ++k) m.influences.weights[9 * per + k] = 0.0f;
+      normalise_weights(m.influences, joints.size());
+      for (const bool with_normals : {true, false}) {
+        const SkinPalette palette(joints, SkinMethod::kDualQuaternion);
+        ASSERT_EQ(palette.has_scale(), scale != 1.0f);
+        const Out blocks = run(m, joints, SkinMethod::kDualQuaternion, with_normals);
+        Out single = blocks;
+        std::fill(single.positions.begin(), single.positions.end(), 0.0f);
+        std::fill(single.normals.begin(), single.normals.end(), 0.0f);
+        std::fill(single.tangents.begin(), single.tangents.end(), 0.0f);
+        const SkinInput in{m.positions, with_normals ? std::span<const float>(m.normals) : std::span<const float>(),
+                           with_normals ? std::span<const float>(m.tangents) : std::span<const float>(), &m.influences};
+        for (std::size_t v = 0; v < m.positions.size() / 3; ++v) skin_vertices(in, palette, single.view(), v, v + 1);
+        const auto same = [](const std::vector<float>& a, const std::vector<float>& b) {
+          return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+        };
+        EXPECT_TRUE(same(blocks.positions, single.positions)) << "scale " << scale << ", " << per << " influences";
+        EXPECT_TRUE(same(blocks.normals, single.normals)) << "scale " << scale << ", " << per << " influences";
+        EXPECT_TRUE(same(blocks.tangents, single.tangents)) << "scale " << scale << ", " << per << " influences";
+      }
+    }
   }
 }
 
