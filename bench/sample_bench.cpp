@@ -23,7 +23,10 @@ constexpr int kFloatsPerJoint = 10;              // T (3) + R (4) + S (3)
 
 // Like real animation: small steps from key to key (5 degrees for rotations), so slerp takes its
 // trigonometric path rather than the nearly-equal shortcut.
-Track make_track(std::mt19937& rng, Interpolation interpolation, ValueKind kind, int width) {
+// With `own_times`, every key time moves by up to half a key interval, so no two tracks share their
+// times (else all tracks have the same times, as glTF samplers sharing one input accessor do).
+Track make_track(std::mt19937& rng, Interpolation interpolation, ValueKind kind, int width, bool own_times = false) {
+  std::uniform_real_distribution<float> jitter(0.0f, 0.5f);
   std::normal_distribution<float> n(0.0f, 1.0f);
   Track track;
   track.interpolation = interpolation;
@@ -32,7 +35,7 @@ Track make_track(std::mt19937& rng, Interpolation interpolation, ValueKind kind,
   glm::quat q(1, 0, 0, 0);
   glm::vec3 v(0.0f);
   for (int k = 0; k < kKeysPerTrack; ++k) {
-    track.times.push_back(static_cast<float>(k) / kKeyRate_hz);
+    track.times.push_back((static_cast<float>(k) + (own_times && k > 0 ? jitter(rng) : 0.0f)) / kKeyRate_hz);
     if (interpolation == Interpolation::kCubicSpline)
       for (int i = 0; i < width; ++i) track.values.push_back(0.1f * n(rng));
     if (kind == ValueKind::kQuaternion) {
@@ -49,14 +52,14 @@ Track make_track(std::mt19937& rng, Interpolation interpolation, ValueKind kind,
 }
 
 // Three tracks per joint, T R S, each with its own times as glTF files often have.
-std::vector<Track> make_rig(int joints, Interpolation interpolation) {
+std::vector<Track> make_rig(int joints, Interpolation interpolation, bool own_times = false) {
   std::mt19937 rng(1234);
   std::vector<Track> tracks;
   tracks.reserve(static_cast<std::size_t>(joints) * 3);
   for (int j = 0; j < joints; ++j) {
-    tracks.push_back(make_track(rng, interpolation, ValueKind::kVector, 3));
-    tracks.push_back(make_track(rng, interpolation, ValueKind::kQuaternion, 4));
-    tracks.push_back(make_track(rng, interpolation, ValueKind::kVector, 3));
+    tracks.push_back(make_track(rng, interpolation, ValueKind::kVector, 3, own_times));
+    tracks.push_back(make_track(rng, interpolation, ValueKind::kQuaternion, 4, own_times));
+    tracks.push_back(make_track(rng, interpolation, ValueKind::kVector, 3, own_times));
   }
   return tracks;
 }
@@ -139,9 +142,9 @@ void BM_SampleRandomPerJoint(benchmark::State& state) {
 }
 
 // The rig as a clip: joint j is node j, its channels T, R, S in that order.
-anim::Clip make_clip(int joints, Interpolation interpolation) {
+anim::Clip make_clip(int joints, Interpolation interpolation, bool own_times = false) {
   anim::Clip clip;
-  clip.tracks = make_rig(joints, interpolation);
+  clip.tracks = make_rig(joints, interpolation, own_times);
   const anim::TrackPath paths[3] = {anim::TrackPath::kTranslation, anim::TrackPath::kRotation, anim::TrackPath::kScale};
   for (int j = 0; j < joints; ++j)
     for (int p = 0; p < 3; ++p) clip.channels.push_back({3 * j + p, j, paths[p], -1});
@@ -149,9 +152,9 @@ anim::Clip make_clip(int joints, Interpolation interpolation) {
 }
 
 // A player's frame loop: the whole clip into a pose, 60 Hz, looping (as sample_sequential).
-void clip_sequential(benchmark::State& state, Interpolation interpolation) {
+void clip_sequential(benchmark::State& state, Interpolation interpolation, bool own_times = false) {
   const int joints = static_cast<int>(state.range(0));
-  const anim::Clip clip = make_clip(joints, interpolation);
+  const anim::Clip clip = make_clip(joints, interpolation, own_times);
   anim::ClipSampler sampler(clip);
   anim::Pose pose;
   pose.local.resize(static_cast<std::size_t>(joints));
@@ -167,10 +170,11 @@ void clip_sequential(benchmark::State& state, Interpolation interpolation) {
   state.SetItemsProcessed(state.iterations() * joints);
 }
 
-// Seeking with the sampler: the whole pose at a new random time per iteration (as BM_SampleRandomPose).
-void BM_ClipSamplerRandomPose(benchmark::State& state) {
+// Seeking with the sampler: the whole pose at a new random time per iteration (as BM_SampleRandomPose),
+// with key times shared by all tracks (one search per time) or every track's own (one per track).
+void clip_random(benchmark::State& state, bool own_times) {
   const int joints = static_cast<int>(state.range(0));
-  const anim::Clip clip = make_clip(joints, Interpolation::kLinear);
+  const anim::Clip clip = make_clip(joints, Interpolation::kLinear, own_times);
   anim::ClipSampler sampler(clip);
   const std::vector<float> times = random_times(clip.end_s(), 4096);
   anim::Pose pose;
@@ -184,7 +188,12 @@ void BM_ClipSamplerRandomPose(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * joints);
 }
 
+void BM_ClipSamplerRandomPose(benchmark::State& state) { clip_random(state, false); }
+void BM_ClipSamplerRandomPoseOwnTimes(benchmark::State& state) { clip_random(state, true); }
 void BM_ClipSamplerSequentialLinear(benchmark::State& state) { clip_sequential(state, Interpolation::kLinear); }
+void BM_ClipSamplerSequentialLinearOwnTimes(benchmark::State& state) {
+  clip_sequential(state, Interpolation::kLinear, true);
+}
 void BM_ClipSamplerSequentialStep(benchmark::State& state) { clip_sequential(state, Interpolation::kStep); }
 void BM_ClipSamplerSequentialCubic(benchmark::State& state) { clip_sequential(state, Interpolation::kCubicSpline); }
 
@@ -202,4 +211,6 @@ BENCHMARK(BM_SampleRandomPerJoint)->Arg(64)->Arg(1024);
 BENCHMARK(BM_ClipSamplerSequentialLinear)->Arg(64)->Arg(1024);
 BENCHMARK(BM_ClipSamplerSequentialStep)->Arg(64);
 BENCHMARK(BM_ClipSamplerSequentialCubic)->Arg(64);
+BENCHMARK(BM_ClipSamplerSequentialLinearOwnTimes)->Arg(64);
 BENCHMARK(BM_ClipSamplerRandomPose)->Arg(64)->Arg(1024);
+BENCHMARK(BM_ClipSamplerRandomPoseOwnTimes)->Arg(64)->Arg(1024);

@@ -127,9 +127,11 @@ inline void load(Group& g, int i, const Entry& entry) {
   }
 }
 
-// Brings every lane of a group that t left onto its entry: the next one first (playback), else a search.
-template <class Group, class Entry>
-inline void update(Group& g, const std::vector<Entry>& entries, float t, V4 tt) {
+// Brings every lane of a group that t left onto its entry: the next one first (playback), else a
+// search, done once per call for all the tracks that share their key times.
+template <class Group, class Entry, class Timeline>
+inline void update(Group& g, const std::vector<Entry>& entries, std::vector<Timeline>& timelines, std::uint64_t stamp,
+                   float t, V4 tt) {
   const int current = current_bits(g.lo, g.hi, tt);
   if (current == 0xF) return;
   for (int i = 0; i < 4; ++i) {
@@ -138,7 +140,14 @@ inline void update(Group& g, const std::vector<Entry>& entries, float t, V4 tt) 
     if (!lane.times) continue;
     const Entry* table = entries.data() + lane.first;
     std::size_t e = lane.entry + 1;
-    if (!(e <= lane.count && table[e].lo <= t && t < table[e].hi)) e = locate(lane.times, lane.count, lane.entry, t);
+    if (!(e <= lane.count && table[e].lo <= t && t < table[e].hi)) {
+      Timeline& timeline = timelines[lane.timeline];
+      if (timeline.stamp != stamp) {
+        timeline.entry = static_cast<std::uint32_t>(locate(lane.times, lane.count, lane.entry, t));
+        timeline.stamp = stamp;
+      }
+      e = timeline.entry;
+    }
     lane.entry = static_cast<std::uint32_t>(e);
     load(g, i, table[e]);
   }
@@ -165,18 +174,24 @@ ClipSampler::ClipSampler(const Clip& clip) {
     groups.back().lo[used++] = kInf;
   };
   int vec3_used = 4, quat_used = 4;
+  // Tracks with equal key times (glTF samplers often share one input accessor) share one search.
+  // Equal compares -0 and +0 alike, as does every bound an entry index depends on.
+  std::map<std::vector<float>, std::uint32_t> timeline_of;
   for (std::size_t i = 0; i < clip.channels.size(); ++i) {
     const Channel& c = clip.channels[i];
     if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
     if (last[{c.node, c.path}] != i) continue;
     const Track& track = clip.tracks[c.track];
     const std::size_t n = track.times.size();
-    Lane lane{track.times.data(),
-              static_cast<std::uint32_t>(n),
-              0,
-              0,
-              c.node,
-              c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation};
+    Lane lane{.times = track.times.data(),
+              .count = static_cast<std::uint32_t>(n),
+              .node = c.node,
+              .member = c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation};
+    if (grouped_vec3(track, c.path) || grouped_quat(track, c.path)) {
+      const auto [it, added] = timeline_of.try_emplace(track.times, static_cast<std::uint32_t>(timelines_.size()));
+      if (added) timelines_.push_back({});
+      lane.timeline = it->second;
+    }
     if (grouped_vec3(track, c.path)) {
       lane.first = vec3_entries_.size();
       for (std::size_t e = 0; e <= n; ++e) {
@@ -229,9 +244,10 @@ ClipSampler::ClipSampler(const Clip& clip) {
 }
 
 void ClipSampler::sample(float t, Pose& pose) {
+  ++stamp_;
   const V4 tt = lanes::splat(t);
   for (Vec3Group& g : vec3_) {
-    update(g, vec3_entries_, t, tt);
+    update(g, vec3_entries_, timelines_, stamp_, t, tt);
     const V4 u = lanes::keep(lanes::load(g.live), (tt - lanes::load(g.t0)) / lanes::load(g.td));
     alignas(16) float out[3][4];
     for (int c = 0; c < 3; ++c) lanes::store(out[c], lanes::load(g.a[c]) + u * lanes::load(g.diff[c]));
@@ -243,7 +259,7 @@ void ClipSampler::sample(float t, Pose& pose) {
     }
   }
   for (QuatGroup& g : quat_) {
-    update(g, quat_entries_, t, tt);
+    update(g, quat_entries_, timelines_, stamp_, t, tt);
     const V4 u = lanes::keep(lanes::load(g.live), (tt - lanes::load(g.t0)) / lanes::load(g.td));
     const V4 one_minus_u = 1.0f - u;
     const V4 angle = lanes::load(g.angle);

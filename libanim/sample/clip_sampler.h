@@ -52,7 +52,8 @@ class ClipSampler {
     const float* times = nullptr;  // the track's key times; null for the padding lanes of a last group
     std::uint32_t count = 0;       // keys (entries: count + 1)
     std::uint32_t entry = 0;
-    std::size_t first = 0;  // index of its entry 0 in the sampler's table
+    std::size_t first = 0;       // index of its entry 0 in the sampler's table
+    std::uint32_t timeline = 0;  // its key times' index in timelines_
     int node = -1;
     glm::vec3 Transform::*member = &Transform::translation;  // T or S (vector groups)
   };
@@ -93,6 +94,14 @@ class ClipSampler {
     int width;
   };
 
+  // The entry found for one set of key times in the call numbered `stamp`.
+  struct Timeline {
+    std::uint32_t entry = 0;
+    std::uint64_t stamp = 0;
+  };
+
+  std::vector<Timeline> timelines_;
+  std::uint64_t stamp_ = 0;
   std::vector<Vec3Entry> vec3_entries_;
   std::vector<QuatEntry> quat_entries_;
   std::vector<Vec3Group> vec3_;
