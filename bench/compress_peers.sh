@@ -14,7 +14,9 @@
 # accessors a sampler uses. Times: the fastest of RUNS (default 3) runs of one whole process.
 # The goal table runs anim-compress at --tolerance = the peer's measured error, or anim-compress's own
 # default (1e-4 of the model size) where the peer's is smaller, with and without --quantize, and asks
-# for at most half the peer's bytes at an error no larger than that tolerance.
+# for at most half the peer's bytes at an error no larger than that tolerance. Its last two columns run
+# --quantize --distance 0: only the node origins bounded, the measure the goal is stated in, which
+# leaves the far ends of leaf joints free (their far error is shown).
 set -eu
 build=$(cd "$1" && pwd)
 assets=${2:-$(cd "$(dirname "$0")/../../shared/assets" && pwd)}
@@ -96,8 +98,10 @@ while read -r name path; do
       tolerance=$(awk -v a="$peer_error" -v b="$default_tolerance" 'BEGIN { printf "%.9g", (a > b ? a : b) }')
       "$bin/anim-compress" -q --tolerance "$tolerance" "$path" -o "$out/at-$peer.glb"
       "$bin/anim-compress" -q --quantize --tolerance "$tolerance" "$path" -o "$out/atq-$peer.glb"
+      "$bin/anim-compress" -q --quantize --distance 0 --tolerance "$tolerance" "$path" -o "$out/atd-$peer.glb"
       "$measure" "$path" "$out/at-$peer.glb" >"$out/at-$peer.glb.json"
       "$measure" "$path" "$out/atq-$peer.glb" >"$out/atq-$peer.glb.json"
+      "$measure" "$path" "$out/atd-$peer.glb" >"$out/atd-$peer.glb.json"
       echo "$name $peer $tolerance $out" >>"$work/goal"
     done
   fi
@@ -106,23 +110,26 @@ done <"$work/list"
 $have_compress || exit 0
 
 echo
-echo "| asset | peer | peer's bytes · error | tolerance | anim-compress | --quantize | best / peer | goal (≤ 1/2) |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| asset | peer | peer's bytes · error · far error | tolerance | anim-compress | --quantize | best / peer | goal (≤ 1/2) | --quantize --distance 0 · far error | joints only / peer |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 while read -r name peer tolerance out; do
   size=$(jq .model_size "$out/original.json")
   peer_name=gltf-transform
   [ "$peer" = gp ] && peer_name=gltfpack
   jq -r --arg name "$name" --arg peer_name "$peer_name" --argjson tolerance "$tolerance" --argjson size "$size" \
     --slurpfile peer "$out/$peer.glb.json" --slurpfile plain "$out/at-$peer.glb.json" \
-    --slurpfile quant "$out/atq-$peer.glb.json" -n '
+    --slurpfile quant "$out/atq-$peer.glb.json" --slurpfile joints "$out/atd-$peer.glb.json" -n '
     def rel(e): (e / $size * 1e6 | round / 1e6);
     def fmt(x): "\(x.bytes_other) B · \(rel(x.max_error))";
     # A run counts when its measured error stays within the tolerance (1e-6 of the size: float32 noise).
     def ok(x): x.max_error <= $tolerance + 1e-6 * $size;
     ([$plain[0], $quant[0]] | map(select(ok(.))) | map(.bytes_other) | min) as $best
     | ($best // null) as $b
-    | "| \($name) | \($peer_name) | \(fmt($peer[0])) | \(rel($tolerance)) | \(fmt($plain[0])) | \(fmt($quant[0])) | " +
-      (if $b == null then "– | missed (error above tolerance) |"
-       else "\(($b / $peer[0].bytes_other * 1000 | round) / 1000) | " +
-            (if $b * 2 <= $peer[0].bytes_other then "met" else "missed" end) + " |" end)'
+    | def ratio(x): "\((x / $peer[0].bytes_other * 1000 | round) / 1000)";
+    "| \($name) | \($peer_name) | \(fmt($peer[0])) · \(rel($peer[0].far_error)) | \(rel($tolerance)) | \(fmt($plain[0])) | " +
+      "\(fmt($quant[0])) | " +
+      (if $b == null then "– | missed (error above tolerance)"
+       else "\(ratio($b)) | " + (if $b * 2 <= $peer[0].bytes_other then "met" else "missed" end) end) +
+      " | \(fmt($joints[0])) · \(rel($joints[0].far_error)) | " +
+      (if ok($joints[0]) then ratio($joints[0].bytes_other) else "– (error above tolerance)" end) + " |"'
 done <"$work/goal"
