@@ -36,7 +36,6 @@ inline V4 load4(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline V4 load3(const float* p) { return V4{p[0], p[1], p[2], 0.0f}; }
 inline void store3(float* p, V4 v) { std::memcpy(p, &v, 3 * sizeof(float)); }
 
 // sqrt of a value known to be >= 0, without std::sqrt's errno branch (the kernels' hottest branch).
@@ -181,7 +180,7 @@ typedef int I8 __attribute__((vector_size(32)));
 // templates are instantiated, so it stays off to the end).
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-inline V8 select8(I8 mask, V8 a, V8 b) {
+inline V8 select8(const I8& mask, const V8& a, const V8& b) {
   return reinterpret_cast<V8>((reinterpret_cast<I8>(a) & mask) | (reinterpret_cast<I8>(b) & ~mask));
 }
 
@@ -220,7 +219,7 @@ inline void store_xyz8(float* p, const V8 v[3]) {
 }
 
 // Correctly rounded square roots of 8 lanes (two SSE square roots: available in every clone).
-inline V8 sqrt8(V8 x) {
+inline V8 sqrt8(const V8& x) {
 #if defined(__SSE__)
   const __m128 lo = _mm_sqrt_ps(reinterpret_cast<__m128>(V4(__builtin_shufflevector(x, x, 0, 1, 2, 3))));
   const __m128 hi = _mm_sqrt_ps(reinterpret_cast<__m128>(V4(__builtin_shufflevector(x, x, 4, 5, 6, 7))));
