@@ -507,7 +507,8 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
 
   const int image_w = options.width * report.columns, image_h = options.height * report.rows;
   report.image = Image(image_w, image_h, kBackground);
-  render::DepthBuffer depth(image_w, image_h);
+  // One cell's depth, moved from cell to cell (a sheet-sized buffer would cost page faults).
+  render::DepthBuffer depth(options.width, options.height);
   const Rect whole{0, 0, image_w, image_h};
   if (strip) {
     Placement ground_place{&camera, {0, 0}};
@@ -517,7 +518,7 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
     Image layer(image_w, image_h, kTransparent);
     for (std::size_t i = 0; i < poses; ++i) {
       std::fill(layer.rgba.begin(), layer.rgba.end(), 0);
-      std::fill(depth.depth.begin(), depth.depth.end(), -INFINITY);
+      depth.reset(0, 0);
       const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
       if (with_meshes) draw_meshes(layer, depth, whole, frames[i], meshes, place);
       report.joint_pixels.push_back(draw_skeleton(layer, whole, frames[i], joints, place, scale_px, with_skeleton));
@@ -533,6 +534,7 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
   } else {
     for (std::size_t i = 0; i < poses; ++i) {
       const Rect cell = preview_cell(options, report.columns, i);
+      depth.reset(cell.x, cell.y);
       const Placement place{&camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
       draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
       if (with_meshes) draw_meshes(report.image, depth, cell, frames[i], meshes, place);

@@ -1,8 +1,10 @@
 // Pictures as plain data: an RGBA8 image, a depth buffer and a rectangle (a cell of a sheet).
 // Invariants: rgba holds width * height * 4 bytes, rows top to bottom, pixels left to right; a depth
-// buffer holds width * height floats, larger is nearer the camera, -infinity where nothing was drawn.
+// buffer holds width * height floats for the image pixels from (x0, y0) on (a cell's worth, reused
+// cell after cell), larger is nearer the camera, -infinity where nothing was drawn.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -38,11 +40,20 @@ struct Image {
 struct DepthBuffer {
   int width = 0;
   int height = 0;
+  int x0 = 0, y0 = 0;  // the image pixel of depth[0]
   std::vector<float> depth;
 
   DepthBuffer() = default;
-  DepthBuffer(int w, int h)
-      : width(w), height(h), depth(static_cast<std::size_t>(w) * h, -std::numeric_limits<float>::infinity()) {}
+  DepthBuffer(int w, int h, int x = 0, int y = 0)
+      : width(w), height(h), x0(x), y0(y), depth(static_cast<std::size_t>(w) * h, kFar) {}
+  // Empties the buffer and moves it to the image pixel (x, y).
+  void reset(int x, int y) {
+    x0 = x;
+    y0 = y;
+    std::fill(depth.begin(), depth.end(), kFar);
+  }
+  float& at(int x, int y) { return depth[static_cast<std::size_t>(y - y0) * width + (x - x0)]; }
+  static constexpr float kFar = -std::numeric_limits<float>::infinity();
 };
 
 // A rectangle of an image that drawing is clipped to: pixels [x, x + width) x [y, y + height).

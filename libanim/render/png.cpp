@@ -9,9 +9,10 @@
 namespace anim::render {
 namespace {
 
-// zlib level 6 (zlib's own default, fixed here so a newer libpng default cannot change the bytes)
-// and the one filter for every row: the bytes depend only on the pixels and the zlib version.
-constexpr int kZlibLevel = 6;
+// A fixed zlib level (so a newer libpng default cannot change the bytes; 3 encodes a sheet in a third
+// of level 6's time for 13% more bytes, docs/preview.md) and one filter for every row: the bytes
+// depend only on the pixels and the zlib version.
+constexpr int kZlibLevel = 3;
 
 void append_bytes(png_structp png, png_bytep data, png_size_t length) {
   auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
@@ -41,7 +42,7 @@ void quiet_warning(png_structp, png_const_charp) {}
 // The libpng calls, alone in a function of pointers and values set before setjmp, so that a longjmp
 // back here clobbers nothing (-Wclobbered) and skips no destructor. False when libpng failed.
 bool write_png_rows(png_structp png, png_infop info, png_bytepp rows, std::vector<std::uint8_t>* out, png_uint_32 width,
-                    png_uint_32 height, int color_type) {
+                    png_uint_32 height, int color_type, int transforms) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_set_write_fn(png, out, append_bytes, no_flush);
   png_set_compression_level(png, kZlibLevel);
@@ -49,7 +50,7 @@ bool write_png_rows(png_structp png, png_infop info, png_bytepp rows, std::vecto
   png_set_IHDR(png, info, width, height, 8, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,
                PNG_FILTER_TYPE_BASE);
   png_set_rows(png, info, rows);
-  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  png_write_png(png, info, transforms, nullptr);
   return true;
 }
 
@@ -65,19 +66,18 @@ bool read_png_rows(png_structp png, png_infop info, ReadCursor* cursor) {
 Result<std::vector<std::uint8_t>> encode_png(const Image& image, PngAlpha alpha) {
   if (image.width <= 0 || image.height <= 0) return internal_error("a PNG needs a non-empty image");
   const bool keep = alpha == PngAlpha::kKeep;
-  const std::size_t channels = keep ? 4 : 3;
-  std::vector<std::uint8_t> rows(static_cast<std::size_t>(image.width) * image.height * channels);
-  for (std::size_t p = 0, n = static_cast<std::size_t>(image.width) * image.height; p < n; ++p)
-    std::memcpy(&rows[p * channels], &image.rgba[p * 4], channels);
+  // Rows straight from the RGBA pixels; for RGB, libpng drops the 4th byte as it writes.
   std::vector<png_bytep> row_pointers(image.height);
-  for (int y = 0; y < image.height; ++y) row_pointers[y] = &rows[static_cast<std::size_t>(y) * image.width * channels];
+  for (int y = 0; y < image.height; ++y)
+    row_pointers[y] = const_cast<png_bytep>(&image.rgba[static_cast<std::size_t>(y) * image.width * 4]);
   std::vector<std::uint8_t> out;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
   if (!png) return internal_error("libpng could not start a PNG");
   png_infop info = png_create_info_struct(png);
   const bool ok = info && write_png_rows(png, info, row_pointers.data(), &out, static_cast<png_uint_32>(image.width),
                                          static_cast<png_uint_32>(image.height),
-                                         keep ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB);
+                                         keep ? PNG_COLOR_TYPE_RGB_ALPHA : PNG_COLOR_TYPE_RGB,
+                                         keep ? PNG_TRANSFORM_IDENTITY : PNG_TRANSFORM_STRIP_FILLER_AFTER);
   png_destroy_write_struct(&png, &info);
   if (!ok) return internal_error("libpng failed to encode the preview");
   return out;

@@ -33,6 +33,35 @@ Rect clipped(const Rect& clip, int width, int height) {
 
 bool finite(glm::vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
+// The x interval of row centre `py` inside the capsule of radius r around segment a-b (the union of
+// the two end discs and the swept rectangle: one interval, the capsule being convex); false when the
+// row misses it.
+bool capsule_row(glm::vec2 a, glm::vec2 b, float r, float py, float& lo, float& hi) {
+  lo = INFINITY;
+  hi = -INFINITY;
+  for (const glm::vec2 c : {a, b}) {
+    const float dy = py - c.y;
+    if (std::fabs(dy) > r) continue;
+    const float dx = std::sqrt(r * r - dy * dy);
+    lo = std::min(lo, c.x - dx);
+    hi = std::max(hi, c.x + dx);
+  }
+  const glm::vec2 ab = b - a;
+  const float length = glm::length(ab);
+  if (length > 0) {
+    const glm::vec2 n = glm::vec2(-ab.y, ab.x) * (r / length);
+    const glm::vec2 corners[4] = {a + n, b + n, b - n, a - n};
+    for (int i = 0; i < 4; ++i) {
+      const glm::vec2 p = corners[i], q = corners[(i + 1) % 4];
+      if ((p.y - py) * (q.y - py) > 0 || p.y == q.y) continue;
+      const float x = p.x + (q.x - p.x) * (py - p.y) / (q.y - p.y);
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  return lo <= hi;
+}
+
 }  // namespace
 
 std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, glm::vec3 a, glm::vec3 b, glm::vec3 c,
@@ -46,10 +75,13 @@ std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, gl
     std::swap(pb, pc);
     area = -area;
   }
-  const Rect r = clipped(clip, image.width, image.height);
+  // Clipped to the depth buffer's pixels too.
+  const Rect r = clipped(clipped(clip, image.width, image.height), depth.x0 + depth.width, depth.y0 + depth.height);
+  const Rect in_depth = clipped({r.x - depth.x0, r.y - depth.y0, r.width, r.height}, depth.width, depth.height);
   int x0, x1, y0, y1;
-  pixel_span(std::min({pa.x, pb.x, pc.x}), std::max({pa.x, pb.x, pc.x}), r.x, r.x + r.width, x0, x1);
-  pixel_span(std::min({pa.y, pb.y, pc.y}), std::max({pa.y, pb.y, pc.y}), r.y, r.y + r.height, y0, y1);
+  const int rx = in_depth.x + depth.x0, ry = in_depth.y + depth.y0;
+  pixel_span(std::min({pa.x, pb.x, pc.x}), std::max({pa.x, pb.x, pc.x}), rx, rx + in_depth.width, x0, x1);
+  pixel_span(std::min({pa.y, pb.y, pc.y}), std::max({pa.y, pb.y, pc.y}), ry, ry + in_depth.height, y0, y1);
   const bool own_a = top_left(pb, pc), own_b = top_left(pc, pa), own_c = top_left(pa, pb);
   const float inv_area = 1.0f / area;
   std::size_t written = 0;
@@ -60,7 +92,7 @@ std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, gl
       const float wa = edge(pb, pc, p), wb = edge(pc, pa, p), wc = edge(pa, pb, p);
       if (!inside(wa, own_a) || !inside(wb, own_b) || !inside(wc, own_c)) continue;
       const float z = (wa * a.z + wb * b.z + wc * c.z) * inv_area;
-      float& d = depth.depth[static_cast<std::size_t>(y) * depth.width + x];
+      float& d = depth.at(x, y);
       if (!(z > d)) continue;
       d = z;
       image.set(x, y, color);
@@ -74,19 +106,15 @@ void draw_line(Image& image, const Rect& clip, glm::vec2 a, glm::vec2 b, float w
   if (!finite(a) || !finite(b)) return;
   const float radius = 0.5f * width_px;
   const Rect r = clipped(clip, image.width, image.height);
-  int x0, x1, y0, y1;
-  pixel_span(std::min(a.x, b.x) - radius, std::max(a.x, b.x) + radius, r.x, r.x + r.width, x0, x1);
+  int y0, y1;
   pixel_span(std::min(a.y, b.y) - radius, std::max(a.y, b.y) + radius, r.y, r.y + r.height, y0, y1);
-  const glm::vec2 ab = b - a;
-  const float length2 = glm::dot(ab, ab);
-  const float radius2 = radius * radius;
-  for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x) {
-      const glm::vec2 p(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-      const float t = length2 > 0 ? std::clamp(glm::dot(p - a, ab) / length2, 0.0f, 1.0f) : 0.0f;
-      const glm::vec2 d = p - (a + t * ab);
-      if (glm::dot(d, d) <= radius2) image.set(x, y, color);
-    }
+  for (int y = y0; y < y1; ++y) {
+    float lo, hi;
+    if (!capsule_row(a, b, radius, static_cast<float>(y) + 0.5f, lo, hi)) continue;
+    int x0, x1;
+    pixel_span(lo, hi, r.x, r.x + r.width, x0, x1);
+    for (int x = x0; x < x1; ++x) image.set(x, y, color);
+  }
 }
 
 void draw_disc(Image& image, const Rect& clip, glm::vec2 center, float radius_px, Rgba color) {

@@ -11,7 +11,8 @@
 namespace anim::render {
 
 // Fills triangle (a, b, c) (x, y in pixels of `image`, z depth: larger is nearer) in `color`, where it
-// is nearer than `depth` holds, clipped to `clip`; either winding. Returns the pixels written.
+// is nearer than `depth` holds, clipped to `clip` and to the pixels `depth` covers; either winding.
+// Returns the pixels written.
 std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, glm::vec3 a, glm::vec3 b, glm::vec3 c,
                           Rgba color);
 
