@@ -181,7 +181,7 @@ TEST(Kinematics, AbsurdRequestsAreRefusedWithTheEstimate) {
   const std::string in = " \"" + kWalker + "\"";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"fk-rotate --joint Head --angle 1e10",
-       "--angle 1e10 at one key per 90 degrees would write 1.11e8 keys per track; at most 4194304"},
+       "--angle 1e10 at one key per 34 degrees or less would write 3.33e8 keys per track; at most 4194304"},
       {"fk-rotate --joint Head --angle 1e308", "keys per track; at most 4194304"},
       {"fk-rotate --joint Head --angle 1e308 --keys 2", "beyond the range of glTF key times"},
       {"fk-rotate --joint Head --angle 10 --keys 100000000", "--keys 100000000 would write"},

@@ -127,7 +127,8 @@ TEST(FkRotate, KeysSplitTurnsLargerThanHalfATurnSoPlayersFollowThem) {
   o.space = RotationSpace::kParent;
   auto report = fk_rotate(doc, o);
   ASSERT_TRUE(report.has_value());
-  EXPECT_EQ(report->keys, 4);
+  // One key per 90 degrees (4), each quarter then cut in 3 (at most kMaxKeyAngle_deg = 34 apart).
+  EXPECT_EQ(report->keys, 10);
   const Document out = test::written(std::move(doc));
   auto clip = read_clip(out, report->animation);
   ASSERT_TRUE(clip.has_value());
@@ -349,7 +350,7 @@ TEST(FkRotate, AbsurdAnglesAreRefusedWithTheEstimateAndHugeOnesNeedNoCast) {
   FkRotateOptions o;
   o.joint = "Head";
   o.angle_deg = 1e10;
-  refused(o, "1.11e8 keys per track; at most 4194304");
+  refused(o, "--angle 1e10 at one key per 34 degrees or less would write 3.33e8 keys per track; at most 4194304");
   // 1e308 degrees: no key count or time can hold it at the default speed ...
   o.angle_deg = 1e308;
   o.keys = 2;
