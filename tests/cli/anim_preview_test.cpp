@@ -5,7 +5,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "libanim/ops/preview.h"
 #include "libanim/render/png.h"
+#include "support/assets.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -117,6 +121,56 @@ TEST(AnimPreviewTool, HelpStatesTheBoundsAndTheDefaults) {
   ASSERT_EQ(r.exit_code, 0);
   for (const char* part : {"16..4096", "33554432", "--strip", "--frames", "(default 8)", "three-quarter", "exit"})
     EXPECT_NE(r.out.find(part), std::string::npos) << part;
+}
+
+// The reference: three.js plays CesiumMan's animation (tests/reference/threejs_preview.mjs) and its
+// joints' world positions, projected with the camera the preview framed, land where the preview drew
+// its joints, and inside their cells' margins.
+TEST(AnimPreviewTool, JointsAreWhereThreeJsPutsThemProjectedWithTheSameCamera) {
+  TempDir dir;
+  const Document doc = load_asset(kCesiumMan);
+  PreviewOptions o;
+  for (int k = 0; k <= 19; ++k) o.times_s.push_back(k / 10.0);  // three's samples k / 10 s
+  o.columns = 5;
+  auto report = preview(doc, o);
+  ASSERT_TRUE(report) << report.error().message;
+  const render::OrthoCamera& c = report->framing.camera;
+  const nlohmann::json camera = {{"right", {c.basis.right.x, c.basis.right.y, c.basis.right.z}},
+                                 {"up", {c.basis.up.x, c.basis.up.y, c.basis.up.z}},
+                                 {"back", {c.basis.back.x, c.basis.back.y, c.basis.back.z}},
+                                 {"center_uv", {c.center_uv.x, c.center_uv.y}},
+                                 {"pixels_per_unit", c.pixels_per_unit},
+                                 {"width", c.width},
+                                 {"height", c.height}};
+  write_file_text(dir / "camera.json", camera.dump());
+  const RunResult ref =
+      run("node " ANIM_SOURCE_DIR "/tests/reference/threejs_preview.mjs " + kCesiumMan + " 0 10 1.9 camera.json",
+          dir.path());
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  const auto three = nlohmann::json::parse(ref.out);
+  ASSERT_EQ(three["times"].size(), o.times_s.size());
+  const float margin = 0.06f * 256;
+  std::size_t compared = 0;
+  double worst_px = 0;
+  for (std::size_t j = 0; j < report->joints.size(); ++j) {
+    const std::string name = doc.json["nodes"][report->joints[j]].value("name", "");
+    ASSERT_TRUE(three["pixels"].contains(name)) << name;  // CesiumMan's joint names are unique
+    for (std::size_t f = 0; f < o.times_s.size(); ++f) {
+      const render::Rect cell = preview_cell(o, report->columns, f);
+      const glm::vec2 drawn = report->joint_pixels[f][j] - glm::vec2(cell.x, cell.y);
+      const auto& p = three["pixels"][name][f];
+      const double dx = p[0].get<double>() - drawn.x, dy = p[1].get<double>() - drawn.y;
+      worst_px = std::max(worst_px, std::hypot(dx, dy));
+      EXPECT_GE(p[0].get<double>(), margin - 0.05);
+      EXPECT_LE(p[0].get<double>(), 256 - margin + 0.05);
+      EXPECT_GE(p[1].get<double>(), margin - 0.05);
+      EXPECT_LE(p[1].get<double>(), 256 - margin + 0.05);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, report->joints.size() * 20);
+  // float (libanim) against double (three.js) over a 256-pixel cell: far below a pixel.
+  EXPECT_LT(worst_px, 0.05) << "worst joint " << worst_px << " px from three.js's";
 }
 
 }  // namespace
