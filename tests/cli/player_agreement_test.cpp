@@ -137,27 +137,47 @@ std::vector<Case> cases() {
   };
 }
 
+// A case's generated animation as written, and per node its LINEAR rotation track before spacing.
+struct Played {
+  Clip after;
+  std::map<int, Track> before;
+};
+
+Played play_case(const Case& c, const TempDir& dir) {
+  Played p;
+  const RunResult r = run(c.command, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  p.after = clip_named(dir / "out.glb", c.animation);
+  Clip unspaced;
+  if (!c.unspaced.empty()) {
+    const RunResult b = run(c.unspaced, dir.path());
+    EXPECT_EQ(b.exit_code, 0) << b.err;
+    unspaced = clip_named(dir / "before.glb", c.animation);
+  }
+  const auto unspaced_tracks = rotations_by_node(unspaced);
+  for (const auto& [node, track] : rotations_by_node(p.after)) {
+    if (c.kept)
+      p.before[node] = keep_only(*track, c.kept);
+    else if (unspaced_tracks.count(node))
+      p.before[node] = *unspaced_tracks.at(node);
+    else
+      ADD_FAILURE() << "node " << node << " has no track in before.glb";
+  }
+  return p;
+}
+
 TEST(PlayerAgreement, GeneratedRotationsPlayAlikeUnderNlerpAndSlerp) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.label);
     TempDir dir;
-    const RunResult r = run(c.command, dir.path());
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const Clip after = clip_named(dir / "out.glb", c.animation);
-    Clip before_clip;
-    if (!c.unspaced.empty()) {
-      const RunResult b = run(c.unspaced, dir.path());
-      ASSERT_EQ(b.exit_code, 0) << b.err;
-      before_clip = clip_named(dir / "before.glb", c.animation);
-    }
-    const auto before_tracks = rotations_by_node(before_clip);
+    const Played p = play_case(c, dir);
     double worst_after = 0, worst_before = 0;
     std::size_t keys_after = 0, keys_before = 0;
-    for (const auto& [node, track] : rotations_by_node(after)) {
-      const float end_s = after.end_s();
-      const Track before = c.kept ? keep_only(*track, c.kept) : *before_tracks.at(node);
-      worst_after = std::max(worst_after, worst_nlerp_rad(*track, end_s));
-      worst_before = std::max(worst_before, worst_nlerp_rad(before, end_s));
+    for (const auto& [node, track] : rotations_by_node(p.after)) {
+      if (!p.before.count(node)) continue;
+      const Track& before = p.before.at(node);
+      worst_after = std::max(worst_after, worst_nlerp_rad(*track, p.after.end_s()));
+      worst_before = std::max(worst_before, worst_nlerp_rad(before, p.after.end_s()));
       keys_after += track->key_count();
       keys_before += before.key_count();
       for (std::size_t k = 0; k + 1 < track->key_count(); ++k)
@@ -175,15 +195,7 @@ TEST(PlayerAgreement, ThreeJsPlaysTheSameMotionAsWithoutTheAddedKeys) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.label);
     TempDir dir;
-    const RunResult r = run(c.command, dir.path());
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    Clip before_clip;
-    if (!c.unspaced.empty()) {
-      ASSERT_EQ(run(c.unspaced, dir.path()).exit_code, 0);
-      before_clip = clip_named(dir / "before.glb", c.animation);
-    }
-    const Clip after = clip_named(dir / "out.glb", c.animation);
-    const auto before_tracks = rotations_by_node(before_clip);
+    const Played p = play_case(c, dir);
     const RunResult three = run("node " ANIM_SOURCE_DIR "/tests/reference/threejs_players.mjs out.glb", dir.path());
     ASSERT_EQ(three.exit_code, 0) << three.err;
     const auto played = nlohmann::json::parse(three.out);
@@ -191,22 +203,21 @@ TEST(PlayerAgreement, ThreeJsPlaysTheSameMotionAsWithoutTheAddedKeys) {
     for (const auto& a : played["animations"])
       if (a["name"] == c.animation) anim = &a;
     ASSERT_NE(anim, nullptr);
-    const auto after_tracks = rotations_by_node(after);
     double worst = 0;
     int compared = 0;
     for (const auto& channel : (*anim)["channels"]) {
       const int node = channel["node"].get<int>();
-      ASSERT_TRUE(after_tracks.count(node)) << node;
-      const Track before = c.kept ? keep_only(*after_tracks.at(node), c.kept) : *before_tracks.at(node);
+      ASSERT_TRUE(p.before.count(node)) << node;
       for (std::size_t i = 0; i < (*anim)["times"].size(); ++i) {
         float q[4], three_q[4];
-        sample_track(before, (*anim)["times"][i].get<float>(), q);
+        sample_track(p.before.at(node), (*anim)["times"][i].get<float>(), q);
         for (int j = 0; j < 4; ++j) three_q[j] = channel["rotations"][i][j].get<float>();
         worst = std::max(worst, key_angle_rad(q, three_q));
         ++compared;
       }
     }
     EXPECT_GT(compared, 997);
+    // three.js's float32 slerp of the spaced keys against glTF's slerp of the unspaced ones.
     EXPECT_LT(worst, 1e-5) << "rad";
   }
 }
