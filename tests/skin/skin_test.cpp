@@ -233,7 +233,7 @@ TEST(DualQuaternion, EightVertexBlocksEqualTheOneByOneLoopBitForBit) {
                            with_normals ? std::span<const float>(m.tangents) : std::span<const float>(), &m.influences};
         for (std::size_t v = 0; v < m.positions.size() / 3; ++v) skin_vertices(in, palette, single.view(), v, v + 1);
         const auto same = [](const std::vector<float>& a, const std::vector<float>& b) {
-          return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+          return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
         };
         EXPECT_TRUE(same(blocks.positions, single.positions)) << "scale " << scale << ", " << per << " influences";
         EXPECT_TRUE(same(blocks.normals, single.normals)) << "scale " << scale << ", " << per << " influences";
