@@ -8,6 +8,7 @@
 
 #include "fuzz/fuzz_input.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/ops/compress.h"
 #include "libanim/ops/concat.h"
 #include "libanim/ops/copy.h"
 #include "libanim/ops/fk_rotate.h"
@@ -236,6 +237,14 @@ bool run_op(Document& doc, Params& p) {
   o.drop_skins = p.flag();
   o.drop_unused = p.flag();
   return prune(doc, o).has_value();
+#elif defined(ANIM_FUZZ_OP_compress)
+  CompressOptions o;
+  if (p.flag()) o.animation = pick_animation(doc, p);
+  if (p.flag()) o.tolerance = p.number(0.01);
+  if (p.flag()) o.distance = p.number(0.1);
+  if (p.flag()) o.angle_tolerance_deg = p.number(1.0);
+  o.quantize = p.flag();
+  return compress(doc, o).has_value();
 #elif defined(ANIM_FUZZ_OP_info)
   (void)p;
   auto summary = summarize(doc);

@@ -34,9 +34,10 @@ inline constexpr std::size_t kMaxBakeBytes = std::size_t{1} << 30;
 // of work on one core).
 inline constexpr std::size_t kMaxBakeVertexWork = std::size_t{1} << 31;
 
-// Node transforms anim-compress may check per animation and attempt: instants x moving nodes, 2^26
-// (about a second per attempt; a 10-minute animation of 100 joints at the 240 Hz check rate).
-inline constexpr std::size_t kMaxCompressCheckWork = std::size_t{1} << 26;
+// Node transforms anim-compress may check per animation and attempt: instants x moving nodes, 2^24
+// (under a second per attempt; a 5-minute animation of 100 moving nodes at the 240 Hz check rate
+// and its middles).
+inline constexpr std::size_t kMaxCompressCheckWork = std::size_t{1} << 24;
 
 // Largest main input (the file or stdin a tool reads): 4 GiB, the most a GLB's 32-bit length can
 // declare; without it `tool /dev/zero` would read until memory runs out.

@@ -46,12 +46,19 @@ bool is_transform(TrackPath path) {
   return path == TrackPath::kTranslation || path == TrackPath::kRotation || path == TrackPath::kScale;
 }
 
+// Steps of the kCompressCheckRateHz grid over the clip's span (a double: a hostile span of 1e38 s
+// must be refused before anything is counted in integers).
+double grid_steps(const Clip& clip) {
+  return std::ceil((static_cast<double>(clip.end_s()) - clip.start_s()) * kCompressCheckRateHz);
+}
+
 // Every key time, kCompressCheckRateHz over the clip's span, and the middle between neighbours.
+// Precondition: grid_steps(clip) was checked against the work limit.
 std::vector<float> check_instants(const Clip& clip) {
   std::set<float> times;
   for (const Track& track : clip.tracks) times.insert(track.times.begin(), track.times.end());
   const double start = clip.start_s(), end = clip.end_s();
-  const auto steps = static_cast<std::size_t>(std::ceil((end - start) * kCompressCheckRateHz));
+  const auto steps = static_cast<std::size_t>(grid_steps(clip));
   for (std::size_t i = 0; i <= steps && steps > 0; ++i)
     times.insert(static_cast<float>(start + (end - start) * static_cast<double>(i) / static_cast<double>(steps)));
   std::vector<float> out(times.begin(), times.end());
@@ -120,7 +127,6 @@ class ClipCompressor {
 
   Result<void> prepare() {
     const std::size_t nodes = tree_.parents.size();
-    instants_ = check_instants(original_);
     std::vector<bool> animated(nodes, false);
     affected_.assign(nodes, false);
     node_tracks_.assign(nodes, 0);
@@ -137,11 +143,16 @@ class ClipCompressor {
     }
     std::size_t checked = 0;
     for (const bool a : affected_) checked += a ? 1 : 0;
-    if (static_cast<double>(instants_.size()) * static_cast<double>(std::max<std::size_t>(checked, 1)) >
-        static_cast<double>(kMaxCompressCheckWork))
-      return usage_error("checking " + clip_label() + " takes " + std::to_string(instants_.size()) + " instants x " +
-                         std::to_string(checked) + " nodes, over the limit of " +
+    // Instants: the grid and its middles, every key time and its middles (an upper bound).
+    double keys = 0;
+    for (const Track& t : original_.tracks) keys += static_cast<double>(t.key_count());
+    const double instants = 2 * (grid_steps(original_) + 1 + keys);
+    if (!(instants * static_cast<double>(std::max<std::size_t>(checked, 1)) <=
+          static_cast<double>(kMaxCompressCheckWork)))
+      return usage_error("checking " + clip_label() + " takes up to " + format_number(instants) + " instants x " +
+                         std::to_string(checked) + " moving nodes, over the limit of " +
                          std::to_string(kMaxCompressCheckWork) + " node checks (compress a shorter animation)");
+    instants_ = check_instants(original_);
     chains_ = chain_counts(tree_.parents, animated);
     std::vector<std::vector<glm::mat4>> worlds;
     const std::size_t step = std::max<std::size_t>(1, instants_.size() / kExtentInstants);

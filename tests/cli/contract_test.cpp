@@ -35,11 +35,12 @@ const std::vector<ToolRun> kToolRuns = {
     {"ik-solve", "--effector Arm --target 0,0.7,0.7"},
     {"bake-skin", "--anim 0 --time 0.2", true},
     {"anim-prune", "--drop-unused"},
+    {"anim-compress", "--quantize"},
 };
 // Every program of the project: the parts of the contract that need no input hold for all of them.
 const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
                                              "track-concat", "track-mirror", "track-copy",  "fk-rotate",
-                                             "ik-solve",     "bake-skin",    "anim-prune"};
+                                             "ik-solve",     "bake-skin",    "anim-prune",  "anim-compress"};
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;

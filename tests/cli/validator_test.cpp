@@ -126,11 +126,13 @@ TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
         {"bake-frames", "bake-skin --anim 0 --frames --fps 10"},
         {"prune", "anim-prune --drop-skins --drop-unused"},
         {"prune-rename", "anim-prune --keep-anim 0 --rename-anim 0=first"},
+        {"compress", "anim-compress"},
+        {"compress-q", "anim-compress --quantize --tolerance 0.01 --distance 0"},
     };
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
-  for (const char* tool :
-       {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix", "bake-skin", "anim-prune"})
+  for (const char* tool : {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix",
+                           "bake-skin", "anim-prune", "anim-compress"})
     EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
   expect_valid(dir, outputs.files);
 }

@@ -57,6 +57,8 @@ find "$assets" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r in; 
     run bake-frames bake-skin --anim 0 --frames --fps 10
     run prune anim-prune --drop-skins --drop-unused
     run prune-rename anim-prune --keep-anim 0 --rename-anim 0=first
+    run compress anim-compress
+    run compress-q anim-compress --quantize --tolerance 0.01 --distance 0
   done
 done
 echo "$(wc -l <"$manifest") runs: $manifest"

@@ -1,0 +1,140 @@
+// anim-compress as a user runs it: dense bakes made small and still valid, the report, -v, byte
+// identity, a pipe, and every rejection (one error line, exit 2, no output, the input untouched).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "libanim/gltf/animation_io.h"
+#include "support/assets.h"
+#include "support/fixtures.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::string kFox = asset("Fox/glTF-Binary/Fox.glb").string();
+const std::string kCesium = asset("CesiumMan/glTF-Binary/CesiumMan.glb").string();
+const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
+
+::testing::AssertionResult validates(const TempDir& dir, const std::vector<std::string>& files) {
+  std::string command = kValidator;
+  for (const auto& f : files) command += " \"" + f + "\"";
+  const RunResult r = run(command, dir.path());
+  if (r.exit_code != 0) return ::testing::AssertionFailure() << r.out << r.err;
+  return ::testing::AssertionSuccess();
+}
+
+std::size_t animation_bytes(const Document& doc) {
+  std::size_t bytes = 0;
+  for (std::size_t i = 0; i < count_of(doc.json, "animations"); ++i)
+    bytes += animation_data_bytes(doc, static_cast<int>(i));
+  return bytes;
+}
+
+TEST(CompressCli, ADenseBakeBecomesSmallValidAndReportsWhatItDid) {
+  TempDir dir;
+  // anim-retime --fps 120 is the kind of dense input the tool is for.
+  const RunResult r =
+      run("anim-retime --fps 120 \"" + kCesium + "\" | anim-compress -v --quantize --report report.json -o small.glb",
+          dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(run("anim-retime --fps 120 \"" + kCesium + "\" -o dense.glb", dir.path()).exit_code, 0);
+  const Document dense = load_asset(dir / "dense.glb"), small = load_asset(dir / "small.glb");
+  EXPECT_LT(animation_bytes(small) * 4, animation_bytes(dense));
+  EXPECT_TRUE(validates(dir, {"small.glb"}));
+  // Everything but the animation data passes through.
+  EXPECT_EQ(small.json["nodes"], dense.json["nodes"]);
+  EXPECT_EQ(small.json["materials"], dense.json["materials"]);
+  EXPECT_EQ(small.json["skins"], dense.json["skins"]);
+  const nlohmann::json report = nlohmann::json::parse(read_file_text(dir / "report.json"));
+  ASSERT_EQ(report["animations"].size(), 1u);
+  const auto& a = report["animations"][0];
+  EXPECT_EQ(a["bytes_before"].get<std::size_t>(), animation_bytes(dense));
+  EXPECT_EQ(a["bytes_after"].get<std::size_t>(), animation_bytes(small));
+  EXPECT_LE(a["max_error"].get<double>(), report["tolerance"].get<double>());
+  EXPECT_GT(a["keys_before"].get<std::size_t>(), a["keys_after"].get<std::size_t>());
+  EXPECT_TRUE(report["quantize"].get<bool>());
+  EXPECT_NEAR(report["tolerance"].get<double>(), 1e-4 * report["model_size"].get<double>(), 1e-12);
+  // -v: one line per animation with keys, bytes and the error.
+  EXPECT_NE(r.err.find("anim-compress: compressed #0: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" keys, "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("of the tolerance"), std::string::npos) << r.err;
+}
+
+TEST(CompressCli, SameInputSameBytesAndEveryAnimationOfFox) {
+  TempDir dir;
+  ASSERT_EQ(run("anim-compress --tolerance 0.05 \"" + kFox + "\" -o a.glb", dir.path()).exit_code, 0);
+  ASSERT_EQ(run("cat \"" + kFox + "\" | anim-compress --tolerance 0.05 > b.glb", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
+  const Document before = load_asset(kFox), after = load_asset(dir / "a.glb");
+  EXPECT_LT(animation_bytes(after), animation_bytes(before));
+  ASSERT_EQ(after.json["animations"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(after.json["animations"][i]["name"], before.json["animations"][i]["name"]);
+  EXPECT_EQ(after.json["images"], before.json["images"]);
+  EXPECT_TRUE(validates(dir, {"a.glb"}));
+}
+
+TEST(CompressCli, AnimSelectsOneAndTheOthersStayAsTheyWere) {
+  TempDir dir;
+  ASSERT_EQ(run("anim-compress --anim Walk --tolerance 0.05 \"" + kFox + "\" -o walk.glb", dir.path()).exit_code, 0);
+  const Document before = load_asset(kFox), after = load_asset(dir / "walk.glb");
+  // The same keys (accessors may be renumbered once Walk's old ones are gone).
+  for (const int index : {0, 2}) {
+    auto a = read_clip(after, index), b = read_clip(before, index);
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(a->tracks.size(), b->tracks.size());
+    for (std::size_t t = 0; t < a->tracks.size(); ++t) {
+      EXPECT_EQ(a->tracks[t].times, b->tracks[t].times);
+      EXPECT_EQ(a->tracks[t].values, b->tracks[t].values);
+    }
+  }
+  EXPECT_LT(animation_data_bytes(after, 1), animation_data_bytes(before, 1));
+}
+
+struct Rejection {
+  std::string args;
+  std::string message;
+};
+
+TEST(CompressCli, BadOptionsAreOneLineUsageErrorsWithNoOutput) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const std::string original = read_file_text(dir / "in.gltf");
+  const std::vector<Rejection> rejections = {
+      {"--tolerance 0", "--tolerance must be a positive distance, not 0"},
+      {"--tolerance -1", "--tolerance must be a positive distance, not -1"},
+      {"--tolerance nan", "--tolerance: 'nan' is not a decimal number"},
+      {"--distance -0.5", "--distance must be a distance >= 0, not -0.5"},
+      {"--angle-tolerance 0", "--angle-tolerance must be an angle in (0, 180] degrees, not 0"},
+      {"--angle-tolerance 181", "--angle-tolerance must be an angle in (0, 180] degrees, not 181"},
+      {"--anim Nope", "no animation 'Nope' (have 'Turn')"},
+      {"--tolerance x", "--tolerance"},
+  };
+  for (const Rejection& bad : rejections) {
+    SCOPED_TRACE(bad.args);
+    const RunResult r = run("anim-compress " + bad.args + " in.gltf -o out.glb", dir.path());
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_TRUE(is_error_line(r.err, "anim-compress", {bad.message})) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.glb"));
+    EXPECT_EQ(read_file_text(dir / "in.gltf"), original);
+  }
+  // The baseline: the same file and valid options.
+  const RunResult ok =
+      run("anim-compress --tolerance 0.01 --distance 0 --angle-tolerance 1 in.gltf -o out.glb", dir.path());
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(validates(dir, {"out.glb"}));
+}
+
+TEST(CompressCli, AFileWithoutAnimationsPassesThrough) {
+  TempDir dir;
+  nlohmann::ordered_json j = fixture_json();
+  j.erase("animations");
+  write_file_text(dir / "still.gltf", j.dump());
+  const RunResult r = run("anim-compress -v still.gltf -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(validates(dir, {"out.glb"}));
+}
+
+}  // namespace
+}  // namespace anim::test
