@@ -18,6 +18,7 @@
 #include "libanim/render/png.h"
 #include "libanim/render/raster.h"
 #include "libanim/skin/skin.h"
+#include "libanim/track/frame_grid.h"
 
 namespace anim {
 namespace {
@@ -77,6 +78,7 @@ Result<void> check_options(const PreviewOptions& o) {
   for (const double t : o.times_s)
     if (!std::isfinite(t) || std::fabs(t) > 1e9)
       return usage_error("`times_s` must be finite numbers of seconds, not " + number_text(t));
+  if (!(o.fps >= 0.1 && o.fps <= 100)) return usage_error("`fps` must be in 0.1..100, not " + number_text(o.fps));
   if (o.columns < 1 || o.columns > kMaxPreviewFrames)
     return usage_error("`columns` must be in 1.." + std::to_string(kMaxPreviewFrames) + ", not " +
                        std::to_string(o.columns));
@@ -114,6 +116,15 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
                             {}});
       in.times_s.push_back(std::clamp(t, start, end));
     }
+    return in;
+  }
+  if (o.layout == PreviewLayout::kAnimated && !o.frames) {
+    const std::vector<double> grid = frame_times(start, end, o.fps);
+    if (grid.size() > static_cast<std::size_t>(kMaxPreviewFrames))
+      return usage_error("`fps` " + number_text(o.fps) + " over " + number_text(end - start) + " s makes " +
+                         std::to_string(grid.size()) + " frames, more than " + std::to_string(kMaxPreviewFrames) +
+                         ": lower `fps` or give `frames`");
+    in.times_s = grid;
     return in;
   }
   const int n = o.frames.value_or(kDefaultPreviewFrames);
@@ -425,9 +436,12 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
   report.times_s = instants.times_s;
   const std::size_t poses = std::max<std::size_t>(1, instants.times_s.size());
   const bool strip = options.layout == PreviewLayout::kStrip;
-  report.columns = strip ? 1 : static_cast<int>(std::min<std::size_t>(options.columns, poses));
-  report.rows = strip ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
-  const double pixels = static_cast<double>(options.width) * options.height * report.columns * report.rows;
+  const bool animated = options.layout == PreviewLayout::kAnimated;
+  report.columns = strip || animated ? 1 : static_cast<int>(std::min<std::size_t>(options.columns, poses));
+  report.rows = strip || animated ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
+  // An animation holds every frame until it is encoded: the same pixel budget as a sheet.
+  const double pixels = static_cast<double>(options.width) * options.height *
+                        (animated ? static_cast<double>(poses) : static_cast<double>(report.columns) * report.rows);
   if (pixels > static_cast<double>(kMaxPreviewPixels))
     return usage_error("a sheet of " + std::to_string(report.columns) + " x " + std::to_string(report.rows) +
                        " cells of `size` " + std::to_string(options.width) + "x" + std::to_string(options.height) +
@@ -531,6 +545,24 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
       render::draw_text(report.image, whole, 4, 4,
                         time_label(instants.times_s.front()) + " .. " + time_label(instants.times_s.back()).substr(2),
                         label_scale, kLabelColour);
+  } else if (animated) {
+    std::vector<Image> frames_drawn;
+    for (std::size_t i = 0; i < poses; ++i) {
+      Image& frame = frames_drawn.emplace_back(image_w, image_h, kBackground);
+      depth.reset(0, 0);
+      const Placement place{&camera, {0, 0}};
+      draw_ground(frame, whole, report.framing.ground, place, 1.0f);
+      if (with_meshes) draw_meshes(frame, depth, whole, frames[i], meshes, place);
+      report.joint_pixels.push_back(draw_skeleton(frame, whole, frames[i], joints, place, scale_px, with_skeleton));
+      render::draw_text(frame, whole, 4, 4,
+                        instants.times_s.empty() ? std::string("rest pose") : time_label(instants.times_s[i]),
+                        label_scale, kLabelColour);
+      if (options.progress) options.progress(i + 1, poses);
+    }
+    const int delay_ms = static_cast<int>(std::clamp(std::lround(1000.0 / options.fps), 1L, 65535L));
+    ANIM_TRY_ASSIGN(report.png, render::encode_apng(frames_drawn, delay_ms));
+    report.image = std::move(frames_drawn.front());
+    return report;
   } else {
     for (std::size_t i = 0; i < poses; ++i) {
       const Rect cell = preview_cell(options, report.columns, i);

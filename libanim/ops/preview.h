@@ -30,8 +30,9 @@ enum class PreviewDraw {
 };
 
 enum class PreviewLayout {
-  kSheet,  // one cell per pose, `columns` to a row, each labelled with its time
-  kStrip,  // every pose in one image of `width` x `height`, offset along the view's x axis
+  kSheet,     // one cell per pose, `columns` to a row, each labelled with its time
+  kStrip,     // every pose in one image of `width` x `height`, offset along the view's x axis
+  kAnimated,  // an animated PNG (APNG): one `width` x `height` frame per pose, at `fps`, looping
 };
 
 // Bounds of what a preview may ask for (refused with a usage error naming the option).
@@ -69,6 +70,9 @@ struct PreviewOptions {
   int columns = 4;  // cells per row (kSheet); fewer when there are fewer poses
   PreviewDraw draw = PreviewDraw::kBoth;
   PreviewLayout layout = PreviewLayout::kSheet;
+  // kAnimated: frames per second shown (0.1..100); without `frames` or `times_s`, the poses are the
+  // animation sampled at this rate (its first and last instants included).
+  double fps = 15;
   // Draw with this framing instead of framing the poses (a report's `framing`: one pose redrawn
   // matches its cell; two files drawn alike compare). Its camera's cell size must equal `size`.
   std::optional<PreviewFraming> framing;
@@ -80,7 +84,7 @@ struct PreviewReport {
   std::vector<std::uint8_t> png;  // its PNG bytes
   std::vector<double> times_s;    // the instant of each pose (empty for the rest pose)
   int animation = -1;             // -1: the rest pose
-  int columns = 1, rows = 1;      // the sheet's grid (1 x 1 for a strip)
+  int columns = 1, rows = 1;      // the sheet's grid (1 x 1 for a strip or an animation)
   PreviewFraming framing;         // the camera of every cell (pixels within a cell) and its ground
   std::vector<int> joints;        // nodes drawn as joints: the skins' joints, or every node without skins
   // Per pose: each joint's world position, and where it is drawn in the image (pixels, cell and
@@ -96,12 +100,11 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
 
 // The preview of `doc`. Errors: kUsage for an unknown `animation` (or a missing one of several), a
 // `size` outside its bounds or a sheet over kMaxPreviewPixels, `frames` outside 1..kMaxPreviewFrames,
-// `frames` with `times_s`, a non-finite instant, more than kMaxPreviewFrames instants, `columns`
-// outside 1..kMaxPreviewFrames, a zero or non-finite `view_direction`, more than kMaxPreviewVertexWork
-// vertex updates (the estimate in the message); kBadInput for a mesh the skinning reads cannot take
-// (see read_skinned_primitive), a joint or vertex index out of range; kUnsupported for a document
-// with nothing to draw (no nodes). Warnings: instants outside the animation (drawn clamped),
-// primitives that are not triangles (skipped).
+// `frames` with `times_s`, `fps` outside 0.1..100, a non-finite instant, more than kMaxPreviewFrames instants,
+// `columns` outside 1..kMaxPreviewFrames, a zero or non-finite `view_direction`, more than kMaxPreviewVertexWork vertex
+// updates (the estimate in the message); kBadInput for a mesh the skinning reads cannot take (see
+// read_skinned_primitive), a joint or vertex index out of range; kUnsupported for a document with nothing to draw (no
+// nodes). Warnings: instants outside the animation (drawn clamped), primitives that are not triangles (skipped).
 Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options);
 
 }  // namespace anim

@@ -2,9 +2,11 @@
 #include "libanim/render/png.h"
 
 #include <png.h>
+#include <zlib.h>
 
 #include <csetjmp>
 #include <cstring>
+#include <string>
 
 namespace anim::render {
 namespace {
@@ -110,6 +112,90 @@ Result<Image> decode_png(const std::vector<std::uint8_t>& bytes) {
     }
   png_destroy_read_struct(&png, &info, nullptr);
   return image;
+}
+
+namespace {
+
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  for (const int shift : {24, 16, 8, 0}) out.push_back(static_cast<std::uint8_t>(v >> shift));
+}
+
+void put_u16(std::vector<std::uint8_t>& out, std::uint16_t v) {
+  out.push_back(static_cast<std::uint8_t>(v >> 8));
+  out.push_back(static_cast<std::uint8_t>(v));
+}
+
+std::uint32_t get_u32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
+}
+
+// A chunk: length, type, data, CRC of type and data.
+void put_chunk(std::vector<std::uint8_t>& out, const char* type, const std::vector<std::uint8_t>& data) {
+  put_u32(out, static_cast<std::uint32_t>(data.size()));
+  const std::size_t crc_from = out.size();
+  out.insert(out.end(), type, type + 4);
+  out.insert(out.end(), data.begin(), data.end());
+  const uLong crc = crc32(0, out.data() + crc_from, static_cast<uInt>(out.size() - crc_from));
+  put_u32(out, static_cast<std::uint32_t>(crc));
+}
+
+// The chunks of a PNG encode_png wrote: the IHDR data and the concatenated IDAT data (one zlib stream).
+bool split_png(const std::vector<std::uint8_t>& png, std::vector<std::uint8_t>& ihdr, std::vector<std::uint8_t>& idat) {
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const std::uint32_t length = get_u32(&png[at]);
+    if (at + 12 + length > png.size()) return false;
+    const std::string type(png.begin() + static_cast<std::ptrdiff_t>(at + 4),
+                           png.begin() + static_cast<std::ptrdiff_t>(at + 8));
+    const auto data = png.begin() + static_cast<std::ptrdiff_t>(at + 8);
+    if (type == "IHDR") ihdr.assign(data, data + length);
+    if (type == "IDAT") idat.insert(idat.end(), data, data + length);
+    at += 12 + length;
+  }
+  return !ihdr.empty() && !idat.empty();
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> encode_apng(const std::vector<Image>& frames, int delay_ms) {
+  if (frames.empty()) return internal_error("an animated PNG needs a frame");
+  if (delay_ms < 1 || delay_ms > 65535) return internal_error("an APNG frame delay must be 1..65535 ms");
+  std::vector<std::uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  std::uint32_t sequence = 0;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    if (frames[f].width != frames[0].width || frames[f].height != frames[0].height)
+      return internal_error("the frames of an animated PNG must have one size");
+    ANIM_TRY_ASSIGN(const std::vector<std::uint8_t> png, encode_png(frames[f]));
+    std::vector<std::uint8_t> ihdr, idat;
+    if (!split_png(png, ihdr, idat)) return internal_error("libpng wrote a PNG without IHDR or IDAT");
+    if (f == 0) {
+      put_chunk(out, "IHDR", ihdr);
+      std::vector<std::uint8_t> actl;
+      put_u32(actl, static_cast<std::uint32_t>(frames.size()));
+      put_u32(actl, 0);  // loop forever
+      put_chunk(out, "acTL", actl);
+    }
+    std::vector<std::uint8_t> fctl;
+    put_u32(fctl, sequence++);
+    put_u32(fctl, static_cast<std::uint32_t>(frames[f].width));
+    put_u32(fctl, static_cast<std::uint32_t>(frames[f].height));
+    put_u32(fctl, 0);  // x offset
+    put_u32(fctl, 0);  // y offset
+    put_u16(fctl, static_cast<std::uint16_t>(delay_ms));
+    put_u16(fctl, 1000);
+    fctl.push_back(0);  // dispose: none (every frame covers the whole image)
+    fctl.push_back(0);  // blend: source
+    put_chunk(out, "fcTL", fctl);
+    if (f == 0) {
+      put_chunk(out, "IDAT", idat);
+    } else {
+      std::vector<std::uint8_t> fdat;
+      put_u32(fdat, sequence++);
+      fdat.insert(fdat.end(), idat.begin(), idat.end());
+      put_chunk(out, "fdAT", fdat);
+    }
+  }
+  put_chunk(out, "IEND", {});
+  return out;
 }
 
 }  // namespace anim::render

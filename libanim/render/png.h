@@ -1,4 +1,4 @@
-// PNG encoding of a preview image in memory (libpng): 8-bit RGB, or RGBA when asked, no time or text
+// PNG (and animated PNG) encoding of preview images in memory (libpng): 8-bit RGB, or RGBA when asked, no time or text
 // chunks, a fixed zlib level and filter, so the same pixels always give the same bytes.
 #pragma once
 
@@ -14,6 +14,12 @@ enum class PngAlpha { kDrop, kKeep };
 
 // The PNG file of `image`. kInternal when libpng fails (it does not for a valid image).
 Result<std::vector<std::uint8_t>> encode_png(const Image& image, PngAlpha alpha = PngAlpha::kDrop);
+
+// An animated PNG (APNG) of `frames` (all the same size, at least one), each shown delay_ms
+// milliseconds (1..65535), looping forever. Each frame is encode_png's image data (so the same
+// determinism); the first is also the still image that viewers without APNG show. kInternal for
+// frames of different sizes or a delay out of range.
+Result<std::vector<std::uint8_t>> encode_apng(const std::vector<Image>& frames, int delay_ms);
 
 // Decodes an 8-bit RGB or RGBA PNG (as encode_png writes them) back to RGBA: for tests and checks
 // of written previews. kBadInput for anything else or a damaged file.

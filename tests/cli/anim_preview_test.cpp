@@ -56,6 +56,9 @@ TEST(AnimPreviewTool, FramesTimesColumnsSizeViewsAndStrip) {
   EXPECT_EQ(decoded(dir / "strip.png").width, 1024);
   EXPECT_EQ(decoded(dir / "strip.png").height, 256);
   ASSERT_EQ(run("anim-preview --view 1,2,3 --frames 2 " + kCesiumMan + " -o custom.png", dir.path()).exit_code, 0);
+  ASSERT_EQ(run("anim-preview --apng --fps 10 " + kCesiumMan + " -o walk.apng", dir.path()).exit_code, 0);
+  EXPECT_EQ(decoded(dir / "walk.apng").width, 256);  // its first frame, as viewers without APNG show
+  EXPECT_NE(read_file_text(dir / "walk.apng").find("acTL"), std::string::npos);
   // Another view draws other pixels.
   ASSERT_EQ(run("anim-preview --view front --frames 2 " + kCesiumMan + " -o front.png", dir.path()).exit_code, 0);
   EXPECT_NE(read_file_text(dir / "custom.png"), read_file_text(dir / "front.png"));
@@ -105,6 +108,8 @@ TEST(AnimPreviewTool, RefusalsAreOneLineWithTheirExitCodeAndNoOutput) {
       {"--view 0,0,0 " + kCesiumMan, 2, {"--view must be a non-zero direction"}},
       {"--columns 0 " + kCesiumMan, 2, {"--columns must be in"}},
       {"--skeleton --mesh " + kCesiumMan, 2, {"--skeleton excludes --mesh"}},
+      {"--apng --strip " + kCesiumMan, 2, {"--strip excludes --apng"}},
+      {"--apng --fps 200 " + kCesiumMan, 2, {"--fps must be in 0.1..100"}},
   };
   ASSERT_EQ(run("anim-preview --anim Walk " + kFox + " -o ok.png", dir.path()).exit_code, 0);  // the baseline
   for (const Case& c : cases) {

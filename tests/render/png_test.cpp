@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <zlib.h>
+
 #include <gtest/gtest.h>
 
 namespace anim::render {
@@ -61,6 +63,76 @@ TEST(Png, RefusesWhatIsNotAPng) {
   const auto cut = decode_png(*bytes);
   ASSERT_FALSE(cut);
   EXPECT_NE(cut.error().message.find("damaged"), std::string::npos);
+}
+
+struct Chunk {
+  std::string type;
+  std::vector<std::uint8_t> data;
+};
+
+std::vector<Chunk> chunks_of(const std::vector<std::uint8_t>& png) {
+  std::vector<Chunk> out;
+  for (std::size_t at = 8; at + 12 <= png.size();) {
+    const std::uint32_t n = (std::uint32_t{png[at]} << 24) | (std::uint32_t{png[at + 1]} << 16) |
+                            (std::uint32_t{png[at + 2]} << 8) | png[at + 3];
+    out.push_back({std::string(png.begin() + at + 4, png.begin() + at + 8),
+                   std::vector<std::uint8_t>(png.begin() + at + 8, png.begin() + at + 8 + n)});
+    at += 12 + n;
+  }
+  return out;
+}
+
+// A still PNG of one APNG frame: the IHDR and the frame's image data as IDAT.
+std::vector<std::uint8_t> still_of(const std::vector<Chunk>& chunks, const std::vector<std::uint8_t>& data) {
+  auto first = encode_png(pattern(1, 1));  // a template for the signature and chunk layout
+  std::vector<std::uint8_t> out(first->begin(), first->begin() + 8);
+  auto put = [&out](const std::string& type, const std::vector<std::uint8_t>& body) {
+    for (const int shift : {24, 16, 8, 0}) out.push_back(static_cast<std::uint8_t>(body.size() >> shift));
+    const std::size_t from = out.size();
+    out.insert(out.end(), type.begin(), type.end());
+    out.insert(out.end(), body.begin(), body.end());
+    const uLong crc = crc32(0, out.data() + from, static_cast<uInt>(out.size() - from));
+    for (const int shift : {24, 16, 8, 0}) out.push_back(static_cast<std::uint8_t>(crc >> shift));
+  };
+  put("IHDR", chunks[0].data);
+  put("IDAT", data);
+  put("IEND", {});
+  return out;
+}
+
+TEST(Apng, EveryFrameDecodesToItsImageInOrderWithItsDelay) {
+  const std::vector<Image> frames = {pattern(9, 5), Image(9, 5, Rgba{1, 2, 3, 255}), Image(9, 5, Rgba{7, 8, 9, 255})};
+  auto apng = encode_apng(frames, 40);
+  ASSERT_TRUE(apng);
+  EXPECT_EQ(*apng, *encode_apng(frames, 40));  // deterministic
+  const std::vector<Chunk> chunks = chunks_of(*apng);
+  std::vector<std::string> types;
+  for (const Chunk& c : chunks) types.push_back(c.type);
+  EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "acTL", "fcTL", "IDAT", "fcTL", "fdAT", "fcTL", "fdAT", "IEND"}));
+  EXPECT_EQ(chunks[1].data, (std::vector<std::uint8_t>{0, 0, 0, 3, 0, 0, 0, 0}));  // 3 frames, loop forever
+  // fcTL: sequence numbers 0, 1, 3 (fdAT take 2 and 4), delay 40/1000 s.
+  EXPECT_EQ(chunks[4].data[3], 1);
+  EXPECT_EQ(chunks[5].data[3], 2);
+  EXPECT_EQ(chunks[2].data[20], 0);
+  EXPECT_EQ(chunks[2].data[21], 40);
+  EXPECT_EQ((chunks[2].data[22] << 8) | chunks[2].data[23], 1000);
+  // Viewers without APNG show the first frame: the file is that PNG.
+  auto still = decode_png(*apng);
+  ASSERT_TRUE(still);
+  EXPECT_EQ(still->rgba, frames[0].rgba);
+  for (const std::size_t k : {std::size_t{1}, std::size_t{2}}) {
+    const std::vector<std::uint8_t>& fdat = chunks[3 + 2 * k].data;
+    auto frame = decode_png(still_of(chunks, std::vector<std::uint8_t>(fdat.begin() + 4, fdat.end())));
+    ASSERT_TRUE(frame) << k;
+    EXPECT_EQ(frame->rgba, frames[k].rgba) << k;
+  }
+}
+
+TEST(Apng, RefusesMixedSizesAndBadDelays) {
+  EXPECT_FALSE(encode_apng({pattern(4, 4), pattern(5, 4)}, 40));
+  EXPECT_FALSE(encode_apng({pattern(4, 4)}, 0));
+  EXPECT_FALSE(encode_apng({}, 40));
+  EXPECT_TRUE(encode_apng({pattern(4, 4)}, 65535));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/uri.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/render/png.h"
 #include "libanim/sample/pose.h"
 #include "tests/support/assets.h"
 
@@ -279,6 +280,32 @@ TEST(Preview, SameInputSameBytes) {
   const PreviewReport a = must_preview(doc, o), b = must_preview(doc, o);
   EXPECT_EQ(a.png, b.png);
   EXPECT_FALSE(a.png.empty());
+}
+
+TEST(Preview, AnAnimatedPreviewHasOneFrameAtEveryFpsStepAndItsFirstIsThatPose) {
+  const Document doc = one_bone_rig();
+  PreviewOptions o;
+  o.layout = PreviewLayout::kAnimated;
+  o.fps = 4;
+  o.width = 64;
+  o.height = 48;
+  const PreviewReport r = must_preview(doc, o);
+  EXPECT_EQ(r.times_s, (std::vector<double>{0, 0.25, 0.5, 0.75, 1}));
+  EXPECT_EQ(r.image.width, 64);
+  auto still = render::decode_png(r.png);  // the APNG's default image: the first frame
+  ASSERT_TRUE(still);
+  EXPECT_EQ(still->rgba, r.image.rgba);
+  // The same first frame as the still preview of that instant, framed alike (a sheet cell would add
+  // its border).
+  PreviewOptions one = o;
+  one.layout = PreviewLayout::kAnimated;
+  one.times_s = {0};
+  one.framing = r.framing;
+  EXPECT_EQ(must_preview(doc, one).image.rgba, r.image.rgba);
+  o.fps = 0.05;
+  const auto slow = preview(doc, o);
+  ASSERT_FALSE(slow);
+  EXPECT_NE(slow.error().message.find("`fps` must be in 0.1..100"), std::string::npos);
 }
 
 struct Refusal {

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
           "Draws poses of one animation and writes a PNG (-o FILE.png, or stdout when it is not a\n"
           "terminal). A contact sheet: one cell per pose, --columns to a row, each labelled with its\n"
           "time; or, with --strip, every pose in one image, side by side along the motion and\n"
-          "fading from light (first) to dark (last), onion-skin style.\n"
+          "fading from light (first) to dark (last), onion-skin style; or, with --apng, an animated\n"
+          "PNG (APNG: browsers and most viewers play it; others show its first frame) at --fps.\n"
           "Poses: --frames N evenly spaced over the animation, first and last instants included\n"
           "(default 8), or --times T1,T2,... in seconds (outside the animation: its nearest end, with\n"
           "a warning).\n--anim: ") +
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
   PreviewOptions options;
   std::vector<std::string> times;
   std::string view = "three-quarter", size;
-  bool skeleton = false, mesh = false, both = false, strip = false;
+  bool skeleton = false, mesh = false, both = false, strip = false, apng = false;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
@@ -68,11 +69,17 @@ int main(int argc, char** argv) {
         CLI::Option* b = app.add_flag("--both", both, "the skeleton over the meshes (the default)");
         s->excludes(m)->excludes(b);
         m->excludes(b);
-        app.add_flag("--strip", strip, "every pose in one onion-skin image instead of a sheet");
+        CLI::Option* st = app.add_flag("--strip", strip, "every pose in one onion-skin image instead of a sheet");
+        app.add_flag("--apng", apng, "an animated PNG (one --size frame per pose, looping) instead of a sheet")
+            ->excludes(st);
+        app.add_option("--fps", options.fps,
+                       "--apng: frames per second (0.1..100); without --frames or --times, "
+                       "the animation sampled at this rate")
+            ->capture_default_str();
       },
       [&](tools::Context& ctx) -> Result<void> {
         options.draw = skeleton ? PreviewDraw::kSkeleton : mesh ? PreviewDraw::kMesh : PreviewDraw::kBoth;
-        options.layout = strip ? PreviewLayout::kStrip : PreviewLayout::kSheet;
+        options.layout = strip ? PreviewLayout::kStrip : apng ? PreviewLayout::kAnimated : PreviewLayout::kSheet;
         if (strip) options.width = 1024;
         if (!size.empty()) {
           ANIM_TRY_ASSIGN(const auto wh, parse_size(size));
