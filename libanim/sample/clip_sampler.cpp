@@ -39,17 +39,20 @@ std::size_t find_segment(const float* times, std::size_t first, std::size_t coun
 }
 
 // The entry sample_track's branches pick at t: 0 before the first key (or at it, or NaN), n after
-// the last, k + 1 for the interval [times[k], times[k + 1]). `previous` is a hint.
-std::size_t locate(const float* times, std::size_t n, std::size_t previous, float t) {
+// the last, k + 1 for the interval [times[k], times[k + 1]). The search starts where evenly spaced
+// keys would put t (keys_per_s: (n - 1) over the clip's key span), which is the interval itself or
+// a neighbour for baked clips; only the comparisons decide.
+std::size_t locate(const float* times, std::size_t n, float keys_per_s, float t) {
   assert(n > 0);
   if (!(t > times[0])) return 0;
   if (t >= times[n - 1]) return n;
   // times[0] < t < times[n - 1]: n >= 2 and the interval is in [0, n - 2].
-  std::size_t k = previous >= 1 && previous <= n - 1 ? previous - 1 : 0;
+  const float guess = (t - times[0]) * keys_per_s;
+  std::size_t k = guess < static_cast<float>(n - 2) ? static_cast<std::size_t>(guess) : n - 2;
   if (times[k] <= t) {
-    if (t >= times[k + 1]) k = find_segment(times, k + 1, n - 1 - (k + 1), t);
+    if (t >= times[k + 1]) k = t < times[k + 2] ? k + 1 : find_segment(times, k + 2, n - 1 - (k + 2), t);
   } else {
-    k = find_segment(times, 0, k, t);
+    k = k >= 1 && times[k - 1] <= t ? k - 1 : find_segment(times, 0, k, t);
   }
   return k + 1;
 }
@@ -143,7 +146,7 @@ inline void update(Group& g, const std::vector<Entry>& entries, std::vector<Time
     if (!(e <= lane.count && table[e].lo <= t && t < table[e].hi)) {
       Timeline& timeline = timelines[lane.timeline];
       if (timeline.stamp != stamp) {
-        timeline.entry = static_cast<std::uint32_t>(locate(lane.times, lane.count, lane.entry, t));
+        timeline.entry = static_cast<std::uint32_t>(locate(lane.times, lane.count, timeline.keys_per_s, t));
         timeline.stamp = stamp;
       }
       e = timeline.entry;
@@ -189,7 +192,10 @@ ClipSampler::ClipSampler(const Clip& clip) {
               .member = c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation};
     if (grouped_vec3(track, c.path) || grouped_quat(track, c.path)) {
       const auto [it, added] = timeline_of.try_emplace(track.times, static_cast<std::uint32_t>(timelines_.size()));
-      if (added) timelines_.push_back({});
+      if (added) {
+        const float span_s = n >= 2 ? track.times[n - 1] - track.times[0] : 0.0f;
+        timelines_.push_back({span_s > 0.0f ? static_cast<float>(n - 1) / span_s : 0.0f});
+      }
       lane.timeline = it->second;
     }
     if (grouped_vec3(track, c.path)) {

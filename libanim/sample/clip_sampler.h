@@ -96,6 +96,7 @@ class ClipSampler {
 
   // The entry found for one set of key times in the call numbered `stamp`.
   struct Timeline {
+    float keys_per_s = 0.0f;  // (keys - 1) over the time from the first key to the last
     std::uint32_t entry = 0;
     std::uint64_t stamp = 0;
   };
