@@ -121,6 +121,20 @@ class Reducer {
     return true;
   }
 
+  // Whether keeping only `kept` (increasing, first and last included) stays within the tolerance.
+  bool fits(const std::vector<std::size_t>& kept) const {
+    for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
+      if (ref_.interpolation == Interpolation::kStep) {
+        for (std::size_t k = kept[i]; k < kept[i + 1]; ++k)
+          if (error_at_key(k, candidate(kept[i])) > options_.tolerance) return false;
+      } else if (!segment_fits(kept[i], kept[i + 1])) {
+        return false;
+      }
+    }
+    return ref_.interpolation != Interpolation::kStep ||
+           error_at_key(kept.back(), candidate(kept.back())) <= options_.tolerance;
+  }
+
   std::vector<std::size_t> keep() const {
     return ref_.interpolation == Interpolation::kStep ? keep_step() : keep_linear();
   }
@@ -327,6 +341,20 @@ ReducedTrack quantize_track(const Track& track, const ReductionOptions& options)
   std::vector<std::size_t> every(track.key_count());
   for (std::size_t k = 0; k < every.size(); ++k) every[k] = k;
   out.track = reducer.build(every);
+  out.max_error = measured_error(track, out.track, options.measure);
+  return out;
+}
+
+std::optional<ReducedTrack> reduce_to_keys(const Track& track, const std::vector<std::size_t>& keep,
+                                           const ReductionOptions& options) {
+  if (track.interpolation == Interpolation::kCubicSpline || keep.empty() || keep.front() != 0 ||
+      keep.back() + 1 != track.key_count())
+    return std::nullopt;
+  ReducedTrack out;
+  out.quantization = affordable_quantization(track, options);
+  const Reducer reducer(track, options, out.quantization);
+  if (!reducer.fits(keep)) return std::nullopt;
+  out.track = reducer.build(keep);
   out.max_error = measured_error(track, out.track, options.measure);
   return out;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "libanim/track/track.h"
@@ -68,6 +69,13 @@ ReducedTrack reduce_track(const Track& track, const ReductionOptions& options);
 // Every key of the track, quantised as asked where that alone stays within half the tolerance (else
 // as floats): what a track costs when it keeps a key time accessor shared with other tracks.
 ReducedTrack quantize_track(const Track& track, const ReductionOptions& options);
+
+// The track with only the keys `keep` (indices into its keys, increasing, the first and the last
+// among them), quantised as reduce_track would; nothing when that misses the tolerance at some
+// original key or mid-interval, or for CUBICSPLINE. How tracks that share key times keep sharing
+// them: every one reduced onto one common subset.
+std::optional<ReducedTrack> reduce_to_keys(const Track& track, const std::vector<std::size_t>& keep,
+                                           const ReductionOptions& options);
 
 // Bytes a track's sampler stores: float times plus its values (4 bytes each, 2 when quantised).
 std::size_t track_bytes(const Track& track, Quantization quantization);

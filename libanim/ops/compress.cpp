@@ -169,10 +169,6 @@ class ClipCompressor {
       ANIM_TRY_ASSIGN(auto weights, rest_weights(c.node, original_.tracks[c.track].width));
       rest_weights_.emplace(c.node, std::move(weights));
     }
-    std::map<std::vector<float>, int> users;
-    for (const Track& t : original_.tracks) ++users[t.times];
-    for (const auto& [times, count] : users)
-      if (count > 1) shared_times_.insert(times);
     int widest = 1;
     for (std::size_t i = 0; i < nodes; ++i) widest = std::max(widest, chains_[i] * std::max(node_tracks_[i], 1));
     widest_factor_ = widest;
@@ -188,7 +184,8 @@ class ClipCompressor {
     std::vector<ReducedTrack> reduced(n);
     std::vector<double> tolerance(n, std::numeric_limits<double>::infinity());
     std::vector<ErrorMeasure> measure(n);
-    std::vector<bool> reducible(n, true), used(n, false);
+    std::vector<bool> reducible(n, true), used(n, false), shareable(n, false);
+    std::vector<ReductionOptions> ro(n);
     std::vector<TrackPath> path(n, TrackPath::kOther);
     for (const Channel& c : original_.channels) {
       used[c.track] = true;
@@ -209,20 +206,13 @@ class ClipCompressor {
         reduced[t].track = original_.tracks[t];
         continue;
       }
-      ReductionOptions ro;
-      ro.measure = measure[t];
-      ro.tolerance = tolerance[t];
-      ro.quantization = quantize_ ? quantization_for(original_.tracks[t], path[t]) : Quantization::kNone;
-      reduced[t] = reduce_track(original_.tracks[t], ro);
-      // A track sharing its key times with others stores only its values when it keeps every key:
-      // that wins unless the reduction saved more than the times it now needs of its own.
-      const Track& o = original_.tracks[t];
-      const std::size_t value_bytes = static_cast<std::size_t>(o.stride()) * 4;
-      if (shared_times_.count(o.times) && reduced[t].track.key_count() > 1 &&
-          track_bytes(reduced[t].track, reduced[t].quantization) >=
-              o.key_count() * value_bytes / (reduced[t].quantization == Quantization::kNone ? 1 : 2))
-        reduced[t] = quantize_track(o, ro);
+      ro[t].measure = measure[t];
+      ro[t].tolerance = tolerance[t];
+      ro[t].quantization = quantize_ ? quantization_for(original_.tracks[t], path[t]) : Quantization::kNone;
+      reduced[t] = reduce_track(original_.tracks[t], ro[t]);
+      shareable[t] = true;
     }
+    share_times(reduced, ro, shareable);
     // Channels whose one remaining key is the node's rest value go; the others keep their track.
     std::vector<int> renumber(n, -1);
     for (const Channel& c : original_.channels) {
@@ -266,6 +256,58 @@ class ClipCompressor {
     const int mesh = n.is_object() && n.contains("mesh") && n["mesh"].is_number_unsigned() ? n["mesh"].get<int>() : -1;
     if (mesh < 0) return std::vector<float>(static_cast<std::size_t>(width), 0.0f);
     return morph_weights_at(doc_, rest_, node, mesh, static_cast<std::size_t>(width));
+  }
+
+  // Tracks that share key times in the original pay for one time accessor together. Each group is
+  // tried on common subsets of its keys (every k-th key, seams and the last key kept): a track
+  // that fits a subset stores only its values there; the subset (or none: every track on its own
+  // times) that costs the fewest bytes wins.
+  void share_times(std::vector<ReducedTrack>& reduced, const std::vector<ReductionOptions>& ro,
+                   const std::vector<bool>& shareable) const {
+    std::map<std::vector<float>, std::vector<std::size_t>> groups;
+    for (std::size_t t = 0; t < reduced.size(); ++t)
+      if (shareable[t] && original_.tracks[t].interpolation != Interpolation::kCubicSpline)
+        groups[original_.tracks[t].times].push_back(t);
+    constexpr std::size_t kSteps[] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32};
+    for (const auto& [times, members] : groups) {
+      if (members.size() < 2) continue;
+      const std::size_t n = times.size();
+      std::vector<bool> seam(n, false);
+      for (std::size_t k = 0; k + 1 < n; ++k)
+        if (static_cast<double>(times[k + 1]) - times[k] < kSeamGapS) seam[k] = seam[k + 1] = true;
+      std::size_t best_cost = 0;
+      for (const std::size_t t : members) best_cost += track_bytes(reduced[t].track, reduced[t].quantization);
+      std::vector<std::optional<ReducedTrack>> best(members.size());
+      for (const std::size_t step : kSteps) {
+        if (step + 1 >= n && step > 1) break;
+        std::vector<std::size_t> keep;
+        for (std::size_t k = 0; k < n; ++k)
+          if (k % step == 0 || seam[k] || k + 1 == n) keep.push_back(k);
+        std::vector<std::optional<ReducedTrack>> choice(members.size());
+        std::size_t cost = 0;
+        bool any = false;
+        for (std::size_t i = 0; i < members.size(); ++i) {
+          const std::size_t t = members[i];
+          const std::size_t own = track_bytes(reduced[t].track, reduced[t].quantization);
+          auto shared = reduce_to_keys(original_.tracks[t], keep, ro[t]);
+          const std::size_t values = shared ? track_bytes(shared->track, shared->quantization) - 4 * keep.size() : 0;
+          if (shared && values < own) {
+            choice[i] = std::move(shared);
+            cost += values;
+            any = true;
+          } else {
+            cost += own;
+          }
+        }
+        if (any) cost += 4 * keep.size();
+        if (cost < best_cost) {
+          best_cost = cost;
+          best = std::move(choice);
+        }
+      }
+      for (std::size_t i = 0; i < members.size(); ++i)
+        if (best[i]) reduced[members[i]] = std::move(*best[i]);
+    }
   }
 
   static OutputStorage storage_of(Quantization q) {
@@ -447,7 +489,6 @@ class ClipCompressor {
   std::map<int, std::vector<double>> weight_reach_;
   std::map<int, std::vector<float>> rest_weights_;
   double widest_factor_ = 1;
-  std::set<std::vector<float>> shared_times_;  // key times more than one track of the original has
 };
 
 // The smallest passing candidate: the first-order split (factor 1), widened by bisection on a log
