@@ -200,6 +200,25 @@ TEST(ReduceTrack, QuantisedRotationsStayWithinTheBoundOrStayFloat) {
   EXPECT_LE(max_error(flip, f.track, o.measure), 1e-3);
 }
 
+TEST(ReduceToKeys, KeepsACommonSubsetOnlyWhereItFits) {
+  const Track line = sampled(ValueKind::kVector, 3, 9, [](double t) {
+    return std::vector<float>{float(t), 0, float(3 * t)};
+  });
+  const auto o = options_for(ValueMetric::kEuclidean, 1e-4);
+  const auto every_other = reduce_to_keys(line, {0, 2, 4, 6, 8}, o);
+  ASSERT_TRUE(every_other.has_value());
+  EXPECT_EQ(every_other->track.times, (std::vector<float>{0, 0.25f, 0.5f, 0.75f, 1}));
+  // A bend between kept keys: the subset misses it.
+  Track bent = line;
+  bent.values[3 * 3 + 1] = 0.01f;
+  EXPECT_FALSE(reduce_to_keys(bent, {0, 2, 4, 6, 8}, o).has_value());
+  EXPECT_TRUE(reduce_to_keys(bent, {0, 2, 3, 4, 6, 8}, o).has_value());
+  // The ends must be kept, and CUBICSPLINE is never reduced onto a subset.
+  EXPECT_FALSE(reduce_to_keys(line, {0, 4}, o).has_value());
+  const Track cubic = make(Interpolation::kCubicSpline, ValueKind::kVector, 1, {0, 1}, {0, 0, 0, 0, 1, 0});
+  EXPECT_FALSE(reduce_to_keys(cubic, {0, 1}, o).has_value());
+}
+
 TEST(TrackBytes, CountsTimesAndValues) {
   const Track t = make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0, 1}, std::vector<float>(8, 0.0f));
   EXPECT_EQ(track_bytes(t, Quantization::kNone), 2 * 4 + 8 * 4u);
