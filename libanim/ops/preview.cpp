@@ -214,10 +214,16 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
     m.node = static_cast<int>(n);
     m.mesh = nodes[n]["mesh"].get<int>();
     m.skin = nodes[n].contains("skin") ? nodes[n]["skin"].get<int>() : -1;
-    const Json& prims = doc.json["meshes"][m.mesh]["primitives"];
+    const Json& mesh = doc.json["meshes"][m.mesh];
+    if (!mesh.contains("primitives") || !mesh["primitives"].is_array())
+      return bad_input_error("a mesh needs 'primitives'", pointer_to("meshes", m.mesh));
+    const Json& prims = mesh["primitives"];
     for (std::size_t p = 0; p < prims.size(); ++p) {
       const std::string where = primitive_pointer(m.mesh, p);
-      if (prims[p].value("mode", 4) != 4) {
+      if (!prims[p].is_object()) return bad_input_error("a primitive must be an object", where);
+      const Json* mode = prims[p].contains("mode") ? &prims[p]["mode"] : nullptr;
+      if (mode && !mode->is_number_integer()) return bad_input_error("'mode' must be an integer", where + "/mode");
+      if (mode && mode->get<std::int64_t>() != 4) {
         warnings.push_back({"only triangle primitives are drawn: this one is skipped", where, {}});
         continue;
       }
