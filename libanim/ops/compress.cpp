@@ -18,6 +18,7 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "libanim/ops/common.h"
+#include "libanim/track/rotation_spacing.h"
 
 namespace anim {
 namespace {
@@ -125,6 +126,8 @@ class ClipCompressor {
         quantize_(quantize),
         rest_(rest_pose(tree)) {}
 
+  void set_lerp_players(bool on) { lerp_players_ = on; }
+
   Result<void> prepare() {
     const std::size_t nodes = tree_.parents.size();
     std::vector<bool> animated(nodes, false);
@@ -143,9 +146,12 @@ class ClipCompressor {
     }
     std::size_t checked = 0;
     for (const bool a : affected_) checked += a ? 1 : 0;
-    // Instants: the grid and its middles, every key time and its middles (an upper bound).
-    double keys = 0;
-    for (const Track& t : original_.tracks) keys += static_cast<double>(t.key_count());
+    // Instants: the grid and its middles, every distinct key time and its middles (an upper bound;
+    // the key times are in memory already, the grid is counted before it is made).
+    std::vector<float> key_times;
+    for (const Track& t : original_.tracks) key_times.insert(key_times.end(), t.times.begin(), t.times.end());
+    std::sort(key_times.begin(), key_times.end());
+    const double keys = static_cast<double>(std::unique(key_times.begin(), key_times.end()) - key_times.begin());
     const double instants = 2 * (grid_steps(original_) + 1 + keys);
     if (!(instants * static_cast<double>(std::max<std::size_t>(checked, 1)) <=
           static_cast<double>(kMaxCompressCheckWork)))
@@ -213,6 +219,9 @@ class ClipCompressor {
       shareable[t] = true;
     }
     share_times(reduced, ro, shareable);
+    if (lerp_players_)
+      for (std::size_t t = 0; t < n; ++t)
+        if (shareable[t] && path[t] == TrackPath::kRotation) space_for_lerp_players(original_.tracks[t], reduced[t]);
     // Channels whose one remaining key is the node's rest value go; the others keep their track.
     std::vector<int> renumber(n, -1);
     for (const Channel& c : original_.channels) {
@@ -308,6 +317,26 @@ class ClipCompressor {
       for (std::size_t i = 0; i < members.size(); ++i)
         if (best[i]) reduced[members[i]] = std::move(*best[i]);
     }
+  }
+
+  // Adds slerp samples to the intervals of `reduced` that replace two or more original intervals
+  // and turn more than kMaxKeyAngle_deg (an interval the input already had stays as it was), the
+  // samples quantised as the track is stored so that the check sees what is written.
+  static void space_for_lerp_players(const Track& original, ReducedTrack& reduced) {
+    Track& track = reduced.track;
+    if (track.interpolation != Interpolation::kLinear || track.kind != ValueKind::kQuaternion) return;
+    std::vector<TimeSpan> merged;
+    std::size_t k = 0;  // original keys are a superset of the kept ones (times are copied exactly)
+    for (std::size_t i = 0; i + 1 < track.key_count(); ++i) {
+      while (k < original.key_count() && original.times[k] <= track.times[i]) ++k;
+      if (k < original.key_count() && original.times[k] < track.times[i + 1])
+        merged.push_back({track.times[i], track.times[i + 1]});
+    }
+    if (merged.empty()) return;
+    // Within kMaxKeysPerTrack: every added key splits an interval of the original's span at most
+    // 180/34 times, and the reduced track has fewer keys than the original.
+    if (!space_rotation_keys(track, merged, "anim-compress")) return;
+    for (float& v : track.values) v = quantize_value(v, reduced.quantization);
   }
 
   static OutputStorage storage_of(Quantization q) {
@@ -489,6 +518,7 @@ class ClipCompressor {
   std::map<int, std::vector<double>> weight_reach_;
   std::map<int, std::vector<float>> rest_weights_;
   double widest_factor_ = 1;
+  bool lerp_players_ = true;
 };
 
 // The smallest passing candidate: the first-order split (factor 1), widened by bisection on a log
@@ -552,6 +582,7 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     entry.keys_before = key_count(original);
     entry.bytes_before = animation_data_bytes(doc, index);
     ClipCompressor compressor(doc, tree, original, report.tolerance, report.distance, angle_rad, options.quantize);
+    compressor.set_lerp_players(options.lerp_players);
     ANIM_TRY(compressor.prepare());
     const Candidate best = best_candidate(compressor);
     entry.unchanged = best.original;

@@ -29,6 +29,10 @@ struct CompressOptions {
   std::optional<double> distance;             // world units (>= 0); default: a fraction of the model's size
   std::optional<double> angle_tolerance_deg;  // also bound every node's world rotation error (> 0)
   bool quantize = false;                      // store rotations and morph weights as normalised shorts
+  // Where keys were removed, rotation keys stay at most kMaxKeyAngle_deg apart (slerp samples added),
+  // so players that lerp quaternion components play within kPlayerAgreement_deg of the slerp
+  // (docs/players.md); false lets kept keys be any angle apart (smaller, for slerping players).
+  bool lerp_players = true;
 };
 
 struct CompressedAnimation {
@@ -63,7 +67,9 @@ struct CompressReport {
 // within the tolerance, narrowed when it does not. Kept exactly: the first and last key time of
 // the animation, STEP jumps, seams (keys closer than kSeamGapS). Constant tracks equal to the
 // node's rest value within their tolerance are dropped; other constant tracks keep one key.
-// Tracks of KHR_animation_pointer channels and unknown paths pass through unchanged.
+// Rotation intervals that replace several original ones are then kept at most kMaxKeyAngle_deg
+// wide with slerp samples (options.lerp_players). Tracks of KHR_animation_pointer channels and
+// unknown paths pass through unchanged.
 // Errors: kUsage for a tolerance, distance or angle tolerance out of range, an unknown animation;
 // kBadInput for malformed animation or node data.
 Result<CompressReport> compress(Document& doc, const CompressOptions& options);

@@ -275,6 +275,49 @@ TEST(Compress, RejectsOptionsOutOfRangeAndUnknownAnimations) {
   EXPECT_TRUE(compress(doc, {}).has_value());
 }
 
+// One node turning 170 degrees about z at an even speed, a key every 1/60 s.
+Json even_turn() {
+  GltfBuilder b;
+  b.json["scene"] = 0;
+  b.json["scenes"] = Json::array({Json{{"nodes", {0}}}});
+  b.json["nodes"] =
+      Json::array({Json{{"name", "Turner"}, {"children", {1}}}, Json{{"name", "Tip"}, {"translation", {1, 0, 0}}}});
+  std::vector<float> times, rotations;
+  for (int k = 0; k <= 120; ++k) {
+    times.push_back(k / 60.0f);
+    const glm::quat q = glm::angleAxis(glm::radians(170.0f) * k / 120.0f, glm::vec3(0, 0, 1));
+    rotations.insert(rotations.end(), {q.x, q.y, q.z, q.w});
+  }
+  const int input = b.add_floats(times, "SCALAR", 1, true);
+  const int output = b.add_floats(rotations, "VEC4", 4);
+  b.json["animations"] =
+      Json::array({Json{{"name", "Turn"},
+                        {"samplers", {{{"input", input}, {"output", output}}}},
+                        {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}}});
+  return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
+}
+
+TEST(Compress, RotationKeysStayCloseEnoughForLerpingPlayersUnlessAskedNotTo) {
+  Document doc = document_of(even_turn());
+  ASSERT_TRUE(compress(doc, {}).has_value());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip.has_value());
+  const Track& spaced = clip->tracks[0];
+  EXPECT_GE(spaced.key_count(), 6u);  // 170 degrees at most 34 apart
+  EXPECT_LT(spaced.key_count(), 121u);
+  for (std::size_t k = 0; k + 1 < spaced.key_count(); ++k) {
+    const float* a = spaced.key_value(k);
+    const float* b = spaced.key_value(k + 1);
+    const double dot = std::abs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+    EXPECT_LE(2 * std::acos(std::min(1.0, dot)), glm::radians(34.0) + 1e-4) << k;  // float keys
+  }
+  Document slerp_only = document_of(even_turn());
+  CompressOptions o;
+  o.lerp_players = false;
+  ASSERT_TRUE(compress(slerp_only, o).has_value());
+  EXPECT_EQ(read_clip(slerp_only, 0)->tracks[0].key_count(), 2u);
+}
+
 TEST(Compress, AngleToleranceBoundsWorldRotations) {
   Document doc = document_of(generated_rig(5, 4));
   CompressOptions o;

@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
       "Kept exactly: the first and last instant of the animation, STEP jumps, seams (two keys less\n"
       "than 1 ms apart, as anim-mix writes them). Constant tracks equal to the node's rest value go,\n"
       "other constant tracks keep one key. CUBICSPLINE tracks become LINEAR where that is smaller.\n"
+      "Where keys were removed, rotation keys stay at most 34 degrees apart (slerp samples added), so\n"
+      "players that lerp quaternion components (Blender's importer) stay within 0.05 degrees of the\n"
+      "slerp (docs/players.md); --slerp-only drops that rule for slerping players.\n"
       "KHR_animation_pointer channels and everything else in the file pass through unchanged.\n"
       "-v prints keys and bytes before and after and the largest error; --report writes them as JSON.\n"
       "docs/compress.md has the method and a comparison with glTF-Transform and gltfpack.",
@@ -59,6 +62,8 @@ int main(int argc, char** argv) {
         app.add_option("--angle-tolerance", options.angle_tolerance_deg,
                        "largest world rotation error of any node, degrees in (0, 180] (default: not bounded)");
         app.add_flag("--quantize", options.quantize, "store rotations and morph weights as normalised 16-bit integers");
+        app.add_flag("--slerp-only{false}", options.lerp_players,
+                     "let kept rotation keys be any angle apart (smaller; for players that slerp, as glTF says)");
         app.add_option("--report", report_file, "write keys, bytes and errors as JSON to FILE (- for stderr)");
       },
       [&](tools::Context& ctx) -> Result<void> {
