@@ -24,7 +24,7 @@ SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1 
                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86
 
 # What building libanim and the tools needs (`make demo`), and what the tests add (`make test`).
-DEB_BUILD_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev libdraco-dev
+DEB_BUILD_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev libdraco-dev libpng-dev
 DEB_TEST_PACKAGES := libgtest-dev libbenchmark-dev
 # libFuzzer (the fuzz targets only; every other build uses g++): clang and its runtime libraries.
 FUZZ_DEB_PACKAGES := clang libclang-rt-14-dev
@@ -100,10 +100,12 @@ test: build
 demo: programs
 	@sh pipelines/demo.sh $(BUILD)/bin out
 
-# Google Benchmark kernels, then whole-process timings (needs hyperfine; see docs/performance.md).
+# Google Benchmark kernels, then whole-process timings, then anim-compress beside its peers (needs
+# hyperfine and jq; see docs/performance.md and docs/compress.md).
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b --benchmark_min_time=0.2; done
 	@sh bench/tools.sh $(BUILD)
+	@sh bench/compress_peers.sh $(BUILD)
 
 install: build
 	@cmake --install $(BUILD) --prefix $(PREFIX)

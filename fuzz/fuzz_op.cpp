@@ -17,6 +17,7 @@
 #include "libanim/ops/mirror.h"
 #include "libanim/ops/mix.h"
 #include "libanim/ops/offset.h"
+#include "libanim/ops/preview.h"
 #include "libanim/ops/prune.h"
 #include "libanim/ops/retime.h"
 
@@ -245,6 +246,18 @@ bool run_op(Document& doc, Params& p) {
   if (p.flag()) o.angle_tolerance_deg = p.number(1.0);
   o.quantize = p.flag();
   return compress(doc, o).has_value();
+#elif defined(ANIM_FUZZ_OP_preview)
+  PreviewOptions o;
+  if (p.flag()) o.animation = pick_animation(doc, p);
+  o.frames = 1 + p.byte() % 4;
+  o.width = 16 + p.byte() % 48;
+  o.height = 16 + p.byte() % 48;
+  o.columns = 1 + p.byte() % 3;
+  o.draw = static_cast<PreviewDraw>(p.byte() % 3);
+  o.layout = static_cast<PreviewLayout>(p.byte() % 3);
+  if (p.flag()) o.view_direction = glm::vec3(p.number(1.0), p.number(1.0), p.number(1.0));
+  (void)preview(doc, o);
+  return false;  // preview does not edit the document
 #elif defined(ANIM_FUZZ_OP_info)
   (void)p;
   auto summary = summarize(doc);

@@ -19,6 +19,8 @@ sh "$here/reach-while-walking.sh" "$sample" "$out/walker-reach.glb" "$out/walker
 echo "output: $out/walker-reach.glb  (pipelines/reach-while-walking.sh: IK reach mixed over the walk)"
 anim-info --text "$out/walker-reach.glb" | grep '^animation'
 echo "output: $out/walker-reach-posed.glb  (the mesh posed at 1.1 s of walk_reach, skin baked)"
+anim-compress --quantize -v "$out/walker-reach.glb" -o "$out/walker-reach-small.glb"
+echo "output: $out/walker-reach-small.glb  (anim-compress --quantize: keys removed within 1e-4 of the model's size)"
 # A picture beside each output (anim-preview): a sheet of the slow walk, the reach as an onion-skin
 # strip seen from the side, the posed mesh.
 anim-preview --anim Walk --frames 8 "$out/walker-slow.glb" -o "$out/walker-slow.png"

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "libanim/math/lanes.h"
+
 namespace anim {
 
 float Clip::start_s() const {
@@ -83,29 +85,11 @@ namespace {
 // than float precision (the difference grows like angle^3 / 60), and acos has lost accuracy.
 constexpr float kNlerpMinDot = 0.9999f;
 
-// acos on [0, 1], Abramowitz & Stegun 4.4.46 (absolute error <= 2e-8): libm's acosf and sinf
-// cost more than the rest of a joint's sampling together. Both polynomials use Estrin's scheme
-// rather than Horner's: slerp is latency-bound, and Estrin halves the chain of dependent steps.
-inline float acos_unit(float x) {
-  const float x2 = x * x;
-  const float x4 = x2 * x2;
-  const float p01 = 1.5707963050f + x * -0.2145988016f;
-  const float p23 = 0.0889789874f + x * -0.0501743046f;
-  const float p45 = 0.0308918810f + x * -0.0170881256f;
-  const float p67 = 0.0066700901f + x * -0.0012624911f;
-  return std::sqrt(1.0f - x) * ((p01 + x2 * p23) + x4 * (p45 + x2 * p67));
-}
-
-// sin on [0, pi/2]: Taylor series to x^11, truncation error below 6e-8 there and relative error
-// below float precision near 0, which the slerp weights need.
-inline float sin_half_pi(float x) {
-  const float y = x * x;
-  const float y2 = y * y;
-  const float p01 = 1.0f + y * (-1.0f / 6.0f);
-  const float p23 = 1.0f / 120.0f + y * (-1.0f / 5040.0f);
-  const float p45 = 1.0f / 362880.0f + y * (-1.0f / 39916800.0f);
-  return x * (p01 + y2 * (p23 + y2 * p45));
-}
+// acos on [0, 1] (Abramowitz & Stegun 4.4.46) and sin on [0, pi/2] as polynomials: libm's acosf and
+// sinf cost more than the rest of a joint's sampling together. One copy of the formulas, shared with
+// the SIMD lanes of libanim/sample/clip_sampler.cpp, which must give the same bits.
+using lanes::acos_unit;
+using lanes::sin_half_pi;
 
 inline void normalize4(float* q) {
   const float len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];

@@ -36,11 +36,12 @@ const std::vector<ToolRun> kToolRuns = {
     {"bake-skin", "--anim 0 --time 0.2", true},
     {"anim-prune", "--drop-unused"},
     {"anim-compress", "--quantize"},
+    {"anim-preview", "--frames 2"},
 };
 // Every program of the project: the parts of the contract that need no input hold for all of them.
-const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
-                                             "track-concat", "track-mirror", "track-copy",  "fk-rotate",
-                                             "ik-solve",     "bake-skin",    "anim-prune",  "anim-compress"};
+const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",   "anim-offset", "anim-mix", "track-concat",
+                                             "track-mirror", "track-copy",    "fk-rotate",   "ik-solve", "bake-skin",
+                                             "anim-prune",   "anim-compress", "anim-preview"};
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;

@@ -55,6 +55,8 @@ TEST(Pipeline, DemoPrintsWhereTheOutputWent) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("output: demo-out/walker-slow.glb"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "demo-out/walker-slow.glb"));
+  EXPECT_NE(r.out.find("preview: demo-out/walker-reach.png"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "demo-out/walker-reach.png"));
 }
 
 }  // namespace

@@ -59,6 +59,9 @@ find "$assets" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r in; 
     run prune-rename anim-prune --keep-anim 0 --rename-anim 0=first
     run compress anim-compress
     run compress-q anim-compress --quantize --tolerance 0.01 --distance 0
+    run preview anim-preview --anim 0 --frames 4 --size 64x64
+    run preview-strip anim-preview --anim 0 --strip --frames 5 --size 256x128
+    run preview-apng anim-preview --anim 0 --apng --fps 5 --size 64x64
   done
 done
 echo "$(wc -l <"$manifest") runs: $manifest"

@@ -37,15 +37,16 @@ int main(int argc, char** argv) {
       "One orthographic camera frames every pose of the sheet (glTF's +Y up), so cells compare.\n"
       "--size WxH: each cell (the whole image with --strip), each side 16..4096 pixels, and a\n"
       "sheet of at most 33554432 pixels (32 Mi) in all. Same input and options, same bytes.";
-  static const tools::ToolInfo info{"anim-preview",
-                                    "Draw poses of a glTF animation as a PNG contact sheet or strip.",
-                                    description.c_str(),
-                                    "anim-retime --scale 2 walker.glb | anim-preview --anim Walk --frames 6 -o walk.png",
-                                    {{"animation", "--anim"},
-                                     {"times_s", "--times"},
-                                     {"view_direction", "--view"},
-                                     {"width", "--size"},
-                                     {"height", "--size"}}};
+  static const tools::ToolInfo info{
+      "anim-preview",
+      "Draw poses of a glTF animation as a PNG contact sheet or strip.",
+      description.c_str(),
+      "anim-retime --scale 2 walker.glb | anim-preview --anim Walk --frames 6 -o walk.png",
+      {{"animation", "--anim"},
+       {"times_s", "--times"},
+       {"view_direction", "--view"},
+       {"width", "--size"},
+       {"height", "--size"}}};
   PreviewOptions options;
   std::vector<std::string> times;
   std::string view = "three-quarter", size;
