@@ -47,11 +47,15 @@ bool LargeBlocks::free_large(void* p) noexcept {
   // delete of the process passes here).
   if ((reinterpret_cast<std::uintptr_t>(p) & (kHugePage - 1)) != 0) return false;
   for (Region& r : regions_) {
-    if (r.start.load() == p) {
-      ::munmap(p, r.length);
-      r.start.store(nullptr);
-      return true;
-    }
+    if (r.start.load() != p) continue;
+    // Release the slot before unmapping: once p is unmapped, another thread's mmap may return the
+    // same address and register it in another slot, and a stale entry here would then be found
+    // (and unmapped) by that block's release, leaving its own entry behind.
+    const std::size_t length = r.length;
+    void* expected = p;
+    if (!r.start.compare_exchange_strong(expected, nullptr)) continue;
+    ::munmap(p, length);
+    return true;
   }
   return false;
 }
