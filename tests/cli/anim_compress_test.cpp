@@ -14,15 +14,6 @@ namespace {
 
 const std::string kFox = asset("Fox/glTF-Binary/Fox.glb").string();
 const std::string kCesium = asset("CesiumMan/glTF-Binary/CesiumMan.glb").string();
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-
-::testing::AssertionResult validates(const TempDir& dir, const std::vector<std::string>& files) {
-  std::string command = kValidator;
-  for (const auto& f : files) command += " \"" + f + "\"";
-  const RunResult r = run(command, dir.path());
-  if (r.exit_code != 0) return ::testing::AssertionFailure() << r.out << r.err;
-  return ::testing::AssertionSuccess();
-}
 
 std::size_t animation_bytes(const Document& doc) {
   std::size_t bytes = 0;
@@ -41,7 +32,7 @@ TEST(CompressCli, ADenseBakeBecomesSmallValidAndReportsWhatItDid) {
   ASSERT_EQ(run("anim-retime --fps 120 \"" + kCesium + "\" -o dense.glb", dir.path()).exit_code, 0);
   const Document dense = load_asset(dir / "dense.glb"), small = load_asset(dir / "small.glb");
   EXPECT_LT(animation_bytes(small) * 4, animation_bytes(dense));
-  EXPECT_TRUE(validates(dir, {"small.glb"}));
+  EXPECT_TRUE(validates(dir.path(), {"small.glb"}));
   // Everything but the animation data passes through.
   EXPECT_EQ(small.json["nodes"], dense.json["nodes"]);
   EXPECT_EQ(small.json["materials"], dense.json["materials"]);
@@ -72,7 +63,7 @@ TEST(CompressCli, SameInputSameBytesAndEveryAnimationOfFox) {
   for (std::size_t i = 0; i < 3; ++i)
     EXPECT_EQ(after.json["animations"][i]["name"], before.json["animations"][i]["name"]);
   EXPECT_EQ(after.json["images"], before.json["images"]);
-  EXPECT_TRUE(validates(dir, {"a.glb"}));
+  EXPECT_TRUE(validates(dir.path(), {"a.glb"}));
 }
 
 TEST(CompressCli, AnimSelectsOneAndTheOthersStayAsTheyWere) {
@@ -123,7 +114,7 @@ TEST(CompressCli, BadOptionsAreOneLineUsageErrorsWithNoOutput) {
   const RunResult ok =
       run("anim-compress --tolerance 0.01 --distance 0 --angle-tolerance 1 in.gltf -o out.glb", dir.path());
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_TRUE(validates(dir, {"out.glb"}));
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 }
 
 TEST(CompressCli, AFileWithoutAnimationsPassesThrough) {
@@ -133,7 +124,7 @@ TEST(CompressCli, AFileWithoutAnimationsPassesThrough) {
   write_file_text(dir / "still.gltf", j.dump());
   const RunResult r = run("anim-compress -v still.gltf -o out.glb", dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(validates(dir, {"out.glb"}));
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 }
 
 }  // namespace

@@ -12,7 +12,6 @@ namespace anim::test {
 namespace {
 
 const std::string kFox = asset("Fox/glTF/Fox.gltf").string();
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
 std::vector<std::string> animation_names(const Document& doc) {
   std::vector<std::string> names;
@@ -21,14 +20,6 @@ std::vector<std::string> animation_names(const Document& doc) {
 }
 
 using Names = std::vector<std::string>;
-
-::testing::AssertionResult validates(const TempDir& dir, const std::vector<std::string>& files) {
-  std::string command = kValidator;
-  for (const auto& f : files) command += " \"" + f + "\"";
-  const RunResult r = run(command, dir.path());
-  if (r.exit_code != 0) return ::testing::AssertionFailure() << r.out << r.err;
-  return ::testing::AssertionSuccess();
-}
 
 TEST(PruneCli, HelpListsEveryOption) {
   TempDir dir;
@@ -76,7 +67,7 @@ TEST(PruneCli, BakedFoxLosesItsSkinJointsAndTheirChannelsAndKeepsTheMorphAnimati
                         "anim-prune: removed 63 channels", "anim-prune: removed 25 nodes",
                         "warning: baked.glb: /animations/0: animation 'Survey' animated only nodes"})
     EXPECT_NE(r.err.find(s), std::string::npos) << s << " in:\n" << r.err;
-  EXPECT_TRUE(validates(dir, {(dir / "pruned.glb").string()}));
+  EXPECT_TRUE(validates(dir.path(), {(dir / "pruned.glb").string()}));
   // Deterministic, and idempotent: a second prune removes nothing.
   const RunResult again = run("anim-prune -v --drop-skins --drop-unused pruned.glb -o again.glb", dir.path());
   ASSERT_EQ(again.exit_code, 0) << again.err;
@@ -103,7 +94,7 @@ TEST(PruneCli, KeepDropAndRenameFoxAnimations) {
     EXPECT_TRUE(doc.json.contains("skins")) << cases[i].first;
     outputs.push_back(out);
   }
-  EXPECT_TRUE(validates(dir, outputs));
+  EXPECT_TRUE(validates(dir.path(), outputs));
   const RunResult v =
       run("anim-prune -v --drop-anim Survey --rename-anim Walk=Stroll \"" + kFox + "\" -o v.glb", dir.path());
   EXPECT_EQ(v.err,
@@ -123,7 +114,7 @@ TEST(PruneCli, RenamedJointKeepsTheSkinWorking) {
   EXPECT_EQ(after.json["nodes"][0]["name"], "Top");
   EXPECT_EQ(after.json["skins"], before.json["skins"]);
   EXPECT_EQ(after.json["animations"][1]["channels"], before.json["animations"][1]["channels"]);
-  EXPECT_TRUE(validates(dir, {(dir / "renamed.glb").string()}));
+  EXPECT_TRUE(validates(dir.path(), {(dir / "renamed.glb").string()}));
   // The renamed joint is found by its new name downstream.
   const RunResult offset = run("anim-offset --anim Walk --offset hip=0.1 renamed.glb -o shifted.glb", dir.path());
   EXPECT_EQ(offset.exit_code, 0) << offset.err;
@@ -139,7 +130,7 @@ TEST(PruneCli, DracoSkinnedMeshDropsItsSkinAndValidates) {
   EXPECT_FALSE(primitive["attributes"].contains("JOINTS_0"));
   EXPECT_FALSE(primitive["extensions"]["KHR_draco_mesh_compression"]["attributes"].contains("WEIGHTS_0"));
   EXPECT_TRUE(primitive["extensions"]["KHR_draco_mesh_compression"]["attributes"].contains("POSITION"));
-  EXPECT_TRUE(validates(dir, {(dir / "out.gltf").string()}));
+  EXPECT_TRUE(validates(dir.path(), {(dir / "out.gltf").string()}));
 }
 
 TEST(PruneCli, RejectionsAreOneErrorLineAndNoOutput) {

@@ -85,4 +85,14 @@ inline ::testing::AssertionResult is_error_line(const std::string& err, const st
   return ::testing::AssertionSuccess();
 }
 
+// The Khronos glTF-Validator (tests/validator, pinned) over `files` in `dir`: success when it
+// reports zero errors in every one, else its report.
+inline ::testing::AssertionResult validates(const fs::path& dir, const std::vector<std::string>& files) {
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
+  for (const auto& f : files) command += " \"" + f + "\"";
+  const RunResult r = run(command, dir);
+  if (r.exit_code != 0) return ::testing::AssertionFailure() << r.out << r.err;
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace anim::test
