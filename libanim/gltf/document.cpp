@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "libanim/core/limits.h"
+#include "libanim/gltf/json_text.h"
 #include "libanim/gltf/references.h"
 #include "libanim/gltf/uri.h"
 #include "libanim/gltf/validate.h"
@@ -213,6 +214,9 @@ std::vector<bool> used_flags(Json& json, std::size_t count, void (*walk)(Json&, 
 }  // namespace
 
 Result<Json> parse_json_text(std::span<const std::uint8_t> text) {
+  // The fast reader gives nlohmann's DOM for the texts it takes (json_text.h); every other text,
+  // every error among them, goes to nlohmann for its DOM or its message.
+  if (auto fast = read_json_fast(text)) return std::move(*fast);
   // nlohmann's parser, serialiser and copies recurse once per level: refuse deep nesting first.
   ANIM_TRY(check_json_depth(text));
   try {
