@@ -1,16 +1,25 @@
-// ClipSampler: per-track cursors and SIMD groups of cached key pairs, computing apply_clip's formulas
-// (libanim/track/track.cpp) lane by lane with the same IEEE operations in the same order.
+// ClipSampler: sets of tracks on shared key times read as ready-made SIMD groups per key interval,
+// other tracks through per-track cursors and groups of cached key pairs, computing apply_clip's
+// formulas (libanim/track/track.cpp) lane by lane with the same IEEE operations in the same order.
 #include "libanim/sample/clip_sampler.h"
 
+#include <algorithm>
 #include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include "libanim/math/lanes.h"
+
+// Rotations are stored into the pose as x, y, z, w, GLM's default order.
+#if defined(GLM_FORCE_QUAT_DATA_WXYZ)
+#error "ClipSampler writes glm::quat as x, y, z, w"
+#endif
 
 namespace anim {
 namespace {
@@ -57,10 +66,8 @@ std::size_t locate(const float* times, std::size_t n, float keys_per_s, float t)
   return k + 1;
 }
 
-// Bounds of entry e of a track with n keys (see the header).
-void entry_bounds(const Track& track, std::size_t e, float& lo, float& hi) {
-  const std::size_t n = track.times.size();
-  const float* times = track.times.data();
+// Bounds of entry e of key times times[0 .. n) (see the header).
+void entry_bounds(const float* times, std::size_t n, std::size_t e, float& lo, float& hi) {
   const float after_first = next_up(times[0]);
   if (n == 1) {
     lo = -kInf;
@@ -75,6 +82,15 @@ void entry_bounds(const Track& track, std::size_t e, float& lo, float& hi) {
     lo = e == 1 ? after_first : times[e - 1];
     hi = times[e];
   }
+}
+
+// Bounds and u's terms of entry e: t0 0, td 1 and live 0 where the entry holds a key.
+template <class Entry>
+void time_entry(const float* times, std::size_t n, std::size_t e, bool held, Entry& entry) {
+  entry_bounds(times, n, e, entry.lo, entry.hi);
+  entry.t0 = held ? 0.0f : times[e - 1];
+  entry.td = held ? 1.0f : times[e] - times[e - 1];
+  entry.live = held ? 0 : -1;
 }
 
 // The key an entry holds, or -1 when it interpolates keys e - 1 and e.
@@ -97,6 +113,42 @@ inline void normalize_lanes(V4 q[4]) {
   for (int c = 0; c < 4; ++c) q[c] = lanes::select(ok, q[c] * inv, lanes::splat(c == 3 ? 1.0f : 0.0f));
 }
 
+// track.cpp's slerp_shortest_xyzw on four lanes, b already on a's hemisphere (sign * w1 * b equals
+// w1 * (sign * b) exactly: negation is exact), with the angle and the lerp choice precomputed.
+inline void slerp_lanes(V4 u, V4 angle, M4 linear, const float (*a)[4], const float (*b)[4], V4 q[4]) {
+  const V4 one_minus_u = 1.0f - u;
+  const V4 w0 = lanes::select(linear, one_minus_u, lanes::sin_half_pi(one_minus_u * angle));
+  const V4 w1 = lanes::select(linear, u, lanes::sin_half_pi(u * angle));
+  for (int c = 0; c < 4; ++c) q[c] = w0 * lanes::load(a[c]) + w1 * lanes::load(b[c]);
+  normalize_lanes(q);
+}
+
+// Lane i's components (x, y, z, w) from four rows of lanes: a 4x4 transpose.
+inline void transpose(V4 x, V4 y, V4 z, V4 w, V4 out[4]) {
+  const V4 xy01 = __builtin_shufflevector(x, y, 0, 4, 1, 5);
+  const V4 xy23 = __builtin_shufflevector(x, y, 2, 6, 3, 7);
+  const V4 zw01 = __builtin_shufflevector(z, w, 0, 4, 1, 5);
+  const V4 zw23 = __builtin_shufflevector(z, w, 2, 6, 3, 7);
+  out[0] = __builtin_shufflevector(xy01, zw01, 0, 1, 4, 5);
+  out[1] = __builtin_shufflevector(xy01, zw01, 2, 3, 6, 7);
+  out[2] = __builtin_shufflevector(xy23, zw23, 0, 1, 4, 5);
+  out[3] = __builtin_shufflevector(xy23, zw23, 2, 3, 6, 7);
+}
+
+// Writes the first kFloats components of each of a group's `lanes` tracks at their targets (byte
+// offsets into the pose's transforms). A full group's count is a constant, so its lanes stay in
+// registers.
+template <int kFloats>
+inline void scatter(char* base, const std::size_t* target, int lanes, const V4 v[4]) {
+  V4 out[4];
+  transpose(v[0], v[1], v[2], kFloats == 4 ? v[3] : v[2], out);
+  if (lanes == 4) {
+    for (int i = 0; i < 4; ++i) std::memcpy(base + target[i], &out[i], kFloats * sizeof(float));
+  } else {
+    for (int i = 0; i < lanes; ++i) std::memcpy(base + target[i], &out[i], kFloats * sizeof(float));
+  }
+}
+
 bool grouped_vec3(const Track& track, TrackPath path) {
   return (path == TrackPath::kTranslation || path == TrackPath::kScale) && track.kind == ValueKind::kVector &&
          track.width == 3 && track.interpolation != Interpolation::kCubicSpline;
@@ -105,6 +157,93 @@ bool grouped_vec3(const Track& track, TrackPath path) {
 bool grouped_quat(const Track& track, TrackPath path) {
   return path == TrackPath::kRotation && track.kind == ValueKind::kQuaternion && track.width == 4 &&
          track.interpolation != Interpolation::kCubicSpline;
+}
+
+// What a set holds: which tracks can share a set and how its rows are laid out.
+enum class SetKind { kVec3, kQuat, kCubicVec3, kCubicQuat, kNone };
+
+SetKind set_kind(const Track& track, TrackPath path) {
+  if (grouped_vec3(track, path)) return SetKind::kVec3;
+  if (grouped_quat(track, path)) return SetKind::kQuat;
+  if (track.interpolation != Interpolation::kCubicSpline) return SetKind::kNone;
+  if ((path == TrackPath::kTranslation || path == TrackPath::kScale) && track.kind == ValueKind::kVector &&
+      track.width == 3)
+    return SetKind::kCubicVec3;
+  if (path == TrackPath::kRotation && track.kind == ValueKind::kQuaternion && track.width == 4)
+    return SetKind::kCubicQuat;
+  return SetKind::kNone;
+}
+
+// The byte offset of node `node`'s translation, rotation or scale in an array of transforms.
+std::size_t target_of(int node, TrackPath path) {
+  const Transform probe;
+  const char* field = path == TrackPath::kTranslation ? reinterpret_cast<const char*>(&probe.translation)
+                      : path == TrackPath::kRotation  ? reinterpret_cast<const char*>(&probe.rotation)
+                                                      : reinterpret_cast<const char*>(&probe.scale);
+  return static_cast<std::size_t>(node) * sizeof(Transform) +
+         static_cast<std::size_t>(field - reinterpret_cast<const char*>(&probe));
+}
+
+// Rows of one set's group for one entry: a lane per track (nullptr for padding), `fill` writes the
+// lane's floats for entry e (one per row).
+template <class RowsT, class Fill>
+void add_rows(std::vector<RowsT>& rows, const Track* const lane[4], std::size_t e, const float* padding, Fill fill) {
+  constexpr int kRows = sizeof(RowsT::row) / sizeof(RowsT::row[0]);
+  RowsT& r = rows.emplace_back();
+  for (int i = 0; i < 4; ++i) {
+    float v[kRows];
+    if (lane[i])
+      fill(*lane[i], e, v);
+    else
+      std::memcpy(v, padding, sizeof v);
+    for (int k = 0; k < kRows; ++k) r.row[k][i] = v[k];
+  }
+}
+
+// A LINEAR or STEP vector's entry: a, then b - a (-0 where it holds a key).
+void vec3_entry(const Track& track, std::size_t e, float* v) {
+  const std::ptrdiff_t held = held_key(track, e);
+  const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
+  for (int k = 0; k < 3; ++k) {
+    v[k] = a[k];
+    v[3 + k] = held >= 0 ? -0.0f : a[k + 3] - a[k];
+  }
+}
+
+// A LINEAR or STEP rotation's entry: a, b on a's hemisphere (-0 where it holds a key), the angle,
+// the lerp choice as mask bits. track.cpp's slerp_shortest_xyzw up to its weights.
+void quat_entry(const Track& track, std::size_t e, float* v) {
+  const std::ptrdiff_t held = held_key(track, e);
+  const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
+  for (int k = 0; k < 4; ++k) v[k] = a[k];
+  if (held >= 0) {
+    for (int k = 0; k < 4; ++k) v[4 + k] = -0.0f;
+    v[8] = 0.0f;
+    v[9] = std::bit_cast<float>(-1);
+    return;
+  }
+  const float* b = a + 4;
+  float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  const bool negative = d < 0.0f;
+  if (negative) d = -d;
+  for (int k = 0; k < 4; ++k) v[4 + k] = negative ? -b[k] : b[k];
+  v[8] = lanes::acos_unit(d);
+  v[9] = std::bit_cast<float>(d > kNlerpMinDot ? -1 : 0);
+}
+
+// A CUBICSPLINE entry of width W: value, out-tangent, next value, next in-tangent (sample_cubic's
+// v0, b0, v1, a1); where it holds a key, that key's value and -0.
+template <int W>
+void cubic_entry(const Track& track, std::size_t e, float* v) {
+  const std::size_t n = track.times.size();
+  const bool held = e == 0 || e == n;
+  const float* key0 = track.values.data() + (held ? (e == 0 ? 0 : n - 1) : e - 1) * 3 * W;
+  for (int k = 0; k < W; ++k) {
+    v[k] = key0[W + k];
+    v[W + k] = held ? -0.0f : key0[2 * W + k];
+    v[2 * W + k] = held ? -0.0f : key0[4 * W + k];
+    v[3 * W + k] = held ? -0.0f : key0[3 * W + k];
+  }
 }
 
 // Moves lane i of a group to entry e: one float per field into the structures of arrays.
@@ -166,6 +305,113 @@ ClipSampler::ClipSampler(const Clip& clip) {
     if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
     last[{c.node, c.path}] = i;
   }
+  // Tracks with equal key times (glTF samplers often share one input accessor) share one search.
+  // Equal compares -0 and +0 alike, as does every bound an entry index depends on.
+  std::map<std::vector<float>, std::uint32_t> timeline_of;
+  const auto timeline_for = [&](const Track& track) {
+    const auto [it, added] = timeline_of.try_emplace(track.times, static_cast<std::uint32_t>(timelines_.size()));
+    if (added) {
+      const std::size_t n = track.times.size();
+      const float span_s = n >= 2 ? track.times[n - 1] - track.times[0] : 0.0f;
+      Timeline& timeline = timelines_.emplace_back();
+      timeline.times = track.times.data();
+      timeline.count = static_cast<std::uint32_t>(n);
+      timeline.keys_per_s = span_s > 0.0f ? static_cast<float>(n - 1) / span_s : 0.0f;
+      timeline.first = std::numeric_limits<std::size_t>::max();  // no entries until a set needs them
+    }
+    return it->second;
+  };
+  // The channels sampled, in order, and which of them can share a set: same kind, same key times,
+  // STEP apart from LINEAR.
+  struct Pick {
+    const Channel* channel;
+    const Track* track;
+    SetKind kind;
+    std::uint32_t timeline;
+  };
+  std::vector<Pick> picks;
+  std::map<std::tuple<SetKind, std::uint32_t, bool>, std::vector<std::size_t>> candidates;
+  for (std::size_t i = 0; i < clip.channels.size(); ++i) {
+    const Channel& c = clip.channels[i];
+    if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
+    if (last[{c.node, c.path}] != i) continue;
+    const Track& track = clip.tracks[c.track];
+    const SetKind kind = set_kind(track, c.path);
+    const std::uint32_t timeline = kind == SetKind::kNone ? 0 : timeline_for(track);
+    if (kind != SetKind::kNone)
+      candidates[{kind, timeline, track.interpolation == Interpolation::kStep}].push_back(picks.size());
+    picks.push_back({&c, &track, kind, timeline});
+  }
+
+  // Sets of two or more tracks; a last group of one track would be three quarters padding, so a
+  // remainder of one goes with the tracks on times of their own.
+  std::vector<bool> in_set(picks.size(), false);
+  for (const auto& [key, members] : candidates) {
+    const auto [kind, timeline_index, step] = key;
+    const std::size_t shared = members.size() - (members.size() % 4 == 1 ? 1 : 0);
+    if (shared < 2) continue;
+    Timeline& timeline = timelines_[timeline_index];
+    const std::size_t n = timeline.count;
+    if (timeline.first == std::numeric_limits<std::size_t>::max()) {
+      timeline.first = time_entries_.size();
+      for (std::size_t e = 0; e <= n; ++e)
+        time_entry(timeline.times, n, e, e == 0 || e == n, time_entries_.emplace_back());
+      set_timelines_.push_back(timeline_index);
+    }
+    Set set;
+    set.timeline = timeline_index;
+    set.groups = static_cast<std::uint32_t>((shared + 3) / 4);
+    set.last_lanes = static_cast<int>(shared - 4 * (set.groups - 1));
+    set.step = step;
+    set.first_target = targets_.size();
+    for (std::size_t g = 0; g < set.groups; ++g)
+      for (std::size_t i = 0; i < 4; ++i) {
+        const std::size_t m = 4 * g + i;
+        const Channel* c = m < shared ? picks[members[m]].channel : nullptr;
+        targets_.push_back(c ? target_of(c->node, c->path) : 0);
+        if (c) nodes_needed_ = std::max(nodes_needed_, static_cast<std::size_t>(c->node) + 1);
+      }
+    // Entry-major: all groups of entry 0, then of entry 1, ...
+    const auto fill_rows = [&](auto& rows, const float* padding, auto fill) {
+      set.first_rows = rows.size();
+      for (std::size_t e = 0; e <= n; ++e)
+        for (std::size_t g = 0; g < set.groups; ++g) {
+          const Track* lane[4];
+          for (std::size_t i = 0; i < 4; ++i) lane[i] = 4 * g + i < shared ? picks[members[4 * g + i]].track : nullptr;
+          add_rows(rows, lane, e, padding, fill);
+        }
+    };
+    // Padding lanes hold 0 (or the identity rotation), -0 in the rows after the first value.
+    static constexpr float kVec3Padding[6] = {0, 0, 0, -0.0f, -0.0f, -0.0f};
+    static const float kQuatPadding[10] = {0, 0, 0, 1, -0.0f, -0.0f, -0.0f, -0.0f, 0, std::bit_cast<float>(-1)};
+    static constexpr float kCubicVec3Padding[12] = {0,     0,     0,     -0.0f, -0.0f, -0.0f,
+                                                    -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f};
+    static constexpr float kCubicQuatPadding[16] = {0,     0,     0,     1,     -0.0f, -0.0f, -0.0f, -0.0f,
+                                                    -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f};
+    switch (kind) {
+      case SetKind::kVec3:
+        fill_rows(vec3_rows_, kVec3Padding, vec3_entry);
+        vec3_sets_.push_back(set);
+        break;
+      case SetKind::kQuat:
+        fill_rows(quat_rows_, kQuatPadding, quat_entry);
+        quat_sets_.push_back(set);
+        break;
+      case SetKind::kCubicVec3:
+        fill_rows(cubic_vec3_rows_, kCubicVec3Padding, cubic_entry<3>);
+        cubic_vec3_sets_.push_back(set);
+        break;
+      case SetKind::kCubicQuat:
+        fill_rows(cubic_quat_rows_, kCubicQuatPadding, cubic_entry<4>);
+        cubic_quat_sets_.push_back(set);
+        break;
+      case SetKind::kNone:
+        break;
+    }
+    for (std::size_t m = 0; m < shared; ++m) in_set[members[m]] = true;
+  }
+
+  // The rest: LINEAR and STEP tracks in groups of four with a cursor each, anything else on its own.
   // Opens a group (of padding lanes) when the last one is full; a lo above every time makes the
   // first sample load the new lane.
   const auto add_lane = [](auto& groups, int& used, const Lane& lane) {
@@ -177,70 +423,40 @@ ClipSampler::ClipSampler(const Clip& clip) {
     groups.back().lo[used++] = kInf;
   };
   int vec3_used = 4, quat_used = 4;
-  // Tracks with equal key times (glTF samplers often share one input accessor) share one search.
-  // Equal compares -0 and +0 alike, as does every bound an entry index depends on.
-  std::map<std::vector<float>, std::uint32_t> timeline_of;
-  for (std::size_t i = 0; i < clip.channels.size(); ++i) {
-    const Channel& c = clip.channels[i];
-    if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
-    if (last[{c.node, c.path}] != i) continue;
-    const Track& track = clip.tracks[c.track];
+  for (std::size_t p = 0; p < picks.size(); ++p) {
+    if (in_set[p]) continue;
+    const Channel& c = *picks[p].channel;
+    const Track& track = *picks[p].track;
     const std::size_t n = track.times.size();
     Lane lane{.times = track.times.data(),
               .count = static_cast<std::uint32_t>(n),
+              .timeline = picks[p].timeline,
               .node = c.node,
               .member = c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation};
-    if (grouped_vec3(track, c.path) || grouped_quat(track, c.path)) {
-      const auto [it, added] = timeline_of.try_emplace(track.times, static_cast<std::uint32_t>(timelines_.size()));
-      if (added) {
-        const float span_s = n >= 2 ? track.times[n - 1] - track.times[0] : 0.0f;
-        timelines_.push_back({span_s > 0.0f ? static_cast<float>(n - 1) / span_s : 0.0f});
-      }
-      lane.timeline = it->second;
-    }
-    if (grouped_vec3(track, c.path)) {
-      lane.first = vec3_entries_.size();
+    // Entries of the track alone: its own bounds, u's terms and values (through a set's row layout).
+    const auto add_entries = [&](auto& entries, auto fill, auto unpack) {
+      lane.first = entries.size();
       for (std::size_t e = 0; e <= n; ++e) {
-        Vec3Entry& entry = vec3_entries_.emplace_back();
-        entry_bounds(track, e, entry.lo, entry.hi);
-        const std::ptrdiff_t held = held_key(track, e);
-        const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
-        entry.t0 = held >= 0 ? 0.0f : track.times[e - 1];
-        entry.td = held >= 0 ? 1.0f : track.times[e] - track.times[e - 1];
-        entry.live = held >= 0 ? 0 : -1;
-        for (int k = 0; k < 3; ++k) {
-          entry.a[k] = a[k];
-          entry.diff[k] = held >= 0 ? -0.0f : a[k + 3] - a[k];
-        }
+        auto& entry = entries.emplace_back();
+        time_entry(track.times.data(), n, e, held_key(track, e) >= 0, entry);
+        float v[10];
+        fill(track, e, v);
+        unpack(v, entry);
       }
+    };
+    if (picks[p].kind == SetKind::kVec3) {
+      add_entries(vec3_entries_, vec3_entry, [](const float* v, Vec3Entry& entry) {
+        std::memcpy(entry.a, v, sizeof entry.a);
+        std::memcpy(entry.diff, v + 3, sizeof entry.diff);
+      });
       add_lane(vec3_, vec3_used, lane);
-    } else if (grouped_quat(track, c.path)) {
-      lane.first = quat_entries_.size();
-      for (std::size_t e = 0; e <= n; ++e) {
-        QuatEntry& entry = quat_entries_.emplace_back();
-        entry_bounds(track, e, entry.lo, entry.hi);
-        const std::ptrdiff_t held = held_key(track, e);
-        const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
-        const float* b = a + 4;
-        entry.t0 = held >= 0 ? 0.0f : track.times[e - 1];
-        entry.td = held >= 0 ? 1.0f : track.times[e] - track.times[e - 1];
-        entry.live = held >= 0 ? 0 : -1;
-        for (int k = 0; k < 4; ++k) entry.a[k] = a[k];
-        if (held >= 0) {
-          entry.linear = -1;
-          entry.angle = 0.0f;
-          for (int k = 0; k < 4; ++k) entry.b_near[k] = -0.0f;
-          continue;
-        }
-        // track.cpp's slerp_shortest_xyzw up to its weights. sign * w1 * b equals w1 * (sign * b)
-        // exactly (negation is exact), so the sign goes on b here.
-        float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-        const bool negative = d < 0.0f;
-        if (negative) d = -d;
-        entry.linear = d > kNlerpMinDot ? -1 : 0;
-        entry.angle = lanes::acos_unit(d);
-        for (int k = 0; k < 4; ++k) entry.b_near[k] = negative ? -b[k] : b[k];
-      }
+    } else if (picks[p].kind == SetKind::kQuat) {
+      add_entries(quat_entries_, quat_entry, [](const float* v, QuatEntry& entry) {
+        std::memcpy(entry.a, v, sizeof entry.a);
+        std::memcpy(entry.b_near, v + 4, sizeof entry.b_near);
+        entry.angle = v[8];
+        entry.linear = std::bit_cast<int>(v[9]);
+      });
       add_lane(quat_, quat_used, lane);
     } else {
       other_.push_back({TrackCursor(track), c.node, c.path, track.width});
@@ -251,6 +467,85 @@ ClipSampler::ClipSampler(const Clip& clip) {
 
 void ClipSampler::sample(float t, Pose& pose) {
   ++stamp_;
+  // Each set's key times: the interval of t (the same entry or the next, else a search) and its u.
+  for (const std::uint32_t index : set_timelines_) {
+    Timeline& timeline = timelines_[index];
+    const TimeEntry* entries = time_entries_.data() + timeline.first;
+    std::uint32_t e = timeline.entry;
+    if (!(entries[e].lo <= t && t < entries[e].hi)) {
+      ++e;
+      if (!(e <= timeline.count && entries[e].lo <= t && t < entries[e].hi))
+        e = static_cast<std::uint32_t>(locate(timeline.times, timeline.count, timeline.keys_per_s, t));
+    }
+    const TimeEntry& entry = entries[e];
+    timeline.entry = e;
+    timeline.stamp = stamp_;
+    timeline.u = entry.live ? (t - entry.t0) / entry.td : 0.0f;
+    timeline.td = entry.td;
+  }
+  assert(nodes_needed_ <= pose.local.size());
+  char* const base = reinterpret_cast<char*>(pose.local.data());
+  // The lanes of group g of a set at its entry, and the tracks of that group.
+  const auto groups = [&](const Set& set, const auto& rows, auto body) {
+    const Timeline& timeline = timelines_[set.timeline];
+    const auto* r = rows.data() + set.first_rows + std::size_t{timeline.entry} * set.groups;
+    const std::size_t* target = targets_.data() + set.first_target;
+    for (std::uint32_t g = 0; g + 1 < set.groups; ++g, ++r, target += 4) body(r->row, target, 4);
+    body(r->row, target, set.last_lanes);
+  };
+  for (const Set& set : vec3_sets_) {
+    const V4 u = lanes::splat(set.step ? 0.0f : timelines_[set.timeline].u);
+    groups(set, vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+      V4 v[3];
+      for (int c = 0; c < 3; ++c) v[c] = lanes::load(row[c]) + u * lanes::load(row[3 + c]);
+      scatter<3>(base, target, n, v);
+    });
+  }
+  for (const Set& set : quat_sets_) {
+    const V4 u = lanes::splat(set.step ? 0.0f : timelines_[set.timeline].u);
+    groups(set, quat_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+      M4 linear;
+      std::memcpy(&linear, row[9], sizeof linear);
+      V4 q[4];
+      slerp_lanes(u, lanes::load(row[8]), linear, row, row + 4, q);
+      scatter<4>(base, target, n, q);
+    });
+  }
+  // sample_cubic's Hermite weights, the same for every track on the set's key times.
+  const auto hermite = [&](const Set& set, V4 h[4]) {
+    const float u = timelines_[set.timeline].u, td = timelines_[set.timeline].td;
+    const float u2 = u * u;
+    const float u3 = u2 * u;
+    h[0] = lanes::splat(2.0f * u3 - 3.0f * u2 + 1.0f);
+    h[1] = lanes::splat(td * (u3 - 2.0f * u2 + u));
+    h[2] = lanes::splat(-2.0f * u3 + 3.0f * u2);
+    h[3] = lanes::splat(td * (u3 - u2));
+  };
+  for (const Set& set : cubic_vec3_sets_) {
+    V4 h[4];
+    hermite(set, h);
+    groups(set, cubic_vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+      V4 v[3];
+      for (int c = 0; c < 3; ++c)
+        v[c] = h[0] * lanes::load(row[c]) + h[1] * lanes::load(row[3 + c]) + h[2] * lanes::load(row[6 + c]) +
+               h[3] * lanes::load(row[9 + c]);
+      scatter<3>(base, target, n, v);
+    });
+  }
+  for (const Set& set : cubic_quat_sets_) {
+    V4 h[4];
+    hermite(set, h);
+    groups(set, cubic_quat_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+      V4 q[4];
+      for (int c = 0; c < 4; ++c)
+        q[c] = h[0] * lanes::load(row[c]) + h[1] * lanes::load(row[4 + c]) + h[2] * lanes::load(row[8 + c]) +
+               h[3] * lanes::load(row[12 + c]);
+      normalize_lanes(q);
+      scatter<4>(base, target, n, q);
+    });
+  }
+
+  // Tracks on times of their own.
   const V4 tt = lanes::splat(t);
   for (Vec3Group& g : vec3_) {
     update(g, vec3_entries_, timelines_, stamp_, t, tt);
@@ -267,14 +562,8 @@ void ClipSampler::sample(float t, Pose& pose) {
   for (QuatGroup& g : quat_) {
     update(g, quat_entries_, timelines_, stamp_, t, tt);
     const V4 u = lanes::keep(lanes::load(g.live), (tt - lanes::load(g.t0)) / lanes::load(g.td));
-    const V4 one_minus_u = 1.0f - u;
-    const V4 angle = lanes::load(g.angle);
-    const M4 linear = lanes::load(g.linear);
-    const V4 w0 = lanes::select(linear, one_minus_u, lanes::sin_half_pi(one_minus_u * angle));
-    const V4 w1 = lanes::select(linear, u, lanes::sin_half_pi(u * angle));
     V4 q[4];
-    for (int c = 0; c < 4; ++c) q[c] = w0 * lanes::load(g.a[c]) + w1 * lanes::load(g.b_near[c]);
-    normalize_lanes(q);
+    slerp_lanes(u, lanes::load(g.angle), lanes::load(g.linear), g.a, g.b_near, q);
     alignas(16) float out[4][4];
     for (int c = 0; c < 4; ++c) lanes::store(out[c], q[c]);
     for (int i = 0; i < 4; ++i) {

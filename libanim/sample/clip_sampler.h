@@ -1,13 +1,17 @@
 // Playing a clip: apply_clip's result at a run of times, for players that sample every frame.
-// Each track keeps a cursor (its current key interval), and the key pair of every LINEAR or STEP
-// translation, rotation and scale track is cached in groups of four tracks laid out as structures of
-// arrays (ozz-animation's "sampling context"), so that a frame costs one vectorised lerp or slerp per
-// four tracks and a track's keys are read again only when the time leaves its interval.
+// Tracks are interpolated four at a time on SIMD lanes from structures of arrays (ozz-animation's
+// "sampling context"). Tracks that share their key times (glTF samplers often share one input
+// accessor) are laid out, per key interval, as ready-made groups of four: a frame finds its interval
+// once per set of key times and then reads each group's keys straight from that table, so moving on
+// to the next key costs nothing per track. Tracks whose key times no other track of their kind has
+// keep a cursor each in groups of four, their key pair copied into the group when the time leaves
+// their interval.
 // Invariants: results equal apply_clip(clip, t, pose) bit for bit for every t (tests/sample); the
 // clip outlives the sampler and its tracks are not modified while the sampler is in use (it keeps
 // pointers into them).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -28,16 +32,58 @@ class ClipSampler {
   void sample(float t, Pose& pose);
 
  private:
-  // What a lane holds over one stretch of time, precomputed per key interval at construction (plus
-  // one entry before the first key and one after the last), so that moving on costs one copy. The
-  // lane stays current while lo <= t < hi: the bounds encode sample_track's tests exactly ("t >
+  // What a track holds over one stretch of time, precomputed per key interval (entry e for
+  // [times[e - 1], times[e]]), plus entry 0 before the first key and entry n after the last. The
+  // entry stays current while lo <= t < hi: the bounds encode sample_track's tests exactly ("t >
   // times[0]" is "t >= the next float after times[0]"), and NaN, which no bound admits, is located
-  // again on every call.
+  // again on every call. u = (t - t0) / td, masked to +0 where the entry holds a key (live 0, t0 0,
+  // td 1).
+  struct TimeEntry {
+    float lo, hi, t0, td;
+    int live;  // -1 where it interpolates; 0 where it holds a key
+  };
+  // One set of equal key times, and the entry found for it in the call numbered `stamp`.
+  struct Timeline {
+    const float* times = nullptr;
+    std::uint32_t count = 0;  // keys (entries: count + 1)
+    float keys_per_s = 0.0f;  // (keys - 1) over the time from the first key to the last
+    std::uint32_t entry = 0;
+    std::uint64_t stamp = 0;
+    std::size_t first = 0;  // its entry 0 in time_entries_ (sets' timelines only)
+    float u = 0.0f;         // that entry's u and td at the call's time (sets' timelines only)
+    float td = 1.0f;
+  };
+  // Rows of four lanes (one track per lane), one ready-made group of one key interval.
+  template <int kRows>
+  struct Rows {
+    alignas(16) float row[kRows][4];
+  };
+  // The LINEAR or STEP translations and scales (Vec3Rows: a[3], b - a[3]), rotations (QuatRows:
+  // a[4], b on a's hemisphere[4], the angle between them, -1 where slerp becomes lerp), and
+  // CUBICSPLINE translations and scales (value, out-tangent, next value, next in-tangent: 3 rows
+  // each) or rotations (4 rows each) that share one set of key times, four tracks per group. Where
+  // an entry holds a key, the rows after the first value are -0 (a + u * -0 is a for u >= +0).
+  using Vec3Rows = Rows<6>;
+  using QuatRows = Rows<10>;
+  using CubicVec3Rows = Rows<12>;
+  using CubicQuatRows = Rows<16>;
+  // Group g's rows for entry e are rows[first_rows + e * groups + g]: the groups of one interval lie
+  // side by side, so a frame reads one run of memory.
+  struct Set {
+    std::uint32_t timeline = 0;
+    std::uint32_t groups = 0;
+    int last_lanes = 4;  // tracks in the last group (the rest of it is padding)
+    bool step = false;   // STEP: u is +0 at every time
+    std::size_t first_rows = 0;
+    std::size_t first_target = 0;  // in targets_, four per group
+  };
+
+  // Tracks on key times of their own: what one holds over an entry, as in TimeEntry plus its values.
   struct Vec3Entry {
-    float lo, hi, t0, td;  // u = (t - t0) / td; t0 0 and td 1 where the entry holds one key
-    int live;              // -1 where it interpolates; 0 where it holds a key (u is then masked to +0)
-    float a[3];            // the first value
-    float diff[3];         // b - a, as track.cpp computes it; -0 where it holds a key (a + +0 * -0 is a)
+    float lo, hi, t0, td;
+    int live;
+    float a[3];     // the first value
+    float diff[3];  // b - a, as track.cpp computes it; -0 where it holds a key (a + +0 * -0 is a)
   };
   struct QuatEntry {
     float lo, hi, t0, td;
@@ -86,7 +132,8 @@ class ClipSampler {
                                       {-0.0f, -0.0f, -0.0f, -0.0f}};
     Lane lane[4];
   };
-  // Anything else (CUBICSPLINE, weights, unusual widths): apply_clip's own per-channel step.
+  // Anything else (CUBICSPLINE on times of its own, weights, unusual widths): apply_clip's own
+  // per-channel step.
   struct Other {
     TrackCursor cursor;
     int node;
@@ -94,15 +141,19 @@ class ClipSampler {
     int width;
   };
 
-  // The entry found for one set of key times in the call numbered `stamp`.
-  struct Timeline {
-    float keys_per_s = 0.0f;  // (keys - 1) over the time from the first key to the last
-    std::uint32_t entry = 0;
-    std::uint64_t stamp = 0;
-  };
-
   std::vector<Timeline> timelines_;
   std::uint64_t stamp_ = 0;
+  // Sets.
+  std::vector<std::uint32_t> set_timelines_;  // the timelines sets use, found at every call
+  std::vector<TimeEntry> time_entries_;
+  std::vector<Set> vec3_sets_, quat_sets_, cubic_vec3_sets_, cubic_quat_sets_;
+  std::vector<Vec3Rows> vec3_rows_;
+  std::vector<QuatRows> quat_rows_;
+  std::vector<CubicVec3Rows> cubic_vec3_rows_;
+  std::vector<CubicQuatRows> cubic_quat_rows_;
+  std::vector<std::size_t> targets_;  // per lane: the byte offset of its value in pose.local's data
+  std::size_t nodes_needed_ = 0;      // 1 + the largest node a set writes
+  // Tracks on key times of their own.
   std::vector<Vec3Entry> vec3_entries_;
   std::vector<QuatEntry> quat_entries_;
   std::vector<Vec3Group> vec3_;

@@ -127,6 +127,49 @@ TEST(ClipSampler, EdgeCasesOfTheLanesMatchApplyClip) {
   expect_same_as_apply_clip(clip, rest, "built clip");
 }
 
+// Tracks on one set of key times are sampled as ready-made groups (sets): every kind of set (LINEAR
+// and STEP translations, scales and rotations, CUBICSPLINE vectors and rotations), full and padded
+// groups, a remainder of one track left to the per-track groups, a single-key set, a CUBICSPLINE
+// track on times of its own, and keys with signed zeros, a zero quaternion, keys on opposite
+// hemispheres and nearly equal ones.
+TEST(ClipSampler, TracksSharingKeyTimesMatchApplyClipInEveryKindOfSet) {
+  Clip clip;
+  std::mt19937 rng(11);
+  const std::vector<float> shared = random_track(rng, Interpolation::kLinear, ValueKind::kVector, 7, -0.2f).times;
+  const auto add = [&](Interpolation i, ValueKind kind, int node, TrackPath path, std::vector<float> times) {
+    Track track = random_track(rng, i, kind, static_cast<int>(times.size()));
+    track.times = std::move(times);
+    clip.tracks.push_back(std::move(track));
+    clip.channels.push_back({static_cast<int>(clip.tracks.size()) - 1, node, path, -1});
+    return &clip.tracks.back();
+  };
+  using I = Interpolation;
+  using K = ValueKind;
+  using P = TrackPath;
+  add(I::kLinear, K::kVector, 0, P::kTranslation, shared);  // replaced below: the last channel wins
+  for (int node = 0; node < 5; ++node) add(I::kLinear, K::kVector, node, P::kTranslation, shared);
+  for (int node = 0; node < 6; ++node) add(I::kLinear, K::kQuaternion, node, P::kRotation, shared);
+  for (int node = 0; node < 2; ++node) add(I::kStep, K::kVector, node, P::kScale, shared);
+  for (int node = 6; node < 9; ++node) add(I::kStep, K::kQuaternion, node, P::kRotation, shared);
+  for (int node = 2; node < 5; ++node) add(I::kCubicSpline, K::kVector, node, P::kScale, shared);
+  for (int node = 9; node < 11; ++node) add(I::kCubicSpline, K::kQuaternion, node, P::kRotation, shared);
+  add(I::kCubicSpline, K::kVector, 5, P::kScale, {0.1f, 0.4f, 0.5f});
+  for (int node = 5; node < 7; ++node) add(I::kLinear, K::kVector, node, P::kTranslation, {0.25f});
+  // Awkward values in the sets: signed zeros, a zero quaternion, hemispheres, nearly equal keys.
+  float* t = clip.tracks[1].values.data();
+  t[0] = -0.0f, t[4] = -0.0f, t[5] = 0.0f, t[8] = -0.0f;
+  float* r = clip.tracks[6].values.data();
+  for (int c = 0; c < 4; ++c) r[c] = 0.0f;                   // key 0: zero
+  for (int c = 0; c < 4; ++c) r[8 + c] = -r[4 + c];          // key 2: key 1 on the other hemisphere
+  for (int c = 0; c < 4; ++c) r[12 + c] = r[8 + c] + 1e-5f;  // key 3: nearly key 2
+  float* c3 = clip.tracks[17].values.data();
+  c3[3] = -0.0f, c3[3 * 3 * 6 + 4] = -0.0f;  // first and last values of a CUBICSPLINE scale
+  Pose rest;
+  rest.local.resize(11);
+  for (std::size_t n = 0; n < rest.local.size(); ++n) rest.local[n].translation = glm::vec3(static_cast<float>(n));
+  expect_same_as_apply_clip(clip, rest, "shared key times");
+}
+
 TEST(ClipSampler, LastChannelOnAPathWins) {
   Clip clip;
   clip.tracks.push_back(make(Interpolation::kLinear, ValueKind::kVector, 3, {0.0f}, {1, 2, 3}));
