@@ -135,18 +135,48 @@ inline void transpose(V4 x, V4 y, V4 z, V4 w, V4 out[4]) {
   out[3] = __builtin_shufflevector(xy23, zw23, 2, 3, 6, 7);
 }
 
-// Writes the first kFloats components of each of a group's `lanes` tracks at their targets (byte
-// offsets into the pose's transforms). A full group's count is a constant, so its lanes stay in
-// registers.
-template <int kFloats>
-inline void scatter(char* base, const std::size_t* target, int lanes, const V4 v[4]) {
-  V4 out[4];
-  transpose(v[0], v[1], v[2], kFloats == 4 ? v[3] : v[2], out);
+// Writes each of a group's `lanes` translations or scales (x, y, z in v[0..2]) at its target (a
+// byte offset into the pose's transforms): x and y as one 8-byte store, z as one 4-byte store. A
+// full group is written without a loop, so its lanes stay in registers.
+typedef float V2 __attribute__((vector_size(8)));
+inline void store_xy(char* p, V2 xy) { std::memcpy(p, &xy, sizeof xy); }
+inline void store_z(char* p, float z) { std::memcpy(p + 2 * sizeof(float), &z, sizeof z); }
+inline void scatter_vec3(char* base, const std::size_t* target, int lanes, const V4 v[3]) {
+  const V4 xy01 = __builtin_shufflevector(v[0], v[1], 0, 4, 1, 5);
+  const V4 xy23 = __builtin_shufflevector(v[0], v[1], 2, 6, 3, 7);
+  const V2 xy[4] = {__builtin_shufflevector(xy01, xy01, 0, 1), __builtin_shufflevector(xy01, xy01, 2, 3),
+                    __builtin_shufflevector(xy23, xy23, 0, 1), __builtin_shufflevector(xy23, xy23, 2, 3)};
   if (lanes == 4) {
-    for (int i = 0; i < 4; ++i) std::memcpy(base + target[i], &out[i], kFloats * sizeof(float));
-  } else {
-    for (int i = 0; i < lanes; ++i) std::memcpy(base + target[i], &out[i], kFloats * sizeof(float));
+    char* const p[4] = {base + target[0], base + target[1], base + target[2], base + target[3]};
+    store_xy(p[0], xy[0]);
+    store_z(p[0], v[2][0]);
+    store_xy(p[1], xy[1]);
+    store_z(p[1], v[2][1]);
+    store_xy(p[2], xy[2]);
+    store_z(p[2], v[2][2]);
+    store_xy(p[3], xy[3]);
+    store_z(p[3], v[2][3]);
+    return;
   }
+  for (int i = 0; i < lanes; ++i) {
+    store_xy(base + target[i], xy[i]);
+    store_z(base + target[i], v[2][i]);
+  }
+}
+
+// The same for rotations (x, y, z, w in q[0..3]): a 4x4 transpose, then one 16-byte store each.
+inline void scatter_quat(char* base, const std::size_t* target, int lanes, const V4 q[4]) {
+  V4 out[4];
+  transpose(q[0], q[1], q[2], q[3], out);
+  if (lanes == 4) {
+    char* const p[4] = {base + target[0], base + target[1], base + target[2], base + target[3]};
+    std::memcpy(p[0], &out[0], sizeof out[0]);
+    std::memcpy(p[1], &out[1], sizeof out[1]);
+    std::memcpy(p[2], &out[2], sizeof out[2]);
+    std::memcpy(p[3], &out[3], sizeof out[3]);
+    return;
+  }
+  for (int i = 0; i < lanes; ++i) std::memcpy(base + target[i], &out[i], sizeof out[i]);
 }
 
 bool grouped_vec3(const Track& track, TrackPath path) {
@@ -498,7 +528,7 @@ void ClipSampler::sample(float t, Pose& pose) {
     groups(set, vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
       V4 v[3];
       for (int c = 0; c < 3; ++c) v[c] = lanes::load(row[c]) + u * lanes::load(row[3 + c]);
-      scatter<3>(base, target, n, v);
+      scatter_vec3(base, target, n, v);
     });
   }
   for (const Set& set : quat_sets_) {
@@ -508,7 +538,7 @@ void ClipSampler::sample(float t, Pose& pose) {
       std::memcpy(&linear, row[9], sizeof linear);
       V4 q[4];
       slerp_lanes(u, lanes::load(row[8]), linear, row, row + 4, q);
-      scatter<4>(base, target, n, q);
+      scatter_quat(base, target, n, q);
     });
   }
   // sample_cubic's Hermite weights, the same for every track on the set's key times.
@@ -529,7 +559,7 @@ void ClipSampler::sample(float t, Pose& pose) {
       for (int c = 0; c < 3; ++c)
         v[c] = h[0] * lanes::load(row[c]) + h[1] * lanes::load(row[3 + c]) + h[2] * lanes::load(row[6 + c]) +
                h[3] * lanes::load(row[9 + c]);
-      scatter<3>(base, target, n, v);
+      scatter_vec3(base, target, n, v);
     });
   }
   for (const Set& set : cubic_quat_sets_) {
@@ -541,7 +571,7 @@ void ClipSampler::sample(float t, Pose& pose) {
         q[c] = h[0] * lanes::load(row[c]) + h[1] * lanes::load(row[4 + c]) + h[2] * lanes::load(row[8 + c]) +
                h[3] * lanes::load(row[12 + c]);
       normalize_lanes(q);
-      scatter<4>(base, target, n, q);
+      scatter_quat(base, target, n, q);
     });
   }
 
