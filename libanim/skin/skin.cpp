@@ -200,7 +200,7 @@ inline void transpose8x4(const float* const r[8], V8 out[4]) {
   out[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
 }
 
-// Component c of 8 consecutive 3-float (stride 3) or 4-float (stride 4) elements, and back.
+// Component c of 8 consecutive 4-float elements, and back (tangents).
 template <int kStride>
 inline V8 load_component8(const float* p, int c) {
   return V8{p[c],
@@ -216,6 +216,29 @@ template <int kStride>
 inline void store_xyz8(float* p, const V8 v[3]) {
   for (int i = 0; i < 8; ++i)
     for (int c = 0; c < 3; ++c) p[i * kStride + c] = v[c][i];
+}
+
+// 8 consecutive x, y, z triples (24 floats: three 8-float loads) into x, y and z lanes, by
+// shuffles rather than 24 element loads; store_xyz8_packed is the way back.
+inline void load_xyz8_packed(const float* p, V8 v[3]) {
+  V8 a, b, c;  // x0 y0 z0 x1 y1 z1 x2 y2 | z2 x3 y3 z3 x4 y4 z4 x5 | y5 z5 x6 y6 z6 x7 y7 z7
+  std::memcpy(&a, p, sizeof a);
+  std::memcpy(&b, p + 8, sizeof b);
+  std::memcpy(&c, p + 16, sizeof c);
+  v[0] = __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0), c, 0, 1, 2, 3, 4, 5, 10, 13);
+  v[1] = __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0), c, 0, 1, 2, 3, 4, 8, 11, 14);
+  v[2] = __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0), c, 0, 1, 2, 3, 4, 9, 12, 15);
+}
+inline void store_xyz8_packed(float* p, const V8 v[3]) {
+  const V8 a = __builtin_shufflevector(__builtin_shufflevector(v[0], v[1], 0, 8, 0, 1, 9, 0, 2, 10), v[2], 0, 1, 8, 3,
+                                       4, 9, 6, 7);
+  const V8 b = __builtin_shufflevector(__builtin_shufflevector(v[0], v[1], 0, 3, 11, 0, 4, 12, 0, 5), v[2], 10, 1, 2,
+                                       11, 4, 5, 12, 7);
+  const V8 c = __builtin_shufflevector(__builtin_shufflevector(v[0], v[1], 13, 0, 6, 14, 0, 7, 15, 0), v[2], 0, 13, 2,
+                                       3, 14, 5, 6, 15);
+  std::memcpy(p, &a, sizeof a);
+  std::memcpy(p + 8, &b, sizeof b);
+  std::memcpy(p + 16, &c, sizeof c);
 }
 
 // Correctly rounded square roots of 8 lanes (two SSE square roots: available in every clone).
@@ -308,23 +331,22 @@ ANIM_AVX2_CLONES void skin_dual_quaternion8(const SkinInput& in, const SkinPalet
     const auto load_xyz8 = [](const float* src, V8 dst[3], auto stride) {
       for (int c = 0; c < 3; ++c) dst[c] = load_component8<decltype(stride)::value>(src, c);
     };
-    using Three = std::integral_constant<int, 3>;
     using Four = std::integral_constant<int, 4>;
     V8 p[3], q[3];
-    load_xyz8(in.positions.data() + v0 * 3, p, Three{});
+    load_xyz8_packed(in.positions.data() + v0 * 3, p);
     if constexpr (kScaled)
       for (int c = 0; c < 3; ++c) p[c] = scale[c] * p[c];
     rotate(p, q);
     for (int c = 0; c < 3; ++c) q[c] += translation[c];
-    store_xyz8<3>(out.positions.data() + v0 * 3, q);
+    store_xyz8_packed(out.positions.data() + v0 * 3, q);
     if (normals) {
       // The inverse transpose of a diagonal scale divides by it.
-      load_xyz8(in.normals.data() + v0 * 3, p, Three{});
+      load_xyz8_packed(in.normals.data() + v0 * 3, p);
       if constexpr (kScaled)
         for (int c = 0; c < 3; ++c) p[c] = p[c] * (1.0f / scale[c]);
       rotate(p, q);
       normalised3_8(q);
-      store_xyz8<3>(out.normals.data() + v0 * 3, q);
+      store_xyz8_packed(out.normals.data() + v0 * 3, q);
     }
     if (tangents) {
       load_xyz8(in.tangents.data() + v0 * 4, p, Four{});
