@@ -1,5 +1,6 @@
-# libFuzzer targets (ANIM_FUZZ=ON, clang): the reader, the URI helpers, the writer and one target per
-# op; `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs a few thousand inputs each.
+# libFuzzer targets (ANIM_FUZZ=ON, clang): the reader, the URI helpers, the JSON text fast path, the
+# writer and one target per op; `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs
+# a few thousand inputs each.
 set(ANIM_FUZZ_OPS retime offset concat mirror copy fk_rotate ik_solve mix bake_skin prune compress preview info)
 set(ANIM_FUZZ_TARGETS)
 
@@ -18,6 +19,7 @@ endfunction()
 anim_fuzz_target(fuzz-document ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_document.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)
 anim_fuzz_target(fuzz-write ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_write.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)
 anim_fuzz_target(fuzz-uri ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_uri.cpp)
+anim_fuzz_target(fuzz-json-text ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_json_text.cpp)
 foreach(op ${ANIM_FUZZ_OPS})
   string(REPLACE "_" "-" dashed ${op})
   anim_fuzz_target(fuzz-op-${dashed} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_op.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)

@@ -481,4 +481,32 @@ std::string json_text(const Json& j, int indent) {
   return out;
 }
 
+bool identical_json(const Json& a, const Json& b) {
+  if (a.type() != b.type()) return false;
+  switch (a.type()) {
+    case Json::value_t::object: {
+      const auto& x = a.get_ref<const Json::object_t&>();
+      const auto& y = b.get_ref<const Json::object_t&>();
+      if (x.size() != y.size()) return false;
+      for (auto i = x.begin(), k = y.begin(); i != x.end(); ++i, ++k)
+        if (i->first != k->first || !identical_json(i->second, k->second)) return false;
+      return true;
+    }
+    case Json::value_t::array: {
+      const auto& x = a.get_ref<const Json::array_t&>();
+      const auto& y = b.get_ref<const Json::array_t&>();
+      if (x.size() != y.size()) return false;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (!identical_json(x[i], y[i])) return false;
+      return true;
+    }
+    case Json::value_t::number_float: {
+      const double x = a.get<double>(), y = b.get<double>();
+      return std::memcmp(&x, &y, sizeof x) == 0;
+    }
+    default:
+      return a == b;
+  }
+}
+
 }  // namespace anim

@@ -23,4 +23,8 @@ std::optional<Json> read_json_fast(std::span<const std::uint8_t> text);
 // j.dump(indent): compact for indent < 0, else pretty with `indent` spaces per level.
 std::string json_text(const Json& j, int indent = -1);
 
+// Strict equality: the same value types (nlohmann's == calls 1, 1u and 1.0 equal), the same key
+// order, floats bit for bit.
+bool identical_json(const Json& a, const Json& b);
+
 }  // namespace anim

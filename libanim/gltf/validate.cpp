@@ -941,6 +941,27 @@ Result<void> check_animation_inputs(const Document& doc) {
 // copy, no conversion): the common case, which keeps this check near the cost of a memory scan.
 // False when the accessor needs the general reader (integers, sparse, no bufferView, a value that
 // is not finite).
+// Per-component extremes of `count` elements of N floats, `stride` bytes apart, into lo and hi (which
+// hold +inf and -inf); false at the first value that is not finite.
+template <std::size_t N>
+bool float_extremes(const std::uint8_t* base, std::size_t count, std::size_t stride, float* lo_out, float* hi_out) {
+  float lo[N], hi[N];
+  std::copy_n(lo_out, N, lo);
+  std::copy_n(hi_out, N, hi);
+  for (std::size_t e = 0; e < count; ++e) {
+    float v[N];
+    std::memcpy(v, base + e * stride, sizeof v);
+    for (std::size_t c = 0; c < N; ++c) {
+      if (!std::isfinite(v[c])) return false;  // the general path words what is wrong with it
+      lo[c] = std::min(lo[c], v[c]);
+      hi[c] = std::max(hi[c], v[c]);
+    }
+  }
+  std::copy_n(lo, N, lo_out);
+  std::copy_n(hi, N, hi_out);
+  return true;
+}
+
 bool float_extremes_in_place(const Document& doc, std::size_t index, std::vector<float>& lo, std::vector<float>& hi) {
   const Json& acc = doc.json["accessors"][index];
   if (acc.contains("sparse") || !acc.contains("bufferView")) return false;
@@ -951,17 +972,20 @@ bool float_extremes_in_place(const Document& doc, std::size_t index, std::vector
   const std::size_t n = static_cast<std::size_t>(layout->components);
   lo.assign(n, std::numeric_limits<float>::infinity());
   hi.assign(n, -std::numeric_limits<float>::infinity());
-  for (std::size_t e = 0; e < layout->count; ++e) {
-    const std::uint8_t* element = base + e * layout->stride;
-    for (std::size_t c = 0; c < n; ++c) {
-      float v;
-      std::memcpy(&v, element + c * sizeof(float), sizeof v);
-      if (!std::isfinite(v)) return false;  // the general path words what is wrong with it
-      lo[c] = std::min(lo[c], v);
-      hi[c] = std::max(hi[c], v);
-    }
+  switch (n) {  // the common widths keep their extremes in registers
+    case 1:
+      return float_extremes<1>(base, layout->count, layout->stride, lo.data(), hi.data());
+    case 2:
+      return float_extremes<2>(base, layout->count, layout->stride, lo.data(), hi.data());
+    case 3:
+      return float_extremes<3>(base, layout->count, layout->stride, lo.data(), hi.data());
+    case 4:
+      return float_extremes<4>(base, layout->count, layout->stride, lo.data(), hi.data());
+    default:
+      for (std::size_t c = 0; c < n; ++c)
+        if (!float_extremes<1>(base + c * sizeof(float), layout->count, layout->stride, &lo[c], &hi[c])) return false;
+      return true;
   }
-  return true;
 }
 
 // Every FLOAT accessor's data is finite (a validator's ACCESSOR_INVALID_FLOAT: NaN or infinity would

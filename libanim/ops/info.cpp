@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/json_text.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/uri.h"
@@ -132,7 +133,7 @@ Json sizes_summary(const Document& doc, const Json& images) {
     buffers.push_back({{"index", b}, {"name", string_or_empty(buffer, "name")}, {"bytes", bytes}});
   }
   for (const Json& image : images) images_total += image["bytes"].get<std::size_t>();
-  return {{"json", doc.json.dump().size()},
+  return {{"json", json_text(doc.json).size()},
           {"buffers", std::move(buffers)},
           {"buffers_total", buffers_total},
           {"images_total", images_total}};

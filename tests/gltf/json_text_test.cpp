@@ -20,33 +20,6 @@ std::span<const std::uint8_t> bytes_of(const std::string& s) {
   return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
 }
 
-// Strict equality: nlohmann's operator== calls 1 and 1.0 equal; a reader must not.
-bool same_dom(const Json& a, const Json& b) {
-  if (a.type() != b.type()) return false;
-  switch (a.type()) {
-    case Json::value_t::object: {
-      const auto& x = a.get_ref<const Json::object_t&>();
-      const auto& y = b.get_ref<const Json::object_t&>();
-      if (x.size() != y.size()) return false;
-      for (auto i = x.begin(), k = y.begin(); i != x.end(); ++i, ++k)
-        if (i->first != k->first || !same_dom(i->second, k->second)) return false;
-      return true;
-    }
-    case Json::value_t::array: {
-      if (a.size() != b.size()) return false;
-      for (std::size_t i = 0; i < a.size(); ++i)
-        if (!same_dom(a[i], b[i])) return false;
-      return true;
-    }
-    case Json::value_t::number_float: {
-      const double x = a.get<double>(), y = b.get<double>();
-      return std::memcmp(&x, &y, sizeof x) == 0;
-    }
-    default:
-      return a == b;
-  }
-}
-
 std::optional<Json> nlohmann_parse(const std::string& text) {
   try {
     return Json::parse(text);
@@ -63,7 +36,7 @@ bool check_text(const std::string& text) {
   const auto slow = nlohmann_parse(text);
   EXPECT_TRUE(slow.has_value()) << "the fast reader took what nlohmann refuses: " << text;
   if (slow) {
-    EXPECT_TRUE(same_dom(*fast, *slow)) << "different DOMs for: " << text;
+    EXPECT_TRUE(identical_json(*fast, *slow)) << "different DOMs for: " << text;
   }
   return true;
 }
@@ -72,6 +45,17 @@ std::string json_chunk(const Bytes& glb) {
   std::uint32_t length = 0;
   std::memcpy(&length, glb.data() + 12, 4);
   return std::string(reinterpret_cast<const char*>(glb.data()) + 20, length);
+}
+
+TEST(JsonText, IdenticalJsonTellsWhatEqualityDoesNot) {
+  EXPECT_TRUE(identical_json(Json::parse(R"({"a":[1,-1,0.5,"s",null,true]})"),
+                             Json::parse(R"({"a":[1,-1,0.5,"s",null,true]})")));
+  EXPECT_FALSE(identical_json(Json(1u), Json(1.0)));
+  EXPECT_FALSE(identical_json(Json(1u), Json(std::int64_t{1})));
+  EXPECT_FALSE(identical_json(Json(0.0), Json(-0.0)));
+  EXPECT_FALSE(identical_json(Json::parse(R"({"a":1,"b":2})"), Json::parse(R"({"b":2,"a":1})")));
+  EXPECT_FALSE(identical_json(Json::parse("[1,2]"), Json::parse("[1,2,3]")));
+  EXPECT_EQ(Json(1u), Json(1.0));  // what nlohmann's == says
 }
 
 TEST(JsonText, EveryAssetReadsFastAndWritesAsNlohmannDoes) {
@@ -169,7 +153,7 @@ TEST(JsonText, WhatTheReaderLeavesToNlohmannStillParsesThroughParseJsonText) {
     EXPECT_FALSE(read_json_fast(bytes_of(text)).has_value()) << text;
     auto parsed = parse_json_text(bytes_of(text));
     ASSERT_TRUE(parsed.has_value()) << text;
-    EXPECT_TRUE(same_dom(*parsed, Json::parse(text))) << text;
+    EXPECT_TRUE(identical_json(*parsed, Json::parse(text))) << text;
   }
   // Duplicates in a large object are found too (the sorted check).
   std::string big = "{";
