@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -55,21 +56,36 @@ Result<Document> parse_document(std::span<const std::uint8_t> bytes, const UriRe
 // The same, reusing the input's storage for a GLB's BIN chunk instead of copying it.
 Result<Document> parse_document(Bytes&& bytes, const UriReader& read_uri);
 
+// How write_document hands over a file's bytes.
+enum class OutputBytes {
+  kJoined,  // OutputFile::bytes is the whole file
+  kPieces,  // bytes is the part the writer made (GLB header and JSON); `tail` spans the buffers' data
+};
+
 struct WriteOptions {
   FileFormat format = FileFormat::kGlb;
   std::string bin_name = "out.bin";  // file name of the buffer for kGltf, relative to the output
+  // kPieces lets a caller write a large file piece after piece (tools/common/output_target.h) instead
+  // of holding a second, joined copy of every buffer while it writes.
+  OutputBytes bytes = OutputBytes::kJoined;
 };
 
 // A file to write: the main document has an empty relative_path; side files (the .bin and images of
-// kGltf) are named relative to the main file's folder.
+// kGltf) are named relative to the main file's folder. Its bytes are `bytes` followed by every span
+// of `tail` (empty unless OutputBytes::kPieces): views into `storage`, the document's buffers and
+// images that the file keeps alive, and into static zero padding.
 struct OutputFile {
   std::string relative_path;
   Bytes bytes;
+  std::vector<std::span<const std::uint8_t>> tail = {};
+  std::shared_ptr<const std::vector<Bytes>> storage = {};
+  std::size_t size() const;
 };
 
 // Serialises the document: drops what edits left unreferenced, packs every bufferView into one
 // buffer (4-byte aligned, in index order) and lays buffers and images out as the format asks.
-// Deterministic: the same document gives the same bytes. Consumes `doc` (it is renumbered).
+// Deterministic: the same document gives the same bytes, joined or in pieces. Consumes `doc` (it is
+// renumbered).
 Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOptions& options);
 
 // ---- small helpers shared by the glTF readers and writers ----

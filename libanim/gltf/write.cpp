@@ -1,6 +1,7 @@
 // Serialising a Document: drop what edits orphaned, pack bufferViews into one buffer, lay out images.
 #include <algorithm>
 #include <cstring>
+#include <memory>
 
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/references.h"
@@ -8,6 +9,9 @@
 
 namespace anim {
 namespace {
+
+// What the padding between and after buffer pieces is made of (at most 3 bytes at a time).
+constexpr std::uint8_t kZeros[4] = {};
 
 // Removes the objects of `collection` flagged in `drop` and renumbers the references to the rest.
 void drop_and_renumber(Json& json, const char* collection, const std::vector<bool>& drop,
@@ -71,16 +75,24 @@ struct BufferLayout {
     size = offset + bytes.size();
     return offset;
   }
-  // Copies the pieces into dest (size bytes, zero-filled padding).
-  void copy_to(std::uint8_t* dest) const {
+  // The buffer as spans, `size` bytes in all: each piece, after the zero padding that aligns it.
+  void append_spans(std::vector<std::span<const std::uint8_t>>& out) const {
     std::size_t at = 0;
     for (const Piece& p : pieces) {
-      std::memset(dest + at, 0, p.offset - at);
-      if (!p.bytes.empty()) std::memcpy(dest + p.offset, p.bytes.data(), p.bytes.size());
+      if (p.offset > at) out.emplace_back(kZeros, p.offset - at);
+      if (!p.bytes.empty()) out.push_back(p.bytes);
       at = p.offset + p.bytes.size();
     }
   }
 };
+
+// The file's bytes joined into `bytes` (OutputBytes::kJoined), in one allocation of its size.
+void join(OutputFile& file) {
+  file.bytes.reserve(file.size());
+  for (const auto& piece : file.tail) file.bytes.insert(file.bytes.end(), piece.begin(), piece.end());
+  file.tail.clear();
+  file.storage.reset();
+}
 
 // Lays out every bufferView in the output buffer and points the bufferViews at it. The spans stay
 // valid while doc.buffers is not modified.
@@ -218,13 +230,15 @@ void unpack_buffer_view_images(Document& doc, const std::string& bin_name) {
   }
 }
 
-// The GLB bytes, written once into one allocation: header, JSON chunk, BIN chunk.
-Bytes glb_container(const std::string& json_text, const BufferLayout& bin) {
+// A GLB: its header, the JSON chunk and the BIN chunk's header as bytes, then the buffer's spans
+// and the BIN chunk's padding as the tail.
+OutputFile glb_file(const std::string& json_text, const BufferLayout& bin) {
   const std::size_t json_size = (json_text.size() + 3) & ~std::size_t{3};
   const std::size_t bin_size = (bin.size + 3) & ~std::size_t{3};
   const std::size_t total = 12 + 8 + json_size + (bin.size == 0 ? 0 : 8 + bin_size);
-  Bytes out(total);
-  std::uint8_t* p = out.data();
+  OutputFile file;
+  file.bytes.resize(12 + 8 + json_size + (bin.size == 0 ? 0 : 8));
+  std::uint8_t* p = file.bytes.data();
   auto put_u32 = [&p](std::uint32_t v) {
     std::memcpy(p, &v, 4);  // GLB is little-endian, as is every machine this builds for
     p += 4;
@@ -240,10 +254,10 @@ Bytes glb_container(const std::string& json_text, const BufferLayout& bin) {
   if (bin.size != 0) {
     put_u32(static_cast<std::uint32_t>(bin_size));
     put_u32(0x004E4942);
-    bin.copy_to(p);
-    std::memset(p + bin.size, 0, bin_size - bin.size);
+    bin.append_spans(file.tail);
+    if (bin_size > bin.size) file.tail.emplace_back(kZeros, bin_size - bin.size);
   }
-  return out;
+  return file;
 }
 
 }  // namespace
@@ -288,10 +302,12 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
       buffer = std::move((*it)[0]);
     buffer.erase("uri");
     buffer.erase("byteLength");
-    Bytes packed;  // the buffer as one array, for the text formats
-    if (options.format != FileFormat::kGlb && layout.size != 0) {
-      packed.resize(layout.size);
-      layout.copy_to(packed.data());
+    Bytes packed;  // the buffer as one array, for a data URI
+    if (options.format == FileFormat::kEmbedded && layout.size != 0) {
+      OutputFile joined;
+      layout.append_spans(joined.tail);
+      join(joined);
+      packed = std::move(joined.bytes);
     }
     if (layout.size == 0) {
       doc.json.erase("buffers");
@@ -302,18 +318,33 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
       doc.json["buffers"] = Json::array({std::move(buffer)});
     }
 
+    // The buffers and images the layout's spans point into; moving the vectors moves no bytes.
+    auto storage = std::make_shared<std::vector<Bytes>>(std::move(doc.buffers));
+    for (Bytes& image : doc.image_bytes) storage->push_back(std::move(image));
     if (options.format == FileFormat::kGlb) {
-      files[0].bytes = glb_container(doc.json.dump(), layout);
+      files[0] = glb_file(doc.json.dump(), layout);
+      files[0].storage = storage;
     } else {
       const std::string text = doc.json.dump(2) + "\n";
       files[0].bytes.assign(text.begin(), text.end());
-      if (options.format == FileFormat::kGltf && !packed.empty())
-        files.insert(files.begin() + 1, OutputFile{options.bin_name, std::move(packed)});
+      if (options.format == FileFormat::kGltf && layout.size != 0) {
+        OutputFile bin{options.bin_name, {}, {}, storage};
+        layout.append_spans(bin.tail);
+        files.insert(files.begin() + 1, std::move(bin));
+      }
     }
+    if (options.bytes == OutputBytes::kJoined)
+      for (OutputFile& file : files) join(file);
   } catch (const Json::exception& e) {
     return make_error(ErrorCode::kInternal, std::string("writing glTF JSON failed: ") + e.what());
   }
   return files;
+}
+
+std::size_t OutputFile::size() const {
+  std::size_t n = bytes.size();
+  for (const auto& piece : tail) n += piece.size();
+  return n;
 }
 
 }  // namespace anim

@@ -4,6 +4,7 @@
 #include "libanim/ops/bake_skin.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <thread>
@@ -451,7 +452,7 @@ Result<VertexAttributes> skin_primitive(const Document& doc, const SkinnedPrimit
   return out;
 }
 
-using Results = std::vector<std::vector<std::vector<VertexAttributes>>>;  // [frame][bake][primitive]
+using FramePose = std::vector<std::vector<VertexAttributes>>;  // [bake][primitive]: the vertices at one instant
 
 // Frames skinned between two progress reports: every thread gets work in each chunk, and a bake
 // reports at most about kProgressReports times.
@@ -461,48 +462,6 @@ std::size_t frames_per_chunk(std::size_t frames, int threads) {
   const std::size_t workers =
       threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
   return std::max(workers, (frames + kProgressReports - 1) / kProgressReports);
-}
-
-// Poses and skins every node at every instant. Frames run in parallel, a chunk of them at a time
-// so that progress is reported from this thread between chunks; one instant splits vertices.
-Result<Results> skin_all(const Document& doc, const NodeTree& tree, const BakeTimes& t,
-                         const std::vector<NodeBake>& bakes, const BakeInputs& in, const BakeSkinOptions& options) {
-  const std::size_t frames = t.times.size();
-  const Clip* clip = t.clip ? &*t.clip : nullptr;
-  Results results(frames);
-  std::vector<Error> errors(frames);
-  std::vector<char> failed(frames, 0);
-  const int frame_threads = frames > 1 ? options.threads : 1;
-  const int vertex_threads = frames > 1 ? 1 : options.threads;
-  auto skin_frame = [&](std::size_t f) {
-    const ScenePose posed = pose_scene(tree, clip, t.times[f]);
-    results[f].resize(bakes.size());
-    for (std::size_t b = 0; b < bakes.size() && !failed[f]; ++b) {
-      const auto& prims = in.primitives(bakes[b]);
-      const bool skinned = bakes[b].skin >= 0;
-      for (std::size_t p = 0; p < prims.size(); ++p) {
-        auto s = skin_primitive(doc, prims[p], skinned ? &bakes[b].influences[p] : nullptr,
-                                skinned ? &in.skins.at(bakes[b].skin) : nullptr, posed, bakes[b], options.method,
-                                vertex_threads);
-        if (!s) {
-          errors[f] = s.error();
-          failed[f] = 1;
-          break;
-        }
-        results[f][b].push_back(std::move(*s));
-      }
-    }
-  };
-  const bool report = options.mode == BakeMode::kFrames && options.progress;
-  const std::size_t chunk = frames_per_chunk(frames, options.threads);
-  for (std::size_t begin = 0; begin < frames; begin += chunk) {
-    const std::size_t end = std::min(frames, begin + chunk);
-    parallel_for(end - begin, frame_threads, [&](std::size_t i) { skin_frame(begin + i); });
-    for (std::size_t f = begin; f < end; ++f)
-      if (failed[f]) return errors[f];
-    if (report) options.progress(end, frames);
-  }
-  return results;
 }
 
 // What the --frames morph targets hold.
@@ -521,22 +480,172 @@ bool same_target_content(const VertexAttributes& a, const VertexAttributes& b, T
   return true;
 }
 
-// Per bake, the frames that become its morph targets (kFrames; none for kInstant): every frame whose
-// pose differs from the base, frame 0, in some primitive. The base itself, and any frame equal to
-// it, would be an all-zero target; such a frame's key in the weights channel is all zeros instead,
-// which gives the same vertices. Targets are per mesh (its weights), so the test spans primitives.
-std::vector<std::vector<std::size_t>> choose_target_frames(const Results& results, std::size_t bake_count,
-                                                           const BakeSkinOptions& options) {
-  std::vector<std::vector<std::size_t>> frames(bake_count);
-  if (options.mode != BakeMode::kFrames) return frames;
-  for (std::size_t b = 0; b < bake_count; ++b)
-    for (std::size_t f = 1; f < results.size(); ++f)
-      for (std::size_t p = 0; p < results[f][b].size(); ++p)
-        if (!same_target_content(results[f][b][p], results[0][b][p], target_attributes(options))) {
-          frames[b].push_back(f);
-          break;
-        }
-  return frames;
+// One attribute of a primitive's morph target at one frame: `now - base` over the xyz of each vertex
+// (the values write_morph_target would write), then, once stored, where its bytes are in the frames
+// buffer; POSITION also keeps its per-component bounds (glTF requires them on that accessor).
+struct TargetDelta {
+  bool present = false;
+  std::vector<float> values;  // emptied once stored
+  std::size_t offset = 0, length = 0;
+  std::vector<float> min, max;
+};
+// POSITION, NORMAL, TANGENT (xyz), in the order write_morph_target names them.
+using StoredTarget = std::array<TargetDelta, 3>;
+constexpr const char* kTargetSemantics[] = {"POSITION", "NORMAL", "TANGENT"};
+
+TargetDelta xyz_delta(const std::vector<float>& to, const std::vector<float>& from, int stride,
+                      std::size_t vertex_count, bool with_bounds) {
+  TargetDelta d;
+  d.present = true;
+  d.values.resize(vertex_count * 3);
+  for (std::size_t v = 0; v < vertex_count; ++v)
+    for (int c = 0; c < 3; ++c) d.values[v * 3 + c] = to[v * stride + c] - from[v * stride + c];
+  if (with_bounds && !d.values.empty()) {
+    d.min.assign(d.values.begin(), d.values.begin() + 3);
+    d.max = d.min;
+    for (std::size_t i = 0; i < d.values.size(); ++i) {
+      d.min[i % 3] = std::min(d.min[i % 3], d.values[i]);
+      d.max[i % 3] = std::max(d.max[i % 3], d.values[i]);
+    }
+  }
+  return d;
+}
+
+// Bake b's morph target at one frame, per primitive; empty when the frame equals the base in every
+// primitive (targets are per mesh, its weights, so the test spans primitives): the base itself, and
+// any frame equal to it, would be an all-zero target, and a key of all-zero weights gives the same
+// vertices.
+std::vector<StoredTarget> frame_target(const std::vector<VertexAttributes>& now,
+                                       const std::vector<VertexAttributes>& base,
+                                       const std::vector<SkinnedPrimitive>& prims, TargetAttributes what) {
+  bool moved = false;
+  for (std::size_t p = 0; p < now.size() && !moved; ++p) moved = !same_target_content(now[p], base[p], what);
+  std::vector<StoredTarget> target;
+  if (!moved) return target;
+  target.resize(now.size());
+  for (std::size_t p = 0; p < now.size(); ++p) {
+    const std::size_t n = prims[p].vertex_count;
+    target[p][0] = xyz_delta(now[p].positions, base[p].positions, 3, n, true);
+    if (what == TargetAttributes::kPositions) continue;
+    if (!now[p].normals.empty()) target[p][1] = xyz_delta(now[p].normals, base[p].normals, 3, n, false);
+    if (!now[p].tangents.empty()) target[p][2] = xyz_delta(now[p].tangents, base[p].tangents, 4, n, false);
+  }
+  return target;
+}
+
+// What skinning every frame leaves: the base pose (frame 0, the baked meshes) and, per bake, the
+// frames that became morph targets with their deltas, whose bytes are already in the frames buffer:
+// each frame's targets are stored as soon as it is skinned, so no frame is held as vertices after
+// its chunk, and the buffer is the only copy of the targets until the writer streams it out.
+struct BakedFrames {
+  FramePose base;
+  std::vector<std::vector<std::size_t>> target_frames;          // [bake]
+  std::vector<std::vector<std::vector<StoredTarget>>> targets;  // [bake][target][primitive]
+  int buffer = -1;  // the frames buffer in doc.buffers (-1: no frame became a target)
+};
+
+// The most bytes the frames buffer may take (every frame but the base a target), reserved at once so
+// that the buffer never moves or doubles while it grows; check_work has bounded it by
+// `max_size_bytes`. Pages reserved and never written cost no memory.
+std::size_t frames_buffer_capacity(const FramePose& base, std::size_t frames, TargetAttributes what) {
+  std::size_t per_frame = 0;
+  for (const auto& bake : base)
+    for (const VertexAttributes& a : bake) {
+      const bool shading = what == TargetAttributes::kAll;
+      per_frame += a.positions.size() * 4 * (1 + (shading && !a.normals.empty()) + (shading && !a.tangents.empty()));
+    }
+  return frames > 1 ? per_frame * (frames - 1) : 0;
+}
+
+// Appends frame f's targets (of every bake that moved) to the frames buffer, created on first use.
+void store_frame(Document& doc, std::size_t f, std::vector<std::vector<StoredTarget>>&& per_bake, std::size_t capacity,
+                 BakedFrames& out) {
+  for (std::size_t b = 0; b < per_bake.size(); ++b) {
+    if (per_bake[b].empty()) continue;
+    if (out.buffer < 0) {
+      Json& buffers = doc.json["buffers"];
+      if (!buffers.is_array()) buffers = Json::array();
+      buffers.push_back(Json{{"byteLength", 0}});
+      doc.buffers.emplace_back().reserve(capacity);
+      out.buffer = static_cast<int>(doc.buffers.size() - 1);
+    }
+    Bytes& buffer = doc.buffers[out.buffer];
+    for (StoredTarget& target : per_bake[b])
+      for (TargetDelta& d : target) {
+        if (!d.present) continue;
+        const auto* bytes = reinterpret_cast<const std::uint8_t*>(d.values.data());
+        d.offset = buffer.size();
+        d.length = d.values.size() * sizeof(float);
+        buffer.insert(buffer.end(), bytes, bytes + d.length);
+        std::vector<float>().swap(d.values);
+      }
+    doc.json["buffers"][out.buffer]["byteLength"] = buffer.size();
+    out.target_frames[b].push_back(f);
+    out.targets[b].push_back(std::move(per_bake[b]));
+  }
+}
+
+// Poses and skins every node at every instant: frame 0 first (its vertices split over the threads),
+// then the other frames in parallel, a chunk of them at a time, each turned into its morph targets
+// by its worker and stored in frame order from this thread, which also reports progress between
+// chunks.
+Result<BakedFrames> skin_all(Document& doc, const NodeTree& tree, const BakeTimes& t,
+                             const std::vector<NodeBake>& bakes, const BakeInputs& in, const BakeSkinOptions& options) {
+  const std::size_t frames = t.times.size();
+  const Clip* clip = t.clip ? &*t.clip : nullptr;
+  const Document& source = doc;
+  auto skin_frame = [&](std::size_t f, int vertex_threads) -> Result<FramePose> {
+    const ScenePose posed = pose_scene(tree, clip, t.times[f]);
+    FramePose pose(bakes.size());
+    for (std::size_t b = 0; b < bakes.size(); ++b) {
+      const auto& prims = in.primitives(bakes[b]);
+      const bool skinned = bakes[b].skin >= 0;
+      for (std::size_t p = 0; p < prims.size(); ++p) {
+        ANIM_TRY_ASSIGN(VertexAttributes s,
+                        skin_primitive(source, prims[p], skinned ? &bakes[b].influences[p] : nullptr,
+                                       skinned ? &in.skins.at(bakes[b].skin) : nullptr, posed, bakes[b], options.method,
+                                       vertex_threads));
+        pose[b].push_back(std::move(s));
+      }
+    }
+    return pose;
+  };
+  BakedFrames out;
+  out.target_frames.resize(bakes.size());
+  out.targets.resize(bakes.size());
+  ANIM_TRY_ASSIGN(out.base, skin_frame(0, options.threads));
+  const bool report = options.mode == BakeMode::kFrames && options.progress;
+  if (frames <= 1) {
+    if (report) options.progress(frames, frames);
+    return out;
+  }
+  const TargetAttributes what = target_attributes(options);
+  const std::size_t capacity = frames_buffer_capacity(out.base, frames, what);
+  const std::size_t chunk = frames_per_chunk(frames, options.threads);
+  std::vector<std::vector<std::vector<StoredTarget>>> chunk_targets(chunk);  // [frame in chunk][bake]
+  std::vector<Error> errors(chunk);
+  std::vector<char> failed(chunk, 0);
+  for (std::size_t begin = 1; begin < frames; begin += chunk) {
+    const std::size_t end = std::min(frames, begin + chunk);
+    parallel_for(end - begin, options.threads, [&](std::size_t i) {
+      auto pose = skin_frame(begin + i, 1);
+      failed[i] = !pose;
+      if (!pose) {
+        errors[i] = pose.error();
+        return;
+      }
+      chunk_targets[i].resize(bakes.size());
+      for (std::size_t b = 0; b < bakes.size(); ++b)
+        chunk_targets[i][b] = frame_target((*pose)[b], out.base[b], in.primitives(bakes[b]), what);
+    });
+    for (std::size_t i = 0; i < end - begin; ++i) {
+      if (failed[i]) return errors[i];
+      store_frame(doc, begin + i, std::move(chunk_targets[i]), capacity, out);
+      chunk_targets[i].clear();
+    }
+    if (report) options.progress(end, frames);
+  }
+  return out;
 }
 
 // A morph target's name: the frame's index in the bake and its time, "frame_0012_0.400s".
@@ -572,15 +681,38 @@ void set_target_names(Json& mesh, const std::vector<std::size_t>& frames, const 
   mesh["extras"]["targetNames"] = std::move(names);
 }
 
-// The baked mesh JSON of bake `b`: frame 0 as the primitives, each of `frames` as a morph target
-// (kFrames).
+// The accessor of a stored target attribute, with a bufferView over its bytes in the frames buffer:
+// the JSON add_float_accessor would have written for the same values.
+int add_stored_accessor(Document& doc, int buffer, const TargetDelta& d) {
+  Json& views = doc.json["bufferViews"];
+  if (!views.is_array()) views = Json::array();
+  views.push_back(Json{{"buffer", buffer}, {"byteOffset", d.offset}, {"byteLength", d.length}});
+  Json acc = Json::object();
+  acc["bufferView"] = views.size() - 1;
+  acc["componentType"] = kComponentFloat;
+  acc["count"] = d.length / (3 * sizeof(float));
+  acc["type"] = "VEC3";
+  if (!d.min.empty()) {
+    acc["max"] = d.max;
+    acc["min"] = d.min;
+  }
+  Json& accessors = doc.json["accessors"];
+  if (!accessors.is_array()) accessors = Json::array();
+  accessors.push_back(std::move(acc));
+  return static_cast<int>(accessors.size() - 1);
+}
+
+// The baked mesh JSON of bake `b`: frame 0 as the primitives, each of its target frames as a morph
+// target (kFrames). Accessors and bufferViews are appended primitive by primitive, base then
+// targets in frame order, whatever order the frames were skinned in.
 Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, const NodeBake& bake,
-                        const std::vector<SkinnedPrimitive>& prims, const Results& results,
-                        const std::vector<std::size_t>& frames, const BakeSkinOptions& options) {
+                        const std::vector<SkinnedPrimitive>& prims, const BakedFrames& baked,
+                        const BakeSkinOptions& options) {
   Json mesh = original;
+  const auto& targets = baked.targets[b];
   for (std::size_t p = 0; p < prims.size(); ++p) {
     const Json& prim_json = original["primitives"][p];
-    const VertexAttributes& first = results[0][b][p];
+    const VertexAttributes& first = baked.base[b][p];
     if (options.draco) {
       const std::string where = primitive_pointer(bake.mesh, p);
       if (prim_json.value("mode", 4) != 4)
@@ -590,33 +722,35 @@ Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, cons
       continue;
     }
     Json prim = write_plain_primitive(doc, prim_json, prims[p], first);
-    if (!frames.empty()) {
+    if (!targets.empty()) {
       // Frame k's target moves the frame-0 mesh to frame k.
-      Json targets = Json::array();
-      for (const std::size_t f : frames)
-        targets.push_back(
-            write_morph_target(doc, results[f][b][p], first, prims[p].vertex_count, target_attributes(options)));
-      prim["targets"] = std::move(targets);
+      Json json_targets = Json::array();
+      for (const std::vector<StoredTarget>& frame : targets) {
+        Json target = Json::object();
+        for (std::size_t a = 0; a < frame[p].size(); ++a)
+          if (frame[p][a].present) target[kTargetSemantics[a]] = add_stored_accessor(doc, baked.buffer, frame[p][a]);
+        json_targets.push_back(std::move(target));
+      }
+      prim["targets"] = std::move(json_targets);
     }
     mesh["primitives"][p] = std::move(prim);
   }
   mesh.erase("weights");
-  if (!frames.empty()) mesh["weights"] = std::vector<float>(frames.size(), 0.0f);
+  if (!targets.empty()) mesh["weights"] = std::vector<float>(targets.size(), 0.0f);
   return mesh;
 }
 
 // Writes every baked mesh (in place or appended) and points its node at it, without the skin.
 Result<void> write_bakes(Document& doc, const std::vector<NodeBake>& bakes, const BakeInputs& in,
-                         const Results& results, const std::vector<std::vector<std::size_t>>& target_frames,
-                         const BakeTimes& t, const BakeSkinOptions& options, BakeSkinReport& report) {
+                         const BakedFrames& baked, const BakeTimes& t, const BakeSkinOptions& options,
+                         BakeSkinReport& report) {
   // The original meshes' JSON is read before any is replaced.
   const Json original_meshes = doc.json["meshes"];
   for (std::size_t b = 0; b < bakes.size(); ++b) {
     const NodeBake& bake = bakes[b];
     const auto& prims = in.primitives(bake);
-    ANIM_TRY_ASSIGN(Json mesh,
-                    baked_mesh(doc, original_meshes[bake.mesh], b, bake, prims, results, target_frames[b], options));
-    set_target_names(mesh, target_frames[b], t, bake.mesh, report);
+    ANIM_TRY_ASSIGN(Json mesh, baked_mesh(doc, original_meshes[bake.mesh], b, bake, prims, baked, options));
+    set_target_names(mesh, baked.target_frames[b], t, bake.mesh, report);
     std::size_t vertices = 0;
     for (const SkinnedPrimitive& p : prims) vertices += p.vertex_count;
     Json& node = doc.json["nodes"][bake.node];
@@ -630,7 +764,7 @@ Result<void> write_bakes(Document& doc, const std::vector<NodeBake>& bakes, cons
     }
     node.erase("skin");
     node["mesh"] = index;
-    report.baked.push_back({bake.node, bake.mesh, index, vertices, target_frames[b].size()});
+    report.baked.push_back({bake.node, bake.mesh, index, vertices, baked.target_frames[b].size()});
   }
   return {};
 }
@@ -701,13 +835,12 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
   ANIM_TRY_ASSIGN(const BakeTimes times, bake_times(doc, options, report));
   ANIM_TRY_ASSIGN(const BakeInputs inputs, read_inputs(doc, bakes, report));
   ANIM_TRY(check_work(bakes, inputs, times, options));
-  ANIM_TRY_ASSIGN(const Results results, skin_all(doc, tree, times, bakes, inputs, options));
-  const std::vector<std::vector<std::size_t>> target_frames = choose_target_frames(results, bakes.size(), options);
-  ANIM_TRY(write_bakes(doc, bakes, inputs, results, target_frames, times, options, report));
+  ANIM_TRY_ASSIGN(const BakedFrames baked, skin_all(doc, tree, times, bakes, inputs, options));
+  ANIM_TRY(write_bakes(doc, bakes, inputs, baked, times, options, report));
   std::vector<char> baked_node(count_of(doc.json, "nodes"), 0);
   for (const NodeBake& b : bakes) baked_node[b.node] = 1;
   remove_weight_channels(doc.json, baked_node);
-  if (options.mode == BakeMode::kFrames) add_weights_channels(doc, bakes, target_frames, times, options);
+  if (options.mode == BakeMode::kFrames) add_weights_channels(doc, bakes, baked.target_frames, times, options);
   prune_after_bake(doc.json, selection, options);
   return report;
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "libanim/gltf/accessor.h"
+#include "libanim/ops/bake_skin.h"
 #include "support/assets.h"
 #include "support/morph_mesh.h"
 #include "support/run.h"
@@ -169,6 +170,42 @@ TEST(BakeSkinCli, ChainsInAPipeAndIsDeterministicAcrossThreadCounts) {
   ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames -o c.glb", dir.path()).exit_code, 0);
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "b.glb"));
   EXPECT_EQ(read_file_text(dir / "a.glb"), read_file_text(dir / "c.glb"));
+}
+
+// The tools write a file piece by piece, straight from the document's buffers (OutputBytes::kPieces);
+// what lands in a file, on stdout and in a .gltf's .bin is the op's result written joined.
+TEST(BakeSkinCli, FramesWrittenInPiecesAreTheOpsResultWrittenJoined) {
+  TempDir dir;
+  const std::string in = kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb";
+  BakeSkinOptions options;
+  options.animation = "0";
+  options.mode = BakeMode::kFrames;
+  auto joined_files = [&](FileFormat format, const std::string& bin_name) {
+    Document doc = load_asset(in);
+    EXPECT_TRUE(bake_skin(doc, options).has_value());
+    WriteOptions write;
+    write.format = format;
+    write.bin_name = bin_name;
+    auto files = write_document(std::move(doc), write);
+    EXPECT_TRUE(files.has_value());
+    std::vector<std::pair<std::string, std::string>> texts;  // relative path, bytes
+    for (const OutputFile& f : *files) texts.emplace_back(f.relative_path, std::string(f.bytes.begin(), f.bytes.end()));
+    return texts;
+  };
+  const auto glb = joined_files(FileFormat::kGlb, "out.bin");
+  ASSERT_EQ(glb.size(), 1u);
+  ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames -o a.glb", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "a.glb"), glb[0].second);
+  const RunResult piped = run("bake-skin " + in + " --anim 0 --frames | cat", dir.path());
+  EXPECT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.out, glb[0].second);
+  // A .gltf: its .bin (and the texture, unpacked) are side files.
+  const auto gltf = joined_files(FileFormat::kGltf, "b.bin");
+  ASSERT_GE(gltf.size(), 2u);
+  EXPECT_EQ(gltf[1].first, "b.bin");
+  ASSERT_EQ(run("bake-skin " + in + " --anim 0 --frames -o b.gltf", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "b.gltf"), gltf[0].second);
+  for (std::size_t i = 1; i < gltf.size(); ++i) EXPECT_EQ(read_file_text(dir / gltf[i].first), gltf[i].second);
 }
 
 void write_embedded(Document doc, const fs::path& path) {

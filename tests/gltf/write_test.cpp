@@ -2,6 +2,7 @@
 // and renumbering.
 #include "libanim/gltf/document.h"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -591,6 +592,49 @@ TEST(WriteDocument, GlbFormatMovesImagesIntoBufferViewsWithMimeTypes) {
     EXPECT_EQ(Bytes(bytes.begin(), bytes.end()), expected[k]) << "image view " << 3 + k;
   }
   for (const Bytes& image : out.image_bytes) EXPECT_TRUE(image.empty());
+}
+
+// OutputBytes::kPieces (how the tools write): every file's bytes then its tail join to the kJoined
+// bytes, and the buffer data is not copied: a tail span is either bytes of the document's buffers and
+// images (kept alive by `storage`) or at most 3 bytes of zero padding.
+TEST(WriteDocument, PiecesJoinToTheJoinedBytesWithoutCopyingTheBuffers) {
+  const GltfBuilder b = document_with_images();
+  ANIM_ASSERT_PARSES(doc, b.glb(), image_files());
+  for (const FileFormat format : {FileFormat::kGlb, FileFormat::kGltf, FileFormat::kEmbedded}) {
+    SCOPED_TRACE(static_cast<int>(format));
+    const auto joined = write_ok(doc, format);
+    WriteOptions options;
+    options.format = format;
+    options.bytes = OutputBytes::kPieces;
+    auto pieces = write_document(Document(doc), options);
+    ASSERT_TRUE(pieces) << pieces.error().message;
+    ASSERT_EQ(pieces->size(), joined.size());
+    for (std::size_t i = 0; i < joined.size(); ++i) {
+      const OutputFile& file = (*pieces)[i];
+      EXPECT_EQ(file.relative_path, joined[i].relative_path);
+      EXPECT_TRUE(joined[i].tail.empty());
+      Bytes all = file.bytes;
+      for (const auto& piece : file.tail) {
+        all.insert(all.end(), piece.begin(), piece.end());
+        bool in_storage = false;
+        for (const Bytes& kept : *file.storage)
+          in_storage = in_storage || (!kept.empty() && piece.data() >= kept.data() &&
+                                      piece.data() + piece.size() <= kept.data() + kept.size());
+        const bool padding =
+            piece.size() <= 3 && std::all_of(piece.begin(), piece.end(), [](auto c) { return c == 0; });
+        EXPECT_TRUE(in_storage || padding) << "a piece of " << piece.size() << " bytes of file " << i;
+      }
+      EXPECT_EQ(all, joined[i].bytes) << "file " << i;
+      EXPECT_EQ(file.size(), joined[i].bytes.size());
+    }
+    // The buffer's data (a GLB's BIN chunk, a .gltf's .bin) stays in the document's buffers.
+    const bool has_bin = format != FileFormat::kEmbedded;
+    const OutputFile& bin_file = (*pieces)[format == FileFormat::kGltf ? 1 : 0];
+    EXPECT_EQ(!bin_file.tail.empty(), has_bin);
+    if (format == FileFormat::kGltf) {
+      EXPECT_TRUE(bin_file.bytes.empty());
+    }
+  }
 }
 
 }  // namespace

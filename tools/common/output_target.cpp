@@ -1,6 +1,7 @@
 // Output targets: what -o (and --report) names decides how it is written; see output_target.h.
 #include "tools/common/output_target.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include "libanim/gltf/uri.h"
@@ -70,7 +72,7 @@ Result<std::string> follow_links(const std::string& path) {
 
 // A device, FIFO or descriptor path: opened for writing as it is (no O_CREAT, no temp file, nothing
 // renamed over it), so /dev/null stays a device and a FIFO's reader gets the bytes.
-Result<void> write_stream(const std::string& path, const Bytes& bytes) {
+Result<void> write_stream(const std::string& path, ByteSpans bytes) {
   // /dev/stdout while stdout is redirected: write the descriptor itself, so that the shell's
   // redirection (its offset, >> appending) holds.
   struct stat st {
@@ -88,7 +90,7 @@ Result<void> write_stream(const std::string& path, const Bytes& bytes) {
   }
   if (fd < 0) fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) return cannot_write(path, errno);
-  const bool ok = write_fully(fd, bytes.data(), bytes.size());
+  const bool ok = write_fully(fd, bytes);
   const int saved = errno;
   if (own && ::close(fd) != 0 && ok) return cannot_write(path, errno);
   if (!ok) return cannot_write(path, saved);
@@ -102,7 +104,7 @@ class PendingRenames {
     for (const auto& [temp, target] : pending_) ::unlink(temp.c_str());
   }
   // Writes `bytes` to a temp file beside `target.path`, with the mode (and owner) the target keeps.
-  Result<void> write(const OutputTarget& target, const Bytes& bytes, const std::string& shown) {
+  Result<void> write(const OutputTarget& target, ByteSpans bytes, const std::string& shown) {
     const fs::path final_path(target.path);
     std::string name = ".";  // built in steps: GCC 12 warns (-Wrestrict) on "." + string here
     name += final_path.filename().string();
@@ -111,7 +113,7 @@ class PendingRenames {
     const int fd = ::mkstemp(temp.data());
     if (fd < 0) return cannot_write(shown, errno);
     pending_.emplace_back(temp, target.path);
-    const bool ok = write_fully(fd, bytes.data(), bytes.size());
+    const bool ok = write_fully(fd, bytes);
     const int saved = errno;
     ::fchmod(fd, target.mode);
     if (target.kind == TargetKind::kRegular && (target.uid != ::geteuid() || target.gid != ::getegid())) {
@@ -140,24 +142,38 @@ class PendingRenames {
   std::vector<std::pair<std::string, std::string>> pending_;
 };
 
-// True when the regular file `path` already holds exactly `bytes` (an image written beside its own input).
-bool holds_bytes(const std::string& path, const Bytes& bytes) {
+// True when the regular file `path` already holds exactly `bytes` (an image written beside its own
+// input), compared piece by piece.
+bool holds_bytes(const std::string& path, ByteSpans bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) return false;
+  std::size_t size = 0;
+  for (const auto& piece : bytes) size += piece.size();
   struct stat st {};
-  bool same = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) == bytes.size();
-  Bytes existing(same ? bytes.size() : 0);
-  std::size_t used = 0;
-  while (same && used < existing.size()) {
-    const ssize_t n = ::read(fd, existing.data() + used, existing.size() - used);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      same = false;
-    else
-      used += static_cast<std::size_t>(n);
+  bool same = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) == size;
+  for (std::size_t i = 0; same && i < bytes.size(); ++i) {
+    Bytes existing(bytes[i].size());
+    std::size_t used = 0;
+    while (same && used < existing.size()) {
+      const ssize_t n = ::read(fd, existing.data() + used, existing.size() - used);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0)
+        same = false;
+      else
+        used += static_cast<std::size_t>(n);
+    }
+    same = same && std::equal(existing.begin(), existing.end(), bytes[i].begin());
   }
   ::close(fd);
-  return same && existing == bytes;
+  return same;
+}
+
+// A side file's pieces: its bytes, then its other pieces.
+std::vector<std::span<const std::uint8_t>> side_pieces(const SideFile& side) {
+  std::vector<std::span<const std::uint8_t>> pieces;
+  if (side.bytes) pieces.emplace_back(*side.bytes);
+  pieces.insert(pieces.end(), side.pieces.begin(), side.pieces.end());
+  return pieces;
 }
 
 // Creates the side file's subfolders inside `root` (canonical) one at a time, refusing a symlink or
@@ -204,6 +220,39 @@ bool write_fully(int fd, const std::uint8_t* data, std::size_t size) {
   return true;
 }
 
+bool write_fully(int fd, ByteSpans pieces) {
+  std::size_t next = 0, done = 0;  // the first piece not fully written, and how much of it is
+  std::vector<iovec> iov;
+  while (next < pieces.size()) {
+    iov.clear();
+    for (std::size_t i = next; i < pieces.size() && iov.size() < IOV_MAX; ++i) {
+      const std::size_t skip = i == next ? done : 0;
+      if (pieces[i].size() == skip) continue;
+      iov.push_back({const_cast<std::uint8_t*>(pieces[i].data() + skip), pieces[i].size() - skip});
+    }
+    if (iov.empty()) return true;
+    const ssize_t n = ::writev(fd, iov.data(), static_cast<int>(iov.size()));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    std::size_t left = static_cast<std::size_t>(n);
+    while (next < pieces.size() && left >= pieces[next].size() - done) {
+      left -= pieces[next].size() - done;
+      ++next;
+      done = 0;
+    }
+    done += left;
+  }
+  return true;
+}
+
+std::vector<std::span<const std::uint8_t>> pieces_of(const OutputFile& file) {
+  std::vector<std::span<const std::uint8_t>> pieces{std::span<const std::uint8_t>(file.bytes)};
+  pieces.insert(pieces.end(), file.tail.begin(), file.tail.end());
+  return pieces;
+}
+
 Result<OutputTarget> resolve_output_target(const std::string& path) {
   OutputTarget target;
   struct stat st {};
@@ -247,6 +296,11 @@ Result<OutputTarget> resolve_output_target(const std::string& path) {
 }
 
 Result<void> write_output_file(const std::string& path, const Bytes& bytes) {
+  const std::span<const std::uint8_t> one[] = {bytes};
+  return write_output_file(path, one);
+}
+
+Result<void> write_output_file(const std::string& path, ByteSpans bytes) {
   auto target = resolve_output_target(path);
   if (!target) return target.error();
   if (target->kind == TargetKind::kStream) return write_stream(path, bytes);
@@ -256,6 +310,12 @@ Result<void> write_output_file(const std::string& path, const Bytes& bytes) {
 }
 
 Result<void> write_output_with_side_files(const std::string& main_path, const Bytes& main_bytes,
+                                          const std::vector<SideFile>& side_files) {
+  const std::span<const std::uint8_t> one[] = {main_bytes};
+  return write_output_with_side_files(main_path, one, side_files);
+}
+
+Result<void> write_output_with_side_files(const std::string& main_path, ByteSpans main_bytes,
                                           const std::vector<SideFile>& side_files) {
   auto main_target = resolve_output_target(main_path);
   if (!main_target) return main_target.error();
@@ -290,8 +350,9 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
                          "' (named by an image uri) would replace the "
                          "output '" +
                          main_path + "' itself: choose another output name");
-    if (target->kind == TargetKind::kRegular && holds_bytes(target->path, *side.bytes)) continue;
-    ANIM_TRY(pending.write(*target, *side.bytes, shown));
+    const auto pieces = side_pieces(side);
+    if (target->kind == TargetKind::kRegular && holds_bytes(target->path, pieces)) continue;
+    ANIM_TRY(pending.write(*target, pieces, shown));
   }
   ANIM_TRY(pending.write(*main_target, main_bytes, main_path));
   return pending.commit();

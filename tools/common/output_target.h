@@ -4,6 +4,7 @@
 #pragma once
 
 #include <sys/types.h>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,16 @@ struct OutputTarget {
   gid_t gid = 0;
 };
 
+// An output's bytes as consecutive pieces, written one after the other (never joined in memory).
+using ByteSpans = std::span<const std::span<const std::uint8_t>>;
+
+// The pieces of a file write_document made: its bytes, then its tail.
+std::vector<std::span<const std::uint8_t>> pieces_of(const OutputFile& file);
+
 // Writes all of `bytes` to `fd`, retrying short writes and EINTR; false with errno set on failure.
 bool write_fully(int fd, const std::uint8_t* data, std::size_t size);
+// The same for every piece in order (writev, as many pieces per call as the system takes).
+bool write_fully(int fd, ByteSpans pieces);
 
 // What writing to `path` would do. kIo for a folder, a symlink loop, or an output folder that does
 // not exist (outputs never create folders).
@@ -36,11 +45,14 @@ Result<OutputTarget> resolve_output_target(const std::string& path);
 // Writes one output (a report, a GLB, a .gltf's main file): straight through for kStream, else to a
 // temp file beside the target renamed onto it.
 Result<void> write_output_file(const std::string& path, const Bytes& bytes);
+Result<void> write_output_file(const std::string& path, ByteSpans pieces);
 
-// A side file of a .gltf output: its path relative to the main file's folder, and its bytes.
+// A side file of a .gltf output: its path relative to the main file's folder, and its bytes: *bytes
+// (when not null), then `pieces`.
 struct SideFile {
   std::string relative_path;
   const Bytes* bytes = nullptr;
+  std::vector<std::span<const std::uint8_t>> pieces = {};
 };
 
 // Writes a .gltf (`main_path`, not a stream) and its side files as one atomic step: every file goes
@@ -48,6 +60,8 @@ struct SideFile {
 // resolve inside the main file's canonical folder (their subfolders are created there, and a symlink
 // leading out of it is refused); a side file whose bytes are already there is left alone.
 Result<void> write_output_with_side_files(const std::string& main_path, const Bytes& main_bytes,
+                                          const std::vector<SideFile>& side_files);
+Result<void> write_output_with_side_files(const std::string& main_path, ByteSpans main_pieces,
                                           const std::vector<SideFile>& side_files);
 
 }  // namespace anim::tools

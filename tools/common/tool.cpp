@@ -122,12 +122,17 @@ FileFormat output_format(const IoOptions& io, FileFormat chosen, const Document&
   return chosen;
 }
 
-Result<void> write_stdout(const Bytes& bytes) {
-  if (!write_fully(STDOUT_FILENO, bytes.data(), bytes.size())) {
+Result<void> write_stdout(ByteSpans pieces) {
+  if (!write_fully(STDOUT_FILENO, pieces)) {
     if (errno == EPIPE) return io_error("");  // the reader went away: end quietly
     return io_error(std::string("cannot write to stdout: ") + std::strerror(errno));
   }
   return {};
+}
+
+Result<void> write_stdout(const Bytes& bytes) {
+  const std::span<const std::uint8_t> one[] = {bytes};
+  return write_stdout(one);
 }
 
 // One line on stderr, escaped: names, pointers and parser messages come from untrusted bytes.
@@ -253,20 +258,21 @@ Result<void> Context::write_output(Document&& doc) const {
   WriteOptions options;
   options.format = output_format(io_, *format, doc);
   if (io_.output != "-") options.bin_name = fs::path(io_.output).stem().string() + ".bin";
+  options.bytes = OutputBytes::kPieces;  // written piece by piece: the buffers are never copied whole
   auto files = write_document(std::move(doc), options);
   if (!files) return files.error();
-  if (io_.output == "-") return write_stdout((*files)[0].bytes);
-  if (options.format != FileFormat::kGltf) return write_output_file(io_.output, (*files)[0].bytes);
+  if (io_.output == "-") return write_stdout(pieces_of((*files)[0]));
+  if (options.format != FileFormat::kGltf) return write_output_file(io_.output, pieces_of((*files)[0]));
   std::vector<SideFile> side_files;
-  const Bytes* main_bytes = nullptr;
+  const OutputFile* main_file = nullptr;
   for (const OutputFile& file : *files) {
     if (file.relative_path.empty())
-      main_bytes = &file.bytes;
+      main_file = &file;
     else
-      side_files.push_back({file.relative_path, &file.bytes});
+      side_files.push_back({file.relative_path, nullptr, pieces_of(file)});
   }
-  if (main_bytes == nullptr) return internal_error("the writer gave no main .gltf file");
-  return write_output_with_side_files(io_.output, *main_bytes, side_files);
+  if (main_file == nullptr) return internal_error("the writer gave no main .gltf file");
+  return write_output_with_side_files(io_.output, pieces_of(*main_file), side_files);
 }
 
 Result<void> Context::write_text(const std::string& text) const {
