@@ -25,13 +25,13 @@ double spectral_norm(const glm::dmat3& m) {
 }
 
 double transform_error(const glm::mat4& a, const glm::mat4& b, double distance) {
+  return transform_error(a, distance > 0 ? spectral_norm(glm::dmat3(a)) : 0.0, b, distance);
+}
+
+double transform_error(const glm::mat4& a, double a_stretch, const glm::mat4& b, double distance) {
   const glm::dvec3 d = glm::dvec3(b[3]) - glm::dvec3(a[3]);
   double error = glm::length(d);
-  if (distance > 0) {
-    const glm::dmat3 la(a), lb(b);
-    const double stretch = spectral_norm(la);
-    if (stretch > 0) error += distance * spectral_norm(lb - la) / stretch;
-  }
+  if (distance > 0 && a_stretch > 0) error += distance * spectral_norm(glm::dmat3(b) - glm::dmat3(a)) / a_stretch;
   return error;
 }
 

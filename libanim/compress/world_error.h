@@ -18,6 +18,9 @@ double spectral_norm(const glm::dmat3& m);
 // change of a unit direction, ||A_b - A_a|| / ||A_a|| for the linear parts A (so `distance` is in world
 // units whatever the node's scale).
 double transform_error(const glm::mat4& a, const glm::mat4& b, double distance);
+// The same with a's stretch, spectral_norm(glm::dmat3(a)), given (computed once where many transforms
+// are compared with one a); bit for bit the value above.
+double transform_error(const glm::mat4& a, double a_stretch, const glm::mat4& b, double distance);
 
 // Per node, what one unit of error in its own tracks costs in world space at most (first order),
 // over a set of sampled instants:

@@ -39,6 +39,12 @@ inline constexpr std::size_t kMaxBakeVertexWork = std::size_t{1} << 31;
 // and its middles).
 inline constexpr std::size_t kMaxCompressCheckWork = std::size_t{1} << 24;
 
+// Bytes anim-compress may keep of the original animation's side of its check (a world matrix, its
+// stretch and, with an angle tolerance, its rotation per moving node and checked instant), computed
+// once and read by every attempt of the bisection: 128 MiB, 1.7 M node checks (RecursiveSkeletons
+// baked at 120 fps needs about 68 MiB). Instants past it are recomputed on every attempt.
+inline constexpr std::size_t kMaxCompressCacheBytes = std::size_t{1} << 27;
+
 // Largest main input (the file or stdin a tool reads): 4 GiB, the most a GLB's 32-bit length can
 // declare; without it `tool /dev/zero` would read until memory runs out.
 inline constexpr std::size_t kMaxInputBytes = std::size_t{4} << 30;

@@ -25,6 +25,46 @@ ScenePose pose_scene(const NodeTree& tree, const Clip* clip, float t_s) {
   return p;
 }
 
+ScenePoser::ScenePoser(const NodeTree& tree, const Clip& clip)
+    : sampler_(clip), parents_(tree.parents), local_(tree.local_matrix) {
+  scene_.pose = rest_pose(tree);
+  scene_.world = world_matrices(tree);
+  const std::size_t n = tree.parents.size();
+  std::vector<char> animated(n, 0), moves(n, 0), done(n, 0);
+  for (const Channel& c : clip.channels)
+    if (c.node >= 0 &&
+        (c.path == TrackPath::kTranslation || c.path == TrackPath::kRotation || c.path == TrackPath::kScale) &&
+        !animated[c.node]) {
+      animated[c.node] = 1;
+      animated_.push_back(c.node);
+    }
+  // Parents before children, as world_matrices walks them (a chain longer than the node count would
+  // be a cycle, which read_node_tree refuses; the walk stays bounded all the same).
+  std::vector<int> chain;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = static_cast<int>(i); k >= 0 && !done[k] && chain.size() <= n; k = tree.parents[k]) chain.push_back(k);
+    while (!chain.empty()) {
+      const int k = chain.back();
+      chain.pop_back();
+      const int parent = tree.parents[k];
+      moves[k] = animated[k] || (parent >= 0 && moves[parent]);
+      done[k] = 1;
+      if (moves[k]) moving_.push_back(k);
+    }
+  }
+}
+
+const ScenePose& ScenePoser::at(float t_s) {
+  sampler_.sample(t_s, scene_.pose);
+  for (const int node : animated_) local_[node] = to_matrix(scene_.pose.local[node]);
+  // The products world_matrices(tree) computes, in the same order of operands.
+  for (const int k : moving_) {
+    const int parent = parents_[k];
+    scene_.world[k] = parent >= 0 ? scene_.world[parent] * local_[k] : local_[k];
+  }
+  return scene_;
+}
+
 Result<std::vector<float>> morph_weights_at(const Document& doc, const Pose& pose, int node, int mesh,
                                             std::size_t targets) {
   std::vector<float> w(targets, 0.0f);

@@ -1,12 +1,15 @@
 // The document-level compression: the world-space tolerance split along the hierarchy into a
 // tolerance per track, greedy key reduction per track, a world-space check of the whole result
-// against the original, and a bisection of the split between the check's pass and fail.
+// against the original, and a bisection of the split between the check's pass and fail. The original's
+// side of the check (its world matrices at every checked instant) is computed once per animation and
+// kept within kMaxCompressCacheBytes; both sides are posed through ClipSampler (gltf/scene_pose.h).
 #include "libanim/ops/compress.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 
 #include "libanim/compress/key_reduction.h"
@@ -106,9 +109,9 @@ struct Check {
 struct Candidate {
   Clip clip;
   std::vector<OutputStorage> storage;  // per track of clip
-  Check check;
-  std::size_t bytes = 0;  // estimated from the tracks (track_bytes)
-  bool original = false;  // the input's own clip: nothing passed the check
+  Check check;                         // of a failing candidate: only up to the instant where it failed
+  std::size_t bytes = 0;               // estimated from the tracks (track_bytes)
+  bool original = false;               // the input's own clip: nothing passed the check
 };
 
 // One animation's compression: the original, the hierarchy figures, and candidates built from a
@@ -116,7 +119,7 @@ struct Candidate {
 class ClipCompressor {
  public:
   ClipCompressor(const Document& doc, const NodeTree& tree, const Clip& original, double tolerance, double distance,
-                 std::optional<double> angle_rad, bool quantize)
+                 std::optional<double> angle_rad, bool quantize, std::size_t cache_bytes)
       : doc_(doc),
         tree_(tree),
         original_(original),
@@ -124,6 +127,7 @@ class ClipCompressor {
         distance_(distance),
         angle_rad_(angle_rad),
         quantize_(quantize),
+        cache_bytes_(cache_bytes),
         rest_(rest_pose(tree)) {}
 
   void set_lerp_players(bool on) { lerp_players_ = on; }
@@ -160,11 +164,8 @@ class ClipCompressor {
                          std::to_string(kMaxCompressCheckWork) + " node checks (compress a shorter animation)");
     instants_ = check_instants(original_);
     chains_ = chain_counts(tree_.parents, animated);
-    std::vector<std::vector<glm::mat4>> worlds;
-    const std::size_t step = std::max<std::size_t>(1, instants_.size() / kExtentInstants);
-    for (std::size_t i = 0; i < instants_.size(); i += step)
-      worlds.push_back(pose_scene(tree_, &original_, instants_[i]).world);
-    extent_ = measure_extent(tree_.parents, worlds, distance_);
+    for (std::size_t i = 0; i < nodes; ++i)
+      if (affected_[i]) moving_.push_back(static_cast<int>(i));
     // Morph weights: the vertex reach of each target of the channels' meshes.
     const std::vector<glm::mat4> rest_world = world_matrices(tree_);
     for (const Channel& c : original_.channels) {
@@ -174,7 +175,32 @@ class ClipCompressor {
       weight_reach_.emplace(c.node, std::move(reach));
       ANIM_TRY_ASSIGN(auto weights, rest_weights(c.node, original_.tracks[c.track].width));
       rest_weights_.emplace(c.node, std::move(weights));
+      weight_count_ += weight_reach_.at(c.node).size();
     }
+    // One pass over the original: the instants the hierarchy's reach is measured at, and the
+    // original's side of the check for as many instants as the cache holds.
+    const std::size_t row_bytes =
+        moving_.size() * (sizeof(glm::mat4) + sizeof(double) + (angle_rad_ ? sizeof(glm::quat) : 0)) +
+        weight_count_ * sizeof(double);
+    cached_instants_ = row_bytes > 0 ? std::min(instants_.size(), cache_bytes_ / row_bytes) : instants_.size();
+    original_world_.resize(cached_instants_ * moving_.size());
+    original_stretch_.resize(cached_instants_ * moving_.size());
+    if (angle_rad_) original_rotation_.resize(cached_instants_ * moving_.size());
+    original_weights_.resize(cached_instants_ * weight_count_);
+    std::vector<std::vector<glm::mat4>> worlds;
+    const std::size_t step = std::max<std::size_t>(1, instants_.size() / kExtentInstants);
+    ScenePoser poser(tree_, original_);
+    for (std::size_t s = 0; s < instants_.size(); ++s) {
+      if (s >= cached_instants_ && s % step != 0) continue;
+      const ScenePose& a = poser.at(instants_[s]);
+      if (s % step == 0) worlds.push_back(a.world);
+      if (s < cached_instants_) {
+        const std::size_t m = s * moving_.size();
+        record(a, original_world_.data() + m, original_stretch_.data() + m,
+               angle_rad_ ? original_rotation_.data() + m : nullptr, original_weights_.data() + s * weight_count_);
+      }
+    }
+    extent_ = measure_extent(tree_.parents, worlds, distance_);
     int widest = 1;
     for (std::size_t i = 0; i < nodes; ++i) widest = std::max(widest, chains_[i] * std::max(node_tracks_[i], 1));
     widest_factor_ = widest;
@@ -468,37 +494,89 @@ class ClipCompressor {
     out.storage = std::move(storage);
   }
 
+  // The original's side of the check at one instant: per moving node (moving_'s order) its world
+  // matrix, that matrix's stretch and, with an angle tolerance, its world rotation; per morph weight
+  // (weight_reach_'s order) the original's value as the check reads it.
+  struct OriginalRow {
+    const glm::mat4* world;
+    const double* stretch;
+    const glm::quat* rotation;  // null without an angle tolerance
+    const double* weights;
+  };
+
+  void record(const ScenePose& a, glm::mat4* world, double* stretch, glm::quat* rotation, double* weights) const {
+    for (std::size_t k = 0; k < moving_.size(); ++k) {
+      const glm::mat4& m = a.world[moving_[k]];
+      world[k] = m;
+      stretch[k] = distance_ > 0 ? spectral_norm(glm::dmat3(m)) : 0.0;
+      if (rotation) rotation[k] = from_matrix(m).rotation;
+    }
+    for (const auto& [node, reach] : weight_reach_) {
+      const auto& w = a.pose.weights[node];
+      const auto& rest = rest_weights_.at(node);
+      for (std::size_t k = 0; k < reach.size(); ++k)
+        *weights++ = k < w.size() ? w[k] : (k < rest.size() ? rest[k] : 0.0);
+    }
+  }
+
+  // The candidate against the original at every checked instant (the original's side from the cache,
+  // or recomputed past it), stopping at the first instant where it fails: a failing candidate's
+  // figures are never reported, only that it fails.
   Check check(const Clip& candidate) const {
     Check out;
-    for (const float t : instants_) {
-      const ScenePose a = pose_scene(tree_, &original_, t);
-      const ScenePose b = pose_scene(tree_, &candidate, t);
-      for (std::size_t i = 0; i < affected_.size(); ++i) {
-        if (!affected_[i]) continue;
-        const double e = transform_error(a.world[i], b.world[i], distance_);
+    ScenePoser poser(tree_, candidate);
+    std::optional<ScenePoser> original;
+    std::vector<glm::mat4> world;
+    std::vector<double> stretch, weights;
+    std::vector<glm::quat> rotation;
+    if (cached_instants_ < instants_.size()) {
+      original.emplace(tree_, original_);
+      world.resize(moving_.size());
+      stretch.resize(moving_.size());
+      if (angle_rad_) rotation.resize(moving_.size());
+      weights.resize(weight_count_);
+    }
+    for (std::size_t s = 0; s < instants_.size(); ++s) {
+      const float t = instants_[s];
+      OriginalRow a;
+      if (s < cached_instants_) {
+        const std::size_t m = s * moving_.size();
+        a = {original_world_.data() + m, original_stretch_.data() + m,
+             angle_rad_ ? original_rotation_.data() + m : nullptr, original_weights_.data() + s * weight_count_};
+      } else {
+        record(original->at(t), world.data(), stretch.data(), angle_rad_ ? rotation.data() : nullptr, weights.data());
+        a = {world.data(), stretch.data(), angle_rad_ ? rotation.data() : nullptr, weights.data()};
+      }
+      const ScenePose& b = poser.at(t);
+      for (std::size_t k = 0; k < moving_.size(); ++k) {
+        const int i = moving_[k];
+        // Equal matrices are no error (transform_error gives 0, or NaN for an infinite origin, which
+        // the comparison below ignores alike), and they are common where a candidate kept a chain's keys.
+        const double e =
+            a.world[k] == b.world[i] ? 0.0 : transform_error(a.world[k], a.stretch[k], b.world[i], distance_);
         if (e > out.max_error) {
           out.max_error = e;
-          out.node = static_cast<int>(i);
+          out.node = i;
           out.time_s = t;
         }
         if (angle_rad_) {
-          const glm::quat qa = from_matrix(a.world[i]).rotation, qb = from_matrix(b.world[i]).rotation;
+          const glm::quat qa = a.rotation[k], qb = from_matrix(b.world[i]).rotation;
           const float va[4] = {qa.x, qa.y, qa.z, qa.w}, vb[4] = {qb.x, qb.y, qb.z, qb.w};
           out.angle_rad = std::max(out.angle_rad, value_error({ValueMetric::kAngle, 1.0, {}}, va, vb, 4));
         }
       }
+      const double* x = a.weights;
       for (const auto& [node, reach] : weight_reach_) {
-        const auto& wa = a.pose.weights[node];
         const auto& wb = b.pose.weights[node];
         const auto& rest = rest_weights_.at(node);
         double e = 0;
         for (std::size_t k = 0; k < reach.size(); ++k) {
-          const double x = k < wa.size() ? wa[k] : (k < rest.size() ? rest[k] : 0.0);
           const double y = k < wb.size() ? wb[k] : (k < rest.size() ? rest[k] : 0.0);
-          e += std::abs(x - y) * reach[k];
+          e += std::abs(*x++ - y) * reach[k];
         }
         out.morph = std::max(out.morph, e);
       }
+      if (!passes(out)) break;
     }
     return out;
   }
@@ -509,9 +587,19 @@ class ClipCompressor {
   double tolerance_, distance_;
   std::optional<double> angle_rad_;
   bool quantize_;
+  std::size_t cache_bytes_;
   Pose rest_;
   std::vector<float> instants_;
   std::vector<bool> affected_;
+  std::vector<int> moving_;  // the nodes checked: affected_ ones, in increasing order
+  // The original's side of the check at the first cached_instants_ instants (OriginalRow's layout,
+  // one row after another): at most cache_bytes_.
+  std::size_t cached_instants_ = 0;
+  std::size_t weight_count_ = 0;  // morph weights checked: the sum of weight_reach_'s sizes
+  std::vector<glm::mat4> original_world_;
+  std::vector<double> original_stretch_;
+  std::vector<glm::quat> original_rotation_;
+  std::vector<double> original_weights_;
   std::vector<int> node_tracks_;  // transform channels per node
   std::vector<int> chains_;
   HierarchyExtent extent_;
@@ -581,7 +669,8 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     entry.tracks_before = original.channels.size();
     entry.keys_before = key_count(original);
     entry.bytes_before = animation_data_bytes(doc, index);
-    ClipCompressor compressor(doc, tree, original, report.tolerance, report.distance, angle_rad, options.quantize);
+    ClipCompressor compressor(doc, tree, original, report.tolerance, report.distance, angle_rad, options.quantize,
+                              options.cache_bytes);
     compressor.set_lerp_players(options.lerp_players);
     ANIM_TRY(compressor.prepare());
     const Candidate best = best_candidate(compressor);

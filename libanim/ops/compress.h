@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "libanim/core/limits.h"
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 
@@ -33,6 +34,9 @@ struct CompressOptions {
   // so players that lerp quaternion components play within kPlayerAgreement_deg of the slerp
   // (docs/players.md); false lets kept keys be any angle apart (smaller, for slerping players).
   bool lerp_players = true;
+  // Memory the check may keep of the original's world matrices between attempts (kMaxCompressCacheBytes
+  // in libanim/core/limits.h); instants past it are recomputed on every attempt, with the same result.
+  std::size_t cache_bytes = kMaxCompressCacheBytes;
 };
 
 struct CompressedAnimation {

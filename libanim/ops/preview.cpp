@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "libanim/gltf/accessor.h"
@@ -250,10 +251,9 @@ struct PosedFrame {
   std::vector<std::vector<std::vector<float>>> meshes;  // [mesh][primitive] positions, 3 floats a vertex
 };
 
-Result<PosedFrame> pose_frame(const Document& doc, const NodeTree& tree, const Clip* clip, double t_s,
-                              const JointSet& joints, const std::vector<DrawMesh>& meshes,
-                              const std::map<int, SkinBinding>& skins, bool with_meshes) {
-  const ScenePose posed = pose_scene(tree, clip, static_cast<float>(t_s));
+Result<PosedFrame> pose_frame(const Document& doc, const ScenePose& posed, const JointSet& joints,
+                              const std::vector<DrawMesh>& meshes, const std::map<int, SkinBinding>& skins,
+                              bool with_meshes) {
   PosedFrame f;
   for (const int node : joints.nodes) f.joints.emplace_back(posed.world[node][3]);
   if (!with_meshes) return f;
@@ -478,12 +478,16 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
                        ": ask for fewer `frames`");
   report.joints = joints.nodes;
 
-  // Every pose first: one camera frames them all.
-  const Clip* clip = instants.clip ? &*instants.clip : nullptr;
+  // Every pose first: one camera frames them all. The clip is played through a ScenePoser (ClipSampler),
+  // pose_scene's result bit for bit.
+  std::optional<ScenePoser> poser;
+  if (instants.clip) poser.emplace(tree, *instants.clip);
+  const ScenePose rest = poser ? ScenePose{} : pose_scene(tree, nullptr, 0.0f);
   std::vector<PosedFrame> frames;
   for (std::size_t i = 0; i < poses; ++i) {
     const double t = instants.times_s.empty() ? 0.0 : instants.times_s[i];
-    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, tree, clip, t, joints, meshes, skins, with_meshes));
+    const ScenePose& posed = poser ? poser->at(static_cast<float>(t)) : rest;
+    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, joints, meshes, skins, with_meshes));
     frames.push_back(std::move(f));
     report.joint_world.push_back(frames.back().joints);
   }

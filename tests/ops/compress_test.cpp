@@ -20,8 +20,9 @@ namespace anim::test {
 namespace {
 
 // A generated rig: a chain of `bones` nodes with a side branch, every bone turning smoothly (a sum
-// of sines per axis, sampled at 60 keys per second over 2 s), the root moving, one bone scaling.
-Json generated_rig(unsigned seed, int bones) {
+// of sines per axis, sampled at 60 keys per second over 2 s), the root moving, one bone scaling;
+// with `morph_targets`, the branch also holds a triangle with that many targets whose weights move.
+Json generated_rig(unsigned seed, int bones, int morph_targets = 0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f), length(0.2f, 1.0f), rate(0.5f, 4.0f);
   GltfBuilder b;
@@ -64,6 +65,20 @@ Json generated_rig(unsigned seed, int bones) {
   }
   add(root, "VEC3", 3, 0, "translation");
   add(scale, "VEC3", 3, 1, "scale");
+  if (morph_targets > 0) {
+    Json targets = Json::array();
+    for (int k = 0; k < morph_targets; ++k)
+      targets.push_back({{"POSITION", b.add_floats({0, 0, 0.1f * (k + 1), 0, 0, 0, 0.2f, 0, 0}, "VEC3", 3, true)}});
+    b.json["meshes"] =
+        Json::array({Json{{"primitives",
+                           {{{"attributes", {{"POSITION", b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true)}}},
+                             {"targets", targets}}}}}});
+    b.json["nodes"][bones]["mesh"] = 0;
+    std::vector<float> weights;
+    for (const float t : times)
+      for (int k = 0; k < morph_targets; ++k) weights.push_back(0.5f + 0.5f * std::sin(rate(rng) * t + k));
+    add(weights, "SCALAR", 1, bones, "weights");
+  }
   b.json["animations"] = Json::array({Json{{"name", "Wave"}, {"samplers", samplers}, {"channels", channels}}});
   return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
 }
@@ -143,6 +158,42 @@ TEST(Compress, GeneratedRigsStayWithinTheToleranceAtEveryInstant) {
       auto clip = read_clip(doc, 0);
       EXPECT_EQ(clip->start_s(), 0.0f);
       EXPECT_EQ(clip->end_s(), 2.0f);
+    }
+  }
+}
+
+// The check's original side cached in full, in part (a few instants, the others recomputed on every
+// attempt) or not at all: the same candidates pass, so the same output and the same measured errors.
+TEST(Compress, TheCheckCachedInFullInPartOrNotAtAllGivesTheSameResult) {
+  const Json rig = generated_rig(4, 6, 2);
+  for (const bool angle : {false, true}) {
+    SCOPED_TRACE(angle ? "with an angle tolerance" : "positions only");
+    CompressOptions o;
+    o.tolerance = 4e-3;
+    o.distance = 0.25;
+    if (angle) o.angle_tolerance_deg = 0.5;
+    Document cached = document_of(rig);
+    auto expected = compress(cached, o);
+    ASSERT_TRUE(expected.has_value()) << expected.error().message;
+    const CompressedAnimation& e = expected->animations[0];
+    EXPECT_LT(e.keys_after, e.keys_before);
+    // 520-630 bytes an instant (7 moving nodes, 2 weights) of about 1000: none, 3, or 31-38 cached.
+    for (const std::size_t bytes : {std::size_t{0}, std::size_t{2000}, std::size_t{20000}}) {
+      SCOPED_TRACE("cache of " + std::to_string(bytes) + " bytes");
+      Document doc = document_of(rig);
+      o.cache_bytes = bytes;
+      auto report = compress(doc, o);
+      ASSERT_TRUE(report.has_value()) << report.error().message;
+      const CompressedAnimation& a = report->animations[0];
+      EXPECT_EQ(a.keys_after, e.keys_after);
+      EXPECT_EQ(a.bytes_after, e.bytes_after);
+      EXPECT_EQ(a.max_error, e.max_error);
+      EXPECT_EQ(a.max_error_node, e.max_error_node);
+      EXPECT_EQ(a.max_error_time_s, e.max_error_time_s);
+      EXPECT_EQ(a.max_angle_error_deg, e.max_angle_error_deg);
+      EXPECT_EQ(a.max_morph_error, e.max_morph_error);
+      EXPECT_EQ(doc.json.dump(), cached.json.dump());
+      EXPECT_EQ(doc.buffers, cached.buffers);
     }
   }
 }
