@@ -376,8 +376,9 @@ ClipSampler::ClipSampler(const Clip& clip) {
   // Sets of two or more tracks; a last group of one track would be three quarters padding, so a
   // remainder of one goes with the tracks on times of their own.
   std::vector<bool> in_set(picks.size(), false);
-  for (const auto& [key, members] : candidates) {
-    const auto [kind, timeline_index, step] = key;
+  for (const auto& candidate : candidates) {
+    const auto& members = candidate.second;  // not a structured binding: lambdas below capture it
+    const auto [kind, timeline_index, step] = candidate.first;
     const std::size_t shared = members.size() - (members.size() % 4 == 1 ? 1 : 0);
     if (shared < 2) continue;
     Timeline& timeline = timelines_[timeline_index];
