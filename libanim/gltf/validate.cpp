@@ -10,6 +10,7 @@
 #include <optional>
 #include <set>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "libanim/core/format.h"
@@ -937,24 +938,23 @@ Result<void> check_animation_inputs(const Document& doc) {
   return {};
 }
 
-// The per-component extremes of a FLOAT accessor without sparse data, read where it lies (no
-// copy, no conversion): the common case, which keeps this check near the cost of a memory scan.
-// False when the accessor needs the general reader (integers, sparse, no bufferView, a value that
-// is not finite).
-// Per-component extremes of `count` elements of N floats, `stride` bytes apart, into lo and hi (which
-// hold +inf and -inf); false at the first value that is not finite.
-template <std::size_t N>
-bool float_extremes(const std::uint8_t* base, std::size_t count, std::size_t stride, float* lo_out, float* hi_out) {
+// Per-component extremes of `count` elements of N components of type T, `stride` bytes apart, as
+// floats (what read_accessor_floats gives for them), into lo and hi (which hold +inf and -inf);
+// false at the first float that is not finite.
+template <typename T, std::size_t N>
+bool extremes(const std::uint8_t* base, std::size_t count, std::size_t stride, float* lo_out, float* hi_out) {
   float lo[N], hi[N];
   std::copy_n(lo_out, N, lo);
   std::copy_n(hi_out, N, hi);
   for (std::size_t e = 0; e < count; ++e) {
-    float v[N];
+    T v[N];
     std::memcpy(v, base + e * stride, sizeof v);
     for (std::size_t c = 0; c < N; ++c) {
-      if (!std::isfinite(v[c])) return false;  // the general path words what is wrong with it
-      lo[c] = std::min(lo[c], v[c]);
-      hi[c] = std::max(hi[c], v[c]);
+      const auto f = static_cast<float>(v[c]);
+      if constexpr (std::is_floating_point_v<T>)
+        if (!std::isfinite(f)) return false;  // the general path words what is wrong with it
+      lo[c] = std::min(lo[c], f);
+      hi[c] = std::max(hi[c], f);
     }
   }
   std::copy_n(lo, N, lo_out);
@@ -962,29 +962,58 @@ bool float_extremes(const std::uint8_t* base, std::size_t count, std::size_t str
   return true;
 }
 
-bool float_extremes_in_place(const Document& doc, std::size_t index, std::vector<float>& lo, std::vector<float>& hi) {
+// The same for n components of T packed without padding; the common widths keep their extremes in
+// registers.
+template <typename T>
+bool packed_extremes(const std::uint8_t* base, std::size_t n, std::size_t count, std::size_t stride, float* lo,
+                     float* hi) {
+  switch (n) {
+    case 1:
+      return extremes<T, 1>(base, count, stride, lo, hi);
+    case 2:
+      return extremes<T, 2>(base, count, stride, lo, hi);
+    case 3:
+      return extremes<T, 3>(base, count, stride, lo, hi);
+    case 4:
+      return extremes<T, 4>(base, count, stride, lo, hi);
+    default:
+      for (std::size_t c = 0; c < n; ++c)
+        if (!extremes<T, 1>(base + c * sizeof(T), count, stride, lo + c, hi + c)) return false;
+      return true;
+  }
+}
+
+// The per-component extremes of an accessor read where its data lies (no copy): the common case,
+// which keeps this check near the cost of a memory scan. False when the accessor needs the general
+// reader: sparse, no bufferView, normalised integers, matrix columns padded (1- and 2-byte
+// components), a float that is not finite.
+bool extremes_in_place(const Document& doc, std::size_t index, std::vector<float>& lo, std::vector<float>& hi) {
   const Json& acc = doc.json["accessors"][index];
   if (acc.contains("sparse") || !acc.contains("bufferView")) return false;
   auto layout = accessor_layout(doc.json, index);
-  if (!layout || layout->component_type != kComponentFloat) return false;
+  if (!layout || (layout->normalized && layout->component_type != kComponentFloat)) return false;
+  const auto n = static_cast<std::size_t>(layout->components);
+  if (layout->element_size != n * static_cast<std::size_t>(component_size(layout->component_type))) return false;
   const auto view = buffer_view_bytes(doc, acc["bufferView"].get<int>());
   const std::uint8_t* base = view.data() + acc.value("byteOffset", std::size_t{0});
-  const std::size_t n = static_cast<std::size_t>(layout->components);
   lo.assign(n, std::numeric_limits<float>::infinity());
   hi.assign(n, -std::numeric_limits<float>::infinity());
-  switch (n) {  // the common widths keep their extremes in registers
-    case 1:
-      return float_extremes<1>(base, layout->count, layout->stride, lo.data(), hi.data());
-    case 2:
-      return float_extremes<2>(base, layout->count, layout->stride, lo.data(), hi.data());
-    case 3:
-      return float_extremes<3>(base, layout->count, layout->stride, lo.data(), hi.data());
-    case 4:
-      return float_extremes<4>(base, layout->count, layout->stride, lo.data(), hi.data());
+  const std::size_t count = layout->count, stride = layout->stride;
+  switch (layout->component_type) {
+    case kComponentFloat:
+      return packed_extremes<float>(base, n, count, stride, lo.data(), hi.data());
+    case kComponentByte:
+      return packed_extremes<std::int8_t>(base, n, count, stride, lo.data(), hi.data());
+    case kComponentUnsignedByte:
+      return packed_extremes<std::uint8_t>(base, n, count, stride, lo.data(), hi.data());
+    case kComponentShort:
+      return packed_extremes<std::int16_t>(base, n, count, stride, lo.data(), hi.data());
+    case kComponentUnsignedShort:
+      return packed_extremes<std::uint16_t>(base, n, count, stride, lo.data(), hi.data());
+    case kComponentUnsignedInt:
+      return packed_extremes<std::uint32_t>(base, n, count, stride, lo.data(), hi.data());
     default:
-      for (std::size_t c = 0; c < n; ++c)
-        if (!float_extremes<1>(base + c * sizeof(float), layout->count, layout->stride, &lo[c], &hi[c])) return false;
-      return true;
+      return false;
   }
 }
 
@@ -1003,7 +1032,7 @@ Result<void> check_float_data(const Document& doc) {
     if (!is_float && !has_bounds) continue;
     const std::string where = pointer_to("accessors", i);
     std::vector<float> lo, hi;
-    if (!float_extremes_in_place(doc, i, lo, hi)) {
+    if (!extremes_in_place(doc, i, lo, hi)) {
       auto values = read_accessor_floats(doc, static_cast<int>(i));
       if (!values) return values.error();
       const auto n = static_cast<std::size_t>(type_components(acc["type"].get<std::string>()));

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "libanim/gltf/document.h"
+#include "libanim/gltf/json_text.h"
 #include "libanim/gltf/references.h"
 #include "libanim/gltf/uri.h"
 
@@ -232,8 +233,8 @@ void unpack_buffer_view_images(Document& doc, const std::string& bin_name) {
 
 // A GLB: its header, the JSON chunk and the BIN chunk's header as bytes, then the buffer's spans
 // and the BIN chunk's padding as the tail.
-OutputFile glb_file(const std::string& json_text, const BufferLayout& bin) {
-  const std::size_t json_size = (json_text.size() + 3) & ~std::size_t{3};
+OutputFile glb_file(const std::string& json, const BufferLayout& bin) {
+  const std::size_t json_size = (json.size() + 3) & ~std::size_t{3};
   const std::size_t bin_size = (bin.size + 3) & ~std::size_t{3};
   const std::size_t total = 12 + 8 + json_size + (bin.size == 0 ? 0 : 8 + bin_size);
   OutputFile file;
@@ -248,8 +249,8 @@ OutputFile glb_file(const std::string& json_text, const BufferLayout& bin) {
   put_u32(static_cast<std::uint32_t>(total));
   put_u32(static_cast<std::uint32_t>(json_size));
   put_u32(0x4E4F534A);
-  std::memcpy(p, json_text.data(), json_text.size());
-  std::memset(p + json_text.size(), ' ', json_size - json_text.size());
+  std::memcpy(p, json.data(), json.size());
+  std::memset(p + json.size(), ' ', json_size - json.size());
   p += json_size;
   if (bin.size != 0) {
     put_u32(static_cast<std::uint32_t>(bin_size));
@@ -322,10 +323,10 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
     auto storage = std::make_shared<std::vector<Bytes>>(std::move(doc.buffers));
     for (Bytes& image : doc.image_bytes) storage->push_back(std::move(image));
     if (options.format == FileFormat::kGlb) {
-      files[0] = glb_file(doc.json.dump(), layout);
+      files[0] = glb_file(json_text(doc.json), layout);
       files[0].storage = storage;
     } else {
-      const std::string text = doc.json.dump(2) + "\n";
+      const std::string text = json_text(doc.json, 2) + "\n";
       files[0].bytes.assign(text.begin(), text.end());
       if (options.format == FileFormat::kGltf && layout.size != 0) {
         OutputFile bin{options.bin_name, {}, {}, storage};

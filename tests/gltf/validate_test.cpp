@@ -557,6 +557,31 @@ TEST(Validate, RejectsBoundsThatDoNotMatchTheData) {
   EXPECT_REJECTS(j, kBadInput, "/accessors/2/max/2", "declared max 1 is not the data's max 0");
 }
 
+// Integer accessors with bounds: packed VEC2 shorts (read in place) and a MAT2 of unsigned bytes,
+// whose 2-byte columns are padded to 4 (read by the general reader).
+Json with_integer_bounds(const Json& short_max, const Json& mat_max) {
+  GltfBuilder b;
+  const Bytes shorts = {0x05, 0x00, 0xFE, 0xFF, 0x07, 0x00, 0x03, 0x00};  // (5, -2), (7, 3)
+  const int a = b.add_accessor(b.add_view(shorts), kComponentShort, "VEC2", 2);
+  b.json["accessors"][a]["min"] = {5, -2};
+  b.json["accessors"][a]["max"] = short_max;
+  const Bytes mat = {1, 2, 9, 9, 3, 4, 9, 9};  // columns (1, 2) and (3, 4); the 9s are padding
+  const int m = b.add_accessor(b.add_view(mat), kComponentUnsignedByte, "MAT2", 1);
+  b.json["accessors"][m]["min"] = {1, 2, 3, 4};
+  b.json["accessors"][m]["max"] = mat_max;
+  return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
+}
+
+TEST(Validate, ChecksTheBoundsOfIntegerAccessorsPackedOrPadded) {
+  auto ok = parse_json(with_integer_bounds({7, 3}, {1, 2, 3, 4}));
+  ASSERT_TRUE(ok) << ok.error().pointer << ": " << ok.error().message;
+  EXPECT_REJECTS(with_integer_bounds({7, 4}, {1, 2, 3, 4}), kBadInput, "/accessors/0/max/1",
+                 "declared max 4 is not the data's max 3.0");
+  // The padding bytes (9) are not data: a bound that counts them is refused.
+  EXPECT_REJECTS(with_integer_bounds({7, 3}, {1, 9, 3, 4}), kBadInput, "/accessors/1/max/1",
+                 "declared max 9 is not the data's max 2.0");
+}
+
 TEST(Validate, RejectsKeyTimeBoundsThatDoNotMatchTheKeys) {
   EXPECT_REJECTS(with_times({0, 1}, 0, 2), kBadInput, "/accessors/0/max/0",
                  "declared max 2.0 is not the data's max 1.0");
