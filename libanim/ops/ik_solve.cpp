@@ -565,6 +565,22 @@ Clip solved_clip(const Run& run, const IkSolveReport& report, const Attempt& a) 
 
 }  // namespace
 
+namespace {
+
+// Float arithmetic overflows for targets near float range (a squared distance past 3.4e38), and a
+// key that is not a finite number would make the output invalid glTF: such a solve is refused.
+Result<void> check_finite_keys(const Clip& clip) {
+  const auto finite = [](float v) { return std::isfinite(v); };
+  for (const Track& t : clip.tracks)
+    if (!std::all_of(t.times.begin(), t.times.end(), finite) || !std::all_of(t.values.begin(), t.values.end(), finite))
+      return unsupported_error(
+          "the solve gave keys that are not finite numbers: the target is too far from the chain for float "
+          "arithmetic (distances of about 1e19 or more)");
+  return {};
+}
+
+}  // namespace
+
 Result<IkSolveReport> ik_solve(Document& doc, const IkSolveOptions& options) {
   ANIM_TRY(check_options(options));
   Run run;
@@ -581,6 +597,7 @@ Result<IkSolveReport> ik_solve(Document& doc, const IkSolveOptions& options) {
   if (options.keys == 0 || run.moving)
     for (std::size_t j = 0; j < attempt.nodes.size(); ++j)
       ANIM_TRY(space_rotation_keys(clip.tracks[j], run.moving ? "the moving target's frames" : "the solved keys"));
+  ANIM_TRY(check_finite_keys(clip));
   report.animation = append_action(doc, clip, options.play);
   return report;
 }

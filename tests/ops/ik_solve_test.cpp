@@ -11,6 +11,7 @@
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/play_info.h"
 #include "ops/kinematics_support.h"
+#include "support/assets.h"
 #include "support/near.h"
 
 namespace anim {
@@ -204,6 +205,24 @@ TEST(IkSolve, TargetNodeIsFollowedThroughTheAnimation) {
     reached += f.result.reached;
   }
   EXPECT_GT(reached, 0);
+}
+
+TEST(IkSolve, ATargetTooFarForFloatArithmeticIsRefusedNotWrittenAsNaN) {
+  // Found by fuzz-op-ik-solve: a target at 3e38 overflowed Fox's foot chain and wrote NaN keys.
+  const auto fox = test::asset("Fox/glTF-Binary/Fox.glb");
+  IkSolveOptions o;
+  o.effector = "b_RightFoot02_022";
+  o.target = glm::vec3(1, 3e38f, 1);
+  Document doc = test::load_asset(fox);
+  const std::size_t animations = doc.json["animations"].size();
+  auto r = ik_solve(doc, o);
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, ErrorCode::kUnsupported) << r.error().message;
+  EXPECT_NE(r.error().message.find("not finite numbers"), std::string::npos) << r.error().message;
+  EXPECT_EQ(doc.json["animations"].size(), animations);
+  o.target = glm::vec3(1, 3e6f, 1);  // far, but within reach of the arithmetic: a result
+  Document far = test::load_asset(fox);
+  EXPECT_TRUE(ik_solve(far, o).has_value());
 }
 
 TEST(IkSolve, Rejections) {
