@@ -100,18 +100,20 @@ TEST(OutputTarget, WriteOutputFileReplacesAtomicallyAndStreamsDevices) {
 TEST(OutputTarget, SideFilesMustBePlainRelativePathsInsideTheFolder) {
   TempDir dir;
   const Bytes main = {'{', '}'}, side = {'s'};
+  const std::vector<std::span<const std::uint8_t>> side_pieces = {side};
   for (const std::string bad : {"../x.bin", "/tmp/x.bin", "a/../../x.bin"}) {
-    const auto r = write_output_with_side_files((dir / "out.gltf").string(), main, {{bad, &side}});
+    const auto r = write_output_with_side_files((dir / "out.gltf").string(), main, {{bad, side_pieces}});
     ASSERT_FALSE(r.has_value()) << bad;
     EXPECT_EQ(r.error().code, ErrorCode::kInternal) << bad;
   }
-  const auto same = write_output_with_side_files((dir / "out.gltf").string(), main, {{"out.gltf", &side}});
+  const auto same = write_output_with_side_files((dir / "out.gltf").string(), main, {{"out.gltf", side_pieces}});
   ASSERT_FALSE(same.has_value());
   EXPECT_EQ(same.error().code, ErrorCode::kUsage);
   EXPECT_NE(same.error().message.find("would replace the output"), std::string::npos);
   EXPECT_TRUE(fs::is_empty(dir.path())) << "a refused write leaves nothing";
 
-  ASSERT_TRUE(write_output_with_side_files((dir / "out.gltf").string(), main, {{"tex/a/b.png", &side}}).has_value());
+  ASSERT_TRUE(
+      write_output_with_side_files((dir / "out.gltf").string(), main, {{"tex/a/b.png", side_pieces}}).has_value());
   EXPECT_EQ(read_file_text(dir / "tex/a/b.png"), "s");
   EXPECT_EQ(read_file_text(dir / "out.gltf"), "{}");
 }

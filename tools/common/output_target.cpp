@@ -168,14 +168,6 @@ bool holds_bytes(const std::string& path, ByteSpans bytes) {
   return same;
 }
 
-// A side file's pieces: its bytes, then its other pieces.
-std::vector<std::span<const std::uint8_t>> side_pieces(const SideFile& side) {
-  std::vector<std::span<const std::uint8_t>> pieces;
-  if (side.bytes) pieces.emplace_back(*side.bytes);
-  pieces.insert(pieces.end(), side.pieces.begin(), side.pieces.end());
-  return pieces;
-}
-
 // Creates the side file's subfolders inside `root` (canonical) one at a time, refusing a symlink or
 // file on the way that leads out of it; returns the canonical folder the side file goes into.
 Result<std::string> side_folder(const std::string& root, const fs::path& relative_dir, const std::string& shown) {
@@ -208,16 +200,8 @@ Result<std::string> side_folder(const std::string& root, const fs::path& relativ
 }  // namespace
 
 bool write_fully(int fd, const std::uint8_t* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    data += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return true;
+  const std::span<const std::uint8_t> one[] = {{data, size}};
+  return write_fully(fd, one);
 }
 
 bool write_fully(int fd, ByteSpans pieces) {
@@ -350,9 +334,8 @@ Result<void> write_output_with_side_files(const std::string& main_path, ByteSpan
                          "' (named by an image uri) would replace the "
                          "output '" +
                          main_path + "' itself: choose another output name");
-    const auto pieces = side_pieces(side);
-    if (target->kind == TargetKind::kRegular && holds_bytes(target->path, pieces)) continue;
-    ANIM_TRY(pending.write(*target, pieces, shown));
+    if (target->kind == TargetKind::kRegular && holds_bytes(target->path, side.pieces)) continue;
+    ANIM_TRY(pending.write(*target, side.pieces, shown));
   }
   ANIM_TRY(pending.write(*main_target, main_bytes, main_path));
   return pending.commit();

@@ -47,12 +47,11 @@ Result<OutputTarget> resolve_output_target(const std::string& path);
 Result<void> write_output_file(const std::string& path, const Bytes& bytes);
 Result<void> write_output_file(const std::string& path, ByteSpans pieces);
 
-// A side file of a .gltf output: its path relative to the main file's folder, and its bytes: *bytes
-// (when not null), then `pieces`.
+// A side file of a .gltf output: its path relative to the main file's folder, and its bytes as
+// consecutive pieces.
 struct SideFile {
   std::string relative_path;
-  const Bytes* bytes = nullptr;
-  std::vector<std::span<const std::uint8_t>> pieces = {};
+  std::vector<std::span<const std::uint8_t>> pieces;
 };
 
 // Writes a .gltf (`main_path`, not a stream) and its side files as one atomic step: every file goes

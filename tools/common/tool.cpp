@@ -269,7 +269,7 @@ Result<void> Context::write_output(Document&& doc) const {
     if (file.relative_path.empty())
       main_file = &file;
     else
-      side_files.push_back({file.relative_path, nullptr, pieces_of(file)});
+      side_files.push_back({file.relative_path, pieces_of(file)});
   }
   if (main_file == nullptr) return internal_error("the writer gave no main .gltf file");
   return write_output_with_side_files(io_.output, pieces_of(*main_file), side_files);
