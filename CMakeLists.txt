@@ -5,6 +5,8 @@ project(anim-tools VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+# compile_commands.json for clang-tidy (make tidy, make tidy-changed).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -23,6 +25,9 @@ option(ANIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # does not stop a user's build.
 option(ANIM_WERROR "Treat compiler warnings as errors" OFF)
 option(ANIM_LARGE_ALLOCATIONS "Tools use the large-block allocator for operator new" ON)
+# Precompiled headers: nlohmann/json, glm and the standard headers most files include are parsed once
+# per target instead of once per file (and gtest once for all test programs): a fifth less compile time.
+option(ANIM_PCH "Precompile the headers most files include" ON)
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -51,7 +56,17 @@ if(ANIM_SANITIZE OR ANIM_FUZZ)
   # stacks stay readable.
   set(ANIM_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
       -fno-omit-frame-pointer)
-  add_compile_options(${ANIM_SANITIZER_FLAGS} -O1 -g)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # Line tables are all a sanitizer stack needs, and lld links the ~50 instrumented executables
+    # several times faster than ld: the checking build is a third of .ci/run (docs/reliability.md).
+    add_compile_options(${ANIM_SANITIZER_FLAGS} -O1 -gline-tables-only)
+    find_program(ANIM_LLD NAMES ld.lld)
+    if(ANIM_LLD)
+      add_link_options(-fuse-ld=lld)
+    endif()
+  else()
+    add_compile_options(${ANIM_SANITIZER_FLAGS} -O1 -g)
+  endif()
   add_link_options(${ANIM_SANITIZER_FLAGS})
   if(ANIM_FUZZ)
     # Coverage instrumentation everywhere; only the fuzz targets link libFuzzer's main.
@@ -75,6 +90,11 @@ target_compile_definitions(anim PUBLIC ANIM_VERSION="${PROJECT_VERSION}")
 # Static Draco and libstdc++ keep start-up to the dynamic loader's minimum: a pipe stage runs often.
 target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static PNG::PNG)
 set_target_properties(anim PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME anim)
+set(ANIM_PCH_HEADERS <algorithm> <cmath> <cstdint> <map> <optional> <string> <vector> <glm/glm.hpp>
+    <glm/gtc/quaternion.hpp> <nlohmann/json.hpp>)
+if(ANIM_PCH)
+  target_precompile_headers(anim PRIVATE ${ANIM_PCH_HEADERS})
+endif()
 if(ANIM_SANITIZE OR ANIM_FUZZ)
   # An instrumented static library needs the sanitizer runtimes in whatever links it (the installed
   # package's consumers too).

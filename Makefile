@@ -1,24 +1,25 @@
 # The two set-up commands of anim-tools: `make demo` and `make test` (see README.md). Both install
 # what is missing first, so they work on a fresh Debian machine as root. `make sanitize` runs the
 # whole suite under ASan + UBSan; `make fuzz` and `make fuzz-smoke` build and run the libFuzzer
-# targets of fuzz/ (docs/reliability.md); .ci/run runs test, sanitize and fuzz-smoke.
+# targets of fuzz/ (docs/reliability.md). Both use one clang build (build-check): the suite and the
+# fuzz targets are compiled once with the sanitizers and libFuzzer's coverage instrumentation.
+# .ci/run runs format-check, tidy-changed, test, sanitize and fuzz-smoke.
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # ON makes every compiler warning an error (.ci/run does: the build stays quiet).
 WERROR ?= OFF
 PREFIX ?= /usr/local
-SANITIZE_BUILD ?= build-sanitize
-FUZZ_BUILD ?= build-fuzz
+# The one checking build (clang, ASan + UBSan, libFuzzer coverage): `make sanitize` and the fuzz targets.
+CHECK_BUILD ?= build-check
 FUZZ_SECONDS ?= 60
 FUZZ_RUNS ?= 2000
 # Largest seed taken from $(ASSETS), in bytes: 350 kB keeps every rig but RecursiveSkeletons (560 kB;
 # CesiumMan as its Draco GLB) and leaves out the image-heavy files, which run 10-100 times slower.
 FUZZ_SEED_BYTES ?= 350000
 ASSETS ?= ../shared/assets
-# Extra cmake flags for the two checking builds (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache).
-SANITIZE_CMAKE_FLAGS ?=
-FUZZ_CMAKE_FLAGS ?=
+# Extra cmake flags for the checking build (e.g. -DCMAKE_CXX_COMPILER_LAUNCHER=ccache).
+CHECK_CMAKE_FLAGS ?=
 # A sanitizer report exits with a code no tool uses, so a test expecting exit 1 cannot pass on one.
 SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1 \
                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86
@@ -26,8 +27,9 @@ SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1 
 # What building libanim and the tools needs (`make demo`), and what the tests add (`make test`).
 DEB_BUILD_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev libdraco-dev libpng-dev
 DEB_TEST_PACKAGES := libgtest-dev libbenchmark-dev
-# libFuzzer (the fuzz targets only; every other build uses g++): clang and its runtime libraries.
-FUZZ_DEB_PACKAGES := clang libclang-rt-14-dev
+# The checking build (sanitized suite and libFuzzer targets; the release build uses g++): clang, its
+# runtime libraries and lld (links the ~50 instrumented executables several times faster than ld).
+CHECK_DEB_PACKAGES := clang libclang-rt-14-dev lld
 # The formatter and the linter of .clang-format and .clang-tidy.
 LINT_DEB_PACKAGES := clang-format clang-tidy
 # The C++ sources the formatter and the linter own (everything but node_modules).
@@ -45,7 +47,7 @@ define apt_install
 	fi
 endef
 
-.PHONY: all deps build-deps fuzz-deps lint-deps format format-check tidy configure build programs test demo bench install sanitize fuzz-build fuzz fuzz-smoke clean
+.PHONY: all deps build-deps check-deps lint-deps format format-check tidy-configure tidy tidy-changed configure build programs test demo bench install check-configure sanitize fuzz-build fuzz fuzz-smoke clean
 
 all: build
 
@@ -63,8 +65,8 @@ deps: build-deps
 	  (cd tests/reference && npm ci --no-audit --no-fund --silent); \
 	fi
 
-fuzz-deps:
-	$(call apt_install,$(FUZZ_DEB_PACKAGES))
+check-deps:
+	$(call apt_install,$(CHECK_DEB_PACKAGES))
 
 lint-deps:
 	$(call apt_install,$(LINT_DEB_PACKAGES))
@@ -76,10 +78,29 @@ format: lint-deps
 format-check: lint-deps
 	@clang-format --dry-run --Werror $(CXX_SOURCES)
 
-# The .clang-tidy checks over libanim and tools/ (slow: minutes per core; not part of .ci/run).
-tidy: lint-deps configure
-	@cmake -S . -B $(BUILD) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >/dev/null
-	@run-clang-tidy -quiet -p $(BUILD) -j $(JOBS) '/(libanim|tools)/.*\.cpp$$'
+# clang-tidy reads its compile commands from a configure-only clang tree without precompiled headers
+# (a GCC precompiled header is not one clang can read); nothing is compiled there.
+TIDY_BUILD ?= build-tidy
+# tidy-changed checks the files changed since TIDY_BASE: by default the last commit more than 12 hours
+# older than HEAD (a session's commits are its change; the date is HEAD's, so the choice is the same
+# on every machine). About 8 s of one core per file.
+TIDY_BASE ?= $(shell git rev-list -1 --before="$$(date -d "$$(git log -1 --format=%cI HEAD) - 12 hours" --iso-8601=seconds)" HEAD 2>/dev/null)
+TIDY_FILES = $(shell git diff --name-only --diff-filter=d $(or $(TIDY_BASE),$(shell git rev-list --max-parents=0 HEAD)) HEAD -- 'libanim/*.cpp' 'tools/*.cpp')
+
+tidy-configure: lint-deps build-deps check-deps
+	@cmake -S . -B $(TIDY_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DANIM_PCH=OFF -DANIM_BUILD_TESTS=OFF \
+	  -DANIM_BUILD_BENCHMARKS=OFF >/dev/null
+
+# The .clang-tidy checks over every file of libanim and tools/ (about 10 minutes on two cores).
+tidy: tidy-configure
+	@git ls-files 'libanim/*.cpp' 'tools/*.cpp' | xargs -P $(JOBS) -n 4 clang-tidy -quiet -p $(TIDY_BUILD) --warnings-as-errors='*'
+
+# The same checks over the files changed since TIDY_BASE (.ci/run); any finding fails.
+tidy-changed: tidy-configure
+	@files="$(TIDY_FILES)"; \
+	if [ -z "$$files" ]; then echo "tidy-changed: no C++ file of libanim or tools changed"; exit 0; fi; \
+	echo "tidy-changed: $$(echo $$files | wc -w) files changed since $(TIDY_BASE)"; \
+	echo $$files | xargs -P $(JOBS) -n 4 clang-tidy -quiet -p $(TIDY_BUILD) --warnings-as-errors='*'
 
 configure: deps
 	@cmake -S . -B $(BUILD) $(CMAKE_FLAGS) -DANIM_WERROR=$(WERROR) -DANIM_BUILD_TESTS=ON -DANIM_BUILD_BENCHMARKS=ON >/dev/null
@@ -110,29 +131,31 @@ bench: build
 install: build
 	@cmake --install $(BUILD) --prefix $(PREFIX)
 
-# The whole CTest suite built with ASan + UBSan (float-cast-overflow too, every report fatal), -O1 -g,
-# without the large-block operator new (tests/alloc checks that allocator directly instead).
-sanitize: deps
-	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DANIM_SANITIZE=ON -DANIM_BUILD_BENCHMARKS=OFF \
-	  -DANIM_WERROR=$(WERROR) $(SANITIZE_CMAKE_FLAGS) >/dev/null
-	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
-	@cd $(SANITIZE_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
+# One clang build serves the sanitized suite and the fuzz targets: ASan + UBSan (float-cast-overflow
+# too, every report fatal), libFuzzer's coverage instrumentation, -O1 with line tables (readable
+# stacks), without the large-block operator new (tests/alloc checks that allocator directly instead).
+check-configure: deps check-deps
+	@cmake -S . -B $(CHECK_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DANIM_FUZZ=ON \
+	  -DANIM_BUILD_TESTS=ON -DANIM_BUILD_BENCHMARKS=OFF -DANIM_WERROR=$(WERROR) $(CHECK_CMAKE_FLAGS) >/dev/null
 
-# The libFuzzer targets (clang, ASan + UBSan) and their seed corpus from $(ASSETS).
-fuzz-build: deps fuzz-deps
-	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DANIM_FUZZ=ON \
-	  -DANIM_BUILD_TESTS=OFF -DANIM_BUILD_BENCHMARKS=OFF $(FUZZ_CMAKE_FLAGS) >/dev/null
-	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz-targets anim-retime
-	@sh fuzz/make_corpus.sh $(FUZZ_BUILD) $(ASSETS) $(FUZZ_BUILD)/fuzz-seeds $(FUZZ_SEED_BYTES)
+# The whole CTest suite under ASan + UBSan.
+sanitize: check-configure
+	@cmake --build $(CHECK_BUILD) -j$(JOBS)
+	@cd $(CHECK_BUILD) && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS)
 
-# Every target for FUZZ_SECONDS, growing the corpora in $(FUZZ_BUILD)/fuzz-corpus.
+# The libFuzzer targets and their seed corpus from $(ASSETS).
+fuzz-build: check-configure
+	@cmake --build $(CHECK_BUILD) -j$(JOBS) --target fuzz-targets anim-retime
+	@sh fuzz/make_corpus.sh $(CHECK_BUILD) $(ASSETS) $(CHECK_BUILD)/fuzz-seeds $(FUZZ_SEED_BYTES)
+
+# Every target for FUZZ_SECONDS, growing the corpora in $(CHECK_BUILD)/fuzz-corpus.
 fuzz: fuzz-build
-	@FUZZ_JOBS=$(JOBS) sh fuzz/run.sh $(FUZZ_BUILD) time $(FUZZ_SECONDS)
+	@FUZZ_JOBS=$(JOBS) sh fuzz/run.sh $(CHECK_BUILD) time $(FUZZ_SECONDS)
 
 # Every target for FUZZ_RUNS executions after replaying the seed corpus, $(JOBS) targets at a time;
 # fails on any finding. About 30 executions a second per core under ASan with these seeds.
 fuzz-smoke: fuzz-build
-	@FUZZ_JOBS=$(JOBS) sh fuzz/run.sh $(FUZZ_BUILD) runs $(FUZZ_RUNS)
+	@FUZZ_JOBS=$(JOBS) sh fuzz/run.sh $(CHECK_BUILD) runs $(FUZZ_RUNS)
 
 clean:
 	rm -rf $(BUILD) out

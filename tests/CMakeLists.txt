@@ -24,6 +24,18 @@ foreach(dir ${TEST_MODULES})
       target_link_libraries(${module}_tests PRIVATE anim_tools_common)
     endif()
     gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+    if(ANIM_PCH)
+      # One precompiled header for every test program built alike; tools_common and alloc link
+      # libraries of their own (other flags), so they precompile their own.
+      if(module MATCHES "^(tools_common|alloc)$")
+        target_precompile_headers(${module}_tests PRIVATE ${ANIM_PCH_HEADERS} <gtest/gtest.h>)
+      elseif(NOT ANIM_TEST_PCH_OWNER)
+        target_precompile_headers(${module}_tests PRIVATE ${ANIM_PCH_HEADERS} <gtest/gtest.h>)
+        set(ANIM_TEST_PCH_OWNER ${module}_tests)
+      else()
+        target_precompile_headers(${module}_tests REUSE_FROM ${ANIM_TEST_PCH_OWNER})
+      endif()
+    endif()
   endif()
 endforeach()
 

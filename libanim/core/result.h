@@ -126,7 +126,10 @@ class [[nodiscard]] Result<void> {
 //   ANIM_TRY_ASSIGN(Document doc, read(...));   ANIM_TRY_ASSIGN(const auto& clip, clips[i]);
 // instead of `auto doc = read(...); if (!doc) return doc.error();` and `*doc` afterwards.
 #define ANIM_TRY_ASSIGN(decl, expr) ANIM_TRY_ASSIGN_IMPL_(ANIM_TRY_CONCAT_(anim_try_value_, __LINE__), decl, expr)
+// (tmp is a name and decl a declaration: neither can be parenthesised.)
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define ANIM_TRY_ASSIGN_IMPL_(tmp, decl, expr) \
   auto tmp = (expr);                           \
   if (!tmp) return tmp.error();                \
   decl = std::move(*tmp)
+// NOLINTEND(bugprone-macro-parentheses)

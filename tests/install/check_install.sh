@@ -8,7 +8,11 @@ src=$2
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
-cmake -S "$src/tests/install/consumer" -B "$prefix/consumer-build" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+# The consumer is built by the compiler that built the library: an instrumented clang build needs
+# clang's sanitizer runtimes at link time.
+compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
+cmake -S "$src/tests/install/consumer" -B "$prefix/consumer-build" -DCMAKE_PREFIX_PATH="$prefix" \
+  ${compiler:+-DCMAKE_CXX_COMPILER="$compiler"} >/dev/null
 cmake --build "$prefix/consumer-build" >/dev/null
 result=$("$prefix/consumer-build/consumer" "$src/samples/walker.gltf")
 test "$result" = "2 1.000" || { echo "consumer printed '$result', expected '2 1.000'" >&2; exit 1; }
