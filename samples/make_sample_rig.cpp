@@ -1,10 +1,11 @@
 // Writes the project's sample model (samples/walker.gltf): a skinned stick-figure humanoid with a "Walk" loop and a
 // "Wave" action.
 //
-// Usage: make-sample-rig [--variant N] OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on
+// Usage: make-sample-rig [--variant N | --take] OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on
 // every run. --variant N (1 to 1000000) writes a variation of the same rig for batch tests and benchmarks
 // (pipelines/batch.mk): other proportions, walk length and swing, chosen from N; 0 (the default) is the
-// shipped samples/walker.gltf.
+// shipped samples/walker.gltf. --take writes samples/walker_take.gltf: the rig with one long "Take" (stand, walk
+// forward, wave), the sample input of anim-clip and anim-root.
 //
 // Every length in the rig is a multiple of 1/128 m, so each number in the JSON (translations, POSITION
 // min/max, key-time min/max) is exactly a float32 and a double at once and prints short: readers that
@@ -343,8 +344,45 @@ class AnimationWriter {
   Json samplers_ = Json::array();
 };
 
-// An in-place walk: phase 0 is the passing pose (legs together, hips highest); at a quarter
-// cycle the left leg is forward and the right arm swings with it.
+// The walk's curves, phase 0 the passing pose (legs together, hips highest); at a quarter cycle the
+// left leg is forward and the right arm swings with it. Angles in degrees before the variant's swing.
+// Fitted so the lowest sole stays within a few millimetres of the ground (y = 0) through the cycle.
+double hips_height(double p) { return 0.981 + 0.026 * std::cos(2.0 * p) + 0.004 * std::sin(2.0 * p); }
+// A joint the walk turns: its name, axis and angle of phase.
+struct WalkJoint {
+  std::string name;
+  glm::vec3 axis;
+  double (*angle_deg)(double phase, double offset);
+  double offset;
+};
+std::vector<WalkJoint> walk_joints() {
+  // The pelvis turns toward the forward leg and the chest turns back against it.
+  std::vector<WalkJoint> joints = {{"Hips", kAxisY, [](double p, double) { return -5.0 * std::sin(p); }, 0.0},
+                                   {"Chest", kAxisY, [](double p, double) { return 8.0 * std::sin(p); }, 0.0}};
+  // A negative turn about X swings a hanging limb forward (+Z); the right side runs half a cycle later.
+  for (const char* s : {"_L", "_R"}) {
+    const double offset = std::string(s) == "_L" ? 0.0 : kPi;
+    auto thigh = [](double p, double o) { return -25.0 * std::sin(p + o); };
+    // The knee bends most early in the swing, between the thigh furthest back and the passing pose.
+    auto knee = [](double p, double o) { return 5.0 + 15.0 * (1.0 + std::cos(p + o - 5.9)); };
+    auto foot = [](double p, double o) {
+      return -0.5 * (-25.0 * std::sin(p + o) + 5.0 + 15.0 * (1.0 + std::cos(p + o - 5.9)));
+    };
+    joints.push_back({std::string("UpperLeg") + s, kAxisX, thigh, offset});
+    joints.push_back({std::string("LowerLeg") + s, kAxisX, knee, offset});
+    joints.push_back({std::string("Foot") + s, kAxisX, foot, offset});
+  }
+  for (const char* s : {"_L", "_R"}) {
+    const double offset = std::string(s) == "_L" ? 0.0 : kPi;
+    auto arm = [](double p, double o) { return 20.0 * std::sin(p + o); };
+    auto elbow = [](double p, double o) { return -15.0 - 5.0 * (1.0 - std::sin(p + o)); };
+    joints.push_back({std::string("UpperArm") + s, kAxisX, arm, offset});
+    joints.push_back({std::string("LowerArm") + s, kAxisX, elbow, offset});
+  }
+  return joints;
+}
+
+// An in-place walk (the curves above).
 Json build_walk(const Rig& rig, const Variant& variant, BufferWriter& buffer) {
   AnimationWriter anim("Walk", buffer);
   std::vector<float> times_s;
@@ -354,45 +392,88 @@ Json build_walk(const Rig& rig, const Variant& variant, BufferWriter& buffer) {
 
   // Key i % 24 makes the last key bit-identical to the first, as sin(2 pi) is not exactly 0.
   auto phase = [](int i) { return 2.0 * kPi * static_cast<double>(i % (kWalkKeys - 1)) / (kWalkKeys - 1); };
-  auto track = [&](auto angle_deg_of_phase, glm::vec3 axis) {
-    std::vector<glm::quat> keys;
-    for (int i = 0; i < kWalkKeys; ++i) keys.push_back(axis_angle(axis, variant.swing * angle_deg_of_phase(phase(i))));
-    return keys;
-  };
-
-  // Fitted so the lowest sole stays within a few millimetres of the ground (y = 0) through the cycle.
   std::vector<glm::vec3> hips_position;
-  for (int i = 0; i < kWalkKeys; ++i) {
-    const double p = phase(i);
-    const double height = 0.981 + 0.026 * std::cos(2.0 * p) + 0.004 * std::sin(2.0 * p);
-    hips_position.push_back({0, static_cast<float>(variant.size * height), 0});
-  }
+  for (int i = 0; i < kWalkKeys; ++i)
+    hips_position.push_back({0, static_cast<float>(variant.size * hips_height(phase(i))), 0});
   const int hips = rig.find("Hips");
   anim.channel(hips, "translation", "LINEAR", input, buffer.add_vec3("Walk/Hips/translation", hips_position));
-  // The pelvis turns toward the forward leg and the chest turns back against it.
-  anim.rotation(hips, "Hips", "LINEAR", input, track([](double p) { return -5.0 * std::sin(p); }, kAxisY));
-  anim.rotation(rig.find("Chest"), "Chest", "LINEAR", input, track([](double p) { return 8.0 * std::sin(p); }, kAxisY));
+  for (const WalkJoint& joint : walk_joints()) {
+    std::vector<glm::quat> keys;
+    for (int i = 0; i < kWalkKeys; ++i)
+      keys.push_back(axis_angle(joint.axis, variant.swing * joint.angle_deg(phase(i), joint.offset)));
+    anim.rotation(rig.find(joint.name), joint.name, "LINEAR", input, keys);
+  }
+  return anim.json();
+}
 
-  // A negative turn about X swings a hanging limb forward (+Z); the right side runs half a cycle later.
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    const std::string s = side == Side::kLeft ? "_L" : "_R";
-    const double offset = side == Side::kLeft ? 0.0 : kPi;
-    auto thigh = [offset](double p) { return -25.0 * std::sin(p + offset); };
-    // The knee bends most early in the swing, between the thigh furthest back and the passing pose.
-    auto knee = [offset](double p) { return 5.0 + 15.0 * (1.0 + std::cos(p + offset - 5.9)); };
-    auto foot = [&](double p) { return -0.5 * (thigh(p) + knee(p)); };
-    anim.rotation(rig.find("UpperLeg" + s), "UpperLeg" + s, "LINEAR", input, track(thigh, kAxisX));
-    anim.rotation(rig.find("LowerLeg" + s), "LowerLeg" + s, "LINEAR", input, track(knee, kAxisX));
-    anim.rotation(rig.find("Foot" + s), "Foot" + s, "LINEAR", input, track(foot, kAxisX));
+// A piecewise-linear curve through (time, value) points, held outside them.
+double piecewise(const std::vector<std::pair<double, double>>& points, double t) {
+  if (t <= points.front().first) return points.front().second;
+  for (std::size_t k = 1; k < points.size(); ++k)
+    if (t <= points[k].first) {
+      const auto [t0, v0] = points[k - 1];
+      const auto [t1, v1] = points[k];
+      return v0 + (v1 - v0) * (t - t0) / (t1 - t0);
+    }
+  return points.back().second;
+}
+
+// A long take, as motion capture gives one (--take): standing in the passing pose for kTakeStand_s, then
+// kTakeCycles walk cycles travelling forward (+Z) at kTakeSpeed, then standing where the walk ended and
+// waving with the right arm. One LINEAR track per channel, every key on the take's 24 fps grid, so the
+// walk's poses relative to the hips repeat exactly every kWalkDuration_s.
+constexpr double kTakeStand_s = 1.0;
+constexpr int kTakeCycles = 3;
+constexpr double kTakeSpeed = 1.5;  // m/s: 1/16 m per key, exact in float
+constexpr double kTakeWave_s = 1.5;
+Json build_take(const Rig& rig, BufferWriter& buffer) {
+  AnimationWriter anim("Take", buffer);
+  const double walk_end_s = kTakeStand_s + kTakeCycles * kWalkDuration_s;
+  const int keys = static_cast<int>(std::lround((walk_end_s + kTakeWave_s) * (kWalkKeys - 1)));
+  std::vector<float> times_s;
+  std::vector<double> phases;  // walk phase per key (0 while standing)
+  for (int i = 0; i < keys + 1; ++i) {
+    times_s.push_back(static_cast<float>(static_cast<double>(i) / (kWalkKeys - 1)));
+    const int walk_key = i - static_cast<int>(kTakeStand_s * (kWalkKeys - 1));
+    const bool walking = walk_key > 0 && walk_key < kTakeCycles * (kWalkKeys - 1);
+    phases.push_back(walking ? 2.0 * kPi * static_cast<double>(walk_key % (kWalkKeys - 1)) / (kWalkKeys - 1) : 0.0);
   }
-  for (Side side : {Side::kLeft, Side::kRight}) {
-    const std::string s = side == Side::kLeft ? "_L" : "_R";
-    const double offset = side == Side::kLeft ? 0.0 : kPi;
-    auto arm = [offset](double p) { return 20.0 * std::sin(p + offset); };
-    auto elbow = [offset](double p) { return -15.0 - 5.0 * (1.0 - std::sin(p + offset)); };
-    anim.rotation(rig.find("UpperArm" + s), "UpperArm" + s, "LINEAR", input, track(arm, kAxisX));
-    anim.rotation(rig.find("LowerArm" + s), "LowerArm" + s, "LINEAR", input, track(elbow, kAxisX));
+  const int input = buffer.add_times("Take/time", times_s);
+  std::vector<glm::vec3> hips_position;
+  for (int i = 0; i < keys + 1; ++i) {
+    const double t = static_cast<double>(i) / (kWalkKeys - 1);
+    const double travel = kTakeSpeed * std::clamp(t - kTakeStand_s, 0.0, walk_end_s - kTakeStand_s);
+    hips_position.push_back({0, static_cast<float>(hips_height(phases[i])), static_cast<float>(travel)});
   }
+  const int hips = rig.find("Hips");
+  anim.channel(hips, "translation", "LINEAR", input, buffer.add_vec3("Take/Hips/translation", hips_position));
+  // The wave, after the walk: arm out to the side, elbow bent, the hand waving, the head looking at it.
+  const std::vector<std::pair<double, double>> arm = {{0.0, 0.0}, {0.4, -150.0}, {1.1, -150.0}, {1.5, 0.0}};
+  const std::vector<std::pair<double, double>> elbow = {{0.0, 0.0}, {0.4, -25.0}, {1.1, -25.0}, {1.5, 0.0}};
+  const std::vector<std::pair<double, double>> hand = {{0.4, 0.0},   {0.5, 30.0}, {0.6, -30.0}, {0.7, 30.0},
+                                                       {0.8, -30.0}, {0.9, 30.0}, {1.0, -30.0}, {1.1, 0.0}};
+  const std::vector<std::pair<double, double>> look = {{0.0, 0.0}, {0.4, 1.0}, {1.1, 1.0}, {1.5, 0.0}};
+  auto waving = [&](int i) { return static_cast<double>(i) / (kWalkKeys - 1) - walk_end_s; };
+  for (const WalkJoint& joint : walk_joints()) {
+    std::vector<glm::quat> rotations;
+    for (int i = 0; i < keys + 1; ++i) {
+      glm::quat q = axis_angle(joint.axis, joint.angle_deg(phases[i], joint.offset));
+      const double w = waving(i);
+      if (joint.name == "UpperArm_R" && w > 0) q = axis_angle(kAxisZ, piecewise(arm, w)) * q;
+      if (joint.name == "LowerArm_R" && w > 0) q = axis_angle(kAxisZ, piecewise(elbow, w)) * q;
+      rotations.push_back(q);
+    }
+    anim.rotation(rig.find(joint.name), joint.name, "LINEAR", input, rotations);
+  }
+  std::vector<glm::quat> hand_keys, head_keys;
+  for (int i = 0; i < keys + 1; ++i) {
+    const double w = waving(i);
+    hand_keys.push_back(axis_angle(kAxisZ, w > 0 ? piecewise(hand, w) : 0.0));
+    const double l = w > 0 ? piecewise(look, w) : 0.0;
+    head_keys.push_back(axis_angle(kAxisY, -30.0 * l) * axis_angle(kAxisX, -10.0 * l));
+  }
+  anim.rotation(rig.find("Hand_R"), "Hand_R", "LINEAR", input, hand_keys);
+  anim.rotation(rig.find("Head"), "Head", "LINEAR", input, head_keys);
   return anim.json();
 }
 
@@ -439,7 +520,9 @@ Json build_wave(const Rig& rig, BufferWriter& buffer) {
   return anim.json();
 }
 
-Json build_document(const Variant& variant) {
+enum class Animations { kWalkAndWave, kTake };
+
+Json build_document(const Variant& variant, Animations which) {
   const Rig rig = build_rig(variant);
   const auto& parts = rig.parts();
   BufferWriter buffer;
@@ -460,7 +543,9 @@ Json build_document(const Variant& variant) {
   const int ibm_accessor =
       buffer.add("Walker/inverseBindMatrices", inverse_binds, kFloat, "MAT4", 16, std::nullopt, false);
 
-  Json animations = Json::array({build_walk(rig, variant, buffer), build_wave(rig, buffer)});
+  Json animations = which == Animations::kTake
+                        ? Json::array({build_take(rig, buffer)})
+                        : Json::array({build_walk(rig, variant, buffer), build_wave(rig, buffer)});
 
   Json nodes = Json::array();
   Json skin_joints = Json::array();
@@ -521,20 +606,26 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   const bool help = args.size() == 1 && (args[0] == "-h" || args[0] == "--help");
   std::optional<long> variant = 0;
-  if (args.size() == 3 && args[0] == "--variant") {
+  Animations which = Animations::kWalkAndWave;
+  if (args.size() == 2 && args[0] == "--take") {
+    which = Animations::kTake;
+    args.erase(args.begin());
+  } else if (args.size() == 3 && args[0] == "--variant") {
     variant = parse_variant(args[1]);
     args.erase(args.begin(), args.begin() + 2);
   }
   if (help || args.size() != 1 || !variant) {
     (help ? std::cout : std::cerr)
-        << "usage: make-sample-rig [--variant N] OUTPUT.gltf\n"
+        << "usage: make-sample-rig [--variant N | --take] OUTPUT.gltf\n"
            "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
            "--variant N (1 to 1000000): the same rig with other proportions, walk length and swing\n"
            "(for batch tests and benchmarks); 0, the default, is samples/walker.gltf.\n"
+           "--take: the same rig with one long animation, Take (stand, walk 3 cycles forward, wave):\n"
+           "samples/walker_take.gltf, the input of anim-clip and anim-root's examples.\n"
            "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
     return help ? kExitOk : kExitUsage;
   }
-  const std::string text = build_document(make_variant(*variant)).dump(1) + "\n";
+  const std::string text = build_document(make_variant(*variant), which).dump(1) + "\n";
   const std::string output = args[0];
   if (output == "-") {
     std::cout << text << std::flush;
