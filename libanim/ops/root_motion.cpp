@@ -133,7 +133,8 @@ Result<Nodes> find_nodes(const Document& doc, const NodeTree& tree, const std::v
   };
   if (!options.hips.empty()) {
     ANIM_TRY_ASSIGN(nodes.hips, find_node(doc, options.hips, "`hips`"));
-  } else if (options.mode == RootMode::kBake) {
+  } else if (options.mode == RootMode::kBake || named_root) {
+    // The hips are the child of the root that the animation translates.
     const int root = named_root ? *named_root : first_hips();
     if (root < 0) return usage_error("no animation moves a node by translation: there is no root to bake");
     for (const Clip& clip : clips)
@@ -165,6 +166,11 @@ Result<Nodes> find_nodes(const Document& doc, const NodeTree& tree, const std::v
         return usage_error("a node named '" + nodes.root_name +
                            "' exists and is not the hips' parent: name the new root with `root`");
   }
+  if (nodes.root >= 0)
+    for (std::size_t n = 0; n < tree.parents.size(); ++n)
+      if (tree.parents[n] == nodes.root && static_cast<int>(n) != nodes.hips)
+        return usage_error("the root, " + node_label(doc, nodes.root) + ", has children besides the hips (" +
+                           node_label(doc, static_cast<int>(n)) + "), which moving it would move");
   return nodes;
 }
 
@@ -197,7 +203,8 @@ Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, con
     Transform h, r = r0;
     switch (options.mode) {
       case RootMode::kExtract:
-        r = compose(d, r0);
+        // The root's own motion, if it had any, is folded into the hips, as kBake does.
+        r = compose(d, rest_root);
         h = compose(inverse(r), m);
         break;
       case RootMode::kInPlace:

@@ -25,7 +25,7 @@ struct RootOptions {
   // node named "root"; for kBake, the topmost node the animation translates.
   std::string root;
   // The hips: a node name or index. Empty: the node with a translation channel nearest a scene root
-  // (for kBake: the root's child with a translation channel).
+  // (for kBake, or a `root` that exists: the root's child with a translation channel).
   std::string hips;
   GroundAxes axes = GroundAxes::kGround;
   GroundYaw yaw = GroundYaw::kNo;
@@ -54,13 +54,15 @@ struct RootReport {
 
 // For each selected animation: samples the root's and hips' clip at the union of their tracks' key
 // times (ClipSampler), splits the hips' pose in the root's parent frame M into its ground part D
-// (math/ground.h) and the rest, and writes LINEAR tracks: kExtract root = D * root, hips = root^-1 * M;
+// (math/ground.h) and the rest, and writes LINEAR tracks: kExtract root = D * rest(root) (a motion the
+// root had is folded into the hips), hips = root^-1 * M;
 // kInPlace hips = root^-1 * D(first) * D^-1 * M; kBake hips = rest(root)^-1 * M and the root's
 // channels removed. Rotation tracks are rewritten only where they change (with `yaw`, or a baked root
 // rotation), and spaced for players that lerp quaternions (track/rotation_spacing.h).
 // Errors (kUsage): an unknown animation; `hips` or `root` naming no node; a root that is not the hips'
-// parent; no hips found; kBake with no root above the hips; a new root's name taken by another node.
-// kUnsupported: the hips or root has a matrix. kBadInput for malformed animation data.
+// parent; a root with other children (moving it would move them); no hips found; kBake with no root above the hips; a
+// new root's name taken by another node. kUnsupported: the hips or root has a matrix. kBadInput for malformed animation
+// data.
 Result<RootReport> root_motion(Document& doc, const RootOptions& options);
 
 // The report as JSON ({"root", "created", "hips", "animations": [{name, duration_s, distance, ...}]}).

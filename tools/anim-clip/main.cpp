@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
       },
       [&](tools::Context& ctx) -> Result<void> {
         for (const std::string& text : clips) {
-          ANIM_TRY_ASSIGN(ClipSpec spec, parse_clip_spec(text, "--clip"));
+          ANIM_TRY_ASSIGN(ClipSpec spec, parse_clip_spec(text, "`clips`"));
           options.clips.push_back(std::move(spec));
         }
         if (!clips_file.empty()) {
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
           options.clips.insert(options.clips.end(), parsed->begin(), parsed->end());
         }
         if (!find_loop.empty()) {
-          ANIM_TRY_ASSIGN(ClipSpec spec, parse_clip_spec(find_loop, "--find-loop"));
+          ANIM_TRY_ASSIGN(ClipSpec spec, parse_clip_spec(find_loop, "`find_loop`"));
           spec.mode = PlayMode::kCycle;
           options.find_loop = spec;
         }
