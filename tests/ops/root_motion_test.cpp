@@ -82,7 +82,9 @@ TEST(RootMotion, ExtractKeepsEveryJointsWorldPoseAndMakesARoot) {
         for (std::size_t k = 0; k < track.key_count(); ++k) {
           EXPECT_NEAR(track.key_value(k)[0], 0.0f, 1e-6f);
           EXPECT_NEAR(track.key_value(k)[2], 0.0f, 1e-6f);
-          if (axes == GroundAxes::kAll) EXPECT_NEAR(track.key_value(k)[1], 0.0f, 1e-6f);
+          if (axes == GroundAxes::kAll) {
+            EXPECT_NEAR(track.key_value(k)[1], 0.0f, 1e-6f);
+          }
         }
       }
     }
