@@ -1,7 +1,7 @@
 # libFuzzer targets (ANIM_FUZZ=ON, clang): the reader, the URI helpers, the JSON text fast path, the
 # writer and one target per op; `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs
 # a few thousand inputs each.
-set(ANIM_FUZZ_OPS retime offset concat mirror copy fk_rotate ik_solve mix bake_skin prune compress preview info)
+set(ANIM_FUZZ_OPS retime offset concat mirror copy fk_rotate ik_solve mix bake_skin prune compress preview info root_motion clip)
 set(ANIM_FUZZ_TARGETS)
 
 # The structure-aware mutator, compiled once for the document targets.

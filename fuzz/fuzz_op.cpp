@@ -8,6 +8,7 @@
 
 #include "fuzz/fuzz_input.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/ops/clip.h"
 #include "libanim/ops/compress.h"
 #include "libanim/ops/concat.h"
 #include "libanim/ops/copy.h"
@@ -20,6 +21,7 @@
 #include "libanim/ops/preview.h"
 #include "libanim/ops/prune.h"
 #include "libanim/ops/retime.h"
+#include "libanim/ops/root_motion.h"
 
 namespace anim::fuzz {
 namespace {
@@ -265,6 +267,26 @@ bool run_op(Document& doc, Params& p) {
   (void)summary_text(*summary);
   (void)summary->dump();
   return false;  // info does not edit: nothing new to write
+#elif defined(ANIM_FUZZ_OP_root_motion)
+  RootOptions o;
+  if (p.flag()) o.animation = pick_animation(doc, p);
+  o.mode = static_cast<RootMode>(p.byte() % 3);
+  o.axes = p.flag() ? GroundAxes::kAll : GroundAxes::kGround;
+  o.yaw = p.flag() ? GroundYaw::kYes : GroundYaw::kNo;
+  if (p.flag()) o.hips = node_ref(doc, pick_joint(doc, p));
+  return root_motion(doc, o).has_value();
+#elif defined(ANIM_FUZZ_OP_clip)
+  ClipOptions o;
+  o.animation = pick_animation(doc, p);
+  o.clips.push_back({"a", p.number(0.25), p.number(1.0), p.flag() ? PlayMode::kCycle : PlayMode::kAction});
+  if (p.flag()) o.clips.push_back({"b", p.number(0.0), p.number(0.5), PlayMode::kAction});
+  if (p.flag()) {
+    o.find_loop = ClipSpec{"loop", p.number(0.0), p.number(2.0), PlayMode::kCycle};
+    o.loop_fps = p.number(10.0);
+    o.min_loop_s = p.number(0.3);
+  }
+  o.keep_take = p.flag();
+  return cut_clips(doc, o).has_value();
 #else
 #error "define ANIM_FUZZ_OP_<op>"
 #endif

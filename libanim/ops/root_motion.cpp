@@ -233,7 +233,7 @@ Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, con
     entry.speed = entry.distance / entry.duration_s;
     entry.turn_rate_deg_per_s = entry.turn_deg / entry.duration_s;
   }
-  const std::string request = "the root motion of " + entry.name;
+  const std::string request = "the root motion of '" + entry.name + "'";
   set_channel_track(clip, hips, TrackPath::kTranslation, translation_track(times, hips_t));
   const bool hips_rotation =
       yaw || (options.mode == RootMode::kBake && root_rotates) || (options.mode == RootMode::kExtract && root_rotates);
@@ -284,7 +284,7 @@ Result<RootReport> root_motion(Document& doc, const RootOptions& options) {
   for (std::size_t i = 0; i < selected.size(); ++i) {
     RootReport::Entry entry;
     entry.index = selected[i];
-    entry.name = animation_label(doc, selected[i]);
+    entry.name = doc.json["animations"][selected[i]].value("name", std::string());
     const std::string where = pointer_to("animations", static_cast<std::size_t>(selected[i]));
     ANIM_TRY(edit_clip(tree, clips[i], nodes.hips, report.root, options, entry, where));
     if (entry.keys == 0) continue;
@@ -322,9 +322,10 @@ std::string root_report_json(const RootReport& report) {
 }
 
 std::string root_report_line(const RootReport::Entry& e) {
-  return e.name + ": travels " + format_quantity(e.distance, 4) + " over " + format_seconds(e.duration_s) + " (" +
-         format_quantity(e.speed, 4) + "/s, " + format_quantity(e.displacement, 4) + " start to end), turns " +
-         format_quantity(e.turn_deg, 4) + " deg (" + format_quantity(e.turn_rate_deg_per_s, 4) + " deg/s)";
+  return (e.name.empty() ? "#" + std::to_string(e.index) : "'" + e.name + "'") + ": travels " +
+         format_quantity(e.distance, 4) + " over " + format_seconds(e.duration_s) + " (" + format_quantity(e.speed, 4) +
+         "/s, " + format_quantity(e.displacement, 4) + " start to end), turns " + format_quantity(e.turn_deg, 4) +
+         " deg (" + format_quantity(e.turn_rate_deg_per_s, 4) + " deg/s)";
 }
 
 }  // namespace anim

@@ -37,11 +37,14 @@ const std::vector<ToolRun> kToolRuns = {
     {"anim-prune", "--drop-unused"},
     {"anim-compress", "--quantize"},
     {"anim-preview", "--frames 2"},
+    {"anim-root", "--extract"},
+    {"anim-clip", "--clip A=0:0.5"},
 };
 // Every program of the project: the parts of the contract that need no input hold for all of them.
-const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",   "anim-offset", "anim-mix", "track-concat",
-                                             "track-mirror", "track-copy",    "fk-rotate",   "ik-solve", "bake-skin",
-                                             "anim-prune",   "anim-compress", "anim-preview"};
+const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",  "anim-offset", "anim-mix",
+                                             "track-concat", "track-mirror", "track-copy",  "fk-rotate",
+                                             "ik-solve",     "bake-skin",    "anim-prune",  "anim-compress",
+                                             "anim-preview", "anim-root",    "anim-clip"};
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;

@@ -128,11 +128,14 @@ TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
         {"prune-rename", "anim-prune --keep-anim 0 --rename-anim 0=first"},
         {"compress", "anim-compress"},
         {"compress-q", "anim-compress --quantize --tolerance 0.01 --distance 0"},
+        {"root", "anim-root --extract --yaw"},
+        {"root-in-place", "anim-root --in-place --anim 0"},
+        {"clip", "anim-clip --anim 0 --clip a=0:0.5 --keep-take"},
     };
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
   for (const char* tool : {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix",
-                           "bake-skin", "anim-prune", "anim-compress"})
+                           "bake-skin", "anim-prune", "anim-compress", "anim-root", "anim-clip"})
     EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
   expect_valid(dir, outputs.files);
 }

@@ -59,6 +59,9 @@ find "$assets" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r in; 
     run prune-rename anim-prune --keep-anim 0 --rename-anim 0=first
     run compress anim-compress
     run compress-q anim-compress --quantize --tolerance 0.01 --distance 0
+    run root anim-root --extract --yaw
+    run root-in-place anim-root --in-place --anim 0
+    run clip anim-clip --anim 0 --clip a=0:0.5 --keep-take
     run preview anim-preview --anim 0 --frames 4 --size 64x64
     run preview-strip anim-preview --anim 0 --strip --frames 5 --size 256x128
     run preview-apng anim-preview --anim 0 --apng --fps 5 --size 64x64
