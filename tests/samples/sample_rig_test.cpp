@@ -53,6 +53,26 @@ TEST(SampleRig, GeneratorReproducesCommittedFileByteForByte) {
          << " bytes) at byte " << at << "; if the change is intended, run: make-sample-rig samples/walker.gltf";
 }
 
+// The take (make-sample-rig --take) is shipped too: the same check, and its walk's exact cycle.
+TEST(SampleRig, GeneratorReproducesCommittedTakeByteForByte) {
+  ASSERT_TRUE(fs::exists(kGenerator)) << kGenerator << " is missing: build the make-sample-rig target";
+  const fs::path out = fs::path(::testing::TempDir()) / ("walker_take_" + std::to_string(::getpid()) + ".gltf");
+  const std::string command = std::string("\"") + kGenerator + "\" --take \"" + out.string() + "\"";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string produced = read_bytes(out);
+  fs::remove(out);
+  const std::string committed = read_bytes(ANIM_SOURCE_DIR "/samples/walker_take.gltf");
+  ASSERT_FALSE(committed.empty());
+  EXPECT_TRUE(produced == committed)
+      << "the generated take differs from samples/walker_take.gltf; if the change is intended, run: "
+         "make-sample-rig --take samples/walker_take.gltf";
+  const json doc = json::parse(committed, nullptr, /*allow_exceptions=*/false);
+  ASSERT_FALSE(doc.is_discarded());
+  ASSERT_EQ(doc["animations"].size(), 1u);
+  EXPECT_EQ(doc["animations"][0]["name"], "Take");
+  EXPECT_EQ(doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<int>()]["max"][0], 5.5);
+}
+
 TEST(SampleRig, HasNineteenNamedJointsRootedAtHips) {
   const json doc = load_sample();
   ASSERT_FALSE(doc.is_discarded());
