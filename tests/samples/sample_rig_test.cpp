@@ -1,5 +1,5 @@
-// Checks that make-sample-rig reproduces samples/walker.gltf byte for byte, and the facts about the sample that tools
-// and demos rely on.
+// Checks that make-sample-rig reproduces samples/walker.gltf and samples/walker_take.gltf byte for byte, and the facts
+// about the sample that tools and demos rely on.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -31,42 +31,39 @@ std::string read_bytes(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-json load_sample() {
-  const std::string text = read_bytes(kSample);
+json load_json(const fs::path& path) {
+  const std::string text = read_bytes(path);
   return json::parse(text, nullptr, /*allow_exceptions=*/false);
 }
 
-TEST(SampleRig, GeneratorReproducesCommittedFileByteForByte) {
+json load_sample() { return load_json(kSample); }
+
+// Runs make-sample-rig with `options` and compares its output with the committed file, byte for byte.
+void expect_generator_reproduces(const std::string& options, const std::string& committed_path) {
   ASSERT_TRUE(fs::exists(kGenerator)) << kGenerator << " is missing: build the make-sample-rig target";
   // The pid keeps parallel ctest runs from sharing one output file.
-  const fs::path out = fs::path(::testing::TempDir()) / ("walker_" + std::to_string(::getpid()) + ".gltf");
-  const std::string command = std::string("\"") + kGenerator + "\" \"" + out.string() + "\"";
+  const fs::path out = fs::path(::testing::TempDir()) /
+                       (fs::path(committed_path).stem().string() + "_" + std::to_string(::getpid()) + ".gltf");
+  const std::string command = std::string("\"") + kGenerator + "\" " + options + "\"" + out.string() + "\"";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const std::string produced = read_bytes(out);
   fs::remove(out);
-  const std::string committed = read_bytes(kSample);
-  ASSERT_FALSE(committed.empty()) << kSample;
+  const std::string committed = read_bytes(committed_path);
+  ASSERT_FALSE(committed.empty()) << committed_path;
   if (produced == committed) return;
   std::size_t at = 0;
   while (at < produced.size() && at < committed.size() && produced[at] == committed[at]) ++at;
-  FAIL() << "generated file (" << produced.size() << " bytes) differs from " << kSample << " (" << committed.size()
-         << " bytes) at byte " << at << "; if the change is intended, run: make-sample-rig samples/walker.gltf";
+  FAIL() << "generated file (" << produced.size() << " bytes) differs from " << committed_path << " ("
+         << committed.size() << " bytes) at byte " << at << "; if the change is intended, run: make-sample-rig "
+         << options << "samples/" << fs::path(committed_path).filename().string();
 }
 
-// The take (make-sample-rig --take) is shipped too: the same check, and its walk's exact cycle.
+TEST(SampleRig, GeneratorReproducesCommittedFileByteForByte) { expect_generator_reproduces("", kSample); }
+
+// The take (make-sample-rig --take) is shipped too.
 TEST(SampleRig, GeneratorReproducesCommittedTakeByteForByte) {
-  ASSERT_TRUE(fs::exists(kGenerator)) << kGenerator << " is missing: build the make-sample-rig target";
-  const fs::path out = fs::path(::testing::TempDir()) / ("walker_take_" + std::to_string(::getpid()) + ".gltf");
-  const std::string command = std::string("\"") + kGenerator + "\" --take \"" + out.string() + "\"";
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  const std::string produced = read_bytes(out);
-  fs::remove(out);
-  const std::string committed = read_bytes(ANIM_SOURCE_DIR "/samples/walker_take.gltf");
-  ASSERT_FALSE(committed.empty());
-  EXPECT_TRUE(produced == committed)
-      << "the generated take differs from samples/walker_take.gltf; if the change is intended, run: "
-         "make-sample-rig --take samples/walker_take.gltf";
-  const json doc = json::parse(committed, nullptr, /*allow_exceptions=*/false);
+  expect_generator_reproduces("--take ", ANIM_SOURCE_DIR "/samples/walker_take.gltf");
+  const json doc = load_json(ANIM_SOURCE_DIR "/samples/walker_take.gltf");
   ASSERT_FALSE(doc.is_discarded());
   ASSERT_EQ(doc["animations"].size(), 1u);
   EXPECT_EQ(doc["animations"][0]["name"], "Take");
