@@ -29,3 +29,6 @@ anim-preview --anim walk_reach --strip --frames 9 --view side "$out/walker-reach
 echo "preview: $out/walker-reach.png  (anim-preview --strip: walk_reach, light to dark over 2 s)"
 anim-preview --anim walk_reach --frames 1 --mesh "$out/walker-reach-posed.glb" -o "$out/walker-reach-posed.png"
 echo "preview: $out/walker-reach-posed.png  (anim-preview --mesh: the baked mesh)"
+# The sample take cut into a walk cycle and a wave, the walk's travel on a root node, both previewed.
+echo "input:  samples/walker_take.gltf"
+sh "$here/take-to-clips.sh" "$bin" "$out/take"

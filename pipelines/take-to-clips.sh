@@ -1,6 +1,6 @@
 #!/bin/sh
-# Pipeline: cut the sample take into a walk cycle (found by --find-loop) and a wave action, move the
-# walk's travel onto a root node, and preview both.
+# Pipeline (run by `make demo`): cut the sample take into a walk cycle (found by --find-loop) and a
+# wave action, move the walk's travel onto a root node, and preview both.
 # Usage: pipelines/take-to-clips.sh BIN_DIR OUT_DIR   (the take: samples/walker_take.gltf, or a third argument)
 set -eu
 bin=$(cd "$1" && pwd)

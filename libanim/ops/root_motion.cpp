@@ -228,7 +228,8 @@ Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, con
     previous_position = ground;
   }
   entry.displacement = glm::length(previous_position - first_position);
-  entry.turn_deg = turn * 180.0 / std::numbers::pi;
+  // Rounding noise of a clip that does not turn (a twist that comes back) reads as 0.
+  entry.turn_deg = std::fabs(turn) < 1e-12 ? 0.0 : turn * 180.0 / std::numbers::pi;
   if (entry.duration_s > 0) {
     entry.speed = entry.distance / entry.duration_s;
     entry.turn_rate_deg_per_s = entry.turn_deg / entry.duration_s;
