@@ -162,6 +162,20 @@ Bracket parse_bracket(const std::string& p, std::size_t open, ByteSet& set, std:
   return Bracket::kSet;
 }
 
+// Only '*' special: every other byte an element of its own. Each star starts a run (an empty one
+// between two stars), so the runs are one more than the stars.
+Compiled compile_stars_only(const std::string& p) {
+  Compiled c;
+  c.runs.emplace_back();
+  for (const char ch : p) {
+    if (ch == '*')
+      c.runs.emplace_back();
+    else
+      c.runs.back().push_back(single(static_cast<unsigned char>(ch)));
+  }
+  return c;
+}
+
 Compiled compile(const std::string& p) {
   Compiled c;
   c.runs.emplace_back();
@@ -214,7 +228,8 @@ bool run_matches_at(const std::vector<ByteSet>& run, const std::string& text, st
 // (Baeza-Yates and Gonnet): bit k of the state says the last k + 1 bytes match the run's first
 // k + 1 elements, so each byte of the text costs one pass over ceil(run / 64) words, whatever the
 // elements are (plain bytes, '?', [...]): linear in the text for runs of up to 64 elements.
-std::size_t find_run(const std::vector<ByteSet>& run, const std::string& text, std::size_t from, std::size_t limit) {
+std::size_t find_run(const std::vector<ByteSet>& run, const std::string& text, std::size_t from, std::size_t limit,
+                     std::size_t& work) {
   const std::size_t m = run.size();
   if (m == 0) return from <= limit ? from : std::string::npos;
   const std::size_t words = (m + 63) / 64;
@@ -226,6 +241,7 @@ std::size_t find_run(const std::vector<ByteSet>& run, const std::string& text, s
   std::vector<std::uint64_t> state(words, 0);
   const std::uint64_t last_bit = std::uint64_t{1} << ((m - 1) % 64);
   for (std::size_t i = from; i < limit; ++i) {
+    ++work;
     const std::uint64_t* a = accepts.data() + byte_at(text, i) * words;
     std::uint64_t carry = 1;  // a match of the first element may start at every byte
     for (std::size_t w = 0; w < words; ++w) {
@@ -238,27 +254,56 @@ std::size_t find_run(const std::vector<ByteSet>& run, const std::string& text, s
   return std::string::npos;
 }
 
-}  // namespace
-
-bool glob_match(const std::string& pattern, const std::string& text) {
-  const Compiled c = compile(pattern);
-  if (c.matches_nothing) return false;
+// Where each run of `c` lies in `text` when they match all of it: the first run at the start, the
+// last at the end, the ones between leftmost, each after the one before (exact, see Compiled).
+std::optional<std::vector<std::size_t>> place_runs(const Compiled& c, const std::string& text, std::size_t& work) {
+  if (c.matches_nothing) return std::nullopt;
   const std::size_t n = text.size();
   const auto& runs = c.runs;
-  if (runs.size() == 1) return runs[0].size() == n && run_matches_at(runs[0], text, 0);
-  // Star-separated: the first run is anchored at the start, the last at the end, the ones between
-  // are found leftmost, each after the one before.
+  if (runs.size() == 1) {
+    work += n;
+    if (runs[0].size() == n && run_matches_at(runs[0], text, 0)) return std::vector<std::size_t>{0};
+    return std::nullopt;
+  }
   const std::vector<ByteSet>& head = runs.front();
   const std::vector<ByteSet>& tail = runs.back();
-  if (head.size() + tail.size() > n || !run_matches_at(head, text, 0)) return false;
+  if (head.size() + tail.size() > n || !run_matches_at(head, text, 0)) return std::nullopt;
+  std::vector<std::size_t> at{0};
   std::size_t pos = head.size();
   const std::size_t limit = n - tail.size();  // middle runs must end by here
   for (std::size_t r = 1; r + 1 < runs.size(); ++r) {
-    const std::size_t found = find_run(runs[r], text, pos, limit);
-    if (found == std::string::npos) return false;
+    const std::size_t found = find_run(runs[r], text, pos, limit, work);
+    if (found == std::string::npos) return std::nullopt;
+    at.push_back(found);
     pos = found + runs[r].size();
   }
-  return run_matches_at(tail, text, limit);
+  work += head.size() + tail.size();
+  if (!run_matches_at(tail, text, limit)) return std::nullopt;
+  at.push_back(limit);
+  return at;
+}
+
+}  // namespace
+
+bool glob_match(const std::string& pattern, const std::string& text) {
+  std::size_t work = 0;
+  return place_runs(compile(pattern), text, work).has_value();
+}
+
+std::optional<std::vector<StarSpan>> star_spans(const std::string& pattern, const std::string& text,
+                                                std::size_t* work) {
+  std::size_t examined = 0;
+  const Compiled c = compile_stars_only(pattern);
+  const auto at = place_runs(c, text, examined);
+  if (work) *work += examined;
+  if (!at) return std::nullopt;
+  // Star k lies between run k's end and run k + 1's start.
+  std::vector<StarSpan> spans;
+  for (std::size_t k = 0; k + 1 < at->size(); ++k) {
+    const std::size_t start = (*at)[k] + c.runs[k].size();
+    spans.push_back({start, (*at)[k + 1] - start});
+  }
+  return spans;
 }
 
 }  // namespace anim

@@ -13,10 +13,28 @@
 // Names may hold any bytes, NUL too.
 #pragma once
 
+#include <cstddef>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace anim {
 
 bool glob_match(const std::string& pattern, const std::string& text);
+
+// Where one '*' of a pattern matched: text.substr(start, length).
+struct StarSpan {
+  std::size_t start = 0;
+  std::size_t length = 0;
+};
+
+// A pattern in which only '*' is special (every other byte stands for itself: the left/right pair
+// rules "*_L=*_R"), matched against all of `text`: what each '*' matched, in order, or nullopt. Each
+// star takes the shortest text that lets the rest match, first star first (what a backtracking
+// matcher trying shorter runs first finds). Same cost as glob_match: the runs between stars are found
+// leftmost, one pass over the text, no copies. `work`, when given, counts the bytes of text examined
+// (the tests' check that the cost is linear).
+std::optional<std::vector<StarSpan>> star_spans(const std::string& pattern, const std::string& text,
+                                                std::size_t* work = nullptr);
 
 }  // namespace anim

@@ -7,33 +7,28 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <optional>
 #include <set>
+
+#include "libanim/core/glob.h"
 
 namespace anim {
 namespace {
 
-// Matches a pattern whose only special character is '*', capturing what each '*' matched (the
-// leftmost, shortest match for each in turn).
-bool star_match(const std::string& p, std::size_t pi, const std::string& s, std::size_t si,
-                std::vector<std::string>& captures) {
-  if (pi == p.size()) return si == s.size();
-  if (p[pi] != '*') return si < s.size() && p[pi] == s[si] && star_match(p, pi + 1, s, si + 1, captures);
-  for (std::size_t len = 0; si + len <= s.size(); ++len) {
-    captures.push_back(s.substr(si, len));
-    if (star_match(p, pi + 1, s, si + len, captures)) return true;
-    captures.pop_back();
-  }
-  return false;
-}
-
-std::string fill_stars(const std::string& p, const std::vector<std::string>& captures) {
+// `to` with each '*' replaced by what the matching '*' of `from` matched in `name` (both sides have
+// as many stars: the rule's parser checks), or nullopt when `from` does not match `name`. Linear in
+// the name (star_spans: no backtracking, no copy per candidate).
+std::optional<std::string> partner_name(const std::string& from, const std::string& to, const std::string& name) {
+  const auto spans = star_spans(from, name);
+  if (!spans) return std::nullopt;
   std::string out;
   std::size_t k = 0;
-  for (const char c : p) {
-    if (c == '*') {
-      out += captures[k++];
-    } else {
+  for (const char c : to) {
+    if (c != '*') {
       out += c;
+    } else if (k < spans->size()) {
+      out.append(name, (*spans)[k].start, (*spans)[k].length);
+      ++k;
     }
   }
   return out;
@@ -178,73 +173,107 @@ class Pairer {
     }
   }
 
+  // One family being paired: its joints still undecided and what the evidence has found so far.
+  struct FamilyState {
+    Family f;
+    bool central = false;                      // the children of one joint (or the roots)
+    std::vector<int> open;                     // the undecided nodes
+    std::vector<std::vector<int>> candidates;  // per open node: the indices into open it may pair with
+    std::vector<char> on_plane;                // per open node: its rest offset lies in the plane
+    std::vector<int> choice;                   // per open node: an index into open, or its own for none
+  };
+
   Result<void> pair_family(const Family& f, const std::vector<int>& members) {
-    const bool central = f.a == f.b;
-    const int axis = axis_of(in_.plane);
-    std::vector<int> open;
+    FamilyState st;
+    st.f = f;
+    st.central = f.a == f.b;
     for (const int x : members)
-      if (out_.pair[x] == kUndecided) open.push_back(x);
-    if (open.empty()) return {};
-    const std::size_t m = open.size();
+      if (out_.pair[x] == kUndecided) st.open.push_back(x);
+    if (st.open.empty()) return {};
+    ANIM_TRY(charge_comparisons(f, st.open.size()));
+    find_candidates(st);
+    weigh_evidence(st);
+    ANIM_TRY(refuse_undecided(st));
+    for (std::size_t i = 0; i < st.open.size(); ++i) {
+      out_.pair[st.open[i]] = st.open[st.choice[i]];
+      if (!st.central && st.choice[i] == static_cast<int>(i)) out_.unmatched.push_back(st.open[i]);
+    }
+    return {};
+  }
+
+  // Pairing m look-alikes compares m^2 of them; the total is bounded by kMaxPairComparisons.
+  Result<void> charge_comparisons(const Family& f, std::size_t m) {
     comparisons_ += m * m;
-    if (comparisons_ > kMaxPairComparisons)
-      return make_error(ErrorCode::kUsage,
-                        "too many look-alike joints to pair by structure (" + std::to_string(m) + " under " +
-                            (f.a < 0 ? std::string("the scene roots") : label_(f.a)) +
-                            "): name the partners with --pair A=B",
-                        f.a < 0 ? "/nodes" : node_pointer(f.a));
-    auto side = [&](int x) { return central || in_.parents[x] == f.a ? 0 : 1; };
-    auto offset = [&](int x) { return in_.rest_position[x] - origin(side(x) == 0 ? f.a : f.b); };
-    // Candidates: nodes that may be partners (across the parents, or among siblings), bones of
-    // equal length.
-    std::vector<std::vector<int>> candidates(m);
+    if (comparisons_ <= kMaxPairComparisons) return {};
+    return make_error(ErrorCode::kUsage,
+                      "too many look-alike joints to pair by structure (" + std::to_string(m) + " under " +
+                          (f.a < 0 ? std::string("the scene roots") : label_(f.a)) +
+                          "): name the partners with --pair A=B",
+                      f.a < 0 ? "/nodes" : node_pointer(f.a));
+  }
+
+  int side(const FamilyState& st, int x) const { return st.central || in_.parents[x] == st.f.a ? 0 : 1; }
+  glm::vec3 offset(const FamilyState& st, int x) const {
+    return in_.rest_position[x] - origin(side(st, x) == 0 ? st.f.a : st.f.b);
+  }
+
+  // Candidates: nodes that may be partners (across the parents, or among siblings), bones of equal
+  // length; and which nodes lie in the plane.
+  void find_candidates(FamilyState& st) const {
+    const std::size_t m = st.open.size();
+    const int axis = axis_of(in_.plane);
+    st.candidates.assign(m, {});
     for (std::size_t i = 0; i < m; ++i)
       for (std::size_t j = 0; j < m; ++j) {
         if (i == j) continue;
-        const int x = open[i], y = open[j];
-        if (!central && side(x) == side(y)) continue;
-        if (std::fabs(length_[x] - length_[y]) <= out_.tolerance) candidates[i].push_back(static_cast<int>(j));
+        const int x = st.open[i], y = st.open[j];
+        if (!st.central && side(st, x) == side(st, y)) continue;
+        if (std::fabs(length_[x] - length_[y]) <= out_.tolerance) st.candidates[i].push_back(static_cast<int>(j));
       }
-    std::vector<char> on_plane(m, 0);
-    for (std::size_t i = 0; i < m; ++i) on_plane[i] = central && std::fabs(offset(open[i])[axis]) <= out_.tolerance;
-    std::vector<int> choice(m, kUndecided);  // index into open, or i itself for no partner
-    // One step of evidence: options(i) lists what it leaves for open[i]; a node with one option that
-    // is mutual is decided, repeated until nothing changes.
-    auto settle = [&](const std::function<std::vector<int>(std::size_t)>& options) {
-      for (bool changed = true; changed;) {
-        changed = false;
-        for (std::size_t i = 0; i < m; ++i) {
-          if (choice[i] != kUndecided) continue;
-          const std::vector<int> o = options(i);
-          if (o.size() != 1) continue;
-          const int j = o[0];
-          if (j == static_cast<int>(i)) {
-            choice[i] = j;
-            changed = true;
-            continue;
-          }
-          const std::vector<int> back = options(static_cast<std::size_t>(j));
-          if (back.size() == 1 && back[0] == static_cast<int>(i)) {
-            choice[i] = j;
-            choice[j] = static_cast<int>(i);
-            changed = true;
-          }
-        }
+    st.on_plane.assign(m, 0);
+    for (std::size_t i = 0; i < m; ++i)
+      st.on_plane[i] = st.central && std::fabs(offset(st, st.open[i])[axis]) <= out_.tolerance;
+    st.choice.assign(m, kUndecided);
+  }
+
+  // The candidates of open node i not decided yet.
+  static std::vector<int> open_candidates(const FamilyState& st, std::size_t i) {
+    std::vector<int> o;
+    for (const int j : st.candidates[i])
+      if (st.choice[j] == kUndecided) o.push_back(j);
+    return o;
+  }
+
+  // One step of evidence: options(i) lists what it leaves for open node i; a node with one option
+  // that is mutual is decided, repeated until nothing changes.
+  static void settle(FamilyState& st, const std::function<std::vector<int>(std::size_t)>& options) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t i = 0; i < st.open.size(); ++i) {
+        if (st.choice[i] != kUndecided) continue;
+        const std::vector<int> o = options(i);
+        if (o.size() != 1) continue;
+        const int j = o[0];
+        const bool mutual =
+            j == static_cast<int>(i) || options(static_cast<std::size_t>(j)) == std::vector<int>{static_cast<int>(i)};
+        if (!mutual) continue;
+        st.choice[i] = j;
+        st.choice[j] = static_cast<int>(i);
+        changed = true;
       }
-    };
-    auto open_candidates = [&](std::size_t i) {
-      std::vector<int> o;
-      for (const int j : candidates[i])
-        if (choice[j] == kUndecided) o.push_back(j);
-      return o;
-    };
+    }
+  }
+
+  // The evidence in its order: mirror-image offsets, subtree shape, the only candidate, names.
+  void weigh_evidence(FamilyState& st) const {
+    const int axis = axis_of(in_.plane);
     // 1. Mirror-image offsets: the nearest option within the tolerance, when it is clearly nearer
     // (half the distance) than the next.
-    settle([&](std::size_t i) {
+    settle(st, [&](std::size_t i) {
       std::vector<std::pair<float, int>> near;
-      if (on_plane[i]) near.push_back({std::fabs(offset(open[i])[axis]), static_cast<int>(i)});
-      for (const int j : open_candidates(i)) {
-        const float e = glm::length(reflected(offset(open[i]), axis) - offset(open[j]));
+      if (st.on_plane[i]) near.push_back({std::fabs(offset(st, st.open[i])[axis]), static_cast<int>(i)});
+      for (const int j : open_candidates(st, i)) {
+        const float e = glm::length(reflected(offset(st, st.open[i]), axis) - offset(st, st.open[j]));
         if (e <= out_.tolerance) near.push_back({e, j});
       }
       std::sort(near.begin(), near.end());
@@ -252,38 +281,39 @@ class Pairer {
       return near.empty() ? std::vector<int>{} : std::vector<int>{near[0].second};
     });
     // 2. The only candidate of the same subtree shape.
-    settle([&](std::size_t i) {
+    settle(st, [&](std::size_t i) {
       std::vector<int> o;
-      for (const int j : open_candidates(i))
-        if (shape_[open[i]] == shape_[open[j]]) o.push_back(j);
+      for (const int j : open_candidates(st, i))
+        if (shape_[st.open[i]] == shape_[st.open[j]]) o.push_back(j);
       return o;
     });
     // 3. The only candidate of equal length; none: no partner. A node on the plane is its own.
-    settle([&](std::size_t i) {
-      if (on_plane[i]) return std::vector<int>{static_cast<int>(i)};
-      std::vector<int> o = open_candidates(i);
+    settle(st, [&](std::size_t i) {
+      if (st.on_plane[i]) return std::vector<int>{static_cast<int>(i)};
+      std::vector<int> o = open_candidates(st, i);
       return o.empty() ? std::vector<int>{static_cast<int>(i)} : o;
     });
     // 4. Names, among the candidates.
-    settle([&](std::size_t i) {
-      for (const int j : open_candidates(i))
-        if (in_.by_name[open[i]] == open[j]) return std::vector<int>{j};
+    settle(st, [&](std::size_t i) {
+      for (const int j : open_candidates(st, i))
+        if (in_.by_name[st.open[i]] == st.open[j]) return std::vector<int>{j};
       return std::vector<int>{};
     });
-    for (std::size_t i = 0; i < m; ++i) {
-      if (choice[i] != kUndecided) continue;
+  }
+
+  // A node the evidence left undecided: the refusal that asks for --pair.
+  Result<void> refuse_undecided(const FamilyState& st) const {
+    for (std::size_t i = 0; i < st.open.size(); ++i) {
+      if (st.choice[i] != kUndecided) continue;
       std::string names;
-      for (const int j : open_candidates(i)) names += (names.empty() ? "" : ", ") + label_(open[j]);
+      for (const int j : open_candidates(st, i)) names += (names.empty() ? "" : ", ") + label_(st.open[j]);
       return make_error(
           ErrorCode::kUsage,
-          "cannot tell the left/right partner of " + label_(open[i]) + " by structure or names (candidates: " + names +
+          "cannot tell the left/right partner of " + label_(st.open[i]) +
+              " by structure or names (candidates: " + names +
               "; bones of equal length, rest offsets that do not decide): name the partners with --pair A=B "
               "(repeatable; node names or indices)",
-          node_pointer(open[i]));
-    }
-    for (std::size_t i = 0; i < m; ++i) {
-      out_.pair[open[i]] = open[choice[i]];
-      if (!central && choice[i] == static_cast<int>(i)) out_.unmatched.push_back(open[i]);
+          node_pointer(st.open[i]));
     }
     return {};
   }
@@ -374,16 +404,10 @@ std::vector<int> pair_by_name(const std::vector<std::string>& names, const std::
     pair[i] = i;
     if (names[i].empty()) continue;
     for (const PairRule& rule : rules) {
-      std::vector<std::string> captures;
-      std::string partner;
-      if (star_match(rule.left, 0, names[i], 0, captures)) {
-        partner = fill_stars(rule.right, captures);
-      } else if (captures.clear(), star_match(rule.right, 0, names[i], 0, captures)) {
-        partner = fill_stars(rule.left, captures);
-      } else {
-        continue;
-      }
-      const int j = find(partner);
+      std::optional<std::string> partner = partner_name(rule.left, rule.right, names[i]);
+      if (!partner) partner = partner_name(rule.right, rule.left, names[i]);
+      if (!partner) continue;
+      const int j = find(*partner);
       if (j >= 0 && j != i) pair[i] = j;
       break;
     }

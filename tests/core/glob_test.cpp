@@ -1,5 +1,6 @@
 // glob_match: the documented syntax case by case, agreement with POSIX fnmatch on generated patterns
-// (fixed seed), and names long enough that a backtracking matcher would not finish.
+// (fixed seed), and names long enough that a backtracking matcher would not finish; star_spans (the
+// pair rules' matcher): its spans against a backtracking oracle, and its work on a megabyte name.
 #include "libanim/core/glob.h"
 
 #include <fnmatch.h>
@@ -168,6 +169,97 @@ TEST(Glob, MegabyteNameAgainstManyStars) {
   const std::string long_run = "*" + std::string(2000, 'a') + "b*";
   EXPECT_FALSE(glob_match(long_run, name));
   EXPECT_TRUE(glob_match(long_run, ends_in_b));
+}
+
+// The spans of a backtracking matcher that tries shorter runs first for each '*' in turn (the
+// left/right pair rules' matcher before star_spans), as the oracle: exponential, so small cases only.
+bool backtracking_spans(const std::string& p, std::size_t pi, const std::string& s, std::size_t si,
+                        std::vector<StarSpan>& spans) {
+  if (pi == p.size()) return si == s.size();
+  if (p[pi] != '*') return si < s.size() && p[pi] == s[si] && backtracking_spans(p, pi + 1, s, si + 1, spans);
+  for (std::size_t len = 0; si + len <= s.size(); ++len) {
+    spans.push_back({si, len});
+    if (backtracking_spans(p, pi + 1, s, si + len, spans)) return true;
+    spans.pop_back();
+  }
+  return false;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> as_pairs(const std::vector<StarSpan>& spans) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  for (const StarSpan& s : spans) out.push_back({s.start, s.length});
+  return out;
+}
+
+TEST(StarSpans, WhatEachStarMatched) {
+  const auto left = star_spans("*Left*", "b_LeftArm_09");
+  ASSERT_TRUE(left);
+  EXPECT_EQ(as_pairs(*left), (std::vector<std::pair<std::size_t, std::size_t>>{{0, 2}, {6, 6}}));
+  EXPECT_EQ(as_pairs(*star_spans("L_*", "L_Hand")), (std::vector<std::pair<std::size_t, std::size_t>>{{2, 4}}));
+  EXPECT_EQ(as_pairs(*star_spans("*_L", "Arm_L")), (std::vector<std::pair<std::size_t, std::size_t>>{{0, 3}}));
+  // The first star takes the shortest: "a_L_b_L_c" against *_L_* splits at the first "_L_".
+  EXPECT_EQ(as_pairs(*star_spans("*_L_*", "a_L_b_L_c")),
+            (std::vector<std::pair<std::size_t, std::size_t>>{{0, 1}, {4, 5}}));
+  // Two stars side by side: the first is empty.
+  EXPECT_EQ(as_pairs(*star_spans("a**", "abc")), (std::vector<std::pair<std::size_t, std::size_t>>{{1, 0}, {1, 2}}));
+  EXPECT_TRUE(star_spans("exact", "exact"));
+  EXPECT_TRUE(star_spans("exact", "exact")->empty());
+  EXPECT_FALSE(star_spans("exact", "exacts"));
+  EXPECT_FALSE(star_spans("*Left*", "Right"));
+  EXPECT_FALSE(star_spans("*_L", "L"));
+  // Only '*' is special: '?', '[' and '\\' stand for themselves.
+  EXPECT_TRUE(star_spans("a?[\\*", "a?[\\x"));
+  EXPECT_FALSE(star_spans("a?*", "ab"));
+  EXPECT_FALSE(star_spans("[ab]*", "a"));
+}
+
+TEST(StarSpans, AgreeWithBacktrackingOnGeneratedCases) {
+  Lcg rng{20261222};
+  static const std::string kBytes = "LR_ab*";
+  int matches = 0;
+  const int kCases = 100000;
+  for (int i = 0; i < kCases; ++i) {
+    std::string pattern, text;
+    for (unsigned k = rng.below(7); k > 0; --k) pattern += kBytes[rng.below(6)];
+    for (unsigned k = rng.below(10); k > 0; --k) text += kBytes[rng.below(5)];
+    std::vector<StarSpan> expected;
+    const bool matched = backtracking_spans(pattern, 0, text, 0, expected);
+    matches += matched;
+    const auto got = star_spans(pattern, text);
+    ASSERT_EQ(got.has_value(), matched) << "pattern '" << pattern << "' text '" << text << "'";
+    if (matched) {
+      ASSERT_EQ(as_pairs(*got), as_pairs(expected)) << "pattern '" << pattern << "' text '" << text << "'";
+    }
+  }
+  EXPECT_GT(matches, kCases / 50);
+}
+
+// A joint named "Left" and a megabyte of text, against the default pair rules (track-mirror
+// --left-right): each rule examines each byte of the name at most a few times, so the work for a
+// name twice as long is at most twice as much plus a constant, never the square.
+TEST(StarSpans, WorkIsLinearInTheNameForEveryPairRule) {
+  const std::vector<std::string> rules = {"*Left*", "*Right*", "*left*", "*right*", "*LEFT*", "*RIGHT*", "*_L",
+                                          "*_R",    "*_l",     "*_r",    "*.L",     "*.R",    "*.l",     "*.r",
+                                          "L_*",    "R_*",     "l_*",    "r_*",     "*_L_*",  "*_R_*"};
+  auto work_for = [&](std::size_t tail) {
+    const std::string name = "Left" + std::string(tail, 'x');
+    std::size_t work = 0;
+    for (const std::string& rule : rules) {
+      const auto spans = star_spans(rule, name, &work);
+      if (rule == "*Left*") {
+        EXPECT_TRUE(spans);
+        if (spans) {
+          EXPECT_EQ(spans->back().length, tail);
+        }
+      }
+    }
+    return work;
+  };
+  const std::size_t mb = std::size_t{1} << 20;
+  const std::size_t one = work_for(mb), two = work_for(2 * mb);
+  EXPECT_GT(one, mb) << "the counter counts nothing";
+  EXPECT_LE(one, rules.size() * (mb + 8));
+  EXPECT_LE(two, 2 * one + 64);
 }
 
 }  // namespace
