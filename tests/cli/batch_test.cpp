@@ -12,7 +12,6 @@ const std::string kAssets = ANIM_ASSETS_DIR;
 const std::string kFox = kAssets + "/Fox/glTF-Binary/Fox.glb";
 const std::string kCesiumEmbedded = kAssets + "/CesiumMan/glTF-Embedded/CesiumMan.gltf";
 const std::string kRiggedSeparate = kAssets + "/RiggedSimple/glTF-Draco/RiggedSimple.gltf";
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
 std::string inputs() { return "'" + kFox + "' '" + kCesiumEmbedded + "' '" + kRiggedSeparate + "'"; }
 
@@ -33,8 +32,7 @@ TEST(Batch, WritesEachInputUnderItsNameInItsOwnFormat) {
       run("anim-retime --scale 2 --format embedded '" + kCesiumEmbedded + "' -o cesium.gltf", dir.path()).exit_code, 0);
   EXPECT_EQ(read_file_text(dir / "out/Fox.glb"), read_file_text(dir / "fox.glb"));
   EXPECT_EQ(embedded, read_file_text(dir / "cesium.gltf"));
-  const RunResult valid = run(kValidator + " out/Fox.glb out/CesiumMan.gltf out/RiggedSimple.gltf", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  EXPECT_TRUE(validates(dir.path(), {"out/Fox.glb", "out/CesiumMan.gltf", "out/RiggedSimple.gltf"}));
 }
 
 TEST(Batch, OutputBytesDoNotDependOnJobs) {
@@ -91,8 +89,36 @@ TEST(Batch, FormatRenamesTheOutputs) {
   EXPECT_TRUE(fs::exists(dir / "out/Fox.bin"));
   EXPECT_TRUE(fs::exists(dir / "out/Fox-image0.png"));  // the GLB's texture, as a file beside the .bin
   EXPECT_TRUE(fs::exists(dir / "out/CesiumMan.bin"));
-  const RunResult valid = run(kValidator + " out/Fox.gltf out/CesiumMan.gltf", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  EXPECT_TRUE(validates(dir.path(), {"out/Fox.gltf", "out/CesiumMan.gltf"}));
+}
+
+// Two .gltf inputs whose textures have one name and different bytes: in one output folder each
+// output's side files are named after it, so neither overwrites the other's.
+TEST(Batch, SideFilesOfOutputsInOneFolderHaveNamesOfTheirOwn) {
+  TempDir dir;
+  for (const std::string sub : {"a", "b", "out"}) fs::create_directory(dir / sub);
+  const std::string fox = kAssets + "/Fox/glTF/";
+  fs::copy_file(fox + "Fox.gltf", dir / "a/one.gltf");
+  fs::copy_file(fox + "Fox.gltf", dir / "b/two.gltf");
+  for (const std::string sub : {"a", "b"}) fs::copy_file(fox + "Fox.bin", dir / sub / "Fox.bin");
+  fs::copy_file(fox + "Texture.png", dir / "a/Texture.png");
+  fs::copy_file(kAssets + "/AnimatedCube/glTF/AnimatedCube_BaseColor.png", dir / "b/Texture.png");
+  ASSERT_NE(read_file_text(dir / "a/Texture.png"), read_file_text(dir / "b/Texture.png"));
+  const RunResult r = run("anim-retime --scale 2 a/one.gltf b/two.gltf -o out/", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out/Texture.png"));
+  EXPECT_EQ(read_file_text(dir / "out/one-Texture.png"), read_file_text(dir / "a/Texture.png"));
+  EXPECT_EQ(read_file_text(dir / "out/two-Texture.png"), read_file_text(dir / "b/Texture.png"));
+  for (const std::string name : {"one", "two"}) {
+    const auto j = nlohmann::json::parse(read_file_text(dir / ("out/" + name + ".gltf")));
+    EXPECT_EQ(j["images"][0]["uri"], name + "-Texture.png");
+    EXPECT_EQ(j["buffers"][0]["uri"], name + ".bin");
+  }
+  EXPECT_TRUE(validates(dir.path(), {"out/one.gltf", "out/two.gltf"}));
+  // Written again over the same folder, the names stay (no second prefix).
+  ASSERT_EQ(run("anim-retime --scale 1 out/one.gltf out/two.gltf -o out/", dir.path()).exit_code, 0);
+  const auto again = nlohmann::json::parse(read_file_text(dir / "out/one.gltf"));
+  EXPECT_EQ(again["images"][0]["uri"], "one-Texture.png");
 }
 
 TEST(Batch, AnInfoBatchPrintsEachReportInInputOrder) {

@@ -2,6 +2,7 @@
 #include "tools/common/output_target.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -339,6 +340,33 @@ Result<void> write_output_with_side_files(const std::string& main_path, ByteSpan
   }
   ANIM_TRY(pending.write(*main_target, main_bytes, main_path));
   return pending.commit();
+}
+
+void own_side_file_names(Document& doc, const std::string& stem) {
+  // The stem as a uri segment: unreserved bytes as they are, every other one %XX.
+  std::string prefix;
+  for (const char c : stem) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '.' || c == '_' || c == '~') {
+      prefix += c;
+    } else {
+      static const char kHex[] = "0123456789ABCDEF";
+      prefix += {'%', kHex[u >> 4], kHex[u & 15]};
+    }
+  }
+  prefix += '-';
+  auto images = doc.json.find("images");
+  if (images == doc.json.end() || !images->is_array()) return;
+  for (std::size_t i = 0; i < images->size() && i < doc.image_bytes.size(); ++i) {
+    Json& image = (*images)[i];
+    auto uri = image.find("uri");
+    if (doc.image_bytes[i].empty() || uri == image.end() || !uri->is_string()) continue;
+    const std::string& text = uri->get_ref<const std::string&>();
+    if (is_data_uri(text)) continue;
+    const std::size_t name = text.find_last_of("/\\") + 1;  // 0 when there is no folder
+    if (text.compare(name, prefix.size(), prefix) == 0) continue;
+    *uri = text.substr(0, name) + prefix + text.substr(name);
+  }
 }
 
 }  // namespace anim::tools

@@ -63,4 +63,10 @@ Result<void> write_output_with_side_files(const std::string& main_path, const By
 Result<void> write_output_with_side_files(const std::string& main_path, ByteSpans main_pieces,
                                           const std::vector<SideFile>& side_files);
 
+// Gives the image side files of a .gltf output names of its own, so that outputs sharing a folder
+// (a batch's -o DIR/) never write one file for two: every image the writer puts beside the output
+// (its bytes read, a uri that is not a data URI) gets "<stem>-" before its file name, unless the name
+// already starts so (an output written over its input keeps its names). The .bin is `stem`.bin.
+void own_side_file_names(Document& doc, const std::string& stem);
+
 }  // namespace anim::tools

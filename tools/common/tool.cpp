@@ -258,6 +258,8 @@ Result<void> Context::write_output(Document&& doc) const {
   WriteOptions options;
   options.format = output_format(io_, *format, doc);
   if (io_.output != "-") options.bin_name = fs::path(io_.output).stem().string() + ".bin";
+  if (options.format == FileFormat::kGltf && io_.own_side_files)
+    own_side_file_names(doc, fs::path(io_.output).stem().string());
   options.bytes = OutputBytes::kPieces;  // written piece by piece: the buffers are never copied whole
   auto files = write_document(std::move(doc), options);
   if (!files) return files.error();
@@ -473,6 +475,7 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
     items.push_back({input, out});
   }
   io.keep_input_format = output == Output::kGltf && !io.format;
+  io.own_side_files = true;
   if (items.size() > 1) return items;
   io.input = items[0].input;
   io.output = items[0].output;

@@ -45,6 +45,9 @@ struct IoOptions {
   bool fail_fast = false;  // --fail-fast: a batch starts no input after one failed
   // A batch run without --format writes each input's own format (GLB, .gltf + .bin, embedded).
   bool keep_input_format = false;
+  // -o DIR/: outputs share a folder, so each names its image side files after itself
+  // (own_side_file_names in output_target.h) and two inputs' textures never land on one file.
+  bool own_side_files = false;
   std::optional<FileFormat>
       format;            // --format glb | gltf | embedded; unset: from the output's extension, GLB on stdout
   std::string base_dir;  // where relative URIs of stdin input resolve
