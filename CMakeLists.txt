@@ -115,6 +115,17 @@ foreach(dir ${TOOL_DIRS})
   endif()
 endforeach()
 
+# The ops of libanim/ops (one header per op; common.h is what they share): the fuzz targets and the
+# tests' generated lists (tests/CMakeLists.txt) take them from here.
+file(GLOB ANIM_OP_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libanim/ops/*.h)
+set(ANIM_OPS)
+foreach(header ${ANIM_OP_HEADERS})
+  get_filename_component(op ${header} NAME_WE)
+  if(NOT op STREQUAL "common")
+    list(APPEND ANIM_OPS ${op})
+  endif()
+endforeach()
+
 # ---- samples ---------------------------------------------------------------
 if(EXISTS ${CMAKE_SOURCE_DIR}/samples/make_sample_rig.cpp)
 add_executable(make-sample-rig ${CMAKE_SOURCE_DIR}/samples/make_sample_rig.cpp)

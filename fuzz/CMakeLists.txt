@@ -1,7 +1,9 @@
 # libFuzzer targets (ANIM_FUZZ=ON, clang): the reader, the URI helpers, the JSON text fast path, the
 # writer and one target per op; `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs
 # a few thousand inputs each.
-set(ANIM_FUZZ_OPS retime offset concat mirror copy fk_rotate ik_solve mix bake_skin prune compress preview info)
+# One target per op of libanim/ops (ANIM_OPS, from its headers): a new op without a case in fuzz_op.cpp
+# stops the fuzz build at its #error, and tests/structure checks every op has a case.
+set(ANIM_FUZZ_OPS ${ANIM_OPS})
 set(ANIM_FUZZ_TARGETS)
 
 # The structure-aware mutator, compiled once for the document targets.

@@ -2,13 +2,29 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The lists the tests take from the build, so that a new tools/<tool>/ folder or libanim/ops/<op>.h is
+# covered without editing a test: generated/build_lists.h (kBuiltTools, kLibanimOps) and, for
+# tests/golden/outputs.sh, bin/anim-tools.list (one tool a line).
+set(ANIM_TOOLS_QUOTED)
+foreach(tool ${ANIM_TOOLS})
+  string(APPEND ANIM_TOOLS_QUOTED "\"${tool}\", ")
+endforeach()
+set(ANIM_OPS_QUOTED)
+foreach(op ${ANIM_OPS})
+  string(APPEND ANIM_OPS_QUOTED "\"${op}\", ")
+endforeach()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/build_lists.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_lists.h
+               @ONLY)
+string(REPLACE ";" "\n" ANIM_TOOLS_LINES "${ANIM_TOOLS}")
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/bin/anim-tools.list CONTENT "${ANIM_TOOLS_LINES}\n")
+
 file(GLOB TEST_MODULES LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${TEST_MODULES})
   get_filename_component(module ${dir} NAME)
   file(GLOB module_tests CONFIGURE_DEPENDS ${dir}/*_test.cpp)
   if(IS_DIRECTORY ${dir} AND module_tests)
     add_executable(${module}_tests ${module_tests})
-    target_include_directories(${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
     target_link_libraries(${module}_tests PRIVATE anim GTest::gtest GTest::gtest_main)
     target_compile_definitions(${module}_tests PRIVATE
       ANIM_ASSETS_DIR="${CMAKE_SOURCE_DIR}/../shared/assets"

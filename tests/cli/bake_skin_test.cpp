@@ -73,10 +73,7 @@ TEST(BakeSkinCli, OutputsOfEverySkinnedAssetValidateWithZeroErrors) {
         if (r.exit_code == 0) outputs.push_back(out);
       }
   ASSERT_EQ(outputs.size(), files.size() * modes.size() * 2);
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const auto& o : outputs) command += " \"" + o.string() + "\"";
-  const RunResult r = run(command, dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(validates(dir.path(), outputs));
 }
 
 TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
@@ -239,8 +236,7 @@ TEST(BakeSkinCli, AMorphOnlyMeshIsBakedAtTheTimeAndKeptByFramesAndBothValidate) 
   const RunResult frames = run("bake-skin morph.gltf --anim Morph --frames -o frames.glb", dir.path());
   ASSERT_EQ(frames.exit_code, 0) << frames.err;
   EXPECT_TRUE(is_one_line(frames.err, "bake-skin: warning: ", {"morph.gltf: /nodes/0: ", "already vertex animation"}));
-  const RunResult v = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js baked.gltf frames.glb", dir.path());
-  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  EXPECT_TRUE(validates(dir.path(), {"baked.gltf", "frames.glb"}));
   EXPECT_EQ(read_file_text(dir / "morph.gltf"), input);
 }
 
@@ -319,8 +315,7 @@ TEST(BakeSkinCli, FramesSpanPositionsOnlyAndTargetNamesValidate) {
   ASSERT_EQ(mesh["extras"]["targetNames"].size(), 10u);
   EXPECT_EQ(mesh["extras"]["targetNames"][0], "frame_0001_0.600s");
   EXPECT_EQ(mesh["extras"]["targetNames"][9], "frame_0010_1.500s");
-  const RunResult v = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js span.gltf", dir.path());
-  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  EXPECT_TRUE(validates(dir.path(), {"span.gltf"}));
 }
 
 TEST(BakeSkinCli, MaxSizeRefusesWithTheEstimateExitTwoAndNoOutputAndLargerBudgetsBake) {

@@ -14,7 +14,6 @@ namespace anim::test {
 namespace {
 
 const std::string kMake = "make --no-print-directory -f " ANIM_SOURCE_DIR "/pipelines/batch.mk";
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 constexpr int kRigs = 200;
 
 std::string rig_name(int i) {
@@ -58,10 +57,9 @@ TEST(BatchMake, TwoHundredRigsOnceThenNothingThenOnlyTheTouchedOne) {
                               [](const std::string&) -> Result<Bytes> { return io_error("no side files"); });
     EXPECT_TRUE(doc.has_value()) << rig_name(i) << ": " << (doc ? "" : doc.error().message);
   }
-  std::string sample;
-  for (int i : {1, 50, 99, 150, 200}) sample += " out/" + rig_name(i) + ".glb";
-  const RunResult valid = run(kValidator + sample, dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  std::vector<std::string> sample;
+  for (int i : {1, 50, 99, 150, 200}) sample.push_back("out/" + rig_name(i) + ".glb");
+  EXPECT_TRUE(validates(dir.path(), sample));
 
   // A second run does nothing.
   const auto before = mtimes(dir / "out");

@@ -15,7 +15,6 @@ namespace anim::test {
 namespace {
 
 const std::string kMeasure = "node " ANIM_SOURCE_DIR "/tests/reference/threejs_joint_error.mjs";
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
 // Allowed on top of --tolerance, as a fraction of the model's size: three.js holds key times and values
 // as float32 (2^-24 relative, ~6e-8) and chains a node's world matrix through up to ~20 parents, while
@@ -97,8 +96,7 @@ TEST(CompressReference, DefaultToleranceHoldsInThreeJsOnSharedAssets) {
       const Measured m = compress_and_measure(dir, input.path, flags, "out.glb");
       expect_bound_and_smaller(m, std::string(input.name) + " " + flags,
                                flags.empty() ? input.without_quantize : Gain::kSmaller);
-      const RunResult valid = run(kValidator + " out.glb", dir.path());
-      EXPECT_EQ(valid.exit_code, 0) << input.name << " " << flags << ": " << valid.out << valid.err;
+      EXPECT_TRUE(validates(dir.path(), {"out.glb"})) << input.name << " " << flags;
     }
   }
 }

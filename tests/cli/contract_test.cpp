@@ -1,10 +1,12 @@
 // The command-line contract of every tool: help, version, usage errors, bad input, atomic output, pipes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <limits>
 
+#include "generated/build_lists.h"
 #include "support/fixtures.h"
 #include "support/run.h"
 
@@ -12,18 +14,17 @@ namespace anim::test {
 namespace {
 
 const std::string kAssets = ANIM_ASSETS_DIR;
-const std::vector<std::string> kGltfTools = {"anim-retime", "anim-offset"};
-const std::vector<std::string> kAllTools = {"anim-retime", "anim-offset", "anim-info"};
 
-// Every tool with options that make it edit the fixture (support/fixtures.h: nodes Root and Arm,
-// animation Turn); bake-skin needs a skin, so it runs on RiggedSimple. A bad input must be refused
-// by each of them as by the others.
+// Options that make each tool edit the fixture (support/fixtures.h: nodes Root and Arm, animation
+// Turn); bake-skin needs a skin, so it runs on RiggedSimple. A bad input must be refused by each of
+// them as by the others. Every tool the build makes (kBuiltTools) needs a row: a tool without one
+// fails Contract.EveryBuiltToolHasABaselineRun by name.
 struct ToolRun {
   std::string tool;
   std::string args;
   bool needs_skin = false;
 };
-const std::vector<ToolRun> kToolRuns = {
+const std::vector<ToolRun> kToolArgs = {
     {"anim-info", ""},
     {"anim-retime", "--scale 2"},
     {"anim-offset", "--by 0.5"},
@@ -38,10 +39,33 @@ const std::vector<ToolRun> kToolRuns = {
     {"anim-compress", "--quantize"},
     {"anim-preview", "--frames 2"},
 };
+
+// The rows of kToolArgs for every built tool, in the build's order (a tool without a row is left
+// out here and named by the test below).
+std::vector<ToolRun> tool_runs() {
+  std::vector<ToolRun> runs;
+  for (const std::string& tool : kBuiltTools)
+    for (const ToolRun& row : kToolArgs)
+      if (row.tool == tool) runs.push_back(row);
+  return runs;
+}
+const std::vector<ToolRun> kToolRuns = tool_runs();
 // Every program of the project: the parts of the contract that need no input hold for all of them.
-const std::vector<std::string> kEveryTool = {"anim-info",    "anim-retime",   "anim-offset", "anim-mix", "track-concat",
-                                             "track-mirror", "track-copy",    "fk-rotate",   "ik-solve", "bake-skin",
-                                             "anim-prune",   "anim-compress", "anim-preview"};
+const std::vector<std::string>& kEveryTool = kBuiltTools;
+
+TEST(Contract, EveryBuiltToolHasABaselineRun) {
+  ASSERT_FALSE(kBuiltTools.empty());
+  for (const std::string& tool : kBuiltTools) {
+    const bool listed =
+        std::any_of(kToolArgs.begin(), kToolArgs.end(), [&](const ToolRun& r) { return r.tool == tool; });
+    EXPECT_TRUE(listed)
+        << tool
+        << " has no row in kToolArgs (tests/cli/contract_test.cpp): add the options that make it edit the fixture";
+  }
+  for (const ToolRun& row : kToolArgs)
+    EXPECT_NE(std::find(kBuiltTools.begin(), kBuiltTools.end(), row.tool), kBuiltTools.end())
+        << row.tool << " is in kToolArgs but the build makes no such tool";
+}
 
 TEST(Contract, HelpGoesToStdoutWithExitCodesAndExample) {
   TempDir dir;
@@ -335,8 +359,9 @@ TEST(Contract, ErrorLinesOnRandomBytesAreEscaped) {
   std::string noise = "\x82\xff\x1b[2J\x00\x01\x80\xfe";
   noise += std::string("\x9b\x07\x0b\x7f\xc3(", 6);
   write_file_text(dir / "noise.glb", noise);
-  for (const auto& tool : kAllTools) {
-    const RunResult r = run(tool + " noise.glb -o out.glb", dir.path());
+  for (const ToolRun& t : kToolRuns) {
+    const std::string& tool = t.tool;
+    const RunResult r = run(tool + " " + t.args + " noise.glb -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 1) << tool << ": " << r.err;
     EXPECT_TRUE(is_error_line(r.err, tool, {"noise.glb: ", "invalid JSON", "\\x82"})) << r.err;
     for (std::size_t i = 0; i + 1 < r.err.size(); ++i) {

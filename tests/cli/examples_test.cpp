@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "generated/build_lists.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -16,14 +17,9 @@ namespace {
 
 const char* const kSample = ANIM_SOURCE_DIR "/samples/walker.gltf";
 
-// The tools, as the build makes them: every tools/<name>/main.cpp (new tools are tested unasked).
-std::vector<std::string> tool_names() {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(ANIM_SOURCE_DIR "/tools"))
-    if (entry.is_directory() && fs::exists(entry.path() / "main.cpp")) names.push_back(entry.path().filename());
-  std::sort(names.begin(), names.end());
-  return names;
-}
+// The tools, as the build makes them (kBuiltTools: every tools/<name>/main.cpp; new tools are tested
+// unasked).
+const std::vector<std::string>& tool_names() { return kBuiltTools; }
 
 std::string trimmed(const std::string& line) {
   const std::size_t first = line.find_first_not_of(" \t");
@@ -93,11 +89,7 @@ std::vector<std::string> gltf_outputs(const std::string& command) {
 
 ::testing::AssertionResult valid_gltf(const std::vector<std::string>& files, const fs::path& dir) {
   if (files.empty()) return ::testing::AssertionSuccess();
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const std::string& f : files) command += " \"" + f + "\"";
-  const RunResult r = run(command, dir);
-  if (r.exit_code == 0) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << command << ":\n" << r.out << r.err;
+  return validates(dir, files);
 }
 
 // Runs one example as written in `dir`: exit 0, and every glTF it writes (-o files, or stdout) valid.

@@ -296,10 +296,7 @@ TEST(Kinematics, OutputsOnTheSampleRigAndTheHumanoidsValidate) {
     }
   }
   ASSERT_EQ(outputs.size(), 40u);
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const auto& o : outputs) command += " \"" + o + "\"";
-  const RunResult r = run(command, dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(validates(dir.path(), outputs));
 }
 
 // fk-rotate respects joint limits as ik-solve does: a turn past them stops there with a warning

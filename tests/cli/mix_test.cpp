@@ -32,8 +32,7 @@ TEST(MixCli, BakesLayersIntoANewValidAnimation) {
   ASSERT_EQ(summary["animations"].size(), 3u);
   EXPECT_EQ(summary["animations"][2]["name"], "walk_wave");
   EXPECT_NEAR(summary["animations"][2]["duration_s"].get<double>(), 3.0, 1e-6);
-  const RunResult valid = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js out.glb", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 }
 
 TEST(MixCli, SpecFileGivesTheSameResultAsFlags) {

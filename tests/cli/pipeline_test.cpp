@@ -25,8 +25,7 @@ TEST(Pipeline, SlowWalkOnTheSampleRig) {
       EXPECT_EQ(track["keys"], 52);
     }
   }
-  const RunResult valid = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js out.glb", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 }
 
 TEST(Pipeline, ReachWhileWalkingMixesAnIkActionOverTheCycleAndBakesAFrame) {
@@ -45,8 +44,7 @@ TEST(Pipeline, ReachWhileWalkingMixesAnIkActionOverTheCycleAndBakesAFrame) {
   const RunResult posed = run("anim-info posed.glb", dir.path());
   ASSERT_EQ(posed.exit_code, 0) << posed.err;
   EXPECT_TRUE(nlohmann::json::parse(posed.out)["skins"].empty()) << "the baked mesh has no skin left";
-  const RunResult valid = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js mixed.glb posed.glb", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+  EXPECT_TRUE(validates(dir.path(), {"mixed.glb", "posed.glb"}));
 }
 
 TEST(Pipeline, DemoPrintsWhereTheOutputWent) {

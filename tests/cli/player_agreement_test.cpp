@@ -245,16 +245,15 @@ TEST(PlayerAgreement, SpacedOutputsValidate) {
   if (!fs::exists(ANIM_SOURCE_DIR "/tests/validator/node_modules/gltf-validator"))
     GTEST_FAIL() << "the validator is not installed: run make deps (npm ci in tests/validator)";
   TempDir dir;
-  std::string files;
+  std::vector<fs::path> files;
   int n = 0;
   for (const Case& c : cases()) {
     const fs::path sub = dir / ("c" + std::to_string(n++));
     fs::create_directories(sub);
     ASSERT_EQ(run(c.command, sub).exit_code, 0) << c.label;
-    files += " \"" + (sub / "out.glb").string() + "\"";
+    files.push_back(sub / "out.glb");
   }
-  const RunResult v = run("node " ANIM_SOURCE_DIR "/tests/validator/validate.js" + files, dir.path());
-  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  EXPECT_TRUE(validates(dir.path(), files));
 }
 
 }  // namespace

@@ -11,7 +11,6 @@ namespace {
 const std::string kAssets = ANIM_ASSETS_DIR;
 const std::string kFox = kAssets + "/Fox/glTF-Binary/Fox.glb";
 const std::string kCesiumEmbedded = kAssets + "/CesiumMan/glTF-Embedded/CesiumMan.gltf";
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
 TEST(Terminal, AnEmptyStdinSaysThePreviousStageFailed) {
   TempDir dir;
@@ -72,8 +71,7 @@ TEST(Terminal, AGlbWrittenAsGltfPutsItsImagesInFiles) {
   const std::string json = read_file_text(dir / "fox.gltf");
   EXPECT_NE(json.find("\"uri\": \"fox-image0.png\""), std::string::npos);
   EXPECT_EQ(read_file_text(dir / "fox-image0.png").substr(1, 3), "PNG");
-  const RunResult valid = run(kValidator + " fox.gltf", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  EXPECT_TRUE(validates(dir.path(), {"fox.gltf"}));
 }
 
 TEST(Terminal, AnEmbeddedInputEditedInPlaceStaysEmbedded) {

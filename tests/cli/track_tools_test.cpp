@@ -21,7 +21,6 @@ namespace anim::test {
 namespace {
 
 const std::vector<std::string> kTools = {"track-concat", "track-mirror", "track-copy"};
-const std::string kValidator = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
 
 std::string quoted(const fs::path& p) { return "\"" + p.string() + "\""; }
 
@@ -212,10 +211,7 @@ TEST(TrackTools, OutputsOfEveryAnimatedAssetValidate) {
                           dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   outputs.push_back(out);
-  std::string command = kValidator;
-  for (const auto& o : outputs) command += " " + quoted(o);
-  const RunResult valid = run(command, dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+  EXPECT_TRUE(validates(dir.path(), outputs));
 }
 
 TEST(TrackTools, PipesAreDeterministic) {
@@ -233,8 +229,7 @@ TEST(TrackTools, PipesAreDeterministic) {
   EXPECT_TRUE(line_count(a.err) == 1 && a.err.find("the largest asymmetry is 0.02683") != std::string::npos) << a.err;
   EXPECT_TRUE(read_file_text(dir / "a.glb") == read_file_text(dir / "b.glb")) << "the same pipe gave different bytes";
   EXPECT_GT(read_file_text(dir / "a.glb").size(), 1000u);
-  const RunResult valid = run(kValidator + " a.glb", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+  EXPECT_TRUE(validates(dir.path(), {"a.glb"}));
 }
 
 // --joints on anim-retime and track-concat (the paper's section 5.2 works on tracks): the tail's
@@ -276,8 +271,7 @@ TEST(TrackTools, JointsRetimeAndConcatOnlyThoseTracks) {
     }
     EXPECT_EQ(changed, 3);
     EXPECT_EQ(fox.json["animations"][0], out.json["animations"][0]) << "Survey is not touched";
-    const RunResult valid = run(kValidator + " out.glb", dir.path());
-    EXPECT_EQ(valid.exit_code, 0) << valid.out;
+    EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
   }
   for (const char* tool : {"anim-retime --scale 2", "track-concat --anim Walk --then Run"}) {
     fs::remove(dir / "out.glb");
@@ -297,8 +291,7 @@ TEST(TrackTools, FoxWalkRunCyclePipeline) {
       dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
-  const RunResult valid = run(kValidator + " out.glb", dir.path());
-  EXPECT_EQ(valid.exit_code, 0) << valid.out;
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 
   const Document fox = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
   const Document doc = load_asset(dir / "out.glb");
@@ -332,6 +325,32 @@ TEST(TrackTools, FoxWalkRunCyclePipeline) {
   EXPECT_TRUE(same(pose(*cycle, walk->duration_s() + 0.5), pose(*run_clip, 0.5), 1e-4f));
   // The three clips of the input pass through.
   for (int i = 0; i < 3; ++i) EXPECT_EQ(doc.json["animations"][i]["name"], fox.json["animations"][i]["name"]);
+}
+
+// A joint named "Left" followed by a megabyte of text and its partner "Right" and the same text:
+// every pair rule is linear in the name (core/glob's star_spans, whose work tests/core counts), so
+// this completes and pairs them; it once copied a substring per candidate length (72 s).
+TEST(TrackTools, MirrorPairsJointsWithMegabyteNames) {
+  TempDir dir;
+  const std::string tail(std::size_t{1} << 20, 'x');
+  auto j = fixture_json();
+  j["nodes"][1]["name"] = "Left" + tail;
+  j["nodes"][1]["translation"] = {0.5, 1, 0};
+  j["nodes"][0]["children"] = {1, 2};
+  j["nodes"].push_back({{"name", "Right" + tail}, {"translation", {-0.5, 1, 0}}});
+  write_file_text(dir / "in.gltf", j.dump());
+  const RunResult r = run("track-mirror --left-right -v --name M in.gltf -o out.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err.substr(0, 2000);
+  EXPECT_TRUE(fs::exists(dir / "out.glb"));
+  const Document out = load_asset(dir / "out.glb");
+  const auto& animations = out.json["animations"];
+  ASSERT_EQ(animations.size(), 2u);
+  ASSERT_EQ(animations[1]["name"], "M");
+  // The mirrored clip moves the right joint (node 2) with the left joint's rotation track.
+  bool right_rotates = false;
+  for (const auto& channel : animations[1]["channels"])
+    right_rotates = right_rotates || (channel["target"]["node"] == 2 && channel["target"]["path"] == "rotation");
+  EXPECT_TRUE(right_rotates) << r.err.substr(0, 2000);
 }
 
 }  // namespace

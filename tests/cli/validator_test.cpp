@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
+#include "generated/build_lists.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -71,14 +73,6 @@ Outputs make_outputs(const TempDir& dir, const Steps& steps) {
       dir, [&](const fs::path&) { return steps; }, Refusals::kNone);
 }
 
-// One run of the validator over all outputs.
-void expect_valid(const TempDir& dir, const std::vector<fs::path>& outputs) {
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const auto& o : outputs) command += " \"" + o.string() + "\"";
-  const RunResult r = run(command, dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-}
-
 TEST(Validator, PassThroughOutputsOfEveryAssetHaveZeroErrors) {
   if (!fs::exists(ANIM_SOURCE_DIR "/tests/validator/node_modules/gltf-validator"))
     GTEST_FAIL() << "the validator is not installed: run make deps (npm ci in tests/validator)";
@@ -88,7 +82,7 @@ TEST(Validator, PassThroughOutputsOfEveryAssetHaveZeroErrors) {
                                           {"embedded", "anim-retime --format embedded"},
                                           {"nodraco", "anim-retime --no-draco"}});
   ASSERT_GT(outputs.files.size(), 100u);
-  expect_valid(dir, outputs.files);
+  EXPECT_TRUE(validates(dir.path(), outputs.files));
 }
 
 // "ROOT TIP" of an asset, as tests/golden/outputs.sh picks them (tests/golden/pick_nodes.py).
@@ -101,40 +95,70 @@ std::pair<std::string, std::string> root_and_tip(const TempDir& dir, const fs::p
   return {root, tip};
 }
 
-// Every tool, with options that make it edit something (the runs of tests/golden/outputs.sh), on
-// every shared asset in both formats; the validator runs once over all outputs. A tool may refuse
-// an asset it cannot edit (no animation, no skin: exit 1, 2 or 4, and no output), never crash, and
-// every tool writes valid glTF for some assets.
+// A row of tests/golden/runs.txt: LABEL TOOL OPTIONS.
+struct GoldenRun {
+  std::string label, tool, options;
+};
+
+std::vector<GoldenRun> golden_runs() {
+  std::vector<GoldenRun> runs;
+  std::istringstream lines(read_file_text(ANIM_SOURCE_DIR "/tests/golden/runs.txt"));
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    GoldenRun r;
+    words >> r.label >> r.tool;
+    std::getline(words >> std::ws, r.options);
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+// `text` with every `$name` replaced by `value`.
+std::string substituted(std::string text, const std::string& name, const std::string& value) {
+  for (std::size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + value.size()))
+    text.replace(at, name.size(), value);
+  return text;
+}
+
+// The tools whose output is not glTF (a JSON or text report, PNG images): the validator has nothing to
+// check. anim-retime's runs are PassThroughOutputsOfEveryAssetHaveZeroErrors's. Every other tool of the
+// build is validated on its golden runs.
+const std::set<std::string> kNotValidatedHere = {"anim-info", "anim-preview", "anim-retime"};
+
+TEST(Validator, EveryBuiltToolHasAGoldenRun) {
+  const std::vector<GoldenRun> runs = golden_runs();
+  ASSERT_FALSE(kBuiltTools.empty());
+  for (const std::string& tool : kBuiltTools)
+    EXPECT_TRUE(std::any_of(runs.begin(), runs.end(), [&](const GoldenRun& r) { return r.tool == tool; }))
+        << tool << " has no row in tests/golden/runs.txt";
+  for (const GoldenRun& r : runs)
+    EXPECT_NE(std::find(kBuiltTools.begin(), kBuiltTools.end(), r.tool), kBuiltTools.end())
+        << r.label << ": the build makes no tool " << r.tool;
+}
+
+// Every tool, with options that make it edit something (the runs of tests/golden/runs.txt), on every
+// shared asset in both formats; the validator runs once over all outputs. A tool may refuse an asset
+// it cannot edit (no animation, no skin: exit 1, 2 or 4, and no output), never crash, and every tool
+// writes valid glTF for some assets.
 TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
   TempDir dir;
+  const std::vector<GoldenRun> runs = golden_runs();
   const auto steps_of = [&](const fs::path& asset) -> Steps {
     const auto [root, tip] = root_and_tip(dir, asset);
-    return {
-        {"fk", "fk-rotate --joint " + root + " --angle 50 --axis 0,1,0"},
-        {"fk-model", "fk-rotate --joint " + tip + " --angle 120 --space model --anim 0 --at 0.3"},
-        {"ik", "ik-solve --effector " + tip + " --target 0.1,0.2,0.3 --target-space model"},
-        {"ik-anim",
-         "ik-solve --effector " + tip + " --target 0.1,0.5,0.3 --anim 0 --at 0.2 --order tip-first --chain 2"},
-        {"concat", "track-concat --then 0 --gap 0.2"},
-        {"interleave", "track-concat --then 0 --interleave --name both"},
-        {"copy", "track-copy --from 0 --name copy --joints \"*\""},
-        {"mirror", "track-mirror --close 0.3 --name m"},
-        {"mirror-lr", "track-mirror --left-right --name lr"},
-        {"mix", "anim-mix --layer 0 --duration 1.5"},
-        {"bake", "bake-skin"},
-        {"bake-t", "bake-skin --anim 0 --time 0.4 --method dqs"},
-        {"bake-frames", "bake-skin --anim 0 --frames --fps 10"},
-        {"prune", "anim-prune --drop-skins --drop-unused"},
-        {"prune-rename", "anim-prune --keep-anim 0 --rename-anim 0=first"},
-        {"compress", "anim-compress"},
-        {"compress-q", "anim-compress --quantize --tolerance 0.01 --distance 0"},
-    };
+    Steps steps;
+    for (const GoldenRun& r : runs)
+      if (!kNotValidatedHere.count(r.tool))
+        steps.emplace_back(r.label, r.tool + " " + substituted(substituted(r.options, "$root", root), "$tip", tip));
+    return steps;
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
-  for (const char* tool : {"fk-rotate", "ik-solve", "track-concat", "track-copy", "track-mirror", "anim-mix",
-                           "bake-skin", "anim-prune", "anim-compress"})
+  for (const std::string& tool : kBuiltTools) {
+    if (kNotValidatedHere.count(tool)) continue;
     EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
-  expect_valid(dir, outputs.files);
+  }
+  EXPECT_TRUE(validates(dir.path(), outputs.files));
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
+#include "support/gltf_builder.h"
 
 namespace anim {
 namespace {

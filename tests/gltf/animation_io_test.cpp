@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/gltf/accessor.h"
+#include "support/gltf_builder.h"
 
 namespace anim {
 namespace {

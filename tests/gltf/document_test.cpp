@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/uri.h"
+#include "support/gltf_builder.h"
 
 namespace anim {
 namespace {

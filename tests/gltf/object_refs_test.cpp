@@ -2,8 +2,8 @@
 // KHR_animation_pointer pointers too), removal with renumbering, refusals, and the extension verdicts.
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/gltf/object_refs.h"
+#include "support/gltf_builder.h"
 
 namespace anim::test {
 namespace {

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
+#include "support/gltf_builder.h"
 #include "support/near.h"
 
 namespace anim {

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/gltf/animation_io.h"
 #include "support/assets.h"
+#include "support/gltf_builder.h"
 #include "support/tracks.h"
 
 namespace anim {

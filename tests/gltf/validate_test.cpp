@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/core/limits.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/uri.h"
+#include "support/gltf_builder.h"
 
 namespace anim {
 namespace {

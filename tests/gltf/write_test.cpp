@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/uri.h"
+#include "support/gltf_builder.h"
 
 namespace anim {
 namespace {

@@ -3,6 +3,8 @@
 # run (exit code, sha256 of the output, stderr): the before/after check of a refactoring that must
 # not change output bytes. Usage: tests/golden/outputs.sh BIN_DIR ASSETS_DIR OUT_DIR
 # (compare two runs with `diff OUT1/manifest OUT2/manifest`). Not a CTest test: it compares builds.
+# The runs are tests/golden/runs.txt; a tool of the build (BIN_DIR/anim-tools.list, written by CMake)
+# without a row there stops the script before it runs anything.
 set -u
 bin=$(cd "$1" && pwd)
 assets=$(cd "$2" && pwd)
@@ -10,6 +12,17 @@ out=$3
 mkdir -p "$out"
 here=$(cd "$(dirname "$0")" && pwd)
 manifest="$out/manifest"
+runs="$here/runs.txt"
+if [ -e "$bin/anim-tools.list" ]; then
+  missing=0
+  while read -r tool; do
+    if ! grep -v '^#' "$runs" | awk '{print $2}' | grep -qx "$tool"; then
+      echo "outputs.sh: $tool has no run in $runs" >&2
+      missing=1
+    fi
+  done <"$bin/anim-tools.list"
+  [ "$missing" = 0 ] || exit 1
+fi
 : >"$manifest"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -34,34 +47,9 @@ find "$assets" \( -name '*.gltf' -o -name '*.glb' \) | sort | while read -r in; 
   set -- $(python3 "$here/pick_nodes.py" "$in")
   root=$1 tip=$2
   for ext in .glb .gltf; do
-    run info anim-info
-    run retime1 anim-retime --scale 1
-    run retime2 anim-retime --scale 2
-    run fps30 anim-retime --fps 30
-    run trim anim-retime --trim 0.5:1
-    run embedded anim-retime --format embedded
-    run nodraco anim-retime --no-draco
-    run offset anim-offset --by 0.5 --offset "*=0.25"
-    run fk fk-rotate --joint "$root" --angle 50 --axis 0,1,0
-    run fk-model fk-rotate --joint "$tip" --angle 120 --space model --anim 0 --at 0.3
-    run ik ik-solve --effector "$tip" --target 0.1,0.2,0.3 --target-space model
-    run ik-anim ik-solve --effector "$tip" --target 0.1,0.5,0.3 --anim 0 --at 0.2 --order tip-first --chain 2
-    run concat track-concat --then 0 --gap 0.2
-    run interleave track-concat --then 0 --interleave --name both
-    run copy track-copy --from 0 --name copy --joints "*"
-    run mirror track-mirror --close 0.3 --name m
-    run mirror-lr track-mirror --left-right --name lr
-    run mix anim-mix --layer 0 --duration 1.5
-    run bake bake-skin
-    run bake-t bake-skin --anim 0 --time 0.4 --method dqs
-    run bake-frames bake-skin --anim 0 --frames --fps 10
-    run prune anim-prune --drop-skins --drop-unused
-    run prune-rename anim-prune --keep-anim 0 --rename-anim 0=first
-    run compress anim-compress
-    run compress-q anim-compress --quantize --tolerance 0.01 --distance 0
-    run preview anim-preview --anim 0 --frames 4 --size 64x64
-    run preview-strip anim-preview --anim 0 --strip --frames 5 --size 256x128
-    run preview-apng anim-preview --anim 0 --apng --fps 5 --size 64x64
+    grep -v '^#' "$runs" | while read -r label tool options; do
+      eval "run \"\$label\" \"\$tool\" $options" </dev/null
+    done
   done
 done
 echo "$(wc -l <"$manifest") runs: $manifest"

@@ -9,11 +9,11 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/quaternion.hpp>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "support/assets.h"
+#include "support/gltf_builder.h"
 #include "support/hostile_clips.h"
 
 namespace anim::test {

@@ -2,8 +2,8 @@
 // removal of what nothing uses with every reference renumbered, and each rejection.
 #include <gtest/gtest.h>
 
-#include "gltf/gltf_builder.h"
 #include "libanim/ops/prune.h"
+#include "support/gltf_builder.h"
 
 namespace anim::test {
 namespace {

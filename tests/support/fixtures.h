@@ -2,14 +2,11 @@
 // variants, each broken in exactly one way.
 #pragma once
 
-#include <cstring>
-#include <limits>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "libanim/gltf/uri.h"
+#include "support/gltf_builder.h"
 
 namespace anim::test {
 
@@ -20,49 +17,29 @@ struct FixtureKeys {
 };
 
 // A glTF with two named nodes ("Root" with child "Arm"), and one animation "Turn" rotating Arm
-// and translating Root, buffer embedded as a data URI. `extra_json` is merged into the root.
-inline nlohmann::ordered_json fixture_json(const FixtureKeys& keys = {}) {
-  std::vector<std::uint8_t> bin;
-  auto put = [&bin](const std::vector<float>& v) {
-    const std::size_t offset = bin.size();
-    bin.resize(offset + v.size() * 4);
-    std::memcpy(bin.data() + offset, v.data(), v.size() * 4);
-    return offset;
-  };
+// and translating Root, buffer embedded as a data URI; accessors 0 (times), 1 (rotations) and 2
+// (translations), one bufferView each. Built with the one test builder (support/gltf_builder.h).
+inline Json fixture_json(const FixtureKeys& keys = {}) {
+  GltfBuilder b(Json{{"asset", {{"version", "2.0"}, {"copyright", "anim-tools tests (CC0)"}}}});
   const std::vector<float> translations{0, 0, 0, 0, 1, 0, 0, 2, 0};
-  const std::size_t t_off = put(keys.times);
-  const std::size_t r_off = put(keys.rotations);
-  const std::size_t p_off = put(translations);
-  const float tmin = keys.times.front(), tmax = keys.times.back();
-  nlohmann::ordered_json j = {
-      {"asset", {{"version", "2.0"}, {"copyright", "anim-tools tests (CC0)"}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"nodes",
-       {{{"name", "Root"}, {"children", {1}}, {"extras", {{"keep", "me"}}}},
-        {{"name", "Arm"}, {"translation", {0, 1, 0}}}}},
-      {"buffers", {{{"byteLength", bin.size()}, {"uri", make_data_uri("application/octet-stream", bin)}}}},
-      {"bufferViews",
-       {{{"buffer", 0}, {"byteOffset", t_off}, {"byteLength", keys.times.size() * 4}},
-        {{"buffer", 0}, {"byteOffset", r_off}, {"byteLength", keys.rotations.size() * 4}},
-        {{"buffer", 0}, {"byteOffset", p_off}, {"byteLength", translations.size() * 4}}}},
-      {"accessors",
-       {{{"bufferView", 0},
-         {"componentType", 5126},
-         {"count", keys.times.size()},
-         {"type", "SCALAR"},
-         {"min", {tmin}},
-         {"max", {tmax}}},
-        {{"bufferView", 1}, {"componentType", 5126}, {"count", keys.rotations.size() / 4}, {"type", "VEC4"}},
-        {{"bufferView", 2}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}}}},
-      {"animations",
-       {{{"name", "Turn"},
-         {"channels",
-          {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "rotation"}}}},
-           {{"sampler", 1}, {"target", {{"node", 0}, {"path", "translation"}}}}}},
-         {"samplers", {{{"input", 0}, {"output", 1}}, {{"input", 0}, {"output", 2}}}},
-         {"extras", {{"note", "kept"}}}}}}};
-  return j;
+  const int times = b.add_floats(keys.times, "SCALAR", 1);
+  const int rotations = b.add_floats(keys.rotations, "VEC4", 4);
+  const int moves = b.add_floats(translations, "VEC3", 3);
+  // The times' bounds as written, first and last key (a broken fixture keeps its declared range).
+  b.json["accessors"][times]["min"] = {keys.times.front()};
+  b.json["accessors"][times]["max"] = {keys.times.back()};
+  b.json["scene"] = 0;
+  b.json["scenes"] = {{{"nodes", {0}}}};
+  b.json["nodes"] = {{{"name", "Root"}, {"children", {1}}, {"extras", {{"keep", "me"}}}},
+                     {{"name", "Arm"}, {"translation", {0, 1, 0}}}};
+  b.json["animations"] = {
+      {{"name", "Turn"},
+       {"channels",
+        {{{"sampler", 0}, {"target", {{"node", 1}, {"path", "rotation"}}}},
+         {{"sampler", 1}, {"target", {{"node", 0}, {"path", "translation"}}}}}},
+       {"samplers", {{{"input", times}, {"output", rotations}}, {{"input", times}, {"output", moves}}}},
+       {"extras", {{"note", "kept"}}}}};
+  return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
 }
 
 inline std::string fixture_text(const FixtureKeys& keys = {}) { return fixture_json(keys).dump(); }

@@ -1,6 +1,7 @@
-// Test helpers for the glTF tests: glTF documents and GLB containers built in code, in-memory URI readers, error
-// checks. Invariant: GltfBuilder keeps every bufferView of its one buffer 4-byte aligned and omits byteOffset 0, the
-// layout write_document produces, so a parsed-then-written builder document keeps its JSON unchanged.
+// The one builder of test files: glTF documents and GLB containers built in code (GltfBuilder, which
+// support/fixtures.h builds the command-line fixture with too), in-memory URI readers, error checks. Invariant:
+// GltfBuilder keeps every bufferView of its one buffer 4-byte aligned and omits byteOffset 0, the layout write_document
+// produces, so a parsed-then-written builder document keeps its JSON unchanged.
 #pragma once
 
 #include <algorithm>

@@ -2,6 +2,7 @@
 // stderr in files, and small file utilities.
 #pragma once
 
+#include <concepts>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -85,14 +86,23 @@ inline ::testing::AssertionResult is_error_line(const std::string& err, const st
   return ::testing::AssertionSuccess();
 }
 
-// The Khronos glTF-Validator (tests/validator, pinned) over `files` in `dir`: success when it
-// reports zero errors in every one, else its report.
-inline ::testing::AssertionResult validates(const fs::path& dir, const std::vector<std::string>& files) {
+// The Khronos glTF-Validator (tests/validator, pinned) over `files` (relative to `dir` or absolute):
+// success when it reports zero errors in every one, else its report. The one way tests run it.
+inline ::testing::AssertionResult validates(const fs::path& dir, const std::vector<fs::path>& files) {
+  if (!fs::exists(ANIM_SOURCE_DIR "/tests/validator/node_modules/gltf-validator"))
+    return ::testing::AssertionFailure() << "the validator is not installed: run make deps (npm ci in tests/validator)";
   std::string command = "node " ANIM_SOURCE_DIR "/tests/validator/validate.js";
-  for (const auto& f : files) command += " \"" + f + "\"";
+  for (const auto& f : files) command += " \"" + f.string() + "\"";
   const RunResult r = run(command, dir);
-  if (r.exit_code != 0) return ::testing::AssertionFailure() << r.out << r.err;
+  if (r.exit_code != 0) return ::testing::AssertionFailure() << command << ":\n" << r.out << r.err;
   return ::testing::AssertionSuccess();
+}
+
+// The same for names held as strings.
+template <typename Name>
+requires(std::same_as<Name, std::string>)::testing::AssertionResult
+    validates(const fs::path& dir, const std::vector<Name>& files) {
+  return validates(dir, std::vector<fs::path>(files.begin(), files.end()));
 }
 
 }  // namespace anim::test
