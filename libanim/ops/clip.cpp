@@ -13,7 +13,6 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "libanim/ops/common.h"
-#include "libanim/ops/locomotion.h"
 #include "libanim/sample/loop_match.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/mirror.h"

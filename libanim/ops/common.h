@@ -15,6 +15,7 @@
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/sample/pose.h"
 #include "libanim/track/track.h"
 
 namespace anim {
@@ -92,5 +93,18 @@ Track rotation_track(const std::vector<float>& times, const std::vector<glm::qua
 
 // Appends the clip as a new animation with the play info in its extras; returns its index.
 int append_action(Document& doc, const Clip& clip, const PlayInfo& play);
+
+// A LINEAR translation track over the given times and vectors.
+Track translation_track(const std::vector<float>& times, const std::vector<glm::vec3>& values);
+
+// glTF's up axis, +Y in scene space.
+inline constexpr glm::vec3 kWorldUp{0.0f, 1.0f, 0.0f};
+
+// The hips of a clip (anim-root, anim-clip): the node with a translation channel nearest a scene root
+// (the lowest node index among equals); -1 when no channel animates a translation.
+int clip_hips(const NodeTree& tree, const Clip& clip);
+
+// The world up axis in the frame of node `node`'s parent (unit), in pose `pose`; +Y for a root.
+glm::vec3 up_in_parent_frame(const NodeTree& tree, const Pose& pose, int node);
 
 }  // namespace anim

@@ -12,7 +12,6 @@
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/ops/common.h"
-#include "libanim/ops/locomotion.h"
 #include "libanim/sample/clip_sampler.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/rotation_spacing.h"
@@ -48,16 +47,6 @@ std::vector<float> key_times(const Clip& clip, const std::set<int>& nodes) {
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   return times;
-}
-
-Track translation_track(const std::vector<float>& times, const std::vector<glm::vec3>& values) {
-  Track track;
-  track.interpolation = Interpolation::kLinear;
-  track.kind = ValueKind::kVector;
-  track.width = 3;
-  track.times = times;
-  for (const glm::vec3& v : values) track.values.insert(track.values.end(), {v.x, v.y, v.z});
-  return track;
 }
 
 // Puts `track` on the (node, path) channel: in place when only that channel uses its old track,
