@@ -56,13 +56,25 @@ Quantization quantization_for(const Track& track, TrackPath path) {
   return Quantization::kNone;
 }
 
+std::int32_t quantized_16(float v, Quantization quantization) {
+  switch (quantization) {
+    case Quantization::kSigned16:
+      return static_cast<std::int32_t>(std::lround(std::clamp(static_cast<double>(v), -1.0, 1.0) * 32767.0));
+    case Quantization::kUnsigned16:
+      return static_cast<std::int32_t>(std::lround(std::clamp(static_cast<double>(v), 0.0, 1.0) * 65535.0));
+    case Quantization::kNone:
+      break;
+  }
+  return 0;
+}
+
 float quantize_value(float v, Quantization quantization) {
   // Decoded as glTF says (and as libanim/gltf/accessor.h reads): c / 32767 or c / 65535.
   switch (quantization) {
     case Quantization::kSigned16:
-      return static_cast<float>(std::round(std::clamp(static_cast<double>(v), -1.0, 1.0) * 32767.0) / 32767.0);
+      return static_cast<float>(quantized_16(v, quantization) / 32767.0);
     case Quantization::kUnsigned16:
-      return static_cast<float>(std::round(std::clamp(static_cast<double>(v), 0.0, 1.0) * 65535.0) / 65535.0);
+      return static_cast<float>(quantized_16(v, quantization) / 65535.0);
     case Quantization::kNone:
       break;
   }

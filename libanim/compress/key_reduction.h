@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -35,7 +36,11 @@ enum class Quantization { kNone, kSigned16, kUnsigned16 };
 // in [-1, 1], kUnsigned16 for weights in [0, 1], else (and for translations and scales) kNone.
 Quantization quantization_for(const Track& track, TrackPath path);
 
-// The value a reader decodes from the normalised integer nearest to v (v clamped to the range).
+// The one 16-bit quantisation: the normalised integer nearest to v * 32767 (kSigned16, v clamped to
+// [-1, 1]) or v * 65535 (kUnsigned16, v clamped to [0, 1]), what the glTF writer stores; 0 for kNone.
+std::int32_t quantized_16(float v, Quantization quantization);
+
+// The value a reader decodes from quantized_16(v) (c / 32767 or c / 65535); v itself for kNone.
 float quantize_value(float v, Quantization quantization);
 
 // Gap between two keys below which both are kept as they are: a jump written as a pair of keys

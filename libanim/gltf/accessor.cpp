@@ -7,6 +7,8 @@
 #include <cstring>
 #include <limits>
 
+#include "libanim/compress/key_reduction.h"
+
 namespace anim {
 namespace {
 
@@ -77,52 +79,33 @@ Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert con
 }  // namespace
 
 double read_component(const std::uint8_t* p, int component_type, bool normalized) {
-  switch (component_type) {
-    case kComponentFloat:
-      return load<float>(p);
-    case kComponentByte: {
-      const auto v = load<std::int8_t>(p);
-      return normalized ? normalized_to_double(v) : v;
-    }
-    case kComponentUnsignedByte: {
-      const auto v = load<std::uint8_t>(p);
-      return normalized ? normalized_to_double(v) : v;
-    }
-    case kComponentShort: {
-      const auto v = load<std::int16_t>(p);
-      return normalized ? normalized_to_double(v) : v;
-    }
-    case kComponentUnsignedShort: {
-      const auto v = load<std::uint16_t>(p);
-      return normalized ? normalized_to_double(v) : v;
-    }
-    case kComponentUnsignedInt:
-      return load<std::uint32_t>(p);
-    default:
+  return with_component_type(component_type, [&](auto tag) -> double {
+    using T = decltype(tag);
+    if constexpr (std::is_same_v<T, UnknownComponent>) {
       return 0.0;
-  }
+    } else {
+      const T v = load<T>(p);
+      // UNSIGNED_INT has no normalized form in glTF; a float is a float.
+      if constexpr (std::is_integral_v<T> && !std::is_same_v<T, std::uint32_t>)
+        if (normalized) return normalized_to_double(v);
+      return static_cast<double>(v);
+    }
+  });
 }
 
 std::uint32_t read_component_uint(const std::uint8_t* p, int component_type) {
-  switch (component_type) {
-    case kComponentUnsignedByte:
-      return load<std::uint8_t>(p);
-    case kComponentUnsignedShort:
-      return load<std::uint16_t>(p);
-    case kComponentUnsignedInt:
-      return load<std::uint32_t>(p);
-    case kComponentByte:
-      return static_cast<std::uint32_t>(load<std::int8_t>(p));
-    case kComponentShort:
-      return static_cast<std::uint32_t>(load<std::int16_t>(p));
-    case kComponentFloat: {
+  return with_component_type(component_type, [&](auto tag) -> std::uint32_t {
+    using T = decltype(tag);
+    if constexpr (std::is_same_v<T, UnknownComponent>) {
+      return 0;
+    } else if constexpr (std::is_same_v<T, float>) {
       // Refused at load for JOINTS and indices; converted without undefined behaviour anyway.
       const float f = load<float>(p);
       return f >= 0.0f && f < 4294967295.0f ? static_cast<std::uint32_t>(f) : 0xFFFFFFFFu;
+    } else {
+      return static_cast<std::uint32_t>(load<T>(p));
     }
-    default:
-      return 0;
-  }
+  });
 }
 
 std::vector<float> decode_components(std::span<const std::uint8_t> bytes, int component_type, bool normalized) {
@@ -140,20 +123,21 @@ std::vector<std::uint32_t> decode_uint_components(std::span<const std::uint8_t> 
   return out;
 }
 
+Bytes encode_uint_components(std::span<const std::uint32_t> values, int component_type) {
+  const auto size = static_cast<std::size_t>(component_size(component_type));
+  Bytes bytes(values.size() * size);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t b = 0; b < size; ++b) bytes[i * size + b] = static_cast<std::uint8_t>(values[i] >> (8 * b));
+  return bytes;
+}
+
 int component_size(int component_type) {
-  switch (component_type) {
-    case kComponentByte:
-    case kComponentUnsignedByte:
-      return 1;
-    case kComponentShort:
-    case kComponentUnsignedShort:
-      return 2;
-    case kComponentUnsignedInt:
-    case kComponentFloat:
-      return 4;
-    default:
+  return with_component_type(component_type, [](auto tag) -> int {
+    if constexpr (std::is_same_v<decltype(tag), UnknownComponent>)
       return 0;
-  }
+    else
+      return static_cast<int>(sizeof(tag));
+  });
 }
 
 int type_components(std::string_view type) {
@@ -226,54 +210,72 @@ Result<int> accessor_reference(const Document& doc, const Json& value, std::init
                          at);
 }
 
-int add_float_accessor(Document& doc, std::span<const float> values, const char* type, bool with_min_max) {
-  const int components = type_components(type);
-  const int view = add_buffer_view(
-      doc, std::span(reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(float)));
-  Json acc = Json::object();
-  acc["bufferView"] = view;
-  acc["componentType"] = kComponentFloat;
-  acc["count"] = values.size() / components;
-  acc["type"] = type;
-  if (with_min_max && !values.empty()) {
-    std::vector<float> lo(values.begin(), values.begin() + components);
-    std::vector<float> hi = lo;
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      lo[i % components] = std::min(lo[i % components], values[i]);
-      hi[i % components] = std::max(hi[i % components], values[i]);
-    }
-    acc["max"] = hi;
-    acc["min"] = lo;
+void component_bounds(std::span<const float> values, int components, std::vector<float>& lo, std::vector<float>& hi) {
+  lo.clear();
+  hi.clear();
+  if (values.empty() || components <= 0) return;
+  lo.assign(values.begin(), values.begin() + components);
+  hi = lo;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    lo[i % components] = std::min(lo[i % components], values[i]);
+    hi[i % components] = std::max(hi[i % components], values[i]);
   }
+}
+
+int add_accessor(Document& doc, const NewAccessor& a) {
+  Json acc = Json::object();
+  if (a.buffer_view >= 0) acc["bufferView"] = a.buffer_view;
+  acc["componentType"] = a.component_type;
+  if (a.normalized) acc["normalized"] = true;
+  acc["count"] = a.count;
+  acc["type"] = a.type;
+  if (!a.max.empty()) acc["max"] = a.max;
+  if (!a.min.empty()) acc["min"] = a.min;
   Json& accessors = doc.json["accessors"];
   if (!accessors.is_array()) accessors = Json::array();
   accessors.push_back(std::move(acc));
   return static_cast<int>(accessors.size() - 1);
 }
 
+int add_float_accessor(Document& doc, const BufferRange& range, const char* type, std::span<const float> min,
+                       std::span<const float> max) {
+  NewAccessor a;
+  a.buffer_view = add_buffer_view(doc, range);
+  a.count = range.length / (sizeof(float) * static_cast<std::size_t>(type_components(type)));
+  a.type = type;
+  a.min.assign(min.begin(), min.end());
+  a.max.assign(max.begin(), max.end());
+  return add_accessor(doc, a);
+}
+
+int add_float_accessor(Document& doc, std::span<const float> values, const char* type, bool with_min_max) {
+  NewAccessor a;
+  a.buffer_view = add_buffer_view(
+      doc, std::span(reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * sizeof(float)));
+  a.count = values.size() / type_components(type);
+  a.type = type;
+  if (with_min_max) component_bounds(values, type_components(type), a.min, a.max);
+  return add_accessor(doc, a);
+}
+
 int add_normalized_short_accessor(Document& doc, std::span<const float> values, const char* type, bool is_signed) {
   const int components = type_components(type);
   std::vector<std::uint8_t> bytes(values.size() * 2);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    const double v = values[i];
-    const std::uint16_t c =
-        is_signed
-            ? static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(std::clamp(v, -1.0, 1.0) * 32767.0)))
-            : static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0, 1.0) * 65535.0));
+    // Two's complement for SHORT: the low 16 bits of the signed code.
+    const auto c = static_cast<std::uint16_t>(
+        quantized_16(values[i], is_signed ? Quantization::kSigned16 : Quantization::kUnsigned16) & 0xffff);
     // glTF buffers are little-endian.
     bytes[2 * i] = static_cast<std::uint8_t>(c & 0xff);
     bytes[2 * i + 1] = static_cast<std::uint8_t>(c >> 8);
   }
-  Json acc = Json::object();
-  acc["bufferView"] = add_buffer_view(doc, bytes);
-  acc["componentType"] = is_signed ? kComponentShort : kComponentUnsignedShort;
-  acc["normalized"] = true;
-  acc["count"] = values.size() / components;
-  acc["type"] = type;
-  Json& accessors = doc.json["accessors"];
-  if (!accessors.is_array()) accessors = Json::array();
-  accessors.push_back(std::move(acc));
-  return static_cast<int>(accessors.size() - 1);
+  NewAccessor a;
+  a.buffer_view = add_buffer_view(doc, bytes);
+  a.component_type = is_signed ? kComponentShort : kComponentUnsignedShort;
+  a.normalized = true;
+  a.count = values.size() / components;
+  a.type = type;
+  return add_accessor(doc, a);
 }
 
 }  // namespace anim

@@ -21,6 +21,32 @@
 
 namespace anim {
 
+// What with_component_type passes for a componentType glTF does not define.
+struct UnknownComponent {};
+
+// The one switch over componentType: visit(T{}) with T the component's C++ type (std::int8_t,
+// std::uint8_t, std::int16_t, std::uint16_t, std::uint32_t or float), visit(UnknownComponent{})
+// for any other value; every component reader and size below goes through it.
+template <typename Visit>
+decltype(auto) with_component_type(int component_type, Visit&& visit) {
+  switch (component_type) {
+    case kComponentByte:
+      return visit(std::int8_t{});
+    case kComponentUnsignedByte:
+      return visit(std::uint8_t{});
+    case kComponentShort:
+      return visit(std::int16_t{});
+    case kComponentUnsignedShort:
+      return visit(std::uint16_t{});
+    case kComponentUnsignedInt:
+      return visit(std::uint32_t{});
+    case kComponentFloat:
+      return visit(float{});
+    default:
+      return visit(UnknownComponent{});
+  }
+}
+
 // Bytes of one component (5120..5126), 0 for an unknown type.
 int component_size(int component_type);
 // Components of an accessor type ("SCALAR" 1 ... "MAT4" 16), 0 for an unknown type.
@@ -51,6 +77,10 @@ std::uint32_t read_component_uint(const std::uint8_t* p, int component_type);
 std::vector<float> decode_components(std::span<const std::uint8_t> bytes, int component_type, bool normalized);
 std::vector<std::uint32_t> decode_uint_components(std::span<const std::uint8_t> bytes, int component_type);
 
+// The inverse for unsigned integers (indices): each value's low bytes in an UNSIGNED_BYTE, _SHORT or
+// _INT component (little-endian, as glTF stores them; the caller picks a type that holds them).
+Bytes encode_uint_components(std::span<const std::uint32_t> values, int component_type);
+
 // Where an accessor's elements sit in its bufferView.
 struct AccessorLayout {
   int component_type = 0;
@@ -77,6 +107,29 @@ Result<std::vector<std::uint32_t>> read_accessor_uints(const Document& doc, int 
 // naming the reference as `what`.
 Result<int> accessor_reference(const Document& doc, const Json& value, std::initializer_list<const char*> types,
                                const std::string& what, const std::string& at);
+
+// Per-component extremes of `values` (elements of `components` floats): lo and hi hold one entry per
+// component, both empty when `values` is.
+void component_bounds(std::span<const float> values, int components, std::vector<float>& lo, std::vector<float>& hi);
+
+// A new accessor, as add_accessor writes it (glTF's key order: bufferView, componentType,
+// normalized, count, type, max, min).
+struct NewAccessor {
+  int buffer_view = -1;  // -1: none (data a Draco extension decodes, or zeros)
+  int component_type = kComponentFloat;
+  bool normalized = false;  // written only when true
+  std::size_t count = 0;
+  const char* type = "SCALAR";
+  std::vector<float> min, max;  // written when not empty
+};
+
+// Appends the accessor and returns its index: the one place accessor JSON is made.
+int add_accessor(Document& doc, const NewAccessor& accessor);
+
+// Appends a FLOAT accessor of `type` over floats already in a buffer (append_to_buffer), in a new
+// bufferView over `range`, with `min`/`max` when they are not empty. Returns its index.
+int add_float_accessor(Document& doc, const BufferRange& range, const char* type, std::span<const float> min,
+                       std::span<const float> max);
 
 // Appends a FLOAT accessor of `type` ("SCALAR", "VEC3", ...) over `values` (a multiple of its
 // component count) in a new bufferView; with_min_max adds the min/max that glTF requires for

@@ -178,89 +178,95 @@ const char* path_name(TrackPath p) {
   return "other";
 }
 
+namespace {
+
+// Channel c of an animation (at `where`) with `sampler_count` samplers, checked.
+Result<Channel> read_channel(const Json& channel, std::size_t c, std::size_t sampler_count, std::size_t nodes,
+                             const std::string& where) {
+  const std::string cw = where + "/channels/" + std::to_string(c);
+  if (!channel.is_object()) return bad("a channel must be an object", cw);
+  Channel out;
+  out.source = static_cast<int>(c);
+  auto s = channel.find("sampler");
+  if (s == channel.end() || !s->is_number_integer() || s->get<long long>() < 0 ||
+      s->get<std::size_t>() >= sampler_count)
+    return bad("'sampler' does not name a sampler of this animation", cw + "/sampler");
+  out.track = s->get<int>();
+  auto target = channel.find("target");
+  if (target == channel.end() || !target->is_object()) return bad("missing 'target'", cw);
+  out.path = parse_path(target->value("path", ""));
+  if (auto node = target->find("node"); node != target->end()) {
+    if (!node->is_number_integer() || node->get<long long>() < 0 || node->get<std::size_t>() >= nodes)
+      return bad("'node' is not a node of this file", cw + "/target/node");
+    out.node = node->get<int>();
+  } else if (out.path != TrackPath::kPointer && out.path != TrackPath::kOther) {
+    // Valid glTF (an extension may name what it animates), but nothing libanim can edit.
+    return make_error(ErrorCode::kUnsupported, "channel target has no 'node' (and no KHR_animation_pointer)",
+                      cw + "/target");
+  }
+  return out;
+}
+
+// Sampler i (at `where`), driving `path` (which decides how its values blend and how wide an
+// element is), as a checked Track.
+Result<Track> read_sampler(const Document& doc, const Json& sampler, std::size_t i, TrackPath path,
+                           const std::string& where) {
+  const std::string sw = where + "/samplers/" + std::to_string(i);
+  if (!sampler.is_object()) return bad("a sampler must be an object", sw);
+  const std::size_t accessors = count_of(doc.json, "accessors");
+  Track track;
+  track.source = static_cast<int>(i);
+  ANIM_TRY_ASSIGN(track.interpolation, parse_interpolation(sampler, sw));
+  ANIM_TRY_ASSIGN(const int input, get_accessor_ref(sampler, "input", sw, accessors));
+  ANIM_TRY_ASSIGN(const int output, get_accessor_ref(sampler, "output", sw, accessors));
+  const Json& in_acc = doc.json["accessors"][input];
+  if (in_acc.value("type", "") != "SCALAR" || in_acc.value("componentType", 0) != kComponentFloat)
+    return bad("sampler input must be a SCALAR FLOAT accessor", pointer_to("accessors", input));
+  ANIM_TRY_ASSIGN(track.times, read_accessor_floats(doc, input));
+  ANIM_TRY_ASSIGN(track.values, read_accessor_floats(doc, output));
+  const std::size_t keys = track.times.size();
+  const std::size_t per_key = track.interpolation == Interpolation::kCubicSpline ? 3 : 1;
+  const int components = type_components(doc.json["accessors"][output].value("type", ""));
+  if (components == 1 && track.values.size() % (keys * per_key) == 0)
+    track.width = static_cast<int>(track.values.size() / (keys * per_key));
+  else
+    track.width = components;
+  track.kind = path == TrackPath::kRotation ? ValueKind::kQuaternion : ValueKind::kVector;
+  if (track.values.size() != keys * per_key * track.width)
+    return bad("output accessor has " + std::to_string(track.values.size() / std::max(1, track.width)) +
+                   " elements, expected " + std::to_string(keys * per_key) + " for " + std::to_string(keys) + " keys",
+               sw + "/output");
+  if (path == TrackPath::kRotation && track.width != 4) return bad("rotation output must be VEC4", sw + "/output");
+  if (auto valid = validate_track(track); !valid) {
+    const bool about_times = valid.error().message.find("time ") != std::string::npos;
+    return bad(sw + ": " + valid.error().message, pointer_to("accessors", about_times ? input : output));
+  }
+  return track;
+}
+
+}  // namespace
+
 Result<Clip> read_clip(const Document& doc, int index) {
   const std::string where = pointer_to("animations", index);
   const Json& animation = doc.json["animations"][index];
   if (!animation.is_object()) return bad("an animation must be an object", where);
   Clip clip;
   clip.name = animation.value("name", "");
-  const std::size_t accessors = count_of(doc.json, "accessors");
   const std::size_t nodes = count_of(doc.json, "nodes");
   const Json empty = Json::array();
   const Json& samplers = animation.contains("samplers") ? animation["samplers"] : empty;
   const Json& channels = animation.contains("channels") ? animation["channels"] : empty;
   if (!samplers.is_array() || !channels.is_array()) return bad("samplers and channels must be arrays", where);
-
-  // The path a sampler drives decides how its values are blended and how wide an element is.
+  // The path a sampler drives: a rotation channel wins over any other that shares the sampler.
   std::vector<TrackPath> sampler_path(samplers.size(), TrackPath::kOther);
   for (std::size_t c = 0; c < channels.size(); ++c) {
-    const std::string cw = where + "/channels/" + std::to_string(c);
-    const Json& channel = channels[c];
-    if (!channel.is_object()) return bad("a channel must be an object", cw);
-    Channel out;
-    out.source = static_cast<int>(c);
-    auto s = channel.find("sampler");
-    if (s == channel.end() || !s->is_number_integer() || s->get<long long>() < 0 ||
-        s->get<std::size_t>() >= samplers.size())
-      return bad("'sampler' does not name a sampler of this animation", cw + "/sampler");
-    out.track = s->get<int>();
-    auto target = channel.find("target");
-    if (target == channel.end() || !target->is_object()) return bad("missing 'target'", cw);
-    out.path = parse_path(target->value("path", ""));
-    if (auto node = target->find("node"); node != target->end()) {
-      if (!node->is_number_integer() || node->get<long long>() < 0 || node->get<std::size_t>() >= nodes)
-        return bad("'node' is not a node of this file", cw + "/target/node");
-      out.node = node->get<int>();
-    } else if (out.path != TrackPath::kPointer && out.path != TrackPath::kOther) {
-      // Valid glTF (an extension may name what it animates), but nothing libanim can edit.
-      return make_error(ErrorCode::kUnsupported, "channel target has no 'node' (and no KHR_animation_pointer)",
-                        cw + "/target");
-    }
+    ANIM_TRY_ASSIGN(const Channel out, read_channel(channels[c], c, samplers.size(), nodes, where));
     if (sampler_path[out.track] == TrackPath::kOther || out.path == TrackPath::kRotation)
       sampler_path[out.track] = out.path;
     clip.channels.push_back(out);
   }
-
   for (std::size_t i = 0; i < samplers.size(); ++i) {
-    const std::string sw = where + "/samplers/" + std::to_string(i);
-    const Json& sampler = samplers[i];
-    if (!sampler.is_object()) return bad("a sampler must be an object", sw);
-    Track track;
-    track.source = static_cast<int>(i);
-    auto interpolation = parse_interpolation(sampler, sw);
-    if (!interpolation) return interpolation.error();
-    track.interpolation = *interpolation;
-    auto input = get_accessor_ref(sampler, "input", sw, accessors);
-    if (!input) return input.error();
-    auto output = get_accessor_ref(sampler, "output", sw, accessors);
-    if (!output) return output.error();
-    const Json& in_acc = doc.json["accessors"][*input];
-    if (in_acc.value("type", "") != "SCALAR" || in_acc.value("componentType", 0) != kComponentFloat)
-      return bad("sampler input must be a SCALAR FLOAT accessor", pointer_to("accessors", *input));
-    auto times = read_accessor_floats(doc, *input);
-    if (!times) return times.error();
-    auto values = read_accessor_floats(doc, *output);
-    if (!values) return values.error();
-    track.times = std::move(*times);
-    track.values = std::move(*values);
-    const std::size_t keys = track.times.size();
-    const std::size_t per_key = track.interpolation == Interpolation::kCubicSpline ? 3 : 1;
-    const int components = type_components(doc.json["accessors"][*output].value("type", ""));
-    if (components == 1 && track.values.size() % (keys * per_key) == 0)
-      track.width = static_cast<int>(track.values.size() / (keys * per_key));
-    else
-      track.width = components;
-    track.kind = sampler_path[i] == TrackPath::kRotation ? ValueKind::kQuaternion : ValueKind::kVector;
-    if (track.values.size() != keys * per_key * track.width)
-      return bad("output accessor has " + std::to_string(track.values.size() / std::max(1, track.width)) +
-                     " elements, expected " + std::to_string(keys * per_key) + " for " + std::to_string(keys) + " keys",
-                 sw + "/output");
-    if (sampler_path[i] == TrackPath::kRotation && track.width != 4)
-      return bad("rotation output must be VEC4", sw + "/output");
-    if (auto valid = validate_track(track); !valid) {
-      const bool about_times = valid.error().message.find("time ") != std::string::npos;
-      return bad(sw + ": " + valid.error().message, pointer_to("accessors", about_times ? *input : *output));
-    }
+    ANIM_TRY_ASSIGN(Track track, read_sampler(doc, samplers[i], i, sampler_path[i], where));
     clip.tracks.push_back(std::move(track));
   }
   return clip;

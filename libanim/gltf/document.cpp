@@ -1,5 +1,5 @@
 // Parsing .gltf/.glb bytes into a Document: split the container, parse the JSON, validate it
-// (validate.cpp), then load the buffers and images it names.
+// (validate_structure.cpp), then load the buffers and images it names.
 #include "libanim/gltf/document.h"
 
 #include <cstring>
@@ -287,23 +287,36 @@ Result<Document> parse_document(Bytes&& bytes, const UriReader& read_uri) {
   return parse(owned, read_uri, &owned);
 }
 
-int add_buffer_view(Document& doc, std::span<const std::uint8_t> data) {
-  if (doc.new_data_buffer < 0) {
-    Json& buffers = doc.json["buffers"];
-    if (!buffers.is_array()) buffers = Json::array();
-    buffers.push_back(Json{{"byteLength", 0}});
-    doc.buffers.emplace_back();
-    doc.new_data_buffer = static_cast<int>(doc.buffers.size() - 1);
-  }
-  Bytes& buffer = doc.buffers[doc.new_data_buffer];
-  while (buffer.size() % 4 != 0) buffer.push_back(0);
-  const std::size_t offset = buffer.size();
-  buffer.insert(buffer.end(), data.begin(), data.end());
-  doc.json["buffers"][doc.new_data_buffer]["byteLength"] = buffer.size();
+int add_buffer(Document& doc, std::size_t capacity) {
+  Json& buffers = doc.json["buffers"];
+  if (!buffers.is_array()) buffers = Json::array();
+  buffers.push_back(Json{{"byteLength", 0}});
+  doc.buffers.emplace_back().reserve(capacity);
+  return static_cast<int>(doc.buffers.size() - 1);
+}
+
+BufferRange append_to_buffer(Document& doc, int buffer, std::span<const std::uint8_t> data) {
+  Bytes& bytes = doc.buffers[buffer];
+  const BufferRange range{buffer, bytes.size(), data.size()};
+  bytes.insert(bytes.end(), data.begin(), data.end());
+  doc.json["buffers"][buffer]["byteLength"] = bytes.size();
+  return range;
+}
+
+int add_buffer_view(Document& doc, const BufferRange& range) {
   Json& views = doc.json["bufferViews"];
   if (!views.is_array()) views = Json::array();
-  views.push_back(Json{{"buffer", doc.new_data_buffer}, {"byteOffset", offset}, {"byteLength", data.size()}});
+  views.push_back(Json{{"buffer", range.buffer}, {"byteOffset", range.offset}, {"byteLength", range.length}});
   return static_cast<int>(views.size() - 1);
+}
+
+int add_buffer_view(Document& doc, std::span<const std::uint8_t> data, int target) {
+  if (doc.new_data_buffer < 0) doc.new_data_buffer = add_buffer(doc, 0);
+  Bytes& buffer = doc.buffers[doc.new_data_buffer];
+  while (buffer.size() % 4 != 0) buffer.push_back(0);
+  const int view = add_buffer_view(doc, append_to_buffer(doc, doc.new_data_buffer, data));
+  if (target != 0) doc.json["bufferViews"][view]["target"] = target;
+  return view;
 }
 
 std::span<const std::uint8_t> buffer_view_bytes(const Document& doc, int index) {

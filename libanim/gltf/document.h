@@ -99,8 +99,30 @@ std::string pointer_to(const char* collection, std::size_t index);
 // Number of objects in a top-level array ("nodes", "accessors", ...), 0 when absent.
 std::size_t count_of(const Json& json, const char* collection);
 
-// Appends a bufferView holding `data` (in a buffer created for new data) and returns its index.
-int add_buffer_view(Document& doc, std::span<const std::uint8_t> data);
+// bufferView.target of index data (ELEMENT_ARRAY_BUFFER); 0 writes no target.
+inline constexpr int kElementArrayBuffer = 34963;
+
+// Appends a bufferView holding `data` (in a buffer created for new data, 4-byte aligned) and
+// returns its index; `target` (e.g. kElementArrayBuffer) is written when it is not 0.
+int add_buffer_view(Document& doc, std::span<const std::uint8_t> data, int target = 0);
+
+// Bytes appended to a buffer: where they lie.
+struct BufferRange {
+  int buffer = -1;
+  std::size_t offset = 0, length = 0;
+};
+
+// Appends an empty buffer of its own (for data written piece by piece, such as bake-skin's frames)
+// with `capacity` bytes reserved, so that it does not move while it grows up to that size. Returns
+// its index.
+int add_buffer(Document& doc, std::size_t capacity);
+
+// Appends `data` to buffer `buffer` (one add_buffer made) as it is, without padding, and updates its
+// byteLength.
+BufferRange append_to_buffer(Document& doc, int buffer, std::span<const std::uint8_t> data);
+
+// Appends a bufferView over `range` (bytes already in their buffer) and returns its index.
+int add_buffer_view(Document& doc, const BufferRange& range);
 
 // The bytes of bufferView `index` (validated by parse_document or created by add_buffer_view).
 std::span<const std::uint8_t> buffer_view_bytes(const Document& doc, int index);

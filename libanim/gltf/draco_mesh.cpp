@@ -26,14 +26,8 @@ void set_min_max(Json& accessor, const DecodedAttribute& a) {
     accessor.erase("max");
     return;
   }
-  const std::size_t n = a.bytes.size() / sizeof(float);
-  std::vector<float> v(n);
-  std::memcpy(v.data(), a.bytes.data(), a.bytes.size());
-  std::vector<float> lo(v.begin(), v.begin() + a.components), hi = lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo[i % a.components] = std::min(lo[i % a.components], v[i]);
-    hi[i % a.components] = std::max(hi[i % a.components], v[i]);
-  }
+  std::vector<float> lo, hi;
+  component_bounds(decode_components(a.bytes, kComponentFloat, false), a.components, lo, hi);
   accessor["max"] = hi;
   accessor["min"] = lo;
 }
@@ -112,15 +106,7 @@ Result<void> decompress_draco_meshes(Document& doc) {
         if ((type == kComponentUnsignedByte && max_index > 0xFF) ||
             (type == kComponentUnsignedShort && max_index > 0xFFFF))
           type = kComponentUnsignedInt;
-        Bytes bytes;
-        const int size = component_size(type);
-        bytes.resize(decoded->indices.size() * size);
-        for (std::size_t i = 0; i < decoded->indices.size(); ++i) {
-          const std::uint32_t v = decoded->indices[i];
-          std::memcpy(bytes.data() + i * size, &v, size);  // little-endian: the low bytes come first
-        }
-        acc["bufferView"] = add_buffer_view(doc, bytes);
-        doc.json["bufferViews"].back()["target"] = 34963;
+        acc["bufferView"] = add_buffer_view(doc, encode_uint_components(decoded->indices, type), kElementArrayBuffer);
         acc.erase("byteOffset");
         acc["componentType"] = type;
         acc["count"] = decoded->indices.size();

@@ -1,5 +1,4 @@
-// The node, mesh, skin, material, texture, sampler, image and animation references of a glTF
-// document, visited in one place, and removal with renumbering.
+// Every object reference of a glTF document, visited in one place, and removal with renumbering.
 #include "libanim/gltf/object_refs.h"
 
 #include <algorithm>
@@ -153,6 +152,14 @@ const char* collection_of(ObjectKind kind) {
       return "images";
     case ObjectKind::kAnimation:
       return "animations";
+    case ObjectKind::kCamera:
+      return "cameras";
+    case ObjectKind::kScene:
+      return "scenes";
+    case ObjectKind::kAccessor:
+      return "accessors";
+    case ObjectKind::kBufferView:
+      return "bufferViews";
   }
   return "";
 }
@@ -202,6 +209,18 @@ void for_each_object_ref(Json& json, ObjectKind kind, const Visit& visit) {
       break;
     case ObjectKind::kAnimation:
       break;
+    case ObjectKind::kCamera:
+      for_each_in(json, "nodes", [&](Json& node) { visit_int(node, "camera", visit); });
+      break;
+    case ObjectKind::kScene:
+      visit_int(json, "scene", visit);
+      break;
+    case ObjectKind::kAccessor:
+      for_each_accessor_ref(json, visit);
+      return;  // no KHR_animation_pointer path names an accessor
+    case ObjectKind::kBufferView:
+      for_each_buffer_view_ref(json, visit);
+      return;
   }
   visit_pointers(json, collection_of(kind), visit);
 }
@@ -235,11 +254,6 @@ std::vector<bool> referenced_objects(Json& json, ObjectKind kind) {
 Result<std::size_t> remove_objects(Json& json, ObjectKind kind, const std::vector<bool>& drop) {
   return remove_flagged(json, collection_of(kind), drop,
                         [kind](Json& j, const Visit& visit) { for_each_object_ref(j, kind, visit); });
-}
-
-Result<std::size_t> remove_data_objects(Json& json, DataKind kind, const std::vector<bool>& drop) {
-  if (kind == DataKind::kAccessor) return remove_flagged(json, "accessors", drop, for_each_accessor_ref);
-  return remove_flagged(json, "bufferViews", drop, for_each_buffer_view_ref);
 }
 
 }  // namespace anim

@@ -9,19 +9,17 @@
 namespace anim {
 namespace {
 
-constexpr int kElementArrayBuffer = 34963;  // bufferView.target of index data
 constexpr const char* kTypeOfComponents[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
 
 // Writes a Draco-decoded attribute as a plain accessor in its own format.
 int add_decoded_accessor(Document& doc, const DecodedAttribute& a, std::size_t count) {
-  Json acc = Json::object();
-  acc["bufferView"] = add_buffer_view(doc, a.bytes);
-  acc["componentType"] = a.component_type;
-  if (a.normalized) acc["normalized"] = true;
-  acc["count"] = count;
-  acc["type"] = kTypeOfComponents[a.components];
-  doc.json["accessors"].push_back(std::move(acc));
-  return static_cast<int>(doc.json["accessors"].size() - 1);
+  NewAccessor acc;
+  acc.buffer_view = add_buffer_view(doc, a.bytes);
+  acc.component_type = a.component_type;
+  acc.normalized = a.normalized;
+  acc.count = count;
+  acc.type = kTypeOfComponents[a.components];
+  return add_accessor(doc, acc);
 }
 
 int smallest_index_type(const std::vector<std::uint32_t>& indices) {
@@ -31,18 +29,11 @@ int smallest_index_type(const std::vector<std::uint32_t>& indices) {
 
 int add_index_accessor(Document& doc, const std::vector<std::uint32_t>& indices) {
   const int type = smallest_index_type(indices);
-  const int size = component_size(type);
-  Bytes bytes(indices.size() * size);
-  for (std::size_t i = 0; i < indices.size(); ++i)
-    std::memcpy(bytes.data() + i * size, &indices[i], size);  // little-endian
-  Json acc = Json::object();
-  acc["bufferView"] = add_buffer_view(doc, bytes);
-  doc.json["bufferViews"].back()["target"] = kElementArrayBuffer;
-  acc["componentType"] = type;
-  acc["count"] = indices.size();
-  acc["type"] = "SCALAR";
-  doc.json["accessors"].push_back(std::move(acc));
-  return static_cast<int>(doc.json["accessors"].size() - 1);
+  NewAccessor acc;
+  acc.buffer_view = add_buffer_view(doc, encode_uint_components(indices, type), kElementArrayBuffer);
+  acc.component_type = type;
+  acc.count = indices.size();
+  return add_accessor(doc, acc);
 }
 
 bool kept_as_is(const std::string& semantic, const SkinnedPrimitive& data) {
@@ -109,19 +100,15 @@ Result<DecodedMesh> draco_input(const Document& doc, const Json& original, const
   return mesh;
 }
 
-// The accessor (no bufferView: the data is in the Draco buffer) that declares decoded attribute `a`.
-Json draco_attribute_accessor(const DecodedAttribute& a, std::size_t vertex_count) {
-  Json acc = {{"componentType", kComponentFloat}, {"count", vertex_count}, {"type", kTypeOfComponents[a.components]}};
-  if (a.semantic != "POSITION") return acc;
-  const std::vector<float> v = decode_components(a.bytes, a.component_type, a.normalized);
-  std::vector<float> lo(v.begin(), v.begin() + 3), hi = lo;
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    lo[k % 3] = std::min(lo[k % 3], v[k]);
-    hi[k % 3] = std::max(hi[k % 3], v[k]);
-  }
-  acc["max"] = hi;
-  acc["min"] = lo;
-  return acc;
+// Appends the accessor (no bufferView: the data is in the Draco buffer) that declares decoded
+// attribute `a`.
+int add_draco_attribute_accessor(Document& doc, const DecodedAttribute& a, std::size_t vertex_count) {
+  NewAccessor acc;
+  acc.count = vertex_count;
+  acc.type = kTypeOfComponents[a.components];
+  if (a.semantic == "POSITION")
+    component_bounds(decode_components(a.bytes, a.component_type, a.normalized), 3, acc.min, acc.max);
+  return add_accessor(doc, acc);
 }
 
 }  // namespace
@@ -166,26 +153,30 @@ Result<Json> write_draco_primitive(Document& doc, const Json& original, const Sk
   Json ids = Json::object();
   for (std::size_t i = 0; i < decoded->attributes.size(); ++i) {
     const DecodedAttribute& a = decoded->attributes[i];
-    doc.json["accessors"].push_back(draco_attribute_accessor(a, decoded->vertex_count));
-    prim["attributes"][a.semantic] = doc.json["accessors"].size() - 1;
+    prim["attributes"][a.semantic] = add_draco_attribute_accessor(doc, a, decoded->vertex_count);
     ids[a.semantic] = encoded->attribute_ids[i].second;
   }
-  doc.json["accessors"].push_back({{"componentType", smallest_index_type(decoded->indices)},
-                                   {"count", decoded->indices.size()},
-                                   {"type", "SCALAR"}});
-  prim["indices"] = doc.json["accessors"].size() - 1;
+  NewAccessor indices;
+  indices.component_type = smallest_index_type(decoded->indices);
+  indices.count = decoded->indices.size();
+  prim["indices"] = add_accessor(doc, indices);
   if (!prim.contains("extensions") || !prim["extensions"].is_object()) prim["extensions"] = Json::object();
   prim["extensions"][kDracoExtension] = {{"bufferView", add_buffer_view(doc, encoded->bytes)}, {"attributes", ids}};
   return prim;
 }
 
+std::vector<float> xyz_delta(std::span<const float> to, std::span<const float> from, int stride,
+                             std::size_t vertex_count) {
+  std::vector<float> d(vertex_count * 3);
+  for (std::size_t v = 0; v < vertex_count; ++v)
+    for (int c = 0; c < 3; ++c) d[v * 3 + c] = to[v * stride + c] - from[v * stride + c];
+  return d;
+}
+
 Json write_morph_target(Document& doc, const VertexAttributes& now, const VertexAttributes& base,
                         std::size_t vertex_count, TargetAttributes what) {
   auto delta = [&](const std::vector<float>& to, const std::vector<float>& from, int stride) {
-    std::vector<float> d(vertex_count * 3);
-    for (std::size_t v = 0; v < vertex_count; ++v)
-      for (int c = 0; c < 3; ++c) d[v * 3 + c] = to[v * stride + c] - from[v * stride + c];
-    return d;
+    return xyz_delta(to, from, stride, vertex_count);
   };
   Json target = Json::object();
   target["POSITION"] = add_float_accessor(doc, delta(now.positions, base.positions, 3), "VEC3", true);
@@ -194,6 +185,16 @@ Json write_morph_target(Document& doc, const VertexAttributes& now, const Vertex
     target["NORMAL"] = add_float_accessor(doc, delta(now.normals, base.normals, 3), "VEC3", false);
   if (!now.tangents.empty())
     target["TANGENT"] = add_float_accessor(doc, delta(now.tangents, base.tangents, 4), "VEC3", false);
+  return target;
+}
+
+Json write_stored_morph_target(Document& doc, const std::array<const StoredAttribute*, 3>& attributes) {
+  static constexpr const char* kSemantics[] = {"POSITION", "NORMAL", "TANGENT"};
+  Json target = Json::object();
+  for (std::size_t a = 0; a < attributes.size(); ++a)
+    if (attributes[a])
+      target[kSemantics[a]] =
+          add_float_accessor(doc, attributes[a]->range, "VEC3", attributes[a]->min, attributes[a]->max);
   return target;
 }
 

@@ -6,6 +6,8 @@
 // nothing references any more).
 #pragma once
 
+#include <array>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,9 +44,27 @@ enum class TargetAttributes {
   kPositions,  // POSITION only (the base's normals are used at every weight)
 };
 
+// `to - from` over the xyz of each of `vertex_count` vertices of `stride` floats (3, or 4 for tangents,
+// whose w is no morphable quantity): what a morph target from pose `from` to pose `to` holds.
+std::vector<float> xyz_delta(std::span<const float> to, std::span<const float> from, int stride,
+                             std::size_t vertex_count);
+
 // A morph target (POSITION, NORMAL, TANGENT xyz as present in `now`, or POSITION only) holding
 // `now - base` per vertex, in new accessors.
 Json write_morph_target(Document& doc, const VertexAttributes& now, const VertexAttributes& base,
                         std::size_t vertex_count, TargetAttributes what = TargetAttributes::kAll);
+
+// One attribute of a morph target whose xyz floats already lie in a buffer (append_to_buffer: a
+// writer that stores frames as it makes them), with the per-component bounds glTF requires on
+// POSITION (empty for the others).
+struct StoredAttribute {
+  BufferRange range;
+  std::vector<float> min, max;
+};
+
+// A morph target over stored attributes, POSITION, NORMAL, TANGENT in this order (nullptr: absent),
+// each as a FLOAT VEC3 accessor in a bufferView of its own: the JSON write_morph_target writes for
+// the same values.
+Json write_stored_morph_target(Document& doc, const std::array<const StoredAttribute*, 3>& attributes);
 
 }  // namespace anim

@@ -1,7 +1,10 @@
-// Removing channels, skins and extension names that an edit left without a user.
+// Removing channels, skins and extension names that an edit left without a user (objects through
+// the reference engine, gltf/object_refs.h).
 #include "libanim/gltf/prune.h"
 
 #include <algorithm>
+
+#include "libanim/gltf/object_refs.h"
 
 namespace anim {
 namespace {
@@ -28,66 +31,48 @@ void keep_used_samplers(Json& animation, Json channels) {
 
 }  // namespace
 
-void remove_weight_channels(Json& json, const std::vector<char>& nodes) {
-  if (!json.contains("animations") || !json["animations"].is_array()) return;
-  Json kept_animations = Json::array();
-  for (Json& animation : json["animations"]) {
-    if (!animation.is_object() || !animation.contains("channels") || !animation["channels"].is_array()) {
-      kept_animations.push_back(std::move(animation));
-      continue;
-    }
-    Json channels = Json::array();
-    bool removed = false;
-    for (Json& c : animation["channels"]) {
-      const Json& target = c.contains("target") ? c["target"] : Json();
-      const bool drop = target.is_object() && target.value("path", "") == "weights" && target.contains("node") &&
-                        target["node"].is_number_integer() && target["node"].get<std::size_t>() < nodes.size() &&
-                        nodes[target["node"].get<std::size_t>()];
-      removed = removed || drop;
-      if (!drop) channels.push_back(std::move(c));
-    }
-    if (!removed) {
-      animation["channels"] = std::move(channels);
-      kept_animations.push_back(std::move(animation));
-      continue;
-    }
-    if (channels.empty()) continue;  // glTF requires at least one channel
-    keep_used_samplers(animation, std::move(channels));
-    kept_animations.push_back(std::move(animation));
+namespace {
+
+// Removes the animation's channels that animate the weights of a node flagged in `nodes`, and the
+// samplers they leave unused; true when no channel is left (the animation must go: glTF requires
+// one).
+bool remove_weight_channels_of(Json& animation, const std::vector<char>& nodes) {
+  if (!animation.is_object() || !animation.contains("channels") || !animation["channels"].is_array()) return false;
+  Json channels = Json::array();
+  bool removed = false;
+  for (Json& c : animation["channels"]) {
+    const Json& target = c.contains("target") ? c["target"] : Json();
+    const bool drop = target.is_object() && target.value("path", "") == "weights" && target.contains("node") &&
+                      target["node"].is_number_integer() && target["node"].get<std::size_t>() < nodes.size() &&
+                      nodes[target["node"].get<std::size_t>()];
+    removed = removed || drop;
+    if (!drop) channels.push_back(std::move(c));
   }
-  if (kept_animations.empty())
-    json.erase("animations");
-  else
-    json["animations"] = std::move(kept_animations);
+  if (!removed) {
+    animation["channels"] = std::move(channels);
+    return false;
+  }
+  if (channels.empty()) return true;
+  keep_used_samplers(animation, std::move(channels));
+  return false;
 }
 
-void remove_orphaned_skins(Json& json, const std::vector<char>& used_before) {
-  const std::size_t n = count_of(json, "skins");
-  std::vector<char> used(n, 0);
-  for (std::size_t i = 0; i < count_of(json, "nodes"); ++i)
-    if (json["nodes"][i].contains("skin") && json["nodes"][i]["skin"].is_number_integer() &&
-        json["nodes"][i]["skin"].get<std::size_t>() < n)
-      used[json["nodes"][i]["skin"].get<std::size_t>()] = 1;
-  std::vector<long long> new_index(n, -1);
-  Json kept = Json::array();
-  for (std::size_t s = 0; s < n; ++s)
-    if (used[s] || !used_before[s]) {
-      new_index[s] = static_cast<long long>(kept.size());
-      kept.push_back(std::move(json["skins"][s]));
-    }
-  if (kept.size() == n) {
-    for (std::size_t s = 0; s < n; ++s) json["skins"][s] = std::move(kept[s]);
-    return;
-  }
-  for (std::size_t i = 0; i < count_of(json, "nodes"); ++i) {
-    Json& node = json["nodes"][i];
-    if (node.contains("skin") && node["skin"].is_number_integer() && node["skin"].get<std::size_t>() < n)
-      node["skin"] = new_index[node["skin"].get<std::size_t>()];
-  }
-  if (kept.empty())
-    json.erase("skins");
-  else
-    json["skins"] = std::move(kept);
+}  // namespace
+
+Result<void> remove_weight_channels(Json& json, const std::vector<char>& nodes) {
+  if (!json.contains("animations") || !json["animations"].is_array()) return {};
+  std::vector<bool> drop;
+  for (Json& animation : json["animations"]) drop.push_back(remove_weight_channels_of(animation, nodes));
+  ANIM_TRY(remove_objects(json, ObjectKind::kAnimation, drop));
+  if (json.contains("animations") && json["animations"].empty()) json.erase("animations");
+  return {};
+}
+
+Result<void> remove_orphaned_skins(Json& json, const std::vector<char>& used_before) {
+  std::vector<bool> drop = referenced_objects(json, ObjectKind::kSkin);
+  for (std::size_t s = 0; s < drop.size(); ++s) drop[s] = !drop[s] && s < used_before.size() && used_before[s];
+  ANIM_TRY(remove_objects(json, ObjectKind::kSkin, drop));
+  return {};
 }
 
 void set_extension_listed(Json& json, const char* list, const char* extension, bool listed) {

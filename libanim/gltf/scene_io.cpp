@@ -33,7 +33,7 @@ Result<std::vector<float>> number_array(const Json& node, const char* key, std::
 Result<NodeTree> read_node_tree(const Document& doc) {
   const std::size_t n = count_of(doc.json, "nodes");
   NodeTree tree;
-  // Children in range, one parent each, no cycle: checked in linear time (validate.cpp).
+  // Children in range, one parent each, no cycle: checked in linear time (validate_structure.cpp).
   auto parents = node_parents(doc.json);
   if (!parents) return parents.error();
   tree.parents = std::move(*parents);

@@ -189,6 +189,25 @@ Result<SkinnedPrimitive> read_skinned_primitive(const Document& doc, int mesh, s
   return data;
 }
 
+Result<SkinInfluences> read_influences(const SkinnedPrimitive& d, std::size_t joint_count, const std::string& where,
+                                       const std::string& skin) {
+  SkinInfluences out;
+  Influences& inf = out.influences;
+  inf.per_vertex = d.per_vertex;
+  inf.joints.resize(d.joints.size());
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    if (d.joints[i] >= joint_count)
+      return bad_input_error("vertex " + std::to_string(i / d.per_vertex) + " names joint " +
+                                 std::to_string(d.joints[i]) + " but " + skin + " has " + std::to_string(joint_count) +
+                                 " joints",
+                             where + "/attributes/JOINTS_" + std::to_string((i % d.per_vertex) / 4));
+    inf.joints[i] = static_cast<std::uint16_t>(d.joints[i]);
+  }
+  inf.weights = d.weights;
+  out.normalisation = normalise_weights(inf, joint_count);
+  return out;
+}
+
 Result<SkinBinding> read_skin_binding(const Document& doc, int index) {
   const std::string where = pointer_to("skins", index);
   const Json& skin = doc.json["skins"][index];

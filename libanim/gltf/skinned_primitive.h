@@ -17,6 +17,7 @@
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/draco.h"
+#include "libanim/skin/skin.h"
 
 namespace anim {
 
@@ -53,6 +54,19 @@ bool is_skinned_semantic(const std::string& semantic);
 // accessor, malformed targets; kUnsupported for JOINTS_2 (more than 8 influences), a Draco primitive
 // with morph targets or with an attribute outside its Draco data.
 Result<SkinnedPrimitive> read_skinned_primitive(const Document& doc, int mesh, std::size_t primitive, PrimitiveUse use);
+
+// A primitive's influences ready for a skin, and what normalising their weights found.
+struct SkinInfluences {
+  Influences influences;
+  WeightNormalisation normalisation;
+};
+
+// The one influence reader: the primitive's joints (read as kSkinned) checked against a skin of
+// `joint_count` joints and stored as uint16, weights normalised (skin/normalise_weights). kBadInput at
+// `where` (the primitive) + "/attributes/JOINTS_n" for a joint index past the skin, naming the skin
+// as `skin` ("/skins/0 (of /nodes/3)").
+Result<SkinInfluences> read_influences(const SkinnedPrimitive& primitive, std::size_t joint_count,
+                                       const std::string& where, const std::string& skin);
 
 // A skin's joints (node indices) and inverse bind matrices (identity when the skin has none).
 struct SkinBinding {

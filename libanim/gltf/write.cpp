@@ -5,6 +5,7 @@
 
 #include "libanim/gltf/document.h"
 #include "libanim/gltf/json_text.h"
+#include "libanim/gltf/object_refs.h"
 #include "libanim/gltf/references.h"
 #include "libanim/gltf/uri.h"
 
@@ -14,50 +15,23 @@ namespace {
 // What the padding between and after buffer pieces is made of (at most 3 bytes at a time).
 constexpr std::uint8_t kZeros[4] = {};
 
-// Removes the objects of `collection` flagged in `drop` and renumbers the references to the rest.
-void drop_and_renumber(Json& json, const char* collection, const std::vector<bool>& drop,
-                       void (*walk)(Json&, const std::function<void(Json&)>&)) {
-  if (std::none_of(drop.begin(), drop.end(), [](bool d) { return d; })) return;
-  std::vector<long long> new_index(drop.size(), -1);
-  long long next = 0;
-  for (std::size_t i = 0; i < drop.size(); ++i)
-    if (!drop[i]) new_index[i] = next++;
-  walk(json, [&](Json& ref) {
-    const auto i = ref.get<long long>();
-    if (i >= 0 && static_cast<std::size_t>(i) < new_index.size() && new_index[i] >= 0) ref = new_index[i];
-  });
-  Json kept = Json::array();
-  Json& items = json[collection];
-  for (std::size_t i = 0; i < items.size(); ++i)
-    if (!drop[i]) kept.push_back(std::move(items[i]));
-  if (kept.empty())
-    json.erase(collection);
-  else
-    items = std::move(kept);
-}
-
 // Flags objects referenced at load (or created since) that nothing references now.
-std::vector<bool> orphaned(Json& json, const char* collection, const std::vector<bool>& used_at_load,
-                           void (*walk)(Json&, const std::function<void(Json&)>&)) {
-  const std::size_t n = count_of(json, collection);
-  std::vector<bool> used(n, false);
-  walk(json, [&](Json& ref) {
-    const auto i = ref.get<long long>();
-    if (i >= 0 && static_cast<std::size_t>(i) < n) used[i] = true;
-  });
-  std::vector<bool> drop(n, false);
-  for (std::size_t i = 0; i < n; ++i) drop[i] = !used[i] && (i >= used_at_load.size() || used_at_load[i]);
+std::vector<bool> orphaned(Json& json, ObjectKind kind, const std::vector<bool>& used_at_load) {
+  const std::vector<bool> used = referenced_objects(json, kind);
+  std::vector<bool> drop(used.size(), false);
+  for (std::size_t i = 0; i < used.size(); ++i) drop[i] = !used[i] && (i >= used_at_load.size() || used_at_load[i]);
   return drop;
 }
 
-void prune(Document& doc) {
-  if (!references_fully_known(doc.json)) return;  // an unknown extension may reference them
-  drop_and_renumber(doc.json, "accessors",
-                    orphaned(doc.json, "accessors", doc.accessor_used_at_load, for_each_accessor_ref),
-                    for_each_accessor_ref);
-  drop_and_renumber(doc.json, "bufferViews",
-                    orphaned(doc.json, "bufferViews", doc.buffer_view_used_at_load, for_each_buffer_view_ref),
-                    for_each_buffer_view_ref);
+// Drops the accessors, then the bufferViews, that an edit orphaned (never one something references,
+// so the reference engine cannot refuse).
+Result<void> prune(Document& doc) {
+  if (!references_fully_known(doc.json)) return {};  // an unknown extension may reference them
+  ANIM_TRY(remove_objects(doc.json, ObjectKind::kAccessor,
+                          orphaned(doc.json, ObjectKind::kAccessor, doc.accessor_used_at_load)));
+  ANIM_TRY(remove_objects(doc.json, ObjectKind::kBufferView,
+                          orphaned(doc.json, ObjectKind::kBufferView, doc.buffer_view_used_at_load)));
+  return {};
 }
 
 // Where each piece of the one output buffer comes from: every bufferView in index order (then, for
@@ -267,7 +241,7 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
   std::vector<OutputFile> files(1);
   try {
     if (options.format == FileFormat::kGltf) unpack_buffer_view_images(doc, options.bin_name);
-    prune(doc);
+    ANIM_TRY(prune(doc));
     BufferLayout layout = layout_buffer_views(doc);
     if (options.format == FileFormat::kGlb) layout_images(doc, layout);
 

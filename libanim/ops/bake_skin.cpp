@@ -287,28 +287,18 @@ Result<std::vector<SkinnedPrimitive>> read_mesh(const Document& doc, int index, 
 // given once per mesh: `warn`).
 Result<Influences> influences_for(const SkinnedPrimitive& d, const SkinBinding& skin, const NodeBake& b, std::size_t p,
                                   bool warn, BakeSkinReport& report) {
-  const std::string aw = primitive_pointer(b.mesh, p) + "/attributes/";
-  Influences inf;
-  inf.per_vertex = d.per_vertex;
-  inf.joints.resize(d.joints.size());
-  for (std::size_t i = 0; i < d.joints.size(); ++i) {
-    if (d.joints[i] >= skin.joints.size())
-      return bad_input_error("vertex " + std::to_string(i / d.per_vertex) + " names joint " +
-                                 std::to_string(d.joints[i]) + " but " + pointer_to("skins", b.skin) + " (of " +
-                                 pointer_to("nodes", b.node) + ") has " + std::to_string(skin.joints.size()) +
-                                 " joints",
-                             aw + "JOINTS_" + std::to_string((i % d.per_vertex) / 4));
-    inf.joints[i] = static_cast<std::uint16_t>(d.joints[i]);
-  }
-  inf.weights = d.weights;
-  const WeightNormalisation norm = normalise_weights(inf, skin.joints.size());
+  const std::string where = primitive_pointer(b.mesh, p);
+  ANIM_TRY_ASSIGN(SkinInfluences read,
+                  read_influences(d, skin.joints.size(), where,
+                                  pointer_to("skins", b.skin) + " (of " + pointer_to("nodes", b.node) + ")"));
+  const WeightNormalisation& norm = read.normalisation;
   if (norm.zero_sum_vertices > 0 && warn)
     report.warnings.push_back({std::to_string(norm.zero_sum_vertices) + " vertices (the first is vertex " +
                                    std::to_string(norm.first_zero_sum_vertex) +
                                    ") have weights summing to 0; they keep their unskinned position",
-                               aw + "WEIGHTS_0",
+                               where + "/attributes/WEIGHTS_0",
                                {}});
-  return inf;
+  return std::move(read.influences);
 }
 
 // Reads the meshes and skins once and validates the influences against every skin that uses them.
@@ -486,28 +476,17 @@ bool same_target_content(const VertexAttributes& a, const VertexAttributes& b, T
 struct TargetDelta {
   bool present = false;
   std::vector<float> values;  // emptied once stored
-  std::size_t offset = 0, length = 0;
-  std::vector<float> min, max;
+  StoredAttribute stored;
 };
-// POSITION, NORMAL, TANGENT (xyz), in the order write_morph_target names them.
+// POSITION, NORMAL, TANGENT (xyz), in the order write_stored_morph_target takes them.
 using StoredTarget = std::array<TargetDelta, 3>;
-constexpr const char* kTargetSemantics[] = {"POSITION", "NORMAL", "TANGENT"};
 
-TargetDelta xyz_delta(const std::vector<float>& to, const std::vector<float>& from, int stride,
-                      std::size_t vertex_count, bool with_bounds) {
+TargetDelta target_delta(const std::vector<float>& to, const std::vector<float>& from, int stride,
+                         std::size_t vertex_count, bool with_bounds) {
   TargetDelta d;
   d.present = true;
-  d.values.resize(vertex_count * 3);
-  for (std::size_t v = 0; v < vertex_count; ++v)
-    for (int c = 0; c < 3; ++c) d.values[v * 3 + c] = to[v * stride + c] - from[v * stride + c];
-  if (with_bounds && !d.values.empty()) {
-    d.min.assign(d.values.begin(), d.values.begin() + 3);
-    d.max = d.min;
-    for (std::size_t i = 0; i < d.values.size(); ++i) {
-      d.min[i % 3] = std::min(d.min[i % 3], d.values[i]);
-      d.max[i % 3] = std::max(d.max[i % 3], d.values[i]);
-    }
-  }
+  d.values = xyz_delta(to, from, stride, vertex_count);
+  if (with_bounds) component_bounds(d.values, 3, d.stored.min, d.stored.max);
   return d;
 }
 
@@ -525,10 +504,10 @@ std::vector<StoredTarget> frame_target(const std::vector<VertexAttributes>& now,
   target.resize(now.size());
   for (std::size_t p = 0; p < now.size(); ++p) {
     const std::size_t n = prims[p].vertex_count;
-    target[p][0] = xyz_delta(now[p].positions, base[p].positions, 3, n, true);
+    target[p][0] = target_delta(now[p].positions, base[p].positions, 3, n, true);
     if (what == TargetAttributes::kPositions) continue;
-    if (!now[p].normals.empty()) target[p][1] = xyz_delta(now[p].normals, base[p].normals, 3, n, false);
-    if (!now[p].tangents.empty()) target[p][2] = xyz_delta(now[p].tangents, base[p].tangents, 4, n, false);
+    if (!now[p].normals.empty()) target[p][1] = target_delta(now[p].normals, base[p].normals, 3, n, false);
+    if (!now[p].tangents.empty()) target[p][2] = target_delta(now[p].tangents, base[p].tangents, 4, n, false);
   }
   return target;
 }
@@ -562,24 +541,15 @@ void store_frame(Document& doc, std::size_t f, std::vector<std::vector<StoredTar
                  BakedFrames& out) {
   for (std::size_t b = 0; b < per_bake.size(); ++b) {
     if (per_bake[b].empty()) continue;
-    if (out.buffer < 0) {
-      Json& buffers = doc.json["buffers"];
-      if (!buffers.is_array()) buffers = Json::array();
-      buffers.push_back(Json{{"byteLength", 0}});
-      doc.buffers.emplace_back().reserve(capacity);
-      out.buffer = static_cast<int>(doc.buffers.size() - 1);
-    }
-    Bytes& buffer = doc.buffers[out.buffer];
+    if (out.buffer < 0) out.buffer = add_buffer(doc, capacity);
     for (StoredTarget& target : per_bake[b])
       for (TargetDelta& d : target) {
         if (!d.present) continue;
-        const auto* bytes = reinterpret_cast<const std::uint8_t*>(d.values.data());
-        d.offset = buffer.size();
-        d.length = d.values.size() * sizeof(float);
-        buffer.insert(buffer.end(), bytes, bytes + d.length);
+        d.stored.range = append_to_buffer(
+            doc, out.buffer,
+            std::span(reinterpret_cast<const std::uint8_t*>(d.values.data()), d.values.size() * sizeof(float)));
         std::vector<float>().swap(d.values);
       }
-    doc.json["buffers"][out.buffer]["byteLength"] = buffer.size();
     out.target_frames[b].push_back(f);
     out.targets[b].push_back(std::move(per_bake[b]));
   }
@@ -681,27 +651,6 @@ void set_target_names(Json& mesh, const std::vector<std::size_t>& frames, const 
   mesh["extras"]["targetNames"] = std::move(names);
 }
 
-// The accessor of a stored target attribute, with a bufferView over its bytes in the frames buffer:
-// the JSON add_float_accessor would have written for the same values.
-int add_stored_accessor(Document& doc, int buffer, const TargetDelta& d) {
-  Json& views = doc.json["bufferViews"];
-  if (!views.is_array()) views = Json::array();
-  views.push_back(Json{{"buffer", buffer}, {"byteOffset", d.offset}, {"byteLength", d.length}});
-  Json acc = Json::object();
-  acc["bufferView"] = views.size() - 1;
-  acc["componentType"] = kComponentFloat;
-  acc["count"] = d.length / (3 * sizeof(float));
-  acc["type"] = "VEC3";
-  if (!d.min.empty()) {
-    acc["max"] = d.max;
-    acc["min"] = d.min;
-  }
-  Json& accessors = doc.json["accessors"];
-  if (!accessors.is_array()) accessors = Json::array();
-  accessors.push_back(std::move(acc));
-  return static_cast<int>(accessors.size() - 1);
-}
-
 // The baked mesh JSON of bake `b`: frame 0 as the primitives, each of its target frames as a morph
 // target (kFrames). Accessors and bufferViews are appended primitive by primitive, base then
 // targets in frame order, whatever order the frames were skinned in.
@@ -726,10 +675,10 @@ Result<Json> baked_mesh(Document& doc, const Json& original, std::size_t b, cons
       // Frame k's target moves the frame-0 mesh to frame k.
       Json json_targets = Json::array();
       for (const std::vector<StoredTarget>& frame : targets) {
-        Json target = Json::object();
+        std::array<const StoredAttribute*, 3> stored{};
         for (std::size_t a = 0; a < frame[p].size(); ++a)
-          if (frame[p][a].present) target[kTargetSemantics[a]] = add_stored_accessor(doc, baked.buffer, frame[p][a]);
-        json_targets.push_back(std::move(target));
+          if (frame[p][a].present) stored[a] = &frame[p][a].stored;
+        json_targets.push_back(write_stored_morph_target(doc, stored));
       }
       prim["targets"] = std::move(json_targets);
     }
@@ -803,14 +752,15 @@ void add_weights_channels(Document& doc, const std::vector<NodeBake>& bakes,
 }
 
 // Drops what the bake left unused and lists Draco exactly when a primitive still uses it.
-void prune_after_bake(Json& json, const Selection& s, const BakeSkinOptions& options) {
-  remove_orphaned_skins(json, s.skin_used_before);
+Result<void> prune_after_bake(Json& json, const Selection& s, const BakeSkinOptions& options) {
+  ANIM_TRY(remove_orphaned_skins(json, s.skin_used_before));
   const bool draco = has_draco_meshes(json);
   set_extension_listed(json, "extensionsUsed", kDracoExtension, draco);
   const bool was_required = json.contains("extensionsRequired") &&
                             std::find(json["extensionsRequired"].begin(), json["extensionsRequired"].end(),
                                       kDracoExtension) != json["extensionsRequired"].end();
   set_extension_listed(json, "extensionsRequired", kDracoExtension, draco && (was_required || options.draco));
+  return {};
 }
 
 }  // namespace
@@ -839,9 +789,9 @@ Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) 
   ANIM_TRY(write_bakes(doc, bakes, inputs, baked, times, options, report));
   std::vector<char> baked_node(count_of(doc.json, "nodes"), 0);
   for (const NodeBake& b : bakes) baked_node[b.node] = 1;
-  remove_weight_channels(doc.json, baked_node);
+  ANIM_TRY(remove_weight_channels(doc.json, baked_node));
   if (options.mode == BakeMode::kFrames) add_weights_channels(doc, bakes, baked.target_frames, times, options);
-  prune_after_bake(doc.json, selection, options);
+  ANIM_TRY(prune_after_bake(doc.json, selection, options));
   return report;
 }
 

@@ -188,22 +188,6 @@ Result<std::vector<std::uint32_t>> triangles_of(const Document& doc, const Json&
   return indices;
 }
 
-Result<Influences> influences_of(const SkinnedPrimitive& data, std::size_t joint_count, const std::string& where) {
-  Influences inf;
-  inf.per_vertex = data.per_vertex;
-  inf.joints.resize(data.joints.size());
-  for (std::size_t i = 0; i < data.joints.size(); ++i) {
-    if (data.joints[i] >= joint_count)
-      return bad_input_error("vertex " + std::to_string(i / data.per_vertex) + " names joint " +
-                                 std::to_string(data.joints[i]) + " of a skin with " + std::to_string(joint_count),
-                             where + "/attributes/JOINTS_" + std::to_string((i % data.per_vertex) / 4));
-    inf.joints[i] = static_cast<std::uint16_t>(data.joints[i]);
-  }
-  inf.weights = data.weights;
-  normalise_weights(inf, joint_count);
-  return inf;
-}
-
 // Every mesh node's primitives, read once per node (triangles only).
 Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<int, SkinBinding>& skins,
                                           std::vector<Warning>& warnings) {
@@ -234,7 +218,9 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
       DrawPrimitive d;
       ANIM_TRY_ASSIGN(d.triangles, triangles_of(doc, prims[p], data, where));
       if (m.skin >= 0) {
-        ANIM_TRY_ASSIGN(d.influences, influences_of(data, skins.at(m.skin).joints.size(), where));
+        ANIM_TRY_ASSIGN(SkinInfluences read,
+                        read_influences(data, skins.at(m.skin).joints.size(), where, pointer_to("skins", m.skin)));
+        d.influences = std::move(read.influences);
       }
       d.positions = std::move(data.positions);
       d.targets = std::move(data.target_positions);
@@ -427,6 +413,208 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
   return {col * options.width, row * options.height, options.width, options.height};
 }
 
+namespace {
+
+// The sheet's columns and rows for `poses`, refused when the image would pass kMaxPreviewPixels (an
+// animation holds every frame until it is encoded: the same pixel budget as a sheet).
+Result<void> plan_layout(const PreviewOptions& options, std::size_t poses, PreviewReport& report) {
+  const bool one_cell = options.layout != PreviewLayout::kSheet;
+  const bool animated = options.layout == PreviewLayout::kAnimated;
+  report.columns = one_cell ? 1 : static_cast<int>(std::min<std::size_t>(options.columns, poses));
+  report.rows = one_cell ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
+  const double pixels = static_cast<double>(options.width) * options.height *
+                        (animated ? static_cast<double>(poses) : static_cast<double>(report.columns) * report.rows);
+  if (pixels > static_cast<double>(kMaxPreviewPixels))
+    return usage_error("a sheet of " + std::to_string(report.columns) + " x " + std::to_string(report.rows) +
+                       " cells of `size` " + std::to_string(options.width) + "x" + std::to_string(options.height) +
+                       " would have " + number_text(pixels) + " pixels, more than " +
+                       std::to_string(kMaxPreviewPixels) + ": ask for fewer `frames` or a smaller `size`");
+  return {};
+}
+
+// What is drawn, read once: every skin, the joints, the meshes (unless only the skeleton is drawn).
+struct SceneParts {
+  std::map<int, SkinBinding> skins;
+  JointSet joints;
+  std::vector<DrawMesh> meshes;
+};
+
+// Reads the parts, refused when skinning them at every pose would pass kMaxPreviewVertexWork.
+Result<SceneParts> read_parts(const Document& doc, const NodeTree& tree, const PreviewOptions& options,
+                              std::size_t poses, PreviewReport& report) {
+  SceneParts parts;
+  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
+    ANIM_TRY_ASSIGN(SkinBinding b, read_skin_binding(doc, static_cast<int>(s)));
+    parts.skins.emplace(static_cast<int>(s), std::move(b));
+  }
+  ANIM_TRY_ASSIGN(parts.joints, joint_set(doc, tree));
+  if (options.draw != PreviewDraw::kSkeleton) {
+    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, report.warnings));
+  }
+  double vertices = 0;
+  for (const DrawMesh& m : parts.meshes)
+    for (const DrawPrimitive& p : m.primitives) {
+      vertices += static_cast<double>(p.positions.size() / 3) * (1.0 + static_cast<double>(p.targets.size()));
+      report.triangles += p.triangles.size() / 3;
+    }
+  if (vertices * static_cast<double>(poses) > kMaxPreviewVertexWork)
+    return usage_error("the preview would skin " + number_text(vertices * static_cast<double>(poses)) + " vertices (" +
+                       std::to_string(poses) + " poses), more than " + number_text(kMaxPreviewVertexWork) +
+                       ": ask for fewer `frames`");
+  report.joints = parts.joints.nodes;
+  return parts;
+}
+
+// Every pose first: one camera frames them all. The clip is played through a ScenePoser
+// (ClipSampler), pose_scene's result bit for bit.
+Result<std::vector<PosedFrame>> pose_frames(const Document& doc, const NodeTree& tree, const Instants& instants,
+                                            std::size_t poses, const SceneParts& parts, bool with_meshes,
+                                            PreviewReport& report) {
+  std::optional<ScenePoser> poser;
+  if (instants.clip) poser.emplace(tree, *instants.clip);
+  const ScenePose rest = poser ? ScenePose{} : pose_scene(tree, nullptr, 0.0f);
+  std::vector<PosedFrame> frames;
+  for (std::size_t i = 0; i < poses; ++i) {
+    const double t = instants.times_s.empty() ? 0.0 : instants.times_s[i];
+    const ScenePose& posed = poser ? poser->at(static_cast<float>(t)) : rest;
+    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, parts.joints, parts.meshes, parts.skins, with_meshes));
+    frames.push_back(std::move(f));
+    report.joint_world.push_back(frames.back().joints);
+  }
+  return frames;
+}
+
+// A strip spreads the poses along the view's x axis when their own motion does not: each next pose
+// at least kStripSpacing of the widest pose's width further (in the direction of travel). Returns
+// each pose's shift; `all` becomes the bounds of the shifted poses.
+std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBounds& all) {
+  const std::size_t poses = each.size();
+  std::vector<float> shift_u(poses, 0.0f);
+  if (poses <= 1 || all.empty) return shift_u;
+  float widest = 0;
+  for (const ScreenBounds& b : each)
+    if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
+  const float travel = ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u)) * 0.5f /
+                       static_cast<float>(poses - 1);
+  const float extra = std::max(0.0f, kStripSpacing * widest - std::fabs(travel)) * (travel < 0 ? -1.0f : 1.0f);
+  all = ScreenBounds{};
+  for (std::size_t i = 0; i < poses; ++i) {
+    shift_u[i] = extra * static_cast<float>(i);
+    ScreenBounds b = each[i];
+    if (!b.empty) b.min_u += shift_u[i], b.max_u += shift_u[i];
+    all.add(b);
+  }
+  return shift_u;
+}
+
+// The camera (the given framing, or one framed on every pose) and, for a strip, each pose's shift.
+std::vector<float> frame_poses(const PreviewOptions& options, const std::vector<PosedFrame>& frames, bool with_skeleton,
+                               PreviewReport& report) {
+  const render::ViewBasis basis =
+      render::view_basis(options.view_direction ? *options.view_direction : render::view_direction(options.view));
+  const Ground ground = with_skeleton ? ground_under(frames) : Ground{};
+  ScreenBounds all;
+  std::vector<ScreenBounds> each;
+  for (const PosedFrame& f : frames) {
+    each.push_back(bounds_of(basis, f));
+    all.add(each.back());
+  }
+  std::vector<float> shift_u(frames.size(), 0.0f);
+  if (options.layout == PreviewLayout::kStrip) shift_u = strip_shifts(each, all);
+  const float margin = kMarginFraction * static_cast<float>(std::min(options.width, options.height));
+  if (options.framing) {
+    report.framing = *options.framing;
+  } else {
+    report.framing.camera = render::frame_bounds(basis, all, options.width, options.height, margin);
+    report.framing.ground = ground;
+  }
+  return shift_u;
+}
+
+// Everything the three layouts draw with.
+struct Drawing {
+  const PreviewOptions& options;
+  const std::vector<PosedFrame>& frames;
+  const SceneParts& parts;
+  const std::vector<double>& times_s;
+  bool with_meshes = true, with_skeleton = true;
+  float scale_px = 1;
+  int label_scale = 1;
+  std::string label(std::size_t i) const { return times_s.empty() ? std::string("rest pose") : time_label(times_s[i]); }
+};
+
+// The poses over each other in one cell, oldest lightest, on one ground grid.
+void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::DepthBuffer& depth,
+                PreviewReport& report) {
+  const OrthoCamera& camera = report.framing.camera;
+  const Rect whole{0, 0, report.image.width, report.image.height};
+  Placement ground_place{&camera, {0, 0}};
+  // The grid under the middle of the strip's travel.
+  ground_place.offset.x = 0.5f * (shift_u.front() + shift_u.back()) * camera.pixels_per_unit;
+  draw_ground(report.image, whole, report.framing.ground, ground_place, 1.0f);
+  Image layer(whole.width, whole.height, kTransparent);
+  const std::size_t poses = d.frames.size();
+  for (std::size_t i = 0; i < poses; ++i) {
+    std::fill(layer.rgba.begin(), layer.rgba.end(), 0);
+    depth.reset(0, 0);
+    const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
+    if (d.with_meshes) draw_meshes(layer, depth, whole, d.frames[i], d.parts.meshes, place);
+    report.joint_pixels.push_back(
+        draw_skeleton(layer, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+    // Oldest lightest: opacity from 0.25 (first) to 1 (last).
+    const float opacity = poses == 1 ? 1.0f : 0.25f + 0.75f * static_cast<float>(i) / static_cast<float>(poses - 1);
+    render::blend_over(report.image, layer, opacity);
+    if (d.options.progress) d.options.progress(i + 1, poses);
+  }
+  if (!d.times_s.empty())
+    render::draw_text(report.image, whole, 4, 4,
+                      time_label(d.times_s.front()) + " .. " + time_label(d.times_s.back()).substr(2), d.label_scale,
+                      kLabelColour);
+}
+
+// One frame per pose, encoded as an APNG; report.image becomes the first frame.
+Result<void> draw_animated(const Drawing& d, render::DepthBuffer& depth, PreviewReport& report) {
+  const OrthoCamera& camera = report.framing.camera;
+  const Rect whole{0, 0, report.image.width, report.image.height};
+  std::vector<Image> frames_drawn;
+  const std::size_t poses = d.frames.size();
+  for (std::size_t i = 0; i < poses; ++i) {
+    Image& frame = frames_drawn.emplace_back(whole.width, whole.height, kBackground);
+    depth.reset(0, 0);
+    const Placement place{&camera, {0, 0}};
+    draw_ground(frame, whole, report.framing.ground, place, 1.0f);
+    if (d.with_meshes) draw_meshes(frame, depth, whole, d.frames[i], d.parts.meshes, place);
+    report.joint_pixels.push_back(
+        draw_skeleton(frame, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+    render::draw_text(frame, whole, 4, 4, d.label(i), d.label_scale, kLabelColour);
+    if (d.options.progress) d.options.progress(i + 1, poses);
+  }
+  const int delay_ms = static_cast<int>(std::clamp(std::lround(1000.0 / d.options.fps), 1L, 65535L));
+  ANIM_TRY_ASSIGN(report.png, render::encode_apng(frames_drawn, delay_ms));
+  report.image = std::move(frames_drawn.front());
+  return {};
+}
+
+// One cell per pose, in rows of report.columns.
+void draw_sheet(const Drawing& d, render::DepthBuffer& depth, PreviewReport& report) {
+  const OrthoCamera& camera = report.framing.camera;
+  const std::size_t poses = d.frames.size();
+  for (std::size_t i = 0; i < poses; ++i) {
+    const Rect cell = preview_cell(d.options, report.columns, i);
+    depth.reset(cell.x, cell.y);
+    const Placement place{&camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
+    draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
+    if (d.with_meshes) draw_meshes(report.image, depth, cell, d.frames[i], d.parts.meshes, place);
+    report.joint_pixels.push_back(
+        draw_skeleton(report.image, cell, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+    render::draw_text(report.image, cell, cell.x + 4, cell.y + 4, d.label(i), d.label_scale, kLabelColour);
+    draw_border(report.image, cell);
+    if (d.options.progress) d.options.progress(i + 1, poses);
+  }
+}
+
+}  // namespace
+
 Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options) {
   ANIM_TRY(check_options(options));
   if (options.framing &&
@@ -441,154 +629,33 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
   report.animation = instants.animation;
   report.times_s = instants.times_s;
   const std::size_t poses = std::max<std::size_t>(1, instants.times_s.size());
-  const bool strip = options.layout == PreviewLayout::kStrip;
-  const bool animated = options.layout == PreviewLayout::kAnimated;
-  report.columns = strip || animated ? 1 : static_cast<int>(std::min<std::size_t>(options.columns, poses));
-  report.rows = strip || animated ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
-  // An animation holds every frame until it is encoded: the same pixel budget as a sheet.
-  const double pixels = static_cast<double>(options.width) * options.height *
-                        (animated ? static_cast<double>(poses) : static_cast<double>(report.columns) * report.rows);
-  if (pixels > static_cast<double>(kMaxPreviewPixels))
-    return usage_error("a sheet of " + std::to_string(report.columns) + " x " + std::to_string(report.rows) +
-                       " cells of `size` " + std::to_string(options.width) + "x" + std::to_string(options.height) +
-                       " would have " + number_text(pixels) + " pixels, more than " +
-                       std::to_string(kMaxPreviewPixels) + ": ask for fewer `frames` or a smaller `size`");
-
+  ANIM_TRY(plan_layout(options, poses, report));
   const bool with_meshes = options.draw != PreviewDraw::kSkeleton;
   const bool with_skeleton = options.draw != PreviewDraw::kMesh;
-  std::map<int, SkinBinding> skins;
-  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
-    ANIM_TRY_ASSIGN(SkinBinding b, read_skin_binding(doc, static_cast<int>(s)));
-    skins.emplace(static_cast<int>(s), std::move(b));
-  }
-  ANIM_TRY_ASSIGN(const JointSet joints, joint_set(doc, tree));
-  std::vector<DrawMesh> meshes;
-  if (with_meshes) {
-    ANIM_TRY_ASSIGN(meshes, read_meshes(doc, skins, report.warnings));
-  }
-  double vertices = 0;
-  for (const DrawMesh& m : meshes)
-    for (const DrawPrimitive& p : m.primitives) {
-      vertices += static_cast<double>(p.positions.size() / 3) * (1.0 + static_cast<double>(p.targets.size()));
-      report.triangles += p.triangles.size() / 3;
-    }
-  if (vertices * static_cast<double>(poses) > kMaxPreviewVertexWork)
-    return usage_error("the preview would skin " + number_text(vertices * static_cast<double>(poses)) + " vertices (" +
-                       std::to_string(poses) + " poses), more than " + number_text(kMaxPreviewVertexWork) +
-                       ": ask for fewer `frames`");
-  report.joints = joints.nodes;
-
-  // Every pose first: one camera frames them all. The clip is played through a ScenePoser (ClipSampler),
-  // pose_scene's result bit for bit.
-  std::optional<ScenePoser> poser;
-  if (instants.clip) poser.emplace(tree, *instants.clip);
-  const ScenePose rest = poser ? ScenePose{} : pose_scene(tree, nullptr, 0.0f);
-  std::vector<PosedFrame> frames;
-  for (std::size_t i = 0; i < poses; ++i) {
-    const double t = instants.times_s.empty() ? 0.0 : instants.times_s[i];
-    const ScenePose& posed = poser ? poser->at(static_cast<float>(t)) : rest;
-    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, joints, meshes, skins, with_meshes));
-    frames.push_back(std::move(f));
-    report.joint_world.push_back(frames.back().joints);
-  }
-  const render::ViewBasis basis =
-      render::view_basis(options.view_direction ? *options.view_direction : render::view_direction(options.view));
-  const Ground ground = with_skeleton ? ground_under(frames) : Ground{};
-  ScreenBounds all;
-  std::vector<ScreenBounds> each;
-  for (const PosedFrame& f : frames) {
-    each.push_back(bounds_of(basis, f));
-    all.add(each.back());
-  }
-  // A strip spreads the poses along the view's x axis when their own motion does not: each next
-  // pose at least kStripSpacing of the widest pose's width further (in the direction of travel).
-  std::vector<float> shift_u(poses, 0.0f);
-  if (strip && poses > 1 && !all.empty) {
-    float widest = 0;
-    for (const ScreenBounds& b : each)
-      if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
-    const float travel = ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u)) * 0.5f /
-                         static_cast<float>(poses - 1);
-    const float extra = std::max(0.0f, kStripSpacing * widest - std::fabs(travel)) * (travel < 0 ? -1.0f : 1.0f);
-    all = ScreenBounds{};
-    for (std::size_t i = 0; i < poses; ++i) {
-      shift_u[i] = extra * static_cast<float>(i);
-      ScreenBounds b = each[i];
-      if (!b.empty) b.min_u += shift_u[i], b.max_u += shift_u[i];
-      all.add(b);
-    }
-  }
-  const float margin = kMarginFraction * static_cast<float>(std::min(options.width, options.height));
-  if (options.framing) {
-    report.framing = *options.framing;
-  } else {
-    report.framing.camera = render::frame_bounds(basis, all, options.width, options.height, margin);
-    report.framing.ground = ground;
-  }
-  const OrthoCamera& camera = report.framing.camera;
-  const float scale_px = std::max(1.0f, static_cast<float>(std::min(options.width, options.height)) / 160.0f);
-  const int label_scale = std::max(1, std::min(options.width, options.height) / 160);
-
-  const int image_w = options.width * report.columns, image_h = options.height * report.rows;
-  report.image = Image(image_w, image_h, kBackground);
+  ANIM_TRY_ASSIGN(const SceneParts parts, read_parts(doc, tree, options, poses, report));
+  ANIM_TRY_ASSIGN(const std::vector<PosedFrame> frames,
+                  pose_frames(doc, tree, instants, poses, parts, with_meshes, report));
+  const std::vector<float> shift_u = frame_poses(options, frames, with_skeleton, report);
+  const int smaller_side = std::min(options.width, options.height);
+  const Drawing drawing{options,
+                        frames,
+                        parts,
+                        instants.times_s,
+                        with_meshes,
+                        with_skeleton,
+                        std::max(1.0f, static_cast<float>(smaller_side) / 160.0f),
+                        std::max(1, smaller_side / 160)};
+  report.image = Image(options.width * report.columns, options.height * report.rows, kBackground);
   // One cell's depth, moved from cell to cell (a sheet-sized buffer would cost page faults).
   render::DepthBuffer depth(options.width, options.height);
-  const Rect whole{0, 0, image_w, image_h};
-  if (strip) {
-    Placement ground_place{&camera, {0, 0}};
-    // The grid under the middle of the strip's travel.
-    ground_place.offset.x = 0.5f * (shift_u.front() + shift_u.back()) * camera.pixels_per_unit;
-    draw_ground(report.image, whole, report.framing.ground, ground_place, 1.0f);
-    Image layer(image_w, image_h, kTransparent);
-    for (std::size_t i = 0; i < poses; ++i) {
-      std::fill(layer.rgba.begin(), layer.rgba.end(), 0);
-      depth.reset(0, 0);
-      const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
-      if (with_meshes) draw_meshes(layer, depth, whole, frames[i], meshes, place);
-      report.joint_pixels.push_back(draw_skeleton(layer, whole, frames[i], joints, place, scale_px, with_skeleton));
-      // Oldest lightest: opacity from 0.25 (first) to 1 (last).
-      const float opacity = poses == 1 ? 1.0f : 0.25f + 0.75f * static_cast<float>(i) / static_cast<float>(poses - 1);
-      render::blend_over(report.image, layer, opacity);
-      if (options.progress) options.progress(i + 1, poses);
-    }
-    if (!instants.times_s.empty())
-      render::draw_text(report.image, whole, 4, 4,
-                        time_label(instants.times_s.front()) + " .. " + time_label(instants.times_s.back()).substr(2),
-                        label_scale, kLabelColour);
-  } else if (animated) {
-    std::vector<Image> frames_drawn;
-    for (std::size_t i = 0; i < poses; ++i) {
-      Image& frame = frames_drawn.emplace_back(image_w, image_h, kBackground);
-      depth.reset(0, 0);
-      const Placement place{&camera, {0, 0}};
-      draw_ground(frame, whole, report.framing.ground, place, 1.0f);
-      if (with_meshes) draw_meshes(frame, depth, whole, frames[i], meshes, place);
-      report.joint_pixels.push_back(draw_skeleton(frame, whole, frames[i], joints, place, scale_px, with_skeleton));
-      render::draw_text(frame, whole, 4, 4,
-                        instants.times_s.empty() ? std::string("rest pose") : time_label(instants.times_s[i]),
-                        label_scale, kLabelColour);
-      if (options.progress) options.progress(i + 1, poses);
-    }
-    const int delay_ms = static_cast<int>(std::clamp(std::lround(1000.0 / options.fps), 1L, 65535L));
-    ANIM_TRY_ASSIGN(report.png, render::encode_apng(frames_drawn, delay_ms));
-    report.image = std::move(frames_drawn.front());
+  if (options.layout == PreviewLayout::kAnimated) {
+    ANIM_TRY(draw_animated(drawing, depth, report));
     return report;
-  } else {
-    for (std::size_t i = 0; i < poses; ++i) {
-      const Rect cell = preview_cell(options, report.columns, i);
-      depth.reset(cell.x, cell.y);
-      const Placement place{&camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
-      draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
-      if (with_meshes) draw_meshes(report.image, depth, cell, frames[i], meshes, place);
-      report.joint_pixels.push_back(
-          draw_skeleton(report.image, cell, frames[i], joints, place, scale_px, with_skeleton));
-      render::draw_text(report.image, cell, cell.x + 4, cell.y + 4,
-                        instants.times_s.empty() ? std::string("rest pose") : time_label(instants.times_s[i]),
-                        label_scale, kLabelColour);
-      draw_border(report.image, cell);
-      if (options.progress) options.progress(i + 1, poses);
-    }
   }
+  if (options.layout == PreviewLayout::kStrip)
+    draw_strip(drawing, shift_u, depth, report);
+  else
+    draw_sheet(drawing, depth, report);
   ANIM_TRY_ASSIGN(report.png, render::encode_png(report.image));
   return report;
 }

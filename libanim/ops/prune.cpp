@@ -396,34 +396,26 @@ Result<void> drop_unused(Work& work, PruneReport& report) {
 // those referenced at load (as the writer drops them), so that the report can count them.
 Result<void> drop_data(Document& doc, bool all_unused, Work& work, PruneReport& report) {
   struct Step {
-    DataKind kind;
-    const char* collection;
-    void (*walk)(Json&, const std::function<void(Json&)>&);
+    ObjectKind kind;
     std::vector<bool>* used_at_load;
     std::size_t* removed;
   };
-  const Step steps[] = {
-      {DataKind::kAccessor, "accessors", for_each_accessor_ref, &doc.accessor_used_at_load, &report.accessors},
-      {DataKind::kBufferView, "bufferViews", for_each_buffer_view_ref, &doc.buffer_view_used_at_load,
-       &report.buffer_views}};
+  const Step steps[] = {{ObjectKind::kAccessor, &doc.accessor_used_at_load, &report.accessors},
+                        {ObjectKind::kBufferView, &doc.buffer_view_used_at_load, &report.buffer_views}};
   for (const Step& step : steps) {
-    const std::size_t n = count_of(work.json, step.collection);
-    std::vector<bool> drop(n, true);
-    step.walk(work.json, [&](Json& ref) {
-      const auto i = ref.get<long long>();
-      if (i >= 0 && static_cast<std::size_t>(i) < n) drop[i] = false;
-    });
+    std::vector<bool> drop = not_referenced(work.json, step.kind);
+    const std::size_t n = drop.size();
     if (!all_unused)
       for (std::size_t i = 0; i < n && i < step.used_at_load->size(); ++i) drop[i] = drop[i] && (*step.used_at_load)[i];
     if (count_true(drop) == 0) continue;
     if (!references_fully_known(work.json)) {
       if (!all_unused) return {};  // as the writer: nothing is dropped when a reference may be unknown
-      return unsupported_error(std::string("`drop_unused` would remove ") + step.collection +
+      return unsupported_error(std::string("`drop_unused` would remove ") + collection_of(step.kind) +
                                    ", and the file uses an extension whose accessor and bufferView references "
                                    "libanim does not know",
                                "/extensionsUsed");
     }
-    ANIM_TRY_ASSIGN(*step.removed, remove_data_objects(work.json, step.kind, drop));
+    ANIM_TRY_ASSIGN(*step.removed, remove_objects(work.json, step.kind, drop));
     std::vector<bool> kept_flags;
     for (std::size_t i = 0; i < n; ++i)
       if (!drop[i]) kept_flags.push_back(i < step.used_at_load->size() ? (*step.used_at_load)[i] : true);

@@ -69,6 +69,17 @@ TEST(ValueError, EuclideanAndWeighted) {
   EXPECT_DOUBLE_EQ(value_error({ValueMetric::kWeighted, 1.0, {1.0, 10.0, 100.0}}, a, b, 3), 3.0 + 40.0);
 }
 
+TEST(Quantization, TheIntegerCodeRoundsHalfAwayFromZeroAndClamps) {
+  EXPECT_EQ(quantized_16(0.5f, Quantization::kSigned16), 16384) << "16383.5 rounds up";
+  EXPECT_EQ(quantized_16(-0.5f, Quantization::kSigned16), -16384);
+  EXPECT_EQ(quantized_16(-3.0f, Quantization::kSigned16), -32767) << "clamped to -1, never -32768";
+  EXPECT_EQ(quantized_16(2.0f, Quantization::kUnsigned16), 65535);
+  EXPECT_EQ(quantized_16(-0.1f, Quantization::kUnsigned16), 0);
+  EXPECT_EQ(quantized_16(0.7f, Quantization::kNone), 0);
+  EXPECT_EQ(quantize_value(0.3f, Quantization::kUnsigned16),
+            static_cast<float>(quantized_16(0.3f, Quantization::kUnsigned16) / 65535.0));
+}
+
 TEST(Quantization, DecodesAsGltfReadersDoAndIsChosenByRange) {
   EXPECT_EQ(quantize_value(0.5f, Quantization::kSigned16), static_cast<float>(16384 / 32767.0));
   EXPECT_EQ(quantize_value(-2.0f, Quantization::kSigned16), -1.0f);

@@ -5,11 +5,14 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "gltf/gltf_builder.h"
+#include "libanim/compress/key_reduction.h"
 
 namespace anim {
 namespace {
@@ -302,7 +305,7 @@ TEST(Accessor, SkipsTheColumnPaddingOfSparseMatrixValues) {
   EXPECT_EQ(*read, (std::vector<float>{1, 2, 3, 4, 10, 20, 30, 40}));
 }
 
-// Sparse parts are checked at load (validate.cpp), so read_accessor_floats never meets bad ones.
+// Sparse parts are checked at load (validate_data.cpp), so read_accessor_floats never meets bad ones.
 TEST(Accessor, RejectsASparseIndexOutOfRangeAtLoad) {
   GltfBuilder b;
   b.add_floats({0, 1, 2}, "SCALAR", 1);
@@ -475,6 +478,98 @@ TEST(AccessorReference, AcceptsAnIndexOfAnAllowedTypeAndRefusesEveryOther) {
                          "/at", "W must be a SCALAR or VEC4 accessor, not 'VEC3' (/accessors/0)"));
   EXPECT_TRUE(fails_with(accessor_reference(doc, Json(1), {"VEC3"}, "W", "/at"), ErrorCode::kBadInput, "/at",
                          "not an accessor without a type"));
+}
+
+TEST(Accessor, AddAccessorWritesGltfKeyOrderAndOnlyWhatIsSet) {
+  Document doc;
+  NewAccessor a;
+  a.buffer_view = 2;
+  a.component_type = kComponentShort;
+  a.normalized = true;
+  a.count = 5;
+  a.type = "VEC4";
+  a.min = {-1, -2, -3, -4};
+  a.max = {1, 2, 3, 4};
+  EXPECT_EQ(add_accessor(doc, a), 0);
+  EXPECT_EQ(doc.json["accessors"][0].dump(),
+            R"({"bufferView":2,"componentType":5122,"normalized":true,"count":5,"type":"VEC4",)"
+            R"("max":[1.0,2.0,3.0,4.0],"min":[-1.0,-2.0,-3.0,-4.0]})");
+  NewAccessor plain;
+  plain.count = 3;
+  EXPECT_EQ(add_accessor(doc, plain), 1);
+  EXPECT_EQ(doc.json["accessors"][1].dump(), R"({"componentType":5126,"count":3,"type":"SCALAR"})")
+      << "no bufferView, normalized, min or max when unset";
+}
+
+TEST(Accessor, AFloatAccessorOverStoredBytesMatchesOneMadeFromTheValues) {
+  const std::vector<float> values = {1, -2, 3, 4, 5, -6};
+  Document from_values;
+  const int a = add_float_accessor(from_values, values, "VEC3", true);
+  Document stored;
+  const int buffer = add_buffer(stored, 64);
+  const BufferRange range =
+      append_to_buffer(stored, buffer, std::span(reinterpret_cast<const std::uint8_t*>(values.data()), 24));
+  std::vector<float> lo, hi;
+  component_bounds(values, 3, lo, hi);
+  const int b = add_float_accessor(stored, range, "VEC3", lo, hi);
+  EXPECT_EQ(stored.json["accessors"][b], from_values.json["accessors"][a]);
+  EXPECT_EQ(*read_accessor_floats(stored, b), values);
+}
+
+TEST(Accessor, ComponentBoundsArePerComponentAndEmptyForNoValues) {
+  std::vector<float> lo{9}, hi{9};
+  component_bounds(std::vector<float>{1, 5, -3, 2, 0, 7}, 2, lo, hi);
+  EXPECT_EQ(lo, (std::vector<float>{-3, 2}));
+  EXPECT_EQ(hi, (std::vector<float>{1, 7}));
+  component_bounds(std::vector<float>{}, 2, lo, hi);
+  EXPECT_TRUE(lo.empty());
+  EXPECT_TRUE(hi.empty());
+}
+
+TEST(Accessor, EncodedUnsignedComponentsDecodeToTheSameValues) {
+  const std::vector<std::uint32_t> values = {0, 1, 255, 7};
+  for (const int type : {kComponentUnsignedByte, kComponentUnsignedShort, kComponentUnsignedInt}) {
+    const Bytes bytes = encode_uint_components(values, type);
+    EXPECT_EQ(bytes.size(), values.size() * component_size(type));
+    EXPECT_EQ(decode_uint_components(bytes, type), values) << type;
+  }
+  EXPECT_EQ(encode_uint_components(std::vector<std::uint32_t>{0x0201}, kComponentUnsignedShort), (Bytes{1, 2}))
+      << "little-endian";
+}
+
+TEST(Accessor, WithComponentTypeNamesEachTypeAndFlagsAnUnknownOne) {
+  auto name = [](int ct) {
+    return with_component_type(ct, [](auto tag) -> std::string {
+      using T = decltype(tag);
+      if constexpr (std::is_same_v<T, UnknownComponent>)
+        return "unknown";
+      else
+        return std::string(std::is_floating_point_v<T> ? "f"
+                           : std::is_signed_v<T>       ? "i"
+                                                       : "u") +
+               std::to_string(sizeof(T) * 8);
+    });
+  };
+  EXPECT_EQ(name(kComponentByte), "i8");
+  EXPECT_EQ(name(kComponentUnsignedByte), "u8");
+  EXPECT_EQ(name(kComponentShort), "i16");
+  EXPECT_EQ(name(kComponentUnsignedShort), "u16");
+  EXPECT_EQ(name(kComponentUnsignedInt), "u32");
+  EXPECT_EQ(name(kComponentFloat), "f32");
+  EXPECT_EQ(name(5124), "unknown") << "INT is no glTF component type";
+}
+
+TEST(Accessor, NormalizedShortsStoreTheOneQuantisation) {
+  Document doc;
+  const std::vector<float> values = {-1.0f, -0.5f, 0.25f, 1.0f};
+  const int s = add_normalized_short_accessor(doc, values, "VEC4", true);
+  const int u = add_normalized_short_accessor(doc, std::vector<float>{0.0f, 0.3f, 0.7f, 1.0f}, "VEC4", false);
+  const std::vector<float> read = *read_accessor_floats(doc, s);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    EXPECT_EQ(read[i], quantize_value(values[i], Quantization::kSigned16)) << i;
+  const std::vector<float> read_u = *read_accessor_floats(doc, u);
+  EXPECT_EQ(read_u[1], quantize_value(0.3f, Quantization::kUnsigned16));
+  EXPECT_EQ(read_u[3], 1.0f);
 }
 
 }  // namespace

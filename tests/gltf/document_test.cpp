@@ -512,5 +512,33 @@ TEST(ParseDocument, RejectsADracoPrimitiveInAMissingBufferView) {
                          "'bufferView' 1 is out of range (1 bufferViews)"));
 }
 
+// ---- appended data ----
+
+TEST(AddBuffer, AppendsWithoutPaddingAndViewsTheRange) {
+  Document doc;
+  doc.json = Json{{"buffers", Json::array({Json{{"byteLength", 4}}})}};
+  doc.buffers.push_back(Bytes(4, 0));
+  const int buffer = add_buffer(doc, 16);
+  EXPECT_EQ(buffer, 1);
+  EXPECT_GE(doc.buffers[1].capacity(), 16u);
+  const BufferRange a = append_to_buffer(doc, buffer, Bytes{1, 2, 3});
+  const BufferRange b = append_to_buffer(doc, buffer, Bytes{4, 5});
+  EXPECT_EQ(a.offset, 0u);
+  EXPECT_EQ(b.offset, 3u) << "no padding: the caller appends aligned data";
+  EXPECT_EQ(doc.json["buffers"][1]["byteLength"], 5);
+  const int view = add_buffer_view(doc, b);
+  EXPECT_EQ(doc.json["bufferViews"][view].dump(), R"({"buffer":1,"byteOffset":3,"byteLength":2})");
+  EXPECT_EQ(Bytes(buffer_view_bytes(doc, view).begin(), buffer_view_bytes(doc, view).end()), (Bytes{4, 5}));
+}
+
+TEST(AddBufferView, PadsTheNewDataBufferAndWritesATarget) {
+  Document doc;
+  const int first = add_buffer_view(doc, Bytes{1, 2, 3});
+  const int second = add_buffer_view(doc, Bytes{9, 9}, kElementArrayBuffer);
+  EXPECT_EQ(doc.json["bufferViews"][first].dump(), R"({"buffer":0,"byteOffset":0,"byteLength":3})");
+  EXPECT_EQ(doc.json["bufferViews"][second].dump(), R"({"buffer":0,"byteOffset":4,"byteLength":2,"target":34963})");
+  EXPECT_EQ(doc.json["buffers"][0]["byteLength"], 6);
+}
+
 }  // namespace
 }  // namespace anim

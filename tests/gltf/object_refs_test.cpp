@@ -86,5 +86,31 @@ TEST(ObjectRefs, ExtensionVerdicts) {
   EXPECT_EQ(unvisited_reference_extension(Json::object(), ObjectKind::kNode), "");
 }
 
+TEST(ObjectRefs, CamerasScenesAccessorsAndBufferViewsAreKindsToo) {
+  Json json = {{"scene", 1},
+               {"scenes", {Json::object(), Json::object()}},
+               {"nodes", {{{"camera", 1}}, {{"camera", 0}}}},
+               {"cameras", {Json::object(), Json::object()}},
+               {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 2}}}, {"indices", 0}}}}}}},
+               {"accessors", {{{"bufferView", 1}}, Json::object(), {{"bufferView", 1}}}},
+               {"bufferViews", {Json::object(), Json::object()}}};
+  EXPECT_EQ(refs(json, ObjectKind::kCamera), (std::vector<long long>{1, 0}));
+  EXPECT_EQ(refs(json, ObjectKind::kScene), (std::vector<long long>{1}));
+  EXPECT_EQ(refs(json, ObjectKind::kAccessor), (std::vector<long long>{2, 0}));
+  EXPECT_EQ(refs(json, ObjectKind::kBufferView), (std::vector<long long>{1, 1}));
+  EXPECT_EQ(referenced_objects(json, ObjectKind::kAccessor), (std::vector<bool>{true, false, true}));
+  // One removal for every kind: accessors, then bufferViews, renumbered.
+  ASSERT_TRUE(remove_objects(json, ObjectKind::kAccessor, {false, true, false}));
+  EXPECT_EQ(json["meshes"][0]["primitives"][0]["attributes"]["POSITION"], 1);
+  ASSERT_TRUE(remove_objects(json, ObjectKind::kBufferView, {true, false}));
+  EXPECT_EQ(json["accessors"], Json::parse(R"([{"bufferView":0},{"bufferView":0}])"));
+  ASSERT_TRUE(remove_objects(json, ObjectKind::kScene, {true, false}));
+  EXPECT_EQ(json["scene"], 0);
+  EXPECT_TRUE(fails_with(remove_objects(json, ObjectKind::kCamera, {true, false}), ErrorCode::kInternal, "",
+                         "removing cameras would leave a reference"));
+  EXPECT_TRUE(fails_with(remove_objects(json, ObjectKind::kAccessor, {true, false}), ErrorCode::kInternal, "",
+                         "removing accessors would leave a reference"));
+}
+
 }  // namespace
 }  // namespace anim::test

@@ -1,6 +1,7 @@
 // Tests for libanim/gltf/primitive_write: plain and Draco baked primitives and morph-target deltas.
 #include "libanim/gltf/primitive_write.h"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -99,6 +100,35 @@ TEST(WriteDracoPrimitive, RefusesAnIndexPastTheVerticesAndAnAttributeOfAnotherCo
   Triangle v = triangle();
   EXPECT_TRUE(fails_with(write_draco_primitive(v.doc, v.original, v.data, v.moved, {.speed = 11}, "/p"),
                          ErrorCode::kUsage, "/p", "speed is 11"));
+}
+
+TEST(WriteStoredMorphTarget, WritesWhatWriteMorphTargetWritesForTheSameValues) {
+  const VertexAttributes base{{0, 0, 0, 0, 0, 0}, {0, 0, 1, 0, 0, 1}, {1, 0, 0, 1, 1, 0, 0, -1}};
+  const VertexAttributes now{{1, 2, 3, -1, 0, 2}, {0, 1, 0, 0, 0, 1}, {0, 1, 0, 1, 1, 0, 0, 1}};
+  Document direct;
+  const Json expected = write_morph_target(direct, now, base, 2);
+  Document stored;
+  const int buffer = add_buffer(stored, 0);
+  std::array<StoredAttribute, 3> attributes;
+  const std::vector<float>* to[] = {&now.positions, &now.normals, &now.tangents};
+  const std::vector<float>* from[] = {&base.positions, &base.normals, &base.tangents};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::vector<float> d = xyz_delta(*to[a], *from[a], a == 2 ? 4 : 3, 2);
+    attributes[a].range =
+        append_to_buffer(stored, buffer, std::span(reinterpret_cast<const std::uint8_t*>(d.data()), d.size() * 4));
+    if (a == 0) component_bounds(d, 3, attributes[a].min, attributes[a].max);
+  }
+  const Json target = write_stored_morph_target(stored, {&attributes[0], &attributes[1], &attributes[2]});
+  EXPECT_EQ(target, expected);
+  for (const char* semantic : {"POSITION", "NORMAL", "TANGENT"}) {
+    const int i = target[semantic].get<int>();
+    EXPECT_EQ(stored.json["accessors"][i], direct.json["accessors"][i]) << semantic;
+    EXPECT_EQ(*read_accessor_floats(stored, i), *read_accessor_floats(direct, i)) << semantic;
+  }
+  EXPECT_EQ(*read_accessor_floats(stored, target["TANGENT"].get<int>()), (std::vector<float>{-1, 1, 0, 0, 0, 0}))
+      << "tangent xyz only: the second vertex's w flips, and w is no morphable quantity";
+  const Json positions_only = write_stored_morph_target(stored, {&attributes[0], nullptr, nullptr});
+  EXPECT_EQ(positions_only.size(), 1u);
 }
 
 }  // namespace

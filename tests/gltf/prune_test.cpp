@@ -21,7 +21,7 @@ TEST(RemoveWeightChannels, DropsTheChannelsOfTheGivenNodesAndRenumbersSamplers) 
                          {"samplers", Json::array({Json{{"input", 0}}, Json{{"input", 1}}, Json{{"input", 2}}})}},
                     Json{{"channels", Json::array({channel(0, 0, "weights")})},
                          {"samplers", Json::array({Json{{"input", 3}}})}}})}};
-  remove_weight_channels(json, {1, 0});
+  ASSERT_TRUE(remove_weight_channels(json, {1, 0}));
   ASSERT_EQ(json["animations"].size(), 1u) << "an animation left without channels is dropped";
   const Json& a = json["animations"][0];
   EXPECT_EQ(a["channels"], Json::array({channel(0, 1, "translation"), channel(1, 1, "weights")}))
@@ -33,11 +33,11 @@ TEST(RemoveWeightChannels, LeavesAnimationsWithoutSuchChannelsAsTheyAre) {
   const Json before = {{"animations", Json::array({Json{{"channels", Json::array({channel(0, 0, "rotation")})},
                                                         {"samplers", Json::array({Json{{"input", 0}}})}}})}};
   Json json = before;
-  remove_weight_channels(json, {1});
+  ASSERT_TRUE(remove_weight_channels(json, {1}));
   EXPECT_EQ(json, before);
   Json only = {{"animations", Json::array({Json{{"channels", Json::array({channel(0, 0, "weights")})},
                                                 {"samplers", Json::array({Json{{"input", 0}}})}}})}};
-  remove_weight_channels(only, {1});
+  ASSERT_TRUE(remove_weight_channels(only, {1}));
   EXPECT_FALSE(only.contains("animations")) << "no animation left";
 }
 
@@ -45,11 +45,11 @@ TEST(RemoveOrphanedSkins, DropsOnlySkinsThatLostTheirUsers) {
   Json json = {
       {"nodes", Json::array({Json{{"mesh", 0}}, Json{{"mesh", 0}, {"skin", 2}}})},
       {"skins", Json::array({Json{{"name", "baked"}}, Json{{"name", "unused before"}}, Json{{"name", "kept"}}})}};
-  remove_orphaned_skins(json, {1, 0, 1});
+  ASSERT_TRUE(remove_orphaned_skins(json, {1, 0, 1}));
   EXPECT_EQ(json["skins"], Json::array({Json{{"name", "unused before"}}, Json{{"name", "kept"}}}));
   EXPECT_EQ(json["nodes"][1]["skin"], 1) << "renumbered";
   Json all = {{"nodes", Json::array({Json{{"mesh", 0}}})}, {"skins", Json::array({Json{{"name", "baked"}}})}};
-  remove_orphaned_skins(all, {1});
+  ASSERT_TRUE(remove_orphaned_skins(all, {1}));
   EXPECT_FALSE(all.contains("skins"));
 }
 

@@ -167,5 +167,30 @@ TEST(ReadSkinBinding, RejectsEachMalformedSkin) {
                          "fewer inverse bind matrices than joints"));
 }
 
+TEST(ReadInfluences, ChecksJointsAgainstTheSkinAndNormalisesWeights) {
+  SkinnedPrimitive d;
+  d.vertex_count = 2;
+  d.joints = {0, 1, 0, 0, 1, 0, 0, 0};
+  d.weights = {1, 1, 0, 0, 0, 0, 0, 0};
+  auto read = read_influences(d, 2, "/meshes/0/primitives/0", "/skins/0");
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(read->influences.joints, (std::vector<std::uint16_t>{0, 1, 0, 0, 2, 0, 0, 0}))
+      << "the zero-sum vertex gets the identity slot of a 2-joint palette";
+  EXPECT_FLOAT_EQ(read->influences.weights[0], 0.5f) << "normalised";
+  EXPECT_EQ(read->normalisation.zero_sum_vertices, 1u);
+  EXPECT_EQ(read->normalisation.first_zero_sum_vertex, 1u);
+}
+
+TEST(ReadInfluences, RejectsAJointPastTheSkinNamingTheSetAndTheSkin) {
+  SkinnedPrimitive d;
+  d.vertex_count = 1;
+  d.per_vertex = 8;
+  d.joints = {0, 0, 0, 0, 0, 3, 0, 0};
+  d.weights = {1, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_TRUE(fails_with(read_influences(d, 2, "/meshes/1/primitives/0", "/skins/4 (of /nodes/2)"),
+                         ErrorCode::kBadInput, "/meshes/1/primitives/0/attributes/JOINTS_1",
+                         "vertex 0 names joint 3 but /skins/4 (of /nodes/2) has 2 joints"));
+}
+
 }  // namespace
 }  // namespace anim

@@ -1,5 +1,5 @@
-// Tests for the load-time validation (validate.cpp through parse_document): one per rejection branch,
-// each checking the code, the JSON pointer and a fragment of the message.
+// Tests for the load-time validation (validate_structure.cpp and validate_data.cpp through parse_document): one per
+// rejection branch, each checking the code, the JSON pointer and a fragment of the message.
 #include "libanim/gltf/validate.h"
 
 #include <cmath>
