@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "libanim/math/quat.h"
+
 namespace anim {
 namespace {
 

@@ -6,22 +6,14 @@
 #include <optional>
 #include <span>
 
-#include <glm/gtc/quaternion.hpp>
-
-#include "libanim/math/transform.h"
+#include "libanim/math/quat.h"
 
 namespace anim {
 
 double value_error(const ErrorMeasure& measure, const float* a, const float* b, int width) {
   switch (measure.metric) {
     case ValueMetric::kAngle: {
-      // The angle of conj(a) * b, from atan2 of its vector and scalar parts: exact near zero, where
-      // acos of a dot product loses every digit.
-      const glm::dquat qa = glm::normalize(glm::dquat(a[3], a[0], a[1], a[2]));
-      const glm::dquat qb = glm::normalize(glm::dquat(b[3], b[0], b[1], b[2]));
-      const glm::dquat r = glm::conjugate(qa) * qb;
-      const double v = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
-      return 2.0 * std::atan2(v, std::abs(r.w)) * measure.scale;
+      return quat_angle_rad(a, b) * measure.scale;
     }
     case ValueMetric::kWeighted: {
       double sum = 0;
@@ -165,8 +157,7 @@ class Reducer {
     const float* a = candidate(i);
     const float* b = candidate(j);
     if (ref_.kind == ValueKind::kQuaternion) {
-      const glm::quat q = slerp_shortest(glm::quat(a[3], a[0], a[1], a[2]), glm::quat(b[3], b[0], b[1], b[2]), u);
-      out[0] = q.x, out[1] = q.y, out[2] = q.z, out[3] = q.w;
+      slerp_shortest_xyzw(a, b, u, out);
       return;
     }
     for (std::size_t c = 0; c < width_; ++c) out[c] = a[c] + (b[c] - a[c]) * u;

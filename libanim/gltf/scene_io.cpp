@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/validate.h"
 
@@ -132,19 +133,8 @@ double model_size(const Document& doc, const NodeTree& tree) {
 }
 
 std::vector<glm::mat4> world_matrices(const NodeTree& tree) {
-  const std::size_t n = tree.parents.size();
-  std::vector<glm::mat4> world(n);
-  std::vector<char> done(n, 0);
-  std::vector<int> stack;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = static_cast<int>(i); k >= 0 && !done[k]; k = tree.parents[k]) stack.push_back(k);
-    while (!stack.empty()) {
-      const int k = stack.back();
-      stack.pop_back();
-      world[k] = tree.parents[k] >= 0 ? world[tree.parents[k]] * tree.local_matrix[k] : tree.local_matrix[k];
-      done[k] = 1;
-    }
-  }
+  std::vector<glm::mat4> world;
+  local_to_world(tree.parents, tree.local_matrix, world);
   return world;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "libanim/fk/local_to_world.h"
+
 namespace anim {
 
 ScenePose pose_scene(const NodeTree& tree, const Clip* clip, float t_s) {
@@ -30,7 +32,7 @@ ScenePoser::ScenePoser(const NodeTree& tree, const Clip& clip)
   scene_.pose = rest_pose(tree);
   scene_.world = world_matrices(tree);
   const std::size_t n = tree.parents.size();
-  std::vector<char> animated(n, 0), moves(n, 0), done(n, 0);
+  std::vector<char> animated(n, 0), moves(n, 0);
   for (const Channel& c : clip.channels)
     if (c.node >= 0 &&
         (c.path == TrackPath::kTranslation || c.path == TrackPath::kRotation || c.path == TrackPath::kScale) &&
@@ -38,30 +40,20 @@ ScenePoser::ScenePoser(const NodeTree& tree, const Clip& clip)
       animated[c.node] = 1;
       animated_.push_back(c.node);
     }
-  // Parents before children, as world_matrices walks them (a chain longer than the node count would
-  // be a cycle, which read_node_tree refuses; the walk stays bounded all the same).
-  std::vector<int> chain;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = static_cast<int>(i); k >= 0 && !done[k] && chain.size() <= n; k = tree.parents[k]) chain.push_back(k);
-    while (!chain.empty()) {
-      const int k = chain.back();
-      chain.pop_back();
-      const int parent = tree.parents[k];
-      moves[k] = animated[k] || (parent >= 0 && moves[parent]);
-      done[k] = 1;
-      if (moves[k]) moving_.push_back(k);
-    }
+  // Parents before children, as world_matrices walks them.
+  for (const int k : parents_first(tree.parents)) {
+    const int parent = tree.parents[k];
+    moves[k] = animated[k] || (parent >= 0 && moves[parent]);
+    if (moves[k]) moving_.push_back(k);
   }
 }
 
 const ScenePose& ScenePoser::at(float t_s) {
   sampler_.sample(t_s, scene_.pose);
   for (const int node : animated_) local_[node] = to_matrix(scene_.pose.local[node]);
-  // The products world_matrices(tree) computes, in the same order of operands.
-  for (const int k : moving_) {
-    const int parent = parents_[k];
-    scene_.world[k] = parent >= 0 ? scene_.world[parent] * local_[k] : local_[k];
-  }
+  // The FK pass world_matrices(tree) runs, over the nodes that move.
+  local_to_world(
+      parents_, moving_, [&](std::size_t k) -> const glm::mat4& { return local_[k]; }, scene_.world);
   return scene_;
 }
 

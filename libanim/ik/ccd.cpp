@@ -6,6 +6,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "libanim/math/quat.h"
+
 namespace anim {
 namespace {
 
@@ -65,15 +67,15 @@ float step(Transform& t, const glm::vec3& u, const glm::vec3& w, const Clamp& cl
     next = project_to_limit(**limit, next);
     // The box projection can move a rotation farther than the step did; then take the largest part
     // of the way toward it that stays inside the box and within the clamp.
-    float angle = rotation_angle_between(old, next);
+    float angle = static_cast<float>(quat_angle_rad(old, next));
     if (angle > clamp.angle_rad) {
       const glm::quat far = next;
       const float far_angle = angle;
       next = old;
       angle = 0;
       for (float f = clamp.angle_rad / far_angle; f > 1e-3f; f *= 0.5f) {
-        const glm::quat q = glm::normalize(glm::slerp(old, glm::dot(old, far) < 0 ? -far : far, f));
-        const float a = rotation_angle_between(old, q);
+        const glm::quat q = slerp_shortest(old, far, f);
+        const float a = static_cast<float>(quat_angle_rad(old, q));
         if (within_limit(**limit, q, 0.0f) && a <= clamp.angle_rad) {
           next = q;
           angle = a;

@@ -71,10 +71,4 @@ glm::quat project_to_limit(const JointLimit& limit, const glm::quat& local_rotat
   return r;
 }
 
-float rotation_angle_between(const glm::quat& a, const glm::quat& b) {
-  const glm::quat d = glm::inverse(a) * b;
-  const float s = glm::length(glm::vec3(d.x, d.y, d.z));
-  return 2.0f * std::atan2(s, std::fabs(d.w));
-}
-
 }  // namespace anim

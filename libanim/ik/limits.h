@@ -30,7 +30,4 @@ bool within_limit(const JointLimit& limit, const glm::quat& local_rotation, floa
 // already inside comes back unchanged.
 glm::quat project_to_limit(const JointLimit& limit, const glm::quat& local_rotation);
 
-// Angle of the rotation that takes a to b (0 .. pi), q and -q counting as the same rotation.
-float rotation_angle_between(const glm::quat& a, const glm::quat& b);
-
 }  // namespace anim

@@ -55,7 +55,7 @@ inline V4 sqrt_lanes(V4 x) {
 }
 
 // acos on [0, 1], Abramowitz & Stegun 4.4.46 (absolute error <= 2e-8), Estrin's scheme (slerp is
-// latency-bound). The one copy: libanim/track/track.cpp samples with it on plain floats.
+// latency-bound). The one copy: slerp (libanim/math/quat.h) runs it on plain floats.
 template <class F>
 inline F acos_unit(F x) {
   const F x2 = x * x;
@@ -67,7 +67,7 @@ inline F acos_unit(F x) {
   return sqrt_lanes(1.0f - x) * ((p01 + x2 * p23) + x4 * (p45 + x2 * p67));
 }
 
-// sin on [0, pi/2], Taylor series to x^11 (track.cpp uses it on plain floats too).
+// sin on [0, pi/2], Taylor series to x^11 (slerp runs it on plain floats too).
 template <class F>
 inline F sin_half_pi(F x) {
   const F y = x * x;

@@ -1,4 +1,4 @@
-// Transform composition, inversion, matrix conversion and shortest-path slerp (see transform.h).
+// Transform composition, inversion and matrix conversion (see transform.h).
 #include "libanim/math/transform.h"
 
 #include <cassert>
@@ -56,25 +56,5 @@ Transform from_matrix(const glm::mat4& m) {
 }
 
 glm::vec3 transform_point(const Transform& t, const glm::vec3& p) { return t.rotation * (t.scale * p) + t.translation; }
-
-glm::quat slerp_shortest(const glm::quat& a, const glm::quat& b, float u) {
-  glm::quat end = b;
-  float cos_theta = glm::dot(a, b);
-  if (cos_theta < 0.0f) {  // q and -q are the same rotation; -b is the one within 90 degrees of a
-    end = -b;
-    cos_theta = -cos_theta;
-  }
-  // Near 0 the sine below vanishes and the weights lose all precision; the arc is a line there anyway.
-  constexpr float kNlerpThreshold = 0.9995f;
-  if (cos_theta > kNlerpThreshold) {
-    return glm::normalize(a * (1.0f - u) + end * u);
-  }
-  const float theta = std::acos(cos_theta);
-  const float sin_theta = std::sin(theta);
-  const float wa = std::sin((1.0f - u) * theta) / sin_theta;
-  const float wb = std::sin(u * theta) / sin_theta;
-  // The weights are exact in theory; normalising removes float drift so callers can rely on unit output.
-  return glm::normalize(a * wa + end * wb);
-}
 
 }  // namespace anim

@@ -39,7 +39,4 @@ Transform from_matrix(const glm::mat4& m);
 // Applies the transform to a point.
 glm::vec3 transform_point(const Transform& t, const glm::vec3& p);
 
-// Shortest-path spherical interpolation, as glTF LINEAR specifies for rotations.
-glm::quat slerp_shortest(const glm::quat& a, const glm::quat& b, float u);
-
 }  // namespace anim

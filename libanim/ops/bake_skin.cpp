@@ -243,9 +243,7 @@ Result<std::vector<float>> frame_grid(const BakeSkinOptions& options, const Bake
                            std::to_string(kMaxKeysPerTrack) + " keys a track may have; " + kLessWork,
                        pointer_to("animations", b.animation));
   // The one grid of every fps option (track/frame_grid.h): the exact end is always the last frame.
-  std::vector<float> times;
-  for (const double t : frame_times(start, end, options.fps)) times.push_back(static_cast<float>(t));
-  return times;
+  return frame_key_times(start, end, options.fps);
 }
 
 Result<BakeTimes> bake_times(const Document& doc, const BakeSkinOptions& options, BakeSkinReport& report) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
 #include "libanim/math/transform.h"
@@ -168,13 +169,13 @@ glm::mat4 model_frame(const Document& doc, const NodeTree& tree, const Pose& pos
   const int root = skin_root_above(doc, tree, node);
   if (root < 0 || tree.parents[root] < 0) return glm::mat4(1.0f);
   std::vector<glm::mat4> world;
-  world_matrices(tree.parents, pose.local, world);
+  local_to_world(tree.parents, pose.local, world);
   return world[tree.parents[root]];
 }
 
 JointFrames joint_frames(const Document& doc, const NodeTree& tree, const Pose& pose, int node) {
   std::vector<glm::mat4> world;
-  world_matrices(tree.parents, pose.local, world);
+  local_to_world(tree.parents, pose.local, world);
   const int parent = tree.parents[node];
   return frames_of(parent >= 0 ? world[parent] : glm::mat4(1.0f), model_frame(doc, tree, pose, node));
 }

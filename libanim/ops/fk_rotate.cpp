@@ -8,6 +8,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/joint_limits.h"
 #include "libanim/gltf/node_names.h"
+#include "libanim/math/quat.h"
 #include "libanim/math/transform.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/rotation_spacing.h"
@@ -34,7 +35,7 @@ Result<void> clamp_to_limit(const JointLimit& limit, const std::vector<float>& t
   float first_cut_s = -1;
   for (std::size_t k = 0; k < rotations.size(); ++k) {
     const glm::quat inside = project_to_limit(limit, rotations[k]);
-    const double cut = rotation_angle_between(rotations[k], inside);
+    const double cut = quat_angle_rad(rotations[k], inside);
     if (cut > kLimitSlack_rad && first_cut_s < 0) first_cut_s = times[k];
     cut_rad = std::max(cut_rad, cut);
     rotations[k] = inside;

@@ -9,9 +9,11 @@
 #include <set>
 
 #include "libanim/core/format.h"
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/joint_limits.h"
 #include "libanim/gltf/node_names.h"
+#include "libanim/math/quat.h"
 #include "libanim/math/transform.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/rotation_spacing.h"
@@ -254,13 +256,13 @@ glm::vec3 world_target(const Run& run, float t, const Pose& pose) {
                : p;
   }
   std::vector<glm::mat4> world;
-  world_matrices(run.start.tree.parents, pose.local, world);
+  local_to_world(run.start.tree.parents, pose.local, world);
   return glm::vec3(world[run.target_node][3]);
 }
 
 // Frame times of a moving target (the fixed target has one "frame": the start pose). Their number
 // is estimated in double and checked before the loop: --fps 1e9 over a long track must be refused,
-// not allocated. (Not frame_grid's frame_times: its end snap differs, which would move keys.)
+// not allocated; then frame_grid's key times (its end rule: kEndSnap_frames).
 Result<std::vector<float>> moving_frame_times(const Run& run) {
   const IkSolveOptions& options = *run.options;
   float t0, t1;
@@ -276,16 +278,8 @@ Result<std::vector<float>> moving_frame_times(const Run& run) {
                                                               "--fps " + format_quantity(options.fps) + " over " +
                                                                   format_quantity(span_s) + " s of moving target",
                                                               ErrorCode::kUsage));
-  std::vector<float> times;
-  times.reserve(frames);
-  const double step = 1.0 / options.fps;
-  for (int i = 0;; ++i) {
-    const double t = t0 + i * step;
-    if (t >= t1 - 1e-6 * std::max(1.0, std::fabs(double(t1)))) break;
-    times.push_back(static_cast<float>(t));
-  }
-  times.push_back(t1);
-  return times;
+  static_cast<void>(frames);  // the grid's key count is at most this
+  return frame_key_times(t0, t1, options.fps);
 }
 
 // The first frame: its times (moving target), pose, target and world matrices.
@@ -296,7 +290,7 @@ Result<void> resolve_first_frame(Run& run) {
   run.first = run.moving ? frame_pose(run, run.frame_times.front()) : run.start.pose;
   run.first_target = world_target(run, run.moving ? run.frame_times.front() : 0.0f, run.first);
   if (!finite(run.first_target)) return usage_error("the target is not a finite point");
-  world_matrices(run.start.tree.parents, run.first.local, run.world);
+  local_to_world(run.start.tree.parents, run.first.local, run.world);
   return {};
 }
 
@@ -402,7 +396,7 @@ IkOptions solver_options(const Run& run, NodeChain& nc, Attempt& a) {
 Result<double> motion_duration(const IkSolveOptions& options, const IkChain& from, const IkChain& to) {
   double largest = 0;
   for (std::size_t j = 0; j < from.local.size(); ++j)
-    largest = std::max(largest, double(rotation_angle_between(from.local[j].rotation, to.local[j].rotation)));
+    largest = std::max(largest, quat_angle_rad(from.local[j].rotation, to.local[j].rotation));
   double duration = options.duration_s ? *options.duration_s : largest / options.speed_rad_per_s;
   duration = std::max(duration, kMinDurationS);
   ANIM_TRY(check_float_time(duration,

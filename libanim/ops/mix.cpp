@@ -376,15 +376,12 @@ std::set<double> change_instants(const std::vector<MixLayer>& layers, const std:
 }
 
 // Key times: the fps grid, the end, and a pair of keys around every change instant; sorted, and
-// without two times that are the same float. (Not frame_grid's frame_times: its end snap differs.)
+// without two times that are the same float. The grid is frame_grid's (its end rule: kEndSnap_frames).
 std::vector<double> key_times(const MixSpec& spec, const std::set<double>& change) {
   const double end = spec.duration_s;
-  std::vector<double> times;
-  // At most grid_keys - 1 (checked by plan_key_budget), so the conversion is in range.
-  const auto frames = static_cast<std::size_t>(std::max(0.0, std::ceil(end * spec.fps - 1e-6)));
-  times.reserve(frames + 1 + 2 * change.size());
-  for (std::size_t i = 0; i < frames; ++i) times.push_back(static_cast<double>(i) / spec.fps);
-  times.push_back(end);
+  // At most grid_keys (checked by plan_key_budget).
+  std::vector<double> times = frame_times(0.0, end, spec.fps);
+  times.reserve(times.size() + 2 * change.size());
   for (const double c : change) {
     if (c <= kSharpStep_s || c >= end) continue;
     times.push_back(c - kSharpStep_s);

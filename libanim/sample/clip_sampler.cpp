@@ -1,6 +1,7 @@
 // ClipSampler: sets of tracks on shared key times read as ready-made SIMD groups per key interval,
 // other tracks through per-track cursors and groups of cached key pairs, computing apply_clip's
-// formulas (libanim/track/track.cpp) lane by lane with the same IEEE operations in the same order.
+// formulas (libanim/track/track.cpp, libanim/math/quat.h, libanim/track/hermite.h) lane by lane with the same IEEE
+// operations in the same order.
 #include "libanim/sample/clip_sampler.h"
 
 #include <algorithm>
@@ -15,6 +16,8 @@
 #include <utility>
 
 #include "libanim/math/lanes.h"
+#include "libanim/math/quat.h"
+#include "libanim/track/hermite.h"
 
 // Rotations are stored into the pose as x, y, z, w, GLM's default order.
 #if defined(GLM_FORCE_QUAT_DATA_WXYZ)
@@ -28,8 +31,6 @@ using lanes::M4;
 using lanes::V4;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-// track.cpp's kNlerpMinDot: above it slerp is replaced by normalised lerp.
-constexpr float kNlerpMinDot = 0.9999f;
 
 // The next float above a finite x (std::nextafter(x, inf), without the library call).
 inline float next_up(float x) {
@@ -105,7 +106,8 @@ inline int current_bits(const float* lo, const float* hi, V4 t) {
   return lanes::bits((lanes::load(lo) <= t) & (t < lanes::load(hi)));
 }
 
-// track.cpp's normalize4 on four quaternions (components in q[0..3]): zero or NaN ones become the identity.
+// normalize_xyzw (libanim/math/quat.h) on four quaternions (components in q[0..3]): zero or NaN ones become the
+// identity.
 inline void normalize_lanes(V4 q[4]) {
   const V4 len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
   const M4 ok = len2 > lanes::splat(0.0f);
@@ -113,12 +115,13 @@ inline void normalize_lanes(V4 q[4]) {
   for (int c = 0; c < 4; ++c) q[c] = lanes::select(ok, q[c] * inv, lanes::splat(c == 3 ? 1.0f : 0.0f));
 }
 
-// track.cpp's slerp_shortest_xyzw on four lanes, b already on a's hemisphere (sign * w1 * b equals
-// w1 * (sign * b) exactly: negation is exact), with the angle and the lerp choice precomputed.
-inline void slerp_lanes(V4 u, V4 angle, M4 linear, const float (*a)[4], const float (*b)[4], V4 q[4]) {
-  const V4 one_minus_u = 1.0f - u;
-  const V4 w0 = lanes::select(linear, one_minus_u, lanes::sin_half_pi(one_minus_u * angle));
-  const V4 w1 = lanes::select(linear, u, lanes::sin_half_pi(u * angle));
+// slerp_shortest_xyzw (libanim/math/quat.h) on four lanes, b already on a's hemisphere (sign * w1 *
+// b equals w1 * (sign * b) exactly: negation is exact), with the arc and the lerp choice precomputed.
+inline void slerp_lanes(V4 u, V4 arc, M4 linear, const float (*a)[4], const float (*b)[4], V4 q[4]) {
+  V4 w0, w1;
+  slerp_weights(u, arc, w0, w1);
+  w0 = lanes::select(linear, 1.0f - u, w0);
+  w1 = lanes::select(linear, u, w1);
   for (int c = 0; c < 4; ++c) q[c] = w0 * lanes::load(a[c]) + w1 * lanes::load(b[c]);
   normalize_lanes(q);
 }
@@ -241,7 +244,7 @@ void vec3_entry(const Track& track, std::size_t e, float* v) {
 }
 
 // A LINEAR or STEP rotation's entry: a, b on a's hemisphere (-0 where it holds a key), the angle,
-// the lerp choice as mask bits. track.cpp's slerp_shortest_xyzw up to its weights.
+// the lerp choice as mask bits: slerp_shortest_xyzw up to its weights.
 void quat_entry(const Track& track, std::size_t e, float* v) {
   const std::ptrdiff_t held = held_key(track, e);
   const float* a = held >= 0 ? track.key_value(static_cast<std::size_t>(held)) : track.key_value(e - 1);
@@ -257,8 +260,8 @@ void quat_entry(const Track& track, std::size_t e, float* v) {
   const bool negative = d < 0.0f;
   if (negative) d = -d;
   for (int k = 0; k < 4; ++k) v[4 + k] = negative ? -b[k] : b[k];
-  v[8] = lanes::acos_unit(d);
-  v[9] = std::bit_cast<float>(d > kNlerpMinDot ? -1 : 0);
+  v[8] = slerp_arc(d);
+  v[9] = std::bit_cast<float>(slerp_is_lerp(d) ? -1 : 0);
 }
 
 // A CUBICSPLINE entry of width W: value, out-tangent, next value, next in-tangent (sample_cubic's
@@ -327,82 +330,106 @@ inline void update(Group& g, const std::vector<Entry>& entries, std::vector<Time
 
 }  // namespace
 
-ClipSampler::ClipSampler(const Clip& clip) {
-  // apply_clip lets the last channel on a node's path win; keep only that one.
-  std::map<std::pair<int, TrackPath>, std::size_t> last;
-  for (std::size_t i = 0; i < clip.channels.size(); ++i) {
-    const Channel& c = clip.channels[i];
-    if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
-    last[{c.node, c.path}] = i;
-  }
-  // Tracks with equal key times (glTF samplers often share one input accessor) share one search.
-  // Equal compares -0 and +0 alike, as does every bound an entry index depends on.
-  std::map<std::vector<float>, std::uint32_t> timeline_of;
-  const auto timeline_for = [&](const Track& track) {
-    const auto [it, added] = timeline_of.try_emplace(track.times, static_cast<std::uint32_t>(timelines_.size()));
-    if (added) {
-      const std::size_t n = track.times.size();
-      const float span_s = n >= 2 ? track.times[n - 1] - track.times[0] : 0.0f;
-      Timeline& timeline = timelines_.emplace_back();
-      timeline.times = track.times.data();
-      timeline.count = static_cast<std::uint32_t>(n);
-      timeline.keys_per_s = span_s > 0.0f ? static_cast<float>(n - 1) / span_s : 0.0f;
-      timeline.first = std::numeric_limits<std::size_t>::max();  // no entries until a set needs them
-    }
-    return it->second;
-  };
-  // The channels sampled, in order, and which of them can share a set: same kind, same key times,
-  // STEP apart from LINEAR.
+// The constructor's steps: pick the channels sampled, lay out the sets of tracks on shared key
+// times, then give the other tracks lanes of their own (or a cursor).
+struct ClipSampler::Builder {
+  // A channel sampled, and which of them can share a set: same kind, same key times, STEP apart
+  // from LINEAR.
   struct Pick {
     const Channel* channel;
     const Track* track;
     SetKind kind;
     std::uint32_t timeline;
   };
+  using SetKey = std::tuple<SetKind, std::uint32_t, bool>;
+
+  explicit Builder(ClipSampler& sampler) : s(sampler) {}
+
+  ClipSampler& s;
+  // Tracks with equal key times (glTF samplers often share one input accessor) share one search.
+  // Equal compares -0 and +0 alike, as does every bound an entry index depends on.
+  std::map<std::vector<float>, std::uint32_t> timeline_of;
   std::vector<Pick> picks;
-  std::map<std::tuple<SetKind, std::uint32_t, bool>, std::vector<std::size_t>> candidates;
-  for (std::size_t i = 0; i < clip.channels.size(); ++i) {
-    const Channel& c = clip.channels[i];
-    if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
-    if (last[{c.node, c.path}] != i) continue;
-    const Track& track = clip.tracks[c.track];
-    const SetKind kind = set_kind(track, c.path);
-    const std::uint32_t timeline = kind == SetKind::kNone ? 0 : timeline_for(track);
-    if (kind != SetKind::kNone)
-      candidates[{kind, timeline, track.interpolation == Interpolation::kStep}].push_back(picks.size());
-    picks.push_back({&c, &track, kind, timeline});
+  std::map<SetKey, std::vector<std::size_t>> candidates;
+  std::vector<bool> in_set;
+
+  std::uint32_t timeline_for(const Track& track) {
+    const auto [it, added] = timeline_of.try_emplace(track.times, static_cast<std::uint32_t>(s.timelines_.size()));
+    if (added) {
+      const std::size_t n = track.times.size();
+      const float span_s = n >= 2 ? track.times[n - 1] - track.times[0] : 0.0f;
+      Timeline& timeline = s.timelines_.emplace_back();
+      timeline.times = track.times.data();
+      timeline.count = static_cast<std::uint32_t>(n);
+      timeline.keys_per_s = span_s > 0.0f ? static_cast<float>(n - 1) / span_s : 0.0f;
+      timeline.first = std::numeric_limits<std::size_t>::max();  // no entries until a set needs them
+    }
+    return it->second;
+  }
+
+  // The channels sampled, in order: apply_clip lets the last channel on a node's path win, so only
+  // that one is kept.
+  void pick_channels(const Clip& clip) {
+    std::map<std::pair<int, TrackPath>, std::size_t> last;
+    for (std::size_t i = 0; i < clip.channels.size(); ++i) {
+      const Channel& c = clip.channels[i];
+      if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
+      last[{c.node, c.path}] = i;
+    }
+    for (std::size_t i = 0; i < clip.channels.size(); ++i) {
+      const Channel& c = clip.channels[i];
+      if (c.node < 0 || c.path == TrackPath::kPointer || c.path == TrackPath::kOther) continue;
+      if (last[{c.node, c.path}] != i) continue;
+      const Track& track = clip.tracks[c.track];
+      const SetKind kind = set_kind(track, c.path);
+      const std::uint32_t timeline = kind == SetKind::kNone ? 0 : timeline_for(track);
+      if (kind != SetKind::kNone)
+        candidates[{kind, timeline, track.interpolation == Interpolation::kStep}].push_back(picks.size());
+      picks.push_back({&c, &track, kind, timeline});
+    }
+    in_set.assign(picks.size(), false);
   }
 
   // Sets of two or more tracks; a last group of one track would be three quarters padding, so a
   // remainder of one goes with the tracks on times of their own.
-  std::vector<bool> in_set(picks.size(), false);
-  for (const auto& candidate : candidates) {
-    const auto& members = candidate.second;  // not a structured binding: lambdas below capture it
-    const auto [kind, timeline_index, step] = candidate.first;
-    const std::size_t shared = members.size() - (members.size() % 4 == 1 ? 1 : 0);
-    if (shared < 2) continue;
-    Timeline& timeline = timelines_[timeline_index];
+  void add_sets() {
+    for (const auto& [key, members] : candidates) {
+      const std::size_t shared = members.size() - (members.size() % 4 == 1 ? 1 : 0);
+      if (shared < 2) continue;
+      add_set(key, members, shared);
+      for (std::size_t m = 0; m < shared; ++m) in_set[members[m]] = true;
+    }
+  }
+
+  // The first `shared` members as one set: its key times' entries (once per timeline), its targets
+  // and its rows.
+  void add_set(const SetKey& key, const std::vector<std::size_t>& members, std::size_t shared) {
+    const auto [kind, timeline_index, step] = key;
+    Timeline& timeline = s.timelines_[timeline_index];
     const std::size_t n = timeline.count;
     if (timeline.first == std::numeric_limits<std::size_t>::max()) {
-      timeline.first = time_entries_.size();
+      timeline.first = s.time_entries_.size();
       for (std::size_t e = 0; e <= n; ++e)
-        time_entry(timeline.times, n, e, e == 0 || e == n, time_entries_.emplace_back());
-      set_timelines_.push_back(timeline_index);
+        time_entry(timeline.times, n, e, e == 0 || e == n, s.time_entries_.emplace_back());
+      s.set_timelines_.push_back(timeline_index);
     }
     Set set;
     set.timeline = timeline_index;
     set.groups = static_cast<std::uint32_t>((shared + 3) / 4);
     set.last_lanes = static_cast<int>(shared - 4 * (set.groups - 1));
     set.step = step;
-    set.first_target = targets_.size();
-    for (std::size_t g = 0; g < set.groups; ++g)
-      for (std::size_t i = 0; i < 4; ++i) {
-        const std::size_t m = 4 * g + i;
-        const Channel* c = m < shared ? picks[members[m]].channel : nullptr;
-        targets_.push_back(c ? target_of(c->node, c->path) : 0);
-        if (c) nodes_needed_ = std::max(nodes_needed_, static_cast<std::size_t>(c->node) + 1);
-      }
-    // Entry-major: all groups of entry 0, then of entry 1, ...
+    set.first_target = s.targets_.size();
+    for (std::size_t m = 0; m < 4 * std::size_t{set.groups}; ++m) {
+      const Channel* c = m < shared ? picks[members[m]].channel : nullptr;
+      s.targets_.push_back(c ? target_of(c->node, c->path) : 0);
+      if (c) s.nodes_needed_ = std::max(s.nodes_needed_, static_cast<std::size_t>(c->node) + 1);
+    }
+    add_rows_of(kind, set, members, shared, n);
+  }
+
+  // The set's rows, entry-major: all groups of entry 0, then of entry 1, ...; padding lanes hold 0
+  // (or the identity rotation), -0 in the rows after the first value.
+  void add_rows_of(SetKind kind, Set& set, const std::vector<std::size_t>& members, std::size_t shared, std::size_t n) {
     const auto fill_rows = [&](auto& rows, const float* padding, auto fill) {
       set.first_rows = rows.size();
       for (std::size_t e = 0; e <= n; ++e)
@@ -412,7 +439,6 @@ ClipSampler::ClipSampler(const Clip& clip) {
           add_rows(rows, lane, e, padding, fill);
         }
     };
-    // Padding lanes hold 0 (or the identity rotation), -0 in the rows after the first value.
     static constexpr float kVec3Padding[6] = {0, 0, 0, -0.0f, -0.0f, -0.0f};
     static const float kQuatPadding[10] = {0, 0, 0, 1, -0.0f, -0.0f, -0.0f, -0.0f, 0, std::bit_cast<float>(-1)};
     static constexpr float kCubicVec3Padding[12] = {0,     0,     0,     -0.0f, -0.0f, -0.0f,
@@ -421,47 +447,52 @@ ClipSampler::ClipSampler(const Clip& clip) {
                                                     -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f, -0.0f};
     switch (kind) {
       case SetKind::kVec3:
-        fill_rows(vec3_rows_, kVec3Padding, vec3_entry);
-        vec3_sets_.push_back(set);
+        fill_rows(s.vec3_rows_, kVec3Padding, vec3_entry);
+        s.vec3_sets_.push_back(set);
         break;
       case SetKind::kQuat:
-        fill_rows(quat_rows_, kQuatPadding, quat_entry);
-        quat_sets_.push_back(set);
+        fill_rows(s.quat_rows_, kQuatPadding, quat_entry);
+        s.quat_sets_.push_back(set);
         break;
       case SetKind::kCubicVec3:
-        fill_rows(cubic_vec3_rows_, kCubicVec3Padding, cubic_entry<3>);
-        cubic_vec3_sets_.push_back(set);
+        fill_rows(s.cubic_vec3_rows_, kCubicVec3Padding, cubic_entry<3>);
+        s.cubic_vec3_sets_.push_back(set);
         break;
       case SetKind::kCubicQuat:
-        fill_rows(cubic_quat_rows_, kCubicQuatPadding, cubic_entry<4>);
-        cubic_quat_sets_.push_back(set);
+        fill_rows(s.cubic_quat_rows_, kCubicQuatPadding, cubic_entry<4>);
+        s.cubic_quat_sets_.push_back(set);
         break;
       case SetKind::kNone:
         break;
     }
-    for (std::size_t m = 0; m < shared; ++m) in_set[members[m]] = true;
   }
 
   // The rest: LINEAR and STEP tracks in groups of four with a cursor each, anything else on its own.
+  void add_own_tracks() {
+    int vec3_used = 4, quat_used = 4;
+    for (std::size_t p = 0; p < picks.size(); ++p)
+      if (!in_set[p]) add_own_track(picks[p], vec3_used, quat_used);
+  }
+
   // Opens a group (of padding lanes) when the last one is full; a lo above every time makes the
   // first sample load the new lane.
-  const auto add_lane = [](auto& groups, int& used, const Lane& lane) {
+  template <class Groups>
+  static void add_lane(Groups& groups, int& used, const Lane& lane) {
     if (used == 4) {
       groups.emplace_back();
       used = 0;
     }
     groups.back().lane[used] = lane;
     groups.back().lo[used++] = kInf;
-  };
-  int vec3_used = 4, quat_used = 4;
-  for (std::size_t p = 0; p < picks.size(); ++p) {
-    if (in_set[p]) continue;
-    const Channel& c = *picks[p].channel;
-    const Track& track = *picks[p].track;
+  }
+
+  void add_own_track(const Pick& pick, int& vec3_used, int& quat_used) {
+    const Channel& c = *pick.channel;
+    const Track& track = *pick.track;
     const std::size_t n = track.times.size();
     Lane lane{.times = track.times.data(),
               .count = static_cast<std::uint32_t>(n),
-              .timeline = picks[p].timeline,
+              .timeline = pick.timeline,
               .node = c.node,
               .member = c.path == TrackPath::kScale ? &Transform::scale : &Transform::translation};
     // Entries of the track alone: its own bounds, u's terms and values (through a set's row layout).
@@ -475,30 +506,47 @@ ClipSampler::ClipSampler(const Clip& clip) {
         unpack(v, entry);
       }
     };
-    if (picks[p].kind == SetKind::kVec3) {
-      add_entries(vec3_entries_, vec3_entry, [](const float* v, Vec3Entry& entry) {
+    if (pick.kind == SetKind::kVec3) {
+      add_entries(s.vec3_entries_, vec3_entry, [](const float* v, Vec3Entry& entry) {
         std::memcpy(entry.a, v, sizeof entry.a);
         std::memcpy(entry.diff, v + 3, sizeof entry.diff);
       });
-      add_lane(vec3_, vec3_used, lane);
-    } else if (picks[p].kind == SetKind::kQuat) {
-      add_entries(quat_entries_, quat_entry, [](const float* v, QuatEntry& entry) {
+      add_lane(s.vec3_, vec3_used, lane);
+    } else if (pick.kind == SetKind::kQuat) {
+      add_entries(s.quat_entries_, quat_entry, [](const float* v, QuatEntry& entry) {
         std::memcpy(entry.a, v, sizeof entry.a);
         std::memcpy(entry.b_near, v + 4, sizeof entry.b_near);
         entry.angle = v[8];
         entry.linear = std::bit_cast<int>(v[9]);
       });
-      add_lane(quat_, quat_used, lane);
+      add_lane(s.quat_, quat_used, lane);
     } else {
-      other_.push_back({TrackCursor(track), c.node, c.path, track.width});
-      if (c.path == TrackPath::kWeights) has_weights_ = true;
+      s.other_.push_back({TrackCursor(track), c.node, c.path, track.width});
+      if (c.path == TrackPath::kWeights) s.has_weights_ = true;
     }
   }
+};
+
+ClipSampler::ClipSampler(const Clip& clip) {
+  Builder build(*this);
+  build.pick_channels(clip);
+  build.add_sets();
+  build.add_own_tracks();
 }
 
 void ClipSampler::sample(float t, Pose& pose) {
   ++stamp_;
-  // Each set's key times: the interval of t (the same entry or the next, else a search) and its u.
+  locate_sets(t);
+  assert(nodes_needed_ <= pose.local.size());
+  char* const base = reinterpret_cast<char*>(pose.local.data());
+  sample_linear_sets(base);
+  sample_cubic_sets(base);
+  sample_own_times(t, pose);
+  sample_others(t, pose);
+}
+
+// Each set's key times: the interval of t (the same entry or the next, else a search) and its u.
+void ClipSampler::locate_sets(float t) {
   for (const std::uint32_t index : set_timelines_) {
     Timeline& timeline = timelines_[index];
     const TimeEntry* entries = time_entries_.data() + timeline.first;
@@ -514,19 +562,23 @@ void ClipSampler::sample(float t, Pose& pose) {
     timeline.u = entry.live ? (t - entry.t0) / entry.td : 0.0f;
     timeline.td = entry.td;
   }
-  assert(nodes_needed_ <= pose.local.size());
-  char* const base = reinterpret_cast<char*>(pose.local.data());
-  // The lanes of group g of a set at its entry, and the tracks of that group.
-  const auto groups = [&](const Set& set, const auto& rows, auto body) {
-    const Timeline& timeline = timelines_[set.timeline];
-    const auto* r = rows.data() + set.first_rows + std::size_t{timeline.entry} * set.groups;
-    const std::size_t* target = targets_.data() + set.first_target;
-    for (std::uint32_t g = 0; g + 1 < set.groups; ++g, ++r, target += 4) body(r->row, target, 4);
-    body(r->row, target, set.last_lanes);
-  };
+}
+
+// The lanes of group g of a set at its entry, and the tracks of that group.
+template <class RowsT, class Body>
+inline void ClipSampler::for_each_group(const Set& set, const std::vector<RowsT>& rows, Body body) const {
+  const Timeline& timeline = timelines_[set.timeline];
+  const RowsT* r = rows.data() + set.first_rows + std::size_t{timeline.entry} * set.groups;
+  const std::size_t* target = targets_.data() + set.first_target;
+  for (std::uint32_t g = 0; g + 1 < set.groups; ++g, ++r, target += 4) body(r->row, target, 4);
+  body(r->row, target, set.last_lanes);
+}
+
+// The LINEAR and STEP sets: a + u * (b - a) for vectors, slerp for rotations.
+void ClipSampler::sample_linear_sets(char* base) {
   for (const Set& set : vec3_sets_) {
     const V4 u = lanes::splat(set.step ? 0.0f : timelines_[set.timeline].u);
-    groups(set, vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+    for_each_group(set, vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
       V4 v[3];
       for (int c = 0; c < 3; ++c) v[c] = lanes::load(row[c]) + u * lanes::load(row[3 + c]);
       scatter_vec3(base, target, n, v);
@@ -534,7 +586,7 @@ void ClipSampler::sample(float t, Pose& pose) {
   }
   for (const Set& set : quat_sets_) {
     const V4 u = lanes::splat(set.step ? 0.0f : timelines_[set.timeline].u);
-    groups(set, quat_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+    for_each_group(set, quat_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
       M4 linear;
       std::memcpy(&linear, row[9], sizeof linear);
       V4 q[4];
@@ -542,20 +594,22 @@ void ClipSampler::sample(float t, Pose& pose) {
       scatter_quat(base, target, n, q);
     });
   }
-  // sample_cubic's Hermite weights, the same for every track on the set's key times.
+}
+
+// The CUBICSPLINE sets: the Hermite weights (libanim/track/hermite.h), the same for every track on
+// a set's key times, times each group's rows.
+void ClipSampler::sample_cubic_sets(char* base) {
   const auto hermite = [&](const Set& set, V4 h[4]) {
-    const float u = timelines_[set.timeline].u, td = timelines_[set.timeline].td;
-    const float u2 = u * u;
-    const float u3 = u2 * u;
-    h[0] = lanes::splat(2.0f * u3 - 3.0f * u2 + 1.0f);
-    h[1] = lanes::splat(td * (u3 - 2.0f * u2 + u));
-    h[2] = lanes::splat(-2.0f * u3 + 3.0f * u2);
-    h[3] = lanes::splat(td * (u3 - u2));
+    const HermiteWeights<float> w = hermite_weights(timelines_[set.timeline].u, timelines_[set.timeline].td);
+    h[0] = lanes::splat(w.v0);
+    h[1] = lanes::splat(w.b0);
+    h[2] = lanes::splat(w.v1);
+    h[3] = lanes::splat(w.a1);
   };
   for (const Set& set : cubic_vec3_sets_) {
     V4 h[4];
     hermite(set, h);
-    groups(set, cubic_vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+    for_each_group(set, cubic_vec3_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
       V4 v[3];
       for (int c = 0; c < 3; ++c)
         v[c] = h[0] * lanes::load(row[c]) + h[1] * lanes::load(row[3 + c]) + h[2] * lanes::load(row[6 + c]) +
@@ -566,7 +620,7 @@ void ClipSampler::sample(float t, Pose& pose) {
   for (const Set& set : cubic_quat_sets_) {
     V4 h[4];
     hermite(set, h);
-    groups(set, cubic_quat_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
+    for_each_group(set, cubic_quat_rows_, [&](const float(*row)[4], const std::size_t* target, int n) {
       V4 q[4];
       for (int c = 0; c < 4; ++c)
         q[c] = h[0] * lanes::load(row[c]) + h[1] * lanes::load(row[4 + c]) + h[2] * lanes::load(row[8 + c]) +
@@ -575,8 +629,10 @@ void ClipSampler::sample(float t, Pose& pose) {
       scatter_quat(base, target, n, q);
     });
   }
+}
 
-  // Tracks on times of their own.
+// Tracks on times of their own, in groups of four cached entries.
+void ClipSampler::sample_own_times(float t, Pose& pose) {
   const V4 tt = lanes::splat(t);
   for (Vec3Group& g : vec3_) {
     update(g, vec3_entries_, timelines_, stamp_, t, tt);
@@ -604,6 +660,10 @@ void ClipSampler::sample(float t, Pose& pose) {
       pose.local[lane.node].rotation = glm::quat(out[3][i], out[0][i], out[1][i], out[2][i]);
     }
   }
+}
+
+// Anything else: apply_clip's own per-channel step through a cursor.
+void ClipSampler::sample_others(float t, Pose& pose) {
   if (has_weights_ && pose.weights.size() < pose.local.size()) pose.weights.resize(pose.local.size());
   float v[4];
   for (Other& o : other_) {

@@ -88,7 +88,7 @@ class ClipSampler {
   struct QuatEntry {
     float lo, hi, t0, td;
     int live;
-    int linear;       // -1 where slerp becomes lerp (keys within kNlerpMinDot, or a held key)
+    int linear;       // -1 where slerp becomes lerp (keys within kNlerpMinDot of quat.h, or a held key)
     float angle;      // between a and b_near
     float a[4];       // x, y, z, w as stored
     float b_near[4];  // b on a's hemisphere; -0 where the entry holds a key
@@ -140,6 +140,17 @@ class ClipSampler {
     TrackPath path;
     int width;
   };
+
+  struct Builder;  // the constructor's steps (clip_sampler.cpp)
+
+  // sample's steps.
+  void locate_sets(float t);
+  template <class RowsT, class Body>
+  void for_each_group(const Set& set, const std::vector<RowsT>& rows, Body body) const;
+  void sample_linear_sets(char* base);
+  void sample_cubic_sets(char* base);
+  void sample_own_times(float t, Pose& pose);
+  void sample_others(float t, Pose& pose);
 
   std::vector<Timeline> timelines_;
   std::uint64_t stamp_ = 0;

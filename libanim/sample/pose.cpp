@@ -1,4 +1,4 @@
-// Sampling a clip into a whole-document pose, and the pose's world matrices.
+// Sampling a clip into a whole-document pose.
 #include "libanim/sample/pose.h"
 
 #include <cassert>
@@ -34,29 +34,6 @@ void apply_clip(const Clip& clip, float t, Pose& pose) {
         break;
       default:
         break;
-    }
-  }
-}
-
-void world_matrices(const std::vector<int>& parents, const std::vector<Transform>& local,
-                    std::vector<glm::mat4>& world) {
-  const std::size_t n = parents.size();
-  world.resize(n);
-  std::vector<char> done(n, 0);
-  std::vector<int> chain;
-  for (std::size_t i = 0; i < n; ++i) {
-    // A parent chain longer than the node count is a cycle, which validation at load refuses; the
-    // walk stops there all the same, so that it stays bounded, and the node it stopped at is a root.
-    for (int k = static_cast<int>(i); k >= 0 && !done[k] && chain.size() <= n; k = parents[k]) {
-      assert(static_cast<std::size_t>(k) < n);
-      chain.push_back(k);
-    }
-    while (!chain.empty()) {
-      const int k = chain.back();
-      chain.pop_back();
-      const int parent = parents[k];
-      world[k] = parent >= 0 && done[parent] ? world[parent] * to_matrix(local[k]) : to_matrix(local[k]);
-      done[k] = 1;
     }
   }
 }

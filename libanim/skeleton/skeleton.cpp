@@ -1,4 +1,4 @@
-// Skeleton construction (validation and parent-before-child ordering), FK and rest bone lengths.
+// Skeleton construction (validation and parent-before-child ordering), model matrices and rest bone lengths.
 #include "libanim/skeleton/skeleton.h"
 
 #include <cassert>
@@ -6,6 +6,8 @@
 #include <queue>
 #include <string>
 #include <utility>
+
+#include "libanim/fk/local_to_world.h"
 
 namespace anim {
 
@@ -113,15 +115,9 @@ Result<Skeleton> make_skeleton(std::vector<int> parents, std::vector<std::string
 }
 
 void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local, std::vector<glm::mat4>& model) {
-  const std::size_t n = skeleton.size();
-  assert(local.size() == n && "one local transform per bone");
-  model.resize(n);  // no allocation when the caller reuses a buffer of the right size
-  for (std::size_t i = 0; i < n; ++i) {
-    const int p = skeleton.parents[i];
-    assert(p < static_cast<int>(i) && "bones must be stored parent before child");
-    // Matrices rather than compose(): a TRS product is wrong under a non-uniform parent scale.
-    model[i] = p < 0 ? to_matrix(local[i]) : model[p] * to_matrix(local[i]);
-  }
+  assert(local.size() == skeleton.size() && "one local transform per bone");
+  // Bones are stored parent before child, so this allocates nothing when `model` is reused.
+  local_to_world(skeleton.parents, local, model);
 }
 
 std::vector<float> bone_lengths(const Skeleton& skeleton) {

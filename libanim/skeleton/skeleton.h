@@ -1,4 +1,4 @@
-// A skeleton: a tree of bones with rest (local) transforms, and the local-to-model (FK) pass.
+// A skeleton: a tree of bones with rest (local) transforms, and its local-to-model matrices (fk/local_to_world).
 // Invariant: bones are stored parent before child (parents[i] < i), so one forward pass computes
 // every model-space transform.
 #pragma once

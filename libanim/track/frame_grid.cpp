@@ -16,12 +16,12 @@ double grid_key_estimate(double duration_s, double fps) {
   return std::floor(frames) + 2.0;
 }
 
-std::vector<double> frame_times(double start_s, double end_s, double fps, double end_snap_frames) {
+std::vector<double> frame_times(double start_s, double end_s, double fps) {
   std::vector<double> times{start_s};
   if (!(end_s > start_s)) return times;
   const double estimate = grid_key_estimate(end_s - start_s, fps);
   if (estimate <= static_cast<double>(kMaxKeysPerTrack)) times.reserve(static_cast<std::size_t>(estimate));
-  const double last_grid_s = end_s - end_snap_frames / fps;
+  const double last_grid_s = end_s - kEndSnap_frames / fps;
   for (std::size_t i = 1;; ++i) {
     const double t = start_s + static_cast<double>(i) / fps;
     if (!(t < last_grid_s)) break;
@@ -29,6 +29,20 @@ std::vector<double> frame_times(double start_s, double end_s, double fps, double
   }
   times.push_back(end_s);
   return times;
+}
+
+std::vector<float> strictly_increasing_floats(const std::vector<double>& times) {
+  std::vector<float> out;
+  out.reserve(times.size());
+  for (const double t : times) {
+    const float tf = static_cast<float>(t);
+    if (out.empty() || tf > out.back()) out.push_back(tf);
+  }
+  return out;
+}
+
+std::vector<float> frame_key_times(double start_s, double end_s, double fps) {
+  return strictly_increasing_floats(frame_times(start_s, end_s, fps));
 }
 
 bool too_long_for_any_grid(double duration_s) {

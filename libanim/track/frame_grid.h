@@ -36,13 +36,28 @@ Result<void> check_key_budget(double keys_per_track, double total_keys, const st
 Result<std::size_t> bounded_grid_keys(double duration_s, double fps, const std::string& request, ErrorCode code,
                                       const std::string& pointer = {});
 
-// The frame grid over [start_s, end_s] at `fps` (> 0): start_s + i / fps for every i whose time is
-// more than `end_snap_frames` of a frame before end_s, then end_s itself, so the last key is the
-// span's end and no key lands a sliver before it. A span of zero length gives {start_s}. The caller
-// bounds the count first (bounded_grid_keys): it is at most grid_key_estimate(end_s - start_s, fps).
-// This is the one grid every fps option uses (anim-retime --fps, ik-solve --fps, anim-mix, bake-skin
-// --frames).
-std::vector<double> frame_times(double start_s, double end_s, double fps, double end_snap_frames = 1e-3);
+// The end rule of every frame grid: a grid time less than this fraction of a frame before the
+// span's end is left out and the end itself is the last key, so no key lands a sliver before it
+// (1 s at 30 fps has a frame at 30 * (1 / 30), which double rounding can put 1e-16 s short of 1).
+// A thousandth of a frame is far above such rounding and far below any interval a player shows.
+inline constexpr double kEndSnap_frames = 1e-3;
+
+// The frame grid over [start_s, end_s] at `fps` (> 0): start_s + i / fps for i = 0, 1, ... while
+// the time is more than kEndSnap_frames of a frame before end_s, then end_s itself, so the last key
+// is the span's end. A span of zero length (or end_s < start_s) gives {start_s}. The caller bounds
+// the count first (bounded_grid_keys): it is at most grid_key_estimate(end_s - start_s, fps).
+// This is the one grid every fps option uses (anim-retime --fps, ik-solve --fps of a moving target,
+// anim-mix --fps, bake-skin --frames, anim-preview --fps).
+std::vector<double> frame_times(double start_s, double end_s, double fps);
+
+// frame_times as glTF key times: each rounded to float, and a time that rounds to the one before it
+// left out (only an fps beyond float resolution makes two round together), so the times are
+// strictly increasing. The last is float(end_s) unless that equals float(start_s).
+std::vector<float> frame_key_times(double start_s, double end_s, double fps);
+
+// Rounds increasing times to float, leaving out each that rounds to the one kept before it: glTF
+// key times strictly increasing (frame_key_times, and grids that merge other instants in).
+std::vector<float> strictly_increasing_floats(const std::vector<double>& times);
 
 // Refuses a time (seconds) that does not round to a finite float, since glTF key times are float32.
 // `what` names it in the message ("--duration 1e39 s", "the end of part 2").

@@ -10,13 +10,13 @@
 #include <vector>
 
 #include "libanim/core/limits.h"
+#include "libanim/math/quat.h"
+#include "libanim/track/hermite.h"
 
 namespace anim {
 
 namespace {
 
-// A grid key this close to end_s (in frames) would leave a sliver interval, or round onto end_s.
-constexpr double kEndSnap_frames = 1e-3;
 // Points measured inside every resampled interval.
 constexpr int kErrorPointsPerInterval = 8;
 
@@ -32,49 +32,14 @@ float shifted(float t, double d) { return static_cast<float>(static_cast<double>
 
 bool is_cubic(const Track& track) { return track.interpolation == Interpolation::kCubicSpline; }
 
-// Angle of the rotation between two unit quaternions; atan2 stays accurate for tiny angles,
-// where acos of the dot product does not.
-double rotation_angle_rad(const float* a, const float* b) {
-  double dot = 0.0;
-  for (int i = 0; i < 4; ++i) dot += static_cast<double>(a[i]) * b[i];
-  const double s = dot < 0.0 ? -1.0 : 1.0;
-  double diff2 = 0.0;
-  double sum2 = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const double x = a[i];
-    const double y = s * b[i];
-    diff2 += (x - y) * (x - y);
-    sum2 += (x + y) * (x + y);
-  }
-  return 2.0 * std::atan2(std::sqrt(diff2), std::sqrt(sum2));
-}
-
 void accumulate_error(const Track& track, const float* original, const float* resampled, ResampleError& error) {
   if (track.kind == ValueKind::kQuaternion) {
-    error.max_rotation_error_rad = std::max(error.max_rotation_error_rad, rotation_angle_rad(original, resampled));
+    error.max_rotation_error_rad = std::max(error.max_rotation_error_rad, quat_angle_rad(original, resampled));
     return;
   }
   for (int i = 0; i < track.width; ++i)
     error.max_vector_error =
         std::max(error.max_vector_error, std::fabs(static_cast<double>(original[i]) - resampled[i]));
-}
-
-std::vector<float> resample_grid(double fps, double start_s, double end_s) {
-  const double estimate = grid_key_estimate(end_s - start_s, fps);
-  assert(estimate <= static_cast<double>(kMaxKeysPerTrack));
-  std::vector<float> times{static_cast<float>(start_s)};
-  times.reserve(static_cast<std::size_t>(std::min(estimate, static_cast<double>(kMaxKeysPerTrack))));
-  const double last_grid_s = end_s - kEndSnap_frames / fps;
-  for (std::size_t i = 1;; ++i) {
-    const double t = start_s + static_cast<double>(i) / fps;
-    if (!(t < last_grid_s)) break;
-    const float tf = static_cast<float>(t);
-    // Only an fps beyond float resolution makes two grid times round together.
-    if (tf > times.back()) times.push_back(tf);
-  }
-  const float end = static_cast<float>(end_s);
-  if (end > times.back()) times.push_back(end);
-  return times;
 }
 
 // Value of a CUBICSPLINE segment k at time t, and its derivative per second, in double.
@@ -83,24 +48,16 @@ void hermite_at(const Track& track, std::size_t k, double t, double* value, doub
   const double t0 = track.times[k];
   const double td = static_cast<double>(track.times[k + 1]) - t0;
   const double s = (t - t0) / td;
-  const double s2 = s * s;
-  const double s3 = s2 * s;
-  const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-  const double h10 = td * (s3 - 2.0 * s2 + s);
-  const double h01 = -2.0 * s3 + 3.0 * s2;
-  const double h11 = td * (s3 - s2);
-  const double d00 = (6.0 * s2 - 6.0 * s) / td;
-  const double d10 = 3.0 * s2 - 4.0 * s + 1.0;
-  const double d01 = (-6.0 * s2 + 6.0 * s) / td;
-  const double d11 = 3.0 * s2 - 2.0 * s;
+  const HermiteWeights<double> h = hermite_weights(s, td);
+  const HermiteWeights<double> d = hermite_derivative_weights(s, td);
   const float* key0 = track.values.data() + k * 3 * w;
   const float* v0 = key0 + w;
   const float* b0 = key0 + 2 * w;
   const float* a1 = key0 + 3 * w;
   const float* v1 = key0 + 4 * w;
   for (std::size_t i = 0; i < w; ++i) {
-    value[i] = h00 * v0[i] + h10 * b0[i] + h01 * v1[i] + h11 * a1[i];
-    derivative[i] = d00 * v0[i] + d10 * b0[i] + d01 * v1[i] + d11 * a1[i];
+    value[i] = h.v0 * v0[i] + h.b0 * b0[i] + h.v1 * v1[i] + h.a1 * a1[i];
+    derivative[i] = d.v0 * v0[i] + d.b0 * b0[i] + d.v1 * v1[i] + d.a1 * a1[i];
   }
 }
 
@@ -285,7 +242,8 @@ ResampleError resample(Track& track, double fps, double start_s, double end_s) {
   const Track original = track;
   const std::size_t w = static_cast<std::size_t>(track.width);
 
-  std::vector<float> times = resample_grid(fps, start_s, end_s);
+  assert(grid_key_estimate(end_s - start_s, fps) <= static_cast<double>(kMaxKeysPerTrack));
+  std::vector<float> times = frame_key_times(start_s, end_s, fps);
   std::vector<float> values(times.size() * w);
   TrackCursor source(original);
   for (std::size_t k = 0; k < times.size(); ++k) source.sample(times[k], std::span(values.data() + k * w, w));

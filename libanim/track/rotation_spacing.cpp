@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "libanim/core/limits.h"
+#include "libanim/math/quat.h"
 #include "libanim/track/frame_grid.h"
 
 namespace anim {
@@ -27,7 +28,7 @@ bool inside(std::span<const TimeSpan> within, float a_s, float b_s) {
 // Parts the interval (k, k+1) is cut into; 1 when it is narrow enough or not to be spaced.
 std::size_t parts_of(const Track& track, std::size_t k, const std::span<const TimeSpan>* within, double max_rad) {
   if (within && !inside(*within, track.times[k], track.times[k + 1])) return 1;
-  const double angle = key_angle_rad(track.key_value(k), track.key_value(k + 1));
+  const double angle = quat_angle_rad(track.key_value(k), track.key_value(k + 1));
   if (!(angle > max_rad)) return 1;
   // angle <= pi, so at most ceil(pi / max) parts: no overflow for any max > 0 the caller passes.
   return static_cast<std::size_t>(std::ceil(angle / max_rad - 1e-12));
@@ -91,17 +92,6 @@ double nlerp_max_deviation_rad(double theta_rad) {
   const double t4 = std::tan(theta_rad / 4);
   const double u = std::sqrt(std::max(0.0, 4 * t4 / theta_rad - 1));
   return 2 * std::atan(u) - theta_rad / 2 * u / t4;
-}
-
-double key_angle_rad(const float* a, const float* b) {
-  double dot = 0, na = 0, nb = 0;
-  for (int i = 0; i < 4; ++i) {
-    dot += static_cast<double>(a[i]) * b[i];
-    na += static_cast<double>(a[i]) * a[i];
-    nb += static_cast<double>(b[i]) * b[i];
-  }
-  if (!(na > 0 && nb > 0)) return 0.0;
-  return 2 * std::acos(std::min(1.0, std::fabs(dot) / std::sqrt(na * nb)));
 }
 
 std::size_t spaced_key_count(const Track& track, double max_key_angle_rad) {

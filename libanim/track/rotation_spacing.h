@@ -30,9 +30,6 @@ inline constexpr double kMaxKeyAngle_rad = kMaxKeyAngle_deg * std::numbers::pi /
 // about theta^3 / (144 sqrt 3) for small angles. Derivation in docs/players.md.
 double nlerp_max_deviation_rad(double theta_rad);
 
-// The rotation angle between two unit quaternions (x, y, z, w), 0..pi: 2 acos |dot|.
-double key_angle_rad(const float* a, const float* b);
-
 // A span of track time (seconds) whose intervals may be spaced (see space_rotation_keys below).
 struct TimeSpan {
   double start_s = 0;

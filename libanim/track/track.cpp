@@ -6,7 +6,8 @@
 #include <cmath>
 #include <type_traits>
 
-#include "libanim/math/lanes.h"
+#include "libanim/math/quat.h"
+#include "libanim/track/hermite.h"
 
 namespace anim {
 
@@ -81,65 +82,12 @@ void merge_channels(Clip& clip, const Clip& part, const std::vector<bool>& nodes
 
 namespace {
 
-// Below this (half-)angle of 0.014 rad between two keys, slerp and normalised lerp differ by less
-// than float precision (the difference grows like angle^3 / 60), and acos has lost accuracy.
-constexpr float kNlerpMinDot = 0.9999f;
-
-// acos on [0, 1] (Abramowitz & Stegun 4.4.46) and sin on [0, pi/2] as polynomials: libm's acosf and
-// sinf cost more than the rest of a joint's sampling together. One copy of the formulas, shared with
-// the SIMD lanes of libanim/sample/clip_sampler.cpp, which must give the same bits.
-using lanes::acos_unit;
-using lanes::sin_half_pi;
-
-inline void normalize4(float* q) {
-  const float len2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-  // A zero quaternion cannot be normalised; the identity keeps the output a rotation.
-  if (!(len2 > 0.0f)) {
-    q[0] = q[1] = q[2] = 0.0f;
-    q[3] = 1.0f;
-    return;
-  }
-  const float inv = 1.0f / std::sqrt(len2);
-  q[0] *= inv;
-  q[1] *= inv;
-  q[2] *= inv;
-  q[3] *= inv;
-}
-
 // Writes key k's value; quaternions are normalised so that every output is a unit rotation.
 void copy_key(const Track& track, std::size_t k, float* out) {
   const float* v = track.key_value(k);
   // A loop, not memcpy: widths are 3 or 4, far below the size where a libc call pays off.
   for (int i = 0; i < track.width; ++i) out[i] = v[i];
-  if (track.kind == ValueKind::kQuaternion) normalize4(out);
-}
-
-// glTF order x, y, z, w; a and b need not be exactly unit, the result is. The weights are
-// sin((1-u)angle) and sin(u angle) without the common 1/sin(angle): normalising the result removes
-// any common factor, and the division was the longest step of slerp's latency-bound chain.
-inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* out) {
-  float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-  float sign = 1.0f;
-  if (d < 0.0f) {
-    d = -d;
-    sign = -1.0f;
-  }
-  float w0;
-  float w1;
-  if (d > kNlerpMinDot) {
-    w0 = 1.0f - u;
-    w1 = u;
-  } else {
-    const float angle = acos_unit(d);
-    w0 = sin_half_pi((1.0f - u) * angle);
-    w1 = sin_half_pi(u * angle);
-  }
-  w1 *= sign;
-  out[0] = w0 * a[0] + w1 * b[0];
-  out[1] = w0 * a[1] + w1 * b[1];
-  out[2] = w0 * a[2] + w1 * b[2];
-  out[3] = w0 * a[3] + w1 * b[3];
-  normalize4(out);
+  if (track.kind == ValueKind::kQuaternion) normalize_xyzw(out);
 }
 
 // Kept out of sample_segment: its register pressure would make every LINEAR call save registers.
@@ -151,15 +99,10 @@ inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* 
   const float* b0 = key0 + 2 * w;
   const float* a1 = key0 + 3 * w;
   const float* v1 = key0 + 4 * w;
-  const float u2 = u * u;
-  const float u3 = u2 * u;
-  const float h00 = 2.0f * u3 - 3.0f * u2 + 1.0f;
-  const float h10 = td * (u3 - 2.0f * u2 + u);
-  const float h01 = -2.0f * u3 + 3.0f * u2;
-  const float h11 = td * (u3 - u2);
+  const HermiteWeights<float> h = hermite_weights(u, td);
   // Fixed trip counts for T/S and R let the compiler unroll; weights take any width.
   const auto blend = [&](auto width) {
-    for (std::size_t i = 0; i < width; ++i) out[i] = h00 * v0[i] + h10 * b0[i] + h01 * v1[i] + h11 * a1[i];
+    for (std::size_t i = 0; i < width; ++i) out[i] = h.v0 * v0[i] + h.b0 * b0[i] + h.v1 * v1[i] + h.a1 * a1[i];
   };
   if (w == 3) {
     blend(std::integral_constant<std::size_t, 3>{});
@@ -168,7 +111,7 @@ inline void slerp_shortest_xyzw(const float* a, const float* b, float u, float* 
   } else {
     blend(w);
   }
-  if (track.kind == ValueKind::kQuaternion) normalize4(out);
+  if (track.kind == ValueKind::kQuaternion) normalize_xyzw(out);
 }
 
 // Interpolates inside key interval k (times[k] <= t < times[k + 1]). Never inlined, so that

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "support/assets.h"
@@ -25,7 +26,7 @@ glm::vec3 effector_at_end(const fs::path& file, const std::string& effector) {
   auto clip = read_clip(doc, index);
   apply_clip(*clip, clip->end_s(), pose);
   std::vector<glm::mat4> world;
-  world_matrices(tree->parents, pose.local, world);
+  local_to_world(tree->parents, pose.local, world);
   for (std::size_t i = 0; i < world.size(); ++i)
     if (node_name(doc, static_cast<int>(i)) == effector) return glm::vec3(world[i][3]);
   ADD_FAILURE() << "no node " << effector;

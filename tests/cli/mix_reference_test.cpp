@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "support/assets.h"
@@ -44,7 +45,7 @@ Comparison compare(const std::string& file, const std::string& spec_json) {
     Pose pose = rest_pose(*tree);
     apply_clip(*clip, times[k].get<float>(), pose);
     std::vector<glm::mat4> world;
-    world_matrices(tree->parents, pose.local, world);
+    local_to_world(tree->parents, pose.local, world);
     for (std::size_t n = 0; n < world.size(); ++n) {
       const std::string name = node_name(doc, static_cast<int>(n));
       if (name.empty() || !reference["nodes"].contains(name)) continue;

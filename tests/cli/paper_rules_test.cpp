@@ -8,6 +8,7 @@
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/ik/limits.h"
+#include "libanim/math/quat.h"
 #include "support/assets.h"
 #include "support/run.h"
 
@@ -71,7 +72,7 @@ TEST(PaperRules, DurationIsTheLargestJointTurnAtThreeRadiansPerSecond) {
       const float* first = t.key_value(0);
       const float* last = t.key_value(t.key_count() - 1);
       const glm::quat q0(first[3], first[0], first[1], first[2]), q1(last[3], last[0], last[1], last[2]);
-      largest_rad = std::max(largest_rad, static_cast<double>(rotation_angle_between(q0, q1)));
+      largest_rad = std::max(largest_rad, static_cast<double>(quat_angle_rad(q0, q1)));
     }
     ASSERT_GT(largest_rad, 0.1);
     EXPECT_NEAR(clip->end_s(), largest_rad / 3.0, 1e-5);

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/math/quat.h"
 #include "libanim/track/rotation_spacing.h"
 #include "support/assets.h"
 #include "support/run.h"
@@ -50,7 +51,7 @@ double worst_nlerp_rad(const Track& t, float end_s) {
     const float time = end_s * static_cast<float>(i) / kInstants;
     sample_track(t, time, slerped);
     nlerp(t, time, lerped);
-    worst = std::max(worst, key_angle_rad(slerped, lerped));
+    worst = std::max(worst, quat_angle_rad(slerped, lerped));
   }
   return worst;
 }
@@ -181,7 +182,7 @@ TEST(PlayerAgreement, GeneratedRotationsPlayAlikeUnderNlerpAndSlerp) {
       keys_after += track->key_count();
       keys_before += before.key_count();
       for (std::size_t k = 0; k + 1 < track->key_count(); ++k)
-        EXPECT_LE(key_angle_rad(track->key_value(k), track->key_value(k + 1)), kMaxKeyAngle_rad + 1e-4)
+        EXPECT_LE(quat_angle_rad(track->key_value(k), track->key_value(k + 1)), kMaxKeyAngle_rad + 1e-4)
             << "node " << node << " key " << k;
     }
     EXPECT_LE(worst_after, kPlayerAgreement_deg * kDeg + kFloatSlack_rad) << worst_after / kDeg << " deg";
@@ -212,7 +213,7 @@ TEST(PlayerAgreement, ThreeJsPlaysTheSameMotionAsWithoutTheAddedKeys) {
         float q[4], three_q[4];
         sample_track(p.before.at(node), (*anim)["times"][i].get<float>(), q);
         for (int j = 0; j < 4; ++j) three_q[j] = channel["rotations"][i][j].get<float>();
-        worst = std::max(worst, key_angle_rad(q, three_q));
+        worst = std::max(worst, quat_angle_rad(q, three_q));
         ++compared;
       }
     }

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
@@ -165,8 +166,8 @@ TEST(TrackTools, MirrorPairsCesiumMansArmsByStructureAndTheHandLandsMirrored) {
     apply_clip(before, t, p0);
     apply_clip(after, t, p1);
     std::vector<glm::mat4> w0, w1;
-    world_matrices(tree->parents, p0.local, w0);
-    world_matrices(tree->parents, p1.local, w1);
+    local_to_world(tree->parents, p0.local, w0);
+    local_to_world(tree->parents, p1.local, w1);
     const glm::vec3 left = glm::vec3(w0[19][3]);
     EXPECT_TRUE(vec_near(glm::vec3(w1[16][3]), glm::vec3(-left.x, left.y, left.z), 1e-4f)) << t;
   }

@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "libanim/gltf/scene_io.h"
+#include "libanim/math/quat.h"
 #include "support/assets.h"
 #include "support/near.h"
 
@@ -97,7 +98,7 @@ void solve_and_check(IkChain c, const glm::vec3& target, const IkOptions& o, Tal
       const IkChain before = stepped;
       solve_ccd(stepped, target, one);
       for (std::size_t j = 0; j < c.local.size(); ++j)
-        EXPECT_LE(rotation_angle_between(before.local[j].rotation, stepped.local[j].rotation), o.clamp_rad + 1e-4f)
+        EXPECT_LE(quat_angle_rad(before.local[j].rotation, stepped.local[j].rotation), o.clamp_rad + 1e-4f)
             << "joint " << j;
     }
   }
@@ -323,7 +324,7 @@ TEST(CcdPaper, OldestFirstReachesATargetTenDegreesAboutTheBaseInOneIteration) {
   const IkResult ro = solve_ccd(oldest, target, o);
   EXPECT_TRUE(ro.reached) << ro.distance;
   EXPECT_EQ(ro.iterations, 1);
-  EXPECT_NEAR(rotation_angle_between(oldest.local[0].rotation, c.local[0].rotation), 10 * kDeg, 1e-4f);
+  EXPECT_NEAR(quat_angle_rad(oldest.local[0].rotation, c.local[0].rotation), 10 * kDeg, 1e-4f);
   o.order = CcdOrder::kTipFirst;
   IkChain tip = c;
   const IkResult rt = solve_ccd(tip, target, o);

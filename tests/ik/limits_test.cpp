@@ -1,5 +1,6 @@
 // Euler-box joint limits: decomposition round trip, containment, projection.
 #include "libanim/ik/limits.h"
+#include "libanim/math/quat.h"
 
 #include <random>
 
@@ -42,7 +43,7 @@ TEST(Limits, ProjectionLandsInsideAndKeepsInsideRotations) {
   // A hinge: only X may turn; a turn about Y is taken out entirely.
   const glm::quat about_y = l.rest * glm::angleAxis(40 * kDeg, glm::vec3(0, 1, 0));
   EXPECT_FALSE(within_limit(l, about_y));
-  EXPECT_NEAR(rotation_angle_between(l.rest, project_to_limit(l, about_y)), 10 * kDeg, 1e-4f);
+  EXPECT_NEAR(quat_angle_rad(l.rest, project_to_limit(l, about_y)), 10 * kDeg, 1e-4f);
 }
 
 TEST(Limits, ProjectionTakesTheNearerBoundOnTheCircle) {
@@ -55,8 +56,8 @@ TEST(Limits, ProjectionTakesTheNearerBoundOnTheCircle) {
 
 TEST(Limits, AngleBetween) {
   const glm::quat a = glm::angleAxis(0.2f, glm::vec3(0, 0, 1));
-  EXPECT_NEAR(rotation_angle_between(a, glm::angleAxis(0.7f, glm::vec3(0, 0, 1))), 0.5f, 1e-5f);
-  EXPECT_NEAR(rotation_angle_between(a, -a), 0.0f, 1e-6f);
+  EXPECT_NEAR(quat_angle_rad(a, glm::angleAxis(0.7f, glm::vec3(0, 0, 1))), 0.5f, 1e-5f);
+  EXPECT_NEAR(quat_angle_rad(a, -a), 0.0f, 1e-6f);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Unit and fixed-seed property tests for libanim/math/transform: compose against glTF's node matrix, inverse, slerp.
+// Unit and fixed-seed property tests for libanim/math/transform: compose against glTF's node matrix, inverse.
 #include "libanim/math/transform.h"
 
 #include <algorithm>
@@ -222,90 +222,6 @@ TEST(TransformPoint, ScalesThenRotatesThenTranslates) {
   t.rotation = axis_angle(kPi / 2.0f, {0.0f, 0.0f, 1.0f});
   t.scale = {2.0f, 1.0f, 1.0f};
   EXPECT_TRUE(vec_near(transform_point(t, {1.0f, 0.0f, 0.0f}), {0.0f, 2.0f, 5.0f}, kPositionTolerance_m));
-}
-
-TEST(SlerpShortest, EndpointsAreTheInputs) {
-  std::mt19937 rng(kSeed + 8);
-  for (int i = 0; i < 500; ++i) {
-    const glm::quat a = random_rotation(rng);
-    const glm::quat b = random_rotation(rng);
-    ASSERT_TRUE(quat_equal_up_to_sign(slerp_shortest(a, b, 0.0f), a, kLooseTolerance)) << "case " << i;
-    ASSERT_TRUE(quat_equal_up_to_sign(slerp_shortest(a, b, 1.0f), b, kLooseTolerance)) << "case " << i;
-  }
-}
-
-TEST(SlerpShortest, HalfwayIsHalfTheAngle) {
-  const glm::quat a(1.0f, 0.0f, 0.0f, 0.0f);
-  const glm::quat b = axis_angle(kPi / 2.0f, {0.0f, 0.0f, 1.0f});
-  EXPECT_TRUE(
-      quat_equal_up_to_sign(slerp_shortest(a, b, 0.5f), axis_angle(kPi / 4.0f, {0.0f, 0.0f, 1.0f}), kUnitTolerance));
-  EXPECT_TRUE(
-      quat_equal_up_to_sign(slerp_shortest(a, b, 0.25f), axis_angle(kPi / 8.0f, {0.0f, 0.0f, 1.0f}), kUnitTolerance));
-}
-
-TEST(SlerpShortest, NegatedEndGoesTheShortWay) {
-  // -b is the same 90 degree turn as b, but dot(a, -b) < 0; a naive slerp would turn -135 degrees halfway.
-  const glm::quat a(1.0f, 0.0f, 0.0f, 0.0f);
-  const glm::quat b = -axis_angle(kPi / 2.0f, {0.0f, 0.0f, 1.0f});
-  ASSERT_LT(glm::dot(a, b), 0.0f);
-  const glm::quat half = slerp_shortest(a, b, 0.5f);
-  EXPECT_TRUE(vec_near(half * glm::vec3(1.0f, 0.0f, 0.0f), {std::sqrt(0.5f), std::sqrt(0.5f), 0.0f}, kUnitTolerance));
-}
-
-TEST(SlerpShortest, CrossesThe180DegreeSeamTheShortWay) {
-  // 170 and -170 degrees about z are 20 degrees apart through 180; the long way passes through 0.
-  // (angleAxis(190 degrees) would already be the quaternion on a's side; -170 is the same turn on the other.)
-  const glm::quat a = axis_angle(kPi * 170.0f / 180.0f, {0.0f, 0.0f, 1.0f});
-  const glm::quat b = axis_angle(-kPi * 170.0f / 180.0f, {0.0f, 0.0f, 1.0f});
-  ASSERT_LT(glm::dot(a, b), 0.0f);
-  const glm::quat half = slerp_shortest(a, b, 0.5f);
-  EXPECT_TRUE(vec_near(half * glm::vec3(1.0f, 0.0f, 0.0f), {-1.0f, 0.0f, 0.0f}, kLooseTolerance));
-}
-
-TEST(SlerpShortest, AngleGrowsLinearlyAlongTheShortestArc) {
-  std::mt19937 rng(kSeed + 9);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  for (int i = 0; i < kCases; ++i) {
-    const glm::quat a = random_rotation(rng);
-    const glm::quat b = random_rotation(rng);
-    const float u = unit(rng);
-    // Rotation angle between two unit quaternions, taking q ~ -q: 2 acos |dot|.
-    auto angle = [](const glm::quat& p, const glm::quat& q) {
-      return 2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(p, q))));
-    };
-    const glm::quat r = slerp_shortest(a, b, u);
-    const float total = angle(a, b);
-    ASSERT_LE(total, kPi + 1e-3f);
-    // acos loses precision near 0, so compare with a tolerance in radians suited to that.
-    ASSERT_NEAR(angle(a, r), u * total, 2e-3f) << "case " << i;
-    ASSERT_NEAR(angle(r, b), (1.0f - u) * total, 2e-3f) << "case " << i;
-  }
-}
-
-TEST(SlerpShortest, ResultIsUnitLength) {
-  std::mt19937 rng(kSeed + 10);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  for (int i = 0; i < kCases; ++i) {
-    const glm::quat r = slerp_shortest(random_rotation(rng), random_rotation(rng), unit(rng));
-    ASSERT_NEAR(glm::length(r), 1.0f, kUnitTolerance) << "case " << i;
-  }
-}
-
-TEST(SlerpShortest, NearlyEqualQuaternionsGiveNoNaN) {
-  std::mt19937 rng(kSeed + 11);
-  for (int i = 0; i < 500; ++i) {
-    const glm::quat a = random_rotation(rng);
-    const float tiny_rad = (i % 2 == 0) ? 1e-7f : 1e-4f;
-    const glm::quat near_a = glm::normalize(a * axis_angle(tiny_rad, random_vec(rng, 0.1f, 1.0f)));
-    for (const glm::quat& b : {a, -a, near_a, -near_a}) {
-      for (float u : {0.0f, 0.3f, 0.5f, 1.0f}) {
-        const glm::quat r = slerp_shortest(a, b, u);
-        ASSERT_FALSE(std::isnan(r.w) || std::isnan(r.x) || std::isnan(r.y) || std::isnan(r.z)) << "case " << i;
-        ASSERT_NEAR(glm::length(r), 1.0f, kUnitTolerance) << "case " << i;
-        ASSERT_TRUE(quat_equal_up_to_sign(r, a, 1e-3f)) << "case " << i;
-      }
-    }
-  }
 }
 
 }  // namespace

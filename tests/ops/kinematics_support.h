@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "support/assets.h"
@@ -33,7 +34,7 @@ inline std::vector<glm::mat4> played(const Document& doc, int index, float t) {
   EXPECT_TRUE(clip.has_value());
   apply_clip(*clip, t, pose);
   std::vector<glm::mat4> world;
-  world_matrices(tree->parents, pose.local, world);
+  local_to_world(tree->parents, pose.local, world);
   return world;
 }
 

@@ -7,6 +7,7 @@
 
 #include <tuple>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/sample/pose.h"
@@ -219,8 +220,8 @@ TEST(MirrorLeftRight, WorldPositionsAreReflected) {
     }
     for (double t = 0.013; t < before.duration_s(); t += 0.071) {
       std::vector<glm::mat4> w0, w1;
-      world_matrices(tree->parents, pose_at(original, before, t).local, w0);
-      world_matrices(tree->parents, pose_at(doc, after, t).local, w1);
+      local_to_world(tree->parents, pose_at(original, before, t).local, w0);
+      local_to_world(tree->parents, pose_at(doc, after, t).local, w1);
       for (std::size_t n = 0; n < w0.size(); ++n) {
         const glm::vec3 p = glm::vec3(w0[pair[n]][3]);
         EXPECT_TRUE(vec_near(glm::vec3(w1[n][3]), glm::vec3(-p.x, p.y, p.z), tolerance)) << names[n] << " at " << t;
@@ -253,8 +254,8 @@ void expect_reflected_by_fk(const std::string& file, const std::vector<std::pair
   const Clip before = clip_of(original, 0), after = clip_of(doc, report->animation);
   for (double t = before.start_s() + 0.013; t < before.end_s(); t += 0.097) {
     std::vector<glm::mat4> w0, w1;
-    world_matrices(tree->parents, pose_at(original, before, t).local, w0);
-    world_matrices(tree->parents, pose_at(doc, after, t).local, w1);
+    local_to_world(tree->parents, pose_at(original, before, t).local, w0);
+    local_to_world(tree->parents, pose_at(doc, after, t).local, w1);
     for (std::size_t n = 0; n < w0.size(); ++n) {
       const glm::vec3 p = glm::vec3(w0[partner[n]][3]);
       EXPECT_TRUE(vec_near(glm::vec3(w1[n][3]), glm::vec3(-p.x, p.y, p.z), 1e-4f))

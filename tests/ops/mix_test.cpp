@@ -1,6 +1,7 @@
 // Document-level anim-mix: layer parsing, defaults, baking on the sample rig and Fox, rejections.
 #include <gtest/gtest.h>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
@@ -28,7 +29,7 @@ std::vector<glm::vec3> positions(const Document& doc, int index, float t) {
   Pose pose = rest_pose(*tree);
   apply_clip(*clip, t, pose);
   std::vector<glm::mat4> world;
-  world_matrices(tree->parents, pose.local, world);
+  local_to_world(tree->parents, pose.local, world);
   std::vector<glm::vec3> out;
   for (const auto& m : world) out.emplace_back(m[3]);
   return out;

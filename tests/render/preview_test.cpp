@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
@@ -138,7 +139,7 @@ TEST(Preview, JointsAreWhereLibanimsFkPutsThemAndInsideTheirCells) {
     Pose pose = rest_pose(*tree);
     apply_clip(*clip, static_cast<float>(r.times_s[f]), pose);
     std::vector<glm::mat4> world;
-    world_matrices(tree->parents, pose.local, world);
+    local_to_world(tree->parents, pose.local, world);
     const render::Rect cell = preview_cell(o, r.columns, f);
     for (std::size_t j = 0; j < r.joints.size(); ++j) {
       const glm::vec3 expected(world[r.joints[j]][3]);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/sample/pose.h"
@@ -67,37 +68,6 @@ TEST(Pose, WeightsChannelSetsMorphWeights) {
   EXPECT_NEAR(pose.weights[0][1], 0.75f, 1e-6);
 }
 
-TEST(Pose, WorldMatricesHandleChildrenListedBeforeParents) {
-  // Node 0 is the child of node 1.
-  const std::vector<int> parents{1, -1};
-  std::vector<Transform> local(2);
-  local[0].translation = glm::vec3(0, 1, 0);
-  local[1].translation = glm::vec3(10, 0, 0);
-  local[1].rotation = glm::angleAxis(glm::radians(90.0f), glm::vec3(0, 0, 1));
-  std::vector<glm::mat4> world;
-  world_matrices(parents, local, world);
-  EXPECT_TRUE(vec_near(glm::vec3(world[0][3]), glm::vec3(9, 0, 0), kPositionTolerance_m));
-  EXPECT_TRUE(mat_near(world[1], to_matrix(local[1]), kUnitTolerance));
-}
-
-TEST(Pose, WorldMatricesStopOnAParentCycle) {
-  // Validation at load refuses cycles; the walk must still end if one slips through. 2 is a root,
-  // 0 and 1 are each other's parent.
-  const std::vector<int> parents{1, 0, -1};
-  std::vector<Transform> local(3);
-  local[0].translation = glm::vec3(1, 0, 0);
-  local[1].translation = glm::vec3(0, 1, 0);
-  local[2].translation = glm::vec3(0, 0, 1);
-  std::vector<glm::mat4> world;
-  world_matrices(parents, local, world);
-  ASSERT_EQ(world.size(), 3u);
-  EXPECT_TRUE(mat_near(world[2], to_matrix(local[2]), kUnitTolerance));
-  // Each node of the cycle gets a finite matrix built from the two translations.
-  for (int n = 0; n < 2; ++n)
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) EXPECT_TRUE(std::isfinite(world[n][c][r]));
-}
-
 TEST(Pose, RestPosePlusClipMatchesTheAssetsKeys) {
   const Document doc = load_asset(asset("RiggedSimple/glTF-Binary/RiggedSimple.glb"));
   auto tree = read_node_tree(doc);
@@ -112,7 +82,7 @@ TEST(Pose, RestPosePlusClipMatchesTheAssetsKeys) {
   // Unanimated nodes keep their rest transform.
   EXPECT_TRUE(mat_near(to_matrix(pose.local[3]), tree->local_matrix[3], kLooseTolerance));
   std::vector<glm::mat4> world;
-  world_matrices(tree->parents, rest_pose(*tree).local, world);
+  local_to_world(tree->parents, rest_pose(*tree).local, world);
   const auto expected = world_matrices(*tree);
   for (std::size_t i = 0; i < world.size(); ++i) EXPECT_TRUE(mat_near(world[i], expected[i], kLooseTolerance)) << i;
 }

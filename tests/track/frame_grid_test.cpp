@@ -34,6 +34,40 @@ TEST(FrameGrid, FrameTimesEndOnTheSpanEndWithoutASliverBeforeIt) {
   EXPECT_LE(static_cast<double>(frame_times(0.0, 2.0, 30.0).size()), grid_key_estimate(2.0, 30.0));
 }
 
+TEST(FrameGrid, TheEndRuleIsAThousandthOfAFrame) {
+  // A grid time kEndSnap_frames of a frame before the end or closer is left out; one just farther is kept.
+  const double fps = 30.0;
+  const double end = 1.0 / fps * 10;                                                 // 10 frames
+  EXPECT_EQ(frame_times(0.0, end + 0.99 * kEndSnap_frames / fps, fps).size(), 11u);  // 0 .. 9/30, end
+  EXPECT_EQ(frame_times(0.0, end + 1.01 * kEndSnap_frames / fps, fps).size(), 12u);  // 0 .. 10/30, end
+  // The same at any start and rate: the last two keys are never closer than the rule's gap.
+  for (const double rate : {7.0, 24.0, 29.97, 30.0, 60.0, 1000.0})
+    for (const double start : {0.0, 0.1, -2.5, 100.0})
+      for (const double span : {0.5, 1.0, 1.0 + 1e-9, 2.0 / 3.0}) {
+        const std::vector<double> t = frame_times(start, start + span, rate);
+        ASSERT_GE(t.size(), 2u);
+        EXPECT_EQ(t.front(), start);
+        EXPECT_EQ(t.back(), start + span);
+        EXPECT_GT(t.back() - t[t.size() - 2], kEndSnap_frames / rate * 0.999) << rate << " " << start << " " << span;
+        EXPECT_LE(static_cast<double>(t.size()), grid_key_estimate(span, rate));
+      }
+}
+
+TEST(FrameGrid, KeyTimesAreStrictlyIncreasingFloatsEndingOnTheEnd) {
+  const std::vector<float> t = frame_key_times(0.5, 1.4, 4.0);
+  EXPECT_EQ(t, (std::vector<float>{0.5f, 0.75f, 1.0f, 1.25f, 1.4f}));
+  // An fps beyond float resolution: times that round together are kept once.
+  const std::vector<float> dense = frame_key_times(1000.0, 1000.001, 1e7);
+  ASSERT_GE(dense.size(), 2u);
+  for (std::size_t k = 1; k < dense.size(); ++k) ASSERT_LT(dense[k - 1], dense[k]);
+  EXPECT_EQ(dense.front(), 1000.0f);
+  EXPECT_EQ(dense.back(), static_cast<float>(1000.001));
+  EXPECT_LT(dense.size(), frame_times(1000.0, 1000.001, 1e7).size());
+  EXPECT_EQ(frame_key_times(2.0, 2.0, 30.0), std::vector<float>{2.0f});
+  EXPECT_EQ(strictly_increasing_floats({0.0, 0.5, 0.5 + 1e-12, 1.0, 1.0 + 1e-13}),
+            (std::vector<float>{0.0f, 0.5f, 1.0f}));
+}
+
 TEST(FrameGrid, FormatsCountsForMessages) {
   EXPECT_EQ(format_quantity(4194304), "4194304");
   EXPECT_EQ(format_quantity(2e9 + 2, 3), "2e9");

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "libanim/core/limits.h"
+#include "libanim/math/quat.h"
 #include "libanim/track/validate.h"
 #include "support/tracks.h"
 
@@ -52,7 +53,7 @@ double worst_nlerp_angle_rad(const Track& reference, const Track& played, int n)
   double worst = 0;
   for (int i = 0; i <= n; ++i) {
     const float time = reference.start_s() + (reference.end_s() - reference.start_s()) * static_cast<float>(i) / n;
-    worst = std::max(worst, key_angle_rad(at(reference, time).data(), nlerp_at(played, time).data()));
+    worst = std::max(worst, quat_angle_rad(at(reference, time).data(), nlerp_at(played, time).data()));
   }
   return worst;
 }
@@ -107,7 +108,7 @@ TEST(RotationSpacing, AWideTurnGetsSlerpSamplesAtEqualSteps) {
     for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(t.key_value(k)[i], expected[static_cast<std::size_t>(i)]);
   }
   for (std::size_t k = 0; k + 1 < t.key_count(); ++k)
-    EXPECT_LE(key_angle_rad(t.key_value(k), t.key_value(k + 1)), kMaxKeyAngle_rad);
+    EXPECT_LE(quat_angle_rad(t.key_value(k), t.key_value(k + 1)), kMaxKeyAngle_rad);
 }
 
 TEST(RotationSpacing, KeysAcrossHemispheresAreAlignedSoNlerpTakesTheShortWay) {
@@ -189,7 +190,7 @@ TEST(RotationSpacing, NlerpStaysWithinTheStatedAngleOfTheOriginalSlerp) {
     worst_unspaced = std::max(worst_unspaced, worst_nlerp_angle_rad(original, original, 3000));
     for (int i = 0; i <= 500; ++i) {
       const float s = original.end_s() * static_cast<float>(i) / 500;
-      EXPECT_LT(key_angle_rad(at(original, s).data(), at(t, s).data()), 1e-5) << run << " at " << s;
+      EXPECT_LT(quat_angle_rad(at(original, s).data(), at(t, s).data()), 1e-5) << run << " at " << s;
     }
   }
   EXPECT_GT(worst_unspaced, 1.0 * kDeg);  // the test can fail: unspaced keys do disagree
