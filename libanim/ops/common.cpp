@@ -265,7 +265,7 @@ glm::vec3 up_in_parent_frame(const NodeTree& tree, const Pose& pose, int node) {
   const int parent = tree.parents[node];
   if (parent < 0) return kWorldUp;
   std::vector<glm::mat4> world;
-  world_matrices(tree.parents, pose.local, world);
+  local_to_world(tree.parents, pose.local, world);
   const glm::vec3 up = glm::inverse(glm::mat3(world[parent])) * kWorldUp;
   const float length = glm::length(up);
   return length > 0 && std::isfinite(length) ? up / length : kWorldUp;
