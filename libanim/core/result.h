@@ -41,6 +41,10 @@ inline Error make_error(ErrorCode code, std::string message, std::string pointer
   return Error{code, std::move(message), std::move(pointer), {}};
 }
 
+inline Warning make_warning(std::string message, std::string pointer = {}) {
+  return Warning{std::move(message), std::move(pointer), {}};
+}
+
 // One constructor per exit code, so that no file needs its own `bad(...)` or `usage(...)`.
 inline Error bad_input_error(std::string message, std::string pointer = {}) {
   return make_error(ErrorCode::kBadInput, std::move(message), std::move(pointer));

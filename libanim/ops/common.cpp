@@ -25,16 +25,21 @@ std::string animation_label(const Document& doc, int index) {
   return name.empty() ? std::string("#").append(std::to_string(index)) : "'" + name + "'";
 }
 
-Result<int> resolve_animation(const Document& doc, const std::string& name_or_index, const std::string& option) {
-  if (!name_or_index.empty()) return find_animation(doc, name_or_index);
+Result<int> only_animation(const Document& doc, const std::string& need) {
   const std::size_t n = count_of(doc.json, "animations");
   if (n == 1) return 0;
-  std::string names;
-  for (std::size_t i = 0; i < n; ++i) names += (i ? ", " : "") + animation_label(doc, static_cast<int>(i));
-  return make_error(ErrorCode::kUsage,
-                    n == 0 ? "the file has no animations"
-                           : option + " is needed: the file has " + std::to_string(n) + " animations (" + names + ")",
-                    "/animations");
+  if (n == 0) return usage_error(need + ", and the file has no animations", "/animations");
+  std::string list;  // "#0 'Walk', #1 'Wave', #2"
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string label = animation_label(doc, static_cast<int>(i));
+    list += (i ? ", #" : "#") + std::to_string(i) + (label.front() == '#' ? "" : " " + label);
+  }
+  return usage_error(need + ": the file has " + std::to_string(n) + " animations (" + list + ")", "/animations");
+}
+
+Result<int> resolve_animation(const Document& doc, const std::string& name_or_index, const std::string& field) {
+  if (!name_or_index.empty()) return find_animation(doc, name_or_index);
+  return only_animation(doc, field + " is needed");
 }
 
 std::pair<std::string, std::string> split_file_animation(const std::string& text) {
@@ -49,7 +54,7 @@ std::pair<std::string, std::string> split_file_animation(const std::string& text
 }
 
 Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<std::string>& globs,
-                                       const std::string& option) {
+                                       const std::string& field) {
   const std::size_t nodes = count_of(doc.json, "nodes");
   std::vector<bool> selected(nodes, false);
   for (const std::string& glob : globs) {
@@ -59,22 +64,22 @@ Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<st
       selected[n] = true;
       any = true;
     }
-    if (!any) return make_error(ErrorCode::kUsage, option + ": " + no_node_matches(doc, glob), "/nodes");
+    if (!any) return make_error(ErrorCode::kUsage, field + ": " + no_node_matches(doc, glob), "/nodes");
   }
   return selected;
 }
 
 Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const AnimationSource& source,
-                                              const std::string& option, std::vector<std::string>& warnings) {
+                                              const std::string& field, std::vector<Warning>& warnings) {
   if (!source.document) {
-    auto index = resolve_animation(doc, source.animation, option);
+    auto index = resolve_animation(doc, source.animation, field);
     if (!index) return index.error();
     auto clip = read_clip(doc, *index);
     if (!clip) return clip.error();
     return std::make_pair(std::move(*clip), *index);
   }
   const Document& other = *source.document;
-  auto index = resolve_animation(other, source.animation, option);
+  auto index = resolve_animation(other, source.animation, field);
   if (!index) return in_other(source, index.error());
   auto clip = read_clip(other, *index);
   if (!clip) return in_other(source, clip.error());
@@ -115,14 +120,15 @@ Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const Animati
     channels.push_back(c);
   }
   if (dropped)
-    warnings.push_back(source.label + " " + where + ": channels without a node (KHR_animation_pointer) are not copied");
+    warnings.push_back(
+        make_warning(source.label + " " + where + ": channels without a node (KHR_animation_pointer) are not copied"));
   clip->channels = std::move(channels);
   for (Track& t : clip->tracks) t.source = -1;
   return std::make_pair(std::move(*clip), *index);
 }
 
-Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s) {
-  if (at_s && animation.empty()) return usage_error("`at_s` needs --anim (the rest pose has no time)");
+Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s,
+                             const std::string& needed_by) {
   if (at_s && (!std::isfinite(*at_s) || *at_s < 0)) return usage_error("`at_s` must be a time >= 0 s");
   if (at_s) ANIM_TRY(check_float_time(*at_s, "`at_s` " + format_quantity(*at_s) + " s", ErrorCode::kUsage));
   StartPose start;
@@ -131,12 +137,14 @@ Result<StartPose> start_pose(const Document& doc, const std::string& animation, 
   start.tree = std::move(*tree);
   start.pose = rest_pose(start.tree);
   if (!animation.empty()) {
-    auto index = find_animation(doc, animation);
-    if (!index) return index.error();
-    auto clip = read_clip(doc, *index);
-    if (!clip) return clip.error();
-    start.animation = *index;
-    start.clip = std::move(*clip);
+    ANIM_TRY_ASSIGN(start.animation, find_animation(doc, animation));
+  } else if (!needed_by.empty()) {
+    ANIM_TRY_ASSIGN(start.animation, only_animation(doc, needed_by));
+  } else if (at_s) {
+    ANIM_TRY_ASSIGN(start.animation, only_animation(doc, "`at_s` needs `animation` (the rest pose has no time)"));
+  }
+  if (start.animation >= 0) {
+    ANIM_TRY_ASSIGN(start.clip, read_clip(doc, start.animation));
     apply_clip(start.clip, static_cast<float>(at_s.value_or(0.0)), start.pose);
   }
   return start;

@@ -29,26 +29,33 @@ struct AnimationSource {
 
 // ---- animations and joints ----
 
-// Resolves an animation option: a name or index, or (empty) the only animation of the file.
-// kUsage listing the names otherwise; `option` names the option in the message.
-Result<int> resolve_animation(const Document& doc, const std::string& name_or_index, const std::string& option);
+// The one resolution of an animation option an op needs exactly one of: a name or index, or (empty)
+// the file's only animation. kUsage when the file has none, or several (the message lists them by
+// index and name: "#0 'Walk', #1 'Wave'"). `field` is the option field as messages name it, in
+// backquotes ("`animation`").
+Result<int> resolve_animation(const Document& doc, const std::string& name_or_index, const std::string& field);
+// The file's only animation, for an op that needs one because of another option; `need` says why,
+// in place of "`animation` is needed" ("`at_s` needs `animation` (the rest pose has no time)").
+Result<int> only_animation(const Document& doc, const std::string& need);
 
 // The source's clip with channel nodes in `doc`'s numbering. For another document, nodes are matched
 // by name (kBadInput naming the joint and file when `doc` has none of that name, or the name is
 // empty or repeated here), channels without a node are dropped with a warning, and every Track and
 // Channel source is reset (they index the other file's samplers). Errors from the other file carry
-// its label and pointer in the message.
+// its label and pointer in the message. `field` names the source's animation option (as
+// resolve_animation's).
 Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const AnimationSource& source,
-                                              const std::string& option, std::vector<std::string>& warnings);
+                                              const std::string& field, std::vector<Warning>& warnings);
 
 // "other.glb:Run" -> {"other.glb", "Run"}; the animation part is split off only after a .glb or
 // .gltf file name, so "a:b.glb" stays a path. No animation part: {text, ""}.
 std::pair<std::string, std::string> split_file_animation(const std::string& text);
 
 // Which nodes match any of the patterns (globs on names, or node indices: node_matches); kUsage
-// (pointer /nodes) naming a pattern that matches none.
+// (pointer /nodes) naming a pattern that matches none; `field` is the option field as messages name
+// it, in backquotes ("`joints`").
 Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<std::string>& globs,
-                                       const std::string& option);
+                                       const std::string& field);
 
 // "'Walk'" or "#2" for messages.
 std::string animation_label(const Document& doc, int index);
@@ -60,14 +67,18 @@ inline constexpr double kDefaultSpeedRadPerS = 3.0;  // the paper's angular spee
 inline constexpr double kMinDurationS = 1.0 / 30.0;
 
 // The start pose: the rest pose, or animation `animation` sampled at at_s (default 0 s; kUsage when
-// negative, non-finite or beyond float range).
+// negative, non-finite or beyond float range). An animation is needed when at_s is given (the rest
+// pose has no time), or always when `needed_by` says why ("`target_node` needs `animation`, the
+// animation that moves the node"); left out, it is the file's only one (only_animation: kUsage
+// listing them when there are several). StartPose::animation says which was used.
 struct StartPose {
   NodeTree tree;
   Pose pose;
   int animation = -1;  // -1: the rest pose
   Clip clip;           // that animation, when there is one
 };
-Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s);
+Result<StartPose> start_pose(const Document& doc, const std::string& animation, std::optional<double> at_s,
+                             const std::string& needed_by = {});
 
 // The world frames of `node`'s parent and of the model frame (the parent of the root joint of the
 // first skin that holds the node; the scene itself when no skin does), for the given pose.

@@ -15,6 +15,8 @@ namespace anim {
 
 enum class ConcatMode { kAppend, kInterleave };
 
+// Messages name the fields in backquotes; two more words name options the fields hold: `then_file`
+// for a part of `then` read from another document, `interleave` for mode kInterleave.
 struct ConcatOptions {
   std::string animation;              // A: name or index; empty: the file's only animation
   std::vector<AnimationSource> then;  // B, C, ... (this file or others, joints matched by name)
@@ -31,7 +33,7 @@ struct ConcatOptions {
 struct ConcatReport {
   int animation = -1;
   double duration_s = 0.0;
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;
 };
 
 // kAppend: part i+1's keys are shifted by (end of part i) + gap - (start of part i+1), so each part

@@ -9,17 +9,53 @@
 
 namespace anim {
 
+namespace {
+
+// `target` with the copied channels in place of its channels on the same node and path: its other
+// channels stay with their tracks, samplers its own channels never used pass through, and the
+// copied channels (with their tracks) come last.
+Clip replace_channels(const Clip& target, const Clip& copied) {
+  Clip out;
+  out.name = target.name;
+  std::map<int, int> kept_track;
+  for (const Channel& c : target.channels) {
+    bool replaced = false;
+    for (const Channel& n : copied.channels)
+      replaced = replaced || (n.node == c.node && n.path == c.path && c.node >= 0);
+    if (replaced) continue;
+    auto [it, inserted] = kept_track.try_emplace(c.track, static_cast<int>(out.tracks.size()));
+    if (inserted) out.tracks.push_back(target.tracks[c.track]);
+    Channel k = c;
+    k.track = it->second;
+    out.channels.push_back(k);
+  }
+  for (std::size_t i = 0; i < target.tracks.size(); ++i) {
+    bool used = false;
+    for (const Channel& c : target.channels) used = used || c.track == static_cast<int>(i);
+    if (!used) out.tracks.push_back(target.tracks[i]);
+  }
+  for (std::size_t i = 0; i < copied.channels.size(); ++i) {
+    out.tracks.push_back(copied.tracks[copied.channels[i].track]);
+    Channel c = copied.channels[i];
+    c.track = static_cast<int>(out.tracks.size() - 1);
+    out.channels.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace
+
 Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
   if (options.to.empty() == options.name.empty())
     return make_error(ErrorCode::kUsage, options.to.empty()
-                                             ? "give --to ANIM (copy into it) or --name NEW (a new animation)"
-                                             : "--to and --name cannot be combined");
-  if (options.joints.empty()) return make_error(ErrorCode::kUsage, "--joints needs at least one pattern");
+                                             ? "give `to` ANIM (copy into it) or `name` NEW (a new animation)"
+                                             : "`to` and `name` cannot be combined");
+  if (options.joints.empty()) return make_error(ErrorCode::kUsage, "`joints` needs at least one pattern");
   CopyReport report;
-  auto source = read_source_clip(doc, options.from, "--anim", report.warnings);
+  auto source = read_source_clip(doc, options.from, "`from.animation`", report.warnings);
   if (!source) return source.error();
   const Document& source_doc = options.from.document ? *options.from.document : doc;
-  auto wanted = match_joints(source_doc, options.joints, "--joints");
+  auto wanted = match_joints(source_doc, options.joints, "`joints`");
   if (!wanted) {
     Error e = wanted.error();
     if (options.from.document) e = make_error(e.code, options.from.label + ": " + e.message, "/nodes");
@@ -36,7 +72,7 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
   for (const Channel& c : clip.channels) {
     if (c.node < 0) {
       if (!options.from.document)
-        report.warnings.push_back("channels without a node (KHR_animation_pointer) are not copied");
+        report.warnings.push_back(make_warning("channels without a node (KHR_animation_pointer) are not copied"));
       continue;
     }
     const bool match = options.from.document ? wanted_names.count(node_name(doc, c.node)) > 0 : (*wanted)[c.node];
@@ -49,7 +85,7 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
   if (copied.channels.empty())
     return make_error(
         ErrorCode::kUsage,
-        "animation " + animation_label(source_doc, from_index) + " has no track on the joints --joints names",
+        "animation " + animation_label(source_doc, from_index) + " has no track on the joints `joints` names",
         pointer_to("animations", from_index));
   report.tracks = static_cast<int>(copied.channels.size());
   if (!options.name.empty()) {
@@ -58,40 +94,12 @@ Result<CopyReport> copy_tracks(Document& doc, const CopyOptions& options) {
     write_play_info(doc, report.animation, options.play.value_or(PlayInfo{}));
     return report;
   }
-  auto to = find_animation(doc, options.to);
-  if (!to) return to.error();
-  auto target = read_clip(doc, *to);
-  if (!target) return target.error();
-  Clip out;
-  out.name = target->name;
-  // The target's channels on other nodes or paths stay, with their tracks; replaced ones go.
-  std::map<int, int> kept_track;
-  for (const Channel& c : target->channels) {
-    bool replaced = false;
-    for (const Channel& n : copied.channels)
-      replaced = replaced || (n.node == c.node && n.path == c.path && c.node >= 0);
-    if (replaced) continue;
-    auto [it, inserted] = kept_track.try_emplace(c.track, static_cast<int>(out.tracks.size()));
-    if (inserted) out.tracks.push_back(target->tracks[c.track]);
-    Channel k = c;
-    k.track = it->second;
-    out.channels.push_back(k);
-  }
-  // Samplers the target's own channels never used pass through.
-  for (std::size_t i = 0; i < target->tracks.size(); ++i) {
-    bool used = false;
-    for (const Channel& c : target->channels) used = used || c.track == static_cast<int>(i);
-    if (!used) out.tracks.push_back(target->tracks[i]);
-  }
-  for (std::size_t i = 0; i < copied.channels.size(); ++i) {
-    out.tracks.push_back(copied.tracks[copied.channels[i].track]);
-    Channel c = copied.channels[i];
-    c.track = static_cast<int>(out.tracks.size() - 1);
-    out.channels.push_back(c);
-  }
-  write_clip(doc, *to, out);
-  if (options.play) write_play_info(doc, *to, *options.play);
-  report.animation = *to;
+  ANIM_TRY_ASSIGN(const int to, find_animation(doc, options.to));
+  ANIM_TRY_ASSIGN(const Clip target, read_clip(doc, to));
+  const Clip out = replace_channels(target, copied);
+  write_clip(doc, to, out);
+  if (options.play) write_play_info(doc, to, *options.play);
+  report.animation = to;
   return report;
 }
 

@@ -20,13 +20,13 @@ struct CopyOptions {
   std::vector<std::string> joints{"*"};  // globs (* ? [abc]) on the source's node names, or node indices (node_names.h)
   std::string to;                        // copy into this existing animation ...
   std::string name;                      // ... or into a new animation of this name
-  std::optional<PlayInfo> play;          // nullopt: --to keeps its play info, a new one is an action (weight 4)
+  std::optional<PlayInfo> play;          // nullopt: `to` keeps its play info, a new one is an action (weight 4)
 };
 
 struct CopyReport {
   int animation = -1;  // the animation written
   int tracks = 0;      // channels copied
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;
 };
 
 // Copies every channel (with its track, keys unchanged) of the source animation whose node matches

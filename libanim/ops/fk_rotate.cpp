@@ -50,19 +50,24 @@ Result<void> clamp_to_limit(const JointLimit& limit, const std::vector<float>& t
   return {};
 }
 
+Result<void> check_options(const FkRotateOptions& options) {
+  const glm::vec3 axis = options.axis;
+  if (!std::isfinite(axis.x) || !std::isfinite(axis.y) || !std::isfinite(axis.z) || glm::length(axis) <= 0)
+    return usage_error("`axis` must be a non-zero, finite X,Y,Z");
+  if (!std::isfinite(options.angle_deg)) return usage_error("`angle_deg` must be a finite number of degrees");
+  if (!std::isfinite(options.speed_rad_per_s) || options.speed_rad_per_s <= 0)
+    return usage_error("`speed_rad_per_s` must be > 0 rad/s");
+  if (options.duration_s && (!std::isfinite(*options.duration_s) || *options.duration_s <= 0))
+    return usage_error("`duration_s` must be > 0 s");
+  if (options.keys != 0 && options.keys < 2) return usage_error("`keys` must be at least 2");
+  return {};
+}
+
 }  // namespace
 
 Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) {
-  const glm::vec3 axis = options.axis;
-  if (!std::isfinite(axis.x) || !std::isfinite(axis.y) || !std::isfinite(axis.z) || glm::length(axis) <= 0)
-    return usage_error("--axis must be a non-zero, finite X,Y,Z");
-  if (!std::isfinite(options.angle_deg)) return usage_error("--angle must be a finite number of degrees");
-  if (!std::isfinite(options.speed_rad_per_s) || options.speed_rad_per_s <= 0)
-    return usage_error("--speed must be > 0 rad/s");
-  if (options.duration_s && (!std::isfinite(*options.duration_s) || *options.duration_s <= 0))
-    return usage_error("--duration must be > 0 s");
-  if (options.keys != 0 && options.keys < 2) return usage_error("--keys must be at least 2");
-  auto node = find_node(doc, options.joint, "--joint");
+  ANIM_TRY(check_options(options));
+  auto node = find_node(doc, options.joint, "`joint`");
   if (!node) return node.error();
   ANIM_TRY(check_animatable(doc, *node));
   // One key per 90 degrees (slerp's shortest path follows them), then each quarter spaced for players
@@ -72,25 +77,25 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   const double spaced_keys = quarter_turns * std::ceil(90.0 / kMaxKeyAngle_deg) + 1;
   if (options.keys == 0)
     ANIM_TRY(check_key_budget(spaced_keys, spaced_keys,
-                              "--angle " + format_quantity(options.angle_deg) + " at one key per " +
+                              "`angle_deg` " + format_quantity(options.angle_deg) + " at one key per " +
                                   format_quantity(kMaxKeyAngle_deg) + " degrees or less",
                               ErrorCode::kUsage));
   else
-    ANIM_TRY(check_key_budget(options.keys, options.keys, "--keys " + std::to_string(options.keys), ErrorCode::kUsage));
+    ANIM_TRY(check_key_budget(options.keys, options.keys, "`keys` " + std::to_string(options.keys), ErrorCode::kUsage));
   const int keys = options.keys ? options.keys : std::max(2, 1 + static_cast<int>(quarter_turns));
   const double angle_rad = options.angle_deg * (std::numbers::pi / 180.0);  // never overflows for finite degrees
   double duration_s = options.duration_s ? *options.duration_s : std::fabs(angle_rad) / options.speed_rad_per_s;
   duration_s = std::max(duration_s, kMinDurationS);
   ANIM_TRY(check_float_time(duration_s,
-                            options.duration_s ? "--duration " + format_quantity(duration_s) + " s"
-                                               : "--angle " + format_quantity(options.angle_deg) + " at " +
+                            options.duration_s ? "`duration_s` " + format_quantity(duration_s) + " s"
+                                               : "`angle_deg` " + format_quantity(options.angle_deg) + " at " +
                                                      format_quantity(options.speed_rad_per_s) + " rad/s, a turn of " +
                                                      format_quantity(duration_s) + " s,",
                             ErrorCode::kUsage));
   auto start = start_pose(doc, options.animation, options.at_s);
   if (!start) return start.error();
 
-  const glm::vec3 unit_axis = glm::normalize(axis);
+  const glm::vec3 unit_axis = glm::normalize(options.axis);
   const JointFrames frames = joint_frames(doc, start->tree, start->pose, *node);
   const glm::quat start_rotation = start->pose.local[*node].rotation;
   std::vector<float> times;
@@ -106,12 +111,13 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
     const glm::quat turn = glm::angleAxis(static_cast<float>(turn_rad), unit_axis);
     rotations.push_back(turn_local(start_rotation, turn, options.space, frames));
     if (k > 0 && !(times[k] > times[k - 1]))
-      return usage_error("--keys " + std::to_string(keys) + " over " + format_seconds(duration_s) +
+      return usage_error("`keys` " + std::to_string(keys) + " over " + format_seconds(duration_s) +
                          ": the key times are too close for float times to keep them increasing");
   }
 
   FkRotateReport report;
   report.node = *node;
+  report.start_animation = start->animation;
   report.label = node_label(doc, *node);
   ANIM_TRY_ASSIGN(const std::optional<JointLimit> limit, joint_limit(doc, start->tree, *node, options));
   if (limit) ANIM_TRY(clamp_to_limit(*limit, times, rotations, options, report, pointer_to("nodes", *node)));
@@ -124,7 +130,7 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
   // Without --keys, slerp samples in every interval wider than kMaxKeyAngle_deg, so that players that
   // lerp quaternion components play the turn within kPlayerAgreement_deg of slerp.
   if (options.keys == 0)
-    ANIM_TRY(space_rotation_keys(clip.tracks.back(), "--angle " + format_quantity(options.angle_deg)));
+    ANIM_TRY(space_rotation_keys(clip.tracks.back(), "`angle_deg` " + format_quantity(options.angle_deg)));
   clip.channels.push_back(Channel{0, *node, TrackPath::kRotation, -1});
   if (start->animation >= 0)
     add_hold_tracks(start->clip, start->pose, times.back(), {{*node, TrackPath::kRotation}}, clip);

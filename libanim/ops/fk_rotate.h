@@ -23,7 +23,7 @@ struct FkRotateOptions {
   glm::vec3 axis{0.0f, 0.0f, 1.0f};  // any non-zero length, in `space`
   double angle_deg = 0;
   RotationSpace space = RotationSpace::kWorld;
-  std::string animation;  // start pose: this animation at at_s; empty: the rest pose
+  std::string animation;  // start pose: this animation at at_s; empty: the rest pose (with at_s: the only one)
   std::optional<double> at_s;
   double speed_rad_per_s = kDefaultSpeedRadPerS;  // > 0; duration = |angle| / speed
   std::optional<double> duration_s;               // > 0, instead of the speed
@@ -41,9 +41,10 @@ struct FkRotateOptions {
 };
 
 struct FkRotateReport {
-  int animation = -1;  // index of the new animation
-  int node = -1;       // the joint's node
-  std::string label;   // how messages name it (node_label)
+  int animation = -1;        // index of the new animation
+  int node = -1;             // the joint's node
+  int start_animation = -1;  // the start pose's animation (-1: the rest pose)
+  std::string label;         // how messages name it (node_label)
   double duration_s = 0;
   int keys = 0;                   // keys of the joint's track
   double limit_cut_deg = 0;       // the most any key was turned back to stay inside the joint's limits

@@ -62,28 +62,28 @@ const char* stop_name(IkStop stop) {
 
 Result<void> check_options(const IkSolveOptions& o) {
   const int targets = (o.target ? 1 : 0) + (o.target_track ? 1 : 0) + (o.target_node.empty() ? 0 : 1);
-  if (targets != 1) return usage_error("give exactly one of --target, --target-track and --target-node");
-  if (o.target && !finite(*o.target)) return usage_error("--target must be three finite numbers X,Y,Z");
+  if (targets != 1) return usage_error("give exactly one of `target`, `target_track` and `target_node`");
+  if (o.target && !finite(*o.target)) return usage_error("`target` must be three finite numbers X,Y,Z");
   if (!std::isfinite(o.clamp_deg) || o.clamp_deg <= 0 || o.clamp_deg > 180)
-    return usage_error("--clamp must be in (0, 180] degrees");
-  if (o.chain < 0) return usage_error("--chain must be a number of bones >= 1, or auto");
-  if (o.max_iterations < 0) return usage_error("--max-iter must be >= 1, or auto");
-  if (o.tolerance && (!std::isfinite(*o.tolerance) || *o.tolerance <= 0)) return usage_error("--tolerance must be > 0");
-  if (!std::isfinite(o.speed_rad_per_s) || o.speed_rad_per_s <= 0) return usage_error("--speed must be > 0 rad/s");
+    return usage_error("`clamp_deg` must be in (0, 180] degrees");
+  if (o.chain < 0) return usage_error("`chain` must be a number of bones >= 1, or auto");
+  if (o.max_iterations < 0) return usage_error("`max_iterations` must be >= 1, or auto");
+  if (o.tolerance && (!std::isfinite(*o.tolerance) || *o.tolerance <= 0)) return usage_error("`tolerance` must be > 0");
+  if (!std::isfinite(o.speed_rad_per_s) || o.speed_rad_per_s <= 0)
+    return usage_error("`speed_rad_per_s` must be > 0 rad/s");
   if (o.duration_s && (!std::isfinite(*o.duration_s) || *o.duration_s <= 0))
-    return usage_error("--duration must be > 0 s");
+    return usage_error("`duration_s` must be > 0 s");
   if (o.tolerance && *o.tolerance > std::numeric_limits<float>::max())
-    return usage_error("--tolerance must be within float range");
+    return usage_error("`tolerance` must be within float range");
   if (o.max_iterations > kMaxIterations)
-    return usage_error("--max-iter must be at most " + std::to_string(kMaxIterations) + " iterations per solve");
-  if (o.keys != 0 && o.keys < 2) return usage_error("--keys must be at least 2");
-  if (o.keys != 0) ANIM_TRY(check_key_budget(o.keys, o.keys, "--keys " + std::to_string(o.keys), ErrorCode::kUsage));
-  if (!std::isfinite(o.fps) || o.fps <= 0) return usage_error("--fps must be > 0");
+    return usage_error("`max_iterations` must be at most " + std::to_string(kMaxIterations) + " iterations per solve");
+  if (o.keys != 0 && o.keys < 2) return usage_error("`keys` must be at least 2");
+  if (o.keys != 0) ANIM_TRY(check_key_budget(o.keys, o.keys, "`keys` " + std::to_string(o.keys), ErrorCode::kUsage));
+  if (!std::isfinite(o.fps) || o.fps <= 0) return usage_error("`fps` must be > 0");
   const bool moving = o.target_track || !o.target_node.empty();
   if (moving && o.at_s)
-    return usage_error("`at_s` does not apply to a moving target: each frame takes the pose of --anim at its own time");
-  if (!o.target_node.empty() && o.animation.empty())
-    return usage_error("--target-node needs --anim, the animation that moves the node");
+    return usage_error(
+        "`at_s` does not apply to a moving target: each frame takes the pose of `animation` at its own time");
   return {};
 }
 
@@ -129,7 +129,7 @@ std::vector<glm::quat> chain_rotations(const IkChain& chain) {
 }  // namespace
 
 Result<TargetTrack> parse_target_track(std::string_view text, const std::string& file_name) {
-  const std::string prefix = "--target-track " + file_name + ": ";
+  const std::string prefix = "`target_track` " + file_name + ": ";
   auto parsed = parse_json_text(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
   if (!parsed) {
     const std::string reason = parsed.error().message.substr(parsed.error().message.find(": ") + 2);
@@ -199,7 +199,7 @@ struct ChainPlan {
 // One complete solve (every key or frame) with a chain of a given number of bones.
 struct Attempt {
   std::vector<int> nodes;
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;
   float tolerance = 0;
   int max_iterations = 0;
   std::vector<IkFrame> frames;
@@ -221,12 +221,16 @@ struct Attempt {
 Result<void> resolve_nodes(const Document& doc, const IkSolveOptions& options, Run& run) {
   run.doc = &doc;
   run.options = &options;
-  ANIM_TRY_ASSIGN(run.effector, find_node(doc, options.effector, "--effector"));
+  ANIM_TRY_ASSIGN(run.effector, find_node(doc, options.effector, "`effector`"));
   if (!options.target_node.empty()) {
-    ANIM_TRY_ASSIGN(run.target_node, find_node(doc, options.target_node, "--target-node"));
+    ANIM_TRY_ASSIGN(run.target_node, find_node(doc, options.target_node, "`target_node`"));
   }
   run.moving = options.target_track || run.target_node >= 0;
-  ANIM_TRY_ASSIGN(run.start, start_pose(doc, options.animation, options.at_s));
+  // A target node moves with an animation: given, or the file's only one.
+  ANIM_TRY_ASSIGN(
+      run.start,
+      start_pose(doc, options.animation, options.at_s,
+                 run.target_node >= 0 ? "`target_node` needs `animation`, the animation that moves the node" : ""));
   ANIM_TRY_ASSIGN(run.limits, read_joint_limits(doc, run.start.tree));
   if (options.limits_text)
     ANIM_TRY(apply_limits_file(doc, run.start.tree, *options.limits_text, options.limits_file, run.limits));
@@ -273,7 +277,7 @@ Result<std::vector<float>> moving_frame_times(const Run& run) {
   }
   const double span_s = double(t1) - double(t0);
   ANIM_TRY_ASSIGN(const std::size_t frames, bounded_grid_keys(span_s, options.fps,
-                                                              "--fps " + format_quantity(options.fps) + " over " +
+                                                              "`fps` " + format_quantity(options.fps) + " over " +
                                                                   format_quantity(span_s) + " s of moving target",
                                                               ErrorCode::kUsage));
   std::vector<float> times;
@@ -310,7 +314,7 @@ Result<ChainPlan> plan_chain(const Run& run) {
   for (int n = tree.parents[effector]; n >= 0 && !doc.json["nodes"][n].contains("matrix"); n = tree.parents[n]) ++above;
   const int all_above = ancestor_count(tree.parents, effector);
   if (all_above == 0)
-    return usage_error("--effector " + run.effector_label + " has no parent joint to turn",
+    return usage_error("`effector` " + run.effector_label + " has no parent joint to turn",
                        pointer_to("nodes", effector));
   if (above == 0) ANIM_TRY(check_animatable(doc, tree.parents[effector]));
   // --chain auto stays within the skeleton: up to the root joint of the skin holding the effector
@@ -333,7 +337,7 @@ Result<ChainPlan> plan_chain(const Run& run) {
     plan.estimated = true;
     plan.estimate = plan.bones;
   } else if (plan.bones > all_above) {
-    return usage_error("--chain " + std::to_string(plan.bones) + ": the effector " + run.effector_label + " has only " +
+    return usage_error("`chain` " + std::to_string(plan.bones) + ": the effector " + run.effector_label + " has only " +
                            std::to_string(all_above) + " node" + (all_above == 1 ? "" : "s") + " above it",
                        pointer_to("nodes", effector));
   }
@@ -353,8 +357,8 @@ Result<NodeChain> usable_chain(const Run& run, int bones) {
   if (run.target_node >= 0)
     for (int n = run.target_node; n >= 0; n = run.start.tree.parents[n])
       if (n == nc.nodes.front())
-        return usage_error("--target-node " + node_label(doc, run.target_node) +
-                               " hangs below the chain, so it would move with it; use a shorter --chain",
+        return usage_error("`target_node` " + node_label(doc, run.target_node) +
+                               " hangs below the chain, so it would move with it; use a shorter `chain`",
                            pointer_to("nodes", run.target_node));
   return nc;
 }
@@ -370,8 +374,8 @@ IkOptions solver_options(const Run& run, NodeChain& nc, Attempt& a) {
   if (std::none_of(ik.limits.begin(), ik.limits.end(), [](const auto& l) { return l.has_value(); })) ik.limits.clear();
   for (std::size_t j = 0; j < ik.limits.size(); ++j)
     if (ik.limits[j] && !within_limit(*ik.limits[j], nc.chain.local[j].rotation))
-      a.warnings.push_back("joint " + node_label(*run.doc, nc.nodes[j]) +
-                           " starts outside its limits; it is moved into them first");
+      a.warnings.push_back(make_warning("joint " + node_label(*run.doc, nc.nodes[j]) +
+                                        " starts outside its limits; it is moved into them first"));
   for (std::size_t j = 0; j < ik.limits.size(); ++j)
     if (ik.limits[j]) nc.chain.local[j].rotation = project_to_limit(*ik.limits[j], nc.chain.local[j].rotation);
   const auto positions = joint_positions(nc.chain);
@@ -406,8 +410,8 @@ Result<double> motion_duration(const IkSolveOptions& options, const IkChain& fro
   double duration = options.duration_s ? *options.duration_s : largest / options.speed_rad_per_s;
   duration = std::max(duration, kMinDurationS);
   ANIM_TRY(check_float_time(duration,
-                            options.duration_s ? "--duration " + format_quantity(duration) + " s"
-                                               : "at --speed " + format_quantity(options.speed_rad_per_s) +
+                            options.duration_s ? "`duration_s` " + format_quantity(duration) + " s"
+                                               : "at `speed_rad_per_s` " + format_quantity(options.speed_rad_per_s) +
                                                      " rad/s, a motion of " + format_quantity(duration) + " s,",
                             ErrorCode::kUsage));
   return duration;
@@ -438,7 +442,7 @@ Result<void> solve_keys(const Run& run, NodeChain& nc, const IkOptions& ik, Atte
     const float t =
         k + 1 == solved.size() ? static_cast<float>(duration) : static_cast<float>(duration * (k + 1) / (keys - 1));
     if (!(t > a.times.back()))
-      return usage_error("--keys " + std::to_string(keys) + " over " + format_seconds(duration) +
+      return usage_error("`keys` " + std::to_string(keys) + " over " + format_seconds(duration) +
                          ": the key times are too close for float times to keep them increasing");
     a.frames[k].time_s = t;
     a.record(t, solved[k]);
@@ -598,6 +602,7 @@ Result<IkSolveReport> ik_solve(Document& doc, const IkSolveOptions& options) {
     for (std::size_t j = 0; j < attempt.nodes.size(); ++j)
       ANIM_TRY(space_rotation_keys(clip.tracks[j], run.moving ? "the moving target's frames" : "the solved keys"));
   ANIM_TRY(check_finite_keys(clip));
+  report.start_animation = run.start.animation;
   report.animation = append_action(doc, clip, options.play);
   return report;
 }
@@ -631,7 +636,8 @@ std::string ik_report_json(const IkSolveReport& r) {
                       {"stop", stop_name(f.result.stop)},
                       {"max_step_deg", f.result.max_step_rad * 180.0 / std::numbers::pi}});
   j["frames"] = std::move(frames);
-  Json warnings = r.warnings;
+  Json warnings = Json::array();
+  for (const Warning& w : r.warnings) warnings.push_back(w.message);
   if (!r.miss.empty()) warnings.push_back(r.miss);
   j["warnings"] = std::move(warnings);
   return j.dump(2) + "\n";

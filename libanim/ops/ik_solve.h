@@ -46,7 +46,9 @@ struct IkSolveOptions {
   std::optional<std::string> limits_text;  // a --limits file's contents, overriding node extras
   std::string limits_file;                 // its name, for error messages
 
-  std::string animation;       // start pose (and, for a moving target, the pose of every frame)
+  // Start pose (and, for a moving target, the pose of every frame); empty: the rest pose, or the
+  // file's only animation when at_s or target_node needs one.
+  std::string animation;
   std::optional<double> at_s;  // time of the start pose (not with a moving target)
   double speed_rad_per_s = kDefaultSpeedRadPerS;
   std::optional<double> duration_s;
@@ -90,8 +92,9 @@ struct IkSolveReport {
   int iterations = 0;           // of the final solve, or the largest over the frames
   std::vector<IkFrame> frames;  // one per key (fixed target) or per frame (moving target)
   int animation = -1;
+  int start_animation = -1;  // the start pose's animation (-1: the rest pose)
   double duration_s = 0;
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;
   std::string miss;  // when not reached: how far, with which chain (a warning, or the --strict error)
 };
 

@@ -37,7 +37,7 @@ struct MirrorReport {
   double duration_s = 0.0;
   int tracks = 0;  // tracks edited or written
   int pairs = 0;   // kLeftRight: animated joints that have a partner
-  std::vector<std::string> warnings;
+  std::vector<Warning> warnings;
 };
 
 // kTime and kClose edit every track (or the tracks of the joints --joints matches; a sampler shared

@@ -22,25 +22,6 @@ namespace {
 // Keys this close before a discontinuity hold the value just before it.
 constexpr double kSharpStep_s = 1e-4;
 
-Result<double> number(const std::string& key, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
-    return usage_error("--layer " + key + ": '" + text + "' is not a finite number");
-  return v;
-}
-
-Result<void> check_layer(const LayerSpec& l, const std::string& where) {
-  if (l.weight && !(std::isfinite(*l.weight) && *l.weight >= 0))
-    return usage_error(where + ": weight must be a finite number >= 0");
-  if (!std::isfinite(l.start_s)) return usage_error(where + ": start must be a finite number");
-  if (!(l.fade_in_s >= 0) || !std::isfinite(l.fade_in_s)) return usage_error(where + ": fade-in cannot be negative");
-  if (!(l.fade_out_s >= 0) || !std::isfinite(l.fade_out_s)) return usage_error(where + ": fade-out cannot be negative");
-  if (!(l.speed > 0) || !std::isfinite(l.speed)) return usage_error(where + ": speed must be positive");
-  if (l.end_s && !(*l.end_s > l.start_s)) return usage_error(where + ": end must come after start");
-  return {};
-}
-
 // Where a layer jumps: every loop start after the first, and every STEP key of every loop that
 // can land inside the baked range. Loops that end before time 0 add no key and are skipped.
 struct JumpPlan {
@@ -82,67 +63,34 @@ struct TrackKey {
 
 }  // namespace
 
-Result<LayerSpec> parse_layer_spec(const std::string& text) {
-  LayerSpec spec;
-  std::vector<std::string> parts;
-  std::size_t begin = 0;
-  while (true) {
-    const auto comma = text.find(',', begin);
-    parts.push_back(text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
-  }
-  std::string head = parts[0];
-  if (const auto colon = head.rfind(':'); colon != std::string::npos) {
-    const auto mode = parse_play_mode(head.substr(colon + 1));
-    if (!mode)
-      return usage_error("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
-    spec.mode = mode;
-    head = head.substr(0, colon);
-  }
-  if (head.empty()) return usage_error("--layer " + text + ": no animation name");
-  spec.animation = head;
-  for (std::size_t i = 1; i < parts.size(); ++i) {
-    const std::string& p = parts[i];
-    const auto eq = p.find('=');
-    const std::string key = p.substr(0, eq);
-    const std::string value = eq == std::string::npos ? "" : p.substr(eq + 1);
-    if (key == "additive" && eq == std::string::npos) {
-      spec.additive = true;
-      continue;
-    }
-    if (eq == std::string::npos) return usage_error("--layer " + text + ": '" + p + "' is not KEY=VALUE");
-    if (key == "joints") {
-      if (value.empty()) return usage_error("--layer " + text + ": joints needs a pattern");
-      spec.joints.push_back(value);
-      continue;
-    }
-    if (key == "mode") {
-      const auto mode = parse_play_mode(value);
-      if (!mode) return usage_error("--layer " + text + ": mode must be cycle or action, not '" + value + "'");
-      spec.mode = mode;
-      continue;
-    }
-    auto v = number(key, value);
-    if (!v) return v.error();
-    if (key == "weight")
-      spec.weight = *v;
-    else if (key == "start")
-      spec.start_s = *v;
-    else if (key == "end")
-      spec.end_s = *v;
-    else if (key == "fade-in")
-      spec.fade_in_s = *v;
-    else if (key == "fade-out")
-      spec.fade_out_s = *v;
-    else if (key == "speed")
-      spec.speed = *v;
-    else
-      return usage_error("--layer " + text + ": unknown key '" + key +
-                         "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
-  }
-  ANIM_TRY(check_layer(spec, "--layer " + text));
-  return spec;
+Result<void> check_layer(const LayerSpec& l, const std::string& where) {
+  if (l.weight && !(std::isfinite(*l.weight) && *l.weight >= 0))
+    return usage_error(where + ": weight must be a finite number >= 0");
+  if (!std::isfinite(l.start_s)) return usage_error(where + ": start must be a finite number");
+  if (!(l.fade_in_s >= 0) || !std::isfinite(l.fade_in_s)) return usage_error(where + ": fade-in cannot be negative");
+  if (!(l.fade_out_s >= 0) || !std::isfinite(l.fade_out_s)) return usage_error(where + ": fade-out cannot be negative");
+  if (!(l.speed > 0) || !std::isfinite(l.speed)) return usage_error(where + ": speed must be positive");
+  if (l.end_s && !(*l.end_s > l.start_s)) return usage_error(where + ": end must come after start");
+  return {};
+}
+
+bool is_layer_number(const std::string& key) {
+  return key == "weight" || key == "start" || key == "end" || key == "fade_in" || key == "fade_out" || key == "speed";
+}
+
+void set_layer_number(LayerSpec& layer, const std::string& key, double value) {
+  if (key == "weight")
+    layer.weight = value;
+  else if (key == "start")
+    layer.start_s = value;
+  else if (key == "end")
+    layer.end_s = value;
+  else if (key == "fade_in")
+    layer.fade_in_s = value;
+  else if (key == "fade_out")
+    layer.fade_out_s = value;
+  else if (key == "speed")
+    layer.speed = value;
 }
 
 Result<MixSpec> parse_mix_spec(const Json& json) {
@@ -192,22 +140,9 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
       } else if (key == "additive") {
         if (!value.is_boolean()) return usage_error("additive must be true or false", kw);
         l.additive = value.get<bool>();
-      } else if (key == "weight" || key == "start" || key == "end" || key == "fade_in" || key == "fade_out" ||
-                 key == "speed") {
+      } else if (is_layer_number(key)) {
         if (!value.is_number()) return usage_error(key + " must be a number", kw);
-        const double v = value.get<double>();
-        if (key == "weight")
-          l.weight = v;
-        else if (key == "start")
-          l.start_s = v;
-        else if (key == "end")
-          l.end_s = v;
-        else if (key == "fade_in")
-          l.fade_in_s = v;
-        else if (key == "fade_out")
-          l.fade_out_s = v;
-        else
-          l.speed = v;
+        set_layer_number(l, key, value.get<double>());
       } else {
         return usage_error("unknown layer property '" + key + "'", kw);
       }
@@ -221,11 +156,11 @@ Result<MixSpec> parse_mix_spec(const Json& json) {
 namespace {
 
 Result<void> check_spec(const MixSpec& spec) {
-  if (spec.layers.empty()) return usage_error("give at least one --layer");
+  if (spec.layers.empty()) return usage_error("give at least one layer (`layers`)");
   if (!(spec.duration_s > 0) || !std::isfinite(spec.duration_s))
-    return usage_error("--duration must be a positive number");
-  if (!(spec.fps > 0) || !std::isfinite(spec.fps) || spec.fps > 1000) return usage_error("--fps must be in (0, 1000]");
-  if (spec.name.empty()) return usage_error("--name cannot be empty");
+    return usage_error("`duration_s` must be a positive number");
+  if (!(spec.fps > 0) || !std::isfinite(spec.fps) || spec.fps > 1000) return usage_error("`fps` must be in (0, 1000]");
+  if (spec.name.empty()) return usage_error("`name` cannot be empty");
   return {};
 }
 
@@ -318,11 +253,11 @@ Result<Outputs> plan_outputs(const std::vector<MixLayer>& layers) {
 Result<std::vector<JumpPlan>> plan_key_budget(const MixSpec& spec, const Layers& in, std::size_t track_count) {
   const std::vector<MixLayer>& layers = in.layers;
   const double end = spec.duration_s;
-  ANIM_TRY(check_float_time(end, "--duration " + format_quantity(end) + " s", ErrorCode::kUsage));
+  ANIM_TRY(check_float_time(end, "`duration_s` " + format_quantity(end) + " s", ErrorCode::kUsage));
   const double grid_keys = grid_key_estimate(end, spec.fps);
   const double tracks = static_cast<double>(track_count);
   ANIM_TRY(check_key_budget(grid_keys, grid_keys * tracks,
-                            "--duration " + format_quantity(end) + " s at --fps " + format_quantity(spec.fps),
+                            "`duration_s` " + format_quantity(end) + " s at `fps` " + format_quantity(spec.fps),
                             ErrorCode::kUsage));
   std::vector<JumpPlan> plans;
   double jumps = 0;
@@ -343,7 +278,7 @@ Result<std::vector<JumpPlan>> plan_key_budget(const MixSpec& spec, const Layers&
     const double period_s = layers[busiest].clip->end_s() / layers[busiest].speed;
     ANIM_TRY(check_key_budget(
         keys, keys * tracks,
-        "--duration " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation + "' jumping " +
+        "`duration_s` " + format_quantity(end) + " s with layer '" + spec.layers[busiest].animation + "' jumping " +
             format_quantity(plans[busiest].jumps, 3) + " times (" + format_quantity(plans[busiest].loops, 3) +
             " loops of " + format_quantity(period_s, 3) + " s)",
         clip_to_blame ? ErrorCode::kUnsupported : ErrorCode::kUsage,
@@ -497,14 +432,14 @@ Result<MixReport> mix(Document& doc, const MixSpec& spec, const PlayInfo& play) 
   if (silent_from >= 0) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "every layer has zero weight at %.4g s: the rest pose is shown there", silent_from);
-    report.warnings.emplace_back(buf);
+    report.warnings.push_back(make_warning(buf));
   }
   ANIM_TRY(check_finite_keys(doc, out, track_of));
   report.keys = times.size();
   // Slerp samples where neighbouring baked rotations turn more than kMaxKeyAngle_deg (a low --fps,
   // a fast layer), for players that lerp quaternion components (docs/players.md).
   ANIM_TRY_ASSIGN(report.added_rotation_keys,
-                  space_rotation_keys(out, "--duration " + format_quantity(spec.duration_s) + " s at --fps " +
+                  space_rotation_keys(out, "`duration_s` " + format_quantity(spec.duration_s) + " s at `fps` " +
                                                format_quantity(spec.fps)));
   report.animation = append_clip(doc, out);
   write_play_info(doc, report.animation, play);

@@ -33,15 +33,15 @@ Result<void> shift_checked(Track& t, double d, const std::string& where) {
 }  // namespace
 
 Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
-  if (!std::isfinite(options.by_s)) return make_error(ErrorCode::kUsage, "--by must be a finite number");
+  if (!std::isfinite(options.by_s)) return make_error(ErrorCode::kUsage, "`by_s` must be a finite number");
   OffsetReport report;
   const std::size_t nodes = count_of(doc.json, "nodes");
-  // Offset of every node: --by plus the first matching --offset pattern.
+  // Offset of every node: by_s plus the first matching pattern's offset.
   std::vector<double> node_offset(nodes, options.by_s);
   std::vector<bool> assigned(nodes, false);
   for (const JointOffset& j : options.joints) {
     if (!std::isfinite(j.offset_s))
-      return make_error(ErrorCode::kUsage, "--offset " + j.pattern + ": not a finite number");
+      return make_error(ErrorCode::kUsage, "`joints` " + j.pattern + ": not a finite number");
     bool matched = false;
     for (std::size_t n = 0; n < nodes; ++n) {
       if (!node_matches(doc, static_cast<int>(n), j.pattern)) continue;
@@ -49,7 +49,7 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
       if (!assigned[n]) node_offset[n] = options.by_s + j.offset_s;
       assigned[n] = true;
     }
-    if (!matched) return make_error(ErrorCode::kUsage, "--offset: " + no_node_matches(doc, j.pattern), "/nodes");
+    if (!matched) return make_error(ErrorCode::kUsage, "`joints`: " + no_node_matches(doc, j.pattern), "/nodes");
   }
 
   auto selected = select_animations(doc, options.animation);
@@ -62,9 +62,9 @@ Result<OffsetReport> offset(Document& doc, const OffsetOptions& options) {
       bool any = false;
       for (const Channel& c : clip->channels) any = any || (c.node >= 0 && assigned[c.node]);
       if (!any)
-        report.warnings.push_back("animation " +
-                                  (clip->name.empty() ? "#" + std::to_string(index) : "'" + clip->name + "'") +
-                                  " has no track on the joints --offset names");
+        report.warnings.push_back(
+            make_warning("animation " + (clip->name.empty() ? "#" + std::to_string(index) : "'" + clip->name + "'") +
+                         " has no track on the joints `joints` names"));
     }
     // One copy of a track per distinct offset among the channels that use it.
     std::vector<Track> tracks;

@@ -21,7 +21,7 @@ struct OffsetOptions {
 };
 
 struct OffsetReport {
-  std::vector<std::string> warnings;  // e.g. a pattern that matches joints with no track here
+  std::vector<Warning> warnings;  // e.g. a pattern that matches joints with no track here
 };
 
 // Shifts key times: t -> t + by_s + (offset of the track's joint). Before its first key and after its

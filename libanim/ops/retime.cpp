@@ -14,20 +14,22 @@
 namespace anim {
 namespace {
 
-Result<void> check_positive(const std::optional<double>& v, const char* option) {
+Result<void> check_positive(const std::optional<double>& v, const char* field) {
   if (v && !(std::isfinite(*v) && *v > 0))
-    return usage_error(std::string(option) + " must be a positive finite number, not " + std::to_string(*v));
+    return usage_error(std::string("`") + field + "` must be a positive finite number, not " + std::to_string(*v));
   return {};
 }
 
 Result<void> check_options(const RetimeOptions& o) {
-  ANIM_TRY(check_positive(o.scale, "--scale"));
-  ANIM_TRY(check_positive(o.duration_s, "--duration"));
-  ANIM_TRY(check_positive(o.fps, "--fps"));
-  if (o.scale && o.duration_s) return usage_error("--scale and --duration cannot be combined");
-  if (o.trim_from_s.has_value() != o.trim_to_s.has_value()) return usage_error("--trim needs both FROM and TO");
-  if (o.trim_from_s && !(*o.trim_from_s < *o.trim_to_s)) return usage_error("--trim FROM must be less than TO");
-  if (o.trim_from_s && *o.trim_from_s < 0) return usage_error("--trim FROM cannot be negative");
+  ANIM_TRY(check_positive(o.scale, "scale"));
+  ANIM_TRY(check_positive(o.duration_s, "duration_s"));
+  ANIM_TRY(check_positive(o.fps, "fps"));
+  if (o.scale && o.duration_s) return usage_error("`scale` and `duration_s` cannot be combined");
+  if (o.trim_from_s.has_value() != o.trim_to_s.has_value())
+    return usage_error("`trim_from_s` and `trim_to_s` go together");
+  if (o.trim_from_s && !(*o.trim_from_s < *o.trim_to_s))
+    return usage_error("`trim_from_s` must be less than `trim_to_s`");
+  if (o.trim_from_s && *o.trim_from_s < 0) return usage_error("`trim_from_s` cannot be negative");
   return {};
 }
 
@@ -36,6 +38,23 @@ Result<void> check_retimed(const Clip& clip, const std::string& where) {
   for (const Track& track : clip.tracks)
     if (auto valid = validate_track(track); !valid)
       return usage_error("the retimed keys are not valid glTF: " + valid.error().message, where);
+  return {};
+}
+
+// Keeps [trim_from_s, trim_to_s] of the clip and starts it at 0 s. The range is clamped to the clip
+// (with every animation selected, clips differ in length), but time FROM still becomes time 0, so
+// a clip starting after FROM keeps its lead-in.
+Result<void> trim_clip(Clip& clip, const RetimeOptions& options, const std::string& where) {
+  const double from = std::max(*options.trim_from_s, static_cast<double>(clip.start_s()));
+  const double to = std::min(*options.trim_to_s, static_cast<double>(clip.end_s()));
+  if (!(from < to))
+    return make_error(ErrorCode::kUsage,
+                      "the range `trim_from_s` to `trim_to_s` does not overlap the animation's keys (" +
+                          std::to_string(clip.start_s()) + " s to " + std::to_string(clip.end_s()) + " s)",
+                      where);
+  auto trimmed = trim(clip, from, to);
+  if (!trimmed) return make_error(trimmed.error().code, trimmed.error().message, where);
+  if (from > *options.trim_from_s) shift_time(clip, from - *options.trim_from_s);
   return {};
 }
 
@@ -61,26 +80,13 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
     }
     Clip* clip = part ? &*part : &whole;
     const double input_duration = clip->duration_s();
-    if (options.trim_from_s) {
-      // The range is clamped to the clip (with --anim all, clips differ in length), but time FROM
-      // still becomes time 0, so a clip starting after FROM keeps its lead-in.
-      const double from = std::max(*options.trim_from_s, static_cast<double>(clip->start_s()));
-      const double to = std::min(*options.trim_to_s, static_cast<double>(clip->end_s()));
-      if (!(from < to))
-        return make_error(ErrorCode::kUsage,
-                          "--trim range does not overlap the animation's keys (" + std::to_string(clip->start_s()) +
-                              " s to " + std::to_string(clip->end_s()) + " s)",
-                          where);
-      auto trimmed = trim(*clip, from, to);
-      if (!trimmed) return make_error(trimmed.error().code, trimmed.error().message, where);
-      if (from > *options.trim_from_s) shift_time(*clip, from - *options.trim_from_s);
-    }
+    if (options.trim_from_s) ANIM_TRY(trim_clip(*clip, options, where));
     if (options.scale) {
       // Key times are float32 in glTF: refuse a factor that takes the last key beyond that range
       // before scaling (the first key is not later than the last, and times are not negative).
       const double last = static_cast<double>(clip->end_s()) * *options.scale;
       ANIM_TRY(check_float_time(last,
-                                "--scale " + format_quantity(*options.scale) + " takes the last key (at " +
+                                "`scale` " + format_quantity(*options.scale) + " takes the last key (at " +
                                     format_quantity(clip->end_s()) + " s) to " + format_quantity(last, 3) + " s, which",
                                 ErrorCode::kUsage, where));
       scale_time(*clip, *options.scale);
@@ -102,7 +108,7 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
       const double keys = resample_key_estimate(*clip, *options.fps);
       for (const Track& track : clip->tracks) total_keys += track.key_count() > 0 ? keys : 0.0;
       ANIM_TRY(check_key_budget(
-          keys, total_keys, "--fps " + format_quantity(*options.fps) + " over " + format_quantity(duration) + " s",
+          keys, total_keys, "`fps` " + format_quantity(*options.fps) + " over " + format_quantity(duration) + " s",
           too_long_for_any_grid(duration) && too_long_for_any_grid(input_duration) ? ErrorCode::kUnsupported
                                                                                    : ErrorCode::kUsage,
           where));
@@ -112,7 +118,7 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
       // (a low --fps), for players that lerp quaternion components (docs/players.md); the curve, and
       // so the error above, stays the same.
       ANIM_TRY_ASSIGN(entry.added_rotation_keys,
-                      space_rotation_keys(*clip, "--fps " + format_quantity(*options.fps) + " over " +
+                      space_rotation_keys(*clip, "`fps` " + format_quantity(*options.fps) + " over " +
                                                      format_quantity(duration) + " s"));
       entry.resampled = true;
       entry.max_vector_error = error->max_vector_error;

@@ -79,6 +79,30 @@ TEST(BakeSkinCli, OutputsOfEverySkinnedAssetValidateWithZeroErrors) {
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
+// --time and --frames need an animation: with --anim left out, the file's only one (said with -v),
+// the same bytes as naming it.
+TEST(BakeSkinCli, TheOnlyAnimationIsTakenWhenOneIsNeeded) {
+  TempDir dir;
+  const std::string cesium = "\"" + kAssets + "/CesiumMan/glTF-Binary/CesiumMan.glb\"";
+  for (const std::string args : {"--time 0.5", "--frames --fps 4"}) {
+    const RunResult taken = run("bake-skin -v " + args + " " + cesium + " -o taken.glb", dir.path());
+    ASSERT_EQ(taken.exit_code, 0) << args << ": " << taken.err;
+    EXPECT_NE(taken.err.find("bake-skin: --anim left out: taking the file's only animation, #0"), std::string::npos)
+        << taken.err;
+    const RunResult named = run("bake-skin --anim 0 " + args + " " + cesium + " -o named.glb", dir.path());
+    ASSERT_EQ(named.exit_code, 0) << named.err;
+    EXPECT_EQ(read_file_text(dir / "taken.glb"), read_file_text(dir / "named.glb")) << args;
+    EXPECT_TRUE(validates(dir.path(), {"taken.glb"})) << args;
+  }
+  // Without -v nothing is said; without --time or --frames the rest pose is baked, as before.
+  const RunResult quiet = run("bake-skin --time 0.5 " + cesium + " -o quiet.glb", dir.path());
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_EQ(quiet.err, "");
+  const RunResult rest = run("bake-skin -v " + cesium + " -o rest.glb", dir.path());
+  EXPECT_EQ(rest.exit_code, 0);
+  EXPECT_EQ(rest.err.find("left out"), std::string::npos) << rest.err;
+}
+
 TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
   TempDir dir;
   // A joint index out of range: RiggedSimple's skin without its last joint.
@@ -87,6 +111,7 @@ TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
   broken["skins"][0]["joints"].erase(broken["skins"][0]["joints"].size() - 1);
   write_file_text(dir / "joints.gltf", broken.dump());
   const std::string simple = kAssets + "/RiggedSimple/glTF-Embedded/RiggedSimple.gltf";
+  const std::string fox = kAssets + "/Fox/glTF-Binary/Fox.glb";
   struct Case {
     std::string args;
     int exit_code;
@@ -95,8 +120,11 @@ TEST(BakeSkinCli, RejectionsPrintOneErrorLineAndWriteNothing) {
   const std::vector<Case> cases = {
       {kAssets + "/AnimatedCube/glTF/AnimatedCube.gltf", 4, {"AnimatedCube.gltf: /nodes: ", "nothing to bake"}},
       {"joints.gltf", 1, {"joints.gltf: /meshes/0/primitives/0/attributes/JOINTS_0: ", "joint 1"}},
-      {simple + " --time 1", 2, {"--time needs --anim"}},
-      {simple + " --frames", 2, {"--frames needs --anim"}},
+      // With several animations, the one to bake must be named: the error lists them.
+      {fox + " --time 1",
+       2,
+       {"/animations: ", "--time needs --anim", "3 animations (#0 'Survey', #1 'Walk', #2 'Run')"}},
+      {fox + " --frames", 2, {"/animations: ", "--frames needs --anim", "(#0 'Survey', #1 'Walk', #2 'Run')"}},
       {simple + " --anim 0 --frames --fps 0", 2, {"--fps"}},
       {simple + " --anim 0 --frames --draco", 2, {"--draco"}},
       {simple + " --anim 0 --frames --time 1", 2, {"--time"}},

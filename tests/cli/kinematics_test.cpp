@@ -240,7 +240,9 @@ TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
       {"fk-rotate --joint Head --angle 10 --axis 0,0,0" + in, 2, "--axis"},
       {"fk-rotate --joint Head --angle 10 --space scene" + in, 2, "--space"},
       {"fk-rotate --joint Head --angle 10 --speed 0" + in, 2, "--speed"},
-      {"fk-rotate --joint Head --angle 10 --at 1" + in, 2, "--time needs --anim"},
+      {"fk-rotate --joint Head --angle 10 --at 1" + in, 2,
+       "/animations: --time needs --anim (the rest pose has no time): the file has 2 animations (#0 'Walk', #1 "
+       "'Wave')"},
       {"fk-rotate --joint Head --angle 10 --anim Run" + in, 2, "/animations: no animation 'Run'"},
   };
   for (const Case& c : cases) {
@@ -255,6 +257,27 @@ TEST(Kinematics, RejectionsGiveOneErrorLineAndNoOutput) {
     }
     EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
   }
+}
+
+// A time, or a target node, needs an animation: with --anim left out, the file's only one (said
+// with -v), the same bytes as naming it. CesiumMan has one animation.
+TEST(Kinematics, TheOnlyAnimationIsTakenWhenOneIsNeeded) {
+  TempDir dir;
+  const std::string in = " \"" ANIM_ASSETS_DIR "/CesiumMan/glTF-Binary/CesiumMan.glb\"";
+  for (const std::string args :
+       {"fk-rotate --joint Skeleton_neck_joint_2 --angle 30 --time 1",
+        "ik-solve --effector Skeleton_arm_joint_R__3_ --chain 2 --target 0,1,1 --time 1",
+        "ik-solve --effector Skeleton_arm_joint_R__3_ --chain 2 --target-node Skeleton_arm_joint_L__2_ --fps 4"}) {
+    const RunResult taken = run(args + " -v" + in + " -o taken.glb", dir.path());
+    ASSERT_EQ(taken.exit_code, 0) << args << ": " << taken.err;
+    const std::string tool = args.substr(0, args.find(' '));
+    EXPECT_NE(taken.err.find(tool + ": --anim left out: taking the file's only animation, #0"), std::string::npos)
+        << taken.err;
+    const RunResult named = run(args + " --anim 0" + in + " -o named.glb", dir.path());
+    ASSERT_EQ(named.exit_code, 0) << named.err;
+    EXPECT_EQ(read_file_text(dir / "taken.glb"), read_file_text(dir / "named.glb")) << args;
+  }
+  EXPECT_TRUE(validates(dir.path(), {"taken.glb"}));
 }
 
 TEST(Kinematics, OutputsOnTheSampleRigAndTheHumanoidsValidate) {

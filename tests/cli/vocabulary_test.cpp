@@ -82,7 +82,8 @@ TEST(Vocabulary, ALeftOutAnimOnTwoAnimationsIsAUsageErrorListingTheirNames) {
        {"track-concat --then Walk", "track-copy --name Copy", "track-mirror", "track-copy --to Walk"}) {
     const RunResult r = run(command + " \"" + kWalker + "\" -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
-    EXPECT_TRUE(is_error_line(r.err, first_word(command), {"/animations: ", "2 animations ('Walk', 'Wave')"}))
+    EXPECT_TRUE(is_error_line(r.err, first_word(command),
+                              {"/animations: ", "--anim is needed: the file has 2 animations (#0 'Walk', #1 'Wave')"}))
         << command;
     EXPECT_FALSE(fs::exists(dir / "out.glb"));
   }

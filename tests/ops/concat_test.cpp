@@ -190,17 +190,17 @@ TEST(Concat, RejectsBadOptions) {
   base.then = {{"Run", nullptr, ""}};
   ConcatOptions o = base;
   o.then.clear();
-  cases.push_back({o, ErrorCode::kUsage, "nothing to concatenate: give --then B"});
+  cases.push_back({o, ErrorCode::kUsage, "nothing to concatenate: give `then` B"});
   o = base;
   o.gap_s = -1;
-  cases.push_back({o, ErrorCode::kUsage, "--gap must be a finite number of seconds >= 0"});
+  cases.push_back({o, ErrorCode::kUsage, "`gap_s` must be a finite number of seconds >= 0"});
   o = base;
   o.gap_s = std::numeric_limits<double>::infinity();
-  cases.push_back({o, ErrorCode::kUsage, "--gap must be a finite number of seconds >= 0"});
+  cases.push_back({o, ErrorCode::kUsage, "`gap_s` must be a finite number of seconds >= 0"});
   o = base;
   o.gap_s = 1;
   o.mode = ConcatMode::kInterleave;
-  cases.push_back({o, ErrorCode::kUsage, "--gap applies to appending in time, not to --interleave"});
+  cases.push_back({o, ErrorCode::kUsage, "`gap_s` applies to appending in time, not to `interleave`"});
   o = base;
   o.animation = "Nope";
   cases.push_back({o, ErrorCode::kUsage, "Nope"});
@@ -209,7 +209,7 @@ TEST(Concat, RejectsBadOptions) {
   cases.push_back({o, ErrorCode::kUsage, "Sprint"});
   o = base;
   o.animation = "";
-  cases.push_back({o, ErrorCode::kUsage, "--anim"});
+  cases.push_back({o, ErrorCode::kUsage, "`animation`"});
   o = base;
   o.gap_s = 1e39;
   cases.push_back({o, ErrorCode::kUsage, "gap"});
@@ -352,7 +352,7 @@ TEST(ConcatLimits, AGapBeyondFloatTimesIsTheOptionsFault) {
   auto r = concat(doc, turn_then_turn(2, 1e39));
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_NE(r.error().message.find("at 1e39 s (with --gap 1e39 s) is beyond the range of glTF key times"),
+  EXPECT_NE(r.error().message.find("at 1e39 s (with `gap_s` 1e39 s) is beyond the range of glTF key times"),
             std::string::npos)
       << r.error().message;
 }

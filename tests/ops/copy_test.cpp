@@ -1,5 +1,5 @@
 // Document-level track copy: copying all joints reproduces the source exactly, --to replaces only the
-// copied joints, other files match by joint name; the shared name/animation helpers; errors.
+// copied joints, other files match by joint name; splitting FILE:ANIM; errors.
 #include "libanim/ops/copy.h"
 
 #include <gtest/gtest.h>
@@ -114,7 +114,7 @@ TEST(CopyTracks, NodeIndicesNameJointsInThisFileAndInTheOther) {
   options.joints = {"26"};
   auto none = copy_tracks(doc, options);
   ASSERT_FALSE(none.has_value());
-  EXPECT_EQ(none.error().message, "--joints: no joint matches '26' (and 26 is not a node index: 26 nodes)");
+  EXPECT_EQ(none.error().message, "`joints`: no joint matches '26' (and 26 is not a node index: 26 nodes)");
 
   Document named = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
   const Document other = load_asset(asset("Fox/glTF/Fox.gltf"));
@@ -137,10 +137,10 @@ TEST(CopyTracks, Rejections) {
   std::vector<Case> cases;
   CopyOptions o;
   o.from.animation = "Walk";
-  cases.push_back({o, ErrorCode::kUsage, "--to", ""});
+  cases.push_back({o, ErrorCode::kUsage, "`to`", ""});
   o.to = "Run";
   o.name = "X";
-  cases.push_back({o, ErrorCode::kUsage, "--to and --name", ""});
+  cases.push_back({o, ErrorCode::kUsage, "`to` and `name`", ""});
   o.to.clear();
   o.joints = {"nobody*"};
   cases.push_back({o, ErrorCode::kUsage, "nobody*", "/nodes"});
@@ -150,7 +150,7 @@ TEST(CopyTracks, Rejections) {
   o.from.animation = "Nope";
   cases.push_back({o, ErrorCode::kUsage, "Nope", "/animations"});
   o.from.animation = "";
-  cases.push_back({o, ErrorCode::kUsage, "--anim", "/animations"});
+  cases.push_back({o, ErrorCode::kUsage, "`from.animation`", "/animations"});
   o.from = {"", &fox, "'Fox.glb'"};
   cases.push_back({o, ErrorCode::kUsage, "'Fox.glb'", ""});
   o.from = {"Walk", &fox, "'Fox.glb'"};
@@ -174,16 +174,6 @@ TEST(SplitFileAnimation, SplitsOnlyAfterAGltfFileName) {
   EXPECT_EQ(split_file_animation("fox.glb"), std::make_pair(std::string("fox.glb"), std::string()));
   EXPECT_EQ(split_file_animation("c:fox.glb"), std::make_pair(std::string("c:fox.glb"), std::string()));
   EXPECT_EQ(split_file_animation("fox.glb:A:B"), std::make_pair(std::string("fox.glb:A:B"), std::string()));
-}
-
-TEST(ResolveAnimation, TheOnlyAnimationIsTheDefault) {
-  const Document single = load_asset(asset("BoxAnimated/glTF-Binary/BoxAnimated.glb"));
-  EXPECT_EQ(*resolve_animation(single, "", "--anim"), 0);
-  const Document fox = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
-  auto r = resolve_animation(fox, "", "--anim");
-  ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().message.find("'Survey', 'Walk', 'Run'"), std::string::npos);
-  EXPECT_EQ(*resolve_animation(fox, "Run", "--anim"), 2);
 }
 
 }  // namespace

@@ -262,8 +262,8 @@ TEST(FkRotate, Rejections) {
   o.keys = 1;
   fails(o, ErrorCode::kUsage, "");
   o = ok;
-  o.at_s = 0.5;
-  fails(o, ErrorCode::kUsage, "");
+  o.at_s = 0.5;  // a time needs an animation, and the walker has two
+  fails(o, ErrorCode::kUsage, "/animations");
   o = ok;
   o.animation = "Run";
   fails(o, ErrorCode::kUsage, "/animations");
@@ -335,7 +335,7 @@ TEST(FkRotate, AnUnnamedJointIsNamedByItsIndex) {
   auto out_of_range = fk_rotate(doc, o);
   ASSERT_FALSE(out_of_range.has_value());
   EXPECT_EQ(out_of_range.error().code, ErrorCode::kUsage);
-  EXPECT_EQ(out_of_range.error().message, "--joint: no node named '20' (and 20 is not a node index: 20 nodes)");
+  EXPECT_EQ(out_of_range.error().message, "`joint`: no node named '20' (and 20 is not a node index: 20 nodes)");
 }
 
 TEST(FkRotate, AbsurdAnglesAreRefusedWithTheEstimateAndHugeOnesNeedNoCast) {
@@ -350,17 +350,17 @@ TEST(FkRotate, AbsurdAnglesAreRefusedWithTheEstimateAndHugeOnesNeedNoCast) {
   FkRotateOptions o;
   o.joint = "Head";
   o.angle_deg = 1e10;
-  refused(o, "--angle 1e10 at one key per 34 degrees or less would write 3.33e8 keys per track; at most 4194304");
+  refused(o, "`angle_deg` 1e10 at one key per 34 degrees or less would write 3.33e8 keys per track; at most 4194304");
   // 1e308 degrees: no key count or time can hold it at the default speed ...
   o.angle_deg = 1e308;
   o.keys = 2;
   refused(o, "beyond the range of glTF key times");
   o.angle_deg = 10;
   o.keys = 5000000;
-  refused(o, "--keys 5000000 would write");
+  refused(o, "`keys` 5000000 would write");
   o.keys = 0;
   o.duration_s = 1e39;
-  refused(o, "--duration 1e39 s is beyond");
+  refused(o, "`duration_s` 1e39 s is beyond");
   o.duration_s.reset();
   o.animation = "Walk";
   o.at_s = 1e39;

@@ -249,12 +249,12 @@ TEST(IkSolve, Rejections) {
   fails(o, ErrorCode::kUsage, "/nodes/8", "only 6");
   o = ok;
   o.clamp_deg = 0;
-  fails(o, ErrorCode::kUsage, "", "--clamp");
+  fails(o, ErrorCode::kUsage, "", "`clamp_deg`");
   o.clamp_deg = -5;
-  fails(o, ErrorCode::kUsage, "", "--clamp");
+  fails(o, ErrorCode::kUsage, "", "`clamp_deg`");
   o = ok;
   o.target = glm::vec3(NAN, 1, 0);
-  fails(o, ErrorCode::kUsage, "", "--target");
+  fails(o, ErrorCode::kUsage, "", "`target`");
   o = ok;
   o.target.reset();
   fails(o, ErrorCode::kUsage, "", "exactly one");
@@ -263,10 +263,10 @@ TEST(IkSolve, Rejections) {
   fails(o, ErrorCode::kUsage, "", "exactly one");
   o = ok;
   o.tolerance = 0;
-  fails(o, ErrorCode::kUsage, "", "--tolerance");
+  fails(o, ErrorCode::kUsage, "", "`tolerance`");
   o = ok;
   o.keys = 1;
-  fails(o, ErrorCode::kUsage, "", "--keys");
+  fails(o, ErrorCode::kUsage, "", "`keys`");
   o = ok;
   o.target.reset();
   o.target_track = TargetTrack{{0}, {{0, 1, 0}}};
@@ -275,8 +275,8 @@ TEST(IkSolve, Rejections) {
   fails(o, ErrorCode::kUsage, "", "`at_s`");
   o = ok;
   o.target.reset();
-  o.target_node = "Hand_R";
-  fails(o, ErrorCode::kUsage, "", "--anim");
+  o.target_node = "Hand_R";  // moved by an animation, and the walker has two
+  fails(o, ErrorCode::kUsage, "/animations", "`target_node` needs `animation`");
   o = ok;
   o.target.reset();
   o.target_node = "Hand_L";
@@ -284,7 +284,7 @@ TEST(IkSolve, Rejections) {
   fails(o, ErrorCode::kUsage, "/nodes/8", "below the chain");
   o = ok;
   o.fps = 0;
-  fails(o, ErrorCode::kUsage, "", "--fps");
+  fails(o, ErrorCode::kUsage, "", "`fps`");
   for (const char* bad : {"{", "[]", R"({"joints": {"Elbow": {"min_deg": [0,0,0], "max_deg": [1,1,1]}}})",
                           R"({"joints": {"LowerArm_L": {"min_deg": [0,0], "max_deg": [1,1,1]}}})",
                           R"({"joints": {"LowerArm_L": {"min_deg": [10,0,0], "max_deg": [1,1,1]}}})",
@@ -366,7 +366,7 @@ TEST(IkSolve, UnnamedNodesAreNamedByIndexInOptionsAndMessages) {
   o.effector = "99";
   r = ik_solve(doc, o);
   ASSERT_FALSE(r.has_value());
-  EXPECT_EQ(r.error().message, "--effector: no node named '99' (and 99 is not a node index: 20 nodes)");
+  EXPECT_EQ(r.error().message, "`effector`: no node named '99' (and 99 is not a node index: 20 nodes)");
   // A limits file names joints the same way.
   o.effector = "8";
   o.target = glm::vec3(0.3f, 1.2f, 0.2f);
@@ -395,16 +395,16 @@ TEST(IkSolve, AbsurdWorkIsRefusedWithTheEstimate) {
   ok.target = glm::vec3(0.3f, 1.2f, 0.2f);
   IkSolveOptions o = ok;
   o.keys = 5000000;
-  refused(o, "--keys 5000000 would write");
+  refused(o, "`keys` 5000000 would write");
   o = ok;
   o.max_iterations = kMaxIterations + 1;
-  refused(o, "--max-iter must be at most 100000");
+  refused(o, "`max_iterations` must be at most 100000");
   o = ok;
   o.tolerance = 1e300;
-  refused(o, "--tolerance must be within float range");
+  refused(o, "`tolerance` must be within float range");
   o = ok;
   o.duration_s = 1e39;
-  refused(o, "--duration 1e39 s is beyond the range of glTF key times");
+  refused(o, "`duration_s` 1e39 s is beyond the range of glTF key times");
   o = ok;
   o.speed_rad_per_s = 1e-300;
   refused(o, "rad/s, a motion of");
@@ -412,7 +412,7 @@ TEST(IkSolve, AbsurdWorkIsRefusedWithTheEstimate) {
   o.target.reset();
   o.target_track = TargetTrack{{0, 1000}, {{0.3f, 1.2f, 0.2f}, {0.3f, 1.2f, 0.2f}}};
   o.fps = 1e9;
-  refused(o, "--fps 1e9 over 1000 s of moving target would write 1e12 keys per track; at most 4194304");
+  refused(o, "`fps` 1e9 over 1000 s of moving target would write 1e12 keys per track; at most 4194304");
   o.target_track = TargetTrack{{0, 3e38f}, {{0.3f, 1.2f, 0.2f}, {0.3f, 1.2f, 0.2f}}};
   o.fps = 30;
   refused(o, "keys per track; at most 4194304");
@@ -421,7 +421,7 @@ TEST(IkSolve, AbsurdWorkIsRefusedWithTheEstimate) {
   o.target_node = "Hand_R";
   o.animation = "Walk";
   o.fps = 1e300;
-  refused(o, "--fps 1e300 over");
+  refused(o, "`fps` 1e300 over");
 }
 
 TEST(IkSolve, MalformedLimitsInExtrasNameTheNode) {
@@ -447,7 +447,7 @@ TEST(IkSolve, TargetTrackFilesAreChecked) {
     auto r = parse_target_track(bad, "t.json");
     ASSERT_FALSE(r.has_value()) << bad;
     EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-    EXPECT_NE(r.error().message.find("--target-track t.json"), std::string::npos);
+    EXPECT_NE(r.error().message.find("`target_track` t.json"), std::string::npos);
   }
 }
 

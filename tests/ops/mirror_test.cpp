@@ -142,7 +142,7 @@ TEST(MirrorClose, RefusesAClosingGapPastFloatRange) {
   auto report = mirror(doc, options);
   ASSERT_FALSE(report.has_value());
   EXPECT_EQ(report.error().code, ErrorCode::kUsage);
-  EXPECT_NE(report.error().message.find("--close 1e+39 s after the end is beyond the range"), std::string::npos)
+  EXPECT_NE(report.error().message.find("`close_s` 1e+39 s after the end is beyond the range"), std::string::npos)
       << report.error().message;
 }
 
@@ -201,9 +201,10 @@ TEST(MirrorLeftRight, WorldPositionsAreReflected) {
     if (file.find("Fox") != std::string::npos) {
       // Its largest asymmetry, at the hands, is stated.
       ASSERT_EQ(report->warnings.size(), 1u);
-      EXPECT_NE(report->warnings[0].find("the largest asymmetry is 0.02"), std::string::npos) << report->warnings[0];
-      EXPECT_NE(report->warnings[0].find("Hand"), std::string::npos) << report->warnings[0];
-      EXPECT_NE(report->warnings[0].find("approximate"), std::string::npos) << report->warnings[0];
+      EXPECT_NE(report->warnings[0].message.find("the largest asymmetry is 0.02"), std::string::npos)
+          << report->warnings[0].message;
+      EXPECT_NE(report->warnings[0].message.find("Hand"), std::string::npos) << report->warnings[0].message;
+      EXPECT_NE(report->warnings[0].message.find("approximate"), std::string::npos) << report->warnings[0].message;
     } else {
       EXPECT_TRUE(report->warnings.empty());
     }
@@ -241,7 +242,8 @@ void expect_reflected_by_fk(const std::string& file, const std::vector<std::pair
   options.name = "Mirrored";
   auto report = mirror(doc, options);
   ASSERT_TRUE(report.has_value()) << report.error().message;
-  if (warnings) *warnings = report->warnings;
+  if (warnings)
+    for (const Warning& w : report->warnings) warnings->push_back(w.message);
   auto tree = read_node_tree(original);
   ASSERT_TRUE(tree.has_value());
   std::vector<int> partner(tree->parents.size());
@@ -303,7 +305,7 @@ TEST(MirrorLeftRight, PlainPairOptionsNameNodesByNameOrIndex) {
   auto report = mirror(doc, options);
   ASSERT_TRUE(report.has_value()) << report.error().message;
   std::string all;
-  for (const auto& w : report->warnings) all += w + "\n";
+  for (const auto& w : report->warnings) all += w.message + "\n";
   EXPECT_NE(all.find("are partners but their parents are not"), std::string::npos) << all;
   for (const auto& [a, b, mentions] : std::vector<std::tuple<std::string, std::string, std::string>>{
            {"NoSuchJoint", "19", "no node named 'NoSuchJoint'"},
@@ -330,7 +332,7 @@ TEST(MirrorLeftRight, AWrongPlaneIsWarnedAboutOnceNamingThePairs) {
   auto report = mirror(doc, options);
   ASSERT_TRUE(report.has_value()) << report.error().message;
   std::string all;
-  for (const auto& w : report->warnings) all += w + "\n";
+  for (const auto& w : report->warnings) all += w.message + "\n";
   EXPECT_NE(all.find("the names pair "), std::string::npos) << all;
   EXPECT_NE(all.find("not mirror images across the z plane (they lie in it: check --plane)"), std::string::npos) << all;
   EXPECT_NE(all.find("mirror onto themselves"), std::string::npos) << all;
@@ -389,11 +391,11 @@ TEST(Mirror, RejectsBadOptionsAndOneKeyAnimations) {
   MirrorOptions o;
   o.mode = MirrorMode::kClose;
   o.close_s = 0;
-  cases.push_back({o, ErrorCode::kUsage, "--close"});
+  cases.push_back({o, ErrorCode::kUsage, "`close_s`"});
   o.close_s = -1;
-  cases.push_back({o, ErrorCode::kUsage, "--close"});
+  cases.push_back({o, ErrorCode::kUsage, "`close_s`"});
   o.close_s = std::nan("");
-  cases.push_back({o, ErrorCode::kUsage, "--close"});
+  cases.push_back({o, ErrorCode::kUsage, "`close_s`"});
   o = MirrorOptions{};
   o.joints = {"NoSuchJoint*"};
   cases.push_back({o, ErrorCode::kUsage, "NoSuchJoint"});

@@ -1,4 +1,4 @@
-// Document-level anim-mix: layer parsing, defaults, baking on the sample rig and Fox, rejections.
+// Document-level anim-mix: the spec file, defaults, baking on the sample rig and Fox, rejections.
 #include <gtest/gtest.h>
 
 #include "libanim/gltf/animation_io.h"
@@ -13,12 +13,6 @@ namespace anim::test {
 namespace {
 
 const char* const kWalker = ANIM_SOURCE_DIR "/samples/walker.gltf";
-
-LayerSpec layer(const std::string& text) {
-  auto l = parse_layer_spec(text);
-  EXPECT_TRUE(l.has_value()) << text << ": " << (l ? "" : l.error().message);
-  return l ? *l : LayerSpec{};
-}
 
 // World position of every node of `doc` playing animation `index` at time t.
 std::vector<glm::vec3> positions(const Document& doc, int index, float t) {
@@ -38,33 +32,6 @@ void expect_same_positions(const std::vector<glm::vec3>& a, const std::vector<gl
                            const std::string& what) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(vec_near(a[i], b[i], tol)) << what << ", node " << i;
-}
-
-TEST(LayerSpec, ParsesEveryKey) {
-  const LayerSpec l =
-      layer("Wave:action,weight=4,start=0.5,end=2,fade-in=0.2,fade-out=0.3,speed=1.5,joints=Arm_R*,additive");
-  EXPECT_EQ(l.animation, "Wave");
-  EXPECT_EQ(l.mode, PlayMode::kAction);
-  EXPECT_EQ(l.weight, 4.0);
-  EXPECT_EQ(l.start_s, 0.5);
-  EXPECT_EQ(l.end_s, 2.0);
-  EXPECT_EQ(l.fade_in_s, 0.2);
-  EXPECT_EQ(l.fade_out_s, 0.3);
-  EXPECT_EQ(l.speed, 1.5);
-  EXPECT_EQ(l.joints, std::vector<std::string>{"Arm_R*"});
-  EXPECT_TRUE(l.additive);
-  EXPECT_FALSE(layer("Walk").mode.has_value());
-}
-
-TEST(LayerSpec, RejectsBadText) {
-  for (const char* bad :
-       {"Walk:loop", ":cycle", "Walk,weight=abc", "Walk,weight=-1", "Walk,fade-in=-0.1", "Walk,fade-out=-1",
-        "Walk,speed=0", "Walk,start=1,end=0.5", "Walk,colour=red", "Walk,weight", "Walk,joints=", "Walk,weight=nan"}) {
-    auto l = parse_layer_spec(bad);
-    ASSERT_FALSE(l.has_value()) << bad;
-    EXPECT_EQ(l.error().code, ErrorCode::kUsage) << bad;
-    EXPECT_NE(l.error().message.find("--layer"), std::string::npos) << l.error().message;
-  }
 }
 
 TEST(MixSpecJson, ParsesAndRejectsWithPointers) {
@@ -98,7 +65,7 @@ TEST(Mix, OneLayerOfWeightOneReproducesTheAnimation) {
   const Document original = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
   Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
   MixSpec spec;
-  spec.layers = {layer("Walk:cycle")};
+  spec.layers = {LayerSpec{.animation = "Walk", .mode = PlayMode::kCycle}};
   spec.duration_s = 0.708333;
   auto report = mix(doc, spec, PlayInfo{});
   ASSERT_TRUE(report.has_value());
@@ -114,7 +81,8 @@ TEST(Mix, RefusesAMixThatOverflowsFloatInsteadOfWritingNaN) {
   // Every option is finite, but an additive layer of weight 1e300 scales translations past float.
   Document doc = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
   MixSpec spec;
-  spec.layers = {layer("Walk:cycle"), layer("Run:action,additive,weight=1e300")};
+  spec.layers = {LayerSpec{.animation = "Walk", .mode = PlayMode::kCycle},
+                 LayerSpec{.animation = "Run", .mode = PlayMode::kAction, .weight = 1e300, .additive = true}};
   spec.duration_s = 0.5;
   auto report = mix(doc, spec, PlayInfo{});
   ASSERT_FALSE(report.has_value());
@@ -128,7 +96,7 @@ TEST(Mix, RefusesAMixThatOverflowsFloatInsteadOfWritingNaN) {
 TEST(Mix, ACycleShorterThanTheDurationLoops) {
   Document doc = load_asset(kWalker);
   MixSpec spec;
-  spec.layers = {layer("Walk:cycle")};
+  spec.layers = {LayerSpec{.animation = "Walk", .mode = PlayMode::kCycle}};
   spec.duration_s = 3.5;
   spec.fps = 40;  // the 1 s loop lands on keys
   auto report = mix(doc, spec, PlayInfo{});
@@ -141,7 +109,9 @@ TEST(Mix, AfterAnActionEndsThePoseIsTheCyclesAgain) {
   const Document original = load_asset(kWalker);
   Document doc = load_asset(kWalker);
   MixSpec spec;
-  spec.layers = {layer("Walk:cycle"), layer("Wave:action,start=0.25,fade-in=0.2,fade-out=0.3")};
+  spec.layers = {
+      LayerSpec{.animation = "Walk", .mode = PlayMode::kCycle},
+      LayerSpec{.animation = "Wave", .mode = PlayMode::kAction, .start_s = 0.25, .fade_in_s = 0.2, .fade_out_s = 0.3}};
   spec.duration_s = 3;
   spec.fps = 40;
   ASSERT_TRUE(mix(doc, spec, PlayInfo{}).has_value());
@@ -159,7 +129,7 @@ TEST(Mix, AfterAnActionEndsThePoseIsTheCyclesAgain) {
 TEST(Mix, KeepsStepChangesSharp) {
   Document doc = load_asset(kWalker);
   MixSpec spec;
-  spec.layers = {layer("Wave:action")};
+  spec.layers = {LayerSpec{.animation = "Wave", .mode = PlayMode::kAction}};
   spec.duration_s = 1.5;
   ASSERT_TRUE(mix(doc, spec, PlayInfo{}).has_value());
   auto clip = read_clip(doc, 2);
@@ -201,7 +171,7 @@ TEST(Mix, ActionsDefaultToAHeavierWeightAndExtrasAreRead) {
   write_play_info(doc, 0, PlayInfo{PlayMode::kCycle, 2.0});
   const Document original = doc;
   MixSpec spec;
-  spec.layers = {layer("Walk"), layer("Wave:action")};
+  spec.layers = {LayerSpec{.animation = "Walk"}, LayerSpec{.animation = "Wave", .mode = PlayMode::kAction}};
   spec.duration_s = 1;
   spec.fps = 40;  // 0.75 s is a key
   ASSERT_TRUE(mix(doc, spec, PlayInfo{}).has_value());
@@ -223,7 +193,7 @@ TEST(Mix, MaskedLayerMovesOnlyItsJoints) {
   const Document original = load_asset(kWalker);
   Document doc = load_asset(kWalker);
   MixSpec spec;
-  spec.layers = {layer("Walk:cycle,joints=*_L")};
+  spec.layers = {LayerSpec{.animation = "Walk", .mode = PlayMode::kCycle, .joints = {"*_L"}}};
   spec.duration_s = 1;
   ASSERT_TRUE(mix(doc, spec, PlayInfo{}).has_value());
   auto clip = read_clip(doc, 2);
@@ -237,12 +207,12 @@ TEST(Mix, MaskedLayerMovesOnlyItsJoints) {
 TEST(Mix, AllLayersSilentFallsBackToRestWithAWarning) {
   Document doc = load_asset(kWalker);
   MixSpec spec;
-  spec.layers = {layer("Wave:action,start=1")};
+  spec.layers = {LayerSpec{.animation = "Wave", .mode = PlayMode::kAction, .start_s = 1}};
   spec.duration_s = 2;
   auto report = mix(doc, spec, PlayInfo{});
   ASSERT_TRUE(report.has_value());
   ASSERT_EQ(report->warnings.size(), 1u);
-  EXPECT_NE(report->warnings[0].find("zero weight at 0 s"), std::string::npos) << report->warnings[0];
+  EXPECT_NE(report->warnings[0].message.find("zero weight at 0 s"), std::string::npos) << report->warnings[0].message;
 }
 
 TEST(Mix, Rejections) {
@@ -251,23 +221,23 @@ TEST(Mix, Rejections) {
     std::string mentions;
   };
   std::vector<Case> cases(6);
-  cases[0].spec.layers = {layer("Run")};
+  cases[0].spec.layers = {LayerSpec{.animation = "Run"}};
   cases[0].mentions = "no animation 'Run'";
-  cases[1].spec.layers = {layer("Walk,joints=Tail*")};
+  cases[1].spec.layers = {LayerSpec{.animation = "Walk", .joints = {"Tail*"}}};
   cases[1].mentions = "Tail*";
   cases[2].spec.layers = {};
   cases[2].mentions = "at least one";
-  cases[3].spec.layers = {layer("Walk")};
+  cases[3].spec.layers = {LayerSpec{.animation = "Walk"}};
   cases[3].spec.duration_s = 0;
-  cases[3].mentions = "--duration";
-  cases[4].spec.layers = {layer("Walk")};
+  cases[3].mentions = "`duration_s`";
+  cases[4].spec.layers = {LayerSpec{.animation = "Walk"}};
   cases[4].spec.fps = 0;
-  cases[4].mentions = "--fps";
-  cases[5].spec.layers = {layer("Walk")};
+  cases[4].mentions = "`fps`";
+  cases[5].spec.layers = {LayerSpec{.animation = "Walk"}};
   cases[5].spec.name = "";
-  cases[5].mentions = "--name";
+  cases[5].mentions = "`name`";
   for (Case& c : cases) {
-    if (c.spec.duration_s == 0 && c.mentions != "--duration") c.spec.duration_s = 1;
+    if (c.spec.duration_s == 0 && c.mentions != "`duration_s`") c.spec.duration_s = 1;
     Document doc = load_asset(kWalker);
     auto r = mix(doc, c.spec, PlayInfo{});
     ASSERT_FALSE(r.has_value()) << c.mentions;
@@ -284,9 +254,9 @@ TEST(Mix, Rejections) {
 namespace anim::test {
 namespace {
 
-Result<MixReport> mix_one(Document& doc, const std::string& layer_text, double duration_s, double fps = 30) {
+Result<MixReport> mix_one(Document& doc, const LayerSpec& layer, double duration_s, double fps = 30) {
   MixSpec spec;
-  spec.layers = {layer(layer_text)};
+  spec.layers = {layer};
   spec.duration_s = duration_s;
   spec.fps = fps;
   return mix(doc, spec, PlayInfo{});
@@ -295,25 +265,25 @@ Result<MixReport> mix_one(Document& doc, const std::string& layer_text, double d
 TEST(MixLimits, AnAbsurdDurationIsRefusedWithTheEstimate) {
   Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
   const Document before = doc;
-  auto r = mix_one(doc, "Turn", 1e9);
+  auto r = mix_one(doc, LayerSpec{.animation = "Turn"}, 1e9);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
   EXPECT_EQ(r.error().message,
-            "--duration 1e9 s at --fps 30 would write 3e10 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+            "`duration_s` 1e9 s at `fps` 30 would write 3e10 keys per track; at most 4194304 (kMaxKeysPerTrack)");
   EXPECT_EQ(doc.json, before.json);
 }
 
 TEST(MixLimits, ADurationBeyondFloatTimesIsRefused) {
   Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
-  auto r = mix_one(doc, "Turn", 1e39, 1e-38);
+  auto r = mix_one(doc, LayerSpec{.animation = "Turn"}, 1e39, 1e-38);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_EQ(r.error().message, "--duration 1e39 s is beyond the range of glTF key times (float32, at most 3.4e38 s)");
+  EXPECT_EQ(r.error().message, "`duration_s` 1e39 s is beyond the range of glTF key times (float32, at most 3.4e38 s)");
 }
 
 TEST(MixLimits, ASpeedThatLoopsTooOftenIsTheOptionsFault) {
   Document doc = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
-  auto r = mix_one(doc, "Turn,speed=1e6", 10);
+  auto r = mix_one(doc, LayerSpec{.animation = "Turn", .speed = 1e6}, 10);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
   EXPECT_NE(
@@ -324,7 +294,7 @@ TEST(MixLimits, ASpeedThatLoopsTooOftenIsTheOptionsFault) {
 
 TEST(MixLimits, AClipThatLoopsTooOftenIsTheInputsFault) {
   Document doc = document_of(tiny_period_clip());
-  auto r = mix_one(doc, "Turn", 2);
+  auto r = mix_one(doc, LayerSpec{.animation = "Turn"}, 2);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
   EXPECT_EQ(r.error().pointer, "/animations/0");
@@ -336,7 +306,7 @@ TEST(MixLimits, AClipThatLoopsTooOftenIsTheInputsFault) {
 TEST(MixLimits, KeyTimesSpanning3e38SecondsBakeOnlyTheRequestedRange) {
   // The work is bounded by --duration and --fps, not by the clip's span: one loop, 61 grid keys.
   Document doc = document_of(huge_span_clip());
-  auto r = mix_one(doc, "Turn", 2);
+  auto r = mix_one(doc, LayerSpec{.animation = "Turn"}, 2);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_EQ(r->keys, 61u);
 }
@@ -346,8 +316,8 @@ TEST(MixLimits, ACycleStartedLongAgoKeepsItsLoopSeams) {
   // end before time 0 are skipped, not counted against a cap that would drop the visible ones).
   Document early = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
   Document now = document_of(clip_with_times({0.0f, 0.5f, 1.0f}));
-  auto a = mix_one(early, "Turn,start=-1000000", 2.5);
-  auto b = mix_one(now, "Turn", 2.5);
+  auto a = mix_one(early, LayerSpec{.animation = "Turn", .start_s = -1000000}, 2.5);
+  auto b = mix_one(now, LayerSpec{.animation = "Turn"}, 2.5);
   ASSERT_TRUE(a && b);
   EXPECT_EQ(a->keys, b->keys);
   auto ca = read_clip(early, a->animation);

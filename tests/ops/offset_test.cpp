@@ -132,7 +132,7 @@ TEST(Offset, ANodeIndexNamesAnUnnamedJoint) {
   o.joints = {{"2", 0.25}};
   auto r = offset(doc, o);
   ASSERT_FALSE(r.has_value());
-  EXPECT_EQ(r.error().message, "--offset: no joint matches '2' (and 2 is not a node index: 2 nodes)");
+  EXPECT_EQ(r.error().message, "`joints`: no joint matches '2' (and 2 is not a node index: 2 nodes)");
 }
 
 // Key times are float32: a shift past float range, or one so large that neighbouring keys round to

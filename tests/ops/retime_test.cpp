@@ -165,19 +165,19 @@ TEST(Retime, RejectsOptionValuesOutOfRange) {
   };
   std::vector<Case> cases(7);
   cases[0].options.scale = -1;
-  cases[0].mentions = "--scale must be a positive finite number, not -1.0";
+  cases[0].mentions = "`scale` must be a positive finite number, not -1.0";
   cases[1].options.scale = std::numeric_limits<double>::infinity();
-  cases[1].mentions = "--scale must be a positive finite number, not inf";
+  cases[1].mentions = "`scale` must be a positive finite number, not inf";
   cases[2].options.duration_s = 0;
-  cases[2].mentions = "--duration must be a positive finite number, not 0.0";
+  cases[2].mentions = "`duration_s` must be a positive finite number, not 0.0";
   cases[3].options.fps = -30;
-  cases[3].mentions = "--fps must be a positive finite number, not -30.0";
+  cases[3].mentions = "`fps` must be a positive finite number, not -30.0";
   cases[4].options.scale = 2;
   cases[4].options.duration_s = 2;
-  cases[4].mentions = "--scale and --duration cannot be combined";
+  cases[4].mentions = "`scale` and `duration_s` cannot be combined";
   cases[5].options.trim_from_s = 2;
   cases[5].options.trim_to_s = 1;
-  cases[5].mentions = "--trim FROM must be less than TO";
+  cases[5].mentions = "`trim_from_s` must be less than `trim_to_s`";
   cases[6].options.trim_from_s = 5;
   cases[6].options.trim_to_s = 6;
   cases[6].mentions = "does not overlap";
@@ -217,7 +217,7 @@ TEST(Retime, ScaleThatOverflowsFloatTimesIsRejected) {
   auto r = retime(doc, o);
   ASSERT_FALSE(r.has_value());
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_NE(r.error().message.find("--scale 1e300 takes the last key (at 1 s)"), std::string::npos)
+  EXPECT_NE(r.error().message.find("`scale` 1e300 takes the last key (at 1 s)"), std::string::npos)
       << r.error().message;
 }
 
@@ -365,7 +365,7 @@ TEST(RetimeLimits, AnAbsurdFpsIsRefusedWithTheEstimateBeforeAnyWork) {
   auto r = retime_with(doc, [](RetimeOptions& o) { o.fps = 1e9; });
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_EQ(r.error().message, "--fps 1e9 over 2 s would write 2e9 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+  EXPECT_EQ(r.error().message, "`fps` 1e9 over 2 s would write 2e9 keys per track; at most 4194304 (kMaxKeysPerTrack)");
   EXPECT_EQ(r.error().pointer, "/animations/0");
   EXPECT_EQ(doc.json, before.json);
 }
@@ -376,7 +376,7 @@ TEST(RetimeLimits, KeyTimesSpanning3e38SecondsAreTheInputsFault) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUnsupported);
   EXPECT_EQ(r.error().message,
-            "--fps 30 over 3e38 s would write 9e39 keys per track; at most 4194304 (kMaxKeysPerTrack)");
+            "`fps` 30 over 3e38 s would write 9e39 keys per track; at most 4194304 (kMaxKeysPerTrack)");
   EXPECT_EQ(r.error().pointer, "/animations/0");
 }
 
@@ -388,7 +388,7 @@ TEST(RetimeLimits, AScaleThatMakesTheGridAbsurdIsTheOptionsFault) {
   });
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-  EXPECT_NE(r.error().message.find("--fps 30 over 1e7 s would write 3e8 keys per track"), std::string::npos)
+  EXPECT_NE(r.error().message.find("`fps` 30 over 1e7 s would write 3e8 keys per track"), std::string::npos)
       << r.error().message;
 }
 
@@ -398,7 +398,7 @@ TEST(RetimeLimits, AScalePastFloatRangeIsRefusedBeforeScaling) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, ErrorCode::kUsage);
   EXPECT_EQ(r.error().message,
-            "--scale 1e39 takes the last key (at 1 s) to 1e39 s, which is beyond the range of glTF key times "
+            "`scale` 1e39 takes the last key (at 1 s) to 1e39 s, which is beyond the range of glTF key times "
             "(float32, at most 3.4e38 s)");
 }
 

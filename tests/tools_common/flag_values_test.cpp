@@ -3,6 +3,7 @@
 #include "tools/common/flag_values.h"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -128,4 +129,48 @@ TEST(FlagValues, RenameSplitsAtTheFirstEquals) {
 }
 
 }  // namespace
+TEST(ParseLayerSpec, ParsesEveryKey) {
+  const auto l = parse_layer_spec(
+      "Wave:action,weight=4,start=0.5,end=2,fade-in=0.2,fade-out=0.3,speed=1.5,joints=Arm_R*,additive");
+  ASSERT_TRUE(l.has_value()) << l.error().message;
+  EXPECT_EQ(l->animation, "Wave");
+  EXPECT_EQ(l->mode, PlayMode::kAction);
+  EXPECT_EQ(l->weight, 4.0);
+  EXPECT_EQ(l->start_s, 0.5);
+  EXPECT_EQ(l->end_s, 2.0);
+  EXPECT_EQ(l->fade_in_s, 0.2);
+  EXPECT_EQ(l->fade_out_s, 0.3);
+  EXPECT_EQ(l->speed, 1.5);
+  EXPECT_EQ(l->joints, std::vector<std::string>{"Arm_R*"});
+  EXPECT_TRUE(l->additive);
+  const auto walk = parse_layer_spec("Walk");
+  ASSERT_TRUE(walk.has_value());
+  EXPECT_FALSE(walk->mode.has_value());
+  const auto by_key = parse_layer_spec("Walk,mode=cycle");
+  ASSERT_TRUE(by_key.has_value());
+  EXPECT_EQ(by_key->mode, PlayMode::kCycle);
+}
+
+TEST(ParseLayerSpec, RefusesNamingTheLayerAndKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"Walk:loop", "--layer Walk:loop: mode must be cycle or action, not 'loop'"},
+      {"Walk,mode=loop", "--layer Walk,mode=loop: mode must be cycle or action, not 'loop'"},
+      {":cycle", "--layer :cycle: no animation name"},
+      {"Walk,weight=abc", "--layer weight: 'abc' is not a decimal number"},
+      {"Walk,weight=0x1", "--layer weight: '0x1' is not a decimal number"},
+      {"Walk,weight=nan", "--layer weight: 'nan' is not a decimal number"},
+      {"Walk,weight=-1", "--layer Walk,weight=-1: weight must be a finite number >= 0"},
+      {"Walk,fade-in=-0.1", "--layer Walk,fade-in=-0.1: fade-in cannot be negative"},
+      {"Walk,fade-out=-1", "--layer Walk,fade-out=-1: fade-out cannot be negative"},
+      {"Walk,speed=0", "--layer Walk,speed=0: speed must be positive"},
+      {"Walk,start=1,end=0.5", "--layer Walk,start=1,end=0.5: end must come after start"},
+      {"Walk,colour=red", "--layer Walk,colour=red: unknown key 'colour'"},
+      {"Walk,weight", "--layer Walk,weight: 'weight' is not KEY=VALUE"},
+      {"Walk,joints=", "--layer Walk,joints=: joints needs a pattern"},
+  };
+  for (const auto& [text, message] : cases)
+    EXPECT_NE(usage_message(parse_layer_spec(text)).find(message), std::string::npos)
+        << text << ": " << usage_message(parse_layer_spec(text));
+}
+
 }  // namespace anim::tools

@@ -8,7 +8,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "anim-mix", "Bake layered cycles and actions, with weights and fades, into one new animation.",
+      "anim-mix",
+      "Bake layered cycles and actions, with weights and fades, into one new animation.",
       "Each --layer plays an animation of the file on a shared timeline from 0 to --duration:\n"
       "  NAME[:cycle|action][,weight=W][,start=S][,end=S][,fade-in=S][,fade-out=S][,speed=K]\n"
       "      [,joints=GLOB][,additive]\n"
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
       "first: more than 4194304 per track or 67108864 in all is refused with the estimate (exit 2, or 4\n"
       "when a clip loops so fast that even one second of it is too many).",
       "anim-mix --layer Walk:cycle --layer Wave:action,start=0.5,fade-in=0.2,fade-out=0.3 --duration 3 "
-      "walker.gltf | bake-skin --anim mix --time 1"};
+      "walker.gltf | bake-skin --anim mix --time 1",
+      {{"layers", "--layer"}, {"duration_s", "--duration"}}};
   std::vector<std::string> layer_texts;
   std::string spec_file;
   MixSpec spec;
@@ -55,7 +57,7 @@ int main(int argc, char** argv) {
           spec = std::move(*parsed);
         }
         for (const std::string& text : layer_texts) {
-          ANIM_TRY_ASSIGN(LayerSpec layer, parse_layer_spec(text));
+          ANIM_TRY_ASSIGN(LayerSpec layer, tools::parse_layer_spec(text));
           spec.layers.push_back(std::move(layer));
         }
         if (duration) spec.duration_s = *duration;

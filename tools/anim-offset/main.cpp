@@ -6,7 +6,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "anim-offset", "Shift glTF animations, or some joints' tracks, in time.",
+      "anim-offset",
+      "Shift glTF animations, or some joints' tracks, in time.",
       "--by S shifts every track of the animation named by --anim (with --anim left out: every\n"
       "animation) by S seconds.\n"
       "--offset JOINT=S (repeatable) shifts only the tracks of the joints whose node name matches\n"
@@ -17,7 +18,8 @@ int main(int argc, char** argv) {
       "glTF rule), so a joint shifted later keeps its first pose until its keys begin.\n"
       "Key times cannot become negative: trim first (anim-retime --trim) to shift earlier; nor leave\n"
       "float range, nor become so large that keys merge.",
-      "anim-offset --offset 'UpperArm_*=0.1' --offset 'Hand_*=0.2' walker.glb | anim-info --text"};
+      "anim-offset --offset 'UpperArm_*=0.1' --offset 'Hand_*=0.2' walker.glb | anim-info --text",
+      {{"animation", "--anim"}, {"by_s", "--by"}, {"joints", "--offset"}}};
   OffsetOptions options;
   std::vector<std::string> offsets;
   return tools::run_tool(

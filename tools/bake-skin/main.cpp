@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
-        app.add_option("--anim", options.animation, "animation name or index (default: the rest pose)");
+        app.add_option("--anim", options.animation,
+                       std::string("animation name or index (") + tools::kAnimDefaultRest + ")");
         app.add_option("--time", options.time_s, "instant to bake in seconds (default: the animation's start)");
         app.add_flag("--frames", frames, "bake the whole --anim into morph-target vertex animation");
         app.add_option("--fps", options.fps, "frames per second for --frames, in (0, 1000]")->capture_default_str();
@@ -119,7 +120,18 @@ int main(int argc, char** argv) {
         options.progress = ctx.progress("baking frames");
         std::string source = "the rest pose";  // for -v, named before the bake edits the document
         return ctx.transform(
-            [&](Document& doc) {
+            [&](Document& doc) -> Result<BakeSkinReport> {
+              // --frames and --time need an animation: left out, the file's only one (ops/common.h).
+              if (options.animation.empty() && (frames || options.time_s)) {
+                ANIM_TRY_ASSIGN(const int only,
+                                only_animation(doc, frames ? "`frames` needs `animation` (the animation to bake)"
+                                                           : "`time_s` needs `animation` (without it the rest pose "
+                                                             "is baked)"));
+                ctx.info(tools::only_animation_taken(doc, only));
+                // By name when it has one: the op looks it up again after its edits.
+                const std::string name = doc.json["animations"][only].value("name", "");
+                options.animation = name.empty() ? std::to_string(only) : name;
+              }
               if (!options.animation.empty()) source = tools::animation_named(doc, options.animation);
               return bake_skin(doc, options);
             },

@@ -109,6 +109,66 @@ Result<std::pair<std::string, std::string>> parse_rename(const std::string& text
   return std::make_pair(text.substr(0, eq), text.substr(eq + 1));
 }
 
+namespace {
+
+// The comma-separated parts of a layer's text.
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (true) {
+    const auto comma = text.find(',', begin);
+    parts.push_back(text.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) return parts;
+    begin = comma + 1;
+  }
+}
+
+}  // namespace
+
+Result<LayerSpec> parse_layer_spec(const std::string& text) {
+  LayerSpec spec;
+  const std::vector<std::string> parts = split_commas(text);
+  std::string head = parts[0];
+  if (const auto colon = head.rfind(':'); colon != std::string::npos) {
+    const auto mode = parse_play_mode(head.substr(colon + 1));
+    if (!mode)
+      return usage_error("--layer " + text + ": mode must be cycle or action, not '" + head.substr(colon + 1) + "'");
+    spec.mode = mode;
+    head = head.substr(0, colon);
+  }
+  if (head.empty()) return usage_error("--layer " + text + ": no animation name");
+  spec.animation = head;
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const auto eq = p.find('=');
+    const std::string key = p.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : p.substr(eq + 1);
+    if (key == "additive" && eq == std::string::npos) {
+      spec.additive = true;
+    } else if (eq == std::string::npos) {
+      return usage_error("--layer " + text + ": '" + p + "' is not KEY=VALUE");
+    } else if (key == "joints") {
+      if (value.empty()) return usage_error("--layer " + text + ": joints needs a pattern");
+      spec.joints.push_back(value);
+    } else if (key == "mode") {
+      const auto mode = parse_play_mode(value);
+      if (!mode) return usage_error("--layer " + text + ": mode must be cycle or action, not '" + value + "'");
+      spec.mode = mode;
+    } else {
+      // The command line spells fade_in and fade_out with '-'.
+      std::string field = key;
+      std::replace(field.begin(), field.end(), '-', '_');
+      if (key.find('_') != std::string::npos || !is_layer_number(field))
+        return usage_error("--layer " + text + ": unknown key '" + key +
+                           "' (weight, start, end, fade-in, fade-out, speed, joints, additive, mode)");
+      ANIM_TRY_ASSIGN(const double v, parse_number(value, "--layer " + key));
+      set_layer_number(spec, field, v);
+    }
+  }
+  ANIM_TRY(check_layer(spec, "--layer " + text));
+  return spec;
+}
+
 Result<int> parse_count_or_auto(const std::string& text, const std::string& option) {
   if (text == "auto") return 0;
   auto n = parse_number(text, option);

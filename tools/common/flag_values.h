@@ -1,5 +1,5 @@
 // Parsers of the option values the tools share: numbers, X,Y,Z lists, FROM:TO ranges, JOINT=S,
-// FILE[:ANIM] and LEFT=RIGHT pair rules. Every rejection is kUsage and names the option.
+// FILE[:ANIM], LEFT=RIGHT pair rules and anim-mix's layers. Every rejection is kUsage and names the option.
 #pragma once
 
 #include <string>
@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "libanim/core/result.h"
+#include "libanim/ops/mix.h"
 #include "libanim/track/left_right.h"
 
 namespace anim::tools {
@@ -56,6 +57,11 @@ Result<PairRule> parse_pair_rule(const std::string& text);
 // "OLD=NEW" (--rename-anim, --rename-node): split at the first '='; refused when there is none or a
 // side is empty. Errors name `option`.
 Result<std::pair<std::string, std::string>> parse_rename(const std::string& text, const std::string& option);
+
+// --layer "NAME[:cycle|action][,weight=W][,start=S][,end=S][,fade-in=S][,fade-out=S][,speed=K]
+// [,joints=GLOB][,additive]" (mode=cycle|action also sets the mode); numbers as parse_number reads
+// them, the layer checked by check_layer. Errors name --layer and the offending key.
+Result<LayerSpec> parse_layer_spec(const std::string& text);
 
 // "N" (a whole number >= 1) or "auto" (0).
 Result<int> parse_count_or_auto(const std::string& text, const std::string& option);

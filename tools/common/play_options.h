@@ -3,6 +3,8 @@
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -27,7 +29,11 @@ Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mod
 
 // Adds --anim, --time (alias --at, its old name), --speed and --duration: the start pose and pace of a
 // generated motion, bound to the options struct's `animation`, `at_s`, `speed_rad_per_s` and
-// `duration_s` (fk-rotate, ik-solve). Their ToolInfo::field_flags map `at_s` to --time.
+// `duration_s` (fk-rotate, ik-solve). Their ToolInfo::field_flags take kMotionFieldFlags, the
+// fields whose flag is not their name (`at_s` is --time).
+inline const std::vector<std::pair<std::string, std::string>> kMotionFieldFlags = {
+    {"animation", "--anim"}, {"at_s", "--time"}, {"speed_rad_per_s", "--speed"}, {"duration_s", "--duration"}};
+
 template <typename MotionOptions>
 void add_motion_options(CLI::App& app, MotionOptions& options, const char* time_help) {
   app.add_option("--anim", options.animation,

@@ -30,6 +30,14 @@ struct ToolInfo {
   std::vector<std::pair<std::string, std::string>> field_flags = {};
 };
 
+// A field_flags table made of a shared one (kMotionFieldFlags) and a tool's own entries.
+inline std::vector<std::pair<std::string, std::string>> with_flags(
+    std::vector<std::pair<std::string, std::string>> shared,
+    const std::vector<std::pair<std::string, std::string>>& own) {
+  shared.insert(shared.end(), own.begin(), own.end());
+  return shared;
+}
+
 // `field` -> the tool's flag, for every backquoted option field of a libanim message (see
 // libanim/core/result.h): the table's flag, else "--" + the field with '_' -> '-'. Text in
 // backquotes that is no field name (lower case, digits, '_', '.') and all other text stay as they are.
@@ -100,7 +108,7 @@ class Context {
     ANIM_TRY_ASSIGN(auto report, op(doc));
     if constexpr (requires { report.warnings; })
       for (const auto& w : report.warnings) {
-        // Until every op reports `Warning`: strings, and structs of the same shape.
+        // Until every op reports `Warning` (anim-compress still reports strings).
         if constexpr (requires { w.file; } || std::is_convertible_v<decltype(w), std::string>)
           warn(w);
         else

@@ -22,8 +22,9 @@ inline constexpr const char* kAnimDefaultAll = "default: every animation";
 // resolve_animation's usage error lists their names.
 inline constexpr const char* kAnimDefaultOnly =
     "default: the file's only animation; with several, a usage error lists their names";
-// Tools that start from a pose (fk-rotate, ik-solve, bake-skin).
-inline constexpr const char* kAnimDefaultRest = "default: the rest pose";
+// Tools that start from a pose (fk-rotate, ik-solve, bake-skin): where an option needs an animation
+// (--time, --frames, --target-node), the file's only one (with several, a usage error lists them).
+inline constexpr const char* kAnimDefaultRest = "default: the rest pose; the file's only animation when one is needed";
 
 // How -v lines name an animation: "'Walk' (#0)", or "#2" when it has no name.
 inline std::string animation_named(const Document& doc, int index) {
@@ -34,8 +35,13 @@ inline std::string animation_named(const Document& doc, int index) {
 // The same for an option naming an animation (empty: the file's only one), before an op resolves it;
 // empty when it does not resolve (the op then reports the error).
 inline std::string animation_named(const Document& doc, const std::string& name_or_index) {
-  const Result<int> index = resolve_animation(doc, name_or_index, "--anim");
+  const Result<int> index = resolve_animation(doc, name_or_index, "`animation`");
   return index ? animation_named(doc, *index) : std::string();
+}
+
+// The -v line of a tool that needed one animation, was given no --anim and took the file's only one.
+inline std::string only_animation_taken(const Document& doc, int index) {
+  return "--anim left out: taking the file's only animation, " + animation_named(doc, index);
 }
 
 // Key span of every animation of `doc` (nullopt for one that does not read), for -v lines that show

@@ -9,8 +9,7 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "fk-rotate",
-      "Write an animation in which a joint turns by a rotation and its children follow.",
+      "fk-rotate", "Write an animation in which a joint turns by a rotation and its children follow.",
       "Appends an animation (an action unless --mode says otherwise) that turns --joint by --angle\n"
       "degrees about --axis, from the start pose (--anim A at --time T; with --anim left out: the rest\n"
       "pose) to the requested rotation times the start rotation. The joint turns about its own\n"
@@ -32,8 +31,8 @@ int main(int argc, char** argv) {
       "stops at the limit with a warning saying how many degrees were cut, or with --strict exit 1.",
       "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target "
       "0.3,1.2,0.2 -o out.glb",
-      // --time is the option's name; the op's messages name its field.
-      {{"at_s", "--time"}}};
+      // The op's messages name its fields; these are the ones whose flag is not their name.
+      tools::with_flags(tools::kMotionFieldFlags, {{"angle_deg", "--angle"}})};
   FkRotateOptions options;
   std::string axis = "0,0,1";
   std::string limits;
@@ -68,10 +67,12 @@ int main(int argc, char** argv) {
         std::string written, start = "the rest pose";  // -v: the new animation and where it starts
         return ctx.transform(
             [&](Document& doc) -> Result<FkRotateReport> {
-              if (!options.animation.empty())
-                start = tools::animation_named(doc, options.animation) + " at " +
-                        format_seconds(options.at_s.value_or(0.0));
               ANIM_TRY_ASSIGN(FkRotateReport report, fk_rotate(doc, options));
+              if (report.start_animation >= 0)
+                start = tools::animation_named(doc, report.start_animation) + " at " +
+                        format_seconds(options.at_s.value_or(0.0));
+              if (report.start_animation >= 0 && options.animation.empty())
+                ctx.info(tools::only_animation_taken(doc, report.start_animation));
               written = tools::animation_named(doc, report.animation);
               return report;
             },

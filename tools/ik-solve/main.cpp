@@ -7,8 +7,7 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "ik-solve",
-      "Write an animation that moves a joint chain until the effector reaches a target (IK).",
+      "ik-solve", "Write an animation that moves a joint chain until the effector reaches a target (IK).",
       "Appends an animation (an action unless --mode says otherwise) that moves the chain above\n"
       "--effector (--joint also names it) from the start pose (--anim A at --time T; with --anim left\n"
       "out: the rest pose) to a pose where the effector reaches --target (in --target-space world, the\n"
@@ -39,8 +38,8 @@ int main(int argc, char** argv) {
       "are node names, or node indices when no node has that name (for models without names).\n"
       "Bounds: --keys and the frames of a moving target at most 4194304, --max-iter at most 100000.",
       "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb",
-      // --time is the option's name; the op's messages name its field.
-      {{"at_s", "--time"}}};
+      // The op's messages name its fields; these are the ones whose flag is not their name.
+      tools::with_flags(tools::kMotionFieldFlags, {{"clamp_deg", "--clamp"}, {"max_iterations", "--max-iter"}})};
   IkSolveOptions options;
   std::string target, target_track, chain = "auto", max_iter = "auto", limits, report_file;
   bool strict = false;
@@ -102,10 +101,12 @@ int main(int argc, char** argv) {
         std::string written, start = "the rest pose";  // -v: the new animation and where it starts
         return ctx.transform(
             [&](Document& doc) -> Result<IkSolveReport> {
-              if (!options.animation.empty())
-                start = tools::animation_named(doc, options.animation) +
-                        (options.at_s ? " at " + format_seconds(*options.at_s) : "");
               ANIM_TRY_ASSIGN(IkSolveReport report, ik_solve(doc, options));
+              if (report.start_animation >= 0)
+                start = tools::animation_named(doc, report.start_animation) +
+                        (options.at_s ? " at " + format_seconds(*options.at_s) : "");
+              if (report.start_animation >= 0 && options.animation.empty())
+                ctx.info(tools::only_animation_taken(doc, report.start_animation));
               written = tools::animation_named(doc, report.animation);
               return report;
             },

@@ -10,7 +10,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "track-concat", "Concatenate glTF animations in time, or interleave their keys.",
+      "track-concat",
+      "Concatenate glTF animations in time, or interleave their keys.",
       "Writes one animation that plays --anim A (with --anim left out: the file's only animation; with\n"
       "several, a usage error lists their names), then each --then B / --then-file FILE[:ANIM] in the\n"
       "order given. B's keys are shifted by A's end + --gap - B's start (A's duration plus the gap for\n"
@@ -31,7 +32,8 @@ int main(int argc, char** argv) {
       "animation and A stays. The result is marked --mode (default action) with --weight (default 1).\n"
       "Key times must stay within float32 (--gap included) and the result within 4194304 keys per\n"
       "track and 67108864 in all; past that the run is refused with the estimate.",
-      "track-concat --anim Walk --then Wave walker.glb | track-mirror --anim Walk --close 0.25 -o walk-wave.glb"};
+      "track-concat --anim Walk --then Wave walker.glb | track-mirror --anim Walk --close 0.25 -o walk-wave.glb",
+      {{"animation", "--anim"}, {"gap_s", "--gap"}}};
   ConcatOptions options;
   std::vector<std::string> then;
   std::vector<std::string> then_files;

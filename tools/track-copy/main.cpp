@@ -9,7 +9,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "track-copy", "Copy the tracks of some joints from one glTF animation into another or a new one.",
+      "track-copy",
+      "Copy the tracks of some joints from one glTF animation into another or a new one.",
       "Copies every channel of --anim A (--from, its old name, still works; with --anim left out: the\n"
       "file's only animation; with several, a usage error lists their names) whose joint's node name\n"
       "matches --joints GLOB (repeatable; * ? [abc]; default *; a plain number N is node N when no\n"
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
       "--from-file FILE[:ANIM] copies from another glTF file instead: its joints are matched to this\n"
       "file's nodes by name, and an error names the first joint this file lacks. Channels without a\n"
       "joint (KHR_animation_pointer) are not copied.",
-      "track-copy --anim Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk walker.glb -o waving-walk.glb"};
+      "track-copy --anim Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk walker.glb -o waving-walk.glb",
+      {{"from.animation", "--anim"}}};
   CopyOptions options;
   options.joints.clear();
   std::string from_file;

@@ -9,7 +9,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "track-mirror", "Make a glTF animation a cycle by mirroring it in time or closing it; or mirror it left/right.",
+      "track-mirror",
+      "Make a glTF animation a cycle by mirroring it in time or closing it; or mirror it left/right.",
       "Edits the animation --anim (with --anim left out: the file's only animation; with several, a\n"
       "usage error lists their names), in place or, with --name, as a new one.\n"
       "Default: mirror in time. The keys are copied and appended in reverse order, reflected about the\n"
@@ -36,7 +37,8 @@ int main(int argc, char** argv) {
       "Joints without a partner mirror onto themselves. Exact for a rest pose symmetric across the\n"
       "plane (a warning gives the largest asymmetry); mirroring twice gives back the original. The\n"
       "result keeps the animation's --mode/--weight unless given. Animators call this \"mirror\" too.",
-      "track-mirror --anim Walk --left-right --name WalkMirrored walker.glb | anim-info --text"};
+      "track-mirror --anim Walk --left-right --name WalkMirrored walker.glb | anim-info --text",
+      {{"animation", "--anim"}, {"close_s", "--close"}, {"pairs", "--pair"}}};
   MirrorOptions options;
   bool left_right = false;
   std::optional<double> close_s;
