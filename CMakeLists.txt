@@ -25,9 +25,15 @@ option(ANIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # does not stop a user's build.
 option(ANIM_WERROR "Treat compiler warnings as errors" OFF)
 option(ANIM_LARGE_ALLOCATIONS "Tools use the large-block allocator for operator new" ON)
-# Precompiled headers: nlohmann/json, glm and the standard headers most files include are parsed once
-# per target instead of once per file (and gtest once for all test programs): a fifth less compile time.
-option(ANIM_PCH "Precompile the headers most files include" ON)
+# Precompiled headers (clang builds: the checking build): nlohmann/json, glm and the standard headers
+# most files include are parsed once per target instead of once per file, and gtest once for all test
+# programs. Not with GCC: GCC 12 loses the system-header mark of what a precompiled header holds and
+# then reports libstdc++'s own -Wstringop-overflow/-Warray-bounds false positives (an error under
+# ANIM_WERROR).
+option(ANIM_PCH "Precompile the headers most files include (clang only)" ON)
+if(ANIM_PCH AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(ANIM_PCH OFF)
+endif()
 
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
