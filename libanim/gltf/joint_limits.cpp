@@ -85,7 +85,7 @@ Result<std::vector<std::optional<JointLimit>>> read_joint_limits(const Document&
 
 Result<void> apply_limits_file(const Document& doc, const NodeTree& tree, std::string_view text,
                                const std::string& file_name, std::vector<std::optional<JointLimit>>& limits) {
-  const std::string prefix = "--limits " + file_name + ": ";
+  const std::string prefix = "`limits` " + file_name + ": ";
   auto parsed = parse_json_text(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
   if (!parsed) {
     const std::string reason = parsed.error().message.substr(parsed.error().message.find(": ") + 2);

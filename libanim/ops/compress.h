@@ -61,7 +61,7 @@ struct CompressReport {
   bool quantize = false;
   std::vector<CompressedAnimation> animations;
   double max_error = 0;               // over every animation
-  std::vector<std::string> warnings;  // e.g. an animation left unchanged
+  std::vector<Warning> warnings;  // e.g. an animation left unchanged
 };
 
 // Compresses each selected animation. Per track, keys are removed greedily within a tolerance that

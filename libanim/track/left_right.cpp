@@ -128,10 +128,10 @@ class Pairer {
     forced_.assign(n, 0);
     for (const auto& [x, y] : in_.forced) {
       if (x < 0 || y < 0 || static_cast<std::size_t>(x) >= n || static_cast<std::size_t>(y) >= n)
-        return make_error(ErrorCode::kUsage, "--pair names a node that does not exist", "/nodes");
+        return make_error(ErrorCode::kUsage, "`pair` names a node that does not exist", "/nodes");
       if (x == y || forced_[x] || forced_[y]) {
         const int twice = forced_[x] || x == y ? x : y;
-        return make_error(ErrorCode::kUsage, "--pair names " + label_(twice) + " twice", node_pointer(twice));
+        return make_error(ErrorCode::kUsage, "`pair` names " + label_(twice) + " twice", node_pointer(twice));
       }
       forced_[x] = forced_[y] = 1;
       out_.pair[x] = y;
@@ -208,7 +208,7 @@ class Pairer {
     return make_error(ErrorCode::kUsage,
                       "too many look-alike joints to pair by structure (" + std::to_string(m) + " under " +
                           (f.a < 0 ? std::string("the scene roots") : label_(f.a)) +
-                          "): name the partners with --pair A=B",
+                          "): name the partners with `pair` A=B",
                       f.a < 0 ? "/nodes" : node_pointer(f.a));
   }
 
@@ -311,7 +311,7 @@ class Pairer {
           ErrorCode::kUsage,
           "cannot tell the left/right partner of " + label_(st.open[i]) +
               " by structure or names (candidates: " + names +
-              "; bones of equal length, rest offsets that do not decide): name the partners with --pair A=B "
+              "; bones of equal length, rest offsets that do not decide): name the partners with `pair` A=B "
               "(repeatable; node names or indices)",
           node_pointer(st.open[i]));
     }
@@ -335,7 +335,7 @@ class Pairer {
                         ", tolerance " + fixed(out_.tolerance) + ": 1% of the rig's size " + fixed(out_.size) +
                         ", in the file's units)"
                   : std::string("their rest offsets are not mirror images across the ") + axis +
-                        " plane (they lie in it: check --plane)";
+                        " plane (they lie in it: check `plane`)";
       }
       out_.name_overrides.push_back({static_cast<int>(x), y, why});
     }

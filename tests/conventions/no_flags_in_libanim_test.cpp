@@ -6,7 +6,6 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -95,18 +94,6 @@ TEST(NoFlagsInLibanim, TheScannerFindsFlagTextInLiteralsOnly) {
                                       "planted.cpp:8: \"raw --plane text\""}));
 }
 
-// Literals in files other helpers are rewriting at the time of writing (issue 22): each entry must
-// still occur, so that the list only shrinks; remove an entry when its file speaks in fields.
-const std::set<std::pair<std::string, std::string>> kPending = {
-    {"libanim/gltf/joint_limits.cpp", "--limits "},
-    {"libanim/track/left_right.cpp", "--pair names a node that does not exist"},
-    {"libanim/track/left_right.cpp", "--pair names "},
-    {"libanim/track/left_right.cpp", "): name the partners with --pair A=B"},
-    {"libanim/track/left_right.cpp",
-     "; bones of equal length, rest offsets that do not decide): name the partners with --pair A=B "},
-    {"libanim/track/left_right.cpp", " plane (they lie in it: check --plane)"},
-};
-
 TEST(NoFlagsInLibanim, NoLiteralOfLibanimNamesAFlag) {
   const fs::path root = fs::path(ANIM_SOURCE_DIR);
   std::vector<fs::path> files;
@@ -115,7 +102,6 @@ TEST(NoFlagsInLibanim, NoLiteralOfLibanimNamesAFlag) {
       files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   ASSERT_GT(files.size(), 50u) << "libanim's sources not found under " << root;
-  std::set<std::pair<std::string, std::string>> pending_seen;
   std::vector<std::string> found;
   for (const fs::path& file : files) {
     std::ifstream in(file, std::ios::binary);
@@ -124,10 +110,6 @@ TEST(NoFlagsInLibanim, NoLiteralOfLibanimNamesAFlag) {
     const std::string rel = fs::relative(file, root).generic_string();
     for (const Literal& l : string_literals(text.str())) {
       if (!holds_flag(l.text)) continue;
-      if (kPending.count({rel, l.text})) {
-        pending_seen.insert({rel, l.text});
-        continue;
-      }
       found.push_back(rel + ":" + std::to_string(l.line) + ": \"" + l.text + "\"");
     }
   }
@@ -136,9 +118,6 @@ TEST(NoFlagsInLibanim, NoLiteralOfLibanimNamesAFlag) {
   EXPECT_TRUE(found.empty()) << "libanim names command-line flags; name the option field in backquotes instead "
                                 "(`effector`) and map it in the tool's ToolInfo::field_flags:"
                              << list;
-  for (const auto& entry : kPending)
-    EXPECT_TRUE(pending_seen.count(entry))
-        << entry.first << " no longer holds \"" << entry.second << "\": remove it from kPending";
 }
 
 }  // namespace

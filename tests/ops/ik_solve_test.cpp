@@ -293,7 +293,7 @@ TEST(IkSolve, Rejections) {
     o = ok;
     o.limits_text = bad;
     o.limits_file = "bad.json";
-    fails(o, ErrorCode::kUsage, "", "--limits bad.json");
+    fails(o, ErrorCode::kUsage, "", "`limits` bad.json");
   }
 }
 
@@ -377,7 +377,7 @@ TEST(IkSolve, UnnamedNodesAreNamedByIndexInOptionsAndMessages) {
   o.limits_text = R"({"joints": {"70": {"min_deg": [0, 0, 0], "max_deg": [0, 0, 0]}}})";
   r = ik_solve(doc, o);
   ASSERT_FALSE(r.has_value());
-  EXPECT_NE(r.error().message.find("--limits l.json: /joints/70: no node named '70'"), std::string::npos)
+  EXPECT_NE(r.error().message.find("`limits` l.json: /joints/70: no node named '70'"), std::string::npos)
       << r.error().message;
 }
 

@@ -335,7 +335,7 @@ TEST(MirrorLeftRight, AWrongPlaneIsWarnedAboutOnceNamingThePairs) {
   std::string all;
   for (const auto& w : report->warnings) all += w.message + "\n";
   EXPECT_NE(all.find("the names pair "), std::string::npos) << all;
-  EXPECT_NE(all.find("not mirror images across the z plane (they lie in it: check --plane)"), std::string::npos) << all;
+  EXPECT_NE(all.find("not mirror images across the z plane (they lie in it: check `plane`)"), std::string::npos) << all;
   EXPECT_NE(all.find("mirror onto themselves"), std::string::npos) << all;
 }
 

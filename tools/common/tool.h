@@ -110,13 +110,7 @@ class Context {
     ANIM_TRY_ASSIGN(Document doc, read_input());
     ANIM_TRY_ASSIGN(auto report, op(doc));
     if constexpr (requires { report.warnings; })
-      for (const auto& w : report.warnings) {
-        // Until every op reports `Warning` (anim-compress still reports strings).
-        if constexpr (requires { w.file; } || std::is_convertible_v<decltype(w), std::string>)
-          warn(w);
-        else
-          warn(w.message, w.pointer);
-      }
+      for (const Warning& w : report.warnings) warn(w);
     if constexpr (std::is_void_v<decltype(after(report))>)
       after(report);
     else
