@@ -685,9 +685,9 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     entry.max_angle_error_deg = best.check.angle_rad * 180.0 / std::numbers::pi;
     entry.max_morph_error = best.check.morph;
     if (entry.unchanged)
-      report.warnings.push_back(make_warning("animation " + animation_label(doc, index) +
-                                                 " left as it was: no reduction stayed within the tolerance",
-                                             "/animations/" + std::to_string(index)));
+      report.warnings.push_back(make_warning(
+          "animation " + animation_label(doc, index) + " left as it was: no reduction stayed within the tolerance",
+          "/animations/" + std::to_string(index)));
     report.max_error = std::max(report.max_error, entry.max_error);
     report.animations.push_back(std::move(entry));
   }

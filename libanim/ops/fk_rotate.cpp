@@ -66,11 +66,15 @@ Result<void> check_options(const FkRotateOptions& options) {
 
 }  // namespace
 
-Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) {
-  ANIM_TRY(check_options(options));
-  auto node = find_node(doc, options.joint, "`joint`");
-  if (!node) return node.error();
-  ANIM_TRY(check_animatable(doc, *node));
+namespace {
+
+// The key count and duration of a turn, within the key budget and float time.
+struct TurnPlan {
+  int keys = 0;
+  double duration_s = 0;
+};
+
+Result<TurnPlan> plan_turn(const FkRotateOptions& options) {
   // One key per 90 degrees (slerp's shortest path follows them), then each quarter spaced for players
   // that lerp components (at most ceil(90 / kMaxKeyAngle_deg) parts); estimated in double and checked
   // before any conversion to int (1e308 degrees must not reach a cast).
@@ -83,16 +87,32 @@ Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) 
                               ErrorCode::kUsage));
   else
     ANIM_TRY(check_key_budget(options.keys, options.keys, "`keys` " + std::to_string(options.keys), ErrorCode::kUsage));
-  const int keys = options.keys ? options.keys : std::max(2, 1 + static_cast<int>(quarter_turns));
+  TurnPlan plan;
+  plan.keys = options.keys ? options.keys : std::max(2, 1 + static_cast<int>(quarter_turns));
   const double angle_rad = options.angle_deg * (std::numbers::pi / 180.0);  // never overflows for finite degrees
   double duration_s = options.duration_s ? *options.duration_s : std::fabs(angle_rad) / options.speed_rad_per_s;
   duration_s = std::max(duration_s, kMinDurationS);
+  plan.duration_s = duration_s;
   ANIM_TRY(check_float_time(duration_s,
                             options.duration_s ? "`duration_s` " + format_quantity(duration_s) + " s"
                                                : "`angle_deg` " + format_quantity(options.angle_deg) + " at " +
                                                      format_quantity(options.speed_rad_per_s) + " rad/s, a turn of " +
                                                      format_quantity(duration_s) + " s,",
                             ErrorCode::kUsage));
+  return plan;
+}
+
+}  // namespace
+
+Result<FkRotateReport> fk_rotate(Document& doc, const FkRotateOptions& options) {
+  ANIM_TRY(check_options(options));
+  auto node = find_node(doc, options.joint, "`joint`");
+  if (!node) return node.error();
+  ANIM_TRY(check_animatable(doc, *node));
+  ANIM_TRY_ASSIGN(const TurnPlan plan, plan_turn(options));
+  const int keys = plan.keys;
+  const double duration_s = plan.duration_s;
+  const double angle_rad = options.angle_deg * (std::numbers::pi / 180.0);
   auto start = start_pose(doc, options.animation, options.at_s);
   if (!start) return start.error();
 

@@ -60,6 +60,53 @@ Result<void> trim_clip(Clip& clip, const RetimeOptions& options, const std::stri
 
 }  // namespace
 
+namespace {
+
+// Scales the clip's key times by `scale`.
+Result<void> scale_clip(Clip& clip, double scale, const std::string& where) {
+  // Key times are float32 in glTF: refuse a factor that takes the last key beyond that range
+  // before scaling (the first key is not later than the last, and times are not negative).
+  const double last = static_cast<double>(clip.end_s()) * scale;
+  ANIM_TRY(check_float_time(last,
+                            "`scale` " + format_quantity(scale) + " takes the last key (at " +
+                                format_quantity(clip.end_s()) + " s) to " + format_quantity(last, 3) + " s, which",
+                            ErrorCode::kUsage, where));
+  scale_time(clip, scale);
+  return {};
+}
+
+// Resamples the clip onto the `fps` grid, within the key budget (`total_keys` counts the keys of
+// every selected animation so far), and records the resampling error in `entry`.
+Result<void> resample_clip(Clip& clip, double fps, double input_duration, double& total_keys, const std::string& where,
+                           RetimeReport::Entry& entry) {
+  // Resampling starts from valid keys: extreme factors can merge them.
+  ANIM_TRY(check_retimed(clip, where));
+  // The grid is estimated before anything is allocated, per track and over every selected
+  // animation. A clip that the input made too long for any grid of one key per second is the
+  // input's fault (unsupported), else the options' (usage).
+  const double duration = static_cast<double>(clip.end_s()) - clip.start_s();
+  const double keys = resample_key_estimate(clip, fps);
+  for (const Track& track : clip.tracks) total_keys += track.key_count() > 0 ? keys : 0.0;
+  ANIM_TRY(check_key_budget(
+      keys, total_keys, "`fps` " + format_quantity(fps) + " over " + format_quantity(duration) + " s",
+      too_long_for_any_grid(duration) && too_long_for_any_grid(input_duration) ? ErrorCode::kUnsupported
+                                                                               : ErrorCode::kUsage,
+      where));
+  auto error = resample(clip, fps);
+  if (!error) return make_error(error.error().code, error.error().message, where);
+  // The grid's rotation keys get slerp samples where neighbours turn more than kMaxKeyAngle_deg
+  // (a low --fps), for players that lerp quaternion components (docs/players.md); the curve, and
+  // so the error above, stays the same.
+  ANIM_TRY_ASSIGN(entry.added_rotation_keys, space_rotation_keys(clip, "`fps` " + format_quantity(fps) + " over " +
+                                                                           format_quantity(duration) + " s"));
+  entry.resampled = true;
+  entry.max_vector_error = error->max_vector_error;
+  entry.max_rotation_error_rad = error->max_rotation_error_rad;
+  return {};
+}
+
+}  // namespace
+
 Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
   ANIM_TRY(check_options(options));
   ANIM_TRY_ASSIGN(const std::vector<int> selected, select_animations(doc, options.animation));
@@ -81,16 +128,7 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
     Clip* clip = part ? &*part : &whole;
     const double input_duration = clip->duration_s();
     if (options.trim_from_s) ANIM_TRY(trim_clip(*clip, options, where));
-    if (options.scale) {
-      // Key times are float32 in glTF: refuse a factor that takes the last key beyond that range
-      // before scaling (the first key is not later than the last, and times are not negative).
-      const double last = static_cast<double>(clip->end_s()) * *options.scale;
-      ANIM_TRY(check_float_time(last,
-                                "`scale` " + format_quantity(*options.scale) + " takes the last key (at " +
-                                    format_quantity(clip->end_s()) + " s) to " + format_quantity(last, 3) + " s, which",
-                                ErrorCode::kUsage, where));
-      scale_time(*clip, *options.scale);
-    }
+    if (options.scale) ANIM_TRY(scale_clip(*clip, *options.scale, where));
     if (options.duration_s) {
       auto set = set_duration(*clip, *options.duration_s);
       if (!set) return make_error(set.error().code, set.error().message, where);
@@ -98,32 +136,7 @@ Result<RetimeReport> retime(Document& doc, const RetimeOptions& options) {
     RetimeReport::Entry entry;
     entry.name = clip->name;
     entry.index = index;
-    if (options.fps) {
-      // Resampling starts from valid keys: extreme factors can merge them.
-      ANIM_TRY(check_retimed(*clip, where));
-      // The grid is estimated before anything is allocated, per track and over every selected
-      // animation. A clip that the input made too long for any grid of one key per second is the
-      // input's fault (unsupported), else the options' (usage).
-      const double duration = static_cast<double>(clip->end_s()) - clip->start_s();
-      const double keys = resample_key_estimate(*clip, *options.fps);
-      for (const Track& track : clip->tracks) total_keys += track.key_count() > 0 ? keys : 0.0;
-      ANIM_TRY(check_key_budget(
-          keys, total_keys, "`fps` " + format_quantity(*options.fps) + " over " + format_quantity(duration) + " s",
-          too_long_for_any_grid(duration) && too_long_for_any_grid(input_duration) ? ErrorCode::kUnsupported
-                                                                                   : ErrorCode::kUsage,
-          where));
-      auto error = resample(*clip, *options.fps);
-      if (!error) return make_error(error.error().code, error.error().message, where);
-      // The grid's rotation keys get slerp samples where neighbours turn more than kMaxKeyAngle_deg
-      // (a low --fps), for players that lerp quaternion components (docs/players.md); the curve, and
-      // so the error above, stays the same.
-      ANIM_TRY_ASSIGN(entry.added_rotation_keys,
-                      space_rotation_keys(*clip, "`fps` " + format_quantity(*options.fps) + " over " +
-                                                     format_quantity(duration) + " s"));
-      entry.resampled = true;
-      entry.max_vector_error = error->max_vector_error;
-      entry.max_rotation_error_rad = error->max_rotation_error_rad;
-    }
+    if (options.fps) ANIM_TRY(resample_clip(*clip, *options.fps, input_duration, total_keys, where, entry));
     ANIM_TRY(check_retimed(*clip, where));
     if (part) merge_channels(whole, *part, joints);
     entry.duration_s = whole.duration_s();

@@ -163,6 +163,37 @@ Result<Nodes> find_nodes(const Document& doc, const NodeTree& tree, const std::v
   return nodes;
 }
 
+// The hips' and root's values at every key time, as edit_clip computes them.
+struct RootKeys {
+  std::vector<glm::vec3> hips_t, root_t;
+  std::vector<glm::quat> hips_r, root_r;
+};
+
+// Writes the hips' and root's new tracks into the clip (a kBake root loses its channels).
+Result<void> write_root_tracks(Clip& clip, int hips, int root, const RootOptions& options, bool root_rotates,
+                               const std::vector<float>& times, const RootKeys& keys, const std::string& request) {
+  const bool yaw = options.yaw == GroundYaw::kYes;
+  set_channel_track(clip, hips, TrackPath::kTranslation, translation_track(times, keys.hips_t));
+  const bool hips_rotation =
+      yaw || (options.mode == RootMode::kBake && root_rotates) || (options.mode == RootMode::kExtract && root_rotates);
+  if (hips_rotation) {
+    Track track = rotation_track(times, keys.hips_r);
+    ANIM_TRY(space_rotation_keys(track, request));
+    set_channel_track(clip, hips, TrackPath::kRotation, std::move(track));
+  }
+  if (options.mode == RootMode::kExtract) {
+    set_channel_track(clip, root, TrackPath::kTranslation, translation_track(times, keys.root_t));
+    if (yaw || root_rotates) {
+      Track track = rotation_track(times, keys.root_r);
+      ANIM_TRY(space_rotation_keys(track, request));
+      set_channel_track(clip, root, TrackPath::kRotation, std::move(track));
+    }
+  } else if (options.mode == RootMode::kBake) {
+    drop_transform_channels(clip, root);
+  }
+  return {};
+}
+
 // Rewrites one clip's root and hips tracks; fills the entry's figures.
 Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, const RootOptions& options,
                        RootReport::Entry& entry, const std::string& where) {
@@ -173,12 +204,10 @@ Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, con
   entry.keys = times.size();
   entry.duration_s = clip.duration_s();
   const bool root_rotates = root >= 0 && has_channel(clip, root, TrackPath::kRotation);
-  const bool yaw = options.yaw == GroundYaw::kYes;
   const Transform rest_root = root >= 0 ? tree.local[static_cast<std::size_t>(root)] : Transform{};
   ClipSampler sampler(clip);
   Pose pose = rest_pose(tree);
-  std::vector<glm::vec3> hips_t, root_t;
-  std::vector<glm::quat> hips_r, root_r;
+  RootKeys keys;
   Transform first_ground;
   double turn = 0, previous_angle = 0;
   glm::dvec3 first_position{0.0}, previous_position{0.0};
@@ -203,10 +232,10 @@ Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, con
         h = compose(inverse(rest_root), m);
         break;
     }
-    hips_t.push_back(h.translation);
-    hips_r.push_back(h.rotation);
-    root_t.push_back(r.translation);
-    root_r.push_back(r.rotation);
+    keys.hips_t.push_back(h.translation);
+    keys.hips_r.push_back(h.rotation);
+    keys.root_t.push_back(r.translation);
+    keys.root_r.push_back(r.rotation);
     // The turning about up, unwrapped from key to key (the travel is measured below, in double).
     const double angle = twist_angle_rad(twist_about(m.rotation, up), up);
     if (k > 0) turn += wrap_angle(angle - previous_angle);
@@ -223,25 +252,8 @@ Result<void> edit_clip(const NodeTree& tree, Clip& clip, int hips, int root, con
     entry.speed = entry.distance / entry.duration_s;
     entry.turn_rate_deg_per_s = entry.turn_deg / entry.duration_s;
   }
-  const std::string request = "the root motion of '" + entry.name + "'";
-  set_channel_track(clip, hips, TrackPath::kTranslation, translation_track(times, hips_t));
-  const bool hips_rotation =
-      yaw || (options.mode == RootMode::kBake && root_rotates) || (options.mode == RootMode::kExtract && root_rotates);
-  if (hips_rotation) {
-    Track track = rotation_track(times, hips_r);
-    ANIM_TRY(space_rotation_keys(track, request));
-    set_channel_track(clip, hips, TrackPath::kRotation, std::move(track));
-  }
-  if (options.mode == RootMode::kExtract) {
-    set_channel_track(clip, root, TrackPath::kTranslation, translation_track(times, root_t));
-    if (yaw || root_rotates) {
-      Track track = rotation_track(times, root_r);
-      ANIM_TRY(space_rotation_keys(track, request));
-      set_channel_track(clip, root, TrackPath::kRotation, std::move(track));
-    }
-  } else if (options.mode == RootMode::kBake) {
-    drop_transform_channels(clip, root);
-  }
+  ANIM_TRY(write_root_tracks(clip, hips, root, options, root_rotates, times, keys,
+                             "the root motion of '" + entry.name + "'"));
   for (const Track& track : clip.tracks)
     if (auto valid = validate_track(track); !valid)
       return bad_input_error("the root motion's keys are not valid glTF: " + valid.error().message, where);

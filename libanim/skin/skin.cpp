@@ -261,102 +261,117 @@ inline void normalised3_8(V8 v[3]) {
   for (int c = 0; c < 3; ++c) v[c] = select8(positive, v[c] * inv, v[c]);
 }
 
+// One block of 8 vertices: the weighted dual quaternions of their influences, summed on the heaviest
+// influence's hemisphere and normalised (real, dual), and the blended scale when kScaled.
 template <int kPerVertex, bool kScaled>
-ANIM_AVX2_CLONES void skin_dual_quaternion8(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
-                                            std::size_t begin, std::size_t end) {
+[[gnu::always_inline]] inline void blend_block8(const SkinInput& in, const SkinPalette& palette, std::size_t v0,
+                                                V8 real[4], V8 dual[4], V8 scale[3]) {
   static_assert(kPerVertex % 4 == 0);
   const std::uint16_t* joints = in.influences->joints.data();
   const float* weights = in.influences->weights.data();
-  const bool normals = !in.normals.empty(), tangents = !in.tangents.empty();
   const I8 sign_bit = I8{} + std::numeric_limits<int>::min();
-  for (std::size_t v0 = begin; v0 + 8 <= end; v0 += 8) {
-    // Weights, influence by influence: rows of 4 per vertex transposed.
-    V8 w[kPerVertex];
-    for (int k = 0; k < kPerVertex; k += 4) {
-      const float* rows[8];
-      for (int i = 0; i < 8; ++i) rows[i] = weights + (v0 + i) * kPerVertex + k;
-      transpose8x4(rows, w + k);
-    }
-    // The palette rows of every influence: rotation (x y z w) and dual part, lanes = vertices.
-    V8 r[kPerVertex][4], d[kPerVertex][4], sc[kPerVertex][4];
-    for (int k = 0; k < kPerVertex; ++k) {
-      const float* rows[8];
-      for (int i = 0; i < 8; ++i) rows[i] = palette.dual_quaternion(joints[(v0 + i) * kPerVertex + k]);
-      transpose8x4(rows, r[k]);
+  // Weights, influence by influence: rows of 4 per vertex transposed.
+  V8 w[kPerVertex];
+  for (int k = 0; k < kPerVertex; k += 4) {
+    const float* rows[8];
+    for (int i = 0; i < 8; ++i) rows[i] = weights + (v0 + i) * kPerVertex + k;
+    transpose8x4(rows, w + k);
+  }
+  // The palette rows of every influence: rotation (x y z w) and dual part, lanes = vertices.
+  V8 r[kPerVertex][4], d[kPerVertex][4], sc[kPerVertex][4];
+  for (int k = 0; k < kPerVertex; ++k) {
+    const float* rows[8];
+    for (int i = 0; i < 8; ++i) rows[i] = palette.dual_quaternion(joints[(v0 + i) * kPerVertex + k]);
+    transpose8x4(rows, r[k]);
+    for (int i = 0; i < 8; ++i) rows[i] += 4;
+    transpose8x4(rows, d[k]);
+    if constexpr (kScaled) {
       for (int i = 0; i < 8; ++i) rows[i] += 4;
-      transpose8x4(rows, d[k]);
-      if constexpr (kScaled) {
-        for (int i = 0; i < 8; ++i) rows[i] += 4;
-        transpose8x4(rows, sc[k]);
-      }
+      transpose8x4(rows, sc[k]);
     }
-    // The heaviest influence's rotation picks the hemisphere (first of equal weights, as the loop).
-    V8 heaviest_w = w[0];
-    V8 pivot[4] = {r[0][0], r[0][1], r[0][2], r[0][3]};
-    for (int k = 1; k < kPerVertex; ++k) {
-      const I8 more = w[k] > heaviest_w;
-      heaviest_w = select8(more, w[k], heaviest_w);
-      for (int c = 0; c < 4; ++c) pivot[c] = select8(more, r[k][c], pivot[c]);
+  }
+  // The heaviest influence's rotation picks the hemisphere (first of equal weights, as the loop).
+  V8 heaviest_w = w[0];
+  V8 pivot[4] = {r[0][0], r[0][1], r[0][2], r[0][3]};
+  for (int k = 1; k < kPerVertex; ++k) {
+    const I8 more = w[k] > heaviest_w;
+    heaviest_w = select8(more, w[k], heaviest_w);
+    for (int c = 0; c < 4; ++c) pivot[c] = select8(more, r[k][c], pivot[c]);
+  }
+  for (int k = 0; k < kPerVertex; ++k) {
+    const V8 dot = r[k][0] * pivot[0] + r[k][1] * pivot[1] + r[k][2] * pivot[2] + r[k][3] * pivot[3];
+    // std::copysign(w, dot)
+    const V8 wk =
+        reinterpret_cast<V8>((reinterpret_cast<I8>(w[k]) & ~sign_bit) | (reinterpret_cast<I8>(dot) & sign_bit));
+    for (int c = 0; c < 4; ++c) real[c] += wk * r[k][c];
+    for (int c = 0; c < 4; ++c) dual[c] += wk * d[k][c];
+    if constexpr (kScaled) {
+      const V8 abs_w = reinterpret_cast<V8>(reinterpret_cast<I8>(wk) & ~sign_bit);
+      for (int c = 0; c < 3; ++c) scale[c] += abs_w * sc[k][c];
     }
-    V8 real[4] = {}, dual[4] = {}, scale[3] = {};
-    for (int k = 0; k < kPerVertex; ++k) {
-      const V8 dot = r[k][0] * pivot[0] + r[k][1] * pivot[1] + r[k][2] * pivot[2] + r[k][3] * pivot[3];
-      // std::copysign(w, dot)
-      const V8 wk =
-          reinterpret_cast<V8>((reinterpret_cast<I8>(w[k]) & ~sign_bit) | (reinterpret_cast<I8>(dot) & sign_bit));
-      for (int c = 0; c < 4; ++c) real[c] += wk * r[k][c];
-      for (int c = 0; c < 4; ++c) dual[c] += wk * d[k][c];
-      if constexpr (kScaled) {
-        const V8 abs_w = reinterpret_cast<V8>(reinterpret_cast<I8>(wk) & ~sign_bit);
-        for (int c = 0; c < 3; ++c) scale[c] += abs_w * sc[k][c];
-      }
-    }
-    const V8 rr_sum = real[0] * real[0] + real[1] * real[1] + real[2] * real[2] + real[3] * real[3];
-    const V8 inv = 1.0f / sqrt8(rr_sum);
-    for (int c = 0; c < 4; ++c) {
-      real[c] *= inv;
-      dual[c] *= inv;
-    }
-    const V8 x = real[0], y = real[1], z = real[2], rw = real[3];
-    const V8 cross[3] = {y * dual[2] - z * dual[1], z * dual[0] - x * dual[2], x * dual[1] - y * dual[0]};
-    V8 translation[3];
-    for (int c = 0; c < 3; ++c) translation[c] = 2.0f * (rw * dual[c] - dual[3] * real[c] + cross[c]);
-    const V8 m[3][3] = {{1.0f - 2.0f * (y * y + z * z), 2.0f * (x * y + rw * z), 2.0f * (x * z - rw * y)},
-                        {2.0f * (x * y - rw * z), 1.0f - 2.0f * (x * x + z * z), 2.0f * (y * z + rw * x)},
-                        {2.0f * (x * z + rw * y), 2.0f * (y * z - rw * x), 1.0f - 2.0f * (x * x + y * y)}};
-    // m[j] is the j-th column (skin_dual_quaternion's r0, r1, r2); the scale multiplies the input first.
-    const auto rotate = [&](const V8 a[3], V8 result[3]) {
-      for (int c = 0; c < 3; ++c) result[c] = m[0][c] * a[0] + m[1][c] * a[1] + m[2][c] * a[2];
-    };
-    const auto load_xyz8 = [](const float* src, V8 dst[3], auto stride) {
-      for (int c = 0; c < 3; ++c) dst[c] = load_component8<decltype(stride)::value>(src, c);
-    };
-    using Four = std::integral_constant<int, 4>;
-    V8 p[3], q[3];
-    load_xyz8_packed(in.positions.data() + v0 * 3, p);
+  }
+  const V8 rr_sum = real[0] * real[0] + real[1] * real[1] + real[2] * real[2] + real[3] * real[3];
+  const V8 inv = 1.0f / sqrt8(rr_sum);
+  for (int c = 0; c < 4; ++c) {
+    real[c] *= inv;
+    dual[c] *= inv;
+  }
+}
+
+// Writes the block's skinned positions, normals and tangents from its blended dual quaternion.
+template <bool kScaled>
+[[gnu::always_inline]] inline void write_block8(const SkinInput& in, const SkinOutput& out, std::size_t v0,
+                                                const V8 real[4], const V8 dual[4], const V8 scale[3]) {
+  const bool normals = !in.normals.empty(), tangents = !in.tangents.empty();
+  const V8 x = real[0], y = real[1], z = real[2], rw = real[3];
+  const V8 cross[3] = {y * dual[2] - z * dual[1], z * dual[0] - x * dual[2], x * dual[1] - y * dual[0]};
+  V8 translation[3];
+  for (int c = 0; c < 3; ++c) translation[c] = 2.0f * (rw * dual[c] - dual[3] * real[c] + cross[c]);
+  const V8 m[3][3] = {{1.0f - 2.0f * (y * y + z * z), 2.0f * (x * y + rw * z), 2.0f * (x * z - rw * y)},
+                      {2.0f * (x * y - rw * z), 1.0f - 2.0f * (x * x + z * z), 2.0f * (y * z + rw * x)},
+                      {2.0f * (x * z + rw * y), 2.0f * (y * z - rw * x), 1.0f - 2.0f * (x * x + y * y)}};
+  // m[j] is the j-th column (skin_dual_quaternion's r0, r1, r2); the scale multiplies the input first.
+  const auto rotate = [&](const V8 a[3], V8 result[3]) {
+    for (int c = 0; c < 3; ++c) result[c] = m[0][c] * a[0] + m[1][c] * a[1] + m[2][c] * a[2];
+  };
+  const auto load_xyz8 = [](const float* src, V8 dst[3], auto stride) {
+    for (int c = 0; c < 3; ++c) dst[c] = load_component8<decltype(stride)::value>(src, c);
+  };
+  using Four = std::integral_constant<int, 4>;
+  V8 p[3], q[3];
+  load_xyz8_packed(in.positions.data() + v0 * 3, p);
+  if constexpr (kScaled)
+    for (int c = 0; c < 3; ++c) p[c] = scale[c] * p[c];
+  rotate(p, q);
+  for (int c = 0; c < 3; ++c) q[c] += translation[c];
+  store_xyz8_packed(out.positions.data() + v0 * 3, q);
+  if (normals) {
+    // The inverse transpose of a diagonal scale divides by it.
+    load_xyz8_packed(in.normals.data() + v0 * 3, p);
+    if constexpr (kScaled)
+      for (int c = 0; c < 3; ++c) p[c] = p[c] * (1.0f / scale[c]);
+    rotate(p, q);
+    normalised3_8(q);
+    store_xyz8_packed(out.normals.data() + v0 * 3, q);
+  }
+  if (tangents) {
+    load_xyz8(in.tangents.data() + v0 * 4, p, Four{});
     if constexpr (kScaled)
       for (int c = 0; c < 3; ++c) p[c] = scale[c] * p[c];
     rotate(p, q);
-    for (int c = 0; c < 3; ++c) q[c] += translation[c];
-    store_xyz8_packed(out.positions.data() + v0 * 3, q);
-    if (normals) {
-      // The inverse transpose of a diagonal scale divides by it.
-      load_xyz8_packed(in.normals.data() + v0 * 3, p);
-      if constexpr (kScaled)
-        for (int c = 0; c < 3; ++c) p[c] = p[c] * (1.0f / scale[c]);
-      rotate(p, q);
-      normalised3_8(q);
-      store_xyz8_packed(out.normals.data() + v0 * 3, q);
-    }
-    if (tangents) {
-      load_xyz8(in.tangents.data() + v0 * 4, p, Four{});
-      if constexpr (kScaled)
-        for (int c = 0; c < 3; ++c) p[c] = scale[c] * p[c];
-      rotate(p, q);
-      normalised3_8(q);
-      store_xyz8<4>(out.tangents.data() + v0 * 4, q);
-      for (int i = 0; i < 8; ++i) out.tangents[(v0 + i) * 4 + 3] = in.tangents[(v0 + i) * 4 + 3];
-    }
+    normalised3_8(q);
+    store_xyz8<4>(out.tangents.data() + v0 * 4, q);
+    for (int i = 0; i < 8; ++i) out.tangents[(v0 + i) * 4 + 3] = in.tangents[(v0 + i) * 4 + 3];
+  }
+}
+
+template <int kPerVertex, bool kScaled>
+ANIM_AVX2_CLONES void skin_dual_quaternion8(const SkinInput& in, const SkinPalette& palette, const SkinOutput& out,
+                                            std::size_t begin, std::size_t end) {
+  for (std::size_t v0 = begin; v0 + 8 <= end; v0 += 8) {
+    V8 real[4] = {}, dual[4] = {}, scale[3] = {};
+    blend_block8<kPerVertex, kScaled>(in, palette, v0, real, dual, scale);
+    write_block8<kScaled>(in, out, v0, real, dual, scale);
   }
 }
 

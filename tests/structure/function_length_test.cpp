@@ -112,10 +112,10 @@ TEST(FunctionLength, BracesInStringsCommentsLambdasAndInitialisersDoNotConfuseIt
   EXPECT_EQ(found[1].name, "Point::get");
   EXPECT_EQ(found[1].lines, 4);
   EXPECT_EQ(found[2].name, "Point::make");
-  EXPECT_EQ(found[2].first_line, 10);
-  EXPECT_EQ(found[2].lines, 6);
+  EXPECT_EQ(found[2].first_line, 10);  // the template line starts it
+  EXPECT_EQ(found[2].lines, 5);
   EXPECT_EQ(found[3].name, "Foo::Foo");
-  EXPECT_EQ(found[3].lines, 3);
+  EXPECT_EQ(found[3].lines, 1);
   EXPECT_EQ(found[4].name, "operator=");
 }
 

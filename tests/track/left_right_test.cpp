@@ -238,7 +238,7 @@ TEST(PairJoints, ForcedPairsOverrideEverything) {
     auto r = pair_joints(rig.input(bad), label);
     ASSERT_FALSE(r.has_value());
     EXPECT_EQ(r.error().code, ErrorCode::kUsage);
-    EXPECT_NE(r.error().message.find("--pair"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("`pair`"), std::string::npos) << r.error().message;
   }
 }
 
@@ -260,7 +260,7 @@ TEST(PairJoints, AmbiguousStructureWithoutNamesIsRefusedAskingForPair) {
   EXPECT_NE(r.error().message.find("cannot tell the left/right partner of node 1"), std::string::npos)
       << r.error().message;
   EXPECT_NE(r.error().message.find("node 2, node 3, node 4"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find("--pair A=B"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("`pair` A=B"), std::string::npos) << r.error().message;
   // Naming two of them settles the other two (the only look-alikes left).
   auto p = pair_joints(ambiguous().input({{1, 2}}), label);
   ASSERT_TRUE(p.has_value()) << p.error().message;

@@ -1,6 +1,7 @@
 // Batches of inputs in child processes (see batch.h).
 #include "tools/common/batch.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -69,101 +70,136 @@ unsigned available_cores() {
   return n > 0 ? static_cast<unsigned>(n) : 1;
 }
 
-int run_batch(const std::vector<BatchItem>& items, const BatchOptions& options, const std::string& tool,
-              const std::function<int(const BatchItem&)>& run_one) {
-  ProgressLine progress(options.progress_prefix, !options.progress_prefix.empty());
-  std::map<pid_t, Running> running;
-  std::map<std::size_t, Finished> finished;  // ended, not yet replayed
-  std::size_t next = 0;                      // the next item to start
-  std::size_t replayed = 0;                  // items [0, replayed) have been copied out
-  std::size_t done = 0;
-  std::size_t failed = 0;
-  int first_code = 0;
-  bool stop = false;
-  std::fflush(nullptr);  // a child must not inherit (and print again) what our buffers hold
+namespace {
 
-  const auto replay = [&] {
-    for (auto it = finished.find(replayed); it != finished.end(); it = finished.find(replayed)) {
-      if (!it->second.out.empty() || !it->second.err.empty()) progress.finish();
-      copy_out(STDOUT_FILENO, it->second.out);
-      copy_out(STDERR_FILENO, it->second.err);
-      if (it->second.code != 0 && first_code == 0) first_code = it->second.code;
-      finished.erase(it);
-      ++replayed;
+// One batch in flight: children started in input order, up to `jobs` at a time; what each printed
+// is copied out in input order as soon as every earlier input has been copied out.
+class BatchRun {
+ public:
+  BatchRun(const std::vector<BatchItem>& items, const BatchOptions& options, const std::string& tool,
+           const std::function<int(const BatchItem&)>& run_one)
+      : items_(items),
+        options_(options),
+        tool_(tool),
+        run_one_(run_one),
+        progress_(options.progress_prefix, !options.progress_prefix.empty()) {}
+
+  int run() {
+    std::fflush(nullptr);  // a child must not inherit (and print again) what our buffers hold
+    while ((!stop_ && next_ < items_.size()) || !running_.empty()) {
+      while (!stop_ && next_ < items_.size() && running_.size() < std::max(1u, options_.jobs)) start_next();
+      if (!running_.empty()) {
+        int status = 0;
+        const pid_t pid = ::waitpid(-1, &status, 0);
+        if (pid < 0) {
+          if (errno == EINTR) continue;
+          break;  // no children left to wait for: cannot happen while `running_` holds one
+        }
+        end_one(pid, status);
+      }
+      replay();
+      progress_.update(done_, items_.size());
     }
-  };
-  const auto end_one = [&](pid_t pid, int status) {
-    const auto it = running.find(pid);
-    if (it == running.end()) return;
+    return finish();
+  }
+
+ private:
+  void start_next() {
+    Running r{next_, capture_file(), capture_file()};
+    const pid_t pid = (r.out_fd < 0 || r.err_fd < 0) ? -1 : ::fork();
+    if (pid == 0) {
+      ::dup2(r.out_fd, STDOUT_FILENO);
+      ::dup2(r.err_fd, STDERR_FILENO);
+      const int code = run_one_(items_[r.item]);
+      std::fflush(nullptr);
+      ::_exit(code);
+    }
+    if (pid < 0) {
+      // No process (or capture file) to run it in: the item fails here, the batch goes on.
+      const std::string why = std::strerror(errno);
+      if (r.out_fd >= 0) ::close(r.out_fd);
+      if (r.err_fd >= 0) ::close(r.err_fd);
+      record(next_,
+             Finished{
+                 3, {}, tool_ + ": error: " + items_[next_].input + ": cannot start a process for it: " + why + "\n"});
+    } else {
+      running_[pid] = r;
+    }
+    ++next_;
+  }
+
+  void end_one(pid_t pid, int status) {
+    const auto it = running_.find(pid);
+    if (it == running_.end()) return;
     Finished f;
     f.code = WIFEXITED(status) ? WEXITSTATUS(status) : 5;
     f.out = read_back(it->second.out_fd);
     f.err = read_back(it->second.err_fd);
     if (!WIFEXITED(status))
-      f.err += tool + ": error: " + items[it->second.item].input + ": internal error: the process ended by signal " +
+      f.err += tool_ + ": error: " + items_[it->second.item].input + ": internal error: the process ended by signal " +
                std::to_string(WTERMSIG(status)) + "\n";
-    if (f.code != 0) {
-      ++failed;
-      if (options.fail_fast) stop = true;
-    }
-    finished[it->second.item] = std::move(f);
-    running.erase(it);
-    ++done;
-  };
-
-  while ((!stop && next < items.size()) || !running.empty()) {
-    while (!stop && next < items.size() && running.size() < std::max(1u, options.jobs)) {
-      Running r{next, capture_file(), capture_file()};
-      const pid_t pid = (r.out_fd < 0 || r.err_fd < 0) ? -1 : ::fork();
-      if (pid == 0) {
-        ::dup2(r.out_fd, STDOUT_FILENO);
-        ::dup2(r.err_fd, STDERR_FILENO);
-        const int code = run_one(items[r.item]);
-        std::fflush(nullptr);
-        ::_exit(code);
-      }
-      if (pid < 0) {
-        // No process (or capture file) to run it in: the item fails here, the batch goes on.
-        Finished f{
-            3,
-            {},
-            tool + ": error: " + items[next].input + ": cannot start a process for it: " + std::strerror(errno) + "\n"};
-        if (r.out_fd >= 0) ::close(r.out_fd);
-        if (r.err_fd >= 0) ::close(r.err_fd);
-        finished[next] = std::move(f);
-        ++failed;
-        ++done;
-        if (options.fail_fast) stop = true;
-      } else {
-        running[pid] = r;
-      }
-      ++next;
-    }
-    if (!running.empty()) {
-      int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, 0);
-      if (pid < 0) {
-        if (errno == EINTR) continue;
-        break;  // no children left to wait for: cannot happen while `running` holds one
-      }
-      end_one(pid, status);
-    }
-    replay();
-    progress.update(done, items.size());
+    const std::size_t item = it->second.item;
+    running_.erase(it);
+    record(item, std::move(f));
   }
-  // Only when waitpid failed with children still listed: what did finish, after the gap they leave.
-  for (auto& [index, f] : finished) {
+
+  void record(std::size_t item, Finished f) {
+    if (f.code != 0) {
+      ++failed_;
+      if (options_.fail_fast) stop_ = true;
+    }
+    finished_[item] = std::move(f);
+    ++done_;
+  }
+
+  void copy_out_one(const Finished& f) {
     copy_out(STDOUT_FILENO, f.out);
     copy_out(STDERR_FILENO, f.err);
-    if (f.code != 0 && first_code == 0) first_code = f.code;
+    if (f.code != 0 && first_code_ == 0) first_code_ = f.code;
   }
-  progress.finish();
-  if (failed > 0) {
-    std::string line = tool + ": " + std::to_string(failed) + " of " + std::to_string(items.size()) + " inputs failed";
-    if (next < items.size()) line += " (--fail-fast: " + std::to_string(items.size() - next) + " not started)";
-    std::fprintf(stderr, "%s\n", line.c_str());
+
+  void replay() {
+    for (auto it = finished_.find(replayed_); it != finished_.end(); it = finished_.find(replayed_)) {
+      if (!it->second.out.empty() || !it->second.err.empty()) progress_.finish();
+      copy_out_one(it->second);
+      finished_.erase(it);
+      ++replayed_;
+    }
   }
-  return first_code;
+
+  int finish() {
+    // Only when waitpid failed with children still listed: what did finish, after the gap they leave.
+    for (const auto& [index, f] : finished_) copy_out_one(f);
+    progress_.finish();
+    if (failed_ > 0) {
+      std::string line =
+          tool_ + ": " + std::to_string(failed_) + " of " + std::to_string(items_.size()) + " inputs failed";
+      if (next_ < items_.size()) line += " (--fail-fast: " + std::to_string(items_.size() - next_) + " not started)";
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    return first_code_;
+  }
+
+  const std::vector<BatchItem>& items_;
+  const BatchOptions& options_;
+  const std::string& tool_;
+  const std::function<int(const BatchItem&)>& run_one_;
+  ProgressLine progress_;
+  std::map<pid_t, Running> running_;
+  std::map<std::size_t, Finished> finished_;  // ended, not yet replayed
+  std::size_t next_ = 0;                      // the next item to start
+  std::size_t replayed_ = 0;                  // items [0, replayed_) have been copied out
+  std::size_t done_ = 0;
+  std::size_t failed_ = 0;
+  int first_code_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace
+
+int run_batch(const std::vector<BatchItem>& items, const BatchOptions& options, const std::string& tool,
+              const std::function<int(const BatchItem&)>& run_one) {
+  return BatchRun(items, options, tool, run_one).run();
 }
 
 }  // namespace anim::tools

@@ -484,6 +484,53 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
 
 }  // namespace
 
+namespace {
+
+// The input, output, batch and URI options every tool has.
+void add_io_options(CLI::App& app, IoOptions& io, Output output) {
+  app.add_option("input", io.inputs,
+                 "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, each "
+                 "written to DIR/<its name>")
+      ->type_name("IN...");
+  app.add_option("-j,--jobs", io.jobs, "a batch runs this many inputs at once (default: every core)")
+      ->default_str("all");
+  app.add_flag("--fail-fast", io.fail_fast, "a batch starts no further input once one has failed");
+  app.add_option("-o,--output", io.output,
+                 "output file; - writes stdout. A regular file is replaced atomically and keeps its mode "
+                 "(through a symlink, the link's target); a device or FIFO is written straight through")
+      ->capture_default_str();
+  if (output == Output::kGltf) {
+    add_choice(app, "--format", io.format,
+               {{"glb", FileFormat::kGlb}, {"gltf", FileFormat::kGltf}, {"embedded", FileFormat::kEmbedded}},
+               "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
+               "default: from the output's extension (.glb or .gltf, any case; an embedded input edited in place "
+               "stays embedded), glb for stdout, a batch keeps each input's own");
+    app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
+  }
+  app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");
+  app.add_option("--allow-outside-uris", io.allowed_uri_roots,
+                 "uris may also read files inside DIR (repeatable); by default a uri reads only "
+                 "regular files inside the input's folder (--base-dir for stdin)")
+      ->allow_extra_args(false)
+      ->type_name("DIR")
+      ->default_str("");
+}
+
+// The one usage line of a command line CLI11 refused.
+int parse_failure(CLI::App& app, const ToolInfo& info, const CLI::ParseError& e) {
+  // A mistyped option is named with the nearest real one. CLI11 checks required options before
+  // extras, so `--joit X` would otherwise read "--joint is required".
+  std::optional<std::string> unknown;
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr || dynamic_cast<const CLI::RequiredError*>(&e) != nullptr)
+    unknown = unknown_option_message(app, app.remaining());
+  const bool suggested = unknown && unknown->find("(did you mean") != std::string::npos;
+  print_line(std::string(info.name) + ": error: " + (unknown ? *unknown : std::string(e.what())) +
+             (suggested ? "" : std::string(" (see ") + info.name + " --help)"));
+  return static_cast<int>(ErrorCode::kUsage);
+}
+
+}  // namespace
+
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
              const std::function<Result<void>(Context&)>& run, Output output) {
   std::setlocale(LC_ALL, "C");
@@ -499,32 +546,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
     app.get_formatter()->column_width(30);
     app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
     app.set_version_flag("--version", std::string(info.name) + " (anim-tools) " + ANIM_VERSION);
-    app.add_option("input", io.inputs,
-                   "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, each "
-                   "written to DIR/<its name>")
-        ->type_name("IN...");
-    app.add_option("-j,--jobs", io.jobs, "a batch runs this many inputs at once (default: every core)")
-        ->default_str("all");
-    app.add_flag("--fail-fast", io.fail_fast, "a batch starts no further input once one has failed");
-    app.add_option("-o,--output", io.output,
-                   "output file; - writes stdout. A regular file is replaced atomically and keeps its mode "
-                   "(through a symlink, the link's target); a device or FIFO is written straight through")
-        ->capture_default_str();
-    if (output == Output::kGltf) {
-      add_choice(app, "--format", io.format,
-                 {{"glb", FileFormat::kGlb}, {"gltf", FileFormat::kGltf}, {"embedded", FileFormat::kEmbedded}},
-                 "glb | gltf (with a .bin beside it) | embedded (base64 data URIs); "
-                 "default: from the output's extension (.glb or .gltf, any case; an embedded input edited in place "
-                 "stays embedded), glb for stdout, a batch keeps each input's own");
-      app.add_flag("--no-draco", io.no_draco, "write Draco-compressed meshes decompressed");
-    }
-    app.add_option("--base-dir", io.base_dir, "folder that relative URIs of stdin input resolve against (default: .)");
-    app.add_option("--allow-outside-uris", io.allowed_uri_roots,
-                   "uris may also read files inside DIR (repeatable); by default a uri reads only "
-                   "regular files inside the input's folder (--base-dir for stdin)")
-        ->allow_extra_args(false)
-        ->type_name("DIR")
-        ->default_str("");
+    add_io_options(app, io, output);
     app.add_flag("-q,--quiet", context.quiet_, "hide warnings");
     app.add_flag("-v,--verbose", context.verbose_, "report what was done on stderr");
     configure(app);
@@ -538,16 +560,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       std::printf("%s (anim-tools) %s\n", info.name, ANIM_VERSION);
       return 0;
     } catch (const CLI::ParseError& e) {
-      // A mistyped option is named with the nearest real one. CLI11 checks required options before
-      // extras, so `--joit X` would otherwise read "--joint is required".
-      std::optional<std::string> unknown;
-      if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ||
-          dynamic_cast<const CLI::RequiredError*>(&e) != nullptr)
-        unknown = unknown_option_message(app, app.remaining());
-      const bool suggested = unknown && unknown->find("(did you mean") != std::string::npos;
-      print_line(std::string(info.name) + ": error: " + (unknown ? *unknown : std::string(e.what())) +
-                 (suggested ? "" : std::string(" (see ") + info.name + " --help)"));
-      return static_cast<int>(ErrorCode::kUsage);
+      return parse_failure(app, info, e);
     }
     if (auto checked = check_choices(app); !checked) {
       print_error(info, context.input_name(), checked.error());
