@@ -222,12 +222,22 @@ void add_hold_tracks(const Clip& source, const Pose& pose, float end_s, const st
   }
 }
 
-Track rotation_track(const std::vector<float>& times, const std::vector<glm::quat>& rotations) {
+namespace {
+
+// An empty LINEAR track of `width` components per key at `times`.
+Track linear_track(const std::vector<float>& times, ValueKind kind, int width) {
   Track track;
   track.interpolation = Interpolation::kLinear;
-  track.kind = ValueKind::kQuaternion;
-  track.width = 4;
+  track.kind = kind;
+  track.width = width;
   track.times = times;
+  return track;
+}
+
+}  // namespace
+
+Track rotation_track(const std::vector<float>& times, const std::vector<glm::quat>& rotations) {
+  Track track = linear_track(times, ValueKind::kQuaternion, 4);
   glm::quat previous(1.0f, 0.0f, 0.0f, 0.0f);
   for (std::size_t k = 0; k < rotations.size(); ++k) {
     glm::quat q = glm::normalize(rotations[k]);
@@ -245,11 +255,7 @@ int append_action(Document& doc, const Clip& clip, const PlayInfo& play) {
 }
 
 Track translation_track(const std::vector<float>& times, const std::vector<glm::vec3>& values) {
-  Track track;
-  track.interpolation = Interpolation::kLinear;
-  track.kind = ValueKind::kVector;
-  track.width = 3;
-  track.times = times;
+  Track track = linear_track(times, ValueKind::kVector, 3);
   for (const glm::vec3& v : values) track.values.insert(track.values.end(), {v.x, v.y, v.z});
   return track;
 }
