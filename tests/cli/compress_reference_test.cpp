@@ -4,7 +4,9 @@
 // bytes (sampler input and output accessors, read from the files' JSON by the script).
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -89,41 +91,73 @@ const std::vector<Input>& shared_inputs() {
   return inputs;
 }
 
-TEST(CompressReference, DefaultToleranceHoldsInThreeJsOnSharedAssets) {
-  for (const Input& input : shared_inputs()) {
-    for (const std::string flags : {"", "--quantize"}) {
-      TempDir dir;
-      const Measured m = compress_and_measure(dir, input.path, flags, "out.glb");
-      expect_bound_and_smaller(m, std::string(input.name) + " " + flags,
-                               flags.empty() ? input.without_quantize : Gain::kSmaller);
-      EXPECT_TRUE(validates(dir.path(), {"out.glb"})) << input.name << " " << flags;
-    }
-  }
+// The parameter's name: letters, digits and '_' only.
+std::string test_name(std::string text) {
+  for (char& c : text)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return text;
 }
 
-TEST(CompressReference, DefaultToleranceHoldsInThreeJsOnDenseBakes) {
+// One test per asset and flags, so that CTest runs them in parallel.
+class DefaultToleranceOnSharedAssets : public ::testing::TestWithParam<std::tuple<std::size_t, std::string>> {};
+
+TEST_P(DefaultToleranceOnSharedAssets, HoldsInThreeJs) {
+  const auto& [which, flags] = GetParam();
+  const Input& input = shared_inputs()[which];
   TempDir dir;
-  const std::string fox = asset("Fox/glTF-Binary/Fox.glb").string();
-  // A key per 1/120 s on every joint (anim-retime --fps), and an anim-mix blend with fades and the
-  // key pairs it writes where the Run action switches on and off.
-  ASSERT_EQ(run("anim-retime --fps 120 " + fox + " -o fox120.glb", dir.path()).exit_code, 0);
-  ASSERT_EQ(run("anim-retime --fps 120 " + asset("CesiumMan/glTF-Binary/CesiumMan.glb").string() + " -o cesium120.glb",
-                dir.path())
-                .exit_code,
-            0);
-  ASSERT_EQ(run("anim-mix --layer Walk:cycle --layer Run:action,start=0.5,fade-in=0.25,fade-out=0.3 --duration 3 "
-                "--fps 60 " +
-                    fox + " -o mix.glb",
-                dir.path())
-                .exit_code,
-            0);
-  for (const std::string input : {"fox120.glb", "cesium120.glb", "mix.glb"}) {
-    for (const std::string flags : {"", "--quantize"}) {
-      const std::string output = "c-" + std::string(flags.empty() ? "" : "q-") + input;
-      expect_bound_and_smaller(compress_and_measure(dir, input, flags, output), input + " " + flags);
-    }
-  }
+  const Measured m = compress_and_measure(dir, input.path, flags, "out.glb");
+  expect_bound_and_smaller(m, std::string(input.name) + " " + flags,
+                           flags.empty() ? input.without_quantize : Gain::kSmaller);
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"})) << input.name << " " << flags;
 }
+
+INSTANTIATE_TEST_SUITE_P(CompressReference, DefaultToleranceOnSharedAssets,
+                         ::testing::Combine(::testing::Range<std::size_t>(0, shared_inputs().size()),
+                                            ::testing::Values("", "--quantize")),
+                         [](const auto& info) {
+                           return test_name(std::string(shared_inputs()[std::get<0>(info.param)].name) +
+                                            std::get<1>(info.param));
+                         });
+
+// Dense inputs: a key per 1/120 s on every joint (anim-retime --fps), and an anim-mix blend with
+// fades and the key pairs it writes where the Run action switches on and off. Each is made by the
+// test that compresses it.
+struct DenseBake {
+  const char* name;
+  std::string command;  // writes NAME.glb
+};
+
+const std::vector<DenseBake>& dense_bakes() {
+  static const std::vector<DenseBake> bakes = {
+      {"fox120", "anim-retime --fps 120 " + asset("Fox/glTF-Binary/Fox.glb").string() + " -o fox120.glb"},
+      {"cesium120",
+       "anim-retime --fps 120 " + asset("CesiumMan/glTF-Binary/CesiumMan.glb").string() + " -o cesium120.glb"},
+      {"mix",
+       "anim-mix --layer Walk:cycle --layer Run:action,start=0.5,fade-in=0.25,fade-out=0.3 --duration 3 "
+       "--fps 60 " +
+           asset("Fox/glTF-Binary/Fox.glb").string() + " -o mix.glb"},
+  };
+  return bakes;
+}
+
+class DefaultToleranceOnDenseBakes : public ::testing::TestWithParam<std::tuple<std::size_t, std::string>> {};
+
+TEST_P(DefaultToleranceOnDenseBakes, HoldsInThreeJs) {
+  const auto& [which, flags] = GetParam();
+  const DenseBake& bake = dense_bakes()[which];
+  TempDir dir;
+  ASSERT_EQ(run(bake.command, dir.path()).exit_code, 0) << bake.command;
+  const std::string input = std::string(bake.name) + ".glb";
+  expect_bound_and_smaller(compress_and_measure(dir, input, flags, "c-" + input), input + " " + flags);
+}
+
+INSTANTIATE_TEST_SUITE_P(CompressReference, DefaultToleranceOnDenseBakes,
+                         ::testing::Combine(::testing::Range<std::size_t>(0, dense_bakes().size()),
+                                            ::testing::Values("", "--quantize")),
+                         [](const auto& info) {
+                           return test_name(std::string(dense_bakes()[std::get<0>(info.param)].name) +
+                                            std::get<1>(info.param));
+                         });
 
 TEST(CompressReference, StatedToleranceHoldsInThreeJs) {
   // An absolute --tolerance, 20 times the default: the bound follows it, and the output is no larger

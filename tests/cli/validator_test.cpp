@@ -138,28 +138,47 @@ TEST(Validator, EveryBuiltToolHasAGoldenRun) {
         << r.label << ": the build makes no tool " << r.tool;
 }
 
-// Every tool, with options that make it edit something (the runs of tests/golden/runs.txt), on every
-// shared asset in both formats; the validator runs once over all outputs. A tool may refuse an asset
-// it cannot edit (no animation, no skin: exit 1, 2 or 4, and no output), never crash, and every tool
-// writes valid glTF for some assets.
-TEST(Validator, EveryToolsEditedOutputsHaveZeroErrors) {
+// The tools validated on their golden runs: every tool of the build but kNotValidatedHere.
+std::vector<std::string> validated_tools() {
+  std::vector<std::string> tools;
+  for (const std::string& tool : kBuiltTools)
+    if (!kNotValidatedHere.count(tool)) tools.push_back(tool);
+  return tools;
+}
+
+// Each tool, with options that make it edit something (its runs of tests/golden/runs.txt), on every
+// shared asset in both formats; the validator runs once over all its outputs. A tool may refuse an
+// asset it cannot edit (no animation, no skin: exit 1, 2 or 4, and no output), never crash, and
+// every tool writes valid glTF for some assets. One test per tool, so that CTest runs them in parallel.
+class EveryToolsEditedOutputs : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryToolsEditedOutputs, HaveZeroErrors) {
+  const std::string tool = GetParam();
   TempDir dir;
-  const std::vector<GoldenRun> runs = golden_runs();
+  std::vector<GoldenRun> runs;
+  for (const GoldenRun& r : golden_runs())
+    if (r.tool == tool) runs.push_back(r);
+  ASSERT_FALSE(runs.empty()) << tool << " has no row in tests/golden/runs.txt";
   const auto steps_of = [&](const fs::path& asset) -> Steps {
-    const auto [root, tip] = root_and_tip(dir, asset);
+    const bool picks = std::any_of(runs.begin(), runs.end(),
+                                   [](const GoldenRun& r) { return r.options.find('$') != std::string::npos; });
+    const auto [root, tip] = picks ? root_and_tip(dir, asset) : std::pair<std::string, std::string>{"0", "0"};
     Steps steps;
     for (const GoldenRun& r : runs)
-      if (!kNotValidatedHere.count(r.tool))
-        steps.emplace_back(r.label, r.tool + " " + substituted(substituted(r.options, "$root", root), "$tip", tip));
+      steps.emplace_back(r.label, r.tool + " " + substituted(substituted(r.options, "$root", root), "$tip", tip));
     return steps;
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
-  for (const std::string& tool : kBuiltTools) {
-    if (kNotValidatedHere.count(tool)) continue;
-    EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
-  }
+  EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
   EXPECT_TRUE(validates(dir.path(), outputs.files));
 }
+
+INSTANTIATE_TEST_SUITE_P(Validator, EveryToolsEditedOutputs, ::testing::ValuesIn(validated_tools()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace anim::test
