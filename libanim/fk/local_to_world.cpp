@@ -2,10 +2,26 @@
 #include "libanim/fk/local_to_world.h"
 
 #include <cassert>
-#include <ranges>
 
 namespace anim {
 namespace {
+
+// The indices 0 .. n-1 as a range (std::views::iota does not compile with clang 14 and libstdc++ 12,
+// the checking build's pair).
+struct Indices {
+  struct Iterator {
+    std::size_t k;
+    std::size_t operator*() const { return k; }
+    Iterator& operator++() {
+      ++k;
+      return *this;
+    }
+    bool operator!=(const Iterator& other) const { return k != other.k; }
+  };
+  std::size_t n;
+  Iterator begin() const { return {0}; }
+  Iterator end() const { return {n}; }
+};
 
 bool sorted(const std::vector<int>& parents) {
   for (std::size_t k = 0; k < parents.size(); ++k)
@@ -21,7 +37,7 @@ void pass(const std::vector<int>& parents, Local local, std::vector<glm::mat4>& 
   const std::size_t n = parents.size();
   if (sorted(parents)) {
     world.resize(n);
-    local_to_world(parents, std::views::iota(std::size_t{0}, n), local, world);
+    local_to_world(parents, Indices{n}, local, world);
     return;
   }
   world.assign(n, glm::mat4(1.0f));
