@@ -8,6 +8,7 @@
 #include "libanim/gltf/object_refs.h"
 #include "libanim/gltf/references.h"
 #include "libanim/gltf/uri.h"
+#include "libanim/gltf/view_ranges.h"
 
 namespace anim {
 namespace {
@@ -69,23 +70,36 @@ void join(OutputFile& file) {
   file.storage.reset();
 }
 
-// Lays out every bufferView in the output buffer and points the bufferViews at it. The spans stay
-// valid while doc.buffers is not modified.
+// Lays out every bufferView in the output buffer, only the bytes something references
+// (used_view_ranges), and points the bufferViews and accessors at them. The spans stay valid while
+// doc.buffers is not modified.
 BufferLayout layout_buffer_views(Document& doc) {
   BufferLayout layout;
   auto views = doc.json.find("bufferViews");
   if (views == doc.json.end()) return layout;
-  for (auto& view : *views) {
+  std::vector<std::vector<ViewRange>> ranges = used_view_ranges(doc.json);
+  for (std::size_t v = 0; v < views->size(); ++v) {
+    Json& view = (*views)[v];
     const Bytes& source = doc.buffers[view["buffer"].get<std::size_t>()];
-    const std::size_t offset = view.value("byteOffset", std::size_t{0});
-    const std::size_t length = view["byteLength"].get<std::size_t>();
-    const std::size_t new_offset = layout.add(std::span(source).subspan(offset, length));
+    const std::span<const std::uint8_t> bytes =
+        std::span(source).subspan(view.value("byteOffset", std::size_t{0}), view["byteLength"].get<std::size_t>());
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < ranges[v].size(); ++k) {
+      ViewRange& r = ranges[v][k];
+      const std::size_t at = layout.add(bytes.subspan(r.begin, r.end - r.begin));
+      if (k == 0) start = at;
+      r.new_begin = at - start;
+    }
     view["buffer"] = 0;
-    if (new_offset == 0)
+    if (start == 0)
       view.erase("byteOffset");
     else
-      view["byteOffset"] = new_offset;
+      view["byteOffset"] = start;
+    const std::size_t length =
+        ranges[v].empty() ? 0 : ranges[v].back().new_begin + (ranges[v].back().end - ranges[v].back().begin);
+    if (length != bytes.size()) view["byteLength"] = length;
   }
+  move_accessors(doc.json, ranges);
   return layout;
 }
 

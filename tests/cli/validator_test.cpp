@@ -1,5 +1,6 @@
 // Every tool's output, on every shared asset and in every format, passes the Khronos glTF-Validator
-// with zero errors (tests/validator/validate.js, run once over all outputs of a test).
+// with zero errors (tests/validator/validate.js, run once over all outputs of a test) and holds no
+// buffer byte that nothing references (support/dead_bytes.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include "generated/build_lists.h"
+#include "support/dead_bytes.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -83,6 +85,7 @@ TEST(Validator, PassThroughOutputsOfEveryAssetHaveZeroErrors) {
                                           {"nodraco", "anim-retime --no-draco"}});
   ASSERT_GT(outputs.files.size(), 100u);
   EXPECT_TRUE(validates(dir.path(), outputs.files));
+  EXPECT_TRUE(no_dead_bytes(dir.path(), outputs.files));
 }
 
 // "ROOT TIP" of an asset, as tests/golden/outputs.sh picks them (tests/golden/pick_nodes.py).
@@ -171,6 +174,7 @@ TEST_P(EveryToolsEditedOutputs, HaveZeroErrors) {
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);
   EXPECT_GT(outputs.per_tool.count(tool) ? outputs.per_tool.at(tool) : 0, 10) << tool << " wrote almost no outputs";
   EXPECT_TRUE(validates(dir.path(), outputs.files));
+  EXPECT_TRUE(no_dead_bytes(dir.path(), outputs.files));
 }
 
 INSTANTIATE_TEST_SUITE_P(Validator, EveryToolsEditedOutputs, ::testing::ValuesIn(validated_tools()),

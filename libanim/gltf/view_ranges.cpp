@@ -1,0 +1,132 @@
+// The referenced bytes of each bufferView (see view_ranges.h).
+#include "libanim/gltf/view_ranges.h"
+
+#include <algorithm>
+
+#include "libanim/gltf/accessor.h"
+#include "libanim/gltf/references.h"
+
+namespace anim {
+namespace {
+
+constexpr std::size_t kAlign = 4;
+
+// A JSON value that is a non-negative integer (an op writes indices as signed numbers, the parser
+// as unsigned ones).
+bool is_index(const Json& j) { return j.is_number_integer() && j.get<long long>() >= 0; }
+
+std::size_t align_down(std::size_t x) { return x & ~(kAlign - 1); }
+std::size_t align_up(std::size_t x) { return (x + kAlign - 1) & ~(kAlign - 1); }
+
+// Where a part of an accessor (its main data, or a sparse part) names a view.
+struct ViewRef {
+  std::size_t view = 0;
+  std::size_t offset = 0;
+  std::size_t length = 0;
+};
+
+// The view references of accessor `index`: its main data, then sparse indices and values. Empty
+// when its layout cannot be read (validation at load refuses such files; a guard for edits).
+std::vector<ViewRef> accessor_view_refs(const Json& json, std::size_t index) {
+  const Json& acc = json["accessors"][index];
+  std::vector<ViewRef> refs;
+  if (!acc.is_object()) return refs;
+  const auto layout = accessor_layout(json, index);
+  if (!layout) return refs;
+  const auto view_of = [](const Json& part) { return part.contains("bufferView") && is_index(part["bufferView"]); };
+  if (view_of(acc) && layout->count > 0)
+    refs.push_back({acc["bufferView"].get<std::size_t>(), acc.value("byteOffset", std::size_t{0}),
+                    (layout->count - 1) * layout->stride + layout->element_size});
+  const auto sparse = acc.find("sparse");
+  if (sparse == acc.end() || !sparse->is_object()) return refs;
+  const std::size_t n = sparse->value("count", std::size_t{0});
+  const auto indices = sparse->find("indices");
+  const auto values = sparse->find("values");
+  if (indices != sparse->end() && indices->is_object() && view_of(*indices))
+    refs.push_back({(*indices)["bufferView"].get<std::size_t>(), indices->value("byteOffset", std::size_t{0}),
+                    n * static_cast<std::size_t>(component_size(indices->value("componentType", 0)))});
+  if (values != sparse->end() && values->is_object() && view_of(*values))
+    refs.push_back({(*values)["bufferView"].get<std::size_t>(), values->value("byteOffset", std::size_t{0}),
+                    n * layout->element_size});
+  return refs;
+}
+
+// The sorted union of `ranges`, starts aligned down and ends up (within `length`), touching ranges
+// joined.
+std::vector<ViewRange> merged(std::vector<ViewRange> ranges, std::size_t length) {
+  for (ViewRange& r : ranges) {
+    r.begin = align_down(r.begin);
+    r.end = std::min(length, align_up(r.end));
+  }
+  std::sort(ranges.begin(), ranges.end(), [](const ViewRange& a, const ViewRange& b) { return a.begin < b.begin; });
+  std::vector<ViewRange> out;
+  for (const ViewRange& r : ranges) {
+    if (!out.empty() && r.begin <= out.back().end)
+      out.back().end = std::max(out.back().end, r.end);
+    else
+      out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::vector<ViewRange>> used_view_ranges(Json& json) {
+  const auto views = json.find("bufferViews");
+  if (views == json.end() || !views->is_array()) return {};
+  const std::size_t n = views->size();
+  std::vector<std::vector<ViewRange>> ranges(n);
+  std::vector<std::size_t> length(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    const Json& view = (*views)[v];
+    if (view.is_object()) length[v] = view.value("byteLength", std::size_t{0});
+  }
+  // Every reference to each view, and those of accessors with the bytes they read.
+  std::vector<std::size_t> all_refs(n, 0), accessor_refs(n, 0);
+  for_each_buffer_view_ref(json, [&](Json& ref) {
+    if (is_index(ref) && ref.get<std::size_t>() < n) ++all_refs[ref.get<std::size_t>()];
+  });
+  std::vector<std::vector<ViewRange>> read(n);
+  bool readable = references_fully_known(json);
+  if (const auto accessors = json.find("accessors"); accessors != json.end() && accessors->is_array())
+    for (std::size_t a = 0; a < accessors->size(); ++a)
+      for (const ViewRef& ref : accessor_view_refs(json, a)) {
+        if (ref.view >= n) continue;
+        ++accessor_refs[ref.view];
+        read[ref.view].push_back({ref.offset, ref.offset + ref.length, 0});
+      }
+  for (std::size_t v = 0; v < n; ++v) {
+    const Json& view = (*views)[v];
+    const bool whole = !readable || accessor_refs[v] == 0 || accessor_refs[v] != all_refs[v] ||
+                       (view.is_object() && view.contains("byteStride"));
+    ranges[v] = whole ? std::vector<ViewRange>{{0, length[v], 0}} : merged(std::move(read[v]), length[v]);
+  }
+  return ranges;
+}
+
+void move_accessors(Json& json, const std::vector<std::vector<ViewRange>>& ranges) {
+  const auto moved = [&](std::size_t view, std::size_t offset) {
+    if (view >= ranges.size()) return offset;
+    for (const ViewRange& r : ranges[view])
+      if (offset >= r.begin && offset < r.end) return r.new_begin + (offset - r.begin);
+    return offset;
+  };
+  const auto move_part = [&](Json& part) {
+    if (!part.is_object() || !part.contains("bufferView") || !is_index(part["bufferView"])) return;
+    const std::size_t offset = part.value("byteOffset", std::size_t{0});
+    const std::size_t to = moved(part["bufferView"].get<std::size_t>(), offset);
+    if (to != offset) part["byteOffset"] = to;
+  };
+  const auto accessors = json.find("accessors");
+  if (accessors == json.end() || !accessors->is_array()) return;
+  for (Json& acc : *accessors) {
+    move_part(acc);
+    if (acc.is_object() && acc.contains("sparse") && acc["sparse"].is_object()) {
+      Json& sparse = acc["sparse"];
+      if (sparse.contains("indices")) move_part(sparse["indices"]);
+      if (sparse.contains("values")) move_part(sparse["values"]);
+    }
+  }
+}
+
+}  // namespace anim

@@ -1,0 +1,34 @@
+// The bytes of each bufferView that something still references, so that the writer lays out only
+// those (no output holds a byte nothing references) and moves the accessors with them.
+// Invariant: a view whose used ranges cover it (alignment padding aside) is kept whole, so the bytes
+// of a file no edit touched are written as they were read.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "libanim/gltf/document.h"
+
+namespace anim {
+
+// A byte range [begin, end) of a bufferView, and where it starts in the view as written.
+struct ViewRange {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  std::size_t new_begin = 0;  // set by the writer
+};
+
+// Per bufferView, the ranges to write, in increasing order, each start 4-byte aligned within the view
+// (an accessor's offset keeps its alignment) and each end rounded up to 4 bytes (within the view).
+// A view is written whole (one range [0, byteLength)) when anything but accessors references it
+// (images, Draco primitives, extensions), when its accessors interleave (byteStride), when an
+// extension the reference engine does not know is used, or when no accessor references it (a view
+// nothing referenced at load passes through). Otherwise: the union of the elements its accessors
+// read (main and sparse data), with gaps of fewer than 4 bytes (alignment padding) kept.
+std::vector<std::vector<ViewRange>> used_view_ranges(Json& json);
+
+// Points every accessor (main and sparse data) at its bytes' new offset within its view after the
+// writer placed `ranges` (new_begin set); an accessor whose offset does not move is left as it is.
+void move_accessors(Json& json, const std::vector<std::vector<ViewRange>>& ranges);
+
+}  // namespace anim
