@@ -27,8 +27,10 @@
 #               PIPELINE='anim-retime --anim Walk --scale 1.25 | anim-offset --anim Wave --offset "Hand_*=0.2"
 #                         | track-mirror --anim Walk --left-right --name Walk_Mirrored'
 # Targets: all (default), clean (removes the outputs this IN would make, and OUT/.pipeline).
-# Limits: paths must not contain spaces, quotes or '%' (make's own limits); NAME.gltf and NAME.glb side
-# by side would give the same output and are refused.
+# Limits: paths must not contain spaces (refused, naming the first such path), quotes or '%' (make's
+# own limits); NAME.gltf and NAME.glb side by side would give the same output and are refused. An
+# empty asset fails its rule naming it ("batch.mk: error: IN/x.glb: empty file"); the others go on
+# (with -k) as make's rules do.
 
 SHELL := /bin/bash
 # pipefail: a failing stage fails the rule, whichever stage it is.
@@ -46,10 +48,19 @@ BATCH_MK := $(abspath $(lastword $(MAKEFILE_LIST)))
 REPO_BIN := $(abspath $(dir $(BATCH_MK))../build/bin)
 BIN ?= $(if $(wildcard $(REPO_BIN)/anim-retime),$(REPO_BIN),)
 
+# make splits words at spaces, so a path with one would become two: refused first, in one line.
+SPACE := $(subst ,, )
+ifneq ($(findstring $(SPACE),$(IN)|$(OUT)|$(BIN)|$(CURDIR)|$(BATCH_MK)),)
+$(error batch.mk: paths with spaces are not supported (IN=$(IN) OUT=$(OUT) BIN=$(BIN), working folder $(CURDIR)))
+endif
 IN_DIR := $(patsubst %/,%,$(IN))
 OUT_DIR := $(patsubst %/,%,$(OUT))
 ifeq ($(wildcard $(IN_DIR)/.),)
 $(error batch.mk: IN=$(IN) is not a folder)
+endif
+SPACED := $(shell cd '$(IN_DIR)' && find . -type f \( -name '*.gltf' -o -name '*.glb' \) -path '* *' | sed 's|^\./||' | LC_ALL=C sort | head -n 1)
+ifneq ($(SPACED),)
+$(error batch.mk: paths with spaces are not supported: '$(IN_DIR)/$(SPACED)')
 endif
 
 # The programs the PIPELINE runs (every anim-tools name starts with one of these), and their files.
@@ -93,6 +104,7 @@ all: $(OUTPUTS)
 # like the result of the new PIPELINE (make runs the rule again next time).
 define run_pipeline
 @printf '%s\n' '$@'; [ -d '$(@D)' ] || mkdir -p '$(@D)'; \
+[ -s '$<' ] || { printf 'batch.mk: error: %s: empty file\n' '$<' >&2; rm -f '$(abspath $@)'; exit 1; }; \
 cd '$(dir $<)' && < '$(notdir $<)' $(PIPELINE) -o '$(abspath $@)' || { rm -f '$(abspath $@)'; exit 1; }
 endef
 

@@ -306,37 +306,6 @@ int append_clip(Document& doc, const Clip& clip) {
   return static_cast<int>(animations.size() - 1);
 }
 
-Result<int> find_animation(const Document& doc, const std::string& name_or_index) {
-  const std::size_t n = count_of(doc.json, "animations");
-  std::string names;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string name = doc.json["animations"][i].value("name", "");
-    if (name == name_or_index) return static_cast<int>(i);
-    names += (names.empty() ? "" : ", ") + (name.empty() ? "#" + std::to_string(i) : "'" + name + "'");
-  }
-  if (!name_or_index.empty() && name_or_index.find_first_not_of("0123456789") == std::string::npos &&
-      name_or_index.size() < 9) {
-    const std::size_t i = std::stoul(name_or_index);
-    if (i < n) return static_cast<int>(i);
-  }
-  return make_error(
-      ErrorCode::kUsage,
-      "no animation '" + name_or_index + "'" + (n == 0 ? " (the file has no animations)" : " (have " + names + ")"),
-      "/animations");
-}
-
-Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index) {
-  std::vector<int> out;
-  if (name_or_index.empty()) {
-    for (std::size_t i = 0; i < count_of(doc.json, "animations"); ++i) out.push_back(static_cast<int>(i));
-    return out;
-  }
-  auto one = find_animation(doc, name_or_index);
-  if (!one) return one.error();
-  out.push_back(*one);
-  return out;
-}
-
 std::string node_name(const Document& doc, int index) {
   if (index < 0 || static_cast<std::size_t>(index) >= count_of(doc.json, "nodes")) return {};
   const Json& node = doc.json["nodes"][index];

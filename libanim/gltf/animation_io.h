@@ -36,13 +36,6 @@ std::size_t animation_data_bytes(const Document& doc, int index);
 // Appends the clip as a new animation and returns its index.
 int append_clip(Document& doc, const Clip& clip);
 
-// Resolves --anim: an animation name, or an index when the text is a number and no animation has
-// that name. Error kUsage listing the available names when nothing matches.
-Result<int> find_animation(const Document& doc, const std::string& name_or_index);
-
-// The animations a tool edits: the one named, or every one when `name_or_index` is empty.
-Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index);
-
 // glTF's names: "LINEAR", "STEP", "CUBICSPLINE"; "translation", "rotation", ... ("other" for kOther).
 const char* interpolation_name(Interpolation interpolation);
 const char* path_name(TrackPath path);

@@ -18,6 +18,7 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "libanim/gltf/skinned_primitive.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 
 namespace anim {
@@ -53,7 +54,6 @@ Result<void> check_options(const BakeSkinOptions& o) {
   if (o.mode == BakeMode::kFrames) {
     if (!(std::isfinite(o.fps) && o.fps > 0 && o.fps <= 1000))
       return usage_error("`fps` must be a number in (0, 1000], not " + std::to_string(o.fps));
-    if (o.animation.empty()) return usage_error("`frames` needs `animation` (the animation to bake)");
     if (o.time_s) return usage_error("`frames` bakes the whole animation: it cannot take `time_s`");
     if (o.draco)
       return usage_error(
@@ -69,13 +69,34 @@ Result<void> check_options(const BakeSkinOptions& o) {
   }
   for (const auto& [field, value] : {std::pair{"from_s", o.from_s}, std::pair{"to_s", o.to_s}})
     if (value && !std::isfinite(*value)) return usage_error(std::string("`") + field + "` must be a finite number");
-  if (o.time_s && o.animation.empty())
-    return usage_error("`time_s` needs `animation` (without it the rest pose is baked)");
   if (o.time_s && !std::isfinite(*o.time_s)) return usage_error("`time_s` must be a finite number");
   if (o.threads < 0 || o.threads > kMaxBakeThreads)
     return usage_error("`threads` must be 0 (all cores) to " + std::to_string(kMaxBakeThreads) + ", not " +
                        std::to_string(o.threads));
   return {};
+}
+
+// The options checked, with `animation` resolved where one is needed: `frames` and `time_s` left
+// without one take the file's only animation (only_animation: kUsage listing them when there are
+// several). The report names the animation as the input does, before the bake edits the document.
+Result<BakeSkinOptions> checked_options(const Document& doc, const BakeSkinOptions& options, BakeSkinReport& report) {
+  ANIM_TRY(check_options(options));
+  BakeSkinOptions o = options;
+  const bool needed = o.mode == BakeMode::kFrames || o.time_s;
+  if (o.animation.empty() && needed) {
+    ANIM_TRY_ASSIGN(const int only,
+                    only_animation(doc, o.mode == BakeMode::kFrames
+                                            ? "`frames` needs `animation` (the animation to bake)"
+                                            : "`time_s` needs `animation` (without it the rest pose is baked)"));
+    // By name when it has one: the bake looks it up again after its edits.
+    const std::string name = doc.json["animations"][only].value("name", "");
+    o.animation = name.empty() ? std::to_string(only) : name;
+  }
+  if (!o.animation.empty()) {
+    ANIM_TRY_ASSIGN(report.animation, find_animation(doc, o.animation));
+    report.animation_label = animation_label(doc, report.animation);
+  }
+  return o;
 }
 
 // One node to bake and everything its bake needs.
@@ -763,9 +784,9 @@ Result<void> prune_after_bake(Json& json, const Selection& s, const BakeSkinOpti
 
 }  // namespace
 
-Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& options) {
-  ANIM_TRY(check_options(options));
+Result<BakeSkinReport> bake_skin(Document& doc, const BakeSkinOptions& given) {
   BakeSkinReport report;
+  ANIM_TRY_ASSIGN(const BakeSkinOptions options, checked_options(doc, given, report));
   ANIM_TRY_ASSIGN(const NodeTree tree, read_node_tree(doc));
   ANIM_TRY_ASSIGN(Selection selection, select_nodes(doc, options, report));
   std::vector<NodeBake>& bakes = selection.bakes;

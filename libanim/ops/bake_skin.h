@@ -27,8 +27,10 @@ enum class BakeMode {
 inline constexpr std::size_t kDefaultBakeMaxSizeBytes = std::size_t{256} * 1000 * 1000;
 
 struct BakeSkinOptions {
-  std::string animation;         // name or index; empty: the rest pose (node transforms as given)
-  std::optional<double> time_s;  // instant to bake (default: the animation's start); needs animation
+  // Name or index; empty: the rest pose (node transforms as given), or, for time_s and kFrames, which
+  // need an animation, the file's only one.
+  std::string animation;
+  std::optional<double> time_s;  // instant to bake (default: the animation's start)
   BakeMode mode = BakeMode::kInstant;
   double fps = 30;  // frames per second for kFrames
   // kFrames: the span of the animation to bake, in seconds (unset: the animation's start, its end);
@@ -53,6 +55,8 @@ struct BakeSkinReport {
     std::size_t targets = 0;  // kFrames: morph targets written (frames equal to the base get none)
   };
   std::vector<Entry> baked;
+  int animation = -1;           // the animation posed or baked, as the input numbers it; -1: the rest pose
+  std::string animation_label;  // and as messages name it ("'Walk'", "#2"), read before the bake's edits
   double time_s = 0;            // the instant baked (kInstant), after clamping
   std::size_t frame_count = 0;  // kFrames: frames baked (the first is the base mesh)
   std::vector<Warning> warnings;
@@ -64,8 +68,9 @@ struct BakeSkinReport {
 // fps); the first is the mesh, every later frame that differs from it a morph target (POSITION, and
 // NORMAL/TANGENT unless no_normals) named in the mesh's extras.targetNames; a frame equal to the
 // first gets no target and all-zero weights at its key, so the weights channel still plays every
-// frame. Errors: kUsage for option values (fps, threads, time_s without an animation, kFrames
-// without one, draco with kFrames, from_s/to_s/no_normals without kFrames, from_s/to_s outside the
+// frame. time_s and kFrames without `animation` take the file's only one. Errors: kUsage for option
+// values (fps, threads, time_s or kFrames without an animation in a file that has none or several
+// (the message lists them), draco with kFrames, from_s/to_s/no_normals without kFrames, from_s/to_s outside the
 // animation or not from_s < to_s, max_size_bytes outside 1..kMaxBakeBytes, an unknown animation or
 // mesh name) and for kFrames asking for more than kMaxKeysPerTrack frames, kMaxBakeVertexWork
 // vertex updates or max_size_bytes of output (the estimate in the message, checked before anything

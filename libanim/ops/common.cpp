@@ -1,9 +1,11 @@
 // Helpers the ops share (see common.h).
 #include "libanim/ops/common.h"
 
+#include <cctype>
 #include <cmath>
 #include <map>
 
+#include "libanim/core/edit_distance.h"
 #include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
@@ -26,16 +28,76 @@ std::string animation_label(const Document& doc, int index) {
   return name.empty() ? std::string("#").append(std::to_string(index)) : "'" + name + "'";
 }
 
-Result<int> only_animation(const Document& doc, const std::string& need) {
-  const std::size_t n = count_of(doc.json, "animations");
-  if (n == 1) return 0;
-  if (n == 0) return usage_error(need + ", and the file has no animations", "/animations");
+std::string animation_list(const Document& doc) {
   std::string list;  // "#0 'Walk', #1 'Wave', #2"
+  const std::size_t n = count_of(doc.json, "animations");
   for (std::size_t i = 0; i < n; ++i) {
     const std::string label = animation_label(doc, static_cast<int>(i));
     list += (i ? ", #" : "#") + std::to_string(i) + (label.front() == '#' ? "" : " " + label);
   }
-  return usage_error(need + ": the file has " + std::to_string(n) + " animations (" + list + ")", "/animations");
+  return list;
+}
+
+std::string animations_available(const Document& doc) {
+  const std::size_t n = count_of(doc.json, "animations");
+  if (n == 0) return ": the file has no animations";
+  return ": the file has " + std::to_string(n) + (n == 1 ? " animation (" : " animations (") + animation_list(doc) +
+         ")";
+}
+
+std::string animation_suggestion(const Document& doc, const std::string& typed) {
+  const auto lower = [](std::string text) {
+    for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return text;
+  };
+  const std::string want = lower(typed);
+  const std::string* best = nullptr;
+  std::size_t best_distance = 3;  // at most 2 edits
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < count_of(doc.json, "animations"); ++i)
+    names.push_back(doc.json["animations"][i].value("name", ""));
+  for (const std::string& name : names) {
+    if (name.empty() || name == typed) continue;
+    // Case alone counts as no edit: "walk" is Walk.
+    const std::size_t d = edit_distance(want, lower(name));
+    if (d < best_distance && (d == 0 || d < typed.size())) {
+      best = &name;
+      best_distance = d;
+    }
+  }
+  return best == nullptr ? std::string() : " (did you mean '" + *best + "'?)";
+}
+
+Result<int> find_animation(const Document& doc, const std::string& name_or_index) {
+  const std::size_t n = count_of(doc.json, "animations");
+  for (std::size_t i = 0; i < n; ++i)
+    if (doc.json["animations"][i].value("name", "") == name_or_index) return static_cast<int>(i);
+  if (!name_or_index.empty() && name_or_index.find_first_not_of("0123456789") == std::string::npos &&
+      name_or_index.size() < 9) {
+    const std::size_t i = std::stoul(name_or_index);
+    if (i < n) return static_cast<int>(i);
+  }
+  return usage_error(
+      "no animation '" + name_or_index + "'" + animation_suggestion(doc, name_or_index) + animations_available(doc),
+      "/animations");
+}
+
+Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index) {
+  std::vector<int> out;
+  if (name_or_index.empty()) {
+    for (std::size_t i = 0; i < count_of(doc.json, "animations"); ++i) out.push_back(static_cast<int>(i));
+    return out;
+  }
+  ANIM_TRY_ASSIGN(const int one, find_animation(doc, name_or_index));
+  out.push_back(one);
+  return out;
+}
+
+Result<int> only_animation(const Document& doc, const std::string& need) {
+  const std::size_t n = count_of(doc.json, "animations");
+  if (n == 1) return 0;
+  if (n == 0) return usage_error(need + ", and the file has no animations", "/animations");
+  return usage_error(need + animations_available(doc), "/animations");
 }
 
 Result<int> resolve_animation(const Document& doc, const std::string& name_or_index, const std::string& field) {

@@ -30,6 +30,23 @@ struct AnimationSource {
 
 // ---- animations and joints ----
 
+// The one resolution of an animation name: a name (matched exactly, case included), or an index
+// when the text is a number and no animation has that name. kUsage when nothing matches, listing
+// the animations (animation_list) and suggesting a near name (animation_suggestion): "no animation
+// 'walk' (did you mean 'Walk'?): the file has 2 animations (#0 'Walk', #1 'Wave')".
+Result<int> find_animation(const Document& doc, const std::string& name_or_index);
+// The animations an op edits: the one named (find_animation), or every one when `name_or_index` is empty.
+Result<std::vector<int>> select_animations(const Document& doc, const std::string& name_or_index);
+// Every animation by index and name, as errors list them: "#0 'Walk', #1 'Wave', #2" (#2 has no name).
+std::string animation_list(const Document& doc);
+// What an error about an animation name that matched nothing adds: " (did you mean 'Walk'?)" for the
+// nearest animation name when it is `typed` in another case, or at most 2 edits away
+// (edit_distance) and fewer edits than `typed` has letters; "" when none is that near.
+std::string animation_suggestion(const Document& doc, const std::string& typed);
+// The end of such an error: ": the file has 2 animations (#0 'Walk', #1 'Wave')", or ": the file
+// has no animations".
+std::string animations_available(const Document& doc);
+
 // The one resolution of an animation option an op needs exactly one of: a name or index, or (empty)
 // the file's only animation. kUsage when the file has none, or several (the message lists them by
 // index and name: "#0 'Walk', #1 'Wave'"). `field` is the option field as messages name it, in

@@ -9,6 +9,7 @@
 #include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/rotation_spacing.h"
 #include "libanim/track/validate.h"

@@ -6,6 +6,7 @@
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
+#include "libanim/ops/common.h"
 
 namespace anim {
 

@@ -193,6 +193,179 @@ std::optional<ImageSize> jpeg_size(std::span<const std::uint8_t> b) {
   return std::nullopt;
 }
 
+// ---- the summary, one section at a time ----
+
+// Each skin with its joints: node, name, parent (a joint index, and that joint's node) and bone length.
+Result<Json> skins_summary(const Document& doc, const NodeTree& tree) {
+  Json skins = Json::array();
+  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
+    auto skeleton = skeleton_from_skin(doc, tree, static_cast<int>(s));
+    if (!skeleton) return skeleton.error();
+    const auto lengths = bone_lengths(*skeleton);
+    Json joints = Json::array();
+    for (std::size_t b = 0; b < skeleton->size(); ++b) {
+      const int parent = skeleton->parents[b];
+      joints.push_back({{"node", skeleton->nodes[b]},
+                        {"name", skeleton->names[b]},
+                        {"parent", parent},
+                        {"parent_node", parent < 0 ? -1 : skeleton->nodes[static_cast<std::size_t>(parent)]},
+                        {"length", readable(lengths[b])}});
+    }
+    skins.push_back({{"index", s}, {"name", doc.json["skins"][s].value("name", "")}, {"joints", std::move(joints)}});
+  }
+  return skins;
+}
+
+// One track of animation `a`: its node, path (and KHR_animation_pointer pointer), interpolation, keys, span.
+Json track_summary(const Document& doc, std::size_t a, const Channel& c, const Track& t) {
+  Json j = {{"node", c.node}, {"node_name", node_name(doc, c.node)}, {"path", path_name(c.path)}};
+  if (c.path == TrackPath::kPointer) {
+    const Json& target = doc.json["animations"][a]["channels"][c.source]["target"];
+    j["pointer"] = target.contains("extensions") && target["extensions"].contains("KHR_animation_pointer")
+                       ? target["extensions"]["KHR_animation_pointer"].value("pointer", "")
+                       : "";
+  }
+  j["interpolation"] = interpolation_name(t.interpolation);
+  j["keys"] = t.key_count();
+  j["start_s"] = readable(t.start_s());
+  j["end_s"] = readable(t.end_s());
+  return j;
+}
+
+// Animation `a`: span, tracks, play info, and the bytes of its keyframe data.
+Result<Json> animation_summary(const Document& doc, std::size_t a) {
+  const int index = static_cast<int>(a);
+  ANIM_TRY_ASSIGN(const Clip clip, read_clip(doc, index));
+  Json tracks = Json::array();
+  for (const Channel& c : clip.channels) tracks.push_back(track_summary(doc, a, c, clip.tracks[c.track]));
+  ANIM_TRY_ASSIGN(const auto play, read_play_info(doc, index));
+  return Json{{"index", a},
+              {"name", clip.name},
+              {"start_s", readable(clip.start_s())},
+              {"end_s", readable(clip.end_s())},
+              {"duration_s", readable(clip.duration_s())},
+              {"tracks", std::move(tracks)},
+              {"mode", play ? Json(play_mode_name(play->mode)) : Json(nullptr)},
+              {"weight", play ? Json(play->weight) : Json(nullptr)},
+              {"bytes", animation_data_bytes(doc, index)}};
+}
+
+// Each scene with its root nodes (indices that are no valid index are left out).
+Json scenes_summary(const Json& json) {
+  Json scenes = Json::array();
+  for (std::size_t s = 0; s < count_of(json, "scenes"); ++s) {
+    const Json& scene = json["scenes"][s];
+    Json roots = Json::array();
+    if (scene.is_object() && scene.contains("nodes") && scene["nodes"].is_array())
+      for (const Json& n : scene["nodes"])
+        if (n.is_number_unsigned() || (n.is_number_integer() && n.get<long long>() >= 0)) roots.push_back(n);
+    scenes.push_back({{"index", s}, {"name", string_or_empty(scene, "name")}, {"nodes", std::move(roots)}});
+  }
+  return scenes;
+}
+
+// ---- the text table, one section at a time ----
+
+// printf into a string: every line of the table is short (names are cut by the buffer, never overrun).
+template <typename... Args>
+std::string line_of(const char* format, Args... args) {
+  char line[512];
+  std::snprintf(line, sizeof line, format, args...);
+  return line;
+}
+
+// An object's name, or "#index" when it has none.
+std::string label_of(const Json& j) {
+  const std::string name = j.value("name", "");
+  return name.empty() ? "#" + std::to_string(j["index"].get<std::size_t>()) : name;
+}
+
+std::string joined(const Json& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n.get<std::string>();
+  return text.empty() ? std::string("none") : text;
+}
+
+// The asset line, the extensions, the scenes and the node count.
+std::string header_text(const Json& summary) {
+  const Json& asset = summary["asset"];
+  const std::string generator = asset["generator"].get<std::string>();
+  std::string out = line_of("glTF %s, generator %s\n", asset["version"].get<std::string>().c_str(),
+                            generator.empty() ? "unknown" : generator.c_str());
+  out += "extensions used: " + joined(summary["extensionsUsed"]) +
+         "; required: " + joined(summary["extensionsRequired"]) + "\n";
+  for (const auto& scene : summary["scenes"]) {
+    std::string roots;
+    for (const auto& n : scene["nodes"]) roots += (roots.empty() ? "" : " ") + std::to_string(n.get<std::size_t>());
+    out += line_of("scene %s%s: root nodes %s\n", label_of(scene).c_str(),
+                   summary["scene"] == scene["index"] ? " (default)" : "", roots.empty() ? "none" : roots.c_str());
+  }
+  return out + line_of("nodes: %zu, hierarchy depth %zu\n", summary["node_count"].get<std::size_t>(),
+                       summary["hierarchy_depth"].get<std::size_t>());
+}
+
+// A skin and its joints; both columns are node indices (the parent is the parent joint's node, "-"
+// for a joint whose parent is no joint of the skin).
+std::string skin_text(const Json& skin) {
+  std::string out = line_of("skin %s: %zu joints\n", label_of(skin).c_str(), skin["joints"].size());
+  for (const auto& j : skin["joints"]) {
+    const int parent = j["parent_node"].get<int>();
+    const std::string parent_text = parent < 0 ? "-" : std::to_string(parent);
+    out += line_of("  %-24s node %-4d parent %-4s length %.4g\n", j["name"].get<std::string>().c_str(),
+                   j["node"].get<int>(), parent_text.c_str(), j["length"].get<double>());
+  }
+  return out;
+}
+
+// An animation (span, tracks, play info, bytes) and its tracks.
+std::string animation_text(const Json& a) {
+  std::string play;
+  if (a["mode"].is_string())
+    play = ", " + a["mode"].get<std::string>() + " weight " + Json(a["weight"].get<double>()).dump();
+  std::string out = line_of("animation %s: %.4g s to %.4g s (%.4g s), %zu tracks, %zu bytes%s\n", label_of(a).c_str(),
+                            a["start_s"].get<double>(), a["end_s"].get<double>(), a["duration_s"].get<double>(),
+                            a["tracks"].size(), a["bytes"].get<std::size_t>(), play.c_str());
+  for (const auto& t : a["tracks"]) {
+    const std::string node = t["node_name"].get<std::string>().empty() ? "node " + std::to_string(t["node"].get<int>())
+                                                                       : t["node_name"].get<std::string>();
+    out += line_of("  %-24s %-11s %-11s %4zu keys  %.4g-%.4g s\n", node.c_str(), t["path"].get<std::string>().c_str(),
+                   t["interpolation"].get<std::string>().c_str(), t["keys"].get<std::size_t>(),
+                   t["start_s"].get<double>(), t["end_s"].get<double>());
+  }
+  return out;
+}
+
+// Meshes, materials, the texture count and images.
+std::string contents_text(const Json& summary) {
+  std::string out;
+  for (const auto& m : summary["meshes"])
+    out += line_of("mesh %s: %zu primitives%s, %zu vertices, %zu indices, %zu morph targets\n", label_of(m).c_str(),
+                   m["primitives"].get<std::size_t>(), m["draco"].get<bool>() ? ", Draco-compressed" : "",
+                   m["vertices"].get<std::size_t>(), m["indices"].get<std::size_t>(),
+                   m["morph_targets"].get<std::size_t>());
+  for (const auto& m : summary["materials"]) out += "material " + label_of(m) + "\n";
+  out += line_of("textures: %zu\n", summary["texture_count"].get<std::size_t>());
+  for (const auto& i : summary["images"]) {
+    const std::string size = i["width"].is_number() ? std::to_string(i["width"].get<std::uint32_t>()) + "x" +
+                                                          std::to_string(i["height"].get<std::uint32_t>())
+                                                    : "size unknown";
+    const std::string mime = i["mimeType"].get<std::string>();
+    out += line_of("image %s: %s, %s, %zu bytes\n", label_of(i).c_str(), mime.empty() ? "unknown type" : mime.c_str(),
+                   size.c_str(), i["bytes"].get<std::size_t>());
+  }
+  return out;
+}
+
+// The byte sizes: JSON, buffers (each) and images.
+std::string sizes_text(const Json& sizes) {
+  std::string out =
+      line_of("bytes: JSON %zu (re-serialised), buffers %zu, images %zu\n", sizes["json"].get<std::size_t>(),
+              sizes["buffers_total"].get<std::size_t>(), sizes["images_total"].get<std::size_t>());
+  for (const auto& b : sizes["buffers"])
+    out += line_of("  buffer %s: %zu bytes\n", label_of(b).c_str(), b["bytes"].get<std::size_t>());
+  return out;
+}
+
 }  // namespace
 
 std::optional<ImageSize> image_size(std::span<const std::uint8_t> bytes) {
@@ -206,55 +379,16 @@ std::string sniff_image_mime(std::span<const std::uint8_t> bytes) {
   return mime == "application/octet-stream" ? "" : mime;
 }
 
-Result<Json> summarize(const Document& doc) {
+Result<Json> summarize(const Document& doc, const std::string& input) {
   Json out = Json::object();
+  out["input"] = input;
   auto tree = read_node_tree(doc);
   if (!tree) return tree.error();
-
-  Json skins = Json::array();
-  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
-    auto skeleton = skeleton_from_skin(doc, *tree, static_cast<int>(s));
-    if (!skeleton) return skeleton.error();
-    const auto lengths = bone_lengths(*skeleton);
-    Json joints = Json::array();
-    for (std::size_t b = 0; b < skeleton->size(); ++b)
-      joints.push_back({{"node", skeleton->nodes[b]},
-                        {"name", skeleton->names[b]},
-                        {"parent", skeleton->parents[b]},
-                        {"length", readable(lengths[b])}});
-    skins.push_back({{"index", s}, {"name", doc.json["skins"][s].value("name", "")}, {"joints", std::move(joints)}});
-  }
-  out["skins"] = std::move(skins);
-
+  ANIM_TRY_ASSIGN(out["skins"], skins_summary(doc, *tree));
   Json animations = Json::array();
   for (std::size_t a = 0; a < count_of(doc.json, "animations"); ++a) {
-    auto clip = read_clip(doc, static_cast<int>(a));
-    if (!clip) return clip.error();
-    Json tracks = Json::array();
-    for (const Channel& c : clip->channels) {
-      const Track& t = clip->tracks[c.track];
-      Json j = {{"node", c.node}, {"node_name", node_name(doc, c.node)}, {"path", path_name(c.path)}};
-      if (c.path == TrackPath::kPointer) {
-        const Json& target = doc.json["animations"][a]["channels"][c.source]["target"];
-        j["pointer"] = target.contains("extensions") && target["extensions"].contains("KHR_animation_pointer")
-                           ? target["extensions"]["KHR_animation_pointer"].value("pointer", "")
-                           : "";
-      }
-      j["interpolation"] = interpolation_name(t.interpolation);
-      j["keys"] = t.key_count();
-      j["start_s"] = readable(t.start_s());
-      j["end_s"] = readable(t.end_s());
-      tracks.push_back(std::move(j));
-    }
-    ANIM_TRY_ASSIGN(const auto play, read_play_info(doc, static_cast<int>(a)));
-    animations.push_back({{"index", a},
-                          {"name", clip->name},
-                          {"start_s", readable(clip->start_s())},
-                          {"end_s", readable(clip->end_s())},
-                          {"duration_s", readable(clip->duration_s())},
-                          {"tracks", std::move(tracks)},
-                          {"mode", play ? Json(play_mode_name(play->mode)) : Json(nullptr)},
-                          {"weight", play ? Json(play->weight) : Json(nullptr)}});
+    ANIM_TRY_ASSIGN(Json animation, animation_summary(doc, a));
+    animations.push_back(std::move(animation));
   }
   out["animations"] = std::move(animations);
 
@@ -274,16 +408,7 @@ Result<Json> summarize(const Document& doc) {
 
   const auto default_scene = index_at(doc.json, "scene");
   out["scene"] = default_scene ? static_cast<long long>(*default_scene) : -1LL;
-  Json scenes = Json::array();
-  for (std::size_t s = 0; s < count_of(doc.json, "scenes"); ++s) {
-    const Json& scene = doc.json["scenes"][s];
-    Json roots = Json::array();
-    if (scene.is_object() && scene.contains("nodes") && scene["nodes"].is_array())
-      for (const Json& n : scene["nodes"])
-        if (n.is_number_unsigned() || (n.is_number_integer() && n.get<long long>() >= 0)) roots.push_back(n);
-    scenes.push_back({{"index", s}, {"name", string_or_empty(scene, "name")}, {"nodes", std::move(roots)}});
-  }
-  out["scenes"] = std::move(scenes);
+  out["scenes"] = scenes_summary(doc.json);
   out["node_count"] = tree->parents.size();
   out["hierarchy_depth"] = hierarchy_depth(tree->parents);
 
@@ -301,93 +426,10 @@ Result<Json> summarize(const Document& doc) {
 }
 
 std::string summary_text(const Json& summary) {
-  std::string out;
-  char line[512];
-  auto label = [](const Json& j, const char* key, std::size_t index) {
-    const std::string name = j.value(key, "");
-    return name.empty() ? "#" + std::to_string(index) : name;
-  };
-  auto joined = [](const Json& names) {
-    std::string text;
-    for (const auto& n : names) text += (text.empty() ? "" : ", ") + n.get<std::string>();
-    return text.empty() ? std::string("none") : text;
-  };
-  const Json& asset = summary["asset"];
-  std::snprintf(
-      line, sizeof line, "glTF %s, generator %s\n", asset["version"].get<std::string>().c_str(),
-      asset["generator"].get<std::string>().empty() ? "unknown" : asset["generator"].get<std::string>().c_str());
-  out += line;
-  out += "extensions used: " + joined(summary["extensionsUsed"]) +
-         "; required: " + joined(summary["extensionsRequired"]) + "\n";
-  for (const auto& scene : summary["scenes"]) {
-    std::string roots;
-    for (const auto& n : scene["nodes"]) roots += (roots.empty() ? "" : " ") + std::to_string(n.get<std::size_t>());
-    std::snprintf(line, sizeof line, "scene %s%s: root nodes %s\n", label(scene, "name", scene["index"]).c_str(),
-                  summary["scene"] == scene["index"] ? " (default)" : "", roots.empty() ? "none" : roots.c_str());
-    out += line;
-  }
-  std::snprintf(line, sizeof line, "nodes: %zu, hierarchy depth %zu\n", summary["node_count"].get<std::size_t>(),
-                summary["hierarchy_depth"].get<std::size_t>());
-  out += line;
-  for (const auto& skin : summary["skins"]) {
-    std::snprintf(line, sizeof line, "skin %s: %zu joints\n", label(skin, "name", skin["index"]).c_str(),
-                  skin["joints"].size());
-    out += line;
-    for (const auto& j : skin["joints"]) {
-      std::snprintf(line, sizeof line, "  %-24s node %-4d parent %-4d length %.4g\n",
-                    j["name"].get<std::string>().c_str(), j["node"].get<int>(), j["parent"].get<int>(),
-                    j["length"].get<double>());
-      out += line;
-    }
-  }
-  for (const auto& a : summary["animations"]) {
-    std::string play;
-    if (a["mode"].is_string())
-      play = ", " + a["mode"].get<std::string>() + " weight " + Json(a["weight"].get<double>()).dump();
-    std::snprintf(line, sizeof line, "animation %s: %.4g s to %.4g s (%.4g s), %zu tracks%s\n",
-                  label(a, "name", a["index"]).c_str(), a["start_s"].get<double>(), a["end_s"].get<double>(),
-                  a["duration_s"].get<double>(), a["tracks"].size(), play.c_str());
-    out += line;
-    for (const auto& t : a["tracks"]) {
-      const std::string node = t["node_name"].get<std::string>().empty()
-                                   ? "node " + std::to_string(t["node"].get<int>())
-                                   : t["node_name"].get<std::string>();
-      std::snprintf(line, sizeof line, "  %-24s %-11s %-11s %4zu keys  %.4g-%.4g s\n", node.c_str(),
-                    t["path"].get<std::string>().c_str(), t["interpolation"].get<std::string>().c_str(),
-                    t["keys"].get<std::size_t>(), t["start_s"].get<double>(), t["end_s"].get<double>());
-      out += line;
-    }
-  }
-  for (const auto& m : summary["meshes"]) {
-    std::snprintf(line, sizeof line, "mesh %s: %zu primitives%s, %zu vertices, %zu indices, %zu morph targets\n",
-                  label(m, "name", m["index"]).c_str(), m["primitives"].get<std::size_t>(),
-                  m["draco"].get<bool>() ? ", Draco-compressed" : "", m["vertices"].get<std::size_t>(),
-                  m["indices"].get<std::size_t>(), m["morph_targets"].get<std::size_t>());
-    out += line;
-  }
-  for (const auto& m : summary["materials"]) out += "material " + label(m, "name", m["index"]) + "\n";
-  std::snprintf(line, sizeof line, "textures: %zu\n", summary["texture_count"].get<std::size_t>());
-  out += line;
-  for (const auto& i : summary["images"]) {
-    const std::string size = i["width"].is_number() ? std::to_string(i["width"].get<std::uint32_t>()) + "x" +
-                                                          std::to_string(i["height"].get<std::uint32_t>())
-                                                    : "size unknown";
-    const std::string mime = i["mimeType"].get<std::string>();
-    std::snprintf(line, sizeof line, "image %s: %s, %s, %zu bytes\n", label(i, "name", i["index"]).c_str(),
-                  mime.empty() ? "unknown type" : mime.c_str(), size.c_str(), i["bytes"].get<std::size_t>());
-    out += line;
-  }
-  const Json& sizes = summary["sizes"];
-  std::snprintf(line, sizeof line, "bytes: JSON %zu (re-serialised), buffers %zu, images %zu\n",
-                sizes["json"].get<std::size_t>(), sizes["buffers_total"].get<std::size_t>(),
-                sizes["images_total"].get<std::size_t>());
-  out += line;
-  for (const auto& b : sizes["buffers"]) {
-    std::snprintf(line, sizeof line, "  buffer %s: %zu bytes\n", label(b, "name", b["index"]).c_str(),
-                  b["bytes"].get<std::size_t>());
-    out += line;
-  }
-  return out;
+  std::string out = header_text(summary);
+  for (const auto& skin : summary["skins"]) out += skin_text(skin);
+  for (const auto& a : summary["animations"]) out += animation_text(a);
+  return out + contents_text(summary) + sizes_text(summary["sizes"]);
 }
 
 }  // namespace anim

@@ -14,12 +14,17 @@ namespace anim {
 
 // Schema (all times in seconds, lengths in the file's units, sizes in bytes). Keys are only ever
 // added, never renamed or given a new meaning: scripts read them.
-// { "skins": [{ "index", "name", "joints": [{ "node", "name", "parent" (joint index or -1), "length" }] }],
+// The schema with each key's meaning is docs/info.md; in short:
+// { "input" (the input's name as the caller gives it; "" when none is given),
+//   "skins": [{ "index", "name", "joints": [{ "node", "name", "parent" (joint index or -1),
+//                                            "parent_node" (that joint's node or -1), "length" }] }],
 //   "animations": [{ "index", "name", "start_s", "end_s", "duration_s",
 //                    "tracks": [{ "node", "node_name", "path", "pointer"?, "interpolation", "keys",
 //                                 "start_s", "end_s" }],
-//                    "mode": "cycle" | "action" | null, "weight": number | null }],
+//                    "mode": "cycle" | "action" | null, "weight": number | null,
 //                    (mode and weight: the extras.anim_tools play info, null when the file has none)
+//                    "bytes" (its samplers' distinct input and output accessors, count x element
+//                             size each: what gltf-transform inspect shows as its size) }],
 //   "meshes": [{ "index", "name", "primitives", "draco",
 //                "vertices" (POSITION count summed over the primitives), "indices" (index count summed;
 //                0 for unindexed primitives), "morph_targets" (per primitive; glTF makes them equal) }],
@@ -35,9 +40,10 @@ namespace anim {
 //                      and an embedded file's data URIs count here),
 //              "buffers": [{ "index", "name", "bytes" (byteLength) }], "buffers_total",
 //              "images_total" (every image's bytes, in a buffer or not) } }
-Result<Json> summarize(const Document& doc);
+Result<Json> summarize(const Document& doc, const std::string& input = "");
 
-// A short human-readable table of the same summary.
+// A short human-readable table of the same summary (without the input's name: a caller that shows
+// several heads each with it).
 std::string summary_text(const Json& summary);
 
 struct ImageSize {

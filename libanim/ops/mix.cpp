@@ -13,6 +13,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/rotation_spacing.h"
 

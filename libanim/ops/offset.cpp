@@ -7,6 +7,7 @@
 #include "libanim/core/format.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/node_names.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
 

@@ -72,10 +72,10 @@ Result<std::vector<bool>> select_kept(const Document& doc, const PruneOptions& o
         if (keep || kept[i]) kept[i] = keep;
       }
       if (!any) {
-        std::string names;
-        for (std::size_t i = 0; i < n; ++i) names += (i ? ", " : "") + animation_label(doc, static_cast<int>(i));
+        // A plain name that missed (not a glob) gets the suggestion every animation option gets.
+        const bool glob = pattern.find_first_of("*?[\\") != std::string::npos;
         return usage_error(std::string("`") + option + "`: no animation matches '" + pattern + "'" +
-                               (n == 0 ? " (the file has no animations)" : " (have " + names + ")"),
+                               (glob ? std::string() : animation_suggestion(doc, pattern)) + animations_available(doc),
                            "/animations");
       }
     }
@@ -112,8 +112,10 @@ Result<void> rename_animations(const Document& doc, const PruneOptions& options,
                            pointer_to("animations", i));
     }
   for (const auto& [index, name] : new_names) {
-    work.json["animations"][index]["name"] = name;
-    report.renamed.push_back("animation " + animation_label(doc, index) + " -> '" + name + "'");
+    // The animations the selection removed are gone from work.json: find this one's place now.
+    const auto at = std::find(work.input_animation.begin(), work.input_animation.end(), index);
+    work.json["animations"][static_cast<std::size_t>(at - work.input_animation.begin())]["name"] = name;
+    report.changes.push_back("renamed animation " + animation_label(doc, index) + " -> '" + name + "'");
   }
   return {};
 }
@@ -129,7 +131,7 @@ Result<void> rename_nodes(const Document& doc, const PruneOptions& options, Work
   }
   for (const auto& [node, name] : new_names) {
     work.json["nodes"][node]["name"] = name;
-    report.renamed.push_back("node " + node_label(doc, node) + " -> '" + name + "'");
+    report.changes.push_back("renamed node " + node_label(doc, node) + " -> '" + name + "'");
   }
   // Node names may repeat in glTF, but options that name nodes then pick the first.
   for (const auto& [node, name] : new_names) {
@@ -152,7 +154,7 @@ Result<void> remove_animations(const Document& doc, const std::vector<bool>& kep
     if (kept[i])
       work.input_animation.push_back(static_cast<int>(i));
     else
-      report.removed_animations.push_back(animation_label(doc, static_cast<int>(i)));
+      report.changes.push_back("removed animation " + animation_label(doc, static_cast<int>(i)));
   }
   return {};
 }
@@ -245,7 +247,7 @@ Result<void> remove_channels(const Document& doc, const std::vector<bool>& drop,
                                      "it is removed",
                                  pointer_to("animations", static_cast<std::size_t>(work.input_animation[a])),
                                  {}});
-      report.removed_animations.push_back(label);
+      report.changes.push_back("removed animation " + label);
       ++report.animations;
     }
   ANIM_TRY(remove_checked(work.json, ObjectKind::kAnimation, empty, "drop_skins"));
@@ -430,9 +432,11 @@ Result<PruneReport> prune(Document& doc, const PruneOptions& options) {
   PruneReport report;
   Work work{doc.json, {}, {}};
   ANIM_TRY_ASSIGN(const std::vector<bool> kept, select_kept(doc, options));
+  // In the order the changes apply (and are reported): the selection removes animations, then the
+  // renames (resolved in the input) name what stays. Work is a copy: an error leaves doc as it was.
+  ANIM_TRY(remove_animations(doc, kept, work, report));
   ANIM_TRY(rename_animations(doc, options, kept, work, report));
   ANIM_TRY(rename_nodes(doc, options, work, report));
-  ANIM_TRY(remove_animations(doc, kept, work, report));
   if (options.drop_skins) ANIM_TRY(drop_skins(doc, work, report));
   if (options.drop_unused) ANIM_TRY(drop_unused(work, report));
   // The document's own bookkeeping changes last, once nothing can fail any more, except drop_data's

@@ -48,20 +48,21 @@ struct PruneReport {
   std::size_t images = 0;
   std::size_t accessors = 0;
   std::size_t buffer_views = 0;
-  std::size_t attributes = 0;                   // JOINTS_n / WEIGHTS_n attributes removed
-  std::vector<std::string> removed_animations;  // "'Survey'" or "#2", as the input named them
-  std::vector<std::string> renamed;             // "animation 'Walk' -> 'walk'", "node 'b_Hip_01' -> 'hip'"
-  std::vector<Warning> warnings;                // e.g. animations left with no channel (removed)
+  std::size_t attributes = 0;  // JOINTS_n / WEIGHTS_n attributes removed
+  // What was removed and renamed, in the order it applied, each animation or node named as the input
+  // named it: "removed animation 'Walk'", "renamed animation 'Run' -> 'Walk'", "renamed node
+  // 'b_Hip_01' -> 'hip'", "removed animation #2" (drop_skins left it without a channel).
+  std::vector<std::string> changes;
+  std::vector<Warning> warnings;  // e.g. animations left with no channel (removed)
 };
 
-// Applies, in this order: renames (OLD resolved in the input), keep_anim/drop_anim (matched on the
-// input's names), drop_skins, drop_unused. Accessors and bufferViews that the edits left unused go
-// too (those the input left unused stay unless drop_unused).
-// Errors (kUsage, pointer /animations or /nodes): a pattern or OLD that matches nothing, an empty
-// NEW, a NEW that another animation already has, a rename of an animation that keep_anim/drop_anim
-// removes. kUnsupported: an object would be removed while the file uses an extension that may
-// reference objects of that kind where libanim does not look (gltf/object_refs.h), so no index is
-// left dangling; the document is unchanged after any error.
+// Applies, in this order: keep_anim/drop_anim (matched on the input's names), renames (OLD resolved
+// in the input; the name a removed animation had is free for another), drop_skins, drop_unused. Accessors and
+// bufferViews that the edits left unused go too (those the input left unused stay unless drop_unused). Errors (kUsage,
+// pointer /animations or /nodes): a pattern or OLD that matches nothing, an empty NEW, a NEW that another animation
+// already has, a rename of an animation that keep_anim/drop_anim removes. kUnsupported: an object would be removed
+// while the file uses an extension that may reference objects of that kind where libanim does not look
+// (gltf/object_refs.h), so no index is left dangling; the document is unchanged after any error.
 Result<PruneReport> prune(Document& doc, const PruneOptions& options);
 
 }  // namespace anim

@@ -99,7 +99,7 @@ TEST(CompressCli, BadOptionsAreOneLineUsageErrorsWithNoOutput) {
       {"--distance -0.5", "--distance must be a distance >= 0, not -0.5"},
       {"--angle-tolerance 0", "--angle-tolerance must be an angle in (0, 180] degrees, not 0"},
       {"--angle-tolerance 181", "--angle-tolerance must be an angle in (0, 180] degrees, not 181"},
-      {"--anim Nope", "no animation 'Nope' (have 'Turn')"},
+      {"--anim Nope", "no animation 'Nope': the file has 1 animation (#0 'Turn')"},
       {"--tolerance x", "--tolerance"},
   };
   for (const Rejection& bad : rejections) {

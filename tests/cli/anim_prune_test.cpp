@@ -98,9 +98,16 @@ TEST(PruneCli, KeepDropAndRenameFoxAnimations) {
   const RunResult v =
       run("anim-prune -v --drop-anim Survey --rename-anim Walk=Stroll \"" + kFox + "\" -o v.glb", dir.path());
   EXPECT_EQ(v.err,
-            "anim-prune: renamed animation 'Walk' -> 'Stroll'\nanim-prune: removed animation 'Survey'\n"
+            "anim-prune: removed animation 'Survey'\nanim-prune: renamed animation 'Walk' -> 'Stroll'\n"
             "anim-prune: removed 1 animations\nanim-prune: removed 22 accessors\n")
       << v.err;
+  // The order in which the changes apply: Walk goes, then Run takes its name.
+  const RunResult taken =
+      run("anim-prune -v --drop-anim Walk --rename-anim Run=Walk \"" + kFox + "\" -o taken.glb", dir.path());
+  ASSERT_EQ(taken.exit_code, 0) << taken.err;
+  EXPECT_EQ(taken.err.substr(0, taken.err.find("anim-prune: removed 1")),
+            "anim-prune: removed animation 'Walk'\nanim-prune: renamed animation 'Run' -> 'Walk'\n")
+      << taken.err;
 }
 
 TEST(PruneCli, RenamedJointKeepsTheSkinWorking) {
@@ -150,6 +157,10 @@ TEST(PruneCli, RejectionsAreOneErrorLineAndNoOutput) {
   const std::vector<Case> cases = {
       {"--keep-anim Jump fox.gltf", 2, {"--keep-anim: no animation matches 'Jump'", "/animations"}},
       {"--drop-anim 9 fox.gltf", 2, {"--drop-anim: no animation matches '9'"}},
+      {"--keep-anim walk fox.gltf",
+       2,
+       {"--keep-anim: no animation matches 'walk' (did you mean 'Walk'?): the file has 3 animations (#0 'Survey', "
+        "#1 'Walk', #2 'Run')"}},
       {"--rename-anim Jump=Hop fox.gltf", 2, {"--rename-anim: no animation 'Jump'"}},
       {"--rename-anim Walk=Run fox.gltf", 2, {"cannot rename 'Walk' to 'Run': 'Run' is already named so"}},
       {"--rename-anim Walk fox.gltf", 2, {"--rename-anim takes OLD=NEW, not 'Walk'"}},

@@ -116,5 +116,38 @@ TEST(BatchMake, ANewToolOrPipelineRebuildsEverythingAndAFailureLeavesNoOutput) {
   EXPECT_FALSE(fs::exists(dir / "out/rig-001.glb")) << "the failed rule removes its stale output";
 }
 
+// make splits words at spaces: a path with one is refused before anything runs, in one line that
+// says so (not "some NAME.gltf and NAME.glb share a folder"), whether in IN or under it.
+TEST(BatchMake, PathsWithSpacesAreRefusedInOneLine) {
+  TempDir dir;
+  fs::create_directories(dir / "in/my rigs");
+  fs::create_directories(dir / "spaced in");
+  fs::copy_file(ANIM_SOURCE_DIR "/samples/walker.gltf", dir / "in/my rigs/walker.gltf");
+  fs::copy_file(ANIM_SOURCE_DIR "/samples/walker.gltf", dir / "spaced in/walker.gltf");
+  for (const std::string& in : {std::string("IN=in/"), std::string("IN=\"spaced in/\"")}) {
+    const RunResult r = run(kMake + " " + in + " OUT=out/ BIN=" ANIM_BIN_DIR, dir.path());
+    EXPECT_NE(r.exit_code, 0) << in;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("batch.mk: paths with spaces are not supported"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("share a folder"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out/my rigs/walker.glb"));
+  }
+  EXPECT_NE(run(kMake + " IN=in/ OUT=out/ BIN=" ANIM_BIN_DIR, dir.path()).err.find("'in/my rigs/walker.gltf'"),
+            std::string::npos);
+}
+
+// An empty asset fails its rule naming it and saying it is empty; the others are still made (-k).
+TEST(BatchMake, AnEmptyAssetIsNamed) {
+  TempDir dir;
+  make_rigs(dir, 1);
+  write_file_text(dir / "in/empty.glb", "");
+  const RunResult r = run(kMake + " -k IN=in/ OUT=out/ BIN=" ANIM_BIN_DIR, dir.path());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("batch.mk: error: in/empty.glb: empty file\n"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("no input on stdin"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out/empty.glb"));
+  EXPECT_TRUE(fs::exists(dir / "out/rig-001.glb"));
+}
+
 }  // namespace
 }  // namespace anim::test

@@ -127,7 +127,10 @@ TEST(Batch, AnInfoBatchPrintsEachReportInInputOrder) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const RunResult fox = run("anim-info '" + kFox + "'", dir.path());
   const RunResult cesium = run("anim-info '" + kCesiumEmbedded + "'", dir.path());
-  EXPECT_EQ(r.out, fox.out + cesium.out);
+  // One JSON array of the reports, in input order (tests/cli/anim_info_test.cpp has the rest).
+  EXPECT_EQ(nlohmann::ordered_json::parse(r.out),
+            nlohmann::ordered_json::array(
+                {nlohmann::ordered_json::parse(fox.out), nlohmann::ordered_json::parse(cesium.out)}));
   fs::create_directory(dir / "info");
   ASSERT_EQ(run("anim-info --text '" + kFox + "' '" + kCesiumEmbedded + "' -o info/", dir.path()).exit_code, 0);
   EXPECT_TRUE(fs::exists(dir / "info/Fox.glb.txt"));

@@ -154,7 +154,7 @@ struct BadInput {
 
 std::vector<BadInput> bad_inputs() {
   std::vector<BadInput> cases;
-  cases.push_back({"empty", "", 1, "", "empty input"});
+  cases.push_back({"empty", "", 1, "", "empty file"});
   const std::string glb = read_file_text(kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb");
   cases.push_back({"truncated-glb", glb.substr(0, glb.size() / 2), 1, "", "truncated GLB"});
   cases.push_back({"invalid-json", "{\"asset\": {\"version\": \"2.0\"", 1, "", "invalid JSON"});
@@ -309,7 +309,8 @@ TEST(Contract, PipeGivesTheSameResultAsFiles) {
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   ASSERT_EQ(run("anim-retime --scale 2 " + in + " -o a.glb", dir.path()).exit_code, 0);
   ASSERT_EQ(run("anim-offset --by 0.5 a.glb -o b.glb", dir.path()).exit_code, 0);
-  const RunResult files = run("anim-info b.glb", dir.path());
+  // Read from stdin too, so that the reports name the same input ("<stdin>") and compare byte for byte.
+  const RunResult files = run("anim-info < b.glb", dir.path());
   ASSERT_EQ(files.exit_code, 0) << files.err;
   EXPECT_EQ(piped.out, files.out);
   const auto summary = nlohmann::json::parse(piped.out);

@@ -1,6 +1,7 @@
-// Every example command a user can copy runs as written on the shipped sample: each tool's --help
-// (the footer's "Example:" and command lines in the description), the README's command blocks and
-// pipelines/*.sh. Each exits 0 and what it writes passes the glTF validator.
+// Every example command a user can copy runs as written from the repository root on the shipped
+// sample (samples/walker.gltf): each tool's --help (the footer's "Example:" and command lines in the
+// description), the README's command blocks and pipelines/*.sh. Each exits 0 and what it writes passes the glTF
+// validator.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -107,14 +108,13 @@ void expect_runs(const std::string& command, const fs::path& dir) {
   EXPECT_TRUE(valid_gltf(files, dir));
 }
 
-// The names the examples use for the sample: walker.gltf as shipped and walker.glb converted, and
-// the take as the repo root names it (samples/walker_take.gltf).
+// The folder an example runs in, as the repository root has the samples: samples/walker.gltf and
+// samples/walker_take.gltf and nothing else, so an example that names a file the repository does
+// not have (walker.glb) fails here as it would for a user. The examples write into the folder.
 void add_sample(const fs::path& dir) {
-  fs::copy_file(kSample, dir / "walker.gltf");
   fs::create_directories(dir / "samples");
+  fs::copy_file(kSample, dir / "samples" / "walker.gltf");
   fs::copy_file(ANIM_SOURCE_DIR "/samples/walker_take.gltf", dir / "samples" / "walker_take.gltf");
-  const RunResult r = run("anim-retime --scale 1 walker.gltf -o walker.glb", dir);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
 }
 
 class HelpExamples : public ::testing::TestWithParam<std::string> {};

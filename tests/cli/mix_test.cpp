@@ -10,6 +10,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/ops/common.h"
 #include "support/assets.h"
 #include "support/run.h"
 

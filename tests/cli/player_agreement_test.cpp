@@ -14,6 +14,7 @@
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/math/quat.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/rotation_spacing.h"
 #include "support/assets.h"
 #include "support/run.h"

@@ -27,6 +27,22 @@ TEST(Terminal, AnEmptyStdinSaysThePreviousStageFailed) {
   EXPECT_EQ(run("anim-offset --by 1 -o out.glb < '" + kFox + "'", dir.path()).exit_code, 0);
 }
 
+// An empty file was no stage's output: the error names it and says it is empty (the stdin message is
+// for stdin alone), for the input and for a second file an option names.
+TEST(Terminal, AnEmptyFileIsNamedAndSaidToBeEmpty) {
+  TempDir dir;
+  write_file_text(dir / "empty.glb", "");
+  const RunResult r = run("anim-offset --by 1 empty.glb -o out.glb", dir.path());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "anim-offset: error: empty.glb: empty file\n");
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+  const RunResult other = run("track-concat --then-file empty.glb '" + kFox + "' --anim Walk -o out.glb", dir.path());
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.err.find("'empty.glb': empty file\n"), std::string::npos) << other.err;
+  EXPECT_EQ(line_count(other.err), 1) << other.err;
+  EXPECT_FALSE(fs::exists(dir / "out.glb"));
+}
+
 TEST(Terminal, StdinThatIsATerminalIsNotWaitedOn) {
   TempDir dir;
   // script(1) gives the tool a terminal as stdin, stdout and stderr.

@@ -12,6 +12,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/ops/common.h"
 #include "libanim/sample/pose.h"
 #include "support/assets.h"
 #include "support/fixtures.h"

@@ -456,46 +456,7 @@ TEST(AppendClip, WritesMorphWeightsAsScalars) {
   EXPECT_EQ(doc.json["accessors"][output]["count"], 4);
 }
 
-// ---- find_animation, select_animations, node_name ----
-
-Document named_animations(const std::vector<std::string>& names) {
-  Document doc;
-  doc.json = Json{{"asset", {{"version", "2.0"}}}, {"animations", Json::array()}};
-  for (const std::string& name : names)
-    doc.json["animations"].push_back(name.empty() ? Json::object() : Json{{"name", name}});
-  return doc;
-}
-
-TEST(FindAnimation, FindsByNameThenByIndex) {
-  const Document doc = named_animations({"Walk", "", "2", "Run"});
-  EXPECT_EQ(*find_animation(doc, "Walk"), 0);
-  EXPECT_EQ(*find_animation(doc, "Run"), 3);
-  EXPECT_EQ(*find_animation(doc, "1"), 1);
-  EXPECT_EQ(*find_animation(doc, "2"), 2);  // the name "2" and index 2 agree
-  const Document numbered = named_animations({"1", "Walk"});
-  EXPECT_EQ(*find_animation(numbered, "1"), 0);  // a name wins over an index
-  EXPECT_EQ(*find_animation(numbered, "0"), 0);
-}
-
-TEST(FindAnimation, ListsTheAvailableNamesWhenNothingMatches) {
-  const Document doc = named_animations({"Walk", "", "Run"});
-  EXPECT_TRUE(fails_with(find_animation(doc, "Jump"), ErrorCode::kUsage, "/animations",
-                         "no animation 'Jump' (have 'Walk', #1, 'Run')"));
-  EXPECT_TRUE(fails_with(find_animation(doc, "3"), ErrorCode::kUsage, "/animations", "no animation '3'"));
-  EXPECT_TRUE(fails_with(find_animation(doc, "99999999999999999999"), ErrorCode::kUsage, "/animations",
-                         "no animation '99999999999999999999'"));
-  EXPECT_TRUE(fails_with(find_animation(named_animations({}), "0"), ErrorCode::kUsage, "/animations",
-                         "no animation '0' (the file has no animations)"));
-}
-
-TEST(SelectAnimations, SelectsAllOrTheOneNamed) {
-  const Document doc = named_animations({"Walk", "Run", "Idle"});
-  EXPECT_EQ(*select_animations(doc, ""), (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(*select_animations(doc, "Run"), (std::vector<int>{1}));
-  EXPECT_EQ(*select_animations(doc, "2"), (std::vector<int>{2}));
-  EXPECT_TRUE(fails_with(select_animations(doc, "Jump"), ErrorCode::kUsage, "/animations", "no animation 'Jump'"));
-  EXPECT_TRUE(select_animations(named_animations({}), "")->empty());
-}
+// ---- node_name (find_animation and select_animations: tests/ops/common_test.cpp) ----
 
 TEST(NodeName, NamesNodesAndToleratesBadIndices) {
   Document doc;
@@ -526,9 +487,7 @@ TEST(AnimationIoAssets, UnchangedClipsKeepTheirAccessorsAndSurviveAGlbRoundTrip)
     ANIM_ASSERT_PARSES(doc, test::read_file_bytes(path), test::files_beside(path));
     const std::size_t accessors = doc.json["accessors"].size();
     std::vector<Clip> clips;
-    const auto selected = select_animations(doc, "");
-    ASSERT_TRUE(selected);
-    for (const int a : *selected) {
+    for (int a = 0; a < static_cast<int>(count_of(doc.json, "animations")); ++a) {
       auto clip = read_clip(doc, a);
       ASSERT_TRUE(clip) << a << ": " << clip.error().pointer << ": " << clip.error().message;
       write_clip(doc, a, *clip);

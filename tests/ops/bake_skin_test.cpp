@@ -16,6 +16,7 @@
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/draco_mesh.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "support/assets.h"
 #include "support/morph_mesh.h"
@@ -1167,6 +1168,50 @@ TEST(BakeSkin, EveryMalformedSkinOrMeshIsRejectedNamingWhere) {
   }
 }
 
+// --time and --frames need an animation: left out, the op takes the file's only one; with none or
+// several it must be named, and the error lists them.
+TEST(BakeSkin, TimeAndFramesTakeTheOnlyAnimation) {
+  const Document original = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
+  for (const BakeMode mode : {BakeMode::kInstant, BakeMode::kFrames}) {
+    BakeSkinOptions o;
+    o.mode = mode;
+    if (mode == BakeMode::kInstant) o.time_s = 0.5;
+    Document taken = original;
+    auto r = bake_skin(taken, o);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r->animation, 0);
+    EXPECT_EQ(r->animation_label, animation_label(original, 0));
+    o.animation = "0";
+    Document named = original;
+    ASSERT_TRUE(bake_skin(named, o));
+    EXPECT_EQ(taken.json, named.json);
+  }
+  // The rest pose needs none, and names none.
+  Document rest = original;
+  auto r = bake_skin(rest, BakeSkinOptions{});
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->animation, -1);
+
+  Document none = original;
+  none.json.erase("animations");
+  BakeSkinOptions at;
+  at.time_s = 1.0;
+  auto no_animation = bake_skin(none, at);
+  ASSERT_FALSE(no_animation);
+  EXPECT_EQ(no_animation.error().code, ErrorCode::kUsage);
+  EXPECT_EQ(no_animation.error().pointer, "/animations");
+  EXPECT_EQ(no_animation.error().message,
+            "`time_s` needs `animation` (without it the rest pose is baked), and the file has no animations");
+  Document fox = load_asset(asset("Fox/glTF-Binary/Fox.glb"));
+  BakeSkinOptions frames;
+  frames.mode = BakeMode::kFrames;
+  auto several = bake_skin(fox, frames);
+  ASSERT_FALSE(several);
+  EXPECT_EQ(several.error().message,
+            "`frames` needs `animation` (the animation to bake): the file has 3 animations (#0 'Survey', #1 'Walk', "
+            "#2 'Run')");
+}
+
 TEST(BakeSkin, BadOptionsAreUsageErrors) {
   const Document original = load_asset(asset("RiggedSimple/glTF-Embedded/RiggedSimple.gltf"));
   auto expect_usage = [&](const BakeSkinOptions& o, const std::string& mentions) {
@@ -1185,11 +1230,7 @@ TEST(BakeSkin, BadOptionsAreUsageErrors) {
     ASSERT_TRUE(r) << "the baseline options bake: " << r.error().message;
   }
   BakeSkinOptions o;
-  o.time_s = 1.0;
-  expect_usage(o, "`time_s` needs `animation`");
-  o = {};
   o.mode = BakeMode::kFrames;
-  expect_usage(o, "`frames` needs `animation`");
   o.animation = "0";
   o.fps = 0;
   expect_usage(o, "`fps` must be a number in (0, 1000]");

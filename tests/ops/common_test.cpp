@@ -1,14 +1,78 @@
-// The helpers ops share (ops/common.h): the one resolution of an animation an op needs exactly one of
-// (the only one taken, several listed by index and name) and the start pose that takes it.
+// The helpers ops share (ops/common.h): the one resolution of animation names (exact, listed and
+// suggested when nothing matches), of an animation an op needs exactly one of (the only one taken,
+// several listed by index and name) and the start pose that takes it.
 #include "libanim/ops/common.h"
 
 #include <gtest/gtest.h>
 
 #include "libanim/gltf/animation_io.h"
 #include "support/assets.h"
+#include "support/gltf_builder.h"
 
 namespace anim::test {
 namespace {
+
+Document named_animations(const std::vector<std::string>& names) {
+  Document doc;
+  doc.json = Json{{"asset", {{"version", "2.0"}}}, {"animations", Json::array()}};
+  for (const std::string& name : names)
+    doc.json["animations"].push_back(name.empty() ? Json::object() : Json{{"name", name}});
+  return doc;
+}
+
+TEST(FindAnimation, FindsByNameThenByIndex) {
+  const Document doc = named_animations({"Walk", "", "2", "Run"});
+  EXPECT_EQ(*find_animation(doc, "Walk"), 0);
+  EXPECT_EQ(*find_animation(doc, "Run"), 3);
+  EXPECT_EQ(*find_animation(doc, "1"), 1);
+  EXPECT_EQ(*find_animation(doc, "2"), 2);  // the name "2" and index 2 agree
+  const Document numbered = named_animations({"1", "Walk"});
+  EXPECT_EQ(*find_animation(numbered, "1"), 0);  // a name wins over an index
+  EXPECT_EQ(*find_animation(numbered, "0"), 0);
+}
+
+TEST(FindAnimation, ListsTheAvailableNamesWhenNothingMatches) {
+  const Document doc = named_animations({"Walk", "", "Run"});
+  EXPECT_TRUE(fails_with(find_animation(doc, "Jump"), ErrorCode::kUsage, "/animations",
+                         "no animation 'Jump': the file has 3 animations (#0 'Walk', #1, #2 'Run')"));
+  EXPECT_TRUE(fails_with(find_animation(doc, "3"), ErrorCode::kUsage, "/animations", "no animation '3'"));
+  EXPECT_TRUE(fails_with(find_animation(doc, "99999999999999999999"), ErrorCode::kUsage, "/animations",
+                         "no animation '99999999999999999999'"));
+  EXPECT_TRUE(fails_with(find_animation(named_animations({}), "0"), ErrorCode::kUsage, "/animations",
+                         "no animation '0': the file has no animations"));
+}
+
+TEST(SelectAnimations, SelectsAllOrTheOneNamed) {
+  const Document doc = named_animations({"Walk", "Run", "Idle"});
+  EXPECT_EQ(*select_animations(doc, ""), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(*select_animations(doc, "Run"), (std::vector<int>{1}));
+  EXPECT_EQ(*select_animations(doc, "2"), (std::vector<int>{2}));
+  EXPECT_TRUE(fails_with(select_animations(doc, "Jump"), ErrorCode::kUsage, "/animations", "no animation 'Jump'"));
+  EXPECT_TRUE(select_animations(named_animations({}), "")->empty());
+}
+
+TEST(FindAnimation, SuggestsANearNameInTheOnePlaceNamesAreResolved) {
+  const Document doc = named_animations({"Survey", "Walk", "", "Run"});
+  // Exact match only: another case is no match, and is suggested.
+  EXPECT_TRUE(fails_with(find_animation(doc, "walk"), ErrorCode::kUsage, "/animations",
+                         "no animation 'walk' (did you mean 'Walk'?): the file has 4 animations (#0 'Survey', #1 "
+                         "'Walk', #2, #3 'Run')"));
+  EXPECT_TRUE(fails_with(find_animation(doc, "Wlak"), ErrorCode::kUsage, "/animations", "(did you mean 'Walk'?)"));
+  EXPECT_TRUE(fails_with(find_animation(doc, "SURVY"), ErrorCode::kUsage, "/animations", "(did you mean 'Survey'?)"));
+  EXPECT_TRUE(fails_with(select_animations(doc, "Runn"), ErrorCode::kUsage, "/animations", "(did you mean 'Run'?)"));
+  // Three edits, or a name as short as its edits: no suggestion.
+  EXPECT_EQ(find_animation(doc, "Jump").error().message.find("did you mean"), std::string::npos);
+  EXPECT_EQ(find_animation(doc, "W").error().message.find("did you mean"), std::string::npos);
+  EXPECT_EQ(animation_suggestion(doc, "Jog"), "");
+  EXPECT_EQ(animation_suggestion(doc, "rUN"), " (did you mean 'Run'?)");
+  EXPECT_EQ(animation_suggestion(named_animations({}), "Walk"), "");
+}
+
+TEST(FindAnimation, ListsAnimationsByIndexAndName) {
+  EXPECT_EQ(animation_list(named_animations({"Walk", "", "Run"})), "#0 'Walk', #1, #2 'Run'");
+  EXPECT_EQ(animations_available(named_animations({"Walk"})), ": the file has 1 animation (#0 'Walk')");
+  EXPECT_EQ(animations_available(named_animations({})), ": the file has no animations");
+}
 
 TEST(ResolveAnimation, TheOnlyAnimationIsTheDefault) {
   const Document single = load_asset(asset("BoxAnimated/glTF-Binary/BoxAnimated.glb"));

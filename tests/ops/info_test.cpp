@@ -3,8 +3,11 @@
 // derives itself from the asset's JSON and files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <set>
 
 #include "libanim/gltf/play_info.h"
@@ -223,7 +226,10 @@ TEST(Info, PlayInfoModeAndWeightFromExtras) {
   EXPECT_EQ((*s)["animations"][0]["mode"], "cycle");
   EXPECT_EQ((*s)["animations"][0]["weight"], 2.5);
   EXPECT_TRUE((*s)["animations"][1]["mode"].is_null()) << "Wave has no play info";
-  EXPECT_NE(summary_text(*s).find("animation Walk: 0 s to 1 s (1 s), 13 tracks, cycle weight 2.5\n"), std::string::npos)
+  const std::string bytes = std::to_string((*s)["animations"][0]["bytes"].get<std::size_t>());
+  EXPECT_NE(
+      summary_text(*s).find("animation Walk: 0 s to 1 s (1 s), 13 tracks, " + bytes + " bytes, cycle weight 2.5\n"),
+      std::string::npos)
       << summary_text(*s);
 }
 
@@ -245,6 +251,89 @@ TEST(Info, TextTableHasTheNewSections) {
         "scene #0 (default): root nodes ", "nodes: ", ", Draco-compressed, 3572 vertices", "\nmaterial ",
         "\ntextures: 1\n", "image CesiumMan_img0: image/jpeg, 1024x1024, ", "\nbytes: JSON "})
     EXPECT_NE(text.find(part), std::string::npos) << part << " in\n" << text;
+}
+
+// The input's name first (as the tool passes it; "" when none is given).
+TEST(Info, TheReportNamesItsInputFirst) {
+  const Document doc = load_asset(asset("RiggedSimple/glTF-Binary/RiggedSimple.glb"));
+  auto named = summarize(doc, "rigs/RiggedSimple.glb");
+  ASSERT_TRUE(named.has_value());
+  EXPECT_EQ(named->begin().key(), "input");
+  EXPECT_EQ((*named)["input"], "rigs/RiggedSimple.glb");
+  EXPECT_EQ((*summarize(doc))["input"], "");
+}
+
+// Both columns of a joint are node indices: `parent_node` is the parent joint's node (`parent`, the
+// index into the joint list, keeps its meaning), and the table prints it beside the joint's node.
+TEST(Info, JointParentsAreGivenAsNodesToo) {
+  const auto path = asset("Fox/glTF/Fox.gltf");
+  const Json json = asset_json(path);
+  auto s = summarize(load_asset(path));
+  ASSERT_TRUE(s.has_value());
+  const Json& joints = (*s)["skins"][0]["joints"];
+  std::size_t roots = 0;
+  for (const Json& j : joints) {
+    const int parent = j["parent"].get<int>();
+    if (parent < 0) {
+      ++roots;
+      EXPECT_EQ(j["parent_node"], -1);
+      continue;
+    }
+    const int parent_node = j["parent_node"].get<int>();
+    EXPECT_EQ(parent_node, joints[static_cast<std::size_t>(parent)]["node"].get<int>());
+    // The file's own hierarchy: the joint is a child of that node.
+    const Json children = json["nodes"][static_cast<std::size_t>(parent_node)].value("children", Json::array());
+    EXPECT_NE(std::find(children.begin(), children.end(), j["node"]), children.end()) << j["name"];
+  }
+  EXPECT_EQ(roots, 1u);
+  // b_Spine01_02 (node 5) is the child of b_Hip_01 (node 4), which is joint 2 of the list: the table
+  // says node 4. The root joint has no parent joint: "-".
+  const std::string text = summary_text(*s);
+  const Json& spine = joints[3];
+  ASSERT_EQ(spine["name"], "b_Spine01_02");
+  EXPECT_EQ(spine["parent"], 2);
+  EXPECT_EQ(spine["parent_node"], 4);
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-24s node %-4d parent %-4d ", "b_Spine01_02", 5, 4);
+  EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
+  std::snprintf(line, sizeof line, "  %-24s node %-4d parent %-4s ", "_rootJoint", 2, "-");
+  EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
+}
+
+// Bytes of each animation's keyframe data, derived here from the file's JSON: the distinct accessors
+// of its samplers' inputs and outputs, count x components x component size (gltf-transform inspect's
+// "size"); a shared input is counted once.
+TEST(Info, AnimationBytesAreTheirSamplersDistinctAccessors) {
+  const std::map<std::string, std::size_t> components = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}};
+  const std::map<int, std::size_t> component_bytes = {{5120, 1}, {5121, 1}, {5122, 2}, {5123, 2}, {5125, 4}, {5126, 4}};
+  for (const char* name :
+       {"Fox/glTF/Fox.gltf", "CesiumMan/glTF/CesiumMan.gltf", "InterpolationTest/glTF/InterpolationTest.gltf"}) {
+    const auto path = asset(name);
+    const Json json = asset_json(path);
+    auto s = summarize(load_asset(path));
+    ASSERT_TRUE(s.has_value()) << name;
+    ASSERT_EQ((*s)["animations"].size(), json["animations"].size());
+    for (std::size_t a = 0; a < json["animations"].size(); ++a) {
+      std::set<std::size_t> used;
+      std::size_t uses = 0;
+      for (const Json& sampler : json["animations"][a]["samplers"]) {
+        used.insert(sampler["input"].get<std::size_t>());
+        used.insert(sampler["output"].get<std::size_t>());
+        uses += 2;
+      }
+      std::size_t bytes = 0;
+      for (const std::size_t i : used) {
+        const Json& accessor = json["accessors"][i];
+        bytes += accessor["count"].get<std::size_t>() * components.at(accessor["type"].get<std::string>()) *
+                 component_bytes.at(accessor["componentType"].get<int>());
+      }
+      EXPECT_EQ((*s)["animations"][a]["bytes"], bytes) << name << " animation " << a;
+      if (std::string(name).rfind("Fox", 0) == 0) {
+        EXPECT_LT(used.size(), uses) << "Fox's samplers share inputs";
+      }
+      EXPECT_NE(summary_text(*s).find(", " + std::to_string(bytes) + " bytes"), std::string::npos) << name;
+    }
+  }
 }
 
 // ---- image_size on untrusted bytes ----

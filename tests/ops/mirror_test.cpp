@@ -10,6 +10,7 @@
 #include "libanim/fk/local_to_world.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
+#include "libanim/ops/common.h"
 #include "libanim/sample/pose.h"
 #include "support/assets.h"
 #include "support/fixtures.h"

@@ -86,7 +86,7 @@ TEST(Prune, KeepThenDropAnimationsByGlobAndIndex) {
   ASSERT_TRUE(report) << report.error().message;
   EXPECT_EQ(animation_names(doc), (Names{"Walk", "Run"}));
   EXPECT_EQ(report->animations, 1u);
-  EXPECT_EQ(report->removed_animations, (Names{"'Wave'"}));
+  EXPECT_EQ(report->changes, (Names{"removed animation 'Wave'"}));
   // Wave's sampler output (the translations) is used by nothing else: it goes, the rest is renumbered.
   EXPECT_EQ(report->accessors, 1u);
   EXPECT_EQ(doc.json["animations"][1]["samplers"][0]["output"], doc.json["animations"][0]["samplers"][0]["output"]);
@@ -126,8 +126,38 @@ TEST(Prune, RenameAnimationsByNameOrIndex) {
   auto report = prune(doc, o);
   ASSERT_TRUE(report);
   EXPECT_EQ(animation_names(doc), (Names{"Stroll", "Run", "Hello"}));
-  EXPECT_EQ(report->renamed, (Names{"animation 'Walk' -> 'Stroll'", "animation 'Wave' -> 'Hello'"}));
+  EXPECT_EQ(report->changes, (Names{"renamed animation 'Walk' -> 'Stroll'", "renamed animation 'Wave' -> 'Hello'"}));
   EXPECT_EQ(doc.json["animations"][2]["extras"]["note"], "kept");
+}
+
+TEST(Prune, ChangesAreReportedInTheOrderTheyApplyNamingTheInputsAnimations) {
+  ANIM_ASSERT_PARSES(doc, rig().glb(), no_files());
+  PruneOptions o;
+  o.drop_anim = {"Walk"};
+  o.rename_anim = {{"Run", "Walk"}};  // Walk's name is free once Walk is removed
+  auto report = prune(doc, o);
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_EQ(animation_names(doc), (Names{"Walk", "Wave"}));
+  EXPECT_EQ(doc.json["animations"][0]["channels"].size(), 1u);  // Run's channel, under the new name
+  EXPECT_EQ(report->changes, (Names{"removed animation 'Walk'", "renamed animation 'Run' -> 'Walk'"}));
+}
+
+TEST(Prune, APlainNameThatMatchesNothingSuggestsTheNearOne) {
+  ANIM_ASSERT_PARSES(doc, rig().glb(), no_files());
+  PruneOptions keep;
+  keep.keep_anim = {"walk"};
+  EXPECT_TRUE(fails_with(prune(doc, keep), ErrorCode::kUsage, "/animations",
+                         "`keep_anim`: no animation matches 'walk' (did you mean 'Walk'?): the file has 3 animations "
+                         "(#0 'Walk', #1 'Run', #2 'Wave')"));
+  PruneOptions glob;
+  glob.drop_anim = {"wal*"};  // a glob is not guessed at
+  auto r = prune(doc, glob);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().message.find("did you mean"), std::string::npos) << r.error().message;
+  PruneOptions rename;
+  rename.rename_anim = {{"Wave ", "Hello"}};
+  EXPECT_TRUE(fails_with(prune(doc, rename), ErrorCode::kUsage, "/animations",
+                         "`rename_anim`: no animation 'Wave ' (did you mean 'Wave'?)"));
 }
 
 TEST(Prune, RenameAnimationRejections) {
@@ -195,7 +225,7 @@ TEST(Prune, DropSkinsRemovesSkinsAttributesAndTheJointsChannels) {
   // moves Body and stays. Empty (in the scene, holding nothing) has no channel and stays: it is a node.
   EXPECT_EQ(animation_names(doc), (Names{"Wave"}));
   EXPECT_EQ(report->channels, 3u);
-  EXPECT_EQ(report->removed_animations, (Names{"'Walk'", "'Run'"}));
+  EXPECT_EQ(report->changes, (Names{"removed animation 'Walk'", "removed animation 'Run'"}));
   ASSERT_EQ(report->warnings.size(), 2u);
   EXPECT_NE(report->warnings[0].message.find("animation 'Walk' animated only nodes with nothing visible"),
             std::string::npos);

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
       "KHR_animation_pointer channels and everything else in the file pass through unchanged.\n"
       "-v prints keys and bytes before and after and the largest error; --report writes them as JSON.\n"
       "docs/compress.md has the method and a comparison with glTF-Transform and gltfpack.",
-      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --name reach walker.gltf | anim-mix --layer Walk:cycle "
+      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --name reach samples/walker.gltf | anim-mix --layer Walk:cycle "
       "--layer reach:action,start=0.5 --duration 3 | anim-compress --quantize --report compress.json | bake-skin "
       "--anim mix --time 1 -o posed.glb",
       {{"animation", "--anim"}, {"angle_tolerance_deg", "--angle-tolerance"}}};

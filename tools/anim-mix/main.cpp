@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       "first: more than 4194304 per track or 67108864 in all is refused with the estimate (exit 2, or 4\n"
       "when a clip loops so fast that even one second of it is too many).",
       "anim-mix --layer Walk:cycle --layer Wave:action,start=0.5,fade-in=0.2,fade-out=0.3 --duration 3 "
-      "walker.gltf | bake-skin --anim mix --time 1",
+      "samples/walker.gltf | bake-skin --anim mix --time 1",
       {{"layers", "--layer"}, {"duration_s", "--duration"}}};
   std::vector<std::string> layer_texts;
   std::string spec_file;

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
       "glTF rule), so a joint shifted later keeps its first pose until its keys begin.\n"
       "Key times cannot become negative: trim first (anim-retime --trim) to shift earlier; nor leave\n"
       "float range, nor become so large that keys merge.",
-      "anim-offset --offset 'UpperArm_*=0.1' --offset 'Hand_*=0.2' walker.glb | anim-info --text",
+      "anim-offset --offset 'UpperArm_*=0.1' --offset 'Hand_*=0.2' samples/walker.gltf | anim-info --text",
       {{"animation", "--anim"}, {"by_s", "--by"}, {"joints", "--offset"}}};
   OffsetOptions options;
   std::vector<std::string> offsets;

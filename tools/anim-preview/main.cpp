@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
       "anim-preview",
       "Draw poses of a glTF animation as a PNG contact sheet or strip.",
       description.c_str(),
-      "anim-retime --scale 2 walker.glb | anim-preview --anim Walk --frames 6 -o walk.png",
+      "anim-retime --scale 2 samples/walker.gltf | anim-preview --anim Walk --frames 6 -o walk.png",
       {{"animation", "--anim"},
        {"times_s", "--times"},
        {"view_direction", "--view"},

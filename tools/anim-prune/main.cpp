@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
       "textures, samplers, images, accessors and bufferViews nothing uses. Indices are renumbered\n"
       "everywhere, known extensions included; a file whose extensions might hold an index of a removed\n"
       "kind is refused (exit 4). -v names what was removed and renamed.",
-      "bake-skin --frames --anim Walk walker.glb | anim-prune --drop-skins --drop-unused -o walker-baked.glb"};
+      "bake-skin --frames --anim Walk samples/walker.gltf | anim-prune --drop-skins --drop-unused -o walker-baked.glb"};
   PruneOptions options;
   std::vector<std::string> anim_renames, node_renames;
   return tools::run_tool(
@@ -49,9 +49,7 @@ int main(int argc, char** argv) {
         ANIM_TRY(split(node_renames, "--rename-node", options.rename_node));
         return ctx.transform([&](Document& doc) { return prune(doc, options); },
                              [&](const PruneReport& r) {
-                               for (const std::string& line : r.renamed) ctx.info("renamed " + line);
-                               for (const std::string& label : r.removed_animations)
-                                 ctx.info("removed animation " + label);
+                               for (const std::string& line : r.changes) ctx.info(line);
                                const std::pair<const char*, std::size_t> counts[] = {
                                    {"animations", r.animations},
                                    {"channels", r.channels},

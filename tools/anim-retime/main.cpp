@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
       "in all (kMaxTotalKeys), or for key times beyond float32, is refused with the estimate (exit 2;\n"
       "exit 4 when the animation itself is too long for any grid of one key per second).\n"
       "Everything else in the file passes through unchanged.",
-      "cat walker.glb | anim-retime --anim Walk --scale 2 | anim-offset --by 0.5 -o slow.glb",
+      "cat samples/walker.gltf | anim-retime --anim Walk --scale 2 | anim-offset --by 0.5 -o slow.glb",
       // --trim FROM:TO sets both ends; its messages name them as FROM and TO.
       {{"animation", "--anim"}, {"duration_s", "--duration"}, {"trim_from_s", "--trim FROM"}, {"trim_to_s", "TO"}}};
   RetimeOptions options;

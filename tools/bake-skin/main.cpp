@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       "  --draco          compress the baked meshes (KHR_draco_mesh_compression); a Draco input\n"
       "                   decodes either way\n"
       "Everything else (other meshes, materials, textures, the animations) passes through.",
-      "bake-skin walker.glb --anim Walk --time 0.5 | anim-info",
+      "bake-skin samples/walker.gltf --anim Walk --time 0.5 | anim-info",
       {{"animation", "--anim"},
        {"time_s", "--time"},
        {"from_s", "--from"},
@@ -118,30 +118,20 @@ int main(int argc, char** argv) {
         if (draco) options.draco = draco_options;
         ANIM_TRY_ASSIGN(options.max_size_bytes, parse_byte_size(max_size));
         options.progress = ctx.progress("baking frames");
-        std::string source = "the rest pose";  // for -v, named before the bake edits the document
         return ctx.transform(
-            [&](Document& doc) -> Result<BakeSkinReport> {
-              // --frames and --time need an animation: left out, the file's only one (ops/common.h).
-              if (options.animation.empty() && (frames || options.time_s)) {
-                ANIM_TRY_ASSIGN(const int only,
-                                only_animation(doc, frames ? "`frames` needs `animation` (the animation to bake)"
-                                                           : "`time_s` needs `animation` (without it the rest pose "
-                                                             "is baked)"));
-                ctx.info(tools::only_animation_taken(doc, only));
-                // By name when it has one: the op looks it up again after its edits.
-                const std::string name = doc.json["animations"][only].value("name", "");
-                options.animation = name.empty() ? std::to_string(only) : name;
-              }
-              if (!options.animation.empty()) source = tools::animation_named(doc, options.animation);
-              return bake_skin(doc, options);
-            },
+            [&](Document& doc) { return bake_skin(doc, options); },
             [&](const BakeSkinReport& report) {
+              // The op names the animation as the input did (--frames and --time take the only one).
+              const std::string source = report.animation < 0
+                                             ? std::string("the rest pose")
+                                             : tools::animation_named(report.animation_label, report.animation);
+              if (options.animation.empty() && report.animation >= 0) ctx.info(tools::only_animation_taken(source));
               if (options.mode == BakeMode::kFrames)
                 ctx.info("baked " + source + " into morph targets: " + std::to_string(report.frame_count) +
                          " frames at " + format_quantity(options.fps) + " fps");
               else
                 ctx.info("baked " + source +
-                         (options.animation.empty() ? std::string() : " at " + format_seconds(report.time_s)));
+                         (report.animation < 0 ? std::string() : " at " + format_seconds(report.time_s)));
               for (const auto& b : report.baked)
                 ctx.info("node " + std::to_string(b.node) + ": mesh " + std::to_string(b.source_mesh) + " baked, " +
                          std::to_string(b.vertices) + " vertices" +

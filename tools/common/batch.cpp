@@ -53,6 +53,21 @@ void copy_out(int fd, const std::string& text) {
   write_fully(fd, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
+// The items' stdout in input order, joined as BatchOptions says.
+struct JoinedStdout {
+  const BatchOptions& options;
+  bool wrote = false;
+  void write(const std::string& out) {
+    if (out.empty()) return;
+    copy_out(STDOUT_FILENO, wrote ? options.stdout_separator : options.stdout_open);
+    copy_out(STDOUT_FILENO, out);
+    wrote = true;
+  }
+  void close() const {
+    if (wrote) copy_out(STDOUT_FILENO, options.stdout_close);
+  }
+};
+
 struct Running {
   std::size_t item = 0;
   int out_fd = -1;
@@ -76,16 +91,15 @@ int run_batch(const std::vector<BatchItem>& items, const BatchOptions& options, 
   std::map<std::size_t, Finished> finished;  // ended, not yet replayed
   std::size_t next = 0;                      // the next item to start
   std::size_t replayed = 0;                  // items [0, replayed) have been copied out
-  std::size_t done = 0;
-  std::size_t failed = 0;
+  std::size_t done = 0, failed = 0;
   int first_code = 0;
   bool stop = false;
   std::fflush(nullptr);  // a child must not inherit (and print again) what our buffers hold
-
+  JoinedStdout joined{options};
   const auto replay = [&] {
     for (auto it = finished.find(replayed); it != finished.end(); it = finished.find(replayed)) {
       if (!it->second.out.empty() || !it->second.err.empty()) progress.finish();
-      copy_out(STDOUT_FILENO, it->second.out);
+      joined.write(it->second.out);
       copy_out(STDERR_FILENO, it->second.err);
       if (it->second.code != 0 && first_code == 0) first_code = it->second.code;
       finished.erase(it);
@@ -153,10 +167,11 @@ int run_batch(const std::vector<BatchItem>& items, const BatchOptions& options, 
   }
   // Only when waitpid failed with children still listed: what did finish, after the gap they leave.
   for (auto& [index, f] : finished) {
-    copy_out(STDOUT_FILENO, f.out);
+    joined.write(f.out);
     copy_out(STDERR_FILENO, f.err);
     if (f.code != 0 && first_code == 0) first_code = f.code;
   }
+  joined.close();
   progress.finish();
   if (failed > 0) {
     std::string line = tool + ": " + std::to_string(failed) + " of " + std::to_string(items.size()) + " inputs failed";

@@ -19,6 +19,10 @@ struct BatchOptions {
   unsigned jobs = 1;            // processes at once (>= 1)
   bool fail_fast = false;       // start no new input once one has failed
   std::string progress_prefix;  // "tool: inputs" drawn on a terminal; empty: no progress line
+  // What joins the items' stdout into one document (anim-info's JSON array): written before the
+  // first item that wrote something, between two such items and after the last; nothing when no
+  // item wrote anything (a failed item writes nothing). Empty: one after the other.
+  std::string stdout_open, stdout_separator, stdout_close;
 };
 
 // Runs `run_one(item)` (which returns the item's exit code) for every item in a forked child; each

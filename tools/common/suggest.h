@@ -9,11 +9,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "libanim/core/edit_distance.h"
+
 namespace anim::tools {
 
-// Optimal string alignment distance (Damerau-Levenshtein without repeated edits of one substring):
-// insertions, deletions, substitutions and swaps of two neighbouring characters count 1 each.
-std::size_t edit_distance(std::string_view a, std::string_view b);
+// The distance between names is libanim's (libanim/core/edit_distance.h), shared with the
+// suggestions for animation names.
+using anim::edit_distance;
 
 // For CLI11's ExtrasError (`extras` = app.remaining()): "unknown option --scael (did you mean
 // --scale?)" for the first extra that looks like an option ("--name", "--name=value", "-x"; not

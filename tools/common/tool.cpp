@@ -223,7 +223,9 @@ Result<Document> Context::read_input() const {
     return usage_error("no input file given, and stdin is a terminal: name a .gltf or .glb file, or pipe one in");
   Result<Bytes> bytes = from_stdin ? read_stream(stdin, "stdin") : read_file(io_.input);
   if (!bytes) return bytes.error();
-  if (from_stdin && bytes->empty()) return bad_input_error("no input on stdin (did the previous stage fail?)");
+  // Nothing to parse: a pipe whose writer failed, or a file that holds no byte (the error line names it).
+  if (bytes->empty())
+    return bad_input_error(from_stdin ? "no input on stdin (did the previous stage fail?)" : "empty file");
   const std::string folder = from_stdin ? io_.base_dir : folder_of(io_.input);
   auto doc = parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
   const auto about_a_file_uri = [](const Error& e) {
@@ -244,6 +246,7 @@ Result<Document> Context::read_input() const {
 
 Result<Document> Context::read_other(const std::string& path) const {
   ANIM_TRY_ASSIGN(Bytes bytes, read_file(path));  // its message names the file
+  if (bytes.empty()) return in_file(bad_input_error("empty file"), path);
   auto doc = parse_document(std::move(bytes), make_uri_reader({folder_of(path), io_.allowed_uri_roots}));
   if (!doc) return in_file(doc.error(), path);
   return doc;
@@ -482,10 +485,27 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
   return std::vector<BatchItem>{};
 }
 
+// How a batch of `items` inputs runs: -j, --fail-fast, a progress line on a terminal, and the
+// tool's ReportJoin for reports on stdout.
+BatchOptions batch_options(const ToolInfo& info, const IoOptions& io, std::size_t items, bool quiet,
+                           const std::function<ReportJoin()>& join) {
+  BatchOptions options;
+  options.jobs = std::min<unsigned>(io.jobs == 0 ? available_cores() : io.jobs, items);
+  options.fail_fast = io.fail_fast;
+  if (!quiet && stderr_is_terminal()) options.progress_prefix = std::string(info.name) + ": inputs";
+  if (join && io.output == "-") {
+    const ReportJoin j = join();
+    options.stdout_open = j.open;
+    options.stdout_separator = j.separator;
+    options.stdout_close = j.close;
+  }
+  return options;
+}
+
 }  // namespace
 
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
-             const std::function<Result<void>(Context&)>& run, Output output) {
+             const std::function<Result<void>(Context&)>& run, Output output, const std::function<ReportJoin()>& join) {
   std::setlocale(LC_ALL, "C");
   std::signal(SIGPIPE, SIG_IGN);  // EPIPE is handled as an error value instead
   IoOptions io;
@@ -559,10 +579,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       return static_cast<int>(batch.error().code);
     }
     if (batch->empty()) return run_once(info, context, io, output, run);
-    BatchOptions options;
-    options.jobs = std::min<unsigned>(io.jobs == 0 ? available_cores() : io.jobs, batch->size());
-    options.fail_fast = io.fail_fast;
-    if (!context.quiet_ && stderr_is_terminal()) options.progress_prefix = std::string(info.name) + ": inputs";
+    const BatchOptions options = batch_options(info, io, batch->size(), context.quiet_, join);
     return run_batch(*batch, options, info.name, [&](const BatchItem& item) {
       io.input = item.input;
       io.output = item.output;

@@ -68,6 +68,13 @@ struct IoOptions {
 // report is, but never to a terminal; a batch names each output <input's name>.png).
 enum class Output { kGltf, kText, kPng };
 
+// How a text tool joins the reports of several inputs on stdout (`anim-info A.glb B.glb`) into one
+// output: what comes before the first report, between two and after the last of those written (an
+// input that fails writes none). Default: the reports one after the other.
+struct ReportJoin {
+  std::string open, separator, close;
+};
+
 // What a tool's run function gets: the parsed I/O options and a way to report warnings/progress.
 class Context {
  public:
@@ -75,6 +82,9 @@ class Context {
   const IoOptions& io() const { return io_; }
   // The input as error lines name it: its path, or "<stdin>".
   std::string input_name() const;
+  // Whether this run's report is one of several on stdout (several inputs, no -o DIR/), which the
+  // tool's ReportJoin joins: a text report then says which input it is about.
+  bool one_of_several_reports() const { return io_.inputs.size() > 1 && io_.output == "-"; }
   // "tool: warning: INPUT: POINTER: message" on stderr unless -q (with 'FILE': after INPUT when
   // the warning is about another file); option fields become flags (flags_for_fields).
   void warn(const Warning& warning) const;
@@ -140,7 +150,7 @@ class Context {
 
  private:
   friend int run_tool(int, char**, const ToolInfo&, const std::function<void(CLI::App&)>&,
-                      const std::function<Result<void>(Context&)>&, Output);
+                      const std::function<Result<void>(Context&)>&, Output, const std::function<ReportJoin()>&);
   const ToolInfo& info_;
   IoOptions& io_;
   bool quiet_ = false;
@@ -150,9 +160,11 @@ class Context {
 // Runs a tool: builds the CLI (common options + `configure`), parses argv, calls `run`, prints the
 // error line and returns the exit code. Every numeric option `configure` adds (CLI11 type FLOAT,
 // INT, UINT) takes decimal numbers only (see parse_number). An exception escaping `run` is exit 5
-// with one "internal error" line, never a crash.
+// with one "internal error" line, never a crash. `join` (called after parsing, so that it may depend
+// on the options) says how a text tool's reports of several inputs share stdout.
 int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<void(CLI::App&)>& configure,
-             const std::function<Result<void>(Context&)>& run, Output output = Output::kGltf);
+             const std::function<Result<void>(Context&)>& run, Output output = Output::kGltf,
+             const std::function<ReportJoin()>& join = {});
 
 template <typename T>
 inline constexpr bool kIsOptional = false;

@@ -26,10 +26,13 @@ inline constexpr const char* kAnimDefaultOnly =
 // (--time, --frames, --target-node), the file's only one (with several, a usage error lists them).
 inline constexpr const char* kAnimDefaultRest = "default: the rest pose; the file's only animation when one is needed";
 
-// How -v lines name an animation: "'Walk' (#0)", or "#2" when it has no name.
+// How -v lines name an animation: "'Walk' (#0)", or "#2" when it has no name; from its label
+// (animation_label) and index, or from the document.
+inline std::string animation_named(const std::string& label, int index) {
+  return label.empty() || label.front() == '#' ? label : label + " (#" + std::to_string(index) + ")";
+}
 inline std::string animation_named(const Document& doc, int index) {
-  const std::string label = animation_label(doc, index);
-  return label.front() == '#' ? label : label + " (#" + std::to_string(index) + ")";
+  return animation_named(animation_label(doc, index), index);
 }
 
 // The same for an option naming an animation (empty: the file's only one), before an op resolves it;
@@ -39,9 +42,13 @@ inline std::string animation_named(const Document& doc, const std::string& name_
   return index ? animation_named(doc, *index) : std::string();
 }
 
-// The -v line of a tool that needed one animation, was given no --anim and took the file's only one.
+// The -v line of a tool that needed one animation, was given no --anim and took the file's only one
+// (named as animation_named names it).
+inline std::string only_animation_taken(const std::string& named) {
+  return "--anim left out: taking the file's only animation, " + named;
+}
 inline std::string only_animation_taken(const Document& doc, int index) {
-  return "--anim left out: taking the file's only animation, " + animation_named(doc, index);
+  return only_animation_taken(animation_named(doc, index));
 }
 
 // Key span of every animation of `doc` (nullopt for one that does not read), for -v lines that show

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
       "Joint limits (the paper's bend limits) hold for FK as for IK: from node\n"
       "extras.anim_tools.limits, or --limits FILE.json (the schema ik-solve reads); a turn past them\n"
       "stops at the limit with a warning saying how many degrees were cut, or with --strict exit 1.",
-      "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 walker.gltf | ik-solve --effector Hand_R --target "
+      "fk-rotate --joint UpperArm_L --axis 0,0,1 --angle 60 samples/walker.gltf | ik-solve --effector Hand_R --target "
       "0.3,1.2,0.2 -o out.glb",
       // The op's messages name its fields; these are the ones whose flag is not their name.
       tools::with_flags(tools::kMotionFieldFlags, {{"angle_deg", "--angle"}})};

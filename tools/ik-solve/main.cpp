@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       "makes it exit 1 with no output (the report is still written). --effector and --target-node\n"
       "are node names, or node indices when no node has that name (for models without names).\n"
       "Bounds: --keys and the frames of a moving target at most 4194304, --max-iter at most 100000.",
-      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json walker.gltf -o reach.glb",
+      "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --report ik.json samples/walker.gltf -o reach.glb",
       // The op's messages name its fields; these are the ones whose flag is not their name.
       tools::with_flags(tools::kMotionFieldFlags, {{"clamp_deg", "--clamp"}, {"max_iterations", "--max-iter"}})};
   IkSolveOptions options;

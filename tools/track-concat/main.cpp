@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
       "animation and A stays. The result is marked --mode (default action) with --weight (default 1).\n"
       "Key times must stay within float32 (--gap included) and the result within 4194304 keys per\n"
       "track and 67108864 in all; past that the run is refused with the estimate.",
-      "track-concat --anim Walk --then Wave walker.glb | track-mirror --anim Walk --close 0.25 -o walk-wave.glb",
+      "track-concat --anim Walk --then Wave samples/walker.gltf | track-mirror --anim Walk --close 0.25 -o "
+      "walk-wave.glb",
       {{"animation", "--anim"}, {"gap_s", "--gap"}}};
   ConcatOptions options;
   std::vector<std::string> then;

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
       "--from-file FILE[:ANIM] copies from another glTF file instead: its joints are matched to this\n"
       "file's nodes by name, and an error names the first joint this file lacks. Channels without a\n"
       "joint (KHR_animation_pointer) are not copied.",
-      "track-copy --anim Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk walker.glb -o waving-walk.glb",
+      "track-copy --anim Wave --joints '*Arm_R' --joints 'Hand_R' --to Walk samples/walker.gltf -o waving-walk.glb",
       {{"from.animation", "--anim"}}};
   CopyOptions options;
   options.joints.clear();

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       "Joints without a partner mirror onto themselves. Exact for a rest pose symmetric across the\n"
       "plane (a warning gives the largest asymmetry); mirroring twice gives back the original. The\n"
       "result keeps the animation's --mode/--weight unless given. Animators call this \"mirror\" too.",
-      "track-mirror --anim Walk --left-right --name WalkMirrored walker.glb | anim-info --text",
+      "track-mirror --anim Walk --left-right --name WalkMirrored samples/walker.gltf | anim-info --text",
       {{"animation", "--anim"}, {"close_s", "--close"}, {"pairs", "--pair"}}};
   MirrorOptions options;
   bool left_right = false;
