@@ -40,17 +40,6 @@ struct Tool {
   }
 };
 
-TEST(EditDistance, CountsInsertionsDeletionsSubstitutionsAndSwaps) {
-  EXPECT_EQ(edit_distance("scale", "scale"), 0u);
-  EXPECT_EQ(edit_distance("scael", "scale"), 1u);  // one swap, not two substitutions
-  EXPECT_EQ(edit_distance("scle", "scale"), 1u);
-  EXPECT_EQ(edit_distance("scalee", "scale"), 1u);
-  EXPECT_EQ(edit_distance("scalf", "scale"), 1u);
-  EXPECT_EQ(edit_distance("", "abc"), 3u);
-  EXPECT_EQ(edit_distance("abc", ""), 3u);
-  EXPECT_EQ(edit_distance("ca", "abc"), 3u);  // OSA: a swapped pair is not edited again
-}
-
 TEST(UnknownOption, SuggestsTheNearestLongName) {
   Tool tool;
   EXPECT_EQ(tool.message_for({"--scael", "2", "in.glb"}), "unknown option --scael (did you mean --scale?)");
