@@ -1,5 +1,6 @@
 // anim-info through the built tool: the JSON keeps every older key and adds the new sections, --text
-// shows them, untrusted image headers and play info give an answer or one error line, never a crash.
+// shows them, several inputs make one document (a JSON array, JSON Lines, tables headed by input),
+// untrusted image headers and play info give an answer or one error line, never a crash.
 #include <gtest/gtest.h>
 
 #include <string>
