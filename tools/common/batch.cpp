@@ -54,6 +54,21 @@ void copy_out(int fd, const std::string& text) {
   write_fully(fd, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
+// The items' stdout in input order, joined as BatchOptions says.
+struct JoinedStdout {
+  const BatchOptions& options;
+  bool wrote = false;
+  void write(const std::string& out) {
+    if (out.empty()) return;
+    copy_out(STDOUT_FILENO, wrote ? options.stdout_separator : options.stdout_open);
+    copy_out(STDOUT_FILENO, out);
+    wrote = true;
+  }
+  void close() const {
+    if (wrote) copy_out(STDOUT_FILENO, options.stdout_close);
+  }
+};
+
 struct Running {
   std::size_t item = 0;
   int out_fd = -1;
@@ -82,7 +97,8 @@ class BatchRun {
         options_(options),
         tool_(tool),
         run_one_(run_one),
-        progress_(options.progress_prefix, !options.progress_prefix.empty()) {}
+        progress_(options.progress_prefix, !options.progress_prefix.empty()),
+        joined_{options} {}
 
   int run() {
     std::fflush(nullptr);  // a child must not inherit (and print again) what our buffers hold
@@ -153,7 +169,7 @@ class BatchRun {
   }
 
   void copy_out_one(const Finished& f) {
-    copy_out(STDOUT_FILENO, f.out);
+    joined_.write(f.out);
     copy_out(STDERR_FILENO, f.err);
     if (f.code != 0 && first_code_ == 0) first_code_ = f.code;
   }
@@ -170,6 +186,7 @@ class BatchRun {
   int finish() {
     // Only when waitpid failed with children still listed: what did finish, after the gap they leave.
     for (const auto& [index, f] : finished_) copy_out_one(f);
+    joined_.close();
     progress_.finish();
     if (failed_ > 0) {
       std::string line =
@@ -185,6 +202,7 @@ class BatchRun {
   const std::string& tool_;
   const std::function<int(const BatchItem&)>& run_one_;
   ProgressLine progress_;
+  JoinedStdout joined_;
   std::map<pid_t, Running> running_;
   std::map<std::size_t, Finished> finished_;  // ended, not yet replayed
   std::size_t next_ = 0;                      // the next item to start
