@@ -30,6 +30,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include "samples/bvh_sample.h"
+
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -607,7 +609,11 @@ int main(int argc, char** argv) {
   const bool help = args.size() == 1 && (args[0] == "-h" || args[0] == "--help");
   std::optional<long> variant = 0;
   Animations which = Animations::kWalkAndWave;
-  if (args.size() == 2 && args[0] == "--take") {
+  bool bvh = false;
+  if (args.size() == 2 && args[0] == "--bvh") {
+    bvh = true;
+    args.erase(args.begin());
+  } else if (args.size() == 2 && args[0] == "--take") {
     which = Animations::kTake;
     args.erase(args.begin());
   } else if (args.size() == 3 && args[0] == "--variant") {
@@ -616,16 +622,19 @@ int main(int argc, char** argv) {
   }
   if (help || args.size() != 1 || !variant) {
     (help ? std::cout : std::cerr)
-        << "usage: make-sample-rig [--variant N | --take] OUTPUT.gltf\n"
+        << "usage: make-sample-rig [--variant N | --take] OUTPUT.gltf | --bvh OUTPUT.bvh\n"
            "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
            "--variant N (1 to 1000000): the same rig with other proportions, walk length and swing\n"
            "(for batch tests and benchmarks); 0, the default, is samples/walker.gltf.\n"
            "--take: the same rig with one long animation, Take (stand, walk 3 cycles forward, wave):\n"
            "samples/walker_take.gltf, the input of anim-clip and anim-root's examples.\n"
+           "--bvh: a motion-capture take as BVH (samples/mocap.bvh, anim-import's example): 21 joints\n"
+           "in centimetres, every joint ZXY, 3 s at 30 fps (samples/bvh_sample.h).\n"
            "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
     return help ? kExitOk : kExitUsage;
   }
-  const std::string text = build_document(make_variant(*variant), which).dump(1) + "\n";
+  const std::string text = bvh ? anim::samples::write_bvh(anim::samples::chain_take(21, 90, 30.0, 100.0))
+                               : build_document(make_variant(*variant), which).dump(1) + "\n";
   const std::string output = args[0];
   if (output == "-") {
     std::cout << text << std::flush;

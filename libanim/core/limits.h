@@ -49,4 +49,12 @@ inline constexpr std::size_t kMaxCompressCacheBytes = std::size_t{1} << 27;
 // declare; without it `tool /dev/zero` would read until memory runs out.
 inline constexpr std::size_t kMaxInputBytes = std::size_t{4} << 30;
 
+// Joints one imported skeleton (a BVH HIERARCHY) may declare, End Sites included: 2^14 (real rigs,
+// fingers and face included, have a few hundred), so that a hostile file cannot make a million nodes.
+inline constexpr std::size_t kMaxImportJoints = std::size_t{1} << 14;
+
+// Deepest nesting of joints in an imported skeleton: real rigs are under 40 joints deep, and every
+// walk over the node tree (world matrices, the reference engine) is then bounded too.
+inline constexpr std::size_t kMaxImportDepth = 128;
+
 }  // namespace anim

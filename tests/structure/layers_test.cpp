@@ -1,5 +1,5 @@
 // The layers of CONTRIBUTING.md, checked: a libanim module includes only the modules to its left
-// (core <- math <- the maths modules <- gltf <- ops), never tools/ or CLI11, and the maths modules
+// (core <- math <- the maths modules <- gltf and import <- ops), never tools/ or CLI11, and the maths modules
 // never a glTF, Draco or CLI library.
 #include <gtest/gtest.h>
 
@@ -29,7 +29,11 @@ const std::map<std::string, std::set<std::string>> kMayInclude = {
     {"blend", {"core", "math", "track", "skeleton", "sample"}},
     {"compress", {"core", "math", "track"}},
     {"gltf", {"core", "math", "skeleton", "track", "sample", "blend", "fk", "ik", "skin", "compress", "render"}},
-    {"ops", {"core", "math", "skeleton", "track", "sample", "blend", "fk", "ik", "skin", "compress", "render", "gltf"}},
+    // The readers of other formats (BVH): beside gltf, plain data out, no glTF or JSON.
+    {"import", {"core", "math", "track"}},
+    {"ops",
+     {"core", "math", "skeleton", "track", "sample", "blend", "fk", "ik", "skin", "compress", "render", "gltf",
+      "import"}},
 };
 const std::set<std::string> kMathsModules = {"math", "skeleton", "track", "sample",   "blend",
                                              "fk",   "ik",       "skin",  "compress", "render"};
@@ -57,7 +61,7 @@ std::vector<std::string> layer_violations(const std::string& module, const std::
       out.push_back(file + " includes " + inc + ": libanim never depends on the tools or CLI11");
       continue;
     }
-    if (kMathsModules.count(module))
+    if (kMathsModules.count(module) || module == "import")
       for (const std::string& lib : kNotForMaths)
         if (inc.find(lib) != std::string::npos)
           out.push_back(file + " includes " + inc + ": a maths module uses no glTF, Draco, JSON or CLI library");

@@ -217,13 +217,22 @@ ProgressFn Context::progress(const std::string& label) const {
   };
 }
 
+Result<Bytes> Context::read_input_bytes() const {
+  const bool from_stdin = io_.input == "-";
+  if (from_stdin && ::isatty(STDIN_FILENO))
+    return usage_error("no input file given, and stdin is a terminal: name an input file, or pipe one in");
+  Result<Bytes> bytes = from_stdin ? read_stream(stdin, "stdin") : read_file(io_.input);
+  if (!bytes) return bytes.error();
+  if (from_stdin && bytes->empty()) return bad_input_error("no input on stdin (did the previous stage fail?)");
+  return bytes;
+}
+
 Result<Document> Context::read_input() const {
   const bool from_stdin = io_.input == "-";
   if (from_stdin && ::isatty(STDIN_FILENO))
     return usage_error("no input file given, and stdin is a terminal: name a .gltf or .glb file, or pipe one in");
-  Result<Bytes> bytes = from_stdin ? read_stream(stdin, "stdin") : read_file(io_.input);
+  Result<Bytes> bytes = read_input_bytes();
   if (!bytes) return bytes.error();
-  if (from_stdin && bytes->empty()) return bad_input_error("no input on stdin (did the previous stage fail?)");
   const std::string folder = from_stdin ? io_.base_dir : folder_of(io_.input);
   auto doc = parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
   const auto about_a_file_uri = [](const Error& e) {

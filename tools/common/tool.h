@@ -90,6 +90,9 @@ class Context {
   // the URI policy (tools/common/uri_reader.h): inside the input's folder (--base-dir for stdin) or
   // an --allow-outside-uris folder, regular files only.
   Result<Document> read_input() const;
+  // The input's bytes as they are (all of it, before any output is opened), for a tool whose input
+  // is not glTF (anim-import): the same stdin and size rules as read_input.
+  Result<Bytes> read_input_bytes() const;
   // Reads and parses another glTF file named by an option (--then-file, --from-file), the way
   // read_input reads a file: relative URIs resolve, and must stay, beside it. Its errors name that file.
   Result<Document> read_other(const std::string& path) const;
@@ -120,6 +123,19 @@ class Context {
   template <typename Op>
   Result<void> transform(Op&& op) const {
     return transform(std::forward<Op>(op), [](const auto&) {});
+  }
+
+  // The same for a tool that makes a new document from input that is not glTF: `op(bytes, doc)` fills
+  // the empty `doc` and returns Result<Report>.
+  template <typename Op, typename After>
+  Result<void> create(Op&& op, After&& after) const {
+    ANIM_TRY_ASSIGN(const Bytes bytes, read_input_bytes());
+    Document doc;
+    ANIM_TRY_ASSIGN(auto report, op(bytes, doc));
+    if constexpr (requires { report.warnings; })
+      for (const Warning& w : report.warnings) warn(w);
+    after(report);
+    return write_output(std::move(doc));
   }
 
   // The same for a tool whose output is text: `op(doc)` returns Result<std::string>.

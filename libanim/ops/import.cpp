@@ -1,0 +1,140 @@
+// anim-import's operation: format detection, the units rule, and the one ImportedMotion -> glTF step.
+#include "libanim/ops/import.h"
+
+#include <cmath>
+#include <string_view>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/import/bvh.h"
+#include "libanim/track/frame_grid.h"
+#include "libanim/track/retime.h"
+#include "libanim/track/track.h"
+
+namespace anim {
+namespace {
+
+Result<void> check_options(const ImportOptions& options) {
+  if (options.fps && !(std::isfinite(*options.fps) && *options.fps > 0))
+    return usage_error("`fps` must be a positive number, not " + format_quantity(*options.fps));
+  if (options.scale && !(std::isfinite(*options.scale) && *options.scale > 0))
+    return usage_error("`scale` must be a positive number, not " + format_quantity(*options.scale));
+  return {};
+}
+
+bool starts_with(std::span<const std::uint8_t> bytes, std::string_view prefix) {
+  return bytes.size() >= prefix.size() &&
+         std::string_view(reinterpret_cast<const char*>(bytes.data()), prefix.size()) == prefix;
+}
+
+// The format's reader, or why there is none.
+Result<ImportedMotion> read_motion(std::span<const std::uint8_t> bytes, ImportReport& report) {
+  if (looks_like_bvh(bytes)) {
+    report.format = "BVH";
+    return parse_bvh(bytes);
+  }
+  if (bytes.empty()) return bad_input_error("empty input: expected a BVH file (HIERARCHY ...)");
+  if (starts_with(bytes, "Kaydara FBX Binary") || starts_with(bytes, "; FBX"))
+    return unsupported_error("FBX is not read yet: anim-import reads BVH");
+  return unsupported_error("not a BVH file (it does not start with HIERARCHY): anim-import reads BVH");
+}
+
+// Key times k * frame_time_s as floats, strictly increasing.
+Result<std::vector<float>> file_key_times(const ImportedMotion& motion) {
+  std::vector<float> times(motion.frames);
+  for (std::size_t k = 0; k < motion.frames; ++k) {
+    times[k] = static_cast<float>(static_cast<double>(k) * motion.frame_time_s);
+    if (k > 0 && !(times[k] > times[k - 1]))
+      return bad_input_error("Frame Time: " + format_quantity(motion.frame_time_s, 9) +
+                             " s is too short for float key times at frame " + std::to_string(k));
+  }
+  return times;
+}
+
+Json node_json(const ImportedJoint& joint, double scale) {
+  Json node = {{"name", joint.name}};
+  const glm::dvec3 t = joint.offset * scale;
+  if (t != glm::dvec3(0.0)) node["translation"] = Json::array({t.x, t.y, t.z});
+  return node;
+}
+
+void add_nodes(Document& doc, const ImportedMotion& motion, double scale) {
+  Json nodes = Json::array();
+  Json roots = Json::array();
+  for (const ImportedJoint& joint : motion.joints) nodes.push_back(node_json(joint, scale));
+  for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+    const int parent = motion.joints[j].parent;
+    if (parent < 0) {
+      roots.push_back(j);
+      continue;
+    }
+    Json& p = nodes[static_cast<std::size_t>(parent)];
+    if (!p.contains("children")) p["children"] = Json::array();
+    p["children"].push_back(j);
+  }
+  doc.json["scene"] = 0;
+  doc.json["scenes"] = Json::array({{{"nodes", std::move(roots)}}});
+  doc.json["nodes"] = std::move(nodes);
+}
+
+Track key_track(const std::vector<float>& times, std::vector<float> values, ValueKind kind) {
+  Track track;
+  track.interpolation = Interpolation::kLinear;
+  track.kind = kind;
+  track.width = kind == ValueKind::kQuaternion ? 4 : 3;
+  track.times = times;
+  track.values = std::move(values);
+  return track;
+}
+
+}  // namespace
+
+Result<std::size_t> motion_to_document(Document& doc, const ImportedMotion& motion, double scale,
+                                       const std::string& name, std::optional<double> fps) {
+  ANIM_TRY_ASSIGN(const std::vector<float> times, file_key_times(motion));
+  doc.json = Json::object();
+  doc.json["asset"] = {{"version", "2.0"}, {"generator", "anim-tools anim-import"}};
+  add_nodes(doc, motion, scale);
+  Clip clip;
+  clip.name = name;
+  const auto add = [&](std::size_t joint, Track track, TrackPath path) {
+    clip.channels.push_back({static_cast<int>(clip.tracks.size()), static_cast<int>(joint), path, -1});
+    clip.tracks.push_back(std::move(track));
+  };
+  for (std::size_t j = 0; j < motion.joints.size(); ++j) {
+    if (j < motion.rotations.size() && !motion.rotations[j].empty())
+      add(j, key_track(times, motion.rotations[j], ValueKind::kQuaternion), TrackPath::kRotation);
+    if (j < motion.translations.size() && !motion.translations[j].empty()) {
+      std::vector<float> values = motion.translations[j];
+      for (float& v : values) v = static_cast<float>(v * scale);
+      add(j, key_track(times, std::move(values), ValueKind::kVector), TrackPath::kTranslation);
+    }
+  }
+  if (fps) ANIM_TRY(resample(clip, *fps));
+  const std::size_t keys = clip.tracks.empty() ? 0 : clip.tracks.front().key_count();
+  append_clip(doc, clip);
+  return keys;
+}
+
+Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> bytes, const ImportOptions& options) {
+  ANIM_TRY(check_options(options));
+  ImportReport report;
+  ANIM_TRY_ASSIGN(const ImportedMotion motion, read_motion(bytes, report));
+  report.joints = motion.joints.size();
+  report.frames = motion.frames;
+  report.frame_time_s = motion.frame_time_s;
+  report.height = rest_height(motion);
+  report.scale = options.scale.value_or(1.0);
+  if (!options.scale && report.height > kCentimetreHeight) {
+    report.scale = 0.01;
+    report.warnings.push_back(make_warning("the skeleton is " + format_quantity(report.height, 4) +
+                                           " units tall: taken as centimetres (`scale` 0.01); give `scale` 1 "
+                                           "to keep the file's units"));
+  }
+  const std::string name = !options.name.empty()          ? options.name
+                           : !options.source_name.empty() ? options.source_name
+                                                          : std::string("motion");
+  ANIM_TRY_ASSIGN(report.keys, motion_to_document(doc, motion, report.scale, name, options.fps));
+  return report;
+}
+
+}  // namespace anim
