@@ -261,7 +261,7 @@ Result<void> Parser::motion_header() {
   if (!iequals(frames_word.text, "Frames:"))
     return at_line(frames_word.line, "expected Frames:, found " + shown(frames_word.text));
   const Token frames_token = lex_.next_on_line();
-  ANIM_TRY_ASSIGN(motion_.frames, whole_number(frames_token, "Frames:"));
+  ANIM_TRY_ASSIGN(motion_.frames, whole_number(frames_token, "Frames"));
   ANIM_TRY(expect("Frame"));
   const Token time_word = lex_.next_on_line();
   if (!iequals(time_word.text, "Time:"))
