@@ -18,11 +18,13 @@ const std::string kAssets = ANIM_ASSETS_DIR;
 // Options that make each tool edit the fixture (support/fixtures.h: nodes Root and Arm, animation
 // Turn); bake-skin needs a skin, so it runs on RiggedSimple. A bad input must be refused by each of
 // them as by the others. Every tool the build makes (kBuiltTools) needs a row: a tool without one
-// fails Contract.EveryBuiltToolHasABaselineRun by name.
+// fails Contract.EveryBuiltToolHasABaselineRun by name. anim-import reads BVH, not glTF: it runs on
+// the sample take (samples/mocap.bvh) and is refused bad BVH instead of bad glTF.
+enum class Input { kFixture, kSkinned, kBvh };
 struct ToolRun {
   std::string tool;
   std::string args;
-  bool needs_skin = false;
+  Input input = Input::kFixture;
 };
 const std::vector<ToolRun> kToolArgs = {
     {"anim-info", ""},
@@ -34,12 +36,13 @@ const std::vector<ToolRun> kToolArgs = {
     {"track-copy", "--from Turn --name Copy"},
     {"fk-rotate", "--joint Arm --angle 30"},
     {"ik-solve", "--effector Arm --target 0,0.7,0.7"},
-    {"bake-skin", "--anim 0 --time 0.2", true},
+    {"bake-skin", "--anim 0 --time 0.2", Input::kSkinned},
     {"anim-prune", "--drop-unused"},
     {"anim-compress", "--quantize"},
     {"anim-preview", "--frames 2"},
     {"anim-root", "--extract"},
     {"anim-clip", "--clip A=0:0.5"},
+    {"anim-import", "--scale 0.01", Input::kBvh},
 };
 
 // The rows of kToolArgs for every built tool, in the build's order (a tool without a row is left
@@ -52,6 +55,15 @@ std::vector<ToolRun> tool_runs() {
   return runs;
 }
 const std::vector<ToolRun> kToolRuns = tool_runs();
+// The runs of the tools that read glTF: the bad glTF inputs below are theirs.
+std::vector<ToolRun> gltf_runs() {
+  std::vector<ToolRun> runs;
+  for (const ToolRun& row : kToolRuns)
+    if (row.input != Input::kBvh) runs.push_back(row);
+  return runs;
+}
+const std::vector<ToolRun> kGltfToolRuns = gltf_runs();
+const char* const kBvhSample = ANIM_SOURCE_DIR "/samples/mocap.bvh";
 // Every program of the project: the parts of the contract that need no input hold for all of them.
 const std::vector<std::string>& kEveryTool = kBuiltTools;
 
@@ -192,7 +204,9 @@ TEST(Contract, EveryToolsBaselineOptionsSucceed) {
   write_file_text(dir / "in.gltf", fixture_text());
   const std::string skinned = kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb";
   for (const ToolRun& t : kToolRuns) {
-    const std::string input = t.needs_skin ? "\"" + skinned + "\"" : "in.gltf";
+    const std::string input = t.input == Input::kSkinned ? "\"" + skinned + "\""
+                              : t.input == Input::kBvh   ? std::string("\"") + kBvhSample + "\""
+                                                         : "in.gltf";
     const RunResult r = run(t.tool + " " + t.args + " " + input + " -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 0) << t.tool << ": " << r.err;
     EXPECT_TRUE(fs::exists(dir / "out.glb")) << t.tool;
@@ -205,7 +219,7 @@ TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
   for (const BadInput& c : bad_inputs()) {
     const std::string file = c.name + ".gltf";
     write_file_text(dir / file, c.bytes);
-    for (const ToolRun& t : kToolRuns) {
+    for (const ToolRun& t : kGltfToolRuns) {
       const std::string& tool = t.tool;
       const RunResult r = run(tool + " " + t.args + " " + file + " -o out.glb", dir.path());
       EXPECT_EQ(r.exit_code, c.exit_code) << tool << " " << c.name << ": " << r.err;
@@ -221,6 +235,43 @@ TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
       const std::string piped_mentions =
           c.name == std::string("empty") ? "no input on stdin (did the previous stage fail?)" : c.mentions;
       EXPECT_TRUE(is_error_line(piped.err, tool, {"<stdin>: ", piped_mentions})) << tool << " " << c.name;
+      EXPECT_TRUE(piped.out.empty());
+    }
+  }
+}
+
+// The same contract for a tool whose input is BVH: one error line naming the input and the line,
+// the exit code of the table, no output; through stdin too; hostile bytes escaped.
+TEST(Contract, BvhInputToolsRefuseBadInputWithOneLineNamingTheLine) {
+  TempDir dir;
+  const std::string head = "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 2 Xrotation Yrotation\n}\nMOTION\n";
+  const std::vector<BadInput> cases = {
+      {"empty", "", 1, "", "empty input"},
+      {"truncated", head + "Frames: 3\nFrame Time: 0.1\n1.000 2.000\n3.000 4.000\n", 1, "line 12", "ends after 2"},
+      {"values", head + "Frames: 1\nFrame Time: 0.1\n1 2 3\n", 1, "line 10", "frame 0 has 3 values"},
+      {"nan", head + "Frames: 1\nFrame Time: 0.1\n1 nan\n", 1, "line 10", "not a finite number"},
+      {"gltf", fixture_text(), 4, "", "not a BVH file"},
+      {"hostile", std::string("HIERARCHY\n\x82\xff\x1b[2J\x07 x\n"), 1, "line 2", "\\x82"},
+  };
+  for (const ToolRun& t : kToolRuns) {
+    if (t.input != Input::kBvh) continue;
+    for (const BadInput& c : cases) {
+      const std::string file = c.name + ".bvh";
+      write_file_text(dir / file, c.bytes);
+      const RunResult r = run(t.tool + " " + t.args + " " + file + " -o out.glb", dir.path());
+      EXPECT_EQ(r.exit_code, c.exit_code) << t.tool << " " << c.name << ": " << r.err;
+      std::vector<std::string> parts{file + ": ", c.mentions};
+      if (!c.pointer.empty()) parts.push_back(": " + c.pointer + ": ");
+      EXPECT_TRUE(is_error_line(r.err, t.tool, parts)) << t.tool << " " << c.name << ": " << r.err;
+      for (std::size_t i = 0; i + 1 < r.err.size(); ++i)
+        EXPECT_TRUE(r.err[i] >= 0x20 && r.err[i] < 0x7F) << t.tool << " " << c.name << ": byte " << i;
+      EXPECT_FALSE(fs::exists(dir / "out.glb")) << t.tool << " " << c.name;
+      EXPECT_TRUE(r.out.empty());
+      const RunResult piped = run(t.tool + " " + t.args + " -q", dir.path(), c.bytes);
+      EXPECT_EQ(piped.exit_code, c.exit_code) << t.tool << " " << c.name;
+      const std::string piped_mentions =
+          c.name == std::string("empty") ? "no input on stdin (did the previous stage fail?)" : c.mentions;
+      EXPECT_TRUE(is_error_line(piped.err, t.tool, {"<stdin>: ", piped_mentions})) << t.tool << " " << c.name;
       EXPECT_TRUE(piped.out.empty());
     }
   }
@@ -252,14 +303,23 @@ TEST(Contract, InputLargerThanAGlbCanDeclareIsRefusedBeforeItIsRead) {
 TEST(Contract, FailedRunLeavesInputUntouchedEvenWhenOutputNamesIt) {
   FixtureKeys keys;
   keys.times = {0.0f, 0.5f, 0.5f};
-  const std::string broken = fixture_text(keys);
+  const std::string broken_gltf = fixture_text(keys);
+  const std::string broken_bvh =
+      "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Zrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n1 2\n";
   for (const ToolRun& t : kToolRuns) {
     TempDir dir;
-    write_file_text(dir / "in.gltf", broken);
-    const RunResult r = run(t.tool + " " + t.args + " in.gltf -o in.gltf", dir.path());
+    const bool bvh = t.input == Input::kBvh;
+    const std::string file = bvh ? "in.bvh" : "in.gltf";
+    const std::string& broken = bvh ? broken_bvh : broken_gltf;
+    write_file_text(dir / file, broken);
+    const RunResult r =
+        run(t.tool + " " + t.args + " " + file + " -o " + file + (bvh ? " --format glb" : ""), dir.path());
     EXPECT_EQ(r.exit_code, 1) << t.tool << ": " << r.err;
-    EXPECT_TRUE(is_error_line(r.err, t.tool, {"in.gltf: ", ": /accessors/0: ", "not greater"})) << t.tool;
-    EXPECT_EQ(read_file_text(dir / "in.gltf"), broken) << t.tool;
+    EXPECT_TRUE(is_error_line(r.err, t.tool,
+                              bvh ? std::vector<std::string>{"in.bvh: ", ": line 10: ", "frame 0 has 2 values"}
+                                  : std::vector<std::string>{"in.gltf: ", ": /accessors/0: ", "not greater"}))
+        << t.tool << ": " << r.err;
+    EXPECT_EQ(read_file_text(dir / file), broken) << t.tool;
     // Nothing but the input is left in the folder (no temporary files).
     int files = 0;
     for (const auto& e : fs::directory_iterator(dir.path())) files += e.path().filename().string()[0] != '.';
@@ -361,7 +421,7 @@ TEST(Contract, ErrorLinesOnRandomBytesAreEscaped) {
   std::string noise = "\x82\xff\x1b[2J\x00\x01\x80\xfe";
   noise += std::string("\x9b\x07\x0b\x7f\xc3(", 6);
   write_file_text(dir / "noise.glb", noise);
-  for (const ToolRun& t : kToolRuns) {
+  for (const ToolRun& t : kGltfToolRuns) {
     const std::string& tool = t.tool;
     const RunResult r = run(tool + " " + t.args + " noise.glb -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 1) << tool << ": " << r.err;

@@ -108,11 +108,12 @@ void expect_runs(const std::string& command, const fs::path& dir) {
 }
 
 // The names the examples use for the sample: walker.gltf as shipped and walker.glb converted, and
-// the take as the repo root names it (samples/walker_take.gltf).
+// the takes as the repo root names them (samples/walker_take.gltf, samples/mocap.bvh).
 void add_sample(const fs::path& dir) {
   fs::copy_file(kSample, dir / "walker.gltf");
   fs::create_directories(dir / "samples");
   fs::copy_file(ANIM_SOURCE_DIR "/samples/walker_take.gltf", dir / "samples" / "walker_take.gltf");
+  fs::copy_file(ANIM_SOURCE_DIR "/samples/mocap.bvh", dir / "samples" / "mocap.bvh");
   const RunResult r = run("anim-retime --scale 1 walker.gltf -o walker.glb", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }

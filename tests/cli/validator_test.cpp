@@ -124,8 +124,9 @@ std::string substituted(std::string text, const std::string& name, const std::st
 
 // The tools whose output is not glTF (a JSON or text report, PNG images): the validator has nothing to
 // check. anim-retime's runs are PassThroughOutputsOfEveryAssetHaveZeroErrors's. Every other tool of the
-// build is validated on its golden runs.
-const std::set<std::string> kNotValidatedHere = {"anim-info", "anim-preview", "anim-retime"};
+// build is validated on its golden runs. anim-import reads BVH: its golden run records that it refuses
+// the glTF assets (exit 4), and its outputs are validated by tests/cli/anim_import_test.cpp.
+const std::set<std::string> kNotValidatedHere = {"anim-info", "anim-preview", "anim-retime", "anim-import"};
 
 TEST(Validator, EveryBuiltToolHasAGoldenRun) {
   const std::vector<GoldenRun> runs = golden_runs();

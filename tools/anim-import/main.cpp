@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       "Units: glTF is in metres. --scale K multiplies every length; without it, a skeleton taller than\n"
       "10 units is taken as centimetres (scale 0.01) with a warning, and --scale 1 keeps the file's units.\n"
       "FBX is not read yet (exit 4).",
-      "anim-import walk.bvh | anim-retime --fps 30 | anim-info --text"};
+      "anim-import samples/mocap.bvh | anim-retime --fps 24 -o mocap.glb"};
   ImportOptions options;
   double fps = 0, scale = 0;
   CLI::Option* fps_option = nullptr;
