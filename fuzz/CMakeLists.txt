@@ -1,5 +1,5 @@
 # libFuzzer targets (ANIM_FUZZ=ON, clang): the reader, the URI helpers, the JSON text fast path, the
-# writer and one target per op; `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs
+# writer, the BVH reader (fuzz-bvh) and one target per op (fuzz-op-import reads BVH bytes); `make fuzz` builds and runs them (fuzz/run.sh), `make fuzz-smoke` runs
 # a few thousand inputs each.
 # One target per op of libanim/ops (ANIM_OPS, from its headers): a new op without a case in fuzz_op.cpp
 # stops the fuzz build at its #error, and tests/structure checks every op has a case.
@@ -22,6 +22,7 @@ anim_fuzz_target(fuzz-document ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_document.cpp $<T
 anim_fuzz_target(fuzz-write ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_write.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)
 anim_fuzz_target(fuzz-uri ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_uri.cpp)
 anim_fuzz_target(fuzz-json-text ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_json_text.cpp)
+anim_fuzz_target(fuzz-bvh ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_bvh.cpp)
 foreach(op ${ANIM_FUZZ_OPS})
   string(REPLACE "_" "-" dashed ${op})
   anim_fuzz_target(fuzz-op-${dashed} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_op.cpp $<TARGET_OBJECTS:anim_fuzz_mutator>)

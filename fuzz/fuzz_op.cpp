@@ -14,6 +14,7 @@
 #include "libanim/ops/copy.h"
 #include "libanim/ops/fk_rotate.h"
 #include "libanim/ops/ik_solve.h"
+#include "libanim/ops/import.h"
 #include "libanim/ops/info.h"
 #include "libanim/ops/mirror.h"
 #include "libanim/ops/mix.h"
@@ -89,8 +90,9 @@ namespace {
                    static_cast<float>(p.number(typical)) * (p.flag() ? -1.0f : 1.0f));
 }
 
-// Runs the op; true when it succeeded (and the document is worth writing).
-bool run_op(Document& doc, Params& p) {
+// Runs the op; true when it succeeded (and the document is worth writing). (Unused by the import
+// target, whose input is not a document: see LLVMFuzzerTestOneInput.)
+[[maybe_unused]] bool run_op(Document& doc, Params& p) {
 #if defined(ANIM_FUZZ_OP_retime)
   RetimeOptions o;
   o.animation = pick_animation(doc, p);
@@ -287,6 +289,10 @@ bool run_op(Document& doc, Params& p) {
   }
   o.keep_take = p.flag();
   return cut_clips(doc, o).has_value();
+#elif defined(ANIM_FUZZ_OP_import)
+  (void)doc;
+  (void)p;
+  return false;  // anim-import makes a document from BVH bytes: import_input below
 #else
 #error "define ANIM_FUZZ_OP_<op>"
 #endif
@@ -295,9 +301,31 @@ bool run_op(Document& doc, Params& p) {
 }  // namespace
 }  // namespace anim::fuzz
 
+#if defined(ANIM_FUZZ_OP_import)
+namespace anim::fuzz {
+namespace {
+// The import op: the bytes after the header are the motion file (BVH), the header its options.
+void import_input(const Input& in) {
+  Params p(in.header);
+  ImportOptions o;
+  if (p.flag()) o.fps = p.number(30.0);
+  if (p.flag()) o.scale = p.number(0.01);
+  if (p.flag()) o.name = "fuzz";
+  Document doc;
+  if (!import_motion(doc, in.document, o)) return;
+  write_and_reread(std::move(doc), FileFormat::kGlb, "import output");
+}
+}  // namespace
+}  // namespace anim::fuzz
+#endif
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace anim;
   const fuzz::Input in = fuzz::split_input(data, size);
+#if defined(ANIM_FUZZ_OP_import)
+  fuzz::import_input(in);
+  return 0;
+#endif
   auto doc = parse_document(in.document, fuzz::uri_reader(in.header[0]));
   if (!doc) return 0;
   fuzz::Params params(std::span<const std::uint8_t>(in.header).subspan(1));

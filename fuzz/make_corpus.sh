@@ -55,4 +55,14 @@ for uri in '../../../../etc/passwd' '%2Fetc%2Fpasswd' '%2Fproc%2Fself%2Fenviron'
   printf '%s' "$uri" > "$out/uri/edge$i"
   i=$((i + 1))
 done
+# BVH seeds (fuzz-bvh as they are; fuzz-op-import after the header): the sample take and small files
+# with every construct of the reader.
+mkdir -p "$out/bvh" "$out/bvh-op"
+here=$(cd "$(dirname "$0")" && pwd)
+cp "$here/../samples/mocap.bvh" "$out/bvh/mocap.bvh"
+printf 'HIERARCHY\r\nROOT A\r\n{\r\n\tOFFSET 0 1e1 -0\r\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\r\n\tJOINT B\r\n\t{\r\n\t\tOFFSET 0 1 0\r\n\t\tCHANNELS 4 Yrotation Xposition Zrotation Xrotation\r\n\t\tEnd Site\r\n\t\t{\r\n\t\t\tOFFSET 0 1 0\r\n\t\t}\r\n\t}\r\n}\r\nROOT C {\r\n OFFSET 1 0 0\r\n CHANNELS 1 Zrotation\r\n}\r\nMOTION\r\nFrames: 2\r\nFrame Time: 0.04\r\n1 2 3 10 20 30 40 0.5 50 60 70\r\n-1 -2 -3 190 -20 +30 4e1 0.5 50 60 -70\r\n' > "$out/bvh/small.bvh"
+for f in "$out"/bvh/*.bvh; do
+  cat "$tmp/h0" "$f" > "$out/bvh-op/$(basename "$f").0"
+  cat "$tmp/h1" "$f" > "$out/bvh-op/$(basename "$f").1"
+done
 echo "corpus: $(ls "$out/doc" | wc -l) document seeds, $(ls "$out/uri" | wc -l) uri seeds in $out"

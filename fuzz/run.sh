@@ -19,6 +19,8 @@ run_one() {
   name=$(basename "$target")
   case $name in
     fuzz-uri) seed_dir=$seeds/uri; dict= ;;
+    fuzz-bvh) seed_dir=$seeds/bvh; dict=-dict=$src/bvh.dict ;;
+    fuzz-op-import) seed_dir=$seeds/bvh-op; dict=-dict=$src/bvh.dict ;;
     *) seed_dir=$seeds/doc; dict=-dict=$src/gltf.dict ;;
   esac
   if [ "$mode" = time ]; then
