@@ -20,6 +20,11 @@ add_executable(make-large-skinned ${CMAKE_CURRENT_SOURCE_DIR}/make_large_skinned
 target_link_libraries(make-large-skinned PRIVATE anim)
 set_target_properties(make-large-skinned PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
+# make-long-bvh: the generated take anim-import is timed on (bench/import.sh).
+add_executable(make-long-bvh ${CMAKE_CURRENT_SOURCE_DIR}/make_long_bvh.cpp)
+target_link_libraries(make-long-bvh PRIVATE anim)
+set_target_properties(make-long-bvh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
 # anim-error: world-space error of one file's animations against another's (bench/compress_peers.sh).
 add_executable(anim-error ${CMAKE_CURRENT_SOURCE_DIR}/anim_error.cpp)
 target_link_libraries(anim-error PRIVATE anim_tools_common)

@@ -88,8 +88,8 @@ Track key_track(const std::vector<float>& times, std::vector<float> values, Valu
 
 }  // namespace
 
-Result<std::size_t> motion_to_document(Document& doc, const ImportedMotion& motion, double scale,
-                                       const std::string& name, std::optional<double> fps) {
+Result<std::size_t> motion_to_document(Document& doc, ImportedMotion&& motion, double scale, const std::string& name,
+                                       std::optional<double> fps) {
   ANIM_TRY_ASSIGN(const std::vector<float> times, file_key_times(motion));
   doc.json = Json::object();
   doc.json["asset"] = {{"version", "2.0"}, {"generator", "anim-tools anim-import"}};
@@ -102,9 +102,9 @@ Result<std::size_t> motion_to_document(Document& doc, const ImportedMotion& moti
   };
   for (std::size_t j = 0; j < motion.joints.size(); ++j) {
     if (j < motion.rotations.size() && !motion.rotations[j].empty())
-      add(j, key_track(times, motion.rotations[j], ValueKind::kQuaternion), TrackPath::kRotation);
+      add(j, key_track(times, std::move(motion.rotations[j]), ValueKind::kQuaternion), TrackPath::kRotation);
     if (j < motion.translations.size() && !motion.translations[j].empty()) {
-      std::vector<float> values = motion.translations[j];
+      std::vector<float> values = std::move(motion.translations[j]);
       for (float& v : values) v = static_cast<float>(v * scale);
       add(j, key_track(times, std::move(values), ValueKind::kVector), TrackPath::kTranslation);
     }
@@ -118,7 +118,7 @@ Result<std::size_t> motion_to_document(Document& doc, const ImportedMotion& moti
 Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> bytes, const ImportOptions& options) {
   ANIM_TRY(check_options(options));
   ImportReport report;
-  ANIM_TRY_ASSIGN(const ImportedMotion motion, read_motion(bytes, report));
+  ANIM_TRY_ASSIGN(ImportedMotion motion, read_motion(bytes, report));
   report.joints = motion.joints.size();
   report.frames = motion.frames;
   report.frame_time_s = motion.frame_time_s;
@@ -133,7 +133,7 @@ Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> 
   const std::string name = !options.name.empty()          ? options.name
                            : !options.source_name.empty() ? options.source_name
                                                           : std::string("motion");
-  ANIM_TRY_ASSIGN(report.keys, motion_to_document(doc, motion, report.scale, name, options.fps));
+  ANIM_TRY_ASSIGN(report.keys, motion_to_document(doc, std::move(motion), report.scale, name, options.fps));
   return report;
 }
 

@@ -45,8 +45,8 @@ Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> 
 // The document of any importer's result: node j is joint j (roots in the one scene), translations
 // scaled by `scale`; one LINEAR animation `name` with a rotation track per rotating joint and a
 // translation track per moving one, keys at k * frame_time_s or, with `fps`, resampled.
-// Returns the keys per track.
-Result<std::size_t> motion_to_document(Document& doc, const ImportedMotion& motion, double scale,
-                                       const std::string& name, std::optional<double> fps);
+// Consumes the motion's keys. Returns the keys per track.
+Result<std::size_t> motion_to_document(Document& doc, ImportedMotion&& motion, double scale, const std::string& name,
+                                       std::optional<double> fps);
 
 }  // namespace anim
