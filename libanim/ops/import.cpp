@@ -134,6 +134,7 @@ Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> 
                            : !options.source_name.empty() ? options.source_name
                                                           : std::string("motion");
   ANIM_TRY_ASSIGN(report.keys, motion_to_document(doc, std::move(motion), report.scale, name, options.fps));
+  write_play_info(doc, 0, options.play);
   return report;
 }
 

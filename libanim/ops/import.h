@@ -12,6 +12,7 @@
 
 #include "libanim/core/result.h"
 #include "libanim/gltf/document.h"
+#include "libanim/gltf/play_info.h"
 #include "libanim/import/motion.h"
 
 namespace anim {
@@ -24,6 +25,7 @@ struct ImportOptions {
   std::string source_name;      // what the input is called (its file name without extension)
   std::optional<double> fps;    // resample onto start + i / fps; unset: keys at the file's frames
   std::optional<double> scale;  // length factor (> 0); unset: 1, or 0.01 past kCentimetreHeight
+  PlayInfo play;                // how a player plays the take: an action (weight 4) unless asked
 };
 
 struct ImportReport {

@@ -3,6 +3,7 @@
 
 #include "libanim/core/format.h"
 #include "libanim/ops/import.h"
+#include "tools/common/play_options.h"
 #include "tools/common/tool.h"
 
 int main(int argc, char** argv) {
@@ -21,22 +22,19 @@ int main(int argc, char** argv) {
       "FBX is not read yet (exit 4).",
       "anim-import samples/mocap.bvh | anim-retime --fps 24 -o mocap.glb"};
   ImportOptions options;
-  double fps = 0, scale = 0;
-  CLI::Option* fps_option = nullptr;
-  CLI::Option* scale_option = nullptr;
+  tools::PlayOptions play;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
         app.add_option("--name", options.name,
                        "name of the animation (default: the input's file name, without extension)");
-        fps_option =
-            app.add_option("--fps", fps, "resample the keys onto N frames per second (default: the file's frames)");
-        scale_option = app.add_option(
-            "--scale", scale, "multiply every length by K (default: 1, or 0.01 for a skeleton taller than 10 units)");
+        app.add_option("--fps", options.fps, "resample the keys onto N frames per second (default: the file's frames)");
+        app.add_option("--scale", options.scale,
+                       "multiply every length by K (default: 1, or 0.01 for a skeleton taller than 10 units)");
+        tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
-        if (fps_option->count() > 0) options.fps = fps;
-        if (scale_option->count() > 0) options.scale = scale;
+        ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         if (ctx.io().input != "-") options.source_name = std::filesystem::path(ctx.io().input).stem().string();
         return ctx.create([&](const Bytes& bytes, Document& doc) { return import_motion(doc, bytes, options); },
                           [&](const ImportReport& r) {
