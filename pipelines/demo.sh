@@ -32,3 +32,6 @@ echo "preview: $out/walker-reach-posed.png  (anim-preview --mesh: the baked mesh
 # The sample take cut into a walk cycle and a wave, the walk's travel on a root node, both previewed.
 echo "input:  samples/walker_take.gltf"
 sh "$here/take-to-clips.sh" "$bin" "$out/take"
+# A motion-capture take (samples/mocap.bvh, made by make-sample-rig --bvh) imported into the pipes.
+echo "input:  samples/mocap.bvh"
+sh "$here/import-mocap.sh" "$bin" "$out/mocap"

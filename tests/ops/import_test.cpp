@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
@@ -91,7 +92,9 @@ TEST(Import, WorldPositionsAtEveryFrameEqualTheFilesOwnForwardKinematics) {
   EXPECT_EQ(back.json["animations"][0]["name"], "orders");
   EXPECT_EQ(back.json["scenes"][0]["nodes"].size(), 2u);  // two roots
   // The skeleton is about 1.5 units: float keys and FK keep well within 1e-5 of it.
-  EXPECT_LE(largest_distance(back, spec, 1.0), 1e-5);
+  const double worst = largest_distance(back, spec, 1.0);
+  EXPECT_LE(worst, 1e-5);
+  std::printf("every order: %zu nodes x 40 frames, largest distance %.3g\n", report->joints, worst);
 }
 
 TEST(Import, TranslationTracksOnlyWhereTheFileHasPositionChannels) {

@@ -1,5 +1,5 @@
-// Checks that make-sample-rig reproduces samples/walker.gltf and samples/walker_take.gltf byte for byte, and the facts
-// about the sample that tools and demos rely on.
+// Checks that make-sample-rig reproduces samples/walker.gltf, samples/walker_take.gltf and samples/mocap.bvh byte for
+// byte, and the facts about the sample that tools and demos rely on.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -68,6 +68,14 @@ TEST(SampleRig, GeneratorReproducesCommittedTakeByteForByte) {
   ASSERT_EQ(doc["animations"].size(), 1u);
   EXPECT_EQ(doc["animations"][0]["name"], "Take");
   EXPECT_EQ(doc["accessors"][doc["animations"][0]["samplers"][0]["input"].get<int>()]["max"][0], 5.5);
+}
+
+// The motion-capture take (make-sample-rig --bvh) is shipped too: anim-import's example and demo.
+TEST(SampleRig, GeneratorReproducesCommittedBvhTakeByteForByte) {
+  expect_generator_reproduces("--bvh ", ANIM_SOURCE_DIR "/samples/mocap.bvh");
+  const std::string text = read_bytes(ANIM_SOURCE_DIR "/samples/mocap.bvh");
+  EXPECT_EQ(text.rfind("HIERARCHY\nROOT Hips\n", 0), 0u);
+  EXPECT_NE(text.find("\nMOTION\nFrames: 90\nFrame Time: 0.0333333333\n"), std::string::npos);
 }
 
 TEST(SampleRig, HasNineteenNamedJointsRootedAtHips) {
