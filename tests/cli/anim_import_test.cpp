@@ -75,6 +75,19 @@ TEST(AnimImport, TheImportedTakeRunsThroughTheOtherTools) {
   EXPECT_EQ(preview.exit_code, 0) << preview.err;
 }
 
+TEST(AnimImport, ABatchWritesEachTakeAsGlbNamedAfterIt) {
+  TempDir dir;
+  fs::create_directories(dir / "out");
+  fs::copy_file(kSample, dir / "walk.bvh");
+  fs::copy_file(kSample, dir / "run.bvh");
+  const RunResult r = run("anim-import -q walk.bvh run.bvh -o out/", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "walk.bvh"));
+  EXPECT_TRUE(validates(dir.path(), {"out/walk.glb", "out/run.glb"}));
+  const RunResult info = run("anim-info --text out/run.glb", dir.path());
+  EXPECT_NE(info.out.find("animation run: "), std::string::npos) << info.out;
+}
+
 struct Refusal {
   std::string args, file_text;
   int exit_code;

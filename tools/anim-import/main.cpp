@@ -9,7 +9,8 @@
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
-      "anim-import", "Import a motion-capture file (BVH) as a glTF skeleton and animation.",
+      "anim-import",
+      "Import a motion-capture file (BVH) as a glTF skeleton and animation.",
       "Reads BVH (Biovision Hierarchy) with the project's own reader: ROOT, JOINT and End Site (a leaf\n"
       "node named <joint>_end, so the last bone has a length), every channel order, position channels\n"
       "on any joint, several ROOTs; tabs, CRLF and exponents. Writes one node per joint and one\n"
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
       "Units: glTF is in metres. --scale K multiplies every length; without it, a skeleton taller than\n"
       "10 units is taken as centimetres (scale 0.01) with a warning, and --scale 1 keeps the file's units.\n"
       "FBX is not read yet (exit 4).",
-      "anim-import samples/mocap.bvh | anim-retime --fps 24 -o mocap.glb"};
+      "anim-import samples/mocap.bvh | anim-retime --fps 24 -o mocap.glb",
+      {},
+      "BVH"};
   ImportOptions options;
   tools::PlayOptions play;
   return tools::run_tool(

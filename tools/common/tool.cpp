@@ -448,7 +448,7 @@ bool is_folder(const std::string& path) {
 // The runs the command line asks for: none listed (one run, io.input and io.output set) or a batch,
 // one item per input with its output DIR/<input's name> (the extension of --format when given; a
 // text report's .json, or .txt with --text).
-Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Output output) {
+Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Output output, bool gltf_input) {
   if (io.inputs.empty()) io.inputs.push_back("-");
   const bool to_folder = io.output != "-" && (io.output.back() == '/' || is_folder(io.output));
   if (!to_folder) {
@@ -476,14 +476,14 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
     std::string name = path.filename().string();
     if (output == Output::kText) name += text_report ? ".txt" : ".json";
     if (output == Output::kPng) name += ".png";
-    if (output == Output::kGltf && io.format)
-      name = path.stem().string() + (*io.format == FileFormat::kGlb ? ".glb" : ".gltf");
+    if (output == Output::kGltf && (io.format || !gltf_input))
+      name = path.stem().string() + (io.format.value_or(FileFormat::kGlb) == FileFormat::kGlb ? ".glb" : ".gltf");
     const std::string out = (fs::path(io.output) / name).string();
     if (auto [it, added] = written_by.emplace(out, input); !added)
       return usage_error("the inputs '" + it->second + "' and '" + input + "' would both write '" + out + "'");
     items.push_back({input, out});
   }
-  io.keep_input_format = output == Output::kGltf && !io.format;
+  io.keep_input_format = output == Output::kGltf && !io.format && gltf_input;
   io.own_side_files = true;
   if (items.size() > 1) return items;
   io.input = items[0].input;
@@ -508,10 +508,15 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
     app.get_formatter()->column_width(30);
     app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
     app.set_version_flag("--version", std::string(info.name) + " (anim-tools) " + ANIM_VERSION);
-    app.add_option("input", io.inputs,
-                   "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, each "
-                   "written to DIR/<its name>")
-        ->type_name("IN...");
+    const std::string input_help =
+        info.input_format == nullptr
+            ? std::string(
+                  "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, "
+                  "each written to DIR/<its name>")
+            : std::string("input ") + info.input_format +
+                  " file (default -: stdin); several files with -o DIR/ run as a batch, each written to "
+                  "DIR/<its name without extension>.glb (.gltf with --format gltf or embedded)";
+    app.add_option("input", io.inputs, input_help)->type_name("IN...");
     app.add_option("-j,--jobs", io.jobs, "a batch runs this many inputs at once (default: every core)")
         ->default_str("all");
     app.add_flag("--fail-fast", io.fail_fast, "a batch starts no further input once one has failed");
@@ -562,7 +567,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       print_error(info, context.input_name(), checked.error());
       return static_cast<int>(checked.error().code);
     }
-    auto batch = plan_batch(io, app, output);
+    auto batch = plan_batch(io, app, output, info.input_format == nullptr);
     if (!batch) {
       print_error(info, context.input_name(), batch.error());
       return static_cast<int>(batch.error().code);

@@ -28,6 +28,10 @@ struct ToolInfo {
   const char* example;      // one example pipe
   // Option fields whose flag is not "--" + the field in kebab-case: {"animation", "--anim"}.
   std::vector<std::pair<std::string, std::string>> field_flags = {};
+  // The input's format when it is not glTF ("BVH" for anim-import): named in --help, and a batch
+  // then writes each output as <input's stem>.glb (or .gltf with --format) instead of keeping the
+  // input's name and format.
+  const char* input_format = nullptr;
 };
 
 // A field_flags table made of a shared one (kMotionFieldFlags) and a tool's own entries.
