@@ -7,11 +7,16 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "samples/bvh_sample.h"
+#include "support/assets.h"
+
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/euler_angles.hpp>
 
 namespace anim::test {
 namespace {
@@ -95,6 +100,95 @@ TEST(Import, WorldPositionsAtEveryFrameEqualTheFilesOwnForwardKinematics) {
   const double worst = largest_distance(back, spec, 1.0);
   EXPECT_LE(worst, 1e-5);
   std::printf("every order: %zu nodes x 40 frames, largest distance %.3g\n", report->joints, worst);
+}
+
+// A test helper that writes a glTF clip as BVH: node `root` and its descendants, each a joint with
+// its rest translation as OFFSET and six channels per frame (position = local translation - OFFSET,
+// rotation as ZXY angles), every leaf an End Site at its own origin.
+std::string clip_as_bvh(const Document& doc, const NodeTree& tree, const Clip& clip, int root, double fps,
+                        std::size_t frames) {
+  std::string out = "HIERARCHY\n";
+  std::vector<int> order;
+  const auto number = [](double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, " %.9g", v);
+    return std::string(buf);
+  };
+  const std::function<void(int, bool)> joint = [&](int n, bool is_root) {
+    order.push_back(n);
+    const glm::vec3 t = tree.local[static_cast<std::size_t>(n)].translation;
+    out += std::string(is_root ? "ROOT " : "JOINT ") + node_name(doc, n) + "\n{\nOFFSET" + number(t.x) + number(t.y) +
+           number(t.z) + "\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+    bool leaf = true;
+    for (std::size_t c = 0; c < tree.parents.size(); ++c)
+      if (tree.parents[c] == n) {
+        joint(static_cast<int>(c), false);
+        leaf = false;
+      }
+    if (leaf) out += "End Site\n{\nOFFSET 0 0 0\n}\n";
+    out += "}\n";
+  };
+  joint(root, true);
+  out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time:" + number(1.0 / fps) + "\n";
+  for (std::size_t f = 0; f < frames; ++f) {
+    const ScenePose pose = pose_scene(tree, &clip, static_cast<float>(static_cast<double>(f) / fps));
+    std::string line;
+    for (const int n : order) {
+      const Transform& local = pose.pose.local[static_cast<std::size_t>(n)];
+      const glm::vec3 offset = tree.local[static_cast<std::size_t>(n)].translation;
+      float z = 0, x = 0, y = 0;
+      glm::extractEulerAngleZXY(glm::mat4_cast(local.rotation), z, x, y);
+      for (const float v : {local.translation.x - offset.x, local.translation.y - offset.y,
+                            local.translation.z - offset.z, glm::degrees(z), glm::degrees(x), glm::degrees(y)})
+        line += number(v);
+    }
+    out += line.substr(1) + "\n";
+  }
+  return out;
+}
+
+// The round trip: the sample take written out as BVH and imported again gives the same world
+// pose at every frame.
+TEST(Import, TheSampleTakeWrittenAsBvhAndImportedAgainKeepsItsWorldPose) {
+  const Document take = load_asset(ANIM_SOURCE_DIR "/samples/walker_take.gltf");
+  const auto tree = read_node_tree(take);
+  ASSERT_TRUE(tree.has_value());
+  const auto clip = read_clip(take, 0);
+  ASSERT_TRUE(clip.has_value());
+  const int hips = 0;
+  ASSERT_EQ(node_name(take, hips), "Hips");
+  const std::size_t frames = 133;  // 5.5 s at 24 fps
+  const std::string text = clip_as_bvh(take, *tree, *clip, hips, 24.0, frames);
+  Document doc;
+  ImportOptions options;
+  options.scale = 1;
+  ASSERT_TRUE(import_motion(doc, bytes_of(text), options).has_value());
+  const Document back = written_and_read(std::move(doc));
+  const auto tree2 = read_node_tree(back);
+  const auto clip2 = read_clip(back, 0);
+  ASSERT_TRUE(tree2.has_value() && clip2.has_value());
+  double worst = 0;
+  std::size_t compared = 0;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const float t = static_cast<float>(static_cast<double>(f) / 24.0);
+    const ScenePose a = pose_scene(*tree, &*clip, t), b = pose_scene(*tree2, &*clip2, t);
+    for (std::size_t n = 0; n < tree2->parents.size(); ++n) {
+      const std::string name = node_name(back, static_cast<int>(n));
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, "_end") == 0) continue;
+      int original = -1;
+      for (std::size_t m = 0; m < tree->parents.size(); ++m)
+        if (node_name(take, static_cast<int>(m)) == name) original = static_cast<int>(m);
+      ASSERT_GE(original, 0) << name;
+      worst =
+          std::max(worst, static_cast<double>(glm::length(glm::vec3(a.world[static_cast<std::size_t>(original)][3]) -
+                                                          glm::vec3(b.world[n][3]))));
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, frames * 19);
+  // Positions printed with 9 digits, angles through float Euler extraction: well within 1e-5 of 1.8 m.
+  EXPECT_LE(worst, 1e-5);
+  std::printf("walker_take as BVH and back: 19 joints x %zu frames, largest distance %.3g m\n", frames, worst);
 }
 
 TEST(Import, TranslationTracksOnlyWhereTheFileHasPositionChannels) {
