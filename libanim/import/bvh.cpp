@@ -346,7 +346,6 @@ Result<void> Parser::frame_values(std::size_t k, std::vector<double>& values) {
 // One frame's values into each joint's rotation (product in channel order, hemisphere-continuous)
 // and position (OFFSET + the channels).
 void Parser::store_frame(const std::vector<double>& values) {
-  static const glm::dvec3 kAxes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   std::size_t next = 0;
   for (std::size_t j = 0; j < kinds_.size(); ++j) {
     if (kinds_[j].empty()) continue;
@@ -359,7 +358,9 @@ void Parser::store_frame(const std::vector<double>& values) {
         p[kind] = v;
         moves = true;
       } else {
-        q = q * glm::angleAxis(glm::radians(v), kAxes[kind - 3]);
+        glm::dvec3 axis(0.0);
+        axis[kind - 3] = 1.0;
+        q = q * glm::angleAxis(glm::radians(v), axis);
         turns = true;
       }
     }

@@ -31,6 +31,7 @@ Result<PlayInfo> play_info_from(const PlayOptions& options, PlayMode default_mod
 // generated motion, bound to the options struct's `animation`, `at_s`, `speed_rad_per_s` and
 // `duration_s` (fk-rotate, ik-solve). Their ToolInfo::field_flags take kMotionFieldFlags, the
 // fields whose flag is not their name (`at_s` is --time).
+// NOLINTNEXTLINE(readability-identifier-naming): a constant table, named as the style names constants.
 inline const std::vector<std::pair<std::string, std::string>> kMotionFieldFlags = {
     {"animation", "--anim"}, {"at_s", "--time"}, {"speed_rad_per_s", "--speed"}, {"duration_s", "--duration"}};
 

@@ -449,7 +449,7 @@ bool is_folder(const std::string& path) {
 // one item per input with its output DIR/<input's name> (the extension of --format when given; a
 // text report's .json, or .txt with --text).
 Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Output output, bool gltf_input) {
-  if (io.inputs.empty()) io.inputs.push_back("-");
+  if (io.inputs.empty()) io.inputs.emplace_back("-");
   const bool to_folder = io.output != "-" && (io.output.back() == '/' || is_folder(io.output));
   if (!to_folder) {
     if (io.inputs.size() == 1) {
@@ -479,8 +479,12 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
     if (output == Output::kGltf && (io.format || !gltf_input))
       name = path.stem().string() + (io.format.value_or(FileFormat::kGlb) == FileFormat::kGlb ? ".glb" : ".gltf");
     const std::string out = (fs::path(io.output) / name).string();
-    if (auto [it, added] = written_by.emplace(out, input); !added)
-      return usage_error("the inputs '" + it->second + "' and '" + input + "' would both write '" + out + "'");
+    if (auto [it, added] = written_by.emplace(out, input); !added) {
+      std::string message = "the inputs '";
+      message.append(it->second).append("' and '").append(input).append("' would both write '").append(out);
+      message += "'";
+      return usage_error(message);
+    }
     items.push_back({input, out});
   }
   io.keep_input_format = output == Output::kGltf && !io.format && gltf_input;
