@@ -217,15 +217,24 @@ ProgressFn Context::progress(const std::string& label) const {
   };
 }
 
-Result<Document> Context::read_input() const {
+Result<Bytes> Context::read_input_bytes() const {
   const bool from_stdin = io_.input == "-";
   if (from_stdin && ::isatty(STDIN_FILENO))
-    return usage_error("no input file given, and stdin is a terminal: name a .gltf or .glb file, or pipe one in");
+    return usage_error("no input file given, and stdin is a terminal: name an input file, or pipe one in");
   Result<Bytes> bytes = from_stdin ? read_stream(stdin, "stdin") : read_file(io_.input);
   if (!bytes) return bytes.error();
   // Nothing to parse: a pipe whose writer failed, or a file that holds no byte (the error line names it).
   if (bytes->empty())
     return bad_input_error(from_stdin ? "no input on stdin (did the previous stage fail?)" : "empty file");
+  return bytes;
+}
+
+Result<Document> Context::read_input() const {
+  const bool from_stdin = io_.input == "-";
+  if (from_stdin && ::isatty(STDIN_FILENO))
+    return usage_error("no input file given, and stdin is a terminal: name a .gltf or .glb file, or pipe one in");
+  Result<Bytes> bytes = read_input_bytes();
+  if (!bytes) return bytes.error();
   const std::string folder = from_stdin ? io_.base_dir : folder_of(io_.input);
   auto doc = parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
   const auto about_a_file_uri = [](const Error& e) {
@@ -442,8 +451,8 @@ bool is_folder(const std::string& path) {
 // The runs the command line asks for: none listed (one run, io.input and io.output set) or a batch,
 // one item per input with its output DIR/<input's name> (the extension of --format when given; a
 // text report's .json, or .txt with --text).
-Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Output output) {
-  if (io.inputs.empty()) io.inputs.push_back("-");
+Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Output output, bool gltf_input) {
+  if (io.inputs.empty()) io.inputs.emplace_back("-");
   const bool to_folder = io.output != "-" && (io.output.back() == '/' || is_folder(io.output));
   if (!to_folder) {
     if (io.inputs.size() == 1) {
@@ -470,14 +479,18 @@ Result<std::vector<BatchItem>> plan_batch(IoOptions& io, const CLI::App& app, Ou
     std::string name = path.filename().string();
     if (output == Output::kText) name += text_report ? ".txt" : ".json";
     if (output == Output::kPng) name += ".png";
-    if (output == Output::kGltf && io.format)
-      name = path.stem().string() + (*io.format == FileFormat::kGlb ? ".glb" : ".gltf");
+    if (output == Output::kGltf && (io.format || !gltf_input))
+      name = path.stem().string() + (io.format.value_or(FileFormat::kGlb) == FileFormat::kGlb ? ".glb" : ".gltf");
     const std::string out = (fs::path(io.output) / name).string();
-    if (auto [it, added] = written_by.emplace(out, input); !added)
-      return usage_error("the inputs '" + it->second + "' and '" + input + "' would both write '" + out + "'");
+    if (auto [it, added] = written_by.emplace(out, input); !added) {
+      std::string message = "the inputs '";
+      message.append(it->second).append("' and '").append(input).append("' would both write '").append(out);
+      message += "'";
+      return usage_error(message);
+    }
     items.push_back({input, out});
   }
-  io.keep_input_format = output == Output::kGltf && !io.format;
+  io.keep_input_format = output == Output::kGltf && !io.format && gltf_input;
   io.own_side_files = true;
   if (items.size() > 1) return items;
   io.input = items[0].input;
@@ -507,11 +520,16 @@ BatchOptions batch_options(const ToolInfo& info, const IoOptions& io, std::size_
 namespace {
 
 // The input, output, batch and URI options every tool has.
-void add_io_options(CLI::App& app, IoOptions& io, Output output) {
-  app.add_option("input", io.inputs,
-                 "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, each "
-                 "written to DIR/<its name>")
-      ->type_name("IN...");
+void add_io_options(CLI::App& app, IoOptions& io, const ToolInfo& info, Output output) {
+  const std::string input_help =
+      info.input_format == nullptr
+          ? std::string(
+                "input .gltf or .glb file (default -: stdin); several files with -o DIR/ run as a batch, "
+                "each written to DIR/<its name>")
+          : std::string("input ") + info.input_format +
+                " file (default -: stdin); several files with -o DIR/ run as a batch, each written to "
+                "DIR/<its name without extension>.glb (.gltf with --format gltf or embedded)";
+  app.add_option("input", io.inputs, input_help)->type_name("IN...");
   app.add_option("-j,--jobs", io.jobs, "a batch runs this many inputs at once (default: every core)")
       ->default_str("all");
   app.add_flag("--fail-fast", io.fail_fast, "a batch starts no further input once one has failed");
@@ -566,7 +584,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
     app.get_formatter()->column_width(30);
     app.footer(std::string("Example:\n  ") + info.example + "\n\n" + kExitCodes);
     app.set_version_flag("--version", std::string(info.name) + " (anim-tools) " + ANIM_VERSION);
-    add_io_options(app, io, output);
+    add_io_options(app, io, info, output);
     app.add_flag("-q,--quiet", context.quiet_, "hide warnings");
     app.add_flag("-v,--verbose", context.verbose_, "report what was done on stderr");
     configure(app);
@@ -586,7 +604,7 @@ int run_tool(int argc, char** argv, const ToolInfo& info, const std::function<vo
       print_error(info, context.input_name(), checked.error());
       return static_cast<int>(checked.error().code);
     }
-    auto batch = plan_batch(io, app, output);
+    auto batch = plan_batch(io, app, output, info.input_format == nullptr);
     if (!batch) {
       print_error(info, context.input_name(), batch.error());
       return static_cast<int>(batch.error().code);

@@ -28,6 +28,10 @@ struct ToolInfo {
   const char* example;      // one example pipe
   // Option fields whose flag is not "--" + the field in kebab-case: {"animation", "--anim"}.
   std::vector<std::pair<std::string, std::string>> field_flags = {};
+  // The input's format when it is not glTF ("BVH" for anim-import): named in --help, and a batch
+  // then writes each output as <input's stem>.glb (or .gltf with --format) instead of keeping the
+  // input's name and format.
+  const char* input_format = nullptr;
 };
 
 // A field_flags table made of a shared one (kMotionFieldFlags) and a tool's own entries.
@@ -100,6 +104,9 @@ class Context {
   // the URI policy (tools/common/uri_reader.h): inside the input's folder (--base-dir for stdin) or
   // an --allow-outside-uris folder, regular files only.
   Result<Document> read_input() const;
+  // The input's bytes as they are (all of it, before any output is opened), for a tool whose input
+  // is not glTF (anim-import): the same stdin and size rules as read_input.
+  Result<Bytes> read_input_bytes() const;
   // Reads and parses another glTF file named by an option (--then-file, --from-file), the way
   // read_input reads a file: relative URIs resolve, and must stay, beside it. Its errors name that file.
   Result<Document> read_other(const std::string& path) const;
@@ -130,6 +137,19 @@ class Context {
   template <typename Op>
   Result<void> transform(Op&& op) const {
     return transform(std::forward<Op>(op), [](const auto&) {});
+  }
+
+  // The same for a tool that makes a new document from input that is not glTF: `op(bytes, doc)` fills
+  // the empty `doc` and returns Result<Report>.
+  template <typename Op, typename After>
+  Result<void> create(Op&& op, After&& after) const {
+    ANIM_TRY_ASSIGN(const Bytes bytes, read_input_bytes());
+    Document doc;
+    ANIM_TRY_ASSIGN(auto report, op(bytes, doc));
+    if constexpr (requires { report.warnings; })
+      for (const Warning& w : report.warnings) warn(w);
+    after(report);
+    return write_output(std::move(doc));
   }
 
   // The same for a tool whose output is text: `op(doc)` returns Result<std::string>.
