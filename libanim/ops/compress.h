@@ -60,7 +60,7 @@ struct CompressReport {
   std::optional<double> angle_tolerance_deg;
   bool quantize = false;
   std::vector<CompressedAnimation> animations;
-  double max_error = 0;               // over every animation
+  double max_error = 0;           // over every animation
   std::vector<Warning> warnings;  // e.g. an animation left unchanged
 };
 
