@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "libanim/gltf/accessor.h"
+#include "libanim/gltf/object_refs.h"
 #include "libanim/gltf/references.h"
 
 namespace anim {
@@ -102,6 +103,106 @@ std::vector<std::vector<ViewRange>> used_view_ranges(Json& json) {
     ranges[v] = whole ? std::vector<ViewRange>{{0, length[v], 0}} : merged(std::move(read[v]), length[v]);
   }
   return ranges;
+}
+
+namespace {
+
+// A view of only buffer, byteOffset and byteLength.
+bool plain_view(const Json& view) {
+  if (!view.is_object() || !view.contains("buffer") || !view.contains("byteLength")) return false;
+  for (const auto& [key, value] : view.items())
+    if (key != "buffer" && key != "byteOffset" && key != "byteLength") return false;
+  return is_index(view["buffer"]) && is_index(view["byteLength"]);
+}
+
+// The accessors only animation samplers use (keys: a vertex attribute's must keep a view of its own
+// or a byteStride, glTF's rule for attribute views).
+std::vector<bool> key_accessors(Json& json) {
+  const std::size_t n = count_of(json, "accessors");
+  std::vector<std::size_t> all_refs(n, 0), key_refs(n, 0);
+  for_each_accessor_ref(json, [&](Json& ref) {
+    if (is_index(ref) && ref.get<std::size_t>() < n) ++all_refs[ref.get<std::size_t>()];
+  });
+  if (const auto animations = json.find("animations"); animations != json.end() && animations->is_array())
+    for (const Json& animation : *animations)
+      if (animation.is_object() && animation.contains("samplers") && animation["samplers"].is_array())
+        for (const Json& sampler : animation["samplers"])
+          for (const char* key : {"input", "output"})
+            if (sampler.is_object() && sampler.contains(key) && is_index(sampler[key]) &&
+                sampler[key].get<std::size_t>() < n)
+              ++key_refs[sampler[key].get<std::size_t>()];
+  std::vector<bool> keys(n, false);
+  for (std::size_t a = 0; a < n; ++a) keys[a] = key_refs[a] > 0 && key_refs[a] == all_refs[a];
+  return keys;
+}
+
+// The views that hold other than animation keys: something other than an accessor names them,
+// nothing names them, or an accessor that is not only keys reads them.
+std::vector<bool> not_only_keys(Json& json, std::size_t n) {
+  std::vector<std::size_t> all_refs(n, 0), key_refs(n, 0);
+  for_each_buffer_view_ref(json, [&](Json& ref) {
+    if (is_index(ref) && ref.get<std::size_t>() < n) ++all_refs[ref.get<std::size_t>()];
+  });
+  const std::vector<bool> keys = key_accessors(json);
+  for (std::size_t a = 0; a < keys.size(); ++a)
+    for (const ViewRef& ref : accessor_view_refs(json, a))
+      if (ref.view < n && keys[a]) ++key_refs[ref.view];
+  std::vector<bool> others(n, false);
+  for (std::size_t v = 0; v < n; ++v) others[v] = key_refs[v] == 0 || key_refs[v] != all_refs[v];
+  return others;
+}
+
+}  // namespace
+
+Result<void> join_new_views(Json& json, std::size_t loaded_views) {
+  const auto views = json.find("bufferViews");
+  if (views == json.end() || !views->is_array() || views->size() < loaded_views + 2) return {};
+  if (!references_fully_known(json)) return {};
+  const std::size_t n = views->size();
+  const std::vector<bool> others = not_only_keys(json, n);
+  std::vector<std::size_t> into(n);  // the view each view's bytes join (itself when none)
+  std::vector<std::size_t> shift(n, 0);
+  std::vector<bool> drop(n, false);
+  const auto offset_of = [&](std::size_t v) { return (*views)[v].value("byteOffset", std::size_t{0}); };
+  const auto end_of = [&](std::size_t v) { return offset_of(v) + (*views)[v]["byteLength"].get<std::size_t>(); };
+  for (std::size_t v = 0; v < n; ++v) {
+    into[v] = v;
+    if (v <= loaded_views || others[v] || others[v - 1] || !plain_view((*views)[v]) || !plain_view((*views)[v - 1]))
+      continue;
+    const std::size_t head = into[v - 1];
+    const std::size_t gap_from = end_of(v - 1);
+    if ((*views)[v]["buffer"] != (*views)[head]["buffer"] || offset_of(v) < gap_from ||
+        offset_of(v) - gap_from >= kAlign || offset_of(v) % kAlign != offset_of(head) % kAlign)
+      continue;
+    into[v] = head;
+    shift[v] = offset_of(v) - offset_of(head);
+    drop[v] = true;
+  }
+  bool any = false;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!drop[v]) continue;
+    any = true;
+    (*views)[into[v]]["byteLength"] = end_of(v) - offset_of(into[v]);
+  }
+  if (!any) return {};
+  // Each accessor part of a joined view now names the run's first view, at its offset there.
+  const auto repoint = [&](Json& part) {
+    if (!part.is_object() || !part.contains("bufferView") || !is_index(part["bufferView"])) return;
+    const std::size_t v = part["bufferView"].get<std::size_t>();
+    if (v >= n || !drop[v]) return;
+    part["bufferView"] = into[v];
+    part["byteOffset"] = part.value("byteOffset", std::size_t{0}) + shift[v];
+  };
+  for (Json& acc : json["accessors"]) {
+    repoint(acc);
+    if (acc.is_object() && acc.contains("sparse") && acc["sparse"].is_object()) {
+      Json& sparse = acc["sparse"];
+      if (sparse.contains("indices")) repoint(sparse["indices"]);
+      if (sparse.contains("values")) repoint(sparse["values"]);
+    }
+  }
+  ANIM_TRY(remove_objects(json, ObjectKind::kBufferView, drop));
+  return {};
 }
 
 void move_accessors(Json& json, const std::vector<std::vector<ViewRange>>& ranges) {

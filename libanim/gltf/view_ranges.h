@@ -27,6 +27,15 @@ struct ViewRange {
 // read (main and sparse data), with gaps of fewer than 4 bytes (alignment padding) kept.
 std::vector<std::vector<ViewRange>> used_view_ranges(Json& json);
 
+// Joins runs of bufferViews made since load (index >= `loaded_views`) that lie back to back in one
+// buffer (add_buffer_view's: gaps of alignment padding only), hold only `buffer`, `byteOffset` and
+// `byteLength`, and that only animation keys use (accessors of animation samplers and nothing else:
+// vertex attributes must keep views of their own): each run becomes its first view, its accessors'
+// offsets moved, the others removed and every view reference renumbered. An op that writes one
+// accessor per track then costs one view, not one per track (about 50 bytes of JSON each). Views of
+// the input are never joined, so a file no edit touched keeps its bytes.
+Result<void> join_new_views(Json& json, std::size_t loaded_views);
+
 // Points every accessor (main and sparse data) at its bytes' new offset within its view after the
 // writer placed `ranges` (new_begin set); an accessor whose offset does not move is left as it is.
 void move_accessors(Json& json, const std::vector<std::vector<ViewRange>>& ranges);

@@ -25,14 +25,16 @@ std::vector<bool> orphaned(Json& json, ObjectKind kind, const std::vector<bool>&
 }
 
 // Drops the accessors, then the bufferViews, that an edit orphaned (never one something references,
-// so the reference engine cannot refuse).
-Result<void> prune(Document& doc) {
-  if (!references_fully_known(doc.json)) return {};  // an unknown extension may reference them
+// so the reference engine cannot refuse). Returns how many of the views read at load remain.
+Result<std::size_t> prune(Document& doc) {
+  const std::size_t loaded = doc.buffer_view_used_at_load.size();
+  if (!references_fully_known(doc.json)) return loaded;  // an unknown extension may reference them
   ANIM_TRY(remove_objects(doc.json, ObjectKind::kAccessor,
                           orphaned(doc.json, ObjectKind::kAccessor, doc.accessor_used_at_load)));
-  ANIM_TRY(remove_objects(doc.json, ObjectKind::kBufferView,
-                          orphaned(doc.json, ObjectKind::kBufferView, doc.buffer_view_used_at_load)));
-  return {};
+  const std::vector<bool> drop = orphaned(doc.json, ObjectKind::kBufferView, doc.buffer_view_used_at_load);
+  ANIM_TRY(remove_objects(doc.json, ObjectKind::kBufferView, drop));
+  return loaded -
+         static_cast<std::size_t>(std::count(drop.begin(), drop.begin() + std::min(loaded, drop.size()), true));
 }
 
 // Where each piece of the one output buffer comes from: every bufferView in index order (then, for
@@ -237,7 +239,7 @@ OutputFile glb_file(const std::string& json, const BufferLayout& bin) {
   put_u32(static_cast<std::uint32_t>(total));
   put_u32(static_cast<std::uint32_t>(json_size));
   put_u32(0x4E4F534A);
-  std::memcpy(p, json.data(), json.size());
+  std::copy(json.begin(), json.end(), p);  // text into bytes, no terminator: GLB pads with spaces
   std::memset(p + json.size(), ' ', json_size - json.size());
   p += json_size;
   if (bin.size != 0) {
@@ -255,7 +257,8 @@ Result<std::vector<OutputFile>> write_document(Document&& doc, const WriteOption
   std::vector<OutputFile> files(1);
   try {
     if (options.format == FileFormat::kGltf) unpack_buffer_view_images(doc, options.bin_name);
-    ANIM_TRY(prune(doc));
+    ANIM_TRY_ASSIGN(const std::size_t loaded_views, prune(doc));
+    ANIM_TRY(join_new_views(doc.json, loaded_views));
     BufferLayout layout = layout_buffer_views(doc);
     if (options.format == FileFormat::kGlb) layout_images(doc, layout);
 

@@ -153,13 +153,13 @@ Result<MirrorPairing> pair_for_mirror(const Document& doc, const MirrorOptions& 
     }
     ANIM_TRY_ASSIGN(const int a, find_node(doc, rule.left, "`pairs`"));
     ANIM_TRY_ASSIGN(const int b, find_node(doc, rule.right, "`pairs`"));
-    out.input.forced.push_back({a, b});
+    out.input.forced.emplace_back(a, b);
   }
   if (rules.empty()) rules = default_pair_rules();
   out.input.parents = tree.parents;
   out.input.by_name = pair_by_name(names, rules);
   out.input.plane = options.plane;
-  for (std::size_t n = 0; n < nodes; ++n) out.input.rest_position.push_back(glm::vec3(world[n][3]));
+  for (std::size_t n = 0; n < nodes; ++n) out.input.rest_position.emplace_back(world[n][3]);
   ANIM_TRY_ASSIGN(out.pairing, pair_joints(out.input, label));
   return out;
 }

@@ -454,7 +454,8 @@ Result<SceneParts> read_parts(const Document& doc, const NodeTree& tree, const P
   double vertices = 0;
   for (const DrawMesh& m : parts.meshes)
     for (const DrawPrimitive& p : m.primitives) {
-      vertices += static_cast<double>(p.positions.size() / 3) * (1.0 + static_cast<double>(p.targets.size()));
+      const std::size_t count = p.positions.size() / 3;
+      vertices += static_cast<double>(count) * (1.0 + static_cast<double>(p.targets.size()));
       report.triangles += p.triangles.size() / 3;
     }
   if (vertices * static_cast<double>(poses) > kMaxPreviewVertexWork)

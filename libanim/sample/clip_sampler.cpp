@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "libanim/math/lanes.h"
@@ -221,7 +222,7 @@ std::size_t target_of(int node, TrackPath path) {
 // lane's floats for entry e (one per row).
 template <class RowsT, class Fill>
 void add_rows(std::vector<RowsT>& rows, const Track* const lane[4], std::size_t e, const float* padding, Fill fill) {
-  constexpr int kRows = sizeof(RowsT::row) / sizeof(RowsT::row[0]);
+  constexpr int kRows = static_cast<int>(std::extent_v<decltype(RowsT::row)>);
   RowsT& r = rows.emplace_back();
   for (int i = 0; i < 4; ++i) {
     float v[kRows];

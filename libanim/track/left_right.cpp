@@ -271,10 +271,10 @@ class Pairer {
     // (half the distance) than the next.
     settle(st, [&](std::size_t i) {
       std::vector<std::pair<float, int>> near;
-      if (st.on_plane[i]) near.push_back({std::fabs(offset(st, st.open[i])[axis]), static_cast<int>(i)});
+      if (st.on_plane[i]) near.emplace_back(std::fabs(offset(st, st.open[i])[axis]), static_cast<int>(i));
       for (const int j : open_candidates(st, i)) {
         const float e = glm::length(reflected(offset(st, st.open[i]), axis) - offset(st, st.open[j]));
-        if (e <= out_.tolerance) near.push_back({e, j});
+        if (e <= out_.tolerance) near.emplace_back(e, j);
       }
       std::sort(near.begin(), near.end());
       if (near.size() > 1 && !(2.0f * near[0].first < near[1].first)) return std::vector<int>{};
@@ -364,6 +364,7 @@ RestAsymmetry rest_asymmetry(const std::vector<glm::vec3>& rest_position, const 
   if (nodes.empty()) return r;
   const int axis = axis_of(plane);
   std::vector<float> mid;
+  mid.reserve(nodes.size());
   for (const int n : nodes) mid.push_back(0.5f * (rest_position[n][axis] + rest_position[pair[n]][axis]));
   std::nth_element(mid.begin(), mid.begin() + mid.size() / 2, mid.end());
   r.plane_offset = mid[mid.size() / 2];

@@ -96,5 +96,55 @@ TEST(MoveAccessors, AnAccessorThatDoesNotMoveIsNotTouched) {
   EXPECT_FALSE(json["accessors"][0].contains("byteOffset"));
 }
 
+Json plain_view(std::size_t offset, std::size_t length) {
+  Json v = {{"buffer", 1}, {"byteLength", length}};
+  if (offset != 0) v["byteOffset"] = offset;
+  return v;
+}
+
+TEST(JoinNewViews, BackToBackViewsMadeSinceLoadBecomeOne) {
+  // View 0 came with the file; views 1-3 were appended one after another (3 padded to 4 bytes).
+  Json json = {
+      {"bufferViews",
+       Json::array({Json{{"buffer", 0}, {"byteLength", 8}}, plain_view(0, 8), plain_view(8, 6), plain_view(16, 12)})},
+      {"accessors",
+       Json::array({scalar_floats(0, 0, 2), scalar_floats(1, 0, 2), scalar_floats(2, 0, 1), scalar_floats(3, 4, 2)})},
+      {"animations", Json::parse(R"([{"samplers": [{"input": 1, "output": 2}, {"input": 3, "output": 0}]}])")}};
+  ASSERT_TRUE(join_new_views(json, 1));
+  ASSERT_EQ(json["bufferViews"].size(), 2u);
+  EXPECT_EQ(json["bufferViews"][0], (Json{{"buffer", 0}, {"byteLength", 8}})) << "the input's view is not joined";
+  EXPECT_EQ(json["bufferViews"][1], plain_view(0, 28));
+  const Json& acc = json["accessors"];
+  EXPECT_EQ(acc[1]["bufferView"], 1);
+  EXPECT_EQ(acc[2]["bufferView"], 1);
+  EXPECT_EQ(acc[2]["byteOffset"], 8);
+  EXPECT_EQ(acc[3]["bufferView"], 1);
+  EXPECT_EQ(acc[3]["byteOffset"], 20);
+}
+
+TEST(JoinNewViews, ViewsWithMoreThanBytesOrAGapOrAnotherBufferStayApart) {
+  Json target = plain_view(8, 8);
+  target["target"] = 34962;
+  Json json = {
+      {"bufferViews", Json::array({plain_view(0, 8), target, plain_view(32, 8), plain_view(40, 8)})},
+      {"accessors",
+       Json::array({scalar_floats(0, 0, 2), scalar_floats(1, 0, 2), scalar_floats(2, 0, 2), scalar_floats(3, 0, 2)})},
+      {"images", Json::array({Json{{"bufferView", 3}, {"mimeType", "image/png"}}})},
+      {"animations", Json::parse(R"([{"samplers": [{"input": 0, "output": 1}, {"input": 2, "output": 3}]}])")}};
+  ASSERT_TRUE(join_new_views(json, 0));
+  EXPECT_EQ(json["bufferViews"].size(), 4u) << json.dump();
+}
+
+TEST(JoinNewViews, AVertexAttributesViewsStayApart) {
+  // Two POSITION-like accessors in back-to-back views: glTF wants a view each (or a byteStride).
+  Json json = {{"bufferViews", Json::array({plain_view(0, 12), plain_view(12, 12)})},
+               {"accessors", Json::array({scalar_floats(0, 0, 3), scalar_floats(1, 0, 3)})},
+               {"meshes",
+                Json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0}}, {"attributes": {"POSITION": 1}}]}])")},
+               {"animations", Json::parse(R"([{"samplers": [{"input": 0, "output": 1}]}])")}};
+  ASSERT_TRUE(join_new_views(json, 0));
+  EXPECT_EQ(json["bufferViews"].size(), 2u) << "an accessor a mesh uses too is not only a key";
+}
+
 }  // namespace
 }  // namespace anim

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
-        if (options.joints.empty()) options.joints.push_back("*");
+        if (options.joints.empty()) options.joints.emplace_back("*");
         if (cli->count("--anim") && !from_file.empty())
           return usage_error("--anim and --from-file cannot be combined: use --from-file FILE:ANIM");
         if (play.given()) {
