@@ -153,7 +153,9 @@ Result<LoopCut> find_and_close_loop(const Document& doc, const NodeTree& tree, c
   kept.from_s = out.loop.from_s;
   kept.to_s = out.loop.to_s - step_s;
   ANIM_TRY_ASSIGN(out.clip, cut(take, kept, where));
-  const float end_s = static_cast<float>(kept.to_s - kept.from_s);
+  // The cycle's end before its closing step: the cut's last key (float rounding can put it an ulp
+  // past the difference of the two cut times).
+  const float end_s = std::max(static_cast<float>(kept.to_s - kept.from_s), out.clip.end_s());
   // The hips' travel over one cycle, along the ground: their closing key arrives there, not back home.
   Pose pose = rest_pose(tree);
   apply_clip(take, static_cast<float>(out.loop.from_s), pose);

@@ -44,7 +44,7 @@ TEST(PruneCli, BakedFoxLosesItsSkinJointsAndTheirChannelsAndKeepsTheMorphAnimati
   EXPECT_FALSE(after.json.contains("skins"));
   ASSERT_EQ(after.json["nodes"].size(), 1u);
   EXPECT_EQ(after.json["nodes"][0]["name"], "fox");
-  EXPECT_EQ(after.json["scenes"][0]["nodes"], Json({0}));
+  EXPECT_EQ(after.json["scenes"][0]["nodes"], Json::array({0}));
   // Only Walk's morph-weights channel is left, with the same keys as before.
   ASSERT_EQ(animation_names(after), (Names{"Walk"}));
   const Json& walk = after.json["animations"][0];

@@ -304,7 +304,7 @@ TEST(Prune, DropSkinsAndUnusedLeaveOnlyWhatShows) {
   auto report = prune(doc, o);
   ASSERT_TRUE(report);
   EXPECT_EQ(node_names(doc), (Names{"Body"}));
-  EXPECT_EQ(doc.json["scenes"][0]["nodes"], Json({0}));
+  EXPECT_EQ(doc.json["scenes"][0]["nodes"], Json::array({0}));
   EXPECT_EQ(doc.json["animations"][0]["channels"][0]["target"]["node"], 0);
   EXPECT_EQ(report->nodes, 4u);
   // The result writes and reads back.
