@@ -366,12 +366,15 @@ void Parser::store_frame(const std::vector<double>& values) {
     }
     if (turns) {
       std::vector<float>& r = motion_.rotations[j];
+      float f[4] = {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z), static_cast<float>(q.w)};
+      // The hemisphere is chosen on the float key itself, so that a reader's float dot product with
+      // the previous key is never negative (negation is exact; a double dot near 0 may round either way).
       if (r.size() >= 4) {
         const float* prev = r.data() + r.size() - 4;
-        if (prev[0] * q.x + prev[1] * q.y + prev[2] * q.z + prev[3] * q.w < 0) q = -q;
+        if (prev[0] * f[0] + prev[1] * f[1] + prev[2] * f[2] + prev[3] * f[3] < 0)
+          for (float& c : f) c = -c;
       }
-      r.insert(r.end(),
-               {static_cast<float>(q.x), static_cast<float>(q.y), static_cast<float>(q.z), static_cast<float>(q.w)});
+      r.insert(r.end(), f, f + 4);
     }
     if (moves) {
       const glm::dvec3 at = motion_.joints[j].offset + p;

@@ -1,7 +1,9 @@
 // anim-import's operation: format detection, the units rule, and the one ImportedMotion -> glTF step.
 #include "libanim/ops/import.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "libanim/gltf/animation_io.h"
@@ -86,6 +88,18 @@ Track key_track(const std::vector<float>& times, std::vector<float> values, Valu
   return track;
 }
 
+// Every length times `scale` must stay a float (glTF's node translations and keys are float32).
+Result<void> check_scaled_lengths(const ImportedMotion& motion, double scale) {
+  double largest = 0;
+  for (const ImportedJoint& joint : motion.joints)
+    for (int c = 0; c < 3; ++c) largest = std::max(largest, std::fabs(joint.offset[c]));
+  for (const std::vector<float>& t : motion.translations)
+    for (const float v : t) largest = std::max(largest, static_cast<double>(std::fabs(v)));
+  if (largest * scale <= static_cast<double>(std::numeric_limits<float>::max())) return {};
+  return bad_input_error("a length of " + format_quantity(largest) + " times `scale` " + format_quantity(scale) +
+                         " leaves float range");
+}
+
 }  // namespace
 
 Result<std::size_t> motion_to_document(Document& doc, ImportedMotion&& motion, double scale, const std::string& name,
@@ -133,6 +147,7 @@ Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> 
   const std::string name = !options.name.empty()          ? options.name
                            : !options.source_name.empty() ? options.source_name
                                                           : std::string("motion");
+  ANIM_TRY(check_scaled_lengths(motion, report.scale));
   ANIM_TRY_ASSIGN(report.keys, motion_to_document(doc, std::move(motion), report.scale, name, options.fps));
   write_play_info(doc, 0, options.play);
   return report;

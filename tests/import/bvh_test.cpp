@@ -122,6 +122,23 @@ TEST(Bvh, RotationsAreHemisphereContinuous) {
   EXPECT_TRUE(quat_equal_up_to_sign(rotation(*m, 0, 1), axis_angle('Y', 190), kUnitTolerance));
 }
 
+// fuzz-bvh's first finding: three channels of large angles give a quaternion whose double dot
+// product with the previous key is about 0; the float keys must still agree in sign (a reader's
+// float dot product is never negative).
+TEST(Bvh, TheFloatKeysThemselvesAreHemisphereContinuous) {
+  const std::string text =
+      "HIERARCHY\nROOT A\n{\n\tOFFSET 0 1e1 -0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
+      "Yrotation\n\tJOINT B\n\t{\n\t\tOFFSET 0 1 0\n\t\tCHANNELS 4 Yrotation Xposition Zrotation Xrotation\n"
+      "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 1 0\n\t\t}\n\t}\n}\nROOT C {\n OFFSET 1 0 0\n CHANNELS 1 "
+      "Zrotation\n}\nMOTION\nFrames: 2\nFrame Time: 0.04\n1 2 3 10 20 302 40 0.5 50 60 70\n"
+      "-1 -2 -3 190 -20 +20 4e1 0.5 50 60 -70\n";
+  const auto m = parse(text);
+  ASSERT_TRUE(m.has_value()) << m.error().message;
+  for (const std::vector<float>& r : m->rotations)
+    for (std::size_t k = 4; k < r.size(); k += 4)
+      EXPECT_GE(r[k] * r[k - 4] + r[k + 1] * r[k - 3] + r[k + 2] * r[k - 2] + r[k + 3] * r[k - 1], 0.0f) << k;
+}
+
 TEST(Bvh, AGeneratedFileWithEveryOrderReadsBackItsValues) {
   samples::BvhSpec spec = samples::chain_take(12, 5, 30, 1);
   const char* orders[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};

@@ -236,6 +236,19 @@ TEST(Import, ATallSkeletonIsTakenAsCentimetresUnlessScaleIsGiven) {
   EXPECT_LE(largest_distance(halved, spec, 0.5), 1e-5 * 50);
 }
 
+TEST(Import, AScaleThatTakesALengthOutOfFloatRangeIsRefused) {
+  // fuzz-op-import's finding: OFFSET 1e1 under a huge `scale` wrote a node translation of 3e39.
+  const std::string text = samples::write_bvh(samples::chain_take(3, 2, 30, 10));
+  ImportOptions huge;
+  huge.scale = 1e38;
+  Document doc;
+  const auto report = import_motion(doc, bytes_of(text), huge);
+  ASSERT_FALSE(report.has_value());
+  EXPECT_EQ(report.error().code, ErrorCode::kBadInput);
+  EXPECT_NE(report.error().message.find("times `scale` 1e38 leaves float range"), std::string::npos)
+      << report.error().message;
+}
+
 TEST(Import, FpsResamplesOntoTheFrameGrid) {
   samples::BvhSpec spec = every_order_spec(61);
   spec.frame_time_s = 1.0 / 120.0;
