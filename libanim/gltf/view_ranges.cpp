@@ -2,6 +2,7 @@
 #include "libanim/gltf/view_ranges.h"
 
 #include <algorithm>
+#include <functional>
 
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/object_refs.h"
@@ -70,6 +71,47 @@ std::vector<ViewRange> merged(std::vector<ViewRange> ranges, std::size_t length)
   return out;
 }
 
+// How many references each of n objects has, as `for_each_ref` (for_each_accessor_ref or
+// for_each_buffer_view_ref) visits them.
+std::vector<std::size_t> reference_counts(Json& json, std::size_t n,
+                                          void (*for_each_ref)(Json&, const std::function<void(Json&)>&)) {
+  std::vector<std::size_t> counts(n, 0);
+  for_each_ref(json, [&](Json& ref) {
+    if (is_index(ref) && ref.get<std::size_t>() < n) ++counts[ref.get<std::size_t>()];
+  });
+  return counts;
+}
+
+// The views that only the accessors `readers` flags read: no other accessor, image, Draco primitive
+// or extension names them, and some such accessor does.
+std::vector<bool> read_only_by(Json& json, std::size_t n, const std::vector<bool>& readers) {
+  const std::vector<std::size_t> all_refs = reference_counts(json, n, for_each_buffer_view_ref);
+  std::vector<std::size_t> reader_refs(n, 0);
+  for (std::size_t a = 0; a < readers.size(); ++a)
+    if (readers[a])
+      for (const ViewRef& ref : accessor_view_refs(json, a))
+        if (ref.view < n) ++reader_refs[ref.view];
+  std::vector<bool> only(n, false);
+  for (std::size_t v = 0; v < n; ++v) only[v] = reader_refs[v] > 0 && reader_refs[v] == all_refs[v];
+  return only;
+}
+
+// Calls visit(part) for each part of every accessor that names a view: its main data and its sparse
+// indices and values.
+void for_each_accessor_part(Json& json, const std::function<void(Json& part)>& visit) {
+  const auto accessors = json.find("accessors");
+  if (accessors == json.end() || !accessors->is_array()) return;
+  for (Json& acc : *accessors) {
+    if (!acc.is_object()) continue;
+    visit(acc);
+    if (acc.contains("sparse") && acc["sparse"].is_object()) {
+      Json& sparse = acc["sparse"];
+      if (sparse.contains("indices")) visit(sparse["indices"]);
+      if (sparse.contains("values")) visit(sparse["values"]);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::vector<ViewRange>> used_view_ranges(Json& json) {
@@ -82,24 +124,17 @@ std::vector<std::vector<ViewRange>> used_view_ranges(Json& json) {
     const Json& view = (*views)[v];
     if (view.is_object()) length[v] = view.value("byteLength", std::size_t{0});
   }
-  // Every reference to each view, and those of accessors with the bytes they read.
-  std::vector<std::size_t> all_refs(n, 0), accessor_refs(n, 0);
-  for_each_buffer_view_ref(json, [&](Json& ref) {
-    if (is_index(ref) && ref.get<std::size_t>() < n) ++all_refs[ref.get<std::size_t>()];
-  });
+  // The bytes each view's accessors read, and the views only accessors name.
+  const std::size_t accessors = count_of(json, "accessors");
   std::vector<std::vector<ViewRange>> read(n);
-  bool readable = references_fully_known(json);
-  if (const auto accessors = json.find("accessors"); accessors != json.end() && accessors->is_array())
-    for (std::size_t a = 0; a < accessors->size(); ++a)
-      for (const ViewRef& ref : accessor_view_refs(json, a)) {
-        if (ref.view >= n) continue;
-        ++accessor_refs[ref.view];
-        read[ref.view].push_back({ref.offset, ref.offset + ref.length, 0});
-      }
+  for (std::size_t a = 0; a < accessors; ++a)
+    for (const ViewRef& ref : accessor_view_refs(json, a))
+      if (ref.view < n) read[ref.view].push_back({ref.offset, ref.offset + ref.length, 0});
+  const std::vector<bool> only_accessors = read_only_by(json, n, std::vector<bool>(accessors, true));
+  const bool readable = references_fully_known(json);
   for (std::size_t v = 0; v < n; ++v) {
     const Json& view = (*views)[v];
-    const bool whole = !readable || accessor_refs[v] == 0 || accessor_refs[v] != all_refs[v] ||
-                       (view.is_object() && view.contains("byteStride"));
+    const bool whole = !readable || !only_accessors[v] || (view.is_object() && view.contains("byteStride"));
     ranges[v] = whole ? std::vector<ViewRange>{{0, length[v], 0}} : merged(std::move(read[v]), length[v]);
   }
   return ranges;
@@ -119,10 +154,8 @@ bool plain_view(const Json& view) {
 // or a byteStride, glTF's rule for attribute views).
 std::vector<bool> key_accessors(Json& json) {
   const std::size_t n = count_of(json, "accessors");
-  std::vector<std::size_t> all_refs(n, 0), key_refs(n, 0);
-  for_each_accessor_ref(json, [&](Json& ref) {
-    if (is_index(ref) && ref.get<std::size_t>() < n) ++all_refs[ref.get<std::size_t>()];
-  });
+  const std::vector<std::size_t> all_refs = reference_counts(json, n, for_each_accessor_ref);
+  std::vector<std::size_t> key_refs(n, 0);
   if (const auto animations = json.find("animations"); animations != json.end() && animations->is_array())
     for (const Json& animation : *animations)
       if (animation.is_object() && animation.contains("samplers") && animation["samplers"].is_array())
@@ -136,22 +169,6 @@ std::vector<bool> key_accessors(Json& json) {
   return keys;
 }
 
-// The views that hold other than animation keys: something other than an accessor names them,
-// nothing names them, or an accessor that is not only keys reads them.
-std::vector<bool> not_only_keys(Json& json, std::size_t n) {
-  std::vector<std::size_t> all_refs(n, 0), key_refs(n, 0);
-  for_each_buffer_view_ref(json, [&](Json& ref) {
-    if (is_index(ref) && ref.get<std::size_t>() < n) ++all_refs[ref.get<std::size_t>()];
-  });
-  const std::vector<bool> keys = key_accessors(json);
-  for (std::size_t a = 0; a < keys.size(); ++a)
-    for (const ViewRef& ref : accessor_view_refs(json, a))
-      if (ref.view < n && keys[a]) ++key_refs[ref.view];
-  std::vector<bool> others(n, false);
-  for (std::size_t v = 0; v < n; ++v) others[v] = key_refs[v] == 0 || key_refs[v] != all_refs[v];
-  return others;
-}
-
 }  // namespace
 
 Result<void> join_new_views(Json& json, std::size_t loaded_views) {
@@ -159,7 +176,9 @@ Result<void> join_new_views(Json& json, std::size_t loaded_views) {
   if (views == json.end() || !views->is_array() || views->size() < loaded_views + 2) return {};
   if (!references_fully_known(json)) return {};
   const std::size_t n = views->size();
-  const std::vector<bool> others = not_only_keys(json, n);
+  // Views that hold other than animation keys are not joined.
+  std::vector<bool> others = read_only_by(json, n, key_accessors(json));
+  others.flip();
   std::vector<std::size_t> into(n);  // the view each view's bytes join (itself when none)
   std::vector<std::size_t> shift(n, 0);
   std::vector<bool> drop(n, false);
@@ -193,14 +212,7 @@ Result<void> join_new_views(Json& json, std::size_t loaded_views) {
     part["bufferView"] = into[v];
     part["byteOffset"] = part.value("byteOffset", std::size_t{0}) + shift[v];
   };
-  for (Json& acc : json["accessors"]) {
-    repoint(acc);
-    if (acc.is_object() && acc.contains("sparse") && acc["sparse"].is_object()) {
-      Json& sparse = acc["sparse"];
-      if (sparse.contains("indices")) repoint(sparse["indices"]);
-      if (sparse.contains("values")) repoint(sparse["values"]);
-    }
-  }
+  for_each_accessor_part(json, repoint);
   ANIM_TRY(remove_objects(json, ObjectKind::kBufferView, drop));
   return {};
 }
@@ -218,16 +230,7 @@ void move_accessors(Json& json, const std::vector<std::vector<ViewRange>>& range
     const std::size_t to = moved(part["bufferView"].get<std::size_t>(), offset);
     if (to != offset) part["byteOffset"] = to;
   };
-  const auto accessors = json.find("accessors");
-  if (accessors == json.end() || !accessors->is_array()) return;
-  for (Json& acc : *accessors) {
-    move_part(acc);
-    if (acc.is_object() && acc.contains("sparse") && acc["sparse"].is_object()) {
-      Json& sparse = acc["sparse"];
-      if (sparse.contains("indices")) move_part(sparse["indices"]);
-      if (sparse.contains("values")) move_part(sparse["values"]);
-    }
-  }
+  for_each_accessor_part(json, move_part);
 }
 
 }  // namespace anim

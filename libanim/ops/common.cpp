@@ -284,19 +284,15 @@ void add_hold_tracks(const Clip& source, const Pose& pose, float end_s, const st
   }
 }
 
-namespace {
-
-// An empty LINEAR track of `width` components per key at `times`.
-Track linear_track(const std::vector<float>& times, ValueKind kind, int width) {
+Track linear_track(const std::vector<float>& times, ValueKind kind, int width, std::vector<float> values) {
   Track track;
   track.interpolation = Interpolation::kLinear;
   track.kind = kind;
   track.width = width;
   track.times = times;
+  track.values = std::move(values);
   return track;
 }
-
-}  // namespace
 
 Track rotation_track(const std::vector<float>& times, const std::vector<glm::quat>& rotations) {
   Track track = linear_track(times, ValueKind::kQuaternion, 4);

@@ -115,6 +115,9 @@ Result<void> check_animatable(const Document& doc, int node);
 void add_hold_tracks(const Clip& source, const Pose& pose, float end_s, const std::set<std::pair<int, TrackPath>>& skip,
                      Clip& out);
 
+// A LINEAR track of `width` floats per key at `times` (`values` as they are: the caller keeps
+// rotations unit and hemisphere-continuous).
+Track linear_track(const std::vector<float>& times, ValueKind kind, int width, std::vector<float> values = {});
 // A LINEAR rotation track over the given times and unit quaternions (consecutive keys made to lie in
 // one hemisphere, so glTF's shortest-path slerp follows them).
 Track rotation_track(const std::vector<float>& times, const std::vector<glm::quat>& rotations);

@@ -8,6 +8,7 @@
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/import/bvh.h"
+#include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
 #include "libanim/track/retime.h"
 #include "libanim/track/track.h"
@@ -78,16 +79,6 @@ void add_nodes(Document& doc, const ImportedMotion& motion, double scale) {
   doc.json["nodes"] = std::move(nodes);
 }
 
-Track key_track(const std::vector<float>& times, std::vector<float> values, ValueKind kind) {
-  Track track;
-  track.interpolation = Interpolation::kLinear;
-  track.kind = kind;
-  track.width = kind == ValueKind::kQuaternion ? 4 : 3;
-  track.times = times;
-  track.values = std::move(values);
-  return track;
-}
-
 // Every length times `scale` must stay a float (glTF's node translations and keys are float32).
 Result<void> check_scaled_lengths(const ImportedMotion& motion, double scale) {
   double largest = 0;
@@ -116,11 +107,11 @@ Result<std::size_t> motion_to_document(Document& doc, ImportedMotion&& motion, d
   };
   for (std::size_t j = 0; j < motion.joints.size(); ++j) {
     if (j < motion.rotations.size() && !motion.rotations[j].empty())
-      add(j, key_track(times, std::move(motion.rotations[j]), ValueKind::kQuaternion), TrackPath::kRotation);
+      add(j, linear_track(times, ValueKind::kQuaternion, 4, std::move(motion.rotations[j])), TrackPath::kRotation);
     if (j < motion.translations.size() && !motion.translations[j].empty()) {
       std::vector<float> values = std::move(motion.translations[j]);
       for (float& v : values) v = static_cast<float>(v * scale);
-      add(j, key_track(times, std::move(values), ValueKind::kVector), TrackPath::kTranslation);
+      add(j, linear_track(times, ValueKind::kVector, 3, std::move(values)), TrackPath::kTranslation);
     }
   }
   if (fps) ANIM_TRY(resample(clip, *fps));

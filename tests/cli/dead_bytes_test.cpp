@@ -3,7 +3,6 @@
 // (Every tool's golden runs are checked for dead bytes in validator_test.cpp.)
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -18,16 +17,9 @@ namespace {
 
 std::size_t file_bytes(const fs::path& p) { return static_cast<std::size_t>(fs::file_size(p)); }
 
-nlohmann::json glb_json(const fs::path& glb) {
-  const std::string bytes = read_file_text(glb);
-  std::uint32_t json_length = 0;
-  std::memcpy(&json_length, bytes.data() + 12, 4);
-  return nlohmann::json::parse(bytes.substr(20, json_length));
-}
-
 // The bytes of the accessors (count x element size) that animation `index`'s samplers use.
 std::size_t animation_accessor_bytes(const fs::path& glb, std::size_t index) {
-  const nlohmann::json j = glb_json(glb);
+  const Json j = load_asset(glb).json;
   std::set<std::size_t> used;
   for (const auto& s : j["animations"][index]["samplers"]) {
     used.insert(s["input"].get<std::size_t>());
@@ -95,7 +87,7 @@ TEST(DeadBytes, CompressedAnimationsShrinkTheBuffer) {
   ASSERT_GT(saved, 5000u);
   const DeadBytes before = dead_bytes(fox), after = dead_bytes(dir / "c.glb");
   // The buffer loses what the keys lost (up to 3 bytes of alignment padding per accessor aside).
-  const std::size_t accessors = glb_json(dir / "c.glb")["accessors"].size();
+  const std::size_t accessors = load_asset(dir / "c.glb").json["accessors"].size();
   EXPECT_LE(after.buffer_bytes + saved, before.buffer_bytes + 3 * accessors)
       << "buffer " << before.buffer_bytes << " -> " << after.buffer_bytes << ", keys saved " << saved;
   EXPECT_LT(file_bytes(dir / "c.glb"), file_bytes(fox));
