@@ -81,10 +81,11 @@ format-check: lint-deps
 # clang-tidy reads its compile commands from a configure-only clang tree without precompiled headers
 # (a GCC precompiled header is not one clang can read); nothing is compiled there.
 TIDY_BUILD ?= build-tidy
-# tidy-changed checks the files changed since TIDY_BASE: by default the last commit more than 12 hours
-# older than HEAD (a session's commits are its change; the date is HEAD's, so the choice is the same
-# on every machine). About 8 s of one core per file.
-TIDY_BASE ?= $(shell git rev-list -1 --before="$$(date -d "$$(git log -1 --format=%cI HEAD) - 12 hours" --iso-8601=seconds)" HEAD 2>/dev/null)
+# tidy-changed checks the files changed since TIDY_BASE: by default the last commit more than 3 hours
+# older than HEAD. A session lasts at most 3 hours and ends with a CI run that checks its change, so
+# that window holds the session's commits (and, at most, the tail of one already checked); the date is
+# HEAD's, so the choice is the same on every machine. About 8 s of one core per file.
+TIDY_BASE ?= $(shell git rev-list -1 --before="$$(date -d "$$(git log -1 --format=%cI HEAD) - 3 hours" --iso-8601=seconds)" HEAD 2>/dev/null)
 TIDY_FILES = $(shell git diff --name-only --diff-filter=d $(or $(TIDY_BASE),$(shell git rev-list --max-parents=0 HEAD)) HEAD -- 'libanim/*.cpp' 'tools/*.cpp')
 
 tidy-configure: lint-deps build-deps check-deps
