@@ -1,15 +1,19 @@
 // Writes the project's sample model (samples/walker.gltf): a skinned stick-figure humanoid with a "Walk" loop and a
 // "Wave" action.
 //
-// Usage: make-sample-rig [--variant N | --take] OUTPUT.gltf   (`-` writes to stdout). The output is byte-identical on
-// every run. --variant N (1 to 1000000) writes a variation of the same rig for batch tests and benchmarks
-// (pipelines/batch.mk): other proportions, walk length and swing, chosen from N; 0 (the default) is the
+// Usage: make-sample-rig [--variant N | --take | --mannequin] OUTPUT.gltf   (`-` writes to stdout). The output is
+// byte-identical on every run. --variant N (1 to 1000000) writes a variation of the same rig for batch tests and
+// benchmarks (pipelines/batch.mk): other proportions, walk length and swing, chosen from N; 0 (the default) is the
 // shipped samples/walker.gltf. --take writes samples/walker_take.gltf: the rig with one long "Take" (stand, walk
-// forward, wave), the sample input of anim-clip and anim-root.
+// forward, wave), the sample input of anim-clip and anim-root. --mannequin writes samples/mannequin.gltf: a
+// second character for anim-retarget, unlike the walker in names, units, bone axes, proportions and bind pose.
+// --bvh writes samples/mocap.bvh.
 //
 // Every length in the rig is a multiple of 1/128 m, so each number in the JSON (translations, POSITION
 // min/max, key-time min/max) is exactly a float32 and a double at once and prints short: readers that
-// parse as float and as double get the same value, and min/max match the buffer bit for bit.
+// parse as float and as double get the same value, and min/max match the buffer bit for bit. The
+// mannequin's lengths are multiples of 1/32 cm; its rotations and its Armature's 0.01 are float32 values
+// too, printed in full.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -116,35 +120,47 @@ std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
   return out;
 }
 
-// One joint and the box of body that follows it. Rest rotations are identity, so a joint's
-// world position is the sum of translations down from Hips and the box is axis-aligned.
+// One joint and the box of body that follows it, as designed: the translation is the offset from the
+// parent joint in the skeleton's space (the walker's local translation, as its rest rotations are
+// identity), so a joint's position is the sum of translations down from the root and the box is
+// axis-aligned. An empty box (lo == hi) is a joint without body (an end bone).
 struct Part {
   std::string name;
   int parent = -1;
-  glm::vec3 translation{0};  // local, metres
-  glm::vec3 box_lo{0};       // box corners relative to the joint, metres
+  glm::vec3 translation{0};  // offset from the parent, metres (the mannequin: centimetres)
+  glm::vec3 box_lo{0};       // box corners relative to the joint
   glm::vec3 box_hi{0};
+  glm::vec3 tail{0};  // a leaf's bone direction (the mannequin's bone axes); zero: none
 };
 
 enum class Side { kLeft, kRight };
 
+// How joints are named: the walker's `Hand_L`, or Mixamo's `mixamorig:LeftHand`.
+enum class Naming { kSuffix, kMixamo };
+
 class Rig {
  public:
-  explicit Rig(float size) : size_(size) {}
+  explicit Rig(float size, Naming naming = Naming::kSuffix) : size_(size), naming_(naming) {}
   // Lengths are given for the shipped rig and scaled by the variant's size here, once.
-  int add(std::string name, int parent, glm::vec3 translation, glm::vec3 box_lo, glm::vec3 box_hi) {
-    parts_.push_back({std::move(name), parent, translation * size_, box_lo * size_, box_hi * size_});
+  int add(std::string name, int parent, glm::vec3 translation, glm::vec3 box_lo, glm::vec3 box_hi,
+          glm::vec3 tail = glm::vec3(0)) {
+    if (naming_ == Naming::kMixamo) name = "mixamorig:" + name;
+    parts_.push_back({std::move(name), parent, translation * size_, box_lo * size_, box_hi * size_, tail});
     return static_cast<int>(parts_.size()) - 1;
   }
   // The character faces +Z, so its left is +X; the right side is the left mirrored in X.
   int add_sided(const std::string& name, Side side, int parent, glm::vec3 translation, glm::vec3 box_lo,
-                glm::vec3 box_hi) {
-    if (side == Side::kLeft) return add(name + "_L", parent, translation, box_lo, box_hi);
+                glm::vec3 box_hi, glm::vec3 tail = glm::vec3(0)) {
+    const bool left = side == Side::kLeft;
+    const std::string sided =
+        naming_ == Naming::kMixamo ? (left ? "Left" : "Right") + name : name + (left ? "_L" : "_R");
+    if (left) return add(sided, parent, translation, box_lo, box_hi, tail);
     translation.x = -translation.x;
+    tail.x = -tail.x;
     const float lo_x = -box_hi.x;
     box_hi.x = -box_lo.x;
     box_lo.x = lo_x;
-    return add(name + "_R", parent, translation, box_lo, box_hi);
+    return add(sided, parent, translation, box_lo, box_hi, tail);
   }
   const std::vector<Part>& parts() const { return parts_; }
   int find(const std::string& name) const {
@@ -166,6 +182,7 @@ class Rig {
 
  private:
   float size_ = 1.0f;
+  Naming naming_ = Naming::kSuffix;
   std::vector<Part> parts_;
 };
 
@@ -200,6 +217,40 @@ Rig build_rig(const Variant& variant) {
   return rig;
 }
 
+// The mannequin (--mannequin), designed in centimetres in the Armature's space and bound in a T-pose
+// (the walker's arms hang down): Mixamo's names and three spine bones, a finger, toes and end bones
+// the walker lacks; legs 1.2 times the walker's, arms 0.85 times, 1.9 m tall. Translations here are
+// offsets in the Armature's space; bone_axis_pose turns them into Mixamo's bone axes. Every length is a
+// multiple of 1/32 cm, so the design and the mesh are exact float32 values.
+Rig build_mannequin_rig() {
+  Rig rig(1.0f, Naming::kMixamo);
+  const int hips = rig.add("Hips", -1, {0, 118.75f, 0}, {-14, -10, -9}, {14, 8.75f, 9});
+  const int spine = rig.add("Spine", hips, {0, 8.75f, 0}, {-12.5f, 0, -8}, {12.5f, 10, 8});
+  const int spine1 = rig.add("Spine1", spine, {0, 10, 0}, {-14, 0, -9}, {14, 11.25f, 9});
+  const int spine2 = rig.add("Spine2", spine1, {0, 11.25f, 0}, {-16, 0, -9.5f}, {16, 15, 9.5f});
+  const int neck = rig.add("Neck", spine2, {0, 15, 0}, {-4.5f, 0, -4.5f}, {4.5f, 8.75f, 4.5f});
+  const int head = rig.add("Head", neck, {0, 8.75f, 0}, {-9, 0, -10.5f}, {9, 17.5f, 10.5f});
+  rig.add("HeadTop_End", head, {0, 17.5f, 0}, {}, {}, kAxisY);
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const int shoulder = rig.add_sided("Shoulder", side, spine2, {5, 11.25f, 0}, {0, -3, -4.5f}, {12.5f, 3, 4.5f});
+    const int arm = rig.add_sided("Arm", side, shoulder, {12.5f, 0, 0}, {0, -4, -4}, {23.90625f, 4, 4});
+    const int forearm =
+        rig.add_sided("ForeArm", side, arm, {23.90625f, 0, 0}, {0, -3.25f, -3.25f}, {21.25f, 3.25f, 3.25f});
+    // Palm down, as a T-pose holds it; the index finger carries on along the hand.
+    const int hand = rig.add_sided("Hand", side, forearm, {21.25f, 0, 0}, {0, -1.5f, -4}, {8.5f, 1.5f, 4});
+    rig.add_sided("HandIndex1", side, hand, {8.5f, 0, 0}, {0, -1, -1}, {5, 1, 1}, kAxisX);
+  }
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const int upper = rig.add_sided("UpLeg", side, hips, {10, -7.5f, 0}, {-6.5f, -52.5f, -6.5f}, {6.5f, 0, 6.5f});
+    const int lower = rig.add_sided("Leg", side, upper, {0, -52.5f, 0}, {-5, -48.75f, -5}, {5, 0, 5});
+    // The ankle sits 10 cm above the sole; the foot bone runs forward and down to the ball of the foot,
+    // 2.5 cm above the ground, and the toes point forward (+Z).
+    const int foot = rig.add_sided("Foot", side, lower, {0, -48.75f, 0}, {-5, -10, -6}, {5, 0, 10});
+    rig.add_sided("ToeBase", side, foot, {0, -7.5f, 10}, {-5, -2.5f, 0}, {5, 2.5f, 6}, kAxisZ);
+  }
+  return rig;
+}
+
 struct MeshData {
   std::vector<float> positions;  // xyz
   std::vector<float> normals;    // xyz
@@ -208,13 +259,17 @@ struct MeshData {
   std::vector<std::uint16_t> indices;
 };
 
-// One box per joint, 4 vertices per face so each face has a flat normal. A joint with a single
-// child lends a quarter of its far face to that child, so the box bends a little at the joint.
+bool has_box(const Part& part) { return part.box_lo != part.box_hi; }
+
+// One box per joint (none for an end bone), 4 vertices per face so each face has a flat normal. A joint
+// with a single child that has a box lends a quarter of its far face to that child, so the box bends a
+// little at the joint. Vertex joint indices are part indices: the skin lists the joints in part order.
 MeshData build_mesh(const Rig& rig) {
   MeshData mesh;
   const auto& parts = rig.parts();
   for (std::size_t j = 0; j < parts.size(); ++j) {
     const Part& part = parts[j];
+    if (!has_box(part)) continue;
     const glm::vec3 origin = rig.world_position(static_cast<int>(j));
     const glm::vec3 lo = origin + part.box_lo;
     const glm::vec3 hi = origin + part.box_hi;
@@ -222,7 +277,7 @@ MeshData build_mesh(const Rig& rig) {
     const glm::vec3 half = (hi - lo) * 0.5f;
 
     const std::vector<int> kids = rig.children(static_cast<int>(j));
-    const int blend_child = kids.size() == 1 ? kids[0] : -1;
+    const int blend_child = kids.size() == 1 && has_box(parts[kids[0]]) ? kids[0] : -1;
     int bone_axis = 0;
     glm::vec3 to_child{0};
     if (blend_child >= 0) {
@@ -524,75 +579,227 @@ Json build_wave(const Rig& rig, BufferWriter& buffer) {
 
 enum class Animations { kWalkAndWave, kTake };
 
-Json build_document(const Variant& variant, Animations which) {
-  const Rig rig = build_rig(variant);
-  const auto& parts = rig.parts();
-  BufferWriter buffer;
+// The accessors of a character's skinned mesh, named after the character.
+struct MeshAccessors {
+  int position = -1;
+  int normal = -1;
+  int joints = -1;
+  int weights = -1;
+  int indices = -1;
+};
 
-  const MeshData mesh = build_mesh(rig);
-  const int position = buffer.add("Walker/POSITION", mesh.positions, kFloat, "VEC3", 3, kArrayBuffer, true);
-  const int normal = buffer.add("Walker/NORMAL", mesh.normals, kFloat, "VEC3", 3, kArrayBuffer, false);
-  const int joints = buffer.add("Walker/JOINTS_0", mesh.joints, kUnsignedByte, "VEC4", 4, kArrayBuffer, false);
-  const int weights = buffer.add("Walker/WEIGHTS_0", mesh.weights, kFloat, "VEC4", 4, kArrayBuffer, false);
-  const int indices =
-      buffer.add("Walker/indices", mesh.indices, kUnsignedShort, "SCALAR", 1, kElementArrayBuffer, false);
+MeshAccessors add_mesh(BufferWriter& buffer, const std::string& name, const MeshData& mesh) {
+  MeshAccessors a;
+  a.position = buffer.add(name + "/POSITION", mesh.positions, kFloat, "VEC3", 3, kArrayBuffer, true);
+  a.normal = buffer.add(name + "/NORMAL", mesh.normals, kFloat, "VEC3", 3, kArrayBuffer, false);
+  a.joints = buffer.add(name + "/JOINTS_0", mesh.joints, kUnsignedByte, "VEC4", 4, kArrayBuffer, false);
+  a.weights = buffer.add(name + "/WEIGHTS_0", mesh.weights, kFloat, "VEC4", 4, kArrayBuffer, false);
+  a.indices = buffer.add(name + "/indices", mesh.indices, kUnsignedShort, "SCALAR", 1, kElementArrayBuffer, false);
+  return a;
+}
 
-  std::vector<float> inverse_binds;
-  for (std::size_t j = 0; j < parts.size(); ++j) {
-    const glm::mat4 ibm = glm::translate(glm::mat4(1.0f), -rig.world_position(static_cast<int>(j)));
-    inverse_binds.insert(inverse_binds.end(), glm::value_ptr(ibm), glm::value_ptr(ibm) + 16);  // column-major, as glTF
-  }
-  const int ibm_accessor =
-      buffer.add("Walker/inverseBindMatrices", inverse_binds, kFloat, "MAT4", 16, std::nullopt, false);
+int add_inverse_binds(BufferWriter& buffer, const std::string& name, const std::vector<glm::mat4>& matrices) {
+  std::vector<float> flat;
+  for (const glm::mat4& m : matrices)
+    flat.insert(flat.end(), glm::value_ptr(m), glm::value_ptr(m) + 16);  // column-major, as glTF
+  return buffer.add(name + "/inverseBindMatrices", flat, kFloat, "MAT4", 16, std::nullopt, false);
+}
 
-  Json animations = which == Animations::kTake
-                        ? Json::array({build_take(rig, buffer)})
-                        : Json::array({build_walk(rig, variant, buffer), build_wave(rig, buffer)});
+// A sample character's document around its buffer: `nodes` holds the skeleton (its root `root`, the
+// scene's first node); the skinned mesh node, named `name` as its mesh, material (`name`_Clay) and
+// skin (`name`_Skin) are, is appended as a scene root beside the skeleton, where parent transforms
+// would not move it anyway. `animations` null: none.
+struct Character {
+  std::string name;
+  Json nodes;
+  int root = 0;
+  int skeleton = 0;
+  Json skin_joints;
+  MeshAccessors mesh;
+  int inverse_binds = -1;
+  Json base_color;
+  Json animations;
+};
 
-  Json nodes = Json::array();
-  Json skin_joints = Json::array();
-  for (std::size_t j = 0; j < parts.size(); ++j) {
-    Json node = {{"name", parts[j].name}};
-    const std::vector<int> kids = rig.children(static_cast<int>(j));
-    if (!kids.empty()) node["children"] = kids;
-    node["translation"] = vec3_json(parts[j].translation);
-    nodes.push_back(std::move(node));
-    skin_joints.push_back(j);
-  }
-  // The skinned mesh node sits at the scene root beside the skeleton: parent transforms would not move it anyway.
-  const std::size_t mesh_node = nodes.size();
-  nodes.push_back({{"name", "Walker"}, {"mesh", 0}, {"skin", 0}});
-
+Json character_document(Character c, const Variant& variant, BufferWriter& buffer) {
+  const std::size_t mesh_node = c.nodes.size();
+  c.nodes.push_back({{"name", c.name}, {"mesh", 0}, {"skin", 0}});
   Json doc;
   doc["asset"] = {{"version", "2.0"},
                   {"generator", "anim-tools make-sample-rig"},
                   {"copyright", "anim-tools project, CC0 1.0 Universal (public domain dedication)"}};
   if (variant.number != 0) doc["asset"]["extras"] = {{"variant", variant.number}};
   doc["scene"] = 0;
-  doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", {0, mesh_node}}}});
-  doc["nodes"] = std::move(nodes);
+  doc["scenes"] = Json::array({{{"name", "Scene"}, {"nodes", {c.root, mesh_node}}}});
+  doc["nodes"] = std::move(c.nodes);
+  const MeshAccessors& m = c.mesh;
   doc["meshes"] = Json::array(
-      {{{"name", "Walker"},
+      {{{"name", c.name},
         {"primitives",
-         Json::array({{{"attributes",
-                        {{"POSITION", position}, {"NORMAL", normal}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}}},
-                       {"indices", indices},
-                       {"material", 0}}})}}});
+         Json::array(
+             {{{"attributes",
+                {{"POSITION", m.position}, {"NORMAL", m.normal}, {"JOINTS_0", m.joints}, {"WEIGHTS_0", m.weights}}},
+               {"indices", m.indices},
+               {"material", 0}}})}}});
   doc["materials"] = Json::array(
-      {{{"name", "Walker_Clay"},
+      {{{"name", c.name + "_Clay"},
         {"pbrMetallicRoughness",
-         {{"baseColorFactor", {0.75, 0.5, 0.375, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.75}}},
+         {{"baseColorFactor", std::move(c.base_color)}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.75}}},
         {"extras", {{"anim_tools_sample", true}, {"note", "extras must survive every tool"}}}}});
-  doc["skins"] = Json::array({{{"name", "Walker_Skin"},
-                               {"inverseBindMatrices", ibm_accessor},
-                               {"skeleton", rig.find("Hips")},
-                               {"joints", std::move(skin_joints)}}});
-  doc["animations"] = std::move(animations);
+  doc["skins"] = Json::array({{{"name", c.name + "_Skin"},
+                               {"inverseBindMatrices", c.inverse_binds},
+                               {"skeleton", c.skeleton},
+                               {"joints", std::move(c.skin_joints)}}});
+  if (!c.animations.is_null()) doc["animations"] = std::move(c.animations);
   doc["accessors"] = std::move(buffer.accessors);
   doc["bufferViews"] = std::move(buffer.buffer_views);
   doc["buffers"] = Json::array({{{"byteLength", buffer.bytes().size()},
                                  {"uri", "data:application/octet-stream;base64," + base64_encode(buffer.bytes())}}});
   return doc;
+}
+
+Json build_document(const Variant& variant, Animations which) {
+  const Rig rig = build_rig(variant);
+  const auto& parts = rig.parts();
+  BufferWriter buffer;
+  Character c;
+  c.name = "Walker";
+  c.mesh = add_mesh(buffer, c.name, build_mesh(rig));
+  std::vector<glm::mat4> inverse_binds;
+  for (std::size_t j = 0; j < parts.size(); ++j)
+    inverse_binds.push_back(glm::translate(glm::mat4(1.0f), -rig.world_position(static_cast<int>(j))));
+  c.inverse_binds = add_inverse_binds(buffer, c.name, inverse_binds);
+  c.animations = which == Animations::kTake ? Json::array({build_take(rig, buffer)})
+                                            : Json::array({build_walk(rig, variant, buffer), build_wave(rig, buffer)});
+
+  c.nodes = Json::array();
+  c.skin_joints = Json::array();
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    Json node = {{"name", parts[j].name}};
+    const std::vector<int> kids = rig.children(static_cast<int>(j));
+    if (!kids.empty()) node["children"] = kids;
+    node["translation"] = vec3_json(parts[j].translation);
+    c.nodes.push_back(std::move(node));
+    c.skin_joints.push_back(j);
+  }
+  c.root = 0;
+  c.skeleton = rig.find("Hips");
+  c.base_color = {0.75, 0.5, 0.375, 1.0};
+  return character_document(std::move(c), variant, buffer);
+}
+
+// A float32 for the JSON from a double whose exact value is 0 or far from it: rounding noise below
+// 1e-9 (a turn's component that is zero in exact arithmetic) is 0, and there is no -0.
+float clean(double v) { return static_cast<float>(std::abs(v) < 1e-9 ? 0.0 : v) + 0.0f; }
+
+glm::dquat dquat_xyzw(double x, double y, double z, double w) {
+  glm::dquat d;  // by member, as quat_xyzw
+  d.x = x;
+  d.y = y;
+  d.z = z;
+  d.w = w;
+  return d;
+}
+
+glm::dquat to_double(const glm::quat& q) { return dquat_xyzw(q.x, q.y, q.z, q.w); }
+
+// The shortest turn that takes +Y to the unit vector d; straight down is half a turn about Z.
+glm::dquat turn_from_y(glm::dvec3 d) {
+  if (d.y < -1.0 + 1e-12) return dquat_xyzw(0, 0, 1, 0);
+  const glm::dvec4 q = glm::normalize(glm::dvec4(d.z, 0.0, -d.x, 1.0 + d.y));  // (cross(Y, d), 1 + dot(Y, d))
+  return dquat_xyzw(q.x, q.y, q.z, q.w);
+}
+
+// A rig's rest pose with bone axes, as Blender and Mixamo export: every joint's local +Y points along its
+// bone, towards its first child (a leaf: along its `tail`), and its rest rotation is the shortest turn
+// from its parent's axis to there (no roll about the bone). A first child's translation is then
+// (0, length, 0); the others are expressed in the parent's turned frame. Node rotations and translations
+// are float32 values; the bind matrices (each joint's rest transform in the rig's space) are computed
+// from them in double, so node TRS and inverse bind matrices agree to float precision.
+struct BonePose {
+  std::vector<glm::quat> rotation;     // local
+  std::vector<glm::vec3> translation;  // local
+  std::vector<glm::dmat4> bind;        // in the rig's space
+};
+
+BonePose bone_axis_pose(const Rig& rig) {
+  const auto& parts = rig.parts();
+  BonePose pose;
+  std::vector<glm::dquat> design_turn;  // the exact turns of the design, for the next joint's directions
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    const Part& part = parts[j];
+    const int p = part.parent;
+    const glm::dquat parent_turn = p >= 0 ? design_turn[p] : dquat_xyzw(0, 0, 0, 1);
+    const std::vector<int> kids = rig.children(static_cast<int>(j));
+    const glm::dvec3 bone = kids.empty() ? glm::dvec3(part.tail) : glm::dvec3(parts[kids[0]].translation);
+    const glm::dquat turn = turn_from_y(glm::normalize(glm::inverse(parent_turn) * bone));
+    design_turn.push_back(parent_turn * turn);
+    const glm::quat local = quat_xyzw(clean(turn.x), clean(turn.y), clean(turn.z), clean(turn.w));
+    pose.rotation.push_back(local);
+
+    const glm::dvec3 offset(part.translation);
+    const bool first_child = p >= 0 && rig.children(p).front() == static_cast<int>(j);
+    const glm::dvec3 t = first_child ? glm::dvec3(0, glm::length(offset), 0) : glm::inverse(parent_turn) * offset;
+    pose.translation.push_back({clean(t.x), clean(t.y), clean(t.z)});
+
+    const glm::dmat4 to_parent =
+        glm::translate(glm::dmat4(1.0), glm::dvec3(pose.translation.back())) * glm::mat4_cast(to_double(local));
+    pose.bind.push_back(p >= 0 ? pose.bind[p] * to_parent : to_parent);
+  }
+  return pose;
+}
+
+// The inverse of a rest transform (a turn and a move), as float32 values.
+glm::mat4 inverse_rigid(const glm::dmat4& m) {
+  const glm::dmat3 turn_back = glm::transpose(glm::dmat3(m));
+  glm::dmat4 inverse(turn_back);
+  inverse[3] = glm::dvec4(-(turn_back * glm::dvec3(m[3])), 1.0);
+  glm::mat4 out(1.0f);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) out[c][r] = clean(inverse[c][r]);
+  return out;
+}
+
+// Mixamo's units: an Armature node scaled 0.01 (as float32, as Blender writes it) holds the joints and
+// the mesh in centimetres.
+constexpr float kCentimetre_m = 0.01f;
+
+// samples/mannequin.gltf: the character anim-retarget plays motion on (no animation). The skinned mesh
+// node is a scene root beside the Armature; its vertices are in the Armature's centimetres, and each
+// inverse bind matrix is the inverse of its joint's rest transform in the Armature's space, so joint
+// world * inverse bind is the Armature's scale: the bound mesh is in metres in the world.
+Json build_mannequin() {
+  const Rig rig = build_mannequin_rig();
+  const auto& parts = rig.parts();
+  const BonePose pose = bone_axis_pose(rig);
+  BufferWriter buffer;
+  Character c;
+  c.name = "Mannequin";
+  c.mesh = add_mesh(buffer, c.name, build_mesh(rig));
+  std::vector<glm::mat4> inverse_binds;
+  for (const glm::dmat4& bind : pose.bind) inverse_binds.push_back(inverse_rigid(bind));
+  c.inverse_binds = add_inverse_binds(buffer, c.name, inverse_binds);
+
+  // Node 0 is the Armature, joint j node j + 1: the skin's joint indices are not node indices.
+  const int hips = rig.find("mixamorig:Hips");
+  const float s = kCentimetre_m;
+  c.nodes = Json::array({{{"name", "Armature"}, {"children", {hips + 1}}, {"scale", vec3_json({s, s, s})}}});
+  c.skin_joints = Json::array();
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    Json node = {{"name", parts[j].name}};
+    std::vector<int> kids = rig.children(static_cast<int>(j));
+    for (int& kid : kids) ++kid;
+    if (!kids.empty()) node["children"] = kids;
+    const glm::quat& q = pose.rotation[j];
+    if (q != quat_xyzw(0, 0, 0, 1)) node["rotation"] = Json::array({f32(q.x), f32(q.y), f32(q.z), f32(q.w)});
+    node["translation"] = vec3_json(pose.translation[j]);
+    c.nodes.push_back(std::move(node));
+    c.skin_joints.push_back(j + 1);
+  }
+  c.root = 0;
+  c.skeleton = hips + 1;
+  c.base_color = {0.5, 0.5625, 0.625, 1.0};
+  return character_document(std::move(c), make_variant(0), buffer);
 }
 
 // A --variant value: decimal digits only, 0 to kMaxVariant.
@@ -610,8 +817,12 @@ int main(int argc, char** argv) {
   std::optional<long> variant = 0;
   Animations which = Animations::kWalkAndWave;
   bool bvh = false;
+  bool mannequin = false;
   if (args.size() == 2 && args[0] == "--bvh") {
     bvh = true;
+    args.erase(args.begin());
+  } else if (args.size() == 2 && args[0] == "--mannequin") {
+    mannequin = true;
     args.erase(args.begin());
   } else if (args.size() == 2 && args[0] == "--take") {
     which = Animations::kTake;
@@ -622,19 +833,25 @@ int main(int argc, char** argv) {
   }
   if (help || args.size() != 1 || !variant) {
     (help ? std::cout : std::cerr)
-        << "usage: make-sample-rig [--variant N | --take] OUTPUT.gltf | --bvh OUTPUT.bvh\n"
+        << "usage: make-sample-rig [--variant N | --take | --mannequin] OUTPUT.gltf | --bvh OUTPUT.bvh\n"
            "Writes the anim-tools sample walker (glTF 2.0, buffer embedded); `-` is stdout.\n"
            "--variant N (1 to 1000000): the same rig with other proportions, walk length and swing\n"
            "(for batch tests and benchmarks); 0, the default, is samples/walker.gltf.\n"
            "--take: the same rig with one long animation, Take (stand, walk 3 cycles forward, wave):\n"
            "samples/walker_take.gltf, the input of anim-clip and anim-root's examples.\n"
+           "--mannequin: a second character, no animation (samples/mannequin.gltf, anim-retarget's\n"
+           "target): Mixamo names (mixamorig:), an Armature scaled 0.01 over centimetres, bone axes\n"
+           "along the bones, other proportions, bound in a T-pose.\n"
            "--bvh: a motion-capture take as BVH (samples/mocap.bvh, anim-import's example): 21 joints\n"
            "in centimetres, every joint ZXY, 3 s at 30 fps (samples/bvh_sample.h).\n"
            "Exit codes: 0 ok, 2 usage, 3 I/O.\n";
     return help ? kExitOk : kExitUsage;
   }
-  const std::string text = bvh ? anim::samples::write_bvh(anim::samples::chain_take(21, 90, 30.0, 100.0))
-                               : build_document(make_variant(*variant), which).dump(1) + "\n";
+  std::string text;
+  if (bvh)
+    text = anim::samples::write_bvh(anim::samples::chain_take(21, 90, 30.0, 100.0));
+  else
+    text = (mannequin ? build_mannequin() : build_document(make_variant(*variant), which)).dump(1) + "\n";
   const std::string output = args[0];
   if (output == "-") {
     std::cout << text << std::flush;
