@@ -22,6 +22,7 @@
 #include "libanim/ops/preview.h"
 #include "libanim/ops/prune.h"
 #include "libanim/ops/retime.h"
+#include "libanim/ops/retarget.h"
 #include "libanim/ops/root_motion.h"
 
 namespace anim::fuzz {
@@ -289,6 +290,20 @@ namespace {
   }
   o.keep_take = p.flag();
   return cut_clips(doc, o).has_value();
+#elif defined(ANIM_FUZZ_OP_retarget)
+  // The document's own motion onto itself (its copy is the source), with every option varied.
+  const Document source = doc;
+  RetargetOptions o;
+  o.sources.push_back({&source, "'source'", p.flag() ? std::string() : pick_animation(doc, p)});
+  o.name = p.flag() ? std::string() : std::string("retargeted");
+  o.replace = p.flag();
+  if (p.flag()) o.source_rest = RestChoice{p.flag() ? RestKind::kNodes : RestKind::kBind, {}, 0};
+  if (p.flag()) o.target_rest = RestChoice{RestKind::kClip, pick_animation(doc, p), p.number(0.5)};
+  if (p.flag()) o.target_forward = glm::vec3(p.number(1.0), p.number(0.0), p.number(1.0));
+  o.align_rest = p.flag() ? RestAlign::kSwing : RestAlign::kNone;
+  if (p.flag()) o.hips_scale = p.number(1.0);
+  if (p.flag()) o.fps = p.number(10.0);
+  return retarget(doc, o).has_value();
 #elif defined(ANIM_FUZZ_OP_import)
   (void)doc;
   (void)p;

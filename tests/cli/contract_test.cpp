@@ -20,7 +20,7 @@ const std::string kAssets = ANIM_ASSETS_DIR;
 // them as by the others. Every tool the build makes (kBuiltTools) needs a row: a tool without one
 // fails Contract.EveryBuiltToolHasABaselineRun by name. anim-import reads BVH, not glTF: it runs on
 // the sample take (samples/mocap.bvh) and is refused bad BVH instead of bad glTF.
-enum class Input { kFixture, kSkinned, kBvh };
+enum class Input { kFixture, kSkinned, kBvh, kHumanoid };
 struct ToolRun {
   std::string tool;
   std::string args;
@@ -43,6 +43,7 @@ const std::vector<ToolRun> kToolArgs = {
     {"anim-root", "--extract"},
     {"anim-clip", "--clip A=0:0.5"},
     {"anim-import", "--scale 0.01", Input::kBvh},
+    {"anim-retarget", "--from \"" ANIM_SOURCE_DIR "/samples/walker.gltf:Walk\" --name Walk2", Input::kHumanoid},
 };
 
 // The rows of kToolArgs for every built tool, in the build's order (a tool without a row is left
@@ -204,9 +205,10 @@ TEST(Contract, EveryToolsBaselineOptionsSucceed) {
   write_file_text(dir / "in.gltf", fixture_text());
   const std::string skinned = kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb";
   for (const ToolRun& t : kToolRuns) {
-    const std::string input = t.input == Input::kSkinned ? "\"" + skinned + "\""
-                              : t.input == Input::kBvh   ? std::string("\"") + kBvhSample + "\""
-                                                         : "in.gltf";
+    const std::string input = t.input == Input::kSkinned    ? "\"" + skinned + "\""
+                              : t.input == Input::kBvh      ? std::string("\"") + kBvhSample + "\""
+                              : t.input == Input::kHumanoid ? std::string("\"" ANIM_SOURCE_DIR "/samples/walker.gltf\"")
+                                                            : "in.gltf";
     const RunResult r = run(t.tool + " " + t.args + " " + input + " -o out.glb", dir.path());
     EXPECT_EQ(r.exit_code, 0) << t.tool << ": " << r.err;
     EXPECT_TRUE(fs::exists(dir / "out.glb")) << t.tool;

@@ -164,12 +164,15 @@ TEST_P(EveryToolsEditedOutputs, HaveZeroErrors) {
     if (r.tool == tool) runs.push_back(r);
   ASSERT_FALSE(runs.empty()) << tool << " has no row in tests/golden/runs.txt";
   const auto steps_of = [&](const fs::path& asset) -> Steps {
-    const bool picks = std::any_of(runs.begin(), runs.end(),
-                                   [](const GoldenRun& r) { return r.options.find('$') != std::string::npos; });
+    const bool picks = std::any_of(runs.begin(), runs.end(), [](const GoldenRun& r) {
+      return r.options.find("$root") != std::string::npos || r.options.find("$tip") != std::string::npos;
+    });
     const auto [root, tip] = picks ? root_and_tip(dir, asset) : std::pair<std::string, std::string>{"0", "0"};
     Steps steps;
     for (const GoldenRun& r : runs)
-      steps.emplace_back(r.label, r.tool + " " + substituted(substituted(r.options, "$root", root), "$tip", tip));
+      steps.emplace_back(r.label, r.tool + " " +
+                                      substituted(substituted(substituted(r.options, "$root", root), "$tip", tip),
+                                                  "$in", asset.string()));
     return steps;
   };
   const Outputs outputs = make_outputs(dir, steps_of, Refusals::kAllowed);

@@ -31,12 +31,13 @@ const std::map<std::string, std::set<std::string>> kMayInclude = {
     {"gltf", {"core", "math", "skeleton", "track", "sample", "blend", "fk", "ik", "skin", "compress", "render"}},
     // The readers of other formats (BVH): beside gltf, plain data out, no glTF or JSON.
     {"import", {"core", "math", "track"}},
+    {"retarget", {"core", "math", "fk"}},
     {"ops",
-     {"core", "math", "skeleton", "track", "sample", "blend", "fk", "ik", "skin", "compress", "render", "gltf",
-      "import"}},
+     {"core", "math", "skeleton", "track", "sample", "blend", "fk", "ik", "skin", "compress", "render", "retarget",
+      "gltf", "import"}},
 };
-const std::set<std::string> kMathsModules = {"math", "skeleton", "track", "sample",   "blend",
-                                             "fk",   "ik",       "skin",  "compress", "render"};
+const std::set<std::string> kMathsModules = {"math", "skeleton", "track",    "sample", "blend",   "fk",
+                                             "ik",   "skin",     "compress", "render", "retarget"};
 // Libraries of the layers above the maths: glTF parsing, Draco, JSON documents, the command line.
 const std::vector<std::string> kNotForMaths = {"tiny_gltf", "draco/", "CLI/", "nlohmann/"};
 
