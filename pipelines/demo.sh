@@ -35,3 +35,6 @@ sh "$here/take-to-clips.sh" "$bin" "$out/take"
 # A motion-capture take (samples/mocap.bvh, made by make-sample-rig --bvh) imported into the pipes.
 echo "input:  samples/mocap.bvh"
 sh "$here/import-mocap.sh" "$bin" "$out/mocap"
+# The walker's clips on another skeleton (samples/mannequin.gltf, made by make-sample-rig --mannequin).
+echo "input:  samples/mannequin.gltf"
+sh "$here/walker-to-mannequin.sh" "$bin" "$out/retarget"

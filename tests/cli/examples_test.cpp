@@ -109,7 +109,7 @@ void expect_runs(const std::string& command, const fs::path& dir) {
 }
 
 // The folder an example runs in, as the repository root has the samples: samples/walker.gltf,
-// samples/walker_take.gltf and samples/mocap.bvh and nothing else, so an example that names a file
+// samples/walker_take.gltf, samples/mocap.bvh and samples/mannequin.gltf and nothing else, so an example that names a file
 // the repository does not have (walker.glb) fails here as it would for a user. The examples write
 // into the folder.
 void add_sample(const fs::path& dir) {
@@ -117,6 +117,7 @@ void add_sample(const fs::path& dir) {
   fs::copy_file(kSample, dir / "samples" / "walker.gltf");
   fs::copy_file(ANIM_SOURCE_DIR "/samples/walker_take.gltf", dir / "samples" / "walker_take.gltf");
   fs::copy_file(ANIM_SOURCE_DIR "/samples/mocap.bvh", dir / "samples" / "mocap.bvh");
+  fs::copy_file(ANIM_SOURCE_DIR "/samples/mannequin.gltf", dir / "samples" / "mannequin.gltf");
 }
 
 class HelpExamples : public ::testing::TestWithParam<std::string> {};
