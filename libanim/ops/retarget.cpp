@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -456,7 +457,13 @@ bool is_transform(TrackPath path) {
   return path == TrackPath::kTranslation || path == TrackPath::kRotation || path == TrackPath::kScale;
 }
 
-// Every T/R/S track's key times merged, or the `fps` grid over the clip.
+// Keys a clip with STEP or CUBICSPLINE tracks is resampled at besides its own key times, so that
+// the LINEAR result follows its curves.
+constexpr double kCurveFps = 30.0;
+
+// Every T/R/S track's key times merged, or the `fps` grid over the clip. Where a track is not LINEAR,
+// the kCurveFps grid is added (a cubic curve is followed between its keys) and, before each STEP
+// key but the first, the float time just before it (the step stays a step).
 Result<std::vector<float>> key_times(const Clip& clip, const std::optional<double>& fps, const std::string& request) {
   if (fps) {
     if (!std::isfinite(*fps) || !(*fps > 0)) return usage_error("`fps` must be a positive number");
@@ -464,11 +471,21 @@ Result<std::vector<float>> key_times(const Clip& clip, const std::optional<doubl
     return frame_key_times(clip.start_s(), clip.end_s(), *fps);
   }
   std::vector<float> times;
-  for (const Channel& c : clip.channels)
-    if (c.track >= 0 && c.node >= 0 && is_transform(c.path)) {
-      const Track& track = clip.tracks[at(c.track)];
-      times.insert(times.end(), track.times.begin(), track.times.end());
-    }
+  bool curves = false;
+  for (const Channel& c : clip.channels) {
+    if (c.track < 0 || c.node < 0 || !is_transform(c.path)) continue;
+    const Track& track = clip.tracks[at(c.track)];
+    times.insert(times.end(), track.times.begin(), track.times.end());
+    curves = curves || track.interpolation != Interpolation::kLinear;
+    if (track.interpolation == Interpolation::kStep)
+      for (std::size_t k = 1; k < track.times.size(); ++k)
+        times.push_back(std::nextafter(track.times[k], -std::numeric_limits<float>::infinity()));
+  }
+  if (curves) {
+    ANIM_TRY(bounded_grid_keys(clip.duration_s(), kCurveFps, request, ErrorCode::kUnsupported));
+    const std::vector<float> grid = frame_key_times(clip.start_s(), clip.end_s(), kCurveFps);
+    times.insert(times.end(), grid.begin(), grid.end());
+  }
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   if (times.empty()) times.push_back(0.0f);

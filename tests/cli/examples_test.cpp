@@ -109,9 +109,8 @@ void expect_runs(const std::string& command, const fs::path& dir) {
 }
 
 // The folder an example runs in, as the repository root has the samples: samples/walker.gltf,
-// samples/walker_take.gltf, samples/mocap.bvh and samples/mannequin.gltf and nothing else, so an example that names a file
-// the repository does not have (walker.glb) fails here as it would for a user. The examples write
-// into the folder.
+// samples/walker_take.gltf, samples/mocap.bvh and samples/mannequin.gltf and nothing else, so an example that names a
+// file the repository does not have (walker.glb) fails here as it would for a user. The examples write into the folder.
 void add_sample(const fs::path& dir) {
   fs::create_directories(dir / "samples");
   fs::copy_file(kSample, dir / "samples" / "walker.gltf");

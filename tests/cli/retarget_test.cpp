@@ -149,7 +149,7 @@ TEST(RetargetCli, VerboseAndReportGiveTheMapAndTheFigures) {
   EXPECT_NE(r.err.find("hips scale 1.2 (hip heights 0.9062 -> 1.087), translations: hips only"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("mixamorig:Spine1 <- Chest (chest) by structure"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("'Wave' (#1) from 'Wave' of 'walker.gltf': 10 keys over 1.5 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'Wave' (#1) from 'Wave' of 'walker.gltf': 49 keys over 1.5 s"), std::string::npos) << r.err;
   const auto report = nlohmann::json::parse(read_file_text(dir / "r.json"));
   ASSERT_EQ(report["sources"].size(), 1u);
   EXPECT_EQ(report["sources"][0]["map"].size(), 19u);

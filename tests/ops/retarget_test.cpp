@@ -74,19 +74,31 @@ RetargetOptions from(const Document& source, const std::string& animation, const
   return o;
 }
 
-TEST(Retarget, OntoItsOwnSkeletonEveryJointKeepsItsWorldPosition) {
-  for (const std::string& path : {std::string(kWalker), asset("CesiumMan/glTF-Binary/CesiumMan.glb").string()}) {
+// Every key time of the clip and the float time just before each (where a STEP track still holds).
+std::vector<float> keys_and_just_before(const Clip& clip) {
+  std::vector<float> out = key_instants(clip);
+  const std::size_t n = out.size();
+  for (std::size_t k = 1; k < n; ++k) out.push_back(std::nextafter(out[k], 0.0f));
+  return out;
+}
+
+TEST(Retarget, OntoItsOwnSkeletonEveryJointKeepsItsWorldPose) {
+  // The walker's Wave has a CUBICSPLINE, a STEP and LINEAR tracks; CesiumMan's clip stretches bones.
+  const std::vector<std::pair<std::string, int>> clips = {
+      {kWalker, 0}, {kWalker, 1}, {asset("CesiumMan/glTF-Binary/CesiumMan.glb").string(), 0}};
+  for (const auto& [path, index] : clips) {
     const Document source = load_asset(path);
     Document doc = load_asset(path);
-    auto report = retarget(doc, from(source, "0", "again"));
+    auto report = retarget(doc, from(source, std::to_string(index), "again"));
     ASSERT_TRUE(report) << path << ": " << report.error().message;
     ASSERT_EQ(report->animations.size(), 1u);
     EXPECT_TRUE(report->sources[0].all_translations) << path;
-    const std::vector<int> joints = read_skin_binding(doc, 0)->joints;
-    const Clip original = *read_clip(source, 0), copy = *read_clip(doc, report->animations[0].index);
+    const SkinBinding skin = *read_skin_binding(doc, 0);
+    const Clip original = *read_clip(source, index), copy = *read_clip(doc, report->animations[0].index);
     const double size = model_size(doc, *read_node_tree(doc));
-    EXPECT_LE(joint_difference(source, original, joints, doc, copy, joints, key_instants(original)), 1e-6 * size)
-        << path;
+    const std::vector<float> times = keys_and_just_before(original);
+    EXPECT_LE(joint_difference(source, original, skin.joints, doc, copy, skin.joints, times), 1e-6 * size) << path;
+    EXPECT_LE(skinning_difference(source, original, skin, doc, copy, skin, times, size), 1e-5) << path << " " << index;
     EXPECT_EQ(copy.name, "again");
   }
 }
@@ -186,7 +198,10 @@ TEST(Retarget, ArmsDownMotionOnATPoseCharacterPointsWhereTheSourcePoints) {
     const Clip source = *read_clip(walker, 1), out = *read_clip(doc, report->animations[0].index);
     const NodeTree ts = *read_node_tree(walker), tt = *read_node_tree(doc);
     double worst = 0;
-    for (const float t : key_instants(source)) {
+    // Between the keys too (120 Hz): Wave has a CUBICSPLINE and a STEP track, which the LINEAR keys
+    // follow (the 30 fps grid, a key just before each step).
+    for (int frame = 0; frame <= 180; ++frame) {
+      const float t = static_cast<float>(frame) / 120.0f;
       const ScenePose ps = pose_scene(ts, &source, t), pt = pose_scene(tt, &out, t);
       for (const auto& [a, b] : segments) {
         worst = std::max(worst, segment_angle_deg(ps, node_named(walker, a), node_named(walker, b), pt,

@@ -981,14 +981,21 @@ function main(argv) {
   return 0;
 }
 
-try {
-  process.exitCode = main(process.argv.slice(2));
-} catch (e) {
-  if (e instanceof CliError) {
-    process.stderr.write(`${PROG}: error: ${e.where}: ${String(e.message).replace(/\s*\n\s*/g, ' ')}\n`);
-    process.exitCode = e.code;
-  } else {
-    process.stderr.write(`${PROG}: error: internal: ${e && e.stack ? e.stack : e}\n`);
-    process.exitCode = 5;
+// The loader's parts, for the other reference scripts (threejs_retarget.mjs); main runs only when
+// this file is the program.
+export { CliError, loadDocument, readAccessor, buildScene, readAnimation, buildClip };
+
+const isMain = process.argv[1] !== undefined && path.resolve(process.argv[1]) === fileURLToPath(import.meta.url);
+if (isMain) {
+  try {
+    process.exitCode = main(process.argv.slice(2));
+  } catch (e) {
+    if (e instanceof CliError) {
+      process.stderr.write(`${PROG}: error: ${e.where}: ${String(e.message).replace(/\s*\n\s*/g, ' ')}\n`);
+      process.exitCode = e.code;
+    } else {
+      process.stderr.write(`${PROG}: error: internal: ${e && e.stack ? e.stack : e}\n`);
+      process.exitCode = 5;
+    }
   }
 }
