@@ -16,6 +16,7 @@
 #include "libanim/gltf/play_info.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/skinned_primitive.h"
+#include "libanim/ik/two_bone.h"
 #include "libanim/ops/common.h"
 #include "libanim/retarget/humanoid.h"
 #include "libanim/retarget/transfer.h"
@@ -311,9 +312,13 @@ struct Plan {
     std::string name;
     int target_foot = -1, source_foot = -1;  // nodes
     double target_length = 0, source_length = 0;
+    std::array<int, 3> nodes{-1, -1, -1};  // thigh, shin, foot in the target
+    std::array<int, 3> bones{-1, -1, -1};  // the same as indices into setup.bones
+    bool chain = false;                    // thigh -> shin -> foot are parent and child (IK can plant it)
   };
   std::vector<Leg> legs;
   glm::dvec3 source_up{0, 1, 0}, target_up{0, 1, 0};
+  glm::dvec3 target_forward{0, 0, 1};
 };
 
 int bone_joint(const Rig& rig, HumanBone bone) { return rig.roles.roles[static_cast<std::size_t>(bone)]; }
@@ -369,6 +374,7 @@ Result<void> place_frames(const Rig& target, const Rig& source, const Mapping& m
   plan.report.target_facing_deg = tf.snap_deg;
   plan.report.source_facing_deg = sf.snap_deg;
   plan.target_up = tf.rotation * glm::dvec3(0, 1, 0);
+  plan.target_forward = tf.rotation * glm::dvec3(0, 0, 1);
   plan.source_up = sf.rotation * glm::dvec3(0, 1, 0);
   return {};
 }
@@ -398,8 +404,10 @@ Result<void> place_hips(const Rig& target, const Rig& source, const Mapping& m, 
       tj[i] = bone_joint(target, legs[i]);
       sj[i] = m.source_of[at(tj[i])];
     }
-    plan.legs.push_back({std::string(name) + " foot", target.joints[at(tj[2])], source.joints[at(sj[2])],
-                         leg_length(target, tj), leg_length(source, sj)});
+    Plan::Leg leg{std::string(name) + " foot", target.joints[at(tj[2])], source.joints[at(sj[2])],
+                  leg_length(target, tj), leg_length(source, sj)};
+    for (std::size_t i = 0; i < 3; ++i) leg.nodes[i] = target.joints[at(tj[i])];
+    plan.legs.push_back(leg);
   }
   return {};
 }
@@ -432,6 +440,13 @@ Result<Plan> make_plan(const Rig& target, const Rig& source, const Mapping& m, c
     plan.bone_names.push_back(target.view.names[t]);
   }
   plan.setup.target_parents = target.tree.parents;
+  for (Plan::Leg& leg : plan.legs) {
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t b = 0; b < plan.setup.bones.size(); ++b)
+        if (plan.setup.bones[b].target == leg.nodes[i]) leg.bones[i] = static_cast<int>(b);
+    leg.chain =
+        target.tree.parents[at(leg.nodes[1])] == leg.nodes[0] && target.tree.parents[at(leg.nodes[2])] == leg.nodes[1];
+  }
   plan.setup.target_local = target.tree.local;
   plan.setup.target_rest_world = target.rest_world;
   plan.setup.source_rest_world = source.rest_world;
@@ -529,40 +544,115 @@ Samples sample_clip(const Rig& source, Transfer& transfer, const Plan& plan, con
 
 glm::dvec3 horizontal(const glm::dvec3& v, const glm::dvec3& up) { return v - glm::dot(v, up) * up; }
 
-// Contacts: keys where the source's foot is within 5% of its leg length of its lowest and moves less
-// than a quarter of its leg length per second; the slide is the largest travel from a contact's first key.
-RetargetReport::Foot measure_foot(const Plan::Leg& leg, const std::vector<float>& times, const Samples& s,
-                                  std::size_t l, const Plan& plan) {
-  RetargetReport::Foot foot{leg.name, 0, 0, 0};
-  const std::vector<glm::dvec3>& src = s.source_feet[l];
-  const std::vector<glm::dvec3>& tgt = s.target_feet[l];
+// Contacts: runs of keys (first, last) where the source's foot is within 5% of its leg length of its
+// lowest and moves less than a quarter of its leg length per second.
+using Run = std::pair<std::size_t, std::size_t>;
+std::vector<Run> contact_runs(const Plan::Leg& leg, const std::vector<float>& times, const std::vector<glm::dvec3>& src,
+                              const glm::dvec3& up) {
   const std::size_t n = times.size();
-  if (n < 2 || !(leg.source_length > 0) || !(leg.target_length > 0)) return foot;
-  double lowest = glm::dot(src[0], plan.source_up);
-  for (const glm::dvec3& p : src) lowest = std::min(lowest, glm::dot(p, plan.source_up));
+  std::vector<Run> runs;
+  if (n < 2 || !(leg.source_length > 0)) return runs;
+  double lowest = glm::dot(src[0], up);
+  for (const glm::dvec3& p : src) lowest = std::min(lowest, glm::dot(p, up));
   std::vector<bool> contact(n);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = k + 1 < n ? k : k - 1;
     const double dt = static_cast<double>(times[a + 1]) - times[a];
-    const double speed = glm::length(horizontal(src[a + 1] - src[a], plan.source_up)) / dt;
-    contact[k] =
-        glm::dot(src[k], plan.source_up) - lowest <= 0.05 * leg.source_length && speed <= 0.25 * leg.source_length;
+    const double speed = glm::length(horizontal(src[a + 1] - src[a], up)) / dt;
+    contact[k] = glm::dot(src[k], up) - lowest <= 0.05 * leg.source_length && speed <= 0.25 * leg.source_length;
   }
   for (std::size_t k = 0; k < n;) {
     if (!contact[k]) {
       ++k;
       continue;
     }
-    const std::size_t start = k;
-    for (; k < n && contact[k]; ++k) {
-      ++foot.contact_keys;
-      foot.source_slide = std::max(foot.source_slide, glm::length(horizontal(src[k] - src[start], plan.source_up)));
-      foot.target_slide = std::max(foot.target_slide, glm::length(horizontal(tgt[k] - tgt[start], plan.target_up)));
+    const std::size_t first = k;
+    while (k < n && contact[k]) ++k;
+    runs.emplace_back(first, k - 1);
+  }
+  return runs;
+}
+
+// The largest horizontal travel from a contact's first key, over the leg's length.
+double largest_slide(const std::vector<Run>& runs, const std::vector<glm::dvec3>& feet, const glm::dvec3& up,
+                     double length) {
+  double slide = 0;
+  for (const auto& [first, last] : runs)
+    for (std::size_t k = first; k <= last; ++k)
+      slide = std::max(slide, glm::length(horizontal(feet[k] - feet[first], up)));
+  return length > 0 ? slide / length : 0.0;
+}
+
+// --fix-feet: how long before and after a contact the foot eases to and from its planted place.
+constexpr double kPlantEase_s = 0.15;
+
+// Where one leg's ankle is planted at key k and how much: the target's ankle at the first key of the
+// contact nearest, weight 1 during it, easing (smoothstep) to 0 within kPlantEase_s of it.
+std::pair<double, glm::dvec3> plant_at(const std::vector<Run>& runs, const std::vector<float>& times,
+                                       const std::vector<glm::dvec3>& feet, std::size_t k) {
+  double best = 0;
+  glm::dvec3 place(0.0);
+  for (const auto& [first, last] : runs) {
+    double w = 1;
+    if (k < first || k > last) {
+      const double gap =
+          k < first ? static_cast<double>(times[first]) - times[k] : static_cast<double>(times[k]) - times[last];
+      const double u = 1.0 - gap / kPlantEase_s;
+      w = u > 0 ? u * u * (3.0 - 2.0 * u) : 0.0;
+    }
+    if (w > best) {
+      best = w;
+      place = feet[first];
     }
   }
-  foot.source_slide /= leg.source_length;
-  foot.target_slide /= leg.target_length;
-  return foot;
+  return {best, place};
+}
+
+// Turns the leg's thigh and shin (two-bone IK, knees bending forward) so that its ankle moves to
+// `goal`, the foot keeping its world rotation; returns the ankle's new position. `local` and `world`
+// are one instant's target pose (world as the transfer left it).
+glm::dvec3 plant_leg(const Plan& plan, const Plan::Leg& leg, const glm::dvec3& goal, std::vector<Transform>& local,
+                     const std::vector<glm::mat4>& world) {
+  const std::size_t thigh = at(leg.nodes[0]), shin = at(leg.nodes[1]), foot = at(leg.nodes[2]);
+  const int above = plan.setup.target_parents[thigh];
+  const glm::mat4 parent = above >= 0 ? world[at(above)] : glm::mat4(1.0f);
+  const TwoBoneSolution ik =
+      solve_two_bone(glm::dvec3(world_position(world[thigh])), glm::dvec3(world_position(world[shin])),
+                     glm::dvec3(world_position(world[foot])), goal, -plan.target_forward);
+  const glm::dquat g_thigh = world_rotation(world[thigh]), g_shin = world_rotation(world[shin]);
+  const glm::dquat g_foot = world_rotation(world[foot]);
+  local[thigh].rotation = glm::quat(glm::normalize(glm::inverse(world_rotation(parent)) * ik.upper * g_thigh));
+  const glm::mat4 w_thigh = parent * to_matrix(local[thigh]);
+  local[shin].rotation =
+      glm::quat(glm::normalize(glm::inverse(world_rotation(w_thigh)) * ik.upper * ik.lower * g_shin));
+  const glm::mat4 w_shin = w_thigh * to_matrix(local[shin]);
+  local[foot].rotation = glm::quat(glm::normalize(glm::inverse(world_rotation(w_shin)) * g_foot));
+  return glm::dvec3(world_position(w_shin * to_matrix(local[foot])));
+}
+
+// --fix-feet's second pass: every key posed again, each leg near a contact planted by plant_leg; its
+// thigh, shin and foot rotations and its ankle positions replaced in `s`.
+void fix_feet(const Rig& source, Transfer& transfer, const Plan& plan, const Clip& clip,
+              const std::vector<float>& times, const std::vector<std::vector<Run>>& runs, Samples& s) {
+  const std::vector<std::vector<glm::dvec3>> planted_from = s.target_feet;
+  ClipSampler sampler(clip);
+  Pose pose = rest_pose(source.tree);
+  std::vector<glm::mat4> source_world;
+  std::vector<Transform> local;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    sampler.sample(times[k], pose);
+    local_to_world(source.tree.parents, pose.local, source_world);
+    transfer.pose(source_world, local);
+    for (std::size_t l = 0; l < plan.legs.size(); ++l) {
+      const Plan::Leg& leg = plan.legs[l];
+      if (!leg.chain || leg.bones[0] < 0 || leg.bones[1] < 0 || leg.bones[2] < 0) continue;
+      const auto [weight, place] = plant_at(runs[l], times, planted_from[l], k);
+      if (!(weight > 0)) continue;
+      const glm::dvec3 ankle(world_position(transfer.target_world()[at(leg.nodes[2])]));
+      s.target_feet[l][k] = plant_leg(plan, leg, ankle + weight * (place - ankle), local, transfer.target_world());
+      for (std::size_t i = 0; i < 3; ++i) s.rotations[at(leg.bones[i])][k] = local[at(leg.nodes[i])].rotation;
+    }
+  }
 }
 
 bool any_rotation_differs(const std::vector<glm::quat>& keys, const glm::quat& from) {
@@ -624,6 +714,36 @@ Result<T> from_file(const std::string& label, Result<T> result) {
   return result;
 }
 
+// The feet's contacts and slide (and with `fix_feet`, the legs planted): the entry's figures and the
+// warnings of a slide above 1% of the leg length.
+void feet(const Rig& source, Transfer& transfer, const Plan& plan, const Clip& clip, const std::vector<float>& times,
+          const RetargetOptions& o, Samples& s, RetargetReport::Animation& e, std::vector<Warning>& warnings) {
+  std::vector<std::vector<Run>> runs;
+  for (std::size_t l = 0; l < plan.legs.size(); ++l) {
+    const Plan::Leg& leg = plan.legs[l];
+    runs.push_back(contact_runs(leg, times, s.source_feet[l], plan.source_up));
+    RetargetReport::Foot f{leg.name, 0, largest_slide(runs[l], s.source_feet[l], plan.source_up, leg.source_length),
+                           largest_slide(runs[l], s.target_feet[l], plan.target_up, leg.target_length), 0};
+    for (const auto& [first, last] : runs[l]) f.contact_keys += last - first + 1;
+    e.feet.push_back(f);
+  }
+  const bool planted = std::any_of(runs.begin(), runs.end(), [](const std::vector<Run>& r) { return !r.empty(); });
+  if (o.fix_feet && planted) fix_feet(source, transfer, plan, clip, times, runs, s);
+  if (o.fix_feet && !planted)
+    warnings.push_back(make_warning(
+        "'" + e.name + "': no planted foot found (an in-place clip has none): `fix_feet` changed nothing"));
+  for (std::size_t l = 0; l < plan.legs.size(); ++l) {
+    RetargetReport::Foot& f = e.feet[l];
+    f.fixed_slide = o.fix_feet ? largest_slide(runs[l], s.target_feet[l], plan.target_up, plan.legs[l].target_length)
+                               : f.target_slide;
+    if (f.fixed_slide > 0.01)
+      warnings.push_back(make_warning("'" + e.name + "': the " + f.name + " slides " +
+                                      format_quantity(100 * f.fixed_slide, 3) + "% of the leg length while planted (" +
+                                      format_quantity(100 * f.source_slide, 3) + "% in the source)" +
+                                      (o.fix_feet ? "" : ": `fix_feet` plants it")));
+  }
+}
+
 Result<NewClip> retarget_clip(const Rig& source, Transfer& transfer, const Plan& plan, int index,
                               const RetargetOptions& o, std::vector<Warning>& warnings) {
   NewClip out;
@@ -638,7 +758,8 @@ Result<NewClip> retarget_clip(const Rig& source, Transfer& transfer, const Plan&
   ANIM_TRY(check_key_budget(static_cast<double>(times.size()),
                             static_cast<double>(times.size()) * 2.0 * static_cast<double>(plan.setup.bones.size()),
                             request, ErrorCode::kUnsupported));
-  const Samples samples = sample_clip(source, transfer, plan, clip, times);
+  Samples samples = sample_clip(source, transfer, plan, clip, times);
+  feet(source, transfer, plan, clip, times, o, samples, e, warnings);
   ANIM_TRY_ASSIGN(out.clip, write_tracks(plan, samples, times, request));
   out.clip.name = e.name;
   e.keys = times.size();
@@ -646,14 +767,6 @@ Result<NewClip> retarget_clip(const Rig& source, Transfer& transfer, const Plan&
   for (std::size_t b = 0; b < plan.setup.bones.size(); ++b) {
     e.bones.push_back({plan.bone_names[b], transfer.swing_deg(b), samples.max_direction_deg[b]});
     e.max_direction_deg = std::max(e.max_direction_deg, samples.max_direction_deg[b]);
-  }
-  for (std::size_t l = 0; l < plan.legs.size(); ++l) {
-    e.feet.push_back(measure_foot(plan.legs[l], times, samples, l, plan));
-    const RetargetReport::Foot& f = e.feet.back();
-    if (f.target_slide > 0.01)
-      warnings.push_back(make_warning("'" + e.name + "': the " + f.name + " slides " +
-                                      format_quantity(100 * f.target_slide, 3) + "% of the leg length while planted (" +
-                                      format_quantity(100 * f.source_slide, 3) + "% in the source)"));
   }
   return out;
 }
@@ -770,7 +883,8 @@ std::string retarget_report_json(const RetargetReport& report) {
       feet.push_back(Json::object({{"foot", f.name},
                                    {"contact_keys", f.contact_keys},
                                    {"source_slide_of_leg", f.source_slide},
-                                   {"target_slide_of_leg", f.target_slide}}));
+                                   {"target_slide_of_leg", f.target_slide},
+                                   {"fixed_slide_of_leg", f.fixed_slide}}));
     animations.push_back(Json::object({{"name", a.name},
                                        {"index", a.index},
                                        {"source_file", a.source_file},
@@ -799,7 +913,7 @@ std::vector<std::string> retarget_report_lines(const RetargetReport& report) {
   for (const RetargetReport::Animation& a : report.animations) {
     std::string feet;
     for (const RetargetReport::Foot& f : a.feet)
-      feet += ", " + f.name + " slide " + format_quantity(100 * f.target_slide, 3) + "% of the leg";
+      feet += ", " + f.name + " slide " + format_quantity(100 * f.fixed_slide, 3) + "% of the leg";
     lines.push_back("'" + a.name + "' (#" + std::to_string(a.index) + ") from " + a.source_name + " of " +
                     a.source_file + ": " + std::to_string(a.keys) + " keys over " + format_seconds(a.duration_s) +
                     ", segment directions within " + format_quantity(a.max_direction_deg, 3) + " deg" + feet);

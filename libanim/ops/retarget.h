@@ -51,6 +51,7 @@ struct RetargetOptions {
   RestAlign align_rest = RestAlign::kSwing;
   std::optional<double> hips_scale;  // nullopt: the ratio of the hip heights above the feet
   std::optional<double> fps;         // nullopt: the source's key times
+  bool fix_feet = false;             // plant the target's feet during the source's contacts (two-bone IK)
 };
 
 struct RetargetReport {
@@ -69,7 +70,8 @@ struct RetargetReport {
     std::string name;
     std::size_t contact_keys = 0;  // keys where the source's foot is planted (low and slow)
     double source_slide = 0;       // the largest travel during one contact, source, over its leg length
-    double target_slide = 0;       // the same on the target, over the target's leg length
+    double target_slide = 0;       // the same on the target as retargeted, over the target's leg length
+    double fixed_slide = 0;        // the same after `fix_feet` (target_slide without it)
   };
   struct Animation {
     std::string name;

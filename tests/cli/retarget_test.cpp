@@ -106,6 +106,7 @@ TEST(RetargetCli, OutputsAreValidDeterministicAndPassEverythingThrough) {
       "anim-retarget --from walker.gltf:0 --from walker.gltf:Wave --target-rest nodes --source-rest nodes "
       "--hips-scale 1 mannequin.gltf -o nodes.glb",
       "anim-retarget --from walker.gltf:Walk --name Walk --replace walker.gltf -o self.glb",
+      "anim-retarget --from walker.gltf:Wave --fix-feet --hips-scale 1 mannequin.gltf -o planted.glb",
       "anim-retarget --from both.glb:Walk --name Back walker.gltf -o back.glb",
   };
   std::vector<std::string> files;

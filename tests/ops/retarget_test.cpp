@@ -18,6 +18,8 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "libanim/gltf/skinned_primitive.h"
+#include "libanim/ik/two_bone.h"
+#include "libanim/ops/common.h"
 #include "support/assets.h"
 
 namespace anim::test {
@@ -243,6 +245,91 @@ TEST(Retarget, TheHipsTravelScalesWithTheHipHeight) {
   EXPECT_NE(report->warnings[0].message.find("'mixamorig:LeftHandIndex1'"), std::string::npos);
   for (const Channel& c : out.channels)
     EXPECT_NE(doc.json["nodes"][c.node].value("name", std::string()), "mixamorig:Spine2");
+}
+
+// The walker swaying over planted feet: its hips move forward, back and down, and each leg turns
+// (two-bone IK) so that its ankle stays where it stands. Appended as animation "Sway".
+int add_sway(Document& walker) {
+  const NodeTree tree = *read_node_tree(walker);
+  const std::vector<glm::mat4> world = world_matrices(tree);
+  Clip clip;
+  clip.name = "Sway";
+  std::vector<float> times;
+  std::vector<glm::vec3> hips;
+  std::map<int, std::vector<glm::quat>> rotations;
+  const int h = node_named(walker, "Hips");
+  for (int k = 0; k <= 24; ++k) {
+    const float t = static_cast<float>(k) / 24.0f;
+    const double a = 2.0 * 3.14159265358979323846 * t;
+    const glm::dvec3 d(0.0, -0.06 * (1.0 - std::cos(a)), 0.12 * std::sin(a));
+    times.push_back(t);
+    hips.push_back(tree.local[static_cast<std::size_t>(h)].translation + glm::vec3(d));
+    for (const std::string side : {"_L", "_R"}) {
+      const int up = node_named(walker, "UpperLeg" + side), low = node_named(walker, "LowerLeg" + side),
+                foot = node_named(walker, "Foot" + side);
+      const glm::dvec3 ankle(world[static_cast<std::size_t>(foot)][3]);
+      const TwoBoneSolution ik =
+          solve_two_bone(glm::dvec3(world[static_cast<std::size_t>(up)][3]) + d,
+                         glm::dvec3(world[static_cast<std::size_t>(low)][3]) + d, ankle + d, ankle, {0, 0, -1});
+      rotations[up].push_back(glm::quat(ik.upper));
+      rotations[low].push_back(glm::quat(ik.lower));
+      rotations[foot].push_back(glm::quat(glm::inverse(ik.upper * ik.lower)));
+    }
+  }
+  clip.tracks.push_back(translation_track(times, hips));
+  clip.channels.push_back({0, h, TrackPath::kTranslation, -1});
+  for (const auto& [node, keys] : rotations) {
+    clip.tracks.push_back(rotation_track(times, keys));
+    clip.channels.push_back({static_cast<int>(clip.tracks.size() - 1), node, TrackPath::kRotation, -1});
+  }
+  return append_clip(walker, clip);
+}
+
+TEST(Retarget, FixFeetPlantsTheFeetWhereOtherProportionsSlide) {
+  Document walker = load_asset(kWalker);
+  const int sway = add_sway(walker);
+  double unfixed = 0;
+  for (const bool fix : {false, true}) {
+    Document doc = load_asset(kMannequin);
+    RetargetOptions o = from(walker, "Sway");
+    o.hips_scale = 1.0;  // the walker's travel on 1.2x longer legs: the feet slide unless planted
+    o.fix_feet = fix;
+    auto report = retarget(doc, o);
+    ASSERT_TRUE(report) << report.error().message;
+    const RetargetReport::Animation& a = report->animations[0];
+    ASSERT_EQ(a.feet.size(), 2u);
+    const Clip out = *read_clip(doc, a.index), source = *read_clip(walker, sway);
+    const NodeTree tt = *read_node_tree(doc);
+    for (const RetargetReport::Foot& f : a.feet) {
+      EXPECT_EQ(f.contact_keys, 25u) << f.name;  // planted all along
+      EXPECT_LT(f.source_slide, 1e-4) << f.name;
+      EXPECT_GT(f.target_slide, 0.01) << f.name;
+      if (fix) {
+        EXPECT_LE(f.fixed_slide, 0.005) << f.name;
+      } else {
+        EXPECT_EQ(f.fixed_slide, f.target_slide);
+      }
+    }
+    // Measured here too: each ankle's largest distance from where it stood at the first key.
+    const double leg = 1.0125;
+    double worst = 0;
+    for (const std::string foot : {"mixamorig:LeftFoot", "mixamorig:RightFoot"}) {
+      const int node = node_named(doc, foot);
+      const glm::vec3 first = position(pose_scene(tt, &out, 0), node);
+      for (const float t : key_instants(source))
+        worst = std::max(worst, static_cast<double>(glm::length(position(pose_scene(tt, &out, t), node) - first)));
+    }
+    if (fix) {
+      EXPECT_LE(worst, 0.005 * leg);
+      EXPECT_LT(worst, 0.25 * unfixed);
+      EXPECT_TRUE(report->warnings.size() == 1) << report->warnings.back().message;  // the unmapped joints only
+    } else {
+      unfixed = worst;
+      EXPECT_GT(worst, 0.01 * leg);
+      EXPECT_NE(report->warnings.back().message.find("`fix_feet` plants it"), std::string::npos)
+          << report->warnings.back().message;
+    }
+  }
 }
 
 TEST(Retarget, RefusalsNameTheProblem) {

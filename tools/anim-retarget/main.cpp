@@ -76,7 +76,9 @@ int main(int argc, char** argv) {
       "fits a T-pose character. Rests: --source-rest/--target-rest bind (the skin's, the default), nodes\n"
       "or ANIM@SECONDS. The hips' travel is scaled by the hip heights' ratio (--hips-scale). Keys at the\n"
       "source's key times (or --fps). -v prints the map and each clip's figures; --report FILE.json\n"
-      "holds them with the per-bone direction differences and the feet's slide during contacts.",
+      "holds them with the per-bone direction differences and the feet's slide during contacts (the\n"
+      "source's foot low and slow); a slide above 1% of the leg length is a warning. --fix-feet plants\n"
+      "the feet during those contacts with two-bone IK on each leg, easing in and out over 0.15 s.",
       "anim-retarget --from samples/walker.gltf:Walk -v samples/mannequin.gltf -o walking-mannequin.glb",
       {{"source_rest", "--source-rest"},
        {"target_rest", "--target-rest"},
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
        {"replace", "--replace"},
        {"name", "--name"},
        {"fps", "--fps"},
+       {"fix_feet", "--fix-feet"},
        {"sources", "--from"}}};
   RetargetOptions options;
   std::vector<std::string> from;
@@ -109,6 +112,7 @@ int main(int argc, char** argv) {
                           "swing (turn each source rest bone onto the target's) | none");
         app.add_option("--hips-scale", hips_scale, "auto (the hip heights' ratio) or a number");
         app.add_option("--fps", fps, "keys per second (default: the source's key times)");
+        app.add_flag("--fix-feet", options.fix_feet, "plant the feet during the source's contacts (IK on the legs)");
         app.add_option("--report", report_file, "write the map and figures as JSON to FILE (- for stderr)");
       },
       [&](tools::Context& ctx) -> Result<void> {
