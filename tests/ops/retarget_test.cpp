@@ -219,6 +219,32 @@ TEST(Retarget, ArmsDownMotionOnATPoseCharacterPointsWhereTheSourcePoints) {
   }
 }
 
+TEST(Retarget, BothWaysAcrossProportionsTheDirectionsFollowTheSource) {
+  // Walker -> mannequin -> walker: the mannequin's motion (T-pose rest, longer legs, Mixamo names)
+  // back on the walker points where the mannequin's bones point, at every key.
+  const Document walker = load_asset(kWalker);
+  Document mannequin = load_asset(kMannequin);
+  ASSERT_TRUE(retarget(mannequin, from(walker, "Wave")));
+  Document back = load_asset(kWalker);
+  auto report = retarget(back, from(mannequin, "Wave", "WaveBack"));
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_LE(report->animations[0].max_direction_deg, 1.0);
+  EXPECT_NEAR(report->sources[0].hips_scale, 0.90625 / 1.0875, 1e-5);
+  const Clip src = *read_clip(mannequin, 0), out = *read_clip(back, report->animations[0].index);
+  const NodeTree ts = *read_node_tree(mannequin), tt = *read_node_tree(back);
+  double worst = 0;
+  for (const float t : key_instants(src)) {
+    const ScenePose ps = pose_scene(ts, &src, t), pt = pose_scene(tt, &out, t);
+    worst = std::max(worst, segment_angle_deg(ps, node_named(mannequin, "mixamorig:RightArm"),
+                                              node_named(mannequin, "mixamorig:RightForeArm"), pt,
+                                              node_named(back, "UpperArm_R"), node_named(back, "LowerArm_R")));
+    worst = std::max(worst, segment_angle_deg(ps, node_named(mannequin, "mixamorig:RightForeArm"),
+                                              node_named(mannequin, "mixamorig:RightHand"), pt,
+                                              node_named(back, "LowerArm_R"), node_named(back, "Hand_R")));
+  }
+  EXPECT_LE(worst, 1.0);
+}
+
 TEST(Retarget, TheHipsTravelScalesWithTheHipHeight) {
   const Document walker = load_asset(kWalker);
   Document doc = load_asset(kMannequin);
@@ -245,6 +271,84 @@ TEST(Retarget, TheHipsTravelScalesWithTheHipHeight) {
   EXPECT_NE(report->warnings[0].message.find("'mixamorig:LeftHandIndex1'"), std::string::npos);
   for (const Channel& c : out.channels)
     EXPECT_NE(doc.json["nodes"][c.node].value("name", std::string()), "mixamorig:Spine2");
+}
+
+TEST(Retarget, OneSkeletonUnderTwoSetsOfNamesMapsByStructure) {
+  // CesiumMan and RiggedFigure: the same A-pose skeleton, names of no scheme (Skeleton_arm_joint_L__4_).
+  const Document source = load_asset(asset("CesiumMan/glTF-Binary/CesiumMan.glb"));
+  Document doc = load_asset(asset("RiggedFigure/glTF-Binary/RiggedFigure.glb"));
+  auto report = retarget(doc, from(source, "0", "cesium"));
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_EQ(report->sources[0].map.size(), 19u);
+  EXPECT_TRUE(report->sources[0].unmapped.empty());
+  const Clip src = *read_clip(source, 0), out = *read_clip(doc, report->animations[0].index);
+  const NodeTree ts = *read_node_tree(source), tt = *read_node_tree(doc);
+  // Every mapped segment (a pair mapped to a pair, its parent with no other child: the hips and the
+  // chest have no single direction) points where the source's does, at every key.
+  const auto& map = report->sources[0].map;
+  std::map<int, int> children;
+  for (const RetargetReport::Pair& p : map) ++children[tt.parents[static_cast<std::size_t>(p.target)]];
+  double worst = 0;
+  std::size_t segments = 0;
+  for (const float t : key_instants(src)) {
+    const ScenePose ps = pose_scene(ts, &src, t), pt = pose_scene(tt, &out, t);
+    for (const RetargetReport::Pair& child : map) {
+      const int parent_t = tt.parents[static_cast<std::size_t>(child.target)];
+      for (const RetargetReport::Pair& parent : map)
+        if (parent.target == parent_t && children[parent_t] == 1 &&
+            ts.parents[static_cast<std::size_t>(child.source)] == parent.source) {
+          worst = std::max(worst, segment_angle_deg(ps, parent.source, child.source, pt, parent.target, child.target));
+          ++segments;
+        }
+    }
+  }
+  EXPECT_GE(segments, 10 * key_instants(src).size());  // arms, legs and neck at every key
+  EXPECT_LE(worst, 1.0);
+  EXPECT_NEAR(report->sources[0].hips_scale,
+              report->sources[0].target_hip_height / report->sources[0].source_hip_height, 1e-12);
+}
+
+TEST(Retarget, AVrmHumanoidTableDecidesTheBones) {
+  // The walker with a VRMC_vrm table that swaps the names' meaning of the arms: the table wins.
+  const Document source = load_asset(kWalker);
+  Document doc = load_asset(kWalker);
+  Json bones = Json::object();
+  const std::vector<std::pair<std::string, std::string>> table = {{"hips", "Hips"},
+                                                                  {"spine", "Spine"},
+                                                                  {"chest", "Chest"},
+                                                                  {"neck", "Neck"},
+                                                                  {"head", "Head"},
+                                                                  {"leftUpperArm", "UpperArm_R"},
+                                                                  {"leftLowerArm", "LowerArm_R"},
+                                                                  {"leftHand", "Hand_R"},
+                                                                  {"rightUpperArm", "UpperArm_L"},
+                                                                  {"rightLowerArm", "LowerArm_L"},
+                                                                  {"rightHand", "Hand_L"},
+                                                                  {"leftUpperLeg", "UpperLeg_L"},
+                                                                  {"leftLowerLeg", "LowerLeg_L"},
+                                                                  {"leftFoot", "Foot_L"},
+                                                                  {"rightUpperLeg", "UpperLeg_R"},
+                                                                  {"rightLowerLeg", "LowerLeg_R"},
+                                                                  {"rightFoot", "Foot_R"}};
+  for (const auto& [bone, node] : table) bones[bone] = Json::object({{"node", node_named(doc, node)}});
+  doc.json["extensions"]["VRMC_vrm"] = Json::object({{"humanoid", Json::object({{"humanBones", bones}})}});
+  // Names that match no scheme, so that equal names do not decide first.
+  for (const auto& [bone, node] : table) doc.json["nodes"][node_named(doc, node)]["name"] = "vrm_" + bone;
+  auto report = retarget(doc, from(source, "Wave", "W"));
+  ASSERT_TRUE(report) << report.error().message;
+  bool found = false;
+  for (const RetargetReport::Pair& p : report->sources[0].map)
+    if (p.target_name == "vrm_leftHand") {
+      EXPECT_EQ(p.source_name, "Hand_L");  // the source's left hand drives the table's left hand
+      EXPECT_EQ(p.how, "VRM");
+      found = true;
+    }
+  EXPECT_TRUE(found);
+  // A table entry that is not a node index is refused with its pointer.
+  doc.json["extensions"]["VRMC_vrm"]["humanoid"]["humanBones"]["hips"]["node"] = "Hips";
+  auto bad = retarget(doc, from(source, "Wave", "W2"));
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().pointer, "/extensions/VRMC_vrm/humanoid/humanBones/hips/node");
 }
 
 // The walker swaying over planted feet: its hips move forward, back and down, and each leg turns
