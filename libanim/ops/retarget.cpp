@@ -631,9 +631,12 @@ glm::dvec3 plant_leg(const Plan& plan, const Plan::Leg& leg, const glm::dvec3& g
 }
 
 // --fix-feet's second pass: every key posed again, each leg near a contact planted by plant_leg; its
-// thigh, shin and foot rotations and its ankle positions replaced in `s`.
-void fix_feet(const Rig& source, Transfer& transfer, const Plan& plan, const Clip& clip,
-              const std::vector<float>& times, const std::vector<std::vector<Run>>& runs, Samples& s) {
+// thigh, shin and foot rotations and its ankle positions replaced in `s`. Returns, per leg, the keys
+// where the ankle stayed more than 1e-3 of the leg's length from its goal (out of reach).
+std::vector<std::size_t> fix_feet(const Rig& source, Transfer& transfer, const Plan& plan, const Clip& clip,
+                                  const std::vector<float>& times, const std::vector<std::vector<Run>>& runs,
+                                  Samples& s) {
+  std::vector<std::size_t> missed(plan.legs.size(), 0);
   const std::vector<std::vector<glm::dvec3>> planted_from = s.target_feet;
   ClipSampler sampler(clip);
   Pose pose = rest_pose(source.tree);
@@ -649,10 +652,13 @@ void fix_feet(const Rig& source, Transfer& transfer, const Plan& plan, const Cli
       const auto [weight, place] = plant_at(runs[l], times, planted_from[l], k);
       if (!(weight > 0)) continue;
       const glm::dvec3 ankle(world_position(transfer.target_world()[at(leg.nodes[2])]));
-      s.target_feet[l][k] = plant_leg(plan, leg, ankle + weight * (place - ankle), local, transfer.target_world());
+      const glm::dvec3 goal = ankle + weight * (place - ankle);
+      s.target_feet[l][k] = plant_leg(plan, leg, goal, local, transfer.target_world());
+      if (glm::length(s.target_feet[l][k] - goal) > 1e-3 * leg.target_length) ++missed[l];
       for (std::size_t i = 0; i < 3; ++i) s.rotations[at(leg.bones[i])][k] = local[at(leg.nodes[i])].rotation;
     }
   }
+  return missed;
 }
 
 bool any_rotation_differs(const std::vector<glm::quat>& keys, const glm::quat& from) {
@@ -722,13 +728,16 @@ void feet(const Rig& source, Transfer& transfer, const Plan& plan, const Clip& c
   for (std::size_t l = 0; l < plan.legs.size(); ++l) {
     const Plan::Leg& leg = plan.legs[l];
     runs.push_back(contact_runs(leg, times, s.source_feet[l], plan.source_up));
-    RetargetReport::Foot f{leg.name, 0, largest_slide(runs[l], s.source_feet[l], plan.source_up, leg.source_length),
-                           largest_slide(runs[l], s.target_feet[l], plan.target_up, leg.target_length), 0};
+    RetargetReport::Foot f;
+    f.name = leg.name;
+    f.source_slide = largest_slide(runs[l], s.source_feet[l], plan.source_up, leg.source_length);
+    f.target_slide = largest_slide(runs[l], s.target_feet[l], plan.target_up, leg.target_length);
     for (const auto& [first, last] : runs[l]) f.contact_keys += last - first + 1;
     e.feet.push_back(f);
   }
   const bool planted = std::any_of(runs.begin(), runs.end(), [](const std::vector<Run>& r) { return !r.empty(); });
-  if (o.fix_feet && planted) fix_feet(source, transfer, plan, clip, times, runs, s);
+  std::vector<std::size_t> missed(plan.legs.size(), 0);
+  if (o.fix_feet && planted) missed = fix_feet(source, transfer, plan, clip, times, runs, s);
   if (o.fix_feet && !planted)
     warnings.push_back(make_warning(
         "'" + e.name + "': no planted foot found (an in-place clip has none): `fix_feet` changed nothing"));
@@ -736,6 +745,10 @@ void feet(const Rig& source, Transfer& transfer, const Plan& plan, const Clip& c
     RetargetReport::Foot& f = e.feet[l];
     f.fixed_slide = o.fix_feet ? largest_slide(runs[l], s.target_feet[l], plan.target_up, plan.legs[l].target_length)
                                : f.target_slide;
+    f.unreached_keys = missed[l];
+    if (missed[l] > 0)
+      warnings.push_back(make_warning("'" + e.name + "': the " + f.name + " could not reach its planted place at " +
+                                      std::to_string(missed[l]) + " keys (the leg is too short there)"));
     if (f.fixed_slide > 0.01)
       warnings.push_back(make_warning("'" + e.name + "': the " + f.name + " slides " +
                                       format_quantity(100 * f.fixed_slide, 3) + "% of the leg length while planted (" +
@@ -884,7 +897,8 @@ std::string retarget_report_json(const RetargetReport& report) {
                                    {"contact_keys", f.contact_keys},
                                    {"source_slide_of_leg", f.source_slide},
                                    {"target_slide_of_leg", f.target_slide},
-                                   {"fixed_slide_of_leg", f.fixed_slide}}));
+                                   {"fixed_slide_of_leg", f.fixed_slide},
+                                   {"unreached_keys", f.unreached_keys}}));
     animations.push_back(Json::object({{"name", a.name},
                                        {"index", a.index},
                                        {"source_file", a.source_file},

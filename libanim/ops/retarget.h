@@ -68,10 +68,11 @@ struct RetargetReport {
   };
   struct Foot {
     std::string name;
-    std::size_t contact_keys = 0;  // keys where the source's foot is planted (low and slow)
-    double source_slide = 0;       // the largest travel during one contact, source, over its leg length
-    double target_slide = 0;       // the same on the target as retargeted, over the target's leg length
-    double fixed_slide = 0;        // the same after `fix_feet` (target_slide without it)
+    std::size_t contact_keys = 0;    // keys where the source's foot is planted (low and slow)
+    double source_slide = 0;         // the largest travel during one contact, source, over its leg length
+    double target_slide = 0;         // the same on the target as retargeted, over the target's leg length
+    double fixed_slide = 0;          // the same after `fix_feet` (target_slide without it)
+    std::size_t unreached_keys = 0;  // `fix_feet`: keys where the leg could not reach its planted place
   };
   struct Animation {
     std::string name;

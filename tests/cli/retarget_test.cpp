@@ -107,6 +107,8 @@ TEST(RetargetCli, OutputsAreValidDeterministicAndPassEverythingThrough) {
       "--hips-scale 1 mannequin.gltf -o nodes.glb",
       "anim-retarget --from walker.gltf:Walk --name Walk --replace walker.gltf -o self.glb",
       "anim-retarget --from walker.gltf:Wave --fix-feet --hips-scale 1 mannequin.gltf -o planted.glb",
+      "anim-retarget --from walker.gltf:Wave --source-rest Walk@0.5 --name WaveOnWalkRest mannequin.gltf -o "
+      "clip-rest.glb",
       "anim-retarget --from both.glb:Walk --name Back walker.gltf -o back.glb",
   };
   std::vector<std::string> files;
