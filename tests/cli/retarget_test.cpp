@@ -37,16 +37,10 @@ TEST(RetargetCli, HelpNamesTheOptionsAndItsExampleRunsFromTheRepoRoot) {
   EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 }
 
-struct Rejection {
-  std::string command;
-  int exit_code;
-  std::vector<std::string> parts;
-};
-
 TEST(RetargetCli, RejectionsAreOneErrorLineAndNoOutput) {
   TempDir dir;
   stage(dir);
-  const std::vector<Rejection> cases = {
+  const std::vector<Refusal> cases = {
       {"anim-retarget mannequin.gltf", 2, {"give the motion with --from FILE[:ANIM]"}},
       {"anim-retarget --from missing.glb mannequin.gltf", 3, {"missing.glb"}},
       {"anim-retarget --from walker.gltf:Run mannequin.gltf", 2, {"'walker.gltf'", "no animation 'Run'"}},
@@ -88,13 +82,7 @@ TEST(RetargetCli, RejectionsAreOneErrorLineAndNoOutput) {
        2,
        {"core bones cannot be mapped", "name them with --map"}},
   };
-  for (const Rejection& c : cases) {
-    const RunResult r = run(c.command + " -o out.glb", dir.path());
-    EXPECT_EQ(r.exit_code, c.exit_code) << c.command << ": " << r.err;
-    EXPECT_TRUE(is_error_line(r.err, "anim-retarget", c.parts)) << c.command;
-    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.command;
-    EXPECT_TRUE(r.out.empty()) << c.command;
-  }
+  expect_refusals(cases, "anim-retarget", dir.path());
 }
 
 TEST(RetargetCli, OutputsAreValidDeterministicAndPassEverythingThrough) {
@@ -111,19 +99,7 @@ TEST(RetargetCli, OutputsAreValidDeterministicAndPassEverythingThrough) {
       "clip-rest.glb",
       "anim-retarget --from both.glb:Walk --name Back walker.gltf -o back.glb",
   };
-  std::vector<std::string> files;
-  for (const std::string& command : commands) {
-    const RunResult r = run(command, dir.path());
-    ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
-    files.push_back(command.substr(command.rfind(' ') + 1));
-  }
-  EXPECT_TRUE(validates(dir.path(), files));
-  for (const std::string& command : commands) {
-    const std::string file = command.substr(command.rfind(' ') + 1);
-    const std::string first = read_file_text(dir / file);
-    ASSERT_EQ(run(command, dir.path()).exit_code, 0);
-    EXPECT_EQ(read_file_text(dir / file), first) << command;
-  }
+  expect_valid_and_deterministic(commands, dir.path(), false);
   // The character passes through: its nodes, meshes, materials and skin are as they were.
   const auto in = nlohmann::json::parse(read_file_text(dir / "mannequin.gltf"));
   const RunResult info = run("anim-info both.glb", dir.path());

@@ -38,16 +38,10 @@ TEST(RootClip, HelpNamesTheOptionsAndItsExampleRunsFromTheRepoRoot) {
   }
 }
 
-struct Rejection {
-  std::string command;
-  int exit_code;
-  std::vector<std::string> parts;
-};
-
 TEST(RootClip, RejectionsAreOneErrorLineAndNoOutput) {
   TempDir dir;
   stage(dir);
-  const std::vector<Rejection> cases = {
+  const std::vector<Refusal> cases = {
       {"anim-clip take.gltf", 2, {"nothing to cut: give --clip or --find-loop"}},
       {"anim-clip --clip A=4:6 take.gltf",
        2,
@@ -78,13 +72,11 @@ TEST(RootClip, RejectionsAreOneErrorLineAndNoOutput) {
       {"anim-root --extract --axes xy take.gltf", 2, {"--axes must be xz or xyz, not 'xy'"}},
       {"anim-root --extract --anim Run take.gltf", 2, {"Run"}},
   };
-  for (const Rejection& c : cases) {
-    const RunResult r = run(c.command + " -o out.glb", dir.path());
-    EXPECT_EQ(r.exit_code, c.exit_code) << c.command << ": " << r.err;
-    const std::string tool = c.command.substr(0, c.command.find(' '));
-    EXPECT_TRUE(is_error_line(r.err, tool, c.parts)) << c.command;
-    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.command;
-    EXPECT_TRUE(r.out.empty()) << c.command;
+  for (const std::string tool : {"anim-clip", "anim-root"}) {
+    std::vector<Refusal> mine;
+    for (const Refusal& c : cases)
+      if (c.command.rfind(tool + " ", 0) == 0) mine.push_back(c);
+    expect_refusals(mine, tool, dir.path());
   }
 }
 
@@ -101,21 +93,7 @@ TEST(RootClip, OutputsAreValidAndDeterministic) {
       "anim-root --in-place --yaw take.gltf -o in-place.glb",
       "anim-clip --clip Walk=1:3,cycle take.gltf | anim-root --extract -o walk-root.glb",
   };
-  std::vector<std::string> files;
-  for (const std::string& command : commands) {
-    const RunResult r = run(command, dir.path());
-    ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
-    EXPECT_TRUE(r.err.empty()) << command << "\n" << r.err;
-    files.push_back(command.substr(command.rfind(' ') + 1));
-  }
-  EXPECT_TRUE(validates(dir.path(), files));
-  // Same input and options, same bytes.
-  for (const std::string& command : commands) {
-    const std::string file = command.substr(command.rfind(' ') + 1);
-    const std::string first = read_file_text(dir / file);
-    ASSERT_EQ(run(command, dir.path()).exit_code, 0);
-    EXPECT_EQ(read_file_text(dir / file), first) << command;
-  }
+  expect_valid_and_deterministic(commands, dir.path());
 }
 
 TEST(RootClip, VerboseAndReportGiveTheFigures) {

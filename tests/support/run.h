@@ -105,4 +105,43 @@ requires(std::same_as<Name, std::string>)::testing::AssertionResult
   return validates(dir, std::vector<fs::path>(files.begin(), files.end()));
 }
 
+// A command a tool must refuse: its exit code and the parts its one error line holds.
+struct Refusal {
+  std::string command;
+  int exit_code;
+  std::vector<std::string> parts;
+};
+
+// Each command run in `dir` with " -o out.glb" appended: the exit code, one error line of `tool`
+// holding every part, no output file and nothing on stdout.
+inline void expect_refusals(const std::vector<Refusal>& cases, const std::string& tool, const fs::path& dir) {
+  for (const Refusal& c : cases) {
+    const RunResult r = run(c.command + " -o out.glb", dir);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.command << ": " << r.err;
+    EXPECT_TRUE(is_error_line(r.err, tool, c.parts)) << c.command;
+    EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.command;
+    EXPECT_TRUE(r.out.empty()) << c.command;
+  }
+}
+
+// Each command (ending in its output file) runs in `dir` with exit 0 and nothing on stderr when
+// `quiet`; the outputs pass the validator; a second run writes the same bytes.
+inline void expect_valid_and_deterministic(const std::vector<std::string>& commands, const fs::path& dir,
+                                           bool quiet = true) {
+  std::vector<std::string> files;
+  for (const std::string& command : commands) {
+    const RunResult r = run(command, dir);
+    ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
+    if (quiet) EXPECT_TRUE(r.err.empty()) << command << "\n" << r.err;
+    files.push_back(command.substr(command.rfind(' ') + 1));
+  }
+  EXPECT_TRUE(validates(dir, files));
+  for (const std::string& command : commands) {
+    const std::string file = command.substr(command.rfind(' ') + 1);
+    const std::string first = read_file_text(dir / file);
+    ASSERT_EQ(run(command, dir).exit_code, 0) << command;
+    EXPECT_EQ(read_file_text(dir / file), first) << command;
+  }
+}
+
 }  // namespace anim::test
