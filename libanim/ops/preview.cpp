@@ -134,8 +134,9 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
   return in;
 }
 
-// The joints drawn: every skin's joints (the whole node tree when there is no skin), each with the
-// nearest drawn ancestor as its parent (-1: a root).
+// The joints drawn: every skin's joints; without skins, the nodes that carry a mesh and their
+// ancestors (an empty node, a light or a camera draws nothing, so it is no joint); every node of a
+// file without skins or meshes. Each has the nearest drawn ancestor as its parent (-1: a root).
 struct JointSet {
   std::vector<int> nodes;
   std::vector<int> parent;  // index into nodes
@@ -148,6 +149,12 @@ Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
     ANIM_TRY_ASSIGN(const SkinBinding binding, read_skin_binding(doc, static_cast<int>(s)));
     chosen.insert(binding.joints.begin(), binding.joints.end());
   }
+  const Json& nodes = doc.json.contains("nodes") ? doc.json["nodes"] : Json::array();
+  if (chosen.empty())
+    for (std::size_t n = 0; n < tree.parents.size() && n < nodes.size(); ++n)
+      if (nodes[n].contains("mesh"))
+        // read_node_tree refused cycles, so this walk ends.
+        for (int a = static_cast<int>(n); a >= 0 && chosen.insert(a).second;) a = tree.parents[a];
   if (chosen.empty())
     for (std::size_t n = 0; n < tree.parents.size(); ++n) chosen.insert(static_cast<int>(n));
   JointSet set;
@@ -157,7 +164,6 @@ Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
   set.parent.assign(set.nodes.size(), -1);
   set.is_end.assign(set.nodes.size(), true);
   for (std::size_t i = 0; i < set.nodes.size(); ++i) {
-    // read_node_tree refused cycles, so this walk ends.
     for (int p = tree.parents[set.nodes[i]]; p >= 0; p = tree.parents[p])
       if (auto it = index_of.find(p); it != index_of.end()) {
         set.parent[i] = it->second;
@@ -290,12 +296,18 @@ float nice_step(float extent) {
   return 10 * decade;
 }
 
+// What is drawn counts for the framing and the ground: the meshes' vertices, and the joints when the
+// skeleton is drawn (or when there is no mesh to frame).
 template <typename Fn>
-void for_each_point(const PosedFrame& f, Fn&& fn) {
-  for (const glm::vec3& j : f.joints) fn(j);
+void for_each_point(const PosedFrame& f, bool with_joints, Fn&& fn) {
+  bool any_vertex = false;
   for (const auto& mesh : f.meshes)
-    for (const auto& prim : mesh)
+    for (const auto& prim : mesh) {
       for (std::size_t v = 0; v + 2 < prim.size(); v += 3) fn(glm::vec3(prim[v], prim[v + 1], prim[v + 2]));
+      any_vertex = any_vertex || prim.size() >= 3;
+    }
+  if (with_joints || !any_vertex)
+    for (const glm::vec3& j : f.joints) fn(j);
 }
 
 // The ground: a grid at the lowest point's height under everything drawn (clipped to the cell: it
@@ -304,7 +316,7 @@ Ground ground_under(const std::vector<PosedFrame>& frames) {
   Ground g;
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   for (const PosedFrame& f : frames)
-    for_each_point(f, [&](const glm::vec3& p) {
+    for_each_point(f, true, [&](const glm::vec3& p) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
@@ -321,9 +333,9 @@ Ground ground_under(const std::vector<PosedFrame>& frames) {
   return g;
 }
 
-ScreenBounds bounds_of(const render::ViewBasis& basis, const PosedFrame& f) {
+ScreenBounds bounds_of(const render::ViewBasis& basis, const PosedFrame& f, bool with_joints) {
   ScreenBounds b;
-  for_each_point(f, [&](const glm::vec3& p) {
+  for_each_point(f, with_joints, [&](const glm::vec3& p) {
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) b.add(basis, p);
   });
   return b;
@@ -517,7 +529,7 @@ std::vector<float> frame_poses(const PreviewOptions& options, const std::vector<
   ScreenBounds all;
   std::vector<ScreenBounds> each;
   for (const PosedFrame& f : frames) {
-    each.push_back(bounds_of(basis, f));
+    each.push_back(bounds_of(basis, f, with_skeleton));
     all.add(each.back());
   }
   std::vector<float> shift_u(frames.size(), 0.0f);

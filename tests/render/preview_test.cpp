@@ -62,13 +62,25 @@ Document one_bone_rig() {
           {"samplers", {{{"input", 0}, {"output", 1}}}}}}}});
 }
 
+// Nodes that draw nothing: a light and a camera far from the triangle (as exporters write them, plain
+// nodes), and an empty node.
+enum class FarNodes { kNone, kLightAndCamera };
+
 // One triangle mesh, no skin, no animation.
-Document static_triangle() {
+Document static_triangle(FarNodes far = FarNodes::kNone) {
   const std::vector<float> positions{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  nlohmann::ordered_json nodes = {{{"mesh", 0}, {"translation", {5, 0, 0}}}};
+  nlohmann::ordered_json roots = {0};
+  if (far == FarNodes::kLightAndCamera) {
+    nodes.push_back({{"name", "Light"}, {"translation", {0, 6, 9}}});
+    nodes.push_back({{"name", "Camera"}, {"translation", {0, 5, 29}}});
+    nodes.push_back({{"name", "Empty"}, {"translation", {-20, 0, 0}}});
+    roots = {0, 1, 2, 3};
+  }
   return parse_json_doc({{"asset", {{"version", "2.0"}}},
                          {"scene", 0},
-                         {"scenes", {{{"nodes", {0}}}}},
-                         {"nodes", {{{"mesh", 0}, {"translation", {5, 0, 0}}}}},
+                         {"scenes", {{{"nodes", roots}}}},
+                         {"nodes", nodes},
                          {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
                          {"buffers", {{{"byteLength", 36}, {"uri", data_uri_of(positions)}}}},
                          {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}}},
@@ -246,6 +258,45 @@ TEST(Preview, AFileWithNoSkinAndNoAnimationPreviewsItsStaticMesh) {
   const auto refused = preview(doc, o);
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.error().message.find("needs an animation"), std::string::npos);
+}
+
+// The box around every pixel that is not the background (the label's rows left out).
+render::Rect drawn_box(const Image& image, const render::Rect& cell) {
+  int x0 = cell.x + cell.width, y0 = cell.y + cell.height, x1 = cell.x - 1, y1 = cell.y - 1;
+  for (int y = cell.y + 20; y < cell.y + cell.height - 1; ++y)
+    for (int x = cell.x; x < cell.x + cell.width - 1; ++x)
+      if (!(image.at(x, y) == kBackground))
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+TEST(Preview, NodesThatDrawNothingTakeNoPartInTheFraming) {
+  // A light, a camera and an empty node far away change no pixel: the triangle is framed alone,
+  // in every mode.
+  for (const PreviewDraw draw : {PreviewDraw::kBoth, PreviewDraw::kMesh, PreviewDraw::kSkeleton}) {
+    PreviewOptions o;
+    o.draw = draw;
+    const PreviewReport alone = must_preview(static_triangle(), o);
+    const PreviewReport with_far = must_preview(static_triangle(FarNodes::kLightAndCamera), o);
+    EXPECT_EQ(with_far.framing.camera.pixels_per_unit, alone.framing.camera.pixels_per_unit);
+    EXPECT_EQ(with_far.image.rgba, alone.image.rgba) << static_cast<int>(draw);
+    EXPECT_EQ(with_far.joints, (std::vector<int>{0}));  // the mesh node; no light, camera or empty node
+  }
+  // InterpolationTest's cubes fill the cell, although its Light and Camera nodes are 10 and 29 units
+  // away (they left the cubes in a corner, a fifth of the cell tall).
+  const Document doc = test::load_asset(test::asset("InterpolationTest/glTF-Binary/InterpolationTest.glb"));
+  PreviewOptions o;
+  o.animation = "0";
+  o.frames = 1;
+  o.draw = PreviewDraw::kMesh;
+  const PreviewReport mesh = must_preview(doc, o);
+  const render::Rect box = drawn_box(mesh.image, {0, 0, 256, 256});
+  EXPECT_GT(std::max(box.width, box.height), 256 * 3 / 4) << box.width << "x" << box.height;
+  EXPECT_LT(std::abs((box.x + box.width / 2) - 128), 16) << box.x << " " << box.width;  // centred
+  EXPECT_LT(std::abs((box.y + box.height / 2) - 138), 16) << box.y << " " << box.height;
+  // With the skeleton the joints are the cubes' nodes, inside the cubes: the same scale, near enough.
+  o.draw = PreviewDraw::kBoth;
+  EXPECT_GT(must_preview(doc, o).framing.camera.pixels_per_unit, 0.95f * mesh.framing.camera.pixels_per_unit);
 }
 
 TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
