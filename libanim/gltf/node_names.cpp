@@ -60,8 +60,8 @@ std::vector<int> match_nodes(const Document& doc, const std::string& pattern) {
   return out;
 }
 
-std::string no_node_matches(const Document& doc, const std::string& pattern) {
-  return "no joint matches '" + pattern + "'" + not_an_index(doc, pattern);
+std::string no_node_matches(const Document& doc, const std::string& pattern, const std::string& noun) {
+  return "no " + noun + " matches '" + pattern + "'" + not_an_index(doc, pattern);
 }
 
 }  // namespace anim

@@ -36,7 +36,7 @@ bool node_matches(const Document& doc, int node, const std::string& pattern);
 std::vector<int> match_nodes(const Document& doc, const std::string& pattern);
 
 // The message for a pattern that selects no node: "no joint matches 'X' (and X is not a node index:
-// N nodes)"; callers prefix the option.
-std::string no_node_matches(const Document& doc, const std::string& pattern);
+// N nodes)", or another `noun` than joint; callers prefix the option.
+std::string no_node_matches(const Document& doc, const std::string& pattern, const std::string& noun = "joint");
 
 }  // namespace anim

@@ -117,7 +117,7 @@ std::pair<std::string, std::string> split_file_animation(const std::string& text
 }
 
 Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<std::string>& globs,
-                                       const std::string& field) {
+                                       const std::string& field, const std::string& noun) {
   const std::size_t nodes = count_of(doc.json, "nodes");
   std::vector<bool> selected(nodes, false);
   for (const std::string& glob : globs) {
@@ -127,7 +127,7 @@ Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<st
       selected[n] = true;
       any = true;
     }
-    if (!any) return make_error(ErrorCode::kUsage, field + ": " + no_node_matches(doc, glob), "/nodes");
+    if (!any) return make_error(ErrorCode::kUsage, field + ": " + no_node_matches(doc, glob, noun), "/nodes");
   }
   return selected;
 }

@@ -71,9 +71,9 @@ std::pair<std::string, std::string> split_file_animation(const std::string& text
 
 // Which nodes match any of the patterns (globs on names, or node indices: node_matches); kUsage
 // (pointer /nodes) naming a pattern that matches none; `field` is the option field as messages name
-// it, in backquotes ("`joints`").
+// it, in backquotes ("`joints`"); `noun` names what the patterns select in that message.
 Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<std::string>& globs,
-                                       const std::string& field);
+                                       const std::string& field, const std::string& noun = "joint");
 
 // "'Walk'" or "#2" for messages.
 std::string animation_label(const Document& doc, int index);

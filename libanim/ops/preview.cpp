@@ -134,29 +134,29 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
   return in;
 }
 
-// The joints drawn: every skin's joints; without skins, the nodes that carry a mesh and their
-// ancestors (an empty node, a light or a camera draws nothing, so it is no joint); every node of a
-// file without skins or meshes. Each has the nearest drawn ancestor as its parent (-1: a root).
+// The joints drawn, of the selected nodes: every skin's joints; without skins, the nodes whose mesh
+// is drawn and their ancestors (an empty node, a light or a camera draws nothing, so it is no joint);
+// every node when no mesh is. Each has the nearest drawn ancestor as its parent (-1: a root).
 struct JointSet {
   std::vector<int> nodes;
   std::vector<int> parent;  // index into nodes
   std::vector<bool> is_end;
 };
 
-Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
+JointSet joint_set(const NodeTree& tree, const std::map<int, SkinBinding>& skins, const std::vector<bool>& selected,
+                   const std::vector<bool>& mesh_drawn) {
   std::set<int> chosen;
-  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
-    ANIM_TRY_ASSIGN(const SkinBinding binding, read_skin_binding(doc, static_cast<int>(s)));
-    chosen.insert(binding.joints.begin(), binding.joints.end());
-  }
-  const Json& nodes = doc.json.contains("nodes") ? doc.json["nodes"] : Json::array();
-  if (chosen.empty())
-    for (std::size_t n = 0; n < tree.parents.size() && n < nodes.size(); ++n)
-      if (nodes[n].contains("mesh"))
+  for (const auto& [index, binding] : skins)
+    for (const int j : binding.joints)
+      if (selected[j]) chosen.insert(j);
+  if (skins.empty())
+    for (std::size_t n = 0; n < tree.parents.size(); ++n)
+      if (mesh_drawn[n])
         // read_node_tree refused cycles, so this walk ends.
-        for (int a = static_cast<int>(n); a >= 0 && chosen.insert(a).second;) a = tree.parents[a];
-  if (chosen.empty())
-    for (std::size_t n = 0; n < tree.parents.size(); ++n) chosen.insert(static_cast<int>(n));
+        for (int a = static_cast<int>(n); a >= 0 && selected[a] && chosen.insert(a).second;) a = tree.parents[a];
+  if (skins.empty() && std::find(mesh_drawn.begin(), mesh_drawn.end(), true) == mesh_drawn.end())
+    for (std::size_t n = 0; n < tree.parents.size(); ++n)
+      if (selected[n]) chosen.insert(static_cast<int>(n));
   JointSet set;
   set.nodes.assign(chosen.begin(), chosen.end());
   std::map<int, int> index_of;
@@ -196,11 +196,11 @@ Result<std::vector<std::uint32_t>> triangles_of(const Document& doc, const Json&
 
 // Every mesh node's primitives, read once per node (triangles only).
 Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<int, SkinBinding>& skins,
-                                          std::vector<Warning>& warnings) {
+                                          const std::vector<bool>& selected, std::vector<Warning>& warnings) {
   std::vector<DrawMesh> meshes;
   const Json& nodes = doc.json.contains("nodes") ? doc.json["nodes"] : Json::array();
   for (std::size_t n = 0; n < nodes.size(); ++n) {
-    if (!nodes[n].contains("mesh")) continue;
+    if (!nodes[n].contains("mesh") || !selected[n]) continue;
     DrawMesh m;
     m.node = static_cast<int>(n);
     m.mesh = nodes[n]["mesh"].get<int>();
@@ -239,15 +239,15 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
 
 // One pose, in world space.
 struct PosedFrame {
+  std::vector<glm::vec3> nodes;                         // every node's origin
   std::vector<glm::vec3> joints;                        // per JointSet entry
   std::vector<std::vector<std::vector<float>>> meshes;  // [mesh][primitive] positions, 3 floats a vertex
 };
 
-Result<PosedFrame> pose_frame(const Document& doc, const ScenePose& posed, const JointSet& joints,
-                              const std::vector<DrawMesh>& meshes, const std::map<int, SkinBinding>& skins,
-                              bool with_meshes) {
+Result<PosedFrame> pose_frame(const Document& doc, const ScenePose& posed, const std::vector<DrawMesh>& meshes,
+                              const std::map<int, SkinBinding>& skins, bool with_meshes) {
   PosedFrame f;
-  for (const int node : joints.nodes) f.joints.emplace_back(posed.world[node][3]);
+  for (const glm::mat4& w : posed.world) f.nodes.emplace_back(w[3]);
   if (!with_meshes) return f;
   for (const DrawMesh& m : meshes) {
     SkinPalette palette;
@@ -452,16 +452,15 @@ struct SceneParts {
 };
 
 // Reads the parts, refused when skinning them at every pose would pass kMaxPreviewVertexWork.
-Result<SceneParts> read_parts(const Document& doc, const NodeTree& tree, const PreviewOptions& options,
+Result<SceneParts> read_parts(const Document& doc, const std::vector<bool>& selected, const PreviewOptions& options,
                               std::size_t poses, PreviewReport& report) {
   SceneParts parts;
   for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
     ANIM_TRY_ASSIGN(SkinBinding b, read_skin_binding(doc, static_cast<int>(s)));
     parts.skins.emplace(static_cast<int>(s), std::move(b));
   }
-  ANIM_TRY_ASSIGN(parts.joints, joint_set(doc, tree));
   if (options.draw != PreviewDraw::kSkeleton) {
-    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, report.warnings));
+    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, selected, report.warnings));
   }
   double vertices = 0;
   for (const DrawMesh& m : parts.meshes)
@@ -474,15 +473,13 @@ Result<SceneParts> read_parts(const Document& doc, const NodeTree& tree, const P
     return usage_error("the preview would skin " + number_text(vertices * static_cast<double>(poses)) + " vertices (" +
                        std::to_string(poses) + " poses), more than " + number_text(kMaxPreviewVertexWork) +
                        ": ask for fewer `frames`");
-  report.joints = parts.joints.nodes;
   return parts;
 }
 
 // Every pose first: one camera frames them all. The clip is played through a ScenePoser
 // (ClipSampler), pose_scene's result bit for bit.
 Result<std::vector<PosedFrame>> pose_frames(const Document& doc, const NodeTree& tree, const Instants& instants,
-                                            std::size_t poses, const SceneParts& parts, bool with_meshes,
-                                            PreviewReport& report) {
+                                            std::size_t poses, const SceneParts& parts, bool with_meshes) {
   std::optional<ScenePoser> poser;
   if (instants.clip) poser.emplace(tree, *instants.clip);
   const ScenePose rest = poser ? ScenePose{} : pose_scene(tree, nullptr, 0.0f);
@@ -490,11 +487,113 @@ Result<std::vector<PosedFrame>> pose_frames(const Document& doc, const NodeTree&
   for (std::size_t i = 0; i < poses; ++i) {
     const double t = instants.times_s.empty() ? 0.0 : instants.times_s[i];
     const ScenePose& posed = poser ? poser->at(static_cast<float>(t)) : rest;
-    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, parts.joints, parts.meshes, parts.skins, with_meshes));
+    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, parts.meshes, parts.skins, with_meshes));
     frames.push_back(std::move(f));
-    report.joint_world.push_back(frames.back().joints);
   }
   return frames;
+}
+
+// The nodes drawn: none that a `hide` pattern or an ancestor's matches; with `only`, those it or an
+// ancestor's matches. `named` marks the nodes an `only` pattern names itself.
+struct Selection {
+  std::vector<bool> selected, named;
+};
+
+Result<Selection> select_nodes(const Document& doc, const NodeTree& tree, const PreviewOptions& options) {
+  ANIM_TRY_ASSIGN(const std::vector<bool> hidden, match_joints(doc, options.hide, "`hide`", "node"));
+  ANIM_TRY_ASSIGN(const std::vector<bool> only, match_joints(doc, options.only, "`only`", "node"));
+  Selection s;
+  s.selected.assign(tree.parents.size(), false);
+  s.named.assign(tree.parents.size(), false);
+  for (std::size_t n = 0; n < tree.parents.size(); ++n) {
+    bool is_hidden = false, in_only = options.only.empty();
+    for (int a = static_cast<int>(n); a >= 0; a = tree.parents[a]) {
+      is_hidden = is_hidden || (static_cast<std::size_t>(a) < hidden.size() && hidden[a]);
+      in_only = in_only || (static_cast<std::size_t>(a) < only.size() && only[a]);
+    }
+    s.selected[n] = !is_hidden && in_only;
+    s.named[n] = n < only.size() && only[n];
+  }
+  return s;
+}
+
+struct Box {
+  glm::vec3 lo{INFINITY}, hi{-INFINITY};
+  bool empty() const { return !(lo.x <= hi.x); }
+  void add(const glm::vec3& p) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void add(const Box& b) {
+    if (!b.empty()) add(b.lo), add(b.hi);
+  }
+  // `inner` lies inside with kPreviewEnclosingGap of this box's extent to spare on every side.
+  bool encloses(const Box& inner) const {
+    const glm::vec3 gap = kPreviewEnclosingGap * (hi - lo);
+    return !empty() && !inner.empty() && glm::all(glm::greaterThanEqual(inner.lo, lo + gap)) &&
+           glm::all(glm::lessThanEqual(inner.hi, hi - gap));
+  }
+};
+
+// Leaves out, largest first, each mesh whose bounds over every pose enclose those of the rest (the
+// other meshes, at least one, and the skins' joints): a sky box hides the scene. The joints count even
+// when they are not drawn, so that a character's body is never taken for the sky of its own eyes.
+// A mesh node an `only` pattern names is kept.
+void leave_out_enclosing(SceneParts& parts, std::vector<PosedFrame>& frames, const Selection& selection,
+                         PreviewReport& report) {
+  std::vector<Box> boxes(parts.meshes.size());
+  Box joints;
+  for (const PosedFrame& f : frames) {
+    for (std::size_t m = 0; m < f.meshes.size(); ++m)
+      for (const auto& prim : f.meshes[m])
+        for (std::size_t v = 0; v + 2 < prim.size(); v += 3) boxes[m].add(glm::vec3(prim[v], prim[v + 1], prim[v + 2]));
+    for (const auto& [index, binding] : parts.skins)
+      for (const int j : binding.joints)
+        if (selection.selected[j]) joints.add(f.nodes[j]);
+  }
+  std::vector<bool> gone(boxes.size(), false);
+  for (;;) {
+    std::size_t largest = boxes.size();
+    for (std::size_t m = 0; m < boxes.size(); ++m)
+      if (!gone[m] && !boxes[m].empty() &&
+          (largest == boxes.size() ||
+           glm::length(boxes[m].hi - boxes[m].lo) > glm::length(boxes[largest].hi - boxes[largest].lo)))
+        largest = m;
+    if (largest == boxes.size() || selection.named[parts.meshes[largest].node]) break;
+    Box others;
+    for (std::size_t m = 0; m < boxes.size(); ++m)
+      if (!gone[m] && m != largest) others.add(boxes[m]);
+    Box rest = others;
+    rest.add(joints);
+    if (others.empty() || !boxes[largest].encloses(rest)) break;
+    gone[largest] = true;
+    report.left_out.push_back(parts.meshes[largest].node);
+  }
+  for (std::size_t m = boxes.size(); m-- > 0;) {
+    if (!gone[m]) continue;
+    parts.meshes.erase(parts.meshes.begin() + static_cast<std::ptrdiff_t>(m));
+    for (PosedFrame& f : frames) f.meshes.erase(f.meshes.begin() + static_cast<std::ptrdiff_t>(m));
+  }
+}
+
+// The joints of what is left, and their place at every pose.
+void place_joints(const Document& doc, const NodeTree& tree, const Selection& selection, bool with_meshes,
+                  SceneParts& parts, std::vector<PosedFrame>& frames, PreviewReport& report) {
+  std::vector<bool> mesh_drawn(tree.parents.size(), false);
+  if (with_meshes) {
+    for (const DrawMesh& m : parts.meshes) mesh_drawn[m.node] = true;
+  } else {
+    const Json& nodes = doc.json["nodes"];
+    for (std::size_t n = 0; n < mesh_drawn.size(); ++n)
+      mesh_drawn[n] = selection.selected[n] && nodes[n].contains("mesh");
+  }
+  parts.joints = joint_set(tree, parts.skins, selection.selected, mesh_drawn);
+  report.joints = parts.joints.nodes;
+  for (PosedFrame& f : frames) {
+    for (const int node : parts.joints.nodes) f.joints.push_back(f.nodes[node]);
+    report.joint_world.push_back(f.joints);
+  }
 }
 
 // A strip spreads the poses along the view's x axis when their own motion does not: each next pose
@@ -645,9 +744,13 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
   ANIM_TRY(plan_layout(options, poses, report));
   const bool with_meshes = options.draw != PreviewDraw::kSkeleton;
   const bool with_skeleton = options.draw != PreviewDraw::kMesh;
-  ANIM_TRY_ASSIGN(const SceneParts parts, read_parts(doc, tree, options, poses, report));
-  ANIM_TRY_ASSIGN(const std::vector<PosedFrame> frames,
-                  pose_frames(doc, tree, instants, poses, parts, with_meshes, report));
+  ANIM_TRY_ASSIGN(const Selection selection, select_nodes(doc, tree, options));
+  ANIM_TRY_ASSIGN(SceneParts parts, read_parts(doc, selection.selected, options, poses, report));
+  ANIM_TRY_ASSIGN(std::vector<PosedFrame> frames, pose_frames(doc, tree, instants, poses, parts, with_meshes));
+  if (with_meshes) leave_out_enclosing(parts, frames, selection, report);
+  place_joints(doc, tree, selection, with_meshes, parts, frames, report);
+  if (parts.joints.nodes.empty() && parts.meshes.empty())
+    return usage_error("`hide` and `only` leave nothing to draw", "/nodes");
   const std::vector<float> shift_u = frame_poses(options, frames, with_skeleton, report);
   const int smaller_side = std::min(options.width, options.height);
   const Drawing drawing{options,

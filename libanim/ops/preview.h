@@ -43,6 +43,9 @@ inline constexpr int kMaxPreviewFrames = 1024;
 inline constexpr int kDefaultPreviewFrames = 8;
 // Vertices skinned over all poses (poses x vertices of every mesh): 2^31, as bake-skin's bound.
 inline constexpr double kMaxPreviewVertexWork = 2147483648.0;
+// A mesh encloses the rest of the scene when, on each axis, the rest's bounds stay this fraction of
+// the mesh's extent inside its bounds on both sides (so the rest spans at most 60% of it).
+inline constexpr float kPreviewEnclosingGap = 0.2f;
 
 // The ground grid under the poses: lines every `step` over [x0, x1] x [z0, z1] at height y.
 struct PreviewGround {
@@ -69,6 +72,10 @@ struct PreviewOptions {
   int width = 256, height = 256;
   int columns = 4;  // cells per row (kSheet); fewer when there are fewer poses
   PreviewDraw draw = PreviewDraw::kBoth;
+  // Nodes left out of the picture (their meshes and joints, and their descendants'): patterns as
+  // node_matches takes them (a glob on names, or a node index). `only`, when given, draws only the
+  // nodes it matches and their descendants. A pattern that matches no node is a usage error.
+  std::vector<std::string> hide, only;
   PreviewLayout layout = PreviewLayout::kSheet;
   // kAnimated: frames per second shown (0.1..100); without `frames` or `times_s`, the poses are the
   // animation sampled at this rate (its first and last instants included).
@@ -92,6 +99,10 @@ struct PreviewReport {
   std::vector<std::vector<glm::vec3>> joint_world;
   std::vector<std::vector<glm::vec2>> joint_pixels;
   std::size_t triangles = 0;  // triangles of every mesh, per pose
+  // Mesh nodes left out because each encloses the rest of the scene (a sky box: its bounds over every
+  // pose hold the other meshes' and the skins' joints, with kPreviewEnclosingGap to spare on every
+  // side). A node an `only` pattern names itself is never left out.
+  std::vector<int> left_out;
   std::vector<Warning> warnings;
 };
 
@@ -102,7 +113,8 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
 // `size` outside its bounds or a sheet over kMaxPreviewPixels, `frames` outside 1..kMaxPreviewFrames,
 // `frames` with `times_s`, `fps` outside 0.1..100, a non-finite instant, more than kMaxPreviewFrames instants,
 // `columns` outside 1..kMaxPreviewFrames, a zero or non-finite `view_direction`, more than kMaxPreviewVertexWork vertex
-// updates (the estimate in the message); kBadInput for a mesh the skinning reads cannot take (see
+// updates (the estimate in the message), a `hide` or `only` pattern that matches no node, or patterns that leave
+// nothing to draw; kBadInput for a mesh the skinning reads cannot take (see
 // read_skinned_primitive), a joint or vertex index out of range; kUnsupported for a document with nothing to draw (no
 // nodes). Warnings: instants outside the animation (drawn clamped), primitives that are not triangles (skipped).
 Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options);

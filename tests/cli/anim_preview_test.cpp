@@ -10,6 +10,7 @@
 #include "libanim/ops/preview.h"
 #include "libanim/render/png.h"
 #include "support/assets.h"
+#include "support/preview_scenes.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -117,6 +118,31 @@ TEST(AnimPreviewTool, RefusalsAreOneLineWithTheirExitCodeAndNoOutput) {
     EXPECT_EQ(r.exit_code, c.code) << c.args << ": " << r.err;
     EXPECT_TRUE(is_error_line(r.err, "anim-preview", c.parts)) << c.args;
     EXPECT_FALSE(fs::exists(dir / "out.png")) << c.args;
+  }
+}
+
+TEST(AnimPreviewTool, ASkyBoxIsLeftOutSaidWithVerboseAndHideAndOnlyChooseNodes) {
+  TempDir dir;
+  write_file_text(dir / "sky.gltf", sky_box_scene().dump());
+  const RunResult r = run("anim-preview -v sky.gltf -o sky.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("anim-preview: left out 'Sky': its mesh encloses the rest of the scene"), std::string::npos)
+      << r.err;
+  ASSERT_EQ(run("anim-preview --hide Sky sky.gltf -o hidden.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "hidden.png"), read_file_text(dir / "sky.png"));
+  const RunResult only = run("anim-preview -v --only Sky sky.gltf -o only.png", dir.path());
+  ASSERT_EQ(only.exit_code, 0) << only.err;
+  EXPECT_EQ(only.err.find("left out"), std::string::npos) << only.err;
+  EXPECT_NE(read_file_text(dir / "only.png"), read_file_text(dir / "sky.png"));
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"--hide Nope", "--hide: no node matches 'Nope'"},
+      {"--only 'Cloud*'", "--only: no node matches 'Cloud*'"},
+      {"--hide Sky --hide Triangle", "--hide and --only leave nothing to draw"}};
+  for (const auto& [args, message] : refused) {
+    const RunResult e = run("anim-preview " + args + " sky.gltf -o out.png", dir.path());
+    EXPECT_EQ(e.exit_code, 2) << args;
+    EXPECT_TRUE(is_error_line(e.err, "anim-preview", {message})) << e.err;
+    EXPECT_FALSE(fs::exists(dir / "out.png")) << args;
   }
 }
 

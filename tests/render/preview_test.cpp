@@ -15,6 +15,7 @@
 #include "libanim/render/png.h"
 #include "libanim/sample/pose.h"
 #include "tests/support/assets.h"
+#include "tests/support/preview_scenes.h"
 
 namespace anim {
 namespace {
@@ -297,6 +298,56 @@ TEST(Preview, NodesThatDrawNothingTakeNoPartInTheFraming) {
   // With the skeleton the joints are the cubes' nodes, inside the cubes: the same scale, near enough.
   o.draw = PreviewDraw::kBoth;
   EXPECT_GT(must_preview(doc, o).framing.camera.pixels_per_unit, 0.95f * mesh.framing.camera.pixels_per_unit);
+}
+
+TEST(Preview, AMeshThatEnclosesTheRestIsLeftOutAndHideAndOnlyChooseTheRest) {
+  const Document doc = parse_json_doc(test::sky_box_scene());
+  const PreviewReport triangle = must_preview(static_triangle(), PreviewOptions{});
+  // The sky box is left out: the triangle alone, framed alone, pixel for pixel.
+  const PreviewReport r = must_preview(doc, PreviewOptions{});
+  EXPECT_EQ(r.left_out, (std::vector<int>{1}));
+  EXPECT_EQ(r.joints, (std::vector<int>{0}));
+  EXPECT_EQ(r.image.rgba, triangle.image.rgba);
+  // Named by `only`, it is drawn: the outside of a box.
+  PreviewOptions o;
+  o.only = {"Sky"};
+  const PreviewReport sky = must_preview(doc, o);
+  EXPECT_TRUE(sky.left_out.empty());
+  EXPECT_EQ(sky.joints, (std::vector<int>{1}));
+  EXPECT_NE(sky.image.rgba, triangle.image.rgba);
+  // Hidden by a glob, or the triangle hidden by its index (a lone mesh encloses nothing).
+  o = PreviewOptions{};
+  o.hide = {"Sk?"};
+  const PreviewReport hidden = must_preview(doc, o);
+  EXPECT_TRUE(hidden.left_out.empty());
+  EXPECT_EQ(hidden.image.rgba, triangle.image.rgba);
+  o.hide = {"0"};
+  const PreviewReport no_triangle = must_preview(doc, o);
+  EXPECT_TRUE(no_triangle.left_out.empty());
+  EXPECT_EQ(no_triangle.image.rgba, sky.image.rgba);
+  // A lone skinned character is no sky, although its mesh encloses its joints.
+  PreviewOptions walk;
+  walk.animation = "Walk";
+  walk.draw = PreviewDraw::kMesh;
+  EXPECT_TRUE(must_preview(test::load_asset(ANIM_SOURCE_DIR "/samples/walker.gltf"), walk).left_out.empty());
+  // A skeleton-only preview leaves no mesh out.
+  o = PreviewOptions{};
+  o.draw = PreviewDraw::kSkeleton;
+  EXPECT_TRUE(must_preview(doc, o).left_out.empty());
+  // Patterns that match nothing, or leave nothing.
+  const std::pair<std::vector<std::string>, std::vector<std::string>> refused[] = {
+      {{"Nope"}, {}}, {{}, {"7"}}, {{"*"}, {}}};
+  const char* messages[] = {"`hide`: no node matches 'Nope'", "`only`: no node matches '7' (and 7 is not a node index",
+                            "`hide` and `only` leave nothing to draw"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    PreviewOptions bad;
+    bad.hide = refused[i].first;
+    bad.only = refused[i].second;
+    const auto e = preview(doc, bad);
+    ASSERT_FALSE(e) << i;
+    EXPECT_EQ(e.error().code, ErrorCode::kUsage);
+    EXPECT_NE(e.error().message.find(messages[i]), std::string::npos) << e.error().message;
+  }
 }
 
 TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {

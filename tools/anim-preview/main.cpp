@@ -1,4 +1,5 @@
 // anim-preview: PNG pictures of a glTF animation: a contact sheet of poses, or one onion-skin strip.
+#include "libanim/gltf/node_names.h"
 #include "libanim/ops/preview.h"
 #include "tools/common/tool.h"
 #include "tools/common/vocabulary.h"
@@ -33,8 +34,10 @@ int main(int argc, char** argv) {
       ";\na file without animations draws its rest pose (its static meshes too).\n"
       "--skeleton: joints as dots (roots green squares, end joints blue), bones as orange lines, on\n"
       "a ground grid; --mesh: the skinned and morphed meshes, flat-shaded, depth-tested; --both\n"
-      "(default): the skeleton over the meshes.\n"
-      "One orthographic camera frames every pose of the sheet (glTF's +Y up), so cells compare.\n"
+      "(default): the skeleton over the meshes. A mesh that encloses the rest (a sky box) is left\n"
+      "out (said with -v); --hide and --only choose the rest.\n"
+      "One orthographic camera frames every pose of the sheet (glTF's +Y up) on what is drawn, so\n"
+      "cells compare.\n"
       "--size WxH: each cell (the whole image with --strip), each side 16..4096 pixels, and a\n"
       "sheet of at most 33554432 pixels (32 Mi) in all. Same input and options, same bytes.";
   static const tools::ToolInfo info{
@@ -65,6 +68,14 @@ int main(int argc, char** argv) {
                        "WxH of a cell (of the image with --strip), 16..4096 each; default 256x256, "
                        "1024x256 with --strip");
         app.add_option("--columns", options.columns, "cells per row of the sheet (1..1024)")->capture_default_str();
+        app.add_option("--hide", options.hide,
+                       "NODE|GLOB: leave out these nodes, their meshes and joints, and their descendants "
+                       "(a name, a glob or a node index; repeatable)")
+            ->allow_extra_args(false);
+        app.add_option("--only", options.only,
+                       "NODE|GLOB: draw only these nodes and their descendants (repeatable); a mesh it "
+                       "names is drawn even when it encloses the rest")
+            ->allow_extra_args(false);
         CLI::Option* s = app.add_flag("--skeleton", skeleton, "draw joints and bones only");
         CLI::Option* m = app.add_flag("--mesh", mesh, "draw the meshes only");
         CLI::Option* b = app.add_flag("--both", both, "the skeleton over the meshes (the default)");
@@ -109,6 +120,9 @@ int main(int argc, char** argv) {
         return ctx.image([&](const Document& doc) -> Result<Bytes> {
           ANIM_TRY_ASSIGN(PreviewReport report, preview(doc, options));
           for (const Warning& w : report.warnings) ctx.warn(w);
+          for (const int node : report.left_out)
+            ctx.info("left out " + node_label(doc, node) +
+                     ": its mesh encloses the rest of the scene (a sky box; --only names it to draw it)");
           ctx.info(
               "drew " + std::to_string(std::max<std::size_t>(1, report.times_s.size())) + " poses of " +
               (report.animation >= 0 ? tools::animation_named(doc, report.animation) : std::string("the rest pose")) +
