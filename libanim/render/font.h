@@ -1,6 +1,6 @@
 // A built-in 5x7 bitmap font for labels ("t=0.417s"), so previews need no font files at run time.
-// It has the digits, upper-case ASCII letters (lower case draws as upper case, except 's' and 't' of
-// time labels), space and . , : - + = / _ ( ) # ' [ ] %; any other byte draws as a hollow box.
+// It has the digits, upper- and lower-case ASCII letters, space and . , : - + = / _ ( ) # ' [ ] %;
+// any other byte draws as a hollow box.
 #pragma once
 
 #include <string_view>
