@@ -137,11 +137,34 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
 // The joints drawn, of the selected nodes: every skin's joints; without skins, the nodes whose mesh
 // is drawn and their ancestors (an empty node, a light or a camera draws nothing, so it is no joint);
 // every node when no mesh is. Each has the nearest drawn ancestor as its parent (-1: a root).
+// A root marker is a root whose joints down to the first that branches have one child each (Fox's
+// _rootJoint and b_Root_00 on the ground under b_Hip_01): beside a mesh it is drawn as its square
+// alone, without the long bones down to it from the hips or the dots between.
 struct JointSet {
   std::vector<int> nodes;
   std::vector<int> parent;  // index into nodes
   std::vector<bool> is_end;
+  std::vector<bool> marker_bone;  // the bone from this joint's parent is part of a root marker
+  std::vector<bool> marker_dot;   // a joint inside a root marker (between its root and the branching joint)
 };
+
+void find_root_markers(JointSet& set) {
+  std::vector<std::vector<int>> children(set.nodes.size());
+  for (std::size_t i = 0; i < set.nodes.size(); ++i)
+    if (set.parent[i] >= 0) children[set.parent[i]].push_back(static_cast<int>(i));
+  set.marker_bone.assign(set.nodes.size(), false);
+  set.marker_dot.assign(set.nodes.size(), false);
+  for (std::size_t root = 0; root < set.nodes.size(); ++root) {
+    if (set.parent[root] >= 0) continue;
+    std::vector<int> chain;
+    for (int j = static_cast<int>(root); children[j].size() == 1;) chain.push_back(j = children[j].front());
+    if (chain.empty() || children[chain.back()].size() < 2) continue;  // a plain chain: a tail, an arm
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      set.marker_bone[chain[k]] = true;
+      set.marker_dot[chain[k]] = k + 1 < chain.size();
+    }
+  }
+}
 
 JointSet joint_set(const NodeTree& tree, const std::map<int, SkinBinding>& skins, const std::vector<bool>& selected,
                    const std::vector<bool>& mesh_drawn) {
@@ -171,6 +194,7 @@ JointSet joint_set(const NodeTree& tree, const std::map<int, SkinBinding>& skins
         break;
       }
   }
+  find_root_markers(set);
   return set;
 }
 
@@ -387,15 +411,20 @@ void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, con
     }
 }
 
+// How a skeleton is drawn: alone (every bone), or over the meshes (root markers as their squares).
+enum class SkeletonDraw { kNone, kAlone, kOverMeshes };
+
 std::vector<glm::vec2> draw_skeleton(Image& image, const Rect& cell, const PosedFrame& f, const JointSet& joints,
-                                     const Placement& place, float scale_px, bool draw) {
+                                     const Placement& place, float scale_px, SkeletonDraw draw) {
   std::vector<glm::vec2> at(joints.nodes.size());
   for (std::size_t i = 0; i < at.size(); ++i) at[i] = glm::vec2(place(f.joints[i]));
-  if (!draw) return at;
+  if (draw == SkeletonDraw::kNone) return at;
+  const bool markers = draw == SkeletonDraw::kOverMeshes;
   for (std::size_t i = 0; i < at.size(); ++i)
-    if (joints.parent[i] >= 0)
+    if (joints.parent[i] >= 0 && !(markers && joints.marker_bone[i]))
       render::draw_line(image, cell, at[joints.parent[i]], at[i], 1.5f * scale_px, kBoneColour);
   for (std::size_t i = 0; i < at.size(); ++i) {
+    if (markers && joints.marker_dot[i]) continue;
     if (joints.parent[i] < 0)
       render::draw_square(image, cell, at[i], 2.5f * scale_px, kRootColour);
     else if (joints.is_end[i])
@@ -653,6 +682,9 @@ struct Drawing {
   float scale_px = 1;
   int label_scale = 1;
   std::string label(std::size_t i) const { return times_s.empty() ? std::string("rest pose") : time_label(times_s[i]); }
+  SkeletonDraw skeleton() const {
+    return !with_skeleton ? SkeletonDraw::kNone : with_meshes ? SkeletonDraw::kOverMeshes : SkeletonDraw::kAlone;
+  }
 };
 
 // The poses over each other in one cell, oldest lightest, on one ground grid.
@@ -672,7 +704,7 @@ void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::Dep
     const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
     if (d.with_meshes) draw_meshes(layer, depth, whole, d.frames[i], d.parts.meshes, place);
     report.joint_pixels.push_back(
-        draw_skeleton(layer, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+        draw_skeleton(layer, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     // Oldest lightest: opacity from 0.25 (first) to 1 (last).
     const float opacity = poses == 1 ? 1.0f : 0.25f + 0.75f * static_cast<float>(i) / static_cast<float>(poses - 1);
     render::blend_over(report.image, layer, opacity);
@@ -697,7 +729,7 @@ Result<void> draw_animated(const Drawing& d, render::DepthBuffer& depth, Preview
     draw_ground(frame, whole, report.framing.ground, place, 1.0f);
     if (d.with_meshes) draw_meshes(frame, depth, whole, d.frames[i], d.parts.meshes, place);
     report.joint_pixels.push_back(
-        draw_skeleton(frame, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+        draw_skeleton(frame, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     render::draw_text(frame, whole, 4, 4, d.label(i), d.label_scale, kLabelColour);
     if (d.options.progress) d.options.progress(i + 1, poses);
   }
@@ -718,7 +750,7 @@ void draw_sheet(const Drawing& d, render::DepthBuffer& depth, PreviewReport& rep
     draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
     if (d.with_meshes) draw_meshes(report.image, depth, cell, d.frames[i], d.parts.meshes, place);
     report.joint_pixels.push_back(
-        draw_skeleton(report.image, cell, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+        draw_skeleton(report.image, cell, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     render::draw_text(report.image, cell, cell.x + 4, cell.y + 4, d.label(i), d.label_scale, kLabelColour);
     draw_border(report.image, cell);
     if (d.options.progress) d.options.progress(i + 1, poses);

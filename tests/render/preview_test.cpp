@@ -350,6 +350,42 @@ TEST(Preview, AMeshThatEnclosesTheRestIsLeftOutAndHideAndOnlyChooseTheRest) {
   }
 }
 
+TEST(Preview, ARootMarkerIsItsSquareAloneUnlessTheSkeletonIsDrawnAlone) {
+  // Root on the ground, Hips one unit up with two legs: Root -> Hips is a root marker's bone.
+  const Document doc = parse_json_doc({{"asset", {{"version", "2.0"}}},
+                                       {"scene", 0},
+                                       {"scenes", {{{"nodes", {0}}}}},
+                                       {"nodes",
+                                        {{{"name", "Root"}, {"children", {1}}},
+                                         {{"name", "Hips"}, {"translation", {0, 1, 0}}, {"children", {2, 3}}},
+                                         {{"name", "Leg_L"}, {"translation", {0.4, -0.8, 0}}},
+                                         {{"name", "Leg_R"}, {"translation", {-0.4, -0.8, 0}}}}}});
+  constexpr Rgba kRoot{30, 140, 50, 255};
+  for (const PreviewDraw draw : {PreviewDraw::kBoth, PreviewDraw::kSkeleton}) {
+    PreviewOptions o;
+    o.view = render::ViewKind::kFront;
+    o.draw = draw;
+    const PreviewReport r = must_preview(doc, o);
+    ASSERT_EQ(r.joints, (std::vector<int>{0, 1, 2, 3}));
+    const auto& at = r.joint_pixels[0];
+    auto pixel = [&](const glm::vec2& p) { return r.image.at(static_cast<int>(p.x), static_cast<int>(p.y)); };
+    EXPECT_EQ(pixel(at[0]), kRoot);                          // the root's square, always
+    EXPECT_EQ(pixel(0.5f * (at[1] + at[2])), kBone);         // a leg, always
+    const Rgba marker_bone = pixel(0.5f * (at[0] + at[1]));  // halfway from the hips to the root
+    if (draw == PreviewDraw::kSkeleton)
+      EXPECT_EQ(marker_bone, kBone);
+    else
+      EXPECT_EQ(marker_bone, kBackground);
+  }
+  // A plain chain (the one-bone rig: Root -> Tip, no branch) keeps its bone over the meshes too.
+  PreviewOptions o;
+  o.frames = 1;
+  o.view = render::ViewKind::kFront;
+  const PreviewReport chain = must_preview(one_bone_rig(), o);
+  const glm::vec2 mid = 0.5f * (chain.joint_pixels[0][0] + chain.joint_pixels[0][1]);
+  EXPECT_EQ(chain.image.at(static_cast<int>(mid.x), static_cast<int>(mid.y)), kBone);
+}
+
 TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
   const Document doc = one_bone_rig();
   PreviewOptions o;
