@@ -111,6 +111,8 @@ TEST(AnimPreviewTool, RefusalsAreOneLineWithTheirExitCodeAndNoOutput) {
       {"--skeleton --mesh " + kCesiumMan, 2, {"--skeleton excludes --mesh"}},
       {"--apng --strip " + kCesiumMan, 2, {"--strip excludes --apng"}},
       {"--apng --fps 200 " + kCesiumMan, 2, {"--fps must be in 0.1..100"}},
+      {"--fps 10 " + kCesiumMan, 2, {"--fps needs --apng"}},
+      {"--strip --fps 10 " + kCesiumMan, 2, {"--fps needs --apng"}},
   };
   ASSERT_EQ(run("anim-preview --anim Walk " + kFox + " -o ok.png", dir.path()).exit_code, 0);  // the baseline
   for (const Case& c : cases) {
@@ -143,6 +145,25 @@ TEST(AnimPreviewTool, ASkyBoxIsLeftOutSaidWithVerboseAndHideAndOnlyChooseNodes) 
     EXPECT_EQ(e.exit_code, 2) << args;
     EXPECT_TRUE(is_error_line(e.err, "anim-preview", {message})) << e.err;
     EXPECT_FALSE(fs::exists(dir / "out.png")) << args;
+  }
+}
+
+TEST(AnimPreviewTool, AnOutputNameOfAnotherFormatIsRefusedBeforeAnyWork) {
+  TempDir dir;
+  // --anim Fly would be refused by the work: the name is refused first.
+  for (const std::string name : {"x.jpg", "x.glb", "x.PNG.gltf"}) {
+    const RunResult r = run("anim-preview --anim Fly " + kFox + " -o " + name, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << name;
+    EXPECT_TRUE(
+        is_error_line(r.err, "anim-preview", {"the output is a PNG image, and '" + name + "' names another format"}))
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / name)) << name;
+  }
+  // .png and .apng in any case, and a name without an extension, are written.
+  for (const std::string name : {"x.png", "X.PNG", "x.apng", "x"}) {
+    const RunResult r = run("anim-preview --frames 1 " + kCesiumMan + " -o " + name, dir.path());
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_EQ(read_file_text(dir / name).substr(1, 3), "PNG") << name;
   }
 }
 

@@ -51,6 +51,26 @@ TEST(Terminal, StdinThatIsATerminalIsNotWaitedOn) {
   EXPECT_NE(r.out.find("anim-retime: error: no input file given, and stdin is a terminal"), std::string::npos) << r.out;
 }
 
+// A terminal on stdout is refused before the work: no -v line of the work, and the refusal rather
+// than the work's own error (an unknown animation).
+TEST(Terminal, AnImageOrBinaryGltfToATerminalIsRefusedBeforeTheWork) {
+  TempDir dir;
+  const RunResult image = run("script -qec \"anim-preview -v --anim Walk '" + kFox + "'\" /dev/null", dir.path());
+  EXPECT_EQ(image.exit_code, 2);
+  EXPECT_NE(image.out.find("anim-preview: error: refusing to write an image to a terminal: use -o FILE.png or a pipe"),
+            std::string::npos)
+      << image.out;
+  EXPECT_EQ(image.out.find("drew"), std::string::npos) << image.out;
+  EXPECT_EQ(line_count(image.out), 1) << image.out;
+  const RunResult bad_anim = run("script -qec \"anim-preview --anim Fly '" + kFox + "'\" /dev/null", dir.path());
+  EXPECT_EQ(bad_anim.exit_code, 2);
+  EXPECT_NE(bad_anim.out.find("refusing to write an image to a terminal"), std::string::npos) << bad_anim.out;
+  const RunResult glb = run("script -qec \"anim-retime --anim Nope --scale 2 '" + kFox + "'\" /dev/null", dir.path());
+  EXPECT_EQ(glb.exit_code, 2);
+  EXPECT_NE(glb.out.find("anim-retime: error: refusing to write binary glTF to a terminal"), std::string::npos)
+      << glb.out;
+}
+
 TEST(Terminal, AGltfOnStdinWithRelativeBuffersNamesBaseDir) {
   TempDir dir;
   const std::string gltf = kAssets + "/CesiumMan/glTF/CesiumMan.gltf";

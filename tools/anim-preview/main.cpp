@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> times;
   std::string view = "three-quarter", size;
   bool skeleton = false, mesh = false, both = false, strip = false, apng = false;
+  CLI::Option* fps = nullptr;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
@@ -84,12 +85,13 @@ int main(int argc, char** argv) {
         CLI::Option* st = app.add_flag("--strip", strip, "every pose in one onion-skin image instead of a sheet");
         app.add_flag("--apng", apng, "an animated PNG (one --size frame per pose, looping) instead of a sheet")
             ->excludes(st);
-        app.add_option("--fps", options.fps,
-                       "--apng: frames per second (0.1..100); without --frames or --times, "
-                       "the animation sampled at this rate")
-            ->capture_default_str();
+        fps = app.add_option("--fps", options.fps,
+                             "--apng: frames per second (0.1..100); without --frames or --times, "
+                             "the animation sampled at this rate")
+                  ->capture_default_str();
       },
       [&](tools::Context& ctx) -> Result<void> {
+        if (fps->count() > 0 && !apng) return usage_error("--fps needs --apng: a sheet or a strip has no frame rate");
         options.draw = skeleton ? PreviewDraw::kSkeleton : mesh ? PreviewDraw::kMesh : PreviewDraw::kBoth;
         options.layout = strip ? PreviewLayout::kStrip : apng ? PreviewLayout::kAnimated : PreviewLayout::kSheet;
         if (strip) options.width = 1024;

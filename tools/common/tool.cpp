@@ -388,11 +388,21 @@ Result<void> check_choices(const CLI::App& app) {
 
 namespace {
 
-// Usage errors that need no input: they come before any input is read.
+// Usage errors that need no input: they come before any input is read (a terminal on stdout is
+// refused before the work, not after it; a terminal on stdin as well is refused by the read, first).
 Result<void> check_io_options(const IoOptions& io, Output output) {
+  const bool to_terminal = io.output == "-" && ::isatty(STDOUT_FILENO) && !(io.input == "-" && ::isatty(STDIN_FILENO));
+  if (output == Output::kPng) {
+    if (to_terminal) return usage_error("refusing to write an image to a terminal: use -o FILE.png or a pipe");
+    const std::string ext = lower_extension(io.output);
+    if (io.output != "-" && !ext.empty() && ext != ".png" && ext != ".apng")
+      return usage_error("the output is a PNG image, and '" + io.output + "' names another format: name it .png");
+  }
   if (output == Output::kGltf) {
     auto format = choose_format(io);
     if (!format) return format.error();
+    if (*format == FileFormat::kGlb && to_terminal)
+      return usage_error("refusing to write binary glTF to a terminal: use -o FILE or a pipe");
     if (*format == FileFormat::kGltf) {
       auto target = resolve_output_target(io.output);
       if (target && target->kind == TargetKind::kStream)
