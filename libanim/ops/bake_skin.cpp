@@ -226,30 +226,9 @@ float instant_time(const BakeSkinOptions& options, const BakeTimes& b, BakeSkinR
 }
 
 // The span --frames bakes: `from_s`/`to_s` (default the animation's start and end), each inside the
-// animation and from before to. Compared as float32, the precision of key times, so a bound typed
-// as printed (9 digits) is the bound.
+// animation and from before to (clip_span).
 Result<std::pair<double, double>> frame_span(const BakeSkinOptions& options, const BakeTimes& b) {
-  const float start = b.clip->start_s(), end = b.clip->end_s();
-  const std::string where = pointer_to("animations", b.animation);
-  auto bound = [&](const char* field, const std::optional<double>& value, float fallback) -> Result<float> {
-    if (!value) return fallback;
-    const float t = static_cast<float>(*value);
-    if (!(t >= start && t <= end)) {
-      char text[200];
-      std::snprintf(text, sizeof text, "`%s` %.9g s is outside the animation (%.9g s to %.9g s)", field, *value,
-                    double(start), double(end));
-      return usage_error(text, where);
-    }
-    return t;
-  };
-  ANIM_TRY_ASSIGN(const float from, bound("from_s", options.from_s, start));
-  ANIM_TRY_ASSIGN(const float to, bound("to_s", options.to_s, end));
-  if ((options.from_s || options.to_s) && !(from < to)) {
-    char text[200];
-    std::snprintf(text, sizeof text, "`from_s` (%.9g s) must be before `to_s` (%.9g s)", double(from), double(to));
-    return usage_error(text, where);
-  }
-  return std::pair<double, double>{from, to};
+  return clip_span(*b.clip, options.from_s, options.to_s, pointer_to("animations", b.animation));
 }
 
 Result<std::vector<float>> frame_grid(const BakeSkinOptions& options, const BakeTimes& b) {

@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "libanim/core/edit_distance.h"
@@ -130,6 +131,30 @@ Result<std::vector<bool>> match_joints(const Document& doc, const std::vector<st
     if (!any) return make_error(ErrorCode::kUsage, field + ": " + no_node_matches(doc, glob, noun), "/nodes");
   }
   return selected;
+}
+
+Result<std::pair<double, double>> clip_span(const Clip& clip, const std::optional<double>& from_s,
+                                            const std::optional<double>& to_s, const std::string& where) {
+  const float start = clip.start_s(), end = clip.end_s();
+  auto bound = [&](const char* field, const std::optional<double>& value, float fallback) -> Result<float> {
+    if (!value) return fallback;
+    const float t = static_cast<float>(*value);
+    if (!(t >= start && t <= end)) {
+      char text[200];
+      std::snprintf(text, sizeof text, "`%s` %.9g s is outside the animation (%.9g s to %.9g s)", field, *value,
+                    double(start), double(end));
+      return usage_error(text, where);
+    }
+    return t;
+  };
+  ANIM_TRY_ASSIGN(const float from, bound("from_s", from_s, start));
+  ANIM_TRY_ASSIGN(const float to, bound("to_s", to_s, end));
+  if ((from_s || to_s) && !(from < to)) {
+    char text[200];
+    std::snprintf(text, sizeof text, "`from_s` (%.9g s) must be before `to_s` (%.9g s)", double(from), double(to));
+    return usage_error(text, where);
+  }
+  return std::pair<double, double>{from, to};
 }
 
 Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const AnimationSource& source,

@@ -62,6 +62,12 @@ Result<int> only_animation(const Document& doc, const std::string& need);
 // Channel source is reset (they index the other file's samplers). Errors from the other file carry
 // its label and pointer in the message. `field` names the source's animation option (as
 // resolve_animation's).
+// The span of `clip` that `from_s`/`to_s` ask for (each left out: the clip's start or end), each
+// inside the clip and from before to; kUsage at `where` naming the field otherwise. Compared as
+// float32, the precision of key times, so a bound typed as printed (9 digits) is the bound.
+Result<std::pair<double, double>> clip_span(const Clip& clip, const std::optional<double>& from_s,
+                                            const std::optional<double>& to_s, const std::string& where);
+
 Result<std::pair<Clip, int>> read_source_clip(const Document& doc, const AnimationSource& source,
                                               const std::string& field, std::vector<Warning>& warnings);
 

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
@@ -70,6 +71,8 @@ Result<void> check_options(const PreviewOptions& o) {
                        std::to_string(kMaxPreviewCellPixels) + " pixels, not " + std::to_string(o.width) + "x" +
                        std::to_string(o.height));
   if (o.frames && !o.times_s.empty()) return usage_error("`frames` and `times_s` cannot be combined");
+  if ((o.from_s || o.to_s) && !o.times_s.empty())
+    return usage_error(std::string(o.from_s ? "`from_s`" : "`to_s`") + " and `times_s` cannot be combined");
   if (o.frames && (*o.frames < 1 || *o.frames > kMaxPreviewFrames))
     return usage_error("`frames` must be in 1.." + std::to_string(kMaxPreviewFrames) + ", not " +
                        std::to_string(*o.frames));
@@ -102,11 +105,17 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
   Instants in;
   if (o.animation.empty() && count_of(doc.json, "animations") == 0) {
     if (!o.times_s.empty()) return usage_error("`times_s` needs an animation, and the file has none");
+    if (o.from_s || o.to_s)
+      return usage_error(std::string(o.from_s ? "`from_s`" : "`to_s`") + " needs an animation, and the file has none");
     return in;
   }
   ANIM_TRY_ASSIGN(in.animation, resolve_animation(doc, o.animation, "`animation`"));
   ANIM_TRY_ASSIGN(Clip clip, read_clip(doc, in.animation));
-  const double start = clip.start_s(), end = clip.end_s();
+  double start = clip.start_s(), end = clip.end_s();
+  if (o.from_s || o.to_s) {
+    ANIM_TRY_ASSIGN(const auto span, clip_span(clip, o.from_s, o.to_s, pointer_to("animations", in.animation)));
+    std::tie(start, end) = span;
+  }
   in.clip = std::move(clip);
   if (!o.times_s.empty()) {
     for (const double t : o.times_s) {
@@ -124,7 +133,7 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
     if (grid.size() > static_cast<std::size_t>(kMaxPreviewFrames))
       return usage_error("`fps` " + number_text(o.fps) + " over " + number_text(end - start) + " s makes " +
                          std::to_string(grid.size()) + " frames, more than " + std::to_string(kMaxPreviewFrames) +
-                         ": lower `fps` or give `frames`");
+                         ": lower `fps`, draw a shorter `from_s`/`to_s` span or give `frames`");
     in.times_s = grid;
     return in;
   }
@@ -465,6 +474,18 @@ Result<void> plan_layout(const PreviewOptions& options, std::size_t poses, Previ
   report.rows = one_cell ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
   const double pixels = static_cast<double>(options.width) * options.height *
                         (animated ? static_cast<double>(poses) : static_cast<double>(report.columns) * report.rows);
+  if (pixels > static_cast<double>(kMaxPreviewPixels) && animated) {
+    // What was asked, and the options that lower it.
+    const bool at_fps = !options.frames && options.times_s.empty();
+    return usage_error("an animated PNG of " + std::to_string(poses) + " frames of " + std::to_string(options.width) +
+                       "x" + std::to_string(options.height) +
+                       (at_fps ? " at " + number_text(options.fps) + " fps" : std::string()) + " would hold " +
+                       std::to_string(static_cast<long long>(pixels)) + " pixels (every frame is kept until it is " +
+                       "encoded), more than " + std::to_string(kMaxPreviewPixels) + ": " +
+                       (at_fps           ? "lower `fps`, draw a shorter `from_s`/`to_s` span or a smaller `size`"
+                        : options.frames ? "ask for fewer `frames`, or a smaller `size`"
+                                         : "give fewer `times_s`, or a smaller `size`"));
+  }
   if (pixels > static_cast<double>(kMaxPreviewPixels))
     return usage_error("a sheet of " + std::to_string(report.columns) + " x " + std::to_string(report.rows) +
                        " cells of `size` " + std::to_string(options.width) + "x" + std::to_string(options.height) +

@@ -65,6 +65,9 @@ struct PreviewOptions {
   // kDefaultPreviewFrames; one pose of a file without animations); or the instants `times_s`.
   std::optional<int> frames;
   std::vector<double> times_s;
+  // The span `frames` (or kAnimated's `fps`) samples: from `from_s` to `to_s` in seconds, each inside
+  // the animation (left out: its start or end); not with `times_s`.
+  std::optional<double> from_s, to_s;
   render::ViewKind view = render::ViewKind::kThreeQuarter;
   std::optional<glm::vec3> view_direction;  // from the subject towards the camera; replaces `view`
   // A cell of the sheet (kSheet) or the whole image (kStrip), in pixels (`size`: each
@@ -111,7 +114,8 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
 
 // The preview of `doc`. Errors: kUsage for an unknown `animation` (or a missing one of several), a
 // `size` outside its bounds or a sheet over kMaxPreviewPixels, `frames` outside 1..kMaxPreviewFrames,
-// `frames` with `times_s`, `fps` outside 0.1..100, a non-finite instant, more than kMaxPreviewFrames instants,
+// `frames` with `times_s`, `from_s`/`to_s` with `times_s`, outside the animation or not from before to, `fps` outside
+// 0.1..100, a non-finite instant, more than kMaxPreviewFrames instants,
 // `columns` outside 1..kMaxPreviewFrames, a zero or non-finite `view_direction`, more than kMaxPreviewVertexWork vertex
 // updates (the estimate in the message), a `hide` or `only` pattern that matches no node, or patterns that leave
 // nothing to draw; kBadInput for a mesh the skinning reads cannot take (see

@@ -167,6 +167,21 @@ TEST(AnimPreviewTool, AnOutputNameOfAnotherFormatIsRefusedBeforeAnyWork) {
   }
 }
 
+TEST(AnimPreviewTool, ALongApngIsRefusedSayingWhatWasAskedAndWhatLowersIt) {
+  TempDir dir;
+  // CesiumMan's 2 s walk stretched to 35 s: 526 frames at 15 fps.
+  ASSERT_EQ(run("anim-retime --duration 35 " + kCesiumMan + " -o long.glb", dir.path()).exit_code, 0);
+  const RunResult r = run("anim-preview --apng long.glb -o long.png", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(
+      is_error_line(r.err, "anim-preview", {"526 frames of 256x256 at 15 fps", "lower --fps", "--from/--to", "--size"}))
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "long.png"));
+  const RunResult shorter = run("anim-preview --apng --from 10 --to 20 --size 64x64 long.glb -o long.png", dir.path());
+  ASSERT_EQ(shorter.exit_code, 0) << shorter.err;
+  EXPECT_NE(read_file_text(dir / "long.png").find("acTL"), std::string::npos);
+}
+
 TEST(AnimPreviewTool, HelpStatesTheBoundsAndTheDefaults) {
   TempDir dir;
   const RunResult r = run("anim-preview --help", dir.path());

@@ -41,10 +41,10 @@ std::string data_uri_of(const std::vector<float>& floats) {
 }
 
 // Root (at the origin) with one child Tip one unit up; "Swing" turns Root 90 degrees about +Z over
-// one second, so the bone points up at 0 s and along -X at 1 s.
-Document one_bone_rig() {
+// one second (or `end_s`), so the bone points up at 0 s and along -X at 1 s.
+Document one_bone_rig(float end_s = 1) {
   const float s = 0.70710678f;
-  const std::vector<float> data{0, 1, 0, 0, 0, 1, 0, 0, s, s};  // times 0, 1; rotations (x, y, z, w)
+  const std::vector<float> data{0, end_s, 0, 0, 0, 1, 0, 0, s, s};  // times 0, end; rotations (x, y, z, w)
   return parse_json_doc(
       {{"asset", {{"version", "2.0"}}},
        {"scene", 0},
@@ -55,7 +55,7 @@ Document one_bone_rig() {
         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 8}},
          {{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 32}}}},
        {"accessors",
-        {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}, {"min", {0}}, {"max", {1}}},
+        {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}, {"min", {0}}, {"max", {end_s}}},
          {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "VEC4"}}}},
        {"animations",
         {{{"name", "Swing"},
@@ -447,6 +447,37 @@ TEST(Preview, AnAnimatedPreviewHasOneFrameAtEveryFpsStepAndItsFirstIsThatPose) {
   EXPECT_NE(slow.error().message.find("`fps` must be in 0.1..100"), std::string::npos);
 }
 
+TEST(Preview, ALongAnimatedPreviewIsRefusedSayingWhatWasAskedAndFromToShortensIt) {
+  const Document doc = one_bone_rig(35);
+  PreviewOptions o;
+  o.layout = PreviewLayout::kAnimated;  // 35 s at 15 fps: 526 frames of 256x256
+  const auto refused = preview(doc, o);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kUsage);
+  for (const char* part : {"an animated PNG of 526 frames of 256x256 at 15 fps would hold 34471936 pixels",
+                           "more than 33554432", "lower `fps`", "`from_s`/`to_s`", "`size`"})
+    EXPECT_NE(refused.error().message.find(part), std::string::npos) << part << " in " << refused.error().message;
+  o.frames = 600;
+  const auto frames = preview(doc, o);
+  ASSERT_FALSE(frames);
+  EXPECT_NE(frames.error().message.find("600 frames of 256x256 would hold"), std::string::npos);
+  EXPECT_NE(frames.error().message.find("fewer `frames`"), std::string::npos);
+  // A shorter span: the frames of [5, 10] s at 15 fps.
+  o.frames.reset();
+  o.from_s = 5;
+  o.to_s = 10;
+  o.width = o.height = 32;
+  const PreviewReport r = must_preview(doc, o);
+  ASSERT_EQ(r.times_s.size(), 76u);
+  EXPECT_EQ(r.times_s.front(), 5);
+  EXPECT_EQ(r.times_s.back(), 10);
+  // A sheet's frames over the span too.
+  PreviewOptions sheet;
+  sheet.frames = 3;
+  sheet.from_s = 1;
+  EXPECT_EQ(must_preview(doc, sheet).times_s, (std::vector<double>{1, 18, 35}));
+}
+
 struct Refusal {
   const char* name;
   void (*set)(PreviewOptions&);
@@ -482,6 +513,20 @@ TEST(Preview, RefusesBadOptionsNamingTheField) {
        },
        ErrorCode::kUsage, "`times_s` must be finite"},
       {"no columns", [](PreviewOptions& o) { o.columns = 0; }, ErrorCode::kUsage, "`columns` must be in"},
+      {"from after to",
+       [](PreviewOptions& o) {
+         o.from_s = 0.5;
+         o.to_s = 0.25;
+       },
+       ErrorCode::kUsage, "`from_s` (0.5 s) must be before `to_s` (0.25 s)"},
+      {"to outside", [](PreviewOptions& o) { o.to_s = 99; }, ErrorCode::kUsage, "`to_s` 99 s is outside the animation"},
+      {"from with times",
+       [](PreviewOptions& o) {
+         o.frames.reset();
+         o.times_s = {0.1};
+         o.from_s = 0;
+       },
+       ErrorCode::kUsage, "`from_s` and `times_s` cannot be combined"},
       {"zero view", [](PreviewOptions& o) { o.view_direction = glm::vec3(0); }, ErrorCode::kUsage,
        "`view_direction` must be a non-zero"},
       {"framing of another size",

@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
       "anim-retime --scale 2 samples/walker.gltf | anim-preview --anim Walk --frames 6 -o walk.png",
       {{"animation", "--anim"},
        {"times_s", "--times"},
+       {"from_s", "--from"},
+       {"to_s", "--to"},
        {"view_direction", "--view"},
        {"width", "--size"},
        {"height", "--size"}}};
@@ -63,6 +65,10 @@ int main(int argc, char** argv) {
         app.add_option("--times", times, "T1,T2,...: the poses at these instants, in seconds")
             ->delimiter(',')
             ->allow_extra_args(false);
+        app.add_option("--from", options.from_s,
+                       "--frames (or --apng's --fps): first instant in seconds (default: the animation's start)");
+        app.add_option("--to", options.to_s,
+                       "--frames (or --apng's --fps): last instant in seconds, after --from (default: its end)");
         app.add_option("--view", view, "front, side, top, three-quarter or X,Y,Z (towards the camera)")
             ->capture_default_str();
         app.add_option("--size", size,
