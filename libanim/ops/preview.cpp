@@ -646,9 +646,22 @@ void place_joints(const Document& doc, const NodeTree& tree, const Selection& se
   }
 }
 
-// A strip spreads the poses along the view's x axis when their own motion does not: each next pose
-// at least kStripSpacing of the widest pose's width further (in the direction of travel). Returns
-// each pose's shift; `all` becomes the bounds of the shifted poses.
+// A strip runs left to right: the poses' travel along the view's x axis, or, for poses that keep
+// their place, the way the subject faces (glTF's front is +Z), must point right; otherwise the view
+// turns 180 degrees about +Y (the subject seen from its other side; a mirror image would be false).
+bool strip_runs_left(const render::ViewBasis& basis, const std::vector<ScreenBounds>& each) {
+  float widest = 0;
+  for (const ScreenBounds& b : each)
+    if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
+  if (each.size() < 2 || each.front().empty || each.back().empty) return basis.right.z < -1e-4f;
+  const float travel = 0.5f * ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u));
+  if (std::fabs(travel) > 0.25f * widest) return travel < 0;
+  return basis.right.z < -1e-4f;
+}
+
+// A strip spreads the poses to the right when their own motion does not: each next pose at least
+// kStripSpacing of the widest pose's width further. Returns each pose's shift; `all` becomes the
+// bounds of the shifted poses.
 std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBounds& all) {
   const std::size_t poses = each.size();
   std::vector<float> shift_u(poses, 0.0f);
@@ -658,7 +671,7 @@ std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBou
     if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
   const float travel = ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u)) * 0.5f /
                        static_cast<float>(poses - 1);
-  const float extra = std::max(0.0f, kStripSpacing * widest - std::fabs(travel)) * (travel < 0 ? -1.0f : 1.0f);
+  const float extra = std::max(0.0f, kStripSpacing * widest - travel);
   all = ScreenBounds{};
   for (std::size_t i = 0; i < poses; ++i) {
     shift_u[i] = extra * static_cast<float>(i);
@@ -672,15 +685,20 @@ std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBou
 // The camera (the given framing, or one framed on every pose) and, for a strip, each pose's shift.
 std::vector<float> frame_poses(const PreviewOptions& options, const std::vector<PosedFrame>& frames, bool with_skeleton,
                                PreviewReport& report) {
-  const render::ViewBasis basis =
-      render::view_basis(options.view_direction ? *options.view_direction : render::view_direction(options.view));
+  glm::vec3 direction = options.view_direction ? *options.view_direction : render::view_direction(options.view);
+  render::ViewBasis basis = render::view_basis(direction);
   const Ground ground = with_skeleton ? ground_under(frames) : Ground{};
-  ScreenBounds all;
   std::vector<ScreenBounds> each;
-  for (const PosedFrame& f : frames) {
-    each.push_back(bounds_of(basis, f, with_skeleton));
-    all.add(each.back());
+  for (const PosedFrame& f : frames) each.push_back(bounds_of(basis, f, with_skeleton));
+  const bool can_turn = std::fabs(direction.x) + std::fabs(direction.z) > 1e-6f * glm::length(direction);
+  if (options.layout == PreviewLayout::kStrip && !options.framing && can_turn && strip_runs_left(basis, each)) {
+    direction = glm::vec3(-direction.x, direction.y, -direction.z);
+    basis = render::view_basis(direction);
+    for (std::size_t i = 0; i < frames.size(); ++i) each[i] = bounds_of(basis, frames[i], with_skeleton);
+    report.turned = true;
   }
+  ScreenBounds all;
+  for (const ScreenBounds& b : each) all.add(b);
   std::vector<float> shift_u(frames.size(), 0.0f);
   if (options.layout == PreviewLayout::kStrip) shift_u = strip_shifts(each, all);
   const float margin = kMarginFraction * static_cast<float>(std::min(options.width, options.height));
@@ -708,6 +726,36 @@ struct Drawing {
   }
 };
 
+// The first pose's time under it (at the left) and the last's under it; the span under the first
+// when the two would overlap.
+void draw_strip_labels(const Drawing& d, const std::vector<float>& shift_u, PreviewReport& report) {
+  const OrthoCamera& camera = report.framing.camera;
+  const Rect whole{0, 0, report.image.width, report.image.height};
+  const int text_h = render::kGlyphHeight * d.label_scale;
+  // Where a label under pose i goes: centred under its bounds, inside the image.
+  auto under = [&](std::size_t i, const std::string& text) {
+    const ScreenBounds b = bounds_of(camera.basis, d.frames[i], d.with_skeleton);
+    const float u = b.empty ? camera.center_uv.x : 0.5f * (b.min_u + b.max_u) + shift_u[i];
+    const float v = b.empty ? camera.center_uv.y : b.min_v;
+    const float x = 0.5f * static_cast<float>(whole.width) + (u - camera.center_uv.x) * camera.pixels_per_unit;
+    const float y = 0.5f * static_cast<float>(whole.height) - (v - camera.center_uv.y) * camera.pixels_per_unit;
+    const int w = render::text_width(text, d.label_scale);
+    return glm::ivec2(std::clamp(static_cast<int>(std::lround(x)) - w / 2, 2, std::max(2, whole.width - w - 2)),
+                      std::clamp(static_cast<int>(std::lround(y)) + 3, 2, std::max(2, whole.height - text_h - 2)));
+  };
+  const std::size_t last = d.frames.size() - 1;
+  const std::string first_text = time_label(d.times_s.front()), last_text = time_label(d.times_s.back());
+  const glm::ivec2 first_at = under(0, first_text), last_at = under(last, last_text);
+  if (last > 0 && last_at.x > first_at.x + render::text_width(first_text, d.label_scale) + 3 * d.label_scale) {
+    render::draw_text(report.image, whole, first_at.x, first_at.y, first_text, d.label_scale, kLabelColour);
+    render::draw_text(report.image, whole, last_at.x, last_at.y, last_text, d.label_scale, kLabelColour);
+    return;
+  }
+  const std::string span = last > 0 ? first_text + " .. " + last_text.substr(2) : first_text;
+  const glm::ivec2 at = under(0, span);
+  render::draw_text(report.image, whole, at.x, at.y, span, d.label_scale, kLabelColour);
+}
+
 // The poses over each other in one cell, oldest lightest, on one ground grid.
 void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::DepthBuffer& depth,
                 PreviewReport& report) {
@@ -731,10 +779,7 @@ void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::Dep
     render::blend_over(report.image, layer, opacity);
     if (d.options.progress) d.options.progress(i + 1, poses);
   }
-  if (!d.times_s.empty())
-    render::draw_text(report.image, whole, 4, 4,
-                      time_label(d.times_s.front()) + " .. " + time_label(d.times_s.back()).substr(2), d.label_scale,
-                      kLabelColour);
+  if (!d.times_s.empty()) draw_strip_labels(d, shift_u, report);
 }
 
 // One frame per pose, encoded as an APNG; report.image becomes the first frame.

@@ -106,6 +106,9 @@ struct PreviewReport {
   // pose hold the other meshes' and the skins' joints, with kPreviewEnclosingGap to spare on every
   // side). A node an `only` pattern names itself is never left out.
   std::vector<int> left_out;
+  // kStrip: seen from the other side (the view turned 180 degrees about +Y) so that the poses run
+  // left to right, along their travel or, in place, the way the subject faces (glTF's +Z).
+  bool turned = false;
   std::vector<Warning> warnings;
 };
 

@@ -182,6 +182,19 @@ TEST(AnimPreviewTool, ALongApngIsRefusedSayingWhatWasAskedAndWhatLowersIt) {
   EXPECT_NE(read_file_text(dir / "long.png").find("acTL"), std::string::npos);
 }
 
+TEST(AnimPreviewTool, AStripOfFoxRunsLeftToRightHeadFirstSaidWithVerbose) {
+  TempDir dir;
+  const RunResult r = run("anim-preview -v --strip --anim Walk " + kFox + " -o strip.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the strip is seen from the other side of --view"), std::string::npos) << r.err;
+  // Seen from the other side, named: the same picture, and nothing to turn.
+  const RunResult named =
+      run("anim-preview -v --strip --view -1,0.6,-1 --anim Walk " + kFox + " -o named.png", dir.path());
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(named.err.find("other side"), std::string::npos) << named.err;
+  EXPECT_EQ(read_file_text(dir / "named.png"), read_file_text(dir / "strip.png"));
+}
+
 TEST(AnimPreviewTool, HelpStatesTheBoundsAndTheDefaults) {
   TempDir dir;
   const RunResult r = run("anim-preview --help", dir.path());

@@ -398,10 +398,26 @@ TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
   const PreviewReport r = must_preview(doc, o);
   EXPECT_EQ(r.image.width, 600);
   EXPECT_EQ(r.image.height, 200);
-  // Poses side by side, in the direction the motion goes (the swinging tip moves the pose's middle
-  // towards -X): each root further left.
-  EXPECT_GT(r.joint_pixels[0][0].x - 10, r.joint_pixels[1][0].x);
-  EXPECT_GT(r.joint_pixels[1][0].x - 10, r.joint_pixels[2][0].x);
+  // Poses side by side, left to right: the swinging tip moves the pose's middle towards -X, so the
+  // strip is seen from behind (from -Z), where -X is to the right; each root further right.
+  EXPECT_TRUE(r.turned);
+  EXPECT_LT(r.joint_pixels[0][0].x + 10, r.joint_pixels[1][0].x);
+  EXPECT_LT(r.joint_pixels[1][0].x + 10, r.joint_pixels[2][0].x);
+  EXPECT_GT(r.joint_pixels[2][1].x, r.joint_pixels[2][0].x + 50);  // the tip swung to -X, drawn to the right
+  // The first pose's time under it: label ink below its lowest joint, nearer it than the next pose.
+  constexpr Rgba kLabel{40, 40, 40, 255};
+  const glm::vec2 root0 = r.joint_pixels[0][0];
+  const float below = std::max(root0.y, r.joint_pixels[0][1].y);
+  std::size_t ink = 0, ink_above = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 600; ++x)
+      if (r.image.at(x, y) == kLabel) {
+        const bool near_first = std::fabs(static_cast<float>(x) - root0.x) < 30;
+        ink += near_first && static_cast<float>(y) > below;
+        ink_above += static_cast<float>(y) < below;
+      }
+  EXPECT_GT(ink, 20u);
+  EXPECT_EQ(ink_above, 0u);  // no label at the top any more
   // The last pose in full colour, the first faded towards the background.
   const glm::vec2 mid_last = 0.5f * (r.joint_pixels[2][0] + r.joint_pixels[2][1]);
   const glm::vec2 mid_first = 0.5f * (r.joint_pixels[0][0] + r.joint_pixels[0][1]);
@@ -409,6 +425,29 @@ TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
   const Rgba faded = r.image.at(static_cast<int>(mid_first.x), static_cast<int>(mid_first.y));
   EXPECT_GT(faded.b, kBone.b + 100);  // a quarter of the bone over the light background
   EXPECT_LT(faded.b, kBackground.b);
+}
+
+TEST(Preview, AStripOfPosesInPlaceRunsTheWayTheSubjectFaces) {
+  // The walker's clip keeps its place and it faces +Z (glTF's front): from the three-quarter view +Z
+  // points left, so the strip is turned; from the opposite view it is not.
+  const Document doc = test::load_asset(ANIM_SOURCE_DIR "/samples/walker.gltf");
+  PreviewOptions o;
+  o.animation = "Walk";
+  o.frames = 3;
+  o.layout = PreviewLayout::kStrip;
+  o.width = 512;
+  o.height = 128;
+  const PreviewReport r = must_preview(doc, o);
+  EXPECT_TRUE(r.turned);
+  EXPECT_LT(r.joint_pixels[0][0].x, r.joint_pixels[2][0].x);
+  o.view_direction = glm::vec3(-1, 0.6f, -1);
+  const PreviewReport back = must_preview(doc, o);
+  EXPECT_FALSE(back.turned);
+  EXPECT_EQ(back.image.rgba, r.image.rgba);  // the same picture: the turned view is this one
+  // A sheet is never turned.
+  o.layout = PreviewLayout::kSheet;
+  o.view_direction.reset();
+  EXPECT_FALSE(must_preview(doc, o).turned);
 }
 
 TEST(Preview, SameInputSameBytes) {

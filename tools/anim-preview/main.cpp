@@ -128,6 +128,10 @@ int main(int argc, char** argv) {
         return ctx.image([&](const Document& doc) -> Result<Bytes> {
           ANIM_TRY_ASSIGN(PreviewReport report, preview(doc, options));
           for (const Warning& w : report.warnings) ctx.warn(w);
+          if (report.turned)
+            ctx.info(
+                "the strip is seen from the other side of --view (turned about +Y) so that its poses run left "
+                "to right");
           for (const int node : report.left_out)
             ctx.info("left out " + node_label(doc, node) +
                      ": its mesh encloses the rest of the scene (a sky box; --only names it to draw it)");
