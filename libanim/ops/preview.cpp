@@ -57,6 +57,7 @@ struct DrawPrimitive {
   std::vector<std::vector<float>> targets;
   std::vector<std::uint32_t> triangles;  // 3 vertex indices each
   Influences influences;
+  std::vector<Rgba> colours;  // per triangle, before shading; empty: kMeshColour
 };
 
 struct DrawMesh {
@@ -227,6 +228,63 @@ Result<std::vector<std::uint32_t>> triangles_of(const Document& doc, const Json&
   return indices;
 }
 
+// glTF's linear colour (0..1) as an sRGB byte.
+std::uint8_t srgb_byte(float linear) {
+  const float c = std::clamp(linear, 0.0f, 1.0f);
+  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  return static_cast<std::uint8_t>(std::lround(255.0f * s));
+}
+
+// Each triangle's colour: the material's baseColorFactor times the mean of its vertices' COLOR_0
+// (flat, as the shading), glTF's linear values shown in sRGB. A primitive with neither keeps
+// kMeshColour; a factor beside a base-colour texture (not drawn) is not used. Draco primitives take
+// the factor only.
+Result<std::vector<Rgba>> triangle_colours(const Document& doc, const Json& prim, const SkinnedPrimitive& data,
+                                           const std::vector<std::uint32_t>& triangles, const std::string& where) {
+  std::optional<glm::vec3> factor;
+  if (prim.contains("material") && prim["material"].is_number_unsigned() &&
+      prim["material"].get<std::size_t>() < count_of(doc.json, "materials")) {
+    const Json& material = doc.json["materials"][prim["material"].get<std::size_t>()];
+    const Json* pbr = material.contains("pbrMetallicRoughness") ? &material["pbrMetallicRoughness"] : nullptr;
+    if (pbr && !pbr->contains("baseColorTexture") && pbr->contains("baseColorFactor") &&
+        (*pbr)["baseColorFactor"].is_array() && (*pbr)["baseColorFactor"].size() >= 3) {
+      glm::vec3 f;
+      for (int c = 0; c < 3; ++c) {
+        const Json& v = (*pbr)["baseColorFactor"][c];
+        f[c] = v.is_number() ? v.get<float>() : 1.0f;
+      }
+      factor = f;
+    }
+  }
+  std::vector<float> rgb;
+  int components = 0;
+  const Json* attributes = prim.contains("attributes") ? &prim["attributes"] : nullptr;
+  if (!data.draco && attributes && attributes->contains("COLOR_0")) {
+    ANIM_TRY_ASSIGN(const int accessor,
+                    accessor_reference(doc, (*attributes)["COLOR_0"], {"VEC3", "VEC4"}, "COLOR_0", where));
+    ANIM_TRY_ASSIGN(rgb, read_accessor_floats(doc, accessor));
+    components = doc.json["accessors"][accessor]["type"] == "VEC3" ? 3 : 4;
+    if (rgb.size() != data.vertex_count * static_cast<std::size_t>(components))
+      return bad_input_error("COLOR_0 has " + std::to_string(rgb.size() / components) + " colours for " +
+                                 std::to_string(data.vertex_count) + " vertices",
+                             where + "/attributes/COLOR_0");
+  }
+  std::vector<Rgba> out;
+  if (!factor && rgb.empty()) return out;
+  const glm::vec3 f = factor.value_or(glm::vec3(1.0f));
+  for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+    glm::vec3 c = f;
+    if (!rgb.empty()) {
+      glm::vec3 mean(0.0f);
+      for (int k = 0; k < 3; ++k)
+        for (int ch = 0; ch < 3; ++ch) mean[ch] += rgb[triangles[t + k] * components + ch] / 3.0f;
+      c *= mean;
+    }
+    out.push_back({srgb_byte(c.r), srgb_byte(c.g), srgb_byte(c.b), 255});
+  }
+  return out;
+}
+
 // Every mesh node's primitives, read once per node (triangles only).
 Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<int, SkinBinding>& skins,
                                           const std::vector<bool>& selected, std::vector<Warning>& warnings) {
@@ -256,6 +314,7 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
           read_skinned_primitive(doc, m.mesh, p, m.skin >= 0 ? PrimitiveUse::kSkinned : PrimitiveUse::kMorphOnly));
       DrawPrimitive d;
       ANIM_TRY_ASSIGN(d.triangles, triangles_of(doc, prims[p], data, where));
+      ANIM_TRY_ASSIGN(d.colours, triangle_colours(doc, prims[p], data, d.triangles, where));
       if (m.skin >= 0) {
         ANIM_TRY_ASSIGN(SkinInfluences read,
                         read_influences(data, skins.at(m.skin).joints.size(), where, pointer_to("skins", m.skin)));
@@ -402,6 +461,7 @@ void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, con
     for (std::size_t p = 0; p < meshes[m].primitives.size(); ++p) {
       const std::vector<float>& v = f.meshes[m][p];
       const std::vector<std::uint32_t>& tri = meshes[m].primitives[p].triangles;
+      const std::vector<Rgba>& colours = meshes[m].primitives[p].colours;
       std::vector<glm::vec3> projected(v.size() / 3);
       for (std::size_t i = 0; i < projected.size(); ++i) projected[i] = place({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
       for (std::size_t t = 0; t + 2 < tri.size(); t += 3) {
@@ -415,7 +475,7 @@ void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, con
         const glm::vec3 camera_n(glm::dot(world_n, basis.right), glm::dot(world_n, basis.up),
                                  glm::dot(world_n, basis.back));
         render::fill_triangle(image, depth, cell, projected[tri[t]], projected[tri[t + 1]], projected[tri[t + 2]],
-                              render::flat_shade(kMeshColour, camera_n));
+                              render::flat_shade(colours.empty() ? kMeshColour : colours[t / 3], camera_n));
       }
     }
 }

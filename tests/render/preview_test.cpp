@@ -3,6 +3,8 @@
 #include "libanim/ops/preview.h"
 
 #include <cstring>
+#include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -448,6 +450,83 @@ TEST(Preview, AStripOfPosesInPlaceRunsTheWayTheSubjectFaces) {
   o.layout = PreviewLayout::kSheet;
   o.view_direction.reset();
   EXPECT_FALSE(must_preview(doc, o).turned);
+}
+
+// The static triangle with a material and, when given, one COLOR_0 (linear RGB) on every vertex.
+Document coloured_triangle(const nlohmann::ordered_json& material, const std::vector<float>& vertex_rgb = {}) {
+  std::vector<float> data{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  nlohmann::ordered_json attributes = {{"POSITION", 0}};
+  nlohmann::ordered_json accessors = {{{"bufferView", 0},
+                                       {"componentType", 5126},
+                                       {"count", 3},
+                                       {"type", "VEC3"},
+                                       {"min", {0, 0, 0}},
+                                       {"max", {1, 1, 0}}}};
+  nlohmann::ordered_json views = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}};
+  if (!vertex_rgb.empty()) {
+    for (int v = 0; v < 3; ++v) data.insert(data.end(), vertex_rgb.begin(), vertex_rgb.end());
+    attributes["COLOR_0"] = 1;
+    accessors.push_back({{"bufferView", 1}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+    views.push_back({{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 36}});
+  }
+  nlohmann::ordered_json prim = {{"attributes", attributes}};
+  if (!material.is_null()) prim["material"] = 0;
+  nlohmann::ordered_json j = {{"asset", {{"version", "2.0"}}},
+                              {"scene", 0},
+                              {"scenes", {{{"nodes", {0}}}}},
+                              {"nodes", {{{"mesh", 0}}}},
+                              {"meshes", {{{"primitives", {prim}}}}},
+                              {"buffers", {{{"byteLength", data.size() * 4}, {"uri", data_uri_of(data)}}}},
+                              {"bufferViews", views},
+                              {"accessors", accessors}};
+  if (!material.is_null()) j["materials"] = {material};
+  if (material.contains("pbrMetallicRoughness") && material["pbrMetallicRoughness"].contains("baseColorTexture")) {
+    const std::vector<std::uint8_t> png = render::encode_png(Image(1, 1, Rgba{0, 0, 255, 255})).value();
+    j["images"] = {{{"uri", make_data_uri("image/png", png)}}};
+    j["textures"] = {{{"source", 0}}};
+  }
+  return parse_json_doc(j);
+}
+
+// The colours drawn in the cell, but the background, the label rows and the border.
+std::set<std::tuple<int, int, int>> colours_drawn(const Image& image) {
+  std::set<std::tuple<int, int, int>> out;
+  for (int y = 20; y < image.height - 1; ++y)
+    for (int x = 0; x < image.width - 1; ++x)
+      if (const Rgba c = image.at(x, y); !(c == kBackground)) out.insert({c.r, c.g, c.b});
+  return out;
+}
+
+TEST(Preview, EachPrimitiveIsDrawnInItsBaseColourAndVertexColours) {
+  PreviewOptions o;
+  o.draw = PreviewDraw::kMesh;
+  o.view = render::ViewKind::kFront;  // the triangle faces the camera: one shade
+  auto red = nlohmann::ordered_json{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}}}};
+  const auto factor = colours_drawn(must_preview(coloured_triangle(red), o).image);
+  ASSERT_EQ(factor.size(), 1u);
+  const auto [r, g, b] = *factor.begin();
+  EXPECT_GT(r, 150);
+  EXPECT_EQ(g, 0);
+  EXPECT_EQ(b, 0);
+  // COLOR_0 times the factor: (1, 1, 0) x (0, 1, 1) is green; linear 0.2 is sRGB 124 before shading.
+  auto yellow = nlohmann::ordered_json{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 0, 1}}}}};
+  const auto mixed = colours_drawn(must_preview(coloured_triangle(yellow, {0, 1, 1}), o).image);
+  ASSERT_EQ(mixed.size(), 1u);
+  EXPECT_EQ(std::get<0>(*mixed.begin()), 0);
+  EXPECT_EQ(std::get<1>(*mixed.begin()), r);  // the same shade of a full channel
+  EXPECT_EQ(std::get<2>(*mixed.begin()), 0);
+  const auto dim = colours_drawn(must_preview(coloured_triangle(nullptr, {0.2f, 0.2f, 0.2f}), o).image);
+  ASSERT_EQ(dim.size(), 1u);
+  EXPECT_NEAR(std::get<0>(*dim.begin()), std::lround(124.0 * r / 255.0), 1);
+  // No material, or a factor beside a base-colour texture (textures are not drawn): the default colour.
+  const auto plain = colours_drawn(must_preview(coloured_triangle(nullptr), o).image);
+  auto textured = nlohmann::ordered_json{
+      {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"baseColorTexture", {{"index", 0}}}}}};
+  EXPECT_EQ(colours_drawn(must_preview(coloured_triangle(textured), o).image), plain);
+  EXPECT_NE(plain, factor);
+  // Deterministic bytes.
+  EXPECT_EQ(must_preview(coloured_triangle(yellow, {0, 1, 1}), o).png,
+            must_preview(coloured_triangle(yellow, {0, 1, 1}), o).png);
 }
 
 TEST(Preview, SameInputSameBytes) {
