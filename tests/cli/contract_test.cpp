@@ -65,6 +65,9 @@ std::vector<ToolRun> gltf_runs() {
 }
 const std::vector<ToolRun> kGltfToolRuns = gltf_runs();
 const char* const kBvhSample = ANIM_SOURCE_DIR "/samples/mocap.bvh";
+// The output a run names: a PNG for the tool that draws one (it refuses another extension), a .glb
+// for the rest (anim-info writes its report under that name).
+std::string output_of(const std::string& tool) { return tool == "anim-preview" ? "out.png" : "out.glb"; }
 // Every program of the project: the parts of the contract that need no input hold for all of them.
 const std::vector<std::string>& kEveryTool = kBuiltTools;
 
@@ -209,10 +212,10 @@ TEST(Contract, EveryToolsBaselineOptionsSucceed) {
                               : t.input == Input::kBvh      ? std::string("\"") + kBvhSample + "\""
                               : t.input == Input::kHumanoid ? std::string("\"" ANIM_SOURCE_DIR "/samples/walker.gltf\"")
                                                             : "in.gltf";
-    const RunResult r = run(t.tool + " " + t.args + " " + input + " -o out.glb", dir.path());
+    const RunResult r = run(t.tool + " " + t.args + " " + input + " -o " + output_of(t.tool), dir.path());
     EXPECT_EQ(r.exit_code, 0) << t.tool << ": " << r.err;
-    EXPECT_TRUE(fs::exists(dir / "out.glb")) << t.tool;
-    fs::remove(dir / "out.glb");
+    EXPECT_TRUE(fs::exists(dir / output_of(t.tool))) << t.tool;
+    fs::remove(dir / output_of(t.tool));
   }
 }
 
@@ -223,12 +226,12 @@ TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
     write_file_text(dir / file, c.bytes);
     for (const ToolRun& t : kGltfToolRuns) {
       const std::string& tool = t.tool;
-      const RunResult r = run(tool + " " + t.args + " " + file + " -o out.glb", dir.path());
+      const RunResult r = run(tool + " " + t.args + " " + file + " -o " + output_of(tool), dir.path());
       EXPECT_EQ(r.exit_code, c.exit_code) << tool << " " << c.name << ": " << r.err;
       std::vector<std::string> parts{file + ": ", c.mentions};
       if (!c.pointer.empty()) parts.push_back(": " + c.pointer + ": ");
       EXPECT_TRUE(is_error_line(r.err, tool, parts)) << tool << " " << c.name;
-      EXPECT_FALSE(fs::exists(dir / "out.glb")) << tool << " " << c.name;
+      EXPECT_FALSE(fs::exists(dir / output_of(tool))) << tool << " " << c.name;
       EXPECT_TRUE(r.out.empty());
       // The same through stdin: the error names <stdin>.
       const RunResult piped = run(tool + " " + t.args + " -q", dir.path(), c.bytes);
@@ -316,10 +319,13 @@ TEST(Contract, FailedRunLeavesInputUntouchedEvenWhenOutputNamesIt) {
     write_file_text(dir / file, broken);
     const RunResult r =
         run(t.tool + " " + t.args + " " + file + " -o " + file + (bvh ? " --format glb" : ""), dir.path());
-    EXPECT_EQ(r.exit_code, 1) << t.tool << ": " << r.err;
+    // An image is never written under a glTF name: refused before the input is read.
+    const bool image = output_of(t.tool) == "out.png";
+    EXPECT_EQ(r.exit_code, image ? 2 : 1) << t.tool << ": " << r.err;
     EXPECT_TRUE(is_error_line(r.err, t.tool,
-                              bvh ? std::vector<std::string>{"in.bvh: ", ": line 10: ", "frame 0 has 2 values"}
-                                  : std::vector<std::string>{"in.gltf: ", ": /accessors/0: ", "not greater"}))
+                              image ? std::vector<std::string>{"'in.gltf' names another format"}
+                              : bvh ? std::vector<std::string>{"in.bvh: ", ": line 10: ", "frame 0 has 2 values"}
+                                    : std::vector<std::string>{"in.gltf: ", ": /accessors/0: ", "not greater"}))
         << t.tool << ": " << r.err;
     EXPECT_EQ(read_file_text(dir / file), broken) << t.tool;
     // Nothing but the input is left in the folder (no temporary files).
@@ -426,14 +432,14 @@ TEST(Contract, ErrorLinesOnRandomBytesAreEscaped) {
   write_file_text(dir / "noise.glb", noise);
   for (const ToolRun& t : kGltfToolRuns) {
     const std::string& tool = t.tool;
-    const RunResult r = run(tool + " " + t.args + " noise.glb -o out.glb", dir.path());
+    const RunResult r = run(tool + " " + t.args + " noise.glb -o " + output_of(tool), dir.path());
     EXPECT_EQ(r.exit_code, 1) << tool << ": " << r.err;
     EXPECT_TRUE(is_error_line(r.err, tool, {"noise.glb: ", "invalid JSON", "\\x82"})) << r.err;
     for (std::size_t i = 0; i + 1 < r.err.size(); ++i) {
       const auto c = static_cast<unsigned char>(r.err[i]);
       EXPECT_TRUE(c >= 0x20 && c < 0x7F) << tool << ": byte " << static_cast<int>(c) << " at " << i << " in " << r.err;
     }
-    EXPECT_FALSE(fs::exists(dir / "out.glb"));
+    EXPECT_FALSE(fs::exists(dir / output_of(tool)));
     EXPECT_EQ(read_file_text(dir / "noise.glb"), noise);
   }
   // A name with a terminal escape in a warning or error is escaped the same way.

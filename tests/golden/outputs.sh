@@ -31,6 +31,7 @@ run() {  # run LABEL TOOL ARGS... (input and -o appended by the caller through $
   label=$1; shift
   tool=$1; shift
   o="$work/out$ext"
+  [ "$tool" = anim-preview ] && o="$work/out.png"  # it writes PNG only (and refuses -o x.glb)
   rm -rf "$work"/out*
   "$bin/$tool" "$@" "$in" -o "$o" >"$work/stdout" 2>"$work/stderr"
   rc=$?
