@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
       tools::kAnimDefaultOnly +
       ";\na file without animations draws its rest pose (its static meshes too).\n"
       "--skeleton: joints as dots (roots green squares, end joints blue), bones as orange lines, on\n"
-      "a ground grid; --mesh: the skinned and morphed meshes, flat-shaded, depth-tested; --both\n"
+      "a ground grid; --mesh: the skinned and morphed meshes, flat-shaded in each primitive's base\n"
+      "colour (material factor and COLOR_0; textures are not drawn), depth-tested; --both\n"
       "(default): the skeleton over the meshes. A mesh that encloses the rest (a sky box) is left\n"
       "out (said with -v); --hide and --only choose the rest.\n"
       "One orthographic camera frames every pose of the sheet (glTF's +Y up) on what is drawn, so\n"
