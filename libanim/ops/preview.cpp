@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
@@ -56,6 +57,7 @@ struct DrawPrimitive {
   std::vector<std::vector<float>> targets;
   std::vector<std::uint32_t> triangles;  // 3 vertex indices each
   Influences influences;
+  std::vector<Rgba> colours;  // per triangle, before shading; empty: kMeshColour
 };
 
 struct DrawMesh {
@@ -70,6 +72,8 @@ Result<void> check_options(const PreviewOptions& o) {
                        std::to_string(kMaxPreviewCellPixels) + " pixels, not " + std::to_string(o.width) + "x" +
                        std::to_string(o.height));
   if (o.frames && !o.times_s.empty()) return usage_error("`frames` and `times_s` cannot be combined");
+  if ((o.from_s || o.to_s) && !o.times_s.empty())
+    return usage_error(std::string(o.from_s ? "`from_s`" : "`to_s`") + " and `times_s` cannot be combined");
   if (o.frames && (*o.frames < 1 || *o.frames > kMaxPreviewFrames))
     return usage_error("`frames` must be in 1.." + std::to_string(kMaxPreviewFrames) + ", not " +
                        std::to_string(*o.frames));
@@ -102,11 +106,17 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
   Instants in;
   if (o.animation.empty() && count_of(doc.json, "animations") == 0) {
     if (!o.times_s.empty()) return usage_error("`times_s` needs an animation, and the file has none");
+    if (o.from_s || o.to_s)
+      return usage_error(std::string(o.from_s ? "`from_s`" : "`to_s`") + " needs an animation, and the file has none");
     return in;
   }
   ANIM_TRY_ASSIGN(in.animation, resolve_animation(doc, o.animation, "`animation`"));
   ANIM_TRY_ASSIGN(Clip clip, read_clip(doc, in.animation));
-  const double start = clip.start_s(), end = clip.end_s();
+  double start = clip.start_s(), end = clip.end_s();
+  if (o.from_s || o.to_s) {
+    ANIM_TRY_ASSIGN(const auto span, clip_span(clip, o.from_s, o.to_s, pointer_to("animations", in.animation)));
+    std::tie(start, end) = span;
+  }
   in.clip = std::move(clip);
   if (!o.times_s.empty()) {
     for (const double t : o.times_s) {
@@ -124,7 +134,7 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
     if (grid.size() > static_cast<std::size_t>(kMaxPreviewFrames))
       return usage_error("`fps` " + number_text(o.fps) + " over " + number_text(end - start) + " s makes " +
                          std::to_string(grid.size()) + " frames, more than " + std::to_string(kMaxPreviewFrames) +
-                         ": lower `fps` or give `frames`");
+                         ": lower `fps`, draw a shorter `from_s`/`to_s` span or give `frames`");
     in.times_s = grid;
     return in;
   }
@@ -134,22 +144,52 @@ Result<Instants> choose_instants(const Document& doc, const PreviewOptions& o, s
   return in;
 }
 
-// The joints drawn: every skin's joints (the whole node tree when there is no skin), each with the
-// nearest drawn ancestor as its parent (-1: a root).
+// The joints drawn, of the selected nodes: every skin's joints; without skins, the nodes whose mesh
+// is drawn and their ancestors (an empty node, a light or a camera draws nothing, so it is no joint);
+// every node when no mesh is. Each has the nearest drawn ancestor as its parent (-1: a root).
+// A root marker is a root whose joints down to the first that branches have one child each (Fox's
+// _rootJoint and b_Root_00 on the ground under b_Hip_01): beside a mesh it is drawn as its square
+// alone, without the long bones down to it from the hips or the dots between.
 struct JointSet {
   std::vector<int> nodes;
   std::vector<int> parent;  // index into nodes
   std::vector<bool> is_end;
+  std::vector<bool> marker_bone;  // the bone from this joint's parent is part of a root marker
+  std::vector<bool> marker_dot;   // a joint inside a root marker (between its root and the branching joint)
 };
 
-Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
-  std::set<int> chosen;
-  for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
-    ANIM_TRY_ASSIGN(const SkinBinding binding, read_skin_binding(doc, static_cast<int>(s)));
-    chosen.insert(binding.joints.begin(), binding.joints.end());
+void find_root_markers(JointSet& set) {
+  std::vector<std::vector<int>> children(set.nodes.size());
+  for (std::size_t i = 0; i < set.nodes.size(); ++i)
+    if (set.parent[i] >= 0) children[set.parent[i]].push_back(static_cast<int>(i));
+  set.marker_bone.assign(set.nodes.size(), false);
+  set.marker_dot.assign(set.nodes.size(), false);
+  for (std::size_t root = 0; root < set.nodes.size(); ++root) {
+    if (set.parent[root] >= 0) continue;
+    std::vector<int> chain;
+    for (int j = static_cast<int>(root); children[j].size() == 1;) chain.push_back(j = children[j].front());
+    if (chain.empty() || children[chain.back()].size() < 2) continue;  // a plain chain: a tail, an arm
+    for (std::size_t k = 0; k < chain.size(); ++k) {
+      set.marker_bone[chain[k]] = true;
+      set.marker_dot[chain[k]] = k + 1 < chain.size();
+    }
   }
-  if (chosen.empty())
-    for (std::size_t n = 0; n < tree.parents.size(); ++n) chosen.insert(static_cast<int>(n));
+}
+
+JointSet joint_set(const NodeTree& tree, const std::map<int, SkinBinding>& skins, const std::vector<bool>& selected,
+                   const std::vector<bool>& mesh_drawn) {
+  std::set<int> chosen;
+  for (const auto& [index, binding] : skins)
+    for (const int j : binding.joints)
+      if (selected[j]) chosen.insert(j);
+  if (skins.empty())
+    for (std::size_t n = 0; n < tree.parents.size(); ++n)
+      if (mesh_drawn[n])
+        // read_node_tree refused cycles, so this walk ends.
+        for (int a = static_cast<int>(n); a >= 0 && selected[a] && chosen.insert(a).second;) a = tree.parents[a];
+  if (skins.empty() && std::find(mesh_drawn.begin(), mesh_drawn.end(), true) == mesh_drawn.end())
+    for (std::size_t n = 0; n < tree.parents.size(); ++n)
+      if (selected[n]) chosen.insert(static_cast<int>(n));
   JointSet set;
   set.nodes.assign(chosen.begin(), chosen.end());
   std::map<int, int> index_of;
@@ -157,7 +197,6 @@ Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
   set.parent.assign(set.nodes.size(), -1);
   set.is_end.assign(set.nodes.size(), true);
   for (std::size_t i = 0; i < set.nodes.size(); ++i) {
-    // read_node_tree refused cycles, so this walk ends.
     for (int p = tree.parents[set.nodes[i]]; p >= 0; p = tree.parents[p])
       if (auto it = index_of.find(p); it != index_of.end()) {
         set.parent[i] = it->second;
@@ -165,6 +204,7 @@ Result<JointSet> joint_set(const Document& doc, const NodeTree& tree) {
         break;
       }
   }
+  find_root_markers(set);
   return set;
 }
 
@@ -188,13 +228,70 @@ Result<std::vector<std::uint32_t>> triangles_of(const Document& doc, const Json&
   return indices;
 }
 
+// glTF's linear colour (0..1) as an sRGB byte.
+std::uint8_t srgb_byte(float linear) {
+  const float c = std::clamp(linear, 0.0f, 1.0f);
+  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+  return static_cast<std::uint8_t>(std::lround(255.0f * s));
+}
+
+// Each triangle's colour: the material's baseColorFactor times the mean of its vertices' COLOR_0
+// (flat, as the shading), glTF's linear values shown in sRGB. A primitive with neither keeps
+// kMeshColour; a factor beside a base-colour texture (not drawn) is not used. Draco primitives take
+// the factor only.
+Result<std::vector<Rgba>> triangle_colours(const Document& doc, const Json& prim, const SkinnedPrimitive& data,
+                                           const std::vector<std::uint32_t>& triangles, const std::string& where) {
+  std::optional<glm::vec3> factor;
+  if (prim.contains("material") && prim["material"].is_number_unsigned() &&
+      prim["material"].get<std::size_t>() < count_of(doc.json, "materials")) {
+    const Json& material = doc.json["materials"][prim["material"].get<std::size_t>()];
+    const Json* pbr = material.contains("pbrMetallicRoughness") ? &material["pbrMetallicRoughness"] : nullptr;
+    if (pbr && !pbr->contains("baseColorTexture") && pbr->contains("baseColorFactor") &&
+        (*pbr)["baseColorFactor"].is_array() && (*pbr)["baseColorFactor"].size() >= 3) {
+      glm::vec3 f;
+      for (int c = 0; c < 3; ++c) {
+        const Json& v = (*pbr)["baseColorFactor"][c];
+        f[c] = v.is_number() ? v.get<float>() : 1.0f;
+      }
+      factor = f;
+    }
+  }
+  std::vector<float> rgb;
+  int components = 0;
+  const Json* attributes = prim.contains("attributes") ? &prim["attributes"] : nullptr;
+  if (!data.draco && attributes && attributes->contains("COLOR_0")) {
+    ANIM_TRY_ASSIGN(const int accessor,
+                    accessor_reference(doc, (*attributes)["COLOR_0"], {"VEC3", "VEC4"}, "COLOR_0", where));
+    ANIM_TRY_ASSIGN(rgb, read_accessor_floats(doc, accessor));
+    components = doc.json["accessors"][accessor]["type"] == "VEC3" ? 3 : 4;
+    if (rgb.size() != data.vertex_count * static_cast<std::size_t>(components))
+      return bad_input_error("COLOR_0 has " + std::to_string(rgb.size() / components) + " colours for " +
+                                 std::to_string(data.vertex_count) + " vertices",
+                             where + "/attributes/COLOR_0");
+  }
+  std::vector<Rgba> out;
+  if (!factor && rgb.empty()) return out;
+  const glm::vec3 f = factor.value_or(glm::vec3(1.0f));
+  for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
+    glm::vec3 c = f;
+    if (!rgb.empty()) {
+      glm::vec3 mean(0.0f);
+      for (int k = 0; k < 3; ++k)
+        for (int ch = 0; ch < 3; ++ch) mean[ch] += rgb[triangles[t + k] * components + ch] / 3.0f;
+      c *= mean;
+    }
+    out.push_back({srgb_byte(c.r), srgb_byte(c.g), srgb_byte(c.b), 255});
+  }
+  return out;
+}
+
 // Every mesh node's primitives, read once per node (triangles only).
 Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<int, SkinBinding>& skins,
-                                          std::vector<Warning>& warnings) {
+                                          const std::vector<bool>& selected, std::vector<Warning>& warnings) {
   std::vector<DrawMesh> meshes;
   const Json& nodes = doc.json.contains("nodes") ? doc.json["nodes"] : Json::array();
   for (std::size_t n = 0; n < nodes.size(); ++n) {
-    if (!nodes[n].contains("mesh")) continue;
+    if (!nodes[n].contains("mesh") || !selected[n]) continue;
     DrawMesh m;
     m.node = static_cast<int>(n);
     m.mesh = nodes[n]["mesh"].get<int>();
@@ -217,6 +314,7 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
           read_skinned_primitive(doc, m.mesh, p, m.skin >= 0 ? PrimitiveUse::kSkinned : PrimitiveUse::kMorphOnly));
       DrawPrimitive d;
       ANIM_TRY_ASSIGN(d.triangles, triangles_of(doc, prims[p], data, where));
+      ANIM_TRY_ASSIGN(d.colours, triangle_colours(doc, prims[p], data, d.triangles, where));
       if (m.skin >= 0) {
         ANIM_TRY_ASSIGN(SkinInfluences read,
                         read_influences(data, skins.at(m.skin).joints.size(), where, pointer_to("skins", m.skin)));
@@ -233,15 +331,15 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
 
 // One pose, in world space.
 struct PosedFrame {
+  std::vector<glm::vec3> nodes;                         // every node's origin
   std::vector<glm::vec3> joints;                        // per JointSet entry
   std::vector<std::vector<std::vector<float>>> meshes;  // [mesh][primitive] positions, 3 floats a vertex
 };
 
-Result<PosedFrame> pose_frame(const Document& doc, const ScenePose& posed, const JointSet& joints,
-                              const std::vector<DrawMesh>& meshes, const std::map<int, SkinBinding>& skins,
-                              bool with_meshes) {
+Result<PosedFrame> pose_frame(const Document& doc, const ScenePose& posed, const std::vector<DrawMesh>& meshes,
+                              const std::map<int, SkinBinding>& skins, bool with_meshes) {
   PosedFrame f;
-  for (const int node : joints.nodes) f.joints.emplace_back(posed.world[node][3]);
+  for (const glm::mat4& w : posed.world) f.nodes.emplace_back(w[3]);
   if (!with_meshes) return f;
   for (const DrawMesh& m : meshes) {
     SkinPalette palette;
@@ -290,12 +388,18 @@ float nice_step(float extent) {
   return 10 * decade;
 }
 
+// What is drawn counts for the framing and the ground: the meshes' vertices, and the joints when the
+// skeleton is drawn (or when there is no mesh to frame).
 template <typename Fn>
-void for_each_point(const PosedFrame& f, Fn&& fn) {
-  for (const glm::vec3& j : f.joints) fn(j);
+void for_each_point(const PosedFrame& f, bool with_joints, Fn&& fn) {
+  bool any_vertex = false;
   for (const auto& mesh : f.meshes)
-    for (const auto& prim : mesh)
+    for (const auto& prim : mesh) {
       for (std::size_t v = 0; v + 2 < prim.size(); v += 3) fn(glm::vec3(prim[v], prim[v + 1], prim[v + 2]));
+      any_vertex = any_vertex || prim.size() >= 3;
+    }
+  if (with_joints || !any_vertex)
+    for (const glm::vec3& j : f.joints) fn(j);
 }
 
 // The ground: a grid at the lowest point's height under everything drawn (clipped to the cell: it
@@ -304,7 +408,7 @@ Ground ground_under(const std::vector<PosedFrame>& frames) {
   Ground g;
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   for (const PosedFrame& f : frames)
-    for_each_point(f, [&](const glm::vec3& p) {
+    for_each_point(f, true, [&](const glm::vec3& p) {
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
@@ -321,9 +425,9 @@ Ground ground_under(const std::vector<PosedFrame>& frames) {
   return g;
 }
 
-ScreenBounds bounds_of(const render::ViewBasis& basis, const PosedFrame& f) {
+ScreenBounds bounds_of(const render::ViewBasis& basis, const PosedFrame& f, bool with_joints) {
   ScreenBounds b;
-  for_each_point(f, [&](const glm::vec3& p) {
+  for_each_point(f, with_joints, [&](const glm::vec3& p) {
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) b.add(basis, p);
   });
   return b;
@@ -357,6 +461,7 @@ void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, con
     for (std::size_t p = 0; p < meshes[m].primitives.size(); ++p) {
       const std::vector<float>& v = f.meshes[m][p];
       const std::vector<std::uint32_t>& tri = meshes[m].primitives[p].triangles;
+      const std::vector<Rgba>& colours = meshes[m].primitives[p].colours;
       std::vector<glm::vec3> projected(v.size() / 3);
       for (std::size_t i = 0; i < projected.size(); ++i) projected[i] = place({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
       for (std::size_t t = 0; t + 2 < tri.size(); t += 3) {
@@ -370,20 +475,25 @@ void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, con
         const glm::vec3 camera_n(glm::dot(world_n, basis.right), glm::dot(world_n, basis.up),
                                  glm::dot(world_n, basis.back));
         render::fill_triangle(image, depth, cell, projected[tri[t]], projected[tri[t + 1]], projected[tri[t + 2]],
-                              render::flat_shade(kMeshColour, camera_n));
+                              render::flat_shade(colours.empty() ? kMeshColour : colours[t / 3], camera_n));
       }
     }
 }
 
+// How a skeleton is drawn: alone (every bone), or over the meshes (root markers as their squares).
+enum class SkeletonDraw { kNone, kAlone, kOverMeshes };
+
 std::vector<glm::vec2> draw_skeleton(Image& image, const Rect& cell, const PosedFrame& f, const JointSet& joints,
-                                     const Placement& place, float scale_px, bool draw) {
+                                     const Placement& place, float scale_px, SkeletonDraw draw) {
   std::vector<glm::vec2> at(joints.nodes.size());
   for (std::size_t i = 0; i < at.size(); ++i) at[i] = glm::vec2(place(f.joints[i]));
-  if (!draw) return at;
+  if (draw == SkeletonDraw::kNone) return at;
+  const bool markers = draw == SkeletonDraw::kOverMeshes;
   for (std::size_t i = 0; i < at.size(); ++i)
-    if (joints.parent[i] >= 0)
+    if (joints.parent[i] >= 0 && !(markers && joints.marker_bone[i]))
       render::draw_line(image, cell, at[joints.parent[i]], at[i], 1.5f * scale_px, kBoneColour);
   for (std::size_t i = 0; i < at.size(); ++i) {
+    if (markers && joints.marker_dot[i]) continue;
     if (joints.parent[i] < 0)
       render::draw_square(image, cell, at[i], 2.5f * scale_px, kRootColour);
     else if (joints.is_end[i])
@@ -424,6 +534,18 @@ Result<void> plan_layout(const PreviewOptions& options, std::size_t poses, Previ
   report.rows = one_cell ? 1 : static_cast<int>((poses + report.columns - 1) / report.columns);
   const double pixels = static_cast<double>(options.width) * options.height *
                         (animated ? static_cast<double>(poses) : static_cast<double>(report.columns) * report.rows);
+  if (pixels > static_cast<double>(kMaxPreviewPixels) && animated) {
+    // What was asked, and the options that lower it.
+    const bool at_fps = !options.frames && options.times_s.empty();
+    return usage_error("an animated PNG of " + std::to_string(poses) + " frames of " + std::to_string(options.width) +
+                       "x" + std::to_string(options.height) +
+                       (at_fps ? " at " + number_text(options.fps) + " fps" : std::string()) + " would hold " +
+                       std::to_string(static_cast<long long>(pixels)) + " pixels (every frame is kept until it is " +
+                       "encoded), more than " + std::to_string(kMaxPreviewPixels) + ": " +
+                       (at_fps           ? "lower `fps`, draw a shorter `from_s`/`to_s` span or a smaller `size`"
+                        : options.frames ? "ask for fewer `frames`, or a smaller `size`"
+                                         : "give fewer `times_s`, or a smaller `size`"));
+  }
   if (pixels > static_cast<double>(kMaxPreviewPixels))
     return usage_error("a sheet of " + std::to_string(report.columns) + " x " + std::to_string(report.rows) +
                        " cells of `size` " + std::to_string(options.width) + "x" + std::to_string(options.height) +
@@ -440,16 +562,15 @@ struct SceneParts {
 };
 
 // Reads the parts, refused when skinning them at every pose would pass kMaxPreviewVertexWork.
-Result<SceneParts> read_parts(const Document& doc, const NodeTree& tree, const PreviewOptions& options,
+Result<SceneParts> read_parts(const Document& doc, const std::vector<bool>& selected, const PreviewOptions& options,
                               std::size_t poses, PreviewReport& report) {
   SceneParts parts;
   for (std::size_t s = 0; s < count_of(doc.json, "skins"); ++s) {
     ANIM_TRY_ASSIGN(SkinBinding b, read_skin_binding(doc, static_cast<int>(s)));
     parts.skins.emplace(static_cast<int>(s), std::move(b));
   }
-  ANIM_TRY_ASSIGN(parts.joints, joint_set(doc, tree));
   if (options.draw != PreviewDraw::kSkeleton) {
-    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, report.warnings));
+    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, selected, report.warnings));
   }
   double vertices = 0;
   for (const DrawMesh& m : parts.meshes)
@@ -462,15 +583,13 @@ Result<SceneParts> read_parts(const Document& doc, const NodeTree& tree, const P
     return usage_error("the preview would skin " + number_text(vertices * static_cast<double>(poses)) + " vertices (" +
                        std::to_string(poses) + " poses), more than " + number_text(kMaxPreviewVertexWork) +
                        ": ask for fewer `frames`");
-  report.joints = parts.joints.nodes;
   return parts;
 }
 
 // Every pose first: one camera frames them all. The clip is played through a ScenePoser
 // (ClipSampler), pose_scene's result bit for bit.
 Result<std::vector<PosedFrame>> pose_frames(const Document& doc, const NodeTree& tree, const Instants& instants,
-                                            std::size_t poses, const SceneParts& parts, bool with_meshes,
-                                            PreviewReport& report) {
+                                            std::size_t poses, const SceneParts& parts, bool with_meshes) {
   std::optional<ScenePoser> poser;
   if (instants.clip) poser.emplace(tree, *instants.clip);
   const ScenePose rest = poser ? ScenePose{} : pose_scene(tree, nullptr, 0.0f);
@@ -478,16 +597,131 @@ Result<std::vector<PosedFrame>> pose_frames(const Document& doc, const NodeTree&
   for (std::size_t i = 0; i < poses; ++i) {
     const double t = instants.times_s.empty() ? 0.0 : instants.times_s[i];
     const ScenePose& posed = poser ? poser->at(static_cast<float>(t)) : rest;
-    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, parts.joints, parts.meshes, parts.skins, with_meshes));
+    ANIM_TRY_ASSIGN(PosedFrame f, pose_frame(doc, posed, parts.meshes, parts.skins, with_meshes));
     frames.push_back(std::move(f));
-    report.joint_world.push_back(frames.back().joints);
   }
   return frames;
 }
 
-// A strip spreads the poses along the view's x axis when their own motion does not: each next pose
-// at least kStripSpacing of the widest pose's width further (in the direction of travel). Returns
-// each pose's shift; `all` becomes the bounds of the shifted poses.
+// The nodes drawn: none that a `hide` pattern or an ancestor's matches; with `only`, those it or an
+// ancestor's matches. `named` marks the nodes an `only` pattern names itself.
+struct Selection {
+  std::vector<bool> selected, named;
+};
+
+Result<Selection> select_nodes(const Document& doc, const NodeTree& tree, const PreviewOptions& options) {
+  ANIM_TRY_ASSIGN(const std::vector<bool> hidden, match_joints(doc, options.hide, "`hide`", "node"));
+  ANIM_TRY_ASSIGN(const std::vector<bool> only, match_joints(doc, options.only, "`only`", "node"));
+  Selection s;
+  s.selected.assign(tree.parents.size(), false);
+  s.named.assign(tree.parents.size(), false);
+  for (std::size_t n = 0; n < tree.parents.size(); ++n) {
+    bool is_hidden = false, in_only = options.only.empty();
+    for (int a = static_cast<int>(n); a >= 0; a = tree.parents[a]) {
+      is_hidden = is_hidden || (static_cast<std::size_t>(a) < hidden.size() && hidden[a]);
+      in_only = in_only || (static_cast<std::size_t>(a) < only.size() && only[a]);
+    }
+    s.selected[n] = !is_hidden && in_only;
+    s.named[n] = n < only.size() && only[n];
+  }
+  return s;
+}
+
+struct Box {
+  glm::vec3 lo{INFINITY}, hi{-INFINITY};
+  bool empty() const { return !(lo.x <= hi.x); }
+  void add(const glm::vec3& p) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return;
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  void add(const Box& b) {
+    if (!b.empty()) add(b.lo), add(b.hi);
+  }
+  // `inner` lies inside with kPreviewEnclosingGap of this box's extent to spare on every side.
+  bool encloses(const Box& inner) const {
+    const glm::vec3 gap = kPreviewEnclosingGap * (hi - lo);
+    return !empty() && !inner.empty() && glm::all(glm::greaterThanEqual(inner.lo, lo + gap)) &&
+           glm::all(glm::lessThanEqual(inner.hi, hi - gap));
+  }
+};
+
+// Leaves out, largest first, each mesh whose bounds over every pose enclose those of the rest (the
+// other meshes, at least one, and the skins' joints): a sky box hides the scene. The joints count even
+// when they are not drawn, so that a character's body is never taken for the sky of its own eyes.
+// A mesh node an `only` pattern names is kept.
+void leave_out_enclosing(SceneParts& parts, std::vector<PosedFrame>& frames, const Selection& selection,
+                         PreviewReport& report) {
+  std::vector<Box> boxes(parts.meshes.size());
+  Box joints;
+  for (const PosedFrame& f : frames) {
+    for (std::size_t m = 0; m < f.meshes.size(); ++m)
+      for (const auto& prim : f.meshes[m])
+        for (std::size_t v = 0; v + 2 < prim.size(); v += 3) boxes[m].add(glm::vec3(prim[v], prim[v + 1], prim[v + 2]));
+    for (const auto& [index, binding] : parts.skins)
+      for (const int j : binding.joints)
+        if (selection.selected[j]) joints.add(f.nodes[j]);
+  }
+  std::vector<bool> gone(boxes.size(), false);
+  for (;;) {
+    std::size_t largest = boxes.size();
+    for (std::size_t m = 0; m < boxes.size(); ++m)
+      if (!gone[m] && !boxes[m].empty() &&
+          (largest == boxes.size() ||
+           glm::length(boxes[m].hi - boxes[m].lo) > glm::length(boxes[largest].hi - boxes[largest].lo)))
+        largest = m;
+    if (largest == boxes.size() || selection.named[parts.meshes[largest].node]) break;
+    Box others;
+    for (std::size_t m = 0; m < boxes.size(); ++m)
+      if (!gone[m] && m != largest) others.add(boxes[m]);
+    Box rest = others;
+    rest.add(joints);
+    if (others.empty() || !boxes[largest].encloses(rest)) break;
+    gone[largest] = true;
+    report.left_out.push_back(parts.meshes[largest].node);
+  }
+  for (std::size_t m = boxes.size(); m-- > 0;) {
+    if (!gone[m]) continue;
+    parts.meshes.erase(parts.meshes.begin() + static_cast<std::ptrdiff_t>(m));
+    for (PosedFrame& f : frames) f.meshes.erase(f.meshes.begin() + static_cast<std::ptrdiff_t>(m));
+  }
+}
+
+// The joints of what is left, and their place at every pose.
+void place_joints(const Document& doc, const NodeTree& tree, const Selection& selection, bool with_meshes,
+                  SceneParts& parts, std::vector<PosedFrame>& frames, PreviewReport& report) {
+  std::vector<bool> mesh_drawn(tree.parents.size(), false);
+  if (with_meshes) {
+    for (const DrawMesh& m : parts.meshes) mesh_drawn[m.node] = true;
+  } else {
+    const Json& nodes = doc.json["nodes"];
+    for (std::size_t n = 0; n < mesh_drawn.size(); ++n)
+      mesh_drawn[n] = selection.selected[n] && nodes[n].contains("mesh");
+  }
+  parts.joints = joint_set(tree, parts.skins, selection.selected, mesh_drawn);
+  report.joints = parts.joints.nodes;
+  for (PosedFrame& f : frames) {
+    for (const int node : parts.joints.nodes) f.joints.push_back(f.nodes[node]);
+    report.joint_world.push_back(f.joints);
+  }
+}
+
+// A strip runs left to right: the poses' travel along the view's x axis, or, for poses that keep
+// their place, the way the subject faces (glTF's front is +Z), must point right; otherwise the view
+// turns 180 degrees about +Y (the subject seen from its other side; a mirror image would be false).
+bool strip_runs_left(const render::ViewBasis& basis, const std::vector<ScreenBounds>& each) {
+  float widest = 0;
+  for (const ScreenBounds& b : each)
+    if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
+  if (each.size() < 2 || each.front().empty || each.back().empty) return basis.right.z < -1e-4f;
+  const float travel = 0.5f * ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u));
+  if (std::fabs(travel) > 0.25f * widest) return travel < 0;
+  return basis.right.z < -1e-4f;
+}
+
+// A strip spreads the poses to the right when their own motion does not: each next pose at least
+// kStripSpacing of the widest pose's width further. Returns each pose's shift; `all` becomes the
+// bounds of the shifted poses.
 std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBounds& all) {
   const std::size_t poses = each.size();
   std::vector<float> shift_u(poses, 0.0f);
@@ -497,7 +731,7 @@ std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBou
     if (!b.empty) widest = std::max(widest, b.max_u - b.min_u);
   const float travel = ((each.back().min_u + each.back().max_u) - (each.front().min_u + each.front().max_u)) * 0.5f /
                        static_cast<float>(poses - 1);
-  const float extra = std::max(0.0f, kStripSpacing * widest - std::fabs(travel)) * (travel < 0 ? -1.0f : 1.0f);
+  const float extra = std::max(0.0f, kStripSpacing * widest - travel);
   all = ScreenBounds{};
   for (std::size_t i = 0; i < poses; ++i) {
     shift_u[i] = extra * static_cast<float>(i);
@@ -511,15 +745,20 @@ std::vector<float> strip_shifts(const std::vector<ScreenBounds>& each, ScreenBou
 // The camera (the given framing, or one framed on every pose) and, for a strip, each pose's shift.
 std::vector<float> frame_poses(const PreviewOptions& options, const std::vector<PosedFrame>& frames, bool with_skeleton,
                                PreviewReport& report) {
-  const render::ViewBasis basis =
-      render::view_basis(options.view_direction ? *options.view_direction : render::view_direction(options.view));
+  glm::vec3 direction = options.view_direction ? *options.view_direction : render::view_direction(options.view);
+  render::ViewBasis basis = render::view_basis(direction);
   const Ground ground = with_skeleton ? ground_under(frames) : Ground{};
-  ScreenBounds all;
   std::vector<ScreenBounds> each;
-  for (const PosedFrame& f : frames) {
-    each.push_back(bounds_of(basis, f));
-    all.add(each.back());
+  for (const PosedFrame& f : frames) each.push_back(bounds_of(basis, f, with_skeleton));
+  const bool can_turn = std::fabs(direction.x) + std::fabs(direction.z) > 1e-6f * glm::length(direction);
+  if (options.layout == PreviewLayout::kStrip && !options.framing && can_turn && strip_runs_left(basis, each)) {
+    direction = glm::vec3(-direction.x, direction.y, -direction.z);
+    basis = render::view_basis(direction);
+    for (std::size_t i = 0; i < frames.size(); ++i) each[i] = bounds_of(basis, frames[i], with_skeleton);
+    report.turned = true;
   }
+  ScreenBounds all;
+  for (const ScreenBounds& b : each) all.add(b);
   std::vector<float> shift_u(frames.size(), 0.0f);
   if (options.layout == PreviewLayout::kStrip) shift_u = strip_shifts(each, all);
   const float margin = kMarginFraction * static_cast<float>(std::min(options.width, options.height));
@@ -542,7 +781,40 @@ struct Drawing {
   float scale_px = 1;
   int label_scale = 1;
   std::string label(std::size_t i) const { return times_s.empty() ? std::string("rest pose") : time_label(times_s[i]); }
+  SkeletonDraw skeleton() const {
+    return !with_skeleton ? SkeletonDraw::kNone : with_meshes ? SkeletonDraw::kOverMeshes : SkeletonDraw::kAlone;
+  }
 };
+
+// The first pose's time under it (at the left) and the last's under it; the span under the first
+// when the two would overlap.
+void draw_strip_labels(const Drawing& d, const std::vector<float>& shift_u, PreviewReport& report) {
+  const OrthoCamera& camera = report.framing.camera;
+  const Rect whole{0, 0, report.image.width, report.image.height};
+  const int text_h = render::kGlyphHeight * d.label_scale;
+  // Where a label under pose i goes: centred under its bounds, inside the image.
+  auto under = [&](std::size_t i, const std::string& text) {
+    const ScreenBounds b = bounds_of(camera.basis, d.frames[i], d.with_skeleton);
+    const float u = b.empty ? camera.center_uv.x : 0.5f * (b.min_u + b.max_u) + shift_u[i];
+    const float v = b.empty ? camera.center_uv.y : b.min_v;
+    const float x = 0.5f * static_cast<float>(whole.width) + (u - camera.center_uv.x) * camera.pixels_per_unit;
+    const float y = 0.5f * static_cast<float>(whole.height) - (v - camera.center_uv.y) * camera.pixels_per_unit;
+    const int w = render::text_width(text, d.label_scale);
+    return glm::ivec2(std::clamp(static_cast<int>(std::lround(x)) - w / 2, 2, std::max(2, whole.width - w - 2)),
+                      std::clamp(static_cast<int>(std::lround(y)) + 3, 2, std::max(2, whole.height - text_h - 2)));
+  };
+  const std::size_t last = d.frames.size() - 1;
+  const std::string first_text = time_label(d.times_s.front()), last_text = time_label(d.times_s.back());
+  const glm::ivec2 first_at = under(0, first_text), last_at = under(last, last_text);
+  if (last > 0 && last_at.x > first_at.x + render::text_width(first_text, d.label_scale) + 3 * d.label_scale) {
+    render::draw_text(report.image, whole, first_at.x, first_at.y, first_text, d.label_scale, kLabelColour);
+    render::draw_text(report.image, whole, last_at.x, last_at.y, last_text, d.label_scale, kLabelColour);
+    return;
+  }
+  const std::string span = last > 0 ? first_text + " .. " + last_text.substr(2) : first_text;
+  const glm::ivec2 at = under(0, span);
+  render::draw_text(report.image, whole, at.x, at.y, span, d.label_scale, kLabelColour);
+}
 
 // The poses over each other in one cell, oldest lightest, on one ground grid.
 void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::DepthBuffer& depth,
@@ -561,16 +833,13 @@ void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::Dep
     const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
     if (d.with_meshes) draw_meshes(layer, depth, whole, d.frames[i], d.parts.meshes, place);
     report.joint_pixels.push_back(
-        draw_skeleton(layer, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+        draw_skeleton(layer, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     // Oldest lightest: opacity from 0.25 (first) to 1 (last).
     const float opacity = poses == 1 ? 1.0f : 0.25f + 0.75f * static_cast<float>(i) / static_cast<float>(poses - 1);
     render::blend_over(report.image, layer, opacity);
     if (d.options.progress) d.options.progress(i + 1, poses);
   }
-  if (!d.times_s.empty())
-    render::draw_text(report.image, whole, 4, 4,
-                      time_label(d.times_s.front()) + " .. " + time_label(d.times_s.back()).substr(2), d.label_scale,
-                      kLabelColour);
+  if (!d.times_s.empty()) draw_strip_labels(d, shift_u, report);
 }
 
 // One frame per pose, encoded as an APNG; report.image becomes the first frame.
@@ -586,7 +855,7 @@ Result<void> draw_animated(const Drawing& d, render::DepthBuffer& depth, Preview
     draw_ground(frame, whole, report.framing.ground, place, 1.0f);
     if (d.with_meshes) draw_meshes(frame, depth, whole, d.frames[i], d.parts.meshes, place);
     report.joint_pixels.push_back(
-        draw_skeleton(frame, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+        draw_skeleton(frame, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     render::draw_text(frame, whole, 4, 4, d.label(i), d.label_scale, kLabelColour);
     if (d.options.progress) d.options.progress(i + 1, poses);
   }
@@ -607,7 +876,7 @@ void draw_sheet(const Drawing& d, render::DepthBuffer& depth, PreviewReport& rep
     draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
     if (d.with_meshes) draw_meshes(report.image, depth, cell, d.frames[i], d.parts.meshes, place);
     report.joint_pixels.push_back(
-        draw_skeleton(report.image, cell, d.frames[i], d.parts.joints, place, d.scale_px, d.with_skeleton));
+        draw_skeleton(report.image, cell, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     render::draw_text(report.image, cell, cell.x + 4, cell.y + 4, d.label(i), d.label_scale, kLabelColour);
     draw_border(report.image, cell);
     if (d.options.progress) d.options.progress(i + 1, poses);
@@ -633,9 +902,13 @@ Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options
   ANIM_TRY(plan_layout(options, poses, report));
   const bool with_meshes = options.draw != PreviewDraw::kSkeleton;
   const bool with_skeleton = options.draw != PreviewDraw::kMesh;
-  ANIM_TRY_ASSIGN(const SceneParts parts, read_parts(doc, tree, options, poses, report));
-  ANIM_TRY_ASSIGN(const std::vector<PosedFrame> frames,
-                  pose_frames(doc, tree, instants, poses, parts, with_meshes, report));
+  ANIM_TRY_ASSIGN(const Selection selection, select_nodes(doc, tree, options));
+  ANIM_TRY_ASSIGN(SceneParts parts, read_parts(doc, selection.selected, options, poses, report));
+  ANIM_TRY_ASSIGN(std::vector<PosedFrame> frames, pose_frames(doc, tree, instants, poses, parts, with_meshes));
+  if (with_meshes) leave_out_enclosing(parts, frames, selection, report);
+  place_joints(doc, tree, selection, with_meshes, parts, frames, report);
+  if (parts.joints.nodes.empty() && parts.meshes.empty())
+    return usage_error("`hide` and `only` leave nothing to draw", "/nodes");
   const std::vector<float> shift_u = frame_poses(options, frames, with_skeleton, report);
   const int smaller_side = std::min(options.width, options.height);
   const Drawing drawing{options,

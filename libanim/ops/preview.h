@@ -43,6 +43,9 @@ inline constexpr int kMaxPreviewFrames = 1024;
 inline constexpr int kDefaultPreviewFrames = 8;
 // Vertices skinned over all poses (poses x vertices of every mesh): 2^31, as bake-skin's bound.
 inline constexpr double kMaxPreviewVertexWork = 2147483648.0;
+// A mesh encloses the rest of the scene when, on each axis, the rest's bounds stay this fraction of
+// the mesh's extent inside its bounds on both sides (so the rest spans at most 60% of it).
+inline constexpr float kPreviewEnclosingGap = 0.2f;
 
 // The ground grid under the poses: lines every `step` over [x0, x1] x [z0, z1] at height y.
 struct PreviewGround {
@@ -62,6 +65,9 @@ struct PreviewOptions {
   // kDefaultPreviewFrames; one pose of a file without animations); or the instants `times_s`.
   std::optional<int> frames;
   std::vector<double> times_s;
+  // The span `frames` (or kAnimated's `fps`) samples: from `from_s` to `to_s` in seconds, each inside
+  // the animation (left out: its start or end); not with `times_s`.
+  std::optional<double> from_s, to_s;
   render::ViewKind view = render::ViewKind::kThreeQuarter;
   std::optional<glm::vec3> view_direction;  // from the subject towards the camera; replaces `view`
   // A cell of the sheet (kSheet) or the whole image (kStrip), in pixels (`size`: each
@@ -69,6 +75,10 @@ struct PreviewOptions {
   int width = 256, height = 256;
   int columns = 4;  // cells per row (kSheet); fewer when there are fewer poses
   PreviewDraw draw = PreviewDraw::kBoth;
+  // Nodes left out of the picture (their meshes and joints, and their descendants'): patterns as
+  // node_matches takes them (a glob on names, or a node index). `only`, when given, draws only the
+  // nodes it matches and their descendants. A pattern that matches no node is a usage error.
+  std::vector<std::string> hide, only;
   PreviewLayout layout = PreviewLayout::kSheet;
   // kAnimated: frames per second shown (0.1..100); without `frames` or `times_s`, the poses are the
   // animation sampled at this rate (its first and last instants included).
@@ -92,6 +102,13 @@ struct PreviewReport {
   std::vector<std::vector<glm::vec3>> joint_world;
   std::vector<std::vector<glm::vec2>> joint_pixels;
   std::size_t triangles = 0;  // triangles of every mesh, per pose
+  // Mesh nodes left out because each encloses the rest of the scene (a sky box: its bounds over every
+  // pose hold the other meshes' and the skins' joints, with kPreviewEnclosingGap to spare on every
+  // side). A node an `only` pattern names itself is never left out.
+  std::vector<int> left_out;
+  // kStrip: seen from the other side (the view turned 180 degrees about +Y) so that the poses run
+  // left to right, along their travel or, in place, the way the subject faces (glTF's +Z).
+  bool turned = false;
   std::vector<Warning> warnings;
 };
 
@@ -100,9 +117,11 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
 
 // The preview of `doc`. Errors: kUsage for an unknown `animation` (or a missing one of several), a
 // `size` outside its bounds or a sheet over kMaxPreviewPixels, `frames` outside 1..kMaxPreviewFrames,
-// `frames` with `times_s`, `fps` outside 0.1..100, a non-finite instant, more than kMaxPreviewFrames instants,
+// `frames` with `times_s`, `from_s`/`to_s` with `times_s`, outside the animation or not from before to, `fps` outside
+// 0.1..100, a non-finite instant, more than kMaxPreviewFrames instants,
 // `columns` outside 1..kMaxPreviewFrames, a zero or non-finite `view_direction`, more than kMaxPreviewVertexWork vertex
-// updates (the estimate in the message); kBadInput for a mesh the skinning reads cannot take (see
+// updates (the estimate in the message), a `hide` or `only` pattern that matches no node, or patterns that leave
+// nothing to draw; kBadInput for a mesh the skinning reads cannot take (see
 // read_skinned_primitive), a joint or vertex index out of range; kUnsupported for a document with nothing to draw (no
 // nodes). Warnings: instants outside the animation (drawn clamped), primitives that are not triangles (skipped).
 Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options);

@@ -10,6 +10,7 @@
 #include "libanim/ops/preview.h"
 #include "libanim/render/png.h"
 #include "support/assets.h"
+#include "support/preview_scenes.h"
 #include "support/run.h"
 
 namespace anim::test {
@@ -110,6 +111,8 @@ TEST(AnimPreviewTool, RefusalsAreOneLineWithTheirExitCodeAndNoOutput) {
       {"--skeleton --mesh " + kCesiumMan, 2, {"--skeleton excludes --mesh"}},
       {"--apng --strip " + kCesiumMan, 2, {"--strip excludes --apng"}},
       {"--apng --fps 200 " + kCesiumMan, 2, {"--fps must be in 0.1..100"}},
+      {"--fps 10 " + kCesiumMan, 2, {"--fps needs --apng"}},
+      {"--strip --fps 10 " + kCesiumMan, 2, {"--fps needs --apng"}},
   };
   ASSERT_EQ(run("anim-preview --anim Walk " + kFox + " -o ok.png", dir.path()).exit_code, 0);  // the baseline
   for (const Case& c : cases) {
@@ -118,6 +121,78 @@ TEST(AnimPreviewTool, RefusalsAreOneLineWithTheirExitCodeAndNoOutput) {
     EXPECT_TRUE(is_error_line(r.err, "anim-preview", c.parts)) << c.args;
     EXPECT_FALSE(fs::exists(dir / "out.png")) << c.args;
   }
+}
+
+TEST(AnimPreviewTool, ASkyBoxIsLeftOutSaidWithVerboseAndHideAndOnlyChooseNodes) {
+  TempDir dir;
+  write_file_text(dir / "sky.gltf", sky_box_scene().dump());
+  const RunResult r = run("anim-preview -v sky.gltf -o sky.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("anim-preview: left out 'Sky': its mesh encloses the rest of the scene"), std::string::npos)
+      << r.err;
+  ASSERT_EQ(run("anim-preview --hide Sky sky.gltf -o hidden.png", dir.path()).exit_code, 0);
+  EXPECT_EQ(read_file_text(dir / "hidden.png"), read_file_text(dir / "sky.png"));
+  const RunResult only = run("anim-preview -v --only Sky sky.gltf -o only.png", dir.path());
+  ASSERT_EQ(only.exit_code, 0) << only.err;
+  EXPECT_EQ(only.err.find("left out"), std::string::npos) << only.err;
+  EXPECT_NE(read_file_text(dir / "only.png"), read_file_text(dir / "sky.png"));
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"--hide Nope", "--hide: no node matches 'Nope'"},
+      {"--only 'Cloud*'", "--only: no node matches 'Cloud*'"},
+      {"--hide Sky --hide Triangle", "--hide and --only leave nothing to draw"}};
+  for (const auto& [args, message] : refused) {
+    const RunResult e = run("anim-preview " + args + " sky.gltf -o out.png", dir.path());
+    EXPECT_EQ(e.exit_code, 2) << args;
+    EXPECT_TRUE(is_error_line(e.err, "anim-preview", {message})) << e.err;
+    EXPECT_FALSE(fs::exists(dir / "out.png")) << args;
+  }
+}
+
+TEST(AnimPreviewTool, AnOutputNameOfAnotherFormatIsRefusedBeforeAnyWork) {
+  TempDir dir;
+  // --anim Fly would be refused by the work: the name is refused first.
+  for (const std::string name : {"x.jpg", "x.glb", "x.PNG.gltf"}) {
+    const RunResult r = run("anim-preview --anim Fly " + kFox + " -o " + name, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << name;
+    EXPECT_TRUE(
+        is_error_line(r.err, "anim-preview", {"the output is a PNG image, and '" + name + "' names another format"}))
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / name)) << name;
+  }
+  // .png and .apng in any case, and a name without an extension, are written.
+  for (const std::string name : {"x.png", "X.PNG", "x.apng", "x"}) {
+    const RunResult r = run("anim-preview --frames 1 " + kCesiumMan + " -o " + name, dir.path());
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_EQ(read_file_text(dir / name).substr(1, 3), "PNG") << name;
+  }
+}
+
+TEST(AnimPreviewTool, ALongApngIsRefusedSayingWhatWasAskedAndWhatLowersIt) {
+  TempDir dir;
+  // CesiumMan's 2 s walk stretched to 35 s: 526 frames at 15 fps.
+  ASSERT_EQ(run("anim-retime --duration 35 " + kCesiumMan + " -o long.glb", dir.path()).exit_code, 0);
+  const RunResult r = run("anim-preview --apng long.glb -o long.png", dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(
+      is_error_line(r.err, "anim-preview", {"526 frames of 256x256 at 15 fps", "lower --fps", "--from/--to", "--size"}))
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "long.png"));
+  const RunResult shorter = run("anim-preview --apng --from 10 --to 20 --size 64x64 long.glb -o long.png", dir.path());
+  ASSERT_EQ(shorter.exit_code, 0) << shorter.err;
+  EXPECT_NE(read_file_text(dir / "long.png").find("acTL"), std::string::npos);
+}
+
+TEST(AnimPreviewTool, AStripOfFoxRunsLeftToRightHeadFirstSaidWithVerbose) {
+  TempDir dir;
+  const RunResult r = run("anim-preview -v --strip --anim Walk " + kFox + " -o strip.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("the strip is seen from the other side of --view"), std::string::npos) << r.err;
+  // Seen from the other side, named: the same picture, and nothing to turn.
+  const RunResult named =
+      run("anim-preview -v --strip --view -1,0.6,-1 --anim Walk " + kFox + " -o named.png", dir.path());
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(named.err.find("other side"), std::string::npos) << named.err;
+  EXPECT_EQ(read_file_text(dir / "named.png"), read_file_text(dir / "strip.png"));
 }
 
 TEST(AnimPreviewTool, HelpStatesTheBoundsAndTheDefaults) {

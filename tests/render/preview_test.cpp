@@ -3,6 +3,8 @@
 #include "libanim/ops/preview.h"
 
 #include <cstring>
+#include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +17,7 @@
 #include "libanim/render/png.h"
 #include "libanim/sample/pose.h"
 #include "tests/support/assets.h"
+#include "tests/support/preview_scenes.h"
 
 namespace anim {
 namespace {
@@ -40,10 +43,10 @@ std::string data_uri_of(const std::vector<float>& floats) {
 }
 
 // Root (at the origin) with one child Tip one unit up; "Swing" turns Root 90 degrees about +Z over
-// one second, so the bone points up at 0 s and along -X at 1 s.
-Document one_bone_rig() {
+// one second (or `end_s`), so the bone points up at 0 s and along -X at 1 s.
+Document one_bone_rig(float end_s = 1) {
   const float s = 0.70710678f;
-  const std::vector<float> data{0, 1, 0, 0, 0, 1, 0, 0, s, s};  // times 0, 1; rotations (x, y, z, w)
+  const std::vector<float> data{0, end_s, 0, 0, 0, 1, 0, 0, s, s};  // times 0, end; rotations (x, y, z, w)
   return parse_json_doc(
       {{"asset", {{"version", "2.0"}}},
        {"scene", 0},
@@ -54,7 +57,7 @@ Document one_bone_rig() {
         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 8}},
          {{"buffer", 0}, {"byteOffset", 8}, {"byteLength", 32}}}},
        {"accessors",
-        {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}, {"min", {0}}, {"max", {1}}},
+        {{{"bufferView", 0}, {"componentType", 5126}, {"count", 2}, {"type", "SCALAR"}, {"min", {0}}, {"max", {end_s}}},
          {{"bufferView", 1}, {"componentType", 5126}, {"count", 2}, {"type", "VEC4"}}}},
        {"animations",
         {{{"name", "Swing"},
@@ -62,13 +65,25 @@ Document one_bone_rig() {
           {"samplers", {{{"input", 0}, {"output", 1}}}}}}}});
 }
 
+// Nodes that draw nothing: a light and a camera far from the triangle (as exporters write them, plain
+// nodes), and an empty node.
+enum class FarNodes { kNone, kLightAndCamera };
+
 // One triangle mesh, no skin, no animation.
-Document static_triangle() {
+Document static_triangle(FarNodes far = FarNodes::kNone) {
   const std::vector<float> positions{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  nlohmann::ordered_json nodes = {{{"mesh", 0}, {"translation", {5, 0, 0}}}};
+  nlohmann::ordered_json roots = {0};
+  if (far == FarNodes::kLightAndCamera) {
+    nodes.push_back({{"name", "Light"}, {"translation", {0, 6, 9}}});
+    nodes.push_back({{"name", "Camera"}, {"translation", {0, 5, 29}}});
+    nodes.push_back({{"name", "Empty"}, {"translation", {-20, 0, 0}}});
+    roots = {0, 1, 2, 3};
+  }
   return parse_json_doc({{"asset", {{"version", "2.0"}}},
                          {"scene", 0},
-                         {"scenes", {{{"nodes", {0}}}}},
-                         {"nodes", {{{"mesh", 0}, {"translation", {5, 0, 0}}}}},
+                         {"scenes", {{{"nodes", roots}}}},
+                         {"nodes", nodes},
                          {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
                          {"buffers", {{{"byteLength", 36}, {"uri", data_uri_of(positions)}}}},
                          {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}}},
@@ -248,6 +263,131 @@ TEST(Preview, AFileWithNoSkinAndNoAnimationPreviewsItsStaticMesh) {
   EXPECT_NE(refused.error().message.find("needs an animation"), std::string::npos);
 }
 
+// The box around every pixel that is not the background (the label's rows left out).
+render::Rect drawn_box(const Image& image, const render::Rect& cell) {
+  int x0 = cell.x + cell.width, y0 = cell.y + cell.height, x1 = cell.x - 1, y1 = cell.y - 1;
+  for (int y = cell.y + 20; y < cell.y + cell.height - 1; ++y)
+    for (int x = cell.x; x < cell.x + cell.width - 1; ++x)
+      if (!(image.at(x, y) == kBackground))
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+TEST(Preview, NodesThatDrawNothingTakeNoPartInTheFraming) {
+  // A light, a camera and an empty node far away change no pixel: the triangle is framed alone,
+  // in every mode.
+  for (const PreviewDraw draw : {PreviewDraw::kBoth, PreviewDraw::kMesh, PreviewDraw::kSkeleton}) {
+    PreviewOptions o;
+    o.draw = draw;
+    const PreviewReport alone = must_preview(static_triangle(), o);
+    const PreviewReport with_far = must_preview(static_triangle(FarNodes::kLightAndCamera), o);
+    EXPECT_EQ(with_far.framing.camera.pixels_per_unit, alone.framing.camera.pixels_per_unit);
+    EXPECT_EQ(with_far.image.rgba, alone.image.rgba) << static_cast<int>(draw);
+    EXPECT_EQ(with_far.joints, (std::vector<int>{0}));  // the mesh node; no light, camera or empty node
+  }
+  // InterpolationTest's cubes fill the cell, although its Light and Camera nodes are 10 and 29 units
+  // away (they left the cubes in a corner, a fifth of the cell tall).
+  const Document doc = test::load_asset(test::asset("InterpolationTest/glTF-Binary/InterpolationTest.glb"));
+  PreviewOptions o;
+  o.animation = "0";
+  o.frames = 1;
+  o.draw = PreviewDraw::kMesh;
+  const PreviewReport mesh = must_preview(doc, o);
+  const render::Rect box = drawn_box(mesh.image, {0, 0, 256, 256});
+  EXPECT_GT(std::max(box.width, box.height), 256 * 3 / 4) << box.width << "x" << box.height;
+  EXPECT_LT(std::abs((box.x + box.width / 2) - 128), 16) << box.x << " " << box.width;  // centred
+  EXPECT_LT(std::abs((box.y + box.height / 2) - 138), 16) << box.y << " " << box.height;
+  // With the skeleton the joints are the cubes' nodes, inside the cubes: the same scale, near enough.
+  o.draw = PreviewDraw::kBoth;
+  EXPECT_GT(must_preview(doc, o).framing.camera.pixels_per_unit, 0.95f * mesh.framing.camera.pixels_per_unit);
+}
+
+TEST(Preview, AMeshThatEnclosesTheRestIsLeftOutAndHideAndOnlyChooseTheRest) {
+  const Document doc = parse_json_doc(test::sky_box_scene());
+  const PreviewReport triangle = must_preview(static_triangle(), PreviewOptions{});
+  // The sky box is left out: the triangle alone, framed alone, pixel for pixel.
+  const PreviewReport r = must_preview(doc, PreviewOptions{});
+  EXPECT_EQ(r.left_out, (std::vector<int>{1}));
+  EXPECT_EQ(r.joints, (std::vector<int>{0}));
+  EXPECT_EQ(r.image.rgba, triangle.image.rgba);
+  // Named by `only`, it is drawn: the outside of a box.
+  PreviewOptions o;
+  o.only = {"Sky"};
+  const PreviewReport sky = must_preview(doc, o);
+  EXPECT_TRUE(sky.left_out.empty());
+  EXPECT_EQ(sky.joints, (std::vector<int>{1}));
+  EXPECT_NE(sky.image.rgba, triangle.image.rgba);
+  // Hidden by a glob, or the triangle hidden by its index (a lone mesh encloses nothing).
+  o = PreviewOptions{};
+  o.hide = {"Sk?"};
+  const PreviewReport hidden = must_preview(doc, o);
+  EXPECT_TRUE(hidden.left_out.empty());
+  EXPECT_EQ(hidden.image.rgba, triangle.image.rgba);
+  o.hide = {"0"};
+  const PreviewReport no_triangle = must_preview(doc, o);
+  EXPECT_TRUE(no_triangle.left_out.empty());
+  EXPECT_EQ(no_triangle.image.rgba, sky.image.rgba);
+  // A lone skinned character is no sky, although its mesh encloses its joints.
+  PreviewOptions walk;
+  walk.animation = "Walk";
+  walk.draw = PreviewDraw::kMesh;
+  EXPECT_TRUE(must_preview(test::load_asset(ANIM_SOURCE_DIR "/samples/walker.gltf"), walk).left_out.empty());
+  // A skeleton-only preview leaves no mesh out.
+  o = PreviewOptions{};
+  o.draw = PreviewDraw::kSkeleton;
+  EXPECT_TRUE(must_preview(doc, o).left_out.empty());
+  // Patterns that match nothing, or leave nothing.
+  const std::pair<std::vector<std::string>, std::vector<std::string>> refused[] = {
+      {{"Nope"}, {}}, {{}, {"7"}}, {{"*"}, {}}};
+  const char* messages[] = {"`hide`: no node matches 'Nope'", "`only`: no node matches '7' (and 7 is not a node index",
+                            "`hide` and `only` leave nothing to draw"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    PreviewOptions bad;
+    bad.hide = refused[i].first;
+    bad.only = refused[i].second;
+    const auto e = preview(doc, bad);
+    ASSERT_FALSE(e) << i;
+    EXPECT_EQ(e.error().code, ErrorCode::kUsage);
+    EXPECT_NE(e.error().message.find(messages[i]), std::string::npos) << e.error().message;
+  }
+}
+
+TEST(Preview, ARootMarkerIsItsSquareAloneUnlessTheSkeletonIsDrawnAlone) {
+  // Root on the ground, Hips one unit up with two legs: Root -> Hips is a root marker's bone.
+  const Document doc = parse_json_doc({{"asset", {{"version", "2.0"}}},
+                                       {"scene", 0},
+                                       {"scenes", {{{"nodes", {0}}}}},
+                                       {"nodes",
+                                        {{{"name", "Root"}, {"children", {1}}},
+                                         {{"name", "Hips"}, {"translation", {0, 1, 0}}, {"children", {2, 3}}},
+                                         {{"name", "Leg_L"}, {"translation", {0.4, -0.8, 0}}},
+                                         {{"name", "Leg_R"}, {"translation", {-0.4, -0.8, 0}}}}}});
+  constexpr Rgba kRoot{30, 140, 50, 255};
+  for (const PreviewDraw draw : {PreviewDraw::kBoth, PreviewDraw::kSkeleton}) {
+    PreviewOptions o;
+    o.view = render::ViewKind::kFront;
+    o.draw = draw;
+    const PreviewReport r = must_preview(doc, o);
+    ASSERT_EQ(r.joints, (std::vector<int>{0, 1, 2, 3}));
+    const auto& at = r.joint_pixels[0];
+    auto pixel = [&](const glm::vec2& p) { return r.image.at(static_cast<int>(p.x), static_cast<int>(p.y)); };
+    EXPECT_EQ(pixel(at[0]), kRoot);                          // the root's square, always
+    EXPECT_EQ(pixel(0.5f * (at[1] + at[2])), kBone);         // a leg, always
+    const Rgba marker_bone = pixel(0.5f * (at[0] + at[1]));  // halfway from the hips to the root
+    if (draw == PreviewDraw::kSkeleton)
+      EXPECT_EQ(marker_bone, kBone);
+    else
+      EXPECT_EQ(marker_bone, kBackground);
+  }
+  // A plain chain (the one-bone rig: Root -> Tip, no branch) keeps its bone over the meshes too.
+  PreviewOptions o;
+  o.frames = 1;
+  o.view = render::ViewKind::kFront;
+  const PreviewReport chain = must_preview(one_bone_rig(), o);
+  const glm::vec2 mid = 0.5f * (chain.joint_pixels[0][0] + chain.joint_pixels[0][1]);
+  EXPECT_EQ(chain.image.at(static_cast<int>(mid.x), static_cast<int>(mid.y)), kBone);
+}
+
 TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
   const Document doc = one_bone_rig();
   PreviewOptions o;
@@ -260,10 +400,26 @@ TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
   const PreviewReport r = must_preview(doc, o);
   EXPECT_EQ(r.image.width, 600);
   EXPECT_EQ(r.image.height, 200);
-  // Poses side by side, in the direction the motion goes (the swinging tip moves the pose's middle
-  // towards -X): each root further left.
-  EXPECT_GT(r.joint_pixels[0][0].x - 10, r.joint_pixels[1][0].x);
-  EXPECT_GT(r.joint_pixels[1][0].x - 10, r.joint_pixels[2][0].x);
+  // Poses side by side, left to right: the swinging tip moves the pose's middle towards -X, so the
+  // strip is seen from behind (from -Z), where -X is to the right; each root further right.
+  EXPECT_TRUE(r.turned);
+  EXPECT_LT(r.joint_pixels[0][0].x + 10, r.joint_pixels[1][0].x);
+  EXPECT_LT(r.joint_pixels[1][0].x + 10, r.joint_pixels[2][0].x);
+  EXPECT_GT(r.joint_pixels[2][1].x, r.joint_pixels[2][0].x + 50);  // the tip swung to -X, drawn to the right
+  // The first pose's time under it: label ink below its lowest joint, nearer it than the next pose.
+  constexpr Rgba kLabel{40, 40, 40, 255};
+  const glm::vec2 root0 = r.joint_pixels[0][0];
+  const float below = std::max(root0.y, r.joint_pixels[0][1].y);
+  std::size_t ink = 0, ink_above = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 600; ++x)
+      if (r.image.at(x, y) == kLabel) {
+        const bool near_first = std::fabs(static_cast<float>(x) - root0.x) < 30;
+        ink += near_first && static_cast<float>(y) > below;
+        ink_above += static_cast<float>(y) < below;
+      }
+  EXPECT_GT(ink, 20u);
+  EXPECT_EQ(ink_above, 0u);  // no label at the top any more
   // The last pose in full colour, the first faded towards the background.
   const glm::vec2 mid_last = 0.5f * (r.joint_pixels[2][0] + r.joint_pixels[2][1]);
   const glm::vec2 mid_first = 0.5f * (r.joint_pixels[0][0] + r.joint_pixels[0][1]);
@@ -271,6 +427,106 @@ TEST(Preview, StripPutsEveryPoseInOneImageFadingToTheLast) {
   const Rgba faded = r.image.at(static_cast<int>(mid_first.x), static_cast<int>(mid_first.y));
   EXPECT_GT(faded.b, kBone.b + 100);  // a quarter of the bone over the light background
   EXPECT_LT(faded.b, kBackground.b);
+}
+
+TEST(Preview, AStripOfPosesInPlaceRunsTheWayTheSubjectFaces) {
+  // The walker's clip keeps its place and it faces +Z (glTF's front): from the three-quarter view +Z
+  // points left, so the strip is turned; from the opposite view it is not.
+  const Document doc = test::load_asset(ANIM_SOURCE_DIR "/samples/walker.gltf");
+  PreviewOptions o;
+  o.animation = "Walk";
+  o.frames = 3;
+  o.layout = PreviewLayout::kStrip;
+  o.width = 512;
+  o.height = 128;
+  const PreviewReport r = must_preview(doc, o);
+  EXPECT_TRUE(r.turned);
+  EXPECT_LT(r.joint_pixels[0][0].x, r.joint_pixels[2][0].x);
+  o.view_direction = glm::vec3(-1, 0.6f, -1);
+  const PreviewReport back = must_preview(doc, o);
+  EXPECT_FALSE(back.turned);
+  EXPECT_EQ(back.image.rgba, r.image.rgba);  // the same picture: the turned view is this one
+  // A sheet is never turned.
+  o.layout = PreviewLayout::kSheet;
+  o.view_direction.reset();
+  EXPECT_FALSE(must_preview(doc, o).turned);
+}
+
+// The static triangle with a material and, when given, one COLOR_0 (linear RGB) on every vertex.
+Document coloured_triangle(const nlohmann::ordered_json& material, const std::vector<float>& vertex_rgb = {}) {
+  std::vector<float> data{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  nlohmann::ordered_json attributes = {{"POSITION", 0}};
+  nlohmann::ordered_json accessors = {{{"bufferView", 0},
+                                       {"componentType", 5126},
+                                       {"count", 3},
+                                       {"type", "VEC3"},
+                                       {"min", {0, 0, 0}},
+                                       {"max", {1, 1, 0}}}};
+  nlohmann::ordered_json views = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}}};
+  if (!vertex_rgb.empty()) {
+    for (int v = 0; v < 3; ++v) data.insert(data.end(), vertex_rgb.begin(), vertex_rgb.end());
+    attributes["COLOR_0"] = 1;
+    accessors.push_back({{"bufferView", 1}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+    views.push_back({{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 36}});
+  }
+  nlohmann::ordered_json prim = {{"attributes", attributes}};
+  if (!material.is_null()) prim["material"] = 0;
+  nlohmann::ordered_json j = {{"asset", {{"version", "2.0"}}},
+                              {"scene", 0},
+                              {"scenes", {{{"nodes", {0}}}}},
+                              {"nodes", {{{"mesh", 0}}}},
+                              {"meshes", {{{"primitives", {prim}}}}},
+                              {"buffers", {{{"byteLength", data.size() * 4}, {"uri", data_uri_of(data)}}}},
+                              {"bufferViews", views},
+                              {"accessors", accessors}};
+  if (!material.is_null()) j["materials"] = {material};
+  if (material.contains("pbrMetallicRoughness") && material["pbrMetallicRoughness"].contains("baseColorTexture")) {
+    const std::vector<std::uint8_t> png = render::encode_png(Image(1, 1, Rgba{0, 0, 255, 255})).value();
+    j["images"] = {{{"uri", make_data_uri("image/png", png)}}};
+    j["textures"] = {{{"source", 0}}};
+  }
+  return parse_json_doc(j);
+}
+
+// The colours drawn in the cell, but the background, the label rows and the border.
+std::set<std::tuple<int, int, int>> colours_drawn(const Image& image) {
+  std::set<std::tuple<int, int, int>> out;
+  for (int y = 20; y < image.height - 1; ++y)
+    for (int x = 0; x < image.width - 1; ++x)
+      if (const Rgba c = image.at(x, y); !(c == kBackground)) out.insert({c.r, c.g, c.b});
+  return out;
+}
+
+TEST(Preview, EachPrimitiveIsDrawnInItsBaseColourAndVertexColours) {
+  PreviewOptions o;
+  o.draw = PreviewDraw::kMesh;
+  o.view = render::ViewKind::kFront;  // the triangle faces the camera: one shade
+  auto red = nlohmann::ordered_json{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}}}};
+  const auto factor = colours_drawn(must_preview(coloured_triangle(red), o).image);
+  ASSERT_EQ(factor.size(), 1u);
+  const auto [r, g, b] = *factor.begin();
+  EXPECT_GT(r, 150);
+  EXPECT_EQ(g, 0);
+  EXPECT_EQ(b, 0);
+  // COLOR_0 times the factor: (1, 1, 0) x (0, 1, 1) is green; linear 0.2 is sRGB 124 before shading.
+  auto yellow = nlohmann::ordered_json{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 0, 1}}}}};
+  const auto mixed = colours_drawn(must_preview(coloured_triangle(yellow, {0, 1, 1}), o).image);
+  ASSERT_EQ(mixed.size(), 1u);
+  EXPECT_EQ(std::get<0>(*mixed.begin()), 0);
+  EXPECT_EQ(std::get<1>(*mixed.begin()), r);  // the same shade of a full channel
+  EXPECT_EQ(std::get<2>(*mixed.begin()), 0);
+  const auto dim = colours_drawn(must_preview(coloured_triangle(nullptr, {0.2f, 0.2f, 0.2f}), o).image);
+  ASSERT_EQ(dim.size(), 1u);
+  EXPECT_NEAR(std::get<0>(*dim.begin()), std::lround(124.0 * r / 255.0), 1);
+  // No material, or a factor beside a base-colour texture (textures are not drawn): the default colour.
+  const auto plain = colours_drawn(must_preview(coloured_triangle(nullptr), o).image);
+  auto textured = nlohmann::ordered_json{
+      {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"baseColorTexture", {{"index", 0}}}}}};
+  EXPECT_EQ(colours_drawn(must_preview(coloured_triangle(textured), o).image), plain);
+  EXPECT_NE(plain, factor);
+  // Deterministic bytes.
+  EXPECT_EQ(must_preview(coloured_triangle(yellow, {0, 1, 1}), o).png,
+            must_preview(coloured_triangle(yellow, {0, 1, 1}), o).png);
 }
 
 TEST(Preview, SameInputSameBytes) {
@@ -309,6 +565,37 @@ TEST(Preview, AnAnimatedPreviewHasOneFrameAtEveryFpsStepAndItsFirstIsThatPose) {
   EXPECT_NE(slow.error().message.find("`fps` must be in 0.1..100"), std::string::npos);
 }
 
+TEST(Preview, ALongAnimatedPreviewIsRefusedSayingWhatWasAskedAndFromToShortensIt) {
+  const Document doc = one_bone_rig(35);
+  PreviewOptions o;
+  o.layout = PreviewLayout::kAnimated;  // 35 s at 15 fps: 526 frames of 256x256
+  const auto refused = preview(doc, o);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code, ErrorCode::kUsage);
+  for (const char* part : {"an animated PNG of 526 frames of 256x256 at 15 fps would hold 34471936 pixels",
+                           "more than 33554432", "lower `fps`", "`from_s`/`to_s`", "`size`"})
+    EXPECT_NE(refused.error().message.find(part), std::string::npos) << part << " in " << refused.error().message;
+  o.frames = 600;
+  const auto frames = preview(doc, o);
+  ASSERT_FALSE(frames);
+  EXPECT_NE(frames.error().message.find("600 frames of 256x256 would hold"), std::string::npos);
+  EXPECT_NE(frames.error().message.find("fewer `frames`"), std::string::npos);
+  // A shorter span: the frames of [5, 10] s at 15 fps.
+  o.frames.reset();
+  o.from_s = 5;
+  o.to_s = 10;
+  o.width = o.height = 32;
+  const PreviewReport r = must_preview(doc, o);
+  ASSERT_EQ(r.times_s.size(), 76u);
+  EXPECT_EQ(r.times_s.front(), 5);
+  EXPECT_EQ(r.times_s.back(), 10);
+  // A sheet's frames over the span too.
+  PreviewOptions sheet;
+  sheet.frames = 3;
+  sheet.from_s = 1;
+  EXPECT_EQ(must_preview(doc, sheet).times_s, (std::vector<double>{1, 18, 35}));
+}
+
 struct Refusal {
   const char* name;
   void (*set)(PreviewOptions&);
@@ -344,6 +631,20 @@ TEST(Preview, RefusesBadOptionsNamingTheField) {
        },
        ErrorCode::kUsage, "`times_s` must be finite"},
       {"no columns", [](PreviewOptions& o) { o.columns = 0; }, ErrorCode::kUsage, "`columns` must be in"},
+      {"from after to",
+       [](PreviewOptions& o) {
+         o.from_s = 0.5;
+         o.to_s = 0.25;
+       },
+       ErrorCode::kUsage, "`from_s` (0.5 s) must be before `to_s` (0.25 s)"},
+      {"to outside", [](PreviewOptions& o) { o.to_s = 99; }, ErrorCode::kUsage, "`to_s` 99 s is outside the animation"},
+      {"from with times",
+       [](PreviewOptions& o) {
+         o.frames.reset();
+         o.times_s = {0.1};
+         o.from_s = 0;
+       },
+       ErrorCode::kUsage, "`from_s` and `times_s` cannot be combined"},
       {"zero view", [](PreviewOptions& o) { o.view_direction = glm::vec3(0); }, ErrorCode::kUsage,
        "`view_direction` must be a non-zero"},
       {"framing of another size",

@@ -1,4 +1,5 @@
 // anim-preview: PNG pictures of a glTF animation: a contact sheet of poses, or one onion-skin strip.
+#include "libanim/gltf/node_names.h"
 #include "libanim/ops/preview.h"
 #include "tools/common/tool.h"
 #include "tools/common/vocabulary.h"
@@ -32,9 +33,12 @@ int main(int argc, char** argv) {
       tools::kAnimDefaultOnly +
       ";\na file without animations draws its rest pose (its static meshes too).\n"
       "--skeleton: joints as dots (roots green squares, end joints blue), bones as orange lines, on\n"
-      "a ground grid; --mesh: the skinned and morphed meshes, flat-shaded, depth-tested; --both\n"
-      "(default): the skeleton over the meshes.\n"
-      "One orthographic camera frames every pose of the sheet (glTF's +Y up), so cells compare.\n"
+      "a ground grid; --mesh: the skinned and morphed meshes, flat-shaded in each primitive's base\n"
+      "colour (material factor and COLOR_0; textures are not drawn), depth-tested; --both\n"
+      "(default): the skeleton over the meshes. A mesh that encloses the rest (a sky box) is left\n"
+      "out (said with -v); --hide and --only choose the rest.\n"
+      "One orthographic camera frames every pose of the sheet (glTF's +Y up) on what is drawn, so\n"
+      "cells compare.\n"
       "--size WxH: each cell (the whole image with --strip), each side 16..4096 pixels, and a\n"
       "sheet of at most 33554432 pixels (32 Mi) in all. Same input and options, same bytes.";
   static const tools::ToolInfo info{
@@ -44,6 +48,8 @@ int main(int argc, char** argv) {
       "anim-retime --scale 2 samples/walker.gltf | anim-preview --anim Walk --frames 6 -o walk.png",
       {{"animation", "--anim"},
        {"times_s", "--times"},
+       {"from_s", "--from"},
+       {"to_s", "--to"},
        {"view_direction", "--view"},
        {"width", "--size"},
        {"height", "--size"}}};
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> times;
   std::string view = "three-quarter", size;
   bool skeleton = false, mesh = false, both = false, strip = false, apng = false;
+  CLI::Option* fps = nullptr;
   return tools::run_tool(
       argc, argv, info,
       [&](CLI::App& app) {
@@ -59,12 +66,24 @@ int main(int argc, char** argv) {
         app.add_option("--times", times, "T1,T2,...: the poses at these instants, in seconds")
             ->delimiter(',')
             ->allow_extra_args(false);
+        app.add_option("--from", options.from_s,
+                       "--frames (or --apng's --fps): first instant in seconds (default: the animation's start)");
+        app.add_option("--to", options.to_s,
+                       "--frames (or --apng's --fps): last instant in seconds, after --from (default: its end)");
         app.add_option("--view", view, "front, side, top, three-quarter or X,Y,Z (towards the camera)")
             ->capture_default_str();
         app.add_option("--size", size,
                        "WxH of a cell (of the image with --strip), 16..4096 each; default 256x256, "
                        "1024x256 with --strip");
         app.add_option("--columns", options.columns, "cells per row of the sheet (1..1024)")->capture_default_str();
+        app.add_option("--hide", options.hide,
+                       "NODE|GLOB: leave out these nodes, their meshes and joints, and their descendants "
+                       "(a name, a glob or a node index; repeatable)")
+            ->allow_extra_args(false);
+        app.add_option("--only", options.only,
+                       "NODE|GLOB: draw only these nodes and their descendants (repeatable); a mesh it "
+                       "names is drawn even when it encloses the rest")
+            ->allow_extra_args(false);
         CLI::Option* s = app.add_flag("--skeleton", skeleton, "draw joints and bones only");
         CLI::Option* m = app.add_flag("--mesh", mesh, "draw the meshes only");
         CLI::Option* b = app.add_flag("--both", both, "the skeleton over the meshes (the default)");
@@ -73,12 +92,13 @@ int main(int argc, char** argv) {
         CLI::Option* st = app.add_flag("--strip", strip, "every pose in one onion-skin image instead of a sheet");
         app.add_flag("--apng", apng, "an animated PNG (one --size frame per pose, looping) instead of a sheet")
             ->excludes(st);
-        app.add_option("--fps", options.fps,
-                       "--apng: frames per second (0.1..100); without --frames or --times, "
-                       "the animation sampled at this rate")
-            ->capture_default_str();
+        fps = app.add_option("--fps", options.fps,
+                             "--apng: frames per second (0.1..100); without --frames or --times, "
+                             "the animation sampled at this rate")
+                  ->capture_default_str();
       },
       [&](tools::Context& ctx) -> Result<void> {
+        if (fps->count() > 0 && !apng) return usage_error("--fps needs --apng: a sheet or a strip has no frame rate");
         options.draw = skeleton ? PreviewDraw::kSkeleton : mesh ? PreviewDraw::kMesh : PreviewDraw::kBoth;
         options.layout = strip ? PreviewLayout::kStrip : apng ? PreviewLayout::kAnimated : PreviewLayout::kSheet;
         if (strip) options.width = 1024;
@@ -109,6 +129,13 @@ int main(int argc, char** argv) {
         return ctx.image([&](const Document& doc) -> Result<Bytes> {
           ANIM_TRY_ASSIGN(PreviewReport report, preview(doc, options));
           for (const Warning& w : report.warnings) ctx.warn(w);
+          if (report.turned)
+            ctx.info(
+                "the strip is seen from the other side of --view (turned about +Y) so that its poses run left "
+                "to right");
+          for (const int node : report.left_out)
+            ctx.info("left out " + node_label(doc, node) +
+                     ": its mesh encloses the rest of the scene (a sky box; --only names it to draw it)");
           ctx.info(
               "drew " + std::to_string(std::max<std::size_t>(1, report.times_s.size())) + " poses of " +
               (report.animation >= 0 ? tools::animation_named(doc, report.animation) : std::string("the rest pose")) +
