@@ -132,7 +132,9 @@ inline void expect_valid_and_deterministic(const std::vector<std::string>& comma
   for (const std::string& command : commands) {
     const RunResult r = run(command, dir);
     ASSERT_EQ(r.exit_code, 0) << command << "\n" << r.err;
-    if (quiet) EXPECT_TRUE(r.err.empty()) << command << "\n" << r.err;
+    if (quiet) {
+      EXPECT_TRUE(r.err.empty()) << command << "\n" << r.err;
+    }
     files.push_back(command.substr(command.rfind(' ') + 1));
   }
   EXPECT_TRUE(validates(dir, files));
