@@ -34,8 +34,8 @@ double value_error(const ErrorMeasure& measure, const float* a, const float* b, 
   return std::sqrt(sum) * measure.scale;
 }
 
-Quantization quantization_for(const Track& track, TrackPath path) {
-  if (path != TrackPath::kRotation && path != TrackPath::kWeights) return Quantization::kNone;
+std::vector<Quantization> quantizations_for(const Track& track, TrackPath path) {
+  if (path != TrackPath::kRotation && path != TrackPath::kWeights) return {};
   // Key values only: CUBICSPLINE tangents are never stored quantised (such a track is linearised).
   float lo = 0, hi = 0;
   for (std::size_t k = 0; k < track.key_count(); ++k)
@@ -43,39 +43,58 @@ Quantization quantization_for(const Track& track, TrackPath path) {
       lo = std::min(lo, track.key_value(k)[c]);
       hi = std::max(hi, track.key_value(k)[c]);
     }
-  if (lo >= 0.0f && hi <= 1.0f && path == TrackPath::kWeights) return Quantization::kUnsigned16;
-  if (lo >= -1.0f && hi <= 1.0f) return Quantization::kSigned16;
-  return Quantization::kNone;
+  if (lo >= 0.0f && hi <= 1.0f && path == TrackPath::kWeights)
+    return {Quantization::kUnsigned8, Quantization::kUnsigned16};
+  if (lo >= -1.0f && hi <= 1.0f) return {Quantization::kSigned16};
+  return {};
 }
 
-std::int32_t quantized_16(float v, Quantization quantization) {
+namespace {
+
+// The largest code of a normalised integer of the quantisation (glTF's c / max rule); 0 for kNone.
+double code_max(Quantization quantization) {
   switch (quantization) {
     case Quantization::kSigned16:
-      return static_cast<std::int32_t>(std::lround(std::clamp(static_cast<double>(v), -1.0, 1.0) * 32767.0));
+      return 32767.0;
     case Quantization::kUnsigned16:
-      return static_cast<std::int32_t>(std::lround(std::clamp(static_cast<double>(v), 0.0, 1.0) * 65535.0));
+      return 65535.0;
+    case Quantization::kUnsigned8:
+      return 255.0;
     case Quantization::kNone:
       break;
   }
-  return 0;
+  return 0.0;
+}
+
+}  // namespace
+
+std::int32_t quantized_code(float v, Quantization quantization) {
+  if (quantization == Quantization::kNone) return 0;
+  const double lo = quantization == Quantization::kSigned16 ? -1.0 : 0.0;
+  return static_cast<std::int32_t>(std::lround(std::clamp(static_cast<double>(v), lo, 1.0) * code_max(quantization)));
 }
 
 float quantize_value(float v, Quantization quantization) {
-  // Decoded as glTF says (and as libanim/gltf/accessor.h reads): c / 32767 or c / 65535.
+  // Decoded as glTF says (and as libanim/gltf/accessor.h reads): c / max.
+  if (quantization == Quantization::kNone) return v;
+  return static_cast<float>(quantized_code(v, quantization) / code_max(quantization));
+}
+
+std::size_t quantization_bytes(Quantization quantization) {
   switch (quantization) {
     case Quantization::kSigned16:
-      return static_cast<float>(quantized_16(v, quantization) / 32767.0);
     case Quantization::kUnsigned16:
-      return static_cast<float>(quantized_16(v, quantization) / 65535.0);
+      return 2;
+    case Quantization::kUnsigned8:
+      return 1;
     case Quantization::kNone:
       break;
   }
-  return v;
+  return 4;
 }
 
 std::size_t track_bytes(const Track& track, Quantization quantization) {
-  const std::size_t value_bytes = quantization == Quantization::kNone ? 4 : 2;
-  return track.times.size() * 4 + track.values.size() * value_bytes;
+  return track.times.size() * 4 + track.values.size() * quantization_bytes(quantization);
 }
 
 namespace {
@@ -376,6 +395,22 @@ ReducedTrack reduce_track(const Track& track, const ReductionOptions& options) {
   linear.max_error =
       std::max(measured_error(*dense, linear.track, options.measure), measured_error(track, *dense, options.measure));
   return linear;
+}
+
+ReducedTrack reduce_narrowest(const Track& track, ReductionOptions options,
+                              const std::vector<Quantization>& quantizations) {
+  if (quantizations.empty()) {
+    options.quantization = Quantization::kNone;
+    return reduce_track(track, options);
+  }
+  std::optional<ReducedTrack> best;
+  for (const Quantization q : quantizations) {
+    options.quantization = q;
+    ReducedTrack r = reduce_track(track, options);
+    if (!best || track_bytes(r.track, r.quantization) < track_bytes(best->track, best->quantization))
+      best = std::move(r);
+  }
+  return std::move(*best);
 }
 
 }  // namespace anim

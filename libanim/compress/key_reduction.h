@@ -28,20 +28,27 @@ struct ErrorMeasure {
 // The error between two values of `width` floats (quaternions in glTF order x, y, z, w, any length).
 double value_error(const ErrorMeasure& measure, const float* a, const float* b, int width);
 
-// How output values are stored: float, or normalised 16-bit integers (core glTF allows them for
-// rotations and morph weights).
-enum class Quantization { kNone, kSigned16, kUnsigned16 };
+// How output values are stored: float, or normalised integers (core glTF allows them for rotations
+// and morph weights: signed or unsigned bytes and shorts).
+enum class Quantization { kNone, kSigned16, kUnsigned16, kUnsigned8 };
 
-// The finest quantisation that holds every key value of the track: kSigned16 for rotations and weights
-// in [-1, 1], kUnsigned16 for weights in [0, 1], else (and for translations and scales) kNone.
-Quantization quantization_for(const Track& track, TrackPath path);
+// The quantisations the track's key values admit, narrowest first: {kUnsigned8, kUnsigned16} for
+// weights in [0, 1], {kSigned16} for weights and rotations in [-1, 1], none otherwise (and for
+// translations and scales). Which one a track gets is for reduce_narrowest: the fewest bytes within
+// the tolerance.
+std::vector<Quantization> quantizations_for(const Track& track, TrackPath path);
 
-// The one 16-bit quantisation: the normalised integer nearest to v * 32767 (kSigned16, v clamped to
-// [-1, 1]) or v * 65535 (kUnsigned16, v clamped to [0, 1]), what the glTF writer stores; 0 for kNone.
-std::int32_t quantized_16(float v, Quantization quantization);
+// The one quantiser, one rule per width: the normalised integer nearest to v * 32767 (kSigned16, v
+// clamped to [-1, 1]), v * 65535 (kUnsigned16) or v * 255 (kUnsigned8, v clamped to [0, 1]), what
+// the glTF writer stores; 0 for kNone.
+std::int32_t quantized_code(float v, Quantization quantization);
 
-// The value a reader decodes from quantized_16(v) (c / 32767 or c / 65535); v itself for kNone.
+// The value a reader decodes from quantized_code(v) (c / 32767, c / 65535 or c / 255); v itself
+// for kNone.
 float quantize_value(float v, Quantization quantization);
+
+// Bytes of one stored component: 4 for kNone (float), 2 for the shorts, 1 for kUnsigned8.
+std::size_t quantization_bytes(Quantization quantization);
 
 // Gap between two keys below which both are kept as they are: a jump written as a pair of keys
 // (anim-mix writes them 0.1 ms apart).
@@ -82,7 +89,13 @@ ReducedTrack quantize_track(const Track& track, const ReductionOptions& options)
 std::optional<ReducedTrack> reduce_to_keys(const Track& track, const std::vector<std::size_t>& keep,
                                            const ReductionOptions& options);
 
-// Bytes a track's sampler stores: float times plus its values (4 bytes each, 2 when quantised).
+// reduce_track with each of `quantizations` in turn (narrowest first; none: floats), the one with
+// the fewest bytes winning (the narrower on a tie). Its `quantization` is what was stored, which
+// reduce_to_keys then takes as options.quantization.
+ReducedTrack reduce_narrowest(const Track& track, ReductionOptions options,
+                              const std::vector<Quantization>& quantizations);
+
+// Bytes a track's sampler stores: float times plus its values (quantization_bytes each).
 std::size_t track_bytes(const Track& track, Quantization quantization);
 
 }  // namespace anim

@@ -258,20 +258,20 @@ int add_float_accessor(Document& doc, std::span<const float> values, const char*
   return add_accessor(doc, a);
 }
 
-int add_normalized_short_accessor(Document& doc, std::span<const float> values, const char* type, bool is_signed) {
+int add_normalized_accessor(Document& doc, std::span<const float> values, const char* type, Quantization quantization) {
   const int components = type_components(type);
-  std::vector<std::uint8_t> bytes(values.size() * 2);
+  const std::size_t size = quantization_bytes(quantization);
+  std::vector<std::uint8_t> bytes(values.size() * size);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    // Two's complement for SHORT: the low 16 bits of the signed code.
-    const auto c = static_cast<std::uint16_t>(
-        quantized_16(values[i], is_signed ? Quantization::kSigned16 : Quantization::kUnsigned16) & 0xffff);
-    // glTF buffers are little-endian.
-    bytes[2 * i] = static_cast<std::uint8_t>(c & 0xff);
-    bytes[2 * i + 1] = static_cast<std::uint8_t>(c >> 8);
+    // Two's complement for SHORT: the low bits of the signed code; glTF buffers are little-endian.
+    const auto c = static_cast<std::uint32_t>(quantized_code(values[i], quantization));
+    for (std::size_t b = 0; b < size; ++b) bytes[size * i + b] = static_cast<std::uint8_t>((c >> (8 * b)) & 0xff);
   }
   NewAccessor a;
   a.buffer_view = add_buffer_view(doc, bytes);
-  a.component_type = is_signed ? kComponentShort : kComponentUnsignedShort;
+  a.component_type = quantization == Quantization::kSigned16     ? kComponentShort
+                     : quantization == Quantization::kUnsigned16 ? kComponentUnsignedShort
+                                                                 : kComponentUnsignedByte;
   a.normalized = true;
   a.count = values.size() / components;
   a.type = type;

@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "libanim/compress/key_reduction.h"
 #include "libanim/core/result.h"
 #include "libanim/gltf/constants.h"
 #include "libanim/gltf/document.h"
@@ -136,9 +137,10 @@ int add_float_accessor(Document& doc, const BufferRange& range, const char* type
 // animation inputs and POSITION. Returns the new accessor's index.
 int add_float_accessor(Document& doc, std::span<const float> values, const char* type, bool with_min_max);
 
-// Appends a normalised 16-bit accessor (SHORT when is_signed, else UNSIGNED_SHORT) of `type` over
-// the integers nearest to values * 32767 (or 65535), values clamped to [-1, 1] (or [0, 1]): what
-// glTF allows for rotation and morph-weight outputs. Returns the new accessor's index.
-int add_normalized_short_accessor(Document& doc, std::span<const float> values, const char* type, bool is_signed);
+// Appends a normalised integer accessor of `type` over quantized_code(values) (libanim/compress's
+// one quantiser): SHORT for kSigned16, UNSIGNED_SHORT for kUnsigned16, UNSIGNED_BYTE for kUnsigned8,
+// what glTF allows for rotation and morph-weight outputs. Precondition: quantization is not kNone.
+// Returns the new accessor's index.
+int add_normalized_accessor(Document& doc, std::span<const float> values, const char* type, Quantization quantization);
 
 }  // namespace anim

@@ -65,8 +65,26 @@ const char* vector_type(int components) {
   }
 }
 
+Quantization quantization_of(OutputStorage storage) {
+  switch (storage) {
+    case OutputStorage::kSigned16:
+      return Quantization::kSigned16;
+    case OutputStorage::kUnsigned16:
+      return Quantization::kUnsigned16;
+    case OutputStorage::kUnsigned8:
+      return Quantization::kUnsigned8;
+    case OutputStorage::kFloat:
+      break;
+  }
+  return Quantization::kNone;
+}
+
+// Bytes of one component stored so.
+std::size_t bytes_of(OutputStorage storage) { return quantization_bytes(quantization_of(storage)); }
+
 // An accessor for `values` in the given element type: the source accessor when its floats are the
-// same, an identical accessor written earlier in this call, or a new one.
+// same and its components no wider than the storage asked for, an identical accessor written earlier in this call, or a
+// new one.
 class AccessorWriter {
  public:
   explicit AccessorWriter(Document& doc) : doc_(doc) {}
@@ -80,7 +98,9 @@ class AccessorWriter {
         auto original = read_accessor_floats(doc_, source);
         cached = originals_.emplace(source, original ? std::move(*original) : std::vector<float>{}).first;
       }
-      if (same_floats(cached->second, values) && doc_.json["accessors"][source].value("type", "") == type)
+      const Json& accessor = doc_.json["accessors"][source];
+      if (same_floats(cached->second, values) && accessor.value("type", "") == type &&
+          static_cast<std::size_t>(component_size(accessor.value("componentType", 0))) <= bytes_of(storage))
         return source;
     }
     auto key = std::make_tuple(std::string(type), storage, values);
@@ -88,7 +108,7 @@ class AccessorWriter {
     if (it != written_.end()) return it->second;
     const int index = storage == OutputStorage::kFloat
                           ? add_float_accessor(doc_, values, type, with_min_max)
-                          : add_normalized_short_accessor(doc_, values, type, storage == OutputStorage::kSigned16);
+                          : add_normalized_accessor(doc_, values, type, quantization_of(storage));
     written_.emplace(std::move(key), index);
     return index;
   }

@@ -21,12 +21,13 @@ Result<Clip> read_clip(const Document& doc, int index);
 // equal its source accessor's keeps that accessor; equal new key times share one accessor.
 void write_clip(Document& doc, int index, const Clip& clip);
 
-// How write_clip stores a track's output values: floats, or normalised 16-bit integers (glTF allows
-// them for rotations and morph weights; the values must lie in [-1, 1] or [0, 1]).
-enum class OutputStorage { kFloat, kSigned16, kUnsigned16 };
+// How write_clip stores a track's output values: floats, or normalised 16-bit or 8-bit integers
+// (glTF allows them for rotations and morph weights; the values must lie in [-1, 1] or [0, 1]).
+enum class OutputStorage { kFloat, kSigned16, kUnsigned16, kUnsigned8 };
 
 // write_clip with a storage per track (storage.size() == clip.tracks.size()). A track whose values
-// equal its source accessor's still keeps that accessor, whatever its storage.
+// equal its source accessor's keeps that accessor, unless the storage asked for is narrower than the
+// accessor's components (floats of 0 and 1 asked to be bytes).
 void write_clip(Document& doc, int index, const Clip& clip, const std::vector<OutputStorage>& storage);
 
 // Bytes of animation `index`'s keyframe data: the distinct accessors its samplers use as input or

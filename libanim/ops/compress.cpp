@@ -108,10 +108,10 @@ struct Check {
 
 struct Candidate {
   Clip clip;
-  std::vector<OutputStorage> storage;  // per track of clip
-  Check check;                         // of a failing candidate: only up to the instant where it failed
-  std::size_t bytes = 0;               // estimated from the tracks (track_bytes)
-  bool original = false;               // the input's own clip: nothing passed the check
+  std::vector<Quantization> quantization;  // how each track of clip is stored
+  Check check;                             // of a failing candidate: only up to the instant where it failed
+  std::size_t bytes = 0;                   // estimated from the tracks (track_bytes)
+  bool original = false;                   // the input's own clip: nothing passed the check
 };
 
 // One animation's compression: the original, the hierarchy figures, and candidates built from a
@@ -240,8 +240,10 @@ class ClipCompressor {
       }
       ro[t].measure = measure[t];
       ro[t].tolerance = tolerance[t];
-      ro[t].quantization = quantize_ ? quantization_for(original_.tracks[t], path[t]) : Quantization::kNone;
-      reduced[t] = reduce_track(original_.tracks[t], ro[t]);
+      reduced[t] =
+          reduce_narrowest(original_.tracks[t], ro[t],
+                           quantize_ ? quantizations_for(original_.tracks[t], path[t]) : std::vector<Quantization>{});
+      ro[t].quantization = reduced[t].quantization;
       shareable[t] = true;
     }
     share_times(reduced, ro, shareable);
@@ -256,7 +258,7 @@ class ClipCompressor {
       if (renumber[c.track] < 0) {
         renumber[c.track] = static_cast<int>(out.clip.tracks.size());
         out.clip.tracks.push_back(reduced[c.track].track);
-        out.storage.push_back(storage_of(reduced[c.track].quantization));
+        out.quantization.push_back(reduced[c.track].quantization);
       }
       Channel kept = c;
       kept.track = renumber[c.track];
@@ -265,8 +267,7 @@ class ClipCompressor {
     out.clip.name = original_.name;
     keep_span(out, reduced);
     for (std::size_t t = 0; t < out.clip.tracks.size(); ++t)
-      out.bytes += track_bytes(out.clip.tracks[t],
-                               out.storage[t] == OutputStorage::kFloat ? Quantization::kNone : Quantization::kSigned16);
+      out.bytes += track_bytes(out.clip.tracks[t], out.quantization[t]);
     out.check = check(out.clip);
     return out;
   }
@@ -278,7 +279,7 @@ class ClipCompressor {
   Candidate unchanged() const {
     Candidate out;
     out.clip = original_;
-    out.storage.assign(original_.tracks.size(), OutputStorage::kFloat);
+    out.quantization.assign(original_.tracks.size(), Quantization::kNone);
     out.original = true;
     return out;
   }
@@ -363,18 +364,6 @@ class ClipCompressor {
     // 180/34 times, and the reduced track has fewer keys than the original.
     if (!space_rotation_keys(track, merged, "anim-compress")) return;
     for (float& v : track.values) v = quantize_value(v, reduced.quantization);
-  }
-
-  static OutputStorage storage_of(Quantization q) {
-    switch (q) {
-      case Quantization::kSigned16:
-        return OutputStorage::kSigned16;
-      case Quantization::kUnsigned16:
-        return OutputStorage::kUnsigned16;
-      case Quantization::kNone:
-        break;
-    }
-    return OutputStorage::kFloat;
   }
 
   // The measure and tolerance of one channel's track: factor * tolerance shared by the animated
@@ -469,7 +458,7 @@ class ClipCompressor {
       Channel kept = c;
       kept.track = static_cast<int>(out.clip.tracks.size());
       out.clip.tracks.push_back(std::move(span));
-      out.storage.push_back(storage_of(reduced[c.track].quantization));
+      out.quantization.push_back(reduced[c.track].quantization);
       out.clip.channels.push_back(kept);
       if (covered()) break;
     }
@@ -477,12 +466,12 @@ class ClipCompressor {
     std::vector<int> renumber(out.clip.tracks.size(), -1);
     Clip clip;
     clip.name = out.clip.name;
-    std::vector<OutputStorage> storage;
+    std::vector<Quantization> quantization;
     for (Channel c : out.clip.channels) {
       if (renumber[c.track] < 0) {
         renumber[c.track] = static_cast<int>(clip.tracks.size());
         clip.tracks.push_back(out.clip.tracks[c.track]);
-        storage.push_back(out.storage[c.track]);
+        quantization.push_back(out.quantization[c.track]);
       }
       c.track = renumber[c.track];
       clip.channels.push_back(c);
@@ -491,7 +480,7 @@ class ClipCompressor {
     std::stable_sort(clip.channels.begin(), clip.channels.end(),
                      [](const Channel& a, const Channel& b) { return a.source < b.source; });
     out.clip = std::move(clip);
-    out.storage = std::move(storage);
+    out.quantization = std::move(quantization);
   }
 
   // The original's side of the check at one instant: per moving node (moving_'s order) its world
@@ -641,6 +630,20 @@ Candidate best_candidate(const ClipCompressor& compressor) {
   return best;
 }
 
+OutputStorage storage_of(Quantization q) {
+  switch (q) {
+    case Quantization::kSigned16:
+      return OutputStorage::kSigned16;
+    case Quantization::kUnsigned16:
+      return OutputStorage::kUnsigned16;
+    case Quantization::kUnsigned8:
+      return OutputStorage::kUnsigned8;
+    case Quantization::kNone:
+      break;
+  }
+  return OutputStorage::kFloat;
+}
+
 std::size_t key_count(const Clip& clip) {
   std::size_t keys = 0;
   for (const Track& t : clip.tracks) keys += t.key_count();
@@ -675,7 +678,11 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     ANIM_TRY(compressor.prepare());
     const Candidate best = best_candidate(compressor);
     entry.unchanged = best.original;
-    if (!entry.unchanged) write_clip(doc, index, best.clip, best.storage);
+    if (!entry.unchanged) {
+      std::vector<OutputStorage> storage;
+      for (const Quantization q : best.quantization) storage.push_back(storage_of(q));
+      write_clip(doc, index, best.clip, storage);
+    }
     entry.tracks_after = best.clip.channels.size();
     entry.keys_after = key_count(best.clip);
     entry.bytes_after = animation_data_bytes(doc, index);

@@ -1,6 +1,7 @@
 // anim-compress's operation: remove keyframes (and optionally quantise rotations and morph weights to
-// 16 bits) so that what a viewer sees, every node's world position and a point `distance` away from
-// it, stays within a world-space tolerance of the original at every instant.
+// 16 bits, morph weights to 8 where that holds the bound) so that what a viewer sees, every node's
+// world position and a point `distance` away from it, stays within a world-space tolerance of the
+// original at every instant.
 #pragma once
 
 #include <cstddef>
@@ -29,7 +30,7 @@ struct CompressOptions {
   std::optional<double> tolerance;            // world units (> 0); default: a fraction of the model's size
   std::optional<double> distance;             // world units (>= 0); default: a fraction of the model's size
   std::optional<double> angle_tolerance_deg;  // also bound every node's world rotation error (> 0)
-  bool quantize = false;                      // store rotations and morph weights as normalised shorts
+  bool quantize = false;                      // rotations and morph weights as normalised shorts (weights: or bytes)
   // Where keys were removed, rotation keys stay at most kMaxKeyAngle_deg apart (slerp samples added),
   // so players that lerp quaternion components play within kPlayerAgreement_deg of the slerp
   // (docs/players.md); false lets kept keys be any angle apart (smaller, for slerping players).

@@ -83,6 +83,31 @@ TEST(CompressCli, AnimSelectsOneAndTheOthersStayAsTheyWere) {
   EXPECT_LT(animation_data_bytes(after, 1), animation_data_bytes(before, 1));
 }
 
+// The bake -> prune -> compress recipe: bake-skin --frames writes weights of exactly 0 and 1, which
+// --quantize stores as normalised unsigned bytes (a quarter of their floats), and the file stays valid.
+TEST(CompressCli, BakedFrameWeightsBecomeBytes) {
+  TempDir dir;
+  ASSERT_EQ(run("bake-skin -q --frames --anim Walk \"" + kFox +
+                    "\" | anim-prune --keep-anim Walk --drop-skins --drop-unused -o baked.glb",
+                dir.path())
+                .exit_code,
+            0);
+  const RunResult r = run("anim-compress --quantize --report report.json baked.glb -o small.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(validates(dir.path(), {"small.glb"}));
+  const Document baked = load_asset(dir / "baked.glb"), small = load_asset(dir / "small.glb");
+  const auto output_of = [](const Document& doc) {
+    return doc.json["accessors"][doc.json["animations"][0]["samplers"][0]["output"].get<int>()];
+  };
+  ASSERT_EQ(output_of(baked)["componentType"], 5126);
+  EXPECT_EQ(output_of(small)["componentType"], 5121);
+  EXPECT_TRUE(output_of(small).value("normalized", false));
+  EXPECT_EQ(read_clip(small, 0)->tracks[0].values, read_clip(baked, 0)->tracks[0].values) << "0 and 1 are exact";
+  // 23 frames of 21 weights: 23 times and 483 values, 4 bytes each before, one byte a value after.
+  EXPECT_EQ(animation_bytes(baked), 23 * 4 + 483 * 4u);
+  EXPECT_EQ(animation_bytes(small), 23 * 4 + 483 * 1u);
+}
+
 struct Rejection {
   std::string args;
   std::string message;

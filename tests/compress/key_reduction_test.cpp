@@ -70,14 +70,18 @@ TEST(ValueError, EuclideanAndWeighted) {
 }
 
 TEST(Quantization, TheIntegerCodeRoundsHalfAwayFromZeroAndClamps) {
-  EXPECT_EQ(quantized_16(0.5f, Quantization::kSigned16), 16384) << "16383.5 rounds up";
-  EXPECT_EQ(quantized_16(-0.5f, Quantization::kSigned16), -16384);
-  EXPECT_EQ(quantized_16(-3.0f, Quantization::kSigned16), -32767) << "clamped to -1, never -32768";
-  EXPECT_EQ(quantized_16(2.0f, Quantization::kUnsigned16), 65535);
-  EXPECT_EQ(quantized_16(-0.1f, Quantization::kUnsigned16), 0);
-  EXPECT_EQ(quantized_16(0.7f, Quantization::kNone), 0);
+  EXPECT_EQ(quantized_code(0.5f, Quantization::kSigned16), 16384) << "16383.5 rounds up";
+  EXPECT_EQ(quantized_code(-0.5f, Quantization::kSigned16), -16384);
+  EXPECT_EQ(quantized_code(-3.0f, Quantization::kSigned16), -32767) << "clamped to -1, never -32768";
+  EXPECT_EQ(quantized_code(2.0f, Quantization::kUnsigned16), 65535);
+  EXPECT_EQ(quantized_code(-0.1f, Quantization::kUnsigned16), 0);
+  EXPECT_EQ(quantized_code(0.7f, Quantization::kNone), 0);
   EXPECT_EQ(quantize_value(0.3f, Quantization::kUnsigned16),
-            static_cast<float>(quantized_16(0.3f, Quantization::kUnsigned16) / 65535.0));
+            static_cast<float>(quantized_code(0.3f, Quantization::kUnsigned16) / 65535.0));
+  EXPECT_EQ(quantized_code(0.5f, Quantization::kUnsigned8), 128) << "127.5 rounds up";
+  EXPECT_EQ(quantized_code(0.3f, Quantization::kUnsigned8), 77) << "76.5 rounds up";
+  EXPECT_EQ(quantized_code(1.5f, Quantization::kUnsigned8), 255);
+  EXPECT_EQ(quantized_code(-0.5f, Quantization::kUnsigned8), 0);
 }
 
 TEST(Quantization, DecodesAsGltfReadersDoAndIsChosenByRange) {
@@ -85,15 +89,57 @@ TEST(Quantization, DecodesAsGltfReadersDoAndIsChosenByRange) {
   EXPECT_EQ(quantize_value(-2.0f, Quantization::kSigned16), -1.0f);
   EXPECT_EQ(quantize_value(0.25f, Quantization::kUnsigned16), static_cast<float>(16384 / 65535.0));
   EXPECT_EQ(quantize_value(0.3f, Quantization::kNone), 0.3f);
+  EXPECT_EQ(quantize_value(0.3f, Quantization::kUnsigned8), static_cast<float>(77 / 255.0));
+  EXPECT_EQ(quantize_value(1.0f, Quantization::kUnsigned8), 1.0f);
+  EXPECT_EQ(quantize_value(0.0f, Quantization::kUnsigned8), 0.0f);
+  using Q = std::vector<Quantization>;
   const Track weights = make(Interpolation::kLinear, ValueKind::kVector, 2, {0, 1}, {0, 0.5f, 1, 0.25f});
-  EXPECT_EQ(quantization_for(weights, TrackPath::kWeights), Quantization::kUnsigned16);
+  EXPECT_EQ(quantizations_for(weights, TrackPath::kWeights), (Q{Quantization::kUnsigned8, Quantization::kUnsigned16}));
   const Track signed_weights = make(Interpolation::kLinear, ValueKind::kVector, 1, {0, 1}, {-0.5f, 1});
-  EXPECT_EQ(quantization_for(signed_weights, TrackPath::kWeights), Quantization::kSigned16);
+  EXPECT_EQ(quantizations_for(signed_weights, TrackPath::kWeights), Q{Quantization::kSigned16});
   const Track big = make(Interpolation::kLinear, ValueKind::kVector, 1, {0, 1}, {0, 2});
-  EXPECT_EQ(quantization_for(big, TrackPath::kWeights), Quantization::kNone);
-  EXPECT_EQ(quantization_for(big, TrackPath::kTranslation), Quantization::kNone);
+  EXPECT_EQ(quantizations_for(big, TrackPath::kWeights), Q{});
+  EXPECT_EQ(quantizations_for(big, TrackPath::kTranslation), Q{});
+  EXPECT_EQ(quantizations_for(weights, TrackPath::kScale), Q{});
   const Track turn = make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0}, z_turn(1));
-  EXPECT_EQ(quantization_for(turn, TrackPath::kRotation), Quantization::kSigned16);
+  EXPECT_EQ(quantizations_for(turn, TrackPath::kRotation), Q{Quantization::kSigned16});
+}
+
+// Morph weights of 0 and 1 (a vertex-animation bake) are exact in a byte; weights between take a
+// byte only where its rounding (up to 1/510) stays within the bound, else a short.
+TEST(ReduceNarrowest, BytesWhereExactOrWithinTheBoundShortsOtherwise) {
+  const std::vector<Quantization> unsigned_widths = {Quantization::kUnsigned8, Quantization::kUnsigned16};
+  ReductionOptions o;
+  o.measure = {ValueMetric::kWeighted, 1.0, {2.0, 2.0}};
+  o.tolerance = 1e-3;
+  // Frame k shows target k % 2 alone (STEP: every change is a jump that stays).
+  std::vector<float> times, values;
+  for (int k = 0; k < 8; ++k) {
+    times.push_back(k / 30.0f);
+    values.insert(values.end(), {k % 2 == 0 ? 1.0f : 0.0f, k % 2 == 0 ? 0.0f : 1.0f});
+  }
+  const Track frames = make(Interpolation::kStep, ValueKind::kVector, 2, times, values);
+  const ReducedTrack exact = reduce_narrowest(frames, o, unsigned_widths);
+  EXPECT_EQ(exact.quantization, Quantization::kUnsigned8);
+  EXPECT_EQ(exact.track.values, frames.values) << "0 and 1 are exact";
+  EXPECT_EQ(exact.max_error, 0.0);
+  EXPECT_EQ(track_bytes(exact.track, exact.quantization), 8 * 4 + 16 * 1u);
+  // A smooth weight: a byte's rounding (up to 2 * 2 / 510 here) is over half of 1e-3, a short's is not.
+  const Track smooth = sampled(ValueKind::kVector, 2, 61, [](double t) {
+    return std::vector<float>{static_cast<float>(0.5 + 0.5 * std::sin(3 * t)),
+                              static_cast<float>(0.5 - 0.5 * std::cos(2 * t))};
+  });
+  const ReducedTrack tight = reduce_narrowest(smooth, o, unsigned_widths);
+  EXPECT_EQ(tight.quantization, Quantization::kUnsigned16);
+  EXPECT_LE(tight.max_error, o.tolerance);
+  // At a bound 100 times looser the byte's rounding fits, and it is the fewer bytes.
+  o.tolerance = 0.1;
+  const ReducedTrack loose = reduce_narrowest(smooth, o, unsigned_widths);
+  EXPECT_EQ(loose.quantization, Quantization::kUnsigned8);
+  EXPECT_LE(loose.max_error, o.tolerance);
+  for (const float v : loose.track.values) EXPECT_EQ(v, quantize_value(v, Quantization::kUnsigned8));
+  // Without quantisations: floats.
+  EXPECT_EQ(reduce_narrowest(smooth, o, {}).quantization, Quantization::kNone);
 }
 
 TEST(ReduceTrack, AStraightLineKeepsItsEnds) {
@@ -234,6 +280,7 @@ TEST(TrackBytes, CountsTimesAndValues) {
   const Track t = make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0, 1}, std::vector<float>(8, 0.0f));
   EXPECT_EQ(track_bytes(t, Quantization::kNone), 2 * 4 + 8 * 4u);
   EXPECT_EQ(track_bytes(t, Quantization::kSigned16), 2 * 4 + 8 * 2u);
+  EXPECT_EQ(track_bytes(t, Quantization::kUnsigned8), 2 * 4 + 8 * 1u);
 }
 
 }  // namespace

@@ -559,17 +559,35 @@ TEST(Accessor, WithComponentTypeNamesEachTypeAndFlagsAnUnknownOne) {
   EXPECT_EQ(name(5124), "unknown") << "INT is no glTF component type";
 }
 
-TEST(Accessor, NormalizedShortsStoreTheOneQuantisation) {
+TEST(Accessor, NormalizedIntegersStoreTheOneQuantisation) {
   Document doc;
   const std::vector<float> values = {-1.0f, -0.5f, 0.25f, 1.0f};
-  const int s = add_normalized_short_accessor(doc, values, "VEC4", true);
-  const int u = add_normalized_short_accessor(doc, std::vector<float>{0.0f, 0.3f, 0.7f, 1.0f}, "VEC4", false);
+  const int s = add_normalized_accessor(doc, values, "VEC4", Quantization::kSigned16);
+  const int u =
+      add_normalized_accessor(doc, std::vector<float>{0.0f, 0.3f, 0.7f, 1.0f}, "VEC4", Quantization::kUnsigned16);
   const std::vector<float> read = *read_accessor_floats(doc, s);
   for (std::size_t i = 0; i < values.size(); ++i)
     EXPECT_EQ(read[i], quantize_value(values[i], Quantization::kSigned16)) << i;
   const std::vector<float> read_u = *read_accessor_floats(doc, u);
   EXPECT_EQ(read_u[1], quantize_value(0.3f, Quantization::kUnsigned16));
   EXPECT_EQ(read_u[3], 1.0f);
+  EXPECT_EQ(doc.json["accessors"][s]["componentType"], kComponentShort);
+  EXPECT_EQ(doc.json["accessors"][u]["componentType"], kComponentUnsignedShort);
+  // Bytes: one per component, an odd count (the next view starts 4-byte aligned all the same).
+  const std::vector<float> weights = {0.0f, 1.0f, 0.3f, 0.5f, 1.0f};
+  const int b = add_normalized_accessor(doc, weights, "SCALAR", Quantization::kUnsigned8);
+  const Json& byte_accessor = doc.json["accessors"][b];
+  EXPECT_EQ(byte_accessor["componentType"], kComponentUnsignedByte);
+  EXPECT_TRUE(byte_accessor["normalized"].get<bool>());
+  EXPECT_EQ(byte_accessor["count"], 5);
+  EXPECT_EQ(doc.json["bufferViews"][byte_accessor["bufferView"].get<int>()]["byteLength"], 5);
+  EXPECT_EQ(buffer_view_bytes(doc, byte_accessor["bufferView"].get<int>())[2], 77);
+  const std::vector<float> read_b = *read_accessor_floats(doc, b);
+  for (std::size_t i = 0; i < weights.size(); ++i)
+    EXPECT_EQ(read_b[i], quantize_value(weights[i], Quantization::kUnsigned8)) << i;
+  const int after = add_normalized_accessor(doc, values, "VEC4", Quantization::kSigned16);
+  EXPECT_EQ(doc.json["bufferViews"][doc.json["accessors"][after]["bufferView"].get<int>()]["byteOffset"].get<int>() % 4,
+            0);
 }
 
 }  // namespace

@@ -302,6 +302,30 @@ TEST(WriteClip, AppendsOnlyTheAccessorWhoseDataChanged) {
   EXPECT_EQ(*read_accessor_floats(doc, 2), expected);
 }
 
+TEST(WriteClip, FloatsAskedToBeNarrowerGetANewAccessorEvenWhenTheirValuesAreEqual) {
+  // Weights of exactly 0 and 1: as bytes they decode to the same floats, but take a quarter.
+  const GltfBuilder b = morph_weights("LINEAR", {1, 0, 0, 1});
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip);
+  const Json before = doc.json;
+  write_clip(doc, 0, *clip, {OutputStorage::kFloat});
+  EXPECT_EQ(doc.json, before) << "floats as floats keep their accessor";
+  write_clip(doc, 0, *clip, {OutputStorage::kUnsigned8});
+  ASSERT_EQ(doc.json["accessors"].size(), 5u);
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["input"], 2) << "the times did not change";
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["output"], 4);
+  EXPECT_EQ(doc.json["accessors"][4]["componentType"], kComponentUnsignedByte);
+  EXPECT_EQ(doc.json["accessors"][4]["normalized"], true);
+  EXPECT_EQ(*read_accessor_floats(doc, 4), (std::vector<float>{1, 0, 0, 1}));
+  // Written again as shorts, the byte accessor (narrower than shorts, the same values) stays.
+  auto bytes = read_clip(doc, 0);
+  ASSERT_TRUE(bytes);
+  write_clip(doc, 0, *bytes, {OutputStorage::kUnsigned16});
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["output"], 4);
+  EXPECT_EQ(doc.json["accessors"].size(), 5u);
+}
+
 TEST(WriteClip, NewInputAccessorsGetMinMax) {
   ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
   auto clip = read_clip(doc, 0);

@@ -216,6 +216,82 @@ TEST(Compress, QuantisedOutputsAreNormalisedShorts) {
   EXPECT_GT(shorts, 0);
 }
 
+// A vertex-animation bake as bake-skin --frames writes it: a triangle with `frames` - 1 morph
+// targets and a LINEAR weights track whose frame k shows target k alone (frame 0: none), so every
+// weight is exactly 0 or 1.
+Json frame_bake(int frames) {
+  GltfBuilder b;
+  b.json["scene"] = 0;
+  b.json["scenes"] = Json::array({Json{{"nodes", {0}}}});
+  b.json["nodes"] = Json::array({Json{{"name", "baked"}, {"mesh", 0}}});
+  Json targets = Json::array();
+  for (int k = 1; k < frames; ++k)
+    targets.push_back({{"POSITION", b.add_floats({0, 0, 0.01f * k, 0, 0, 0, 0.02f, 0, 0}, "VEC3", 3, true)}});
+  b.json["meshes"] =
+      Json::array({Json{{"primitives",
+                         {{{"attributes", {{"POSITION", b.add_floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3, true)}}},
+                           {"targets", targets}}}}}});
+  std::vector<float> times, weights;
+  for (int k = 0; k < frames; ++k) {
+    times.push_back(k / 30.0f);
+    for (int t = 1; t < frames; ++t) weights.push_back(t == k ? 1.0f : 0.0f);
+  }
+  const int input = b.add_floats(times, "SCALAR", 1, true);
+  const int output = b.add_floats(weights, "SCALAR", 1);
+  b.json["animations"] =
+      Json::array({Json{{"name", "Walk"},
+                        {"samplers", {{{"input", input}, {"output", output}}}},
+                        {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}});
+  return b.with_buffer(make_data_uri("application/octet-stream", b.bin));
+}
+
+TEST(Compress, MorphWeightsOfZeroAndOneBecomeNormalisedBytesExactly) {
+  constexpr int kFrames = 9;
+  const Document original = document_of(frame_bake(kFrames));
+  Document doc = document_of(frame_bake(kFrames));
+  CompressOptions o;
+  o.quantize = true;
+  auto report = compress(doc, o);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  const Json& sampler = doc.json["animations"][0]["samplers"][0];
+  const Json& output = doc.json["accessors"][sampler["output"].get<int>()];
+  EXPECT_EQ(output["componentType"], 5121) << output.dump();
+  EXPECT_TRUE(output.value("normalized", false));
+  // Every frame differs from its neighbours: all keys stay, their values exact.
+  EXPECT_EQ(read_clip(doc, 0)->tracks[0].values, read_clip(original, 0)->tracks[0].values);
+  EXPECT_EQ(report->animations[0].max_morph_error, 0.0);
+  const std::size_t values = kFrames * (kFrames - 1);
+  EXPECT_EQ(report->animations[0].bytes_before, kFrames * 4 + values * 4);
+  EXPECT_EQ(report->animations[0].bytes_after, kFrames * 4 + values * 1);
+  // Without --quantize the floats stay (and so does their accessor).
+  Document floats = document_of(frame_bake(kFrames));
+  ASSERT_TRUE(compress(floats, {}).has_value());
+  EXPECT_EQ(floats.json["accessors"][floats.json["animations"][0]["samplers"][0]["output"].get<int>()]["componentType"],
+            5126);
+}
+
+TEST(Compress, MovingMorphWeightsTakeShortsAtATightBoundAndBytesAtALooseOne) {
+  const auto weights_type = [](double tolerance) {
+    Document doc = document_of(generated_rig(7, 3, 2));
+    CompressOptions o;
+    o.tolerance = tolerance;
+    o.quantize = true;
+    auto report = compress(doc, o);
+    EXPECT_TRUE(report.has_value());
+    EXPECT_LE(report->animations[0].max_morph_error, tolerance);
+    for (const Json& channel : doc.json["animations"][0]["channels"])
+      if (channel["target"]["path"] == "weights") {
+        const Json& sampler = doc.json["animations"][0]["samplers"][channel["sampler"].get<int>()];
+        return doc.json["accessors"][sampler["output"].get<int>()]["componentType"].get<int>();
+      }
+    return 0;
+  };
+  // The targets move vertices up to 0.2 (and 0.1 k): a byte's rounding moves them up to 0.2 / 510 per
+  // weight, too much for 1e-4, well within 0.05.
+  EXPECT_EQ(weights_type(1e-4), 5123);
+  EXPECT_EQ(weights_type(0.05), 5121);
+}
+
 TEST(Compress, SameInputGivesTheSameResult) {
   Document a = document_of(generated_rig(3, 5)), b = document_of(generated_rig(3, 5));
   CompressOptions o;

@@ -1,4 +1,4 @@
-// anim-compress: the fewest keyframes (and optionally 16-bit rotations and weights) within a
+// anim-compress: the fewest keyframes (and optionally 16-bit rotations, 8- or 16-bit weights) within a
 // world-space error bound.
 #include <cstdio>
 #include <optional>
@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
       "measured stays within the bound. Defaults relative to the model's size (the diagonal of the\n"
       "box around its nodes and meshes): --tolerance 1e-4 of it, --distance 0.1 of it.\n"
       "  --quantize          store rotations and morph weights as normalised 16-bit integers (core\n"
-      "                      glTF): half their bytes, within the same bound\n"
+      "                      glTF), morph weights as bytes where that holds the bound (0 and 1 are\n"
+      "                      exact): half or a quarter of their bytes, within the same bound\n"
       "  --angle-tolerance   also keep every node's world rotation within DEG degrees\n"
       "Kept exactly: the first and last instant of the animation, STEP jumps, seams (two keys less\n"
       "than 1 ms apart, as anim-mix writes them). Constant tracks equal to the node's rest value go,\n"
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
             ->default_str("auto");
         app.add_option("--angle-tolerance", options.angle_tolerance_deg,
                        "largest world rotation error of any node, degrees in (0, 180] (default: not bounded)");
-        app.add_flag("--quantize", options.quantize, "store rotations and morph weights as normalised 16-bit integers");
+        app.add_flag("--quantize", options.quantize,
+                     "store rotations and morph weights as normalised 16-bit (weights: or 8-bit) integers");
         app.add_flag("--slerp-only{false}", options.lerp_players,
                      "let kept rotation keys be any angle apart (smaller; for players that slerp, as glTF says)");
         app.add_option("--report", report_file, "write keys, bytes and errors as JSON to FILE (- for stderr)");
