@@ -11,6 +11,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <span>
 
 #include "libanim/compress/key_reduction.h"
 #include "libanim/compress/world_error.h"
@@ -103,7 +104,9 @@ struct Check {
   int node = -1;
   double time_s = 0;
   double angle_rad = 0;
-  double morph = 0;
+  double morph = 0;  // the largest morph-weight error, where and when it is
+  int morph_node = -1;
+  double morph_time_s = 0;
 };
 
 struct Candidate {
@@ -493,6 +496,13 @@ class ClipCompressor {
     const double* weights;
   };
 
+  // The weights a channel set on `node` in the pose; none when no channel did (a candidate whose
+  // weights channel went back to the rest weights poses no weights at all).
+  static std::span<const float> weights_in(const ScenePose& pose, int node) {
+    const auto n = static_cast<std::size_t>(node);
+    return n < pose.pose.weights.size() ? std::span<const float>(pose.pose.weights[n]) : std::span<const float>();
+  }
+
   void record(const ScenePose& a, glm::mat4* world, double* stretch, glm::quat* rotation, double* weights) const {
     for (std::size_t k = 0; k < moving_.size(); ++k) {
       const glm::mat4& m = a.world[moving_[k]];
@@ -501,7 +511,7 @@ class ClipCompressor {
       if (rotation) rotation[k] = from_matrix(m).rotation;
     }
     for (const auto& [node, reach] : weight_reach_) {
-      const auto& w = a.pose.weights[node];
+      const std::span<const float> w = weights_in(a, node);
       const auto& rest = rest_weights_.at(node);
       for (std::size_t k = 0; k < reach.size(); ++k)
         *weights++ = k < w.size() ? w[k] : (k < rest.size() ? rest[k] : 0.0);
@@ -556,14 +566,18 @@ class ClipCompressor {
       }
       const double* x = a.weights;
       for (const auto& [node, reach] : weight_reach_) {
-        const auto& wb = b.pose.weights[node];
+        const std::span<const float> wb = weights_in(b, node);
         const auto& rest = rest_weights_.at(node);
         double e = 0;
         for (std::size_t k = 0; k < reach.size(); ++k) {
           const double y = k < wb.size() ? wb[k] : (k < rest.size() ? rest[k] : 0.0);
           e += std::abs(*x++ - y) * reach[k];
         }
-        out.morph = std::max(out.morph, e);
+        if (e > out.morph) {
+          out.morph = e;
+          out.morph_node = node;
+          out.morph_time_s = t;
+        }
       }
       if (!passes(out)) break;
     }
@@ -664,6 +678,11 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
   report.quantize = options.quantize;
   std::optional<double> angle_rad;
   if (options.angle_tolerance_deg) angle_rad = *options.angle_tolerance_deg * std::numbers::pi / 180.0;
+  if (report.model_size > 0 && report.tolerance > report.model_size)
+    report.warnings.push_back(make_warning("`tolerance` " + format_number(report.tolerance) +
+                                           " is larger than the whole model (" + format_number(report.model_size) +
+                                           ", the diagonal of the box around its nodes and meshes): it bounds "
+                                           "nothing a viewer would see"));
   for (const int index : selected) {
     ANIM_TRY_ASSIGN(const Clip original, read_clip(doc, index));
     CompressedAnimation entry;
@@ -691,6 +710,10 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     entry.max_error_time_s = best.check.time_s;
     entry.max_angle_error_deg = best.check.angle_rad * 180.0 / std::numbers::pi;
     entry.max_morph_error = best.check.morph;
+    entry.max_morph_error_node = best.check.morph_node;
+    entry.max_morph_error_time_s = best.check.morph_time_s;
+    entry.morph_weights = std::any_of(original.channels.begin(), original.channels.end(),
+                                      [](const Channel& c) { return c.path == TrackPath::kWeights && c.node >= 0; });
     if (entry.unchanged)
       report.warnings.push_back(make_warning(
           "animation " + animation_label(doc, index) + " left as it was: no reduction stayed within the tolerance",
@@ -726,6 +749,10 @@ std::string compress_report_json(const Document& doc, const CompressReport& r) {
     e["max_error_time_s"] = a.max_error_time_s;
     if (r.angle_tolerance_deg) e["max_angle_error_deg"] = a.max_angle_error_deg;
     e["max_morph_error"] = a.max_morph_error;
+    e["max_morph_error_relative"] = r.model_size > 0 ? a.max_morph_error / r.model_size : 0.0;
+    e["max_morph_error_node"] = a.max_morph_error_node;
+    e["max_morph_error_node_name"] = node_name(doc, a.max_morph_error_node);
+    e["max_morph_error_time_s"] = a.max_morph_error_time_s;
     e["unchanged"] = a.unchanged;
     animations.push_back(std::move(e));
   }

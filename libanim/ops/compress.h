@@ -50,8 +50,11 @@ struct CompressedAnimation {
   int max_error_node = -1;  // where and when it is
   double max_error_time_s = 0;
   double max_angle_error_deg = 0;  // the largest world rotation error of a node
-  double max_morph_error = 0;      // bound on the vertex displacement from changed morph weights
-  bool unchanged = false;          // no reduction held the bound: the animation is as it was
+  double max_morph_error = 0;      // bound on the vertex displacement from changed morph weights,
+  int max_morph_error_node = -1;   // at which node's mesh and when (-1: no weight changed)
+  double max_morph_error_time_s = 0;
+  bool morph_weights = false;  // the animation has morph-weight channels
+  bool unchanged = false;      // no reduction held the bound: the animation is as it was
 };
 
 struct CompressReport {
@@ -62,7 +65,7 @@ struct CompressReport {
   bool quantize = false;
   std::vector<CompressedAnimation> animations;
   double max_error = 0;           // over every animation
-  std::vector<Warning> warnings;  // e.g. an animation left unchanged
+  std::vector<Warning> warnings;  // an animation left unchanged, a tolerance larger than the model
 };
 
 // Compresses each selected animation. Per track, keys are removed greedily within a tolerance that

@@ -83,15 +83,20 @@ TEST(CompressCli, AnimSelectsOneAndTheOthersStayAsTheyWere) {
   EXPECT_LT(animation_data_bytes(after, 1), animation_data_bytes(before, 1));
 }
 
-// The bake -> prune -> compress recipe: bake-skin --frames writes weights of exactly 0 and 1, which
-// --quantize stores as normalised unsigned bytes (a quarter of their floats), and the file stays valid.
-TEST(CompressCli, BakedFrameWeightsBecomeBytes) {
-  TempDir dir;
+// Fox's Walk baked into morph-target vertex animation (bake-skin --frames), only that kept: baked.glb.
+void bake_fox_walk(const TempDir& dir) {
   ASSERT_EQ(run("bake-skin -q --frames --anim Walk \"" + kFox +
                     "\" | anim-prune --keep-anim Walk --drop-skins --drop-unused -o baked.glb",
                 dir.path())
                 .exit_code,
             0);
+}
+
+// The bake -> prune -> compress recipe: bake-skin --frames writes weights of exactly 0 and 1, which
+// --quantize stores as normalised unsigned bytes (a quarter of their floats), and the file stays valid.
+TEST(CompressCli, BakedFrameWeightsBecomeBytes) {
+  TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(bake_fox_walk(dir));
   const RunResult r = run("anim-compress --quantize --report report.json baked.glb -o small.glb", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(validates(dir.path(), {"small.glb"}));
@@ -106,6 +111,43 @@ TEST(CompressCli, BakedFrameWeightsBecomeBytes) {
   // 23 frames of 21 weights: 23 times and 483 values, 4 bytes each before, one byte a value after.
   EXPECT_EQ(animation_bytes(baked), 23 * 4 + 483 * 4u);
   EXPECT_EQ(animation_bytes(small), 23 * 4 + 483 * 1u);
+}
+
+// -v names the largest morph-weight error beside the position error (a bake has no moving node, so
+// the position error is 0), as the report gives it; a tolerance over the model's size is a warning.
+TEST(CompressCli, VerboseNamesTheMorphWeightErrorAndAHugeToleranceWarns) {
+  TempDir dir;
+  ASSERT_NO_FATAL_FAILURE(bake_fox_walk(dir));
+  const RunResult r = run("anim-compress -v --tolerance 100 --report report.json baked.glb -o small.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(read_file_text(dir / "report.json"));
+  const auto& a = report["animations"][0];
+  const double morph = a["max_morph_error"].get<double>();
+  ASSERT_GT(morph, 1.0) << "the bake's weights moved: some vertex moved by up to the tolerance";
+  EXPECT_LE(morph, 100.0);
+  EXPECT_EQ(a["max_morph_error_node_name"], "fox");
+  EXPECT_EQ(a["max_error"].get<double>(), 0.0);
+  char expected[96];
+  std::snprintf(expected, sizeof expected,
+                "largest error 0 (0.00 of the tolerance 100), largest morph-weight error "
+                "%.3g (%.2f)",
+                morph, morph / 100.0);
+  EXPECT_NE(r.err.find(expected), std::string::npos) << expected << "\n" << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << "100 is under the model's size (about 183)";
+  // An animation without weights says nothing of them.
+  const RunResult fox = run("anim-compress -v --anim Walk --tolerance 0.5 \"" + kFox + "\" -o fox.glb", dir.path());
+  ASSERT_EQ(fox.exit_code, 0) << fox.err;
+  EXPECT_EQ(fox.err.find("morph"), std::string::npos) << fox.err;
+  // Over the model's size: a warning (with the flag's name), the output still written; -q hides it.
+  const RunResult huge = run("anim-compress --tolerance 1000 baked.glb -o huge.glb", dir.path());
+  ASSERT_EQ(huge.exit_code, 0) << huge.err;
+  EXPECT_EQ(line_count(huge.err), 1) << huge.err;
+  EXPECT_EQ(
+      huge.err.rfind("anim-compress: warning: baked.glb: --tolerance 1000 is larger than the whole model (183.", 0), 0u)
+      << huge.err;
+  EXPECT_TRUE(fs::exists(dir / "huge.glb"));
+  EXPECT_TRUE(validates(dir.path(), {"huge.glb"}));
+  EXPECT_EQ(run("anim-compress -q --tolerance 1000 baked.glb -o quiet.glb", dir.path()).err, "");
 }
 
 struct Rejection {

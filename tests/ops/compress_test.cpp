@@ -270,6 +270,37 @@ TEST(Compress, MorphWeightsOfZeroAndOneBecomeNormalisedBytesExactly) {
             5126);
 }
 
+TEST(Compress, ATolerancePastTheModelsSizeWarnsAndTheMorphErrorSaysWhereItIs) {
+  // The rig is about 2-3 units across: 0.5 is within it, 50 past it. At both the weights channel
+  // goes back to the mesh's rest weights (once the check read weights no channel set any more).
+  Document doc = document_of(generated_rig(7, 3, 2));
+  CompressOptions o;
+  o.tolerance = 0.5;
+  auto report = compress(doc, o);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_LT(*o.tolerance, report->model_size);
+  EXPECT_TRUE(report->warnings.empty());
+  const CompressedAnimation& a = report->animations[0];
+  EXPECT_TRUE(a.morph_weights);
+  EXPECT_GT(a.max_morph_error, 0.0);
+  EXPECT_EQ(a.max_morph_error_node, 3) << "the branch holds the mesh";
+  EXPECT_GE(a.max_morph_error_time_s, 0.0);
+  EXPECT_LE(a.max_morph_error_time_s, 2.0);
+  Document huge = document_of(generated_rig(7, 3, 2));
+  o.tolerance = 50;
+  report = compress(huge, o);
+  ASSERT_TRUE(report.has_value());
+  ASSERT_EQ(report->warnings.size(), 1u);
+  EXPECT_EQ(report->warnings[0].message.rfind("`tolerance` 50 is larger than the whole model (", 0), 0u)
+      << report->warnings[0].message;
+  // Without weights: none reported.
+  Document plain = document_of(generated_rig(7, 3));
+  report = compress(plain, {});
+  ASSERT_TRUE(report.has_value());
+  EXPECT_FALSE(report->animations[0].morph_weights);
+  EXPECT_EQ(report->animations[0].max_morph_error_node, -1);
+}
+
 TEST(Compress, MovingMorphWeightsTakeShortsAtATightBoundAndBytesAtALooseOne) {
   const auto weights_type = [](double tolerance) {
     Document doc = document_of(generated_rig(7, 3, 2));

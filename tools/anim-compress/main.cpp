@@ -42,7 +42,9 @@ int main(int argc, char** argv) {
       "players that lerp quaternion components (Blender's importer) stay within 0.05 degrees of the\n"
       "slerp (docs/players.md); --slerp-only drops that rule for slerping players.\n"
       "KHR_animation_pointer channels and everything else in the file pass through unchanged.\n"
-      "-v prints keys and bytes before and after and the largest error; --report writes them as JSON.\n"
+      "-v prints keys and bytes before and after and the largest errors (node positions and far points,\n"
+      "and the vertex displacement of changed morph weights); --report writes them as JSON. A\n"
+      "--tolerance larger than the model itself is a warning.\n"
       "docs/compress.md has the method and a comparison with glTF-Transform and gltfpack.",
       "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --name reach samples/walker.gltf | anim-mix --layer Walk:cycle "
       "--layer reach:action,start=0.5 --duration 3 | anim-compress --quantize --report compress.json | bake-skin "
@@ -78,14 +80,21 @@ int main(int argc, char** argv) {
             },
             [&](const CompressReport& report) -> Result<void> {
               for (const CompressedAnimation& a : report.animations) {
-                char error[96];
+                const auto share = [&](double e) { return report.tolerance > 0 ? e / report.tolerance : 0.0; };
+                char error[160];
                 std::snprintf(error, sizeof error, "largest error %.3g (%.2f of the tolerance %.3g)", a.max_error,
-                              report.tolerance > 0 ? a.max_error / report.tolerance : 0.0, report.tolerance);
+                              share(a.max_error), report.tolerance);
+                std::string text = error;
+                if (a.morph_weights) {
+                  std::snprintf(error, sizeof error, ", largest morph-weight error %.3g (%.2f)", a.max_morph_error,
+                                share(a.max_morph_error));
+                  text += error;
+                }
                 ctx.info("compressed " +
                          (a.name.empty() ? "#" + std::to_string(a.index)
                                          : "'" + a.name + "' (#" + std::to_string(a.index) + ")") +
                          ": " + std::to_string(a.keys_before) + " -> " + std::to_string(a.keys_after) + " keys, " +
-                         kilobytes(a.bytes_before) + " -> " + kilobytes(a.bytes_after) + ", " + error);
+                         kilobytes(a.bytes_before) + " -> " + kilobytes(a.bytes_after) + ", " + text);
               }
               if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, report_json));
               return {};
