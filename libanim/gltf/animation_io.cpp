@@ -87,10 +87,15 @@ std::size_t bytes_of(OutputStorage storage) { return quantization_bytes(quantiza
 // new one.
 class AccessorWriter {
  public:
-  explicit AccessorWriter(Document& doc) : doc_(doc) {}
+  // share_equal: a track whose values equal an accessor already used in this write takes that one,
+  // even when its own source is another accessor of the same values.
+  AccessorWriter(Document& doc, bool share_equal) : doc_(doc), share_equal_(share_equal) {}
 
   int put(const std::vector<float>& values, int source, const char* type, bool with_min_max,
           OutputStorage storage = OutputStorage::kFloat) {
+    auto key = std::make_tuple(std::string(type), storage, values);
+    if (share_equal_)
+      if (auto it = written_.find(key); it != written_.end()) return it->second;
     if (source >= 0 && static_cast<std::size_t>(source) < count_of(doc_.json, "accessors")) {
       // Samplers often share one input accessor: decode each original once per write.
       auto cached = originals_.find(source);
@@ -100,10 +105,11 @@ class AccessorWriter {
       }
       const Json& accessor = doc_.json["accessors"][source];
       if (same_floats(cached->second, values) && accessor.value("type", "") == type &&
-          static_cast<std::size_t>(component_size(accessor.value("componentType", 0))) <= bytes_of(storage))
+          static_cast<std::size_t>(component_size(accessor.value("componentType", 0))) <= bytes_of(storage)) {
+        if (share_equal_) written_.emplace(std::move(key), source);
         return source;
+      }
     }
-    auto key = std::make_tuple(std::string(type), storage, values);
     auto it = written_.find(key);
     if (it != written_.end()) return it->second;
     const int index = storage == OutputStorage::kFloat
@@ -115,6 +121,7 @@ class AccessorWriter {
 
  private:
   Document& doc_;
+  bool share_equal_;
   std::map<std::tuple<std::string, OutputStorage, std::vector<float>>, int> written_;
   std::map<int, std::vector<float>> originals_;
 };
@@ -122,7 +129,8 @@ class AccessorWriter {
 Json build_animation_json(Document& doc, Json animation, const Clip& clip, const std::vector<OutputStorage>& storage) {
   const Json old_samplers = animation.contains("samplers") ? animation["samplers"] : Json::array();
   const Json old_channels = animation.contains("channels") ? animation["channels"] : Json::array();
-  AccessorWriter writer(doc);
+  // The storage overload (anim-compress's writer) also stores equal accessors of the input once.
+  AccessorWriter writer(doc, !storage.empty());
   std::vector<bool> drives_weights(clip.tracks.size(), false);
   for (const Channel& c : clip.channels)
     if (c.path == TrackPath::kWeights && c.track >= 0 && static_cast<std::size_t>(c.track) < clip.tracks.size())

@@ -27,7 +27,9 @@ enum class OutputStorage { kFloat, kSigned16, kUnsigned16, kUnsigned8 };
 
 // write_clip with a storage per track (storage.size() == clip.tracks.size()). A track whose values
 // equal its source accessor's keeps that accessor, unless the storage asked for is narrower than the
-// accessor's components (floats of 0 and 1 asked to be bytes).
+// accessor's components (floats of 0 and 1 asked to be bytes). Equal accessors of the input (the same
+// key times stored once per sampler) are written once: a track whose values equal an accessor this
+// write already used takes that one (with no storage, every track keeps its own source accessor).
 void write_clip(Document& doc, int index, const Clip& clip, const std::vector<OutputStorage>& storage);
 
 // Bytes of animation `index`'s keyframe data: the distinct accessors its samplers use as input or

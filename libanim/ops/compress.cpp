@@ -30,6 +30,10 @@ namespace {
 // Instants at which the hierarchy's reach is measured (evenly chosen among the checked ones): the
 // reach only scales the per-track split, the check itself uses every instant.
 constexpr std::size_t kExtentInstants = 256;
+// What the JSON of a new time accessor costs in a file, about (bufferView, byteOffset, componentType,
+// count, type, min and max of 17-digit floats: 110-130 bytes): the bytes the writer adds for each
+// track that leaves a shared time accessor for times of its own, weighed against the keys it saves.
+constexpr std::size_t kTimeAccessorJsonBytes = 120;
 // Bisection steps of the split between a passing and a failing factor, and the halvings tried
 // when even the first-order split fails the check.
 constexpr int kBisectionSteps = 6;
@@ -269,10 +273,27 @@ class ClipCompressor {
     }
     out.clip.name = original_.name;
     keep_span(out, reduced);
-    for (std::size_t t = 0; t < out.clip.tracks.size(); ++t)
-      out.bytes += track_bytes(out.clip.tracks[t], out.quantization[t]);
+    out.bytes = file_bytes(out);
     out.check = check(out.clip);
     return out;
+  }
+
+  // What a candidate adds to the file: its values, each distinct key time accessor once, and the
+  // JSON of the time accessors the original did not have.
+  std::size_t file_bytes(const Candidate& c) const {
+    std::size_t bytes = 0;
+    std::set<std::vector<float>> times;
+    for (std::size_t t = 0; t < c.clip.tracks.size(); ++t) {
+      bytes += c.clip.tracks[t].values.size() * quantization_bytes(c.quantization[t]);
+      times.insert(c.clip.tracks[t].times);
+    }
+    for (const std::vector<float>& keys : times) {
+      bytes += 4 * keys.size();
+      const bool original = std::any_of(original_.tracks.begin(), original_.tracks.end(),
+                                        [&](const Track& track) { return track.times == keys; });
+      if (!original) bytes += kTimeAccessorJsonBytes;
+    }
+    return bytes;
   }
 
   bool passes(const Check& c) const {
@@ -304,9 +325,15 @@ class ClipCompressor {
   void share_times(std::vector<ReducedTrack>& reduced, const std::vector<ReductionOptions>& ro,
                    const std::vector<bool>& shareable) const {
     std::map<std::vector<float>, std::vector<std::size_t>> groups;
+    // A track reduced to one key stays so: it costs one value (or nothing, when it is the rest value
+    // and its channel goes), which no shared set of keys beats.
     for (std::size_t t = 0; t < reduced.size(); ++t)
-      if (shareable[t] && original_.tracks[t].interpolation != Interpolation::kCubicSpline)
+      if (shareable[t] && original_.tracks[t].interpolation != Interpolation::kCubicSpline &&
+          reduced[t].track.key_count() > 1)
         groups[original_.tracks[t].times].push_back(t);
+    // Tracks with equal times share one accessor: each pays its part of the times and their JSON.
+    std::map<std::vector<float>, std::size_t> sharing;
+    for (const ReducedTrack& r : reduced) ++sharing[r.track.times];
     constexpr std::size_t kSteps[] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32};
     for (const auto& [times, members] : groups) {
       if (members.size() < 2) continue;
@@ -314,31 +341,41 @@ class ClipCompressor {
       std::vector<bool> seam(n, false);
       for (std::size_t k = 0; k + 1 < n; ++k)
         if (static_cast<double>(times[k + 1]) - times[k] < kSeamGapS) seam[k] = seam[k + 1] = true;
-      std::size_t best_cost = 0;
-      for (const std::size_t t : members) best_cost += track_bytes(reduced[t].track, reduced[t].quantization);
+      // A choice's bytes: the data (the shared keys' times once), and the JSON of every time
+      // accessor it adds (the original's is reused, equal new times share one).
+      const auto cost_of = [&](const std::vector<std::optional<ReducedTrack>>& choice) {
+        std::size_t bytes = 0;
+        std::set<std::vector<float>> new_times;
+        for (std::size_t i = 0; i < members.size(); ++i) {
+          const ReducedTrack& r = choice[i] ? *choice[i] : reduced[members[i]];
+          bytes += track_bytes(r.track, r.quantization) - (choice[i] ? 4 * r.track.times.size() : 0);
+          if (r.track.times != times) new_times.insert(r.track.times);
+        }
+        const auto shared = std::find_if(choice.begin(), choice.end(), [](const auto& c) { return c.has_value(); });
+        if (shared != choice.end()) bytes += 4 * (*shared)->track.times.size();
+        return bytes + kTimeAccessorJsonBytes * new_times.size();
+      };
       std::vector<std::optional<ReducedTrack>> best(members.size());
+      std::size_t best_cost = cost_of(best);
       for (const std::size_t step : kSteps) {
         if (step + 1 >= n && step > 1) break;
         std::vector<std::size_t> keep;
         for (std::size_t k = 0; k < n; ++k)
           if (k % step == 0 || seam[k] || k + 1 == n) keep.push_back(k);
         std::vector<std::optional<ReducedTrack>> choice(members.size());
-        std::size_t cost = 0;
-        bool any = false;
         for (std::size_t i = 0; i < members.size(); ++i) {
-          const std::size_t t = members[i];
-          const std::size_t own = track_bytes(reduced[t].track, reduced[t].quantization);
-          auto shared = reduce_to_keys(original_.tracks[t], keep, ro[t]);
-          const std::size_t values = shared ? track_bytes(shared->track, shared->quantization) - 4 * keep.size() : 0;
-          if (shared && values < own) {
+          const ReducedTrack& own = reduced[members[i]];
+          const std::size_t own_times =
+              own.track.times == times
+                  ? 0
+                  : (4 * own.track.times.size() + kTimeAccessorJsonBytes) / sharing.at(own.track.times);
+          const std::size_t own_bytes = own.track.values.size() * quantization_bytes(own.quantization) + own_times;
+          auto shared = reduce_to_keys(original_.tracks[members[i]], keep, ro[members[i]]);
+          // Per track: its values on the shared keys against its own values and its part of their times.
+          if (shared && track_bytes(shared->track, shared->quantization) - 4 * keep.size() < own_bytes)
             choice[i] = std::move(shared);
-            cost += values;
-            any = true;
-          } else {
-            cost += own;
-          }
         }
-        if (any) cost += 4 * keep.size();
+        const std::size_t cost = cost_of(choice);
         if (cost < best_cost) {
           best_cost = cost;
           best = std::move(choice);
@@ -707,10 +744,12 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     entry.bytes_after = animation_data_bytes(doc, index);
     entry.max_error = best.check.max_error;
     entry.max_error_node = best.check.node;
+    entry.max_error_node_name = node_name(doc, best.check.node);
     entry.max_error_time_s = best.check.time_s;
     entry.max_angle_error_deg = best.check.angle_rad * 180.0 / std::numbers::pi;
     entry.max_morph_error = best.check.morph;
     entry.max_morph_error_node = best.check.morph_node;
+    entry.max_morph_error_node_name = node_name(doc, best.check.morph_node);
     entry.max_morph_error_time_s = best.check.morph_time_s;
     entry.morph_weights = std::any_of(original.channels.begin(), original.channels.end(),
                                       [](const Channel& c) { return c.path == TrackPath::kWeights && c.node >= 0; });
@@ -724,7 +763,7 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
   return report;
 }
 
-std::string compress_report_json(const Document& doc, const CompressReport& r) {
+std::string compress_report_json(const CompressReport& r) {
   Json j;
   j["model_size"] = r.model_size;
   j["tolerance"] = r.tolerance;
@@ -745,19 +784,21 @@ std::string compress_report_json(const Document& doc, const CompressReport& r) {
     e["max_error"] = a.max_error;
     e["max_error_relative"] = r.model_size > 0 ? a.max_error / r.model_size : 0.0;
     e["max_error_node"] = a.max_error_node;
-    e["max_error_node_name"] = node_name(doc, a.max_error_node);
+    e["max_error_node_name"] = a.max_error_node_name;
     e["max_error_time_s"] = a.max_error_time_s;
     if (r.angle_tolerance_deg) e["max_angle_error_deg"] = a.max_angle_error_deg;
     e["max_morph_error"] = a.max_morph_error;
     e["max_morph_error_relative"] = r.model_size > 0 ? a.max_morph_error / r.model_size : 0.0;
     e["max_morph_error_node"] = a.max_morph_error_node;
-    e["max_morph_error_node_name"] = node_name(doc, a.max_morph_error_node);
+    e["max_morph_error_node_name"] = a.max_morph_error_node_name;
     e["max_morph_error_time_s"] = a.max_morph_error_time_s;
     e["unchanged"] = a.unchanged;
     animations.push_back(std::move(e));
   }
   j["animations"] = std::move(animations);
   j["max_error"] = r.max_error;
+  if (r.input_file_bytes) j["input_file_bytes"] = *r.input_file_bytes;
+  if (r.output_file_bytes) j["output_file_bytes"] = *r.output_file_bytes;
   Json warnings = Json::array();
   for (const Warning& w : r.warnings) warnings.push_back(w.message);
   j["warnings"] = std::move(warnings);

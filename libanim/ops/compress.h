@@ -48,10 +48,12 @@ struct CompressedAnimation {
   std::size_t bytes_before = 0, bytes_after = 0;    // animation_data_bytes (gltf/animation_io.h)
   double max_error = 0;     // world units: the largest transform_error over nodes and instants checked
   int max_error_node = -1;  // where and when it is
+  std::string max_error_node_name;
   double max_error_time_s = 0;
   double max_angle_error_deg = 0;  // the largest world rotation error of a node
   double max_morph_error = 0;      // bound on the vertex displacement from changed morph weights,
   int max_morph_error_node = -1;   // at which node's mesh and when (-1: no weight changed)
+  std::string max_morph_error_node_name;
   double max_morph_error_time_s = 0;
   bool morph_weights = false;  // the animation has morph-weight channels
   bool unchanged = false;      // no reduction held the bound: the animation is as it was
@@ -66,6 +68,9 @@ struct CompressReport {
   std::vector<CompressedAnimation> animations;
   double max_error = 0;           // over every animation
   std::vector<Warning> warnings;  // an animation left unchanged, a tolerance larger than the model
+  // The sizes of the files, which the caller that reads and writes them fills in (anim-compress:
+  // the input as read and the output as written); unset, the report leaves them out.
+  std::optional<std::size_t> input_file_bytes, output_file_bytes;
 };
 
 // Compresses each selected animation. Per track, keys are removed greedily within a tolerance that
@@ -83,7 +88,8 @@ struct CompressReport {
 Result<CompressReport> compress(Document& doc, const CompressOptions& options);
 
 // The report as JSON (anim-compress --report): the settings, then per animation keys, channels and
-// bytes before and after, and the largest errors measured with where and when.
-std::string compress_report_json(const Document& doc, const CompressReport& report);
+// bytes before and after, and the largest errors measured with where and when; the file sizes when
+// they are set.
+std::string compress_report_json(const CompressReport& report);
 
 }  // namespace anim

@@ -68,7 +68,9 @@ TEST(CompressCli, SameInputSameBytesAndEveryAnimationOfFox) {
 
 TEST(CompressCli, AnimSelectsOneAndTheOthersStayAsTheyWere) {
   TempDir dir;
-  ASSERT_EQ(run("anim-compress --anim Walk --tolerance 0.05 \"" + kFox + "\" -o walk.glb", dir.path()).exit_code, 0);
+  ASSERT_EQ(
+      run("anim-compress --anim Walk --quantize --tolerance 0.05 \"" + kFox + "\" -o walk.glb", dir.path()).exit_code,
+      0);
   const Document before = load_asset(kFox), after = load_asset(dir / "walk.glb");
   // The same keys (accessors may be renumbered once Walk's old ones are gone).
   for (const int index : {0, 2}) {
@@ -81,6 +83,57 @@ TEST(CompressCli, AnimSelectsOneAndTheOthersStayAsTheyWere) {
     }
   }
   EXPECT_LT(animation_data_bytes(after, 1), animation_data_bytes(before, 1));
+}
+
+// A GLB's JSON chunk length (its bytes 12-15, little-endian).
+std::size_t glb_json_bytes(const fs::path& glb) {
+  const std::string bytes = read_file_text(glb);
+  std::size_t length = 0;
+  for (int i = 3; i >= 0; --i) length = length * 256 + static_cast<unsigned char>(bytes.at(12 + i));
+  return length;
+}
+
+// The report and -v give the input's and the output's file sizes as they are on disk (a .gltf's
+// .bin too), and the file shrinks with the animation data: its binary chunk by at least the bytes
+// saved (no byte nothing references), the whole file too on CesiumMan; on Fox the JSON grows (the
+// time accessors of reduced tracks, `normalized` on quantised outputs: docs/compress.md).
+TEST(CompressCli, ReportsFileSizesAndTheFileShrinks) {
+  TempDir dir;
+  for (const std::string& input : {kFox, kCesium}) {
+    SCOPED_TRACE(input);
+    const RunResult r =
+        run("anim-compress -v --quantize --report report.json \"" + input + "\" -o small.glb", dir.path());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json report = nlohmann::json::parse(read_file_text(dir / "report.json"));
+    const std::size_t in = fs::file_size(input), out = fs::file_size(dir / "small.glb");
+    EXPECT_EQ(report["input_file_bytes"].get<std::size_t>(), in);
+    EXPECT_EQ(report["output_file_bytes"].get<std::size_t>(), out);
+    std::size_t before = 0, after = 0;
+    for (const auto& a : report["animations"]) {
+      before += a["bytes_before"].get<std::size_t>();
+      after += a["bytes_after"].get<std::size_t>();
+    }
+    EXPECT_NE(r.err.find("anim-compress: file " + std::to_string(in) + " -> " + std::to_string(out) +
+                         " bytes (animation data " + std::to_string(before) + " -> " + std::to_string(after) + ")"),
+              std::string::npos)
+        << r.err;
+    EXPECT_LT(out, in);
+    const std::size_t json_in = glb_json_bytes(input), json_out = glb_json_bytes(dir / "small.glb");
+    EXPECT_GE((in - json_in) - (out - json_out), before - after) << "the binary chunk";
+    if (input == kCesium) {
+      EXPECT_GE(in - out, before - after) << "the whole file";
+    }
+  }
+  // A .gltf output: its .bin counts too.
+  const RunResult split = run("anim-compress --report report.json \"" + kCesium + "\" -o split.gltf", dir.path());
+  ASSERT_EQ(split.exit_code, 0) << split.err;
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir.path()))
+    if (entry.path().stem() == "split" || entry.path().extension() == ".png" || entry.path().extension() == ".jpg")
+      files += fs::file_size(entry.path());
+  const nlohmann::json report = nlohmann::json::parse(read_file_text(dir / "report.json"));
+  EXPECT_EQ(report["output_file_bytes"].get<std::size_t>(), files);
+  EXPECT_TRUE(validates(dir.path(), {"small.glb", "split.gltf"}));
 }
 
 // Fox's Walk baked into morph-target vertex animation (bake-skin --frames), only that kept: baked.glb.

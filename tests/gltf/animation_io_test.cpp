@@ -326,6 +326,28 @@ TEST(WriteClip, FloatsAskedToBeNarrowerGetANewAccessorEvenWhenTheirValuesAreEqua
   EXPECT_EQ(doc.json["accessors"].size(), 5u);
 }
 
+TEST(WriteClip, WithStorageEqualInputAccessorsAreWrittenOnce) {
+  // Translation and scale on two input accessors of the same times (as CesiumMan stores its keys).
+  GltfBuilder b = with_animation(Json::parse(R"([{"input": 0, "output": 1}, {"input": 2, "output": 3}])"),
+                                 Json::parse(R"([{"sampler": 0, "target": {"node": 0, "path": "translation"}},
+                                                 {"sampler": 1, "target": {"node": 0, "path": "scale"}}])"));
+  b.add_floats({0, 1}, "SCALAR", 1, true);
+  b.add_floats({0, 0, 0, 1, 1, 1}, "VEC3", 3);
+  b.add_floats({0, 1}, "SCALAR", 1, true);
+  b.add_floats({1, 1, 1, 2, 2, 2}, "VEC3", 3);
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip);
+  const Json before = doc.json;
+  write_clip(doc, 0, *clip);
+  EXPECT_EQ(doc.json, before) << "without storage every track keeps its own accessors";
+  write_clip(doc, 0, *clip, {OutputStorage::kFloat, OutputStorage::kFloat});
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["input"], 0);
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][1]["input"], 0) << "the equal second input goes";
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][1]["output"], 3);
+  EXPECT_EQ(doc.json["accessors"].size(), 4u) << "nothing new written";
+}
+
 TEST(WriteClip, NewInputAccessorsGetMinMax) {
   ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
   auto clip = read_clip(doc, 0);

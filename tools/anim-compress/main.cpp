@@ -16,6 +16,24 @@ std::string kilobytes(std::size_t bytes) {
   return text;
 }
 
+// The -v line of one animation: keys, bytes, and the largest errors against the tolerance.
+std::string summary(const anim::CompressReport& report, const anim::CompressedAnimation& a) {
+  const auto share = [&](double e) { return report.tolerance > 0 ? e / report.tolerance : 0.0; };
+  char error[160];
+  std::snprintf(error, sizeof error, "largest error %.3g (%.2f of the tolerance %.3g)", a.max_error, share(a.max_error),
+                report.tolerance);
+  std::string text = error;
+  if (a.morph_weights) {
+    std::snprintf(error, sizeof error, ", largest morph-weight error %.3g (%.2f)", a.max_morph_error,
+                  share(a.max_morph_error));
+    text += error;
+  }
+  return "compressed " +
+         (a.name.empty() ? "#" + std::to_string(a.index) : "'" + a.name + "' (#" + std::to_string(a.index) + ")") +
+         ": " + std::to_string(a.keys_before) + " -> " + std::to_string(a.keys_after) + " keys, " +
+         kilobytes(a.bytes_before) + " -> " + kilobytes(a.bytes_after) + ", " + text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,8 +61,8 @@ int main(int argc, char** argv) {
       "slerp (docs/players.md); --slerp-only drops that rule for slerping players.\n"
       "KHR_animation_pointer channels and everything else in the file pass through unchanged.\n"
       "-v prints keys and bytes before and after and the largest errors (node positions and far points,\n"
-      "and the vertex displacement of changed morph weights); --report writes them as JSON. A\n"
-      "--tolerance larger than the model itself is a warning.\n"
+      "and the vertex displacement of changed morph weights), then the file's bytes before and after;\n"
+      "--report writes them as JSON. A --tolerance larger than the model itself is a warning.\n"
       "docs/compress.md has the method and a comparison with glTF-Transform and gltfpack.",
       "ik-solve --effector Hand_L --target 0.4,1.3,0.3 --name reach samples/walker.gltf | anim-mix --layer Walk:cycle "
       "--layer reach:action,start=0.5 --duration 3 | anim-compress --quantize --report compress.json | bake-skin "
@@ -71,33 +89,21 @@ int main(int argc, char** argv) {
         app.add_option("--report", report_file, "write keys, bytes and errors as JSON to FILE (- for stderr)");
       },
       [&](tools::Context& ctx) -> Result<void> {
-        std::string report_json;
-        return ctx.transform(
-            [&](Document& doc) -> Result<CompressReport> {
-              ANIM_TRY_ASSIGN(CompressReport report, compress(doc, options));
-              report_json = compress_report_json(doc, report);
-              return report;
-            },
-            [&](const CompressReport& report) -> Result<void> {
-              for (const CompressedAnimation& a : report.animations) {
-                const auto share = [&](double e) { return report.tolerance > 0 ? e / report.tolerance : 0.0; };
-                char error[160];
-                std::snprintf(error, sizeof error, "largest error %.3g (%.2f of the tolerance %.3g)", a.max_error,
-                              share(a.max_error), report.tolerance);
-                std::string text = error;
-                if (a.morph_weights) {
-                  std::snprintf(error, sizeof error, ", largest morph-weight error %.3g (%.2f)", a.max_morph_error,
-                                share(a.max_morph_error));
-                  text += error;
-                }
-                ctx.info("compressed " +
-                         (a.name.empty() ? "#" + std::to_string(a.index)
-                                         : "'" + a.name + "' (#" + std::to_string(a.index) + ")") +
-                         ": " + std::to_string(a.keys_before) + " -> " + std::to_string(a.keys_after) + " keys, " +
-                         kilobytes(a.bytes_before) + " -> " + kilobytes(a.bytes_after) + ", " + text);
-              }
-              if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, report_json));
-              return {};
-            });
+        // Once the output is serialised: the file sizes go into the report and the -v lines.
+        const auto after = [&](CompressReport& report, const tools::FileBytes& file) -> Result<void> {
+          report.input_file_bytes = file.input;
+          report.output_file_bytes = file.output;
+          std::size_t before = 0, now = 0;
+          for (const CompressedAnimation& a : report.animations) {
+            ctx.info(summary(report, a));
+            before += a.bytes_before;
+            now += a.bytes_after;
+          }
+          ctx.info("file " + std::to_string(file.input) + " -> " + std::to_string(file.output) +
+                   " bytes (animation data " + std::to_string(before) + " -> " + std::to_string(now) + ")");
+          if (!report_file.empty()) ANIM_TRY(tools::write_option_file(report_file, compress_report_json(report)));
+          return {};
+        };
+        return ctx.transform_measured([&](Document& doc) { return compress(doc, options); }, after);
       });
 }

@@ -236,7 +236,15 @@ Result<Document> Context::read_input() const {
   Result<Bytes> bytes = read_input_bytes();
   if (!bytes) return bytes.error();
   const std::string folder = from_stdin ? io_.base_dir : folder_of(io_.input);
-  auto doc = parse_document(std::move(*bytes), make_uri_reader({folder, io_.allowed_uri_roots}));
+  input_bytes_ = bytes->size();
+  const UriReader reader = make_uri_reader({folder, io_.allowed_uri_roots});
+  // Side files count towards the input's size as they are read.
+  const UriReader counting = [&](const std::string& path) {
+    Result<Bytes> side = reader(path);
+    if (side) input_bytes_ += side->size();
+    return side;
+  };
+  auto doc = parse_document(std::move(*bytes), counting);
   const auto about_a_file_uri = [](const Error& e) {
     const std::string tail = "/uri";
     return e.pointer.size() > tail.size() &&
@@ -261,7 +269,13 @@ Result<Document> Context::read_other(const std::string& path) const {
   return doc;
 }
 
-Result<void> Context::write_output(Document&& doc) const {
+std::size_t PreparedOutput::size() const {
+  std::size_t bytes = 0;
+  for (const OutputFile& file : files) bytes += file.size();
+  return bytes;
+}
+
+Result<PreparedOutput> Context::prepare_output(Document&& doc) const {
   auto format = choose_format(io_);
   if (!format) return format.error();
   if (io_.output == "-" && *format == FileFormat::kGlb && ::isatty(STDOUT_FILENO))
@@ -275,11 +289,17 @@ Result<void> Context::write_output(Document&& doc) const {
   options.bytes = OutputBytes::kPieces;  // written piece by piece: the buffers are never copied whole
   auto files = write_document(std::move(doc), options);
   if (!files) return files.error();
-  if (io_.output == "-") return write_stdout(pieces_of((*files)[0]));
-  if (options.format != FileFormat::kGltf) return write_output_file(io_.output, pieces_of((*files)[0]));
+  return PreparedOutput{std::move(*files), options.format};
+}
+
+Result<void> Context::commit_output(const PreparedOutput& output) const {
+  const std::vector<OutputFile>& files = output.files;
+  if (files.empty()) return internal_error("the writer gave no file");
+  if (io_.output == "-") return write_stdout(pieces_of(files[0]));
+  if (output.format != FileFormat::kGltf) return write_output_file(io_.output, pieces_of(files[0]));
   std::vector<SideFile> side_files;
   const OutputFile* main_file = nullptr;
-  for (const OutputFile& file : *files) {
+  for (const OutputFile& file : files) {
     if (file.relative_path.empty())
       main_file = &file;
     else
@@ -287,6 +307,11 @@ Result<void> Context::write_output(Document&& doc) const {
   }
   if (main_file == nullptr) return internal_error("the writer gave no main .gltf file");
   return write_output_with_side_files(io_.output, pieces_of(*main_file), side_files);
+}
+
+Result<void> Context::write_output(Document&& doc) const {
+  ANIM_TRY_ASSIGN(const PreparedOutput output, prepare_output(std::move(doc)));
+  return commit_output(output);
 }
 
 Result<void> Context::write_text(const std::string& text) const {

@@ -79,6 +79,20 @@ struct ReportJoin {
   std::string open, separator, close;
 };
 
+// A file's worth of bytes for a tool that reports sizes: the input as read (the main file and every
+// side file its uris named) and the output as it is about to be written (every file of it).
+struct FileBytes {
+  std::size_t input = 0;
+  std::size_t output = 0;
+};
+
+// The output serialised in the chosen format (Context::prepare_output), not yet written.
+struct PreparedOutput {
+  std::vector<OutputFile> files;  // the main file first or among them (empty relative_path)
+  FileFormat format = FileFormat::kGlb;
+  std::size_t size() const;  // bytes over every file
+};
+
 // What a tool's run function gets: the parsed I/O options and a way to report warnings/progress.
 class Context {
  public:
@@ -114,6 +128,12 @@ class Context {
   // atomically (temp files renamed into place, mode kept, a symlink's target replaced), a device or
   // FIFO straight through; a .gltf's side files stay inside its folder.
   Result<void> write_output(Document&& doc) const;
+  // write_output in two steps: the document serialised as it will be written (refusals about the
+  // output, such as binary glTF to a terminal, come here), then written.
+  Result<PreparedOutput> prepare_output(Document&& doc) const;
+  Result<void> commit_output(const PreparedOutput& output) const;
+  // The bytes read_input read: the input file (or stdin) and the side files its uris named.
+  std::size_t input_bytes() const { return input_bytes_; }
   // Writes text (a report) to -o or stdout, the same way.
   Result<void> write_text(const std::string& text) const;
   // Writes an image's bytes the same way; a usage error when they would go to a terminal.
@@ -137,6 +157,20 @@ class Context {
   template <typename Op>
   Result<void> transform(Op&& op) const {
     return transform(std::forward<Op>(op), [](const auto&) {});
+  }
+
+  // transform for a tool that reports file sizes: `after(report, FileBytes)` (returning Result<void>)
+  // runs once the output is serialised and before it is written, so a refusal there still leaves
+  // no output.
+  template <typename Op, typename After>
+  Result<void> transform_measured(Op&& op, After&& after) const {
+    ANIM_TRY_ASSIGN(Document doc, read_input());
+    ANIM_TRY_ASSIGN(auto report, op(doc));
+    if constexpr (requires { report.warnings; })
+      for (const Warning& w : report.warnings) warn(w);
+    ANIM_TRY_ASSIGN(const PreparedOutput output, prepare_output(std::move(doc)));
+    ANIM_TRY(after(report, FileBytes{input_bytes_, output.size()}));
+    return commit_output(output);
   }
 
   // The same for a tool that makes a new document from input that is not glTF: `op(bytes, doc)` fills
@@ -175,6 +209,7 @@ class Context {
   IoOptions& io_;
   bool quiet_ = false;
   int verbose_ = 0;
+  mutable std::size_t input_bytes_ = 0;  // set by read_input
 };
 
 // Runs a tool: builds the CLI (common options + `configure`), parses argv, calls `run`, prints the
