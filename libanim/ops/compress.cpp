@@ -11,6 +11,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <span>
 
 #include "libanim/compress/key_reduction.h"
 #include "libanim/compress/world_error.h"
@@ -29,6 +30,10 @@ namespace {
 // Instants at which the hierarchy's reach is measured (evenly chosen among the checked ones): the
 // reach only scales the per-track split, the check itself uses every instant.
 constexpr std::size_t kExtentInstants = 256;
+// What the JSON of a new time accessor costs in a file, about (bufferView, byteOffset, componentType,
+// count, type, min and max of 17-digit floats: 110-130 bytes): the bytes the writer adds for each
+// track that leaves a shared time accessor for times of its own, weighed against the keys it saves.
+constexpr std::size_t kTimeAccessorJsonBytes = 120;
 // Bisection steps of the split between a passing and a failing factor, and the halvings tried
 // when even the first-order split fails the check.
 constexpr int kBisectionSteps = 6;
@@ -103,15 +108,17 @@ struct Check {
   int node = -1;
   double time_s = 0;
   double angle_rad = 0;
-  double morph = 0;
+  double morph = 0;  // the largest morph-weight error, where and when it is
+  int morph_node = -1;
+  double morph_time_s = 0;
 };
 
 struct Candidate {
   Clip clip;
-  std::vector<OutputStorage> storage;  // per track of clip
-  Check check;                         // of a failing candidate: only up to the instant where it failed
-  std::size_t bytes = 0;               // estimated from the tracks (track_bytes)
-  bool original = false;               // the input's own clip: nothing passed the check
+  std::vector<Quantization> quantization;  // how each track of clip is stored
+  Check check;                             // of a failing candidate: only up to the instant where it failed
+  std::size_t bytes = 0;                   // estimated from the tracks (track_bytes)
+  bool original = false;                   // the input's own clip: nothing passed the check
 };
 
 // One animation's compression: the original, the hierarchy figures, and candidates built from a
@@ -240,8 +247,10 @@ class ClipCompressor {
       }
       ro[t].measure = measure[t];
       ro[t].tolerance = tolerance[t];
-      ro[t].quantization = quantize_ ? quantization_for(original_.tracks[t], path[t]) : Quantization::kNone;
-      reduced[t] = reduce_track(original_.tracks[t], ro[t]);
+      reduced[t] =
+          reduce_narrowest(original_.tracks[t], ro[t],
+                           quantize_ ? quantizations_for(original_.tracks[t], path[t]) : std::vector<Quantization>{});
+      ro[t].quantization = reduced[t].quantization;
       shareable[t] = true;
     }
     share_times(reduced, ro, shareable);
@@ -256,7 +265,7 @@ class ClipCompressor {
       if (renumber[c.track] < 0) {
         renumber[c.track] = static_cast<int>(out.clip.tracks.size());
         out.clip.tracks.push_back(reduced[c.track].track);
-        out.storage.push_back(storage_of(reduced[c.track].quantization));
+        out.quantization.push_back(reduced[c.track].quantization);
       }
       Channel kept = c;
       kept.track = renumber[c.track];
@@ -264,11 +273,27 @@ class ClipCompressor {
     }
     out.clip.name = original_.name;
     keep_span(out, reduced);
-    for (std::size_t t = 0; t < out.clip.tracks.size(); ++t)
-      out.bytes += track_bytes(out.clip.tracks[t],
-                               out.storage[t] == OutputStorage::kFloat ? Quantization::kNone : Quantization::kSigned16);
+    out.bytes = file_bytes(out);
     out.check = check(out.clip);
     return out;
+  }
+
+  // What a candidate adds to the file: its values, each distinct key time accessor once, and the
+  // JSON of the time accessors the original did not have.
+  std::size_t file_bytes(const Candidate& c) const {
+    std::size_t bytes = 0;
+    std::set<std::vector<float>> times;
+    for (std::size_t t = 0; t < c.clip.tracks.size(); ++t) {
+      bytes += c.clip.tracks[t].values.size() * quantization_bytes(c.quantization[t]);
+      times.insert(c.clip.tracks[t].times);
+    }
+    for (const std::vector<float>& keys : times) {
+      bytes += 4 * keys.size();
+      const bool original = std::any_of(original_.tracks.begin(), original_.tracks.end(),
+                                        [&](const Track& track) { return track.times == keys; });
+      if (!original) bytes += kTimeAccessorJsonBytes;
+    }
+    return bytes;
   }
 
   bool passes(const Check& c) const {
@@ -278,7 +303,7 @@ class ClipCompressor {
   Candidate unchanged() const {
     Candidate out;
     out.clip = original_;
-    out.storage.assign(original_.tracks.size(), OutputStorage::kFloat);
+    out.quantization.assign(original_.tracks.size(), Quantization::kNone);
     out.original = true;
     return out;
   }
@@ -300,9 +325,15 @@ class ClipCompressor {
   void share_times(std::vector<ReducedTrack>& reduced, const std::vector<ReductionOptions>& ro,
                    const std::vector<bool>& shareable) const {
     std::map<std::vector<float>, std::vector<std::size_t>> groups;
+    // A track reduced to one key stays so: it costs one value (or nothing, when it is the rest value
+    // and its channel goes), which no shared set of keys beats.
     for (std::size_t t = 0; t < reduced.size(); ++t)
-      if (shareable[t] && original_.tracks[t].interpolation != Interpolation::kCubicSpline)
+      if (shareable[t] && original_.tracks[t].interpolation != Interpolation::kCubicSpline &&
+          reduced[t].track.key_count() > 1)
         groups[original_.tracks[t].times].push_back(t);
+    // Tracks with equal times share one accessor: each pays its part of the times and their JSON.
+    std::map<std::vector<float>, std::size_t> sharing;
+    for (const ReducedTrack& r : reduced) ++sharing[r.track.times];
     constexpr std::size_t kSteps[] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32};
     for (const auto& [times, members] : groups) {
       if (members.size() < 2) continue;
@@ -310,31 +341,41 @@ class ClipCompressor {
       std::vector<bool> seam(n, false);
       for (std::size_t k = 0; k + 1 < n; ++k)
         if (static_cast<double>(times[k + 1]) - times[k] < kSeamGapS) seam[k] = seam[k + 1] = true;
-      std::size_t best_cost = 0;
-      for (const std::size_t t : members) best_cost += track_bytes(reduced[t].track, reduced[t].quantization);
+      // A choice's bytes: the data (the shared keys' times once), and the JSON of every time
+      // accessor it adds (the original's is reused, equal new times share one).
+      const auto cost_of = [&](const std::vector<std::optional<ReducedTrack>>& choice) {
+        std::size_t bytes = 0;
+        std::set<std::vector<float>> new_times;
+        for (std::size_t i = 0; i < members.size(); ++i) {
+          const ReducedTrack& r = choice[i] ? *choice[i] : reduced[members[i]];
+          bytes += track_bytes(r.track, r.quantization) - (choice[i] ? 4 * r.track.times.size() : 0);
+          if (r.track.times != times) new_times.insert(r.track.times);
+        }
+        const auto shared = std::find_if(choice.begin(), choice.end(), [](const auto& c) { return c.has_value(); });
+        if (shared != choice.end()) bytes += 4 * (*shared)->track.times.size();
+        return bytes + kTimeAccessorJsonBytes * new_times.size();
+      };
       std::vector<std::optional<ReducedTrack>> best(members.size());
+      std::size_t best_cost = cost_of(best);
       for (const std::size_t step : kSteps) {
         if (step + 1 >= n && step > 1) break;
         std::vector<std::size_t> keep;
         for (std::size_t k = 0; k < n; ++k)
           if (k % step == 0 || seam[k] || k + 1 == n) keep.push_back(k);
         std::vector<std::optional<ReducedTrack>> choice(members.size());
-        std::size_t cost = 0;
-        bool any = false;
         for (std::size_t i = 0; i < members.size(); ++i) {
-          const std::size_t t = members[i];
-          const std::size_t own = track_bytes(reduced[t].track, reduced[t].quantization);
-          auto shared = reduce_to_keys(original_.tracks[t], keep, ro[t]);
-          const std::size_t values = shared ? track_bytes(shared->track, shared->quantization) - 4 * keep.size() : 0;
-          if (shared && values < own) {
+          const ReducedTrack& own = reduced[members[i]];
+          const std::size_t own_times =
+              own.track.times == times
+                  ? 0
+                  : (4 * own.track.times.size() + kTimeAccessorJsonBytes) / sharing.at(own.track.times);
+          const std::size_t own_bytes = own.track.values.size() * quantization_bytes(own.quantization) + own_times;
+          auto shared = reduce_to_keys(original_.tracks[members[i]], keep, ro[members[i]]);
+          // Per track: its values on the shared keys against its own values and its part of their times.
+          if (shared && track_bytes(shared->track, shared->quantization) - 4 * keep.size() < own_bytes)
             choice[i] = std::move(shared);
-            cost += values;
-            any = true;
-          } else {
-            cost += own;
-          }
         }
-        if (any) cost += 4 * keep.size();
+        const std::size_t cost = cost_of(choice);
         if (cost < best_cost) {
           best_cost = cost;
           best = std::move(choice);
@@ -363,18 +404,6 @@ class ClipCompressor {
     // 180/34 times, and the reduced track has fewer keys than the original.
     if (!space_rotation_keys(track, merged, "anim-compress")) return;
     for (float& v : track.values) v = quantize_value(v, reduced.quantization);
-  }
-
-  static OutputStorage storage_of(Quantization q) {
-    switch (q) {
-      case Quantization::kSigned16:
-        return OutputStorage::kSigned16;
-      case Quantization::kUnsigned16:
-        return OutputStorage::kUnsigned16;
-      case Quantization::kNone:
-        break;
-    }
-    return OutputStorage::kFloat;
   }
 
   // The measure and tolerance of one channel's track: factor * tolerance shared by the animated
@@ -469,7 +498,7 @@ class ClipCompressor {
       Channel kept = c;
       kept.track = static_cast<int>(out.clip.tracks.size());
       out.clip.tracks.push_back(std::move(span));
-      out.storage.push_back(storage_of(reduced[c.track].quantization));
+      out.quantization.push_back(reduced[c.track].quantization);
       out.clip.channels.push_back(kept);
       if (covered()) break;
     }
@@ -477,12 +506,12 @@ class ClipCompressor {
     std::vector<int> renumber(out.clip.tracks.size(), -1);
     Clip clip;
     clip.name = out.clip.name;
-    std::vector<OutputStorage> storage;
+    std::vector<Quantization> quantization;
     for (Channel c : out.clip.channels) {
       if (renumber[c.track] < 0) {
         renumber[c.track] = static_cast<int>(clip.tracks.size());
         clip.tracks.push_back(out.clip.tracks[c.track]);
-        storage.push_back(out.storage[c.track]);
+        quantization.push_back(out.quantization[c.track]);
       }
       c.track = renumber[c.track];
       clip.channels.push_back(c);
@@ -491,7 +520,7 @@ class ClipCompressor {
     std::stable_sort(clip.channels.begin(), clip.channels.end(),
                      [](const Channel& a, const Channel& b) { return a.source < b.source; });
     out.clip = std::move(clip);
-    out.storage = std::move(storage);
+    out.quantization = std::move(quantization);
   }
 
   // The original's side of the check at one instant: per moving node (moving_'s order) its world
@@ -504,6 +533,13 @@ class ClipCompressor {
     const double* weights;
   };
 
+  // The weights a channel set on `node` in the pose; none when no channel did (a candidate whose
+  // weights channel went back to the rest weights poses no weights at all).
+  static std::span<const float> weights_in(const ScenePose& pose, int node) {
+    const auto n = static_cast<std::size_t>(node);
+    return n < pose.pose.weights.size() ? std::span<const float>(pose.pose.weights[n]) : std::span<const float>();
+  }
+
   void record(const ScenePose& a, glm::mat4* world, double* stretch, glm::quat* rotation, double* weights) const {
     for (std::size_t k = 0; k < moving_.size(); ++k) {
       const glm::mat4& m = a.world[moving_[k]];
@@ -512,7 +548,7 @@ class ClipCompressor {
       if (rotation) rotation[k] = from_matrix(m).rotation;
     }
     for (const auto& [node, reach] : weight_reach_) {
-      const auto& w = a.pose.weights[node];
+      const std::span<const float> w = weights_in(a, node);
       const auto& rest = rest_weights_.at(node);
       for (std::size_t k = 0; k < reach.size(); ++k)
         *weights++ = k < w.size() ? w[k] : (k < rest.size() ? rest[k] : 0.0);
@@ -567,14 +603,18 @@ class ClipCompressor {
       }
       const double* x = a.weights;
       for (const auto& [node, reach] : weight_reach_) {
-        const auto& wb = b.pose.weights[node];
+        const std::span<const float> wb = weights_in(b, node);
         const auto& rest = rest_weights_.at(node);
         double e = 0;
         for (std::size_t k = 0; k < reach.size(); ++k) {
           const double y = k < wb.size() ? wb[k] : (k < rest.size() ? rest[k] : 0.0);
           e += std::abs(*x++ - y) * reach[k];
         }
-        out.morph = std::max(out.morph, e);
+        if (e > out.morph) {
+          out.morph = e;
+          out.morph_node = node;
+          out.morph_time_s = t;
+        }
       }
       if (!passes(out)) break;
     }
@@ -641,6 +681,20 @@ Candidate best_candidate(const ClipCompressor& compressor) {
   return best;
 }
 
+OutputStorage storage_of(Quantization q) {
+  switch (q) {
+    case Quantization::kSigned16:
+      return OutputStorage::kSigned16;
+    case Quantization::kUnsigned16:
+      return OutputStorage::kUnsigned16;
+    case Quantization::kUnsigned8:
+      return OutputStorage::kUnsigned8;
+    case Quantization::kNone:
+      break;
+  }
+  return OutputStorage::kFloat;
+}
+
 std::size_t key_count(const Clip& clip) {
   std::size_t keys = 0;
   for (const Track& t : clip.tracks) keys += t.key_count();
@@ -661,6 +715,11 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
   report.quantize = options.quantize;
   std::optional<double> angle_rad;
   if (options.angle_tolerance_deg) angle_rad = *options.angle_tolerance_deg * std::numbers::pi / 180.0;
+  if (report.model_size > 0 && report.tolerance > report.model_size)
+    report.warnings.push_back(make_warning("`tolerance` " + format_number(report.tolerance) +
+                                           " is larger than the whole model (" + format_number(report.model_size) +
+                                           ", the diagonal of the box around its nodes and meshes): it bounds "
+                                           "nothing a viewer would see"));
   for (const int index : selected) {
     ANIM_TRY_ASSIGN(const Clip original, read_clip(doc, index));
     CompressedAnimation entry;
@@ -675,15 +734,25 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
     ANIM_TRY(compressor.prepare());
     const Candidate best = best_candidate(compressor);
     entry.unchanged = best.original;
-    if (!entry.unchanged) write_clip(doc, index, best.clip, best.storage);
+    if (!entry.unchanged) {
+      std::vector<OutputStorage> storage;
+      for (const Quantization q : best.quantization) storage.push_back(storage_of(q));
+      write_clip(doc, index, best.clip, storage);
+    }
     entry.tracks_after = best.clip.channels.size();
     entry.keys_after = key_count(best.clip);
     entry.bytes_after = animation_data_bytes(doc, index);
     entry.max_error = best.check.max_error;
     entry.max_error_node = best.check.node;
+    entry.max_error_node_name = node_name(doc, best.check.node);
     entry.max_error_time_s = best.check.time_s;
     entry.max_angle_error_deg = best.check.angle_rad * 180.0 / std::numbers::pi;
     entry.max_morph_error = best.check.morph;
+    entry.max_morph_error_node = best.check.morph_node;
+    entry.max_morph_error_node_name = node_name(doc, best.check.morph_node);
+    entry.max_morph_error_time_s = best.check.morph_time_s;
+    entry.morph_weights = std::any_of(original.channels.begin(), original.channels.end(),
+                                      [](const Channel& c) { return c.path == TrackPath::kWeights && c.node >= 0; });
     if (entry.unchanged)
       report.warnings.push_back(make_warning(
           "animation " + animation_label(doc, index) + " left as it was: no reduction stayed within the tolerance",
@@ -694,7 +763,7 @@ Result<CompressReport> compress(Document& doc, const CompressOptions& options) {
   return report;
 }
 
-std::string compress_report_json(const Document& doc, const CompressReport& r) {
+std::string compress_report_json(const CompressReport& r) {
   Json j;
   j["model_size"] = r.model_size;
   j["tolerance"] = r.tolerance;
@@ -715,15 +784,21 @@ std::string compress_report_json(const Document& doc, const CompressReport& r) {
     e["max_error"] = a.max_error;
     e["max_error_relative"] = r.model_size > 0 ? a.max_error / r.model_size : 0.0;
     e["max_error_node"] = a.max_error_node;
-    e["max_error_node_name"] = node_name(doc, a.max_error_node);
+    e["max_error_node_name"] = a.max_error_node_name;
     e["max_error_time_s"] = a.max_error_time_s;
     if (r.angle_tolerance_deg) e["max_angle_error_deg"] = a.max_angle_error_deg;
     e["max_morph_error"] = a.max_morph_error;
+    e["max_morph_error_relative"] = r.model_size > 0 ? a.max_morph_error / r.model_size : 0.0;
+    e["max_morph_error_node"] = a.max_morph_error_node;
+    e["max_morph_error_node_name"] = a.max_morph_error_node_name;
+    e["max_morph_error_time_s"] = a.max_morph_error_time_s;
     e["unchanged"] = a.unchanged;
     animations.push_back(std::move(e));
   }
   j["animations"] = std::move(animations);
   j["max_error"] = r.max_error;
+  if (r.input_file_bytes) j["input_file_bytes"] = *r.input_file_bytes;
+  if (r.output_file_bytes) j["output_file_bytes"] = *r.output_file_bytes;
   Json warnings = Json::array();
   for (const Warning& w : r.warnings) warnings.push_back(w.message);
   j["warnings"] = std::move(warnings);

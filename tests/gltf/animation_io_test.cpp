@@ -302,6 +302,52 @@ TEST(WriteClip, AppendsOnlyTheAccessorWhoseDataChanged) {
   EXPECT_EQ(*read_accessor_floats(doc, 2), expected);
 }
 
+TEST(WriteClip, FloatsAskedToBeNarrowerGetANewAccessorEvenWhenTheirValuesAreEqual) {
+  // Weights of exactly 0 and 1: as bytes they decode to the same floats, but take a quarter.
+  const GltfBuilder b = morph_weights("LINEAR", {1, 0, 0, 1});
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip);
+  const Json before = doc.json;
+  write_clip(doc, 0, *clip, {OutputStorage::kFloat});
+  EXPECT_EQ(doc.json, before) << "floats as floats keep their accessor";
+  write_clip(doc, 0, *clip, {OutputStorage::kUnsigned8});
+  ASSERT_EQ(doc.json["accessors"].size(), 5u);
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["input"], 2) << "the times did not change";
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["output"], 4);
+  EXPECT_EQ(doc.json["accessors"][4]["componentType"], kComponentUnsignedByte);
+  EXPECT_EQ(doc.json["accessors"][4]["normalized"], true);
+  EXPECT_EQ(*read_accessor_floats(doc, 4), (std::vector<float>{1, 0, 0, 1}));
+  // Written again as shorts, the byte accessor (narrower than shorts, the same values) stays.
+  auto bytes = read_clip(doc, 0);
+  ASSERT_TRUE(bytes);
+  write_clip(doc, 0, *bytes, {OutputStorage::kUnsigned16});
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["output"], 4);
+  EXPECT_EQ(doc.json["accessors"].size(), 5u);
+}
+
+TEST(WriteClip, WithStorageEqualInputAccessorsAreWrittenOnce) {
+  // Translation and scale on two input accessors of the same times (as CesiumMan stores its keys).
+  GltfBuilder b = with_animation(Json::parse(R"([{"input": 0, "output": 1}, {"input": 2, "output": 3}])"),
+                                 Json::parse(R"([{"sampler": 0, "target": {"node": 0, "path": "translation"}},
+                                                 {"sampler": 1, "target": {"node": 0, "path": "scale"}}])"));
+  b.add_floats({0, 1}, "SCALAR", 1, true);
+  b.add_floats({0, 0, 0, 1, 1, 1}, "VEC3", 3);
+  b.add_floats({0, 1}, "SCALAR", 1, true);
+  b.add_floats({1, 1, 1, 2, 2, 2}, "VEC3", 3);
+  ANIM_ASSERT_PARSES(doc, b.glb(), no_files());
+  auto clip = read_clip(doc, 0);
+  ASSERT_TRUE(clip);
+  const Json before = doc.json;
+  write_clip(doc, 0, *clip);
+  EXPECT_EQ(doc.json, before) << "without storage every track keeps its own accessors";
+  write_clip(doc, 0, *clip, {OutputStorage::kFloat, OutputStorage::kFloat});
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][0]["input"], 0);
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][1]["input"], 0) << "the equal second input goes";
+  EXPECT_EQ(doc.json["animations"][0]["samplers"][1]["output"], 3);
+  EXPECT_EQ(doc.json["accessors"].size(), 4u) << "nothing new written";
+}
+
 TEST(WriteClip, NewInputAccessorsGetMinMax) {
   ANIM_ASSERT_PARSES(doc, animated_node().glb(), no_files());
   auto clip = read_clip(doc, 0);
