@@ -21,8 +21,8 @@
 #include "libanim/ops/offset.h"
 #include "libanim/ops/preview.h"
 #include "libanim/ops/prune.h"
-#include "libanim/ops/retime.h"
 #include "libanim/ops/retarget.h"
+#include "libanim/ops/retime.h"
 #include "libanim/ops/root_motion.h"
 
 namespace anim::fuzz {
