@@ -335,7 +335,11 @@ class ClipCompressor {
     std::map<std::vector<float>, std::size_t> sharing;
     for (const ReducedTrack& r : reduced) ++sharing[r.track.times];
     constexpr std::size_t kSteps[] = {1, 2, 3, 4, 6, 8, 12, 16, 24, 32};
-    for (const auto& [times, members] : groups) {
+    for (const auto& group : groups) {
+      // Named references, not a structured binding: the lambda below captures them (clang before 16
+      // cannot capture structured bindings).
+      const std::vector<float>& times = group.first;
+      const auto& members = group.second;
       if (members.size() < 2) continue;
       const std::size_t n = times.size();
       std::vector<bool> seam(n, false);

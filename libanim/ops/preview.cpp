@@ -749,6 +749,7 @@ std::vector<float> frame_poses(const PreviewOptions& options, const std::vector<
   render::ViewBasis basis = render::view_basis(direction);
   const Ground ground = with_skeleton ? ground_under(frames) : Ground{};
   std::vector<ScreenBounds> each;
+  each.reserve(frames.size());
   for (const PosedFrame& f : frames) each.push_back(bounds_of(basis, f, with_skeleton));
   const bool can_turn = std::fabs(direction.x) + std::fabs(direction.z) > 1e-6f * glm::length(direction);
   if (options.layout == PreviewLayout::kStrip && !options.framing && can_turn && strip_runs_left(basis, each)) {
