@@ -479,7 +479,7 @@ Document coloured_triangle(const nlohmann::ordered_json& material, const std::ve
                               {"buffers", {{{"byteLength", data.size() * 4}, {"uri", data_uri_of(data)}}}},
                               {"bufferViews", views},
                               {"accessors", accessors}};
-  if (!material.is_null()) j["materials"] = {material};
+  if (!material.is_null()) j["materials"] = nlohmann::ordered_json::array({material});
   if (material.contains("pbrMetallicRoughness") && material["pbrMetallicRoughness"].contains("baseColorTexture")) {
     const std::vector<std::uint8_t> png = render::encode_png(Image(1, 1, Rgba{0, 0, 255, 255})).value();
     j["images"] = {{{"uri", make_data_uri("image/png", png)}}};
