@@ -2,9 +2,11 @@
 #include "libanim/compress/key_reduction.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <optional>
 #include <span>
+#include <utility>
 
 #include "libanim/math/quat.h"
 
@@ -45,7 +47,7 @@ std::vector<Quantization> quantizations_for(const Track& track, TrackPath path) 
     }
   if (lo >= 0.0f && hi <= 1.0f && path == TrackPath::kWeights)
     return {Quantization::kUnsigned8, Quantization::kUnsigned16};
-  if (lo >= -1.0f && hi <= 1.0f) return {Quantization::kSigned16};
+  if (lo >= -1.0f && hi <= 1.0f) return {Quantization::kSigned8, Quantization::kSigned16};
   return {};
 }
 
@@ -60,6 +62,8 @@ double code_max(Quantization quantization) {
       return 65535.0;
     case Quantization::kUnsigned8:
       return 255.0;
+    case Quantization::kSigned8:
+      return 127.0;
     case Quantization::kNone:
       break;
   }
@@ -70,7 +74,7 @@ double code_max(Quantization quantization) {
 
 std::int32_t quantized_code(float v, Quantization quantization) {
   if (quantization == Quantization::kNone) return 0;
-  const double lo = quantization == Quantization::kSigned16 ? -1.0 : 0.0;
+  const double lo = quantization == Quantization::kSigned16 || quantization == Quantization::kSigned8 ? -1.0 : 0.0;
   return static_cast<std::int32_t>(std::lround(std::clamp(static_cast<double>(v), lo, 1.0) * code_max(quantization)));
 }
 
@@ -86,6 +90,7 @@ std::size_t quantization_bytes(Quantization quantization) {
     case Quantization::kUnsigned16:
       return 2;
     case Quantization::kUnsigned8:
+    case Quantization::kSigned8:
       return 1;
     case Quantization::kNone:
       break;
@@ -99,20 +104,59 @@ std::size_t track_bytes(const Track& track, Quantization quantization) {
 
 namespace {
 
+// The rotation r = conj(a) b of two quaternions (x, y, z, w, any length) as the length of its vector
+// part and the magnitude of its scalar part: the angle between a and b is 2 atan2 of the two.
+std::pair<double, double> rotation_between(const float* a, const float* b) {
+  const double aw = a[3], ax = a[0], ay = a[1], az = a[2];
+  const double bw = b[3], bx = b[0], by = b[1], bz = b[2];
+  const double vx = aw * bx - bw * ax - (ay * bz - az * by);
+  const double vy = aw * by - bw * ay - (az * bx - ax * bz);
+  const double vz = aw * bz - bw * az - (ax * by - ay * bx);
+  return {std::sqrt(vx * vx + vy * vy + vz * vz), std::abs(aw * bw + ax * bx + ay * by + az * bz)};
+}
+
+// Whether value_error(measure, a, b, width) > tolerance, with the same answer: rotations are compared
+// without the atan2 where the answer is clear. The angle is 2 atan2(|v|, |w|) of r = conj(a) b, so
+// it exceeds the limit L exactly when |v| > tan(L / 2) |w|; within a relative 1e-9 of that boundary
+// (far wider than the rounding of either form) the exact error decides.
+class ToleranceTest {
+ public:
+  ToleranceTest(const ErrorMeasure& measure, double tolerance, int width)
+      : measure_(measure), tolerance_(tolerance), width_(width) {
+    const double limit = measure.scale > 0 ? tolerance / measure.scale : 0.0;
+    if (measure.metric == ValueMetric::kAngle && width == 4 && limit > 0 && limit < 3.0)
+      tan_half_ = std::tan(0.5 * limit);
+  }
+
+  bool exceeds(const float* a, const float* b) const {
+    if (tan_half_ > 0) {
+      const auto [v, w] = rotation_between(a, b);
+      const double bound = tan_half_ * w;
+      constexpr double kMargin = 1e-9;
+      if (v > bound * (1 + kMargin) && v > 0) return true;
+      if (v < bound * (1 - kMargin)) return false;
+    }
+    return value_error(measure_, a, b, width_) > tolerance_;
+  }
+
+ private:
+  const ErrorMeasure& measure_;
+  double tolerance_;
+  int width_;
+  double tan_half_ = 0;  // tan(limit / 2) where the fast test applies, else 0
+};
+
 // Reduces a LINEAR or STEP track (no tangents) against itself as the reference.
 class Reducer {
  public:
-  Reducer(const Track& reference, const ReductionOptions& options, Quantization quantization)
-      : ref_(reference), options_(options), width_(static_cast<std::size_t>(reference.width)) {
+  Reducer(const PreparedTrack& reference, const ReductionOptions& options, Quantization quantization)
+      : ref_(reference.track()),
+        options_(options),
+        width_(static_cast<std::size_t>(ref_.width)),
+        candidate_(reference.values(quantization)),
+        mids_(reference.mids()),
+        test_(options.measure, options.tolerance, ref_.width) {
     const std::size_t n = ref_.key_count();
-    candidate_.resize(ref_.values.size());
-    for (std::size_t i = 0; i < ref_.values.size(); ++i) candidate_[i] = quantize_value(ref_.values[i], quantization);
-    // Slerp leaves the chord between keys: the middle of every interval is checked too. Linear
-    // vectors need no extra points (the difference of two piecewise-linear curves peaks at a key).
-    if (ref_.kind == ValueKind::kQuaternion && ref_.interpolation == Interpolation::kLinear && n > 1) {
-      mids_.resize((n - 1) * width_);
-      for (std::size_t k = 0; k + 1 < n; ++k) sample_track(ref_, mid_time(k), std::span(&mids_[k * width_], width_));
-    }
     forced_.assign(n, false);
     forced_.front() = true;
     forced_.back() = true;
@@ -120,27 +164,27 @@ class Reducer {
       if (static_cast<double>(ref_.times[k + 1]) - ref_.times[k] < kSeamGapS) forced_[k] = forced_[k + 1] = true;
   }
 
-  // The largest error of the candidate's own values at the keys and mid-intervals: what
-  // quantisation alone costs (a turn near 180 degrees can even change the way slerp goes).
-  double quantization_error() const {
-    double worst = 0;
+  // Whether the candidate's own values at the keys or mid-intervals are off by more than `limit`:
+  // what quantisation alone costs (a turn near 180 degrees can even change the way slerp goes).
+  bool quantization_exceeds(double limit) const {
+    const ToleranceTest test(options_.measure, limit, static_cast<int>(width_));
     std::vector<float>& value = scratch_;
     for (std::size_t k = 0; k < ref_.key_count(); ++k) {
-      worst = std::max(worst, error_at_key(k, candidate(k)));
+      if (test.exceeds(ref_.key_value(k), candidate(k))) return true;
       if (k + 1 < ref_.key_count() && !mids_.empty()) {
         interpolate(k, k + 1, mid_time(k), value.data());
-        worst = std::max(worst, error(&mids_[k * width_], value.data()));
+        if (test.exceeds(&mids_[k * width_], value.data())) return true;
       }
     }
-    return worst;
+    return false;
   }
 
   // True when one key (the first) holds the whole track within the tolerance.
   bool constant() const {
     for (std::size_t k = 0; k < ref_.key_count(); ++k)
-      if (error_at_key(k, candidate(0)) > options_.tolerance) return false;
+      if (exceeds_at_key(k, candidate(0))) return false;
     for (std::size_t k = 0; k + 1 < ref_.key_count() && !mids_.empty(); ++k)
-      if (error(&mids_[k * width_], candidate(0)) > options_.tolerance) return false;
+      if (test_.exceeds(&mids_[k * width_], candidate(0))) return false;
     return true;
   }
 
@@ -149,13 +193,12 @@ class Reducer {
     for (std::size_t i = 0; i + 1 < kept.size(); ++i) {
       if (ref_.interpolation == Interpolation::kStep) {
         for (std::size_t k = kept[i]; k < kept[i + 1]; ++k)
-          if (error_at_key(k, candidate(kept[i])) > options_.tolerance) return false;
+          if (exceeds_at_key(k, candidate(kept[i]))) return false;
       } else if (!segment_fits(kept[i], kept[i + 1])) {
         return false;
       }
     }
-    return ref_.interpolation != Interpolation::kStep ||
-           error_at_key(kept.back(), candidate(kept.back())) <= options_.tolerance;
+    return ref_.interpolation != Interpolation::kStep || !exceeds_at_key(kept.back(), candidate(kept.back()));
   }
 
   std::vector<std::size_t> keep() const {
@@ -182,6 +225,7 @@ class Reducer {
     return value_error(options_.measure, a, b, static_cast<int>(width_));
   }
   double error_at_key(std::size_t k, const float* value) const { return error(ref_.key_value(k), value); }
+  bool exceeds_at_key(std::size_t k, const float* value) const { return test_.exceeds(ref_.key_value(k), value); }
 
   void interpolate(std::size_t i, std::size_t j, float t, float* out) const {
     const float u = (t - ref_.times[i]) / (ref_.times[j] - ref_.times[i]);
@@ -199,10 +243,10 @@ class Reducer {
     std::vector<float>& value = scratch_;
     for (std::size_t k = i; k <= j; ++k) {
       interpolate(i, j, ref_.times[k], value.data());
-      if (error_at_key(k, value.data()) > options_.tolerance) return false;
+      if (exceeds_at_key(k, value.data())) return false;
       if (k < j && !mids_.empty()) {
         interpolate(i, j, mid_time(k), value.data());
-        if (error(&mids_[k * width_], value.data()) > options_.tolerance) return false;
+        if (test_.exceeds(&mids_[k * width_], value.data())) return false;
       }
     }
     return true;
@@ -243,34 +287,49 @@ class Reducer {
   std::vector<std::size_t> keep_step() const {
     std::vector<std::size_t> kept{0};
     for (std::size_t k = 1; k < ref_.key_count(); ++k)
-      if (forced_[k] || error_at_key(k, candidate(kept.back())) > options_.tolerance) kept.push_back(k);
+      if (forced_[k] || exceeds_at_key(k, candidate(kept.back()))) kept.push_back(k);
     return kept;
   }
 
   const Track& ref_;
   const ReductionOptions& options_;
   std::size_t width_;
-  std::vector<float> candidate_;  // the values as stored (quantised)
-  std::vector<float> mids_;       // the reference in the middle of each interval (slerped rotations)
+  const std::vector<float>& candidate_;  // the values as stored (quantised)
+  const std::vector<float>& mids_;       // the reference in the middle of each interval (slerped rotations)
   std::vector<bool> forced_;
+  ToleranceTest test_;
   mutable std::vector<float> scratch_ = std::vector<float>(width_);
 };
 
 // The largest error of `result` against `reference` at the reference's keys and mid-intervals.
+// Rotations: the angle 2 atan2(|v|, |w|) grows with |v| / |w|, so the worst instant is found by that
+// ratio and only its angle is computed.
 double measured_error(const Track& reference, const Track& result, const ErrorMeasure& measure) {
   const std::size_t w = static_cast<std::size_t>(reference.width);
-  std::vector<float> a(w), b(w);
-  double worst = 0;
+  std::vector<float> a(w), b(w), worst_a(w), worst_b(w);
+  const bool angle = measure.metric == ValueMetric::kAngle && w == 4;
+  double worst = 0, worst_v = 0, worst_w = 1;
+  TrackCursor ref_cursor(reference), result_cursor(result);
   const auto at = [&](float t) {
-    sample_track(reference, t, a);
-    sample_track(result, t, b);
-    worst = std::max(worst, value_error(measure, a.data(), b.data(), reference.width));
+    ref_cursor.sample(t, a);
+    result_cursor.sample(t, b);
+    if (!angle) {
+      worst = std::max(worst, value_error(measure, a.data(), b.data(), reference.width));
+      return;
+    }
+    const auto [v, cos_part] = rotation_between(a.data(), b.data());
+    if (v * worst_w > worst_v * cos_part) {
+      worst_v = v;
+      worst_w = cos_part;
+      worst_a = a;
+      worst_b = b;
+    }
   };
   for (std::size_t k = 0; k < reference.key_count(); ++k) {
     at(reference.times[k]);
     if (k + 1 < reference.key_count()) at(reference.times[k] + 0.5f * (reference.times[k + 1] - reference.times[k]));
   }
-  return worst;
+  return angle && worst_v > 0 ? value_error(measure, worst_a.data(), worst_b.data(), 4) : worst;
 }
 
 // A LINEAR track through the cubic one: per interval, the fewest of 1, 2, 4 ... 64 equal pieces
@@ -329,14 +388,14 @@ std::optional<Track> linearize_cubic(const Track& cubic, const ErrorMeasure& mea
 
 // The quantisation asked for, unless it alone would use half the tolerance and leave too little
 // for the reduction.
-Quantization affordable_quantization(const Track& reference, const ReductionOptions& options) {
+Quantization affordable_quantization(const PreparedTrack& reference, const ReductionOptions& options) {
   if (options.quantization == Quantization::kNone) return Quantization::kNone;
-  if (Reducer(reference, options, options.quantization).quantization_error() > 0.5 * options.tolerance)
+  if (Reducer(reference, options, options.quantization).quantization_exceeds(0.5 * options.tolerance))
     return Quantization::kNone;
   return options.quantization;
 }
 
-ReducedTrack reduce_linear_or_step(const Track& reference, const ReductionOptions& options) {
+ReducedTrack reduce_linear_or_step(const PreparedTrack& reference, const ReductionOptions& options) {
   const Quantization quantization = affordable_quantization(reference, options);
   const Reducer reducer(reference, options, quantization);
   ReducedTrack out;
@@ -346,11 +405,46 @@ ReducedTrack reduce_linear_or_step(const Track& reference, const ReductionOption
   } else {
     out.track = reducer.build(reducer.keep());
   }
-  out.max_error = measured_error(reference, out.track, options.measure);
+  out.max_error = measured_error(reference.track(), out.track, options.measure);
   return out;
 }
 
+// What a track is prepared with when the caller did not prepare it: kNone and the one asked for.
+PreparedTrack prepare_for(const Track& track, const ReductionOptions& options) {
+  return PreparedTrack(track, options.quantization == Quantization::kNone ? std::vector<Quantization>{}
+                                                                          : std::vector{options.quantization});
+}
+
 }  // namespace
+
+PreparedTrack::PreparedTrack(const Track& track, const std::vector<Quantization>& quantizations) : track_(&track) {
+  const std::size_t n = track.key_count();
+  const std::size_t width = static_cast<std::size_t>(track.width);
+  // Slerp leaves the chord between keys: the middle of every interval is checked too. Linear
+  // vectors need no extra points (the difference of two piecewise-linear curves peaks at a key).
+  if (track.kind == ValueKind::kQuaternion && track.interpolation == Interpolation::kLinear && n > 1) {
+    mids_.resize((n - 1) * width);
+    TrackCursor cursor(track);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const float mid = track.times[k] + 0.5f * (track.times[k + 1] - track.times[k]);
+      cursor.sample(mid, std::span(&mids_[k * width], width));
+    }
+  }
+  // CUBICSPLINE tracks are quantised only once linearised (their tangents never are).
+  for (const Quantization q : quantizations) {
+    if (q == Quantization::kNone || track.interpolation == Interpolation::kCubicSpline) continue;
+    std::vector<float> stored(track.values.size());
+    for (std::size_t i = 0; i < stored.size(); ++i) stored[i] = quantize_value(track.values[i], q);
+    quantized_.emplace_back(q, std::move(stored));
+  }
+}
+
+const std::vector<float>& PreparedTrack::values(Quantization quantization) const {
+  for (const auto& [q, stored] : quantized_)
+    if (q == quantization) return stored;
+  assert(quantization == Quantization::kNone);
+  return track_->values;
+}
 
 ReducedTrack quantize_track(const Track& track, const ReductionOptions& options) {
   ReducedTrack out;
@@ -358,8 +452,9 @@ ReducedTrack quantize_track(const Track& track, const ReductionOptions& options)
     out.track = track;  // tangents are never stored quantised
     return out;
   }
-  out.quantization = affordable_quantization(track, options);
-  const Reducer reducer(track, options, out.quantization);
+  const PreparedTrack prepared = prepare_for(track, options);
+  out.quantization = affordable_quantization(prepared, options);
+  const Reducer reducer(prepared, options, out.quantization);
   std::vector<std::size_t> every(track.key_count());
   for (std::size_t k = 0; k < every.size(); ++k) every[k] = k;
   out.track = reducer.build(every);
@@ -367,29 +462,38 @@ ReducedTrack quantize_track(const Track& track, const ReductionOptions& options)
   return out;
 }
 
-std::optional<ReducedTrack> reduce_to_keys(const Track& track, const std::vector<std::size_t>& keep,
+std::optional<ReducedTrack> reduce_to_keys(const PreparedTrack& prepared, const std::vector<std::size_t>& keep,
                                            const ReductionOptions& options) {
+  const Track& track = prepared.track();
   if (track.interpolation == Interpolation::kCubicSpline || keep.empty() || keep.front() != 0 ||
       keep.back() + 1 != track.key_count())
     return std::nullopt;
   ReducedTrack out;
-  out.quantization = affordable_quantization(track, options);
-  const Reducer reducer(track, options, out.quantization);
+  out.quantization = affordable_quantization(prepared, options);
+  const Reducer reducer(prepared, options, out.quantization);
   if (!reducer.fits(keep)) return std::nullopt;
   out.track = reducer.build(keep);
   out.max_error = measured_error(track, out.track, options.measure);
   return out;
 }
 
-ReducedTrack reduce_track(const Track& track, const ReductionOptions& options) {
-  if (track.interpolation != Interpolation::kCubicSpline) return reduce_linear_or_step(track, options);
+std::optional<ReducedTrack> reduce_to_keys(const Track& track, const std::vector<std::size_t>& keep,
+                                           const ReductionOptions& options) {
+  return reduce_to_keys(prepare_for(track, options), keep, options);
+}
+
+namespace {
+
+ReducedTrack reduce_prepared(const PreparedTrack& prepared, const ReductionOptions& options) {
+  const Track& track = prepared.track();
+  if (track.interpolation != Interpolation::kCubicSpline) return reduce_linear_or_step(prepared, options);
   ReducedTrack unchanged;
   unchanged.track = track;
   const std::optional<Track> dense = linearize_cubic(track, options.measure, 0.25 * options.tolerance);
   if (!dense) return unchanged;
   ReductionOptions rest = options;
   rest.tolerance = 0.75 * options.tolerance;
-  ReducedTrack linear = reduce_linear_or_step(*dense, rest);
+  ReducedTrack linear = reduce_linear_or_step(prepare_for(*dense, rest), rest);
   if (track_bytes(linear.track, linear.quantization) >= track_bytes(track, Quantization::kNone)) return unchanged;
   // Measured against the cubic original at the dense samples and their middles.
   linear.max_error =
@@ -397,20 +501,43 @@ ReducedTrack reduce_track(const Track& track, const ReductionOptions& options) {
   return linear;
 }
 
-ReducedTrack reduce_narrowest(const Track& track, ReductionOptions options,
+}  // namespace
+
+ReducedTrack reduce_track(const Track& track, const ReductionOptions& options) {
+  return reduce_prepared(prepare_for(track, options), options);
+}
+
+ReducedTrack reduce_narrowest(const PreparedTrack& prepared, ReductionOptions options,
                               const std::vector<Quantization>& quantizations) {
   if (quantizations.empty()) {
     options.quantization = Quantization::kNone;
-    return reduce_track(track, options);
+    return reduce_prepared(prepared, options);
   }
+  // Each quantisation that alone stays within half the tolerance (a CUBICSPLINE track is quantised
+  // once linearised, inside reduce_prepared, so each is tried); floats when none does. (Floats at
+  // twice the bytes a value seldom beat an affordable quantisation, and trying them would double
+  // the work.)
+  const bool cubic = prepared.track().interpolation == Interpolation::kCubicSpline;
   std::optional<ReducedTrack> best;
-  for (const Quantization q : quantizations) {
-    options.quantization = q;
-    ReducedTrack r = reduce_track(track, options);
+  const auto consider = [&](ReducedTrack r) {
     if (!best || track_bytes(r.track, r.quantization) < track_bytes(best->track, best->quantization))
       best = std::move(r);
+  };
+  for (const Quantization q : quantizations) {
+    options.quantization = q;
+    if (cubic || affordable_quantization(prepared, options) != Quantization::kNone)
+      consider(reduce_prepared(prepared, options));
+  }
+  if (!best) {
+    options.quantization = Quantization::kNone;
+    consider(reduce_prepared(prepared, options));
   }
   return std::move(*best);
+}
+
+ReducedTrack reduce_narrowest(const Track& track, ReductionOptions options,
+                              const std::vector<Quantization>& quantizations) {
+  return reduce_narrowest(PreparedTrack(track, quantizations), std::move(options), quantizations);
 }
 
 }  // namespace anim

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "libanim/track/track.h"
@@ -30,24 +31,26 @@ double value_error(const ErrorMeasure& measure, const float* a, const float* b, 
 
 // How output values are stored: float, or normalised integers (core glTF allows them for rotations
 // and morph weights: signed or unsigned bytes and shorts).
-enum class Quantization { kNone, kSigned16, kUnsigned16, kUnsigned8 };
+enum class Quantization { kNone, kSigned16, kUnsigned16, kUnsigned8, kSigned8 };
 
 // The quantisations the track's key values admit, narrowest first: {kUnsigned8, kUnsigned16} for
-// weights in [0, 1], {kSigned16} for weights and rotations in [-1, 1], none otherwise (and for
+// weights in [0, 1], {kSigned8, kSigned16} for weights and rotations in [-1, 1] (a byte holds a
+// rotation to about 0.5 degrees: enough for a bone whose reach is short), none otherwise (and for
 // translations and scales). Which one a track gets is for reduce_narrowest: the fewest bytes within
 // the tolerance.
 std::vector<Quantization> quantizations_for(const Track& track, TrackPath path);
 
 // The one quantiser, one rule per width: the normalised integer nearest to v * 32767 (kSigned16, v
-// clamped to [-1, 1]), v * 65535 (kUnsigned16) or v * 255 (kUnsigned8, v clamped to [0, 1]), what
+// clamped to [-1, 1]), v * 65535 (kUnsigned16), v * 255 (kUnsigned8, v clamped to [0, 1]) or v * 127
+// (kSigned8, v clamped to [-1, 1]), what
 // the glTF writer stores; 0 for kNone.
 std::int32_t quantized_code(float v, Quantization quantization);
 
-// The value a reader decodes from quantized_code(v) (c / 32767, c / 65535 or c / 255); v itself
+// The value a reader decodes from quantized_code(v) (c / 32767, c / 65535, c / 255 or c / 127); v itself
 // for kNone.
 float quantize_value(float v, Quantization quantization);
 
-// Bytes of one stored component: 4 for kNone (float), 2 for the shorts, 1 for kUnsigned8.
+// Bytes of one stored component: 4 for kNone (float), 2 for the shorts, 1 for the bytes.
 std::size_t quantization_bytes(Quantization quantization);
 
 // Gap between two keys below which both are kept as they are: a jump written as a pair of keys
@@ -94,6 +97,31 @@ std::optional<ReducedTrack> reduce_to_keys(const Track& track, const std::vector
 // reduce_to_keys then takes as options.quantization.
 ReducedTrack reduce_narrowest(const Track& track, ReductionOptions options,
                               const std::vector<Quantization>& quantizations);
+
+// A track prepared once for reductions at many tolerances (anim-compress tries several split
+// factors per animation, and several shared key subsets per attempt): its reference values in the
+// middle of each interval (LINEAR rotations) and its values as stored under each quantisation given,
+// which every reduction would otherwise compute anew. Refers to `track`, which must outlive it.
+class PreparedTrack {
+ public:
+  PreparedTrack(const Track& track, const std::vector<Quantization>& quantizations);
+  const Track& track() const { return *track_; }
+  const std::vector<float>& mids() const { return mids_; }
+  // The values a reader decodes when they are stored under `quantization`: kNone (the track's own)
+  // or one of those given at construction.
+  const std::vector<float>& values(Quantization quantization) const;
+
+ private:
+  const Track* track_;
+  std::vector<float> mids_;
+  std::vector<std::pair<Quantization, std::vector<float>>> quantized_;
+};
+
+// reduce_narrowest and reduce_to_keys of a prepared track: the same results.
+ReducedTrack reduce_narrowest(const PreparedTrack& track, ReductionOptions options,
+                              const std::vector<Quantization>& quantizations);
+std::optional<ReducedTrack> reduce_to_keys(const PreparedTrack& track, const std::vector<std::size_t>& keep,
+                                           const ReductionOptions& options);
 
 // Bytes a track's sampler stores: float times plus its values (quantization_bytes each).
 std::size_t track_bytes(const Track& track, Quantization quantization);

@@ -271,6 +271,7 @@ int add_normalized_accessor(Document& doc, std::span<const float> values, const 
   a.buffer_view = add_buffer_view(doc, bytes);
   a.component_type = quantization == Quantization::kSigned16     ? kComponentShort
                      : quantization == Quantization::kUnsigned16 ? kComponentUnsignedShort
+                     : quantization == Quantization::kSigned8    ? kComponentByte
                                                                  : kComponentUnsignedByte;
   a.normalized = true;
   a.count = values.size() / components;

@@ -139,6 +139,7 @@ int add_float_accessor(Document& doc, std::span<const float> values, const char*
 
 // Appends a normalised integer accessor of `type` over quantized_code(values) (libanim/compress's
 // one quantiser): SHORT for kSigned16, UNSIGNED_SHORT for kUnsigned16, UNSIGNED_BYTE for kUnsigned8,
+// BYTE for kSigned8,
 // what glTF allows for rotation and morph-weight outputs. Precondition: quantization is not kNone.
 // Returns the new accessor's index.
 int add_normalized_accessor(Document& doc, std::span<const float> values, const char* type, Quantization quantization);

@@ -73,6 +73,8 @@ Quantization quantization_of(OutputStorage storage) {
       return Quantization::kUnsigned16;
     case OutputStorage::kUnsigned8:
       return Quantization::kUnsigned8;
+    case OutputStorage::kSigned8:
+      return Quantization::kSigned8;
     case OutputStorage::kFloat:
       break;
   }

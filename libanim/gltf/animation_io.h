@@ -23,7 +23,7 @@ void write_clip(Document& doc, int index, const Clip& clip);
 
 // How write_clip stores a track's output values: floats, or normalised 16-bit or 8-bit integers
 // (glTF allows them for rotations and morph weights; the values must lie in [-1, 1] or [0, 1]).
-enum class OutputStorage { kFloat, kSigned16, kUnsigned16, kUnsigned8 };
+enum class OutputStorage { kFloat, kSigned16, kUnsigned16, kUnsigned8, kSigned8 };
 
 // write_clip with a storage per track (storage.size() == clip.tracks.size()). A track whose values
 // equal its source accessor's keeps that accessor, unless the storage asked for is narrower than the

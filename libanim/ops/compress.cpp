@@ -247,9 +247,9 @@ class ClipCompressor {
       }
       ro[t].measure = measure[t];
       ro[t].tolerance = tolerance[t];
-      reduced[t] =
-          reduce_narrowest(original_.tracks[t], ro[t],
-                           quantize_ ? quantizations_for(original_.tracks[t], path[t]) : std::vector<Quantization>{});
+      const std::vector<Quantization> quantizations =
+          quantize_ ? quantizations_for(original_.tracks[t], path[t]) : std::vector<Quantization>{};
+      reduced[t] = reduce_narrowest(prepared(t, quantizations), ro[t], quantizations);
       ro[t].quantization = reduced[t].quantization;
       shareable[t] = true;
     }
@@ -310,6 +310,14 @@ class ClipCompressor {
 
  private:
   std::string clip_label() const { return original_.name.empty() ? "the animation" : "'" + original_.name + "'"; }
+
+  // Track t prepared for the reductions of every attempt: built by the first, which also fixes
+  // its quantisations (they depend on the track's path alone, not on the attempt).
+  const PreparedTrack& prepared(std::size_t t, const std::vector<Quantization>& quantizations) const {
+    if (prepared_.empty()) prepared_.resize(original_.tracks.size());
+    if (!prepared_[t]) prepared_[t].emplace(original_.tracks[t], quantizations);
+    return *prepared_[t];
+  }
 
   Result<std::vector<float>> rest_weights(int node, int width) const {
     const Json& n = doc_.json["nodes"][node];
@@ -374,7 +382,7 @@ class ClipCompressor {
                   ? 0
                   : (4 * own.track.times.size() + kTimeAccessorJsonBytes) / sharing.at(own.track.times);
           const std::size_t own_bytes = own.track.values.size() * quantization_bytes(own.quantization) + own_times;
-          auto shared = reduce_to_keys(original_.tracks[members[i]], keep, ro[members[i]]);
+          auto shared = reduce_to_keys(*prepared_[members[i]], keep, ro[members[i]]);
           // Per track: its values on the shared keys against its own values and its part of their times.
           if (shared && track_bytes(shared->track, shared->quantization) - 4 * keep.size() < own_bytes)
             choice[i] = std::move(shared);
@@ -651,6 +659,7 @@ class ClipCompressor {
   std::map<int, std::vector<float>> rest_weights_;
   double widest_factor_ = 1;
   bool lerp_players_ = true;
+  mutable std::vector<std::optional<PreparedTrack>> prepared_;  // see prepared()
 };
 
 // The smallest passing candidate: the first-order split (factor 1), widened by bisection on a log
@@ -693,6 +702,8 @@ OutputStorage storage_of(Quantization q) {
       return OutputStorage::kUnsigned16;
     case Quantization::kUnsigned8:
       return OutputStorage::kUnsigned8;
+    case Quantization::kSigned8:
+      return OutputStorage::kSigned8;
     case Quantization::kNone:
       break;
   }

@@ -166,6 +166,28 @@ TEST(CompressCli, BakedFrameWeightsBecomeBytes) {
   EXPECT_EQ(animation_bytes(small), 23 * 4 + 483 * 1u);
 }
 
+// At a loose bound every rotation fits a normalised signed byte (a quarter of its float), checked
+// in world space like any other storage, and the file stays valid.
+TEST(CompressCli, RotationsTakeSignedBytesWhereTheBoundAllowsIt) {
+  TempDir dir;
+  const RunResult r = run(
+      "anim-compress --quantize --tolerance 0.05 --report report.json \"" + kCesium + "\" -o small.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(validates(dir.path(), {"small.glb"}));
+  const Document small = load_asset(dir / "small.glb");
+  int bytes = 0;
+  for (const auto& channel : small.json["animations"][0]["channels"]) {
+    if (channel["target"]["path"] != "rotation") continue;
+    const auto& output =
+        small.json["accessors"]
+                  [small.json["animations"][0]["samplers"][channel["sampler"].get<int>()]["output"].get<int>()];
+    bytes += output["componentType"] == 5120 && output.value("normalized", false);
+  }
+  EXPECT_GT(bytes, 0);
+  const nlohmann::json report = nlohmann::json::parse(read_file_text(dir / "report.json"));
+  EXPECT_LE(report["max_error"].get<double>(), 0.05);
+}
+
 // -v names the largest morph-weight error beside the position error (a bake has no moving node, so
 // the position error is 0), as the report gives it; a tolerance over the model's size is a warning.
 TEST(CompressCli, VerboseNamesTheMorphWeightErrorAndAHugeToleranceWarns) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <glm/gtc/quaternion.hpp>
 
+#include "libanim/math/quat.h"
 #include "support/tracks.h"
 
 namespace anim {
@@ -82,6 +83,9 @@ TEST(Quantization, TheIntegerCodeRoundsHalfAwayFromZeroAndClamps) {
   EXPECT_EQ(quantized_code(0.3f, Quantization::kUnsigned8), 77) << "76.5 rounds up";
   EXPECT_EQ(quantized_code(1.5f, Quantization::kUnsigned8), 255);
   EXPECT_EQ(quantized_code(-0.5f, Quantization::kUnsigned8), 0);
+  EXPECT_EQ(quantized_code(0.5f, Quantization::kSigned8), 64) << "63.5 rounds up";
+  EXPECT_EQ(quantized_code(-0.5f, Quantization::kSigned8), -64);
+  EXPECT_EQ(quantized_code(-3.0f, Quantization::kSigned8), -127) << "clamped to -1, never -128";
 }
 
 TEST(Quantization, DecodesAsGltfReadersDoAndIsChosenByRange) {
@@ -92,17 +96,38 @@ TEST(Quantization, DecodesAsGltfReadersDoAndIsChosenByRange) {
   EXPECT_EQ(quantize_value(0.3f, Quantization::kUnsigned8), static_cast<float>(77 / 255.0));
   EXPECT_EQ(quantize_value(1.0f, Quantization::kUnsigned8), 1.0f);
   EXPECT_EQ(quantize_value(0.0f, Quantization::kUnsigned8), 0.0f);
+  EXPECT_EQ(quantize_value(-0.5f, Quantization::kSigned8), static_cast<float>(-64 / 127.0));
+  EXPECT_EQ(quantization_bytes(Quantization::kSigned8), 1u);
   using Q = std::vector<Quantization>;
   const Track weights = make(Interpolation::kLinear, ValueKind::kVector, 2, {0, 1}, {0, 0.5f, 1, 0.25f});
   EXPECT_EQ(quantizations_for(weights, TrackPath::kWeights), (Q{Quantization::kUnsigned8, Quantization::kUnsigned16}));
   const Track signed_weights = make(Interpolation::kLinear, ValueKind::kVector, 1, {0, 1}, {-0.5f, 1});
-  EXPECT_EQ(quantizations_for(signed_weights, TrackPath::kWeights), Q{Quantization::kSigned16});
+  EXPECT_EQ(quantizations_for(signed_weights, TrackPath::kWeights),
+            (Q{Quantization::kSigned8, Quantization::kSigned16}));
   const Track big = make(Interpolation::kLinear, ValueKind::kVector, 1, {0, 1}, {0, 2});
   EXPECT_EQ(quantizations_for(big, TrackPath::kWeights), Q{});
   EXPECT_EQ(quantizations_for(big, TrackPath::kTranslation), Q{});
   EXPECT_EQ(quantizations_for(weights, TrackPath::kScale), Q{});
   const Track turn = make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0}, z_turn(1));
-  EXPECT_EQ(quantizations_for(turn, TrackPath::kRotation), Q{Quantization::kSigned16});
+  EXPECT_EQ(quantizations_for(turn, TrackPath::kRotation), (Q{Quantization::kSigned8, Quantization::kSigned16}));
+}
+
+// A rotation takes a signed byte where its rounding (about 1/127 a component, some 0.5 degrees)
+// stays within half the bound: a bone of short reach (a large angle tolerance), else a short.
+TEST(ReduceNarrowest, SignedBytesForRotationsWhereTheReachAllowsShortsOtherwise) {
+  const std::vector<Quantization> signed_widths = {Quantization::kSigned8, Quantization::kSigned16};
+  const Track wave = sampled(ValueKind::kQuaternion, 4, 61, [](double t) { return z_turn(1.5 * std::sin(3 * t)); });
+  // A bone 1 m long at a 1 mm bound: 1e-3 rad; a byte's rounding is well over half of that.
+  ReductionOptions o = options_for(ValueMetric::kAngle, 1e-3);
+  const ReducedTrack long_bone = reduce_narrowest(wave, o, signed_widths);
+  EXPECT_EQ(long_bone.quantization, Quantization::kSigned16);
+  EXPECT_LE(max_error(wave, long_bone.track, o.measure), o.tolerance * (1 + 1e-4));
+  // A bone 1 cm long at the same bound: 0.1 rad, and the byte is the fewer bytes.
+  o.measure.scale = 0.01;
+  const ReducedTrack short_bone = reduce_narrowest(wave, o, signed_widths);
+  EXPECT_EQ(short_bone.quantization, Quantization::kSigned8);
+  EXPECT_LE(max_error(wave, short_bone.track, o.measure), o.tolerance * (1 + 1e-4));
+  for (const float v : short_bone.track.values) EXPECT_EQ(v, quantize_value(v, Quantization::kSigned8));
 }
 
 // Morph weights of 0 and 1 (a vertex-animation bake) are exact in a byte; weights between take a
@@ -274,6 +299,51 @@ TEST(ReduceToKeys, KeepsACommonSubsetOnlyWhereItFits) {
   EXPECT_FALSE(reduce_to_keys(line, {0, 4}, o).has_value());
   const Track cubic = make(Interpolation::kCubicSpline, ValueKind::kVector, 1, {0, 1}, {0, 0, 0, 0, 1, 0});
   EXPECT_FALSE(reduce_to_keys(cubic, {0, 1}, o).has_value());
+}
+
+// The rotation test decides without an atan2 away from the boundary; at it, the exact error does:
+// a middle key exactly `tolerance` off the chord of its neighbours goes at that tolerance (error
+// not above it) and stays at the next smaller double.
+TEST(ReduceTrack, ARotationExactlyAtTheToleranceGoesAndJustBelowItStays) {
+  for (const double bend : {1e-5, 1e-3, 0.3}) {
+    const glm::quat off =
+        glm::angleAxis(static_cast<float>(bend), glm::vec3(1, 0, 0)) * glm::angleAxis(0.2f, glm::vec3(0, 0, 1));
+    const std::vector<float> first = z_turn(0.0), middle{off.x, off.y, off.z, off.w}, last = z_turn(0.4);
+    Track t = make(Interpolation::kLinear, ValueKind::kQuaternion, 4, {0.0f, 1.0f, 2.0f}, {});
+    for (const std::vector<float>* v : {&first, &middle, &last}) t.values.insert(t.values.end(), v->begin(), v->end());
+    std::vector<float> chord(4);
+    slerp_shortest_xyzw(first.data(), last.data(), 0.5f, chord.data());
+    ReductionOptions o = options_for(ValueMetric::kAngle, 0.0, 3.0);
+    // The mid-interval points lie closer to the chord than the middle key itself.
+    o.tolerance = value_error(o.measure, middle.data(), chord.data(), 4);
+    EXPECT_EQ(reduce_track(t, o).track.key_count(), 2u) << bend;
+    o.tolerance = std::nextafter(o.tolerance, 0.0);
+    EXPECT_EQ(reduce_track(t, o).track.key_count(), 3u) << bend;
+  }
+}
+
+// A prepared track gives the very results of the track itself, at any tolerance and quantisation.
+TEST(PreparedTrack, ReducesAsTheTrackItselfDoes) {
+  const Track wave = sampled(ValueKind::kQuaternion, 4, 97, [](double t) { return z_turn(2.0 * std::sin(7.0 * t)); });
+  const std::vector<Quantization> narrowest{Quantization::kSigned16};
+  const PreparedTrack prepared(wave, narrowest);
+  for (const double tolerance : {1e-5, 1e-3, 1e-2}) {
+    ReductionOptions o = options_for(ValueMetric::kAngle, tolerance);
+    const ReducedTrack a = reduce_narrowest(wave, o, narrowest);
+    const ReducedTrack b = reduce_narrowest(prepared, o, narrowest);
+    EXPECT_EQ(a.track.times, b.track.times) << tolerance;
+    EXPECT_EQ(a.track.values, b.track.values) << tolerance;
+    EXPECT_EQ(a.quantization, b.quantization) << tolerance;
+    EXPECT_EQ(a.max_error, b.max_error) << tolerance;
+    o.quantization = a.quantization;
+    const std::vector<std::size_t> every_other{0, 2, 4, 96};
+    const auto sa = reduce_to_keys(wave, every_other, o);
+    const auto sb = reduce_to_keys(prepared, every_other, o);
+    ASSERT_EQ(sa.has_value(), sb.has_value()) << tolerance;
+    if (sa) {
+      EXPECT_EQ(sa->track.values, sb->track.values) << tolerance;
+    }
+  }
 }
 
 TEST(TrackBytes, CountsTimesAndValues) {
