@@ -39,8 +39,9 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
-# libanim/render/png.cpp: preview images (anim-preview).
+# libanim/render/{png,jpeg}.cpp: preview images and their textures (anim-preview alone links them).
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
@@ -87,6 +88,12 @@ endif()
 # ---- libanim ---------------------------------------------------------------
 file(GLOB_RECURSE LIBANIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libanim/*.cpp)
 file(GLOB_RECURSE LIBANIM_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/libanim/*.h)
+# What needs libpng and libjpeg (the preview op, PNG encoding, PNG and JPEG decoding) is a library of
+# its own, anim_preview, over anim: only anim-preview, its tests, its benchmark and its fuzz target
+# link it, so that no other tool loads libpng or libjpeg.
+set(LIBANIM_PREVIEW_SOURCES ${CMAKE_SOURCE_DIR}/libanim/ops/preview.cpp ${CMAKE_SOURCE_DIR}/libanim/render/png.cpp
+    ${CMAKE_SOURCE_DIR}/libanim/render/jpeg.cpp ${CMAKE_SOURCE_DIR}/libanim/render/image_decode.cpp)
+list(REMOVE_ITEM LIBANIM_SOURCES ${LIBANIM_PREVIEW_SOURCES})
 add_library(anim STATIC ${LIBANIM_SOURCES})
 add_library(libanim::anim ALIAS anim)
 target_include_directories(anim PUBLIC
@@ -94,12 +101,17 @@ target_include_directories(anim PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_definitions(anim PUBLIC ANIM_VERSION="${PROJECT_VERSION}")
 # Static Draco and libstdc++ keep start-up to the dynamic loader's minimum: a pipe stage runs often.
-target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static PNG::PNG)
+target_link_libraries(anim PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE draco::draco_static)
 set_target_properties(anim PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME anim)
+add_library(anim_preview STATIC ${LIBANIM_PREVIEW_SOURCES})
+add_library(libanim::anim_preview ALIAS anim_preview)
+target_link_libraries(anim_preview PUBLIC anim PRIVATE PNG::PNG JPEG::JPEG)
+set_target_properties(anim_preview PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPUT_NAME anim_preview)
 set(ANIM_PCH_HEADERS <algorithm> <cmath> <cstdint> <map> <optional> <string> <vector> <glm/glm.hpp>
     <glm/gtc/quaternion.hpp> <nlohmann/json.hpp>)
 if(ANIM_PCH)
   target_precompile_headers(anim PRIVATE ${ANIM_PCH_HEADERS})
+  target_precompile_headers(anim_preview REUSE_FROM anim)
 endif()
 if(ANIM_SANITIZE OR ANIM_FUZZ)
   # An instrumented static library needs the sanitizer runtimes in whatever links it (the installed
@@ -129,6 +141,9 @@ foreach(dir ${TOOL_DIRS})
   if(IS_DIRECTORY ${dir} AND NOT tool STREQUAL "common" AND EXISTS ${dir}/main.cpp)
     add_executable(${tool} ${dir}/main.cpp)
     target_link_libraries(${tool} PRIVATE anim_tools_common)
+    if(tool STREQUAL "anim-preview")
+      target_link_libraries(${tool} PRIVATE anim_preview)
+    endif()
     if(ANIM_USE_LARGE_ALLOCATIONS)
       target_link_libraries(${tool} PRIVATE anim_large_allocations)
     endif()
@@ -184,7 +199,7 @@ endif()
 # ---- install ---------------------------------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS anim EXPORT libanimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS anim anim_preview EXPORT libanimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ${ANIM_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 foreach(header ${LIBANIM_HEADERS})
   get_filename_component(header_dir ${header} DIRECTORY)

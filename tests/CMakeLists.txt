@@ -30,11 +30,16 @@ foreach(dir ${TEST_MODULES})
       ANIM_ASSETS_DIR="${CMAKE_SOURCE_DIR}/../shared/assets"
       ANIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       ANIM_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    # The preview op and its codecs (render) are a library of their own.
+    if(module STREQUAL "render")
+      target_link_libraries(${module}_tests PRIVATE anim_preview JPEG::JPEG)
+    endif()
     # Tests that run the programs need them built first.
     if(module STREQUAL "samples")
       add_dependencies(${module}_tests make-sample-rig)
     elseif(module STREQUAL "cli")
       add_dependencies(${module}_tests ${ANIM_TOOLS} make-sample-rig)
+      target_link_libraries(${module}_tests PRIVATE anim_preview)
     elseif(module STREQUAL "tools_common")
       # Units of tools/common (the command-line contract) are tested against that library itself.
       target_link_libraries(${module}_tests PRIVATE anim_tools_common)

@@ -26,6 +26,14 @@ inline constexpr std::size_t kMaxDecodedBytes = std::size_t{1} << 30;
 // budget that remains.
 inline constexpr std::size_t kMaxUriFileBytes = std::size_t{1} << 30;
 
+// Largest image anim-preview decodes as a texture: 16384 pixels a side and 2^25 pixels (128 MiB as
+// RGBA, its mip levels a third more), checked from the file's header before any pixel is allocated;
+// all the textures of one preview together at most 2^27 pixels. A texture past a bound is drawn in its
+// factor colour, with a warning.
+inline constexpr std::size_t kMaxTextureSide = 16384;
+inline constexpr std::size_t kMaxTexturePixels = std::size_t{1} << 25;
+inline constexpr std::size_t kMaxTextureTotalPixels = std::size_t{1} << 27;
+
 // Bytes of new vertex data one bake-skin --frames run may write (a morph target per frame, the
 // one-hot weights): 1 GiB, refused with the estimate before anything is allocated.
 inline constexpr std::size_t kMaxBakeBytes = std::size_t{1} << 30;

@@ -326,4 +326,13 @@ std::span<const std::uint8_t> buffer_view_bytes(const Document& doc, int index) 
   return std::span(buffer).subspan(offset, view["byteLength"].get<std::size_t>());
 }
 
+std::span<const std::uint8_t> image_data(const Document& doc, std::size_t index) {
+  if (index < doc.image_bytes.size() && !doc.image_bytes[index].empty()) return doc.image_bytes[index];
+  const Json& image = doc.json["images"][index];
+  const auto view = image.find("bufferView");
+  if (view != image.end() && view->is_number_unsigned() && view->get<std::size_t>() < count_of(doc.json, "bufferViews"))
+    return buffer_view_bytes(doc, view->get<int>());
+  return {};
+}
+
 }  // namespace anim

@@ -127,4 +127,8 @@ int add_buffer_view(Document& doc, const BufferRange& range);
 // The bytes of bufferView `index` (validated by parse_document or created by add_buffer_view).
 std::span<const std::uint8_t> buffer_view_bytes(const Document& doc, int index);
 
+// The bytes of image `index` (in range): its file or data URI (read at load through the UriReader's
+// folder policy), else its bufferView; empty for an image left unread (a remote URL).
+std::span<const std::uint8_t> image_data(const Document& doc, std::size_t index);
+
 }  // namespace anim

@@ -103,17 +103,9 @@ Json mesh_summary(const Json& json, std::size_t m) {
           {"morph_targets", targets}};
 }
 
-// The bytes of image `i`: its file or data URI, else its bufferView.
-std::span<const std::uint8_t> image_bytes(const Document& doc, std::size_t i) {
-  if (i < doc.image_bytes.size() && !doc.image_bytes[i].empty()) return doc.image_bytes[i];
-  const auto view = index_at(doc.json["images"][i], "bufferView");
-  if (view && *view < count_of(doc.json, "bufferViews")) return buffer_view_bytes(doc, static_cast<int>(*view));
-  return {};
-}
-
 Json image_summary(const Document& doc, std::size_t i) {
   const Json& image = doc.json["images"][i];
-  const auto bytes = image_bytes(doc, i);
+  const auto bytes = image_data(doc, i);
   std::string mime = string_or_empty(image, "mimeType");
   if (mime.empty()) mime = sniff_image_mime(bytes);
   Json j = {{"index", i}, {"name", string_or_empty(image, "name")}, {"mimeType", mime}, {"bytes", bytes.size()}};

@@ -10,15 +10,19 @@
 #include <set>
 #include <tuple>
 
+#include "libanim/core/limits.h"
 #include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
 #include "libanim/gltf/skinned_primitive.h"
+#include "libanim/gltf/uri.h"
 #include "libanim/ops/common.h"
 #include "libanim/render/font.h"
+#include "libanim/render/image_decode.h"
 #include "libanim/render/png.h"
 #include "libanim/render/raster.h"
+#include "libanim/render/texture.h"
 #include "libanim/skin/skin.h"
 #include "libanim/track/frame_grid.h"
 
@@ -57,7 +61,12 @@ struct DrawPrimitive {
   std::vector<std::vector<float>> targets;
   std::vector<std::uint32_t> triangles;  // 3 vertex indices each
   Influences influences;
-  std::vector<Rgba> colours;  // per triangle, before shading; empty: kMeshColour
+  // Per triangle, linear: the base colour factor times the vertices' mean COLOR_0 (empty: kMeshColour
+  // untextured, white under a texture).
+  std::vector<glm::vec3> tints;
+  std::vector<Rgba> colours;   // the tints in sRGB, drawn where there is no texture
+  int texture = -1;            // the base-colour texture (SceneParts::textures), -1: none drawn
+  std::vector<glm::vec2> uvs;  // with a texture: each vertex's texture coordinates (transform applied)
 };
 
 struct DrawMesh {
@@ -228,26 +237,18 @@ Result<std::vector<std::uint32_t>> triangles_of(const Document& doc, const Json&
   return indices;
 }
 
-// glTF's linear colour (0..1) as an sRGB byte.
-std::uint8_t srgb_byte(float linear) {
-  const float c = std::clamp(linear, 0.0f, 1.0f);
-  const float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-  return static_cast<std::uint8_t>(std::lround(255.0f * s));
-}
-
-// Each triangle's colour: the material's baseColorFactor times the mean of its vertices' COLOR_0
-// (flat, as the shading), glTF's linear values shown in sRGB. A primitive with neither keeps
-// kMeshColour; a factor beside a base-colour texture (not drawn) is not used. Draco primitives take
-// the factor only.
-Result<std::vector<Rgba>> triangle_colours(const Document& doc, const Json& prim, const SkinnedPrimitive& data,
-                                           const std::vector<std::uint32_t>& triangles, const std::string& where) {
+// Each triangle's base colour in linear RGB: the material's baseColorFactor times the mean of its
+// three vertices' COLOR_0 (flat, as the shading). Empty when the primitive has neither (kMeshColour,
+// or the texture alone). Draco primitives take the factor only.
+Result<std::vector<glm::vec3>> triangle_tints(const Document& doc, const Json& prim, const SkinnedPrimitive& data,
+                                              const std::vector<std::uint32_t>& triangles, const std::string& where) {
   std::optional<glm::vec3> factor;
   if (prim.contains("material") && prim["material"].is_number_unsigned() &&
       prim["material"].get<std::size_t>() < count_of(doc.json, "materials")) {
     const Json& material = doc.json["materials"][prim["material"].get<std::size_t>()];
     const Json* pbr = material.contains("pbrMetallicRoughness") ? &material["pbrMetallicRoughness"] : nullptr;
-    if (pbr && !pbr->contains("baseColorTexture") && pbr->contains("baseColorFactor") &&
-        (*pbr)["baseColorFactor"].is_array() && (*pbr)["baseColorFactor"].size() >= 3) {
+    if (pbr && pbr->contains("baseColorFactor") && (*pbr)["baseColorFactor"].is_array() &&
+        (*pbr)["baseColorFactor"].size() >= 3) {
       glm::vec3 f;
       for (int c = 0; c < 3; ++c) {
         const Json& v = (*pbr)["baseColorFactor"][c];
@@ -269,7 +270,7 @@ Result<std::vector<Rgba>> triangle_colours(const Document& doc, const Json& prim
                                  std::to_string(data.vertex_count) + " vertices",
                              where + "/attributes/COLOR_0");
   }
-  std::vector<Rgba> out;
+  std::vector<glm::vec3> out;
   if (!factor && rgb.empty()) return out;
   const glm::vec3 f = factor.value_or(glm::vec3(1.0f));
   for (std::size_t t = 0; t + 2 < triangles.size(); t += 3) {
@@ -280,14 +281,161 @@ Result<std::vector<Rgba>> triangle_colours(const Document& doc, const Json& prim
         for (int ch = 0; ch < 3; ++ch) mean[ch] += rgb[triangles[t + k] * components + ch] / 3.0f;
       c *= mean;
     }
-    out.push_back({srgb_byte(c.r), srgb_byte(c.g), srgb_byte(c.b), 255});
+    out.push_back(c);
   }
+  return out;
+}
+
+// The textures drawn, each image decoded once per sampler; an image that cannot be drawn is said once
+// (a warning, or a note for -v) and remembered as -1.
+struct TextureCache {
+  std::vector<render::Texture> textures;
+  std::map<std::pair<int, int>, int> index;  // (image, sampler) -> textures index, -1: not drawn
+  std::size_t pixels = 0;                    // decoded so far, at most kMaxTextureTotalPixels
+};
+
+int integer_or(const Json& object, const char* key, int fallback) {
+  const auto it = object.find(key);
+  return it != object.end() && it->is_number_integer() ? it->get<int>() : fallback;
+}
+
+// glTF's sampler `index` (-1: none, the defaults: repeat, linear, mipmaps).
+render::TextureSampler sampler_of(const Document& doc, int index) {
+  using render::TextureFilter;
+  using render::TextureWrap;
+  render::TextureSampler s;
+  if (index < 0) return s;
+  const Json& j = doc.json["samplers"][index];
+  auto wrap = [&](const char* key) {
+    const int v = integer_or(j, key, 10497);
+    return v == 33071 ? TextureWrap::kClampToEdge : v == 33648 ? TextureWrap::kMirroredRepeat : TextureWrap::kRepeat;
+  };
+  s.wrap_s = wrap("wrapS");
+  s.wrap_t = wrap("wrapT");
+  s.mag = integer_or(j, "magFilter", 9729) == 9728 ? TextureFilter::kNearest : TextureFilter::kLinear;
+  const int min = integer_or(j, "minFilter", 9987);
+  s.min = min == 9728 || min == 9984 || min == 9986 ? TextureFilter::kNearest : TextureFilter::kLinear;
+  s.mipmaps = min != 9728 && min != 9729;
+  return s;
+}
+
+// Texture `index` decoded (its textures index in the cache), or -1 when it is not drawn: no PNG or
+// JPEG source, a remote image, a KTX2 or WebP image (notes), a damaged or oversized one (warnings).
+int texture_of(const Document& doc, int index, TextureCache& cache, PreviewReport& report) {
+  const Json& texture = doc.json["textures"][index];
+  if (!texture.contains("source")) {
+    report.notes.push_back(pointer_to("textures", index) +
+                           " has no PNG or JPEG source (KTX2 or WebP only): its primitives are drawn in their factor "
+                           "colour");
+    return -1;
+  }
+  const int image = texture["source"].get<int>(), sampler = integer_or(texture, "sampler", -1);
+  const auto [slot, added] = cache.index.emplace(std::pair(image, sampler), -1);
+  if (!added) return slot->second;
+  const std::string where = pointer_to("images", image);
+  const std::span<const std::uint8_t> bytes = image_data(doc, static_cast<std::size_t>(image));
+  const Json& json = doc.json["images"][image];
+  const std::string mime = image_mime(bytes, json.contains("uri") ? json["uri"].get<std::string>() : std::string());
+  if (bytes.empty() || mime == "image/ktx2" || mime == "image/webp") {
+    report.notes.push_back(where + (bytes.empty() ? " is not read (a remote URL)" : " is " + mime + ", not decoded") +
+                           ": its primitives are drawn in their factor colour");
+    return -1;
+  }
+  auto decoded = render::decode_image(bytes, render::texture_bounds());
+  if (decoded && static_cast<std::size_t>(decoded->width) * decoded->height > kMaxTextureTotalPixels - cache.pixels)
+    decoded = unsupported_error("the preview's textures would pass " + std::to_string(kMaxTextureTotalPixels) +
+                                " pixels in all");
+  if (!decoded) {
+    report.warnings.push_back(
+        {"the texture image is not drawn (" + decoded.error().message + "): its primitives take their factor colour",
+         where,
+         {}});
+    return -1;
+  }
+  cache.pixels += static_cast<std::size_t>(decoded->width) * decoded->height;
+  cache.textures.push_back(render::make_texture(std::move(*decoded), sampler_of(doc, sampler)));
+  slot->second = static_cast<int>(cache.textures.size() - 1);
+  return slot->second;
+}
+
+// KHR_texture_transform of a texture info: uv' = offset + rotation(scale * uv), as the extension
+// defines it (rotation counter-clockwise in uv space), and the texCoord it may override.
+struct UvTransform {
+  glm::vec2 offset{0}, scale{1};
+  float rotation = 0;
+  int tex_coord = 0;
+  glm::vec2 operator()(glm::vec2 uv) const {
+    const glm::vec2 s = scale * uv;
+    const float c = std::cos(rotation), n = std::sin(rotation);
+    return offset + glm::vec2(c * s.x + n * s.y, -n * s.x + c * s.y);
+  }
+};
+
+UvTransform uv_transform(const Json& info) {
+  UvTransform t;
+  t.tex_coord = integer_or(info, "texCoord", 0);
+  if (!info.contains("extensions") || !info["extensions"].contains("KHR_texture_transform")) return t;
+  const Json& x = info["extensions"]["KHR_texture_transform"];
+  auto pair_at = [&](const char* key, glm::vec2& v) {
+    if (x.contains(key) && x[key].is_array() && x[key].size() == 2 && x[key][0].is_number() && x[key][1].is_number())
+      v = {x[key][0].get<float>(), x[key][1].get<float>()};
+  };
+  pair_at("offset", t.offset);
+  pair_at("scale", t.scale);
+  if (x.contains("rotation") && x["rotation"].is_number()) t.rotation = x["rotation"].get<float>();
+  t.tex_coord = integer_or(x, "texCoord", t.tex_coord);
+  return t;
+}
+
+// The base-colour texture a primitive draws with, and its vertices' texture coordinates.
+struct PrimitiveTexture {
+  int texture = -1;  // in TextureCache::textures; -1: none drawn
+  std::vector<glm::vec2> uvs;
+};
+
+Result<PrimitiveTexture> primitive_texture(const Document& doc, const Json& prim, const SkinnedPrimitive& data,
+                                           const std::string& where, TextureCache& cache, PreviewReport& report) {
+  PrimitiveTexture out;
+  if (!prim.contains("material") || !prim["material"].is_number_unsigned() ||
+      prim["material"].get<std::size_t>() >= count_of(doc.json, "materials"))
+    return out;
+  const Json& material = doc.json["materials"][prim["material"].get<std::size_t>()];
+  if (!material.contains("pbrMetallicRoughness") || !material["pbrMetallicRoughness"].contains("baseColorTexture"))
+    return out;
+  const Json& info = material["pbrMetallicRoughness"]["baseColorTexture"];
+  if (data.draco) {
+    report.notes.push_back("the base-colour texture of the Draco primitive " + where +
+                           " is not drawn: it takes its factor colour");
+    return out;
+  }
+  const int texture = texture_of(doc, info["index"].get<int>(), cache, report);
+  if (texture < 0) return out;
+  const UvTransform transform = uv_transform(info);
+  const std::string semantic = "TEXCOORD_" + std::to_string(transform.tex_coord);
+  const Json& attributes = prim.contains("attributes") ? prim["attributes"] : Json::object();
+  if (transform.tex_coord < 0 || !attributes.contains(semantic)) {
+    report.warnings.push_back({"its base-colour texture reads " + semantic +
+                                   ", which the primitive does not have: drawn in its factor colour",
+                               where + "/attributes",
+                               {}});
+    return out;
+  }
+  ANIM_TRY_ASSIGN(const int accessor, accessor_reference(doc, attributes[semantic], {"VEC2"}, semantic, where));
+  ANIM_TRY_ASSIGN(const std::vector<float> uv, read_accessor_floats(doc, accessor));
+  if (uv.size() != data.vertex_count * 2)
+    return bad_input_error(semantic + " has " + std::to_string(uv.size() / 2) + " coordinates for " +
+                               std::to_string(data.vertex_count) + " vertices",
+                           where + "/attributes/" + semantic);
+  out.uvs.reserve(data.vertex_count);
+  for (std::size_t v = 0; v < data.vertex_count; ++v) out.uvs.push_back(transform({uv[2 * v], uv[2 * v + 1]}));
+  out.texture = texture;
   return out;
 }
 
 // Every mesh node's primitives, read once per node (triangles only).
 Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<int, SkinBinding>& skins,
-                                          const std::vector<bool>& selected, std::vector<Warning>& warnings) {
+                                          const std::vector<bool>& selected, TextureCache& textures,
+                                          PreviewReport& report) {
   std::vector<DrawMesh> meshes;
   const Json& nodes = doc.json.contains("nodes") ? doc.json["nodes"] : Json::array();
   for (std::size_t n = 0; n < nodes.size(); ++n) {
@@ -306,7 +454,7 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
       const Json* mode = prims[p].contains("mode") ? &prims[p]["mode"] : nullptr;
       if (mode && !mode->is_number_integer()) return bad_input_error("'mode' must be an integer", where + "/mode");
       if (mode && mode->get<std::int64_t>() != 4) {
-        warnings.push_back({"only triangle primitives are drawn: this one is skipped", where, {}});
+        report.warnings.push_back({"only triangle primitives are drawn: this one is skipped", where, {}});
         continue;
       }
       ANIM_TRY_ASSIGN(
@@ -314,7 +462,12 @@ Result<std::vector<DrawMesh>> read_meshes(const Document& doc, const std::map<in
           read_skinned_primitive(doc, m.mesh, p, m.skin >= 0 ? PrimitiveUse::kSkinned : PrimitiveUse::kMorphOnly));
       DrawPrimitive d;
       ANIM_TRY_ASSIGN(d.triangles, triangles_of(doc, prims[p], data, where));
-      ANIM_TRY_ASSIGN(d.colours, triangle_colours(doc, prims[p], data, d.triangles, where));
+      ANIM_TRY_ASSIGN(d.tints, triangle_tints(doc, prims[p], data, d.triangles, where));
+      ANIM_TRY_ASSIGN(PrimitiveTexture texture, primitive_texture(doc, prims[p], data, where, textures, report));
+      d.texture = texture.texture;
+      d.uvs = std::move(texture.uvs);
+      for (const glm::vec3& c : d.tints)
+        d.colours.push_back({render::srgb_byte(c.r), render::srgb_byte(c.g), render::srgb_byte(c.b), 255});
       if (m.skin >= 0) {
         ANIM_TRY_ASSIGN(SkinInfluences read,
                         read_influences(data, skins.at(m.skin).joints.size(), where, pointer_to("skins", m.skin)));
@@ -454,16 +607,24 @@ void draw_ground(Image& image, const Rect& cell, const Ground& g, const Placemen
   }
 }
 
+// The pixel and texel areas of a triangle decide which mip level it reads.
+float triangle_area(glm::vec2 a, glm::vec2 b, glm::vec2 c) {
+  return 0.5f * std::fabs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
 void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, const PosedFrame& f,
-                 const std::vector<DrawMesh>& meshes, const Placement& place) {
+                 const std::vector<DrawMesh>& meshes, const std::vector<render::Texture>& textures,
+                 const Placement& place) {
   const render::ViewBasis& basis = place.camera->basis;
   for (std::size_t m = 0; m < meshes.size(); ++m)
     for (std::size_t p = 0; p < meshes[m].primitives.size(); ++p) {
       const std::vector<float>& v = f.meshes[m][p];
-      const std::vector<std::uint32_t>& tri = meshes[m].primitives[p].triangles;
-      const std::vector<Rgba>& colours = meshes[m].primitives[p].colours;
+      const DrawPrimitive& prim = meshes[m].primitives[p];
+      const std::vector<std::uint32_t>& tri = prim.triangles;
       std::vector<glm::vec3> projected(v.size() / 3);
       for (std::size_t i = 0; i < projected.size(); ++i) projected[i] = place({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
+      const render::Texture* texture = prim.texture >= 0 ? &textures[prim.texture] : nullptr;
+      const float texels = texture ? static_cast<float>(texture->levels[0].width) * texture->levels[0].height : 0;
       for (std::size_t t = 0; t + 2 < tri.size(); t += 3) {
         const glm::vec3 a(v[3 * tri[t]], v[3 * tri[t] + 1], v[3 * tri[t] + 2]);
         const glm::vec3 b(v[3 * tri[t + 1]], v[3 * tri[t + 1] + 1], v[3 * tri[t + 1] + 2]);
@@ -472,10 +633,19 @@ void draw_meshes(Image& image, render::DepthBuffer& depth, const Rect& cell, con
         const float len = glm::length(n);
         if (!(len > 0)) continue;
         const glm::vec3 world_n = n / len;
-        const glm::vec3 camera_n(glm::dot(world_n, basis.right), glm::dot(world_n, basis.up),
-                                 glm::dot(world_n, basis.back));
-        render::fill_triangle(image, depth, cell, projected[tri[t]], projected[tri[t + 1]], projected[tri[t + 2]],
-                              render::flat_shade(colours.empty() ? kMeshColour : colours[t / 3], camera_n));
+        const float shade = render::shade_factor(
+            {glm::dot(world_n, basis.right), glm::dot(world_n, basis.up), glm::dot(world_n, basis.back)});
+        const glm::vec3 &pa = projected[tri[t]], &pb = projected[tri[t + 1]], &pc = projected[tri[t + 2]];
+        if (!texture) {
+          const Rgba base = prim.colours.empty() ? kMeshColour : prim.colours[t / 3];
+          render::fill_triangle(image, depth, cell, pa, pb, pc, render::shade(base, shade));
+          continue;
+        }
+        const glm::vec2 &ua = prim.uvs[tri[t]], &ub = prim.uvs[tri[t + 1]], &uc = prim.uvs[tri[t + 2]];
+        const render::TexturedPaint paint{
+            render::texture_read(*texture, triangle_area(ua, ub, uc) * texels, triangle_area(pa, pb, pc)),
+            prim.tints.empty() ? glm::vec3(1.0f) : prim.tints[t / 3], shade};
+        render::fill_textured_triangle(image, depth, cell, {pa, ua}, {pb, ub}, {pc, uc}, paint);
       }
     }
 }
@@ -559,6 +729,7 @@ struct SceneParts {
   std::map<int, SkinBinding> skins;
   JointSet joints;
   std::vector<DrawMesh> meshes;
+  std::vector<render::Texture> textures;  // the meshes' base-colour textures
 };
 
 // Reads the parts, refused when skinning them at every pose would pass kMaxPreviewVertexWork.
@@ -570,7 +741,9 @@ Result<SceneParts> read_parts(const Document& doc, const std::vector<bool>& sele
     parts.skins.emplace(static_cast<int>(s), std::move(b));
   }
   if (options.draw != PreviewDraw::kSkeleton) {
-    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, selected, report.warnings));
+    TextureCache textures;
+    ANIM_TRY_ASSIGN(parts.meshes, read_meshes(doc, parts.skins, selected, textures, report));
+    parts.textures = std::move(textures.textures);
   }
   double vertices = 0;
   for (const DrawMesh& m : parts.meshes)
@@ -832,7 +1005,7 @@ void draw_strip(const Drawing& d, const std::vector<float>& shift_u, render::Dep
     std::fill(layer.rgba.begin(), layer.rgba.end(), 0);
     depth.reset(0, 0);
     const Placement place{&camera, {shift_u[i] * camera.pixels_per_unit, 0}};
-    if (d.with_meshes) draw_meshes(layer, depth, whole, d.frames[i], d.parts.meshes, place);
+    if (d.with_meshes) draw_meshes(layer, depth, whole, d.frames[i], d.parts.meshes, d.parts.textures, place);
     report.joint_pixels.push_back(
         draw_skeleton(layer, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     // Oldest lightest: opacity from 0.25 (first) to 1 (last).
@@ -854,7 +1027,7 @@ Result<void> draw_animated(const Drawing& d, render::DepthBuffer& depth, Preview
     depth.reset(0, 0);
     const Placement place{&camera, {0, 0}};
     draw_ground(frame, whole, report.framing.ground, place, 1.0f);
-    if (d.with_meshes) draw_meshes(frame, depth, whole, d.frames[i], d.parts.meshes, place);
+    if (d.with_meshes) draw_meshes(frame, depth, whole, d.frames[i], d.parts.meshes, d.parts.textures, place);
     report.joint_pixels.push_back(
         draw_skeleton(frame, whole, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     render::draw_text(frame, whole, 4, 4, d.label(i), d.label_scale, kLabelColour);
@@ -875,7 +1048,7 @@ void draw_sheet(const Drawing& d, render::DepthBuffer& depth, PreviewReport& rep
     depth.reset(cell.x, cell.y);
     const Placement place{&camera, {static_cast<float>(cell.x), static_cast<float>(cell.y)}};
     draw_ground(report.image, cell, report.framing.ground, place, 1.0f);
-    if (d.with_meshes) draw_meshes(report.image, depth, cell, d.frames[i], d.parts.meshes, place);
+    if (d.with_meshes) draw_meshes(report.image, depth, cell, d.frames[i], d.parts.meshes, d.parts.textures, place);
     report.joint_pixels.push_back(
         draw_skeleton(report.image, cell, d.frames[i], d.parts.joints, place, d.scale_px, d.skeleton()));
     render::draw_text(report.image, cell, cell.x + 4, cell.y + 4, d.label(i), d.label_scale, kLabelColour);

@@ -109,6 +109,9 @@ struct PreviewReport {
   // kStrip: seen from the other side (the view turned 180 degrees about +Y) so that the poses run
   // left to right, along their travel or, in place, the way the subject faces (glTF's +Z).
   bool turned = false;
+  // Said with -v: what of the materials is not drawn and why (a KTX2 or WebP image, a remote one, the
+  // texture of a Draco primitive); those primitives take their factor colour.
+  std::vector<std::string> notes;
   std::vector<Warning> warnings;
 };
 
@@ -123,7 +126,9 @@ render::Rect preview_cell(const PreviewOptions& options, int columns, std::size_
 // updates (the estimate in the message), a `hide` or `only` pattern that matches no node, or patterns that leave
 // nothing to draw; kBadInput for a mesh the skinning reads cannot take (see
 // read_skinned_primitive), a joint or vertex index out of range; kUnsupported for a document with nothing to draw (no
-// nodes). Warnings: instants outside the animation (drawn clamped), primitives that are not triangles (skipped).
+// nodes). Warnings: instants outside the animation (drawn clamped), primitives that are not triangles (skipped),
+// a texture image that is damaged, truncated or past the texture bounds (kMaxTextureSide, kMaxTexturePixels,
+// kMaxTextureTotalPixels), or a texCoord the primitive has no TEXCOORD_n for (the factor colour drawn instead).
 Result<PreviewReport> preview(const Document& doc, const PreviewOptions& options);
 
 }  // namespace anim

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 namespace anim::render {
 
@@ -13,6 +14,16 @@ Image::Image(int w, int h, Rgba fill) : width(w), height(h), rgba(static_cast<st
     rgba[i + 2] = fill.b;
     rgba[i + 3] = fill.a;
   }
+}
+
+Result<void> check_image_bounds(std::size_t width, std::size_t height, const ImageBounds& bounds, const char* format) {
+  if (width == 0 || height == 0) return bad_input_error(std::string("a ") + format + " image without pixels");
+  // Each side first, so that the product cannot overflow.
+  if (width > bounds.max_side || height > bounds.max_side || width * height > bounds.max_pixels)
+    return unsupported_error(std::string("a ") + format + " image of " + std::to_string(width) + "x" +
+                             std::to_string(height) + " pixels, more than the " + std::to_string(bounds.max_side) +
+                             " a side and " + std::to_string(bounds.max_pixels) + " in all that a texture may have");
+  return {};
 }
 
 void blit(const Image& src, Image& dst, int x, int y) {

@@ -10,6 +10,8 @@
 #include <limits>
 #include <vector>
 
+#include "libanim/core/result.h"
+
 namespace anim::render {
 
 struct Rgba {
@@ -60,6 +62,16 @@ struct DepthBuffer {
 struct Rect {
   int x = 0, y = 0, width = 0, height = 0;
 };
+
+// How large an image a decoder may allocate, checked from the file's header before any pixel is.
+struct ImageBounds {
+  std::size_t max_side = 0;
+  std::size_t max_pixels = 0;
+};
+
+// kUnsupported for a width x height image past `bounds` (the message names `format` and both
+// bounds), kBadInput for one without pixels.
+Result<void> check_image_bounds(std::size_t width, std::size_t height, const ImageBounds& bounds, const char* format);
 
 // Copies `src` (all of it) into `dst` with its top-left corner at (x, y), clipped to `dst`.
 void blit(const Image& src, Image& dst, int x, int y);

@@ -63,7 +63,81 @@ bool read_png_rows(png_structp png, png_infop info, ReadCursor* cursor) {
   return true;
 }
 
+// Texture decoding: the bytes as a span, and the header read before the pixels, so that the size is
+// judged before anything is allocated for it.
+struct SpanCursor {
+  const std::uint8_t* data;
+  std::size_t size;
+  std::size_t at;
+};
+
+void read_span(png_structp png, png_bytep data, png_size_t length) {
+  auto* cursor = static_cast<SpanCursor*>(png_get_io_ptr(png));
+  if (length > cursor->size - cursor->at) png_error(png, "truncated PNG");
+  std::memcpy(data, cursor->data + cursor->at, length);
+  cursor->at += length;
+}
+
+// The header. False when libpng failed (a damaged file, or a side past libpng's own limit of 10^6).
+bool read_png_header(png_structp png, png_infop info, SpanCursor* cursor, png_uint_32* width, png_uint_32* height) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_read_fn(png, cursor, read_span);
+  png_set_chunk_malloc_max(png, png_alloc_size_t{1} << 24);  // text and profile chunks: 16 MiB at most
+  png_read_info(png, info);
+  *width = png_get_image_width(png, info);
+  *height = png_get_image_height(png, info);
+  return true;
+}
+
+// The transforms that make any PNG 8-bit RGBA (called once the size is judged: libpng allocates its
+// row buffers here). False when libpng failed.
+bool start_png_rgba(png_structp png, png_infop info, png_uint_32 width) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_expand(png);  // palette to RGB, grey under 8 bits to 8, tRNS to alpha
+  png_set_strip_16(png);
+  png_set_gray_to_rgb(png);
+  png_set_add_alpha(png, 0xFF, PNG_FILLER_AFTER);  // only where there is no alpha
+  png_set_interlace_handling(png);
+  png_read_update_info(png, info);
+  return png_get_rowbytes(png, info) == static_cast<png_size_t>(width) * 4;
+}
+
+bool read_png_pixels(png_structp png, png_bytepp rows) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_read_image(png, rows);
+  png_read_end(png, nullptr);
+  return true;
+}
+
 }  // namespace
+
+Result<Image> decode_png_image(std::span<const std::uint8_t> bytes, const ImageBounds& bounds) {
+  if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) return bad_input_error("not a PNG file");
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, quiet_error, quiet_warning);
+  if (!png) return internal_error("libpng could not start reading a PNG");
+  png_infop info = png_create_info_struct(png);
+  SpanCursor cursor{bytes.data(), bytes.size(), 0};
+  png_uint_32 width = 0, height = 0;
+  if (!info || !read_png_header(png, info, &cursor, &width, &height)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return bad_input_error("a damaged or truncated PNG file");
+  }
+  if (auto size = check_image_bounds(width, height, bounds, "PNG"); !size) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return size.error();
+  }
+  if (!start_png_rgba(png, info, width)) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    return bad_input_error("a damaged or truncated PNG file");
+  }
+  Image image(static_cast<int>(width), static_cast<int>(height), Rgba{});
+  std::vector<png_bytep> rows(height);
+  for (png_uint_32 y = 0; y < height; ++y) rows[y] = &image.rgba[static_cast<std::size_t>(y) * width * 4];
+  const bool ok = read_png_pixels(png, rows.data());
+  png_destroy_read_struct(&png, &info, nullptr);
+  if (!ok) return bad_input_error("a damaged or truncated PNG file");
+  return image;
+}
 
 Result<std::vector<std::uint8_t>> encode_png(const Image& image, PngAlpha alpha) {
   if (image.width <= 0 || image.height <= 0) return internal_error("a PNG needs a non-empty image");
@@ -93,7 +167,7 @@ Result<Image> decode_png(const std::vector<std::uint8_t>& bytes) {
   ReadCursor cursor{&bytes, 0};
   if (!info || !read_png_rows(png, info, &cursor)) {
     png_destroy_read_struct(&png, &info, nullptr);
-    return bad_input_error("a damaged PNG file");
+    return bad_input_error("a damaged or truncated PNG file");
   }
   const png_uint_32 width = png_get_image_width(png, info), height = png_get_image_height(png, info);
   const int type = png_get_color_type(png, info), depth = png_get_bit_depth(png, info);

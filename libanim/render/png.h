@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "libanim/core/result.h"
@@ -24,5 +25,11 @@ Result<std::vector<std::uint8_t>> encode_apng(const std::vector<Image>& frames, 
 // Decodes an 8-bit RGB or RGBA PNG (as encode_png writes them) back to RGBA: for tests and checks
 // of written previews. kBadInput for anything else or a damaged file.
 Result<Image> decode_png(const std::vector<std::uint8_t>& bytes);
+
+// Decodes any PNG (palette, grey, 16-bit, interlaced, with or without alpha or tRNS) to 8-bit RGBA,
+// opaque where the file has no alpha: a texture. kUnsupported for an image past `bounds` (judged
+// from its header, before the pixels are allocated); kBadInput for a damaged or truncated file.
+// libpng's errors end in this call: its longjmp stays inside functions that hold no C++ object.
+Result<Image> decode_png_image(std::span<const std::uint8_t> bytes, const ImageBounds& bounds);
 
 }  // namespace anim::render

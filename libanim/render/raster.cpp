@@ -64,13 +64,20 @@ bool capsule_row(glm::vec2 a, glm::vec2 b, float r, float py, float& lo, float& 
 
 }  // namespace
 
-std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, glm::vec3 a, glm::vec3 b, glm::vec3 c,
-                          Rgba color) {
+namespace {
+
+// The pixels of triangle (a, b, c) nearer than `depth` holds, clipped to `clip` and to the pixels
+// `depth` covers; `paint(x, y, la, lb, lc)` colours each (la, lb, lc: the pixel centre's barycentric
+// weights in screen space). Returns the pixels written.
+template <typename Paint>
+std::size_t rasterise(Image& image, DepthBuffer& depth, const Rect& clip, glm::vec3 a, glm::vec3 b, glm::vec3 c,
+                      Paint&& paint) {
   glm::vec2 pa(a), pb(b), pc(c);
   if (!finite(pa) || !finite(pb) || !finite(pc)) return 0;
   float area = edge(pa, pb, pc);
   if (!(area != 0)) return 0;
-  if (area < 0) {
+  const bool swapped = area < 0;
+  if (swapped) {
     std::swap(b, c);
     std::swap(pb, pc);
     area = -area;
@@ -95,11 +102,35 @@ std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, gl
       float& d = depth.at(x, y);
       if (!(z > d)) continue;
       d = z;
-      image.set(x, y, color);
+      // The weights of the caller's vertices (b and c swapped back).
+      const float la = wa * inv_area, lb = wb * inv_area, lc = wc * inv_area;
+      if (swapped)
+        paint(x, y, la, lc, lb);
+      else
+        paint(x, y, la, lb, lc);
       ++written;
     }
   }
   return written;
+}
+
+}  // namespace
+
+std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, glm::vec3 a, glm::vec3 b, glm::vec3 c,
+                          Rgba color) {
+  return rasterise(image, depth, clip, a, b, c, [&](int x, int y, float, float, float) { image.set(x, y, color); });
+}
+
+std::size_t fill_textured_triangle(Image& image, DepthBuffer& depth, const Rect& clip, const TexturedVertex& a,
+                                   const TexturedVertex& b, const TexturedVertex& c, const TexturedPaint& paint) {
+  // uv / w and 1 / w are linear in screen space; their ratio is the perspective-correct uv.
+  const glm::vec2 qa = a.uv * a.inv_w, qb = b.uv * b.inv_w, qc = c.uv * c.inv_w;
+  return rasterise(image, depth, clip, a.position, b.position, c.position,
+                   [&](int x, int y, float la, float lb, float lc) {
+                     const float inv_w = la * a.inv_w + lb * b.inv_w + lc * c.inv_w;
+                     const glm::vec2 uv = (la * qa + lb * qb + lc * qc) / inv_w;
+                     image.set(x, y, shade(tint_srgb(sample_texture(paint.read, uv), paint.tint), paint.shade));
+                   });
 }
 
 void draw_line(Image& image, const Rect& clip, glm::vec2 a, glm::vec2 b, float width_px, Rgba color) {
@@ -131,13 +162,18 @@ void draw_square(Image& image, const Rect& clip, glm::vec2 center, float half_px
     for (int x = x0; x < x1; ++x) image.set(x, y, color);
 }
 
-Rgba flat_shade(Rgba base, glm::vec3 normal) {
+float shade_factor(glm::vec3 normal) {
   static const glm::vec3 kLight = glm::normalize(glm::vec3(-0.4f, 0.6f, 0.7f));
   constexpr float kAmbient = 0.3f, kDiffuse = 0.7f;
-  const float k = kAmbient + kDiffuse * std::min(1.0f, std::fabs(glm::dot(normal, kLight)));
+  return kAmbient + kDiffuse * std::min(1.0f, std::fabs(glm::dot(normal, kLight)));
+}
+
+Rgba shade(Rgba base, float k) {
   auto channel = [k](std::uint8_t v) { return static_cast<std::uint8_t>(std::lround(std::min(255.0f, v * k))); };
   return {channel(base.r), channel(base.g), channel(base.b), base.a};
 }
+
+Rgba flat_shade(Rgba base, glm::vec3 normal) { return shade(base, shade_factor(normal)); }
 
 void blend_over(Image& dst, const Image& layer, float opacity) {
   const float o = std::clamp(opacity, 0.0f, 1.0f);

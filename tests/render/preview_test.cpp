@@ -14,9 +14,12 @@
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/uri.h"
 #include "libanim/ops/bake_skin.h"
+#include "libanim/render/image_decode.h"
 #include "libanim/render/png.h"
+#include "libanim/render/raster.h"
 #include "libanim/sample/pose.h"
 #include "tests/support/assets.h"
+#include "tests/support/jpeg_encode.h"
 #include "tests/support/preview_scenes.h"
 
 namespace anim {
@@ -518,15 +521,241 @@ TEST(Preview, EachPrimitiveIsDrawnInItsBaseColourAndVertexColours) {
   const auto dim = colours_drawn(must_preview(coloured_triangle(nullptr, {0.2f, 0.2f, 0.2f}), o).image);
   ASSERT_EQ(dim.size(), 1u);
   EXPECT_NEAR(std::get<0>(*dim.begin()), std::lround(124.0 * r / 255.0), 1);
-  // No material, or a factor beside a base-colour texture (textures are not drawn): the default colour.
+  // No material: the default colour. A factor beside a base-colour texture that the primitive has no
+  // TEXCOORD_0 for: the factor, with a warning.
   const auto plain = colours_drawn(must_preview(coloured_triangle(nullptr), o).image);
   auto textured = nlohmann::ordered_json{
       {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"baseColorTexture", {{"index", 0}}}}}};
-  EXPECT_EQ(colours_drawn(must_preview(coloured_triangle(textured), o).image), plain);
+  const PreviewReport no_uv = must_preview(coloured_triangle(textured), o);
+  EXPECT_EQ(colours_drawn(no_uv.image), factor);
+  ASSERT_EQ(no_uv.warnings.size(), 1u);
+  EXPECT_NE(no_uv.warnings[0].message.find("TEXCOORD_0"), std::string::npos) << no_uv.warnings[0].message;
   EXPECT_NE(plain, factor);
   // Deterministic bytes.
   EXPECT_EQ(must_preview(coloured_triangle(yellow, {0, 1, 1}), o).png,
             must_preview(coloured_triangle(yellow, {0, 1, 1}), o).png);
+}
+
+// Where a textured quad's image comes from.
+enum class ImageIn { kBufferView, kDataUri };
+
+// A unit quad facing +Z (x right, y up) with texture coordinates (0, 0) at its top-left corner to
+// (`uv_extent`, `uv_extent`) at its bottom-right, its material's base colour texture `image` with
+// `sampler` (a glTF sampler object; null: none), times `factor`.
+Document textured_quad(const std::vector<std::uint8_t>& image, ImageIn in, const nlohmann::ordered_json& sampler,
+                       float uv_extent = 1, const std::vector<float>& factor = {1, 1, 1, 1},
+                       const nlohmann::ordered_json& texture_info = {{"index", 0}}) {
+  const float e = uv_extent;
+  const std::vector<float> floats{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,  // positions
+                                  0, e, e, e, e, 0, 0, 0};             // texture coordinates
+  const std::vector<std::uint16_t> indices{0, 1, 2, 0, 2, 3};
+  std::vector<std::uint8_t> bytes(floats.size() * 4 + indices.size() * 2);
+  std::memcpy(bytes.data(), floats.data(), floats.size() * 4);
+  std::memcpy(bytes.data() + floats.size() * 4, indices.data(), indices.size() * 2);
+  nlohmann::ordered_json views = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+                                  {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 32}},
+                                  {{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 12}}};
+  nlohmann::ordered_json images;
+  const std::string mime = image.size() > 1 && image[0] == 0xFF ? "image/jpeg" : "image/png";
+  if (in == ImageIn::kBufferView) {
+    while (bytes.size() % 4 != 0) bytes.push_back(0);
+    views.push_back({{"buffer", 0}, {"byteOffset", bytes.size()}, {"byteLength", image.size()}});
+    bytes.insert(bytes.end(), image.begin(), image.end());
+    images = {{{"bufferView", 3}, {"mimeType", mime}}};
+  } else {
+    images = {{{"uri", make_data_uri(mime, image)}}};
+  }
+  nlohmann::ordered_json texture = {{"source", 0}};
+  nlohmann::ordered_json j = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"meshes",
+       {{{"primitives", {{{"attributes", {{"POSITION", 0}, {"TEXCOORD_0", 1}}}, {"indices", 2}, {"material", 0}}}}}}},
+      {"materials",
+       nlohmann::ordered_json::array(
+           {{{"pbrMetallicRoughness", {{"baseColorFactor", factor}, {"baseColorTexture", texture_info}}}}})},
+      {"images", images},
+      {"buffers", {{{"byteLength", bytes.size()}, {"uri", make_data_uri("application/octet-stream", bytes)}}}},
+      {"bufferViews", views},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", 4},
+         {"type", "VEC3"},
+         {"min", {0, 0, 0}},
+         {"max", {1, 1, 0}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+        {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}}};
+  if (!sampler.is_null()) {
+    j["samplers"] = nlohmann::ordered_json::array({sampler});
+    texture["sampler"] = 0;
+  }
+  j["textures"] = nlohmann::ordered_json::array({texture});
+  return parse_json_doc(j);
+}
+
+constexpr Rgba kRed{255, 0, 0, 255}, kGreen{0, 255, 0, 255}, kBlue{0, 0, 255, 255}, kYellow{255, 255, 0, 255};
+
+// Red, green over blue, yellow: `block` texels each.
+Image quadrant_image(int block) {
+  Image image(2 * block, 2 * block, Rgba{});
+  for (int y = 0; y < 2 * block; ++y)
+    for (int x = 0; x < 2 * block; ++x)
+      image.set(x, y, y < block ? (x < block ? kRed : kGreen) : (x < block ? kBlue : kYellow));
+  return image;
+}
+
+const nlohmann::ordered_json kNearest = {{"magFilter", 9728}, {"minFilter", 9728}};
+
+// The quad drawn from the front, alone, in a 128x128 cell; `at(fx, fy)` is the pixel at the fraction
+// (fx, fy) of the way from the quad's top-left corner to its bottom-right, projected with the
+// report's camera.
+struct DrawnQuad {
+  PreviewReport report;
+  Rgba at(float fx, float fy) const {
+    const glm::vec3 p = report.framing.camera.project({fx, 1 - fy, 0});
+    return report.image.at(static_cast<int>(p.x), static_cast<int>(p.y));
+  }
+  float width_px() const { return report.framing.camera.pixels_per_unit; }
+};
+
+DrawnQuad draw_quad(const Document& doc) {
+  PreviewOptions o;
+  o.draw = PreviewDraw::kMesh;
+  o.view = render::ViewKind::kFront;
+  o.width = o.height = 128;
+  return {must_preview(doc, o)};
+}
+
+Rgba front_shade(Rgba c) { return render::flat_shade(c, {0, 0, 1}); }
+
+TEST(Preview, ATexturedQuadShowsItsTexturesColoursWhereTheyBelong) {
+  // A 4x4 PNG (2x2 texels a quadrant) in a bufferView, and a 16x16 JPEG as a data URI, both nearest.
+  const auto png = render::encode_png(quadrant_image(2)).value();
+  const auto jpeg = test::encode_jpeg(quadrant_image(8));
+  for (const auto& [bytes, in, tolerance] :
+       {std::tuple{png, ImageIn::kBufferView, 0}, std::tuple{jpeg, ImageIn::kDataUri, 6}}) {
+    const DrawnQuad q = draw_quad(textured_quad(bytes, in, kNearest));
+    EXPECT_TRUE(q.report.warnings.empty());
+    EXPECT_GT(q.width_px(), 90);
+    const std::pair<std::pair<float, float>, Rgba> expected[] = {
+        {{0.25f, 0.25f}, kRed}, {{0.75f, 0.25f}, kGreen}, {{0.25f, 0.75f}, kBlue}, {{0.75f, 0.75f}, kYellow}};
+    for (const auto& [where, colour] : expected) {
+      const Rgba want = front_shade(colour), got = q.at(where.first, where.second);
+      EXPECT_NEAR(got.r, want.r, tolerance) << where.first << "," << where.second;
+      EXPECT_NEAR(got.g, want.g, tolerance) << where.first << "," << where.second;
+      EXPECT_NEAR(got.b, want.b, tolerance) << where.first << "," << where.second;
+    }
+  }
+  // The factor multiplies the texture (in linear light): a green factor leaves green and yellow's green.
+  const DrawnQuad tinted = draw_quad(textured_quad(png, ImageIn::kBufferView, kNearest, 1, {0, 1, 0, 1}));
+  EXPECT_EQ(tinted.at(0.25f, 0.25f), front_shade({0, 0, 0, 255}));
+  EXPECT_EQ(tinted.at(0.75f, 0.75f), front_shade(kGreen));
+  // Bilinear (no sampler: glTF's default is the renderer's choice; linear) blends at the middle.
+  const DrawnQuad smooth = draw_quad(textured_quad(png, ImageIn::kBufferView, nullptr));
+  const Rgba middle = smooth.at(0.5f, 0.5f);
+  EXPECT_GT(middle.r, 40);
+  EXPECT_GT(middle.g, 40);
+  EXPECT_EQ(smooth.at(0.2f, 0.2f), front_shade(kRed));
+}
+
+TEST(Preview, TheSamplersWrapModesRepeatClampAndMirrorTheTexture) {
+  const auto png = render::encode_png(quadrant_image(2)).value();
+  // Texture coordinates 0..2 across the quad: the top row (red | green) at fractions 1/8, 3/8, 5/8, 7/8.
+  const std::pair<int, std::vector<Rgba>> cases[] = {{10497, {kRed, kGreen, kRed, kGreen}},
+                                                     {33071, {kRed, kGreen, kGreen, kGreen}},
+                                                     {33648, {kRed, kGreen, kGreen, kRed}}};
+  for (const auto& [wrap, row] : cases) {
+    auto sampler = kNearest;
+    sampler["wrapS"] = wrap;
+    sampler["wrapT"] = 33071;
+    const DrawnQuad q = draw_quad(textured_quad(png, ImageIn::kBufferView, sampler, 2));
+    for (int i = 0; i < 4; ++i)
+      EXPECT_EQ(q.at((2.0f * i + 1) / 8.0f, 0.1f), front_shade(row[i])) << "wrapS " << wrap << ", column " << i;
+    // wrapT clamps: below v = 0.5 (the top eighth of the quad) it is the bottom row.
+    EXPECT_EQ(q.at(0.05f, 0.9f), front_shade(kBlue));
+  }
+}
+
+TEST(Preview, KhrTextureTransformIsApplied) {
+  const auto png = render::encode_png(quadrant_image(2)).value();
+  // Offset by half the texture to the right: green on the left, red on the right of the top half.
+  const nlohmann::ordered_json info = {{"index", 0},
+                                       {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0}}}}}}};
+  const DrawnQuad q = draw_quad(textured_quad(png, ImageIn::kBufferView, kNearest, 1, {1, 1, 1, 1}, info));
+  EXPECT_EQ(q.at(0.25f, 0.25f), front_shade(kGreen));
+  EXPECT_EQ(q.at(0.75f, 0.25f), front_shade(kRed));
+}
+
+TEST(Preview, ADamagedImageFallsBackToTheFactorColourWithAWarning) {
+  const auto png = render::encode_png(quadrant_image(2)).value();
+  const auto jpeg = test::encode_jpeg(quadrant_image(8));
+  for (const auto* bytes : {&png, &jpeg}) {
+    const std::vector<std::uint8_t> cut(bytes->begin(),
+                                        bytes->begin() + static_cast<std::ptrdiff_t>(bytes->size() / 2));
+    const DrawnQuad q = draw_quad(textured_quad(cut, ImageIn::kBufferView, kNearest, 1, {0, 0, 1, 1}));
+    ASSERT_EQ(q.report.warnings.size(), 1u);
+    EXPECT_EQ(q.report.warnings[0].pointer, "/images/0");
+    EXPECT_NE(q.report.warnings[0].message.find("truncated"), std::string::npos) << q.report.warnings[0].message;
+    EXPECT_EQ(colours_drawn(q.report.image), (std::set<std::tuple<int, int, int>>{{0, 0, front_shade(kBlue).b}}));
+  }
+  // KTX2 (or WebP) bytes are not decoded: the factor colour, and a note for -v instead of a warning.
+  const std::vector<std::uint8_t> ktx2{0xAB, 'K', 'T', 'X', ' ', '2', '0', 0xBB, '\r', '\n', 0x1A, '\n'};
+  const DrawnQuad k = draw_quad(textured_quad(ktx2, ImageIn::kBufferView, kNearest, 1, {0, 0, 1, 1}));
+  EXPECT_TRUE(k.report.warnings.empty());
+  ASSERT_EQ(k.report.notes.size(), 1u);
+  EXPECT_NE(k.report.notes[0].find("image/ktx2"), std::string::npos) << k.report.notes[0];
+  EXPECT_EQ(colours_drawn(k.report.image), (std::set<std::tuple<int, int, int>>{{0, 0, front_shade(kBlue).b}}));
+}
+
+// The mean colour of the pixels a mesh-only sheet draws (neither background, grid nor label rows).
+glm::vec3 mean_drawn(const Image& image) {
+  glm::dvec3 sum(0);
+  std::size_t n = 0;
+  for (int y = 20; y < image.height - 1; ++y)
+    for (int x = 0; x < image.width - 1; ++x)
+      if (const Rgba c = image.at(x, y); !(c == kBackground)) sum += glm::dvec3(c.r, c.g, c.b), ++n;
+  return n ? glm::vec3(sum / static_cast<double>(n)) : glm::vec3(0);
+}
+
+// Proportions of a colour: r, g, b over their sum (what shading leaves alone).
+glm::vec3 proportions(glm::vec3 c) { return c / (c.r + c.g + c.b); }
+
+TEST(Preview, SharedTexturedAssetsAreDrawnInTheirTexturesColours) {
+  // Fox's texture is a PNG beside the .gltf, CesiumMan's a JPEG. The mean of the drawn pixels is the
+  // texture's mean where the mesh reads it (the texels at its vertices' TEXCOORD_0; an atlas has
+  // unused parts), shaded: its proportions near that mean's, far from the default blue-grey's.
+  for (const auto& [asset, texture, animation] :
+       {std::tuple{"Fox/glTF/Fox.gltf", "Fox/glTF/Texture.png", "Walk"},
+        std::tuple{"CesiumMan/glTF/CesiumMan.gltf", "CesiumMan/glTF/CesiumMan_img0.jpg", ""}}) {
+    const Document doc = test::load_asset(test::asset(asset));
+    PreviewOptions o;
+    o.animation = animation;
+    o.frames = 1;
+    o.draw = PreviewDraw::kMesh;
+    const PreviewReport r = must_preview(doc, o);
+    EXPECT_TRUE(r.warnings.empty());
+    EXPECT_TRUE(r.notes.empty());
+    const auto image = render::decode_image(test::read_bytes(test::asset(texture)), render::texture_bounds());
+    ASSERT_TRUE(image) << image.error().message;
+    const int uv_accessor = doc.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"].get<int>();
+    const std::vector<float> uv = read_accessor_floats(doc, uv_accessor).value();
+    glm::dvec3 sum(0);
+    for (std::size_t i = 0; i + 1 < uv.size(); i += 2) {
+      const float u = uv[i] - std::floor(uv[i]), v = uv[i + 1] - std::floor(uv[i + 1]);
+      const Rgba t = image->at(std::min(image->width - 1, static_cast<int>(u * static_cast<float>(image->width))),
+                               std::min(image->height - 1, static_cast<int>(v * static_cast<float>(image->height))));
+      sum += glm::dvec3(t.r, t.g, t.b);
+    }
+    const glm::vec3 drawn = proportions(mean_drawn(r.image)), want = proportions(glm::vec3(sum));
+    const glm::vec3 plain = proportions(glm::vec3(150, 172, 204));  // the default colour
+    // Fox's white underside is seen less than its texels' share: 0.07 off; CesiumMan 0.004. The
+    // default colour's proportions are 0.34 and 0.07 away.
+    EXPECT_LT(glm::length(drawn - want), 0.08f) << asset;
+    EXPECT_LT(glm::length(drawn - want), 0.5f * glm::length(drawn - plain)) << asset;
+  }
 }
 
 TEST(Preview, SameInputSameBytes) {

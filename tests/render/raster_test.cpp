@@ -111,5 +111,55 @@ TEST(Font, GlyphsDrawAndUnknownBytesAreBoxes) {
   EXPECT_EQ(image.at(8, 3), kWhite);                                 // hollow
 }
 
+// A textured square whose right side is three times as far (1/w = 1/3) as its left: u is
+// interpolated perspective-correctly, u = s / (3 - 2s) at the fraction s of the way across, so the
+// texture's middle (u = 0.5) is drawn at s = 0.75, not halfway as affine interpolation would put it.
+TEST(Raster, TexturedTrianglesInterpolateUvPerspectiveCorrectly) {
+  Image texture(2, 1, Rgba{});
+  texture.set(0, 0, kRed);
+  texture.set(1, 0, kBlue);
+  const TexturedPaint paint{
+      {&texture, TextureWrap::kClampToEdge, TextureWrap::kClampToEdge, TextureFilter::kNearest}, glm::vec3(1.0f), 1.0f};
+  Image image(64, 8, kWhite);
+  DepthBuffer depth(64, 8);
+  const Rect all{0, 0, 64, 8};
+  const TexturedVertex tl{{0, 0, 0}, {0, 0}, 1}, tr{{64, 0, 0}, {1, 0}, 1.0f / 3}, br{{64, 8, 0}, {1, 1}, 1.0f / 3},
+      bl{{0, 8, 0}, {0, 1}, 1};
+  EXPECT_EQ(fill_textured_triangle(image, depth, all, tl, tr, br, paint) +
+                fill_textured_triangle(image, depth, all, tl, br, bl, paint),
+            64u * 8u);
+  for (int y = 0; y < 8; ++y) {
+    EXPECT_EQ(image.at(40, y), kRed) << y;  // s = 0.63: u = 0.36 (affine: 0.63, blue)
+    EXPECT_EQ(image.at(50, y), kBlue) << y;
+  }
+  int first_blue = 0;
+  while (first_blue < 64 && image.at(first_blue, 4) == kRed) ++first_blue;
+  EXPECT_EQ(first_blue, 48);
+  // With w = 1 everywhere it is affine: the middle at the middle.
+  Image flat(64, 8, kWhite);
+  DepthBuffer flat_depth(64, 8);
+  const TexturedVertex ftr{{64, 0, 0}, {1, 0}, 1}, fbr{{64, 8, 0}, {1, 1}, 1};
+  fill_textured_triangle(flat, flat_depth, all, tl, ftr, fbr, paint);
+  fill_textured_triangle(flat, flat_depth, all, tl, fbr, bl, paint);
+  EXPECT_EQ(flat.at(31, 4), kRed);
+  EXPECT_EQ(flat.at(32, 4), kBlue);
+}
+
+// The textured fill covers exactly the pixels the flat fill does, and shades as flat_shade.
+TEST(Raster, TexturedAndFlatTrianglesCoverTheSamePixels) {
+  const Image texture(1, 1, Rgba{200, 100, 50, 255});
+  const TexturedPaint paint{{&texture, TextureWrap::kRepeat, TextureWrap::kRepeat, TextureFilter::kLinear},
+                            glm::vec3(1.0f),
+                            shade_factor({0, 0, 1})};
+  Image a(20, 20, kWhite), b(20, 20, kWhite);
+  DepthBuffer da(20, 20), db(20, 20);
+  const Rect all{0, 0, 20, 20};
+  const Rgba shaded = flat_shade({200, 100, 50, 255}, {0, 0, 1});
+  fill_triangle(a, da, all, {1.3f, 2.2f, 0}, {17.8f, 5.1f, 0}, {6.4f, 18.9f, 0}, shaded);
+  fill_textured_triangle(b, db, all, {{1.3f, 2.2f, 0}, {0, 0}}, {{17.8f, 5.1f, 0}, {1, 0}}, {{6.4f, 18.9f, 0}, {0, 1}},
+                         paint);
+  EXPECT_EQ(a.rgba, b.rgba);
+}
+
 }  // namespace
 }  // namespace anim::render

@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
             ctx.info(
                 "the strip is seen from the other side of --view (turned about +Y) so that its poses run left "
                 "to right");
+          for (const std::string& note : report.notes) ctx.info(note);
           for (const int node : report.left_out)
             ctx.info("left out " + node_label(doc, node) +
                      ": its mesh encloses the rest of the scene (a sky box; --only names it to draw it)");
