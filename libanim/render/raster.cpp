@@ -123,14 +123,16 @@ std::size_t fill_triangle(Image& image, DepthBuffer& depth, const Rect& clip, gl
 
 std::size_t fill_textured_triangle(Image& image, DepthBuffer& depth, const Rect& clip, const TexturedVertex& a,
                                    const TexturedVertex& b, const TexturedVertex& c, const TexturedPaint& paint) {
-  // uv / w and 1 / w are linear in screen space; their ratio is the perspective-correct uv.
+  // uv / w and 1 / w are linear in screen space; their ratio is the perspective-correct uv. With one
+  // w (an orthographic camera) that is the affine uv, taken without a division per pixel.
   const glm::vec2 qa = a.uv * a.inv_w, qb = b.uv * b.inv_w, qc = c.uv * c.inv_w;
-  return rasterise(image, depth, clip, a.position, b.position, c.position,
-                   [&](int x, int y, float la, float lb, float lc) {
-                     const float inv_w = la * a.inv_w + lb * b.inv_w + lc * c.inv_w;
-                     const glm::vec2 uv = (la * qa + lb * qb + lc * qc) / inv_w;
-                     image.set(x, y, shade(tint_srgb(sample_texture(paint.read, uv), paint.tint), paint.shade));
-                   });
+  const bool one_w = a.inv_w == b.inv_w && b.inv_w == c.inv_w;
+  return rasterise(
+      image, depth, clip, a.position, b.position, c.position, [&](int x, int y, float la, float lb, float lc) {
+        const glm::vec2 uv = one_w ? la * a.uv + lb * b.uv + lc * c.uv
+                                   : (la * qa + lb * qb + lc * qc) / (la * a.inv_w + lb * b.inv_w + lc * c.inv_w);
+        image.set(x, y, shade(tint_srgb(sample_texture(paint.read, uv), paint.tint), paint.shade));
+      });
 }
 
 void draw_line(Image& image, const Rect& clip, glm::vec2 a, glm::vec2 b, float width_px, Rgba color) {
@@ -169,7 +171,8 @@ float shade_factor(glm::vec3 normal) {
 }
 
 Rgba shade(Rgba base, float k) {
-  auto channel = [k](std::uint8_t v) { return static_cast<std::uint8_t>(std::lround(std::min(255.0f, v * k))); };
+  // Rounded as lround would (v * k >= 0), without its call per channel of every textured pixel.
+  auto channel = [k](std::uint8_t v) { return static_cast<std::uint8_t>(std::min(255.0f, v * k) + 0.5f); };
   return {channel(base.r), channel(base.g), channel(base.b), base.a};
 }
 

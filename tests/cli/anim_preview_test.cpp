@@ -148,6 +148,36 @@ TEST(AnimPreviewTool, ASkyBoxIsLeftOutSaidWithVerboseAndHideAndOnlyChooseNodes) 
   }
 }
 
+TEST(AnimPreviewTool, ATextureBesideTheFileIsDrawnAndADamagedOneIsAWarning) {
+  // Fox's .gltf and .bin in a folder of their own, with its Texture.png as it is, cut short, or a
+  // KTX2 file under that name.
+  const fs::path fox = ANIM_ASSETS_DIR "/Fox/glTF";
+  TempDir dir;
+  fs::copy_file(fox / "Fox.gltf", dir / "Fox.gltf");
+  fs::copy_file(fox / "Fox.bin", dir / "Fox.bin");
+  fs::copy_file(fox / "Texture.png", dir / "Texture.png");
+  const std::string args = "anim-preview --anim Walk --frames 2 --size 96x96 Fox.gltf -o ";
+  const RunResult drawn = run(args + "drawn.png", dir.path());
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
+  EXPECT_TRUE(drawn.err.empty()) << drawn.err;
+  const std::string png = read_file_text(dir / "Texture.png");
+  write_file_text(dir / "Texture.png", png.substr(0, png.size() / 2));
+  const RunResult cut = run(args + "cut.png", dir.path());
+  ASSERT_EQ(cut.exit_code, 0) << cut.err;
+  EXPECT_EQ(cut.err,
+            "anim-preview: warning: Fox.gltf: /images/0: the texture image is not drawn (a damaged or truncated PNG "
+            "file): its primitives take their factor colour\n");
+  EXPECT_NE(read_file_text(dir / "cut.png"), read_file_text(dir / "drawn.png"));
+  write_file_text(dir / "Texture.png", std::string("\xABKTX 20\xBB\r\n\x1A\n", 12));
+  const RunResult ktx = run("anim-preview -v --anim Walk --frames 2 --size 96x96 Fox.gltf -o ktx.png", dir.path());
+  ASSERT_EQ(ktx.exit_code, 0) << ktx.err;
+  EXPECT_NE(ktx.err.find("anim-preview: /images/0 is image/ktx2, not decoded: its primitives are drawn in their factor "
+                         "colour\n"),
+            std::string::npos)
+      << ktx.err;
+  EXPECT_EQ(read_file_text(dir / "ktx.png"), read_file_text(dir / "cut.png"));  // both the default colour
+}
+
 TEST(AnimPreviewTool, AnOutputNameOfAnotherFormatIsRefusedBeforeAnyWork) {
   TempDir dir;
   // --anim Fly would be refused by the work: the name is refused first.
