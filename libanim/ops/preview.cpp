@@ -376,13 +376,16 @@ UvTransform uv_transform(const Json& info) {
   t.tex_coord = integer_or(info, "texCoord", 0);
   if (!info.contains("extensions") || !info["extensions"].contains("KHR_texture_transform")) return t;
   const Json& x = info["extensions"]["KHR_texture_transform"];
+  // Numbers past 1e6 are clamped there (a float cannot hold every double; the texture repeats long
+  // before).
+  auto number = [](const Json& v) { return static_cast<float>(std::clamp(v.get<double>(), -1e6, 1e6)); };
   auto pair_at = [&](const char* key, glm::vec2& v) {
     if (x.contains(key) && x[key].is_array() && x[key].size() == 2 && x[key][0].is_number() && x[key][1].is_number())
-      v = {x[key][0].get<float>(), x[key][1].get<float>()};
+      v = {number(x[key][0]), number(x[key][1])};
   };
   pair_at("offset", t.offset);
   pair_at("scale", t.scale);
-  if (x.contains("rotation") && x["rotation"].is_number()) t.rotation = x["rotation"].get<float>();
+  if (x.contains("rotation") && x["rotation"].is_number()) t.rotation = number(x["rotation"]);
   t.tex_coord = integer_or(x, "texCoord", t.tex_coord);
   return t;
 }
