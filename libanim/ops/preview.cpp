@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <optional>
 #include <set>
@@ -406,11 +407,6 @@ Result<PrimitiveTexture> primitive_texture(const Document& doc, const Json& prim
   if (!material.contains("pbrMetallicRoughness") || !material["pbrMetallicRoughness"].contains("baseColorTexture"))
     return out;
   const Json& info = material["pbrMetallicRoughness"]["baseColorTexture"];
-  if (data.draco) {
-    report.notes.push_back("the base-colour texture of the Draco primitive " + where +
-                           " is not drawn: it takes its factor colour");
-    return out;
-  }
   const int texture = texture_of(doc, info["index"].get<int>(), cache, report);
   if (texture < 0) return out;
   const UvTransform transform = uv_transform(info);
@@ -423,8 +419,23 @@ Result<PrimitiveTexture> primitive_texture(const Document& doc, const Json& prim
                                {}});
     return out;
   }
-  ANIM_TRY_ASSIGN(const int accessor, accessor_reference(doc, attributes[semantic], {"VEC2"}, semantic, where));
-  ANIM_TRY_ASSIGN(const std::vector<float> uv, read_accessor_floats(doc, accessor));
+  std::vector<float> uv;
+  if (data.draco) {
+    // Draco's decoded attribute: floats are used as they are; quantised integers are not drawn.
+    const auto decoded = std::find_if(data.decoded.attributes.begin(), data.decoded.attributes.end(),
+                                      [&](const DecodedAttribute& a) { return a.semantic == semantic; });
+    if (decoded == data.decoded.attributes.end() || decoded->component_type != kComponentFloat ||
+        decoded->components != 2 || decoded->bytes.size() != data.vertex_count * 8) {
+      report.notes.push_back("the base-colour texture of the Draco primitive " + where + " is not drawn (its " +
+                             semantic + " is not 2 floats a vertex): it takes its factor colour");
+      return out;
+    }
+    uv.resize(data.vertex_count * 2);
+    std::memcpy(uv.data(), decoded->bytes.data(), decoded->bytes.size());
+  } else {
+    ANIM_TRY_ASSIGN(const int accessor, accessor_reference(doc, attributes[semantic], {"VEC2"}, semantic, where));
+    ANIM_TRY_ASSIGN(uv, read_accessor_floats(doc, accessor));
+  }
   if (uv.size() != data.vertex_count * 2)
     return bad_input_error(semantic + " has " + std::to_string(uv.size() / 2) + " coordinates for " +
                                std::to_string(data.vertex_count) + " vertices",

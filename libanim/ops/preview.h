@@ -109,8 +109,8 @@ struct PreviewReport {
   // kStrip: seen from the other side (the view turned 180 degrees about +Y) so that the poses run
   // left to right, along their travel or, in place, the way the subject faces (glTF's +Z).
   bool turned = false;
-  // Said with -v: what of the materials is not drawn and why (a KTX2 or WebP image, a remote one, the
-  // texture of a Draco primitive); those primitives take their factor colour.
+  // Said with -v: what of the materials is not drawn and why (a KTX2 or WebP image, a remote one, a
+  // Draco primitive's quantised TEXCOORD_n); those primitives take their factor colour.
   std::vector<std::string> notes;
   std::vector<Warning> warnings;
 };

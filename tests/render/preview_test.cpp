@@ -756,6 +756,14 @@ TEST(Preview, SharedTexturedAssetsAreDrawnInTheirTexturesColours) {
     EXPECT_LT(glm::length(drawn - want), 0.08f) << asset;
     EXPECT_LT(glm::length(drawn - want), 0.5f * glm::length(drawn - plain)) << asset;
   }
+  // CesiumMan's Draco variant (float TEXCOORD_0 in its Draco data) is drawn in the same colours.
+  PreviewOptions o;
+  o.frames = 1;
+  o.draw = PreviewDraw::kMesh;
+  const PreviewReport plain = must_preview(test::load_asset(test::asset("CesiumMan/glTF/CesiumMan.gltf")), o);
+  const PreviewReport draco = must_preview(test::load_asset(test::asset("CesiumMan/glTF-Draco/CesiumMan.gltf")), o);
+  EXPECT_TRUE(draco.notes.empty());
+  EXPECT_LT(glm::length(proportions(mean_drawn(draco.image)) - proportions(mean_drawn(plain.image))), 0.01f);
 }
 
 TEST(Preview, SameInputSameBytes) {
