@@ -110,8 +110,8 @@ set_target_properties(anim_preview PROPERTIES POSITION_INDEPENDENT_CODE ON OUTPU
 set(ANIM_PCH_HEADERS <algorithm> <cmath> <cstdint> <map> <optional> <string> <vector> <glm/glm.hpp>
     <glm/gtc/quaternion.hpp> <nlohmann/json.hpp>)
 if(ANIM_PCH)
+  # (anim_preview's four files are compiled without one: its libpng/libjpeg flags may differ.)
   target_precompile_headers(anim PRIVATE ${ANIM_PCH_HEADERS})
-  target_precompile_headers(anim_preview REUSE_FROM anim)
 endif()
 if(ANIM_SANITIZE OR ANIM_FUZZ)
   # An instrumented static library needs the sanitizer runtimes in whatever links it (the installed
