@@ -34,12 +34,9 @@ Document write_and_reparse(Document doc, FileFormat format) {
   return back ? std::move(*back) : Document{};
 }
 
-Bytes image_data(const Document& doc, std::size_t i) {
-  if (!doc.image_bytes[i].empty()) return doc.image_bytes[i];
-  const Json& image = doc.json["images"][i];
-  if (!image.contains("bufferView")) return {};
-  const auto view = buffer_view_bytes(doc, image["bufferView"].get<int>());
-  return Bytes(view.begin(), view.end());
+Bytes image_copy(const Document& doc, std::size_t i) {
+  const std::span<const std::uint8_t> bytes = image_data(doc, i);
+  return Bytes(bytes.begin(), bytes.end());
 }
 
 void expect_same_document(const Document& a, const Document& b, const std::string& label) {
@@ -70,7 +67,7 @@ void expect_same_document(const Document& a, const Document& b, const std::strin
 
   ASSERT_EQ(count_of(a.json, "images"), count_of(b.json, "images")) << label;
   for (std::size_t i = 0; i < count_of(a.json, "images"); ++i) {
-    EXPECT_EQ(image_data(a, i), image_data(b, i)) << label << ": image " << i;
+    EXPECT_EQ(image_copy(a, i), image_copy(b, i)) << label << ": image " << i;
     EXPECT_EQ(a.json["images"][i].value("name", ""), b.json["images"][i].value("name", "")) << label;
   }
 
