@@ -219,6 +219,50 @@ TEST(Contract, EveryToolsBaselineOptionsSucceed) {
   }
 }
 
+// A batch's worker runs one input after another in one process: with -j 1 every input after the
+// first runs where others ran before, and must still write what a run of its own writes (outputs
+// and -v lines). Besides every tool's baseline run, the options whose values a run function turns
+// into lists (where a second run could add to the first's) are given here.
+TEST(Contract, ABatchWorkerWritesForEachInputWhatASingleRunWrites) {
+  TempDir dir;
+  write_file_text(dir / "in.gltf", fixture_text());
+  const std::string skinned = kAssets + "/RiggedSimple/glTF-Binary/RiggedSimple.glb";
+  std::vector<ToolRun> runs = kToolRuns;
+  runs.push_back({"anim-offset", "--offset Arm=0.1"});
+  runs.push_back({"anim-prune", "--rename-anim Turn=T --rename-node Arm=A"});
+  runs.push_back({"anim-preview", "--times 0,0.5"});
+  runs.push_back({"track-mirror", "--left-right --pair Arm=Root"});
+  runs.push_back({"anim-clip", "--clip A=0:0.5 --clip B=0.5:1"});
+  for (const ToolRun& t : runs) {
+    SCOPED_TRACE(t.tool + " " + t.args);
+    const fs::path source = t.input == Input::kSkinned    ? fs::path(skinned)
+                            : t.input == Input::kBvh      ? fs::path(kBvhSample)
+                            : t.input == Input::kHumanoid ? fs::path(ANIM_SOURCE_DIR "/samples/walker.gltf")
+                                                          : dir / "in.gltf";
+    fs::remove_all(dir / "batch");
+    fs::create_directory(dir / "batch");
+    std::string inputs, single_err;
+    for (const char* name : {"a", "b", "c"}) {
+      const std::string file = name + source.extension().string();
+      fs::copy_file(source, dir / file, fs::copy_options::overwrite_existing);
+      inputs += " " + file;
+      fs::remove_all(dir / name);
+      fs::create_directory(dir / name);
+      const RunResult single = run(t.tool + " " + t.args + " -v " + file + " -o " + name + "/", dir.path());
+      ASSERT_EQ(single.exit_code, 0) << single.err;
+      single_err += single.err;
+    }
+    const RunResult batch = run(t.tool + " " + t.args + " -v -j 1" + inputs + " -o batch/", dir.path());
+    ASSERT_EQ(batch.exit_code, 0) << batch.err;
+    EXPECT_EQ(batch.err, single_err);
+    for (const char* name : {"a", "b", "c"})
+      for (const auto& entry : fs::directory_iterator(dir / name)) {
+        const fs::path written = dir / "batch" / entry.path().filename();
+        EXPECT_EQ(read_file_text(written), read_file_text(entry.path())) << written;
+      }
+  }
+}
+
 TEST(Contract, BadInputGivesOneErrorLineNamingInputAndPointerAndNoOutput) {
   TempDir dir;
   for (const BadInput& c : bad_inputs()) {

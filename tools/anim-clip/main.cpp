@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
             ->capture_default_str();
       },
       [&](tools::Context& ctx) -> Result<void> {
+        options.clips.clear();  // a batch worker runs this once per input
         for (const std::string& text : clips) {
           ANIM_TRY_ASSIGN(ClipSpec spec, parse_clip_spec(text, "`clips`"));
           options.clips.push_back(std::move(spec));

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
+        spec.layers.clear();  // a batch worker runs this once per input
         if (!spec_file.empty()) {
           ANIM_TRY_ASSIGN(const Json json, tools::read_json_file(spec_file, "--spec"));
           auto parsed = parse_mix_spec(json);

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
             ->allow_extra_args(false);
       },
       [&](tools::Context& ctx) -> Result<void> {
+        options.joints.clear();  // a batch worker runs this once per input
         for (const std::string& text : offsets) {
           ANIM_TRY_ASSIGN(const auto joint, tools::parse_joint_seconds(text, "--offset"));
           options.joints.push_back({joint.joint, joint.seconds});

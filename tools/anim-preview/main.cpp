@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
           options.width = wh.first;
           options.height = wh.second;
         }
+        options.times_s.clear();  // a batch worker runs this once per input
         for (const std::string& t : times) {
           ANIM_TRY_ASSIGN(const double v, tools::parse_number(t, "--times"));
           options.times_s.push_back(v);

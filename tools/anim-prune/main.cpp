@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
           }
           return {};
         };
+        options.rename_anim.clear();  // a batch worker runs this once per input
+        options.rename_node.clear();
         ANIM_TRY(split(anim_renames, "--rename-anim", options.rename_anim));
         ANIM_TRY(split(node_renames, "--rename-node", options.rename_node));
         return ctx.transform([&](Document& doc) { return prune(doc, options); },

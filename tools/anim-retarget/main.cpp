@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
           options.hips_scale = scale;
         }
         options.fps = fps;
+        options.sources.clear();  // a batch worker runs this once per input
         std::vector<Document> documents;
         documents.reserve(from.size());
         for (const std::string& text : from) {

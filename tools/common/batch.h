@@ -1,6 +1,8 @@
-// Several inputs in one command (`tool [options] IN... -o DIR/`): each input runs in its own child
-// process, at most `jobs` at a time, so that an input's run shares nothing with another's and the
-// output bytes cannot depend on the number of jobs; what each child prints is replayed in input order.
+// Several inputs in one command (`tool [options] IN... -o DIR/`): `jobs` worker processes, forked
+// once, each run the next input as it finishes the one before (its memory freed between inputs, so
+// a worker's later inputs start on pages already faulted in); what each input prints is captured and
+// replayed in input order. An input's run leaves nothing behind for the next (the tools' run
+// functions start from the flags each time), so output bytes do not depend on `jobs`.
 #pragma once
 
 #include <cstddef>
@@ -16,7 +18,7 @@ struct BatchItem {
 };
 
 struct BatchOptions {
-  unsigned jobs = 1;            // processes at once (>= 1)
+  unsigned jobs = 1;            // worker processes (>= 1)
   bool fail_fast = false;       // start no new input once one has failed
   std::string progress_prefix;  // "tool: inputs" drawn on a terminal; empty: no progress line
   // What joins the items' stdout into one document (anim-info's JSON array): written before the
@@ -25,8 +27,10 @@ struct BatchOptions {
   std::string stdout_open, stdout_separator, stdout_close;
 };
 
-// Runs `run_one(item)` (which returns the item's exit code) for every item in a forked child; each
-// child's stdout and stderr are captured and copied to ours in input order once it ends. Returns 0
+// Runs `run_one(item)` (which returns the item's exit code) for every item in one of the workers;
+// each item's stdout and stderr are captured and copied to ours in input order once it ends. A
+// worker that dies inside an item (a signal) fails that item with an internal error line and is
+// replaced. Returns 0
 // when all succeeded, else the exit code of the first failed item in input order; a summary line
 // "TOOL: N of M inputs failed" is printed when any failed (and, with fail_fast, how many were skipped).
 int run_batch(const std::vector<BatchItem>& items, const BatchOptions& options, const std::string& tool,

@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
           ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         }
         // Parts in command-line order, whichever of the two options names them.
+        options.then.clear();  // a batch worker runs this once per input
         std::deque<Document> others;
         std::size_t next_then = 0, next_file = 0;
         std::string parts_named;  // -v: "'Walk' (#0), then 'Run' (#1)", named before the edit

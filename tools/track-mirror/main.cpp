@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
         options.mode = left_right ? MirrorMode::kLeftRight : close_s ? MirrorMode::kClose : MirrorMode::kTime;
         options.close_s = close_s.value_or(0);
         options.plane = plane.value_or(MirrorPlane::kX);
+        options.pairs.clear();  // a batch worker runs this once per input
         for (const std::string& text : pairs) {
           ANIM_TRY_ASSIGN(const PairRule rule, tools::parse_pair_rule(text));
           options.pairs.push_back(rule);
