@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 namespace anim::tools {
 namespace {
@@ -186,6 +187,24 @@ TEST(LargeBlocks, ConcurrentUseKeepsTheTableConsistent) {
   b.join();
   EXPECT_EQ(blocks->live_large_blocks(), 0u);
 }
+
+TEST(ReserveHeap, AdvisesWholeHugePagesOfWhatItReservesAndLeavesThemFree) {
+  const std::size_t bytes = kMaxHeapReserve;
+  const std::size_t advised = reserve_heap(bytes);
+  EXPECT_LE(advised, bytes);
+  EXPECT_EQ(advised % Blocks::kHugePage, 0u);
+#if !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
+  // All but the partial huge pages at either end, given back to the heap and kept there (free()
+  // does not trim it): small allocations are carved from it.
+  EXPECT_GE(advised, bytes - 2 * Blocks::kHugePage);
+  EXPECT_GE(::mallinfo2().fordblks, advised);
+#endif
+  std::vector<std::unique_ptr<char[]>> small;
+  for (int i = 0; i < 1000; ++i) small.emplace_back(new char[100]());
+  EXPECT_EQ(small.back()[99], 0);
+}
+
+TEST(ReserveHeap, RefusesMoreThanItsMost) { EXPECT_EQ(reserve_heap(kMaxHeapReserve + 1), 0u); }
 
 }  // namespace
 }  // namespace anim::tools

@@ -7,6 +7,7 @@
 // (only when ANIM_LARGE_ALLOCATIONS is ON, never in sanitizer builds: see CMakeLists.txt).
 #include "tools/common/large_allocations.h"
 
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <cstdint>
@@ -81,6 +82,41 @@ std::size_t LargeBlocks::large_length(const void* p) const noexcept {
   for (const Region& r : regions_)
     if (r.start.load() == p) return r.length;
   return 0;
+}
+
+namespace {
+void* g_heap_spacer = nullptr;  // reserve_heap's spacer, kept for the life of the process
+}  // namespace
+
+std::size_t reserve_heap(std::size_t bytes) noexcept {
+#if defined(__GLIBC__)
+  if (bytes > kMaxHeapReserve) return 0;
+  // free() no longer shrinks the heap, and it grows in huge-page steps past the reserve.
+  ::mallopt(M_TRIM_THRESHOLD, static_cast<int>(4 * kMaxHeapReserve));
+  ::mallopt(M_TOP_PAD, static_cast<int>(LargeBlocks::kHugePage));
+  // One block taken from the heap itself (sbrk: the mmap threshold raised while it and the spacer
+  // are taken), advised and given back to the heap's top, where the next allocations are carved.
+  ::mallopt(M_MMAP_THRESHOLD, static_cast<int>(bytes + LargeBlocks::kHugePage));
+  void* block = std::malloc(bytes);
+  const auto start = reinterpret_cast<std::uintptr_t>(block);
+  const std::uintptr_t first = (start + LargeBlocks::kHugePage - 1) & ~(LargeBlocks::kHugePage - 1);
+  const std::uintptr_t end = (start + bytes) & ~(LargeBlocks::kHugePage - 1);
+  std::size_t advised = 0;
+  if (block != nullptr && end > first && ::madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE) == 0)
+    advised = end - first;
+  std::free(block);
+  // The next allocation starts where the block did: a spacer up to the first advised huge page
+  // (never freed, never touched past its header) makes the small allocations start on huge pages
+  // instead of faulting in up to 2 MiB of 4 KiB pages first.
+  if (advised > 0 && first - start > 4 * sizeof(std::size_t))
+    g_heap_spacer = std::malloc(first - start - 2 * sizeof(std::size_t));
+  // Blocks of kLargeBlock and more that bypass operator new (C code's malloc) are mapped on their own.
+  ::mallopt(M_MMAP_THRESHOLD, static_cast<int>(LargeBlocks::kLargeBlock));
+  return advised;
+#else
+  (void)bytes;
+  return 0;
+#endif
 }
 
 }  // namespace anim::tools

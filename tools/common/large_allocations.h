@@ -46,4 +46,16 @@ class LargeBlocks {
   std::array<Region, kTableSize> regions_{};
 };
 
+// The small-allocation heap policy of the tools, set once at start (large_allocations_new.cpp): the
+// malloc heap is grown at once by `bytes` (virtual memory: nothing is touched), its 2 MiB-aligned
+// part advised for transparent huge pages, and kept (trim threshold raised, mmap threshold fixed at
+// kLargeBlock) so that the DOM's many small blocks fault in 2 MiB at a time instead of 4 KiB, and
+// pages freed by one batch input are reused by the next. Returns the bytes advised (0 when the heap
+// could not be grown, the C library is not glibc or `bytes` is over kMaxHeapReserve). Virtual memory
+// only: the reserve costs page-table entries as it is touched, nothing before.
+std::size_t reserve_heap(std::size_t bytes) noexcept;
+// The most reserve_heap takes: the block comes from the heap itself only under glibc's largest
+// mmap threshold (32 MiB).
+inline constexpr std::size_t kMaxHeapReserve = std::size_t{30} << 20;
+
 }  // namespace anim::tools

@@ -15,6 +15,9 @@ void* allocate_or_throw(std::size_t size) {
   throw std::bad_alloc();
 }
 
+// The heap policy, before main: small allocations fault in huge pages (reserve_heap).
+[[maybe_unused]] const std::size_t g_heap_advised = anim::tools::reserve_heap(anim::tools::kMaxHeapReserve);
+
 }  // namespace
 
 void* operator new(std::size_t size) { return allocate_or_throw(size); }
