@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 #include "libanim/compress/key_reduction.h"
@@ -30,27 +31,53 @@ std::size_t component_offset(int components, int csize, int c) {
 
 bool is_matrix(std::string_view type) { return type.substr(0, 3) == "MAT"; }
 
+// Floats stored as bytes at any alignment, read as a forward range: a vector assigned from it is
+// written once, where a sized vector would be zero-filled first (a first touch of every page).
+struct StoredFloats {
+  using iterator_category = std::forward_iterator_tag;
+  using value_type = float;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const float*;
+  using reference = float;
+  const std::uint8_t* at = nullptr;
+  float operator*() const { return load<float>(at); }
+  StoredFloats& operator++() {
+    at += sizeof(float);
+    return *this;
+  }
+  StoredFloats operator++(int) {
+    StoredFloats before = *this;
+    ++*this;
+    return before;
+  }
+  bool operator==(const StoredFloats&) const = default;
+};
+
 template <typename T, typename Convert>
 Result<std::vector<T>> read_accessor(const Document& doc, int index, Convert convert) {
   auto layout = accessor_layout(doc.json, static_cast<std::size_t>(index));
   if (!layout) return layout.error();
   const AccessorLayout& l = *layout;
   const Json& acc = doc.json["accessors"][index];
-  std::vector<T> out(l.count * l.components, T{});
+  const std::size_t size = l.count * l.components;
   const int csize = component_size(l.component_type);
   const bool matrix = is_matrix(acc.value("type", ""));
-  if (acc.contains("bufferView")) {
-    const auto view = buffer_view_bytes(doc, acc["bufferView"].get<int>());
-    const std::uint8_t* base = view.data() + acc.value("byteOffset", std::size_t{0});
-    if (!matrix && l.component_type == kComponentFloat && l.stride == l.element_size && std::is_same_v<T, float>) {
-      std::memcpy(out.data(), base, out.size() * sizeof(float));
-    } else {
+  const std::uint8_t* base = nullptr;
+  if (acc.contains("bufferView"))
+    base = buffer_view_bytes(doc, acc["bufferView"].get<int>()).data() + acc.value("byteOffset", std::size_t{0});
+  std::vector<T> out;
+  if (base != nullptr && !matrix && l.component_type == kComponentFloat && l.stride == l.element_size &&
+      std::is_same_v<T, float>) {
+    // Tightly packed floats: built from the bytes in one pass (not zero-filled, then overwritten).
+    out.assign(StoredFloats{base}, StoredFloats{base + size * sizeof(float)});
+  } else {
+    out.assign(size, T{});
+    if (base != nullptr)
       for (std::size_t e = 0; e < l.count; ++e)
         for (int c = 0; c < l.components; ++c)
           out[e * l.components + c] =
               convert(base + e * l.stride + (matrix ? component_offset(l.components, csize, c) : c * csize),
                       l.component_type, l.normalized);
-    }
   }
   if (acc.contains("sparse")) {
     const Json& sparse = acc["sparse"];
