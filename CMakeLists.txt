@@ -41,6 +41,8 @@ find_package(draco REQUIRED)
 find_package(CLI11 REQUIRED)
 # libanim/render/png.cpp: preview images (anim-preview).
 find_package(PNG REQUIRED)
+# libanim/import/assimp_scene.cpp: FBX and Collada (anim-import only; see anim_assimp below).
+find_package(assimp REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
@@ -86,6 +88,10 @@ endif()
 
 # ---- libanim ---------------------------------------------------------------
 file(GLOB_RECURSE LIBANIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libanim/*.cpp)
+# The assimp reader is a library of its own (anim_assimp): only anim-import links it, so no other
+# tool pays for loading assimp at start-up.
+set(ANIM_ASSIMP_SOURCES ${CMAKE_SOURCE_DIR}/libanim/import/assimp_scene.cpp)
+list(REMOVE_ITEM LIBANIM_SOURCES ${ANIM_ASSIMP_SOURCES})
 file(GLOB_RECURSE LIBANIM_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/libanim/*.h)
 add_library(anim STATIC ${LIBANIM_SOURCES})
 add_library(libanim::anim ALIAS anim)
@@ -106,6 +112,9 @@ if(ANIM_SANITIZE OR ANIM_FUZZ)
   # package's consumers too).
   target_link_options(anim INTERFACE ${ANIM_SANITIZER_FLAGS})
 endif()
+
+add_library(anim_assimp STATIC ${ANIM_ASSIMP_SOURCES})
+target_link_libraries(anim_assimp PUBLIC anim PRIVATE assimp::assimp)
 
 # ---- tools -----------------------------------------------------------------
 file(GLOB TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/common/*.cpp)
@@ -135,6 +144,9 @@ foreach(dir ${TOOL_DIRS})
     if(NOT (ANIM_SANITIZE OR ANIM_FUZZ))
       # (Sanitizer runtimes are shared libraries that interpose on the C++ runtime: keep it shared.)
       target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
+    endif()
+    if(tool STREQUAL "anim-import")
+      target_link_libraries(${tool} PRIVATE anim_assimp)
     endif()
     set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     list(APPEND ANIM_TOOLS ${tool})

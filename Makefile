@@ -25,7 +25,7 @@ SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:exitcode=86:strict_string_checks=1 
                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86
 
 # What building libanim and the tools needs (`make demo`), and what the tests add (`make test`).
-DEB_BUILD_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev libdraco-dev libpng-dev
+DEB_BUILD_PACKAGES := cmake g++ make libtinygltf-dev libglm-dev libcli11-dev nlohmann-json3-dev libdraco-dev libpng-dev libassimp-dev
 DEB_TEST_PACKAGES := libgtest-dev libbenchmark-dev
 # The checking build (sanitized suite and libFuzzer targets; the release build uses g++): clang, its
 # runtime libraries and lld (links the ~50 instrumented executables several times faster than ld).

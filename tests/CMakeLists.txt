@@ -33,6 +33,10 @@ foreach(dir ${TEST_MODULES})
     # Tests that run the programs need them built first.
     if(module STREQUAL "samples")
       add_dependencies(${module}_tests make-sample-rig)
+    elseif(module STREQUAL "fbx")
+      # FBX and Collada fixtures are written at test time by assimp's exporter; anim-import reads them.
+      target_link_libraries(${module}_tests PRIVATE assimp::assimp)
+      add_dependencies(${module}_tests anim-import)
     elseif(module STREQUAL "cli")
       add_dependencies(${module}_tests ${ANIM_TOOLS} make-sample-rig)
     elseif(module STREQUAL "tools_common")

@@ -36,9 +36,27 @@ Result<ImportedMotion> read_motion(std::span<const std::uint8_t> bytes, ImportRe
     return parse_bvh(bytes);
   }
   if (bytes.empty()) return bad_input_error("empty input: expected a BVH file (HIERARCHY ...)");
-  if (starts_with(bytes, "Kaydara FBX Binary") || starts_with(bytes, "; FBX"))
-    return unsupported_error("FBX is not read yet: anim-import reads BVH");
-  return unsupported_error("not a BVH file (it does not start with HIERARCHY): anim-import reads BVH");
+  return unsupported_error(
+      "not a BVH, FBX or Collada file (it does not start with HIERARCHY, Kaydara FBX Binary, ; FBX or <COLLADA): "
+      "anim-import reads those");
+}
+
+// FBX (binary or ASCII) or Collada, told by the first bytes.
+std::optional<SceneFormat> scene_format(std::span<const std::uint8_t> bytes) {
+  if (starts_with(bytes, "Kaydara FBX Binary") || starts_with(bytes, "; FBX")) return SceneFormat::kFbx;
+  const std::string_view head(reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 1024));
+  if (head.find("<COLLADA") != std::string_view::npos) return SceneFormat::kCollada;
+  return std::nullopt;
+}
+
+Result<ImportReport> import_scene(Document& doc, std::span<const std::uint8_t> bytes, SceneFormat format,
+                                  const ImportOptions& options) {
+  ImportReport report;
+  report.format = format == SceneFormat::kFbx ? "FBX" : "Collada";
+  if (!options.read_scene) return unsupported_error(report.format + " is read by anim-import only (no scene reader)");
+  ANIM_TRY_ASSIGN(ImportedScene scene, options.read_scene(bytes, format));
+  ANIM_TRY(scene_to_document(doc, std::move(scene), options, report));
+  return report;
 }
 
 // Key times k * frame_time_s as floats, strictly increasing.
@@ -122,6 +140,7 @@ Result<std::size_t> motion_to_document(Document& doc, ImportedMotion&& motion, d
 
 Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> bytes, const ImportOptions& options) {
   ANIM_TRY(check_options(options));
+  if (const std::optional<SceneFormat> format = scene_format(bytes)) return import_scene(doc, bytes, *format, options);
   ImportReport report;
   ANIM_TRY_ASSIGN(ImportedMotion motion, read_motion(bytes, report));
   report.joints = motion.joints.size();

@@ -102,7 +102,7 @@ TEST(AnimImport, RefusalsAreOneLineWithNoOutput) {
       {"", head + "Frames: 1\nFrame Time: 0.1\n1e400\n", 1, {"in.bvh: line 10: ", "found '1e400'"}},
       {"", head + "Frames: 2\nFrame Time: 0.1\n1\n", 1, {"in.bvh: line 11: ", "ends after 1 of Frames: 2"}},
       {"", head + "Frames: 1\nFrame Time: 0.1\n1\n2\n", 1, {"in.bvh: line 11: ", "more frame lines"}},
-      {"", "Kaydara FBX Binary  ", 4, {"in.bvh: ", "FBX is not read yet"}},
+      {"", "Kaydara FBX Binary  ", 1, {"in.bvh: ", "assimp: "}},
       {"--fps 0", head + "Frames: 1\nFrame Time: 0.1\n1\n", 2, {"--fps must be a positive number"}},
       {"--scale -1", head + "Frames: 1\nFrame Time: 0.1\n1\n", 2, {"--scale must be a positive number"}},
       {"--fps 1e9", head + "Frames: 3\nFrame Time: 0.1\n1\n1\n1\n", 2, {"kMaxKeysPerTrack"}},

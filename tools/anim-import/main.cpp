@@ -1,16 +1,19 @@
-// anim-import: a motion-capture file (BVH) into glTF: the skeleton as nodes, the motion as one animation.
+// anim-import: a motion-capture file (BVH) or a scene (FBX, Collada) into glTF: the skeleton as nodes,
+// the motion as animations, a scene's skinned meshes and materials.
 #include <filesystem>
 
 #include "libanim/core/format.h"
+#include "libanim/import/assimp_scene.h"
 #include "libanim/ops/import.h"
 #include "tools/common/play_options.h"
 #include "tools/common/tool.h"
+#include "tools/common/uri_reader.h"
 
 int main(int argc, char** argv) {
   using namespace anim;
   static const tools::ToolInfo info{
       "anim-import",
-      "Import a motion-capture file (BVH) as a glTF skeleton and animation.",
+      "Import a motion-capture file (BVH) or an FBX/Collada scene as a glTF skeleton and animations.",
       "Reads BVH (Biovision Hierarchy) with the project's own reader: ROOT, JOINT and End Site (a leaf\n"
       "node named <joint>_end, so the last bone has a length), every channel order, position channels\n"
       "on any joint, several ROOTs; tabs, CRLF and exponents. Writes one node per joint and one\n"
@@ -20,7 +23,11 @@ int main(int argc, char** argv) {
       "frame times, or resampled with --fps.\n"
       "Units: glTF is in metres. --scale K multiplies every length; without it, a skeleton taller than\n"
       "10 units is taken as centimetres (scale 0.01) with a warning, and --scale 1 keeps the file's units.\n"
-      "FBX is not read yet (exit 4).",
+      "FBX (binary or ASCII) and Collada are read with assimp: every node, every animation stack as one\n"
+      "animation (its name kept), skinned meshes (JOINTS_0/WEIGHTS_0, the 4 largest weights normalised,\n"
+      "NORMAL, TEXCOORD_0, inverse bind matrices), base colours and base-colour textures (embedded ones,\n"
+      "and files inside the input's folder); pivot helper nodes folded into their joints; the file's\n"
+      "unit and axes converted to metres, +Y up, front +Z; --scale K multiplies every length on top.",
       "anim-import samples/mocap.bvh | anim-retime --fps 24 -o mocap.glb",
       {},
       "BVH"};
@@ -39,8 +46,19 @@ int main(int argc, char** argv) {
       [&](tools::Context& ctx) -> Result<void> {
         ANIM_TRY_ASSIGN(options.play, tools::play_info_from(play, PlayMode::kAction));
         if (ctx.io().input != "-") options.source_name = std::filesystem::path(ctx.io().input).stem().string();
+        options.read_scene = read_assimp_scene;
+        const std::string folder =
+            ctx.io().input != "-" ? std::filesystem::path(ctx.io().input).parent_path().string() : ctx.io().base_dir;
+        options.read_uri = tools::make_uri_reader({folder, ctx.io().allowed_uri_roots});
         return ctx.create([&](const Bytes& bytes, Document& doc) { return import_motion(doc, bytes, options); },
                           [&](const ImportReport& r) {
+                            if (r.format != "BVH") {
+                              ctx.info("imported " + r.format + ": " + std::to_string(r.joints) + " nodes, " +
+                                       std::to_string(r.meshes) + " meshes (" + std::to_string(r.skins) +
+                                       " skinned), " + std::to_string(r.animations) + " animations, up to " +
+                                       std::to_string(r.keys) + " keys per track");
+                              return;
+                            }
                             ctx.info("imported " + r.format + ": " + std::to_string(r.joints) + " joints, " +
                                      std::to_string(r.frames) + " frames of " + format_seconds(r.frame_time_s) + ", " +
                                      std::to_string(r.keys) + " keys per track; " + format_number(r.height) +

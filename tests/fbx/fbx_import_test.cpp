@@ -1,0 +1,235 @@
+// anim-import of FBX and Collada (through assimp): fixtures made at test time by assimp's exporter from
+// the shared CesiumMan, imported back by the tool, compared with the original glTF's world joint
+// positions at sampled times; units and axes from the FBX header; the validator; the refusals.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <string>
+
+#include <assimp/scene.h>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <nlohmann/json.hpp>
+
+#include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/scene_io.h"
+#include "libanim/gltf/scene_pose.h"
+#include "support/assets.h"
+#include "support/run.h"
+
+namespace anim::test {
+namespace {
+
+const std::string kCesiumMan = "CesiumMan/glTF-Binary/CesiumMan.glb";
+
+// assimp's exporter writes key times as if they were seconds (it ignores mTicksPerSecond) and the stack
+// name as it is: the times are made seconds and the animation named before writing.
+void keys_in_seconds(aiScene& scene) {
+  for (unsigned i = 0; i < scene.mNumAnimations; ++i) {
+    aiAnimation& a = *scene.mAnimations[i];
+    const double tps = a.mTicksPerSecond > 0 ? a.mTicksPerSecond : 1.0;
+    a.mName = aiString(i == 0 ? "Walk" : "Take" + std::to_string(i));
+    for (unsigned c = 0; c < a.mNumChannels; ++c) {
+      aiNodeAnim& ch = *a.mChannels[c];
+      for (unsigned k = 0; k < ch.mNumPositionKeys; ++k) ch.mPositionKeys[k].mTime /= tps;
+      for (unsigned k = 0; k < ch.mNumRotationKeys; ++k) ch.mRotationKeys[k].mTime /= tps;
+      for (unsigned k = 0; k < ch.mNumScalingKeys; ++k) ch.mScalingKeys[k].mTime /= tps;
+    }
+    a.mDuration /= tps;
+    a.mTicksPerSecond = 1.0;
+  }
+}
+
+// `asset` exported by assimp as `format` ("fbxa", "collada") into `out`; `edit` may rewrite the text.
+void export_asset(const std::string& asset_path, const std::string& format, const fs::path& out,
+                  const std::function<void(std::string&)>& edit = {}) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(asset(asset_path).string(), 0);
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  auto* writable = const_cast<aiScene*>(scene);
+  keys_in_seconds(*writable);
+  // The exporter drops the root node's transform (CesiumMan's Z_UP rotation): the root moves under a
+  // new identity root.
+  if (!scene->mRootNode->mTransformation.IsIdentity()) {
+    auto* root = new aiNode("export_root");
+    root->mChildren = new aiNode* [1] { writable->mRootNode };
+    root->mNumChildren = 1;
+    writable->mRootNode->mParent = root;
+    writable->mRootNode = root;
+  }
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(scene, format, out.string()), AI_SUCCESS) << exporter.GetErrorString();
+  if (!edit) return;
+  std::string text = read_file_text(out);
+  edit(text);
+  write_file_text(out, text);
+}
+
+void replace(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+// Metres, as the FBX header says (assimp writes 1: centimetres, whatever the scene's units).
+void in_metres(std::string& text) {
+  replace(text, "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 1",
+          "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 100");
+}
+
+// World positions of the named nodes at `t_s` (the document's first animation).
+std::map<std::string, glm::dvec3> world_positions(const Document& doc, float t_s) {
+  std::map<std::string, glm::dvec3> out;
+  const auto tree = read_node_tree(doc);
+  const auto clip = read_clip(doc, 0);
+  EXPECT_TRUE(tree && clip);
+  if (!tree || !clip) return out;
+  const ScenePose pose = pose_scene(*tree, &*clip, t_s);
+  const auto& nodes = doc.json["nodes"];
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+    if (nodes[n].contains("name")) out.emplace(nodes[n]["name"].get<std::string>(), glm::dvec3(pose.world[n][3]));
+  return out;
+}
+
+std::vector<std::string> skin_joint_names(const Document& doc) {
+  std::vector<std::string> names;
+  for (const auto& j : doc.json["skins"][0]["joints"]) names.push_back(doc.json["nodes"][j.get<int>()]["name"]);
+  return names;
+}
+
+// The largest distance between the skin joints' world positions of `original` and `imported` (after
+// `transform`) over `times`, and the original's size (the largest extent of its joints at rest).
+struct Agreement {
+  double largest = 0, size = 0;
+  std::size_t compared = 0;
+};
+Agreement compare_joints(const Document& original, const Document& imported, const std::vector<float>& times,
+                         const std::function<glm::dvec3(glm::dvec3)>& transform) {
+  Agreement a;
+  const std::vector<std::string> joints = skin_joint_names(original);
+  glm::dvec3 lo(1e30), hi(-1e30);
+  for (const float t : times) {
+    const auto want = world_positions(original, t);
+    const auto got = world_positions(imported, t);
+    for (const std::string& name : joints) {
+      const auto g = got.find(name);
+      EXPECT_NE(g, got.end()) << name;
+      if (g == got.end()) continue;
+      const glm::dvec3 w = want.at(name);
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
+      a.largest = std::max(a.largest, glm::length(transform(w) - g->second));
+      ++a.compared;
+    }
+  }
+  a.size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  return a;
+}
+
+// At CesiumMan's keys (k / 24 s). Between keys the FBX file means something else where the exporter's
+// Euler curves wrap (leg_joint_R_2 between keys 19 and 20): FBX interpolates each Euler angle, and assimp
+// samples those curves at the union of their key times, so the swing is in the import (0.94 m at
+// 0.8125 s) while the glTF original slerps.
+const std::vector<float> kTimes = {0.0F, 6.0F / 24, 12.0F / 24, 19.0F / 24, 20.0F / 24, 30.0F / 24, 45.0F / 24};
+
+Document imported(const TempDir& dir, const std::string& args) {
+  const RunResult r = run("anim-import " + args, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+  return load_asset(dir / "out.glb");
+}
+
+TEST(FbxImport, CesiumManThroughAsciiFbxKeepsItsWorldPose) {
+  TempDir dir;
+  export_asset(kCesiumMan, "fbxa", dir / "man.fbx", in_metres);
+  const RunResult r = run("anim-import man.fbx -o out.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
+  const Document original = load_asset(asset(kCesiumMan));
+  const Document out = load_asset(dir / "out.glb");
+  const Agreement a = compare_joints(original, out, kTimes, [](glm::dvec3 p) { return p; });
+  EXPECT_EQ(a.compared, 19u * kTimes.size());
+  EXPECT_LT(a.largest, 1e-4 * a.size) << "size " << a.size;
+  std::printf("CesiumMan via FBX: largest %.3g m over %zu joint positions, size %.3g m\n", a.largest, a.compared,
+              a.size);
+  // The skinned mesh: one mesh, one skin of the 19 joints, the attributes a character needs.
+  const auto& json = out.json;
+  ASSERT_EQ(json["meshes"].size(), 1u);
+  ASSERT_EQ(json["skins"].size(), 1u);
+  EXPECT_EQ(json["skins"][0]["joints"].size(), 19u);
+  const auto& attributes = json["meshes"][0]["primitives"][0]["attributes"];
+  for (const char* a : {"POSITION", "NORMAL", "TEXCOORD_0", "JOINTS_0", "WEIGHTS_0"})
+    EXPECT_TRUE(attributes.contains(a)) << a;
+  EXPECT_EQ(json["animations"][0]["name"], "Walk");
+  // The texture is a file beside the FBX's source (assimp names it "*0" in the glTF it read): the
+  // material keeps its factor; the picture is embedded when the file carries it.
+  ASSERT_GE(json["materials"].size(), 1u);
+  EXPECT_TRUE(json["materials"][0]["pbrMetallicRoughness"].contains("baseColorFactor"));
+}
+
+TEST(FbxImport, UnitsAndAxesOfTheHeaderBecomeMetresAndYUp) {
+  TempDir dir;
+  const Document original = load_asset(asset(kCesiumMan));
+  // UnitScaleFactor 1 (centimetres): a hundredth; --scale 100 multiplies it back.
+  export_asset(kCesiumMan, "fbxa", dir / "cm.fbx");
+  const Agreement cm =
+      compare_joints(original, imported(dir, "cm.fbx -o out.glb"), kTimes, [](glm::dvec3 p) { return p * 0.01; });
+  EXPECT_LT(cm.largest, 1e-6 * cm.size);
+  const Agreement back =
+      compare_joints(original, imported(dir, "--scale 100 cm.fbx -o out.glb"), kTimes, [](glm::dvec3 p) { return p; });
+  EXPECT_LT(back.largest, 1e-4 * back.size);
+  // Z up, front -Y (3ds Max's axes): glTF's (x, y, z) is the file's (x, z, -y).
+  export_asset(kCesiumMan, "fbxa", dir / "zup.fbx", [](std::string& text) {
+    in_metres(text);
+    replace(text, "\"UpAxis\", \"int\", \"Integer\", \"\", 1", "\"UpAxis\", \"int\", \"Integer\", \"\", 2");
+    replace(text, "\"FrontAxis\", \"int\", \"Integer\", \"\", 2", "\"FrontAxis\", \"int\", \"Integer\", \"\", 1");
+    replace(text, "\"FrontAxisSign\", \"int\", \"Integer\", \"\", 1",
+            "\"FrontAxisSign\", \"int\", \"Integer\", \"\", -1");
+  });
+  const Agreement zup = compare_joints(original, imported(dir, "zup.fbx -o out.glb"), kTimes,
+                                       [](glm::dvec3 p) { return glm::dvec3(p.x, p.z, -p.y); });
+  EXPECT_LT(zup.largest, 1e-4 * zup.size);
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
+}
+
+TEST(FbxImport, ColladaKeepsItsWorldPose) {
+  TempDir dir;
+  export_asset(kCesiumMan, "collada", dir / "man.dae");
+  const Document out = imported(dir, "man.dae -o out.glb");
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
+  const Agreement a = compare_joints(load_asset(asset(kCesiumMan)), out, kTimes, [](glm::dvec3 p) { return p; });
+  EXPECT_LT(a.largest, 1e-4 * a.size);
+  EXPECT_EQ(out.json["skins"].size(), 1u);
+}
+
+TEST(FbxImport, RefusalsNameTheFileAndWriteNothing) {
+  TempDir dir;
+  write_file_text(dir / "broken.fbx", std::string("Kaydara FBX Binary  \0\x1a\0", 23) + std::string(40, '\x7f'));
+  write_file_text(dir / "empty.fbx", "; FBX 7.5.0 project file\nFBXHeaderExtension:  {\n\tFBXVersion: 7500\n}\n");
+  // 20 000 nodes: past kMaxImportJoints (16 384).
+  {
+    aiScene scene;
+    scene.mRootNode = new aiNode("root");
+    const unsigned n = 20000;
+    scene.mRootNode->mChildren = new aiNode*[n];
+    scene.mRootNode->mNumChildren = n;
+    for (unsigned i = 0; i < n; ++i) {
+      scene.mRootNode->mChildren[i] = new aiNode("joint" + std::to_string(i));
+      scene.mRootNode->mChildren[i]->mParent = scene.mRootNode;
+    }
+    scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
+    scene.mNumMaterials = 1;
+    Assimp::Exporter exporter;
+    ASSERT_EQ(exporter.Export(&scene, "fbxa", (dir / "many.fbx").string()), AI_SUCCESS) << exporter.GetErrorString();
+  }
+  expect_refusals({{"anim-import broken.fbx", 1, {"broken.fbx", "assimp"}},
+                   {"anim-import empty.fbx", 1, {"empty.fbx"}},
+                   {"anim-import many.fbx", 4, {"many.fbx", "16384"}}},
+                  "anim-import", dir.path());
+}
+
+}  // namespace
+}  // namespace anim::test
