@@ -14,6 +14,7 @@
 #include <assimp/Importer.hpp>
 #include <nlohmann/json.hpp>
 
+#include "libanim/gltf/accessor.h"
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/scene_io.h"
 #include "libanim/gltf/scene_pose.h"
@@ -24,6 +25,7 @@ namespace anim::test {
 namespace {
 
 const std::string kCesiumMan = "CesiumMan/glTF-Binary/CesiumMan.glb";
+const std::string kRiggedSimple = "RiggedSimple/glTF-Binary/RiggedSimple.glb";
 
 // assimp's exporter writes key times as if they were seconds (it ignores mTicksPerSecond) and the stack
 // name as it is: the times are made seconds and the animation named before writing.
@@ -78,6 +80,25 @@ void replace(std::string& text, const std::string& from, const std::string& to) 
 void in_metres(std::string& text) {
   replace(text, "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 1",
           "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 100");
+}
+
+// three.js's text parser reads a property's values only without a space after each comma
+// (P: "Lcl Rotation", "Lcl Rotation", "", "A",0,-0,-90), which assimp writes: the same numbers, compacted.
+void compact_properties(std::string& text) {
+  std::size_t line = 0;
+  while (line < text.size()) {
+    const std::size_t end = std::min(text.find('\n', line), text.size());
+    const std::size_t first = text.find_first_not_of(" \t", line);
+    if (first < end && text.compare(first, 3, "P: ") == 0) {
+      std::string l = text.substr(line, end - line), out;
+      for (std::size_t i = 0; i < l.size(); ++i)
+        if (!(l[i] == ' ' && i > 0 && l[i - 1] == ',')) out += l[i];
+      text.replace(line, end - line, out);
+      line += out.size() + 1;
+    } else {
+      line = end + 1;
+    }
+  }
 }
 
 // World positions of the named nodes at `t_s` (the document's first animation).
@@ -168,6 +189,111 @@ TEST(FbxImport, CesiumManThroughAsciiFbxKeepsItsWorldPose) {
   // material keeps its factor; the picture is embedded when the file carries it.
   ASSERT_GE(json["materials"].size(), 1u);
   EXPECT_TRUE(json["materials"][0]["pbrMetallicRoughness"].contains("baseColorFactor"));
+}
+
+// The skinned vertices' box at `t_s`: each vertex moved by its 4 joints' world x inverse bind matrices.
+std::pair<glm::dvec3, glm::dvec3> skinned_box(const Document& doc, float t_s) {
+  const auto tree = read_node_tree(doc);
+  const auto clip = read_clip(doc, 0);
+  const ScenePose pose = pose_scene(*tree, &*clip, t_s);
+  const auto& skin = doc.json["skins"][0];
+  const auto ibm = read_accessor_floats(doc, skin["inverseBindMatrices"].get<int>());
+  const auto& attributes = doc.json["meshes"][0]["primitives"][0]["attributes"];
+  const auto positions = read_accessor_floats(doc, attributes["POSITION"].get<int>());
+  const auto joints = read_accessor_uints(doc, attributes["JOINTS_0"].get<int>());
+  const auto weights = read_accessor_floats(doc, attributes["WEIGHTS_0"].get<int>());
+  glm::dvec3 lo(1e30), hi(-1e30);
+  for (std::size_t v = 0; v < positions->size() / 3; ++v) {
+    glm::dvec3 sum(0.0);
+    for (int k = 0; k < 4; ++k) {
+      const std::size_t j = (*joints)[v * 4 + k];
+      const int node = skin["joints"][j].get<int>();
+      glm::dmat4 m;
+      for (int e = 0; e < 16; ++e) m[e / 4][e % 4] = (*ibm)[j * 16 + e];
+      const glm::dvec4 p((*positions)[v * 3], (*positions)[v * 3 + 1], (*positions)[v * 3 + 2], 1.0);
+      sum += static_cast<double>((*weights)[v * 4 + k]) *
+             glm::dvec3(glm::dmat4(pose.world[static_cast<std::size_t>(node)]) * m * p);
+    }
+    lo = glm::min(lo, sum);
+    hi = glm::max(hi, sum);
+  }
+  return {lo, hi};
+}
+
+TEST(FbxImport, SkinnedVerticesAndTextureSurvive) {
+  TempDir dir;
+  export_asset(kCesiumMan, "fbxa", dir / "man.fbx", in_metres);
+  const Document out = imported(dir, "man.fbx -o out.glb");
+  const Document original = load_asset(asset(kCesiumMan));
+  for (const float t : {0.0F, 0.5F, 1.25F}) {
+    const auto [lo, hi] = skinned_box(original, t);
+    const auto [got_lo, got_hi] = skinned_box(out, t);
+    const double size = glm::length(hi - lo);
+    EXPECT_LT(glm::length(got_lo - lo), 1e-4 * size) << t;
+    EXPECT_LT(glm::length(got_hi - hi), 1e-4 * size) << t;
+  }
+  // Every triangle kept; the embedded JPEG is the original's bytes, in the buffer.
+  const auto& want = original.json["meshes"][0]["primitives"][0];
+  const auto& got = out.json["meshes"][0]["primitives"][0];
+  EXPECT_EQ(out.json["accessors"][got["indices"].get<int>()]["count"],
+            original.json["accessors"][want["indices"].get<int>()]["count"]);
+  ASSERT_EQ(out.json["images"].size(), 1u);
+  EXPECT_EQ(out.json["images"][0]["mimeType"], "image/jpeg");
+  const auto view = [](const Document& d) {
+    const auto b = buffer_view_bytes(d, d.json["images"][0]["bufferView"].get<int>());
+    return std::string(b.begin(), b.end());
+  };
+  EXPECT_EQ(view(out), view(original));
+  EXPECT_EQ(out.json["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
+}
+
+// three.js's FBXLoader (tests/reference/threejs_fbx.mjs) on the same file: world bone positions at
+// sampled times. RiggedSimple: on CesiumMan, where the exporter's Euler curves wrap past 180 degrees
+// (keys 6 and 20), FBXLoader's inserted rotation keys move a bone by up to 4.3 mm (3.6e-3 of the
+// size) at those keys while anim-import stays within 6e-6 m of the original glTF there.
+TEST(FbxImport, AgreesWithThreeJsFbxLoader) {
+  TempDir dir;
+  export_asset(kRiggedSimple, "fbxa", dir / "man.fbx", [](std::string& text) {
+    in_metres(text);
+    compact_properties(text);
+  });
+  const Document out = imported(dir, "man.fbx -o out.glb");
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/reference/threejs_fbx.mjs man.fbx";
+  const std::vector<float> times = {0.0F, 0.5F, 1.0F, 1.7F, 2.5F, 3.3F, 4.0F};
+  for (const float t : times) command += " " + std::to_string(t);
+  const RunResult r = run(command, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto reference = nlohmann::json::parse(r.out);
+  EXPECT_EQ(reference["clip"], "Walk");  // the stack's name, as anim-import keeps it
+  EXPECT_EQ(out.json["animations"][0]["name"], "Walk");
+  double largest = 0, size = 0;
+  std::size_t compared = 0;
+  glm::dvec3 lo(1e30), hi(-1e30);
+  // three.js names a bone as PropertyBinding.sanitizeNodeName does: spaces to '_', "[].:/" dropped.
+  const auto sanitized = [](std::string name) {
+    std::string out;
+    for (const char c : name)
+      if (std::string_view("[].:/").find(c) == std::string_view::npos) out += c == ' ' ? '_' : c;
+    return out;
+  };
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    std::map<std::string, glm::dvec3> ours;
+    for (const auto& [name, p] : world_positions(out, times[i])) ours.emplace(sanitized(name), p);
+    for (const auto& [name, positions] : reference["nodes"].items()) {
+      const auto& p = positions[i];
+      const glm::dvec3 want(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+      lo = glm::min(lo, want);
+      hi = glm::max(hi, want);
+      const auto found = ours.find(name);
+      ASSERT_NE(found, ours.end()) << name;
+      largest = std::max(largest, glm::length(found->second - want));
+      ++compared;
+    }
+  }
+  size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  EXPECT_EQ(compared, out.json["skins"][0]["joints"].size() * times.size());
+  EXPECT_LT(largest, 1e-4 * size) << "size " << size;
+  std::printf("three.js FBXLoader: largest %.3g m over %zu bone positions, size %.3g m\n", largest, compared, size);
 }
 
 TEST(FbxImport, UnitsAndAxesOfTheHeaderBecomeMetresAndYUp) {
