@@ -154,6 +154,15 @@ Agreement compare_joints(const Document& original, const Document& imported, con
 // Euler curves wrap (leg_joint_R_2 between keys 19 and 20): FBX interpolates each Euler angle, and assimp
 // samples those curves at the union of their key times, so the swing is in the import (0.94 m at
 // 0.8125 s) while the glTF original slerps.
+// One warning line on stderr holding every one of `parts`.
+::testing::AssertionResult is_warning_line(const std::string& err, const std::vector<std::string>& parts) {
+  if (line_count(err) != 1 || err.rfind("anim-import: warning: ", 0) != 0)
+    return ::testing::AssertionFailure() << "not one warning line: " << err;
+  for (const auto& p : parts)
+    if (err.find(p) == std::string::npos) return ::testing::AssertionFailure() << "'" << p << "' missing in: " << err;
+  return ::testing::AssertionSuccess();
+}
+
 const std::vector<float> kTimes = {0.0F, 6.0F / 24, 12.0F / 24, 19.0F / 24, 20.0F / 24, 30.0F / 24, 45.0F / 24};
 
 Document imported(const TempDir& dir, const std::string& args) {
@@ -247,6 +256,40 @@ TEST(FbxImport, SkinnedVerticesAndTextureSurvive) {
   EXPECT_EQ(out.json["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
 }
 
+// An external texture is read only inside the FBX's folder, and embedded; anything else is one warning.
+TEST(FbxImport, ExternalTexturesOnlyInsideTheAssetsFolder) {
+  TempDir dir;
+  fs::create_directories(dir / "take");
+  const std::string jpeg = "CesiumMan/glTF/CesiumMan_img0.jpg";
+  export_asset("CesiumMan/glTF/CesiumMan.gltf", "fbxa", dir / "take/man.fbx", in_metres);
+  ASSERT_NE(read_file_text(dir / "take/man.fbx").find("RelativeFilename: \"CesiumMan_img0.jpg\""), std::string::npos);
+  std::vector<std::string> outputs;
+  const auto images = [&](const std::string& args) {
+    outputs.push_back("out" + std::to_string(outputs.size()) + ".glb");
+    const RunResult r = run("anim-import " + args + " -o " + outputs.back(), dir.path());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const Document out = load_asset(dir / outputs.back());
+    return std::make_pair(r.err, out.json.value("images", Json::array()).size());
+  };
+  const auto [missing_err, missing] = images("take/man.fbx");
+  EXPECT_EQ(missing, 0u);
+  EXPECT_TRUE(is_warning_line(missing_err, {"take/man.fbx", "CesiumMan_img0.jpg", "left out"})) << missing_err;
+  fs::copy_file(asset(jpeg), dir / "take/CesiumMan_img0.jpg");
+  const auto [beside_err, beside] = images("take/man.fbx");
+  EXPECT_EQ(beside, 1u);
+  EXPECT_TRUE(beside_err.empty()) << beside_err;
+  // The same picture one folder up, named by "../": outside, left out.
+  fs::rename(dir / "take/CesiumMan_img0.jpg", dir / "CesiumMan_img0.jpg");
+  std::string text = read_file_text(dir / "take/man.fbx");
+  for (std::size_t at = 0; (at = text.find("\"CesiumMan_img0.jpg\"", at)) != std::string::npos; at += 4)
+    text.replace(at, 20, "\"../CesiumMan_img0.jpg\"");
+  write_file_text(dir / "take/up.fbx", text);
+  const auto [outside_err, outside] = images("take/up.fbx");
+  EXPECT_EQ(outside, 0u);
+  EXPECT_TRUE(is_warning_line(outside_err, {"take/up.fbx", "outside the asset's folder"})) << outside_err;
+  EXPECT_TRUE(validates(dir.path(), outputs));
+}
+
 // three.js's FBXLoader (tests/reference/threejs_fbx.mjs) on the same file: world bone positions at
 // sampled times. RiggedSimple: on CesiumMan, where the exporter's Euler curves wrap past 180 degrees
 // (keys 6 and 20), FBXLoader's inserted rotation keys move a bone by up to 4.3 mm (3.6e-3 of the
@@ -318,6 +361,8 @@ TEST(FbxImport, UnitsAndAxesOfTheHeaderBecomeMetresAndYUp) {
   const Agreement zup = compare_joints(original, imported(dir, "zup.fbx -o out.glb"), kTimes,
                                        [](glm::dvec3 p) { return glm::dvec3(p.x, p.z, -p.y); });
   EXPECT_LT(zup.largest, 1e-4 * zup.size);
+  std::printf("centimetres %.3g m, --scale 100 %.3g m, Z up %.3g m (size %.3g m)\n", cm.largest, back.largest,
+              zup.largest, zup.size);
   EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
 }
 
@@ -329,6 +374,8 @@ TEST(FbxImport, ColladaKeepsItsWorldPose) {
   const Agreement a = compare_joints(load_asset(asset(kCesiumMan)), out, kTimes, [](glm::dvec3 p) { return p; });
   EXPECT_LT(a.largest, 1e-4 * a.size);
   EXPECT_EQ(out.json["skins"].size(), 1u);
+  std::printf("CesiumMan via Collada: largest %.3g m over %zu joint positions, size %.3g m\n", a.largest, a.compared,
+              a.size);
 }
 
 TEST(FbxImport, RefusalsNameTheFileAndWriteNothing) {
@@ -351,7 +398,25 @@ TEST(FbxImport, RefusalsNameTheFileAndWriteNothing) {
     Assimp::Exporter exporter;
     ASSERT_EQ(exporter.Export(&scene, "fbxa", (dir / "many.fbx").string()), AI_SUCCESS) << exporter.GetErrorString();
   }
+  // A chain 200 nodes deep: past kMaxImportDepth (128).
+  {
+    aiScene scene;
+    scene.mRootNode = new aiNode("root");
+    aiNode* parent = scene.mRootNode;
+    for (int i = 0; i < 200; ++i) {
+      auto* child = new aiNode("joint" + std::to_string(i));
+      child->mParent = parent;
+      parent->mChildren = new aiNode* [1] { child };
+      parent->mNumChildren = 1;
+      parent = child;
+    }
+    scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
+    scene.mNumMaterials = 1;
+    Assimp::Exporter exporter;
+    ASSERT_EQ(exporter.Export(&scene, "fbxa", (dir / "deep.fbx").string()), AI_SUCCESS) << exporter.GetErrorString();
+  }
   expect_refusals({{"anim-import broken.fbx", 1, {"broken.fbx", "assimp"}},
+                   {"anim-import deep.fbx", 4, {"deep.fbx", "deeper than 128"}},
                    {"anim-import empty.fbx", 1, {"empty.fbx"}},
                    {"anim-import many.fbx", 4, {"many.fbx", "16384"}}},
                   "anim-import", dir.path());

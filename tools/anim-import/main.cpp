@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
       "unit and axes converted to metres, +Y up, front +Z; --scale K multiplies every length on top.",
       "anim-import samples/mocap.bvh | anim-retime --fps 24 -o mocap.glb",
       {},
-      "BVH"};
+      "BVH, FBX or Collada"};
   ImportOptions options;
   tools::PlayOptions play;
   return tools::run_tool(
