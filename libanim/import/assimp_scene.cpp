@@ -345,10 +345,14 @@ Result<SceneTrack> make_track(const Key* keys, unsigned count, double ticks_per_
 }
 
 Result<void> add_channel(Walk& walk, SceneAnimation& animation, const aiNodeAnim& channel, double ticks_per_s) {
-  const auto found = walk.by_name.find(channel.mNodeName.C_Str());
+  const std::string name = channel.mNodeName.C_Str();
+  const auto found = walk.by_name.find(name);
+  if (const auto helper = name.find("_$AssimpFbx$_"); found == walk.by_name.end() && helper != std::string::npos)
+    return unsupported_error("animation '" + animation.name + "' keys '" + name.substr(0, helper) +
+                             "', which has FBX pivots or offsets (RotationPivot, RotationOffset, ScalingPivot, ...): "
+                             "assimp keeps them as a helper node in its animation, not folded yet");
   if (found == walk.by_name.end())
-    return bad_input_error("animation '" + animation.name + "' keys '" + channel.mNodeName.C_Str() +
-                           "', which names no node");
+    return bad_input_error("animation '" + animation.name + "' keys '" + name + "', which names no node");
   const int node = found->second;
   const bool root = walk.out.nodes[static_cast<std::size_t>(node)].parent < 0;
   const Basis& b = walk.basis;

@@ -294,30 +294,24 @@ TEST(FbxImport, ExternalTexturesOnlyInsideTheAssetsFolder) {
 // sampled times. RiggedSimple: on CesiumMan, where the exporter's Euler curves wrap past 180 degrees
 // (keys 6 and 20), FBXLoader's inserted rotation keys move a bone by up to 4.3 mm (3.6e-3 of the
 // size) at those keys while anim-import stays within 6e-6 m of the original glTF there.
-TEST(FbxImport, AgreesWithThreeJsFbxLoader) {
-  TempDir dir;
-  export_asset(kRiggedSimple, "fbxa", dir / "man.fbx", [](std::string& text) {
-    in_metres(text);
-    compact_properties(text);
-  });
-  const Document out = imported(dir, "man.fbx -o out.glb");
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/reference/threejs_fbx.mjs man.fbx";
-  const std::vector<float> times = {0.0F, 0.5F, 1.0F, 1.7F, 2.5F, 3.3F, 4.0F};
+// anim-import's output `out` against three.js's FBXLoader on `file` (in `dir`) at `times`: bone by bone.
+Agreement three_js_agreement(const TempDir& dir, const std::string& file, const Document& out,
+                             const std::vector<float>& times) {
+  Agreement a;
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/reference/threejs_fbx.mjs " + file;
   for (const float t : times) command += " " + std::to_string(t);
   const RunResult r = run(command, dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code != 0) return a;
   const auto reference = nlohmann::json::parse(r.out);
-  EXPECT_EQ(reference["clip"], "Walk");  // the stack's name, as anim-import keeps it
-  EXPECT_EQ(out.json["animations"][0]["name"], "Walk");
-  double largest = 0, size = 0;
-  std::size_t compared = 0;
+  EXPECT_EQ(reference["clip"], out.json["animations"][0]["name"]);  // the stack's name, kept
   glm::dvec3 lo(1e30), hi(-1e30);
   // three.js names a bone as PropertyBinding.sanitizeNodeName does: spaces to '_', "[].:/" dropped.
-  const auto sanitized = [](std::string name) {
-    std::string out;
+  const auto sanitized = [](const std::string& name) {
+    std::string s;
     for (const char c : name)
-      if (std::string_view("[].:/").find(c) == std::string_view::npos) out += c == ' ' ? '_' : c;
-    return out;
+      if (std::string_view("[].:/").find(c) == std::string_view::npos) s += c == ' ' ? '_' : c;
+    return s;
   };
   for (std::size_t i = 0; i < times.size(); ++i) {
     std::map<std::string, glm::dvec3> ours;
@@ -328,15 +322,70 @@ TEST(FbxImport, AgreesWithThreeJsFbxLoader) {
       lo = glm::min(lo, want);
       hi = glm::max(hi, want);
       const auto found = ours.find(name);
-      ASSERT_NE(found, ours.end()) << name;
-      largest = std::max(largest, glm::length(found->second - want));
-      ++compared;
+      EXPECT_NE(found, ours.end()) << name;
+      if (found == ours.end()) continue;
+      a.largest = std::max(a.largest, glm::length(found->second - want));
+      ++a.compared;
     }
   }
-  size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  EXPECT_EQ(compared, out.json["skins"][0]["joints"].size() * times.size());
-  EXPECT_LT(largest, 1e-4 * size) << "size " << size;
-  std::printf("three.js FBXLoader: largest %.3g m over %zu bone positions, size %.3g m\n", largest, compared, size);
+  a.size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  return a;
+}
+
+const std::vector<float> kRiggedSimpleTimes = {0.0F, 0.5F, 1.0F, 1.7F, 2.5F, 3.3F, 4.0F};
+
+TEST(FbxImport, AgreesWithThreeJsFbxLoader) {
+  TempDir dir;
+  export_asset(kRiggedSimple, "fbxa", dir / "man.fbx", [](std::string& text) {
+    in_metres(text);
+    compact_properties(text);
+  });
+  const Document out = imported(dir, "man.fbx -o out.glb");
+  EXPECT_EQ(out.json["animations"][0]["name"], "Walk");
+  const Agreement a = three_js_agreement(dir, "man.fbx", out, kRiggedSimpleTimes);
+  EXPECT_EQ(a.compared, out.json["skins"][0]["joints"].size() * kRiggedSimpleTimes.size());
+  EXPECT_LT(a.largest, 1e-4 * a.size) << "size " << a.size;
+  std::printf("three.js FBXLoader: largest %.3g m over %zu bone positions, size %.3g m\n", a.largest, a.compared,
+              a.size);
+}
+
+// The FBX text of RiggedSimple with `lines` inserted into the properties of each of `models`.
+void with_properties(std::string& text, const std::vector<std::pair<std::string, std::string>>& models) {
+  in_metres(text);
+  const std::string inherit = "\t\t\tP: \"InheritType\", \"enum\", \"\", \"\", 1\n";
+  for (const auto& [model, lines] : models) {
+    const auto at = text.find(inherit, text.find("\"Model::" + model + "\", \"LimbNode\""));
+    ASSERT_NE(at, std::string::npos) << model;
+    text.insert(at + inherit.size(), lines);
+  }
+  compact_properties(text);
+}
+
+// FBX pre-rotations (Mixamo's rigs have one on most bones), on the static root bone and on the keyed
+// one, are folded into the joints (no $AssimpFbx$ helper node), where three.js's FBXLoader (which
+// applies them itself) places the bones.
+TEST(FbxImport, PreRotationsAreFoldedIntoTheirJoints) {
+  TempDir dir;
+  export_asset(kRiggedSimple, "fbxa", dir / "pre.fbx", [](std::string& text) {
+    with_properties(text, {{"Bone", "\t\t\tP: \"PreRotation\", \"Vector3D\", \"Vector\", \"\", 20, 0, 10\n"},
+                           {"Bone.001", "\t\t\tP: \"PreRotation\", \"Vector3D\", \"Vector\", \"\", -30, 0, 0\n"}});
+  });
+  const Document out = imported(dir, "pre.fbx -o out.glb");
+  for (const auto& node : out.json["nodes"])
+    EXPECT_EQ(node.value("name", "").find("$AssimpFbx$"), std::string::npos) << node.value("name", "");
+  const Agreement a = three_js_agreement(dir, "pre.fbx", out, kRiggedSimpleTimes);
+  EXPECT_EQ(a.compared, 2u * kRiggedSimpleTimes.size());
+  EXPECT_LT(a.largest, 1e-4 * a.size) << "size " << a.size;
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
+  std::printf("pre-rotations against three.js: largest %.3g m over %zu bone positions, size %.3g m\n", a.largest,
+              a.compared, a.size);
+  // A rotation pivot on a keyed bone: assimp 5.2.5 keeps a helper node's name in the animation even
+  // with pivots folded; refused (exit 4) rather than played wrong.
+  export_asset(kRiggedSimple, "fbxa", dir / "pivot.fbx", [](std::string& text) {
+    with_properties(text, {{"Bone.001", "\t\t\tP: \"RotationPivot\", \"Vector3D\", \"Vector\", \"\", 0, 0.5, 0.25\n"}});
+  });
+  fs::remove(dir / "out.glb");
+  expect_refusals({{"anim-import pivot.fbx", 4, {"pivot.fbx", "Bone.001", "pivot"}}}, "anim-import", dir.path());
 }
 
 TEST(FbxImport, UnitsAndAxesOfTheHeaderBecomeMetresAndYUp) {
