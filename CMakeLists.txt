@@ -141,7 +141,9 @@ foreach(dir ${TOOL_DIRS})
     if(ANIM_USE_LARGE_ALLOCATIONS)
       target_link_libraries(${tool} PRIVATE anim_large_allocations)
     endif()
-    if(NOT (ANIM_SANITIZE OR ANIM_FUZZ))
+    # anim-import loads libassimp.so, which brings the shared libstdc++ anyway: one C++ runtime in the
+    # process, so that an exception or a type crossing into assimp is the same type on both sides.
+    if(NOT (ANIM_SANITIZE OR ANIM_FUZZ) AND NOT tool STREQUAL "anim-import")
       # (Sanitizer runtimes are shared libraries that interpose on the C++ runtime: keep it shared.)
       target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
     endif()
