@@ -260,7 +260,15 @@ Result<void> add_meshes(Walk& walk) {
   return {};
 }
 
+// PNG or JPEG, told by the bytes when there are any (writers name embedded pictures loosely: Blender
+// gives "NAME.fbm", the folder it would unpack into), else by the hint or the path's extension.
 std::string mime_of(const aiTexture& texture, const std::string& path) {
+  if (texture.mHeight == 0 && texture.mWidth >= 4 && texture.pcData) {
+    const auto* b = reinterpret_cast<const unsigned char*>(texture.pcData);
+    if (b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return "image/png";
+    if (b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+    return {};
+  }
   std::string hint = texture.achFormatHint;
   if (hint.empty()) hint = path.substr(path.find_last_of('.') + 1);
   std::transform(hint.begin(), hint.end(), hint.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -277,8 +285,9 @@ int add_image(Walk& walk, const std::string& path, std::map<std::string, int>& i
   if (const aiTexture* texture = walk.scene.GetEmbeddedTexture(path.c_str())) {
     image.mime_type = mime_of(*texture, path);
     if (texture->mHeight != 0 || image.mime_type.empty()) {
-      walk.out.notes.push_back("texture '" + path + "' is embedded as raw or " + texture->achFormatHint +
-                               " pixels, not PNG or JPEG: left out");
+      walk.out.notes.push_back("texture '" + path + "' is embedded as " +
+                               (texture->mHeight != 0 ? "raw pixels" : "a picture") +
+                               " that is not PNG or JPEG: left out");
       return images[path] = -1;
     }
     const auto* data = reinterpret_cast<const std::uint8_t*>(texture->pcData);
