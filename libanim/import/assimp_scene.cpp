@@ -90,7 +90,17 @@ struct Walk {
     glm::dmat4 global;  // in the file, below the root
   };
   std::vector<MeshNode> mesh_nodes;
+  // FBX pivots: the helper nodes assimp puts above a node (X_$AssimpFbx$_Translation, _RotationPivot,
+  // ...), outermost first, then the node itself, each with its local matrix; helper names to the node.
+  struct Link {
+    std::string name;
+    glm::dmat4 local;
+  };
+  std::map<int, std::vector<Link>> chains;
+  std::map<std::string, int> helper_of;
 };
+
+bool is_pivot_helper(const std::string& name) { return name.find("_$AssimpFbx$_") != std::string::npos; }
 
 void set_trs(SceneNode& node, const glm::dmat4& local, bool root, const Basis& basis) {
   glm::dvec3 scale(1.0), translation(0.0), skew(0.0);
@@ -111,36 +121,52 @@ void set_trs(SceneNode& node, const glm::dmat4& local, bool root, const Basis& b
   }
 }
 
-// The nodes below the root, parent before child, with an explicit stack and bounded counts.
+// The nodes below the root, parent before child, with an explicit stack and bounded counts; pivot
+// helpers folded into the node below them (their matrices multiplied into its own).
 Result<void> walk_nodes(Walk& walk) {
   struct Item {
     const aiNode* node;
     int parent;
     std::size_t depth;
     glm::dmat4 parent_global;
+    std::vector<Walk::Link> helpers;  // above this node, outermost first
   };
   std::vector<Item> stack;
   const aiNode* root = walk.scene.mRootNode;
-  for (unsigned i = root->mNumChildren; i-- > 0;) stack.push_back({root->mChildren[i], -1, 1, glm::dmat4(1.0)});
+  for (unsigned i = root->mNumChildren; i-- > 0;) stack.push_back({root->mChildren[i], -1, 1, glm::dmat4(1.0), {}});
   while (!stack.empty()) {
-    const Item item = stack.back();
+    Item item = std::move(stack.back());
     stack.pop_back();
     if (walk.out.nodes.size() >= kMaxImportJoints)
       return unsupported_error("more than " + std::to_string(kMaxImportJoints) + " nodes");
     if (item.depth > kMaxImportDepth)
       return unsupported_error("nodes nested deeper than " + std::to_string(kMaxImportDepth) + " levels");
+    const std::string name = item.node->mName.C_Str();
+    const glm::dmat4 local = to_glm(item.node->mTransformation);
+    const glm::dmat4 global = item.parent_global * local;
+    if (is_pivot_helper(name)) {
+      item.helpers.push_back({name, local});
+      for (unsigned i = item.node->mNumChildren; i-- > 0;)
+        stack.push_back({item.node->mChildren[i], item.parent, item.depth + 1, global, item.helpers});
+      continue;
+    }
     const int index = static_cast<int>(walk.out.nodes.size());
     SceneNode node;
-    node.name = item.node->mName.C_Str();
+    node.name = name;
     node.parent = item.parent;
-    const glm::dmat4 local = to_glm(item.node->mTransformation);
-    set_trs(node, local, item.parent < 0, walk.basis);
+    glm::dmat4 folded(1.0);
+    for (const Walk::Link& link : item.helpers) folded *= link.local;
+    set_trs(node, folded * local, item.parent < 0, walk.basis);
     walk.out.nodes.push_back(std::move(node));
-    walk.by_name.emplace(walk.out.nodes.back().name, index);
-    const glm::dmat4 global = item.parent_global * local;
+    walk.by_name.emplace(name, index);
+    if (!item.helpers.empty()) {
+      for (const Walk::Link& link : item.helpers) walk.helper_of.emplace(link.name, index);
+      item.helpers.push_back({name, local});
+      walk.chains.emplace(index, std::move(item.helpers));
+    }
     if (item.node->mNumMeshes > 0) walk.mesh_nodes.push_back({item.node, index, global});
     for (unsigned i = item.node->mNumChildren; i-- > 0;)
-      stack.push_back({item.node->mChildren[i], index, item.depth + 1, global});
+      stack.push_back({item.node->mChildren[i], index, item.depth + 1, global, {}});
   }
   return {};
 }
@@ -356,10 +382,6 @@ Result<SceneTrack> make_track(const Key* keys, unsigned count, double ticks_per_
 Result<void> add_channel(Walk& walk, SceneAnimation& animation, const aiNodeAnim& channel, double ticks_per_s) {
   const std::string name = channel.mNodeName.C_Str();
   const auto found = walk.by_name.find(name);
-  if (const auto helper = name.find("_$AssimpFbx$_"); found == walk.by_name.end() && helper != std::string::npos)
-    return unsupported_error("animation '" + animation.name + "' keys '" + name.substr(0, helper) +
-                             "', which has FBX pivots or offsets (RotationPivot, RotationOffset, ScalingPivot, ...): "
-                             "assimp keeps them as a helper node in its animation, not folded yet");
   if (found == walk.by_name.end())
     return bad_input_error("animation '" + animation.name + "' keys '" + name + "', which names no node");
   const int node = found->second;
@@ -396,6 +418,96 @@ Result<void> add_channel(Walk& walk, SceneAnimation& animation, const aiNodeAnim
   return {};
 }
 
+// assimp's keys of one kind at `t` ticks: interpolated between the two around it, held past the ends,
+// `fallback` when there are none.
+template <typename Key, typename Value, typename Mix>
+Value sample_keys(const Key* keys, unsigned count, double t, const Value& fallback, Mix&& mix) {
+  if (count == 0) return fallback;
+  const Key* end = keys + count;
+  const Key* after = std::upper_bound(keys, end, t, [](double time, const Key& key) { return time < key.mTime; });
+  if (after == keys) return keys[0].mValue;
+  if (after == end) return keys[count - 1].mValue;
+  const Key& before = *(after - 1);
+  const double span = after->mTime - before.mTime;
+  return mix(before.mValue, after->mValue, span > 0 ? (t - before.mTime) / span : 0.0);
+}
+
+// The node's local matrix at `t` ticks: its pivot chain multiplied out, each link keyed or as it rests.
+glm::dmat4 chain_at(const std::vector<Walk::Link>& chain, const std::map<std::string, const aiNodeAnim*>& channels,
+                    double t) {
+  glm::dmat4 m(1.0);
+  for (const Walk::Link& link : chain) {
+    const auto found = channels.find(link.name);
+    if (found == channels.end()) {
+      m *= link.local;
+      continue;
+    }
+    const aiNodeAnim& c = *found->second;
+    aiVector3D s0, t0;
+    aiQuaternion r0;
+    aiMatrix4x4 rest;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) rest[i][j] = static_cast<ai_real>(link.local[j][i]);
+    rest.Decompose(s0, r0, t0);
+    const auto lerp = [](const aiVector3D& a, const aiVector3D& b, double f) {
+      return a + (b - a) * static_cast<ai_real>(f);
+    };
+    const auto slerp = [](const aiQuaternion& a, const aiQuaternion& b, double f) {
+      aiQuaternion out;
+      aiQuaternion::Interpolate(out, a, b, static_cast<ai_real>(f));
+      return out;
+    };
+    const aiVector3D p = sample_keys(c.mPositionKeys, c.mNumPositionKeys, t, t0, lerp);
+    const aiQuaternion r = sample_keys(c.mRotationKeys, c.mNumRotationKeys, t, r0, slerp);
+    const aiVector3D sc = sample_keys(c.mScalingKeys, c.mNumScalingKeys, t, s0, lerp);
+    m = m * glm::translate(glm::dmat4(1.0), glm::dvec3(p.x, p.y, p.z)) *
+        glm::mat4_cast(glm::normalize(glm::dquat(r.w, r.x, r.y, r.z))) *
+        glm::scale(glm::dmat4(1.0), glm::dvec3(sc.x, sc.y, sc.z));
+  }
+  return m;
+}
+
+// A node below pivot helpers, keyed on any link of its chain: the chain multiplied out at the union of
+// the links' key times, as translation, rotation and scale keys of the node.
+Result<void> add_folded(Walk& walk, SceneAnimation& animation, int node,
+                        const std::map<std::string, const aiNodeAnim*>& channels, double ticks_per_s) {
+  std::vector<double> ticks;
+  for (const auto& [name, c] : channels) {
+    for (unsigned k = 0; k < c->mNumPositionKeys; ++k) ticks.push_back(c->mPositionKeys[k].mTime);
+    for (unsigned k = 0; k < c->mNumRotationKeys; ++k) ticks.push_back(c->mRotationKeys[k].mTime);
+    for (unsigned k = 0; k < c->mNumScalingKeys; ++k) ticks.push_back(c->mScalingKeys[k].mTime);
+  }
+  std::sort(ticks.begin(), ticks.end());
+  ticks.erase(std::unique(ticks.begin(), ticks.end()), ticks.end());
+  if (ticks.size() > kMaxKeysPerTrack)
+    return unsupported_error(std::to_string(ticks.size()) + " keys in one track, more than " +
+                             std::to_string(kMaxKeysPerTrack));
+  using Path = SceneTrack::Path;
+  SceneTrack tracks[3] = {
+      {node, Path::kTranslation, {}, {}}, {node, Path::kRotation, {}, {}}, {node, Path::kScale, {}, {}}};
+  const bool root = walk.out.nodes[static_cast<std::size_t>(node)].parent < 0;
+  const std::vector<Walk::Link>& chain = walk.chains.at(node);
+  glm::dquat previous(1, 0, 0, 0);
+  for (const double t : ticks) {
+    const double seconds = t / ticks_per_s;
+    if (!std::isfinite(seconds)) return bad_input_error("a key time is not a number");
+    const auto time = static_cast<float>(seconds);
+    if (!tracks[0].times_s.empty() && !(time > tracks[0].times_s.back())) continue;
+    SceneNode pose;
+    set_trs(pose, chain_at(chain, channels, t), root, walk.basis);
+    glm::dquat q = pose.rotation;
+    if (glm::dot(q, previous) < 0) q = -q;
+    previous = q;
+    for (SceneTrack& track : tracks) track.times_s.push_back(time);
+    for (int c = 0; c < 3; ++c) tracks[0].values.push_back(static_cast<float>(pose.translation[c]));
+    for (const double v : {q.x, q.y, q.z, q.w}) tracks[1].values.push_back(static_cast<float>(v));
+    for (int c = 0; c < 3; ++c) tracks[2].values.push_back(static_cast<float>(pose.scale[c]));
+  }
+  for (SceneTrack& track : tracks)
+    if (!track.times_s.empty()) animation.tracks.push_back(std::move(track));
+  return {};
+}
+
 Result<void> add_animations(Walk& walk) {
   std::size_t total = 0;
   for (unsigned a = 0; a < walk.scene.mNumAnimations; ++a) {
@@ -405,13 +517,31 @@ Result<void> add_animations(Walk& walk) {
     // assimp's FBX reader names a stack "AnimStack::NAME" in some versions.
     if (animation.name.starts_with("AnimStack::")) animation.name.erase(0, 11);
     const double ticks_per_s = source.mTicksPerSecond > 0 ? source.mTicksPerSecond : 25.0;
+    // A node below pivot helpers: assimp keys its whole local transform in a channel of its own name
+    // (pre- and post-rotations only), or keys the helpers (X_$AssimpFbx$_Translation, ...) when the
+    // chain has pivots or offsets; the latter are multiplied out here, with the node's own channel (if
+    // any) as the chain's last link.
+    std::map<int, std::map<std::string, const aiNodeAnim*>> chained;
+    for (unsigned c = 0; c < source.mNumChannels; ++c)
+      if (const auto helper = walk.helper_of.find(source.mChannels[c]->mNodeName.C_Str());
+          helper != walk.helper_of.end())
+        chained[helper->second];
     for (unsigned c = 0; c < source.mNumChannels; ++c) {
       const aiNodeAnim& channel = *source.mChannels[c];
       total += std::size_t{channel.mNumPositionKeys} + channel.mNumRotationKeys + channel.mNumScalingKeys;
       if (total > kMaxTotalKeys)
         return unsupported_error("more than " + std::to_string(kMaxTotalKeys) + " keys in all");
-      ANIM_TRY(add_channel(walk, animation, channel, ticks_per_s));
+      const std::string name = channel.mNodeName.C_Str();
+      const auto helper = walk.helper_of.find(name);
+      const auto own = walk.by_name.find(name);
+      if (helper != walk.helper_of.end())
+        chained[helper->second].emplace(name, &channel);
+      else if (own != walk.by_name.end() && chained.count(own->second) > 0)
+        chained[own->second].emplace(name, &channel);
+      else
+        ANIM_TRY(add_channel(walk, animation, channel, ticks_per_s));
     }
+    for (const auto& [node, channels] : chained) ANIM_TRY(add_folded(walk, animation, node, channels, ticks_per_s));
     if (source.mNumMorphMeshChannels > 0 || source.mNumMeshChannels > 0)
       walk.out.notes.push_back("animation '" + animation.name + "': morph and mesh channels are left out");
     walk.out.animations.push_back(std::move(animation));
@@ -421,7 +551,7 @@ Result<void> add_animations(Walk& walk) {
 
 Result<ImportedScene> convert(const aiScene& scene, SceneFormat format) {
   ANIM_TRY_ASSIGN(const Basis basis, file_basis(scene, format));
-  Walk walk{scene, basis, {}, {}, {}};
+  Walk walk{scene, basis, {}, {}, {}, {}, {}};
   ANIM_TRY(walk_nodes(walk));
   ANIM_TRY(add_meshes(walk));
   add_materials(walk);
@@ -438,8 +568,10 @@ Result<ImportedScene> convert(const aiScene& scene, SceneFormat format) {
 Result<ImportedScene> read_assimp_scene(std::span<const std::uint8_t> bytes, SceneFormat format) {
   try {
     Assimp::Importer importer;
-    // Pivots, pre- and post-rotations folded into each joint's own transform: no $AssimpFbx$ nodes.
-    importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+    // Pivots, pre- and post-rotations kept as assimp's helper nodes ($AssimpFbx$_Translation, ...),
+    // which walk_nodes and add_folded multiply into their node: assimp 5.2.5's own folding
+    // (PRESERVE_PIVOTS false) still names the helpers in the animation of a keyed node.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, true);
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
                            aiProcess_GenSmoothNormals | aiProcess_ValidateDataStructure;

@@ -12,6 +12,7 @@
 #include <assimp/scene.h>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 
 #include "libanim/gltf/accessor.h"
@@ -379,13 +380,56 @@ TEST(FbxImport, PreRotationsAreFoldedIntoTheirJoints) {
   EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
   std::printf("pre-rotations against three.js: largest %.3g m over %zu bone positions, size %.3g m\n", a.largest,
               a.compared, a.size);
-  // A rotation pivot on a keyed bone: assimp 5.2.5 keeps a helper node's name in the animation even
-  // with pivots folded; refused (exit 4) rather than played wrong.
+}
+
+// Pivots and offsets on the keyed bone: assimp keeps them as helper nodes above it and keys the
+// helpers, which anim-import multiplies into the bone at every key. Checked against the FBX SDK's
+// formula evaluated here from the glTF the file was made of (its Lcl keys are the glTF's local TRS):
+// the bone's origin is T + Roff + Rp + Rpre * R * (Soff - Rp) in its parent's frame (scale 1). (three.js's
+// FBXLoader plays keyed translations and rotations without the pivots and offsets, so it is no
+// reference here: it is off by the offsets themselves.)
+TEST(FbxImport, PivotsOfAKeyedBoneAreFoldedIntoIt) {
+  TempDir dir;
   export_asset(kRiggedSimple, "fbxa", dir / "pivot.fbx", [](std::string& text) {
-    with_properties(text, {{"Bone.001", "\t\t\tP: \"RotationPivot\", \"Vector3D\", \"Vector\", \"\", 0, 0.5, 0.25\n"}});
+    with_properties(text, {{"Bone.001",
+                            "\t\t\tP: \"PreRotation\", \"Vector3D\", \"Vector\", \"\", -30, 0, 0\n"
+                            "\t\t\tP: \"RotationPivot\", \"Vector3D\", \"Vector\", \"\", 0, 0.5, 0.25\n"
+                            "\t\t\tP: \"RotationOffset\", \"Vector3D\", \"Vector\", \"\", 0.1, 0, 0\n"
+                            "\t\t\tP: \"ScalingPivot\", \"Vector3D\", \"Vector\", \"\", 0, 0.2, 0\n"
+                            "\t\t\tP: \"ScalingOffset\", \"Vector3D\", \"Vector\", \"\", 0, 0, 0.05\n"}});
   });
-  fs::remove(dir / "out.glb");
-  expect_refusals({{"anim-import pivot.fbx", 4, {"pivot.fbx", "Bone.001", "pivot"}}}, "anim-import", dir.path());
+  const Document out = imported(dir, "pivot.fbx -o out.glb");
+  for (const auto& node : out.json["nodes"])
+    EXPECT_EQ(node.value("name", "").find("$AssimpFbx$"), std::string::npos) << node.value("name", "");
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
+  const Document original = load_asset(asset(kRiggedSimple));
+  const auto index = [](const Document& d, const std::string& name) {
+    for (std::size_t n = 0; n < d.json["nodes"].size(); ++n)
+      if (d.json["nodes"][n].value("name", "") == name) return n;
+    return std::size_t{0};
+  };
+  const glm::dvec3 rotation_offset(0.1, 0, 0), rotation_pivot(0, 0.5, 0.25), scaling_offset(0, 0, 0.05);
+  const glm::dmat3 pre = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(-30.0), glm::dvec3(1, 0, 0)));
+  const auto tree = read_node_tree(original);
+  const auto clip = read_clip(original, 0);
+  // Inside the take (the FBX's stack ends at 2.0 s, where assimp stops reading keys; the glTF's last
+  // two keys are later).
+  const std::vector<float> times = {0.0F, 0.25F, 0.5F, 1.0F, 1.25F, 1.7F, 1.9F};
+  double largest = 0;
+  for (const float t : times) {
+    const ScenePose pose = pose_scene(*tree, &*clip, t);
+    const glm::dmat4 parent(pose.world[index(original, "Bone")]);
+    const glm::dmat4 local = glm::inverse(parent) * glm::dmat4(pose.world[index(original, "Bone.001")]);
+    const glm::dvec3 origin = glm::dvec3(local[3]) + rotation_offset + rotation_pivot +
+                              pre * glm::dmat3(local) * (scaling_offset - rotation_pivot);
+    const glm::dvec3 want = glm::dvec3(parent * glm::dvec4(origin, 1.0));
+    largest = std::max(largest, glm::length(want - world_positions(out, t).at("Bone.001")));
+  }
+  // Between keys the folded chain is interpolated key to key, the formula slerps the glTF's rotation.
+  const double size = compare_joints(original, original, times, [](glm::dvec3 p) { return p; }).size;
+  EXPECT_LT(largest, 1e-4 * size) << "size " << size;
+  std::printf("keyed pivots against the FBX formula: largest %.3g m over %zu times, size %.3g m\n", largest,
+              times.size(), size);
 }
 
 TEST(FbxImport, UnitsAndAxesOfTheHeaderBecomeMetresAndYUp) {
