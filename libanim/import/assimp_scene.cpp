@@ -100,6 +100,8 @@ struct Walk {
   std::map<std::string, int> helper_of;
 };
 
+inline constexpr std::size_t kMaxPivotHelpers = 32;
+
 bool is_pivot_helper(const std::string& name) { return name.find("_$AssimpFbx$_") != std::string::npos; }
 
 void set_trs(SceneNode& node, const glm::dmat4& local, bool root, const Basis& basis) {
@@ -144,10 +146,14 @@ Result<void> walk_nodes(Walk& walk) {
     const std::string name = item.node->mName.C_Str();
     const glm::dmat4 local = to_glm(item.node->mTransformation);
     const glm::dmat4 global = item.parent_global * local;
-    if (is_pivot_helper(name)) {
+    if (is_pivot_helper(name)) {  // (a helper is no level of the skeleton: the depth stays)
+      // assimp makes at most 14 per node; a longer chain is a file naming its own nodes so.
+      if (item.helpers.size() >= kMaxPivotHelpers)
+        return unsupported_error("more than " + std::to_string(kMaxPivotHelpers) + " pivot helper nodes above '" +
+                                 name + "'");
       item.helpers.push_back({name, local});
       for (unsigned i = item.node->mNumChildren; i-- > 0;)
-        stack.push_back({item.node->mChildren[i], item.parent, item.depth + 1, global, item.helpers});
+        stack.push_back({item.node->mChildren[i], item.parent, item.depth, global, item.helpers});
       continue;
     }
     const int index = static_cast<int>(walk.out.nodes.size());
