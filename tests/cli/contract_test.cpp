@@ -255,7 +255,7 @@ TEST(Contract, BvhInputToolsRefuseBadInputWithOneLineNamingTheLine) {
       {"truncated", head + "Frames: 3\nFrame Time: 0.1\n1.000 2.000\n3.000 4.000\n", 1, "line 12", "ends after 2"},
       {"values", head + "Frames: 1\nFrame Time: 0.1\n1 2 3\n", 1, "line 10", "frame 0 has 3 values"},
       {"nan", head + "Frames: 1\nFrame Time: 0.1\n1 nan\n", 1, "line 10", "not a finite number"},
-      {"gltf", fixture_text(), 4, "", "not a BVH file"},
+      {"gltf", fixture_text(), 4, "", "not a BVH, FBX or Collada file"},
       {"hostile", std::string("HIERARCHY\n\x82\xff\x1b[2J\x07 x\n"), 1, "line 2", "\\x82"},
   };
   for (const ToolRun& t : kToolRuns) {
