@@ -42,6 +42,8 @@ find_package(CLI11 REQUIRED)
 # libanim/render/{png,jpeg}.cpp: preview images and their textures (anim-preview alone links them).
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
+# libanim/import/assimp_scene.cpp: FBX and Collada (anim-import only; see anim_assimp below).
+find_package(assimp REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
@@ -87,6 +89,10 @@ endif()
 
 # ---- libanim ---------------------------------------------------------------
 file(GLOB_RECURSE LIBANIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libanim/*.cpp)
+# The assimp reader is a library of its own (anim_assimp): only anim-import links it, so no other
+# tool pays for loading assimp at start-up.
+set(ANIM_ASSIMP_SOURCES ${CMAKE_SOURCE_DIR}/libanim/import/assimp_scene.cpp)
+list(REMOVE_ITEM LIBANIM_SOURCES ${ANIM_ASSIMP_SOURCES})
 file(GLOB_RECURSE LIBANIM_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/libanim/*.h)
 # What needs libpng and libjpeg (the preview op, PNG encoding, PNG and JPEG decoding) is a library of
 # its own, anim_preview, over anim: only anim-preview, its tests, its benchmark and its fuzz target
@@ -119,6 +125,9 @@ if(ANIM_SANITIZE OR ANIM_FUZZ)
   target_link_options(anim INTERFACE ${ANIM_SANITIZER_FLAGS})
 endif()
 
+add_library(anim_assimp STATIC ${ANIM_ASSIMP_SOURCES})
+target_link_libraries(anim_assimp PUBLIC anim PRIVATE assimp::assimp)
+
 # ---- tools -----------------------------------------------------------------
 file(GLOB TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/common/*.cpp)
 list(REMOVE_ITEM TOOLS_COMMON_SOURCES ${CMAKE_SOURCE_DIR}/tools/common/large_allocations.cpp
@@ -147,9 +156,14 @@ foreach(dir ${TOOL_DIRS})
     if(ANIM_USE_LARGE_ALLOCATIONS)
       target_link_libraries(${tool} PRIVATE anim_large_allocations)
     endif()
-    if(NOT (ANIM_SANITIZE OR ANIM_FUZZ))
+    # anim-import loads libassimp.so, which brings the shared libstdc++ anyway: one C++ runtime in the
+    # process, so that an exception or a type crossing into assimp is the same type on both sides.
+    if(NOT (ANIM_SANITIZE OR ANIM_FUZZ) AND NOT tool STREQUAL "anim-import")
       # (Sanitizer runtimes are shared libraries that interpose on the C++ runtime: keep it shared.)
       target_link_options(${tool} PRIVATE -static-libstdc++ -static-libgcc)
+    endif()
+    if(tool STREQUAL "anim-import")
+      target_link_libraries(${tool} PRIVATE anim_assimp)
     endif()
     set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     list(APPEND ANIM_TOOLS ${tool})
