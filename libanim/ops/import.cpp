@@ -138,6 +138,17 @@ Result<std::size_t> motion_to_document(Document& doc, ImportedMotion&& motion, d
   return keys;
 }
 
+LengthUnit guess_length_unit(double height) {
+  static constexpr LengthUnit kUnits[] = {
+      {"centimetres", 0.01}, {"inches", 0.0254}, {"the CMU database's units", 0.0254 / 0.45}, {"millimetres", 0.001}};
+  constexpr double kPersonM = 1.7;
+  LengthUnit best = kUnits[0];
+  for (const LengthUnit& unit : kUnits)
+    if (std::abs(std::log(height * unit.metres / kPersonM)) < std::abs(std::log(height * best.metres / kPersonM)))
+      best = unit;
+  return best;
+}
+
 Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> bytes, const ImportOptions& options) {
   ANIM_TRY(check_options(options));
   if (const std::optional<SceneFormat> format = scene_format(bytes)) return import_scene(doc, bytes, *format, options);
@@ -149,10 +160,11 @@ Result<ImportReport> import_motion(Document& doc, std::span<const std::uint8_t> 
   report.height = rest_height(motion);
   report.scale = options.scale.value_or(1.0);
   if (!options.scale && report.height > kCentimetreHeight) {
-    report.scale = 0.01;
-    report.warnings.push_back(make_warning("the skeleton is " + format_quantity(report.height, 4) +
-                                           " units tall: taken as centimetres (`scale` 0.01); give `scale` 1 "
-                                           "to keep the file's units"));
+    const LengthUnit unit = guess_length_unit(report.height);
+    report.scale = unit.metres;
+    report.warnings.push_back(
+        make_warning("the skeleton is " + format_quantity(report.height, 4) + " units tall: taken as " + unit.name +
+                     " (`scale` " + format_quantity(unit.metres, 6) + "); give `scale` 1 to keep the file's units"));
   }
   const std::string name = !options.name.empty()          ? options.name
                            : !options.source_name.empty() ? options.source_name

@@ -20,8 +20,21 @@
 
 namespace anim {
 
-// A skeleton taller than this, in a format whose units say nothing (BVH), is taken as centimetres.
+// A skeleton taller than this, in a format whose units say nothing (BVH), is not taken as metres:
+// guess_length_unit names the unit it is taken in.
 inline constexpr double kCentimetreHeight = 10.0;
+
+// A length unit a BVH file may be in, with its size in metres.
+struct LengthUnit {
+  const char* name;
+  double metres;
+};
+
+// The unit, among centimetres, inches, the CMU database's (1/0.45 inch: its BVH conversions, a
+// person some 30 units tall) and millimetres, that makes `height` (in the file's units, over
+// kCentimetreHeight) nearest a person's 1.7 m on a log scale: 10-45 units CMU's, 45-107 inches,
+// 107-538 centimetres, above that millimetres. A guess, said on stderr with how to override it.
+LengthUnit guess_length_unit(double height);
 
 // Reads a scene file (FBX, Collada) into plain data: read_assimp_scene (libanim/import/assimp_scene.h),
 // which only anim-import links, so that this op does not pull assimp into every tool.
@@ -31,7 +44,7 @@ struct ImportOptions {
   std::string name;             // the animation's name; empty: `source_name`, else "motion"
   std::string source_name;      // what the input is called (its file name without extension)
   std::optional<double> fps;    // resample onto start + i / fps; unset: keys at the file's frames
-  std::optional<double> scale;  // length factor (> 0); unset: 1, or 0.01 past kCentimetreHeight
+  std::optional<double> scale;  // length factor (> 0); unset: 1, or guess_length_unit's past kCentimetreHeight
   PlayInfo play;                // how a player plays the take: an action (weight 4) unless asked
   SceneReader read_scene;       // unset: FBX and Collada are refused (kUnsupported)
   UriReader read_uri;           // a scene's external textures (paths inside the asset's folder); unset: left out

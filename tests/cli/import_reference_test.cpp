@@ -59,10 +59,12 @@ Difference against_three(const TempDir& dir, const std::string& bvh, std::size_t
   EXPECT_EQ(import.exit_code, 0) << import.err;
   EXPECT_TRUE(validates(dir.path(), {"imported.glb"}));
   const nlohmann::json reference = node_script(dir, "threejs_bvh.mjs " + bvh);
+  // Sampled 2e-7 of the time early: three.js switches a LoopOnce action off at its exact
+  // end, and the float32 last key (the clip's end) can round below the double (frames - 1) * T.
   char spec[256];
   std::snprintf(spec, sizeof spec,
                 R"({"duration": %.17g, "fps": %.17g, "layers": [{"animation": 0, "mode": "action"}]})",
-                static_cast<double>(frames - 1) * frame_time_s, 1.0 / frame_time_s);
+                static_cast<double>(frames - 1) * frame_time_s, (1.0 + 2e-7) / frame_time_s);
   write_file_text(dir / "spec.json", spec);
   const nlohmann::json played = node_script(dir, "threejs_mix.mjs imported.glb spec.json");
   EXPECT_EQ(played.value("times", nlohmann::json::array()).size(), frames);
@@ -108,6 +110,22 @@ TEST(ImportReference, ThreeJsBvhLoaderGivesTheSameWorldPositionsOnGeneratedFiles
     std::printf("%s: %zu joints x %zu frames, largest difference %.3g of size %.3g (%.2g)\n", c.name, d.nodes,
                 c.spec.frames, d.max, d.size, d.max / d.size);
   }
+}
+
+// A real take: CMU's 131_01 (tests/reference/cmu/README.md), 120 frames at 120 fps, two channel
+// orders in one file (ZYX on the legs and spine, ZXY on the arms), zero-length joints, End Sites.
+TEST(ImportReference, ThreeJsBvhLoaderGivesTheSameWorldPositionsOnARealCmuTake) {
+  TempDir dir;
+  fs::copy_file(ANIM_SOURCE_DIR "/tests/reference/cmu/131_01-walk.bvh", dir / "walk.bvh");
+  const Difference d = against_three(dir, "walk.bvh", 120, 0.0083333);
+  EXPECT_EQ(d.nodes, 38u);  // 31 joints and 7 End Sites
+  EXPECT_EQ(d.samples, 38u * 120);
+  EXPECT_LE(d.max, kThreeJsTolerance * d.size) << d.max << " of " << d.size;
+  std::printf("131_01-walk.bvh: largest difference %.3g of size %.3g (%.2g)\n", d.max, d.size, d.max / d.size);
+  // Without --scale: CMU's units, said on stderr.
+  const RunResult r = run("anim-import walk.bvh -o metres.glb", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("taken as the CMU database's units (--scale 0.0564444)"), std::string::npos) << r.err;
 }
 
 TEST(ImportReference, ThreeJsBvhLoaderGivesTheSameWorldPositionsOnTheSampleTake) {

@@ -208,8 +208,24 @@ TEST(Import, TranslationTracksOnlyWhereTheFileHasPositionChannels) {
   EXPECT_EQ(clip->name, "motion");  // no name and no source name
 }
 
+// The unit that makes a person of the height: 1.7 m in each unit, and the boundaries between them
+// (geometric means of the neighbouring units' heights).
+TEST(Import, TheUnitGuessIsTheOneThatMakesAPersonOfTheSkeleton) {
+  EXPECT_STREQ(guess_length_unit(170).name, "centimetres");
+  EXPECT_STREQ(guess_length_unit(67).name, "inches");
+  EXPECT_STREQ(guess_length_unit(30).name, "the CMU database's units");
+  EXPECT_DOUBLE_EQ(guess_length_unit(30).metres, 0.0254 / 0.45);
+  EXPECT_STREQ(guess_length_unit(1700).name, "millimetres");
+  EXPECT_STREQ(guess_length_unit(44).name, "the CMU database's units");
+  EXPECT_STREQ(guess_length_unit(46).name, "inches");
+  EXPECT_STREQ(guess_length_unit(106).name, "inches");
+  EXPECT_STREQ(guess_length_unit(108).name, "centimetres");
+  EXPECT_STREQ(guess_length_unit(537).name, "centimetres");
+  EXPECT_STREQ(guess_length_unit(539).name, "millimetres");
+}
+
 TEST(Import, ATallSkeletonIsTakenAsCentimetresUnlessScaleIsGiven) {
-  const samples::BvhSpec spec = samples::chain_take(9, 4, 30, 100);
+  const samples::BvhSpec spec = samples::chain_take(30, 4, 30, 100);
   const std::string text = samples::write_bvh(spec);
   Document doc;
   const auto report = import_motion(doc, bytes_of(text), {});

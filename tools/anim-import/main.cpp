@@ -22,7 +22,9 @@ int main(int argc, char** argv) {
       "channels (OFFSET + the channels, as three.js's BVHLoader plays it), LINEAR keys at the file's\n"
       "frame times, or resampled with --fps.\n"
       "Units: glTF is in metres. --scale K multiplies every length; without it, a skeleton taller than\n"
-      "10 units is taken as centimetres (scale 0.01) with a warning, and --scale 1 keeps the file's units.\n"
+      "10 units is taken, with a warning, in the unit that makes it a person's height: CMU's (1/0.45 in)\n"
+      "up to 45 units, inches up to 107, centimetres up to 538, else millimetres; --scale 1 keeps the\n"
+      "file's units.\n"
       "FBX (binary or ASCII) and Collada are read with assimp: every node, every animation stack as one\n"
       "animation (its name kept), skinned meshes (JOINTS_0/WEIGHTS_0, the 4 largest weights normalised,\n"
       "NORMAL, TEXCOORD_0, inverse bind matrices), base colours and base-colour textures (embedded ones,\n"
@@ -39,8 +41,9 @@ int main(int argc, char** argv) {
         app.add_option("--name", options.name,
                        "name of the animation (default: the input's file name, without extension)");
         app.add_option("--fps", options.fps, "resample the keys onto N frames per second (default: the file's frames)");
-        app.add_option("--scale", options.scale,
-                       "multiply every length by K (default: 1, or 0.01 for a skeleton taller than 10 units)");
+        app.add_option(
+            "--scale", options.scale,
+            "multiply every length by K (default: 1, or a guessed unit for a skeleton taller than 10 units)");
         tools::add_play_options(app, play, PlayMode::kAction);
       },
       [&](tools::Context& ctx) -> Result<void> {
