@@ -187,12 +187,21 @@ add_executable(make-sample-rig ${CMAKE_SOURCE_DIR}/samples/make_sample_rig.cpp)
 target_link_libraries(make-sample-rig PRIVATE anim)
 set_target_properties(make-sample-rig PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/samples/make_sample_scene.cpp)
+# samples/vehicle.gltf: a scene with a texture (encoded through anim_preview's PNG writer).
+add_executable(make-sample-scene ${CMAKE_SOURCE_DIR}/samples/make_sample_scene.cpp)
+target_link_libraries(make-sample-scene PRIVATE anim_preview)
+set_target_properties(make-sample-scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
 
 # What `make demo` builds: libanim, the tools and the sample generator, none of the tests.
 add_custom_target(programs)
 add_dependencies(programs ${ANIM_TOOLS})
 if(TARGET make-sample-rig)
   add_dependencies(programs make-sample-rig)
+endif()
+if(TARGET make-sample-scene)
+  add_dependencies(programs make-sample-scene)
 endif()
 
 # ---- tests and benchmarks --------------------------------------------------

@@ -36,7 +36,7 @@ foreach(dir ${TEST_MODULES})
     endif()
     # Tests that run the programs need them built first.
     if(module STREQUAL "samples")
-      add_dependencies(${module}_tests make-sample-rig)
+      add_dependencies(${module}_tests make-sample-rig make-sample-scene)
     elseif(module STREQUAL "fbx")
       # FBX and Collada fixtures are written at test time by assimp's exporter; anim-import reads them.
       target_link_libraries(${module}_tests PRIVATE assimp::assimp)

@@ -178,6 +178,35 @@ TEST(AnimPreviewTool, ATextureBesideTheFileIsDrawnAndADamagedOneIsAWarning) {
   EXPECT_EQ(read_file_text(dir / "ktx.png"), read_file_text(dir / "cut.png"));  // both the default colour
 }
 
+// The repo's scene sample (samples/vehicle.gltf, the picture in docs/preview.md): the sky is left
+// out, and a wheel drawn alone shows its checker texture (dark and light texels), turned 36 degrees
+// (0.25 m of drive on a 0.4 m wheel) between 0 s and 0.125 s.
+TEST(AnimPreviewTool, TheVehicleSampleLeavesOutItsSkyAndItsWheelTextureTurns) {
+  TempDir dir;
+  const std::string vehicle = ANIM_SOURCE_DIR "/samples/vehicle.gltf";
+  const RunResult r = run("anim-preview -v --mesh --frames 4 " + vehicle + " -o sheet.png", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("left out 'Sky'"), std::string::npos) << r.err;
+  for (const char* at : {"0", "0.125"})
+    ASSERT_EQ(run("anim-preview --mesh --only Wheel_FL --view side --times " + std::string(at) + " " + vehicle +
+                      " -o wheel" + at + ".png",
+                  dir.path())
+                  .exit_code,
+              0);
+  const render::Image still = decoded(dir / "wheel0.png"), turned = decoded(dir / "wheel0.125.png");
+  ASSERT_EQ(still.rgba.size(), turned.rgba.size());
+  EXPECT_NE(still.rgba, turned.rgba);
+  int dark = 0, light = 0;
+  for (int y = 0; y < still.height; ++y)
+    for (int x = 0; x < still.width; ++x) {
+      const render::Rgba c = still.at(x, y);
+      dark += c.r < 90 && c.g < 90 && c.b < 90;
+      light += c.r > 200 && c.r == c.g && c.g == c.b;
+    }
+  EXPECT_GT(dark, 200);
+  EXPECT_GT(light, 200);
+}
+
 TEST(AnimPreviewTool, AnOutputNameOfAnotherFormatIsRefusedBeforeAnyWork) {
   TempDir dir;
   // --anim Fly would be refused by the work: the name is refused first.

@@ -1,5 +1,6 @@
 // Checks that make-sample-rig reproduces samples/walker.gltf, samples/walker_take.gltf, samples/mannequin.gltf and
-// samples/mocap.bvh byte for byte, and the facts about the samples that tools, demos and anim-retarget rely on.
+// samples/mocap.bvh byte for byte, make-sample-scene samples/vehicle.gltf, and the facts about the samples that tools,
+// demos and anim-retarget rely on.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
+#include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/uri.h"
 #include "support/assets.h"
 #include "support/near.h"
@@ -46,13 +48,15 @@ json load_json(const fs::path& path) {
 
 json load_sample() { return load_json(kSample); }
 
-// Runs make-sample-rig with `options` and compares its output with the committed file, byte for byte.
-void expect_generator_reproduces(const std::string& options, const std::string& committed_path) {
-  ASSERT_TRUE(fs::exists(kGenerator)) << kGenerator << " is missing: build the make-sample-rig target";
+// Runs the generator (make-sample-rig) with `options` and compares its output with the committed file,
+// byte for byte.
+void expect_generator_reproduces(const std::string& options, const std::string& committed_path,
+                                 const char* generator = kGenerator) {
+  ASSERT_TRUE(fs::exists(generator)) << generator << " is missing: build the target of that name";
   // The pid keeps parallel ctest runs from sharing one output file.
   const fs::path out = fs::path(::testing::TempDir()) /
                        (fs::path(committed_path).stem().string() + "_" + std::to_string(::getpid()) + ".gltf");
-  const std::string command = std::string("\"") + kGenerator + "\" " + options + "\"" + out.string() + "\"";
+  const std::string command = std::string("\"") + generator + "\" " + options + "\"" + out.string() + "\"";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const std::string produced = read_bytes(out);
   fs::remove(out);
@@ -62,8 +66,9 @@ void expect_generator_reproduces(const std::string& options, const std::string& 
   std::size_t at = 0;
   while (at < produced.size() && at < committed.size() && produced[at] == committed[at]) ++at;
   FAIL() << "generated file (" << produced.size() << " bytes) differs from " << committed_path << " ("
-         << committed.size() << " bytes) at byte " << at << "; if the change is intended, run: make-sample-rig "
-         << options << "samples/" << fs::path(committed_path).filename().string();
+         << committed.size() << " bytes) at byte " << at
+         << "; if the change is intended, run: " << fs::path(generator).filename().string() << " " << options
+         << "samples/" << fs::path(committed_path).filename().string();
 }
 
 TEST(SampleRig, GeneratorReproducesCommittedFileByteForByte) { expect_generator_reproduces("", kSample); }
@@ -430,6 +435,56 @@ TEST(SampleRig, MannequinValidates) {
   EXPECT_TRUE(test::validates(dir.path(), {fs::path(kMannequin)}));
   const Document doc = test::load_asset(kMannequin);
   EXPECT_FALSE(doc.json.is_null());
+}
+
+// ---- The vehicle scene (make-sample-scene): anim-preview's scene sample (docs/preview.md).
+
+const char* const kSceneGenerator = ANIM_BIN_DIR "/make-sample-scene";
+const char* const kVehicle = ANIM_SOURCE_DIR "/samples/vehicle.gltf";
+
+TEST(SampleScene, GeneratorReproducesCommittedVehicleByteForByte) {
+  expect_generator_reproduces("", kVehicle, kSceneGenerator);
+}
+
+// What the picture relies on: a sky box around everything, a light and a camera far off, wheels
+// that turn by distance / radius while the truck drives 4 m, a texture on the wheels; valid glTF.
+TEST(SampleScene, TheTruckDrivesItsWheelsRollAndTheSkyEnclosesIt) {
+  EXPECT_TRUE(test::validates(fs::path(kVehicle).parent_path(), {"vehicle.gltf"}));
+  const json doc = load_json(kVehicle);
+  ASSERT_TRUE(doc.is_object());
+  std::set<std::string> names;
+  for (const auto& node : doc["nodes"]) names.insert(node.value("name", ""));
+  for (const char* name :
+       {"Truck", "Body", "Cab", "Wheel_FL", "Wheel_FR", "Wheel_RL", "Wheel_RR", "Sky", "Sun", "Camera"})
+    EXPECT_TRUE(names.count(name)) << name;
+  ASSERT_EQ(doc["animations"].size(), 1u);
+  const json& drive = doc["animations"][0];
+  EXPECT_EQ(drive["name"], "Drive");
+  EXPECT_EQ(drive["channels"].size(), 5u);  // the truck's translation, four wheel rotations
+  EXPECT_EQ(doc["textures"].size(), 1u);
+  EXPECT_EQ(doc["materials"][1]["pbrMetallicRoughness"]["baseColorTexture"]["index"], 0);
+  // The sky's 60 m cube holds the 4 m drive; the camera and the light stand outside the truck's reach.
+  const json& sky_positions = doc["accessors"][doc["meshes"][4]["primitives"][0]["attributes"]["POSITION"].get<int>()];
+  EXPECT_EQ(sky_positions["min"], json::array({-30.0, -30.0, -30.0}));
+  EXPECT_EQ(sky_positions["max"], json::array({30.0, 30.0, 30.0}));
+  // Rolling without slip: the wheel turns by the distance over its radius (0.4 m), about -Z.
+  const auto clip = read_clip(test::load_asset(kVehicle), 0);
+  ASSERT_TRUE(clip.has_value());
+  const Track& move = clip->tracks[0];
+  const Track& roll = clip->tracks[1];
+  ASSERT_EQ(move.key_count(), roll.key_count());
+  for (std::size_t k = 1; k < roll.key_count(); ++k) {
+    const float* q = roll.key_value(k);
+    const float* p = roll.key_value(k - 1);
+    const double step = 2.0 * std::acos(std::min(1.0, std::abs(double{q[0]} * p[0] + double{q[1]} * p[1] +
+                                                               double{q[2]} * p[2] + double{q[3]} * p[3])));
+    const double distance = move.key_value(k)[0] - move.key_value(k - 1)[0];
+    EXPECT_NEAR(step, distance / 0.4, 1e-5) << k;
+    // About -Z (rolling towards +X): the turn from key k - 1 to k, conj(p) q, has z and w of opposite sign.
+    const double turn_z = double{p[3]} * q[2] - double{q[3]} * p[2] - (double{p[0]} * q[1] - double{p[1]} * q[0]);
+    const double turn_w = double{q[0]} * p[0] + double{q[1]} * p[1] + double{q[2]} * p[2] + double{q[3]} * p[3];
+    EXPECT_LT(turn_z * turn_w, 0.0) << k;
+  }
 }
 
 }  // namespace
