@@ -14,6 +14,12 @@
 
 namespace anim::render {
 
+// v in [0, 255] rounded half away from zero, as std::lround, without its call (per channel of every
+// textured pixel): v + 0.5 is exact in double for any float v below 2^24, so truncating it rounds.
+inline std::uint8_t round_to_byte(float v) {
+  return static_cast<std::uint8_t>(static_cast<double>(v) + 0.5);  // NOLINT(bugprone-incorrect-roundings): exact, above
+}
+
 struct Rgba {
   std::uint8_t r = 0, g = 0, b = 0, a = 255;
   bool operator==(const Rgba&) const = default;

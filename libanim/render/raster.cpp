@@ -171,8 +171,7 @@ float shade_factor(glm::vec3 normal) {
 }
 
 Rgba shade(Rgba base, float k) {
-  // Rounded as lround would (v * k >= 0), without its call per channel of every textured pixel.
-  auto channel = [k](std::uint8_t v) { return static_cast<std::uint8_t>(std::min(255.0f, v * k) + 0.5f); };
+  auto channel = [k](std::uint8_t v) { return round_to_byte(std::min(255.0f, v * k)); };
   return {channel(base.r), channel(base.g), channel(base.b), base.a};
 }
 

@@ -99,7 +99,7 @@ Rgba sample_texture(const TextureRead& read, glm::vec2 uv) {
   for (int k = 0; k < 4; ++k) {
     const float top = static_cast<float>(p00[k]) + (static_cast<float>(p10[k]) - p00[k]) * tx;
     const float bottom = static_cast<float>(p01[k]) + (static_cast<float>(p11[k]) - p01[k]) * tx;
-    out[k] = static_cast<std::uint8_t>(std::clamp(top + (bottom - top) * ty, 0.0f, 255.0f) + 0.5f);
+    out[k] = round_to_byte(std::clamp(top + (bottom - top) * ty, 0.0f, 255.0f));
   }
   return {out[0], out[1], out[2], out[3]};
 }
