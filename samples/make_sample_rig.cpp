@@ -34,6 +34,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <nlohmann/json.hpp>
 
+#include "libanim/gltf/uri.h"
 #include "samples/bvh_sample.h"
 
 namespace {
@@ -102,23 +103,6 @@ glm::quat quat_xyzw(float x, float y, float z, float w) {
 const glm::vec3 kAxisX{1, 0, 0};
 const glm::vec3 kAxisY{0, 1, 0};
 const glm::vec3 kAxisZ{0, 0, 1};
-
-std::string base64_encode(const std::vector<std::uint8_t>& bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t chunk = std::uint32_t{bytes[i]} << 16;
-    if (n > 1) chunk |= std::uint32_t{bytes[i + 1]} << 8;
-    if (n > 2) chunk |= std::uint32_t{bytes[i + 2]};
-    out += kAlphabet[(chunk >> 18) & 63];
-    out += kAlphabet[(chunk >> 12) & 63];
-    out += n > 1 ? kAlphabet[(chunk >> 6) & 63] : '=';
-    out += n > 2 ? kAlphabet[chunk & 63] : '=';
-  }
-  return out;
-}
 
 // One joint and the box of body that follows it, as designed: the translation is the offset from the
 // parent joint in the skeleton's space (the walker's local translation, as its rest rotations are
@@ -653,8 +637,9 @@ Json character_document(Character c, const Variant& variant, BufferWriter& buffe
   if (!c.animations.is_null()) doc["animations"] = std::move(c.animations);
   doc["accessors"] = std::move(buffer.accessors);
   doc["bufferViews"] = std::move(buffer.buffer_views);
-  doc["buffers"] = Json::array({{{"byteLength", buffer.bytes().size()},
-                                 {"uri", "data:application/octet-stream;base64," + base64_encode(buffer.bytes())}}});
+  doc["buffers"] =
+      Json::array({{{"byteLength", buffer.bytes().size()},
+                    {"uri", "data:application/octet-stream;base64," + anim::base64_encode(buffer.bytes())}}});
   return doc;
 }
 

@@ -21,6 +21,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
 
+#include "libanim/gltf/uri.h"
 #include "libanim/render/image.h"
 #include "libanim/render/png.h"
 
@@ -32,22 +33,6 @@ constexpr float kWheelRadius = 0.4f;
 constexpr float kDriveM = 4.0f;
 constexpr float kDriveS = 2.0f;
 constexpr int kDriveKeys = 17;  // every 0.125 s: 1.25 rad of wheel turn between keys
-
-std::string base64(const std::vector<std::uint8_t>& bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t chunk = std::uint32_t{bytes[i]} << 16;
-    if (n > 1) chunk |= std::uint32_t{bytes[i + 1]} << 8;
-    if (n > 2) chunk |= std::uint32_t{bytes[i + 2]};
-    out += kAlphabet[(chunk >> 18) & 63];
-    out += kAlphabet[(chunk >> 12) & 63];
-    out += n > 1 ? kAlphabet[(chunk >> 6) & 63] : '=';
-    out += n > 2 ? kAlphabet[chunk & 63] : '=';
-  }
-  return out;
-}
 
 // One buffer, its views and accessors, as the glTF JSON needs them.
 class Buffer {
@@ -83,8 +68,8 @@ class Buffer {
   }
 
   void finish() {
-    doc_["buffers"] = Json::array(
-        {{{"byteLength", bytes_.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes_)}}});
+    doc_["buffers"] = Json::array({{{"byteLength", bytes_.size()},
+                                    {"uri", "data:application/octet-stream;base64," + anim::base64_encode(bytes_)}}});
   }
 
  private:
@@ -233,7 +218,8 @@ Json build_scene() {
   doc["materials"] = Json::array({material("Paint", {0.8f, 0.1f, 0.08f, 1.0f}, false),
                                   material("Tyre", {1.0f, 1.0f, 1.0f, 1.0f}, true),
                                   material("Sky", {0.55f, 0.75f, 0.95f, 1.0f}, false)});
-  doc["images"] = Json::array({{{"name", "checker"}, {"uri", "data:image/png;base64," + base64(checker_png())}}});
+  doc["images"] =
+      Json::array({{{"name", "checker"}, {"uri", "data:image/png;base64," + anim::base64_encode(checker_png())}}});
   doc["samplers"] = Json::array({{{"magFilter", 9728}, {"minFilter", 9728}}});  // nearest: crisp squares
   doc["textures"] = Json::array({{{"sampler", 0}, {"source", 0}}});
   const int body = add_mesh(doc, buffer, "Body", box({-1.1f, 0.0f, -0.6f}, {1.1f, 0.9f, 0.6f}, false), 0, false);
