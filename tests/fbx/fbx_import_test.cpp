@@ -291,35 +291,19 @@ TEST(FbxImport, ExternalTexturesOnlyInsideTheAssetsFolder) {
   EXPECT_TRUE(validates(dir.path(), outputs));
 }
 
-// three.js's FBXLoader (tests/reference/threejs_fbx.mjs) on the same file: world bone positions at
-// sampled times. RiggedSimple: on CesiumMan, where the exporter's Euler curves wrap past 180 degrees
-// (keys 6 and 20), FBXLoader's inserted rotation keys move a bone by up to 4.3 mm (3.6e-3 of the
-// size) at those keys while anim-import stays within 6e-6 m of the original glTF there.
-// anim-import's output `out` against three.js's FBXLoader on `file` (in `dir`) at `times`: bone by bone.
-Agreement three_js_agreement(const TempDir& dir, const std::string& file, const Document& out,
-                             const std::vector<float>& times) {
+// anim-import's output `out` against a reference's bone world positions `nodes` ({"<bone>": [[x, y, z] at
+// times[0], ...]}, times `metres_per_unit`) at `times`: bone by bone, our node names through `named`;
+// the size is the reference's extent.
+Agreement reference_agreement(const Document& out, const std::vector<float>& times, const nlohmann::json& nodes,
+                              double metres_per_unit, const std::function<std::string(const std::string&)>& named) {
   Agreement a;
-  std::string command = "node " ANIM_SOURCE_DIR "/tests/reference/threejs_fbx.mjs " + file;
-  for (const float t : times) command += " " + std::to_string(t);
-  const RunResult r = run(command, dir.path());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  if (r.exit_code != 0) return a;
-  const auto reference = nlohmann::json::parse(r.out);
-  EXPECT_EQ(reference["clip"], out.json["animations"][0]["name"]);  // the stack's name, kept
   glm::dvec3 lo(1e30), hi(-1e30);
-  // three.js names a bone as PropertyBinding.sanitizeNodeName does: spaces to '_', "[].:/" dropped.
-  const auto sanitized = [](const std::string& name) {
-    std::string s;
-    for (const char c : name)
-      if (std::string_view("[].:/").find(c) == std::string_view::npos) s += c == ' ' ? '_' : c;
-    return s;
-  };
   for (std::size_t i = 0; i < times.size(); ++i) {
     std::map<std::string, glm::dvec3> ours;
-    for (const auto& [name, p] : world_positions(out, times[i])) ours.emplace(sanitized(name), p);
-    for (const auto& [name, positions] : reference["nodes"].items()) {
+    for (const auto& [name, p] : world_positions(out, times[i])) ours.emplace(named(name), p);
+    for (const auto& [name, positions] : nodes.items()) {
       const auto& p = positions[i];
-      const glm::dvec3 want(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+      const glm::dvec3 want = metres_per_unit * glm::dvec3(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
       lo = glm::min(lo, want);
       hi = glm::max(hi, want);
       const auto found = ours.find(name);
@@ -331,6 +315,31 @@ Agreement three_js_agreement(const TempDir& dir, const std::string& file, const 
   }
   a.size = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
   return a;
+}
+
+// three.js's FBXLoader (tests/reference/threejs_fbx.mjs) on the same file: world bone positions at
+// sampled times. RiggedSimple: on CesiumMan, where the exporter's Euler curves wrap past 180 degrees
+// (keys 6 and 20), FBXLoader's inserted rotation keys move a bone by up to 4.3 mm (3.6e-3 of the
+// size) at those keys while anim-import stays within 6e-6 m of the original glTF there.
+// anim-import's output `out` against three.js's FBXLoader on `file` (in `dir`) at `times`: bone by bone,
+// three's positions times `metres_per_unit` (FBXLoader applies no unit scale).
+Agreement three_js_agreement(const TempDir& dir, const std::string& file, const Document& out,
+                             const std::vector<float>& times, double metres_per_unit = 1.0) {
+  std::string command = "node " ANIM_SOURCE_DIR "/tests/reference/threejs_fbx.mjs " + file;
+  for (const float t : times) command += " " + std::to_string(t);
+  const RunResult r = run(command, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code != 0) return {};
+  const auto reference = nlohmann::json::parse(r.out);
+  EXPECT_EQ(reference["clip"], out.json["animations"][0]["name"]);  // the stack's name, kept
+  // three.js names a bone as PropertyBinding.sanitizeNodeName does: spaces to '_', "[].:/" dropped.
+  const auto sanitized = [](const std::string& name) {
+    std::string s;
+    for (const char c : name)
+      if (std::string_view("[].:/").find(c) == std::string_view::npos) s += c == ' ' ? '_' : c;
+    return s;
+  };
+  return reference_agreement(out, times, reference["nodes"], metres_per_unit, sanitized);
 }
 
 const std::vector<float> kRiggedSimpleTimes = {0.0F, 0.5F, 1.0F, 1.7F, 2.5F, 3.3F, 4.0F};
@@ -469,6 +478,85 @@ TEST(FbxImport, ColladaKeepsItsWorldPose) {
   EXPECT_EQ(out.json["skins"].size(), 1u);
   std::printf("CesiumMan via Collada: largest %.3g m over %zu joint positions, size %.3g m\n", a.largest, a.compared,
               a.size);
+}
+
+// Blender's FBX importer as the reference (Debian's blender 3.4, headless, tests/reference/blender_fbx.py),
+// on a binary FBX from a third-party writer: Blender exports CesiumMan (its units, axes and scale 100
+// included) and reads the file back, printing every bone's head world position (a bone's head is its
+// joint's origin) at every frame of the take in glTF's axes; anim-import reads the same file. Skipped,
+// with the reason, where blender is not on PATH or cannot import glTF (it needs numpy), as on CI.
+struct BlenderReference {
+  nlohmann::json json;
+  std::string skipped;  // why there is none
+};
+
+BlenderReference blender_reference(const TempDir& dir, const std::string& asset_path, const std::string& fbx) {
+  BlenderReference reference;
+  if (run("command -v blender", dir.path()).exit_code != 0) {
+    reference.skipped =
+        "blender is not on PATH: no check against Blender's FBX importer (Debian: apt-get install "
+        "blender python3-numpy)";
+    return reference;
+  }
+  const RunResult r =
+      run("blender -b --factory-startup --python " ANIM_SOURCE_DIR "/tests/reference/blender_fbx.py -- " +
+              asset(asset_path).string() + " " + fbx + " 48",
+          dir.path());
+  if (r.exit_code == 4) {  // the script's line says why (no numpy, no glTF add-on)
+    const auto at = std::min(r.err.find("blender_fbx: error: "), r.err.size());
+    reference.skipped = r.err.substr(at, r.err.find('\n', at) - at) + ": no check against Blender's FBX importer";
+    return reference;
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Blender's banner shares stdout with the script's one JSON line.
+  const auto at = r.out.rfind("\n{");
+  if (r.exit_code == 0 && at != std::string::npos) reference.json = nlohmann::json::parse(r.out.substr(at + 1));
+  EXPECT_TRUE(reference.json.is_object()) << r.out;
+  return reference;
+}
+
+TEST(FbxImport, AgreesWithBlendersFbxImporter) {
+  TempDir dir;
+  const BlenderReference blender = blender_reference(dir, kCesiumMan, "man.fbx");
+  if (!blender.skipped.empty()) GTEST_SKIP() << blender.skipped;
+  ASSERT_TRUE(blender.json.is_object());
+  const Document out = imported(dir, "man.fbx -o out.glb");
+  EXPECT_TRUE(validates(dir.path(), {"out.glb"}));
+  ASSERT_EQ(out.json["skins"].size(), 1u);
+  EXPECT_EQ(out.json["skins"][0]["joints"].size(), 19u);
+  EXPECT_EQ(out.json["images"].size(), 1u);  // the JPEG Blender embedded
+  // Blender's frame F is the FBX's time (F - 1) / fps (its importer's anim_offset), where anim-import
+  // keys it.
+  std::vector<float> times;
+  for (const auto& t : blender.json["times"]) times.push_back(t.get<float>());
+  ASSERT_EQ(times.size(), 48u);  // every frame of the take: every key, the Euler wraps too
+  const Agreement a =
+      reference_agreement(out, times, blender.json["bones"], 1.0, [](const std::string& name) { return name; });
+  EXPECT_EQ(a.compared, 19u * times.size());
+  EXPECT_LT(a.largest, 1e-4 * a.size) << "size " << a.size;
+  // Blender's exporter starts the take at the action's first frame, the glTF's first key (1/24 s): the
+  // FBX's time t is the original's t + 1/24 s.
+  const Document original = load_asset(asset(kCesiumMan));
+  const float first_key =
+      original.json["accessors"][original.json["animations"][0]["samplers"][0]["input"].get<int>()]["min"][0];
+  double shifted = 0;
+  for (const float t : times) {
+    const auto want = world_positions(original, t + first_key);
+    const auto got = world_positions(out, t);
+    for (const std::string& name : skin_joint_names(original))
+      if (got.count(name)) shifted = std::max(shifted, glm::length(got.at(name) - want.at(name)));
+  }
+  EXPECT_LT(shifted, 1e-4 * a.size);
+  std::printf(
+      "Blender's FBX importer: largest %.3g m over %zu bone heads, size %.3g m; the original %.4g s later: %.3g m\n",
+      a.largest, a.compared, a.size, first_key, shifted);
+  // The same file through three.js's FBXLoader, which reads Blender's numbers as they are: centimetres
+  // (UnitScaleFactor 1), Y up.
+  const Agreement three = three_js_agreement(dir, "man.fbx", out, times, 0.01);
+  EXPECT_EQ(three.compared, 19u * times.size());
+  EXPECT_LT(three.largest, 1e-4 * three.size) << "size " << three.size;
+  std::printf("three.js FBXLoader on Blender's FBX: largest %.3g m over %zu bone positions, size %.3g m\n",
+              three.largest, three.compared, three.size);
 }
 
 TEST(FbxImport, RefusalsNameTheFileAndWriteNothing) {
