@@ -331,7 +331,8 @@ Agreement three_js_agreement(const TempDir& dir, const std::string& file, const 
   EXPECT_EQ(r.exit_code, 0) << r.err;
   if (r.exit_code != 0) return {};
   const auto reference = nlohmann::json::parse(r.out);
-  EXPECT_EQ(reference["clip"], out.json["animations"][0]["name"]);  // the stack's name, kept
+  EXPECT_EQ(reference["clip"].get<std::string>(),
+            out.json["animations"][0]["name"].get<std::string>());  // the stack's name, kept
   // three.js names a bone as PropertyBinding.sanitizeNodeName does: spaces to '_', "[].:/" dropped.
   const auto sanitized = [](const std::string& name) {
     std::string s;

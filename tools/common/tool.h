@@ -139,6 +139,13 @@ class Context {
   // Writes an image's bytes the same way; a usage error when they would go to a terminal.
   Result<void> write_image(const Bytes& bytes) const;
 
+  // Prints a report's warnings, in order (a report type without warnings prints nothing).
+  template <typename Report>
+  void warn_all(const Report& report) const {
+    if constexpr (requires { report.warnings; })
+      for (const Warning& w : report.warnings) warn(w);
+  }
+
   // The template of a tool: reads the input, runs `op(doc)` (returning Result<Report>), prints the
   // report's `warnings` (when it has them), then `after(report)` (info lines, side outputs, a
   // refusal: void or Result<void>), then writes the document.
@@ -146,8 +153,7 @@ class Context {
   Result<void> transform(Op&& op, After&& after) const {
     ANIM_TRY_ASSIGN(Document doc, read_input());
     ANIM_TRY_ASSIGN(auto report, op(doc));
-    if constexpr (requires { report.warnings; })
-      for (const Warning& w : report.warnings) warn(w);
+    warn_all(report);
     if constexpr (std::is_void_v<decltype(after(report))>)
       after(report);
     else
@@ -166,8 +172,7 @@ class Context {
   Result<void> transform_measured(Op&& op, After&& after) const {
     ANIM_TRY_ASSIGN(Document doc, read_input());
     ANIM_TRY_ASSIGN(auto report, op(doc));
-    if constexpr (requires { report.warnings; })
-      for (const Warning& w : report.warnings) warn(w);
+    warn_all(report);
     ANIM_TRY_ASSIGN(const PreparedOutput output, prepare_output(std::move(doc)));
     ANIM_TRY(after(report, FileBytes{input_bytes_, output.size()}));
     return commit_output(output);
@@ -180,8 +185,7 @@ class Context {
     ANIM_TRY_ASSIGN(const Bytes bytes, read_input_bytes());
     Document doc;
     ANIM_TRY_ASSIGN(auto report, op(bytes, doc));
-    if constexpr (requires { report.warnings; })
-      for (const Warning& w : report.warnings) warn(w);
+    warn_all(report);
     after(report);
     return write_output(std::move(doc));
   }
