@@ -188,12 +188,22 @@ TEST(LargeBlocks, ConcurrentUseKeepsTheTableConsistent) {
   EXPECT_EQ(blocks->live_large_blocks(), 0u);
 }
 
+// AddressSanitizer replaces glibc's malloc (mallinfo2 then reads zeros): GCC says so with
+// __SANITIZE_ADDRESS__, clang before 16 only through __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define ANIM_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ANIM_TEST_ASAN 1
+#endif
+#endif
+
 TEST(ReserveHeap, AdvisesWholeHugePagesOfWhatItReservesAndLeavesThemFree) {
   const std::size_t bytes = kMaxHeapReserve;
   const std::size_t advised = reserve_heap(bytes);
   EXPECT_LE(advised, bytes);
   EXPECT_EQ(advised % Blocks::kHugePage, 0u);
-#if !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
+#if !defined(ANIM_TEST_ASAN) && defined(__GLIBC__)
   // All but the partial huge pages at either end, given back to the heap and kept there (free()
   // does not trim it): small allocations are carved from it.
   EXPECT_GE(advised, bytes - 2 * Blocks::kHugePage);
