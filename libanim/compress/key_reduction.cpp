@@ -221,10 +221,6 @@ class Reducer {
  private:
   float mid_time(std::size_t k) const { return ref_.times[k] + 0.5f * (ref_.times[k + 1] - ref_.times[k]); }
   const float* candidate(std::size_t k) const { return &candidate_[k * width_]; }
-  double error(const float* a, const float* b) const {
-    return value_error(options_.measure, a, b, static_cast<int>(width_));
-  }
-  double error_at_key(std::size_t k, const float* value) const { return error(ref_.key_value(k), value); }
   bool exceeds_at_key(std::size_t k, const float* value) const { return test_.exceeds(ref_.key_value(k), value); }
 
   void interpolate(std::size_t i, std::size_t j, float t, float* out) const {

@@ -37,4 +37,18 @@ int insert_parent_node(Document& doc, int child, const std::string& name) {
   return index;
 }
 
+Json link_children(Json& nodes, std::span<const int> parents) {
+  Json roots = Json::array();
+  for (std::size_t i = 0; i < parents.size(); ++i) {
+    if (parents[i] < 0) {
+      roots.push_back(i);
+      continue;
+    }
+    Json& p = nodes[static_cast<std::size_t>(parents[i])];
+    if (!p.contains("children")) p["children"] = Json::array();
+    p["children"].push_back(i);
+  }
+  return roots;
+}
+
 }  // namespace anim

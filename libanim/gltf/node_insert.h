@@ -4,6 +4,7 @@
 // skeleton was the child.
 #pragma once
 
+#include <span>
 #include <string>
 
 #include "libanim/gltf/document.h"
@@ -14,5 +15,10 @@ namespace anim {
 // scenes that list `child` as a root); returns its index. Precondition: `child` indexes a node and
 // the hierarchy is valid (read_node_tree accepted it).
 int insert_parent_node(Document& doc, int child, const std::string& name);
+
+// Links new nodes into a tree: node i becomes a child of nodes[parents[i]] ("children" in index
+// order); returns the roots (parents[i] < 0) in index order, for a scene's "nodes".
+// Precondition: nodes and parents have one entry per node, each parent below nodes.size().
+Json link_children(Json& nodes, std::span<const int> parents);
 
 }  // namespace anim

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <string_view>
+#include <vector>
 
 #include "libanim/gltf/animation_io.h"
+#include "libanim/gltf/node_insert.h"
 #include "libanim/import/bvh.h"
 #include "libanim/ops/common.h"
 #include "libanim/track/frame_grid.h"
@@ -80,18 +82,12 @@ Json node_json(const ImportedJoint& joint, double scale) {
 
 void add_nodes(Document& doc, const ImportedMotion& motion, double scale) {
   Json nodes = Json::array();
-  Json roots = Json::array();
-  for (const ImportedJoint& joint : motion.joints) nodes.push_back(node_json(joint, scale));
-  for (std::size_t j = 0; j < motion.joints.size(); ++j) {
-    const int parent = motion.joints[j].parent;
-    if (parent < 0) {
-      roots.push_back(j);
-      continue;
-    }
-    Json& p = nodes[static_cast<std::size_t>(parent)];
-    if (!p.contains("children")) p["children"] = Json::array();
-    p["children"].push_back(j);
+  std::vector<int> parents;
+  for (const ImportedJoint& joint : motion.joints) {
+    nodes.push_back(node_json(joint, scale));
+    parents.push_back(joint.parent);
   }
+  Json roots = link_children(nodes, parents);
   doc.json["scene"] = 0;
   doc.json["scenes"] = Json::array({{{"nodes", std::move(roots)}}});
   doc.json["nodes"] = std::move(nodes);

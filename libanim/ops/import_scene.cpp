@@ -1,9 +1,11 @@
 // anim-import's scene half: an ImportedScene (FBX, Collada) into a glTF document through the glTF layer.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "libanim/gltf/animation_io.h"
 #include "libanim/gltf/mesh_write.h"
+#include "libanim/gltf/node_insert.h"
 #include "libanim/gltf/play_info.h"
 #include "libanim/ops/common.h"
 #include "libanim/ops/import.h"
@@ -29,18 +31,12 @@ Json node_json(const SceneNode& node, double scale) {
 // Nodes, then a root node per skinned mesh drawing it with its skin (skin s for the s-th skinned mesh).
 void add_scene_nodes(Document& doc, const ImportedScene& scene, double scale) {
   Json nodes = Json::array();
-  Json roots = Json::array();
-  for (const SceneNode& node : scene.nodes) nodes.push_back(node_json(node, scale));
-  for (std::size_t i = 0; i < scene.nodes.size(); ++i) {
-    const int parent = scene.nodes[i].parent;
-    if (parent < 0) {
-      roots.push_back(i);
-      continue;
-    }
-    Json& p = nodes[static_cast<std::size_t>(parent)];
-    if (!p.contains("children")) p["children"] = Json::array();
-    p["children"].push_back(i);
+  std::vector<int> parents;
+  for (const SceneNode& node : scene.nodes) {
+    nodes.push_back(node_json(node, scale));
+    parents.push_back(node.parent);
   }
+  Json roots = link_children(nodes, parents);
   int skin = 0;
   for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
     if (!scene.meshes[m].skinned) continue;
